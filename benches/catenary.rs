@@ -1,0 +1,71 @@
+//! Benchmarks of the catenary engine: the ODE right-hand side and one full
+//! P16 hoisting cycle (86 s, 10 modes, rtol 1e-8). Each bench checks its
+//! result so a fast wrong answer cannot pass unnoticed.
+//!
+//! Run: `cargo bench --bench catenary`.
+
+use hoist::model::catenary::{Catenary, OperatingPoint};
+use hoist::model::excitation::{EndMotion, Order};
+use hoist::solve::{Case, simulate_cycle};
+use hoist::study;
+use std::path::Path;
+
+fn main() {
+    divan::main();
+}
+
+fn p16(name: &str) -> study::Study {
+    study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies").join(name)).expect("bundled study loads")
+}
+
+#[divan::bench]
+fn rhs_10_modes(bencher: divan::Bencher) {
+    let cat = Catenary::new(10, 43.88, 0.0);
+    let y: Vec<f64> = (0..20).map(|i| 1e-3 * (i as f64 + 1.0).recip()).collect();
+    let mut dy = vec![0.0; 20];
+    let op = OperatingPoint {
+        c2: 13_450.0,
+        v: -9.31,
+        ax: -0.7,
+        end: EndMotion {
+            e: 1e-3,
+            ed: 4e-3,
+            edd: -6e-2,
+        },
+    };
+    bencher.bench_local(|| {
+        cat.derivative(divan::black_box(&op), divan::black_box(&y), &mut dy);
+        assert!(dy[10].is_finite());
+    });
+}
+
+/// One P16 cycle, order 2 at 1 mm, 3000 kg, reproduction tension law.
+#[divan::bench(sample_count = 30)]
+fn p16_cycle_order2(bencher: divan::Bencher) {
+    let s = p16("p16-reproduction.toml");
+    let case = Case {
+        payload: 3000.0,
+        orders: vec![Order { m: 2, amplitude: 1e-3 }],
+    };
+    bencher.bench_local(|| {
+        let r = simulate_cycle(&s, &case, false).expect("cycle runs");
+        // Near resonance: the undamped response reaches O(100) mm.
+        assert!(r.max_abs_midspan > 0.05 && r.max_abs_midspan < 0.5);
+        r
+    });
+}
+
+/// One P16 cycle, all three orders at 1 mm, full load, physical tension law.
+#[divan::bench(sample_count = 30)]
+fn p16_cycle_all_orders(bencher: divan::Bencher) {
+    let s = p16("p16-friction-hoist.toml");
+    let case = Case {
+        payload: 20_000.0,
+        orders: s.active_orders(),
+    };
+    bencher.bench_local(|| {
+        let r = simulate_cycle(&s, &case, false).expect("cycle runs");
+        assert!(r.max_abs_midspan > 1e-4 && r.max_abs_midspan < 0.05);
+        r
+    });
+}

@@ -1,0 +1,161 @@
+//! `hoist check`: validate a study and print what it resolves to.
+
+use super::Outcome;
+use crate::error::Result;
+use crate::study::{self, Study, derived};
+use std::fmt::Write;
+use std::path::Path;
+
+pub fn run(path: &Path, json: bool) -> Result<Outcome> {
+    let study = study::load(path)?;
+    let d = derived::derive(&study);
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&d).expect("derived values serialise")
+        );
+    } else {
+        print!("{}", render(&study, &d));
+    }
+    Ok(Outcome::Pass)
+}
+
+/// The resolved inputs (SI, defaults applied) as text.
+pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
+    let r = &s.ropes;
+    let orders: Vec<String> = s
+        .orders
+        .iter()
+        .map(|o| format!("{}: {} mm", o.m, o.amplitude * 1e3))
+        .collect();
+    vec![
+        ("study".into(), format!("{} ({})", s.name, s.source.display())),
+        ("hoist kind".into(), "friction (Koepe)".into()),
+        (
+            "head / tail ropes".into(),
+            format!("{} / {}", r.head_ropes, r.tail_ropes),
+        ),
+        ("rope linear density ρ".into(), format!("{} kg/m", r.rho)),
+        ("tail rope linear density ρ_t".into(), format!("{} kg/m", r.rho_tail)),
+        ("rope axial stiffness EA".into(), format!("{:.4e} N", s.axial_stiffness)),
+        ("gravity g".into(), format!("{} m/s²", r.g)),
+        ("conveyance self-mass M_c".into(), format!("{} kg", r.conveyance_mass)),
+        ("full payload".into(), format!("{} kg", s.full_payload)),
+        (
+            "payload range".into(),
+            format!("{} – {} kg", s.payload_range.0, s.payload_range.1),
+        ),
+        ("direction".into(), r.direction.name().into()),
+        ("maximum speed".into(), format!("{} m/s", s.profile.max_speed)),
+        (
+            "stage durations".into(),
+            format!(
+                "{} / {} / {} s",
+                s.profile.durations[0], s.profile.durations[1], s.profile.durations[2]
+            ),
+        ),
+        (
+            "acceleration / deceleration".into(),
+            format!(
+                "{:.4} / {:.4} m/s²",
+                s.profile.stage_acceleration(0),
+                -s.profile.stage_acceleration(2)
+            ),
+        ),
+        (
+            "initial vertical / tail rope length".into(),
+            format!("{} / {} m", r.vertical_length0, r.tail_length0),
+        ),
+        ("catenary length L_c".into(), format!("{} m", s.catenary_length)),
+        ("catenary tension law".into(), s.tension_law.name().into()),
+        ("head sheave radius R".into(), format!("{} m", s.sheave_radius)),
+        ("wobble amplitudes".into(), orders.join(", ")),
+        ("phase law".into(), s.phase_law.name().into()),
+        ("Galerkin modes N".into(), s.modes.to_string()),
+        ("modal damping ratio ζ".into(), s.damping_ratio.to_string()),
+        (
+            "integrator".into(),
+            format!(
+                "DOP853, rtol {:e}, atol {}",
+                s.solver.rtol,
+                s.solver
+                    .atol
+                    .map(|a| format!("{} mm", a * 1e3))
+                    .unwrap_or_else(|| "rtol × Σ|A_m|".into())
+            ),
+        ),
+        ("history interval".into(), format!("{} s", s.solver.output_interval)),
+        ("rope spacing".into(), format!("{} mm", s.rope_spacing * 1e3)),
+        (
+            "amplitude threshold".into(),
+            format!("{} mm", s.amplitude_threshold * 1e3),
+        ),
+        ("analysis loads".into(), format!("{:?} kg", s.analysis_loads)),
+    ]
+}
+
+fn render(s: &Study, d: &derived::Derived) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "Study {} is valid.\n\nInputs (defaults applied):", s.name);
+    for (k, v) in inputs_table(s) {
+        let _ = writeln!(o, "  {k:<38} {v}");
+    }
+    let _ = writeln!(
+        o,
+        "\nCycle: {:.3} m travel in {:.2} s; vertical rope {:.3} → {:.3} m, tail rope {:.3} → {:.3} m.",
+        d.travel_m,
+        d.cycle_time_s,
+        s.ropes.vertical_length0,
+        d.final_vertical_rope_length_m,
+        s.ropes.tail_length0,
+        d.final_tail_rope_length_m
+    );
+    let _ = writeln!(o, "\nExcitation at maximum speed (R = {} m):", d.sheave_radius_m);
+    for r in &d.orders {
+        let _ = writeln!(
+            o,
+            "  order {:>2}: {:>8.4} rad/s = {:.4} Hz ({} mm)",
+            r.order, r.frequency_rad_per_s, r.frequency_hz, r.amplitude_mm
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nCatenary by stage (start → end; tension law {}):\n  {:>9} {:<15} {:>17} {:>17} {:>15} {:>17}",
+        s.tension_law.name(),
+        "load_kg",
+        "stage",
+        "T_c [kN]",
+        "c [m/s]",
+        "f1 [Hz]",
+        "rope T [kN]"
+    );
+    for r in &d.stages {
+        let _ = writeln!(
+            o,
+            "  {:>9} {:<15} {:>8.2} → {:>6.2} {:>8.2} → {:>6.2} {:>6.4} → {:.4} {:>8.2} → {:>6.2}",
+            r.payload_kg,
+            r.stage,
+            r.catenary_tension_kn.0,
+            r.catenary_tension_kn.1,
+            r.wave_speed_m_per_s.0,
+            r.wave_speed_m_per_s.1,
+            r.catenary_f1_hz.0,
+            r.catenary_f1_hz.1,
+            r.rope_tension_kn.0,
+            r.rope_tension_kn.1
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nRope tensions at the head sheave (start of cycle):\n  {:>9} {:>20} {:>20} {:>22}",
+        "load_kg", "static/rope [kN]", "static/side [kN]", "max dynamic/rope [kN]"
+    );
+    for r in &d.static_tensions {
+        let _ = writeln!(
+            o,
+            "  {:>9} {:>20.2} {:>20.2} {:>22.2}",
+            r.payload_kg, r.static_tension_per_rope_kn, r.static_tension_side_kn, r.max_rope_tension_kn
+        );
+    }
+    o
+}

@@ -1,0 +1,171 @@
+//! The command line: `hoist check`, `hoist simulate`, `hoist run`.
+//!
+//! Exit codes: 0 ran and every checked criterion passes; 1 ran but a
+//! criterion fails (e.g. the midspan amplitude exceeds the threshold);
+//! 2 invalid input or an error.
+
+mod check;
+mod run;
+mod simulate;
+
+use crate::error::{Error, Result};
+use crate::model::excitation::Order;
+use crate::study::Study;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+/// The study `hoist run` uses when none is given.
+pub const DEFAULT_STUDY: &str = "studies/p16-reproduction.toml";
+
+/// Lateral vibration of mine-hoist ropes under head-sheave axial wobble.
+#[derive(Debug, Parser)]
+#[command(
+    name = "hoist",
+    version,
+    about,
+    after_help = "Exit codes: 0 ran and every checked criterion passes; 1 ran but a criterion fails; 2 invalid input or an error."
+)]
+pub struct Cli {
+    /// No progress or summary on stderr.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Validate a study and print the resolved inputs with defaults and derived values.
+    Check {
+        /// Study file (TOML).
+        study: PathBuf,
+        /// Print the derived values as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Simulate one hoisting cycle of one case and write its time history.
+    Simulate(simulate::Args),
+    /// Run everything the study asks for and write a report under reports/<study>/.
+    Run {
+        /// Study file (TOML); default: studies/p16-reproduction.toml.
+        study: Option<PathBuf>,
+        /// Output folder; default: reports/<study name>.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// What a command concluded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Ran; every checked criterion passes (or none was checked).
+    Pass,
+    /// Ran; at least one criterion fails.
+    CriterionFails,
+}
+
+impl Outcome {
+    /// The process exit code.
+    pub fn exit_code(self) -> u8 {
+        match self {
+            Outcome::Pass => 0,
+            Outcome::CriterionFails => 1,
+        }
+    }
+}
+
+/// Run a parsed command line.
+pub fn run(cli: Cli) -> Result<Outcome> {
+    match cli.command {
+        Command::Check { study, json } => check::run(&study, json),
+        Command::Simulate(args) => simulate::run(&args, cli.quiet),
+        Command::Run { study, out } => {
+            let study = study.unwrap_or_else(|| PathBuf::from(DEFAULT_STUDY));
+            run::run(&study, out, cli.quiet)
+        }
+    }
+}
+
+/// Which wobble orders a case applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OrderChoice {
+    /// One order m.
+    One(u32),
+    /// All orders of the study together.
+    All,
+}
+
+impl std::str::FromStr for OrderChoice {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        if s.eq_ignore_ascii_case("all") {
+            return Ok(OrderChoice::All);
+        }
+        match s.parse::<u32>() {
+            Ok(m) if (1..=50).contains(&m) => Ok(OrderChoice::One(m)),
+            _ => Err(format!(
+                "'{s}' is not a wobble order: give an integer from 1 to 50 or 'all'"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for OrderChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            OrderChoice::One(m) => write!(f, "{m}"),
+            OrderChoice::All => write!(f, "all"),
+        }
+    }
+}
+
+/// The orders of a case: the study's amplitudes, or `amplitude` [m] for
+/// the chosen order(s).
+pub fn case_orders(study: &Study, choice: OrderChoice, amplitude: Option<f64>) -> Result<Vec<Order>> {
+    let orders: Vec<Order> = match choice {
+        OrderChoice::All => study
+            .orders
+            .iter()
+            .map(|o| Order {
+                m: o.m,
+                amplitude: amplitude.unwrap_or(o.amplitude),
+            })
+            .filter(|o| o.amplitude > 0.0)
+            .collect(),
+        OrderChoice::One(m) => {
+            let from_study = study
+                .orders
+                .iter()
+                .find(|o| o.m == m)
+                .map(|o| o.amplitude)
+                .unwrap_or(0.0);
+            let a = amplitude.unwrap_or(from_study);
+            if a <= 0.0 {
+                return Err(Error::Usage {
+                    option: "--order".into(),
+                    value: m.to_string(),
+                    allowed: format!(
+                        "{} gives order {m} no amplitude: give --amplitude-mm or an order with a non-zero excitation.amplitudes_mm entry",
+                        study.source.display()
+                    ),
+                });
+            }
+            vec![Order { m, amplitude: a }]
+        }
+    };
+    Ok(orders)
+}
+
+/// Parse a non-negative finite number given on the command line.
+pub fn non_negative_arg(option: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::Usage {
+            option: option.into(),
+            value: v.to_string(),
+            allowed: "must be a finite number ≥ 0".into(),
+        })
+    }
+}

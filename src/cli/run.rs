@@ -1,0 +1,259 @@
+//! `hoist run`: everything the study asks for, written as a report under
+//! `reports/<study>/`: each analysis load with each wobble order alone and
+//! all orders together, a results table, a verdict against the amplitude
+//! threshold, and the time history of the governing case.
+
+use super::simulate::{Summary, history_csv, history_name};
+use super::{OrderChoice, Outcome, case_orders};
+use crate::error::{Error, Result};
+use crate::output::{Csv, write_atomic};
+use crate::solve::{Case, CycleResult, simulate_cycle};
+use crate::study::{self, Study, derived};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+struct Row {
+    choice: OrderChoice,
+    case: Case,
+    outcome: std::result::Result<CycleResult, Error>,
+}
+
+pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
+    let study = study::load(path)?;
+    let dir = out.unwrap_or_else(|| Path::new("reports").join(&study.name));
+    let mut choices: Vec<OrderChoice> = study.active_orders().iter().map(|o| OrderChoice::One(o.m)).collect();
+    if choices.len() > 1 {
+        choices.push(OrderChoice::All);
+    }
+    let mut rows = Vec::new();
+    let total = study.analysis_loads.len() * choices.len();
+    for &payload in &study.analysis_loads {
+        for &choice in &choices {
+            let case = Case {
+                payload,
+                orders: case_orders(&study, choice, None)?,
+            };
+            if !quiet {
+                eprintln!("[{}/{total}] load {payload} kg, order {choice}", rows.len() + 1);
+            }
+            let outcome = simulate_cycle(&study, &case, false);
+            rows.push(Row { choice, case, outcome });
+        }
+    }
+
+    // Governing case: the largest amplitude; re-run it with its history.
+    let governing = rows
+        .iter()
+        .filter_map(|r| r.outcome.as_ref().ok().map(|o| (r, o.max_abs_midspan)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(r, _)| (r.case.clone(), r.choice));
+    let mut history_file = None;
+    if let Some((case, choice)) = &governing {
+        let r = simulate_cycle(&study, case, true)?;
+        let name = history_name(case, *choice);
+        history_csv(&r).write(&dir.join(&name))?;
+        history_file = Some(name);
+    }
+
+    let mut csv = Csv::new(&[
+        "load_kg",
+        "order",
+        "amplitude_mm",
+        "max_abs_midspan_mm",
+        "time_of_max_s",
+        "f1_min_hz",
+        "f1_max_hz",
+        "max_tension_kn",
+        "status",
+    ]);
+    let mut summaries = Vec::new();
+    let mut failures = 0;
+    let mut exceed = 0;
+    for r in &rows {
+        let amp: f64 = r.case.orders.iter().map(|o| o.amplitude * 1e3).sum();
+        match &r.outcome {
+            Ok(o) => {
+                let s = Summary::new(&study, &r.case, r.choice, o);
+                if s.exceeds_threshold {
+                    exceed += 1;
+                }
+                csv.row(&[
+                    r.case.payload.to_string(),
+                    r.choice.to_string(),
+                    format!("{amp}"),
+                    format!("{:.4}", s.max_abs_midspan_mm),
+                    format!("{:.3}", s.time_of_max_s),
+                    format!("{:.5}", s.catenary_f1_hz_min),
+                    format!("{:.5}", s.catenary_f1_hz_max),
+                    format!("{:.3}", s.max_tension_kn),
+                    "ok".into(),
+                ]);
+                summaries.push(serde_json::to_value(&s).expect("summary serialises"));
+            }
+            Err(e) => {
+                failures += 1;
+                let msg = e.to_string().replace(',', ";");
+                csv.row(&[
+                    r.case.payload.to_string(),
+                    r.choice.to_string(),
+                    format!("{amp}"),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    format!("failed: {msg}"),
+                ]);
+                summaries.push(serde_json::json!({
+                    "load_kg": r.case.payload, "order": r.choice.to_string(), "status": format!("failed: {e}")
+                }));
+            }
+        }
+    }
+    csv.write(&dir.join("cases.csv"))?;
+    let json = serde_json::json!({
+        "engine_version": env!("CARGO_PKG_VERSION"),
+        "study": study.name,
+        "study_file": study.source.display().to_string(),
+        "amplitude_threshold_mm": study.amplitude_threshold * 1e3,
+        "cases": summaries,
+        "failed_cases": failures,
+        "cases_above_threshold": exceed,
+    });
+    write_atomic(
+        &dir.join("summary.json"),
+        serde_json::to_string_pretty(&json).expect("json").as_bytes(),
+    )?;
+    let report = markdown(&study, &rows, exceed, failures, history_file.as_deref());
+    write_atomic(&dir.join("report.md"), report.as_bytes())?;
+    if !quiet {
+        eprintln!("report written to {}", dir.join("report.md").display());
+    }
+    Ok(if exceed > 0 || failures > 0 {
+        Outcome::CriterionFails
+    } else {
+        Outcome::Pass
+    })
+}
+
+fn markdown(study: &Study, rows: &[Row], exceed: usize, failures: usize, history: Option<&str>) -> String {
+    let mut o = String::new();
+    let thr = study.amplitude_threshold * 1e3;
+    let worst = rows
+        .iter()
+        .filter_map(|r| r.outcome.as_ref().ok().map(|x| (r, x)))
+        .max_by(|a, b| a.1.max_abs_midspan.total_cmp(&b.1.max_abs_midspan));
+    let _ = writeln!(o, "# Catenary vibration report: {}\n", study.name);
+    if !study.description.is_empty() {
+        let _ = writeln!(o, "{}\n", study.description.trim());
+    }
+    let _ = writeln!(o, "## Summary\n");
+    let verdict = if failures > 0 {
+        "NOT CHECKED (some cases failed to simulate)"
+    } else if exceed > 0 {
+        "FAIL"
+    } else {
+        "PASS"
+    };
+    let _ = writeln!(o, "| criterion | verdict | detail |\n|---|---|---|");
+    if let Some((r, x)) = worst {
+        let _ = writeln!(
+            o,
+            "| catenary midspan amplitude ≤ {thr} mm | **{verdict}** | worst case {:.2} mm at load {} kg, order {}, t = {:.2} s; {exceed} of {} cases above the threshold |",
+            x.max_abs_midspan * 1e3,
+            r.case.payload,
+            r.choice,
+            x.time_of_max,
+            rows.len()
+        );
+    }
+    let _ = writeln!(o, "| rope safety factor | NOT CHECKED | not modelled yet |");
+    let _ = writeln!(
+        o,
+        "| static tension / tension difference | NOT CHECKED | not modelled yet |\n"
+    );
+    let _ = writeln!(o, "## Inputs\n\n| quantity | value |\n|---|---|");
+    for (k, v) in super::check::inputs_table(study) {
+        let _ = writeln!(o, "| {k} | {v} |");
+    }
+    let d = derived::derive(study);
+    let _ = writeln!(
+        o,
+        "\n## Catenary natural frequency by stage\n\nMoving-string f₁ = (c² − V²)/(2cL_c), c = √(T_c/ρ), at the start and end of each stage.\n\n| load [kg] | stage | T_c [kN] | f₁ [Hz] | rope tension [kN] |\n|---|---|---|---|---|"
+    );
+    for r in &d.stages {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.2} → {:.2} | {:.4} → {:.4} | {:.2} → {:.2} |",
+            r.payload_kg,
+            r.stage,
+            r.catenary_tension_kn.0,
+            r.catenary_tension_kn.1,
+            r.catenary_f1_hz.0,
+            r.catenary_f1_hz.1,
+            r.rope_tension_kn.0,
+            r.rope_tension_kn.1
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nExcitation at maximum speed:\n\n| order | amplitude [mm] | ω [rad/s] | f [Hz] |\n|---|---|---|---|"
+    );
+    for r in &d.orders {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.4} | {:.4} |",
+            r.order, r.amplitude_mm, r.frequency_rad_per_s, r.frequency_hz
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\n## Results\n\nMaximum |y(L_c/2, t)| over the whole hoisting cycle, from rest.\n\n| load [kg] | order | max midspan [mm] | t of max [s] | f₁ range [Hz] | max rope tension [kN] | status |\n|---|---|---|---|---|---|---|"
+    );
+    for r in rows {
+        match &r.outcome {
+            Ok(x) => {
+                let _ = writeln!(
+                    o,
+                    "| {} | {} | {:.3} | {:.2} | {:.4} – {:.4} | {:.2} | {} |",
+                    r.case.payload,
+                    r.choice,
+                    x.max_abs_midspan * 1e3,
+                    x.time_of_max,
+                    x.f1_range.0,
+                    x.f1_range.1,
+                    x.max_rope_tension / 1e3,
+                    if x.max_abs_midspan > study.amplitude_threshold {
+                        "above threshold"
+                    } else {
+                        "ok"
+                    }
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(o, "| {} | {} | – | – | – | – | failed: {e} |", r.case.payload, r.choice);
+            }
+        }
+    }
+    if let Some(h) = history {
+        let _ = writeln!(
+            o,
+            "\nThe time history of the governing case is in `{h}`; all cases are in `cases.csv` and `summary.json`."
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\n## Model and limitations\n\n- Catenary: axially moving string of constant length, Galerkin with {} sine modes (physics.md §1.5 eqs. 32–34), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Tension law `{}`; phase law `{}`; modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the cubic Hermite interpolant of every step.\n- Vertical ropes, drum winders, rope safety factors and static-tension limits are not modelled yet.",
+        study.modes,
+        study.tension_law.name(),
+        study.phase_law.name(),
+        study.damping_ratio,
+        if study.damping_ratio == 0.0 {
+            "The model is undamped: at resonance the peak grows with the dwell time (≈ 2·A·f₁·t), so peak values depend on the stage durations."
+        } else {
+            "Modal damping is applied at the moving-string frequency of each mode."
+        },
+        study.solver.rtol
+    );
+    o
+}

@@ -1,0 +1,216 @@
+//! `hoist simulate`: one hoisting cycle of one case.
+
+use super::{OrderChoice, Outcome, case_orders, non_negative_arg};
+use crate::error::{Error, Result};
+use crate::output::Csv;
+use crate::solve::{Case, CycleResult, simulate_cycle};
+use crate::study::{self, Study};
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Study file (TOML).
+    pub study: PathBuf,
+    /// Payload [kg]; default: the study's full payload.
+    #[arg(long)]
+    pub load_kg: Option<f64>,
+    /// Wobble order to apply (1, 2, 3, …) or `all` for the combined excitation Σ A_m sin(mθ).
+    #[arg(long, default_value = "all")]
+    pub order: OrderChoice,
+    /// Amplitude [mm] of the chosen order (with `all`: of every order); default: the study's.
+    #[arg(long)]
+    pub amplitude_mm: Option<f64>,
+    /// Print one JSON object instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Folder for the time-history CSV; default: reports/<study name>.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// The JSON summary of one simulated cycle.
+#[derive(Debug, serde::Serialize)]
+pub struct Summary {
+    pub study: String,
+    pub load_kg: f64,
+    pub order: String,
+    pub amplitudes_mm: Vec<(u32, f64)>,
+    pub tension_law: &'static str,
+    pub phase_law: &'static str,
+    pub direction: &'static str,
+    pub modes: usize,
+    pub modal_damping_ratio: f64,
+    pub rtol: f64,
+    pub max_abs_midspan_mm: f64,
+    pub time_of_max_s: f64,
+    pub catenary_f1_hz_constant_speed: f64,
+    pub catenary_f1_hz_min: f64,
+    pub catenary_f1_hz_max: f64,
+    pub max_tension_kn: f64,
+    pub max_catenary_tension_kn: f64,
+    pub amplitude_threshold_mm: f64,
+    pub exceeds_threshold: bool,
+    pub steps: u64,
+    pub rejected_steps: u64,
+    pub rhs_calls: u64,
+    pub history_csv: Option<String>,
+}
+
+impl Summary {
+    pub fn new(study: &Study, case: &Case, choice: OrderChoice, r: &CycleResult) -> Self {
+        Summary {
+            study: study.name.clone(),
+            load_kg: case.payload,
+            order: choice.to_string(),
+            amplitudes_mm: case.orders.iter().map(|o| (o.m, o.amplitude * 1e3)).collect(),
+            tension_law: study.tension_law.name(),
+            phase_law: study.phase_law.name(),
+            direction: study.ropes.direction.name(),
+            modes: study.modes,
+            modal_damping_ratio: study.damping_ratio,
+            rtol: study.solver.rtol,
+            max_abs_midspan_mm: r.max_abs_midspan * 1e3,
+            time_of_max_s: r.time_of_max,
+            catenary_f1_hz_constant_speed: 0.5 * (r.f1_constant_speed.0 + r.f1_constant_speed.1),
+            catenary_f1_hz_min: r.f1_range.0,
+            catenary_f1_hz_max: r.f1_range.1,
+            max_tension_kn: r.max_rope_tension / 1e3,
+            max_catenary_tension_kn: r.catenary_tension_range.1 / 1e3,
+            amplitude_threshold_mm: study.amplitude_threshold * 1e3,
+            exceeds_threshold: r.max_abs_midspan > study.amplitude_threshold,
+            steps: r.stats.steps,
+            rejected_steps: r.stats.rejected,
+            rhs_calls: r.stats.rhs_calls,
+            history_csv: None,
+        }
+    }
+}
+
+/// The time history as CSV with units in the column names.
+pub fn history_csv(r: &CycleResult) -> Csv {
+    let mut csv = Csv::new(&[
+        "time_s",
+        "midspan_mm",
+        "excitation_mm",
+        "speed_m_per_s",
+        "tension_kn",
+        "catenary_tension_kn",
+    ]);
+    for s in &r.history {
+        csv.row(&[
+            format!("{:.4}", s.t),
+            format!("{:.6}", s.midspan * 1e3),
+            format!("{:.6}", s.excitation * 1e3),
+            format!("{:.5}", s.speed),
+            format!("{:.4}", s.rope_tension / 1e3),
+            format!("{:.4}", s.catenary_tension / 1e3),
+        ]);
+    }
+    csv
+}
+
+/// File name of a case's history.
+pub fn history_name(case: &Case, choice: OrderChoice) -> String {
+    format!("history_load{}kg_order{}.csv", case.payload, choice)
+}
+
+pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
+    let study = study::load(&args.study)?;
+    let payload = match args.load_kg {
+        Some(v) => non_negative_arg("--load-kg", v)?,
+        None => study.full_payload,
+    };
+    let amplitude = args
+        .amplitude_mm
+        .map(|a| non_negative_arg("--amplitude-mm", a))
+        .transpose()?
+        .map(|a| a * 1e-3);
+    let orders = case_orders(&study, args.order, amplitude)?;
+    if orders.is_empty() {
+        return Err(Error::Usage {
+            option: "--amplitude-mm".into(),
+            value: "0".into(),
+            allowed: "at least one order needs an amplitude > 0".into(),
+        });
+    }
+    let case = Case { payload, orders };
+    let study = revalidated_for_load(study, payload)?;
+    let result = simulate_cycle(&study, &case, true)?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("reports").join(&study.name));
+    let path = dir.join(history_name(&case, args.order));
+    history_csv(&result).write(&path)?;
+    let mut summary = Summary::new(&study, &case, args.order, &result);
+    summary.history_csv = Some(path.display().to_string());
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).expect("summary serialises")
+        );
+    } else {
+        print_summary(&summary, quiet);
+    }
+    Ok(if summary.exceeds_threshold {
+        Outcome::CriterionFails
+    } else {
+        Outcome::Pass
+    })
+}
+
+/// A payload given on the command line must pass the same tension and
+/// wave-speed checks as the study's own loads.
+pub fn revalidated_for_load(mut study: Study, payload: f64) -> Result<Study> {
+    if !study.analysis_loads.iter().any(|&l| (l - payload).abs() < 1e-9) {
+        study.analysis_loads.push(payload);
+        let text = format!("{:?}", study.analysis_loads);
+        study = study::revalidate(study).map_err(|e| match e {
+            Error::Invalid {
+                path,
+                field,
+                value,
+                allowed,
+            } => Error::Invalid {
+                path,
+                field: format!("{field} (with --load-kg {payload}; analysis loads {text})"),
+                value,
+                allowed,
+            },
+            other => other,
+        })?;
+    }
+    Ok(study)
+}
+
+fn print_summary(s: &Summary, quiet: bool) {
+    if quiet {
+        return;
+    }
+    println!(
+        "{}: load {} kg, order {}, {} law, {} phase, {} modes",
+        s.study, s.load_kg, s.order, s.tension_law, s.phase_law, s.modes
+    );
+    println!(
+        "  max |midspan| {:.3} mm at t = {:.3} s (threshold {} mm: {})",
+        s.max_abs_midspan_mm,
+        s.time_of_max_s,
+        s.amplitude_threshold_mm,
+        if s.exceeds_threshold { "EXCEEDED" } else { "ok" }
+    );
+    println!(
+        "  catenary f1 {:.4} Hz at constant speed ({:.4} – {:.4} Hz over the cycle)",
+        s.catenary_f1_hz_constant_speed, s.catenary_f1_hz_min, s.catenary_f1_hz_max
+    );
+    println!(
+        "  max rope tension {:.2} kN, max catenary tension {:.2} kN",
+        s.max_tension_kn, s.max_catenary_tension_kn
+    );
+    println!(
+        "  {} steps ({} rejected), {} rhs calls",
+        s.steps, s.rejected_steps, s.rhs_calls
+    );
+    if let Some(p) = &s.history_csv {
+        println!("  history: {p}");
+    }
+}

@@ -1,0 +1,60 @@
+//! The crate-wide error type.
+//!
+//! `Err` is for bad input, I/O and numerical failure of a simulation; design
+//! outcomes ("amplitude above threshold") are values in results, not errors.
+
+use std::path::PathBuf;
+
+/// Every error the engine reports. Messages name the file, the field, the
+/// value and what is allowed, so a person can fix the input without reading
+/// code.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+
+    /// The study file is not valid TOML or does not match the schema
+    /// (unknown key, wrong type, missing field). The TOML message carries
+    /// the line, column and key.
+    #[error("{path}: {message}")]
+    Parse { path: PathBuf, message: String },
+
+    /// A field has a value outside what the model allows.
+    #[error("{path}: {field} = {value}: {allowed}")]
+    Invalid {
+        path: PathBuf,
+        field: String,
+        value: String,
+        allowed: String,
+    },
+
+    /// The simulation of one case failed numerically.
+    #[error("simulation failed at t = {time_s:.6} s: {reason}")]
+    Simulation { time_s: f64, reason: String },
+
+    /// A command-line value is outside what is allowed.
+    #[error("{option} = {value}: {allowed}")]
+    Usage {
+        option: String,
+        value: String,
+        allowed: String,
+    },
+}
+
+/// Result with the crate's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// Wrap an I/O error with the path it concerns.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

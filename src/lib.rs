@@ -1,0 +1,34 @@
+//! # hoist
+//!
+//! A design-optimisation and resonance-avoidance engine for mine hoist
+//! ropes. Head sheaves wobble axially; wobble order m excites the rope at
+//! m·v/R. When an order meets a natural frequency of a hoisting catenary,
+//! the catenary resonates and adjacent ropes may collide. The engine
+//! simulates the transverse vibration of the catenary of a friction
+//! (Koepe) hoist through a real hoisting cycle (Galerkin ODEs, adaptive
+//! Runge–Kutta) and checks it against an amplitude threshold.
+//!
+//! ```text
+//! studies/<name>.toml
+//!   │ study::load        raw serde structs (deny_unknown_fields)  -> StudyFile
+//!   │ study::validate    SI units, ranges, cross-field checks      -> Study
+//!   │ model::*           kinematics, tension, excitation, catenary Galerkin system
+//!   │ solve::*           ODE integration of one case               -> CycleResult
+//!   └ cli::*             check / simulate / run, CSV/JSON/Markdown -> reports/<name>/
+//! ```
+//!
+//! Module map: [`study`] (input), [`model`] (physics), [`solve`]
+//! (integration), [`output`] (atomic file writing, CSV), [`cli`]
+//! (commands), [`error`] (the one error type).
+//!
+//! Physics and equation numbers follow `shared/physics.md` (P16: Shock and
+//! Vibration 2016, 8598749; P19: Shock and Vibration 2019, 7026125).
+
+pub mod cli;
+pub mod error;
+pub mod model;
+pub mod output;
+pub mod solve;
+pub mod study;
+
+pub use error::{Error, Result};

@@ -1,0 +1,166 @@
+//! The hoisting catenary: an axially moving string of constant length L_c
+//! between the friction pulley (x = 0, fixed) and the head sheave
+//! (x = L_c, axial wobble e(t)), physics.md §1.5.
+//!
+//! PDE (28): ρ(y_tt + 2V y_xt + A_x y_x + V² y_xx) − T_c y_xx = 0 with
+//! y(0) = 0, y(L_c) = e(t). Expansion (31):
+//! y = Σ_n q_n sin(nπx/L_c) + (x/L_c) e(t). Galerkin ODEs (32)–(34):
+//!
+//! q̈_m + Σ_n G_mn (2V q̇_n + A_x q_n) + (c² − V²)(mπ/L_c)² q_m + 2ζ ω_m q̇_m
+//!   = −c_m ë − d_m (2V ė + A_x e)/L_c
+//!
+//! with c² = T_c/ρ, c_m = 2(−1)^{m+1}/(mπ), d_m = 2(1 − (−1)^m)/(mπ), and an
+//! optional modal damping ratio ζ applied at the moving-string frequency
+//! ω_m = mπ(c² − V²)/(c L_c) (physics.md §6.1; ζ = 0 reproduces the papers).
+//!
+//! State layout: y = [q_1 … q_N, q̇_1 … q̇_N] (q [m], q̇ [m/s]).
+
+use super::excitation::EndMotion;
+use super::modal;
+use std::f64::consts::PI;
+
+/// Everything the right-hand side needs at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OperatingPoint {
+    /// Squared transverse wave speed c² = T_c/ρ [m²/s²].
+    pub c2: f64,
+    /// Axial rope speed V [m/s], positive from pulley to sheave.
+    pub v: f64,
+    /// Axial rope acceleration A_x = V̇ [m/s²].
+    pub ax: f64,
+    /// Sheave-end motion e, ė, ë.
+    pub end: EndMotion,
+}
+
+/// Galerkin model of one catenary with precomputed mode integrals.
+#[derive(Debug, Clone)]
+pub struct Catenary {
+    /// Number of modes N.
+    pub modes: usize,
+    /// Span length L_c [m].
+    pub length: f64,
+    /// Modal damping ratio ζ [-].
+    pub damping_ratio: f64,
+    g: Vec<f64>,
+    kappa: Vec<f64>,
+    ramp: Vec<f64>,
+    constant: Vec<f64>,
+    midspan: Vec<f64>,
+}
+
+impl Catenary {
+    /// Build the model; `modes` ≥ 1 and `length` > 0 are checked by the
+    /// study validation.
+    pub fn new(modes: usize, length: f64, damping_ratio: f64) -> Self {
+        Catenary {
+            modes,
+            length,
+            damping_ratio,
+            g: modal::gyroscopic_matrix(modes, length),
+            kappa: (1..=modes).map(|m| (m as f64 * PI / length).powi(2)).collect(),
+            ramp: (1..=modes).map(modal::ramp_projection).collect(),
+            constant: (1..=modes).map(modal::constant_projection).collect(),
+            midspan: (1..=modes).map(modal::midspan_value).collect(),
+        }
+    }
+
+    /// State dimension 2N.
+    pub fn dim(&self) -> usize {
+        2 * self.modes
+    }
+
+    /// Right-hand side dy/dt of eqs. (32)–(34); no allocation.
+    pub fn derivative(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
+        let n = self.modes;
+        let (q, qd) = y.split_at(n);
+        let (dq, dqd) = dy.split_at_mut(n);
+        // 1. coupling argument w = 2V q̇ + A_x q, kept in dq until the end
+        for ((w, &qi), &qdi) in dq.iter_mut().zip(q).zip(qd) {
+            *w = 2.0 * op.v * qdi + op.ax * qi;
+        }
+        // 2. forcing by the sheave-end motion and the moving-string stiffness
+        let e = &op.end;
+        let f_const = (2.0 * op.v * e.ed + op.ax * e.e) / self.length;
+        let stiff = op.c2 - op.v * op.v;
+        let damp = if self.damping_ratio > 0.0 {
+            2.0 * self.damping_ratio * PI * stiff / (op.c2.sqrt() * self.length)
+        } else {
+            0.0
+        };
+        // 3. modal accelerations q̈_m
+        for m in 0..n {
+            let row = &self.g[m * n..(m + 1) * n];
+            let coupling: f64 = row.iter().zip(dq.iter()).map(|(g, w)| g * w).sum();
+            dqd[m] = -coupling
+                - stiff * self.kappa[m] * q[m]
+                - damp * (m + 1) as f64 * qd[m]
+                - self.ramp[m] * e.edd
+                - self.constant[m] * f_const;
+        }
+        // 4. dq/dt = q̇
+        dq.copy_from_slice(qd);
+    }
+
+    /// Midspan displacement y(L_c/2) = Σ q_n sin(nπ/2) + e/2 [m].
+    pub fn midspan(&self, y: &[f64], e: f64) -> f64 {
+        let q = &y[..self.modes];
+        q.iter().zip(&self.midspan).map(|(a, b)| a * b).sum::<f64>() + 0.5 * e
+    }
+
+    /// Rate of the midspan displacement ẏ(L_c/2) = Σ q̇_n sin(nπ/2) + ė/2 [m/s].
+    pub fn midspan_rate(&self, y: &[f64], ed: f64) -> f64 {
+        let qd = &y[self.modes..];
+        qd.iter().zip(&self.midspan).map(|(a, b)| a * b).sum::<f64>() + 0.5 * ed
+    }
+
+    /// Displacement y(x) at any point of the span [m].
+    pub fn displacement(&self, y: &[f64], e: f64, x: f64) -> f64 {
+        let q = &y[..self.modes];
+        q.iter()
+            .enumerate()
+            .map(|(i, qi)| qi * ((i + 1) as f64 * PI * x / self.length).sin())
+            .sum::<f64>()
+            + x / self.length * e
+    }
+
+    /// Keep the interior velocity ẏ continuous when ė jumps by `jump`
+    /// (physics.md §1.5): q̇_m ← q̇_m − Δė · c_m.
+    pub fn apply_end_velocity_jump(&self, y: &mut [f64], jump: f64) {
+        let n = self.modes;
+        for (qd, c) in y[n..].iter_mut().zip(&self.ramp) {
+            *qd -= jump * c;
+        }
+    }
+
+    /// Wickert–Mote functional per unit ρ for constant V (physics.md §6.4):
+    /// H/ρ = (L/4)[Σ q̇_n² + (c² − V²) Σ (nπ/L)² q_n²] [m³/s²].
+    pub fn wickert_mote(&self, y: &[f64], c2: f64, v: f64) -> f64 {
+        let n = self.modes;
+        let (q, qd) = y.split_at(n);
+        let kin: f64 = qd.iter().map(|x| x * x).sum();
+        let pot: f64 = q.iter().zip(&self.kappa).map(|(x, k)| k * x * x).sum();
+        0.25 * self.length * (kin + (c2 - v * v) * pot)
+    }
+
+    /// The linear state matrix (2N × 2N, row-major) at constant c², V and
+    /// A_x = 0, for eigenvalue checks: ẏ = S y.
+    pub fn state_matrix(&self, c2: f64, v: f64) -> Vec<f64> {
+        let n = self.modes;
+        let d = 2 * n;
+        let mut s = vec![0.0; d * d];
+        for i in 0..n {
+            s[i * d + n + i] = 1.0;
+            for j in 0..n {
+                s[(n + i) * d + n + j] = -2.0 * v * self.g[i * n + j];
+            }
+            s[(n + i) * d + i] = -(c2 - v * v) * self.kappa[i];
+        }
+        s
+    }
+}
+
+/// Natural frequencies of the axially moving string (physics.md §6.1):
+/// f_n = n (c² − V²)/(2 c L) [Hz].
+pub fn moving_string_frequency(n: u32, c2: f64, v: f64, length: f64) -> f64 {
+    f64::from(n) * (c2 - v * v) / (2.0 * c2.sqrt() * length)
+}

@@ -1,0 +1,190 @@
+//! Head-sheave axial wobble: e(t) = Σ_m A_m sin(m θ(t)) (physics.md §1.3).
+//!
+//! Symbols: `e` sheave-end lateral displacement [m], `ed` = ė [m/s],
+//! `edd` = ë [m/s²], `theta` sheave rotation angle θ [rad], `radius` R [m],
+//! `amplitude` A_m [m] of wobble order m.
+
+use super::motion::Kinematics;
+
+/// How the sheave angle θ(t) follows from the motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PhaseLaw {
+    /// θ = s(t)/R: the sheave turns with the rope (correct; default).
+    RopeTravel,
+    /// θ = v(t)·t/R as written in P16/P19 (physics.md §5 E1): the
+    /// instantaneous frequency is doubled during acceleration and ė jumps at
+    /// the stage boundaries. For reproducing the papers only.
+    Paper,
+}
+
+impl PhaseLaw {
+    /// The name used in study files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            PhaseLaw::RopeTravel => "rope_travel",
+            PhaseLaw::Paper => "paper",
+        }
+    }
+}
+
+/// One wobble order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Order {
+    /// Order m (1 = once per revolution).
+    pub m: u32,
+    /// Amplitude A_m [m].
+    pub amplitude: f64,
+}
+
+/// Sheave-end excitation value and its first two time derivatives.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EndMotion {
+    /// e [m]
+    pub e: f64,
+    /// ė [m/s]
+    pub ed: f64,
+    /// ë [m/s²]
+    pub edd: f64,
+}
+
+/// The wobble of one head sheave.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Excitation {
+    /// Orders with their amplitudes (any subset, any order).
+    pub orders: Vec<Order>,
+    /// Head-sheave radius R [m] (half the diameter: physics.md §5 E2).
+    pub radius: f64,
+    /// Phase law.
+    pub law: PhaseLaw,
+}
+
+impl Excitation {
+    /// Sheave angle θ and its derivatives θ', θ'' at time t with the
+    /// kinematics `k` of the current stage (the acceleration is constant
+    /// within a stage, so θ'' is exact).
+    pub fn angle(&self, t: f64, k: &Kinematics) -> (f64, f64, f64) {
+        let r = self.radius;
+        match self.law {
+            PhaseLaw::RopeTravel => (k.s / r, k.v / r, k.a / r),
+            // θ = v t / R: θ' = (v + a t)/R, θ'' = 2a/R (ȧ = 0 within a stage).
+            PhaseLaw::Paper => (k.v * t / r, (k.v + k.a * t) / r, 2.0 * k.a / r),
+        }
+    }
+
+    /// e, ė, ë at time t (exact derivatives within a stage).
+    pub fn at(&self, t: f64, k: &Kinematics) -> EndMotion {
+        let (th, thd, thdd) = self.angle(t, k);
+        let (s1, c1) = th.sin_cos();
+        let mut out = EndMotion::default();
+        // sin(mθ), cos(mθ) by the Chebyshev recurrence: one sin_cos per call.
+        let (mut s_prev, mut c_prev) = (0.0, 1.0); // m = 0
+        let (mut s_m, mut c_m) = (s1, c1); // m = 1
+        let mut m = 1u32;
+        let max_m = self.orders.iter().map(|o| o.m).max().unwrap_or(0);
+        while m <= max_m {
+            for o in self.orders.iter().filter(|o| o.m == m) {
+                let mf = f64::from(m);
+                out.e += o.amplitude * s_m;
+                out.ed += o.amplitude * mf * thd * c_m;
+                out.edd += o.amplitude * (mf * thdd * c_m - mf * mf * thd * thd * s_m);
+            }
+            let s_next = 2.0 * c1 * s_m - s_prev;
+            let c_next = 2.0 * c1 * c_m - c_prev;
+            s_prev = s_m;
+            c_prev = c_m;
+            s_m = s_next;
+            c_m = c_next;
+            m += 1;
+        }
+        out
+    }
+
+    /// Instantaneous angular frequency of order m [rad/s]: m θ'(t).
+    pub fn instantaneous_frequency(&self, m: u32, t: f64, k: &Kinematics) -> f64 {
+        f64::from(m) * self.angle(t, k).1
+    }
+
+    /// Sum of the absolute amplitudes Σ|A_m| [m]: the largest possible |e|.
+    pub fn total_amplitude(&self) -> f64 {
+        self.orders.iter().map(|o| o.amplitude.abs()).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::motion::Profile;
+
+    fn p16_profile() -> Profile {
+        Profile {
+            max_speed: 9.31,
+            durations: [13.3, 59.4, 13.3],
+        }
+    }
+
+    fn exc(law: PhaseLaw, orders: &[(u32, f64)]) -> Excitation {
+        Excitation {
+            orders: orders.iter().map(|&(m, amplitude)| Order { m, amplitude }).collect(),
+            radius: 2.25,
+            law,
+        }
+    }
+
+    /// physics.md §6.7: 4.1378 / 8.2756 / 12.4133 rad/s at constant speed.
+    #[test]
+    fn constant_speed_frequencies() {
+        let p = p16_profile();
+        let e = exc(PhaseLaw::RopeTravel, &[(1, 1e-3)]);
+        let k = p.at(40.0);
+        for (m, want) in [(1, 4.1378), (2, 8.2756), (3, 12.4133)] {
+            let got = e.instantaneous_frequency(m, 40.0, &k);
+            assert!((got - want).abs() < 1e-4, "order {m}: {got}");
+        }
+    }
+
+    /// physics.md §6.7: at t = 13.3⁻ s the paper law doubles the frequency.
+    #[test]
+    fn paper_law_doubles_frequency_at_end_of_acceleration() {
+        let p = p16_profile();
+        let k = p.in_stage(0, 13.3);
+        for m in 1..=3 {
+            let right = exc(PhaseLaw::RopeTravel, &[(m, 1e-3)]).instantaneous_frequency(m, 13.3, &k);
+            let paper = exc(PhaseLaw::Paper, &[(m, 1e-3)]).instantaneous_frequency(m, 13.3, &k);
+            assert!((right - f64::from(m) * 4.1378).abs() < 1e-3);
+            assert!((paper - f64::from(m) * 8.2756).abs() < 1e-3);
+        }
+    }
+
+    /// The derivatives are exact: compare with central differences.
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let p = p16_profile();
+        for law in [PhaseLaw::RopeTravel, PhaseLaw::Paper] {
+            let e = exc(law, &[(1, 1e-3), (2, 2e-3), (3, 0.5e-3), (5, 1e-3)]);
+            for &(k, t) in &[(0usize, 5.0), (1, 30.0), (2, 80.0)] {
+                let h = 1e-5;
+                let f = |t: f64| e.at(t, &p.in_stage(k, t));
+                let (m, c, pl) = (f(t - h), f(t), f(t + h));
+                let ed = (pl.e - m.e) / (2.0 * h);
+                let edd = (pl.e - 2.0 * c.e + m.e) / (h * h);
+                // Scales A·ω and A·ω² of the fastest order bound the truncation error.
+                let w = e.instantaneous_frequency(5, t, &p.in_stage(k, t)).abs().max(1.0);
+                let a = e.total_amplitude();
+                assert!((ed - c.ed).abs() < 1e-6 * a * w, "{law:?} ė at {t}: {ed} vs {}", c.ed);
+                assert!((edd - c.edd).abs() < 1e-4 * a * w * w, "{law:?} ë at {t}: {edd} vs {}", c.edd);
+            }
+        }
+    }
+
+    #[test]
+    fn recurrence_matches_direct_sines() {
+        let p = p16_profile();
+        let e = exc(PhaseLaw::RopeTravel, &[(1, 1e-3), (2, 2e-3), (3, 3e-3), (7, 1e-3)]);
+        let t = 51.3;
+        let k = p.at(t);
+        let th = k.s / 2.25;
+        let direct: f64 = e.orders.iter().map(|o| o.amplitude * (f64::from(o.m) * th).sin()).sum();
+        assert!((e.at(t, &k).e - direct).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,23 @@
+//! The physics: hoisting kinematics, rope tensions, sheave excitation and
+//! the Galerkin catenary model. Nothing here prints, reads files or spawns
+//! threads.
+//!
+//! | symbol | code | unit | meaning |
+//! |---|---|---|---|
+//! | v_h, a_h, s | `v`, `a`, `s` | m/s, m/s², m | hoisting speed, its rate, travel |
+//! | ρ, ρ_t | `rho`, `rho_tail` | kg/m | head / tail rope linear density |
+//! | EA | `ea` | N | axial stiffness of a head rope |
+//! | l, l_t | `lv`, `lt` | m | vertical / tail rope length |
+//! | m(t) | `m_end` | kg | end mass per head rope, eq. (4) |
+//! | T_c, c | `tc`, `c2` = c² | N, m²/s² | catenary tension, squared wave speed |
+//! | L_c | `length` | m | catenary length |
+//! | V, A_x | `v`, `ax` | m/s, m/s² | axial rope speed and acceleration in the catenary |
+//! | e, R, A_m | `e`, `radius`, `amplitude` | m | sheave wobble, sheave radius, order amplitude |
+//! | q_n | `q` | m | Galerkin coordinate of mode n |
+//! | ζ | `damping_ratio` | – | modal damping ratio |
+
+pub mod catenary;
+pub mod excitation;
+pub mod modal;
+pub mod motion;
+pub mod tension;

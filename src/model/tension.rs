@@ -1,0 +1,214 @@
+//! Rope lengths and quasistatic tensions of a friction (Koepe) hoist,
+//! physics.md §1.4 eqs. (3)–(4) and §1.5 eqs. (29)–(30).
+//!
+//! Everything is per head rope: the conveyance and payload masses are split
+//! over the n_h head ropes and the n_t tail ropes are converted into an
+//! equivalent tail per head rope, ρ_t' = (n_t/n_h) ρ_t.
+//!
+//! Symbols: `rho` ρ head-rope linear density [kg/m], `rho_tail` ρ_t
+//! tail-rope linear density [kg/m], `g` gravity [m/s²], `lv` vertical rope
+//! length l(t) [m], `lt` tail rope length l_t(t) [m], `m_end` end mass m(t)
+//! per head rope [kg], `tc` catenary tension T_c [N].
+
+use super::motion::Kinematics;
+
+/// Direction of the conveyance whose ropes are analysed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// The conveyance rises: l(t) = l₀ − s(t), the catenary rope runs from
+    /// the head sheave towards the friction pulley (V = −v_h).
+    Lifting,
+    /// The conveyance descends: l(t) = l₀ + s(t), V = +v_h.
+    Lowering,
+}
+
+impl Direction {
+    /// The name used in study files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::Lifting => "lifting",
+            Direction::Lowering => "lowering",
+        }
+    }
+
+    /// +1 when the conveyance rises, −1 when it descends.
+    pub fn sign(self) -> f64 {
+        match self {
+            Direction::Lifting => 1.0,
+            Direction::Lowering => -1.0,
+        }
+    }
+}
+
+/// Which tension the catenary carries (physics.md §2.5–2.6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TensionLaw {
+    /// Eq. (30): T_c = [m(t) + ρ l(t)](g + a_c), the quasistatic tension at
+    /// the top of the vertical rope (physical reading; default).
+    TopOfVerticalRope,
+    /// T_c = (M_c + M_l)/n_h · (g + a_c): conveyance and payload only, no
+    /// rope or tail weight. The only reading that reproduces P16's order-2
+    /// resonance band (physics.md §2.6, reading R1).
+    ConveyanceAndPayload,
+}
+
+impl TensionLaw {
+    /// The name used in study files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            TensionLaw::TopOfVerticalRope => "top_of_vertical_rope",
+            TensionLaw::ConveyanceAndPayload => "conveyance_and_payload",
+        }
+    }
+}
+
+/// The rope system of one side of a friction hoist.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RopeSystem {
+    /// Number of head (hoisting) ropes n_h.
+    pub head_ropes: u32,
+    /// Number of tail (balance) ropes n_t.
+    pub tail_ropes: u32,
+    /// Head-rope linear density ρ [kg/m].
+    pub rho: f64,
+    /// Tail-rope linear density ρ_t [kg/m] (each tail rope).
+    pub rho_tail: f64,
+    /// Gravity g [m/s²].
+    pub g: f64,
+    /// Conveyance self-mass M_c [kg] (the whole conveyance, all ropes).
+    pub conveyance_mass: f64,
+    /// Vertical rope length at the start of the cycle l₀ [m].
+    pub vertical_length0: f64,
+    /// Tail rope length at the start of the cycle l_t0 [m].
+    pub tail_length0: f64,
+    /// Direction of the analysed conveyance.
+    pub direction: Direction,
+}
+
+impl RopeSystem {
+    /// Vertical rope length l [m] after travel s.
+    pub fn vertical_length(&self, s: f64) -> f64 {
+        self.vertical_length0 - self.direction.sign() * s
+    }
+
+    /// Tail rope length l_t [m] after travel s.
+    pub fn tail_length(&self, s: f64) -> f64 {
+        self.tail_length0 + self.direction.sign() * s
+    }
+
+    /// Equivalent tail-rope density per head rope ρ_t' = (n_t/n_h) ρ_t [kg/m].
+    pub fn tail_density_per_head_rope(&self) -> f64 {
+        f64::from(self.tail_ropes) / f64::from(self.head_ropes) * self.rho_tail
+    }
+
+    /// Conveyance plus payload mass per head rope (M_c + M_l)/n_h [kg].
+    pub fn suspended_mass_per_rope(&self, payload: f64) -> f64 {
+        (self.conveyance_mass + payload) / f64::from(self.head_ropes)
+    }
+
+    /// Eq. (4): end mass per head rope m(t) = (M_c + M_l)/n_h + ρ_t' l_t [kg].
+    pub fn end_mass(&self, payload: f64, s: f64) -> f64 {
+        self.suspended_mass_per_rope(payload) + self.tail_density_per_head_rope() * self.tail_length(s)
+    }
+
+    /// Upward acceleration of the conveyance a_c [m/s²] (+a_h in lifting,
+    /// −a_h in lowering): the frame acceleration that enters g + a_c.
+    pub fn conveyance_acceleration(&self, k: &Kinematics) -> f64 {
+        self.direction.sign() * k.a
+    }
+
+    /// Eq. (30): quasistatic tension at the top of the vertical rope
+    /// (at the head sheave), per head rope [N].
+    pub fn top_tension(&self, payload: f64, k: &Kinematics) -> f64 {
+        let lv = self.vertical_length(k.s);
+        (self.end_mass(payload, k.s) + self.rho * lv) * (self.g + self.conveyance_acceleration(k))
+    }
+
+    /// Static (a = 0) tension at the top of the vertical rope per head rope [N].
+    pub fn static_top_tension(&self, payload: f64, s: f64) -> f64 {
+        (self.end_mass(payload, s) + self.rho * self.vertical_length(s)) * self.g
+    }
+
+    /// Catenary tension T_c [N] per head rope under the chosen law.
+    pub fn catenary_tension(&self, law: TensionLaw, payload: f64, k: &Kinematics) -> f64 {
+        match law {
+            TensionLaw::TopOfVerticalRope => self.top_tension(payload, k),
+            TensionLaw::ConveyanceAndPayload => {
+                self.suspended_mass_per_rope(payload) * (self.g + self.conveyance_acceleration(k))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::motion::Profile;
+
+    fn p16(conveyance_mass: f64) -> RopeSystem {
+        RopeSystem {
+            head_ropes: 4,
+            tail_ropes: 3,
+            rho: 7.706,
+            rho_tail: 10.27,
+            g: 9.8,
+            conveyance_mass,
+            vertical_length0: 699.0,
+            tail_length0: 14.0,
+            direction: Direction::Lifting,
+        }
+    }
+
+    fn profile() -> Profile {
+        Profile {
+            max_speed: 9.31,
+            durations: [13.3, 59.4, 13.3],
+        }
+    }
+
+    /// physics.md §2.3 / §6.2: 213.88 kN at full load and 240.13 kN with
+    /// 10 000 kg more preload, both at t = 0⁺.
+    #[test]
+    fn p16_published_maximum_tensions() {
+        let k = profile().in_stage(0, 0.0);
+        let t_full = p16(39_500.0).top_tension(20_000.0, &k);
+        let t_pre = p16(49_500.0).top_tension(20_000.0, &k);
+        assert!((t_full / 1e3 - 213.88).abs() < 0.02, "{t_full}");
+        assert!((t_pre / 1e3 - 240.13).abs() < 0.02, "{t_pre}");
+    }
+
+    /// physics.md §6.2: the three tension levels at full and no load.
+    #[test]
+    fn p16_tension_levels_by_stage() {
+        let p = profile();
+        let r = p16(39_500.0);
+        let cases = [(20_000.0, [213.88, 199.62, 185.36]), (0.0, [161.38, 150.62, 139.86])];
+        for (load, want) in cases {
+            for (k, t) in [(0usize, 6.0), (1, 40.0), (2, 80.0)] {
+                let got = r.top_tension(load, &p.in_stage(k, t)) / 1e3;
+                assert!((got - want[k]).abs() < 0.05, "load {load} stage {k}: {got}");
+            }
+        }
+    }
+
+    #[test]
+    fn lengths_follow_travel() {
+        let p = profile();
+        let r = p16(39_500.0);
+        let s = p.travel();
+        assert!((r.vertical_length(s) - 22.163).abs() < 1e-3);
+        assert!((r.tail_length(s) - 690.837).abs() < 1e-3);
+        let mut low = r.clone();
+        low.direction = Direction::Lowering;
+        assert!((low.vertical_length(s) - (699.0 + s)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn reproduction_law_leaves_out_rope_weight() {
+        let k = profile().in_stage(1, 40.0);
+        let t = p16(39_500.0).catenary_tension(TensionLaw::ConveyanceAndPayload, 2_500.0, &k);
+        assert!((t - 10_500.0 * 9.8).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,79 @@
+//! Writing result files whole: to a temporary name in the same folder, then
+//! renamed, so an interrupted run never leaves a half-written file.
+
+use crate::error::{Error, Result};
+use std::io::Write;
+use std::path::Path;
+
+/// Write `contents` to `path` atomically (temp file + rename).
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let file_name = path
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(contents)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::io(path, e)
+    })
+}
+
+/// A CSV table held in memory: a header with units and rows of numbers.
+pub struct Csv {
+    text: String,
+}
+
+impl Csv {
+    /// Start a table with the given column names.
+    pub fn new(columns: &[&str]) -> Self {
+        Csv {
+            text: columns.join(",") + "\n",
+        }
+    }
+
+    /// Append one row of already formatted cells.
+    pub fn row(&mut self, cells: &[String]) {
+        self.text.push_str(&cells.join(","));
+        self.text.push('\n');
+    }
+
+    /// Write the table atomically.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        write_atomic(path, self.text.as_bytes())
+    }
+
+    /// The table as text.
+    pub fn as_str(&self) -> &str {
+        &self.text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_whole_file_and_leaves_no_temp() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.csv");
+        write_atomic(&p, b"first").unwrap();
+        write_atomic(&p, b"second").unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "second");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+    }
+}

@@ -1,0 +1,277 @@
+//! One hoisting cycle of one case: the catenary model of physics.md §1.5
+//! driven by the kinematics, tension and sheave wobble of the study,
+//! integrated stage by stage (the forcing is discontinuous at the stage
+//! boundaries t₁, t₂, so every stage starts a fresh adaptive integration).
+//!
+//! The maximum |y(L_c/2, t)| is taken over the cubic Hermite interpolant of
+//! every accepted step, so a peak between steps is not missed.
+
+use super::dop853::{Dop853, Stats, StepObserver, Tolerances};
+use super::hermite::Cubic;
+use crate::error::Result;
+use crate::model::catenary::{Catenary, OperatingPoint, moving_string_frequency};
+use crate::model::excitation::{EndMotion, Excitation, Order, PhaseLaw};
+use crate::model::motion::Kinematics;
+use crate::study::Study;
+use std::f64::consts::PI;
+
+/// One simulated case: a payload and the wobble orders applied together.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Payload M_l [kg].
+    pub payload: f64,
+    /// Orders applied simultaneously, e(t) = Σ A_m sin(mθ).
+    pub orders: Vec<Order>,
+}
+
+/// One row of the time history.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Sample {
+    /// Time [s].
+    pub t: f64,
+    /// Midspan displacement y(L_c/2) [m].
+    pub midspan: f64,
+    /// Sheave-end excitation e [m].
+    pub excitation: f64,
+    /// Hoisting speed v_h [m/s].
+    pub speed: f64,
+    /// Quasistatic rope tension at the head sheave, eq. (30) [N].
+    pub rope_tension: f64,
+    /// Catenary tension used by the model (tension law) [N].
+    pub catenary_tension: f64,
+}
+
+/// What one cycle produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleResult {
+    /// max_t |y(L_c/2, t)| [m].
+    pub max_abs_midspan: f64,
+    /// Time of that maximum [s].
+    pub time_of_max: f64,
+    /// Maximum quasistatic rope tension at the head sheave, eq. (30) [N].
+    pub max_rope_tension: f64,
+    /// Minimum and maximum catenary tension over the cycle [N].
+    pub catenary_tension_range: (f64, f64),
+    /// Catenary f₁ (moving string) at the start and end of the
+    /// constant-speed stage [Hz].
+    pub f1_constant_speed: (f64, f64),
+    /// Lowest and highest catenary f₁ over the cycle [Hz].
+    pub f1_range: (f64, f64),
+    /// Integrator statistics summed over the stages.
+    pub stats: Stats,
+    /// Time history at the study's output interval (empty unless asked for).
+    pub history: Vec<Sample>,
+}
+
+/// The hoist as seen by the catenary at time t of stage k.
+pub struct Drive<'a> {
+    study: &'a Study,
+    payload: f64,
+    excitation: Excitation,
+    /// Sign of the rope speed along x (pulley → sheave): −1 lifting, +1 lowering.
+    v_sign: f64,
+}
+
+impl<'a> Drive<'a> {
+    /// The drive of one case.
+    pub fn new(study: &'a Study, case: &Case) -> Self {
+        Drive {
+            study,
+            payload: case.payload,
+            excitation: study.excitation(case.orders.clone()),
+            v_sign: -study.ropes.direction.sign(),
+        }
+    }
+
+    fn kinematics(&self, k: usize, t: f64) -> Kinematics {
+        self.study.profile.in_stage(k, t)
+    }
+
+    /// Catenary tension T_c [N] at (k, t).
+    pub fn catenary_tension(&self, k: usize, t: f64) -> f64 {
+        self.study
+            .ropes
+            .catenary_tension(self.study.tension_law, self.payload, &self.kinematics(k, t))
+    }
+
+    /// Sheave-end motion at (k, t).
+    pub fn end(&self, k: usize, t: f64) -> EndMotion {
+        self.excitation.at(t, &self.kinematics(k, t))
+    }
+
+    /// Operating point of the catenary ODE at (k, t).
+    pub fn op(&self, k: usize, t: f64) -> OperatingPoint {
+        // 1. kinematics at t
+        let kin = self.kinematics(k, t);
+        // 2. tension (eq. 29–30 or the reproduction law)
+        let tc = self
+            .study
+            .ropes
+            .catenary_tension(self.study.tension_law, self.payload, &kin);
+        // 3. sheave-end forcing
+        OperatingPoint {
+            c2: tc / self.study.ropes.rho,
+            v: self.v_sign * kin.v,
+            ax: self.v_sign * kin.a,
+            end: self.excitation.at(t, &kin),
+        }
+    }
+
+    /// Catenary f₁ (moving-string formula) at (k, t) [Hz].
+    pub fn f1(&self, k: usize, t: f64) -> f64 {
+        let op = self.op(k, t);
+        moving_string_frequency(1, op.c2, op.v, self.study.catenary_length)
+    }
+
+    /// The highest frequency the solution must resolve [Hz]: the catenary
+    /// f₁ or the fastest excitation over the cycle.
+    fn reference_frequency(&self) -> f64 {
+        let b = self.study.profile.boundaries();
+        let mut f: f64 = 0.0;
+        let max_m = self.excitation.orders.iter().map(|o| o.m).max().unwrap_or(1);
+        for k in 0..3 {
+            for t in [b[k], 0.5 * (b[k] + b[k + 1]), b[k + 1]] {
+                f = f.max(self.f1(k, t));
+                let kin = self.kinematics(k, t);
+                let w = self.excitation.instantaneous_frequency(max_m, t, &kin).abs();
+                f = f.max(w / (2.0 * PI));
+            }
+        }
+        f
+    }
+}
+
+/// Follows the midspan signal through every accepted step.
+struct Tracker<'a, 'b> {
+    cat: &'a Catenary,
+    drive: &'a Drive<'b>,
+    stage: usize,
+    max_abs: f64,
+    time_of_max: f64,
+    dt_out: Option<f64>,
+    next_sample: usize,
+    history: Vec<Sample>,
+}
+
+impl Tracker<'_, '_> {
+    fn sample(&self, t: f64, midspan: f64) -> Sample {
+        let kin = self.drive.kinematics(self.stage, t);
+        Sample {
+            t,
+            midspan,
+            excitation: self.drive.end(self.stage, t).e,
+            speed: kin.v,
+            rope_tension: self.drive.study.ropes.top_tension(self.drive.payload, &kin),
+            catenary_tension: self.drive.catenary_tension(self.stage, t),
+        }
+    }
+}
+
+impl StepObserver for Tracker<'_, '_> {
+    fn accepted(&mut self, t0: f64, y0: &[f64], _f0: &[f64], t1: f64, y1: &[f64], _f1: &[f64]) {
+        let (e0, e1) = (self.drive.end(self.stage, t0), self.drive.end(self.stage, t1));
+        let p = Cubic::new(
+            t0,
+            self.cat.midspan(y0, e0.e),
+            self.cat.midspan_rate(y0, e0.ed),
+            t1,
+            self.cat.midspan(y1, e1.e),
+            self.cat.midspan_rate(y1, e1.ed),
+        );
+        let (v, t) = p.max_abs();
+        if v > self.max_abs {
+            self.max_abs = v;
+            self.time_of_max = t;
+        }
+        if let Some(dt) = self.dt_out {
+            loop {
+                let ts = self.next_sample as f64 * dt;
+                if ts > t1 + 1e-9 * dt {
+                    break;
+                }
+                let s = self.sample(ts, p.at(ts));
+                self.history.push(s);
+                self.next_sample += 1;
+            }
+        }
+    }
+}
+
+/// Run one hoisting cycle of `case` from rest (physics.md §1.4 eq. (5)).
+pub fn simulate_cycle(study: &Study, case: &Case, record_history: bool) -> Result<CycleResult> {
+    let drive = Drive::new(study, case);
+    let cat = Catenary::new(study.modes, study.catenary_length, study.damping_ratio);
+    let n = cat.dim();
+    let b = study.profile.boundaries();
+
+    // Tolerances: modal displacements to atol [m], velocities to atol·ω₁.
+    let amp = drive.excitation.total_amplitude().max(1e-6);
+    let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
+    let omega1 = 2.0 * PI * drive.f1(0, 0.0);
+    let mut atol = vec![atol_q; n];
+    atol[study.modes..].iter_mut().for_each(|a| *a *= omega1);
+    let tol = Tolerances {
+        rtol: study.solver.rtol,
+        atol,
+    };
+    let hmax = 0.1 / drive.reference_frequency();
+
+    let mut y = vec![0.0; n];
+    let mut solver = Dop853::new(n);
+    let mut stats = Stats::default();
+    let mut tracker = Tracker {
+        cat: &cat,
+        drive: &drive,
+        stage: 0,
+        max_abs: 0.0,
+        time_of_max: 0.0,
+        dt_out: record_history.then_some(study.solver.output_interval),
+        next_sample: 1,
+        history: Vec::new(),
+    };
+    if record_history {
+        let s = tracker.sample(0.0, cat.midspan(&y, drive.end(0, 0.0).e));
+        tracker.history.push(s);
+    }
+    let mut h = None;
+    for k in 0..3 {
+        if b[k + 1] <= b[k] {
+            continue;
+        }
+        if k > 0 && study.phase_law == PhaseLaw::Paper {
+            // ė jumps with the paper's phase law: keep ẏ continuous (§1.5).
+            let jump = drive.end(k, b[k]).ed - drive.end(k - 1, b[k]).ed;
+            cat.apply_end_velocity_jump(&mut y, jump);
+        }
+        tracker.stage = k;
+        let rhs = |t: f64, y: &[f64], dy: &mut [f64]| cat.derivative(&drive.op(k, t), y, dy);
+        let h_next = solver.integrate(rhs, b[k], b[k + 1], &mut y, h, hmax, &tol, &mut stats, &mut tracker)?;
+        h = Some(h_next);
+    }
+
+    // Tensions and frequencies at the stage ends (tension is linear in the
+    // travel within a stage, so its extremes lie there).
+    let mut max_rope: f64 = 0.0;
+    let mut tc_range = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut f1_range = (f64::INFINITY, f64::NEG_INFINITY);
+    for k in 0..3 {
+        for t in [b[k], b[k + 1]] {
+            let kin = study.profile.in_stage(k, t);
+            max_rope = max_rope.max(study.ropes.top_tension(case.payload, &kin));
+            let tc = drive.catenary_tension(k, t);
+            tc_range = (tc_range.0.min(tc), tc_range.1.max(tc));
+            let f1 = drive.f1(k, t);
+            f1_range = (f1_range.0.min(f1), f1_range.1.max(f1));
+        }
+    }
+    Ok(CycleResult {
+        max_abs_midspan: tracker.max_abs,
+        time_of_max: tracker.time_of_max,
+        max_rope_tension: max_rope,
+        catenary_tension_range: tc_range,
+        f1_constant_speed: (drive.f1(1, b[1]), drive.f1(1, b[2])),
+        f1_range,
+        stats,
+        history: tracker.history,
+    })
+}

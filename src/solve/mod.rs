@@ -1,0 +1,9 @@
+//! Time integration: the adaptive integrator and the driver that runs one
+//! hoisting cycle of one case.
+
+pub mod cycle;
+pub mod dop853;
+pub mod hermite;
+
+pub use cycle::{Case, CycleResult, Sample, simulate_cycle};
+pub use dop853::{Dop853, Stats, StepObserver, Tolerances};

@@ -1,0 +1,132 @@
+//! Derived quantities of a validated study that an engineer checks before
+//! simulating: wave speeds, catenary natural frequencies by stage and load,
+//! excitation frequencies at maximum speed, rope tensions.
+
+use super::Study;
+use crate::solve::cycle::{Case, Drive};
+use std::f64::consts::PI;
+
+/// Values of one quantity at the start and end of a stage.
+pub type Range = (f64, f64);
+
+/// One stage of the cycle at one payload.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct StageRow {
+    pub payload_kg: f64,
+    /// "acceleration", "constant speed" or "deceleration".
+    pub stage: &'static str,
+    pub time_s: Range,
+    pub catenary_tension_kn: Range,
+    pub wave_speed_m_per_s: Range,
+    pub catenary_f1_hz: Range,
+    pub rope_tension_kn: Range,
+}
+
+/// One wobble order at maximum speed.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct OrderRow {
+    pub order: u32,
+    pub amplitude_mm: f64,
+    pub frequency_rad_per_s: f64,
+    pub frequency_hz: f64,
+}
+
+/// Static tensions at one payload at the start of the cycle.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct StaticRow {
+    pub payload_kg: f64,
+    /// Static tension of one head rope at the head sheave [kN].
+    pub static_tension_per_rope_kn: f64,
+    /// Sum over the head ropes of this side [kN].
+    pub static_tension_side_kn: f64,
+    /// Maximum quasistatic (dynamic, g + a) tension of one rope over the cycle [kN].
+    pub max_rope_tension_kn: f64,
+}
+
+/// Everything `hoist check` prints after the inputs.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Derived {
+    pub sheave_radius_m: f64,
+    pub travel_m: f64,
+    pub cycle_time_s: f64,
+    pub final_vertical_rope_length_m: f64,
+    pub final_tail_rope_length_m: f64,
+    pub stages: Vec<StageRow>,
+    pub orders: Vec<OrderRow>,
+    pub static_tensions: Vec<StaticRow>,
+}
+
+const STAGES: [&str; 3] = ["acceleration", "constant speed", "deceleration"];
+
+/// The payloads worth showing: range ends, full payload and analysis loads.
+pub fn reference_loads(study: &Study) -> Vec<f64> {
+    let mut loads = vec![study.payload_range.0, study.full_payload, study.payload_range.1];
+    loads.extend(&study.analysis_loads);
+    loads.sort_by(f64::total_cmp);
+    loads.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    loads
+}
+
+/// Compute the derived quantities.
+pub fn derive(study: &Study) -> Derived {
+    let b = study.profile.boundaries();
+    let mut stages = Vec::new();
+    let mut statics = Vec::new();
+    for payload in reference_loads(study) {
+        let drive = Drive::new(
+            study,
+            &Case {
+                payload,
+                orders: vec![],
+            },
+        );
+        let mut max_rope: f64 = 0.0;
+        for (k, name) in STAGES.iter().enumerate() {
+            if b[k + 1] <= b[k] {
+                continue;
+            }
+            let ends = [b[k], b[k + 1]];
+            let at = |f: &dyn Fn(f64) -> f64| (f(ends[0]), f(ends[1]));
+            let rope = at(&|t| study.ropes.top_tension(payload, &study.profile.in_stage(k, t)) / 1e3);
+            max_rope = max_rope.max(rope.0).max(rope.1);
+            stages.push(StageRow {
+                payload_kg: payload,
+                stage: name,
+                time_s: (ends[0], ends[1]),
+                catenary_tension_kn: at(&|t| drive.catenary_tension(k, t) / 1e3),
+                wave_speed_m_per_s: at(&|t| (drive.catenary_tension(k, t) / study.ropes.rho).sqrt()),
+                catenary_f1_hz: at(&|t| drive.f1(k, t)),
+                rope_tension_kn: rope,
+            });
+        }
+        let per_rope = study.ropes.static_top_tension(payload, 0.0) / 1e3;
+        statics.push(StaticRow {
+            payload_kg: payload,
+            static_tension_per_rope_kn: per_rope,
+            static_tension_side_kn: per_rope * f64::from(study.ropes.head_ropes),
+            max_rope_tension_kn: max_rope,
+        });
+    }
+    let w = study.profile.max_speed / study.sheave_radius;
+    let orders = study
+        .orders
+        .iter()
+        .map(|o| OrderRow {
+            order: o.m,
+            amplitude_mm: o.amplitude * 1e3,
+            frequency_rad_per_s: f64::from(o.m) * w,
+            frequency_hz: f64::from(o.m) * w / (2.0 * PI),
+        })
+        .collect();
+    let travel = study.profile.travel();
+    Derived {
+        sheave_radius_m: study.sheave_radius,
+        travel_m: travel,
+        cycle_time_s: study.profile.duration(),
+        final_vertical_rope_length_m: study.ropes.vertical_length(travel),
+        final_tail_rope_length_m: study.ropes.tail_length(travel),
+        stages,
+        orders,
+        static_tensions: statics,
+    }
+}

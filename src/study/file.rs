@@ -1,0 +1,130 @@
+//! The study file as written: a serde mirror of the TOML with units in
+//! every key. Unknown keys are rejected by name (`deny_unknown_fields`).
+//! Optional keys are `Option`s here; defaults are applied in `validate`.
+
+use crate::model::excitation::PhaseLaw;
+use crate::model::tension::{Direction, TensionLaw};
+use serde::Deserialize;
+
+/// Kind of hoist.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HoistKind {
+    /// Multirope friction (Koepe) hoist: P16.
+    Friction,
+    /// Drum (winding) hoist: P19 (not modelled yet).
+    DrumWinder,
+}
+
+/// The whole study file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyFile {
+    pub study: StudySection,
+    pub hoist: HoistSection,
+    pub rope: RopeSection,
+    pub conveyance: ConveyanceSection,
+    pub cycle: CycleSection,
+    pub catenary: CatenarySection,
+    pub sheave: SheaveSection,
+    pub excitation: ExcitationSection,
+    #[serde(default)]
+    pub model: ModelSection,
+    #[serde(default)]
+    pub solver: SolverSection,
+    #[serde(default)]
+    pub criteria: CriteriaSection,
+    #[serde(default)]
+    pub analysis: AnalysisSection,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySection {
+    pub name: String,
+    pub description: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoistSection {
+    pub kind: HoistKind,
+    pub head_ropes: i64,
+    pub tail_ropes: i64,
+    pub gravity_m_per_s2: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RopeSection {
+    pub linear_density_kg_per_m: f64,
+    pub axial_stiffness_n: f64,
+    pub tail_linear_density_kg_per_m: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConveyanceSection {
+    pub self_mass_kg: f64,
+    pub full_payload_kg: f64,
+    pub payload_range_kg: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CycleSection {
+    pub direction: Option<Direction>,
+    pub max_speed_m_per_s: f64,
+    pub stage_durations_s: Vec<f64>,
+    pub acceleration_m_per_s2: Option<f64>,
+    pub initial_vertical_rope_length_m: f64,
+    pub initial_tail_rope_length_m: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CatenarySection {
+    pub length_m: f64,
+    pub tension_law: Option<TensionLaw>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SheaveSection {
+    pub diameter_m: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExcitationSection {
+    pub amplitudes_mm: Vec<f64>,
+    pub phase_law: Option<PhaseLaw>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSection {
+    pub modes: Option<i64>,
+    pub modal_damping_ratio: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSection {
+    pub rtol: Option<f64>,
+    pub atol_mm: Option<f64>,
+    pub output_interval_s: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriteriaSection {
+    pub rope_spacing_mm: Option<f64>,
+    pub amplitude_threshold_mm: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisSection {
+    pub loads_kg: Option<Vec<f64>>,
+}

@@ -1,0 +1,110 @@
+//! Study files: load (TOML → [`file::StudyFile`]) and validate
+//! (→ [`Study`], SI units, every range and cross-field rule checked).
+//!
+//! After validation the physics code has no invalid-input paths: only
+//! numerical trouble can fail a simulation.
+
+pub mod derived;
+pub mod file;
+mod validate;
+
+use crate::error::{Error, Result};
+use crate::model::excitation::{Excitation, Order, PhaseLaw};
+use crate::model::motion::Profile;
+use crate::model::tension::{RopeSystem, TensionLaw};
+pub use file::HoistKind;
+use std::path::{Path, PathBuf};
+
+/// Integrator settings.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SolverOptions {
+    /// Relative tolerance of the adaptive integrator.
+    pub rtol: f64,
+    /// Absolute tolerance on the modal displacements [m]; None: rtol × Σ|A_m|.
+    pub atol: Option<f64>,
+    /// Interval of the written time history [s].
+    pub output_interval: f64,
+}
+
+/// A validated study in SI units.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The file it came from (for messages).
+    pub source: PathBuf,
+    /// Short name (used for the report folder).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// Hoist kind (only `Friction` is modelled so far).
+    pub kind: HoistKind,
+    /// Ropes, masses and lengths of the analysed side.
+    pub ropes: RopeSystem,
+    /// EA of a head rope [N].
+    pub axial_stiffness: f64,
+    /// Full payload M_l [kg].
+    pub full_payload: f64,
+    /// Operating payload range [kg].
+    pub payload_range: (f64, f64),
+    /// Speed profile.
+    pub profile: Profile,
+    /// Catenary length L_c [m].
+    pub catenary_length: f64,
+    /// Catenary tension law.
+    pub tension_law: TensionLaw,
+    /// Head-sheave radius R [m].
+    pub sheave_radius: f64,
+    /// Wobble orders with their amplitudes [m] as written (zeros kept).
+    pub orders: Vec<Order>,
+    /// Phase law of the excitation.
+    pub phase_law: PhaseLaw,
+    /// Galerkin modes N of the catenary.
+    pub modes: usize,
+    /// Modal damping ratio ζ.
+    pub damping_ratio: f64,
+    /// Integrator settings.
+    pub solver: SolverOptions,
+    /// Centre distance of adjacent ropes [m].
+    pub rope_spacing: f64,
+    /// Amplitude threshold for collision [m].
+    pub amplitude_threshold: f64,
+    /// Payloads analysed by `hoist run` [kg].
+    pub analysis_loads: Vec<f64>,
+}
+
+impl Study {
+    /// The excitation with the given orders.
+    pub fn excitation(&self, orders: Vec<Order>) -> Excitation {
+        Excitation {
+            orders,
+            radius: self.sheave_radius,
+            law: self.phase_law,
+        }
+    }
+
+    /// The orders of the study with a non-zero amplitude.
+    pub fn active_orders(&self) -> Vec<Order> {
+        self.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect()
+    }
+}
+
+/// Parse a study from TOML text; `path` is used in messages only.
+pub fn parse(text: &str, path: &Path) -> Result<Study> {
+    let raw: file::StudyFile = toml::from_str(text).map_err(|e| Error::Parse {
+        path: path.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    validate::validate(raw, path)
+}
+
+/// Re-run the cross-field checks after a study was changed in code (e.g.
+/// a payload given on the command line added to `analysis_loads`).
+pub fn revalidate(study: Study) -> Result<Study> {
+    validate::check_tension_over_cycle(&study)?;
+    Ok(study)
+}
+
+/// Read, parse and validate a study file.
+pub fn load(path: &Path) -> Result<Study> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse(&text, path)
+}

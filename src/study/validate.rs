@@ -1,0 +1,352 @@
+//! Checks every field of a study file and converts it to SI units.
+
+use super::file::{HoistKind, StudyFile};
+use super::{SolverOptions, Study};
+use crate::error::{Error, Result};
+use crate::model::excitation::{Order, PhaseLaw};
+use crate::model::motion::Profile;
+use crate::model::tension::{Direction, RopeSystem, TensionLaw};
+use std::path::Path;
+
+struct Checker<'a> {
+    path: &'a Path,
+}
+
+impl Checker<'_> {
+    fn fail<T>(&self, field: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> Result<T> {
+        Err(Error::Invalid {
+            path: self.path.to_path_buf(),
+            field: field.to_string(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        })
+    }
+
+    fn positive(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            self.fail(field, v, "must be a finite number > 0")
+        }
+    }
+
+    fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            self.fail(field, v, "must be a finite number ≥ 0")
+        }
+    }
+
+    fn in_range(&self, field: &str, v: i64, lo: i64, hi: i64) -> Result<i64> {
+        if (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            self.fail(field, v, format!("must be an integer from {lo} to {hi}"))
+        }
+    }
+}
+
+fn list(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+    format!("[{}]", items.join(", "))
+}
+
+pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
+    let c = Checker { path };
+
+    // Study identity.
+    let name = raw.study.name.trim().to_string();
+    if name.is_empty() || !name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch)) {
+        return c.fail(
+            "study.name",
+            format!("{:?}", raw.study.name),
+            "must be non-empty and use only letters, digits, '-', '_' or '.' (it names the report folder)",
+        );
+    }
+    if raw.hoist.kind == HoistKind::DrumWinder {
+        return c.fail(
+            "hoist.kind",
+            "\"drum_winder\"",
+            "only \"friction\" is modelled so far (drum winders are planned)",
+        );
+    }
+
+    // Hoist and ropes.
+    let head_ropes = c.in_range("hoist.head_ropes", raw.hoist.head_ropes, 1, 64)? as u32;
+    let tail_ropes = c.in_range("hoist.tail_ropes", raw.hoist.tail_ropes, 0, 64)? as u32;
+    let g = c.positive("hoist.gravity_m_per_s2", raw.hoist.gravity_m_per_s2.unwrap_or(9.81))?;
+    let rho = c.positive("rope.linear_density_kg_per_m", raw.rope.linear_density_kg_per_m)?;
+    let ea = c.positive("rope.axial_stiffness_n", raw.rope.axial_stiffness_n)?;
+    let rho_tail = match (tail_ropes, raw.rope.tail_linear_density_kg_per_m) {
+        (0, None) => 0.0,
+        (0, Some(v)) => c.non_negative("rope.tail_linear_density_kg_per_m", v)?,
+        (_, Some(v)) => c.positive("rope.tail_linear_density_kg_per_m", v)?,
+        (_, None) => {
+            return c.fail(
+                "rope.tail_linear_density_kg_per_m",
+                "(missing)",
+                "required when hoist.tail_ropes > 0",
+            );
+        }
+    };
+
+    // Conveyance and payload.
+    let conveyance_mass = c.positive("conveyance.self_mass_kg", raw.conveyance.self_mass_kg)?;
+    let full_payload = c.non_negative("conveyance.full_payload_kg", raw.conveyance.full_payload_kg)?;
+    let payload_range = match raw.conveyance.payload_range_kg.as_deref() {
+        None => (0.0, full_payload),
+        Some([lo, hi]) => {
+            let lo = c.non_negative("conveyance.payload_range_kg[0]", *lo)?;
+            let hi = c.non_negative("conveyance.payload_range_kg[1]", *hi)?;
+            if hi < lo {
+                return c.fail(
+                    "conveyance.payload_range_kg",
+                    list(&[lo, hi]),
+                    "must be [min, max] with max ≥ min",
+                );
+            }
+            (lo, hi)
+        }
+        Some(other) => {
+            return c.fail(
+                "conveyance.payload_range_kg",
+                list(other),
+                "must have two values: [min_kg, max_kg]",
+            );
+        }
+    };
+
+    // Hoisting cycle.
+    let max_speed = c.positive("cycle.max_speed_m_per_s", raw.cycle.max_speed_m_per_s)?;
+    let d = &raw.cycle.stage_durations_s;
+    if d.len() != 3 {
+        return c.fail(
+            "cycle.stage_durations_s",
+            list(d),
+            "must have three values: acceleration, constant speed, deceleration [s]",
+        );
+    }
+    let durations = [
+        c.positive("cycle.stage_durations_s[0]", d[0])?,
+        c.non_negative("cycle.stage_durations_s[1]", d[1])?,
+        c.positive("cycle.stage_durations_s[2]", d[2])?,
+    ];
+    let profile = Profile { max_speed, durations };
+    if let Some(a) = raw.cycle.acceleration_m_per_s2 {
+        let a = c.positive("cycle.acceleration_m_per_s2", a)?;
+        let implied = max_speed / durations[0];
+        if (a - implied).abs() > 0.005 * implied {
+            return c.fail(
+                "cycle.acceleration_m_per_s2",
+                a,
+                format!("must agree within 0.5 % with max_speed_m_per_s / stage_durations_s[0] = {implied:.4} m/s²"),
+            );
+        }
+    }
+    let direction = raw.cycle.direction.unwrap_or(Direction::Lifting);
+    let lv0 = c.positive(
+        "cycle.initial_vertical_rope_length_m",
+        raw.cycle.initial_vertical_rope_length_m,
+    )?;
+    let lt0 = c.non_negative("cycle.initial_tail_rope_length_m", raw.cycle.initial_tail_rope_length_m)?;
+    let travel = profile.travel();
+    let ropes = RopeSystem {
+        head_ropes,
+        tail_ropes,
+        rho,
+        rho_tail,
+        g,
+        conveyance_mass,
+        vertical_length0: lv0,
+        tail_length0: lt0,
+        direction,
+    };
+    if ropes.vertical_length(travel) <= 0.0 {
+        return c.fail(
+            "cycle.initial_vertical_rope_length_m",
+            lv0,
+            format!("the cycle travels {travel:.3} m while lifting, so the vertical rope must start longer than that"),
+        );
+    }
+    if tail_ropes > 0 && ropes.tail_length(travel) < 0.0 {
+        return c.fail(
+            "cycle.initial_tail_rope_length_m",
+            lt0,
+            format!("the cycle travels {travel:.3} m while lowering, so the tail rope must start at least that long"),
+        );
+    }
+
+    // Catenary and sheave.
+    let catenary_length = c.positive("catenary.length_m", raw.catenary.length_m)?;
+    let tension_law = raw.catenary.tension_law.unwrap_or(TensionLaw::TopOfVerticalRope);
+    let sheave_radius = 0.5 * c.positive("sheave.diameter_m", raw.sheave.diameter_m)?;
+
+    // Excitation.
+    let amps = &raw.excitation.amplitudes_mm;
+    if amps.is_empty() {
+        return c.fail(
+            "excitation.amplitudes_mm",
+            "[]",
+            "must list at least one order's amplitude (order 1 first) in mm",
+        );
+    }
+    let mut orders = Vec::with_capacity(amps.len());
+    for (i, &a) in amps.iter().enumerate() {
+        let a = c.non_negative(&format!("excitation.amplitudes_mm[{i}]"), a)?;
+        orders.push(Order {
+            m: i as u32 + 1,
+            amplitude: a * 1e-3,
+        });
+    }
+    if orders.iter().all(|o| o.amplitude == 0.0) {
+        return c.fail(
+            "excitation.amplitudes_mm",
+            list(amps),
+            "at least one amplitude must be > 0",
+        );
+    }
+    if amps.len() > 50 {
+        return c.fail(
+            "excitation.amplitudes_mm",
+            format!("({} values)", amps.len()),
+            "at most 50 orders",
+        );
+    }
+    let phase_law = raw.excitation.phase_law.unwrap_or(PhaseLaw::RopeTravel);
+
+    // Model and solver.
+    let modes = c.in_range("model.modes", raw.model.modes.unwrap_or(10), 1, 200)? as usize;
+    let damping_ratio = raw.model.modal_damping_ratio.unwrap_or(0.0);
+    if !(damping_ratio.is_finite() && (0.0..1.0).contains(&damping_ratio)) {
+        return c.fail(
+            "model.modal_damping_ratio",
+            damping_ratio,
+            "must be ≥ 0 and < 1 (a fraction of critical damping, e.g. 0.01)",
+        );
+    }
+    let rtol = raw.solver.rtol.unwrap_or(1e-8);
+    if !(rtol.is_finite() && (1e-13..=1e-2).contains(&rtol)) {
+        return c.fail("solver.rtol", rtol, "must be from 1e-13 to 1e-2");
+    }
+    let atol = match raw.solver.atol_mm {
+        Some(v) => Some(c.positive("solver.atol_mm", v)? * 1e-3),
+        None => None,
+    };
+    let output_interval = c.positive("solver.output_interval_s", raw.solver.output_interval_s.unwrap_or(0.01))?;
+    if output_interval > profile.duration() {
+        return c.fail(
+            "solver.output_interval_s",
+            output_interval,
+            format!("must not exceed the cycle time {:.3} s", profile.duration()),
+        );
+    }
+
+    // Criteria.
+    let rope_spacing = c.positive(
+        "criteria.rope_spacing_mm",
+        raw.criteria.rope_spacing_mm.unwrap_or(350.0),
+    )? * 1e-3;
+    let amplitude_threshold = match raw.criteria.amplitude_threshold_mm {
+        Some(v) => c.positive("criteria.amplitude_threshold_mm", v)? * 1e-3,
+        None => 0.5 * rope_spacing,
+    };
+
+    // Analysis.
+    let analysis_loads = match raw.analysis.loads_kg {
+        Some(v) if v.is_empty() => return c.fail("analysis.loads_kg", "[]", "must list at least one payload in kg"),
+        Some(v) => {
+            for (i, &x) in v.iter().enumerate() {
+                c.non_negative(&format!("analysis.loads_kg[{i}]"), x)?;
+            }
+            v
+        }
+        None => {
+            let mut v = vec![payload_range.0];
+            if payload_range.1 > payload_range.0 {
+                v.push(payload_range.1);
+            }
+            v
+        }
+    };
+
+    let study = Study {
+        source: path.to_path_buf(),
+        name,
+        description: raw.study.description.unwrap_or_default(),
+        kind: raw.hoist.kind,
+        ropes,
+        axial_stiffness: ea,
+        full_payload,
+        payload_range,
+        profile,
+        catenary_length,
+        tension_law,
+        sheave_radius,
+        orders,
+        phase_law,
+        modes,
+        damping_ratio,
+        solver: SolverOptions {
+            rtol,
+            atol,
+            output_interval,
+        },
+        rope_spacing,
+        amplitude_threshold,
+        analysis_loads,
+    };
+    check_tension_over_cycle(&study)?;
+    Ok(study)
+}
+
+/// The rope must stay taut and the catenary speed below its transverse wave
+/// speed over the whole cycle and every analysed payload.
+pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
+    let c = &Checker { path: &s.source };
+    let mut loads: Vec<f64> = vec![s.payload_range.0, s.payload_range.1, s.full_payload];
+    loads.extend(&s.analysis_loads);
+    let lightest = loads.iter().copied().fold(f64::INFINITY, f64::min);
+    let b = s.profile.boundaries();
+    let samples = 200;
+    let mut worst_ratio: f64 = 0.0;
+    let mut worst_c = f64::INFINITY;
+    for k in 0..3 {
+        for j in 0..=samples {
+            let t = b[k] + (b[k + 1] - b[k]) * j as f64 / samples as f64;
+            let kin = s.profile.in_stage(k, t);
+            for law in [s.tension_law, crate::model::tension::TensionLaw::TopOfVerticalRope] {
+                let tc = s.ropes.catenary_tension(law, lightest, &kin);
+                if tc <= 0.0 {
+                    return c.fail(
+                        "cycle.stage_durations_s",
+                        list(&s.profile.durations),
+                        format!(
+                            "the rope goes slack (tension {:.1} kN ≤ 0 at t = {t:.2} s, payload {lightest} kg): the conveyance acceleration must stay below g = {} m/s²",
+                            tc / 1e3,
+                            s.ropes.g
+                        ),
+                    );
+                }
+                if law == s.tension_law {
+                    let c2 = tc / s.ropes.rho;
+                    let ratio = kin.v * kin.v / c2;
+                    if ratio > worst_ratio {
+                        worst_ratio = ratio;
+                        worst_c = c2.sqrt();
+                    }
+                }
+            }
+        }
+    }
+    if worst_ratio >= 1.0 {
+        return c.fail(
+            "cycle.max_speed_m_per_s",
+            s.profile.max_speed,
+            format!(
+                "must stay below the catenary transverse wave speed c = √(T_c/ρ) = {worst_c:.2} m/s (lightest payload {lightest} kg); at or above it the moving string is divergence-unstable"
+            ),
+        );
+    }
+    Ok(())
+}
