@@ -12,13 +12,13 @@ pub struct Args {
     /// Study file (TOML).
     pub study: PathBuf,
     /// Payload [kg]; default: the study's full payload.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub load_kg: Option<f64>,
     /// Wobble order to apply (1, 2, 3, …) or `all` for the combined excitation Σ A_m sin(mθ).
     #[arg(long, default_value = "all")]
     pub order: OrderChoice,
     /// Amplitude [mm] of the chosen order (with `all`: of every order); default: the study's.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub amplitude_mm: Option<f64>,
     /// Print one JSON object instead of the text summary.
     #[arg(long)]

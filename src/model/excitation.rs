@@ -172,7 +172,11 @@ mod tests {
                 let w = e.instantaneous_frequency(5, t, &p.in_stage(k, t)).abs().max(1.0);
                 let a = e.total_amplitude();
                 assert!((ed - c.ed).abs() < 1e-6 * a * w, "{law:?} ė at {t}: {ed} vs {}", c.ed);
-                assert!((edd - c.edd).abs() < 1e-4 * a * w * w, "{law:?} ë at {t}: {edd} vs {}", c.edd);
+                assert!(
+                    (edd - c.edd).abs() < 1e-4 * a * w * w,
+                    "{law:?} ë at {t}: {edd} vs {}",
+                    c.edd
+                );
             }
         }
     }

@@ -1,0 +1,274 @@
+//! One malformed study per rule: each gives an error that names the file,
+//! the field, the value and what is allowed, through the library and
+//! through the binary (exit code 2, message on stderr). No panics.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+/// The bundled study with `from` replaced by `to` (which must occur).
+fn variant(from: &str, to: &str) -> String {
+    let base = common::study_text("p16-friction-hoist.toml");
+    assert!(base.contains(from), "base study lacks {from:?}");
+    base.replacen(from, to, 1)
+}
+
+fn error_of(text: &str, dir: &Path) -> (String, String) {
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    let lib = hoist::study::load(&path)
+        .expect_err("study must be rejected")
+        .to_string();
+    let out = Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .arg("check")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "exit code for {lib}");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    (lib, stderr)
+}
+
+fn expect(text: &str, parts: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let (lib, stderr) = error_of(text, dir.path());
+    assert!(lib.contains("bad.toml"), "message must name the file: {lib}");
+    for p in parts {
+        assert!(lib.contains(p), "message {lib:?} lacks {p:?}");
+    }
+    assert!(
+        stderr.contains(&lib),
+        "stderr {stderr:?} must carry the message {lib:?}"
+    );
+}
+
+#[test]
+fn unknown_key() {
+    expect(
+        &variant("[rope]\n", "[rope]\ncolour = \"red\"\n"),
+        &["unknown field `colour`", "line"],
+    );
+}
+
+#[test]
+fn negative_density() {
+    expect(
+        &variant("linear_density_kg_per_m = 7.706", "linear_density_kg_per_m = -3.2"),
+        &["rope.linear_density_kg_per_m = -3.2", "must be a finite number > 0"],
+    );
+}
+
+#[test]
+fn zero_catenary_length() {
+    expect(
+        &variant("length_m = 43.88", "length_m = 0"),
+        &["catenary.length_m = 0", "> 0"],
+    );
+}
+
+#[test]
+fn speed_at_or_above_wave_speed() {
+    let t = variant("max_speed_m_per_s = 9.31", "max_speed_m_per_s = 120")
+        .replace("acceleration_m_per_s2 = 0.7", "")
+        .replace(
+            "stage_durations_s = [13.3, 59.4, 13.3]",
+            "stage_durations_s = [13.3, 0, 13.3]",
+        )
+        .replace(
+            "initial_vertical_rope_length_m = 699",
+            "initial_vertical_rope_length_m = 2000",
+        );
+    expect(
+        &t,
+        &["cycle.max_speed_m_per_s = 120", "transverse wave speed", "divergence"],
+    );
+}
+
+#[test]
+fn slack_rope() {
+    let t = variant(
+        "stage_durations_s = [13.3, 59.4, 13.3]",
+        "stage_durations_s = [13.3, 59.4, 0.9]",
+    );
+    expect(&t, &["cycle.stage_durations_s = [13.3, 59.4, 0.9]", "slack", "below g"]);
+}
+
+#[test]
+fn empty_order_list() {
+    expect(
+        &variant("amplitudes_mm = [1.0, 1.0, 1.0]", "amplitudes_mm = []"),
+        &["excitation.amplitudes_mm = []", "at least one"],
+    );
+}
+
+#[test]
+fn all_amplitudes_zero() {
+    expect(
+        &variant("amplitudes_mm = [1.0, 1.0, 1.0]", "amplitudes_mm = [0, 0]"),
+        &["excitation.amplitudes_mm", "> 0"],
+    );
+}
+
+#[test]
+fn negative_amplitude() {
+    expect(
+        &variant("amplitudes_mm = [1.0, 1.0, 1.0]", "amplitudes_mm = [1.0, -2.0]"),
+        &["excitation.amplitudes_mm[1] = -2", "≥ 0"],
+    );
+}
+
+#[test]
+fn zero_modes() {
+    expect(
+        &variant("modes = 10", "modes = 0"),
+        &["model.modes = 0", "from 1 to 200"],
+    );
+}
+
+#[test]
+fn wrong_type() {
+    expect(
+        &variant("modes = 10", "modes = \"ten\""),
+        &["modes", "invalid type", "line"],
+    );
+}
+
+#[test]
+fn unknown_tension_law() {
+    expect(
+        &variant("tension_law = \"top_of_vertical_rope\"", "tension_law = \"average\""),
+        &["average", "top_of_vertical_rope", "conveyance_and_payload"],
+    );
+}
+
+#[test]
+fn two_stage_durations() {
+    expect(
+        &variant(
+            "stage_durations_s = [13.3, 59.4, 13.3]",
+            "stage_durations_s = [13.3, 59.4]",
+        ),
+        &["cycle.stage_durations_s = [13.3, 59.4]", "three values"],
+    );
+}
+
+#[test]
+fn inconsistent_acceleration() {
+    expect(
+        &variant("acceleration_m_per_s2 = 0.7", "acceleration_m_per_s2 = 0.8"),
+        &["cycle.acceleration_m_per_s2 = 0.8", "0.7000"],
+    );
+}
+
+#[test]
+fn vertical_rope_shorter_than_travel() {
+    expect(
+        &variant(
+            "initial_vertical_rope_length_m = 699",
+            "initial_vertical_rope_length_m = 600",
+        ),
+        &["cycle.initial_vertical_rope_length_m = 600", "676.837"],
+    );
+}
+
+#[test]
+fn damping_ratio_out_of_range() {
+    expect(
+        &variant("modal_damping_ratio = 0.0", "modal_damping_ratio = 1.5"),
+        &["model.modal_damping_ratio = 1.5", "< 1"],
+    );
+}
+
+#[test]
+fn rtol_out_of_range() {
+    expect(
+        &variant("rtol = 1e-8", "rtol = 0.5"),
+        &["solver.rtol = 0.5", "1e-13 to 1e-2"],
+    );
+}
+
+#[test]
+fn drum_winder_not_yet_modelled() {
+    expect(
+        &variant("kind = \"friction\"", "kind = \"drum_winder\""),
+        &["hoist.kind", "only \"friction\""],
+    );
+}
+
+#[test]
+fn not_toml() {
+    expect("this is not toml", &["expected"]);
+}
+
+#[test]
+fn missing_file_is_an_io_error() {
+    let err = hoist::study::load(Path::new("studies/no-such-study.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("no-such-study.toml"), "{err}");
+}
+
+#[test]
+fn bad_command_line_values() {
+    let study = common::study_path("p16-friction-hoist.toml");
+    for (args, want) in [
+        (vec!["--load-kg=-5"], "--load-kg = -5"),
+        (vec!["--order", "4"], "--order = 4"),
+        (vec!["--order", "x"], "not a wobble order"),
+        (vec!["--amplitude-mm", "nan"], "--amplitude-mm = NaN"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_hoist"))
+            .arg("simulate")
+            .arg(&study)
+            .args(&args)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(want), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn load_that_slackens_the_catenary_is_rejected_before_integration() {
+    // Valid for the study's own payload (20 t), but with --load-kg 0 the
+    // catenary wave speed falls below the 80 m/s rope speed while
+    // decelerating: the command-line load is checked like the study's.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("fast.toml");
+    let text = common::study_text("p16-reproduction.toml")
+        .replace("max_speed_m_per_s = 9.31", "max_speed_m_per_s = 80")
+        .replace("acceleration_m_per_s2 = 0.7", "")
+        .replace(
+            "stage_durations_s = [13.3, 59.4, 13.3]",
+            "stage_durations_s = [13.3, 1.0, 13.3]",
+        )
+        .replace(
+            "initial_vertical_rope_length_m = 699",
+            "initial_vertical_rope_length_m = 1200",
+        )
+        .replace("self_mass_kg = 39500", "self_mass_kg = 40000")
+        .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]")
+        .replace("payload_range_kg = [0, 20000]", "payload_range_kg = [20000, 20000]");
+    std::fs::write(&path, text).unwrap();
+    hoist::study::load(&path).expect("at 20 t the wave speed stays above 80 m/s");
+    let out = Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args([
+            "simulate",
+            path.to_str().unwrap(),
+            "--load-kg",
+            "0",
+            "--out",
+            dir.path().to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--load-kg 0") && stderr.contains("wave speed"),
+        "{stderr}"
+    );
+}

@@ -1,0 +1,161 @@
+//! The real binary end to end: `simulate --json`, `check`, `run` (default
+//! study and a study built to fail), exit codes.
+
+mod common;
+
+use std::process::Command;
+
+fn hoist() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_hoist"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+#[test]
+fn simulate_json_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = hoist()
+        .args([
+            "simulate",
+            "studies/p16-reproduction.toml",
+            "--load-kg",
+            "3000",
+            "--order",
+            "2",
+            "--amplitude-mm",
+            "1",
+            "--json",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.code() == Some(0) || out.status.code() == Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_str(&stdout).expect("one JSON object");
+    let num = |k: &str| j[k].as_f64().unwrap_or_else(|| panic!("{k} missing in {stdout}"));
+    // Independent closed forms: R1 tension (M_c + M_l)/4 · g at constant
+    // speed; f1 = (c² − V²)/(2cL); eq. (30) top tension at t = 0⁺.
+    let rho = 7.706;
+    let c2 = (39_500.0 + 3000.0) / 4.0 * 9.8 / rho;
+    let f1 = (c2 - 9.31f64.powi(2)) / (2.0 * c2.sqrt() * 43.88);
+    assert!((num("catenary_f1_hz_constant_speed") - f1).abs() < 1e-9, "{f1}");
+    let top = ((39_500.0 + 3000.0) / 4.0 + 0.75 * 10.27 * 14.0 + rho * 699.0) * (9.8 + 0.7) / 1e3;
+    assert!((num("max_tension_kn") - top).abs() < 1e-6, "{top}");
+    let amp = num("max_abs_midspan_mm");
+    assert!(amp > 50.0 && amp < 400.0, "near the order-2 resonance: {amp}");
+    assert_eq!(j["exceeds_threshold"].as_bool().unwrap(), amp > 175.0);
+    assert_eq!(out.status.code().unwrap() == 1, amp > 175.0);
+    let t = num("time_of_max_s");
+    assert!((0.0..=86.0).contains(&t));
+    assert!(num("rhs_calls") > num("steps") && num("steps") > 100.0);
+    // The history CSV: header with units and one row per 0.01 s.
+    let csv = std::fs::read_to_string(dir.path().join("history_load3000kg_order2.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,midspan_mm,excitation_mm,speed_m_per_s,tension_kn,catenary_tension_kn"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 8601);
+    let max_row = rows.iter().map(|r| r[1].abs()).fold(0.0, f64::max);
+    assert!(
+        max_row <= amp * (1.0 + 1e-9) && max_row > 0.98 * amp,
+        "sampled {max_row} vs tracked {amp}"
+    );
+    assert!(rows.iter().all(|r| r[2].abs() <= 1.0 + 1e-9));
+}
+
+#[test]
+fn check_json_has_published_numbers() {
+    let out = hoist()
+        .args(["check", "studies/p16-friction-hoist.toml", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((j["travel_m"].as_f64().unwrap() - 676.837).abs() < 1e-3);
+    let full = j["static_tensions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["payload_kg"] == 20000.0)
+        .unwrap();
+    assert!((full["max_rope_tension_kn"].as_f64().unwrap() - 213.88).abs() < 0.02);
+    let w: Vec<f64> = j["orders"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| o["frequency_rad_per_s"].as_f64().unwrap())
+        .collect();
+    for (got, want) in w.iter().zip([4.1378, 8.2756, 12.4133]) {
+        assert!((got - want).abs() < 1e-4);
+    }
+}
+
+#[test]
+fn run_default_study_writes_a_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = hoist().args(["-q", "run", "--out"]).arg(dir.path()).output().unwrap();
+    let code = out.status.code().unwrap();
+    assert!(code == 0 || code == 1, "{}", String::from_utf8_lossy(&out.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["study"], "p16-reproduction");
+    let above = summary["cases_above_threshold"].as_u64().unwrap();
+    assert_eq!(code == 1, above > 0 || summary["failed_cases"].as_u64().unwrap() > 0);
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(report.contains("## Summary") && report.contains("conveyance_and_payload"));
+    let cases = std::fs::read_to_string(dir.path().join("cases.csv")).unwrap();
+    // 5 loads × (3 orders + all)
+    assert_eq!(cases.lines().count(), 1 + 20);
+    // The report carries the same worst amplitude as the JSON.
+    let worst = summary["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["max_abs_midspan_mm"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(report.contains(&format!("worst case {worst:.2} mm")), "{worst}");
+}
+
+#[test]
+fn run_exits_1_when_the_threshold_is_exceeded() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("strict.toml");
+    let text = common::study_text("p16-friction-hoist.toml")
+        .replace("name = \"p16-friction-hoist\"", "name = \"strict\"")
+        .replace("amplitude_threshold_mm = 175", "amplitude_threshold_mm = 0.5")
+        .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]")
+        .replace("amplitudes_mm = [1.0, 1.0, 1.0]", "amplitudes_mm = [0, 1.0]");
+    std::fs::write(&path, text).unwrap();
+    let out = hoist()
+        .args(["-q", "run"])
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path().join("r"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let report = std::fs::read_to_string(dir.path().join("r/report.md")).unwrap();
+    assert!(report.contains("**FAIL**"));
+    // and passes with the real threshold
+    let relaxed = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("amplitude_threshold_mm = 0.5", "amplitude_threshold_mm = 175");
+    std::fs::write(&path, relaxed).unwrap();
+    let out = hoist()
+        .args(["-q", "run"])
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path().join("r"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+}
