@@ -29,6 +29,21 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     })
 }
 
+/// A number for people: at most 9 significant digits, trailing zeros
+/// dropped (350.00000000000006 → "350", 0.0394 → "0.0394").
+pub fn num(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (9 - 1 - v.abs().log10().floor() as i32).clamp(0, 15) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 /// A CSV table held in memory: a header with units and rows of numbers.
 pub struct Csv {
     text: String,
@@ -62,6 +77,16 @@ impl Csv {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_for_people() {
+        assert_eq!(num(350.00000000000006), "350");
+        assert_eq!(num(175.00000000000003), "175");
+        assert_eq!(num(0.0394), "0.0394");
+        assert_eq!(num(1.1e8), "110000000");
+        assert_eq!(num(-2.5), "-2.5");
+        assert_eq!(num(0.0), "0");
+    }
 
     #[test]
     fn atomic_write_replaces_whole_file_and_leaves_no_temp() {

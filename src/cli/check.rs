@@ -2,6 +2,7 @@
 
 use super::Outcome;
 use crate::error::Result;
+use crate::output::num;
 use crate::study::{self, Study, derived};
 use std::fmt::Write;
 use std::path::Path;
@@ -26,7 +27,7 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
     let orders: Vec<String> = s
         .orders
         .iter()
-        .map(|o| format!("{}: {} mm", o.m, o.amplitude * 1e3))
+        .map(|o| format!("{}: {} mm", o.m, num(o.amplitude * 1e3)))
         .collect();
     vec![
         ("study".into(), format!("{} ({})", s.name, s.source.display())),
@@ -85,10 +86,10 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             ),
         ),
         ("history interval".into(), format!("{} s", s.solver.output_interval)),
-        ("rope spacing".into(), format!("{} mm", s.rope_spacing * 1e3)),
+        ("rope spacing".into(), format!("{} mm", num(s.rope_spacing * 1e3))),
         (
             "amplitude threshold".into(),
-            format!("{} mm", s.amplitude_threshold * 1e3),
+            format!("{} mm", num(s.amplitude_threshold * 1e3)),
         ),
         ("analysis loads".into(), format!("{:?} kg", s.analysis_loads)),
     ]

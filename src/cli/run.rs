@@ -138,7 +138,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
 
 fn markdown(study: &Study, rows: &[Row], exceed: usize, failures: usize, history: Option<&str>) -> String {
     let mut o = String::new();
-    let thr = study.amplitude_threshold * 1e3;
+    let thr = crate::output::num(study.amplitude_threshold * 1e3);
     let worst = rows
         .iter()
         .filter_map(|r| r.outcome.as_ref().ok().map(|x| (r, x)))

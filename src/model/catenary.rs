@@ -87,15 +87,20 @@ impl Catenary {
         } else {
             0.0
         };
-        // 3. modal accelerations q̈_m
+        // 3. modal accelerations q̈_m: diagonal terms and forcing …
         for m in 0..n {
-            let row = &self.g[m * n..(m + 1) * n];
-            let coupling: f64 = row.iter().zip(dq.iter()).map(|(g, w)| g * w).sum();
-            dqd[m] = -coupling
-                - stiff * self.kappa[m] * q[m]
+            dqd[m] = -stiff * self.kappa[m] * q[m]
                 - damp * (m + 1) as f64 * qd[m]
                 - self.ramp[m] * e.edd
                 - self.constant[m] * f_const;
+        }
+        // … and the gyroscopic coupling −Σ_n G_mn w_n = Σ_n G_nm w_n (G is
+        // skew), accumulated row by row so the inner loop vectorises
+        // instead of forming one long dependent sum per mode.
+        for (row, &w) in self.g.chunks_exact(n).zip(dq.iter()) {
+            for (acc, &g) in dqd.iter_mut().zip(row) {
+                *acc += g * w;
+            }
         }
         // 4. dq/dt = q̇
         dq.copy_from_slice(qd);

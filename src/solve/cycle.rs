@@ -204,12 +204,16 @@ pub fn simulate_cycle(study: &Study, case: &Case, record_history: bool) -> Resul
     let n = cat.dim();
     let b = study.profile.boundaries();
 
-    // Tolerances: modal displacements to atol [m], velocities to atol·ω₁.
+    // Tolerances in the energy norm: modal displacements q_m to atol [m],
+    // modal velocities q̇_m to atol·ω_m (ω_m = m ω₁), i.e. every mode's
+    // error is measured as a displacement amplitude.
     let amp = drive.excitation.total_amplitude().max(1e-6);
     let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
     let omega1 = 2.0 * PI * drive.f1(0, 0.0);
     let mut atol = vec![atol_q; n];
-    atol[study.modes..].iter_mut().for_each(|a| *a *= omega1);
+    for (m, a) in atol[study.modes..].iter_mut().enumerate() {
+        *a *= omega1 * (m + 1) as f64;
+    }
     let tol = Tolerances {
         rtol: study.solver.rtol,
         atol,

@@ -108,7 +108,7 @@ const A1211: f64 = 6.43392746015763530355970484046e-1;
 /// Step-size controller constants (Hairer's defaults for DOP853).
 const SAFETY: f64 = 0.9;
 const FAC_MIN: f64 = 0.333;
-const FAC_MAX: f64 = 6.0;
+const FAC_MAX: f64 = 3.0;
 /// PI step-size control exponent β (Hairer, *Solving ODEs I*, §IV.2; 0 gives
 /// the classical controller). A small β damps the accept/reject cycling seen
 /// on lightly damped oscillatory systems.
@@ -181,12 +181,18 @@ impl Dop853 {
         F: FnMut(f64, &[f64], &mut [f64]),
     {
         let n = self.n;
+        // tmp = y + h Σ_j a_ij k_j, fused in one pass over the components.
         macro_rules! stage {
             ($dst:expr, $c:expr, $( ($a:expr, $src:expr) ),+ ) => {{
-                for i in 0..n {
-                    let mut acc = 0.0;
-                    $( acc += $a * self.k[$src][i]; )+
-                    self.tmp[i] = y[i] + h * acc;
+                {
+                    let tmp = &mut self.tmp[..n];
+                    let y = &y[..n];
+                    let k = &self.k;
+                    for i in 0..n {
+                        let mut acc = 0.0;
+                        $( acc += $a * k[$src][i]; )+
+                        tmp[i] = y[i] + h * acc;
+                    }
                 }
                 let (tmp, k) = (&self.tmp, &mut self.k);
                 f(t + $c * h, tmp, &mut k[$dst]);
@@ -237,29 +243,32 @@ impl Dop853 {
             (A1211, 10)
         );
         let k = &self.k;
+        let (k1, k6, k7, k8, k9) = (&k[0][..n], &k[5][..n], &k[6][..n], &k[7][..n], &k[8][..n]);
+        let (k10, k11, k12) = (&k[9][..n], &k[10][..n], &k[11][..n]);
+        let (y, y_new) = (&y[..n], &mut self.y_new[..n]);
         let mut err5 = 0.0;
         let mut err3 = 0.0;
         for i in 0..n {
-            let bk = B1 * k[0][i]
-                + B6 * k[5][i]
-                + B7 * k[6][i]
-                + B8 * k[7][i]
-                + B9 * k[8][i]
-                + B10 * k[9][i]
-                + B11 * k[10][i]
-                + B12 * k[11][i];
-            self.y_new[i] = y[i] + h * bk;
+            let bk = B1 * k1[i]
+                + B6 * k6[i]
+                + B7 * k7[i]
+                + B8 * k8[i]
+                + B9 * k9[i]
+                + B10 * k10[i]
+                + B11 * k11[i]
+                + B12 * k12[i];
+            y_new[i] = y[i] + h * bk;
             if let Some(tol) = tol {
-                let sk = tol.atol[i] + tol.rtol * y[i].abs().max(self.y_new[i].abs());
-                let e3 = bk - BHH1 * k[0][i] - BHH2 * k[8][i] - BHH3 * k[11][i];
-                let e5 = ER1 * k[0][i]
-                    + ER6 * k[5][i]
-                    + ER7 * k[6][i]
-                    + ER8 * k[7][i]
-                    + ER9 * k[8][i]
-                    + ER10 * k[9][i]
-                    + ER11 * k[10][i]
-                    + ER12 * k[11][i];
+                let sk = tol.atol[i] + tol.rtol * y[i].abs().max(y_new[i].abs());
+                let e3 = bk - BHH1 * k1[i] - BHH2 * k9[i] - BHH3 * k12[i];
+                let e5 = ER1 * k1[i]
+                    + ER6 * k6[i]
+                    + ER7 * k7[i]
+                    + ER8 * k8[i]
+                    + ER9 * k9[i]
+                    + ER10 * k10[i]
+                    + ER11 * k11[i]
+                    + ER12 * k12[i];
                 err5 += (e5 / sk).powi(2);
                 err3 += (e3 / sk).powi(2);
             }
