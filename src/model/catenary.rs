@@ -169,3 +169,45 @@ impl Catenary {
 pub fn moving_string_frequency(n: u32, c2: f64, v: f64, length: f64) -> f64 {
     f64::from(n) * (c2 - v * v) / (2.0 * c2.sqrt() * length)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The velocity-jump correction keeps the interior ẏ continuous: the
+    /// sine series of the ramp x/L converges to it, so the residual at an
+    /// interior point falls with N.
+    #[test]
+    fn end_velocity_jump_keeps_interior_velocity_continuous() {
+        let l = 43.88;
+        let x = l / 3.0;
+        let jump = 0.01;
+        let mut residuals = Vec::new();
+        for n in [10, 50, 250] {
+            let cat = Catenary::new(n, l, 0.0);
+            let mut y = vec![0.0; 2 * n];
+            cat.apply_end_velocity_jump(&mut y, jump);
+            // ẏ(x) after = Σ q̇_n sin(nπx/L) + (x/L)(ė + Δė); before = 0.
+            let v: f64 = (0..n)
+                .map(|i| y[n + i] * ((i + 1) as f64 * PI * x / l).sin())
+                .sum::<f64>()
+                + x / l * jump;
+            residuals.push((v / jump).abs());
+        }
+        assert!(residuals[2] < 0.01, "{residuals:?}");
+        assert!(
+            residuals[0] > residuals[1] && residuals[1] > residuals[2],
+            "{residuals:?}"
+        );
+    }
+
+    /// The model's y(x) meets the boundary conditions y(0) = 0, y(L) = e.
+    #[test]
+    fn boundary_values() {
+        let cat = Catenary::new(6, 80.0, 0.0);
+        let y: Vec<f64> = (0..12).map(|i| 0.01 * (i as f64 + 1.0)).collect();
+        assert!(cat.displacement(&y, 0.003, 0.0).abs() < 1e-15);
+        assert!((cat.displacement(&y, 0.003, 80.0) - 0.003).abs() < 1e-12);
+        assert!((cat.displacement(&y, 0.003, 40.0) - cat.midspan(&y, 0.003)).abs() < 1e-12);
+    }
+}

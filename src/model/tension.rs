@@ -205,6 +205,24 @@ mod tests {
         assert!((low.vertical_length(s) - (699.0 + s)).abs() < 1e-9);
     }
 
+    /// Lowering: the conveyance accelerates downwards in stage 1, so the
+    /// frame term is g − a_h, and the vertical rope lengthens.
+    #[test]
+    fn lowering_reduces_tension_while_accelerating() {
+        let p = profile();
+        let mut r = p16(39_500.0);
+        r.direction = Direction::Lowering;
+        r.vertical_length0 = 22.163;
+        r.tail_length0 = 690.837;
+        let k = p.in_stage(0, 0.0);
+        let mass = (39_500.0 + 20_000.0) / 4.0 + 0.75 * 10.27 * 690.837 + 7.706 * 22.163;
+        assert!((r.top_tension(20_000.0, &k) - mass * (9.8 - 0.7)).abs() < 1e-6);
+        let end = p.in_stage(2, 86.0);
+        assert!((r.vertical_length(end.s) - 699.0).abs() < 1e-3);
+        assert!((r.tail_length(end.s) - 14.0).abs() < 1e-3);
+        assert!(r.conveyance_acceleration(&p.in_stage(2, 80.0)) > 0.0);
+    }
+
     #[test]
     fn reproduction_law_leaves_out_rope_weight() {
         let k = profile().in_stage(1, 40.0);
