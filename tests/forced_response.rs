@@ -16,7 +16,13 @@ const T: f64 = 150_000.0;
 
 /// |Y(L/2)|/A of the steady state (physics.md §6.3), stationary or moving.
 fn midspan_ratio(omega: f64, c: f64, v: f64) -> f64 {
-    1.0 / (2.0 * (omega * c * L / (2.0 * (c * c - v * v))).cos()).abs()
+    hoist::solve::harmonic::Harmonic {
+        c2: c * c,
+        v,
+        amplitude: 1.0,
+        omega,
+    }
+    .steady_midspan(L)
 }
 
 #[test]

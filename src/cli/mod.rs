@@ -9,8 +9,7 @@ mod run;
 mod simulate;
 
 use crate::error::{Error, Result};
-use crate::model::excitation::Order;
-use crate::study::Study;
+pub use crate::model::excitation::OrderChoice;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -85,76 +84,6 @@ pub fn run(cli: Cli) -> Result<Outcome> {
             run::run(&study, out, cli.quiet)
         }
     }
-}
-
-/// Which wobble orders a case applies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OrderChoice {
-    /// One order m.
-    One(u32),
-    /// All orders of the study together.
-    All,
-}
-
-impl std::str::FromStr for OrderChoice {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, String> {
-        if s.eq_ignore_ascii_case("all") {
-            return Ok(OrderChoice::All);
-        }
-        match s.parse::<u32>() {
-            Ok(m) if (1..=50).contains(&m) => Ok(OrderChoice::One(m)),
-            _ => Err(format!(
-                "'{s}' is not a wobble order: give an integer from 1 to 50 or 'all'"
-            )),
-        }
-    }
-}
-
-impl std::fmt::Display for OrderChoice {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            OrderChoice::One(m) => write!(f, "{m}"),
-            OrderChoice::All => write!(f, "all"),
-        }
-    }
-}
-
-/// The orders of a case: the study's amplitudes, or `amplitude` [m] for
-/// the chosen order(s).
-pub fn case_orders(study: &Study, choice: OrderChoice, amplitude: Option<f64>) -> Result<Vec<Order>> {
-    let orders: Vec<Order> = match choice {
-        OrderChoice::All => study
-            .orders
-            .iter()
-            .map(|o| Order {
-                m: o.m,
-                amplitude: amplitude.unwrap_or(o.amplitude),
-            })
-            .filter(|o| o.amplitude > 0.0)
-            .collect(),
-        OrderChoice::One(m) => {
-            let from_study = study
-                .orders
-                .iter()
-                .find(|o| o.m == m)
-                .map(|o| o.amplitude)
-                .unwrap_or(0.0);
-            let a = amplitude.unwrap_or(from_study);
-            if a <= 0.0 {
-                return Err(Error::Usage {
-                    option: "--order".into(),
-                    value: m.to_string(),
-                    allowed: format!(
-                        "{} gives order {m} no amplitude: give --amplitude-mm or an order with a non-zero excitation.amplitudes_mm entry",
-                        study.source.display()
-                    ),
-                });
-            }
-            vec![Order { m, amplitude: a }]
-        }
-    };
-    Ok(orders)
 }
 
 /// Parse a non-negative finite number given on the command line.

@@ -4,7 +4,7 @@
 //! threshold, and the time history of the governing case.
 
 use super::simulate::{Summary, history_csv, history_name};
-use super::{OrderChoice, Outcome, case_orders};
+use super::{OrderChoice, Outcome};
 use crate::error::{Error, Result};
 use crate::output::{Csv, write_atomic};
 use crate::solve::{Case, CycleResult, simulate_cycle};
@@ -31,7 +31,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         for &choice in &choices {
             let case = Case {
                 payload,
-                orders: case_orders(&study, choice, None)?,
+                orders: study.orders_for(choice, None)?,
             };
             if !quiet {
                 eprintln!("[{}/{total}] load {payload} kg, order {choice}", rows.len() + 1);

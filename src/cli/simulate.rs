@@ -1,6 +1,6 @@
 //! `hoist simulate`: one hoisting cycle of one case.
 
-use super::{OrderChoice, Outcome, case_orders, non_negative_arg};
+use super::{OrderChoice, Outcome, non_negative_arg};
 use crate::error::{Error, Result};
 use crate::output::Csv;
 use crate::solve::{Case, CycleResult, simulate_cycle};
@@ -125,7 +125,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         .map(|a| non_negative_arg("--amplitude-mm", a))
         .transpose()?
         .map(|a| a * 1e-3);
-    let orders = case_orders(&study, args.order, amplitude)?;
+    let orders = study.orders_for(args.order, amplitude)?;
     if orders.is_empty() {
         return Err(Error::Usage {
             option: "--amplitude-mm".into(),

@@ -28,6 +28,39 @@ impl PhaseLaw {
     }
 }
 
+/// Which wobble orders a case applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OrderChoice {
+    /// One order m.
+    One(u32),
+    /// All orders of the study together.
+    All,
+}
+
+impl std::str::FromStr for OrderChoice {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        if s.eq_ignore_ascii_case("all") {
+            return Ok(OrderChoice::All);
+        }
+        match s.parse::<u32>() {
+            Ok(m) if (1..=50).contains(&m) => Ok(OrderChoice::One(m)),
+            _ => Err(format!(
+                "'{s}' is not a wobble order: give an integer from 1 to 50 or 'all'"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for OrderChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            OrderChoice::One(m) => write!(f, "{m}"),
+            OrderChoice::All => write!(f, "all"),
+        }
+    }
+}
+
 /// One wobble order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Order {

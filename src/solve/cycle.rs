@@ -7,7 +7,7 @@
 //! every accepted step, so a peak between steps is not missed.
 
 use super::dop853::{Dop853, Stats, StepObserver, Tolerances};
-use super::hermite::Cubic;
+use super::hermite::midspan_cubic;
 use crate::error::Result;
 use crate::model::catenary::{Catenary, OperatingPoint, moving_string_frequency};
 use crate::model::excitation::{EndMotion, Excitation, Order, PhaseLaw};
@@ -170,14 +170,7 @@ impl Tracker<'_, '_> {
 impl StepObserver for Tracker<'_, '_> {
     fn accepted(&mut self, t0: f64, y0: &[f64], _f0: &[f64], t1: f64, y1: &[f64], _f1: &[f64]) {
         let (e0, e1) = (self.drive.end(self.stage, t0), self.drive.end(self.stage, t1));
-        let p = Cubic::new(
-            t0,
-            self.cat.midspan(y0, e0.e),
-            self.cat.midspan_rate(y0, e0.ed),
-            t1,
-            self.cat.midspan(y1, e1.e),
-            self.cat.midspan_rate(y1, e1.ed),
-        );
+        let p = midspan_cubic(self.cat, t0, y0, &e0, t1, y1, &e1);
         let (v, t) = p.max_abs();
         if v > self.max_abs {
             self.max_abs = v;

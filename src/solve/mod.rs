@@ -3,6 +3,7 @@
 
 pub mod cycle;
 pub mod dop853;
+pub mod harmonic;
 pub mod hermite;
 
 pub use cycle::{Case, CycleResult, Sample, simulate_cycle};

@@ -9,7 +9,7 @@ pub mod file;
 mod validate;
 
 use crate::error::{Error, Result};
-use crate::model::excitation::{Excitation, Order, PhaseLaw};
+use crate::model::excitation::{Excitation, Order, OrderChoice, PhaseLaw};
 use crate::model::motion::Profile;
 use crate::model::tension::{RopeSystem, TensionLaw};
 pub use file::HoistKind;
@@ -79,6 +79,43 @@ impl Study {
             radius: self.sheave_radius,
             law: self.phase_law,
         }
+    }
+
+    /// The orders of a case: the study's amplitudes, or `amplitude` [m]
+    /// for the chosen order(s) (with `All`: for every listed order).
+    pub fn orders_for(&self, choice: OrderChoice, amplitude: Option<f64>) -> Result<Vec<Order>> {
+        let orders: Vec<Order> = match choice {
+            OrderChoice::All => self
+                .orders
+                .iter()
+                .map(|o| Order {
+                    m: o.m,
+                    amplitude: amplitude.unwrap_or(o.amplitude),
+                })
+                .filter(|o| o.amplitude > 0.0)
+                .collect(),
+            OrderChoice::One(m) => {
+                let from_study = self
+                    .orders
+                    .iter()
+                    .find(|o| o.m == m)
+                    .map(|o| o.amplitude)
+                    .unwrap_or(0.0);
+                let a = amplitude.unwrap_or(from_study);
+                if a <= 0.0 {
+                    return Err(Error::Usage {
+                        option: "--order".into(),
+                        value: m.to_string(),
+                        allowed: format!(
+                            "{} gives order {m} no amplitude: give --amplitude-mm or an order with a non-zero excitation.amplitudes_mm entry",
+                            self.source.display()
+                        ),
+                    });
+                }
+                vec![Order { m, amplitude: a }]
+            }
+        };
+        Ok(orders)
     }
 
     /// The orders of the study with a non-zero amplitude.
