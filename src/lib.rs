@@ -24,11 +24,13 @@
 //! Physics and equation numbers follow `shared/physics.md` (P16: Shock and
 //! Vibration 2016, 8598749; P19: Shock and Vibration 2019, 7026125).
 
+pub mod chart;
 pub mod cli;
 pub mod error;
 pub mod model;
 pub mod output;
 pub mod solve;
 pub mod study;
+pub mod sweep;
 
 pub use error::{Error, Result};

@@ -5,8 +5,10 @@
 //! 2 invalid input or an error.
 
 mod check;
+mod progress;
 mod run;
 mod simulate;
+pub mod sweep;
 
 use crate::error::{Error, Result};
 pub use crate::model::excitation::OrderChoice;
@@ -45,6 +47,8 @@ pub enum Command {
     },
     /// Simulate one hoisting cycle of one case and write its time history.
     Simulate(simulate::Args),
+    /// Load sweep, resonance map, amplitude–frequency curve and charts under reports/<study>/.
+    Sweep(sweep::Args),
     /// Run everything the study asks for and write a report under reports/<study>/.
     Run {
         /// Study file (TOML); default: studies/p16-reproduction.toml.
@@ -79,6 +83,7 @@ pub fn run(cli: Cli) -> Result<Outcome> {
     match cli.command {
         Command::Check { study, json } => check::run(&study, json),
         Command::Simulate(args) => simulate::run(&args, cli.quiet),
+        Command::Sweep(args) => sweep::run(&args, cli.quiet),
         Command::Run { study, out } => {
             let study = study.unwrap_or_else(|| PathBuf::from(DEFAULT_STUDY));
             run::run(&study, out, cli.quiet)

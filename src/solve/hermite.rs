@@ -64,6 +64,30 @@ impl Cubic {
     }
 }
 
+use crate::model::catenary::Catenary;
+use crate::model::excitation::EndMotion;
+
+/// The cubic Hermite interpolant of the catenary midspan y(L_c/2, t) over
+/// one step, from the states and end motions at both ends.
+pub fn midspan_cubic(
+    cat: &Catenary,
+    t0: f64,
+    y0: &[f64],
+    e0: &EndMotion,
+    t1: f64,
+    y1: &[f64],
+    e1: &EndMotion,
+) -> Cubic {
+    Cubic::new(
+        t0,
+        cat.midspan(y0, e0.e),
+        cat.midspan_rate(y0, e0.ed),
+        t1,
+        cat.midspan(y1, e1.e),
+        cat.midspan_rate(y1, e1.ed),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,28 +123,4 @@ mod tests {
         assert!((v - 1.0).abs() < 1.5 * bound, "{v}, bound {bound}");
         assert!((t - std::f64::consts::FRAC_PI_4).abs() < 1e-2);
     }
-}
-
-use crate::model::catenary::Catenary;
-use crate::model::excitation::EndMotion;
-
-/// The cubic Hermite interpolant of the catenary midspan y(L_c/2, t) over
-/// one step, from the states and end motions at both ends.
-pub fn midspan_cubic(
-    cat: &Catenary,
-    t0: f64,
-    y0: &[f64],
-    e0: &EndMotion,
-    t1: f64,
-    y1: &[f64],
-    e1: &EndMotion,
-) -> Cubic {
-    Cubic::new(
-        t0,
-        cat.midspan(y0, e0.e),
-        cat.midspan_rate(y0, e0.ed),
-        t1,
-        cat.midspan(y1, e1.e),
-        cat.midspan_rate(y1, e1.ed),
-    )
 }

@@ -36,6 +36,8 @@ pub struct StudyFile {
     pub criteria: CriteriaSection,
     #[serde(default)]
     pub analysis: AnalysisSection,
+    #[serde(default)]
+    pub sweep: SweepSection,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -127,4 +129,22 @@ pub struct CriteriaSection {
 #[serde(deny_unknown_fields)]
 pub struct AnalysisSection {
     pub loads_kg: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSection {
+    pub load_from_kg: Option<f64>,
+    pub load_to_kg: Option<f64>,
+    pub load_step_kg: Option<f64>,
+    pub orders: Option<Vec<i64>>,
+    pub amplitudes_mm: Option<Vec<f64>>,
+    pub combined: Option<bool>,
+    pub margin_percent: Option<f64>,
+    pub frequency_load_kg: Option<f64>,
+    pub frequency_from_rad_per_s: Option<f64>,
+    pub frequency_to_rad_per_s: Option<f64>,
+    pub frequency_points: Option<i64>,
+    pub speed_from_m_per_s: Option<f64>,
+    pub speed_to_m_per_s: Option<f64>,
 }

@@ -26,6 +26,29 @@ pub struct SolverOptions {
     pub output_interval: f64,
 }
 
+/// What `hoist sweep` covers (the `[sweep]` section, defaults applied).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SweepSpec {
+    /// Payload grid [kg], ascending.
+    pub loads: Vec<f64>,
+    /// Orders simulated one at a time.
+    pub orders: Vec<u32>,
+    /// Amplitudes [m]; each order and the combined case at each.
+    pub amplitudes: Vec<f64>,
+    /// Also simulate all orders together (each at the amplitude).
+    pub combined: bool,
+    /// Resonance margin band, as a fraction (0.05 = ±5 %).
+    pub margin: f64,
+    /// Payload of the amplitude–frequency curve [kg].
+    pub frequency_load: f64,
+    /// Excitation angular-frequency range of that curve [rad/s].
+    pub frequency_range: (f64, f64),
+    /// Points on that curve.
+    pub frequency_points: usize,
+    /// Maximum-speed range of the speed resonance map [m/s].
+    pub speed_range: (f64, f64),
+}
+
 /// A validated study in SI units.
 #[derive(Debug, Clone)]
 pub struct Study {
@@ -69,6 +92,8 @@ pub struct Study {
     pub amplitude_threshold: f64,
     /// Payloads analysed by `hoist run` [kg].
     pub analysis_loads: Vec<f64>,
+    /// The load sweep, resonance map and amplitude–frequency settings.
+    pub sweep: SweepSpec,
 }
 
 impl Study {
@@ -131,6 +156,13 @@ pub fn parse(text: &str, path: &Path) -> Result<Study> {
         message: e.to_string().trim_end().to_string(),
     })?;
     validate::validate(raw, path)
+}
+
+/// Can the catenary run at this payload over the whole cycle? (taut rope,
+/// rope speed below the transverse wave speed). The error names the field
+/// that would have to change.
+pub fn check_load(study: &Study, payload: f64) -> Result<()> {
+    validate::check_loads(study, &[payload])
 }
 
 /// Re-run the cross-field checks after a study was changed in code (e.g.

@@ -270,6 +270,16 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         }
     };
 
+    let sweep = sweep_spec(
+        &c,
+        &raw.sweep,
+        payload_range,
+        full_payload,
+        &orders,
+        max_speed,
+        sheave_radius,
+    )?;
+
     let study = Study {
         source: path.to_path_buf(),
         name,
@@ -295,6 +305,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         rope_spacing,
         amplitude_threshold,
         analysis_loads,
+        sweep,
     };
     check_tension_over_cycle(&study)?;
     Ok(study)
@@ -303,9 +314,15 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
 /// The rope must stay taut and the catenary speed below its transverse wave
 /// speed over the whole cycle and every analysed payload.
 pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
-    let c = &Checker { path: &s.source };
     let mut loads: Vec<f64> = vec![s.payload_range.0, s.payload_range.1, s.full_payload];
     loads.extend(&s.analysis_loads);
+    check_loads(s, &loads)
+}
+
+/// The checks of [`check_tension_over_cycle`] for the given payloads; the
+/// lightest is the critical one (tension grows with the payload).
+pub(super) fn check_loads(s: &Study, loads: &[f64]) -> Result<()> {
+    let c = &Checker { path: &s.source };
     let lightest = loads.iter().copied().fold(f64::INFINITY, f64::min);
     let b = s.profile.boundaries();
     let samples = 200;
@@ -349,4 +366,116 @@ pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
         );
     }
     Ok(())
+}
+
+fn sweep_spec(
+    c: &Checker,
+    raw: &super::file::SweepSection,
+    payload_range: (f64, f64),
+    full_payload: f64,
+    orders: &[Order],
+    max_speed: f64,
+    sheave_radius: f64,
+) -> Result<super::SweepSpec> {
+    let from = c.non_negative("sweep.load_from_kg", raw.load_from_kg.unwrap_or(payload_range.0))?;
+    let to = c.non_negative("sweep.load_to_kg", raw.load_to_kg.unwrap_or(payload_range.1.max(from)))?;
+    if to < from {
+        return c.fail("sweep.load_to_kg", to, format!("must be ≥ sweep.load_from_kg = {from}"));
+    }
+    let default_step = if to > from { (to - from) / 100.0 } else { 1.0 };
+    let step = c.positive("sweep.load_step_kg", raw.load_step_kg.unwrap_or(default_step))?;
+    let count = ((to - from) / step + 1e-9).floor() as usize + 1;
+    if count > 100_000 {
+        return c.fail(
+            "sweep.load_step_kg",
+            step,
+            format!("gives {count} loads; at most 100000"),
+        );
+    }
+    let loads: Vec<f64> = (0..count).map(|i| from + i as f64 * step).collect();
+    let sweep_orders: Vec<u32> = match &raw.orders {
+        Some(list) => {
+            if list.is_empty() {
+                return c.fail("sweep.orders", "[]", "must list at least one wobble order (1, 2, 3, …)");
+            }
+            let mut v = Vec::new();
+            for (i, &m) in list.iter().enumerate() {
+                v.push(c.in_range(&format!("sweep.orders[{i}]"), m, 1, 50)? as u32);
+            }
+            v
+        }
+        None => orders.iter().filter(|o| o.amplitude > 0.0).map(|o| o.m).collect(),
+    };
+    let amplitudes = match &raw.amplitudes_mm {
+        Some(list) if list.is_empty() => {
+            return c.fail("sweep.amplitudes_mm", "[]", "must list at least one amplitude in mm");
+        }
+        Some(list) => {
+            let mut v = Vec::new();
+            for (i, &a) in list.iter().enumerate() {
+                v.push(c.positive(&format!("sweep.amplitudes_mm[{i}]"), a)? * 1e-3);
+            }
+            v
+        }
+        None => vec![1e-3],
+    };
+    let margin = c.positive("sweep.margin_percent", raw.margin_percent.unwrap_or(5.0))? / 100.0;
+    if margin >= 1.0 {
+        return c.fail("sweep.margin_percent", margin * 100.0, "must be below 100");
+    }
+    let frequency_load = c.non_negative(
+        "sweep.frequency_load_kg",
+        raw.frequency_load_kg.unwrap_or(payload_range.0.min(full_payload)),
+    )?;
+    // Default frequency axis: a quarter of the order-1 frequency at maximum
+    // speed up to one order beyond the highest order.
+    let w1 = max_speed / sheave_radius;
+    let top_order = orders.iter().map(|o| o.m).max().unwrap_or(3) as f64;
+    let w_lo = c.positive(
+        "sweep.frequency_from_rad_per_s",
+        raw.frequency_from_rad_per_s.unwrap_or(0.25 * w1),
+    )?;
+    let w_hi = c.positive(
+        "sweep.frequency_to_rad_per_s",
+        raw.frequency_to_rad_per_s.unwrap_or((top_order + 1.0) * w1),
+    )?;
+    if w_hi <= w_lo {
+        return c.fail(
+            "sweep.frequency_to_rad_per_s",
+            w_hi,
+            format!("must be > sweep.frequency_from_rad_per_s = {w_lo}"),
+        );
+    }
+    let points = c.in_range(
+        "sweep.frequency_points",
+        raw.frequency_points.unwrap_or(300),
+        2,
+        100_000,
+    )? as usize;
+    let v_lo = c.positive(
+        "sweep.speed_from_m_per_s",
+        raw.speed_from_m_per_s.unwrap_or(0.25 * max_speed),
+    )?;
+    let v_hi = c.positive(
+        "sweep.speed_to_m_per_s",
+        raw.speed_to_m_per_s.unwrap_or(2.0 * max_speed),
+    )?;
+    if v_hi <= v_lo {
+        return c.fail(
+            "sweep.speed_to_m_per_s",
+            v_hi,
+            format!("must be > sweep.speed_from_m_per_s = {v_lo}"),
+        );
+    }
+    Ok(super::SweepSpec {
+        loads,
+        orders: sweep_orders,
+        amplitudes,
+        combined: raw.combined.unwrap_or(true),
+        margin,
+        frequency_load,
+        frequency_range: (w_lo, w_hi),
+        frequency_points: points,
+        speed_range: (v_lo, v_hi),
+    })
 }

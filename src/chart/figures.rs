@@ -1,0 +1,353 @@
+//! The engine's charts built from result data (P16 Figs. 4, 5, 10–12,
+//! 17–19 and the resonance map).
+
+use super::{Figure, Panel, RefLine, Series};
+use crate::model::excitation::Order;
+use crate::solve::Sample;
+use crate::study::Study;
+use crate::sweep::frequency::FrequencyPoint;
+use crate::sweep::load::LoadRow;
+use crate::sweep::resonance::ResonanceMap;
+
+const W: u32 = 1000;
+
+/// Max |midspan| against load for one order, one curve per amplitude,
+/// with the threshold and the operating load range (P16 Figs. 10–12).
+pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
+    let mut series = Vec::new();
+    for (i, &a) in study.sweep.amplitudes.iter().enumerate() {
+        let points: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.order == order && (r.amplitude_mm - a * 1e3).abs() < 1e-9)
+            .filter_map(|r| r.max_abs_midspan_mm.map(|m| (r.load_kg, m)))
+            .collect();
+        series.push(Series {
+            label: format!("A = {} mm", crate::output::num(a * 1e3)),
+            points,
+            color: i,
+            dashed: false,
+        });
+    }
+    let what = if order == "all" {
+        "all orders together".to_string()
+    } else {
+        format!("order {order}")
+    };
+    Figure {
+        panels: vec![Panel {
+            title: format!(
+                "{}: max catenary midspan amplitude, {what} ({} law)",
+                study.name,
+                study.tension_law.name()
+            ),
+            x_label: "hoisting load [kg]".into(),
+            y_label: "max |y(Lc/2)| [mm]".into(),
+            series,
+            hlines: vec![RefLine {
+                at: study.amplitude_threshold * 1e3,
+                label: format!("threshold {} mm", crate::output::num(study.amplitude_threshold * 1e3)),
+            }],
+            vlines: vec![],
+            x_band: Some((
+                study.payload_range.0,
+                study.payload_range.1,
+                "operating load range".into(),
+            )),
+            y_range: None,
+        }],
+        width: W,
+        height: 600,
+    }
+}
+
+/// Max midspan against excitation frequency, time domain and closed form,
+/// with the wobble-order frequencies at maximum speed (P16 Fig. 19b).
+pub fn amplitude_frequency(study: &Study, load: f64, amplitude: f64, points: &[FrequencyPoint]) -> Figure {
+    let td: Vec<(f64, f64)> = points
+        .iter()
+        .filter_map(|p| p.time_domain_mm.map(|m| (p.frequency_rad_per_s, m)))
+        .collect();
+    let cf: Vec<(f64, f64)> = points
+        .iter()
+        .map(|p| (p.frequency_rad_per_s, p.closed_form_mm))
+        .collect();
+    let cap = 1.2
+        * td.iter()
+            .map(|p| p.1)
+            .fold(0.0, f64::max)
+            .max(study.amplitude_threshold * 1e3);
+    let w = study.profile.max_speed / study.sheave_radius;
+    let vlines = study
+        .sweep
+        .orders
+        .iter()
+        .map(|&m| RefLine {
+            at: f64::from(m) * w,
+            label: format!("order {m}"),
+        })
+        .collect();
+    Figure {
+        panels: vec![Panel {
+            title: format!(
+                "{}: amplitude–frequency at {load} kg, A = {} mm",
+                study.name,
+                crate::output::num(amplitude * 1e3)
+            ),
+            x_label: "excitation angular frequency [rad/s]".into(),
+            y_label: "max |y(Lc/2)| [mm]".into(),
+            series: vec![
+                Series {
+                    label: "time domain, from rest over the constant-speed dwell".into(),
+                    points: td,
+                    color: 0,
+                    dashed: false,
+                },
+                Series {
+                    label: "steady state, closed form".into(),
+                    points: cf,
+                    color: 1,
+                    dashed: true,
+                },
+            ],
+            hlines: vec![],
+            vlines,
+            x_band: None,
+            y_range: Some((0.0, cap)),
+        }],
+        width: W,
+        height: 600,
+    }
+}
+
+/// Natural frequencies against load and against maximum speed, with the
+/// wobble-order lines.
+pub fn resonance_map(study: &Study, map: &ResonanceMap) -> Figure {
+    let mut by_load = Vec::new();
+    for (i, mc) in map.modes.iter().enumerate() {
+        let pts = map
+            .loads_kg
+            .iter()
+            .zip(&mc.constant_speed_hz)
+            .map(|(&x, &f)| (x, f))
+            .collect();
+        by_load.push(Series {
+            label: format!("f{} at max speed", mc.mode),
+            points: pts,
+            color: i,
+            dashed: false,
+        });
+        let lo = map
+            .loads_kg
+            .iter()
+            .zip(&mc.cycle_min_hz)
+            .map(|(&x, &f)| (x, f))
+            .collect();
+        let hi = map
+            .loads_kg
+            .iter()
+            .zip(&mc.cycle_max_hz)
+            .map(|(&x, &f)| (x, f))
+            .collect();
+        by_load.push(Series {
+            label: format!("f{} range over the cycle", mc.mode),
+            points: lo,
+            color: i,
+            dashed: true,
+        });
+        by_load.push(Series {
+            label: String::new(),
+            points: hi,
+            color: i,
+            dashed: true,
+        });
+    }
+    let hl: Vec<RefLine> = map
+        .orders_hz
+        .iter()
+        .map(|&(m, f)| RefLine {
+            at: f,
+            label: format!("order {m}: {f:.3} Hz"),
+        })
+        .collect();
+    let mut by_speed = Vec::new();
+    for (i, f) in map.modes_vs_speed_hz.iter().enumerate() {
+        by_speed.push(Series {
+            label: format!("f{}", i + 1),
+            points: map.speeds_m_per_s.iter().zip(f).map(|(&v, &f)| (v, f)).collect(),
+            color: i,
+            dashed: false,
+        });
+    }
+    for (j, &m) in study.sweep.orders.iter().enumerate() {
+        by_speed.push(Series {
+            label: format!("order {m}"),
+            points: map
+                .speeds_m_per_s
+                .iter()
+                .map(|&v| (v, f64::from(m) * v / (2.0 * std::f64::consts::PI * study.sheave_radius)))
+                .collect(),
+            color: 4 + j,
+            dashed: true,
+        });
+    }
+    Figure {
+        panels: vec![
+            Panel {
+                title: format!(
+                    "{}: catenary natural frequencies vs load ({} law)",
+                    study.name,
+                    study.tension_law.name()
+                ),
+                x_label: "hoisting load [kg]".into(),
+                y_label: "frequency [Hz]".into(),
+                series: by_load,
+                hlines: hl,
+                x_band: Some((
+                    study.payload_range.0,
+                    study.payload_range.1,
+                    "operating load range".into(),
+                )),
+                ..Panel::default()
+            },
+            Panel {
+                title: format!(
+                    "natural frequencies and wobble orders vs maximum speed at {} kg",
+                    map.speed_map_load_kg
+                ),
+                x_label: "maximum hoisting speed [m/s]".into(),
+                y_label: "frequency [Hz]".into(),
+                series: by_speed,
+                vlines: vec![RefLine {
+                    at: study.profile.max_speed,
+                    label: "design speed".into(),
+                }],
+                ..Panel::default()
+            },
+        ],
+        width: W,
+        height: 1000,
+    }
+}
+
+/// Midspan displacement against time (P16 Figs. 17–18), one panel per case.
+pub fn midspan_histories(title: &str, cases: &[(String, Vec<Sample>)]) -> Figure {
+    let panels = cases
+        .iter()
+        .enumerate()
+        .map(|(i, (label, h))| Panel {
+            title: if i == 0 {
+                format!("{title}: {label}")
+            } else {
+                label.clone()
+            },
+            x_label: "time [s]".into(),
+            y_label: "y(Lc/2) [mm]".into(),
+            series: vec![Series {
+                label: String::new(),
+                points: h.iter().map(|s| (s.t, s.midspan * 1e3)).collect(),
+                color: i,
+                dashed: false,
+            }],
+            ..Panel::default()
+        })
+        .collect();
+    Figure {
+        panels,
+        width: W,
+        height: 300 * cases.len().max(1) as u32,
+    }
+}
+
+fn time_grid(study: &Study, n: usize) -> Vec<(usize, f64)> {
+    let b = study.profile.boundaries();
+    (0..3)
+        .flat_map(|k| (0..=n).map(move |i| (k, b[k] + (b[k + 1] - b[k]) * i as f64 / n as f64)))
+        .collect()
+}
+
+/// Tail length, vertical length, speed and acceleration over the cycle (P16 Fig. 4).
+pub fn motion_profile(study: &Study) -> Figure {
+    let grid = time_grid(study, 200);
+    let p = &study.profile;
+    let r = &study.ropes;
+    let series = |f: &dyn Fn(usize, f64) -> f64| -> Vec<Series> {
+        vec![Series {
+            label: String::new(),
+            points: grid.iter().map(|&(k, t)| (t, f(k, t))).collect(),
+            color: 0,
+            dashed: false,
+        }]
+    };
+    let panel = |title: &str, y: &str, s: Vec<Series>| Panel {
+        title: title.into(),
+        x_label: "time [s]".into(),
+        y_label: y.into(),
+        series: s,
+        ..Panel::default()
+    };
+    Figure {
+        panels: vec![
+            panel(
+                &format!("{}: motion profile ({})", study.name, r.direction.name()),
+                "tail rope length [m]",
+                series(&|k, t| r.tail_length(p.in_stage(k, t).s)),
+            ),
+            panel(
+                "vertical rope length",
+                "length [m]",
+                series(&|k, t| r.vertical_length(p.in_stage(k, t).s)),
+            ),
+            panel("hoisting speed", "speed [m/s]", series(&|k, t| p.in_stage(k, t).v)),
+            panel(
+                "hoisting acceleration",
+                "acceleration [m/s²]",
+                series(&|k, t| p.in_stage(k, t).a),
+            ),
+        ],
+        width: W,
+        height: 1100,
+    }
+}
+
+/// Sheave-end excitation of each order over the cycle (P16 Fig. 5).
+pub fn excitation(study: &Study, amplitude: f64) -> Figure {
+    let grid = time_grid(study, 3000);
+    let panels = study
+        .sweep
+        .orders
+        .iter()
+        .enumerate()
+        .map(|(i, &m)| {
+            let exc = study.excitation(vec![Order { m, amplitude }]);
+            let pts = grid
+                .iter()
+                .map(|&(k, t)| (t, exc.at(t, &study.profile.in_stage(k, t)).e * 1e3))
+                .collect();
+            Panel {
+                title: if i == 0 {
+                    format!(
+                        "{}: sheave-end excitation, order {m} ({} phase law)",
+                        study.name,
+                        study.phase_law.name()
+                    )
+                } else {
+                    format!("order {m}")
+                },
+                x_label: "time [s]".into(),
+                y_label: "e [mm]".into(),
+                series: vec![Series {
+                    label: String::new(),
+                    points: pts,
+                    color: i,
+                    dashed: false,
+                }],
+                ..Panel::default()
+            }
+        })
+        .collect();
+    Figure {
+        panels,
+        width: W,
+        height: 300 * study.sweep.orders.len().max(1) as u32,
+    }
+}

@@ -1,0 +1,261 @@
+//! Charts as SVG and PNG with plotters. Text is laid out with the embedded
+//! DejaVu Sans font (`assets/fonts`, ab_glyph; no system fonts).
+//!
+//! A chart is plain data ([`Figure`]: panels of line series, reference
+//! lines and shaded bands) rendered by one function, so every chart of the
+//! engine looks the same and the data stays testable.
+
+use crate::error::{Error, Result};
+use crate::output::write_atomic;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+pub mod figures;
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+fn register_font() {
+    REGISTER.call_once(|| {
+        // The font is compiled in and known to parse (tested).
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, FONT);
+    });
+}
+
+/// One line of a panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    /// Index into the palette.
+    pub color: usize,
+    pub dashed: bool,
+}
+
+/// A horizontal or vertical reference line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RefLine {
+    pub at: f64,
+    pub label: String,
+}
+
+/// One plot area.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Panel {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    pub hlines: Vec<RefLine>,
+    pub vlines: Vec<RefLine>,
+    /// A shaded x interval with its label (e.g. the operating load range).
+    pub x_band: Option<(f64, f64, String)>,
+    /// Fixed y range; None: from the data.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// Panels stacked vertically.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    pub panels: Vec<Panel>,
+    pub width: u32,
+    pub height: u32,
+}
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn color(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+fn range_of(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 * (1.0 + hi.abs()) {
+        return (lo - 0.5 - 0.05 * lo.abs(), hi + 0.5 + 0.05 * hi.abs());
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+type DrawResult<T> = std::result::Result<T, Box<dyn std::error::Error>>;
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> DrawResult<()>
+where
+    DB::ErrorType: 'static,
+{
+    let (x0, x1) = range_of(
+        p.series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|q| q.0))
+            .chain(p.vlines.iter().map(|l| l.at)),
+    );
+    let (y0, y1) = p.y_range.unwrap_or_else(|| {
+        range_of(
+            p.series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|q| q.1))
+                .chain(p.hlines.iter().map(|l| l.at)),
+        )
+    });
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(&p.x_label)
+        .y_desc(&p.y_label)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    if let Some((a, b, label)) = &p.x_band {
+        let style = RGBColor(255, 200, 0).mix(0.18).filled();
+        chart
+            .draw_series(std::iter::once(Rectangle::new([(*a, y0), (*b, y1)], style)))?
+            .label(label.as_str())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], style));
+    }
+    for (i, l) in p.hlines.iter().enumerate() {
+        let c = RGBColor(90, 90, 90);
+        let style = ShapeStyle {
+            color: c.to_rgba(),
+            filled: false,
+            stroke_width: 2,
+        };
+        let pts = vec![(x0, l.at), (x1, l.at)];
+        let s = chart.draw_series(DashedLineSeries::new(pts, 8 + 2 * i as u32, 5, style))?;
+        if !l.label.is_empty() {
+            s.label(l.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        }
+    }
+    for l in &p.vlines {
+        let c = RGBColor(120, 120, 120);
+        let style = ShapeStyle {
+            color: c.to_rgba(),
+            filled: false,
+            stroke_width: 1,
+        };
+        chart.draw_series(DashedLineSeries::new(vec![(l.at, y0), (l.at, y1)], 6, 4, style))?;
+        if !l.label.is_empty() {
+            chart.draw_series(std::iter::once(Text::new(
+                l.label.clone(),
+                (l.at, y1 - 0.06 * (y1 - y0)),
+                ("sans-serif", 13).into_font().color(&RGBColor(60, 60, 60)),
+            )))?;
+        }
+    }
+    for s in &p.series {
+        let c = color(s.color);
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|q| q.0.is_finite() && q.1.is_finite())
+            .collect();
+        let drawn = if s.dashed {
+            chart.draw_series(DashedLineSeries::new(pts, 7, 4, c.stroke_width(2)))?
+        } else {
+            chart.draw_series(LineSeries::new(pts, c.stroke_width(2)))?
+        };
+        if !s.label.is_empty() {
+            drawn
+                .label(s.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        }
+    }
+    let has_legend = p.series.iter().any(|s| !s.label.is_empty())
+        || p.hlines.iter().any(|l| !l.label.is_empty())
+        || p.x_band.is_some();
+    if has_legend {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .draw()?;
+    }
+    Ok(())
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> DrawResult<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let areas = root.split_evenly((fig.panels.len().max(1), 1));
+    for (area, p) in areas.iter().zip(&fig.panels) {
+        draw_panel(area, p)?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// The figure as SVG text.
+pub fn svg(fig: &Figure) -> Result<String> {
+    register_font();
+    let mut out = String::new();
+    draw(
+        SVGBackend::with_string(&mut out, (fig.width, fig.height)).into_drawing_area(),
+        fig,
+    )
+    .map_err(|e| Error::Simulation {
+        time_s: 0.0,
+        reason: format!("chart: {e}"),
+    })?;
+    Ok(out)
+}
+
+/// The figure as PNG bytes.
+pub fn png(fig: &Figure) -> Result<Vec<u8>> {
+    register_font();
+    let (w, h) = (fig.width, fig.height);
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), fig).map_err(|e| Error::Simulation {
+        time_s: 0.0,
+        reason: format!("chart: {e}"),
+    })?;
+    encode_png(&rgb, w, h)
+}
+
+fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
+    use image::ImageEncoder;
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| Error::Simulation {
+            time_s: 0.0,
+            reason: format!("PNG encoding: {e}"),
+        })?;
+    Ok(out)
+}
+
+/// Write `<stem>.svg` and `<stem>.png` into `dir`, each whole (temp + rename).
+pub fn write(fig: &Figure, dir: &Path, stem: &str) -> Result<()> {
+    write_atomic(&dir.join(format!("{stem}.svg")), svg(fig)?.as_bytes())?;
+    write_atomic(&dir.join(format!("{stem}.png")), &png(fig)?)?;
+    Ok(())
+}

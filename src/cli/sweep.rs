@@ -1,0 +1,230 @@
+//! `hoist sweep`: the load sweep, the resonance map, the amplitude–frequency
+//! curve and the P16 figures, written under `reports/<study>/`.
+
+use super::Outcome;
+use super::progress::Bar;
+use crate::chart::{self, figures};
+use crate::error::Result;
+use crate::model::excitation::Order;
+use crate::output::{Csv, num, write_atomic};
+use crate::solve::{Case, simulate_cycle};
+use crate::study::{self, Study};
+use crate::sweep::{frequency, load, resonance};
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Study file (TOML).
+    pub study: PathBuf,
+    /// Output folder; default: reports/<study name>.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run the cases one after another (same results as parallel, bit for bit).
+    #[arg(long)]
+    pub sequential: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Skip the charts (CSV and JSON only).
+    #[arg(long)]
+    pub no_charts: bool,
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map(|x| format!("{x:.digits$}")).unwrap_or_default()
+}
+
+/// `load_sweep.csv`.
+pub fn load_sweep_csv(rows: &[load::LoadRow]) -> Csv {
+    let mut csv = Csv::new(&[
+        "load_kg",
+        "order",
+        "amplitude_mm",
+        "max_abs_midspan_mm",
+        "time_of_max_s",
+        "f1_min_hz",
+        "f1_max_hz",
+        "max_tension_kn",
+        "status",
+    ]);
+    for r in rows {
+        csv.row(&[
+            num(r.load_kg),
+            r.order.clone(),
+            num(r.amplitude_mm),
+            opt(r.max_abs_midspan_mm, 6),
+            opt(r.time_of_max_s, 4),
+            opt(r.f1_min_hz, 6),
+            opt(r.f1_max_hz, 6),
+            opt(r.max_tension_kn, 4),
+            r.status.clone(),
+        ]);
+    }
+    csv
+}
+
+pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
+    let study = study::load(&args.study)?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("reports").join(&study.name));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| crate::Error::Usage {
+            option: "--threads".into(),
+            value: format!("{:?}", args.threads),
+            allowed: e.to_string(),
+        })?;
+    let bar = Bar::new(quiet);
+    let parallel = !args.sequential;
+    let outcome = pool.install(|| write_all(&study, &dir, parallel, !args.no_charts, &bar))?;
+    if !quiet {
+        eprintln!("sweep written to {}", dir.display());
+    }
+    Ok(outcome)
+}
+
+/// Everything `hoist sweep` writes; also used by `hoist run`.
+pub fn write_all(
+    study: &Study,
+    dir: &Path,
+    parallel: bool,
+    charts: bool,
+    bar: &dyn crate::sweep::Progress,
+) -> Result<Outcome> {
+    let started = std::time::Instant::now();
+    // 1. load sweep
+    let rows = load::run(study, parallel, bar);
+    let sweep_s = started.elapsed().as_secs_f64();
+    load_sweep_csv(&rows).write(&dir.join("load_sweep.csv"))?;
+    write_atomic(
+        &dir.join("load_sweep.json"),
+        serde_json::to_string_pretty(&rows).expect("rows serialise").as_bytes(),
+    )?;
+
+    // 2. resonance map
+    let map = resonance::map(study);
+    write_atomic(
+        &dir.join("resonance_map.json"),
+        serde_json::to_string_pretty(&map).expect("map serialises").as_bytes(),
+    )?;
+    let mut cx = Csv::new(&[
+        "order",
+        "mode",
+        "axis",
+        "value",
+        "band_from",
+        "band_to",
+        "frequency_hz",
+        "at_load_kg",
+    ]);
+    for c in &map.crossings {
+        cx.row(&[
+            c.order.to_string(),
+            c.mode.to_string(),
+            c.axis.to_string(),
+            format!("{:.4}", c.value),
+            format!("{:.4}", c.band.0),
+            format!("{:.4}", c.band.1),
+            format!("{:.5}", c.frequency_hz),
+            num(c.at_load_kg),
+        ]);
+    }
+    cx.write(&dir.join("crossings.csv"))?;
+
+    // 3. amplitude–frequency at the chosen load
+    let fl = study.sweep.frequency_load;
+    let amp = study.sweep.amplitudes[0];
+    let points = frequency::curve(
+        study,
+        fl,
+        amp,
+        &frequency::grid(study),
+        frequency::cycle_window(study),
+        parallel,
+        bar,
+    );
+    let mut af = Csv::new(&["frequency_rad_per_s", "time_domain_mm", "closed_form_mm"]);
+    for p in &points {
+        af.row(&[
+            format!("{:.5}", p.frequency_rad_per_s),
+            opt(p.time_domain_mm, 6),
+            format!("{:.6}", p.closed_form_mm),
+        ]);
+    }
+    af.write(&dir.join("amplitude_frequency.csv"))?;
+
+    // 4. charts
+    if charts {
+        let mut orders: Vec<String> = study.sweep.orders.iter().map(|m| m.to_string()).collect();
+        if study.sweep.combined && study.sweep.orders.len() > 1 {
+            orders.push("all".into());
+        }
+        for o in &orders {
+            chart::write(
+                &figures::load_sweep(study, &rows, o),
+                dir,
+                &format!("load_sweep_order{o}"),
+            )?;
+        }
+        chart::write(
+            &figures::amplitude_frequency(study, fl, amp, &points),
+            dir,
+            "amplitude_frequency",
+        )?;
+        chart::write(&figures::resonance_map(study, &map), dir, "resonance_map")?;
+        chart::write(&figures::motion_profile(study), dir, "motion_profile")?;
+        chart::write(&figures::excitation(study, amp), dir, "excitation")?;
+        for (stem, payload, what) in [
+            ("midspan_full_load", study.full_payload, "full load"),
+            ("midspan_no_load", study.payload_range.0, "no load"),
+        ] {
+            if study::check_load(study, payload).is_err() {
+                continue;
+            }
+            let mut cases = Vec::new();
+            for &m in &study.sweep.orders {
+                let case = Case {
+                    payload,
+                    orders: vec![Order { m, amplitude: amp }],
+                };
+                if let Ok(r) = simulate_cycle(study, &case, true) {
+                    cases.push((format!("order {m}, {payload} kg, A = {} mm", num(amp * 1e3)), r.history));
+                }
+            }
+            chart::write(
+                &figures::midspan_histories(&format!("{}: midspan, {what}", study.name), &cases),
+                dir,
+                stem,
+            )?;
+        }
+    }
+    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    let above = rows
+        .iter()
+        .filter(|r| {
+            r.max_abs_midspan_mm
+                .is_some_and(|m| m > study.amplitude_threshold * 1e3)
+        })
+        .count();
+    let summary = serde_json::json!({
+        "study": study.name,
+        "cases": rows.len(),
+        "failed_cases": failed,
+        "cases_above_threshold": above,
+        "load_sweep_wall_s": sweep_s,
+        "threads": rayon::current_num_threads(),
+        "parallel": parallel,
+    });
+    write_atomic(
+        &dir.join("sweep_summary.json"),
+        serde_json::to_string_pretty(&summary).expect("json").as_bytes(),
+    )?;
+    Ok(if failed > 0 || above > 0 {
+        Outcome::CriterionFails
+    } else {
+        Outcome::Pass
+    })
+}

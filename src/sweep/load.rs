@@ -1,0 +1,108 @@
+//! The load sweep: for each payload on the grid, each wobble order alone and
+//! all orders together, the full hoisting cycle; maximum |midspan|, when it
+//! happens, the catenary f₁ range and the maximum rope tension.
+//!
+//! The catenary model is linear in the sheave-end motion, so the response
+//! to amplitude A is A/A₀ times the response to A₀: each (load, order) is
+//! simulated once at the first listed amplitude and scaled for the others
+//! (`tests/sweep.rs` checks this against direct simulation).
+
+use super::{Progress, map_cases};
+use crate::model::excitation::{Order, OrderChoice};
+use crate::solve::{Case, simulate_cycle};
+use crate::study::{self, Study};
+
+/// One row of `load_sweep.csv`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LoadRow {
+    pub load_kg: f64,
+    /// "1", "2", … or "all".
+    pub order: String,
+    pub amplitude_mm: f64,
+    pub max_abs_midspan_mm: Option<f64>,
+    pub time_of_max_s: Option<f64>,
+    pub f1_min_hz: Option<f64>,
+    pub f1_max_hz: Option<f64>,
+    pub max_tension_kn: Option<f64>,
+    /// "ok", or why the case has no result.
+    pub status: String,
+}
+
+/// One simulated (load, order) pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Task {
+    pub load: f64,
+    pub choice: OrderChoice,
+}
+
+/// The simulations the sweep needs, in grid order.
+pub fn tasks(study: &Study) -> Vec<Task> {
+    let spec = &study.sweep;
+    let mut choices: Vec<OrderChoice> = spec.orders.iter().map(|&m| OrderChoice::One(m)).collect();
+    if spec.combined && spec.orders.len() > 1 {
+        choices.push(OrderChoice::All);
+    }
+    spec.loads
+        .iter()
+        .flat_map(|&load| choices.iter().map(move |&choice| Task { load, choice }))
+        .collect()
+}
+
+fn orders_of(study: &Study, choice: OrderChoice, amplitude: f64) -> Vec<Order> {
+    match choice {
+        OrderChoice::One(m) => vec![Order { m, amplitude }],
+        OrderChoice::All => study.sweep.orders.iter().map(|&m| Order { m, amplitude }).collect(),
+    }
+}
+
+/// Rows of one task: one per amplitude.
+fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
+    let amps = &study.sweep.amplitudes;
+    let a0 = amps[0];
+    let row = |a: f64| LoadRow {
+        load_kg: task.load,
+        order: task.choice.to_string(),
+        amplitude_mm: a * 1e3,
+        max_abs_midspan_mm: None,
+        time_of_max_s: None,
+        f1_min_hz: None,
+        f1_max_hz: None,
+        max_tension_kn: None,
+        status: String::new(),
+    };
+    let outcome = study::check_load(study, task.load)
+        .map_err(|e| format!("infeasible: {e}"))
+        .and_then(|()| {
+            let case = Case {
+                payload: task.load,
+                orders: orders_of(study, task.choice, a0),
+            };
+            simulate_cycle(study, &case, false).map_err(|e| format!("failed: {e}"))
+        });
+    amps.iter()
+        .map(|&a| {
+            let mut r = row(a);
+            match &outcome {
+                Ok(res) => {
+                    r.max_abs_midspan_mm = Some(res.max_abs_midspan * (a / a0) * 1e3);
+                    r.time_of_max_s = Some(res.time_of_max);
+                    r.f1_min_hz = Some(res.f1_range.0);
+                    r.f1_max_hz = Some(res.f1_range.1);
+                    r.max_tension_kn = Some(res.max_rope_tension / 1e3);
+                    r.status = "ok".into();
+                }
+                Err(msg) => r.status = msg.replace(['\n', ','], " "),
+            }
+            r
+        })
+        .collect()
+}
+
+/// Run the whole sweep; rows in grid order (load, then order, then amplitude).
+pub fn run(study: &Study, parallel: bool, progress: &dyn Progress) -> Vec<LoadRow> {
+    let tasks = tasks(study);
+    progress.start(tasks.len() as u64, "load sweep");
+    let rows = map_cases(&tasks, parallel, progress, |t| run_task(study, t));
+    progress.finish();
+    rows.into_iter().flatten().collect()
+}
