@@ -1,7 +1,7 @@
 //! physics.md §6.1: natural frequencies of the fixed–fixed string, stationary
 //! and axially moving, from the eigenvalues of the Galerkin state matrix.
 
-use hoist::model::catenary::{Catenary, moving_string_frequency};
+use hoist::model::catenary::{Catenary, OperatingPoint, moving_string_frequency};
 use nalgebra::DMatrix;
 use std::f64::consts::PI;
 
@@ -14,7 +14,12 @@ const V: f64 = 9.31;
 fn galerkin_frequencies(modes: usize, c2: f64, v: f64, count: usize) -> Vec<f64> {
     let cat = Catenary::new(modes, L, 0.0);
     let d = cat.dim();
-    let s = DMatrix::from_row_slice(d, d, &cat.state_matrix(c2, v));
+    let op = OperatingPoint {
+        c2,
+        v,
+        ..OperatingPoint::default()
+    };
+    let s = DMatrix::from_row_slice(d, d, &cat.state_matrix(&op));
     let mut f: Vec<f64> = s
         .complex_eigenvalues()
         .iter()

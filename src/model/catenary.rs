@@ -147,20 +147,34 @@ impl Catenary {
         0.25 * self.length * (kin + (c2 - v * v) * pot)
     }
 
-    /// The linear state matrix (2N × 2N, row-major) at constant c², V and
-    /// A_x = 0, for eigenvalue checks: ẏ = S y.
-    pub fn state_matrix(&self, c2: f64, v: f64) -> Vec<f64> {
-        let n = self.modes;
-        let d = 2 * n;
+    /// The linear state matrix S (2N × 2N, row-major) of ẏ = S y + b(t) at
+    /// the operating point `op` (its end motion is ignored), assembled
+    /// column by column from [`Catenary::derivative`] so it is the same
+    /// physics as the right-hand side, damping and A_x included.
+    pub fn state_matrix(&self, op: &OperatingPoint) -> Vec<f64> {
+        let d = self.dim();
+        let op = OperatingPoint {
+            end: EndMotion::default(),
+            ..*op
+        };
         let mut s = vec![0.0; d * d];
-        for i in 0..n {
-            s[i * d + n + i] = 1.0;
-            for j in 0..n {
-                s[(n + i) * d + n + j] = -2.0 * v * self.g[i * n + j];
+        let mut unit = vec![0.0; d];
+        let mut col = vec![0.0; d];
+        for j in 0..d {
+            unit[j] = 1.0;
+            self.derivative(&op, &unit, &mut col);
+            unit[j] = 0.0;
+            for i in 0..d {
+                s[i * d + j] = col[i];
             }
-            s[(n + i) * d + i] = -(c2 - v * v) * self.kappa[i];
         }
         s
+    }
+
+    /// The forcing b(t) = dy/dt at zero state for the end motion `end`.
+    pub fn end_forcing(&self, op: &OperatingPoint, end: EndMotion, out: &mut [f64]) {
+        let zero = vec![0.0; self.dim()];
+        self.derivative(&OperatingPoint { end, ..*op }, &zero, out);
     }
 }
 

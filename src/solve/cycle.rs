@@ -8,6 +8,7 @@
 
 use super::dop853::{Dop853, Stats, StepObserver, Tolerances};
 use super::hermite::midspan_cubic;
+use super::lti::ConstantStage;
 use crate::error::Result;
 use crate::model::catenary::{Catenary, OperatingPoint, moving_string_frequency};
 use crate::model::excitation::{EndMotion, Excitation, Order, PhaseLaw};
@@ -117,6 +118,22 @@ impl<'a> Drive<'a> {
         }
     }
 
+    /// The exact propagator of the constant-speed stage [t1, t2], when the
+    /// stage is linear time-invariant: constant catenary tension (relative
+    /// change below 1e-12) and constant sheave angle rate.
+    pub fn constant_stage(&self, cat: &Catenary, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
+        let (a, b) = (self.op(1, t1), self.op(1, t2));
+        if (a.c2 - b.c2).abs() > 1e-12 * a.c2 || a.ax != 0.0 || (a.v - b.v).abs() > 1e-12 * a.v.abs().max(1.0) {
+            return None;
+        }
+        let omega = self.excitation.angle(t1, &self.kinematics(1, t1)).1;
+        let omega2 = self.excitation.angle(t2, &self.kinematics(1, t2)).1;
+        if (omega - omega2).abs() > 1e-12 * omega.abs().max(1.0) {
+            return None;
+        }
+        ConstantStage::new(cat, &a, &self.excitation, omega, t1, t2, dt_max)
+    }
+
     /// Catenary f₁ (moving-string formula) at (k, t) [Hz].
     pub fn f1(&self, k: usize, t: f64) -> f64 {
         let op = self.op(k, t);
@@ -151,6 +168,7 @@ struct Tracker<'a, 'b> {
     dt_out: Option<f64>,
     next_sample: usize,
     history: Vec<Sample>,
+    last_end: Option<(f64, EndMotion)>,
 }
 
 impl Tracker<'_, '_> {
@@ -169,7 +187,13 @@ impl Tracker<'_, '_> {
 
 impl StepObserver for Tracker<'_, '_> {
     fn accepted(&mut self, t0: f64, y0: &[f64], _f0: &[f64], t1: f64, y1: &[f64], _f1: &[f64]) {
-        let (e0, e1) = (self.drive.end(self.stage, t0), self.drive.end(self.stage, t1));
+        // The end motion at t0 is the one computed at the previous step's t1.
+        let e0 = match self.last_end {
+            Some((t, e)) if t == t0 => e,
+            _ => self.drive.end(self.stage, t0),
+        };
+        let e1 = self.drive.end(self.stage, t1);
+        self.last_end = Some((t1, e1));
         let p = midspan_cubic(self.cat, t0, y0, &e0, t1, y1, &e1);
         let (v, t) = p.max_abs();
         if v > self.max_abs {
@@ -225,6 +249,7 @@ pub fn simulate_cycle(study: &Study, case: &Case, record_history: bool) -> Resul
         dt_out: record_history.then_some(study.solver.output_interval),
         next_sample: 1,
         history: Vec::new(),
+        last_end: None,
     };
     if record_history {
         let s = tracker.sample(0.0, cat.midspan(&y, drive.end(0, 0.0).e));
@@ -241,6 +266,26 @@ pub fn simulate_cycle(study: &Study, case: &Case, record_history: bool) -> Resul
             cat.apply_end_velocity_jump(&mut y, jump);
         }
         tracker.stage = k;
+        tracker.last_end = None;
+        if k == 1
+            && study.solver.exact_constant_speed
+            && let Some(exact) = drive.constant_stage(&cat, b[1], b[2], hmax / 2.0)
+        {
+            exact.propagate(
+                b[1],
+                &mut y,
+                |t| drive.excitation.angle(t, &drive.kinematics(1, t)).0,
+                |t0, y0, t1, y1| tracker.accepted(t0, y0, &[], t1, y1, &[]),
+            );
+            stats.exact_intervals += exact.intervals as u64;
+            if !y.iter().all(|v| v.is_finite()) {
+                return Err(crate::Error::Simulation {
+                    time_s: b[2],
+                    reason: "non-finite state in the constant-speed stage".into(),
+                });
+            }
+            continue;
+        }
         let rhs = |t: f64, y: &[f64], dy: &mut [f64]| cat.derivative(&drive.op(k, t), y, dy);
         let h_next = solver.integrate(rhs, b[k], b[k + 1], &mut y, h, hmax, &tol, &mut stats, &mut tracker)?;
         h = Some(h_next);

@@ -133,6 +133,8 @@ pub struct Stats {
     pub rejected: u64,
     /// Right-hand-side evaluations.
     pub rhs_calls: u64,
+    /// Sample intervals of the exact constant-speed propagator (no steps).
+    pub exact_intervals: u64,
 }
 
 /// Receives every accepted step: (t₀, y₀, f₀) → (t₁, y₁, f₁).

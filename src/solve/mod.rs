@@ -5,6 +5,7 @@ pub mod cycle;
 pub mod dop853;
 pub mod harmonic;
 pub mod hermite;
+pub mod lti;
 
 pub use cycle::{Case, CycleResult, Sample, simulate_cycle};
 pub use dop853::{Dop853, Stats, StepObserver, Tolerances};

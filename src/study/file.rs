@@ -116,6 +116,17 @@ pub struct SolverSection {
     pub rtol: Option<f64>,
     pub atol_mm: Option<f64>,
     pub output_interval_s: Option<f64>,
+    pub constant_speed_stage: Option<ConstantSpeedStage>,
+}
+
+/// How the constant-speed stage is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConstantSpeedStage {
+    /// Closed form (modal/exponential) when the stage is linear time-invariant.
+    Exact,
+    /// DOP853 like the other stages.
+    TimeStepping,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -24,6 +24,10 @@ pub struct SolverOptions {
     pub atol: Option<f64>,
     /// Interval of the written time history [s].
     pub output_interval: f64,
+    /// Solve the constant-speed stage exactly when it is linear
+    /// time-invariant (`constant_speed_stage = "exact"`, default), or
+    /// time-step it like the other stages (`"time_stepping"`).
+    pub exact_constant_speed: bool,
 }
 
 /// What `hoist sweep` covers (the `[sweep]` section, defaults applied).

@@ -301,6 +301,8 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             rtol,
             atol,
             output_interval,
+            exact_constant_speed: raw.solver.constant_speed_stage
+                != Some(super::file::ConstantSpeedStage::TimeStepping),
         },
         rope_spacing,
         amplitude_threshold,

@@ -1,0 +1,192 @@
+//! Exact solution of the constant-speed stage.
+//!
+//! With V constant, A_x = 0, T_c constant and θ̇ = Ω constant, the
+//! catenary ODE is linear time-invariant with harmonic forcing:
+//! ẏ = S y + Σ_k Im[F_k e^{iφ_k(t)}], φ_k = m_k θ(t), ω_k = m_k Ω.
+//! Its solution is y = y_p + z with the particular solution
+//! y_p = Σ_k Im[Y_k e^{iφ_k}], (iω_k I − S) Y_k = F_k, and the free part
+//! z(t + Δ) = Φ z(t), Φ = exp(SΔ) (scaling and squaring with a Taylor
+//! series). Sampling every Δ gives the state exactly (to round-off) at
+//! each sample, so the maximum over the stage comes from the same cubic
+//! Hermite interpolant as the time-stepped stages. This is the speed-up
+//! the sweeps issue allows for the constant-speed stage; `tests/lti.rs`
+//! checks it against full time stepping.
+
+use crate::model::catenary::{Catenary, OperatingPoint};
+use crate::model::excitation::{EndMotion, Excitation};
+use nalgebra::{Complex, DMatrix, DVector};
+
+/// One harmonic of the forcing with its particular solution.
+struct Harmonic {
+    /// Order m_k.
+    m: f64,
+    /// Re Y_k (coefficient of sin φ_k) and Im Y_k (of cos φ_k).
+    sin_part: Vec<f64>,
+    cos_part: Vec<f64>,
+}
+
+/// The exact propagator of one constant-speed stage.
+pub struct ConstantStage {
+    dim: usize,
+    phi: Vec<f64>,
+    harmonics: Vec<Harmonic>,
+    /// Sample interval Δ [s].
+    pub dt: f64,
+    /// Number of intervals.
+    pub intervals: usize,
+}
+
+/// exp(A) for a small dense matrix (scaling and squaring, Taylor degree 18).
+pub fn expm(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let norm = a
+        .row_iter()
+        .map(|r| r.iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let mut squarings = 0;
+    let mut scale = 1.0;
+    while norm * scale > 0.25 {
+        scale *= 0.5;
+        squarings += 1;
+    }
+    let x = a * scale;
+    let n = a.nrows();
+    let mut result = DMatrix::<f64>::identity(n, n);
+    let mut term = DMatrix::<f64>::identity(n, n);
+    for k in 1..=18 {
+        term = &term * &x / k as f64;
+        result += &term;
+    }
+    for _ in 0..squarings {
+        result = &result * &result;
+    }
+    result
+}
+
+impl ConstantStage {
+    /// Set up the stage [t0, t1] at operating point `op` (its end motion
+    /// ignored) with sheave angle rate `omega` [rad/s] and sample interval
+    /// at most `dt_max`. None when a harmonic sits on a natural frequency
+    /// (singular system): the caller then time-steps.
+    pub fn new(
+        cat: &Catenary,
+        op: &OperatingPoint,
+        exc: &Excitation,
+        omega: f64,
+        t0: f64,
+        t1: f64,
+        dt_max: f64,
+    ) -> Option<Self> {
+        let dim = cat.dim();
+        let s = DMatrix::from_row_slice(dim, dim, &cat.state_matrix(op));
+        let intervals = ((t1 - t0) / dt_max).ceil().max(1.0) as usize;
+        let dt = (t1 - t0) / intervals as f64;
+        let phi_m = expm(&(&s * dt));
+        // Column-major, so Φ z is a sequence of vectorisable axpy passes.
+        let phi: Vec<f64> = phi_m.as_slice().to_vec();
+        let sc: DMatrix<Complex<f64>> = s.map(|x| Complex::new(x, 0.0));
+        let mut harmonics = Vec::new();
+        let mut a = vec![0.0; dim];
+        let mut b = vec![0.0; dim];
+        for o in exc.orders.iter().filter(|o| o.amplitude != 0.0) {
+            let m = f64::from(o.m);
+            let w = m * omega;
+            let amp = o.amplitude;
+            // e = A sin φ: the sin φ and cos φ parts of the forcing.
+            cat.end_forcing(
+                op,
+                EndMotion {
+                    e: amp,
+                    ed: 0.0,
+                    edd: -amp * w * w,
+                },
+                &mut a,
+            );
+            cat.end_forcing(
+                op,
+                EndMotion {
+                    e: 0.0,
+                    ed: amp * w,
+                    edd: 0.0,
+                },
+                &mut b,
+            );
+            let rhs = DVector::from_iterator(dim, a.iter().zip(&b).map(|(&x, &y)| Complex::new(x, y)));
+            let lhs = DMatrix::<Complex<f64>>::identity(dim, dim) * Complex::new(0.0, w) - &sc;
+            let y = lhs.lu().solve(&rhs)?;
+            if !y.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+                return None;
+            }
+            harmonics.push(Harmonic {
+                m,
+                sin_part: y.iter().map(|z| z.re).collect(),
+                cos_part: y.iter().map(|z| z.im).collect(),
+            });
+        }
+        Some(ConstantStage {
+            dim,
+            phi,
+            harmonics,
+            dt,
+            intervals,
+        })
+    }
+
+    /// The particular solution at sheave angle θ, added into `out`.
+    fn add_particular(&self, theta: f64, sign: f64, out: &mut [f64]) {
+        for h in &self.harmonics {
+            let (s, c) = (h.m * theta).sin_cos();
+            for ((o, &ps), &pc) in out.iter_mut().zip(&h.sin_part).zip(&h.cos_part) {
+                *o += sign * (ps * s + pc * c);
+            }
+        }
+    }
+
+    /// Advance `y` from t0 over the stage; `theta(t)` is the sheave angle
+    /// and `each(t_prev, y_prev, t, y)` sees every interval.
+    pub fn propagate(
+        &self,
+        t0: f64,
+        y: &mut [f64],
+        theta: impl Fn(f64) -> f64,
+        mut each: impl FnMut(f64, &[f64], f64, &[f64]),
+    ) {
+        let d = self.dim;
+        let mut z = y.to_vec();
+        self.add_particular(theta(t0), -1.0, &mut z);
+        let mut z_next = vec![0.0; d];
+        let mut y_prev = y.to_vec();
+        let mut t_prev = t0;
+        for j in 1..=self.intervals {
+            let t = t0 + j as f64 * self.dt;
+            z_next.fill(0.0);
+            for (col, &zj) in self.phi.chunks_exact(d).zip(&z) {
+                for (zn, &p) in z_next.iter_mut().zip(col) {
+                    *zn += p * zj;
+                }
+            }
+            std::mem::swap(&mut z, &mut z_next);
+            y.copy_from_slice(&z);
+            self.add_particular(theta(t), 1.0, y);
+            each(t_prev, &y_prev, t, y);
+            y_prev.copy_from_slice(y);
+            t_prev = t;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn expm_of_a_rotation() {
+        // exp([[0, w], [−w, 0]] t) is a rotation by w t.
+        let (w, t) = (3.0, 1.7);
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, w * t, -w * t, 0.0]);
+        let e = expm(&a);
+        let (s, c) = (w * t).sin_cos();
+        for (got, want) in e.iter().zip([c, -s, s, c]) {
+            assert!((got - want).abs() < 1e-13, "{got} vs {want}");
+        }
+    }
+}
