@@ -129,7 +129,9 @@ fn run_default_study_writes_a_report() {
 fn run_exits_1_when_the_threshold_is_exceeded() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("strict.toml");
-    let text = common::study_text("p16-friction-hoist.toml")
+    // The study without its [sweep] section: `run` then simulates the analysis loads only.
+    let full = common::study_text("p16-friction-hoist.toml");
+    let text = full[..full.find("\n[sweep]").unwrap()]
         .replace("name = \"p16-friction-hoist\"", "name = \"strict\"")
         .replace("amplitude_threshold_mm = 175", "amplitude_threshold_mm = 0.5")
         .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]")

@@ -259,3 +259,20 @@ pub fn write(fig: &Figure, dir: &Path, stem: &str) -> Result<()> {
     write_atomic(&dir.join(format!("{stem}.png")), &png(fig)?)?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_font_parses() {
+        assert!(plotters::style::register_font("hoist-test", FontStyle::Normal, FONT).is_ok());
+    }
+
+    #[test]
+    fn flat_data_gets_a_usable_range() {
+        let (a, b) = range_of([2.0, 2.0].into_iter());
+        assert!(a < 2.0 && b > 2.0);
+        assert_eq!(range_of(std::iter::empty()), (0.0, 1.0));
+    }
+}

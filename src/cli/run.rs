@@ -124,19 +124,128 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         &dir.join("summary.json"),
         serde_json::to_string_pretty(&json).expect("json").as_bytes(),
     )?;
-    let report = markdown(&study, &rows, exceed, failures, history_file.as_deref());
+    let sweep = if study.sweep_requested {
+        let bar = super::progress::Bar::new(quiet);
+        Some(super::sweep::write_all(&study, &dir, true, true, &bar)?)
+    } else {
+        None
+    };
+    let sweep_fails = sweep.as_ref().is_some_and(|s| s.outcome == Outcome::CriterionFails);
+    let mut report = markdown(&study, &rows, exceed, failures, history_file.as_deref(), sweep.as_ref());
+    if let Some(sw) = &sweep {
+        report.push_str(&sweep_markdown(&study, sw));
+    }
     write_atomic(&dir.join("report.md"), report.as_bytes())?;
     if !quiet {
         eprintln!("report written to {}", dir.join("report.md").display());
     }
-    Ok(if exceed > 0 || failures > 0 {
+    Ok(if exceed > 0 || failures > 0 || sweep_fails {
         Outcome::CriterionFails
     } else {
         Outcome::Pass
     })
 }
 
-fn markdown(study: &Study, rows: &[Row], exceed: usize, failures: usize, history: Option<&str>) -> String {
+/// The load-sweep and resonance-map section of the report.
+fn sweep_markdown(study: &Study, sw: &super::sweep::SweepOutputs) -> String {
+    let mut o = String::new();
+    let thr = study.amplitude_threshold * 1e3;
+    let spec = &study.sweep;
+    let _ = writeln!(
+        o,
+        "\n## Load sweep\n\n{} loads from {} to {} kg, orders {:?} one at a time{}, amplitudes {:?} mm ({} rows, {:.1} s). Files: `load_sweep.csv`, `load_sweep.json`.\n",
+        spec.loads.len(),
+        spec.loads.first().copied().unwrap_or(0.0),
+        spec.loads.last().copied().unwrap_or(0.0),
+        spec.orders,
+        if spec.combined { " and all together" } else { "" },
+        spec.amplitudes.iter().map(|a| a * 1e3).collect::<Vec<_>>(),
+        sw.rows.len(),
+        sw.wall_s
+    );
+    let _ = writeln!(
+        o,
+        "| order | amplitude [mm] | peak [mm] | at load [kg] | loads above {} mm [kg] |\n|---|---|---|---|---|",
+        crate::output::num(thr)
+    );
+    let mut orders: Vec<String> = spec.orders.iter().map(|m| m.to_string()).collect();
+    if spec.combined && spec.orders.len() > 1 {
+        orders.push("all".into());
+    }
+    for ord in &orders {
+        for &a in &spec.amplitudes {
+            let sel: Vec<_> = sw
+                .rows
+                .iter()
+                .filter(|r| &r.order == ord && (r.amplitude_mm - a * 1e3).abs() < 1e-9)
+                .collect();
+            let peak = sel
+                .iter()
+                .filter_map(|r| r.max_abs_midspan_mm.map(|m| (m, r.load_kg)))
+                .max_by(|x, y| x.0.total_cmp(&y.0));
+            let above: Vec<f64> = sel
+                .iter()
+                .filter(|r| r.max_abs_midspan_mm.is_some_and(|m| m > thr))
+                .map(|r| r.load_kg)
+                .collect();
+            let above_text = match (above.first(), above.last()) {
+                (Some(lo), Some(hi)) => format!("{lo} – {hi} ({} loads)", above.len()),
+                _ => "none".into(),
+            };
+            if let Some((m, l)) = peak {
+                let _ = writeln!(
+                    o,
+                    "| {ord} | {} | {m:.2} | {l} | {above_text} |",
+                    crate::output::num(a * 1e3)
+                );
+            }
+        }
+    }
+    for ord in &orders {
+        let _ = writeln!(o, "\n![load sweep, order {ord}](load_sweep_order{ord}.svg)");
+    }
+    let _ = writeln!(
+        o,
+        "\nRead these charts as P16 Figs. 10–12: the shaded band is the operating load range; where a curve crosses the threshold line inside it, adjacent catenaries can collide. The model is undamped unless the study sets a damping ratio, so resonance peaks scale with the time spent at the resonant speed.\n"
+    );
+    let _ = writeln!(
+        o,
+        "## Resonance map\n\nCatenary natural frequencies f_n = n(c² − V²)/(2cL_c) at maximum speed against load, and against maximum speed at {} kg, with the wobble-order lines m·v/(2πR). Crossings, with the ±{}% band:\n\n| order | mode | axis | crossing | band |\n|---|---|---|---|---|",
+        sw.map.speed_map_load_kg,
+        crate::output::num(sw.map.margin * 100.0)
+    );
+    if sw.map.crossings.is_empty() {
+        let _ = writeln!(o, "| – | – | – | no crossing in the mapped ranges | – |");
+    }
+    for c in &sw.map.crossings {
+        let unit = if c.axis == "load" { "kg" } else { "m/s" };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {:.2} {unit} | {:.2} – {:.2} {unit} |",
+            c.order, c.mode, c.axis, c.value, c.band.0, c.band.1
+        );
+    }
+    for (title, stem) in [
+        ("resonance map", "resonance_map"),
+        ("amplitude–frequency", "amplitude_frequency"),
+        ("motion profile", "motion_profile"),
+        ("sheave-end excitation", "excitation"),
+        ("midspan, full load", "midspan_full_load"),
+        ("midspan, no load", "midspan_no_load"),
+    ] {
+        let _ = writeln!(o, "\n![{title}]({stem}.svg)");
+    }
+    o
+}
+
+fn markdown(
+    study: &Study,
+    rows: &[Row],
+    exceed: usize,
+    failures: usize,
+    history: Option<&str>,
+    sweep: Option<&super::sweep::SweepOutputs>,
+) -> String {
     let mut o = String::new();
     let thr = crate::output::num(study.amplitude_threshold * 1e3);
     let worst = rows
@@ -166,6 +275,38 @@ fn markdown(study: &Study, rows: &[Row], exceed: usize, failures: usize, history
             x.time_of_max,
             rows.len()
         );
+    }
+    if let Some(sw) = sweep {
+        let judged: Vec<_> = sw.rows.iter().filter(|r| super::sweep::verdict_row(study, r)).collect();
+        let above = judged
+            .iter()
+            .filter(|r| {
+                r.max_abs_midspan_mm
+                    .is_some_and(|m| m > study.amplitude_threshold * 1e3)
+            })
+            .count();
+        let failed = judged.iter().filter(|r| r.status != "ok").count();
+        let worst = judged
+            .iter()
+            .filter_map(|r| r.max_abs_midspan_mm.map(|m| (m, r)))
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        let v = if failed > 0 {
+            "NOT CHECKED"
+        } else if above > 0 {
+            "FAIL"
+        } else {
+            "PASS"
+        };
+        if let Some((m, r)) = worst {
+            let _ = writeln!(
+                o,
+                "| load sweep over the operating range ≤ {thr} mm | **{v}** | worst {m:.2} mm at {} kg, order {}, A = {} mm; {above} of {} judged rows above, {failed} failed |",
+                r.load_kg,
+                r.order,
+                crate::output::num(r.amplitude_mm),
+                judged.len()
+            );
+        }
     }
     let _ = writeln!(o, "| rope safety factor | NOT CHECKED | not modelled yet |");
     let _ = writeln!(

@@ -79,11 +79,29 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         })?;
     let bar = Bar::new(quiet);
     let parallel = !args.sequential;
-    let outcome = pool.install(|| write_all(&study, &dir, parallel, !args.no_charts, &bar))?;
+    let outcome = pool
+        .install(|| write_all(&study, &dir, parallel, !args.no_charts, &bar))?
+        .outcome;
     if !quiet {
         eprintln!("sweep written to {}", dir.display());
     }
     Ok(outcome)
+}
+
+/// Does a sweep row count for the PASS/FAIL verdict? Inside the operating
+/// load range, at an amplitude no larger than the study's design amplitude.
+pub fn verdict_row(study: &Study, r: &load::LoadRow) -> bool {
+    let design_mm = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max) * 1e3;
+    let (lo, hi) = study.payload_range;
+    r.load_kg >= lo - 1e-9 && r.load_kg <= hi + 1e-9 && r.amplitude_mm <= design_mm * (1.0 + 1e-9)
+}
+
+/// What the sweep produced, for the report.
+pub struct SweepOutputs {
+    pub rows: Vec<load::LoadRow>,
+    pub map: resonance::ResonanceMap,
+    pub outcome: Outcome,
+    pub wall_s: f64,
 }
 
 /// Everything `hoist sweep` writes; also used by `hoist run`.
@@ -93,7 +111,7 @@ pub fn write_all(
     parallel: bool,
     charts: bool,
     bar: &dyn crate::sweep::Progress,
-) -> Result<Outcome> {
+) -> Result<SweepOutputs> {
     let started = std::time::Instant::now();
     // 1. load sweep
     let rows = load::run(study, parallel, bar);
@@ -201,9 +219,14 @@ pub fn write_all(
             )?;
         }
     }
-    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    // The verdict: rows inside the operating load range at amplitudes up to
+    // the study's design amplitude (larger sweep amplitudes are tolerance
+    // curves, shown but not judged).
+    let judged = |r: &&load::LoadRow| verdict_row(study, r);
+    let failed = rows.iter().filter(judged).filter(|r| r.status != "ok").count();
     let above = rows
         .iter()
+        .filter(judged)
         .filter(|r| {
             r.max_abs_midspan_mm
                 .is_some_and(|m| m > study.amplitude_threshold * 1e3)
@@ -212,8 +235,10 @@ pub fn write_all(
     let summary = serde_json::json!({
         "study": study.name,
         "cases": rows.len(),
-        "failed_cases": failed,
-        "cases_above_threshold": above,
+        "failed_cases": rows.iter().filter(|r| r.status != "ok").count(),
+        "judged_cases_failed": failed,
+        "judged_cases_above_threshold": above,
+        "verdict_rule": "operating load range, amplitude up to the study's design amplitude",
         "load_sweep_wall_s": sweep_s,
         "threads": rayon::current_num_threads(),
         "parallel": parallel,
@@ -222,9 +247,15 @@ pub fn write_all(
         &dir.join("sweep_summary.json"),
         serde_json::to_string_pretty(&summary).expect("json").as_bytes(),
     )?;
-    Ok(if failed > 0 || above > 0 {
+    let outcome = if failed > 0 || above > 0 {
         Outcome::CriterionFails
     } else {
         Outcome::Pass
+    };
+    Ok(SweepOutputs {
+        rows,
+        map,
+        outcome,
+        wall_s: sweep_s,
     })
 }

@@ -36,8 +36,7 @@ pub struct StudyFile {
     pub criteria: CriteriaSection,
     #[serde(default)]
     pub analysis: AnalysisSection,
-    #[serde(default)]
-    pub sweep: SweepSection,
+    pub sweep: Option<SweepSection>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

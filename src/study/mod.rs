@@ -98,6 +98,8 @@ pub struct Study {
     pub analysis_loads: Vec<f64>,
     /// The load sweep, resonance map and amplitude–frequency settings.
     pub sweep: SweepSpec,
+    /// The study file has a `[sweep]` section: `hoist run` runs the sweep.
+    pub sweep_requested: bool,
 }
 
 impl Study {

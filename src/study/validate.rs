@@ -270,9 +270,11 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         }
     };
 
+    let sweep_requested = raw.sweep.is_some();
+    let raw_sweep = raw.sweep.unwrap_or_default();
     let sweep = sweep_spec(
         &c,
-        &raw.sweep,
+        &raw_sweep,
         payload_range,
         full_payload,
         &orders,
@@ -308,6 +310,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         amplitude_threshold,
         analysis_loads,
         sweep,
+        sweep_requested,
     };
     check_tension_over_cycle(&study)?;
     Ok(study)

@@ -1,0 +1,59 @@
+//! The exact constant-speed stage agrees with full time stepping
+//! (the sweeps issue allows it if they agree to 0.5 %; they agree far
+//! better), and is used only where the stage is linear time-invariant.
+
+mod common;
+
+use hoist::model::excitation::{Order, PhaseLaw};
+use hoist::solve::{Case, simulate_cycle};
+use hoist::study::{self, Study};
+
+fn both(s: &Study, payload: f64, orders: Vec<Order>) -> (f64, f64, u64) {
+    let case = Case { payload, orders };
+    let mut exact = s.clone();
+    exact.solver.exact_constant_speed = true;
+    let mut stepped = s.clone();
+    stepped.solver.exact_constant_speed = false;
+    let a = simulate_cycle(&exact, &case, false).unwrap();
+    let b = simulate_cycle(&stepped, &case, false).unwrap();
+    (a.max_abs_midspan, b.max_abs_midspan, a.stats.exact_intervals)
+}
+
+#[test]
+fn exact_stage_matches_time_stepping() {
+    let s = study::load(&common::study_path("p16-reproduction.toml")).unwrap();
+    for payload in [0.0, 2500.0, 3000.0, 12_000.0, 30_000.0] {
+        for m in [1, 2, 3] {
+            let (a, b, intervals) = both(&s, payload, vec![Order { m, amplitude: 1e-3 }]);
+            assert!(intervals > 0, "the reproduction law's constant-speed stage is LTI");
+            assert!(
+                (a - b).abs() < 1e-4 * b,
+                "{payload} kg order {m}: exact {a} vs stepped {b}"
+            );
+        }
+    }
+    let all: Vec<Order> = (1..=3).map(|m| Order { m, amplitude: 1e-3 }).collect();
+    let (a, b, _) = both(&s, 2500.0, all);
+    assert!((a - b).abs() < 1e-4 * b, "combined: {a} vs {b}");
+}
+
+#[test]
+fn exact_stage_with_damping_and_paper_phase() {
+    let mut s = study::load(&common::study_path("p16-reproduction.toml")).unwrap();
+    s.damping_ratio = 0.01;
+    s.phase_law = PhaseLaw::Paper;
+    for payload in [0.0, 3000.0] {
+        let (a, b, _) = both(&s, payload, vec![Order { m: 2, amplitude: 1e-3 }]);
+        assert!((a - b).abs() < 1e-4 * b, "{payload} kg: {a} vs {b}");
+    }
+}
+
+#[test]
+fn not_used_when_the_tension_varies() {
+    // The physical study's tail is 0.05 % off balance: T_c drifts in the
+    // constant-speed stage, so that stage is time-stepped.
+    let s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
+    let (a, b, intervals) = both(&s, 0.0, vec![Order { m: 2, amplitude: 1e-3 }]);
+    assert_eq!(intervals, 0);
+    assert!((a - b).abs() < 1e-12 * b);
+}
