@@ -238,20 +238,7 @@ fn load_that_slackens_the_catenary_is_rejected_before_integration() {
     // decelerating: the command-line load is checked like the study's.
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("fast.toml");
-    let text = common::study_text("p16-reproduction.toml")
-        .replace("max_speed_m_per_s = 9.31", "max_speed_m_per_s = 80")
-        .replace("acceleration_m_per_s2 = 0.7", "")
-        .replace(
-            "stage_durations_s = [13.3, 59.4, 13.3]",
-            "stage_durations_s = [13.3, 1.0, 13.3]",
-        )
-        .replace(
-            "initial_vertical_rope_length_m = 699",
-            "initial_vertical_rope_length_m = 1200",
-        )
-        .replace("self_mass_kg = 39500", "self_mass_kg = 40000")
-        .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]")
-        .replace("payload_range_kg = [0, 20000]", "payload_range_kg = [20000, 20000]");
+    let text = common::fast_hoist_text();
     std::fs::write(&path, text).unwrap();
     hoist::study::load(&path).expect("at 20 t the wave speed stays above 80 m/s");
     let out = Command::new(env!("CARGO_BIN_EXE_hoist"))

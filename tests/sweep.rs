@@ -80,20 +80,7 @@ fn rows_are_in_grid_order_and_scale_linearly() {
 fn infeasible_case_is_recorded_and_the_sweep_completes() {
     // At 80 m/s the lightest payloads drop the catenary wave speed below
     // the rope speed while decelerating; the heavy ones do not.
-    let text = common::study_text("p16-reproduction.toml")
-        .replace("max_speed_m_per_s = 9.31", "max_speed_m_per_s = 80")
-        .replace("acceleration_m_per_s2 = 0.7", "")
-        .replace(
-            "stage_durations_s = [13.3, 59.4, 13.3]",
-            "stage_durations_s = [13.3, 1.0, 13.3]",
-        )
-        .replace(
-            "initial_vertical_rope_length_m = 699",
-            "initial_vertical_rope_length_m = 1200",
-        )
-        .replace("self_mass_kg = 39500", "self_mass_kg = 40000")
-        .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]")
-        .replace("payload_range_kg = [0, 20000]", "payload_range_kg = [20000, 20000]");
+    let text = common::fast_hoist_text();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("fast.toml");
     std::fs::write(&path, text).unwrap();

@@ -11,6 +11,11 @@ use crate::sweep::resonance::ResonanceMap;
 
 const W: u32 = 1000;
 
+/// Pair two equally long axes into points.
+fn xy(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    x.iter().copied().zip(y.iter().copied()).collect()
+}
+
 /// Max |midspan| against load for one order, one curve per amplitude,
 /// with the threshold and the operating load range (P16 Figs. 10–12).
 pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
@@ -124,30 +129,15 @@ pub fn amplitude_frequency(study: &Study, load: f64, amplitude: f64, points: &[F
 pub fn resonance_map(study: &Study, map: &ResonanceMap) -> Figure {
     let mut by_load = Vec::new();
     for (i, mc) in map.modes.iter().enumerate() {
-        let pts = map
-            .loads_kg
-            .iter()
-            .zip(&mc.constant_speed_hz)
-            .map(|(&x, &f)| (x, f))
-            .collect();
+        let pts = xy(&map.loads_kg, &mc.constant_speed_hz);
         by_load.push(Series {
             label: format!("f{} at max speed", mc.mode),
             points: pts,
             color: i,
             dashed: false,
         });
-        let lo = map
-            .loads_kg
-            .iter()
-            .zip(&mc.cycle_min_hz)
-            .map(|(&x, &f)| (x, f))
-            .collect();
-        let hi = map
-            .loads_kg
-            .iter()
-            .zip(&mc.cycle_max_hz)
-            .map(|(&x, &f)| (x, f))
-            .collect();
+        let lo = xy(&map.loads_kg, &mc.cycle_min_hz);
+        let hi = xy(&map.loads_kg, &mc.cycle_max_hz);
         by_load.push(Series {
             label: format!("f{} range over the cycle", mc.mode),
             points: lo,

@@ -55,17 +55,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         history_file = Some(name);
     }
 
-    let mut csv = Csv::new(&[
-        "load_kg",
-        "order",
-        "amplitude_mm",
-        "max_abs_midspan_mm",
-        "time_of_max_s",
-        "f1_min_hz",
-        "f1_max_hz",
-        "max_tension_kn",
-        "status",
-    ]);
+    let mut csv = Csv::new(&crate::sweep::load::COLUMNS);
     let mut summaries = Vec::new();
     let mut failures = 0;
     let mut exceed = 0;

@@ -36,17 +36,7 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 
 /// `load_sweep.csv`.
 pub fn load_sweep_csv(rows: &[load::LoadRow]) -> Csv {
-    let mut csv = Csv::new(&[
-        "load_kg",
-        "order",
-        "amplitude_mm",
-        "max_abs_midspan_mm",
-        "time_of_max_s",
-        "f1_min_hz",
-        "f1_max_hz",
-        "max_tension_kn",
-        "status",
-    ]);
+    let mut csv = Csv::new(&crate::sweep::load::COLUMNS);
     for r in rows {
         csv.row(&[
             num(r.load_kg),

@@ -12,6 +12,19 @@ use crate::model::excitation::{Order, OrderChoice};
 use crate::solve::{Case, simulate_cycle};
 use crate::study::{self, Study};
 
+/// The columns of `load_sweep.csv` (and of `cases.csv` in `hoist run`).
+pub const COLUMNS: [&str; 9] = [
+    "load_kg",
+    "order",
+    "amplitude_mm",
+    "max_abs_midspan_mm",
+    "time_of_max_s",
+    "f1_min_hz",
+    "f1_max_hz",
+    "max_tension_kn",
+    "status",
+];
+
 /// One row of `load_sweep.csv`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LoadRow {

@@ -37,3 +37,23 @@ pub fn run_harmonic(
     };
     max_midspan(cat, &h, y, t0, t1, rtol, &mut Stats::default()).unwrap()
 }
+
+/// The reproduction study at 80 m/s with a 40 t conveyance and payload
+/// 20 t: valid as written, but at payload 0 the catenary wave speed falls
+/// below the rope speed while decelerating.
+pub fn fast_hoist_text() -> String {
+    study_text("p16-reproduction.toml")
+        .replace("max_speed_m_per_s = 9.31", "max_speed_m_per_s = 80")
+        .replace("acceleration_m_per_s2 = 0.7", "")
+        .replace(
+            "stage_durations_s = [13.3, 59.4, 13.3]",
+            "stage_durations_s = [13.3, 1.0, 13.3]",
+        )
+        .replace(
+            "initial_vertical_rope_length_m = 699",
+            "initial_vertical_rope_length_m = 1200",
+        )
+        .replace("self_mass_kg = 39500", "self_mass_kg = 40000")
+        .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]")
+        .replace("payload_range_kg = [0, 20000]", "payload_range_kg = [20000, 20000]")
+}
