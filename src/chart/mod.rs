@@ -128,7 +128,8 @@ where
         .y_desc(&p.y_label)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 16))
-        .light_line_style(RGBColor(235, 235, 235))
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
     if let Some((a, b, label)) = &p.x_band {
         let style = RGBColor(255, 200, 0).mix(0.18).filled();

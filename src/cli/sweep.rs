@@ -109,14 +109,14 @@ pub fn write_all(
     load_sweep_csv(&rows).write(&dir.join("load_sweep.csv"))?;
     write_atomic(
         &dir.join("load_sweep.json"),
-        serde_json::to_string_pretty(&rows).expect("rows serialise").as_bytes(),
+        serde_json::to_string(&rows).expect("rows serialise").as_bytes(),
     )?;
 
     // 2. resonance map
     let map = resonance::map(study);
     write_atomic(
         &dir.join("resonance_map.json"),
-        serde_json::to_string_pretty(&map).expect("map serialises").as_bytes(),
+        serde_json::to_string(&map).expect("map serialises").as_bytes(),
     )?;
     let mut cx = Csv::new(&[
         "order",
