@@ -48,11 +48,29 @@ fn exact_stage_with_damping_and_paper_phase() {
     }
 }
 
+/// The physical study's tail is 0.05 % off balance, so T_c drifts by
+/// 1.3e-4 over the constant-speed stage: it is solved in frozen-tension
+/// blocks and still agrees with time stepping.
 #[test]
-fn not_used_when_the_tension_varies() {
-    // The physical study's tail is 0.05 % off balance: T_c drifts in the
-    // constant-speed stage, so that stage is time-stepped.
+fn slowly_drifting_tension_uses_blocks() {
     let s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
+    for (payload, m) in [(0.0, 2), (0.0, 3), (350.0, 3), (20_000.0, 3), (29_800.0, 3)] {
+        let (a, b, intervals) = both(&s, payload, vec![Order { m, amplitude: 1e-3 }]);
+        assert!(intervals > 0);
+        assert!(
+            (a - b).abs() < 1e-4 * b,
+            "{payload} kg order {m}: blocks {a} vs stepped {b}"
+        );
+    }
+}
+
+/// A tail far off balance makes T_c change by more than 1e-3 over the
+/// stage: it is time-stepped.
+#[test]
+fn not_used_when_the_tension_varies_much() {
+    let mut s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
+    s.ropes.rho_tail = 6.0;
+    let s = study::revalidate(s).unwrap();
     let (a, b, intervals) = both(&s, 0.0, vec![Order { m: 2, amplitude: 1e-3 }]);
     assert_eq!(intervals, 0);
     assert!((a - b).abs() < 1e-12 * b);

@@ -16,6 +16,10 @@ use crate::model::motion::Kinematics;
 use crate::study::Study;
 use std::f64::consts::PI;
 
+/// Largest relative change of T_c within one block of the constant-speed
+/// stage solved by frozen-tension blocks (see `Drive::constant_stage`).
+pub const BLOCK_DRIFT: f64 = 2e-5;
+
 /// One simulated case: a payload and the wobble orders applied together.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
@@ -118,12 +122,16 @@ impl<'a> Drive<'a> {
         }
     }
 
-    /// The exact propagator of the constant-speed stage [t1, t2], when the
-    /// stage is linear time-invariant: constant catenary tension (relative
-    /// change below 1e-12) and constant sheave angle rate.
-    pub fn constant_stage(&self, cat: &Catenary, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
+    /// The exact propagators of the constant-speed stage [t1, t2], when the
+    /// stage is linear time-invariant (constant sheave angle rate, V and
+    /// A_x = 0) with a constant catenary tension: one block. A tension that
+    /// drifts slightly (an off-balance tail: T_c linear in the travel, by a
+    /// relative `r` ≤ 1e-3 over the stage) is split into blocks, each with
+    /// its midpoint tension; the block count keeps r per block below
+    /// `BLOCK_DRIFT`. None: time-step the stage.
+    pub fn constant_stage(&self, cat: &Catenary, t1: f64, t2: f64, dt_max: f64) -> Option<Vec<ConstantStage>> {
         let (a, b) = (self.op(1, t1), self.op(1, t2));
-        if (a.c2 - b.c2).abs() > 1e-12 * a.c2 || a.ax != 0.0 || (a.v - b.v).abs() > 1e-12 * a.v.abs().max(1.0) {
+        if a.ax != 0.0 || (a.v - b.v).abs() > 1e-12 * a.v.abs().max(1.0) {
             return None;
         }
         let omega = self.excitation.angle(t1, &self.kinematics(1, t1)).1;
@@ -131,7 +139,23 @@ impl<'a> Drive<'a> {
         if (omega - omega2).abs() > 1e-12 * omega.abs().max(1.0) {
             return None;
         }
-        ConstantStage::new(cat, &a, &self.excitation, omega, t1, t2, dt_max)
+        let drift = (a.c2 - b.c2).abs() / a.c2;
+        if drift > 1e-3 {
+            return None;
+        }
+        let blocks = if drift <= 1e-12 {
+            1
+        } else {
+            (drift / BLOCK_DRIFT).ceil().clamp(1.0, 64.0) as usize
+        };
+        (0..blocks)
+            .map(|j| {
+                let ta = t1 + (t2 - t1) * j as f64 / blocks as f64;
+                let tb = t1 + (t2 - t1) * (j + 1) as f64 / blocks as f64;
+                let mid = self.op(1, 0.5 * (ta + tb));
+                ConstantStage::new(cat, &mid, &self.excitation, omega, ta, tb, dt_max)
+            })
+            .collect()
     }
 
     /// Catenary f₁ (moving-string formula) at (k, t) [Hz].
@@ -269,15 +293,16 @@ pub fn simulate_cycle(study: &Study, case: &Case, record_history: bool) -> Resul
         tracker.last_end = None;
         if k == 1
             && study.solver.exact_constant_speed
-            && let Some(exact) = drive.constant_stage(&cat, b[1], b[2], hmax / 2.0)
+            && let Some(blocks) = drive.constant_stage(&cat, b[1], b[2], hmax / 2.0)
         {
-            exact.propagate(
-                b[1],
-                &mut y,
-                |t| drive.excitation.angle(t, &drive.kinematics(1, t)).0,
-                |t0, y0, t1, y1| tracker.accepted(t0, y0, &[], t1, y1, &[]),
-            );
-            stats.exact_intervals += exact.intervals as u64;
+            for exact in &blocks {
+                exact.propagate(
+                    &mut y,
+                    |t| drive.excitation.angle(t, &drive.kinematics(1, t)).0,
+                    |t0, y0, t1, y1| tracker.accepted(t0, y0, &[], t1, y1, &[]),
+                );
+                stats.exact_intervals += exact.intervals as u64;
+            }
             if !y.iter().all(|v| v.is_finite()) {
                 return Err(crate::Error::Simulation {
                     time_s: b[2],

@@ -30,6 +30,8 @@ pub struct ConstantStage {
     dim: usize,
     phi: Vec<f64>,
     harmonics: Vec<Harmonic>,
+    /// Start of the stage or block [s].
+    pub t0: f64,
     /// Sample interval Δ [s].
     pub dt: f64,
     /// Number of intervals.
@@ -126,6 +128,7 @@ impl ConstantStage {
             dim,
             phi,
             harmonics,
+            t0,
             dt,
             intervals,
         })
@@ -141,16 +144,11 @@ impl ConstantStage {
         }
     }
 
-    /// Advance `y` from t0 over the stage; `theta(t)` is the sheave angle
-    /// and `each(t_prev, y_prev, t, y)` sees every interval.
-    pub fn propagate(
-        &self,
-        t0: f64,
-        y: &mut [f64],
-        theta: impl Fn(f64) -> f64,
-        mut each: impl FnMut(f64, &[f64], f64, &[f64]),
-    ) {
+    /// Advance `y` from `self.t0` over the stage or block; `theta(t)` is the
+    /// sheave angle and `each(t_prev, y_prev, t, y)` sees every interval.
+    pub fn propagate(&self, y: &mut [f64], theta: impl Fn(f64) -> f64, mut each: impl FnMut(f64, &[f64], f64, &[f64])) {
         let d = self.dim;
+        let t0 = self.t0;
         let mut z = y.to_vec();
         self.add_particular(theta(t0), -1.0, &mut z);
         let mut z_next = vec![0.0; d];
