@@ -53,6 +53,8 @@ pub struct Summary {
     pub steps: u64,
     pub rejected_steps: u64,
     pub rhs_calls: u64,
+    /// Sample intervals of the exact constant-speed stage (0: time-stepped).
+    pub exact_intervals: u64,
     pub history_csv: Option<String>,
 }
 
@@ -76,11 +78,12 @@ impl Summary {
             catenary_f1_hz_max: r.f1_range.1,
             max_tension_kn: r.max_rope_tension / 1e3,
             max_catenary_tension_kn: r.catenary_tension_range.1 / 1e3,
-            amplitude_threshold_mm: study.amplitude_threshold * 1e3,
+            amplitude_threshold_mm: (study.amplitude_threshold * 1e12).round() / 1e9,
             exceeds_threshold: r.max_abs_midspan > study.amplitude_threshold,
             steps: r.stats.steps,
             rejected_steps: r.stats.rejected,
             rhs_calls: r.stats.rhs_calls,
+            exact_intervals: r.stats.exact_intervals,
             history_csv: None,
         }
     }
