@@ -29,6 +29,7 @@ pub mod cli;
 pub mod error;
 pub mod model;
 pub mod output;
+pub mod report;
 pub mod solve;
 pub mod study;
 pub mod sweep;

@@ -18,7 +18,49 @@ struct Row {
     outcome: std::result::Result<CycleResult, Error>,
 }
 
+/// Numerical convergence of the governing case: the maximum midspan
+/// amplitude with N and 2N modes, and with rtol and rtol/10.
+struct Convergence {
+    label: String,
+    base: f64,
+    double_modes: f64,
+    tight_rtol: f64,
+}
+
+impl Convergence {
+    fn change(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs().max(1e-300)
+    }
+    fn converged(&self) -> bool {
+        Self::change(self.base, self.double_modes) < 0.01 && Self::change(self.base, self.tight_rtol) < 0.01
+    }
+}
+
+fn convergence(study: &Study, case: &Case, label: String) -> Result<Convergence> {
+    let base = simulate_cycle(study, case, false)?.max_abs_midspan;
+    let mut more = study.clone();
+    more.modes *= 2;
+    let double_modes = simulate_cycle(&more, case, false)?.max_abs_midspan;
+    let mut tight = study.clone();
+    tight.solver.rtol = (tight.solver.rtol / 10.0).max(1e-13);
+    let tight_rtol = simulate_cycle(&tight, case, false)?.max_abs_midspan;
+    Ok(Convergence {
+        label,
+        base,
+        double_modes,
+        tight_rtol,
+    })
+}
+
 pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
+    let started = crate::report::manifest::unix_now();
+    let mut steps: Vec<(&str, f64)> = Vec::new();
+    let mut clock = std::time::Instant::now();
+    let mut lap = |name: &'static str, steps: &mut Vec<(&str, f64)>| {
+        steps.push((name, clock.elapsed().as_secs_f64()));
+        clock = std::time::Instant::now();
+    };
+    let study_bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let study = study::load(path)?;
     let dir = out.unwrap_or_else(|| Path::new("reports").join(&study.name));
     let mut choices: Vec<OrderChoice> = study.active_orders().iter().map(|o| OrderChoice::One(o.m)).collect();
@@ -47,12 +89,21 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         .filter_map(|r| r.outcome.as_ref().ok().map(|o| (r, o.max_abs_midspan)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(r, _)| (r.case.clone(), r.choice));
+    lap("analysis cases", &mut steps);
     let mut history_file = None;
+    let mut conv = None;
     if let Some((case, choice)) = &governing {
         let r = simulate_cycle(&study, case, true)?;
         let name = history_name(case, *choice);
         history_csv(&r).write(&dir.join(&name))?;
         history_file = Some(name);
+        lap("governing history", &mut steps);
+        conv = Some(convergence(
+            &study,
+            case,
+            format!("load {} kg, order {choice}", case.payload),
+        )?);
+        lap("convergence check", &mut steps);
     }
 
     let mut csv = Csv::new(&crate::sweep::load::COLUMNS);
@@ -116,16 +167,53 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
     )?;
     let sweep = if study.sweep_requested {
         let bar = super::progress::Bar::new(quiet);
-        Some(super::sweep::write_all(&study, &dir, true, true, &bar)?)
+        let sw = super::sweep::write_all(&study, &dir, true, true, &bar)?;
+        lap("sweep, map and charts", &mut steps);
+        Some(sw)
     } else {
         None
     };
     let sweep_fails = sweep.as_ref().is_some_and(|s| s.outcome == Outcome::CriterionFails);
-    let mut report = markdown(&study, &rows, exceed, failures, history_file.as_deref(), sweep.as_ref());
+    let mut report = markdown(
+        &study,
+        &rows,
+        exceed,
+        failures,
+        history_file.as_deref(),
+        sweep.as_ref(),
+        conv.as_ref(),
+    );
     if let Some(sw) = &sweep {
         report.push_str(&sweep_markdown(&study, sw));
     }
     write_atomic(&dir.join("report.md"), report.as_bytes())?;
+    let title = format!("Catenary vibration report: {}", study.name);
+    let html = crate::report::html::render(&report, &title, &dir)?;
+    write_atomic(&dir.join("report.html"), html.as_bytes())?;
+    lap("report", &mut steps);
+    let finished = crate::report::manifest::unix_now();
+    let manifest = serde_json::json!({
+        "engine_version": env!("CARGO_PKG_VERSION"),
+        "study_name": study.name,
+        "study_file": study.source.display().to_string(),
+        "study_sha256": crate::report::manifest::sha256_hex(&study_bytes),
+        "started_utc": crate::report::manifest::iso_utc(started),
+        "finished_utc": crate::report::manifest::iso_utc(finished),
+        "wall_s": finished - started,
+        "steps": steps.iter().map(|(n, s)| serde_json::json!({"step": n, "wall_s": s})).collect::<Vec<_>>(),
+        "modes": study.modes,
+        "rtol": study.solver.rtol,
+        "atol_mm": study.solver.atol.map(|a| a * 1e3),
+        "constant_speed_stage": if study.solver.exact_constant_speed { "exact" } else { "time_stepping" },
+        "tension_law": study.tension_law.name(),
+        "phase_law": study.phase_law.name(),
+        "modal_damping_ratio": study.damping_ratio,
+        "threads": rayon::current_num_threads(),
+    });
+    write_atomic(
+        &dir.join("manifest.json"),
+        serde_json::to_string_pretty(&manifest).expect("json").as_bytes(),
+    )?;
     if !quiet {
         eprintln!("report written to {}", dir.join("report.md").display());
     }
@@ -235,6 +323,7 @@ fn markdown(
     failures: usize,
     history: Option<&str>,
     sweep: Option<&super::sweep::SweepOutputs>,
+    conv: Option<&Convergence>,
 ) -> String {
     let mut o = String::new();
     let thr = crate::output::num(study.amplitude_threshold * 1e3);
@@ -297,6 +386,17 @@ fn markdown(
                 judged.len()
             );
         }
+    }
+    if let Some(c) = conv {
+        let _ = writeln!(
+            o,
+            "| numerical convergence (N vs 2N, rtol vs rtol/10, < 1 %) | **{}** | governing case {}: {:.3} / {:.3} / {:.3} mm |",
+            if c.converged() { "PASS" } else { "FAIL" },
+            c.label,
+            c.base * 1e3,
+            c.double_modes * 1e3,
+            c.tight_rtol * 1e3
+        );
     }
     let _ = writeln!(o, "| rope safety factor | NOT CHECKED | not modelled yet |");
     let _ = writeln!(
@@ -370,6 +470,22 @@ fn markdown(
         let _ = writeln!(
             o,
             "\nThe time history of the governing case is in `{h}`; all cases are in `cases.csv` and `summary.json`."
+        );
+    }
+    if let Some(c) = conv {
+        let _ = writeln!(
+            o,
+            "\n## Convergence\n\nThe governing case ({}) run again with twice the modes and a tenth of the tolerance:\n\n| setting | max midspan [mm] | change |\n|---|---|---|\n| N = {}, rtol = {:e} | {:.4} | – |\n| N = {} | {:.4} | {:.3} % |\n| rtol = {:e} | {:.4} | {:.3} % |",
+            c.label,
+            study.modes,
+            study.solver.rtol,
+            c.base * 1e3,
+            2 * study.modes,
+            c.double_modes * 1e3,
+            100.0 * Convergence::change(c.base, c.double_modes),
+            (study.solver.rtol / 10.0).max(1e-13),
+            c.tight_rtol * 1e3,
+            100.0 * Convergence::change(c.base, c.tight_rtol)
         );
     }
     let _ = writeln!(

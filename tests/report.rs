@@ -1,0 +1,126 @@
+//! `hoist run` reports: a self-contained HTML with every chart inline, the
+//! same numbers in Markdown, HTML and JSON, a manifest that identifies the
+//! study, and committed reports that are current.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+fn quick_study(dir: &Path) -> std::path::PathBuf {
+    let path = dir.join("quick.toml");
+    let text = common::study_text("p16-reproduction.toml")
+        .replace("name = \"p16-reproduction\"", "name = \"quick\"")
+        .replace("load_step_kg = 50", "load_step_kg = 10000")
+        .replace("frequency_points = 300", "frequency_points = 12");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn html_is_self_contained_and_carries_the_json_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = quick_study(dir.path());
+    let out = dir.path().join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "run"])
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let code = run.status.code().unwrap();
+    assert!(code == 0 || code == 1, "{}", String::from_utf8_lossy(&run.stderr));
+
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let doc = scraper::Html::parse_document(&html);
+    assert!(doc.errors.is_empty(), "HTML parse errors: {:?}", doc.errors);
+    let sel = |s: &str| scraper::Selector::parse(s).unwrap();
+    // every chart of the Markdown is an inline SVG in the HTML; nothing is fetched
+    let charts = md.matches("![").count();
+    assert!(charts >= 10, "{charts} charts");
+    assert_eq!(doc.select(&sel("figure > svg")).count(), charts);
+    assert_eq!(doc.select(&sel("img, link, script")).count(), 0);
+    assert!(doc.select(&sel("[src], [href]")).next().is_none());
+    assert_eq!(doc.select(&sel("style")).count(), 1);
+    assert!(doc.select(&sel("table")).count() >= 5);
+
+    // the per-case amplitudes of summary.json appear in both renderings
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let text: String = doc.root_element().text().collect();
+    for case in summary["cases"].as_array().unwrap() {
+        let v = format!("{:.3}", case["max_abs_midspan_mm"].as_f64().unwrap());
+        assert!(md.contains(&v), "report.md lacks {v}");
+        assert!(text.contains(&v), "report.html lacks {v}");
+    }
+
+    // the manifest names the study by its hash
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let hash = hoist::report::manifest::sha256_hex(&std::fs::read(&study).unwrap());
+    assert_eq!(manifest["study_sha256"], hash.as_str());
+    assert!(manifest["steps"].as_array().unwrap().len() >= 4);
+    assert!(manifest["finished_utc"].as_str().unwrap() >= manifest["started_utc"].as_str().unwrap());
+}
+
+#[test]
+fn rerun_overwrites_and_keeps_unrelated_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = common::study_text("p16-friction-hoist.toml");
+    let text = text[..text.find("\n[sweep]").unwrap()]
+        .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]");
+    let study = dir.path().join("small.toml");
+    std::fs::write(&study, text).unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    for _ in 0..2 {
+        let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
+            .args(["-q", "run"])
+            .arg(&study)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    }
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+/// The committed reports under reports/ were made from the current
+/// bundled studies (regenerate: see README).
+#[test]
+fn committed_reports_are_current() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for entry in std::fs::read_dir(root.join("studies")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let study = hoist::study::load(&path).unwrap();
+        let dir = root.join("reports").join(&study.name);
+        let manifest: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("manifest.json"))
+                .unwrap_or_else(|_| panic!("{}: no manifest; regenerate the reports", dir.display())),
+        )
+        .unwrap();
+        let hash = hoist::report::manifest::sha256_hex(&std::fs::read(&path).unwrap());
+        assert_eq!(
+            manifest["study_sha256"],
+            hash.as_str(),
+            "{} changed since its report was made; regenerate",
+            path.display()
+        );
+        for f in ["report.md", "report.html", "summary.json", "cases.csv"] {
+            assert!(dir.join(f).is_file(), "{}/{f} missing", dir.display());
+        }
+    }
+}
