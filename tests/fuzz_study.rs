@@ -59,7 +59,7 @@ fn like(orig: &Value, pick: u8, x: f64) -> Value {
     match orig {
         Value::Float(v) => Value::Float(num(*v)),
         Value::Integer(i) => {
-            if pick % 3 == 0 {
+            if pick.is_multiple_of(3) {
                 Value::Float(num(*i as f64))
             } else {
                 Value::Integer(num(*i as f64).clamp(-1e12, 1e12) as i64)
