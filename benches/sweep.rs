@@ -36,7 +36,19 @@ fn check(rows: &[load::LoadRow]) {
 
 #[divan::bench(args = [1, 2], sample_count = 3, sample_size = 1)]
 fn p16_load_sweep_1803_cycles(bencher: divan::Bencher, threads: usize) {
-    let s = p16_sweep_study();
+    sweep_bench(bencher, threads, 1e-8);
+}
+
+/// The same at rtol 1e-6: the maxima agree with rtol 1e-8 within 1e-4
+/// relative (`tests/sweep.rs::loose_tolerance_sweep_agrees_with_the_default`).
+#[divan::bench(args = [2], sample_count = 3, sample_size = 1)]
+fn p16_load_sweep_1803_cycles_rtol_1e6(bencher: divan::Bencher, threads: usize) {
+    sweep_bench(bencher, threads, 1e-6);
+}
+
+fn sweep_bench(bencher: divan::Bencher, threads: usize, rtol: f64) {
+    let mut s = p16_sweep_study();
+    s.solver.rtol = rtol;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     bencher.bench_local(|| {
         let rows = pool.install(|| load::run(&s, true, &Silent));

@@ -235,3 +235,25 @@ fn hoist_sweep_writes_csv_json_and_charts() {
         assert!(png.len() > 5_000, "{stem}: {} bytes", png.len());
     }
 }
+
+/// rtol 1e-6 is enough for the sweep's maxima: against rtol 1e-8 they
+/// agree within 1e-4 relative over the load range, orders 1–3.
+#[test]
+fn loose_tolerance_sweep_agrees_with_the_default() {
+    let mut s = study::load(&common::study_path("p16-reproduction.toml")).unwrap();
+    s.sweep.loads = (0..=12).map(|i| 2500.0 * i as f64).collect();
+    s.sweep.amplitudes = vec![1e-3];
+    s.sweep.combined = false;
+    let tight = load::run(&s, true, &Silent);
+    s.solver.rtol = 1e-6;
+    let loose = load::run(&s, true, &Silent);
+    for (a, b) in tight.iter().zip(&loose) {
+        let (x, y) = (a.max_abs_midspan_mm.unwrap(), b.max_abs_midspan_mm.unwrap());
+        assert!(
+            (x - y).abs() < 1e-4 * x,
+            "{} kg order {}: {x} vs {y}",
+            a.load_kg,
+            a.order
+        );
+    }
+}
