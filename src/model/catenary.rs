@@ -89,19 +89,15 @@ impl Catenary {
         };
         // 3. modal accelerations q̈_m: diagonal terms and forcing …
         for m in 0..n {
-            dqd[m] = -stiff * self.kappa[m] * q[m]
-                - damp * (m + 1) as f64 * qd[m]
-                - self.ramp[m] * e.edd
-                - self.constant[m] * f_const;
+            dqd[m] = -stiff * self.kappa[m] * q[m] - self.ramp[m] * e.edd - self.constant[m] * f_const;
         }
-        // … and the gyroscopic coupling −Σ_n G_mn w_n = Σ_n G_nm w_n (G is
-        // skew), accumulated row by row so the inner loop vectorises
-        // instead of forming one long dependent sum per mode.
-        for (row, &w) in self.g.chunks_exact(n).zip(dq.iter()) {
-            for (acc, &g) in dqd.iter_mut().zip(row) {
-                *acc += g * w;
+        if damp != 0.0 {
+            for (m, (a, &v)) in dqd.iter_mut().zip(qd.iter()).enumerate() {
+                *a -= damp * (m + 1) as f64 * v;
             }
         }
+        // … and the gyroscopic coupling −Σ_n G_mn w_n = Σ_n G_nm w_n (G is skew).
+        add_coupling(&self.g, dq, dqd);
         // 4. dq/dt = q̇
         dq.copy_from_slice(qd);
     }
@@ -178,6 +174,53 @@ impl Catenary {
     }
 }
 
+/// out += Σ_n G[n][·] w_n (rows of G weighted by w), accumulated row by row
+/// in registers. Common mode counts get a fixed-size version the compiler
+/// unrolls and vectorises; all sizes use the same summation order, so the
+/// result does not depend on which version ran.
+fn add_coupling(g: &[f64], w: &[f64], out: &mut [f64]) {
+    fn fixed<const N: usize>(g: &[f64], w: &[f64], out: &mut [f64]) {
+        let (rows, _) = g.as_chunks::<N>();
+        let mut acc = [0.0; N];
+        for (row, &wn) in rows.iter().zip(w) {
+            for m in 0..N {
+                acc[m] += row[m] * wn;
+            }
+        }
+        for (o, a) in out.iter_mut().zip(acc) {
+            *o += a;
+        }
+    }
+    match w.len() {
+        4 => fixed::<4>(g, w, out),
+        6 => fixed::<6>(g, w, out),
+        8 => fixed::<8>(g, w, out),
+        10 => fixed::<10>(g, w, out),
+        12 => fixed::<12>(g, w, out),
+        16 => fixed::<16>(g, w, out),
+        20 => fixed::<20>(g, w, out),
+        n => {
+            // Stack scratch up to the 200 modes a study may ask for.
+            let mut stack = [0.0; 200];
+            let mut heap = Vec::new();
+            let acc: &mut [f64] = if n <= stack.len() {
+                &mut stack[..n]
+            } else {
+                heap.resize(n, 0.0);
+                &mut heap
+            };
+            for (row, &wn) in g.chunks_exact(n).zip(w) {
+                for (a, &gm) in acc.iter_mut().zip(row) {
+                    *a += gm * wn;
+                }
+            }
+            for (o, a) in out.iter_mut().zip(acc.iter()) {
+                *o += a;
+            }
+        }
+    }
+}
+
 /// Natural frequencies of the axially moving string (physics.md §6.1):
 /// f_n = n (c² − V²)/(2 c L) [Hz].
 pub fn moving_string_frequency(n: u32, c2: f64, v: f64, length: f64) -> f64 {
@@ -213,6 +256,28 @@ mod tests {
             residuals[0] > residuals[1] && residuals[1] > residuals[2],
             "{residuals:?}"
         );
+    }
+
+    /// The fixed-size coupling kernels agree with the general one.
+    #[test]
+    fn coupling_kernels_agree() {
+        for n in [4usize, 5, 6, 8, 10, 12, 16, 20, 23] {
+            let g = modal::gyroscopic_matrix(n, 43.88);
+            let w: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let mut fast = vec![0.5; n];
+            add_coupling(&g, &w, &mut fast);
+            let mut slow = vec![0.5; n];
+            let mut acc = vec![0.0; n];
+            for k in 0..n {
+                for m in 0..n {
+                    acc[m] += g[k * n + m] * w[k];
+                }
+            }
+            for m in 0..n {
+                slow[m] += acc[m];
+            }
+            assert_eq!(fast, slow, "N = {n}");
+        }
     }
 
     /// The model's y(x) meets the boundary conditions y(0) = 0, y(L) = e.
