@@ -37,6 +37,10 @@ pub enum Error {
     #[error("simulation failed at t = {time_s:.6} s: {reason}")]
     Simulation { time_s: f64, reason: String },
 
+    /// A chart could not be drawn or encoded.
+    #[error("chart {name}: {reason}")]
+    Chart { name: String, reason: String },
+
     /// A command-line value is outside what is allowed.
     #[error("{option} = {value}: {allowed}")]
     Usage {

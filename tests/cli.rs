@@ -137,13 +137,7 @@ fn run_exits_1_when_the_threshold_is_exceeded() {
         .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]")
         .replace("amplitudes_mm = [1.0, 1.0, 1.0]", "amplitudes_mm = [0, 1.0]");
     std::fs::write(&path, text).unwrap();
-    let out = hoist()
-        .args(["-q", "run"])
-        .arg(&path)
-        .arg("--out")
-        .arg(dir.path().join("r"))
-        .output()
-        .unwrap();
+    let out = common::hoist_run(&path, &dir.path().join("r"));
     assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
     let report = std::fs::read_to_string(dir.path().join("r/report.md")).unwrap();
     assert!(report.contains("**FAIL**"));
@@ -152,12 +146,6 @@ fn run_exits_1_when_the_threshold_is_exceeded() {
         .unwrap()
         .replace("amplitude_threshold_mm = 0.5", "amplitude_threshold_mm = 175");
     std::fs::write(&path, relaxed).unwrap();
-    let out = hoist()
-        .args(["-q", "run"])
-        .arg(&path)
-        .arg("--out")
-        .arg(dir.path().join("r"))
-        .output()
-        .unwrap();
+    let out = common::hoist_run(&path, &dir.path().join("r"));
     assert_eq!(out.status.code(), Some(0));
 }

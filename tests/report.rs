@@ -5,7 +5,6 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
 fn quick_study(dir: &Path) -> std::path::PathBuf {
     let path = dir.join("quick.toml");
@@ -22,13 +21,7 @@ fn html_is_self_contained_and_carries_the_json_numbers() {
     let dir = tempfile::tempdir().unwrap();
     let study = quick_study(dir.path());
     let out = dir.path().join("out");
-    let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
-        .args(["-q", "run"])
-        .arg(&study)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let run = common::hoist_run(&study, &out);
     let code = run.status.code().unwrap();
     assert!(code == 0 || code == 1, "{}", String::from_utf8_lossy(&run.stderr));
 
@@ -77,13 +70,7 @@ fn rerun_overwrites_and_keeps_unrelated_files() {
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
     for _ in 0..2 {
-        let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
-            .args(["-q", "run"])
-            .arg(&study)
-            .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap();
+        let run = common::hoist_run(&study, &out);
         assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
     }
     assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");

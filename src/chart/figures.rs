@@ -11,6 +11,32 @@ use crate::sweep::resonance::ResonanceMap;
 
 const W: u32 = 1000;
 
+/// One panel of a quantity against time, with a single unlabelled line.
+fn time_panel(title: String, y_label: &str, points: Vec<(f64, f64)>, color: usize) -> Panel {
+    Panel {
+        title,
+        x_label: "time [s]".into(),
+        y_label: y_label.into(),
+        series: vec![Series {
+            label: String::new(),
+            points,
+            color,
+            dashed: false,
+        }],
+        ..Panel::default()
+    }
+}
+
+/// Stacked panels, 300 px each.
+fn stacked(panels: Vec<Panel>) -> Figure {
+    let height = 300 * panels.len().max(1) as u32;
+    Figure {
+        panels,
+        width: W,
+        height,
+    }
+}
+
 /// Pair two equally long axes into points.
 fn xy(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     x.iter().copied().zip(y.iter().copied()).collect()
@@ -224,28 +250,16 @@ pub fn midspan_histories(title: &str, cases: &[(String, Vec<Sample>)]) -> Figure
     let panels = cases
         .iter()
         .enumerate()
-        .map(|(i, (label, h))| Panel {
-            title: if i == 0 {
+        .map(|(i, (label, h))| {
+            let t = if i == 0 {
                 format!("{title}: {label}")
             } else {
                 label.clone()
-            },
-            x_label: "time [s]".into(),
-            y_label: "y(Lc/2) [mm]".into(),
-            series: vec![Series {
-                label: String::new(),
-                points: h.iter().map(|s| (s.t, s.midspan * 1e3)).collect(),
-                color: i,
-                dashed: false,
-            }],
-            ..Panel::default()
+            };
+            time_panel(t, "y(Lc/2) [mm]", h.iter().map(|s| (s.t, s.midspan * 1e3)).collect(), i)
         })
         .collect();
-    Figure {
-        panels,
-        width: W,
-        height: 300 * cases.len().max(1) as u32,
-    }
+    stacked(panels)
 }
 
 fn time_grid(study: &Study, n: usize) -> Vec<(usize, f64)> {
@@ -313,31 +327,17 @@ pub fn excitation(study: &Study, amplitude: f64) -> Figure {
                 .iter()
                 .map(|&(k, t)| (t, exc.at(t, &study.profile.in_stage(k, t)).e * 1e3))
                 .collect();
-            Panel {
-                title: if i == 0 {
-                    format!(
-                        "{}: sheave-end excitation, order {m} ({} phase law)",
-                        study.name,
-                        study.phase_law.name()
-                    )
-                } else {
-                    format!("order {m}")
-                },
-                x_label: "time [s]".into(),
-                y_label: "e [mm]".into(),
-                series: vec![Series {
-                    label: String::new(),
-                    points: pts,
-                    color: i,
-                    dashed: false,
-                }],
-                ..Panel::default()
-            }
+            let title = if i == 0 {
+                format!(
+                    "{}: sheave-end excitation, order {m} ({} phase law)",
+                    study.name,
+                    study.phase_law.name()
+                )
+            } else {
+                format!("order {m}")
+            };
+            time_panel(title, "e [mm]", pts, i)
         })
         .collect();
-    Figure {
-        panels,
-        width: W,
-        height: 300 * study.sweep.orders.len().max(1) as u32,
-    }
+    stacked(panels)
 }

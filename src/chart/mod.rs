@@ -223,9 +223,9 @@ pub fn svg(fig: &Figure) -> Result<String> {
         SVGBackend::with_string(&mut out, (fig.width, fig.height)).into_drawing_area(),
         fig,
     )
-    .map_err(|e| Error::Simulation {
-        time_s: 0.0,
-        reason: format!("chart: {e}"),
+    .map_err(|e| Error::Chart {
+        name: "drawing".into(),
+        reason: e.to_string(),
     })?;
     Ok(out)
 }
@@ -235,9 +235,9 @@ pub fn png(fig: &Figure) -> Result<Vec<u8>> {
     register_font();
     let (w, h) = (fig.width, fig.height);
     let mut rgb = vec![0u8; (w * h * 3) as usize];
-    draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), fig).map_err(|e| Error::Simulation {
-        time_s: 0.0,
-        reason: format!("chart: {e}"),
+    draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), fig).map_err(|e| Error::Chart {
+        name: "drawing".into(),
+        reason: e.to_string(),
     })?;
     encode_png(&rgb, w, h)
 }
@@ -247,17 +247,24 @@ fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>> {
     let mut out = Vec::new();
     image::codecs::png::PngEncoder::new(&mut out)
         .write_image(rgb, w, h, image::ColorType::Rgb8)
-        .map_err(|e| Error::Simulation {
-            time_s: 0.0,
-            reason: format!("PNG encoding: {e}"),
+        .map_err(|e| Error::Chart {
+            name: "PNG encoding".into(),
+            reason: e.to_string(),
         })?;
     Ok(out)
 }
 
 /// Write `<stem>.svg` and `<stem>.png` into `dir`, each whole (temp + rename).
 pub fn write(fig: &Figure, dir: &Path, stem: &str) -> Result<()> {
-    write_atomic(&dir.join(format!("{stem}.svg")), svg(fig)?.as_bytes())?;
-    write_atomic(&dir.join(format!("{stem}.png")), &png(fig)?)?;
+    let named = |e: Error| match e {
+        Error::Chart { name, reason } => Error::Chart {
+            name: format!("{stem} ({name})"),
+            reason,
+        },
+        other => other,
+    };
+    write_atomic(&dir.join(format!("{stem}.svg")), svg(fig).map_err(named)?.as_bytes())?;
+    write_atomic(&dir.join(format!("{stem}.png")), &png(fig).map_err(named)?)?;
     Ok(())
 }
 

@@ -57,3 +57,15 @@ pub fn fast_hoist_text() -> String {
         .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]")
         .replace("payload_range_kg = [0, 20000]", "payload_range_kg = [20000, 20000]")
 }
+
+/// `hoist -q run STUDY --out OUT` through the real binary, from the package root.
+pub fn hoist_run(study: &Path, out: &Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["-q", "run"])
+        .arg(study)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
