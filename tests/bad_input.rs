@@ -259,3 +259,22 @@ fn load_that_slackens_the_catenary_is_rejected_before_integration() {
         "{stderr}"
     );
 }
+
+#[test]
+fn sweep_axis_upside_down() {
+    expect(
+        &variant("frequency_to_rad_per_s = 16", "frequency_to_rad_per_s = 0.5"),
+        &[
+            "sweep.frequency_to_rad_per_s = 0.5",
+            "must be > sweep.frequency_from_rad_per_s = 1",
+        ],
+    );
+}
+
+#[test]
+fn sweep_with_no_orders() {
+    expect(
+        &variant("orders = [1, 2, 3]", "orders = []"),
+        &["sweep.orders = []", "at least one"],
+    );
+}

@@ -38,6 +38,16 @@ impl Checker<'_> {
         }
     }
 
+    /// Two positive bounds of an axis, the upper above the lower.
+    fn axis(&self, lo_field: &str, lo: f64, hi_field: &str, hi: f64) -> Result<(f64, f64)> {
+        let lo = self.positive(lo_field, lo)?;
+        let hi = self.positive(hi_field, hi)?;
+        if hi <= lo {
+            return self.fail(hi_field, hi, format!("must be > {lo_field} = {lo}"));
+        }
+        Ok((lo, hi))
+    }
+
     fn in_range(&self, field: &str, v: i64, lo: i64, hi: i64) -> Result<i64> {
         if (lo..=hi).contains(&v) {
             Ok(v)
@@ -436,42 +446,24 @@ fn sweep_spec(
     // speed up to one order beyond the highest order.
     let w1 = max_speed / sheave_radius;
     let top_order = orders.iter().map(|o| o.m).max().unwrap_or(3) as f64;
-    let w_lo = c.positive(
+    let (w_lo, w_hi) = c.axis(
         "sweep.frequency_from_rad_per_s",
         raw.frequency_from_rad_per_s.unwrap_or(0.25 * w1),
-    )?;
-    let w_hi = c.positive(
         "sweep.frequency_to_rad_per_s",
         raw.frequency_to_rad_per_s.unwrap_or((top_order + 1.0) * w1),
     )?;
-    if w_hi <= w_lo {
-        return c.fail(
-            "sweep.frequency_to_rad_per_s",
-            w_hi,
-            format!("must be > sweep.frequency_from_rad_per_s = {w_lo}"),
-        );
-    }
     let points = c.in_range(
         "sweep.frequency_points",
         raw.frequency_points.unwrap_or(300),
         2,
         100_000,
     )? as usize;
-    let v_lo = c.positive(
+    let (v_lo, v_hi) = c.axis(
         "sweep.speed_from_m_per_s",
         raw.speed_from_m_per_s.unwrap_or(0.25 * max_speed),
-    )?;
-    let v_hi = c.positive(
         "sweep.speed_to_m_per_s",
         raw.speed_to_m_per_s.unwrap_or(2.0 * max_speed),
     )?;
-    if v_hi <= v_lo {
-        return c.fail(
-            "sweep.speed_to_m_per_s",
-            v_hi,
-            format!("must be > sweep.speed_from_m_per_s = {v_lo}"),
-        );
-    }
     Ok(super::SweepSpec {
         loads,
         orders: sweep_orders,
