@@ -9,6 +9,7 @@ use crate::model::excitation::Order;
 use crate::output::{Csv, num, write_atomic};
 use crate::solve::{Case, simulate_cycle};
 use crate::study::{self, Study};
+use crate::sweep::journal::Journal;
 use crate::sweep::{frequency, load, resonance};
 use std::path::{Path, PathBuf};
 
@@ -33,6 +34,9 @@ pub struct Args {
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map(|x| format!("{x:.digits$}")).unwrap_or_default()
 }
+
+/// The journal of an unfinished sweep, in the output folder.
+pub const JOURNAL: &str = "load_sweep.journal.jsonl";
 
 /// `load_sweep.csv`.
 pub fn load_sweep_csv(rows: &[load::LoadRow]) -> Csv {
@@ -103,14 +107,18 @@ pub fn write_all(
     bar: &dyn crate::sweep::Progress,
 ) -> Result<SweepOutputs> {
     let started = std::time::Instant::now();
-    // 1. load sweep
-    let rows = load::run(study, parallel, bar);
+    // 1. load sweep, resumable: a killed run continues where it stopped
+    let study_bytes = std::fs::read(&study.source).map_err(|e| crate::Error::io(&study.source, e))?;
+    let journal = Journal::open(&dir.join(JOURNAL), &study_bytes)?;
+    let resumed = journal.finished_count();
+    let rows = load::run_resumable(study, parallel, bar, &journal)?;
     let sweep_s = started.elapsed().as_secs_f64();
     load_sweep_csv(&rows).write(&dir.join("load_sweep.csv"))?;
     write_atomic(
         &dir.join("load_sweep.json"),
         serde_json::to_string(&rows).expect("rows serialise").as_bytes(),
     )?;
+    journal.finish()?;
 
     // 2. resonance map
     let map = resonance::map(study);
@@ -230,6 +238,7 @@ pub fn write_all(
         "judged_cases_above_threshold": above,
         "verdict_rule": "operating load range, amplitude up to the study's design amplitude",
         "load_sweep_wall_s": sweep_s,
+        "tasks_resumed_from_journal": resumed,
         "threads": rayon::current_num_threads(),
         "parallel": parallel,
     });

@@ -7,6 +7,7 @@
 //! simulated once at the first listed amplitude and scaled for the others
 //! (`tests/sweep.rs` checks this against direct simulation).
 
+use super::journal::Journal;
 use super::{Progress, map_cases};
 use crate::model::excitation::{Order, OrderChoice};
 use crate::solve::{Case, simulate_cycle};
@@ -26,7 +27,7 @@ pub const COLUMNS: [&str; 9] = [
 ];
 
 /// One row of `load_sweep.csv`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LoadRow {
     pub load_kg: f64,
     /// "1", "2", … or "all".
@@ -118,4 +119,29 @@ pub fn run(study: &Study, parallel: bool, progress: &dyn Progress) -> Vec<LoadRo
     let rows = map_cases(&tasks, parallel, progress, |t| run_task(study, t));
     progress.finish();
     rows.into_iter().flatten().collect()
+}
+
+/// The sweep with a journal: tasks finished by an earlier run are taken
+/// from it, every new one is appended to it as soon as it finishes.
+pub fn run_resumable(
+    study: &Study,
+    parallel: bool,
+    progress: &dyn Progress,
+    journal: &Journal,
+) -> crate::Result<Vec<LoadRow>> {
+    let tasks = tasks(study);
+    progress.start(tasks.len() as u64, "load sweep");
+    let amps = &study.sweep.amplitudes;
+    let rows = map_cases(&tasks, parallel, progress, |t| {
+        let id = journal.id(t, amps);
+        if let Some(rows) = journal.finished(&id) {
+            return Ok(rows.clone());
+        }
+        let rows = run_task(study, t);
+        journal.record(&id, &rows)?;
+        Ok(rows)
+    });
+    progress.finish();
+    let rows: crate::Result<Vec<Vec<LoadRow>>> = rows.into_iter().collect();
+    Ok(rows?.into_iter().flatten().collect())
 }

@@ -6,6 +6,7 @@
 //! back in grid order, identical bit for bit to a sequential run.
 
 pub mod frequency;
+pub mod journal;
 pub mod load;
 pub mod resonance;
 

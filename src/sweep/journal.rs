@@ -1,0 +1,102 @@
+//! A resumable load sweep: every finished (load, order) task is appended to
+//! a journal (one JSON line, flushed) under a stable id derived from the
+//! study file, the engine version and the task's parameters. A re-run of
+//! the same sweep takes finished tasks from the journal and computes only
+//! the rest, so a killed run loses nothing it had finished; the final
+//! files are identical to an uninterrupted run's (f64 values round-trip
+//! exactly through JSON).
+
+use super::load::{LoadRow, Task};
+use crate::error::{Error, Result};
+use crate::report::manifest::sha256_hex;
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Line {
+    id: String,
+    rows: Vec<LoadRow>,
+}
+
+/// The journal of one sweep.
+pub struct Journal {
+    path: PathBuf,
+    key: String,
+    done: HashMap<String, Vec<LoadRow>>,
+    file: Mutex<std::fs::File>,
+}
+
+impl Journal {
+    /// Open (or start) the journal at `path` for a study whose file bytes
+    /// are `study_bytes`. Unreadable or truncated lines (a run killed while
+    /// writing) are dropped.
+    pub fn open(path: &Path, study_bytes: &[u8]) -> Result<Journal> {
+        let key = sha256_hex(&[study_bytes, env!("CARGO_PKG_VERSION").as_bytes()].concat());
+        let mut done = HashMap::new();
+        let mut kept = String::new();
+        if let Ok(text) = std::fs::read_to_string(path) {
+            for line in text.split_inclusive('\n').filter(|l| l.ends_with('\n')) {
+                if let Ok(l) = serde_json::from_str::<Line>(line) {
+                    kept.push_str(line);
+                    done.insert(l.id, l.rows);
+                }
+            }
+        }
+        crate::output::write_atomic(path, kept.as_bytes())?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| Error::io(path, e))?;
+        Ok(Journal {
+            path: path.to_path_buf(),
+            key,
+            done,
+            file: Mutex::new(file),
+        })
+    }
+
+    /// The stable id of a task of this study with these amplitudes.
+    pub fn id(&self, task: &Task, amplitudes: &[f64]) -> String {
+        let amps: Vec<String> = amplitudes.iter().map(|a| format!("{:016x}", a.to_bits())).collect();
+        let text = format!(
+            "{}|{:016x}|{}|{}",
+            self.key,
+            task.load.to_bits(),
+            task.choice,
+            amps.join(",")
+        );
+        sha256_hex(text.as_bytes())[..24].to_string()
+    }
+
+    /// Rows of a task finished by an earlier run.
+    pub fn finished(&self, id: &str) -> Option<&Vec<LoadRow>> {
+        self.done.get(id)
+    }
+
+    /// How many tasks an earlier run finished.
+    pub fn finished_count(&self) -> usize {
+        self.done.len()
+    }
+
+    /// Append a finished task (one whole line, flushed).
+    pub fn record(&self, id: &str, rows: &[LoadRow]) -> Result<()> {
+        let mut line = serde_json::to_string(&Line {
+            id: id.to_string(),
+            rows: rows.to_vec(),
+        })
+        .expect("rows serialise");
+        line.push('\n');
+        let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
+        f.write_all(line.as_bytes())
+            .and_then(|()| f.flush())
+            .map_err(|e| Error::io(&self.path, e))
+    }
+
+    /// Remove the journal once the sweep's files are written.
+    pub fn finish(self) -> Result<()> {
+        drop(self.file);
+        std::fs::remove_file(&self.path).map_err(|e| Error::io(&self.path, e))
+    }
+}
