@@ -49,6 +49,8 @@ pub enum Command {
     Simulate(simulate::Args),
     /// Load sweep, resonance map, amplitude–frequency curve and charts under reports/<study>/.
     Sweep(sweep::Args),
+    /// Check that sweep shards cover the whole grid and write the files of an unsharded sweep.
+    Merge(sweep::MergeArgs),
     /// Run everything the study asks for and write a report under reports/<study>/.
     Run {
         /// Study file (TOML); default: studies/p16-reproduction.toml.
@@ -84,6 +86,7 @@ pub fn run(cli: Cli) -> Result<Outcome> {
         Command::Check { study, json } => check::run(&study, json),
         Command::Simulate(args) => simulate::run(&args, cli.quiet),
         Command::Sweep(args) => sweep::run(&args, cli.quiet),
+        Command::Merge(args) => sweep::merge(&args, cli.quiet),
         Command::Run { study, out } => {
             let study = study.unwrap_or_else(|| PathBuf::from(DEFAULT_STUDY));
             run::run(&study, out, cli.quiet)

@@ -29,6 +29,35 @@ pub struct Args {
     /// Skip the charts (CSV and JSON only).
     #[arg(long)]
     pub no_charts: bool,
+    /// Run only shard I of N (0-based; tasks with index % N == I) and write
+    /// `load_sweep.shard-I-of-N.jsonl`; combine the shards with `hoist merge`.
+    /// For a Slurm array: `--shard $SLURM_ARRAY_TASK_ID --of $SLURM_ARRAY_TASK_COUNT`.
+    #[arg(long, requires = "of")]
+    pub shard: Option<usize>,
+    /// Number of shards (with --shard).
+    #[arg(long, requires = "shard")]
+    pub of: Option<usize>,
+}
+
+/// Arguments of `hoist merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// Study file (TOML) the shards were run from.
+    pub study: PathBuf,
+    /// Folders holding `load_sweep.shard-*.jsonl` files.
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+    /// Output folder; default: reports/<study name>.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Skip the charts (CSV and JSON only).
+    #[arg(long)]
+    pub no_charts: bool,
+}
+
+/// File name of one shard's results.
+pub fn shard_file(shard: usize, of: usize) -> String {
+    format!("load_sweep.shard-{shard}-of-{of}.jsonl")
 }
 
 fn opt(v: Option<f64>, digits: usize) -> String {
@@ -73,11 +102,93 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         })?;
     let bar = Bar::new(quiet);
     let parallel = !args.sequential;
+    if let (Some(shard), Some(of)) = (args.shard, args.of) {
+        if of == 0 || shard >= of {
+            return Err(crate::Error::Usage {
+                option: "--shard".into(),
+                value: format!("{shard} --of {of}"),
+                allowed: "needs 0 ≤ shard < of".into(),
+            });
+        }
+        let study_bytes = std::fs::read(&study.source).map_err(|e| crate::Error::io(&study.source, e))?;
+        let path = dir.join(shard_file(shard, of));
+        let journal = Journal::open(&path, &study_bytes)?;
+        let tasks = load::shard_tasks(&study, shard, of);
+        pool.install(|| load::run_tasks_resumable(&study, &tasks, parallel, &bar, &journal))?;
+        if !quiet {
+            eprintln!(
+                "shard {shard} of {of}: {} tasks written to {}",
+                tasks.len(),
+                path.display()
+            );
+        }
+        return Ok(Outcome::Pass);
+    }
     let outcome = pool
         .install(|| write_all(&study, &dir, parallel, !args.no_charts, &bar))?
         .outcome;
     if !quiet {
         eprintln!("sweep written to {}", dir.display());
+    }
+    Ok(outcome)
+}
+
+/// `hoist merge`: check that the shards cover every task of the study's
+/// sweep (listing the missing ones) and write the same files as an
+/// unsharded `hoist sweep`.
+pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
+    let study = study::load(&args.study)?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("reports").join(&study.name));
+    let mut text = String::new();
+    for d in &args.shards {
+        let entries = std::fs::read_dir(d).map_err(|e| crate::Error::io(d, e))?;
+        let mut names: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("load_sweep.shard-"))
+            })
+            .collect();
+        names.sort();
+        for p in names {
+            text.push_str(&std::fs::read_to_string(&p).map_err(|e| crate::Error::io(&p, e))?);
+            if !text.ends_with('\n') {
+                text.push('\n');
+            }
+        }
+    }
+    write_atomic(&dir.join(JOURNAL), text.as_bytes())?;
+    let study_bytes = std::fs::read(&study.source).map_err(|e| crate::Error::io(&study.source, e))?;
+    let journal = Journal::open(&dir.join(JOURNAL), &study_bytes)?;
+    let amps = &study.sweep.amplitudes;
+    let missing: Vec<String> = load::tasks(&study)
+        .iter()
+        .filter(|t| journal.finished(&journal.id(t, amps)).is_none())
+        .map(|t| format!("{} ({} kg, order {})", journal.id(t, amps), t.load, t.choice))
+        .collect();
+    drop(journal);
+    if !missing.is_empty() {
+        let _ = std::fs::remove_file(dir.join(JOURNAL));
+        let shown: Vec<&str> = missing.iter().take(20).map(String::as_str).collect();
+        return Err(crate::Error::Usage {
+            option: "hoist merge".into(),
+            value: format!("{} shard folder(s)", args.shards.len()),
+            allowed: format!(
+                "{} of {} tasks are missing (run their shards first): {}{}",
+                missing.len(),
+                load::tasks(&study).len(),
+                shown.join(", "),
+                if missing.len() > shown.len() { ", …" } else { "" }
+            ),
+        });
+    }
+    let bar = Bar::new(quiet);
+    let outcome = write_all(&study, &dir, true, !args.no_charts, &bar)?.outcome;
+    if !quiet {
+        eprintln!("merged sweep written to {}", dir.display());
     }
     Ok(outcome)
 }

@@ -129,10 +129,31 @@ pub fn run_resumable(
     progress: &dyn Progress,
     journal: &Journal,
 ) -> crate::Result<Vec<LoadRow>> {
-    let tasks = tasks(study);
+    run_tasks_resumable(study, &tasks(study), parallel, progress, journal)
+}
+
+/// The tasks `index % of == shard` of the sweep (deterministic, so N
+/// shards on N machines cover the grid exactly once).
+pub fn shard_tasks(study: &Study, shard: usize, of: usize) -> Vec<Task> {
+    tasks(study)
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % of == shard)
+        .map(|(_, t)| t)
+        .collect()
+}
+
+/// [`run_resumable`] over a given list of tasks; rows in the list's order.
+pub fn run_tasks_resumable(
+    study: &Study,
+    tasks: &[Task],
+    parallel: bool,
+    progress: &dyn Progress,
+    journal: &Journal,
+) -> crate::Result<Vec<LoadRow>> {
     progress.start(tasks.len() as u64, "load sweep");
     let amps = &study.sweep.amplitudes;
-    let rows = map_cases(&tasks, parallel, progress, |t| {
+    let rows = map_cases(tasks, parallel, progress, |t| {
         let id = journal.id(t, amps);
         if let Some(rows) = journal.finished(&id) {
             return Ok(rows.clone());
