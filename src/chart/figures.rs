@@ -155,27 +155,19 @@ pub fn amplitude_frequency(study: &Study, load: f64, amplitude: f64, points: &[F
 pub fn resonance_map(study: &Study, map: &ResonanceMap) -> Figure {
     let mut by_load = Vec::new();
     for (i, mc) in map.modes.iter().enumerate() {
-        let pts = xy(&map.loads_kg, &mc.constant_speed_hz);
-        by_load.push(Series {
-            label: format!("f{} at max speed", mc.mode),
-            points: pts,
+        let line = |label: String, y: &[f64], dashed: bool| Series {
+            label,
+            points: xy(&map.loads_kg, y),
             color: i,
-            dashed: false,
-        });
-        let lo = xy(&map.loads_kg, &mc.cycle_min_hz);
-        let hi = xy(&map.loads_kg, &mc.cycle_max_hz);
-        by_load.push(Series {
-            label: format!("f{} range over the cycle", mc.mode),
-            points: lo,
-            color: i,
-            dashed: true,
-        });
-        by_load.push(Series {
-            label: String::new(),
-            points: hi,
-            color: i,
-            dashed: true,
-        });
+            dashed,
+        };
+        by_load.push(line(format!("f{} at max speed", mc.mode), &mc.constant_speed_hz, false));
+        by_load.push(line(
+            format!("f{} range over the cycle", mc.mode),
+            &mc.cycle_min_hz,
+            true,
+        ));
+        by_load.push(line(String::new(), &mc.cycle_max_hz, true));
     }
     let hl: Vec<RefLine> = map
         .orders_hz

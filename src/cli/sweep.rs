@@ -110,9 +110,8 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
                 allowed: "needs 0 ≤ shard < of".into(),
             });
         }
-        let study_bytes = std::fs::read(&study.source).map_err(|e| crate::Error::io(&study.source, e))?;
         let path = dir.join(shard_file(shard, of));
-        let journal = Journal::open(&path, &study_bytes)?;
+        let journal = Journal::for_study(&path, &study)?;
         let tasks = load::shard_tasks(&study, shard, of);
         pool.install(|| load::run_tasks_resumable(&study, &tasks, parallel, &bar, &journal))?;
         if !quiet {
@@ -161,8 +160,7 @@ pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
         }
     }
     write_atomic(&dir.join(JOURNAL), text.as_bytes())?;
-    let study_bytes = std::fs::read(&study.source).map_err(|e| crate::Error::io(&study.source, e))?;
-    let journal = Journal::open(&dir.join(JOURNAL), &study_bytes)?;
+    let journal = Journal::for_study(&dir.join(JOURNAL), &study)?;
     let amps = &study.sweep.amplitudes;
     let missing: Vec<String> = load::tasks(&study)
         .iter()
@@ -219,8 +217,7 @@ pub fn write_all(
 ) -> Result<SweepOutputs> {
     let started = std::time::Instant::now();
     // 1. load sweep, resumable: a killed run continues where it stopped
-    let study_bytes = std::fs::read(&study.source).map_err(|e| crate::Error::io(&study.source, e))?;
-    let journal = Journal::open(&dir.join(JOURNAL), &study_bytes)?;
+    let journal = Journal::for_study(&dir.join(JOURNAL), study)?;
     let resumed = journal.finished_count();
     let rows = load::run_resumable(study, parallel, bar, &journal)?;
     let sweep_s = started.elapsed().as_secs_f64();

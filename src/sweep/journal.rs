@@ -57,6 +57,12 @@ impl Journal {
         })
     }
 
+    /// Open the journal at `path` for `study`, keyed by its study file.
+    pub fn for_study(path: &Path, study: &crate::study::Study) -> Result<Journal> {
+        let bytes = std::fs::read(&study.source).map_err(|e| Error::io(&study.source, e))?;
+        Journal::open(path, &bytes)
+    }
+
     /// The stable id of a task of this study with these amplitudes.
     pub fn id(&self, task: &Task, amplitudes: &[f64]) -> String {
         let amps: Vec<String> = amplitudes.iter().map(|a| format!("{:016x}", a.to_bits())).collect();
