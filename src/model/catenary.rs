@@ -148,23 +148,11 @@ impl Catenary {
     /// column by column from [`Catenary::derivative`] so it is the same
     /// physics as the right-hand side, damping and A_x included.
     pub fn state_matrix(&self, op: &OperatingPoint) -> Vec<f64> {
-        let d = self.dim();
         let op = OperatingPoint {
             end: EndMotion::default(),
             ..*op
         };
-        let mut s = vec![0.0; d * d];
-        let mut unit = vec![0.0; d];
-        let mut col = vec![0.0; d];
-        for j in 0..d {
-            unit[j] = 1.0;
-            self.derivative(&op, &unit, &mut col);
-            unit[j] = 0.0;
-            for i in 0..d {
-                s[i * d + j] = col[i];
-            }
-        }
-        s
+        modal::probe_state_matrix(self.dim(), |y, dy| self.derivative(&op, y, dy))
     }
 
     /// The forcing b(t) = dy/dt at zero state for the end motion `end`.

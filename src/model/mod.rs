@@ -20,4 +20,6 @@ pub mod catenary;
 pub mod excitation;
 pub mod modal;
 pub mod motion;
+pub mod quadrature;
+pub mod span;
 pub mod tension;

@@ -39,6 +39,38 @@ pub fn midspan_value(m: usize) -> f64 {
     }
 }
 
+/// The matrix S (dim × dim, row-major) of a linear right-hand side
+/// ẏ = S y, assembled column by column by probing `f` with unit vectors, so
+/// it is exactly the physics of the right-hand side.
+pub fn probe_state_matrix(dim: usize, mut f: impl FnMut(&[f64], &mut [f64])) -> Vec<f64> {
+    let mut s = vec![0.0; dim * dim];
+    let mut unit = vec![0.0; dim];
+    let mut col = vec![0.0; dim];
+    for j in 0..dim {
+        unit[j] = 1.0;
+        f(&unit, &mut col);
+        unit[j] = 0.0;
+        for i in 0..dim {
+            s[i * dim + j] = col[i];
+        }
+    }
+    s
+}
+
+/// Oscillation frequencies |Im λ|/2π [Hz] of the state matrix S (one per
+/// conjugate pair, ascending).
+pub fn oscillation_frequencies(s: &[f64], dim: usize) -> Vec<f64> {
+    let m = nalgebra::DMatrix::from_row_slice(dim, dim, s);
+    let mut f: Vec<f64> = m
+        .complex_eigenvalues()
+        .iter()
+        .filter(|z| z.im > 0.0)
+        .map(|z| z.im / (2.0 * PI))
+        .collect();
+    f.sort_by(f64::total_cmp);
+    f
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,385 @@
+//! A rope span of (possibly time-varying) length l(t) with a linearly
+//! varying tension, excited laterally at the head sheave: the vertical rope
+//! of a friction hoist (physics.md §1.4), and the catenary and vertical rope
+//! of a drum winder (§3.6, with fixes F1–F3 and F10 of §5).
+//!
+//! **Frame.** x runs from the head sheave (x = 0, fixed in space) along the
+//! rope to the far end x = l(t): the conveyance (vertical rope) or the drum
+//! (catenary). The rope material moves along x at V(t) [m/s]; the far end
+//! moves at l̇. A vertical rope has V = l̇ (the conveyance end is attached to
+//! the rope); a catenary has l̇ = 0 and V = ±v_h. ψ = x/l ∈ [0, 1].
+//!
+//! **PDE.** ρ D²w − (T w_x)_x = 0 with the material derivative
+//! D = ∂_t|_ψ + β ∂_ψ, β(ψ, t) = (V − ψ l̇)/l, so (physics.md §3.6)
+//!
+//! D²w = w_tt + 2β w_ψt + β² w_ψψ + γ w_ψ,  γ = β_t + β β_ψ,
+//!
+//! and T(ψ, t) = T₀(t) + T₁(t) ψ [N] (vertical rope: T₁ = −ρ g' l, g' = g or
+//! g + a_c; drum-winder catenary: T₁ = −ρ g l_c sin θ, eq. (6)).
+//!
+//! **Boundary conditions.** w(0, t) = e(t) (the wobble, F3); at ψ = 1 either
+//! w = 0 (`FarEnd::Clamped`: drum, or a conveyance held by rigid guides) or
+//! the conveyance lateral equation (`FarEnd::Guided`, fix F2):
+//! m ẅ_c + c ẇ_c + k w_c = −T(1) w_x(1).
+//!
+//! **Trial functions.** w = Σ_i φ_i(ψ) q_i + ψ w_c + (1 − ψ) e(t), with
+//! φ_i = √2 sin(iπψ) (orthonormal on [0, 1]). The weak form with the test
+//! functions φ_j (and ψ for w_c), the conveyance equation entering as the
+//! natural boundary term, gives
+//!
+//! M Ẍ + C Ẋ + K X = F(t),  X = [q_1 … q_N, (w_c)],
+//!
+//! * M = ρ∫Φ_iΦ_j + (m/l)Φ_i(1)Φ_j(1)
+//! * C = 2ρ∫β Φ_i'Φ_j + (c/l)Φ_i(1)Φ_j(1)  (gyroscopic/convective, plus the guide damper)
+//! * K = ρ∫(β²Φ_i'' + γΦ_i')Φ_j + l⁻²∫T Φ_i'Φ_j' + (k/l)Φ_i(1)Φ_j(1)
+//! * F = −ρ∫[(1 − ψ)ë − 2βė − γe]Φ_j + (e/l²)∫T Φ_j'
+//!
+//! (the whole weak form divided by l). All integrals are polynomial in ψ
+//! (degree ≤ 2) times products of basis functions; they are precomputed by
+//! Gauss–Legendre quadrature as moments ∫ψ^k(·) and combined at each
+//! instant. Optional modal damping 2ζω_iq̇_i on the sine modes uses
+//! ω_i = iπ√(T̄/ρ)/l with the mean tension T̄.
+//!
+//! State layout: y = [X, Ẋ].
+
+use super::excitation::EndMotion;
+use super::quadrature::gauss_legendre;
+use std::f64::consts::{PI, SQRT_2};
+
+/// Condition at the far end ψ = 1 of the span.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FarEnd {
+    /// w = 0: the drum, or a conveyance held laterally by rigid guides.
+    Clamped,
+    /// The conveyance as a lateral degree of freedom on the roller-guide
+    /// spring and damper (physics.md §5 F2).
+    Guided,
+}
+
+impl FarEnd {
+    /// The name used in study files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            FarEnd::Clamped => "clamped",
+            FarEnd::Guided => "guided",
+        }
+    }
+}
+
+/// Everything the right-hand side needs at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SpanOp {
+    /// Span length l [m].
+    pub length: f64,
+    /// l̇ [m/s].
+    pub length_rate: f64,
+    /// l̈ [m/s²].
+    pub length_acc: f64,
+    /// Material velocity along x, V [m/s].
+    pub v: f64,
+    /// V̇ [m/s²].
+    pub v_rate: f64,
+    /// Linear density ρ [kg/m].
+    pub rho: f64,
+    /// Tension at the sheave end T₀ [N].
+    pub t0: f64,
+    /// Tension slope T₁ = dT/dψ [N] (T(ψ) = T₀ + T₁ψ).
+    pub t1: f64,
+    /// Lateral mass of the conveyance m [kg] (guided end only).
+    pub end_mass: f64,
+    /// Roller-guide stiffness k [N/m] (guided end only).
+    pub guide_stiffness: f64,
+    /// Roller-guide damping c [N·s/m] (guided end only).
+    pub guide_damping: f64,
+    /// Sheave-end motion e, ė, ë.
+    pub end: EndMotion,
+}
+
+impl SpanOp {
+    /// β = β₀ + β₁ψ and γ = γ₀ + γ₁ψ (see the module doc).
+    fn convection(&self) -> (f64, f64, f64, f64) {
+        let l = self.length;
+        let (ld, ldd) = (self.length_rate, self.length_acc);
+        let b0 = self.v / l;
+        let b1 = -ld / l;
+        let g0 = self.v_rate / l - self.v * ld / (l * l) + b0 * b1;
+        let g1 = -(ldd / l - ld * ld / (l * l)) + b1 * b1;
+        (b0, b1, g0, g1)
+    }
+}
+
+/// The Galerkin model of one span with its precomputed moment integrals.
+#[derive(Debug, Clone)]
+pub struct Span {
+    /// Sine modes N.
+    pub modes: usize,
+    /// Far-end condition.
+    pub far_end: FarEnd,
+    /// Modal damping ratio ζ of the sine modes.
+    pub damping_ratio: f64,
+    /// Degrees of freedom n (N, or N + 1 with a guided end).
+    n: usize,
+    // Moment matrices, row j (test) × column i (trial), row-major n × n.
+    m0: Vec<f64>,
+    b0: Vec<f64>,
+    b1: Vec<f64>,
+    d0: Vec<f64>,
+    d1: Vec<f64>,
+    d2: Vec<f64>,
+    s0: Vec<f64>,
+    s1: Vec<f64>,
+    // Forcing moments: ∫(1 − ψ)Φ_j, ∫Φ_j, ∫ψΦ_j, ∫Φ_j', ∫ψΦ_j'.
+    f_ramp: Vec<f64>,
+    f_c0: Vec<f64>,
+    f_c1: Vec<f64>,
+    f_t0: Vec<f64>,
+    f_t1: Vec<f64>,
+    // Trial functions at ψ = ½ and their slopes at ψ = 0.
+    mid: Vec<f64>,
+    slope0: Vec<f64>,
+}
+
+/// Trial function i (0-based) of a span with `modes` sines: value, slope, curvature at ψ.
+fn basis(i: usize, modes: usize, psi: f64) -> (f64, f64, f64) {
+    if i < modes {
+        let k = (i + 1) as f64 * PI;
+        let (s, c) = (k * psi).sin_cos();
+        (SQRT_2 * s, SQRT_2 * k * c, -SQRT_2 * k * k * s)
+    } else {
+        (psi, 1.0, 0.0)
+    }
+}
+
+impl Span {
+    /// Build the model (`modes` ≥ 1 is checked by the study validation).
+    pub fn new(modes: usize, far_end: FarEnd, damping_ratio: f64) -> Self {
+        let n = modes + usize::from(far_end == FarEnd::Guided);
+        let quad = gauss_legendre(3 * modes + 48);
+        let mut mats = vec![vec![0.0; n * n]; 8];
+        let mut vecs = vec![vec![0.0; n]; 5];
+        let mut vals = vec![(0.0, 0.0, 0.0); n];
+        for &(psi, w) in &quad {
+            for (i, v) in vals.iter_mut().enumerate() {
+                *v = basis(i, modes, psi);
+            }
+            let p2 = psi * psi;
+            for j in 0..n {
+                let (fj, dj, _) = vals[j];
+                vecs[0][j] += w * (1.0 - psi) * fj;
+                vecs[1][j] += w * fj;
+                vecs[2][j] += w * psi * fj;
+                vecs[3][j] += w * dj;
+                vecs[4][j] += w * psi * dj;
+                for i in 0..n {
+                    let (fi, di, ddi) = vals[i];
+                    let k = j * n + i;
+                    mats[0][k] += w * fi * fj;
+                    mats[1][k] += w * di * fj;
+                    mats[2][k] += w * psi * di * fj;
+                    mats[3][k] += w * ddi * fj;
+                    mats[4][k] += w * psi * ddi * fj;
+                    mats[5][k] += w * p2 * ddi * fj;
+                    mats[6][k] += w * di * dj;
+                    mats[7][k] += w * psi * di * dj;
+                }
+            }
+        }
+        let mut mats = mats.into_iter();
+        let mut next = || mats.next().unwrap_or_default();
+        let (m0, b0, b1, d0, d1, d2, s0, s1) = (next(), next(), next(), next(), next(), next(), next(), next());
+        let mut vecs = vecs.into_iter();
+        let mut nextv = || vecs.next().unwrap_or_default();
+        let (f_ramp, f_c0, f_c1, f_t0, f_t1) = (nextv(), nextv(), nextv(), nextv(), nextv());
+        Span {
+            modes,
+            far_end,
+            damping_ratio,
+            n,
+            m0,
+            b0,
+            b1,
+            d0,
+            d1,
+            d2,
+            s0,
+            s1,
+            f_ramp,
+            f_c0,
+            f_c1,
+            f_t0,
+            f_t1,
+            mid: (0..n).map(|i| basis(i, modes, 0.5).0).collect(),
+            slope0: (0..n).map(|i| basis(i, modes, 0.0).1).collect(),
+        }
+    }
+
+    /// Degrees of freedom n.
+    pub fn dofs(&self) -> usize {
+        self.n
+    }
+
+    /// State dimension 2n.
+    pub fn dim(&self) -> usize {
+        2 * self.n
+    }
+
+    /// Right-hand side dy/dt; no allocation.
+    pub fn derivative(&self, op: &SpanOp, y: &[f64], dy: &mut [f64]) {
+        let n = self.n;
+        let (x, xd) = y.split_at(n);
+        let (dx, dxd) = dy.split_at_mut(n);
+        // 1. convection and tension coefficients at t
+        let (b0, b1, g0, g1) = op.convection();
+        let rho = op.rho;
+        let l = op.length;
+        let il2 = 1.0 / (l * l);
+        let k_d0 = rho * b0 * b0;
+        let k_d1 = rho * 2.0 * b0 * b1;
+        let k_d2 = rho * b1 * b1;
+        let (k_b0, k_b1) = (rho * g0, rho * g1);
+        let (k_s0, k_s1) = (op.t0 * il2, op.t1 * il2);
+        let (c_b0, c_b1) = (2.0 * rho * b0, 2.0 * rho * b1);
+        // 2. forcing by the sheave-end motion, eq. F of the module doc
+        let e = &op.end;
+        let fe = rho * e.edd;
+        let f0 = rho * (2.0 * e.ed * b0 + e.e * g0);
+        let f1 = rho * (2.0 * e.ed * b1 + e.e * g1);
+        let (ft0, ft1) = (e.e * op.t0 * il2, e.e * op.t1 * il2);
+        // 3. residual r = F − C Ẋ − K X, row by row
+        for j in 0..n {
+            let row = j * n..(j + 1) * n;
+            let mut acc =
+                -fe * self.f_ramp[j] + f0 * self.f_c0[j] + f1 * self.f_c1[j] + ft0 * self.f_t0[j] + ft1 * self.f_t1[j];
+            let (b0r, b1r) = (&self.b0[row.clone()], &self.b1[row.clone()]);
+            let (d0r, d1r, d2r) = (&self.d0[row.clone()], &self.d1[row.clone()], &self.d2[row.clone()]);
+            let (s0r, s1r) = (&self.s0[row.clone()], &self.s1[row]);
+            for i in 0..n {
+                let kji = k_d0 * d0r[i]
+                    + k_d1 * d1r[i]
+                    + k_d2 * d2r[i]
+                    + k_b0 * b0r[i]
+                    + k_b1 * b1r[i]
+                    + k_s0 * s0r[i]
+                    + k_s1 * s1r[i];
+                let cji = c_b0 * b0r[i] + c_b1 * b1r[i];
+                acc -= kji * x[i] + cji * xd[i];
+            }
+            dxd[j] = acc;
+        }
+        if self.damping_ratio > 0.0 {
+            let c_bar = ((op.t0 + 0.5 * op.t1) / rho).max(0.0).sqrt();
+            for (i, (r, v)) in dxd.iter_mut().zip(xd).take(self.modes).enumerate() {
+                let omega = (i + 1) as f64 * PI * c_bar / l;
+                *r -= 2.0 * self.damping_ratio * rho * omega * v;
+            }
+        }
+        // 4. Ẍ = M⁻¹ r: ρ·I on the sines; a guided end by its Schur complement.
+        match self.far_end {
+            FarEnd::Clamped => {
+                for r in dxd.iter_mut() {
+                    *r /= rho;
+                }
+            }
+            FarEnd::Guided => {
+                let last = n - 1;
+                dxd[last] -= (op.guide_stiffness * x[last] + op.guide_damping * xd[last]) / l;
+                let a = &self.m0[last * n..last * n + last];
+                let a_r: f64 = a.iter().zip(&dxd[..last]).map(|(ai, ri)| ai * ri).sum();
+                let a_a: f64 = a.iter().map(|ai| ai * ai).sum();
+                let schur = rho * (self.m0[last * n + last] - a_a) + op.end_mass / l;
+                let z = (dxd[last] - a_r) / schur;
+                for (r, ai) in dxd[..last].iter_mut().zip(a) {
+                    *r = *r / rho - ai * z;
+                }
+                dxd[last] = z;
+            }
+        }
+        // 5. dX/dt = Ẋ
+        dx.copy_from_slice(xd);
+    }
+
+    /// Displacement w(ψ) [m] anywhere on the span.
+    pub fn displacement(&self, y: &[f64], e: f64, psi: f64) -> f64 {
+        (0..self.n).map(|i| basis(i, self.modes, psi).0 * y[i]).sum::<f64>() + (1.0 - psi) * e
+    }
+
+    /// Midspan displacement w(½) [m].
+    pub fn midspan(&self, y: &[f64], e: f64) -> f64 {
+        self.mid.iter().zip(y).map(|(a, b)| a * b).sum::<f64>() + 0.5 * e
+    }
+
+    /// Midspan rate D-free time derivative ∂w(½)/∂t at fixed ψ [m/s].
+    pub fn midspan_rate(&self, y: &[f64], ed: f64) -> f64 {
+        self.mid.iter().zip(&y[self.n..]).map(|(a, b)| a * b).sum::<f64>() + 0.5 * ed
+    }
+
+    /// Slope at the sheave w_ψ(0) (divide by l for w_x) [m].
+    pub fn slope_at_sheave(&self, y: &[f64], e: f64) -> f64 {
+        self.slope0.iter().zip(y).map(|(a, b)| a * b).sum::<f64>() - e
+    }
+
+    /// Lateral displacement of the far end (the conveyance) [m].
+    pub fn far_end_displacement(&self, y: &[f64]) -> f64 {
+        match self.far_end {
+            FarEnd::Clamped => 0.0,
+            FarEnd::Guided => y[self.n - 1],
+        }
+    }
+
+    /// Keep the interior velocity continuous when ė jumps by `jump` (the
+    /// paper's phase law): q̇_i ← q̇_i − Δė ∫(1 − ψ)φ_i; the conveyance
+    /// velocity is unchanged.
+    pub fn apply_end_velocity_jump(&self, y: &mut [f64], jump: f64) {
+        let n = self.n;
+        for (v, c) in y[n..n + self.modes].iter_mut().zip(&self.f_ramp) {
+            *v -= jump * c;
+        }
+    }
+
+    /// Lateral energy in the fixed frame with no sheave motion [J]:
+    /// ½∫ρ w_t² dx + ½∫T w_x² dx (+ ½ m ẇ_c² + ½ k w_c² with a guided end),
+    /// with w_t|_x = Y_t − ψ(l̇/l)Y_ψ.
+    pub fn energy(&self, op: &SpanOp, y: &[f64]) -> f64 {
+        let n = self.n;
+        let (x, xd) = y.split_at(n);
+        let l = op.length;
+        let mut e = 0.0;
+        for &(psi, w) in &gauss_legendre(3 * self.modes + 48) {
+            let (mut wt, mut ws) = (0.0, 0.0);
+            for i in 0..n {
+                let (f, d, _) = basis(i, self.modes, psi);
+                wt += f * xd[i];
+                ws += d * x[i];
+            }
+            let vel = wt - psi * op.length_rate / l * ws;
+            let tension = op.t0 + op.t1 * psi;
+            e += w * l * 0.5 * (op.rho * vel * vel + tension * ws * ws / (l * l));
+        }
+        if self.far_end == FarEnd::Guided {
+            let (wc, vc) = (x[n - 1], xd[n - 1]);
+            e += 0.5 * op.end_mass * vc * vc + 0.5 * op.guide_stiffness * wc * wc;
+        }
+        e
+    }
+
+    /// Natural frequencies [Hz] of the frozen span (l̇ = l̈ = V = 0, no
+    /// damping) from the generalised eigenproblem K φ = ω² M φ, ascending.
+    pub fn frozen_frequencies(&self, op: &SpanOp) -> Vec<f64> {
+        let frozen = SpanOp {
+            length_rate: 0.0,
+            length_acc: 0.0,
+            v: 0.0,
+            v_rate: 0.0,
+            guide_damping: 0.0,
+            end: EndMotion::default(),
+            ..*op
+        };
+        let undamped = Span {
+            damping_ratio: 0.0,
+            ..self.clone()
+        };
+        let s = super::modal::probe_state_matrix(self.dim(), |y, dy| undamped.derivative(&frozen, y, dy));
+        super::modal::oscillation_frequencies(&s, self.dim())
+    }
+}

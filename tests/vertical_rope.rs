@@ -1,0 +1,301 @@
+//! The span model of a vertical rope (and drum-winder catenary) against
+//! closed forms: physics.md §6.1 (reduction to the moving string), §6.5
+//! (Bessel frequencies under a linearly varying tension), §6.3 (forced
+//! response), §6.4 (energy of a retracting / extending string), and the
+//! roller-guide end (§5 F2).
+
+#[path = "common/bessel.rs"]
+mod bessel;
+
+use hoist::model::excitation::EndMotion;
+use hoist::model::modal::{oscillation_frequencies, probe_state_matrix};
+use hoist::model::span::{FarEnd, Span, SpanOp};
+use hoist::solve::{Dop853, Stats, StepObserver, Tolerances};
+
+const G: f64 = 9.8;
+const RHO: f64 = 8.53;
+
+/// A frozen span of length l with T(ψ) = t0 + t1 ψ.
+fn op(l: f64, t0: f64, t1: f64) -> SpanOp {
+    SpanOp {
+        length: l,
+        rho: RHO,
+        t0,
+        t1,
+        ..SpanOp::default()
+    }
+}
+
+/// A hanging rope (x from the conveyance): T = ρ g (x + x₀), x₀ = m/ρ.
+fn hanging(l: f64, end_mass: f64) -> SpanOp {
+    SpanOp {
+        end_mass,
+        ..op(l, (end_mass + RHO * l) * G, -RHO * G * l)
+    }
+}
+
+/// Roots ω of J₀(z_a)Y₀(z_b) − J₀(z_b)Y₀(z_a) (physics.md §6.5) [Hz].
+fn bessel_frequencies(l: f64, end_mass: f64, count: usize) -> Vec<f64> {
+    let x0 = end_mass / RHO;
+    let d = |w: f64| {
+        let za = 2.0 * w * (x0 / G).sqrt();
+        let zb = 2.0 * w * ((x0 + l) / G).sqrt();
+        let (ja, ya) = bessel::j0_y0(za);
+        let (jb, yb) = bessel::j0_y0(zb);
+        ja * yb - jb * ya
+    };
+    let mut roots = Vec::new();
+    let mut w = 1e-3;
+    let dw = 1e-3;
+    while roots.len() < count {
+        let (a, b) = (w, w + dw);
+        if d(a).signum() != d(b).signum() {
+            let (mut lo, mut hi) = (a, b);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if d(lo).signum() == d(mid).signum() {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            roots.push(0.5 * (lo + hi) / (2.0 * std::f64::consts::PI));
+        }
+        w = b;
+    }
+    roots
+}
+
+/// §6.5: lateral frequencies of a hanging rope with a laterally fixed
+/// conveyance: the Galerkin span converges to the Bessel roots. A light end
+/// mass makes the tension vary 7.8-fold along the rope, so the T₁ terms matter.
+#[test]
+fn hanging_rope_matches_bessel_closed_form() {
+    for (l, m) in [(1580.0, 2000.0), (1580.0, 50_000.0), (300.0, 500.0)] {
+        let exact = bessel_frequencies(l, m, 5);
+        let coarse = Span::new(40, FarEnd::Clamped, 0.0).frozen_frequencies(&hanging(l, m));
+        let fine = Span::new(80, FarEnd::Clamped, 0.0).frozen_frequencies(&hanging(l, m));
+        for k in 0..5 {
+            let (e, c, f) = (exact[k], coarse[k], fine[k]);
+            // Ritz: the Galerkin frequencies converge from above.
+            assert!(
+                c >= f && f >= e * (1.0 - 1e-12),
+                "l {l} m {m} mode {}: {c} {f} {e}",
+                k + 1
+            );
+            assert!(c / e - 1.0 < 3e-5, "l {l} m {m} mode {} at N = 40: {c} vs {e}", k + 1);
+            assert!(f / e - 1.0 < 3e-6, "l {l} m {m} mode {} at N = 80: {f} vs {e}", k + 1);
+        }
+        // A uniform-tension estimate with the mean tension is off by more
+        // than the tolerance for the light conveyance: the test can fail.
+        if m == 2000.0 {
+            let t_mean = (m + 0.5 * RHO * l) * G;
+            let uniform = (t_mean / RHO).sqrt() / (2.0 * l);
+            assert!((uniform / exact[0] - 1.0).abs() > 1e-2, "{uniform} vs {}", exact[0]);
+        }
+    }
+}
+
+/// §6.1 reduction: with l̇ = l̈ = 0 and a uniform tension the span is the
+/// axially moving string: f_n = n(c² − V²)/(2cL) (P16 test case).
+#[test]
+fn reduces_to_the_moving_string() {
+    let (l, rho, t) = (43.88, 7.706, 150_000.0);
+    let want = [1.58269, 3.16538, 4.74808];
+    for v in [0.0, 9.31, -9.31] {
+        let span = Span::new(12, FarEnd::Clamped, 0.0);
+        let p = SpanOp {
+            v,
+            rho,
+            ..op(l, t, 0.0)
+        };
+        let s = probe_state_matrix(span.dim(), |y, dy| span.derivative(&p, y, dy));
+        let f = oscillation_frequencies(&s, span.dim());
+        let c2 = t / rho;
+        for n in 1..=3 {
+            let exact = n as f64 * (c2 - v * v) / (2.0 * c2.sqrt() * l);
+            assert!(
+                (f[n - 1] / exact - 1.0).abs() < 1e-3,
+                "V {v}, f{n} = {} vs {exact}",
+                f[n - 1]
+            );
+            if v != 0.0 {
+                assert!((exact - want[n - 1]).abs() < 1e-4);
+            }
+        }
+    }
+}
+
+/// §6.3 and the forcing vector: steady harmonic response of the frozen span
+/// to e = A sin Ωt, from (K − Ω²M)X̂ = F̂, against the closed form for a
+/// uniform string and against a shooting solution of (T Y')' + ρΩ²Y = 0,
+/// Y(0) = 1, Y(l) = 0 for a linearly varying tension.
+#[test]
+fn forced_response_matches_closed_form_and_shooting() {
+    let l = 43.88;
+    for (t0, t1) in [(150_000.0, 0.0), (150_000.0, -60_000.0)] {
+        for omega in [0.6586 * 6.283, 1.3172 * 6.283, 1.9758 * 6.283] {
+            let span = Span::new(60, FarEnd::Clamped, 0.0);
+            let got = steady_midspan(&span, &op(l, t0, t1), omega);
+            let want = shooting_midspan(l, t0, t1, omega);
+            assert!(
+                (got - want).abs() < 2e-3 * want.abs().max(1.0),
+                "T1 {t1}, Ω {omega}: {got} vs {want}"
+            );
+            if t1 == 0.0 {
+                let k = omega / (t0 / RHO).sqrt();
+                let closed = 1.0 / (2.0 * (k * l / 2.0).cos());
+                assert!((want - closed).abs() < 1e-6, "{want} vs {closed}");
+            }
+        }
+    }
+}
+
+/// Midspan amplitude per unit wobble of the steady state at Ω.
+fn steady_midspan(span: &Span, p: &SpanOp, omega: f64) -> f64 {
+    let n = span.dofs();
+    let dim = span.dim();
+    let s = probe_state_matrix(dim, |y, dy| span.derivative(p, y, dy));
+    // Ẍ = −K̃ X + b e_motion; the lower-left block of S is −K̃.
+    let mut a = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for j in 0..n {
+        for i in 0..n {
+            a[(j, i)] = -s[(n + j) * dim + i] + if i == j { -omega * omega } else { 0.0 };
+        }
+    }
+    let forced = SpanOp {
+        end: EndMotion {
+            e: 1.0,
+            ed: 0.0,
+            edd: -omega * omega,
+        },
+        ..*p
+    };
+    let mut b = vec![0.0; dim];
+    span.derivative(&forced, &vec![0.0; dim], &mut b);
+    let rhs = nalgebra::DVector::from_column_slice(&b[n..]);
+    let x = a.lu().solve(&rhs).unwrap();
+    let mut y = vec![0.0; dim];
+    y[..n].copy_from_slice(x.as_slice());
+    span.midspan(&y, 1.0)
+}
+
+/// Y(l/2) of (T Y')' + ρΩ²Y = 0 with Y(0) = 1, Y(l) = 0 by RK4 shooting.
+fn shooting_midspan(l: f64, t0: f64, t1: f64, omega: f64) -> f64 {
+    let steps = 40_000;
+    let h = l / steps as f64;
+    let tension = |x: f64| t0 + t1 * x / l;
+    // State (Y, T Y').
+    let f = |x: f64, s: [f64; 2]| [s[1] / tension(x), -RHO * omega * omega * s[0]];
+    let run = |s0: [f64; 2]| {
+        let mut s = s0;
+        let mut mid = 0.0;
+        for i in 0..steps {
+            let x = i as f64 * h;
+            if i == steps / 2 {
+                mid = s[0];
+            }
+            let k1 = f(x, s);
+            let k2 = f(x + h / 2.0, [s[0] + h / 2.0 * k1[0], s[1] + h / 2.0 * k1[1]]);
+            let k3 = f(x + h / 2.0, [s[0] + h / 2.0 * k2[0], s[1] + h / 2.0 * k2[1]]);
+            let k4 = f(x + h, [s[0] + h * k3[0], s[1] + h * k3[1]]);
+            for j in 0..2 {
+                s[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            }
+        }
+        (s[0], mid)
+    };
+    let (end_a, mid_a) = run([1.0, 0.0]);
+    let (end_b, mid_b) = run([0.0, 1.0]);
+    let slope = -end_a / end_b;
+    mid_a + slope * mid_b
+}
+
+/// F2: with the roller guides the conveyance is a real degree of freedom:
+/// the P19 guide stiffness changes the frequencies, and k → ∞ approaches the
+/// clamped conveyance.
+#[test]
+fn roller_guides_enter_and_stiff_guides_approach_clamped() {
+    let (l, m) = (300.0, 50_000.0);
+    let clamped = Span::new(20, FarEnd::Clamped, 0.0).frozen_frequencies(&hanging(l, m));
+    let guided = Span::new(20, FarEnd::Guided, 0.0);
+    let with_k = |k: f64| {
+        guided.frozen_frequencies(&SpanOp {
+            guide_stiffness: k,
+            ..hanging(l, m)
+        })
+    };
+    let soft = with_k(5.8e5);
+    let stiff = with_k(1e11);
+    // The guide adds the conveyance mode √(k/m)/2π = 0.54 Hz and shifts the rope modes.
+    let rel = |a: &[f64], b: &[f64]| (0..4).map(|k| (a[k] / b[k] - 1.0).abs()).fold(0.0, f64::max);
+    assert!(rel(&soft, &clamped) > 1e-2, "soft {soft:?} vs clamped {clamped:?}");
+    assert!(rel(&stiff, &clamped) < 1e-3, "stiff {stiff:?} vs clamped {clamped:?}");
+    // Free conveyance (k = 0): the lowest mode is a pendulum-like sway far below the clamped f₁.
+    let free = with_k(0.0);
+    assert!(free[0] < 0.5 * clamped[0], "{free:?}");
+}
+
+/// Energy observer: records the span energy at every accepted step.
+struct EnergyTrace<'a> {
+    span: &'a Span,
+    op_at: &'a dyn Fn(f64) -> SpanOp,
+    values: Vec<(f64, f64)>,
+}
+
+impl StepObserver for EnergyTrace<'_> {
+    fn accepted(&mut self, _t0: f64, _y0: &[f64], _f0: &[f64], t1: f64, y1: &[f64], _f1: &[f64]) {
+        self.values.push((t1, self.span.energy(&(self.op_at)(t1), y1)));
+    }
+}
+
+/// §6.4: with no excitation, a retracting string (lifting, l̇ < 0) gains
+/// lateral energy and an extending one (lowering) loses it; a frozen string
+/// conserves it.
+#[test]
+fn retracting_rope_gains_and_extending_rope_loses_energy() {
+    let tension = 400_000.0;
+    for (rate, expect) in [(-15.0, 1.0), (15.0, -1.0), (0.0, 0.0)] {
+        let l0 = 400.0;
+        let span = Span::new(16, FarEnd::Clamped, 0.0);
+        let op_at = move |t: f64| SpanOp {
+            length: l0 + rate * t,
+            length_rate: rate,
+            v: rate,
+            ..op(l0, tension, 0.0)
+        };
+        let mut y = vec![0.0; span.dim()];
+        y[0] = 0.1; // mode 1 displaced
+        let mut trace = EnergyTrace {
+            span: &span,
+            op_at: &op_at,
+            values: Vec::new(),
+        };
+        let e0 = span.energy(&op_at(0.0), &y);
+        let tol = Tolerances {
+            rtol: 1e-10,
+            atol: vec![1e-12; span.dim()],
+        };
+        let mut solver = Dop853::new(span.dim());
+        solver
+            .integrate(
+                |t, y, dy| span.derivative(&op_at(t), y, dy),
+                0.0,
+                10.0,
+                &mut y,
+                None,
+                0.05,
+                &tol,
+                &mut Stats::default(),
+                &mut trace,
+            )
+            .unwrap();
+        let e1 = trace.values.last().unwrap().1;
+        let change = e1 / e0 - 1.0;
+        if expect == 0.0 {
+            assert!(change.abs() < 1e-7, "frozen: {change}");
+        } else {
+            assert!(change * expect > 0.05, "l̇ = {rate}: relative change {change}");
+        }
+    }
+}
