@@ -42,6 +42,9 @@
 //!
 //! State layout: y = [X, Ẋ].
 
+// The matrix loops index several arrays in step; iterators would obscure them.
+#![allow(clippy::needless_range_loop)]
+
 use super::excitation::EndMotion;
 use super::quadrature::gauss_legendre;
 use std::f64::consts::{PI, SQRT_2};
