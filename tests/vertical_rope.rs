@@ -134,7 +134,8 @@ fn reduces_to_the_moving_string() {
 fn forced_response_matches_closed_form_and_shooting() {
     let l = 43.88;
     for (t0, t1) in [(150_000.0, 0.0), (150_000.0, -60_000.0)] {
-        for omega in [0.6586 * 6.283, 1.3172 * 6.283, 1.9758 * 6.283] {
+        for f_hz in [0.6586, 1.3172, 1.9758] {
+            let omega = std::f64::consts::TAU * f_hz;
             let span = Span::new(60, FarEnd::Clamped, 0.0);
             let got = steady_midspan(&span, &op(l, t0, t1), omega);
             let want = shooting_midspan(l, t0, t1, omega);
