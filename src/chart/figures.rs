@@ -7,6 +7,7 @@ use crate::solve::Sample;
 use crate::study::Study;
 use crate::sweep::frequency::FrequencyPoint;
 use crate::sweep::load::LoadRow;
+use crate::sweep::orders::{OrderSet, distance_proportion};
 use crate::sweep::resonance::ResonanceMap;
 
 const W: u32 = 1000;
@@ -332,4 +333,163 @@ pub fn excitation(study: &Study, amplitude: f64) -> Figure {
         })
         .collect();
     stacked(panels)
+}
+
+/// At most `max` points: the samples in each of max/2 buckets reduced to
+/// their minimum and maximum (in time order), so peaks survive.
+pub fn decimate(points: &[(f64, f64)], max: usize) -> Vec<(f64, f64)> {
+    if points.len() <= max || max < 4 {
+        return points.to_vec();
+    }
+    let buckets = max / 2;
+    let size = points.len().div_ceil(buckets);
+    let mut out = Vec::with_capacity(2 * buckets);
+    for chunk in points.chunks(size) {
+        let lo = chunk.iter().min_by(|a, b| a.1.total_cmp(&b.1));
+        let hi = chunk.iter().max_by(|a, b| a.1.total_cmp(&b.1));
+        if let (Some(&lo), Some(&hi)) = (lo, hi) {
+            if lo.0 <= hi.0 {
+                out.extend([lo, hi]);
+            } else {
+                out.extend([hi, lo]);
+            }
+        }
+    }
+    out
+}
+
+const HISTORY_POINTS: usize = 2400;
+
+/// Per-order midpoint histories of one span and their sum (P19 Figs. 3–10):
+/// one panel per order, then the eq. (22) sum with the combined-excitation
+/// run dashed on top.
+pub fn order_histories(title: &str, set: &OrderSet) -> Figure {
+    let t = set.times();
+    let mut panels: Vec<Panel> = set
+        .orders
+        .iter()
+        .enumerate()
+        .map(|(i, (o, r))| {
+            let pts: Vec<(f64, f64)> = r.history.iter().map(|s| (s.t, s.midspan * 1e3)).collect();
+            let head = if i == 0 { format!("{title}: ") } else { String::new() };
+            time_panel(
+                format!(
+                    "{head}order {} alone, B = {} mm",
+                    o.m,
+                    crate::output::num(o.amplitude * 1e3)
+                ),
+                "w(l/2) [mm]",
+                decimate(&pts, HISTORY_POINTS),
+                i,
+            )
+        })
+        .collect();
+    let sum: Vec<(f64, f64)> = t
+        .iter()
+        .copied()
+        .zip(set.summed_at_study())
+        .map(|(a, b)| (a, b * 1e3))
+        .collect();
+    let combined: Vec<(f64, f64)> = set.combined.history.iter().map(|s| (s.t, s.midspan * 1e3)).collect();
+    panels.push(Panel {
+        title: "sum of the orders (P19 eq. 22) and the combined excitation".into(),
+        x_label: "time [s]".into(),
+        y_label: "w(l/2) [mm]".into(),
+        series: vec![
+            Series {
+                label: "Σ_m w_m (orders run alone)".into(),
+                points: decimate(&sum, HISTORY_POINTS),
+                color: 3,
+                dashed: false,
+            },
+            Series {
+                label: "combined excitation".into(),
+                points: decimate(&combined, HISTORY_POINTS),
+                color: 4,
+                dashed: true,
+            },
+        ],
+        ..Panel::default()
+    });
+    stacked(panels)
+}
+
+/// Window of the amplitude envelope in the tolerance charts [s].
+const ENVELOPE_S: f64 = 0.5;
+
+/// The envelope max |w| over consecutive windows of `window` seconds, one
+/// point per window at its centre.
+pub fn envelope(t: &[f64], w: &[f64], window: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    while start < t.len().min(w.len()) {
+        let mut end = start;
+        let mut m: f64 = 0.0;
+        while end < t.len().min(w.len()) && t[end] < t[start] + window {
+            m = m.max(w[end].abs());
+            end += 1;
+        }
+        out.push((0.5 * (t[start] + t[end - 1]), m));
+        start = end;
+    }
+    out
+}
+
+/// Envelopes (0.5 s windows) of the total |Σ_m w_m| and of the distance
+/// proportion against time for several wobble amplitudes B (P19 Figs.
+/// 11–12), with the threshold and the 5 % line. `spacing` is the rope
+/// spacing d [m]; the proportion is against d/2.
+pub fn tolerance_curves(title: &str, set: &OrderSet, amplitudes: &[f64], spacing: f64, threshold: f64) -> Figure {
+    let t = set.times();
+    let mut total = Vec::new();
+    let mut share = Vec::new();
+    for (i, &b) in amplitudes.iter().enumerate() {
+        let w = set.summed_at(b);
+        let label = format!("B = {} mm", crate::output::num(b * 1e3));
+        let env = envelope(&t, &w, ENVELOPE_S);
+        let pts: Vec<(f64, f64)> = env.iter().map(|&(a, v)| (a, v * 1e3)).collect();
+        let pct: Vec<(f64, f64)> = env
+            .iter()
+            .map(|&(a, v)| (a, distance_proportion(v, spacing, true)))
+            .collect();
+        total.push(Series {
+            label: label.clone(),
+            points: pts,
+            color: i,
+            dashed: false,
+        });
+        share.push(Series {
+            label,
+            points: pct,
+            color: i,
+            dashed: false,
+        });
+    }
+    stacked(vec![
+        Panel {
+            title: format!("{title}: envelope of the total |Σ_m w_m(l/2)|"),
+            x_label: "time [s]".into(),
+            y_label: "total [mm]".into(),
+            series: total,
+            hlines: vec![RefLine {
+                at: threshold * 1e3,
+                label: format!("threshold {} mm", crate::output::num(threshold * 1e3)),
+            }],
+            ..Panel::default()
+        },
+        Panel {
+            title: format!(
+                "distance proportion, total / (d/2), d = {} m",
+                crate::output::num(spacing)
+            ),
+            x_label: "time [s]".into(),
+            y_label: "proportion [%]".into(),
+            series: share,
+            hlines: vec![RefLine {
+                at: 5.0,
+                label: "5 %".into(),
+            }],
+            ..Panel::default()
+        },
+    ])
 }

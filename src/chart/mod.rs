@@ -176,10 +176,13 @@ where
             .copied()
             .filter(|q| q.0.is_finite() && q.1.is_finite())
             .collect();
+        // Dense series are drawn 1 px wide: plotters' bitmap backend draws
+        // wide, nearly vertical segments with spurious spikes.
+        let width = if pts.len() > 1500 { 1 } else { 2 };
         let drawn = if s.dashed {
-            chart.draw_series(DashedLineSeries::new(pts, 7, 4, c.stroke_width(2)))?
+            chart.draw_series(DashedLineSeries::new(pts, 7, 4, c.stroke_width(width)))?
         } else {
-            chart.draw_series(LineSeries::new(pts, c.stroke_width(2)))?
+            chart.draw_series(LineSeries::new(pts, c.stroke_width(width)))?
         };
         if !s.label.is_empty() {
             drawn

@@ -31,7 +31,13 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
         .collect();
     vec![
         ("study".into(), format!("{} ({})", s.name, s.source.display())),
-        ("hoist kind".into(), "friction (Koepe)".into()),
+        (
+            "hoist kind".into(),
+            match s.kind {
+                crate::study::HoistKind::Friction => "friction (Koepe)".into(),
+                crate::study::HoistKind::DrumWinder => "drum winder".into(),
+            },
+        ),
         (
             "head / tail ropes".into(),
             format!("{} / {}", r.head_ropes, r.tail_ropes),
@@ -67,12 +73,39 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             "initial vertical / tail rope length".into(),
             format!("{} / {} m", r.vertical_length0, r.tail_length0),
         ),
+        (
+            "minimum vertical rope length".into(),
+            format!("{} m", s.vertical.minimum_length),
+        ),
         ("catenary length L_c".into(), format!("{} m", s.catenary_length)),
+        (
+            "catenary slope θ".into(),
+            format!("{}°", num(s.catenary_angle.to_degrees())),
+        ),
         ("catenary tension law".into(), s.tension_law.name().into()),
         ("head sheave radius R".into(), format!("{} m", s.sheave_radius)),
         ("wobble amplitudes".into(), orders.join(", ")),
         ("phase law".into(), s.phase_law.name().into()),
         ("Galerkin modes N".into(), s.modes.to_string()),
+        (
+            "vertical rope modes N_v".into(),
+            format!(
+                "{} (physics.md F8 recommends ≥ {})",
+                s.vertical.modes,
+                crate::study::recommended_vertical_modes(s)
+            ),
+        ),
+        (
+            "conveyance end (vertical rope)".into(),
+            match s.vertical.conveyance_end {
+                crate::model::span::FarEnd::Clamped => "clamped (laterally fixed)".into(),
+                crate::model::span::FarEnd::Guided => format!(
+                    "guided: k = {} N/m, c = {} N·s/m",
+                    num(s.vertical.guide_stiffness),
+                    num(s.vertical.guide_damping)
+                ),
+            },
+        ),
         ("modal damping ratio ζ".into(), s.damping_ratio.to_string()),
         (
             "integrator".into(),

@@ -9,6 +9,7 @@ mod progress;
 mod run;
 mod simulate;
 pub mod sweep;
+mod winder;
 
 use crate::error::{Error, Result};
 pub use crate::model::excitation::OrderChoice;

@@ -62,6 +62,9 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
     };
     let study_bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let study = study::load(path)?;
+    if study.kind == study::HoistKind::DrumWinder {
+        return super::winder::run(path, out, quiet);
+    }
     let dir = out.unwrap_or_else(|| Path::new("reports").join(&study.name));
     let mut choices: Vec<OrderChoice> = study.active_orders().iter().map(|o| OrderChoice::One(o.m)).collect();
     if choices.len() > 1 {
@@ -191,28 +194,15 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
     let html = crate::report::html::render(&report, &title, &dir)?;
     write_atomic(&dir.join("report.html"), html.as_bytes())?;
     lap("report", &mut steps);
-    let finished = crate::report::manifest::unix_now();
-    let manifest = serde_json::json!({
-        "engine_version": env!("CARGO_PKG_VERSION"),
-        "study_name": study.name,
-        "study_file": study.source.display().to_string(),
-        "study_sha256": crate::report::manifest::sha256_hex(&study_bytes),
-        "started_utc": crate::report::manifest::iso_utc(started),
-        "finished_utc": crate::report::manifest::iso_utc(finished),
-        "wall_s": finished - started,
-        "steps": steps.iter().map(|(n, s)| serde_json::json!({"step": n, "wall_s": s})).collect::<Vec<_>>(),
-        "modes": study.modes,
-        "rtol": study.solver.rtol,
-        "atol_mm": study.solver.atol.map(|a| a * 1e3),
-        "constant_speed_stage": if study.solver.exact_constant_speed { "exact" } else { "time_stepping" },
-        "tension_law": study.tension_law.name(),
-        "phase_law": study.phase_law.name(),
-        "modal_damping_ratio": study.damping_ratio,
-        "threads": rayon::current_num_threads(),
-    });
-    write_atomic(
-        &dir.join("manifest.json"),
-        serde_json::to_string_pretty(&manifest).expect("json").as_bytes(),
+    crate::report::manifest::write(
+        &dir,
+        &study,
+        &study_bytes,
+        started,
+        &steps,
+        serde_json::json!({
+            "constant_speed_stage": if study.solver.exact_constant_speed { "exact" } else { "time_stepping" },
+        }),
     )?;
     if !quiet {
         eprintln!("report written to {}", dir.join("report.md").display());

@@ -13,7 +13,7 @@
 use super::motion::Kinematics;
 
 /// Direction of the conveyance whose ropes are analysed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Direction {
     /// The conveyance rises: l(t) = l₀ − s(t), the catenary rope runs from
@@ -52,6 +52,9 @@ pub enum TensionLaw {
     /// rope or tail weight. The only reading that reproduces P16's order-2
     /// resonance band (physics.md §2.6, reading R1).
     ConveyanceAndPayload,
+    /// P19 eq. (6): the static tension T = [m(t) + ρ l(t)] g at the top of
+    /// the vertical rope, without the frame acceleration.
+    Static,
 }
 
 impl TensionLaw {
@@ -60,6 +63,7 @@ impl TensionLaw {
         match self {
             TensionLaw::TopOfVerticalRope => "top_of_vertical_rope",
             TensionLaw::ConveyanceAndPayload => "conveyance_and_payload",
+            TensionLaw::Static => "static",
         }
     }
 }
@@ -138,6 +142,32 @@ impl RopeSystem {
             TensionLaw::ConveyanceAndPayload => {
                 self.suspended_mass_per_rope(payload) * (self.g + self.conveyance_acceleration(k))
             }
+            TensionLaw::Static => self.static_top_tension(payload, k.s),
+        }
+    }
+
+    /// The acceleration g' [m/s²] in the vertical rope's tension
+    /// P(x) = [m + ρx] g' (eq. (3)): g under the static law (P19 eq. (6)),
+    /// g + a_c otherwise.
+    pub fn vertical_gravity(&self, law: TensionLaw, k: &Kinematics) -> f64 {
+        match law {
+            TensionLaw::Static => self.g,
+            _ => self.g + self.conveyance_acceleration(k),
+        }
+    }
+
+    /// Vertical length and travel mirrored for the other direction: the
+    /// lowering cycle starts where the lifting cycle ends and vice versa.
+    pub fn reversed(&self, travel: f64) -> RopeSystem {
+        let direction = match self.direction {
+            Direction::Lifting => Direction::Lowering,
+            Direction::Lowering => Direction::Lifting,
+        };
+        RopeSystem {
+            vertical_length0: self.vertical_length(travel),
+            tail_length0: self.tail_length(travel),
+            direction,
+            ..self.clone()
         }
     }
 }
@@ -221,6 +251,18 @@ mod tests {
         assert!((r.vertical_length(end.s) - 699.0).abs() < 1e-3);
         assert!((r.tail_length(end.s) - 14.0).abs() < 1e-3);
         assert!(r.conveyance_acceleration(&p.in_stage(2, 80.0)) > 0.0);
+    }
+
+    #[test]
+    fn reversed_cycle_runs_back() {
+        let p = profile();
+        let r = p16(39_500.0);
+        let back = r.reversed(p.travel());
+        assert_eq!(back.direction, Direction::Lowering);
+        assert!((back.vertical_length(0.0) - r.vertical_length(p.travel())).abs() < 1e-9);
+        assert!((back.vertical_length(p.travel()) - 699.0).abs() < 1e-9);
+        assert!((back.tail_length(p.travel()) - 14.0).abs() < 1e-9);
+        assert_eq!(back.reversed(p.travel()), r);
     }
 
     #[test]

@@ -41,6 +41,44 @@ pub fn iso_utc(unix_s: f64) -> String {
     )
 }
 
+/// Write `manifest.json` for a report folder: engine version, study file
+/// and hash, times, per-step wall times and the model settings common to
+/// every study, merged with the command's own `extra` fields.
+pub fn write(
+    dir: &std::path::Path,
+    study: &crate::study::Study,
+    study_bytes: &[u8],
+    started: f64,
+    steps: &[(&str, f64)],
+    extra: serde_json::Value,
+) -> crate::Result<()> {
+    let finished = unix_now();
+    let mut manifest = serde_json::json!({
+        "engine_version": env!("CARGO_PKG_VERSION"),
+        "study_name": study.name,
+        "study_file": study.source.display().to_string(),
+        "study_sha256": sha256_hex(study_bytes),
+        "started_utc": iso_utc(started),
+        "finished_utc": iso_utc(finished),
+        "wall_s": finished - started,
+        "steps": steps.iter().map(|(n, s)| serde_json::json!({"step": n, "wall_s": s})).collect::<Vec<_>>(),
+        "modes": study.modes,
+        "rtol": study.solver.rtol,
+        "atol_mm": study.solver.atol.map(|a| a * 1e3),
+        "tension_law": study.tension_law.name(),
+        "phase_law": study.phase_law.name(),
+        "modal_damping_ratio": study.damping_ratio,
+        "threads": rayon::current_num_threads(),
+    });
+    if let (Some(m), serde_json::Value::Object(e)) = (manifest.as_object_mut(), extra) {
+        m.extend(e);
+    }
+    crate::output::write_atomic(
+        &dir.join("manifest.json"),
+        serde_json::to_string_pretty(&manifest).expect("json").as_bytes(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

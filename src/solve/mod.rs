@@ -6,6 +6,7 @@ pub mod dop853;
 pub mod harmonic;
 pub mod hermite;
 pub mod lti;
+pub mod span_cycle;
 
 pub use cycle::{Case, CycleResult, Sample, simulate_cycle};
 pub use dop853::{Dop853, Stats, StepObserver, Tolerances};

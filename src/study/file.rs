@@ -12,7 +12,7 @@ use serde::Deserialize;
 pub enum HoistKind {
     /// Multirope friction (Koepe) hoist: P16.
     Friction,
-    /// Drum (winding) hoist: P19 (not modelled yet).
+    /// Drum (winding) hoist: P19.
     DrumWinder,
 }
 
@@ -37,6 +37,8 @@ pub struct StudyFile {
     #[serde(default)]
     pub analysis: AnalysisSection,
     pub sweep: Option<SweepSection>,
+    #[serde(default)]
+    pub vertical: VerticalSection,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -69,6 +71,8 @@ pub struct ConveyanceSection {
     pub self_mass_kg: f64,
     pub full_payload_kg: f64,
     pub payload_range_kg: Option<Vec<f64>>,
+    pub guide_stiffness_n_per_m: Option<f64>,
+    pub guide_damping_n_s_per_m: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -80,6 +84,7 @@ pub struct CycleSection {
     pub acceleration_m_per_s2: Option<f64>,
     pub initial_vertical_rope_length_m: f64,
     pub initial_tail_rope_length_m: f64,
+    pub minimum_vertical_rope_length_m: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -87,12 +92,22 @@ pub struct CycleSection {
 pub struct CatenarySection {
     pub length_m: f64,
     pub tension_law: Option<TensionLaw>,
+    pub angle_deg: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SheaveSection {
     pub diameter_m: f64,
+    pub inertia_kg_m2: Option<f64>,
+}
+
+/// The vertical rope model (`hoist simulate --span vertical`).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VerticalSection {
+    pub modes: Option<i64>,
+    pub conveyance_end: Option<crate::model::span::FarEnd>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -53,6 +53,22 @@ pub struct SweepSpec {
     pub speed_range: (f64, f64),
 }
 
+/// The vertical rope model of a study (the `[vertical]` section, the
+/// roller guides of `[conveyance]` and the minimum length of `[cycle]`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct VerticalSpec {
+    /// Lateral sine modes N (default: physics.md §5 F8 at the longest length).
+    pub modes: usize,
+    /// The conveyance end: clamped, or guided (a lateral degree of freedom).
+    pub conveyance_end: crate::model::span::FarEnd,
+    /// Roller-guide stiffness k [N/m] of the whole conveyance.
+    pub guide_stiffness: f64,
+    /// Roller-guide damping c [N·s/m] of the whole conveyance.
+    pub guide_damping: f64,
+    /// Shortest vertical rope length allowed in the cycle l_min [m] (F9).
+    pub minimum_length: f64,
+}
+
 /// A validated study in SI units.
 #[derive(Debug, Clone)]
 pub struct Study {
@@ -62,7 +78,7 @@ pub struct Study {
     pub name: String,
     /// Free text.
     pub description: String,
-    /// Hoist kind (only `Friction` is modelled so far).
+    /// Hoist kind.
     pub kind: HoistKind,
     /// Ropes, masses and lengths of the analysed side.
     pub ropes: RopeSystem,
@@ -100,6 +116,12 @@ pub struct Study {
     pub sweep: SweepSpec,
     /// The study file has a `[sweep]` section: `hoist run` runs the sweep.
     pub sweep_requested: bool,
+    /// Catenary slope to the horizontal θ [rad] (0: uniform catenary tension).
+    pub catenary_angle: f64,
+    /// Head-sheave moment of inertia J_s [kg·m²], if given.
+    pub sheave_inertia: Option<f64>,
+    /// The vertical rope model.
+    pub vertical: VerticalSpec,
 }
 
 impl Study {
@@ -153,6 +175,51 @@ impl Study {
     pub fn active_orders(&self) -> Vec<Order> {
         self.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect()
     }
+}
+
+impl Study {
+    /// The same study run in the other direction: the cycle starts where
+    /// the study's own cycle ends (physics.md §3.5: lifting l_v = L₀ − s,
+    /// lowering l_v = l_min + s).
+    pub fn reversed(&self) -> Study {
+        Study {
+            ropes: self.ropes.reversed(self.profile.travel()),
+            ..self.clone()
+        }
+    }
+
+    /// The study in the given direction (itself, or [`Study::reversed`]).
+    pub fn in_direction(&self, direction: crate::model::tension::Direction) -> Study {
+        if self.ropes.direction == direction {
+            self.clone()
+        } else {
+            self.reversed()
+        }
+    }
+
+    /// The longest vertical rope length of the cycle [m].
+    pub fn longest_vertical_length(&self) -> f64 {
+        let r = &self.ropes;
+        r.vertical_length(0.0).max(r.vertical_length(self.profile.travel()))
+    }
+
+    /// The highest excitation frequency at constant speed, max order × v/R [Hz].
+    pub fn top_excitation_frequency(&self) -> f64 {
+        let top = self.active_orders().iter().map(|o| o.m).max().unwrap_or(1);
+        f64::from(top) * self.profile.max_speed / self.sheave_radius / (2.0 * std::f64::consts::PI)
+    }
+}
+
+/// physics.md §5 F8: N ≥ 2 f_max/f₁(l) + 4 at the longest vertical length
+/// (f₁ from the mean static tension of the empty conveyance), capped at 200.
+pub fn recommended_vertical_modes(study: &Study) -> usize {
+    let r = &study.ropes;
+    let l = study.longest_vertical_length();
+    let m = r.suspended_mass_per_rope(study.payload_range.0);
+    let t_mean = (m + 0.5 * r.rho * l) * r.g;
+    let f1 = (t_mean / r.rho).sqrt() / (2.0 * l);
+    let n = (2.0 * study.top_excitation_frequency() / f1).ceil() as usize + 4;
+    n.clamp(4, 200)
 }
 
 /// Parse a study from TOML text; `path` is used in messages only.

@@ -1,10 +1,11 @@
 //! Checks every field of a study file and converts it to SI units.
 
-use super::file::{HoistKind, StudyFile};
+use super::file::StudyFile;
 use super::{SolverOptions, Study};
 use crate::error::{Error, Result};
 use crate::model::excitation::{Order, PhaseLaw};
 use crate::model::motion::Profile;
+use crate::model::span::FarEnd;
 use crate::model::tension::{Direction, RopeSystem, TensionLaw};
 use std::path::Path;
 
@@ -74,14 +75,6 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             "must be non-empty and use only letters, digits, '-', '_' or '.' (it names the report folder)",
         );
     }
-    if raw.hoist.kind == HoistKind::DrumWinder {
-        return c.fail(
-            "hoist.kind",
-            "\"drum_winder\"",
-            "only \"friction\" is modelled so far (drum winders are planned)",
-        );
-    }
-
     // Hoist and ropes.
     let head_ropes = c.in_range("hoist.head_ropes", raw.hoist.head_ropes, 1, 64)? as u32;
     let tail_ropes = c.in_range("hoist.tail_ropes", raw.hoist.tail_ropes, 0, 64)? as u32;
@@ -179,6 +172,21 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             format!("the cycle travels {travel:.3} m while lifting, so the vertical rope must start longer than that"),
         );
     }
+    let minimum_vertical_length = c.positive(
+        "cycle.minimum_vertical_rope_length_m",
+        raw.cycle.minimum_vertical_rope_length_m.unwrap_or(10.0),
+    )?;
+    let shortest = ropes.vertical_length(0.0).min(ropes.vertical_length(travel));
+    if shortest < minimum_vertical_length * (1.0 - 1e-6) {
+        return c.fail(
+            "cycle.initial_vertical_rope_length_m",
+            lv0,
+            format!(
+                "the vertical rope would shorten to {shortest:.3} m during the cycle (travel {travel:.3} m, {}), below cycle.minimum_vertical_rope_length_m = {minimum_vertical_length} m (physics.md §5 F9: 1/l terms blow up as l → 0)",
+                direction.name()
+            ),
+        );
+    }
     if tail_ropes > 0 && ropes.tail_length(travel) < 0.0 {
         return c.fail(
             "cycle.initial_tail_rope_length_m",
@@ -191,6 +199,38 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     let catenary_length = c.positive("catenary.length_m", raw.catenary.length_m)?;
     let tension_law = raw.catenary.tension_law.unwrap_or(TensionLaw::TopOfVerticalRope);
     let sheave_radius = 0.5 * c.positive("sheave.diameter_m", raw.sheave.diameter_m)?;
+    let angle_deg = raw.catenary.angle_deg.unwrap_or(0.0);
+    if !(angle_deg.is_finite() && (0.0..90.0).contains(&angle_deg)) {
+        return c.fail(
+            "catenary.angle_deg",
+            angle_deg,
+            "must be ≥ 0 and < 90 (the catenary's slope to the horizontal, degrees)",
+        );
+    }
+    let sheave_inertia = match raw.sheave.inertia_kg_m2 {
+        Some(j) => Some(c.positive("sheave.inertia_kg_m2", j)?),
+        None => None,
+    };
+    let guide_stiffness = match raw.conveyance.guide_stiffness_n_per_m {
+        Some(k) => Some(c.non_negative("conveyance.guide_stiffness_n_per_m", k)?),
+        None => None,
+    };
+    let guide_damping = c.non_negative(
+        "conveyance.guide_damping_n_s_per_m",
+        raw.conveyance.guide_damping_n_s_per_m.unwrap_or(0.0),
+    )?;
+    let vertical_end = raw.vertical.conveyance_end.unwrap_or(if guide_stiffness.is_some() {
+        FarEnd::Guided
+    } else {
+        FarEnd::Clamped
+    });
+    if vertical_end == FarEnd::Guided && guide_stiffness.is_none() {
+        return c.fail(
+            "conveyance.guide_stiffness_n_per_m",
+            "(missing)",
+            "required when vertical.conveyance_end = \"guided\" (the roller-guide spring, N/m; 0 for a free conveyance)",
+        );
+    }
 
     // Excitation.
     let amps = &raw.excitation.amplitudes_mm;
@@ -227,6 +267,10 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
 
     // Model and solver.
     let modes = c.in_range("model.modes", raw.model.modes.unwrap_or(10), 1, 200)? as usize;
+    let vertical_modes = match raw.vertical.modes {
+        Some(n) => c.in_range("vertical.modes", n, 1, 200)? as usize,
+        None => 0, // resolved below from physics.md §5 F8
+    };
     let damping_ratio = raw.model.modal_damping_ratio.unwrap_or(0.0);
     if !(damping_ratio.is_finite() && (0.0..1.0).contains(&damping_ratio)) {
         return c.fail(
@@ -321,8 +365,21 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         analysis_loads,
         sweep,
         sweep_requested,
+        catenary_angle: angle_deg.to_radians(),
+        sheave_inertia,
+        vertical: super::VerticalSpec {
+            modes: vertical_modes,
+            conveyance_end: vertical_end,
+            guide_stiffness: guide_stiffness.unwrap_or(0.0),
+            guide_damping,
+            minimum_length: minimum_vertical_length,
+        },
     };
     check_tension_over_cycle(&study)?;
+    let mut study = study;
+    if study.vertical.modes == 0 {
+        study.vertical.modes = super::recommended_vertical_modes(&study);
+    }
     Ok(study)
 }
 

@@ -8,6 +8,7 @@
 pub mod frequency;
 pub mod journal;
 pub mod load;
+pub mod orders;
 pub mod resonance;
 
 /// Receives progress from long loops; the CLI shows a bar, tests ignore it.

@@ -1,0 +1,336 @@
+//! One hoisting cycle of a [`Span`]: the vertical rope of either hoist, or
+//! the catenary of a drum winder (physics.md §1.4, §3.6), driven by the
+//! study's kinematics, tension law and sheave wobble, stage by stage.
+//!
+//! Conventions (x from the head sheave, see `model::span`):
+//! * vertical rope: l = l_v(t), V = l̇ = −v_h lifting, +v_h lowering;
+//!   T(ψ) = [m + ρ l (1 − ψ)] g' with g' = g (static law, P19 eq. (6)) or
+//!   g + a_c (eq. (3));
+//! * catenary: l = l_c, l̇ = 0, V = +v_h lifting (the rope runs from the sheave
+//!   towards the drum or friction pulley), −v_h lowering; T(ψ) = T_top −
+//!   ρ g l_c sin θ · ψ (P19 eq. (6), with the drum at ψ = 1).
+//!
+//! The maximum |w(l/2, t)| is taken over the cubic Hermite interpolant of
+//! every accepted step at the moving midpoint ψ = ½.
+
+use super::cycle::Case;
+use super::dop853::{Dop853, Stats, StepObserver, Tolerances};
+use super::hermite::Cubic;
+use crate::error::{Error, Result};
+use crate::model::excitation::{EndMotion, Excitation, PhaseLaw};
+use crate::model::motion::Kinematics;
+use crate::model::span::{FarEnd, Span, SpanOp};
+use crate::study::Study;
+use std::f64::consts::PI;
+
+/// Which span of the hoist is simulated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum SpanKind {
+    /// The catenary between the head sheave and the drum or friction pulley.
+    Catenary,
+    /// The vertical rope between the head sheave and the conveyance.
+    Vertical,
+}
+
+impl SpanKind {
+    /// The name used on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpanKind::Catenary => "catenary",
+            SpanKind::Vertical => "vertical",
+        }
+    }
+}
+
+/// One row of a span's time history.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SpanSample {
+    /// Time [s].
+    pub t: f64,
+    /// Midpoint displacement w(l/2) [m].
+    pub midspan: f64,
+    /// Sheave-end excitation e [m].
+    pub excitation: f64,
+    /// Span length l [m].
+    pub length: f64,
+    /// Tension at the sheave end T₀ [N].
+    pub sheave_tension: f64,
+    /// Lateral displacement of the conveyance [m] (0 when clamped).
+    pub conveyance: f64,
+    /// Transverse strain at the sheave end ε_T = ½ w_x(0)² [-].
+    pub sheave_transverse_strain: f64,
+}
+
+/// What one span cycle produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpanResult {
+    /// max_t |w(l/2, t)| [m].
+    pub max_abs_midspan: f64,
+    /// Time of that maximum [s].
+    pub time_of_max: f64,
+    /// Range of the sheave-end tension over the cycle [N].
+    pub tension_range: (f64, f64),
+    /// Range of the frozen-span f₁ (uniform mean tension, moving-string
+    /// correction) over the cycle [Hz].
+    pub f1_range: (f64, f64),
+    /// Integrator statistics summed over the stages.
+    pub stats: Stats,
+    /// Time history at the study's output interval (empty unless asked for).
+    pub history: Vec<SpanSample>,
+}
+
+/// The hoist as seen by one span.
+pub struct SpanDrive<'a> {
+    study: &'a Study,
+    payload: f64,
+    kind: SpanKind,
+    /// The sheave wobble of the case.
+    pub excitation: Excitation,
+}
+
+impl<'a> SpanDrive<'a> {
+    /// The drive of one case.
+    pub fn new(study: &'a Study, case: &Case, kind: SpanKind) -> Self {
+        SpanDrive {
+            study,
+            payload: case.payload,
+            kind,
+            excitation: study.excitation(case.orders.clone()),
+        }
+    }
+
+    fn kinematics(&self, k: usize, t: f64) -> Kinematics {
+        self.study.profile.in_stage(k, t)
+    }
+
+    /// Sheave-end motion at (k, t).
+    pub fn end(&self, k: usize, t: f64) -> EndMotion {
+        self.excitation.at(t, &self.kinematics(k, t))
+    }
+
+    /// Operating point of the span ODE at (k, t).
+    pub fn op(&self, k: usize, t: f64) -> SpanOp {
+        let s = self.study;
+        let r = &s.ropes;
+        // 1. kinematics at t; +1 lifting, −1 lowering
+        let kin = self.kinematics(k, t);
+        let sign = r.direction.sign();
+        let lv = r.vertical_length(kin.s);
+        let heads = f64::from(r.head_ropes);
+        let guides = (s.vertical.conveyance_end == FarEnd::Guided).then_some(());
+        // 2. geometry and tension of the span
+        let mut op = match self.kind {
+            SpanKind::Vertical => {
+                let g_eff = r.vertical_gravity(s.tension_law, &kin);
+                let m_end = r.end_mass(self.payload, kin.s);
+                SpanOp {
+                    length: lv,
+                    length_rate: -sign * kin.v,
+                    length_acc: -sign * kin.a,
+                    v: -sign * kin.v,
+                    v_rate: -sign * kin.a,
+                    rho: r.rho,
+                    t0: (m_end + r.rho * lv) * g_eff,
+                    t1: -r.rho * lv * g_eff,
+                    end_mass: guides.map_or(0.0, |_| r.suspended_mass_per_rope(self.payload)),
+                    guide_stiffness: guides.map_or(0.0, |_| s.vertical.guide_stiffness / heads),
+                    guide_damping: guides.map_or(0.0, |_| s.vertical.guide_damping / heads),
+                    end: EndMotion::default(),
+                }
+            }
+            SpanKind::Catenary => SpanOp {
+                length: s.catenary_length,
+                v: sign * kin.v,
+                v_rate: sign * kin.a,
+                rho: r.rho,
+                t0: r.catenary_tension(s.tension_law, self.payload, &kin),
+                t1: -r.rho * r.g * s.catenary_length * s.catenary_angle.sin(),
+                ..SpanOp::default()
+            },
+        };
+        // 3. sheave-end forcing
+        op.end = self.excitation.at(t, &kin);
+        op
+    }
+
+    /// f₁ of the span at (k, t) from its mean tension, with the
+    /// moving-string factor (c² − V²)/c² [Hz].
+    pub fn f1(&self, k: usize, t: f64) -> f64 {
+        let op = self.op(k, t);
+        let c2 = (op.t0 + 0.5 * op.t1) / op.rho;
+        (c2 - op.v * op.v) / (2.0 * c2.sqrt() * op.length)
+    }
+
+    /// The fastest excitation over the cycle (highest order) [Hz].
+    fn excitation_frequency(&self) -> f64 {
+        let b = self.study.profile.boundaries();
+        let max_m = self.excitation.orders.iter().map(|o| o.m).max().unwrap_or(1);
+        let mut f: f64 = 0.0;
+        for k in 0..3 {
+            for t in [b[k], 0.5 * (b[k] + b[k + 1]), b[k + 1]] {
+                let kin = self.kinematics(k, t);
+                f = f.max(self.excitation.instantaneous_frequency(max_m, t, &kin).abs() / (2.0 * PI));
+            }
+        }
+        f
+    }
+
+    fn sample(&self, span: &Span, k: usize, t: f64, y: Option<&[f64]>, midspan: f64) -> SpanSample {
+        let op = self.op(k, t);
+        let (conveyance, strain) = match y {
+            Some(y) => {
+                let wx = span.slope_at_sheave(y, op.end.e) / op.length;
+                (span.far_end_displacement(y), 0.5 * wx * wx)
+            }
+            None => (0.0, 0.0),
+        };
+        SpanSample {
+            t,
+            midspan,
+            excitation: op.end.e,
+            length: op.length,
+            sheave_tension: op.t0,
+            conveyance,
+            sheave_transverse_strain: strain,
+        }
+    }
+}
+
+/// Follows the midpoint signal through every accepted step.
+struct Tracker<'a, 'b> {
+    span: &'a Span,
+    drive: &'a SpanDrive<'b>,
+    stage: usize,
+    max_abs: f64,
+    time_of_max: f64,
+    dt_out: Option<f64>,
+    next_sample: usize,
+    history: Vec<SpanSample>,
+}
+
+impl StepObserver for Tracker<'_, '_> {
+    fn accepted(&mut self, t0: f64, y0: &[f64], _f0: &[f64], t1: f64, y1: &[f64], _f1: &[f64]) {
+        let (e0, e1) = (self.drive.end(self.stage, t0), self.drive.end(self.stage, t1));
+        let s = self.span;
+        let p = Cubic::new(
+            t0,
+            s.midspan(y0, e0.e),
+            s.midspan_rate(y0, e0.ed),
+            t1,
+            s.midspan(y1, e1.e),
+            s.midspan_rate(y1, e1.ed),
+        );
+        let (v, t) = p.max_abs();
+        if v > self.max_abs {
+            self.max_abs = v;
+            self.time_of_max = t;
+        }
+        if let Some(dt) = self.dt_out {
+            loop {
+                let ts = self.next_sample as f64 * dt;
+                if ts > t1 + 1e-9 * dt {
+                    break;
+                }
+                // The state at ts is not at hand: conveyance and strain use
+                // the nearer step end.
+                let y = if ts - t0 < t1 - ts { y0 } else { y1 };
+                let sample = self.drive.sample(s, self.stage, ts, Some(y), p.at(ts));
+                self.history.push(sample);
+                self.next_sample += 1;
+            }
+        }
+    }
+}
+
+/// Run one hoisting cycle of `case` on `kind` from rest with `modes` sine
+/// modes (None: the study's count for that span).
+pub fn simulate_span(
+    study: &Study,
+    case: &Case,
+    kind: SpanKind,
+    modes: Option<usize>,
+    record_history: bool,
+) -> Result<SpanResult> {
+    let drive = SpanDrive::new(study, case, kind);
+    let (n_modes, far_end) = match kind {
+        SpanKind::Vertical => (modes.unwrap_or(study.vertical.modes), study.vertical.conveyance_end),
+        SpanKind::Catenary => (modes.unwrap_or(study.modes), FarEnd::Clamped),
+    };
+    let span = Span::new(n_modes, far_end, study.damping_ratio);
+    let dim = span.dim();
+    let dofs = span.dofs();
+    let b = study.profile.boundaries();
+
+    // Tolerances in the energy norm, with ω_i = iπc/l at the slowest state
+    // of the cycle (the longest span, lowest tension): conservative.
+    let mut f1_range = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut tension_range = (f64::INFINITY, f64::NEG_INFINITY);
+    for k in 0..3 {
+        for t in [b[k], 0.5 * (b[k] + b[k + 1]), b[k + 1]] {
+            let f1 = drive.f1(k, t);
+            f1_range = (f1_range.0.min(f1), f1_range.1.max(f1));
+            let t0 = drive.op(k, t).t0;
+            tension_range = (tension_range.0.min(t0), tension_range.1.max(t0));
+        }
+    }
+    let amp = drive.excitation.total_amplitude().max(1e-6);
+    let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
+    let omega1 = 2.0 * PI * f1_range.0;
+    let mut atol = vec![atol_q; dim];
+    for (i, a) in atol[dofs..].iter_mut().enumerate() {
+        *a *= omega1 * (i + 1).min(n_modes) as f64;
+    }
+    let tol = Tolerances {
+        rtol: study.solver.rtol,
+        atol,
+    };
+    let hmax = 0.1 / drive.excitation_frequency().max(f1_range.0);
+
+    let mut y = vec![0.0; dim];
+    let mut solver = Dop853::new(dim);
+    let mut stats = Stats::default();
+    let mut tracker = Tracker {
+        span: &span,
+        drive: &drive,
+        stage: 0,
+        max_abs: 0.0,
+        time_of_max: 0.0,
+        dt_out: record_history.then_some(study.solver.output_interval),
+        next_sample: 1,
+        history: Vec::new(),
+    };
+    if record_history {
+        let s = drive.sample(&span, 0, 0.0, Some(&y), span.midspan(&y, drive.end(0, 0.0).e));
+        tracker.history.push(s);
+    }
+    let mut h = None;
+    for k in 0..3 {
+        if b[k + 1] <= b[k] {
+            continue;
+        }
+        if k > 0 && study.phase_law == PhaseLaw::Paper {
+            // ė jumps with the paper's phase law: keep ẇ continuous.
+            let jump = drive.end(k, b[k]).ed - drive.end(k - 1, b[k]).ed;
+            span.apply_end_velocity_jump(&mut y, jump);
+        }
+        tracker.stage = k;
+        let rhs = |t: f64, y: &[f64], dy: &mut [f64]| span.derivative(&drive.op(k, t), y, dy);
+        let h_next = solver.integrate(rhs, b[k], b[k + 1], &mut y, h, hmax, &tol, &mut stats, &mut tracker)?;
+        h = Some(h_next);
+    }
+    if !tracker.max_abs.is_finite() {
+        return Err(Error::Simulation {
+            time_s: tracker.time_of_max,
+            reason: "non-finite midspan displacement".into(),
+        });
+    }
+    Ok(SpanResult {
+        max_abs_midspan: tracker.max_abs,
+        time_of_max: tracker.time_of_max,
+        tension_range,
+        f1_range,
+        stats,
+        history: tracker.history,
+    })
+}

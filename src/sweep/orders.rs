@@ -1,0 +1,130 @@
+//! Per-order histories of one span and their totals (P19 §4, eq. (22)):
+//! each wobble order simulated alone, the summed history |Σ_m w_m(t)|, the
+//! simulation under the combined excitation (equal to the sum for this
+//! linear model, up to the integration error: a check), and the tolerance
+//! curves — total and "distance proportion" against time for other
+//! wobble amplitudes B (P19 Figs. 11–12), by linear scaling of the orders.
+//!
+//! Distance proportion (physics.md §6.8), both definitions:
+//! * `half_spacing`: P = w_sum/(d/2) × 100 % (reproduces P19's thresholds);
+//! * `spacing`: P = w_sum/d × 100 %.
+
+use crate::error::Result;
+use crate::model::excitation::Order;
+use crate::model::tension::Direction;
+use crate::solve::Case;
+use crate::solve::span_cycle::{SpanKind, SpanResult, simulate_span};
+use crate::study::Study;
+use rayon::prelude::*;
+
+/// The runs of one span in one direction.
+#[derive(Debug, Clone)]
+pub struct OrderSet {
+    /// The span.
+    pub span: SpanKind,
+    /// The direction of the analysed conveyance.
+    pub direction: Direction,
+    /// Sine modes used.
+    pub modes: usize,
+    /// Each order alone at its study amplitude.
+    pub orders: Vec<(Order, SpanResult)>,
+    /// All orders together.
+    pub combined: SpanResult,
+}
+
+/// Maximum of |Σ_m s_m w_m(t)| over the common sample times and its time.
+fn max_abs_sum(runs: &[(Order, SpanResult)], scale: &dyn Fn(&Order) -> f64) -> (f64, f64) {
+    let len = runs.iter().map(|(_, r)| r.history.len()).min().unwrap_or(0);
+    let mut best = (0.0, 0.0);
+    for k in 0..len {
+        let w: f64 = runs.iter().map(|(o, r)| scale(o) * r.history[k].midspan).sum();
+        if w.abs() > best.0 {
+            best = (w.abs(), runs[0].1.history[k].t);
+        }
+    }
+    best
+}
+
+impl OrderSet {
+    /// Sample times [s] shared by all histories.
+    pub fn times(&self) -> Vec<f64> {
+        self.combined.history.iter().map(|s| s.t).collect()
+    }
+
+    /// Eq. (22): max_t |Σ_m w_m(t)| at the study amplitudes [m] and its time [s].
+    pub fn summed_max(&self) -> (f64, f64) {
+        max_abs_sum(&self.orders, &|_| 1.0)
+    }
+
+    /// Σ_m w_m(t) at the study amplitudes [m].
+    pub fn summed_at_study(&self) -> Vec<f64> {
+        let len = self.orders.iter().map(|(_, r)| r.history.len()).min().unwrap_or(0);
+        (0..len)
+            .map(|k| self.orders.iter().map(|(_, r)| r.history[k].midspan).sum())
+            .collect()
+    }
+
+    /// Σ_m w_m(t) with every order at amplitude `b` [m] (linear scaling).
+    pub fn summed_at(&self, b: f64) -> Vec<f64> {
+        let len = self.orders.iter().map(|(_, r)| r.history.len()).min().unwrap_or(0);
+        (0..len)
+            .map(|k| {
+                self.orders
+                    .iter()
+                    .map(|(o, r)| b / o.amplitude * r.history[k].midspan)
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// max_t |Σ_m w_m(t)| with every order at amplitude `b` [m].
+    pub fn summed_max_at(&self, b: f64) -> f64 {
+        max_abs_sum(&self.orders, &|o| b / o.amplitude).0
+    }
+}
+
+/// Distance proportion P [%] of a lateral amplitude `w` [m] for rope
+/// spacing `d` [m]: against half the spacing (P19's reading) or the spacing.
+pub fn distance_proportion(w: f64, d: f64, half_spacing: bool) -> f64 {
+    let reference = if half_spacing { 0.5 * d } else { d };
+    100.0 * w.abs() / reference
+}
+
+/// Run every active order of the study alone and all together on `span`
+/// in `direction` at `payload`, with `modes` sine modes (None: the
+/// study's), in parallel; histories at the study's output interval.
+pub fn run_orders(
+    study: &Study,
+    span: SpanKind,
+    direction: Direction,
+    payload: f64,
+    modes: Option<usize>,
+) -> Result<OrderSet> {
+    let s = study.in_direction(direction);
+    let active = s.active_orders();
+    let mut cases: Vec<Vec<Order>> = active.iter().map(|o| vec![*o]).collect();
+    cases.push(active.clone());
+    let results: Vec<Result<SpanResult>> = cases
+        .par_iter()
+        .map(|orders| {
+            let case = Case {
+                payload,
+                orders: orders.clone(),
+            };
+            simulate_span(&s, &case, span, modes, true)
+        })
+        .collect();
+    let mut results = results.into_iter().collect::<Result<Vec<_>>>()?;
+    let combined = results.pop().expect("the combined case is last");
+    let used = modes.unwrap_or(match span {
+        SpanKind::Vertical => s.vertical.modes,
+        SpanKind::Catenary => s.modes,
+    });
+    Ok(OrderSet {
+        span,
+        direction,
+        modes: used,
+        orders: active.into_iter().zip(results).collect(),
+        combined,
+    })
+}
