@@ -190,14 +190,6 @@ fn rtol_out_of_range() {
 }
 
 #[test]
-fn drum_winder_not_yet_modelled() {
-    expect(
-        &variant("kind = \"friction\"", "kind = \"drum_winder\""),
-        &["hoist.kind", "only \"friction\""],
-    );
-}
-
-#[test]
 fn not_toml() {
     expect("this is not toml", &["expected"]);
 }
@@ -276,5 +268,54 @@ fn sweep_with_no_orders() {
     expect(
         &variant("orders = [1, 2, 3]", "orders = []"),
         &["sweep.orders = []", "at least one"],
+    );
+}
+
+/// The P19 study with `from` replaced by `to` (which must occur).
+fn winder_variant(from: &str, to: &str) -> String {
+    let base = common::study_text("p19-winding-hoist.toml");
+    assert!(base.contains(from), "base study lacks {from:?}");
+    base.replacen(from, to, 1)
+}
+
+#[test]
+fn catenary_angle_out_of_range() {
+    expect(
+        &winder_variant("angle_deg = 45", "angle_deg = 95"),
+        &["catenary.angle_deg = 95", "must be ≥ 0 and < 90"],
+    );
+}
+
+#[test]
+fn vertical_rope_shorter_than_the_minimum() {
+    expect(
+        &winder_variant(
+            "initial_vertical_rope_length_m = 1600",
+            "initial_vertical_rope_length_m = 1590",
+        ),
+        &[
+            "cycle.initial_vertical_rope_length_m = 1590",
+            "shorten to 10.000 m",
+            "minimum_vertical_rope_length_m = 20",
+        ],
+    );
+}
+
+#[test]
+fn guided_conveyance_needs_a_guide_stiffness() {
+    expect(
+        &winder_variant("guide_stiffness_n_per_m = 5.8e5", ""),
+        &[
+            "conveyance.guide_stiffness_n_per_m = (missing)",
+            "vertical.conveyance_end = \"guided\"",
+        ],
+    );
+}
+
+#[test]
+fn vertical_modes_out_of_range() {
+    expect(
+        &winder_variant("modes = 60", "modes = 0"),
+        &["vertical.modes = 0", "integer from 1 to 200"],
     );
 }

@@ -111,3 +111,58 @@ fn committed_reports_are_current() {
         }
     }
 }
+
+/// The P19 drum-winder study end to end through the real binary: every
+/// chart inline, the JSON totals in the Markdown and HTML, exit code 0
+/// (both spans under the 125 mm threshold, converged).
+#[test]
+fn drum_winder_report_end_to_end() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p19");
+    let run = common::hoist_run(&common::study_path("p19-winding-hoist.toml"), &out);
+    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let doc = scraper::Html::parse_document(&html);
+    assert!(doc.errors.is_empty(), "HTML parse errors: {:?}", doc.errors);
+    let sel = |s: &str| scraper::Selector::parse(s).unwrap();
+    let charts = md.matches("![").count();
+    assert_eq!(charts, 8);
+    assert_eq!(doc.select(&sel("figure > svg")).count(), charts);
+    assert_eq!(doc.select(&sel("img, link, script")).count(), 0);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let text: String = doc.root_element().text().collect();
+    let results = summary["results"].as_array().unwrap();
+    assert_eq!(results.len(), 8);
+    for r in results {
+        let v = format!("{:.2}", r["combined_max_mm"].as_f64().unwrap());
+        assert!(md.contains(&v), "report.md lacks {v}");
+        assert!(text.contains(&v), "report.html lacks {v}");
+        let sum = r["sum_of_orders_max_mm"].as_f64().unwrap();
+        let all = r["combined_max_mm"].as_f64().unwrap();
+        assert!((sum / all - 1.0).abs() < 0.03, "{r}");
+    }
+    assert_eq!(summary["converged"], true);
+    for f in [
+        "orders_vertical_lowering.csv",
+        "tolerance_catenary_lifting.csv",
+        "cases.csv",
+        "manifest.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let tol = std::fs::read_to_string(out.join("tolerance_vertical_lifting.csv")).unwrap();
+    let header = tol.lines().next().unwrap();
+    for b in ["3", "4", "6", "7"] {
+        assert!(header.contains(&format!("total_mm_b{b}mm")), "{header}");
+        assert!(
+            header.contains(&format!("proportion_half_spacing_percent_b{b}mm")),
+            "{header}"
+        );
+        assert!(
+            header.contains(&format!("proportion_spacing_percent_b{b}mm")),
+            "{header}"
+        );
+    }
+}

@@ -32,17 +32,29 @@ pub struct OrderSet {
     pub combined: SpanResult,
 }
 
-/// Maximum of |Σ_m s_m w_m(t)| over the common sample times and its time.
+/// Maximum of |Σ_m s_m w_m(t)| and its time: the largest sample, refined
+/// by the parabola through it and its neighbours (the samples are 0.01 s
+/// apart, so a plain sample maximum would lose (ω·Δt)²/8, ~2 % at 6 Hz).
 fn max_abs_sum(runs: &[(Order, SpanResult)], scale: &dyn Fn(&Order) -> f64) -> (f64, f64) {
     let len = runs.iter().map(|(_, r)| r.history.len()).min().unwrap_or(0);
-    let mut best = (0.0, 0.0);
-    for k in 0..len {
-        let w: f64 = runs.iter().map(|(o, r)| scale(o) * r.history[k].midspan).sum();
-        if w.abs() > best.0 {
-            best = (w.abs(), runs[0].1.history[k].t);
-        }
+    let w = |k: usize| -> f64 { runs.iter().map(|(o, r)| scale(o) * r.history[k].midspan).sum() };
+    let t = |k: usize| runs[0].1.history[k].t;
+    let Some(k) = (0..len).max_by(|&a, &b| w(a).abs().total_cmp(&w(b).abs())) else {
+        return (0.0, 0.0);
+    };
+    let peak = w(k).abs();
+    if k == 0 || k + 1 >= len {
+        return (peak, t(k));
     }
-    best
+    let (a, b, c) = (w(k - 1).abs(), peak, w(k + 1).abs());
+    let curvature = a - 2.0 * b + c;
+    if curvature >= 0.0 {
+        return (peak, t(k));
+    }
+    // Vertex of the parabola through (−1, a), (0, b), (1, c).
+    let s = (0.5 * (a - c) / curvature).clamp(-0.5, 0.5);
+    let refined = b - 0.25 * (a - c) * s;
+    (refined.max(peak), t(k) + s * (t(k + 1) - t(k)))
 }
 
 impl OrderSet {
