@@ -300,3 +300,110 @@ fn retracting_rope_gains_and_extending_rope_loses_energy() {
         }
     }
 }
+
+/// βl from βl·tan(βl) = ρl/m (physics.md §6.6), first root.
+fn end_mass_root(ratio: f64) -> f64 {
+    let (mut lo, mut hi) = (1e-9, std::f64::consts::FRAC_PI_2 - 1e-12);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid * mid.tan() < ratio {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// §6.6: longitudinal fundamental of a rope fixed at the sheave with a mass
+/// at the bottom, ω = β√(EA/ρ): P19 at 1580 m (f ≈ 0.248 Hz) and P16 at
+/// 699 m, full and no load; the Ritz values converge from above.
+#[test]
+fn longitudinal_fundamental_with_end_mass() {
+    use hoist::model::vertical::Longitudinal;
+    let cases = [
+        (8.53, 2.09e8, 1580.0, 50_000.0, Some(0.248)),
+        (
+            7.706,
+            1.1e8,
+            699.0,
+            (39_500.0 + 20_000.0) / 4.0 + 0.75 * 10.27 * 14.0,
+            Some(0.49),
+        ),
+        (7.706, 1.1e8, 699.0, 39_500.0 / 4.0 + 0.75 * 10.27 * 14.0, Some(0.58)),
+        (7.706, 1.1e8, 50.0, 100.0, None),
+    ];
+    for (rho, ea, l, m, published) in cases {
+        let beta_l = end_mass_root(rho * l / m);
+        let exact = beta_l * (ea / rho).sqrt() / l / (2.0 * std::f64::consts::PI);
+        if let Some(p) = published {
+            assert!((exact / p - 1.0).abs() < 0.02, "closed form {exact} vs physics.md {p}");
+        }
+        let op = SpanOp {
+            length: l,
+            rho,
+            axial_end_mass: m,
+            ..SpanOp::default()
+        };
+        let f4 = Longitudinal::new(4).frozen_frequencies(&op, ea)[0];
+        let f16 = Longitudinal::new(16).frozen_frequencies(&op, ea)[0];
+        assert!(f4 >= f16 && f16 >= exact * (1.0 - 1e-12), "{f4} {f16} {exact}");
+        assert!((f16 / exact - 1.0) < 1e-4, "l {l}, m {m}: {f16} vs {exact}");
+        assert!((f4 / exact - 1.0) < 1e-2, "l {l}, m {m}: {f4} vs {exact}");
+    }
+}
+
+/// The P16 friction-hoist study with a coupled vertical rope.
+fn p16_vertical(longitudinal_modes: usize) -> hoist::study::Study {
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-friction-hoist.toml"),
+    )
+    .unwrap();
+    let text = format!("{text}\n[vertical]\nmodes = 16\nlongitudinal_modes = {longitudinal_modes}\n");
+    hoist::study::parse(&text, std::path::Path::new("p16-vertical.toml")).unwrap()
+}
+
+/// P16 §2 (eqs. 1–2): the Green-strain coupling is quadratic in the wobble
+/// amplitude. At 0.05 mm the coupled lateral response equals the transverse
+/// model's; the sheave-end longitudinal strain and the vibratory axial force
+/// scale with A² (halving A quarters them), and both are recorded.
+#[test]
+fn coupled_vertical_rope_is_weakly_nonlinear() {
+    use hoist::model::excitation::Order;
+    use hoist::solve::Case;
+    use hoist::solve::span_cycle::{SpanKind, simulate_span};
+    let plain = p16_vertical(0);
+    let coupled = p16_vertical(4);
+    let case = |a: f64| Case {
+        payload: 0.0,
+        orders: vec![Order { m: 1, amplitude: a }],
+    };
+    let small = 5e-5;
+    let p = simulate_span(&plain, &case(small), SpanKind::Vertical, None, false).unwrap();
+    let c = simulate_span(&coupled, &case(small), SpanKind::Vertical, None, false).unwrap();
+    assert!(
+        (c.max_abs_midspan / p.max_abs_midspan - 1.0).abs() < 1e-3,
+        "{} vs {}",
+        c.max_abs_midspan,
+        p.max_abs_midspan
+    );
+    // Strains over the first 40 s (long rope, response still nearly linear).
+    let peak_strain = |a: f64| {
+        let r = simulate_span(&coupled, &case(a), SpanKind::Vertical, None, true).unwrap();
+        let early: Vec<_> = r.history.iter().filter(|s| s.t < 40.0).collect();
+        let eps_l = early
+            .iter()
+            .map(|s| s.sheave_longitudinal_strain.abs())
+            .fold(0.0, f64::max);
+        let force = early.iter().map(|s| s.vibratory_axial_force.abs()).fold(0.0, f64::max);
+        (eps_l, force)
+    };
+    let (e1, f1) = peak_strain(2e-3);
+    let (e2, f2) = peak_strain(1e-3);
+    assert!(e1 > 0.0 && f1 > 0.0);
+    assert!((e1 / e2 - 4.0).abs() < 0.4, "strain ratio {}", e1 / e2);
+    assert!((f1 / f2 - 4.0).abs() < 0.4, "force ratio {}", f1 / f2);
+    // The transverse model records no longitudinal strain.
+    let r = simulate_span(&plain, &case(2e-3), SpanKind::Vertical, None, true).unwrap();
+    assert!(r.history.iter().all(|s| s.sheave_longitudinal_strain == 0.0));
+}

@@ -178,6 +178,8 @@ pub fn span_history_csv(r: &SpanResult) -> Csv {
         "sheave_tension_kn",
         "conveyance_lateral_mm",
         "sheave_transverse_strain",
+        "sheave_longitudinal_strain",
+        "vibratory_axial_force_kn",
     ]);
     for s in &r.history {
         csv.row(&[
@@ -188,6 +190,8 @@ pub fn span_history_csv(r: &SpanResult) -> Csv {
             format!("{:.4}", s.sheave_tension / 1e3),
             format!("{:.6}", s.conveyance * 1e3),
             format!("{:.6e}", s.sheave_transverse_strain),
+            format!("{:.6e}", s.sheave_longitudinal_strain),
+            format!("{:.6e}", s.vibratory_axial_force / 1e3),
         ]);
     }
     csv

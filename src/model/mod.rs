@@ -23,3 +23,4 @@ pub mod motion;
 pub mod quadrature;
 pub mod span;
 pub mod tension;
+pub mod vertical;

@@ -95,13 +95,15 @@ pub struct SpanOp {
     pub guide_stiffness: f64,
     /// Roller-guide damping c [N·s/m] (guided end only).
     pub guide_damping: f64,
+    /// Longitudinal end mass m(t) of eq. (4) [kg] (coupled vertical rope only).
+    pub axial_end_mass: f64,
     /// Sheave-end motion e, ė, ë.
     pub end: EndMotion,
 }
 
 impl SpanOp {
     /// β = β₀ + β₁ψ and γ = γ₀ + γ₁ψ (see the module doc).
-    fn convection(&self) -> (f64, f64, f64, f64) {
+    pub(crate) fn convection(&self) -> (f64, f64, f64, f64) {
         let l = self.length;
         let (ld, ldd) = (self.length_rate, self.length_acc);
         let b0 = self.v / l;
@@ -123,48 +125,47 @@ pub struct Span {
     pub damping_ratio: f64,
     /// Degrees of freedom n (N, or N + 1 with a guided end).
     n: usize,
-    // Moment matrices, row j (test) × column i (trial), row-major n × n.
-    m0: Vec<f64>,
-    b0: Vec<f64>,
-    b1: Vec<f64>,
-    d0: Vec<f64>,
-    d1: Vec<f64>,
-    d2: Vec<f64>,
-    s0: Vec<f64>,
-    s1: Vec<f64>,
-    // Forcing moments: ∫(1 − ψ)Φ_j, ∫Φ_j, ∫ψΦ_j, ∫Φ_j', ∫ψΦ_j'.
-    f_ramp: Vec<f64>,
-    f_c0: Vec<f64>,
-    f_c1: Vec<f64>,
-    f_t0: Vec<f64>,
-    f_t1: Vec<f64>,
+    mom: Moments,
     // Trial functions at ψ = ½ and their slopes at ψ = 0.
     mid: Vec<f64>,
     slope0: Vec<f64>,
 }
 
-/// Trial function i (0-based) of a span with `modes` sines: value, slope, curvature at ψ.
-fn basis(i: usize, modes: usize, psi: f64) -> (f64, f64, f64) {
-    if i < modes {
-        let k = (i + 1) as f64 * PI;
-        let (s, c) = (k * psi).sin_cos();
-        (SQRT_2 * s, SQRT_2 * k * c, -SQRT_2 * k * k * s)
-    } else {
-        (psi, 1.0, 0.0)
-    }
+/// Moment integrals ∫ψ^k(·) dψ of a basis Φ_i on [0, 1]: matrices row j
+/// (test) × column i (trial), row-major n × n, and forcing vectors.
+#[derive(Debug, Clone)]
+pub(crate) struct Moments {
+    pub n: usize,
+    /// ∫Φ_iΦ_j
+    pub m0: Vec<f64>,
+    /// ∫Φ_i'Φ_j, ∫ψΦ_i'Φ_j
+    pub b0: Vec<f64>,
+    pub b1: Vec<f64>,
+    /// ∫ψ^kΦ_i''Φ_j, k = 0, 1, 2
+    pub d0: Vec<f64>,
+    pub d1: Vec<f64>,
+    pub d2: Vec<f64>,
+    /// ∫Φ_i'Φ_j', ∫ψΦ_i'Φ_j'
+    pub s0: Vec<f64>,
+    pub s1: Vec<f64>,
+    /// ∫(1 − ψ)Φ_j, ∫Φ_j, ∫ψΦ_j, ∫Φ_j', ∫ψΦ_j'
+    pub f_ramp: Vec<f64>,
+    pub f_c0: Vec<f64>,
+    pub f_c1: Vec<f64>,
+    pub f_t0: Vec<f64>,
+    pub f_t1: Vec<f64>,
 }
 
-impl Span {
-    /// Build the model (`modes` ≥ 1 is checked by the study validation).
-    pub fn new(modes: usize, far_end: FarEnd, damping_ratio: f64) -> Self {
-        let n = modes + usize::from(far_end == FarEnd::Guided);
-        let quad = gauss_legendre(3 * modes + 48);
+impl Moments {
+    /// By Gauss–Legendre quadrature with `points` nodes; `basis(i, ψ)` gives
+    /// (Φ_i, Φ_i', Φ_i'').
+    pub fn new(n: usize, points: usize, basis: impl Fn(usize, f64) -> (f64, f64, f64)) -> Self {
         let mut mats = vec![vec![0.0; n * n]; 8];
         let mut vecs = vec![vec![0.0; n]; 5];
         let mut vals = vec![(0.0, 0.0, 0.0); n];
-        for &(psi, w) in &quad {
+        for (psi, w) in gauss_legendre(points) {
             for (i, v) in vals.iter_mut().enumerate() {
-                *v = basis(i, modes, psi);
+                *v = basis(i, psi);
             }
             let p2 = psi * psi;
             for j in 0..n {
@@ -188,16 +189,9 @@ impl Span {
                 }
             }
         }
-        let mut mats = mats.into_iter();
-        let mut next = || mats.next().unwrap_or_default();
-        let (m0, b0, b1, d0, d1, d2, s0, s1) = (next(), next(), next(), next(), next(), next(), next(), next());
-        let mut vecs = vecs.into_iter();
-        let mut nextv = || vecs.next().unwrap_or_default();
-        let (f_ramp, f_c0, f_c1, f_t0, f_t1) = (nextv(), nextv(), nextv(), nextv(), nextv());
-        Span {
-            modes,
-            far_end,
-            damping_ratio,
+        let [m0, b0, b1, d0, d1, d2, s0, s1]: [Vec<f64>; 8] = mats.try_into().unwrap_or_else(|_| unreachable!());
+        let [f_ramp, f_c0, f_c1, f_t0, f_t1]: [Vec<f64>; 5] = vecs.try_into().unwrap_or_else(|_| unreachable!());
+        Moments {
             n,
             m0,
             b0,
@@ -212,6 +206,66 @@ impl Span {
             f_c1,
             f_t0,
             f_t1,
+        }
+    }
+
+    /// r_j −= Σ_i [ρ(β²Φ_i'' + γΦ_i')Φ_j + (T₀S0 + T₁S1)/l²]x_i + 2ρ∫βΦ_i'Φ_j ẋ_i:
+    /// the convective and tension terms of the weak form of ρD²f − (T f_x)_x
+    /// (`t0`, `t1` may be any stiffness, e.g. EA for the longitudinal field).
+    pub fn subtract_field_terms(&self, op: &SpanOp, t0: f64, t1: f64, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        let n = self.n;
+        let (b0, b1, g0, g1) = op.convection();
+        let rho = op.rho;
+        let il2 = 1.0 / (op.length * op.length);
+        let k_d0 = rho * b0 * b0;
+        let k_d1 = rho * 2.0 * b0 * b1;
+        let k_d2 = rho * b1 * b1;
+        let (k_b0, k_b1) = (rho * g0, rho * g1);
+        let (k_s0, k_s1) = (t0 * il2, t1 * il2);
+        let (c_b0, c_b1) = (2.0 * rho * b0, 2.0 * rho * b1);
+        for j in 0..n {
+            let row = j * n..(j + 1) * n;
+            let (b0r, b1r) = (&self.b0[row.clone()], &self.b1[row.clone()]);
+            let (d0r, d1r, d2r) = (&self.d0[row.clone()], &self.d1[row.clone()], &self.d2[row.clone()]);
+            let (s0r, s1r) = (&self.s0[row.clone()], &self.s1[row]);
+            let mut acc = 0.0;
+            for i in 0..n {
+                let kji = k_d0 * d0r[i]
+                    + k_d1 * d1r[i]
+                    + k_d2 * d2r[i]
+                    + k_b0 * b0r[i]
+                    + k_b1 * b1r[i]
+                    + k_s0 * s0r[i]
+                    + k_s1 * s1r[i];
+                let cji = c_b0 * b0r[i] + c_b1 * b1r[i];
+                acc += kji * x[i] + cji * xd[i];
+            }
+            r[j] -= acc;
+        }
+    }
+}
+
+/// Trial function i (0-based) of a span with `modes` sines: value, slope, curvature at ψ.
+fn basis(i: usize, modes: usize, psi: f64) -> (f64, f64, f64) {
+    if i < modes {
+        let k = (i + 1) as f64 * PI;
+        let (s, c) = (k * psi).sin_cos();
+        (SQRT_2 * s, SQRT_2 * k * c, -SQRT_2 * k * k * s)
+    } else {
+        (psi, 1.0, 0.0)
+    }
+}
+
+impl Span {
+    /// Build the model (`modes` ≥ 1 is checked by the study validation).
+    pub fn new(modes: usize, far_end: FarEnd, damping_ratio: f64) -> Self {
+        let n = modes + usize::from(far_end == FarEnd::Guided);
+        Span {
+            modes,
+            far_end,
+            damping_ratio,
+            n,
+            mom: Moments::new(n, 3 * modes + 48, |i, psi| basis(i, modes, psi)),
             mid: (0..n).map(|i| basis(i, modes, 0.5).0).collect(),
             slope0: (0..n).map(|i| basis(i, modes, 0.0).1).collect(),
         }
@@ -232,74 +286,72 @@ impl Span {
         let n = self.n;
         let (x, xd) = y.split_at(n);
         let (dx, dxd) = dy.split_at_mut(n);
-        // 1. convection and tension coefficients at t
+        self.residual(op, x, xd, dxd);
+        self.apply_inverse_mass(op, x, xd, dxd);
+        dx.copy_from_slice(xd);
+    }
+
+    /// The residual r = F − C Ẋ − K X of the rope (without the guide terms).
+    pub(crate) fn residual(&self, op: &SpanOp, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        let m = &self.mom;
+        // 1. forcing by the sheave-end motion, F of the module doc
         let (b0, b1, g0, g1) = op.convection();
         let rho = op.rho;
-        let l = op.length;
-        let il2 = 1.0 / (l * l);
-        let k_d0 = rho * b0 * b0;
-        let k_d1 = rho * 2.0 * b0 * b1;
-        let k_d2 = rho * b1 * b1;
-        let (k_b0, k_b1) = (rho * g0, rho * g1);
-        let (k_s0, k_s1) = (op.t0 * il2, op.t1 * il2);
-        let (c_b0, c_b1) = (2.0 * rho * b0, 2.0 * rho * b1);
-        // 2. forcing by the sheave-end motion, eq. F of the module doc
+        let il2 = 1.0 / (op.length * op.length);
         let e = &op.end;
         let fe = rho * e.edd;
         let f0 = rho * (2.0 * e.ed * b0 + e.e * g0);
         let f1 = rho * (2.0 * e.ed * b1 + e.e * g1);
         let (ft0, ft1) = (e.e * op.t0 * il2, e.e * op.t1 * il2);
-        // 3. residual r = F − C Ẋ − K X, row by row
-        for j in 0..n {
-            let row = j * n..(j + 1) * n;
-            let mut acc =
-                -fe * self.f_ramp[j] + f0 * self.f_c0[j] + f1 * self.f_c1[j] + ft0 * self.f_t0[j] + ft1 * self.f_t1[j];
-            let (b0r, b1r) = (&self.b0[row.clone()], &self.b1[row.clone()]);
-            let (d0r, d1r, d2r) = (&self.d0[row.clone()], &self.d1[row.clone()], &self.d2[row.clone()]);
-            let (s0r, s1r) = (&self.s0[row.clone()], &self.s1[row]);
-            for i in 0..n {
-                let kji = k_d0 * d0r[i]
-                    + k_d1 * d1r[i]
-                    + k_d2 * d2r[i]
-                    + k_b0 * b0r[i]
-                    + k_b1 * b1r[i]
-                    + k_s0 * s0r[i]
-                    + k_s1 * s1r[i];
-                let cji = c_b0 * b0r[i] + c_b1 * b1r[i];
-                acc -= kji * x[i] + cji * xd[i];
-            }
-            dxd[j] = acc;
+        for j in 0..self.n {
+            r[j] = -fe * m.f_ramp[j] + f0 * m.f_c0[j] + f1 * m.f_c1[j] + ft0 * m.f_t0[j] + ft1 * m.f_t1[j];
         }
+        // 2. convective and tension terms
+        m.subtract_field_terms(op, op.t0, op.t1, x, xd, r);
+        // 3. modal damping of the sine modes
         if self.damping_ratio > 0.0 {
             let c_bar = ((op.t0 + 0.5 * op.t1) / rho).max(0.0).sqrt();
-            for (i, (r, v)) in dxd.iter_mut().zip(xd).take(self.modes).enumerate() {
-                let omega = (i + 1) as f64 * PI * c_bar / l;
-                *r -= 2.0 * self.damping_ratio * rho * omega * v;
+            for (i, (ri, v)) in r.iter_mut().zip(xd).take(self.modes).enumerate() {
+                let omega = (i + 1) as f64 * PI * c_bar / op.length;
+                *ri -= 2.0 * self.damping_ratio * rho * omega * v;
             }
         }
-        // 4. Ẍ = M⁻¹ r: ρ·I on the sines; a guided end by its Schur complement.
+    }
+
+    /// r ← M⁻¹(r − guide terms): ρ·I on the sines; a guided end by its
+    /// Schur complement.
+    pub(crate) fn apply_inverse_mass(&self, op: &SpanOp, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        let rho = op.rho;
+        let n = self.n;
+        let l = op.length;
         match self.far_end {
             FarEnd::Clamped => {
-                for r in dxd.iter_mut() {
-                    *r /= rho;
+                for v in r.iter_mut() {
+                    *v /= rho;
                 }
             }
             FarEnd::Guided => {
                 let last = n - 1;
-                dxd[last] -= (op.guide_stiffness * x[last] + op.guide_damping * xd[last]) / l;
-                let a = &self.m0[last * n..last * n + last];
-                let a_r: f64 = a.iter().zip(&dxd[..last]).map(|(ai, ri)| ai * ri).sum();
+                let m0 = &self.mom.m0;
+                r[last] -= (op.guide_stiffness * x[last] + op.guide_damping * xd[last]) / l;
+                let a = &m0[last * n..last * n + last];
+                let a_r: f64 = a.iter().zip(&r[..last]).map(|(ai, ri)| ai * ri).sum();
                 let a_a: f64 = a.iter().map(|ai| ai * ai).sum();
-                let schur = rho * (self.m0[last * n + last] - a_a) + op.end_mass / l;
-                let z = (dxd[last] - a_r) / schur;
-                for (r, ai) in dxd[..last].iter_mut().zip(a) {
-                    *r = *r / rho - ai * z;
+                let schur = rho * (m0[last * n + last] - a_a) + op.end_mass / l;
+                let z = (r[last] - a_r) / schur;
+                for (v, ai) in r[..last].iter_mut().zip(a) {
+                    *v = *v / rho - ai * z;
                 }
-                dxd[last] = z;
+                r[last] = z;
             }
         }
-        // 5. dX/dt = Ẋ
-        dx.copy_from_slice(xd);
+    }
+
+    /// Slopes Φ_i'(ψ) of the trial functions (for the coupled model).
+    pub(crate) fn slopes(&self, psi: f64, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = basis(i, self.modes, psi).1;
+        }
     }
 
     /// Displacement w(ψ) [m] anywhere on the span.
@@ -312,9 +364,14 @@ impl Span {
         self.mid.iter().zip(y).map(|(a, b)| a * b).sum::<f64>() + 0.5 * e
     }
 
-    /// Midspan rate D-free time derivative ∂w(½)/∂t at fixed ψ [m/s].
+    /// Midspan rate ∂w(½)/∂t at fixed ψ [m/s].
     pub fn midspan_rate(&self, y: &[f64], ed: f64) -> f64 {
-        self.mid.iter().zip(&y[self.n..]).map(|(a, b)| a * b).sum::<f64>() + 0.5 * ed
+        self.midspan_rate_of(&y[self.n..], ed)
+    }
+
+    /// ∂w(½)/∂t from the velocities Ẋ alone [m/s].
+    pub fn midspan_rate_of(&self, xd: &[f64], ed: f64) -> f64 {
+        self.mid.iter().zip(xd).map(|(a, b)| a * b).sum::<f64>() + 0.5 * ed
     }
 
     /// Slope at the sheave w_ψ(0) (divide by l for w_x) [m].
@@ -335,7 +392,12 @@ impl Span {
     /// velocity is unchanged.
     pub fn apply_end_velocity_jump(&self, y: &mut [f64], jump: f64) {
         let n = self.n;
-        for (v, c) in y[n..n + self.modes].iter_mut().zip(&self.f_ramp) {
+        self.apply_jump_to_velocities(&mut y[n..], jump);
+    }
+
+    /// [`Span::apply_end_velocity_jump`] on the velocities Ẋ alone.
+    pub fn apply_jump_to_velocities(&self, xd: &mut [f64], jump: f64) {
+        for (v, c) in xd[..self.modes].iter_mut().zip(&self.mom.f_ramp) {
             *v -= jump * c;
         }
     }

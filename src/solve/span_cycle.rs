@@ -20,6 +20,7 @@ use crate::error::{Error, Result};
 use crate::model::excitation::{EndMotion, Excitation, PhaseLaw};
 use crate::model::motion::Kinematics;
 use crate::model::span::{FarEnd, Span, SpanOp};
+use crate::model::vertical::CoupledVertical;
 use crate::study::Study;
 use std::f64::consts::PI;
 
@@ -60,6 +61,85 @@ pub struct SpanSample {
     pub conveyance: f64,
     /// Transverse strain at the sheave end ε_T = ½ w_x(0)² [-].
     pub sheave_transverse_strain: f64,
+    /// Longitudinal strain at the sheave end ε_L = u_x(0) [-] (0 unless the
+    /// longitudinal field is coupled in).
+    pub sheave_longitudinal_strain: f64,
+    /// Vibratory axial force at the sheave EA(ε_L + ε_T) [N] (0 unless coupled).
+    pub vibratory_axial_force: f64,
+}
+
+/// The model of a span: transverse only, or the vertical rope with its
+/// longitudinal field coupled in.
+pub enum Model {
+    /// Transverse only.
+    Plain(Span),
+    /// Vertical rope, longitudinal and transverse (P16 §2).
+    Coupled(CoupledVertical),
+}
+
+impl Model {
+    /// The lateral span.
+    pub fn lateral(&self) -> &Span {
+        match self {
+            Model::Plain(s) => s,
+            Model::Coupled(c) => &c.lateral,
+        }
+    }
+
+    /// State dimension.
+    pub fn dim(&self) -> usize {
+        match self {
+            Model::Plain(s) => s.dim(),
+            Model::Coupled(c) => c.dim(),
+        }
+    }
+
+    /// Offset of the velocities in the state.
+    fn half(&self) -> usize {
+        self.dim() / 2
+    }
+
+    /// Right-hand side.
+    pub fn derivative(&self, op: &SpanOp, y: &[f64], dy: &mut [f64]) {
+        match self {
+            Model::Plain(s) => s.derivative(op, y, dy),
+            Model::Coupled(c) => c.derivative(op, y, dy),
+        }
+    }
+
+    /// Midpoint displacement w(½) [m].
+    pub fn midspan(&self, y: &[f64], e: f64) -> f64 {
+        self.lateral().midspan(y, e)
+    }
+
+    /// ∂w(½)/∂t [m/s].
+    pub fn midspan_rate(&self, y: &[f64], ed: f64) -> f64 {
+        self.lateral().midspan_rate_of(&y[self.half()..], ed)
+    }
+
+    /// Keep ẇ continuous across a jump of ė.
+    pub fn apply_end_velocity_jump(&self, y: &mut [f64], jump: f64) {
+        let h = self.half();
+        self.lateral().apply_jump_to_velocities(&mut y[h..], jump);
+    }
+
+    /// (conveyance lateral displacement, ε_T, ε_L) at the sheave end.
+    fn sheave_values(&self, y: &[f64], op: &SpanOp) -> (f64, f64, f64) {
+        let lat = self.lateral();
+        let wx = lat.slope_at_sheave(y, op.end.e) / op.length;
+        let eps_l = match self {
+            Model::Plain(_) => 0.0,
+            Model::Coupled(c) => c.longitudinal_strain_at_sheave(y, op.length),
+        };
+        (lat.far_end_displacement(y), 0.5 * wx * wx, eps_l)
+    }
+
+    fn axial_stiffness(&self) -> f64 {
+        match self {
+            Model::Plain(_) => 0.0,
+            Model::Coupled(c) => c.ea,
+        }
+    }
 }
 
 /// What one span cycle produced.
@@ -136,6 +216,7 @@ impl<'a> SpanDrive<'a> {
                     end_mass: guides.map_or(0.0, |_| r.suspended_mass_per_rope(self.payload)),
                     guide_stiffness: guides.map_or(0.0, |_| s.vertical.guide_stiffness / heads),
                     guide_damping: guides.map_or(0.0, |_| s.vertical.guide_damping / heads),
+                    axial_end_mass: m_end,
                     end: EndMotion::default(),
                 }
             }
@@ -176,15 +257,10 @@ impl<'a> SpanDrive<'a> {
         f
     }
 
-    fn sample(&self, span: &Span, k: usize, t: f64, y: Option<&[f64]>, midspan: f64) -> SpanSample {
+    fn sample(&self, model: &Model, k: usize, t: f64, y: Option<&[f64]>, midspan: f64) -> SpanSample {
         let op = self.op(k, t);
-        let (conveyance, strain) = match y {
-            Some(y) => {
-                let wx = span.slope_at_sheave(y, op.end.e) / op.length;
-                (span.far_end_displacement(y), 0.5 * wx * wx)
-            }
-            None => (0.0, 0.0),
-        };
+        let (conveyance, eps_t, eps_l) = y.map_or((0.0, 0.0, 0.0), |y| model.sheave_values(y, &op));
+        let coupled = matches!(model, Model::Coupled(_));
         SpanSample {
             t,
             midspan,
@@ -192,14 +268,20 @@ impl<'a> SpanDrive<'a> {
             length: op.length,
             sheave_tension: op.t0,
             conveyance,
-            sheave_transverse_strain: strain,
+            sheave_transverse_strain: eps_t,
+            sheave_longitudinal_strain: eps_l,
+            vibratory_axial_force: if coupled {
+                model.axial_stiffness() * (eps_l + eps_t)
+            } else {
+                0.0
+            },
         }
     }
 }
 
 /// Follows the midpoint signal through every accepted step.
 struct Tracker<'a, 'b> {
-    span: &'a Span,
+    span: &'a Model,
     drive: &'a SpanDrive<'b>,
     stage: usize,
     max_abs: f64,
@@ -257,9 +339,18 @@ pub fn simulate_span(
         SpanKind::Vertical => (modes.unwrap_or(study.vertical.modes), study.vertical.conveyance_end),
         SpanKind::Catenary => (modes.unwrap_or(study.modes), FarEnd::Clamped),
     };
-    let span = Span::new(n_modes, far_end, study.damping_ratio);
+    let lateral = Span::new(n_modes, far_end, study.damping_ratio);
+    let dofs = lateral.dofs();
+    let span = match kind {
+        SpanKind::Vertical if study.vertical.longitudinal_modes > 0 => Model::Coupled(CoupledVertical::new(
+            lateral,
+            study.vertical.longitudinal_modes,
+            study.axial_stiffness,
+        )),
+        _ => Model::Plain(lateral),
+    };
     let dim = span.dim();
-    let dofs = span.dofs();
+    let half = dim / 2;
     let b = study.profile.boundaries();
 
     // Tolerances in the energy norm, with ω_i = iπc/l at the slowest state
@@ -278,8 +369,21 @@ pub fn simulate_span(
     let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
     let omega1 = 2.0 * PI * f1_range.0;
     let mut atol = vec![atol_q; dim];
-    for (i, a) in atol[dofs..].iter_mut().enumerate() {
+    for (i, a) in atol[half..half + dofs].iter_mut().enumerate() {
         *a *= omega1 * (i + 1).min(n_modes) as f64;
+    }
+    if half > dofs {
+        // Longitudinal coordinates: the strain scale of the wobble, (Σ|A|/l)² l,
+        // at the study's rtol; their rates at the longitudinal f₁ (§6.6).
+        let l = study.longest_vertical_length();
+        let u_scale = study.solver.rtol * amp * amp / l;
+        let c_l = (study.axial_stiffness / study.ropes.rho).sqrt();
+        for a in &mut atol[dofs..half] {
+            *a = u_scale;
+        }
+        for (i, a) in atol[half + dofs..].iter_mut().enumerate() {
+            *a = u_scale * (2 * i + 1) as f64 * PI * c_l / (2.0 * l);
+        }
     }
     let tol = Tolerances {
         rtol: study.solver.rtol,

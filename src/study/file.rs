@@ -108,6 +108,7 @@ pub struct SheaveSection {
 pub struct VerticalSection {
     pub modes: Option<i64>,
     pub conveyance_end: Option<crate::model::span::FarEnd>,
+    pub longitudinal_modes: Option<i64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

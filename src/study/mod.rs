@@ -67,6 +67,8 @@ pub struct VerticalSpec {
     pub guide_damping: f64,
     /// Shortest vertical rope length allowed in the cycle l_min [m] (F9).
     pub minimum_length: f64,
+    /// Longitudinal modes coupled into the vertical rope (0: transverse only).
+    pub longitudinal_modes: usize,
 }
 
 /// A validated study in SI units.

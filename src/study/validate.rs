@@ -373,6 +373,12 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             guide_stiffness: guide_stiffness.unwrap_or(0.0),
             guide_damping,
             minimum_length: minimum_vertical_length,
+            longitudinal_modes: c.in_range(
+                "vertical.longitudinal_modes",
+                raw.vertical.longitudinal_modes.unwrap_or(0),
+                0,
+                50,
+            )? as usize,
         },
     };
     check_tension_over_cycle(&study)?;
