@@ -70,11 +70,13 @@ pub struct SpanSample {
 
 /// The model of a span: transverse only, or the vertical rope with its
 /// longitudinal field coupled in.
+// One model per simulated cycle: the variants' sizes do not matter.
+#[allow(clippy::large_enum_variant)]
 pub enum Model {
     /// Transverse only.
     Plain(Span),
     /// Vertical rope, longitudinal and transverse (P16 §2).
-    Coupled(Box<CoupledVertical>),
+    Coupled(CoupledVertical),
 }
 
 impl Model {
