@@ -343,13 +343,14 @@ pub fn simulate_span(
     };
     let lateral = Span::new(n_modes, far_end, study.damping_ratio);
     let dofs = lateral.dofs();
-    let span =
-        match kind {
-            SpanKind::Vertical if study.vertical.longitudinal_modes > 0 => Model::Coupled(Box::new(
-                CoupledVertical::new(lateral, study.vertical.longitudinal_modes, study.axial_stiffness),
-            )),
-            _ => Model::Plain(lateral),
-        };
+    let span = match kind {
+        SpanKind::Vertical if study.vertical.longitudinal_modes > 0 => Model::Coupled(CoupledVertical::new(
+            lateral,
+            study.vertical.longitudinal_modes,
+            study.axial_stiffness,
+        )),
+        _ => Model::Plain(lateral),
+    };
     let dim = span.dim();
     let half = dim / 2;
     let b = study.profile.boundaries();
