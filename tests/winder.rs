@@ -30,7 +30,15 @@ fn all_orders(study: &Study) -> Case {
 fn orders_superpose() {
     let study = p19();
     for (span, modes) in [(SpanKind::Catenary, 10), (SpanKind::Vertical, 16)] {
-        let set = run_orders(&study, span, Direction::Lowering, 0.0, Some(modes)).unwrap();
+        let set = run_orders(
+            &study,
+            span,
+            Direction::Lowering,
+            0.0,
+            &study.active_orders(),
+            Some(modes),
+        )
+        .unwrap();
         let sum = set.summed_at_study();
         let scale = set.combined.max_abs_midspan;
         let worst = sum

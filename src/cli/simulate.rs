@@ -72,6 +72,15 @@ pub struct Summary {
     /// With `--order all`: each order's own maximum [mm].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub per_order_max_mm: Option<Vec<(u32, f64)>>,
+    /// Span runs: max |ε_T| = ½ w_x(0)² at the sheave over the history [-].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_sheave_transverse_strain: Option<f64>,
+    /// Span runs: max |ε_L| = |u_x(0)| at the sheave (0 without the longitudinal field) [-].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_sheave_longitudinal_strain: Option<f64>,
+    /// Span runs: max vibratory axial force |EA ε(0)| at the sheave [kN].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_vibratory_axial_force_kn: Option<f64>,
     pub amplitude_threshold_mm: f64,
     pub exceeds_threshold: bool,
     pub steps: u64,
@@ -112,6 +121,9 @@ impl Summary {
             history_csv: None,
             orders_summed_max_mm: None,
             per_order_max_mm: None,
+            max_sheave_transverse_strain: None,
+            max_sheave_longitudinal_strain: None,
+            max_vibratory_axial_force_kn: None,
         }
     }
 
@@ -149,8 +161,16 @@ impl Summary {
             history_csv: None,
             orders_summed_max_mm: None,
             per_order_max_mm: None,
+            max_sheave_transverse_strain: Some(peak(r, |s| s.sheave_transverse_strain)),
+            max_sheave_longitudinal_strain: Some(peak(r, |s| s.sheave_longitudinal_strain)),
+            max_vibratory_axial_force_kn: Some(peak(r, |s| s.vibratory_axial_force) / 1e3),
         }
     }
+}
+
+/// max |f(sample)| over a span history.
+fn peak(r: &SpanResult, f: impl Fn(&crate::solve::span_cycle::SpanSample) -> f64) -> f64 {
+    r.history.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
 }
 
 /// Maximum quasistatic rope tension at the head sheave over the cycle [N]
@@ -273,7 +293,14 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         let mut summary = Summary::of_span(&study, &case, args.order, args.span, &result);
         summary.history_csv = Some(path.display().to_string());
         if args.order == OrderChoice::All && case.orders.len() > 1 {
-            let set = crate::sweep::orders::run_orders(&study, args.span, study.ropes.direction, payload, None)?;
+            let set = crate::sweep::orders::run_orders(
+                &study,
+                args.span,
+                study.ropes.direction,
+                payload,
+                &case.orders,
+                None,
+            )?;
             summary.orders_summed_max_mm = Some(set.summed_max().0 * 1e3);
             summary.per_order_max_mm = Some(set.orders.iter().map(|(o, r)| (o.m, r.max_abs_midspan * 1e3)).collect());
         }
@@ -340,6 +367,15 @@ fn print_summary(s: &Summary, quiet: bool) {
         s.amplitude_threshold_mm,
         if s.exceeds_threshold { "EXCEEDED" } else { "ok" }
     );
+    if let (Some(et), Some(el), Some(f)) = (
+        s.max_sheave_transverse_strain,
+        s.max_sheave_longitudinal_strain,
+        s.max_vibratory_axial_force_kn,
+    ) {
+        println!(
+            "  sheave end: max transverse strain {et:.3e}, longitudinal strain {el:.3e}, vibratory axial force {f:.3} kN"
+        );
+    }
     if let Some(sum) = s.orders_summed_max_mm {
         println!("  orders one at a time, summed (P19 eq. 22): max {sum:.3} mm");
     }

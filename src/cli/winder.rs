@@ -97,7 +97,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
                 span.name(),
                 d.name()
             ));
-            sets.push(run_orders(&study, span, d, payload, None)?);
+            sets.push(run_orders(&study, span, d, payload, &study.active_orders(), None)?);
         }
     }
     lap("per-order runs", &mut steps);
@@ -113,7 +113,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
                 d.name(),
                 other.phase_law.name()
             ));
-            other_sets.push(run_orders(&other, span, d, payload, None)?);
+            other_sets.push(run_orders(&other, span, d, payload, &other.active_orders(), None)?);
         }
     }
     lap("other phase law", &mut steps);

@@ -105,7 +105,10 @@ impl CoupledVertical {
     /// Couple `lateral` with `axial_modes` longitudinal modes.
     pub fn new(lateral: Span, axial_modes: usize, ea: f64) -> Self {
         let axial = Longitudinal::new(axial_modes);
-        let quad = gauss_legendre(3 * lateral.modes.max(axial_modes) + 48);
+        // The cubic coupling ε w_ψ Φ_j' holds wavenumbers up to ~4Nπ: 5N + 64
+        // points integrate it to round-off (3N + 48 aliased and changed a P16
+        // peak by 30 %; 8N + 64 gives the same result as 5N + 64).
+        let quad = gauss_legendre(5 * lateral.modes.max(axial_modes) + 64);
         let n = lateral.dofs();
         let nu = axial.dofs();
         let mut lat_slopes = vec![0.0; quad.len() * n];

@@ -102,18 +102,19 @@ pub fn distance_proportion(w: f64, d: f64, half_spacing: bool) -> f64 {
     100.0 * w.abs() / reference
 }
 
-/// Run every active order of the study alone and all together on `span`
-/// in `direction` at `payload`, with `modes` sine modes (None: the
-/// study's), in parallel; histories at the study's output interval.
+/// Run each of `orders` alone and all together on `span` in `direction`
+/// at `payload`, with `modes` sine modes (None: the study's), in parallel;
+/// histories at the study's output interval.
 pub fn run_orders(
     study: &Study,
     span: SpanKind,
     direction: Direction,
     payload: f64,
+    orders: &[Order],
     modes: Option<usize>,
 ) -> Result<OrderSet> {
     let s = study.in_direction(direction);
-    let active = s.active_orders();
+    let active: Vec<Order> = orders.to_vec();
     let mut cases: Vec<Vec<Order>> = active.iter().map(|o| vec![*o]).collect();
     cases.push(active.clone());
     let results: Vec<Result<SpanResult>> = cases
