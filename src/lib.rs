@@ -2,17 +2,19 @@
 //!
 //! A design-optimisation and resonance-avoidance engine for mine hoist
 //! ropes. Head sheaves wobble axially; wobble order m excites the rope at
-//! m·v/R. When an order meets a natural frequency of a hoisting catenary,
-//! the catenary resonates and adjacent ropes may collide. The engine
-//! simulates the transverse vibration of the catenary of a friction
-//! (Koepe) hoist through a real hoisting cycle (Galerkin ODEs, adaptive
-//! Runge–Kutta) and checks it against an amplitude threshold.
+//! m·v/R. When an order meets a natural frequency of a hoisting catenary
+//! or a vertical rope, the rope resonates and adjacent ropes may collide.
+//! The engine simulates the transverse vibration of catenaries and of
+//! vertical ropes of time-varying length (optionally with the coupled
+//! longitudinal motion) of friction (Koepe) hoists and drum winders through
+//! a real hoisting cycle (Galerkin ODEs, adaptive Runge–Kutta) and checks
+//! it against an amplitude threshold.
 //!
 //! ```text
 //! studies/<name>.toml
 //!   │ study::load        raw serde structs (deny_unknown_fields)  -> StudyFile
 //!   │ study::validate    SI units, ranges, cross-field checks      -> Study
-//!   │ model::*           kinematics, tension, excitation, catenary Galerkin system
+//!   │ model::*           kinematics, tension, excitation, catenary, span, vertical rope
 //!   │ solve::*           ODE integration of one case               -> CycleResult
 //!   └ cli::*             check / simulate / run, CSV/JSON/Markdown -> reports/<name>/
 //! ```

@@ -1,5 +1,6 @@
 //! The physics: hoisting kinematics, rope tensions, sheave excitation and
-//! the Galerkin catenary model. Nothing here prints, reads files or spawns
+//! the Galerkin models of the catenary, of a general rope span (vertical
+//! rope, drum-winder catenary) and of the coupled vertical rope. Nothing here prints, reads files or spawns
 //! threads.
 //!
 //! | symbol | code | unit | meaning |
@@ -15,6 +16,11 @@
 //! | e, R, A_m | `e`, `radius`, `amplitude` | m | sheave wobble, sheave radius, order amplitude |
 //! | q_n | `q` | m | Galerkin coordinate of mode n |
 //! | ζ | `damping_ratio` | – | modal damping ratio |
+//! | l, l̇, l̈ | `length`, `length_rate`, `length_acc` | m, m/s, m/s² | span length and its rates (`span`) |
+//! | ψ = x/l | `psi` | – | fixed-domain coordinate from the head sheave |
+//! | T₀, T₁ | `t0`, `t1` | N | tension at the sheave and its slope in ψ |
+//! | k, c | `guide_stiffness`, `guide_damping` | N/m, N·s/m | roller guides of the conveyance |
+//! | θ | `catenary_angle` | rad | catenary slope to the horizontal (P19) |
 
 pub mod catenary;
 pub mod excitation;
