@@ -1,7 +1,7 @@
 //! The physics: hoisting kinematics, rope tensions, sheave excitation and
 //! the Galerkin models of the catenary, of a general rope span (vertical
-//! rope, drum-winder catenary) and of the coupled vertical rope. Nothing here prints, reads files or spawns
-//! threads.
+//! rope, drum-winder catenary) and of the coupled vertical rope. Nothing
+//! here prints, reads files or spawns threads.
 //!
 //! | symbol | code | unit | meaning |
 //! |---|---|---|---|
