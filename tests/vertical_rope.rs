@@ -359,7 +359,12 @@ fn p16_vertical(longitudinal_modes: usize) -> hoist::study::Study {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-friction-hoist.toml"),
     )
     .unwrap();
-    let text = format!("{text}\n[vertical]\nmodes = 16\nlongitudinal_modes = {longitudinal_modes}\n");
+    assert!(text.contains("modes = 48 ") && text.contains("longitudinal_modes = 4 "));
+    let text = text.replacen("modes = 48 ", "modes = 16 ", 1).replacen(
+        "longitudinal_modes = 4 ",
+        &format!("longitudinal_modes = {longitudinal_modes} "),
+        1,
+    );
     hoist::study::parse(&text, std::path::Path::new("p16-vertical.toml")).unwrap()
 }
 

@@ -163,3 +163,115 @@ fn simulate_cli_for_both_spans_and_directions() {
         }
     }
 }
+
+/// The longitudinal chain drum → catenary → sheave (J_s/R²) → vertical rope
+/// → end mass against its dynamic-stiffness frequency equation
+/// −M_s ω² − EA U_v'(0) + EA k cot(k l_c) = 0 (U_s = 1, k = ω/√(EA/ρ)),
+/// cleared of its poles.
+#[test]
+fn longitudinal_chain_matches_closed_form() {
+    use hoist::model::span::{Span, SpanOp};
+    use hoist::model::winder::Winder;
+    let (rho, ea, lc, ms, m): (f64, f64, f64, f64, f64) = (8.53, 2.09e8, 80.0, 1.52e4 / 6.25, 50_000.0);
+    let c_l = (ea / rho).sqrt();
+    for lv in [1000.0, 200.0, 20.0] {
+        let d = |w: f64| {
+            let k = w / c_l;
+            let ct = -m * w * w / (ea * k);
+            let (sc, cc) = (k * lc).sin_cos();
+            let (sv, cv) = (k * lv).sin_cos();
+            let dv = cv + ct * sv;
+            -ms * w * w * sc * dv - ea * k * (sv - ct * cv) * sc + ea * k * cc * dv
+        };
+        let mut exact = Vec::new();
+        let mut w = 1e-3;
+        while exact.len() < 3 {
+            let b = w * 1.002 + 1e-4;
+            if d(w).signum() != d(b).signum() {
+                let (mut lo, mut hi) = (w, b);
+                for _ in 0..100 {
+                    let mid = 0.5 * (lo + hi);
+                    if d(lo).signum() == d(mid).signum() {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                exact.push(0.5 * (lo + hi) / std::f64::consts::TAU);
+            }
+            w = b;
+        }
+        let op = |l: f64| SpanOp {
+            length: l,
+            rho,
+            t0: 600_000.0,
+            axial_end_mass: m,
+            ..SpanOp::default()
+        };
+        let winder = |na: usize| {
+            Winder::new(
+                Span::new(4, FarEnd::Clamped, 0.0),
+                Span::new(4, FarEnd::Clamped, 0.0),
+                na,
+                ea,
+                ms,
+            )
+        };
+        let coarse = winder(8).chain_frequencies(&op(lc), &op(lv));
+        let fine = winder(24).chain_frequencies(&op(lc), &op(lv));
+        for k in 0..3 {
+            assert!(
+                fine[k] >= exact[k] * (1.0 - 1e-9),
+                "l_v {lv} mode {}: {} vs {}",
+                k + 1,
+                fine[k],
+                exact[k]
+            );
+            assert!(
+                fine[k] / exact[k] - 1.0 < 1e-4,
+                "l_v {lv} mode {}: {} vs {}",
+                k + 1,
+                fine[k],
+                exact[k]
+            );
+            assert!(
+                coarse[k] >= fine[k] * (1.0 - 1e-12),
+                "Ritz: {} < {}",
+                coarse[k],
+                fine[k]
+            );
+        }
+    }
+}
+
+/// The whole drum winder with the longitudinal chain (no slip over the
+/// sheave, J_s/R² at the sheave, m at the conveyance): at a small wobble
+/// the Green-strain coupling is negligible and both spans' lateral maxima
+/// equal the transverse-only runs; the chain records the strains.
+#[test]
+fn winder_chain_coupling_vanishes_at_small_amplitude() {
+    let base = p19();
+    let mut coupled = base.clone();
+    coupled.vertical.longitudinal_modes = 2;
+    let case = Case {
+        payload: 0.0,
+        orders: vec![Order { m: 2, amplitude: 3e-5 }],
+    };
+    for span in [SpanKind::Catenary, SpanKind::Vertical] {
+        let plain = simulate_span(&base, &case, span, Some(8), false).unwrap();
+        let chain = simulate_span(&coupled, &case, span, Some(8), true).unwrap();
+        let rel = (chain.max_abs_midspan / plain.max_abs_midspan - 1.0).abs();
+        assert!(
+            rel < 1e-3,
+            "{span:?}: {} vs {}",
+            chain.max_abs_midspan,
+            plain.max_abs_midspan
+        );
+        let strain = chain
+            .history
+            .iter()
+            .map(|s| s.sheave_longitudinal_strain.abs())
+            .fold(0.0, f64::max);
+        assert!(strain > 0.0 && strain < 1e-6, "{span:?}: ε_L {strain}");
+    }
+}

@@ -599,7 +599,7 @@ fn markdown(study: &Study, sets: &[OrderSet], other: &[OrderSet], conv: &[ConvRo
     // Model
     let _ = writeln!(
         o,
-        "\n## Model and limitations\n\n- Both spans: transverse Galerkin model of a rope span with a linearly varying tension, x from the head sheave, excited by the wobble at the sheave end (physics.md §3.6 with fixes F1 and F3). Catenary: l_c = {} m, θ = {}°, tension from P19 eq. (6) falling by ρ g l_c sin θ towards the drum; {} sine modes. Vertical rope: length l_v(t) between {} m and {} m, {} sine modes, conveyance end `{}`{}.\n- Tension law `{}`; phase law `{}`; modal damping ζ = {} (undamped: resonant peaks grow with the dwell time).\n- The longitudinal rope motion and the sheave inertia are not coupled into these transverse runs; the sheave-end lateral displacement is prescribed, so the two spans interact only through their tensions.\n- Integrator: DOP853, rtol = {:e}; maxima over the cubic Hermite interpolant of every step.\n- Rope safety factors and static-tension limits are not modelled yet.",
+        "\n## Model and limitations\n\n- Both spans: transverse Galerkin model of a rope span with a linearly varying tension, x from the head sheave, excited by the wobble at the sheave end (physics.md §3.6 with fixes F1 and F3). Catenary: l_c = {} m, θ = {}°, tension from P19 eq. (6) falling by ρ g l_c sin θ towards the drum; {} sine modes. Vertical rope: length l_v(t) between {} m and {} m, {} sine modes, conveyance end `{}`{}.\n- Tension law `{}`; phase law `{}`; modal damping ζ = {} (undamped: resonant peaks grow with the dwell time).\n- {}\n- Integrator: DOP853, rtol = {:e}; maxima over the cubic Hermite interpolant of every step.\n- Rope safety factors and static-tension limits are not modelled yet.",
         num(study.catenary_length),
         num(study.catenary_angle.to_degrees()),
         study.modes,
@@ -619,6 +619,15 @@ fn markdown(study: &Study, sets: &[OrderSet], other: &[OrderSet], conv: &[ConvRo
         study.tension_law.name(),
         law,
         study.damping_ratio,
+        if study.vertical.longitudinal_modes > 0 {
+            format!(
+                "Longitudinal chain coupled in: drum → catenary → sheave (J_s/R² = {} kg, no slip, fix F4) → vertical rope → conveyance mass, {} sine modes per span, through the Green strain of both spans (weakly nonlinear: the orders no longer superpose exactly).",
+                num(study.sheave_inertia.unwrap_or(0.0) / (study.sheave_radius * study.sheave_radius)),
+                study.vertical.longitudinal_modes
+            )
+        } else {
+            "The longitudinal rope motion is not coupled in (`vertical.longitudinal_modes = 0`); the sheave-end lateral displacement is prescribed, so the two spans interact only through their tensions.".to_string()
+        },
         study.solver.rtol
     );
     o

@@ -30,3 +30,4 @@ pub mod quadrature;
 pub mod span;
 pub mod tension;
 pub mod vertical;
+pub mod winder;

@@ -30,7 +30,6 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
         let w = 2.0 / ((1.0 - x * x) * dp * dp);
         out.push((0.5 * (1.0 - x), 0.5 * w));
     }
-    out.reverse();
     out
 }
 
@@ -45,8 +44,11 @@ mod tests {
         assert!((sum_w - 1.0).abs() < 1e-14);
         let p: f64 = q.iter().map(|(x, w)| w * x.powi(79)).sum();
         assert!((p - 1.0 / 80.0).abs() < 1e-14, "{p}");
-        // ∫ sin²(20πψ) = 1/2
-        let s: f64 = q.iter().map(|(x, w)| w * (20.0 * PI * x).sin().powi(2)).sum();
+        // ∫ sin²(20πψ) = 1/2 (wavenumber 40π needs about 40π/2 + 20 nodes)
+        let s: f64 = gauss_legendre(90)
+            .iter()
+            .map(|(x, w)| w * (20.0 * PI * x).sin().powi(2))
+            .sum();
         assert!((s - 0.5).abs() < 1e-12, "{s}");
         assert!(q.windows(2).all(|p| p[0].0 < p[1].0));
     }

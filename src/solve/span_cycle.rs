@@ -21,6 +21,8 @@ use crate::model::excitation::{EndMotion, Excitation, PhaseLaw};
 use crate::model::motion::Kinematics;
 use crate::model::span::{FarEnd, Span, SpanOp};
 use crate::model::vertical::CoupledVertical;
+use crate::model::winder::{Part, Winder};
+use crate::study::HoistKind;
 use crate::study::Study;
 use std::f64::consts::PI;
 
@@ -77,6 +79,9 @@ pub enum Model {
     Plain(Span),
     /// Vertical rope, longitudinal and transverse (P16 §2).
     Coupled(CoupledVertical),
+    /// The whole drum winder (both spans and the longitudinal chain); the
+    /// part is the span whose values are reported.
+    Winder(Winder, Part),
 }
 
 impl Model {
@@ -85,6 +90,15 @@ impl Model {
         match self {
             Model::Plain(s) => s,
             Model::Coupled(c) => &c.lateral,
+            Model::Winder(w, part) => w.span(*part),
+        }
+    }
+
+    /// Offset of the reported span's lateral coordinates in each state half.
+    fn offset(&self) -> usize {
+        match self {
+            Model::Winder(w, part) => w.offset(*part),
+            _ => 0,
         }
     }
 
@@ -93,6 +107,7 @@ impl Model {
         match self {
             Model::Plain(s) => s.dim(),
             Model::Coupled(c) => c.dim(),
+            Model::Winder(w, _) => w.dim(),
         }
     }
 
@@ -101,45 +116,62 @@ impl Model {
         self.dim() / 2
     }
 
-    /// Right-hand side.
-    pub fn derivative(&self, op: &SpanOp, y: &[f64], dy: &mut [f64]) {
+    /// Right-hand side at (k, t).
+    pub fn derivative(&self, drive: &SpanDrive, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
         match self {
-            Model::Plain(s) => s.derivative(op, y, dy),
-            Model::Coupled(c) => c.derivative(op, y, dy),
+            Model::Plain(s) => s.derivative(&drive.op(k, t), y, dy),
+            Model::Coupled(c) => c.derivative(&drive.op(k, t), y, dy),
+            Model::Winder(w, _) => w.derivative(
+                &drive.op_for(SpanKind::Catenary, k, t),
+                &drive.op_for(SpanKind::Vertical, k, t),
+                y,
+                dy,
+            ),
         }
     }
 
     /// Midpoint displacement w(½) [m].
     pub fn midspan(&self, y: &[f64], e: f64) -> f64 {
-        self.lateral().midspan(y, e)
+        self.lateral().midspan(&y[self.offset()..], e)
     }
 
     /// ∂w(½)/∂t [m/s].
     pub fn midspan_rate(&self, y: &[f64], ed: f64) -> f64 {
-        self.lateral().midspan_rate_of(&y[self.half()..], ed)
+        self.lateral().midspan_rate_of(&y[self.half() + self.offset()..], ed)
     }
 
-    /// Keep ẇ continuous across a jump of ė.
+    /// Keep ẇ continuous across a jump of ė (in every excited span).
     pub fn apply_end_velocity_jump(&self, y: &mut [f64], jump: f64) {
         let h = self.half();
-        self.lateral().apply_jump_to_velocities(&mut y[h..], jump);
+        match self {
+            Model::Winder(w, _) => {
+                for part in [Part::Catenary, Part::Vertical] {
+                    w.span(part)
+                        .apply_jump_to_velocities(&mut y[h + w.offset(part)..], jump);
+                }
+            }
+            _ => self.lateral().apply_jump_to_velocities(&mut y[h..], jump),
+        }
     }
 
     /// (conveyance lateral displacement, ε_T, ε_L) at the sheave end.
     fn sheave_values(&self, y: &[f64], op: &SpanOp) -> (f64, f64, f64) {
         let lat = self.lateral();
-        let wx = lat.slope_at_sheave(y, op.end.e) / op.length;
+        let x = &y[self.offset()..];
+        let wx = lat.slope_at_sheave(x, op.end.e) / op.length;
         let eps_l = match self {
             Model::Plain(_) => 0.0,
             Model::Coupled(c) => c.longitudinal_strain_at_sheave(y, op.length),
+            Model::Winder(w, part) => w.strain_at_sheave(*part, y, op.length),
         };
-        (lat.far_end_displacement(y), 0.5 * wx * wx, eps_l)
+        (lat.far_end_displacement(x), 0.5 * wx * wx, eps_l)
     }
 
     fn axial_stiffness(&self) -> f64 {
         match self {
             Model::Plain(_) => 0.0,
             Model::Coupled(c) => c.ea,
+            Model::Winder(w, _) => w.ea,
         }
     }
 }
@@ -193,6 +225,11 @@ impl<'a> SpanDrive<'a> {
 
     /// Operating point of the span ODE at (k, t).
     pub fn op(&self, k: usize, t: f64) -> SpanOp {
+        self.op_for(self.kind, k, t)
+    }
+
+    /// Operating point of either span at (k, t).
+    pub fn op_for(&self, kind: SpanKind, k: usize, t: f64) -> SpanOp {
         let s = self.study;
         let r = &s.ropes;
         // 1. kinematics at t; +1 lifting, −1 lowering
@@ -202,7 +239,7 @@ impl<'a> SpanDrive<'a> {
         let heads = f64::from(r.head_ropes);
         let guides = (s.vertical.conveyance_end == FarEnd::Guided).then_some(());
         // 2. geometry and tension of the span
-        let mut op = match self.kind {
+        let mut op = match kind {
             SpanKind::Vertical => {
                 let g_eff = r.vertical_gravity(s.tension_law, &kin);
                 let m_end = r.end_mass(self.payload, kin.s);
@@ -240,7 +277,12 @@ impl<'a> SpanDrive<'a> {
     /// f₁ of the span at (k, t) from its mean tension, with the
     /// moving-string factor (c² − V²)/c² [Hz].
     pub fn f1(&self, k: usize, t: f64) -> f64 {
-        let op = self.op(k, t);
+        self.f1_of(self.kind, k, t)
+    }
+
+    /// f₁ of either span at (k, t) [Hz].
+    pub fn f1_of(&self, kind: SpanKind, k: usize, t: f64) -> f64 {
+        let op = self.op_for(kind, k, t);
         let c2 = (op.t0 + 0.5 * op.t1) / op.rho;
         (c2 - op.v * op.v) / (2.0 * c2.sqrt() * op.length)
     }
@@ -262,7 +304,7 @@ impl<'a> SpanDrive<'a> {
     fn sample(&self, model: &Model, k: usize, t: f64, y: Option<&[f64]>, midspan: f64) -> SpanSample {
         let op = self.op(k, t);
         let (conveyance, eps_t, eps_l) = y.map_or((0.0, 0.0, 0.0), |y| model.sheave_values(y, &op));
-        let coupled = matches!(model, Model::Coupled(_));
+        let coupled = !matches!(model, Model::Plain(_));
         SpanSample {
             t,
             midspan,
@@ -327,6 +369,60 @@ impl StepObserver for Tracker<'_, '_> {
     }
 }
 
+/// Absolute tolerances in the energy norm: lateral coordinates to atol
+/// [m] and their rates to atol·iω₁ with ω₁ the span's lowest f₁ over the
+/// cycle (conservative); longitudinal coordinates to the strain scale of the
+/// wobble, rtol·(Σ|A|)²/l, and their rates at the longitudinal frequencies.
+fn tolerances(study: &Study, drive: &SpanDrive, model: &Model, amp: f64) -> Vec<f64> {
+    let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
+    let b = study.profile.boundaries();
+    let lowest_f1 = |kind: SpanKind| {
+        (0..3)
+            .flat_map(|k| [b[k], b[k + 1]].map(|t| drive.f1_of(kind, k, t)))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let lateral = |span: &Span, kind: SpanKind, pos: &mut [f64], vel: &mut [f64]| {
+        let w1 = 2.0 * PI * lowest_f1(kind);
+        for (i, (p, v)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
+            *p = atol_q;
+            *v = atol_q * w1 * (i + 1).min(span.modes) as f64;
+        }
+    };
+    let l = study.longest_vertical_length();
+    let u_scale = study.solver.rtol * amp * amp / l;
+    let c_l = (study.axial_stiffness / study.ropes.rho).sqrt();
+    let axial = |pos: &mut [f64], vel: &mut [f64]| {
+        for (i, (p, v)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
+            *p = u_scale;
+            *v = u_scale * (2 * i + 1) as f64 * PI * c_l / (2.0 * l);
+        }
+    };
+    let dim = model.dim();
+    let half = dim / 2;
+    let mut atol = vec![0.0; dim];
+    let (pos, vel) = atol.split_at_mut(half);
+    match model {
+        Model::Plain(s) => lateral(s, drive.kind, pos, vel),
+        Model::Coupled(c) => {
+            let n = c.lateral.dofs();
+            lateral(&c.lateral, drive.kind, &mut pos[..n], &mut vel[..n]);
+            axial(&mut pos[n..], &mut vel[n..]);
+        }
+        Model::Winder(w, _) => {
+            let (nc, nv) = (w.catenary.dofs(), w.vertical.dofs());
+            lateral(&w.catenary, SpanKind::Catenary, &mut pos[..nc], &mut vel[..nc]);
+            lateral(
+                &w.vertical,
+                SpanKind::Vertical,
+                &mut pos[nc..nc + nv],
+                &mut vel[nc..nc + nv],
+            );
+            axial(&mut pos[nc + nv..], &mut vel[nc + nv..]);
+        }
+    }
+    atol
+}
+
 /// Run one hoisting cycle of `case` on `kind` from rest with `modes` sine
 /// modes (None: the study's count for that span).
 pub fn simulate_span(
@@ -337,26 +433,35 @@ pub fn simulate_span(
     record_history: bool,
 ) -> Result<SpanResult> {
     let drive = SpanDrive::new(study, case, kind);
-    let (n_modes, far_end) = match kind {
-        SpanKind::Vertical => (modes.unwrap_or(study.vertical.modes), study.vertical.conveyance_end),
-        SpanKind::Catenary => (modes.unwrap_or(study.modes), FarEnd::Clamped),
+    let (cat_modes, vert_modes) = match kind {
+        SpanKind::Vertical => (study.modes, modes.unwrap_or(study.vertical.modes)),
+        SpanKind::Catenary => (modes.unwrap_or(study.modes), study.vertical.modes),
     };
-    let lateral = Span::new(n_modes, far_end, study.damping_ratio);
-    let dofs = lateral.dofs();
+    let catenary = || Span::new(cat_modes, FarEnd::Clamped, study.damping_ratio);
+    let vertical = || Span::new(vert_modes, study.vertical.conveyance_end, study.damping_ratio);
+    let axial = study.vertical.longitudinal_modes;
     let span = match kind {
-        SpanKind::Vertical if study.vertical.longitudinal_modes > 0 => Model::Coupled(CoupledVertical::new(
-            lateral,
-            study.vertical.longitudinal_modes,
-            study.axial_stiffness,
-        )),
-        _ => Model::Plain(lateral),
+        _ if study.kind == HoistKind::DrumWinder && axial > 0 => {
+            let part = match kind {
+                SpanKind::Catenary => Part::Catenary,
+                SpanKind::Vertical => Part::Vertical,
+            };
+            let j = study.sheave_inertia.unwrap_or(0.0);
+            let sheave_mass = j / (study.sheave_radius * study.sheave_radius);
+            Model::Winder(
+                Winder::new(catenary(), vertical(), axial, study.axial_stiffness, sheave_mass),
+                part,
+            )
+        }
+        SpanKind::Vertical if axial > 0 => {
+            Model::Coupled(CoupledVertical::new(vertical(), axial, study.axial_stiffness))
+        }
+        SpanKind::Vertical => Model::Plain(vertical()),
+        SpanKind::Catenary => Model::Plain(catenary()),
     };
     let dim = span.dim();
-    let half = dim / 2;
     let b = study.profile.boundaries();
 
-    // Tolerances in the energy norm, with ω_i = iπc/l at the slowest state
-    // of the cycle (the longest span, lowest tension): conservative.
     let mut f1_range = (f64::INFINITY, f64::NEG_INFINITY);
     let mut tension_range = (f64::INFINITY, f64::NEG_INFINITY);
     for k in 0..3 {
@@ -368,25 +473,7 @@ pub fn simulate_span(
         }
     }
     let amp = drive.excitation.total_amplitude().max(1e-6);
-    let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
-    let omega1 = 2.0 * PI * f1_range.0;
-    let mut atol = vec![atol_q; dim];
-    for (i, a) in atol[half..half + dofs].iter_mut().enumerate() {
-        *a *= omega1 * (i + 1).min(n_modes) as f64;
-    }
-    if half > dofs {
-        // Longitudinal coordinates: the strain scale of the wobble, (Σ|A|/l)² l,
-        // at the study's rtol; their rates at the longitudinal f₁ (§6.6).
-        let l = study.longest_vertical_length();
-        let u_scale = study.solver.rtol * amp * amp / l;
-        let c_l = (study.axial_stiffness / study.ropes.rho).sqrt();
-        for a in &mut atol[dofs..half] {
-            *a = u_scale;
-        }
-        for (i, a) in atol[half + dofs..].iter_mut().enumerate() {
-            *a = u_scale * (2 * i + 1) as f64 * PI * c_l / (2.0 * l);
-        }
-    }
+    let atol = tolerances(study, &drive, &span, amp);
     let tol = Tolerances {
         rtol: study.solver.rtol,
         atol,
@@ -421,7 +508,7 @@ pub fn simulate_span(
             span.apply_end_velocity_jump(&mut y, jump);
         }
         tracker.stage = k;
-        let rhs = |t: f64, y: &[f64], dy: &mut [f64]| span.derivative(&drive.op(k, t), y, dy);
+        let rhs = |t: f64, y: &[f64], dy: &mut [f64]| span.derivative(&drive, k, t, y, dy);
         let h_next = solver.integrate(rhs, b[k], b[k + 1], &mut y, h, hmax, &tol, &mut stats, &mut tracker)?;
         h = Some(h_next);
     }

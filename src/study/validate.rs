@@ -381,6 +381,16 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             )? as usize,
         },
     };
+    if study.kind == super::HoistKind::DrumWinder
+        && study.vertical.longitudinal_modes > 0
+        && study.sheave_inertia.is_none()
+    {
+        return c.fail(
+            "sheave.inertia_kg_m2",
+            "(missing)",
+            "required for a drum winder with vertical.longitudinal_modes > 0 (the sheave's rim inertia J_s/R² couples the catenary and the vertical rope longitudinally)",
+        );
+    }
     check_tension_over_cycle(&study)?;
     let mut study = study;
     if study.vertical.modes == 0 {
