@@ -44,8 +44,11 @@ struct ChainPart {
     slope0: Vec<f64>,
 }
 
-/// The local chain basis: sines, then the extra functions (value, slope, curvature).
-fn chain_basis(i: usize, sines: usize, extra: &[fn(f64) -> (f64, f64, f64)], psi: f64) -> (f64, f64, f64) {
+/// A trial function: ψ ↦ (value, slope, curvature).
+type Trial = fn(f64) -> (f64, f64, f64);
+
+/// The local chain basis: sines, then the extra functions.
+fn chain_basis(i: usize, sines: usize, extra: &[Trial], psi: f64) -> (f64, f64, f64) {
     if i < sines {
         let k = (i + 1) as f64 * PI;
         let (s, c) = (k * psi).sin_cos();
@@ -66,7 +69,7 @@ fn ramp_up(psi: f64) -> (f64, f64, f64) {
 }
 
 impl ChainPart {
-    fn new(lateral: &Span, sines: usize, extra: &[fn(f64) -> (f64, f64, f64)], map: Vec<usize>) -> Self {
+    fn new(lateral: &Span, sines: usize, extra: &[Trial], map: Vec<usize>) -> Self {
         let n = sines + extra.len();
         let b = |i: usize, psi: f64| chain_basis(i, sines, extra, psi);
         let mom = Moments::new(n, 3 * sines + 48, b);
