@@ -30,6 +30,7 @@ pub mod chart;
 pub mod cli;
 pub mod error;
 pub mod model;
+pub mod optimize;
 pub mod output;
 pub mod report;
 pub mod solve;

@@ -5,6 +5,7 @@
 //! 2 invalid input or an error.
 
 mod check;
+mod optimize;
 mod progress;
 mod run;
 mod simulate;
@@ -52,6 +53,8 @@ pub enum Command {
     Sweep(sweep::Args),
     /// Check that sweep shards cover the whole grid and write the files of an unsharded sweep.
     Merge(sweep::MergeArgs),
+    /// Sheave wobble tolerances per order (clarabel) that keep the catenary under the threshold(s) over the operating load range.
+    Optimize(optimize::Args),
     /// Run everything the study asks for and write a report under reports/<study>/.
     Run {
         /// Study file (TOML); default: studies/p16-reproduction.toml.
@@ -88,6 +91,7 @@ pub fn run(cli: Cli) -> Result<Outcome> {
         Command::Simulate(args) => simulate::run(&args, cli.quiet),
         Command::Sweep(args) => sweep::run(&args, cli.quiet),
         Command::Merge(args) => sweep::merge(&args, cli.quiet),
+        Command::Optimize(args) => optimize::run(&args, cli.quiet),
         Command::Run { study, out } => {
             let study = study.unwrap_or_else(|| PathBuf::from(DEFAULT_STUDY));
             run::run(&study, out, cli.quiet)

@@ -1,0 +1,5 @@
+//! Design optimisation: the outer loops over design variables (issue 5).
+//! So far: sheave wobble tolerances by convex optimisation on the per-order
+//! gains of a load sweep ([`tolerance`]).
+
+pub mod tolerance;
