@@ -94,3 +94,57 @@ fn bad_values_are_usage_errors() {
         assert!(err.contains("--") && !err.contains("panicked"), "{err}");
     }
 }
+
+/// The preload search through the binary: order 2 of the P16 reproduction
+/// at 1 mm under a 50 mm threshold needs added preload; the answer passes
+/// (by its own evaluation), the coarse point before it fails, and the
+/// rope tension grows with the preload.
+#[test]
+fn preload_search_brackets_and_refines() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("quick.toml");
+    let text = common::study_text("p16-reproduction.toml").replace("load_step_kg = 50", "load_step_kg = 2000");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "optimize"])
+        .arg(&path)
+        .args([
+            "--threshold-mm",
+            "50",
+            "--order",
+            "2",
+            "--preload-to-kg",
+            "10000",
+            "--preload-step-kg",
+            "2000",
+            "--preload-tol-kg",
+            "50",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap();
+    let p = &j["preload"][0];
+    assert_eq!(p["status"], "converged", "{p}");
+    let preload = p["added_preload_kg"].as_f64().unwrap();
+    assert!(preload > 0.0 && preload <= 10_000.0, "{preload}");
+    assert!(p["worst_case_mm"].as_f64().unwrap() <= 50.0);
+    let curve: Vec<(f64, f64)> = p["curve"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| (c[0].as_f64().unwrap(), c[1].as_f64().unwrap()))
+        .collect();
+    let before = curve
+        .iter()
+        .rfind(|c| c.0 < preload && (c.0 / 2000.0).fract() == 0.0)
+        .unwrap();
+    assert!(before.1 > 50.0, "coarse point before the answer must fail: {before:?}");
+    assert!(preload - before.0 <= 2000.0);
+    assert!(p["max_rope_tension_kn_after"].as_f64().unwrap() > p["max_rope_tension_kn_before"].as_f64().unwrap());
+    assert!(out.join("preload_curve_50mm.csv").is_file());
+}

@@ -31,6 +31,21 @@ pub struct Args {
     /// Smallest tolerance that can be made per order [mm].
     #[arg(long, default_value_t = 0.01)]
     pub min_tolerance_mm: f64,
+    /// Also search the smallest added conveyance preload [kg] up to this
+    /// bound that keeps the worst case over the operating loads under each
+    /// threshold (coarse parallel scan, then argmin's Brent root finder).
+    #[arg(long)]
+    pub preload_to_kg: Option<f64>,
+    /// Coarse step of the preload scan [kg].
+    #[arg(long, default_value_t = 1000.0)]
+    pub preload_step_kg: f64,
+    /// Resolution of the refined preload [kg].
+    #[arg(long, default_value_t = 10.0)]
+    pub preload_tol_kg: f64,
+    /// Orders the preload criterion covers (repeatable); default: every
+    /// order of the study alone and all together.
+    #[arg(long = "order")]
+    pub orders: Vec<u32>,
 }
 
 pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
@@ -178,6 +193,107 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
             "confirmation": confirm,
         }));
     }
+    // 4. preload search
+    let mut preload_results = Vec::new();
+    if let Some(to) = args.preload_to_kg {
+        let to = super::non_negative_arg("--preload-to-kg", to)?;
+        let step = super::non_negative_arg("--preload-step-kg", args.preload_step_kg)?;
+        let tol = super::non_negative_arg("--preload-tol-kg", args.preload_tol_kg)?;
+        if step <= 0.0 || tol <= 0.0 {
+            return Err(Error::Usage {
+                option: "--preload-step-kg / --preload-tol-kg".into(),
+                value: format!("{step} / {tol}"),
+                allowed: "must be > 0".into(),
+            });
+        }
+        let crit_orders: Vec<u32> = if args.orders.is_empty() {
+            orders.clone()
+        } else {
+            args.orders.clone()
+        };
+        if let Some(m) = crit_orders.iter().find(|m| !orders.contains(m)) {
+            return Err(Error::Usage {
+                option: "--order".into(),
+                value: m.to_string(),
+                allowed: format!("one of the study's orders with an amplitude: {orders:?}"),
+            });
+        }
+        let amplitude = base.active_orders().iter().map(|o| o.amplitude).fold(0.0, f64::max);
+        let mut eval_study = s.clone();
+        eval_study.sweep.orders = crit_orders.clone();
+        eval_study.sweep.amplitudes = vec![amplitude];
+        eval_study.sweep.combined = args.orders.is_empty() && crit_orders.len() > 1;
+        let worst = |p: f64| -> Result<f64> {
+            let mut t = eval_study.clone();
+            t.ropes.conveyance_mass += p;
+            let rows = crate::sweep::load::run(&t, true, &crate::sweep::Silent);
+            let mut w: f64 = 0.0;
+            for r in &rows {
+                match r.max_abs_midspan_mm {
+                    Some(v) => w = w.max(v),
+                    None => {
+                        return Err(Error::Simulation {
+                            time_s: f64::NAN,
+                            reason: format!("preload {p} kg, load {} kg, order {}: {}", r.load_kg, r.order, r.status),
+                        });
+                    }
+                }
+            }
+            Ok(w)
+        };
+        let count = (to / step + 1e-9).floor() as usize + 1;
+        let grid: Vec<f64> = (0..count).map(|i| i as f64 * step).collect();
+        let tension = |p: f64| -> f64 {
+            let mut t = eval_study.clone();
+            t.ropes.conveyance_mass += p;
+            let b = t.profile.boundaries();
+            let mut m: f64 = 0.0;
+            for k in 0..3 {
+                for tb in [b[k], b[k + 1]] {
+                    m = m.max(t.ropes.top_tension(t.payload_range.1, &t.profile.in_stage(k, tb)));
+                }
+            }
+            m
+        };
+        for &thr in &thresholds {
+            let started = std::time::Instant::now();
+            let out = crate::optimize::preload::search(&grid, thr, tol, &worst)?;
+            let wall = started.elapsed().as_secs_f64();
+            if !quiet {
+                eprintln!(
+                    "threshold {thr} mm, orders {crit_orders:?}: preload {:?} ({:?}), worst {:?} mm, {} evaluations, {wall:.1} s",
+                    out.preload_kg,
+                    out.status,
+                    out.worst_mm,
+                    out.curve.len()
+                );
+            }
+            let mut curve = Csv::new(&["added_preload_kg", "worst_case_mm", "max_rope_tension_kn"]);
+            for &(p, w) in &out.curve {
+                curve.row(&[format!("{p}"), format!("{w:.4}"), format!("{:.3}", tension(p) / 1e3)]);
+            }
+            curve.write(&dir.join(format!("preload_curve_{}mm.csv", crate::output::num(thr))))?;
+            preload_results.push(serde_json::json!({
+                "threshold_mm": thr,
+                "orders": crit_orders,
+                "combined": eval_study.sweep.combined,
+                "amplitude_mm": amplitude * 1e3,
+                "status": out.status,
+                "added_preload_kg": out.preload_kg,
+                "worst_case_mm": out.worst_mm,
+                "amplitude_margin_mm": out.margin_mm,
+                "max_rope_tension_kn_before": tension(0.0) / 1e3,
+                "max_rope_tension_kn_after": out.preload_kg.map(|p| tension(p) / 1e3),
+                "evaluations": out.curve.len(),
+                "wall_s": wall,
+                "curve": out.curve,
+            }));
+            if out.status == crate::optimize::preload::PreloadStatus::InfeasibleWithinBounds {
+                all_solved = false;
+            }
+        }
+    }
+
     let json = serde_json::json!({
         "engine_version": env!("CARGO_PKG_VERSION"),
         "study": base.name,
@@ -188,6 +304,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         "load_count": loads.len(),
         "orders": orders,
         "results": results,
+        "preload": preload_results,
     });
     write_atomic(
         &dir.join("optimization.json"),

@@ -2,4 +2,5 @@
 //! So far: sheave wobble tolerances by convex optimisation on the per-order
 //! gains of a load sweep ([`tolerance`]).
 
+pub mod preload;
 pub mod tolerance;

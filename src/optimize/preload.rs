@@ -1,0 +1,159 @@
+//! Preload search (issue 5, item 3): the smallest added conveyance preload
+//! p that brings the worst-case catenary amplitude over the operating load
+//! range under the threshold.
+//!
+//! 1. Scan p on a coarse grid (each point is a full parallel load sweep,
+//!    supplied by the caller as `worst(p)`).
+//! 2. If p = lower bound already passes: done. Otherwise take the first grid
+//!    point that passes; the bracket is [previous point, that point].
+//! 3. Refine the crossing worst(p) = threshold in the bracket with argmin's
+//!    Brent root finder to `tol_kg`; the reported preload is the upper end of
+//!    the final bracket, so it is feasible by evaluation.
+//!
+//! Outcomes are values: feasible (with the preload and its margin),
+//! already feasible, or infeasible within the bounds.
+
+use crate::error::{Error, Result};
+use argmin::core::{CostFunction, Executor, State};
+use argmin::solver::brent::BrentRoot;
+use std::sync::Mutex;
+
+/// What the search concluded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PreloadStatus {
+    /// The design passes without added preload.
+    AlreadyFeasible,
+    /// The smallest passing preload was found.
+    Converged,
+    /// No preload within the bounds passes (the amplitude constraint binds).
+    InfeasibleWithinBounds,
+}
+
+/// The search result.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PreloadOutcome {
+    pub status: PreloadStatus,
+    /// Smallest passing added preload [kg] (None when infeasible).
+    pub preload_kg: Option<f64>,
+    /// Worst-case amplitude at that preload [mm].
+    pub worst_mm: Option<f64>,
+    /// threshold − worst [mm].
+    pub margin_mm: Option<f64>,
+    /// Every evaluation (preload [kg], worst-case amplitude [mm]), sorted by preload.
+    pub curve: Vec<(f64, f64)>,
+}
+
+/// worst(p) − threshold for argmin, recording every evaluation.
+struct Crossing<'a> {
+    worst: &'a (dyn Fn(f64) -> Result<f64> + Sync),
+    threshold: f64,
+    seen: &'a Mutex<Vec<(f64, f64)>>,
+}
+
+impl CostFunction for Crossing<'_> {
+    type Param = f64;
+    type Output = f64;
+    fn cost(&self, p: &f64) -> std::result::Result<f64, argmin::core::Error> {
+        let w = (self.worst)(*p).map_err(|e| argmin::core::Error::msg(e.to_string()))?;
+        if let Ok(mut s) = self.seen.lock() {
+            s.push((*p, w));
+        }
+        Ok(w - self.threshold)
+    }
+}
+
+/// Search `grid` (ascending preloads [kg]) for the smallest preload with
+/// worst(p) ≤ threshold [mm]; refine to `tol_kg`.
+pub fn search(
+    grid: &[f64],
+    threshold: f64,
+    tol_kg: f64,
+    worst: &(dyn Fn(f64) -> Result<f64> + Sync),
+) -> Result<PreloadOutcome> {
+    use rayon::prelude::*;
+    let coarse: Vec<(f64, f64)> = grid
+        .par_iter()
+        .map(|&p| worst(p).map(|w| (p, w)))
+        .collect::<Result<Vec<_>>>()?;
+    let seen = Mutex::new(coarse.clone());
+    let finish = |status, best: Option<(f64, f64)>, seen: Mutex<Vec<(f64, f64)>>| {
+        let mut curve = seen.into_inner().unwrap_or_default();
+        curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+        curve.dedup_by(|a, b| a.0 == b.0);
+        PreloadOutcome {
+            status,
+            preload_kg: best.map(|b| b.0),
+            worst_mm: best.map(|b| b.1),
+            margin_mm: best.map(|b| threshold - b.1),
+            curve,
+        }
+    };
+    let Some(first_ok) = coarse.iter().position(|&(_, w)| w <= threshold) else {
+        return Ok(finish(PreloadStatus::InfeasibleWithinBounds, None, seen));
+    };
+    if first_ok == 0 {
+        return Ok(finish(PreloadStatus::AlreadyFeasible, Some(coarse[0]), seen));
+    }
+    let (lo, hi) = (coarse[first_ok - 1], coarse[first_ok]);
+    let problem = Crossing {
+        worst,
+        threshold,
+        seen: &seen,
+    };
+    let solver = BrentRoot::new(lo.0, hi.0, tol_kg);
+    let run = Executor::new(problem, solver)
+        .configure(|s| s.param(0.5 * (lo.0 + hi.0)).max_iters(60))
+        .run()
+        .map_err(|e| Error::Simulation {
+            time_s: f64::NAN,
+            reason: format!("preload refinement: {e}"),
+        })?;
+    let _ = run.state().get_best_param();
+    // The smallest evaluated preload in the bracket that passes.
+    let best = {
+        let s = seen.lock().map(|s| s.clone()).unwrap_or_default();
+        s.iter()
+            .copied()
+            .filter(|&(p, w)| p >= lo.0 && p <= hi.0 && w <= threshold)
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap_or(hi)
+    };
+    Ok(finish(PreloadStatus::Converged, Some(best), seen))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A resonance band placed by construction: the response to a total
+    /// mass M is r(M) = 10 + 190·exp(−((M − 5000)/1000)²) and the operating
+    /// range is [p, p + 20 000], so worst(p) = max r over it = 200 while the
+    /// band is inside and r(p) once it is below; the edge is
+    /// p* = 5000 + 1000·√ln(190/165).
+    #[test]
+    fn finds_the_band_edge_of_a_synthetic_resonance() {
+        let r = |m: f64| 10.0 + 190.0 * (-((m - 5000.0) / 1000.0).powi(2)).exp();
+        let f = |p: f64| -> Result<f64> { Ok(if p <= 5000.0 { r(5000.0) } else { r(p) }) };
+        let grid: Vec<f64> = (0..=20).map(|i| i as f64 * 1000.0).collect();
+        let out = search(&grid, 175.0, 1.0, &f).unwrap();
+        let exact = 5000.0 + 1000.0 * (190.0f64 / 165.0).ln().sqrt();
+        assert_eq!(out.status, PreloadStatus::Converged);
+        let p = out.preload_kg.unwrap();
+        assert!(p >= exact - 1e-6 && p - exact < 2.0, "{p} vs {exact}");
+        assert!(out.margin_mm.unwrap() >= 0.0);
+        assert!(out.curve.len() > grid.len());
+    }
+
+    #[test]
+    fn already_feasible_and_infeasible_are_values() {
+        let grid = [0.0, 1000.0, 2000.0];
+        let low = search(&grid, 175.0, 1.0, &|_| Ok(100.0)).unwrap();
+        assert_eq!(low.status, PreloadStatus::AlreadyFeasible);
+        assert_eq!(low.preload_kg, Some(0.0));
+        let high = search(&grid, 175.0, 1.0, &|_| Ok(300.0)).unwrap();
+        assert_eq!(high.status, PreloadStatus::InfeasibleWithinBounds);
+        assert_eq!(high.preload_kg, None);
+        assert_eq!(high.curve.len(), 3);
+    }
+}
