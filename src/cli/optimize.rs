@@ -223,24 +223,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         eval_study.sweep.orders = crit_orders.clone();
         eval_study.sweep.amplitudes = vec![amplitude];
         eval_study.sweep.combined = args.orders.is_empty() && crit_orders.len() > 1;
-        let worst = |p: f64| -> Result<f64> {
-            let mut t = eval_study.clone();
-            t.ropes.conveyance_mass += p;
-            let rows = crate::sweep::load::run(&t, true, &crate::sweep::Silent);
-            let mut w: f64 = 0.0;
-            for r in &rows {
-                match r.max_abs_midspan_mm {
-                    Some(v) => w = w.max(v),
-                    None => {
-                        return Err(Error::Simulation {
-                            time_s: f64::NAN,
-                            reason: format!("preload {p} kg, load {} kg, order {}: {}", r.load_kg, r.order, r.status),
-                        });
-                    }
-                }
-            }
-            Ok(w)
-        };
+        let worst = |p: f64| crate::optimize::preload::worst_case(&eval_study, p);
         let count = (to / step + 1e-9).floor() as usize + 1;
         let grid: Vec<f64> = (0..count).map(|i| i as f64 * step).collect();
         let tension = |p: f64| -> f64 {

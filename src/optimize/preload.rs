@@ -122,6 +122,32 @@ pub fn search(
     Ok(finish(PreloadStatus::Converged, Some(best), seen))
 }
 
+/// Worst-case catenary amplitude [mm] over the study's sweep grid (loads,
+/// orders alone and, if set, together, at the sweep amplitude) with
+/// `added_preload` [kg] on the conveyance: one parallel load sweep. A case
+/// that cannot run is an error naming it.
+pub fn worst_case(study: &crate::study::Study, added_preload: f64) -> Result<f64> {
+    let mut t = study.clone();
+    t.ropes.conveyance_mass += added_preload;
+    let rows = crate::sweep::load::run(&t, true, &crate::sweep::Silent);
+    let mut w: f64 = 0.0;
+    for r in &rows {
+        match r.max_abs_midspan_mm {
+            Some(v) => w = w.max(v),
+            None => {
+                return Err(Error::Simulation {
+                    time_s: f64::NAN,
+                    reason: format!(
+                        "preload {added_preload} kg, load {} kg, order {}: {}",
+                        r.load_kg, r.order, r.status
+                    ),
+                });
+            }
+        }
+    }
+    Ok(w)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
