@@ -275,3 +275,23 @@ fn winder_chain_coupling_vanishes_at_small_amplitude() {
         assert!(strain > 0.0 && strain < 1e-6, "{span:?}: ε_L {strain}");
     }
 }
+
+/// The friction-hoist load sweep refuses a drum-winder study with a usage
+/// error that points to the commands that do cover it.
+#[test]
+fn sweep_refuses_a_drum_winder() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["sweep"])
+        .arg(common::study_path("p19-winding-hoist.toml"))
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("friction-hoist study") && err.contains("hoist run"),
+        "{err}"
+    );
+}

@@ -86,8 +86,21 @@ pub fn load_sweep_csv(rows: &[load::LoadRow]) -> Csv {
     csv
 }
 
+/// The load sweep covers the catenary of a friction hoist only.
+fn friction_only(study: &crate::study::Study) -> Result<()> {
+    if study.kind == crate::study::HoistKind::DrumWinder {
+        return Err(crate::Error::Usage {
+            option: "STUDY".into(),
+            value: study.source.display().to_string(),
+            allowed: "a friction-hoist study: the load sweep and resonance map cover the friction-hoist catenary; for a drum winder use `hoist run` (per-order histories, totals, tolerance curves) or `hoist simulate --span …`".into(),
+        });
+    }
+    Ok(())
+}
+
 pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     let study = study::load(&args.study)?;
+    friction_only(&study)?;
     let dir = args
         .out
         .clone()
@@ -137,6 +150,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
 /// unsharded `hoist sweep`.
 pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
     let study = study::load(&args.study)?;
+    friction_only(&study)?;
     let dir = args
         .out
         .clone()
