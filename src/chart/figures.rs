@@ -493,3 +493,48 @@ pub fn tolerance_curves(title: &str, set: &OrderSet, amplitudes: &[f64], spacing
         },
     ])
 }
+
+/// Worst-case amplitude and maximum rope tension against added preload
+/// (the preload search of `hoist optimize`), with the threshold and the
+/// chosen preload drawn.
+pub fn preload_curve(worst: &[(f64, f64)], tension_kn: &[(f64, f64)], threshold: f64, chosen: Option<f64>) -> Figure {
+    let vlines: Vec<RefLine> = chosen
+        .map(|p| RefLine {
+            at: p,
+            label: format!("{} kg", crate::output::num(p.round())),
+        })
+        .into_iter()
+        .collect();
+    stacked(vec![
+        Panel {
+            title: "worst case over the operating loads against added preload".into(),
+            x_label: "added preload [kg]".into(),
+            y_label: "max midspan [mm]".into(),
+            series: vec![Series {
+                label: "worst case".into(),
+                points: worst.to_vec(),
+                color: 0,
+                dashed: false,
+            }],
+            hlines: vec![RefLine {
+                at: threshold,
+                label: format!("threshold {} mm", crate::output::num(threshold)),
+            }],
+            vlines: vlines.clone(),
+            ..Panel::default()
+        },
+        Panel {
+            title: "maximum quasistatic rope tension at the head sheave (full load)".into(),
+            x_label: "added preload [kg]".into(),
+            y_label: "tension [kN]".into(),
+            series: vec![Series {
+                label: "per rope".into(),
+                points: tension_kn.to_vec(),
+                color: 1,
+                dashed: false,
+            }],
+            vlines,
+            ..Panel::default()
+        },
+    ])
+}

@@ -223,7 +223,18 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         eval_study.sweep.orders = crit_orders.clone();
         eval_study.sweep.amplitudes = vec![amplitude];
         eval_study.sweep.combined = args.orders.is_empty() && crit_orders.len() > 1;
-        let worst = |p: f64| crate::optimize::preload::worst_case(&eval_study, p);
+        // Evaluations are shared between thresholds (the curve is the same).
+        let memo: std::sync::Mutex<std::collections::HashMap<u64, f64>> = Default::default();
+        let worst = |p: f64| -> Result<f64> {
+            if let Some(&w) = memo.lock().ok().and_then(|m| m.get(&p.to_bits()).copied()).as_ref() {
+                return Ok(w);
+            }
+            let w = crate::optimize::preload::worst_case(&eval_study, p)?;
+            if let Ok(mut m) = memo.lock() {
+                m.insert(p.to_bits(), w);
+            }
+            Ok(w)
+        };
         let count = (to / step + 1e-9).floor() as usize + 1;
         let grid: Vec<f64> = (0..count).map(|i| i as f64 * step).collect();
         let tension = |p: f64| -> f64 {
@@ -256,6 +267,12 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
                 curve.row(&[format!("{p}"), format!("{w:.4}"), format!("{:.3}", tension(p) / 1e3)]);
             }
             curve.write(&dir.join(format!("preload_curve_{}mm.csv", crate::output::num(thr))))?;
+            let tensions: Vec<(f64, f64)> = out.curve.iter().map(|&(p, _)| (p, tension(p) / 1e3)).collect();
+            crate::chart::write(
+                &crate::chart::figures::preload_curve(&out.curve, &tensions, thr, out.preload_kg),
+                &dir,
+                &format!("preload_curve_{}mm", crate::output::num(thr)),
+            )?;
             preload_results.push(serde_json::json!({
                 "threshold_mm": thr,
                 "orders": crit_orders,
