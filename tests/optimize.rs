@@ -15,29 +15,37 @@ fn quick(dir: &std::path::Path) -> std::path::PathBuf {
     path
 }
 
+/// `hoist -q optimize STUDY ARGS --out OUT`: must exit 0; returns optimization.json.
+fn optimize_ok(study: &std::path::Path, args: &[&str], out: &std::path::Path) -> serde_json::Value {
+    let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "optimize"])
+        .arg(study)
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap()
+}
+
 #[test]
 fn tolerances_are_solved_bounded_and_confirmed() {
     let dir = tempfile::tempdir().unwrap();
     let study = quick(dir.path());
     let out = dir.path().join("out");
-    let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
-        .args(["-q", "optimize"])
-        .arg(&study)
-        .args([
+    let j = optimize_ok(
+        &study,
+        &[
             "--threshold-mm",
             "175",
             "--threshold-mm",
             "50",
             "--max-tolerance-mm",
             "5",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
-    let j: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap();
+        ],
+        &out,
+    );
     let gains: Vec<Vec<f64>> = std::fs::read_to_string(out.join("tolerance_gains.csv"))
         .unwrap()
         .lines()
@@ -106,10 +114,9 @@ fn preload_search_brackets_and_refines() {
     let text = common::study_text("p16-reproduction.toml").replace("load_step_kg = 50", "load_step_kg = 2000");
     std::fs::write(&path, text).unwrap();
     let out = dir.path().join("out");
-    let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
-        .args(["-q", "optimize"])
-        .arg(&path)
-        .args([
+    let j = optimize_ok(
+        &path,
+        &[
             "--threshold-mm",
             "50",
             "--order",
@@ -120,14 +127,9 @@ fn preload_search_brackets_and_refines() {
             "2000",
             "--preload-tol-kg",
             "50",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
-    let j: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap();
+        ],
+        &out,
+    );
     let p = &j["preload"][0];
     assert_eq!(p["status"], "converged", "{p}");
     let preload = p["added_preload_kg"].as_f64().unwrap();

@@ -53,17 +53,11 @@ fn convergence(study: &Study, case: &Case, label: String) -> Result<Convergence>
 }
 
 pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
-    let started = crate::report::manifest::unix_now();
-    let mut steps: Vec<(&str, f64)> = Vec::new();
-    let mut clock = std::time::Instant::now();
-    let mut lap = |name: &'static str, steps: &mut Vec<(&str, f64)>| {
-        steps.push((name, clock.elapsed().as_secs_f64()));
-        clock = std::time::Instant::now();
-    };
+    let mut laps = crate::report::manifest::Laps::start();
     let study_bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let study = study::load(path)?;
     if study.kind == study::HoistKind::DrumWinder {
-        return super::winder::run(path, out, quiet);
+        return super::winder::run(&study, &study_bytes, out, quiet, laps);
     }
     let dir = out.unwrap_or_else(|| Path::new("reports").join(&study.name));
     let mut choices: Vec<OrderChoice> = study.active_orders().iter().map(|o| OrderChoice::One(o.m)).collect();
@@ -92,7 +86,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         .filter_map(|r| r.outcome.as_ref().ok().map(|o| (r, o.max_abs_midspan)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(r, _)| (r.case.clone(), r.choice));
-    lap("analysis cases", &mut steps);
+    laps.lap("analysis cases");
     let mut history_file = None;
     let mut conv = None;
     if let Some((case, choice)) = &governing {
@@ -100,13 +94,13 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         let name = history_name(case, *choice);
         history_csv(&r).write(&dir.join(&name))?;
         history_file = Some(name);
-        lap("governing history", &mut steps);
+        laps.lap("governing history");
         conv = Some(convergence(
             &study,
             case,
             format!("load {} kg, order {choice}", case.payload),
         )?);
-        lap("convergence check", &mut steps);
+        laps.lap("convergence check");
     }
 
     let mut csv = Csv::new(&crate::sweep::load::COLUMNS);
@@ -171,7 +165,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
     let sweep = if study.sweep_requested {
         let bar = super::progress::Bar::new(quiet);
         let sw = super::sweep::write_all(&study, &dir, true, true, &bar)?;
-        lap("sweep, map and charts", &mut steps);
+        laps.lap("sweep, map and charts");
         Some(sw)
     } else {
         None
@@ -189,17 +183,13 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
     if let Some(sw) = &sweep {
         report.push_str(&sweep_markdown(&study, sw));
     }
-    write_atomic(&dir.join("report.md"), report.as_bytes())?;
-    let title = format!("Catenary vibration report: {}", study.name);
-    let html = crate::report::html::render(&report, &title, &dir)?;
-    write_atomic(&dir.join("report.html"), html.as_bytes())?;
-    lap("report", &mut steps);
+    crate::report::html::write_documents(&dir, &report, &format!("Catenary vibration report: {}", study.name))?;
+    laps.lap("report");
     crate::report::manifest::write(
         &dir,
         &study,
         &study_bytes,
-        started,
-        &steps,
+        &laps,
         serde_json::json!({
             "constant_speed_stage": if study.solver.exact_constant_speed { "exact" } else { "time_stepping" },
         }),

@@ -12,13 +12,14 @@
 
 use super::Outcome;
 use crate::chart::{self, figures};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::model::excitation::PhaseLaw;
 use crate::model::tension::Direction;
 use crate::output::{Csv, num, write_atomic};
+use crate::report::manifest::Laps;
 use crate::solve::Case;
 use crate::solve::span_cycle::{SpanKind, simulate_span};
-use crate::study::{self, Study};
+use crate::study::Study;
 use crate::sweep::orders::{OrderSet, distance_proportion, run_orders};
 use rayon::prelude::*;
 use std::fmt::Write;
@@ -70,16 +71,9 @@ fn tolerance_amplitudes(study: &Study) -> Vec<f64> {
     b
 }
 
-pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
-    let started = crate::report::manifest::unix_now();
-    let mut steps: Vec<(&str, f64)> = Vec::new();
-    let mut clock = std::time::Instant::now();
-    let mut lap = |name: &'static str, steps: &mut Vec<(&str, f64)>| {
-        steps.push((name, clock.elapsed().as_secs_f64()));
-        clock = std::time::Instant::now();
-    };
-    let study_bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let study = study::load(path)?;
+/// `hoist run` for a loaded drum-winder study (`study_bytes`: its file,
+/// for the manifest hash; `laps`: the run's step timer).
+pub fn run(study: &Study, study_bytes: &[u8], out: Option<PathBuf>, quiet: bool, mut laps: Laps) -> Result<Outcome> {
     let dir = out.unwrap_or_else(|| Path::new("reports").join(&study.name));
     let payload = study.payload_range.0;
     let say = |m: String| {
@@ -97,10 +91,10 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
                 span.name(),
                 d.name()
             ));
-            sets.push(run_orders(&study, span, d, payload, &study.active_orders(), None)?);
+            sets.push(run_orders(study, span, d, payload, &study.active_orders(), None)?);
         }
     }
-    lap("per-order runs", &mut steps);
+    laps.lap("per-order runs");
     // 2. the same under the other phase law (maxima only)
     let mut other = study.clone();
     other.phase_law = other_law(study.phase_law);
@@ -116,14 +110,14 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
             other_sets.push(run_orders(&other, span, d, payload, &other.active_orders(), None)?);
         }
     }
-    lap("other phase law", &mut steps);
+    laps.lap("other phase law");
     // 3. convergence: modes and tolerance, combined excitation
     say("convergence runs".into());
-    let conv = convergence(&study, payload)?;
-    lap("convergence", &mut steps);
+    let conv = convergence(study, payload)?;
+    laps.lap("convergence");
 
     // 4. files
-    let amplitudes = tolerance_amplitudes(&study);
+    let amplitudes = tolerance_amplitudes(study);
     for set in &sets {
         orders_csv(set).write(&dir.join(format!("orders_{}.csv", stem(set.span, set.direction))))?;
         tolerance_csv(set, &amplitudes, study.rope_spacing)
@@ -140,28 +134,25 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
             &format!("tolerance_{}", stem(set.span, set.direction)),
         )?;
     }
-    cases_csv(&study, &sets, &other_sets).write(&dir.join("cases.csv"))?;
+    cases_csv(study, &sets, &other_sets).write(&dir.join("cases.csv"))?;
     let exceed = sets
         .iter()
         .filter(|s| s.combined.max_abs_midspan > study.amplitude_threshold)
         .count();
-    let summary = summary_json(&study, &sets, &other_sets, &conv, exceed);
+    let summary = summary_json(study, &sets, &other_sets, &conv, exceed);
     write_atomic(
         &dir.join("summary.json"),
         serde_json::to_string_pretty(&summary).expect("json").as_bytes(),
     )?;
-    lap("files and charts", &mut steps);
-    let report = markdown(&study, &sets, &other_sets, &conv, &amplitudes);
-    write_atomic(&dir.join("report.md"), report.as_bytes())?;
-    let html = crate::report::html::render(&report, &format!("Rope vibration report: {}", study.name), &dir)?;
-    write_atomic(&dir.join("report.html"), html.as_bytes())?;
-    lap("report", &mut steps);
+    laps.lap("files and charts");
+    let report = markdown(study, &sets, &other_sets, &conv, &amplitudes);
+    crate::report::html::write_documents(&dir, &report, &format!("Rope vibration report: {}", study.name))?;
+    laps.lap("report");
     crate::report::manifest::write(
         &dir,
-        &study,
-        &study_bytes,
-        started,
-        &steps,
+        study,
+        study_bytes,
+        &laps,
         serde_json::json!({
             "hoist_kind": "drum_winder",
             "vertical_modes": study.vertical.modes,

@@ -29,6 +29,10 @@ use super::quadrature::gauss_legendre;
 use super::span::{Moments, Span, SpanOp};
 use std::f64::consts::{PI, SQRT_2};
 
+/// Most local chain coordinates of one span (sines + 2); the study
+/// validation allows at most 50 longitudinal modes.
+const MAX_LOCAL: usize = 64;
+
 /// One span's share of the longitudinal chain.
 #[derive(Debug, Clone)]
 struct ChainPart {
@@ -112,11 +116,14 @@ impl ChainPart {
         let n = self.map.len();
         let np = rp.len();
         let l = op.length;
-        let u: Vec<f64> = self.map.iter().map(|&g| p[g]).collect();
-        let ud: Vec<f64> = self.map.iter().map(|&g| pd[g]).collect();
-        let mut r = vec![0.0; n];
-        let field = SpanOp { t0: ea, t1: 0.0, ..*op };
-        self.mom.subtract_field_terms(&field, ea, 0.0, &u, &ud, &mut r);
+        // Local coordinates on the stack (n ≤ MAX_LOCAL, checked in `Winder::new`).
+        let (mut u, mut ud, mut r) = ([0.0; MAX_LOCAL], [0.0; MAX_LOCAL], [0.0; MAX_LOCAL]);
+        let (u, ud, r) = (&mut u[..n], &mut ud[..n], &mut r[..n]);
+        for (i, &g) in self.map.iter().enumerate() {
+            u[i] = p[g];
+            ud[i] = pd[g];
+        }
+        self.mom.subtract_field_terms(op, ea, 0.0, u, ud, r);
         // Green strain at the quadrature points.
         let nl = x.len();
         let e = op.end.e;
@@ -125,7 +132,7 @@ impl ChainPart {
             let ls = &self.lat_slopes[g * nl..(g + 1) * nl];
             let us = &self.ax_slopes[g * n..(g + 1) * n];
             let w_psi: f64 = ls.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - e;
-            let u_psi: f64 = us.iter().zip(&u).map(|(a, b)| a * b).sum();
+            let u_psi: f64 = us.iter().zip(u.iter()).map(|(a, b)| a * b).sum();
             let strain = u_psi / l + 0.5 * w_psi * w_psi / (l * l);
             let a = wt * c_lat * strain * w_psi;
             for (ri, s) in rx.iter_mut().zip(ls) {
@@ -174,12 +181,15 @@ pub struct Winder {
     pub sheave_mass: f64,
     cat: ChainPart,
     vert: ChainPart,
+    /// Scratch for the chain mass matrix (assembled at every right-hand side).
+    mass: std::cell::RefCell<Vec<f64>>,
 }
 
 impl Winder {
     /// Couple the two lateral spans with `axial_modes` longitudinal sines per span.
     pub fn new(catenary: Span, vertical: Span, axial_modes: usize, ea: f64, sheave_mass: f64) -> Self {
         let na = axial_modes;
+        assert!(na + 2 <= MAX_LOCAL, "at most {} longitudinal modes", MAX_LOCAL - 2);
         let (s, e) = (2 * na, 2 * na + 1);
         let cat_map: Vec<usize> = (0..na).chain([s]).collect();
         let vert_map: Vec<usize> = (na..2 * na).chain([s, e]).collect();
@@ -193,6 +203,7 @@ impl Winder {
             sheave_mass,
             cat,
             vert,
+            mass: std::cell::RefCell::new(vec![0.0; (2 * na + 2) * (2 * na + 2)]),
         }
     }
 
@@ -245,7 +256,8 @@ impl Winder {
         self.vertical.residual(op_v, xv, xvd, rv);
         // 2. chain residual and mass, Green-strain coupling
         rp.fill(0.0);
-        let mut mass = vec![0.0; np * np];
+        let mut mass = self.mass.borrow_mut();
+        mass.fill(0.0);
         self.cat.add(op_c, self.ea, xc, p, pd, rc, rp, &mut mass);
         self.vert.add(op_v, self.ea, xv, p, pd, rv, rp, &mut mass);
         let (s, e) = (np - 2, np - 1);

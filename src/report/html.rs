@@ -51,3 +51,11 @@ pub fn render(markdown: &str, title: &str, dir: &Path) -> Result<String> {
         escape(title)
     ))
 }
+
+/// Write `report.md` and its self-contained rendering `report.html` into
+/// `dir` (both atomically).
+pub fn write_documents(dir: &Path, markdown: &str, title: &str) -> Result<()> {
+    crate::output::write_atomic(&dir.join("report.md"), markdown.as_bytes())?;
+    let html = render(markdown, title, dir)?;
+    crate::output::write_atomic(&dir.join("report.html"), html.as_bytes())
+}

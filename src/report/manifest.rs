@@ -41,6 +41,33 @@ pub fn iso_utc(unix_s: f64) -> String {
     )
 }
 
+/// Wall times of the steps of a run, for the manifest.
+#[derive(Debug)]
+pub struct Laps {
+    /// Start of the run [Unix s].
+    pub started: f64,
+    clock: std::time::Instant,
+    /// (step, wall time [s]) in order.
+    pub steps: Vec<(&'static str, f64)>,
+}
+
+impl Laps {
+    /// Start timing now.
+    pub fn start() -> Self {
+        Laps {
+            started: unix_now(),
+            clock: std::time::Instant::now(),
+            steps: Vec::new(),
+        }
+    }
+
+    /// Close the current step under `name` and start the next.
+    pub fn lap(&mut self, name: &'static str) {
+        self.steps.push((name, self.clock.elapsed().as_secs_f64()));
+        self.clock = std::time::Instant::now();
+    }
+}
+
 /// Write `manifest.json` for a report folder: engine version, study file
 /// and hash, times, per-step wall times and the model settings common to
 /// every study, merged with the command's own `extra` fields.
@@ -48,10 +75,10 @@ pub fn write(
     dir: &std::path::Path,
     study: &crate::study::Study,
     study_bytes: &[u8],
-    started: f64,
-    steps: &[(&str, f64)],
+    laps: &Laps,
     extra: serde_json::Value,
 ) -> crate::Result<()> {
+    let (started, steps) = (laps.started, &laps.steps);
     let finished = unix_now();
     let mut manifest = serde_json::json!({
         "engine_version": env!("CARGO_PKG_VERSION"),

@@ -333,11 +333,18 @@ struct Tracker<'a, 'b> {
     dt_out: Option<f64>,
     next_sample: usize,
     history: Vec<SpanSample>,
+    /// The end motion at the previous step's end (the next step's start).
+    last_end: Option<(f64, EndMotion)>,
 }
 
 impl StepObserver for Tracker<'_, '_> {
     fn accepted(&mut self, t0: f64, y0: &[f64], _f0: &[f64], t1: f64, y1: &[f64], _f1: &[f64]) {
-        let (e0, e1) = (self.drive.end(self.stage, t0), self.drive.end(self.stage, t1));
+        let e0 = match self.last_end {
+            Some((t, e)) if t == t0 => e,
+            _ => self.drive.end(self.stage, t0),
+        };
+        let e1 = self.drive.end(self.stage, t1);
+        self.last_end = Some((t1, e1));
         let s = self.span;
         let p = Cubic::new(
             t0,
@@ -492,6 +499,7 @@ pub fn simulate_span(
         dt_out: record_history.then_some(study.solver.output_interval),
         next_sample: 1,
         history: Vec::new(),
+        last_end: None,
     };
     if record_history {
         let s = drive.sample(&span, 0, 0.0, Some(&y), span.midspan(&y, drive.end(0, 0.0).e));
@@ -508,6 +516,7 @@ pub fn simulate_span(
             span.apply_end_velocity_jump(&mut y, jump);
         }
         tracker.stage = k;
+        tracker.last_end = None;
         let rhs = |t: f64, y: &[f64], dy: &mut [f64]| span.derivative(&drive, k, t, y, dy);
         let h_next = solver.integrate(rhs, b[k], b[k + 1], &mut y, h, hmax, &tol, &mut stats, &mut tracker)?;
         h = Some(h_next);
