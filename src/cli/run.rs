@@ -378,15 +378,7 @@ fn markdown(
             c.tight_rtol * 1e3
         );
     }
-    let _ = writeln!(o, "| rope safety factor | NOT CHECKED | not modelled yet |");
-    let _ = writeln!(
-        o,
-        "| static tension / tension difference | NOT CHECKED | not modelled yet |\n"
-    );
-    let _ = writeln!(o, "## Inputs\n\n| quantity | value |\n|---|---|");
-    for (k, v) in super::check::inputs_table(study) {
-        let _ = writeln!(o, "| {k} | {v} |");
-    }
+    unchecked_criteria_and_inputs(&mut o, study);
     let d = derived::derive(study);
     let _ = writeln!(
         o,
@@ -483,4 +475,18 @@ fn markdown(
         study.solver.rtol
     );
     o
+}
+
+/// The summary rows of the criteria not modelled yet, closing the summary
+/// table, and the inputs table (shared by every report).
+pub(super) fn unchecked_criteria_and_inputs(o: &mut String, study: &Study) {
+    let _ = writeln!(o, "| rope safety factor | NOT CHECKED | not modelled yet |");
+    let _ = writeln!(
+        o,
+        "| static tension / tension difference | NOT CHECKED | not modelled yet |\n"
+    );
+    let _ = writeln!(o, "## Inputs\n\n| quantity | value |\n|---|---|");
+    for (k, v) in super::check::inputs_table(study) {
+        let _ = writeln!(o, "| {k} | {v} |");
+    }
 }

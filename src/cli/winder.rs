@@ -461,17 +461,7 @@ fn markdown(study: &Study, sets: &[OrderSet], other: &[OrderSet], conv: &[ConvRo
         if ok { "PASS" } else { "FAIL" },
         detail.join("; ")
     );
-    let _ = writeln!(o, "| rope safety factor | NOT CHECKED | not modelled yet |");
-    let _ = writeln!(
-        o,
-        "| static tension / tension difference | NOT CHECKED | not modelled yet |\n"
-    );
-
-    // Inputs
-    let _ = writeln!(o, "## Inputs\n\n| quantity | value |\n|---|---|");
-    for (k, v) in super::check::inputs_table(study) {
-        let _ = writeln!(o, "| {k} | {v} |");
-    }
+    super::run::unchecked_criteria_and_inputs(&mut o, study);
 
     // Totals
     let _ = writeln!(
