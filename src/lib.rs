@@ -29,6 +29,7 @@
 pub mod chart;
 pub mod cli;
 pub mod error;
+pub mod limits;
 pub mod model;
 pub mod optimize;
 pub mod output;

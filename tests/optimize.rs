@@ -150,3 +150,105 @@ fn preload_search_brackets_and_refines() {
     assert!(p["max_rope_tension_kn_after"].as_f64().unwrap() > p["max_rope_tension_kn_before"].as_f64().unwrap());
     assert!(out.join("preload_curve_50mm.csv").is_file());
 }
+
+/// The coarse P16 reproduction study with extra `[criteria]` lines and a
+/// `[design]` section.
+fn designed(dir: &std::path::Path, criteria: &str, design: &str) -> std::path::PathBuf {
+    let path = dir.join("designed.toml");
+    let text = common::study_text("p16-reproduction.toml")
+        .replace("load_step_kg = 50", "load_step_kg = 2000")
+        .lines()
+        .filter(|l| !l.starts_with("permitted_static_tension") && !l.starts_with("static_tension_reading"))
+        .collect::<Vec<_>>()
+        .join("\n")
+        .replacen("[criteria]\n", &format!("[criteria]\n{criteria}\n"), 1)
+        .split("\n[design]")
+        .next()
+        .unwrap()
+        .to_string()
+        + "\n[design]\n"
+        + design;
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// A design that needs more preload than the rope's safety factor allows is
+/// infeasible, with the safety-factor constraint named, and exits 1: the
+/// 50 mm order-2 criterion needs about +4100 kg, where F_b/T = 1.5 MN /
+/// 224.7 kN = 6.68 < 6.8 (at no preload 7.01 passes).
+#[test]
+fn a_preload_that_breaks_the_safety_factor_is_infeasible_and_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = designed(
+        dir.path(),
+        "rope_minimum_breaking_force_n = 1.5e6\nrequired_safety_factor = 6.8",
+        "added_preload_kg = [0, 10000]\npreload_step_kg = 2000\npreload_tolerance_kg = 50\nthresholds_mm = [50]\norders = [2]\n",
+    );
+    let out = dir.path().join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "optimize"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1), "{}", String::from_utf8_lossy(&run.stderr));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap();
+    let p = &j["preload"][0];
+    assert_eq!(p["status"], "infeasible_within_bounds", "{p}");
+    assert_eq!(p["amplitude_status"], "converged");
+    assert!(
+        p["binding_constraint"]
+            .as_str()
+            .unwrap()
+            .starts_with("rope_safety_factor"),
+        "{p}"
+    );
+    assert_eq!(j["tension"]["baseline"]["constraints"][0]["passes"], true);
+    assert!(!p["history"].as_array().unwrap().is_empty());
+}
+
+/// Preload × catenary length through the binary: the chosen design is
+/// feasible by its own evaluation and its confirmation, costs no more than
+/// any feasible point of the contour grid, and the history, contour chart
+/// and both readings of the 900 kN limit are written.
+#[test]
+fn multi_variable_design_end_to_end() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = designed(
+        dir.path(),
+        "permitted_static_tension_n = 900e3\nstatic_tension_reading = \"both\"",
+        "added_preload_kg = [0, 20000]\ncatenary_length_m = [38, 50]\nthresholds_mm = [50]\norders = [2]\n\
+         load_step_kg = 2000\ncontour_points = 3\nmax_evaluations = 14\n",
+    );
+    let out = dir.path().join("out");
+    let j = optimize_ok(&path, &[], &out);
+    let d = &j["design"][0];
+    assert!(
+        ["converged", "iteration_limit", "already_feasible"].contains(&d["status"].as_str().unwrap()),
+        "{d}"
+    );
+    let best = &d["best"];
+    assert_eq!(best["feasible"], true);
+    assert!(best["worst_mm"].as_f64().unwrap() <= 50.0);
+    assert_eq!(d["confirmation"]["within_threshold"], true);
+    let history = d["history"].as_array().unwrap();
+    assert_eq!(history.len(), d["evaluations"].as_u64().unwrap() as usize);
+    let cheapest_grid = history[..9]
+        .iter()
+        .filter(|e| e["feasible"] == true)
+        .map(|e| e["cost"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert!(best["cost"].as_f64().unwrap() <= cheapest_grid + 1e-12);
+    for f in [
+        "design_contour_50mm.svg",
+        "design_contour_50mm.png",
+        "design_history_50mm.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let readings = j["tension"]["permitted_static_tension_readings"].as_array().unwrap();
+    let names: Vec<&str> = readings.iter().map(|r| r["reading"].as_str().unwrap()).collect();
+    assert_eq!(names, ["side_total", "per_rope"]);
+}

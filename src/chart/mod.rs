@@ -42,6 +42,15 @@ pub struct RefLine {
     pub label: String,
 }
 
+/// A shaded rectangle of a map (e.g. one grid cell of a contour chart).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    /// 0 (white) … 1 (full colour).
+    pub shade: f64,
+}
+
 /// One plot area.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Panel {
@@ -55,6 +64,8 @@ pub struct Panel {
     pub x_band: Option<(f64, f64, String)>,
     /// Fixed y range; None: from the data.
     pub y_range: Option<(f64, f64)>,
+    /// Shaded map cells drawn under everything else.
+    pub cells: Vec<Cell>,
 }
 
 /// Panels stacked vertically.
@@ -106,14 +117,16 @@ where
         p.series
             .iter()
             .flat_map(|s| s.points.iter().map(|q| q.0))
-            .chain(p.vlines.iter().map(|l| l.at)),
+            .chain(p.vlines.iter().map(|l| l.at))
+            .chain(p.cells.iter().flat_map(|c| [c.x.0, c.x.1])),
     );
     let (y0, y1) = p.y_range.unwrap_or_else(|| {
         range_of(
             p.series
                 .iter()
                 .flat_map(|s| s.points.iter().map(|q| q.1))
-                .chain(p.hlines.iter().map(|l| l.at)),
+                .chain(p.hlines.iter().map(|l| l.at))
+                .chain(p.cells.iter().flat_map(|c| [c.y.0, c.y.1])),
         )
     });
     let mut chart = ChartBuilder::on(area)
@@ -131,6 +144,12 @@ where
         .light_line_style(TRANSPARENT)
         .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
+    chart.draw_series(p.cells.iter().map(|c| {
+        let f = c.shade.clamp(0.0, 1.0);
+        let mix = |full: u8| (255.0 - (255.0 - f64::from(full)) * f).round() as u8;
+        let fill = RGBColor(mix(214), mix(39), mix(40)).filled();
+        Rectangle::new([(c.x.0, c.y.0), (c.x.1, c.y.1)], fill)
+    }))?;
     if let Some((a, b, label)) = &p.x_band {
         let style = RGBColor(255, 200, 0).mix(0.18).filled();
         chart

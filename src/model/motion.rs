@@ -96,11 +96,39 @@ impl Profile {
     pub fn at(&self, t: f64) -> Kinematics {
         self.in_stage(self.stage_of(t), t)
     }
+
+    /// The same travel and stage accelerations at another maximum speed v
+    /// [m/s] (a design variable: the cycle time follows from the travel).
+    /// None if the travel is too short to reach v (no constant-speed stage
+    /// would remain).
+    pub fn with_max_speed(&self, v: f64) -> Option<Profile> {
+        let (a1, a3) = (self.stage_acceleration(0), -self.stage_acceleration(2));
+        let (d1, d3) = (v / a1, v / a3);
+        let d2 = (self.travel() - 0.5 * v * (d1 + d3)) / v;
+        (v > 0.0 && d2 >= 0.0 && d2.is_finite()).then_some(Profile {
+            max_speed: v,
+            durations: [d1, d2, d3],
+        })
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn another_max_speed_keeps_travel_and_accelerations() {
+        let p = Profile {
+            max_speed: 9.31,
+            durations: [13.3, 59.4, 13.3],
+        };
+        let q = p.with_max_speed(7.0).unwrap();
+        assert!((q.travel() - p.travel()).abs() < 1e-9);
+        assert!((q.stage_acceleration(0) - p.stage_acceleration(0)).abs() < 1e-12);
+        assert!(q.duration() > p.duration());
+        assert!(p.with_max_speed(100.0).is_none());
+        assert!(p.with_max_speed(0.0).is_none());
+    }
 
     fn p16() -> Profile {
         Profile {

@@ -2,5 +2,6 @@
 //! So far: sheave wobble tolerances by convex optimisation on the per-order
 //! gains of a load sweep ([`tolerance`]).
 
+pub mod design;
 pub mod preload;
 pub mod tolerance;

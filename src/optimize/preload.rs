@@ -42,6 +42,9 @@ pub struct PreloadOutcome {
     pub margin_mm: Option<f64>,
     /// Every evaluation (preload [kg], worst-case amplitude [mm]), sorted by preload.
     pub curve: Vec<(f64, f64)>,
+    /// The same evaluations in the order they were made (the coarse grid,
+    /// then the Brent iterations): the iteration history.
+    pub history: Vec<(f64, f64)>,
 }
 
 /// worst(p) − threshold for argmin, recording every evaluation.
@@ -78,7 +81,8 @@ pub fn search(
         .collect::<Result<Vec<_>>>()?;
     let seen = Mutex::new(coarse.clone());
     let finish = |status, best: Option<(f64, f64)>, seen: Mutex<Vec<(f64, f64)>>| {
-        let mut curve = seen.into_inner().unwrap_or_default();
+        let history = seen.into_inner().unwrap_or_default();
+        let mut curve = history.clone();
         curve.sort_by(|a, b| a.0.total_cmp(&b.0));
         curve.dedup_by(|a, b| a.0 == b.0);
         PreloadOutcome {
@@ -87,6 +91,7 @@ pub fn search(
             worst_mm: best.map(|b| b.1),
             margin_mm: best.map(|b| threshold - b.1),
             curve,
+            history,
         }
     };
     let Some(first_ok) = coarse.iter().position(|&(_, w)| w <= threshold) else {

@@ -39,6 +39,7 @@ pub struct StudyFile {
     pub sweep: Option<SweepSection>,
     #[serde(default)]
     pub vertical: VerticalSection,
+    pub design: Option<DesignSection>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -149,6 +150,32 @@ pub enum ConstantSpeedStage {
 pub struct CriteriaSection {
     pub rope_spacing_mm: Option<f64>,
     pub amplitude_threshold_mm: Option<f64>,
+    pub rope_minimum_breaking_force_n: Option<f64>,
+    pub safety_factor_rule: Option<String>,
+    pub required_safety_factor: Option<f64>,
+    pub permitted_static_tension_n: Option<f64>,
+    pub static_tension_reading: Option<crate::limits::StaticReading>,
+    pub permitted_static_tension_difference_n: Option<f64>,
+}
+
+/// Design variables, their bounds and the optimiser settings (`hoist optimize`).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignSection {
+    pub added_preload_kg: Option<Vec<f64>>,
+    pub preload_step_kg: Option<f64>,
+    pub preload_tolerance_kg: Option<f64>,
+    pub catenary_length_m: Option<Vec<f64>>,
+    pub max_speed_m_per_s: Option<Vec<f64>>,
+    pub tolerance_mm: Option<Vec<f64>>,
+    pub thresholds_mm: Option<Vec<f64>>,
+    pub orders: Option<Vec<i64>>,
+    pub cost_per_tonne_preload: Option<f64>,
+    pub cost_per_m_catenary: Option<f64>,
+    pub cost_per_m_per_s_speed_loss: Option<f64>,
+    pub load_step_kg: Option<f64>,
+    pub contour_points: Option<i64>,
+    pub max_evaluations: Option<i64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

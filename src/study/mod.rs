@@ -71,6 +71,48 @@ pub struct VerticalSpec {
     pub longitudinal_modes: usize,
 }
 
+/// Cost weights of the multi-variable design (`[design]`): the cost of a
+/// design is the weighted change from the baseline,
+/// J = w_p·Δp/1000 kg + w_L·|ΔL_c| + w_v·max(0, v₀ − v).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CostWeights {
+    /// Per tonne of added preload (rope tension, energy).
+    pub per_tonne_preload: f64,
+    /// Per metre of catenary length change (civil work).
+    pub per_m_catenary: f64,
+    /// Per m/s of maximum-speed reduction (throughput).
+    pub per_m_per_s_speed_loss: f64,
+}
+
+/// The design variables and optimiser settings (`[design]`, defaults applied).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DesignSpec {
+    /// Bounds of the added conveyance preload [kg] (None: not a variable).
+    pub preload_range: Option<(f64, f64)>,
+    /// Coarse step of the preload scan [kg].
+    pub preload_step: f64,
+    /// Resolution of the refined preload [kg].
+    pub preload_tolerance: f64,
+    /// Bounds of the catenary length L_c [m] (None: fixed).
+    pub catenary_length_range: Option<(f64, f64)>,
+    /// Bounds of the maximum hoisting speed [m/s] (None: fixed).
+    pub speed_range: Option<(f64, f64)>,
+    /// Bounds of the wobble tolerance per order [m].
+    pub tolerance_range: (f64, f64),
+    /// Amplitude thresholds to design for [m] (default: the criterion's).
+    pub thresholds: Vec<f64>,
+    /// Orders the amplitude criterion covers (empty: every order alone and all together).
+    pub orders: Vec<u32>,
+    /// Cost weights of the multi-variable design.
+    pub cost: CostWeights,
+    /// Payload step of the design-evaluation sweeps [kg].
+    pub load_step: f64,
+    /// Grid points per axis of the contour chart.
+    pub contour_points: usize,
+    /// Evaluation budget of the multi-variable optimiser.
+    pub max_evaluations: usize,
+}
+
 /// A validated study in SI units.
 #[derive(Debug, Clone)]
 pub struct Study {
@@ -124,6 +166,12 @@ pub struct Study {
     pub sheave_inertia: Option<f64>,
     /// The vertical rope model.
     pub vertical: VerticalSpec,
+    /// Rope-tension criteria (safety factor, static tension, difference).
+    pub limits: crate::limits::TensionLimits,
+    /// Design variables and optimiser settings.
+    pub design: DesignSpec,
+    /// The study file has a `[design]` section.
+    pub design_requested: bool,
 }
 
 impl Study {

@@ -306,6 +306,8 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         None => 0.5 * rope_spacing,
     };
 
+    let limits = tension_limits(&c, &raw.criteria, raw.hoist.kind)?;
+
     // Analysis.
     let analysis_loads = match raw.analysis.loads_kg {
         Some(v) if v.is_empty() => return c.fail("analysis.loads_kg", "[]", "must list at least one payload in kg"),
@@ -334,6 +336,15 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         &orders,
         max_speed,
         sheave_radius,
+    )?;
+
+    let design_requested = raw.design.is_some();
+    let design = design_spec(
+        &c,
+        &raw.design.unwrap_or_default(),
+        amplitude_threshold,
+        &orders,
+        payload_range,
     )?;
 
     let study = Study {
@@ -380,6 +391,9 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
                 50,
             )? as usize,
         },
+        limits,
+        design,
+        design_requested,
     };
     if study.kind == super::HoistKind::DrumWinder
         && study.vertical.longitudinal_modes > 0
@@ -547,5 +561,201 @@ fn sweep_spec(
         frequency_range: (w_lo, w_hi),
         frequency_points: points,
         speed_range: (v_lo, v_hi),
+    })
+}
+
+/// The rope-tension criteria of `[criteria]`.
+fn tension_limits(
+    c: &Checker,
+    raw: &super::file::CriteriaSection,
+    kind: super::HoistKind,
+) -> Result<crate::limits::TensionLimits> {
+    use crate::limits::{SafetySource, StaticReading, TensionLimits, rules};
+    let fb = raw
+        .rope_minimum_breaking_force_n
+        .map(|v| c.positive("criteria.rope_minimum_breaking_force_n", v))
+        .transpose()?;
+    let safety = match (&raw.safety_factor_rule, raw.required_safety_factor) {
+        (Some(_), Some(n)) => {
+            return c.fail(
+                "criteria.required_safety_factor",
+                n,
+                "give either criteria.safety_factor_rule or criteria.required_safety_factor, not both",
+            );
+        }
+        (Some(id), None) => {
+            let table = rules::table()?;
+            let Some(rule) = table.iter().find(|r| &r.id == id) else {
+                let ids: Vec<&str> = table.iter().map(|r| r.id.as_str()).collect();
+                return c.fail(
+                    "criteria.safety_factor_rule",
+                    format!("{id:?}"),
+                    format!("must be one of the rule table's ids: {}", ids.join(", ")),
+                );
+            };
+            let kind_name = match kind {
+                super::HoistKind::Friction => "friction",
+                super::HoistKind::DrumWinder => "drum_winder",
+            };
+            if rule.winder != kind_name {
+                return c.fail(
+                    "criteria.safety_factor_rule",
+                    format!("{id:?}"),
+                    format!("is a rule for {} hoists, but hoist.kind = {kind_name:?}", rule.winder),
+                );
+            }
+            Some(SafetySource::Rule(rule.clone()))
+        }
+        (None, Some(n)) => {
+            let n = c.positive("criteria.required_safety_factor", n)?;
+            if n < 1.0 {
+                return c.fail("criteria.required_safety_factor", n, "must be ≥ 1");
+            }
+            Some(SafetySource::Given { factor: n })
+        }
+        (None, None) => None,
+    };
+    match (fb, &safety) {
+        (None, Some(_)) => {
+            return c.fail(
+                "criteria.rope_minimum_breaking_force_n",
+                "(missing)",
+                "required with a safety factor rule or required_safety_factor (the factor is F_b ÷ rope tension)",
+            );
+        }
+        (Some(v), None) => {
+            return c.fail(
+                "criteria.rope_minimum_breaking_force_n",
+                v,
+                "needs criteria.safety_factor_rule or criteria.required_safety_factor to check against",
+            );
+        }
+        _ => {}
+    }
+    let reading = raw.static_tension_reading.unwrap_or(StaticReading::SideTotal);
+    let permitted_static_tension = raw
+        .permitted_static_tension_n
+        .map(|v| {
+            c.positive("criteria.permitted_static_tension_n", v)
+                .map(|v| (v, reading))
+        })
+        .transpose()?;
+    if raw.static_tension_reading.is_some() && permitted_static_tension.is_none() {
+        return c.fail(
+            "criteria.static_tension_reading",
+            format!("{reading:?}"),
+            "only applies with criteria.permitted_static_tension_n",
+        );
+    }
+    let permitted_difference = raw
+        .permitted_static_tension_difference_n
+        .map(|v| c.positive("criteria.permitted_static_tension_difference_n", v))
+        .transpose()?;
+    Ok(TensionLimits {
+        minimum_breaking_force: fb,
+        safety,
+        permitted_static_tension,
+        permitted_difference,
+    })
+}
+
+/// Bounds written as [lower, upper].
+fn bounds(c: &Checker, field: &str, v: &[f64], positive: bool) -> Result<(f64, f64)> {
+    let [lo, hi] = v else {
+        return c.fail(field, list(v), "must have two values: [lower, upper]");
+    };
+    let check = |i: usize, x: f64| {
+        let f = format!("{field}[{i}]");
+        if positive {
+            c.positive(&f, x)
+        } else {
+            c.non_negative(&f, x)
+        }
+    };
+    let (lo, hi) = (check(0, *lo)?, check(1, *hi)?);
+    if hi < lo {
+        return c.fail(field, list(v), "must be [lower, upper] with upper ≥ lower");
+    }
+    Ok((lo, hi))
+}
+
+/// The `[design]` section with defaults.
+fn design_spec(
+    c: &Checker,
+    raw: &super::file::DesignSection,
+    amplitude_threshold: f64,
+    orders: &[Order],
+    payload_range: (f64, f64),
+) -> Result<super::DesignSpec> {
+    let preload_range = raw
+        .added_preload_kg
+        .as_deref()
+        .map(|v| bounds(c, "design.added_preload_kg", v, false))
+        .transpose()?;
+    let catenary_length_range = raw
+        .catenary_length_m
+        .as_deref()
+        .map(|v| bounds(c, "design.catenary_length_m", v, true))
+        .transpose()?;
+    let speed_range = raw
+        .max_speed_m_per_s
+        .as_deref()
+        .map(|v| bounds(c, "design.max_speed_m_per_s", v, true))
+        .transpose()?;
+    let (tlo, thi) = match raw.tolerance_mm.as_deref() {
+        Some(v) => bounds(c, "design.tolerance_mm", v, true)?,
+        None => (0.01, 10.0),
+    };
+    let thresholds = match raw.thresholds_mm.as_deref() {
+        None => vec![amplitude_threshold],
+        Some([]) => return c.fail("design.thresholds_mm", "[]", "must list at least one threshold in mm"),
+        Some(v) => {
+            let mut t = Vec::new();
+            for (i, &x) in v.iter().enumerate() {
+                t.push(c.positive(&format!("design.thresholds_mm[{i}]"), x)? * 1e-3);
+            }
+            t
+        }
+    };
+    let active: Vec<u32> = orders.iter().filter(|o| o.amplitude > 0.0).map(|o| o.m).collect();
+    let mut design_orders = Vec::new();
+    for (i, &m) in raw.orders.iter().flatten().enumerate() {
+        let field = format!("design.orders[{i}]");
+        let m = c.in_range(&field, m, 1, 50)? as u32;
+        if !active.contains(&m) {
+            return c.fail(
+                &field,
+                m,
+                format!("must be an order with a non-zero excitation amplitude: {active:?}"),
+            );
+        }
+        design_orders.push(m);
+    }
+    let weight = |field: &str, v: Option<f64>, default: f64| c.non_negative(field, v.unwrap_or(default));
+    let span = payload_range.1 - payload_range.0;
+    Ok(super::DesignSpec {
+        preload_range,
+        preload_step: c.positive("design.preload_step_kg", raw.preload_step_kg.unwrap_or(1000.0))?,
+        preload_tolerance: c.positive("design.preload_tolerance_kg", raw.preload_tolerance_kg.unwrap_or(10.0))?,
+        catenary_length_range,
+        speed_range,
+        tolerance_range: (tlo * 1e-3, thi * 1e-3),
+        thresholds,
+        orders: design_orders,
+        cost: super::CostWeights {
+            per_tonne_preload: weight("design.cost_per_tonne_preload", raw.cost_per_tonne_preload, 1.0)?,
+            per_m_catenary: weight("design.cost_per_m_catenary", raw.cost_per_m_catenary, 1.0)?,
+            per_m_per_s_speed_loss: weight(
+                "design.cost_per_m_per_s_speed_loss",
+                raw.cost_per_m_per_s_speed_loss,
+                10.0,
+            )?,
+        },
+        load_step: c.positive(
+            "design.load_step_kg",
+            raw.load_step_kg.unwrap_or(if span > 0.0 { span / 100.0 } else { 1.0 }),
+        )?,
+        contour_points: c.in_range("design.contour_points", raw.contour_points.unwrap_or(9), 2, 101)? as usize,
+        max_evaluations: c.in_range("design.max_evaluations", raw.max_evaluations.unwrap_or(80), 4, 10_000)? as usize,
     })
 }

@@ -1,0 +1,523 @@
+//! Multi-variable design (issue 5, item 4): added preload, catenary length
+//! and maximum hoisting speed, chosen to minimise a documented cost subject
+//! to the amplitude criterion and the rope-tension limits.
+//!
+//! **Cost** (`[design]` weights, [`CostWeights`]): the weighted change from
+//! the baseline, J = w_p·Δp/1000 kg + w_L·|L_c − L_c0| + w_v·max(0, v₀ − v);
+//! a speed reduction costs throughput, a speed increase costs nothing.
+//!
+//! **Constraint treatment**: Nelder–Mead (argmin) on the variables scaled to
+//! [0, 1] inside their bounds (points outside are projected onto the box),
+//! minimising the exterior penalty Φ = J + μ·V with
+//! V = max(0, worst/threshold − 1) + Σ (violated tension margins ÷ limits)
+//! and μ = 100 × the cost of the farthest corner of the box, so that any
+//! violation costs more than every feasible change. The amplitude is not
+//! smooth in the variables (resonance bands), so the answer is the
+//! cheapest design **evaluated** feasible (V = 0), never an extrapolation;
+//! every evaluation is kept as the iteration history. The start is the
+//! cheapest feasible point of the caller's seed designs (e.g. the contour
+//! grid), else the least-violating one.
+
+use crate::error::Result;
+use crate::limits::TensionCheck;
+use crate::study::{CostWeights, Study};
+use argmin::core::{CostFunction, Executor, State, TerminationReason, TerminationStatus};
+use argmin::solver::neldermead::NelderMead;
+use std::sync::Mutex;
+
+/// One design: the values of all three variables (fixed ones at baseline).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Design {
+    /// Added conveyance preload on both conveyances [kg].
+    pub added_preload_kg: f64,
+    /// Catenary length L_c [m].
+    pub catenary_length_m: f64,
+    /// Maximum hoisting speed v_max [m/s].
+    pub max_speed_m_per_s: f64,
+}
+
+/// A design variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Variable {
+    AddedPreload,
+    CatenaryLength,
+    MaxSpeed,
+}
+
+impl Variable {
+    /// Name with unit, as in the study file.
+    pub fn label(self) -> &'static str {
+        match self {
+            Variable::AddedPreload => "added preload [kg]",
+            Variable::CatenaryLength => "catenary length [m]",
+            Variable::MaxSpeed => "maximum speed [m/s]",
+        }
+    }
+
+    fn get(self, d: &Design) -> f64 {
+        match self {
+            Variable::AddedPreload => d.added_preload_kg,
+            Variable::CatenaryLength => d.catenary_length_m,
+            Variable::MaxSpeed => d.max_speed_m_per_s,
+        }
+    }
+
+    fn set(self, d: &mut Design, v: f64) {
+        match self {
+            Variable::AddedPreload => d.added_preload_kg = v,
+            Variable::CatenaryLength => d.catenary_length_m = v,
+            Variable::MaxSpeed => d.max_speed_m_per_s = v,
+        }
+    }
+}
+
+/// The free variables with their bounds, and the baseline design.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Space {
+    pub variables: Vec<(Variable, (f64, f64))>,
+    pub baseline: Design,
+}
+
+impl Space {
+    /// The variables the study's `[design]` section gives bounds for.
+    pub fn from_study(study: &Study) -> Space {
+        let d = &study.design;
+        let mut variables = Vec::new();
+        if let Some(b) = d.preload_range {
+            variables.push((Variable::AddedPreload, b));
+        }
+        if let Some(b) = d.catenary_length_range {
+            variables.push((Variable::CatenaryLength, b));
+        }
+        if let Some(b) = d.speed_range {
+            variables.push((Variable::MaxSpeed, b));
+        }
+        Space {
+            variables,
+            baseline: Design {
+                added_preload_kg: 0.0,
+                catenary_length_m: study.catenary_length,
+                max_speed_m_per_s: study.profile.max_speed,
+            },
+        }
+    }
+
+    /// The design at scaled coordinates u (each clamped to [0, 1]).
+    pub fn design(&self, u: &[f64]) -> Design {
+        let mut d = self.baseline;
+        for (&(var, (lo, hi)), &ui) in self.variables.iter().zip(u) {
+            var.set(&mut d, lo + (hi - lo) * ui.clamp(0.0, 1.0));
+        }
+        d
+    }
+
+    /// Scaled coordinates of a design (the baseline clamped into the box).
+    pub fn scaled(&self, d: &Design) -> Vec<f64> {
+        self.variables
+            .iter()
+            .map(|&(var, (lo, hi))| {
+                if hi > lo {
+                    ((var.get(d) - lo) / (hi - lo)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+}
+
+/// J: the weighted change of a design from the baseline.
+pub fn cost(w: &CostWeights, base: &Design, d: &Design) -> f64 {
+    w.per_tonne_preload * (d.added_preload_kg - base.added_preload_kg).abs() / 1000.0
+        + w.per_m_catenary * (d.catenary_length_m - base.catenary_length_m).abs()
+        + w.per_m_per_s_speed_loss * (base.max_speed_m_per_s - d.max_speed_m_per_s).max(0.0)
+}
+
+/// The study with a design applied (preload added, catenary length and the
+/// speed profile at the same travel and accelerations), checked again.
+pub fn apply(study: &Study, d: &Design) -> Result<Study> {
+    let mut s = study.clone();
+    s.ropes.conveyance_mass += d.added_preload_kg;
+    s.catenary_length = d.catenary_length_m;
+    if d.max_speed_m_per_s != study.profile.max_speed {
+        s.profile = study
+            .profile
+            .with_max_speed(d.max_speed_m_per_s)
+            .ok_or_else(|| crate::Error::Invalid {
+                path: study.source.clone(),
+                field: "design.max_speed_m_per_s".into(),
+                value: d.max_speed_m_per_s.to_string(),
+                allowed: format!(
+                    "the travel {:.1} m at the study's accelerations is too short to reach this speed",
+                    study.profile.travel()
+                ),
+            })?;
+    }
+    crate::study::revalidate(s)
+}
+
+/// One evaluated design.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Evaluation {
+    pub design: Design,
+    /// Worst-case amplitude over the operating loads and orders [mm].
+    pub worst_mm: Option<f64>,
+    /// The rope-tension check.
+    pub tension: Option<TensionCheck>,
+    /// J.
+    pub cost: f64,
+    /// Normalised constraint violation V (0: feasible).
+    pub violation: f64,
+    pub feasible: bool,
+    /// The violated (or, if none, the tightest) constraint.
+    pub binding: Option<String>,
+    /// Why the design could not be evaluated.
+    pub error: Option<String>,
+}
+
+/// Evaluate one design: `worst` gives the worst-case amplitude [mm] of a
+/// study (one parallel load sweep); tensions come from [`crate::limits::check`].
+pub fn evaluate(
+    study: &Study,
+    weights: &CostWeights,
+    base: &Design,
+    threshold_mm: f64,
+    worst: &(dyn Fn(&Study) -> Result<f64> + Sync),
+    d: Design,
+) -> Evaluation {
+    let j = cost(weights, base, &d);
+    let fail = |e: String| Evaluation {
+        design: d,
+        worst_mm: None,
+        tension: None,
+        cost: j,
+        violation: 1e3,
+        feasible: false,
+        binding: Some("design could not be evaluated".into()),
+        error: Some(e),
+    };
+    let s = match apply(study, &d) {
+        Ok(s) => s,
+        Err(e) => return fail(e.to_string()),
+    };
+    let w = match worst(&s) {
+        Ok(w) => w,
+        Err(e) => return fail(e.to_string()),
+    };
+    // The preload is already in `s`.
+    let tension = crate::limits::check(&s, 0.0);
+    let mut v = (w / threshold_mm - 1.0).max(0.0);
+    let mut binding = (w > threshold_mm).then(|| format!("amplitude: worst {w:.2} mm > threshold {threshold_mm} mm"));
+    for c in &tension.constraints {
+        if !c.passes {
+            v += (-c.margin / c.limit.abs().max(1e-12)).max(0.0);
+            binding.get_or_insert_with(|| format!("{}: {:.4} vs limit {:.4} {}", c.name, c.value, c.limit, c.unit));
+        }
+    }
+    Evaluation {
+        design: d,
+        worst_mm: Some(w),
+        feasible: v == 0.0,
+        tension: Some(tension),
+        cost: j,
+        violation: v,
+        binding,
+        error: None,
+    }
+}
+
+/// What the optimiser concluded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DesignStatus {
+    /// The baseline is feasible: no change needed.
+    AlreadyFeasible,
+    /// Nelder–Mead converged (simplex spread below tolerance).
+    Converged,
+    /// The evaluation budget ran out; the best feasible design so far is given.
+    IterationLimit,
+    /// No evaluated design is feasible.
+    InfeasibleWithinBounds,
+}
+
+/// The result of [`minimise`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DesignOutcome {
+    pub status: DesignStatus,
+    /// The cheapest feasible evaluated design.
+    pub best: Option<Evaluation>,
+    /// The constraint that binds at the least-violating design when none is feasible.
+    pub binding: Option<String>,
+    /// Nelder–Mead iterations.
+    pub iterations: u64,
+    /// Every evaluation in order (the iteration history).
+    pub history: Vec<Evaluation>,
+}
+
+struct Penalised<'a> {
+    space: &'a Space,
+    mu: f64,
+    eval: &'a (dyn Fn(Design) -> Evaluation + Sync),
+    seen: &'a Mutex<Vec<Evaluation>>,
+}
+
+impl Penalised<'_> {
+    fn evaluate(&self, d: Design) -> Evaluation {
+        if let Some(e) = self
+            .seen
+            .lock()
+            .ok()
+            .and_then(|s| s.iter().find(|e| e.design == d).cloned())
+        {
+            return e;
+        }
+        let e = (self.eval)(d);
+        if let Ok(mut s) = self.seen.lock() {
+            s.push(e.clone());
+        }
+        e
+    }
+}
+
+impl CostFunction for Penalised<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, u: &Vec<f64>) -> std::result::Result<f64, argmin::core::Error> {
+        // Outside the box: the projected design plus the distance to the box,
+        // so the simplex is pushed back inside.
+        let outside: f64 = u.iter().map(|x| (x - x.clamp(0.0, 1.0)).abs()).sum();
+        let e = self.evaluate(self.space.design(u));
+        Ok(e.cost + self.mu * (e.violation + outside))
+    }
+}
+
+/// Minimise the cost over `space` from the best of `seeds` (the baseline
+/// is always tried first), with at most about `max_evaluations` evaluations.
+pub fn minimise(
+    space: &Space,
+    weights: &CostWeights,
+    seeds: &[Evaluation],
+    max_evaluations: usize,
+    eval: &(dyn Fn(Design) -> Evaluation + Sync),
+) -> DesignOutcome {
+    let seen = Mutex::new(seeds.to_vec());
+    let far = space.design(&vec![1.0; space.variables.len()]);
+    let near = space.design(&vec![0.0; space.variables.len()]);
+    let j_max = cost(weights, &space.baseline, &far).max(cost(weights, &space.baseline, &near));
+    let problem = Penalised {
+        space,
+        mu: 100.0 * j_max.max(1.0),
+        eval,
+        seen: &seen,
+    };
+    let baseline = problem.evaluate(space.baseline);
+    let finish = |status: DesignStatus, iterations: u64, seen: Mutex<Vec<Evaluation>>| {
+        let history = seen.into_inner().unwrap_or_default();
+        let best = history
+            .iter()
+            .filter(|e| e.feasible)
+            .min_by(|a, b| a.cost.total_cmp(&b.cost))
+            .cloned();
+        let least = history.iter().min_by(|a, b| a.violation.total_cmp(&b.violation));
+        let status = match (&best, status) {
+            (None, _) => DesignStatus::InfeasibleWithinBounds,
+            (Some(_), s) => s,
+        };
+        DesignOutcome {
+            status,
+            binding: if best.is_none() {
+                least.and_then(|e| e.binding.clone())
+            } else {
+                None
+            },
+            best,
+            iterations,
+            history,
+        }
+    };
+    if baseline.feasible || space.variables.is_empty() {
+        let status = if baseline.feasible {
+            DesignStatus::AlreadyFeasible
+        } else {
+            DesignStatus::InfeasibleWithinBounds
+        };
+        return finish(status, 0, seen);
+    }
+    let start = {
+        let s = seen.lock().map(|s| s.clone()).unwrap_or_default();
+        let feasible = s.iter().filter(|e| e.feasible).min_by(|a, b| a.cost.total_cmp(&b.cost));
+        feasible
+            .or_else(|| s.iter().min_by(|a, b| a.violation.total_cmp(&b.violation)))
+            .map_or(space.baseline, |e| e.design)
+    };
+    let u0 = space.scaled(&start);
+    let k = u0.len();
+    let mut simplex = vec![u0.clone()];
+    for i in 0..k {
+        let mut v = u0.clone();
+        v[i] = if v[i] > 0.75 { v[i] - 0.25 } else { v[i] + 0.25 };
+        simplex.push(v);
+    }
+    let solver = match NelderMead::new(simplex).with_sd_tolerance(1e-4) {
+        Ok(s) => s,
+        Err(_) => return finish(DesignStatus::IterationLimit, 0, seen),
+    };
+    let iters = (max_evaluations.saturating_sub(k + 1) / 2).max(1) as u64;
+    let run = Executor::new(problem, solver).configure(|c| c.max_iters(iters)).run();
+    let (status, iterations) = match &run {
+        Ok(r) => {
+            let st = r.state();
+            let status = match st.get_termination_status() {
+                TerminationStatus::Terminated(TerminationReason::MaxItersReached) => DesignStatus::IterationLimit,
+                _ => DesignStatus::Converged,
+            };
+            (status, st.get_iter())
+        }
+        Err(_) => (DesignStatus::IterationLimit, 0),
+    };
+    finish(status, iterations, seen)
+}
+
+/// Evaluate a grid of two variables (the others at baseline) in parallel:
+/// the contour chart data. Returns the axis values and `grid[i][j]` at
+/// (xs[i], ys[j]).
+pub fn grid(
+    space: &Space,
+    axes: (Variable, Variable),
+    bounds: ((f64, f64), (f64, f64)),
+    points: usize,
+    eval: &(dyn Fn(Design) -> Evaluation + Sync),
+) -> (Vec<f64>, Vec<f64>, Vec<Vec<Evaluation>>) {
+    use rayon::prelude::*;
+    let axis = |(lo, hi): (f64, f64)| -> Vec<f64> {
+        (0..points)
+            .map(|i| lo + (hi - lo) * i as f64 / (points - 1).max(1) as f64)
+            .collect()
+    };
+    let (xs, ys) = (axis(bounds.0), axis(bounds.1));
+    let cells: Vec<(usize, usize)> = (0..xs.len()).flat_map(|i| (0..ys.len()).map(move |j| (i, j))).collect();
+    let evals: Vec<Evaluation> = cells
+        .par_iter()
+        .map(|&(i, j)| {
+            let mut d = space.baseline;
+            axes.0.set(&mut d, xs[i]);
+            axes.1.set(&mut d, ys[j]);
+            eval(d)
+        })
+        .collect();
+    let mut out = vec![Vec::with_capacity(ys.len()); xs.len()];
+    for (&(i, _), e) in cells.iter().zip(evals) {
+        out[i].push(e);
+    }
+    (xs, ys, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn weights() -> CostWeights {
+        CostWeights {
+            per_tonne_preload: 1.0,
+            per_m_catenary: 1.0,
+            per_m_per_s_speed_loss: 10.0,
+        }
+    }
+
+    fn space() -> Space {
+        Space {
+            variables: vec![
+                (Variable::AddedPreload, (0.0, 20_000.0)),
+                (Variable::CatenaryLength, (30.0, 60.0)),
+            ],
+            baseline: Design {
+                added_preload_kg: 0.0,
+                catenary_length_m: 43.88,
+                max_speed_m_per_s: 9.31,
+            },
+        }
+    }
+
+    /// A synthetic feasibility boundary: feasible when
+    /// p/1000 + 2·|L − 43.88| ≥ 6 (preload or catenary change escape the
+    /// band). With costs 1 per tonne and 1 per metre the cheapest escape is
+    /// ΔL = 3 m (cost 3), not 6 t of preload (cost 6).
+    fn synthetic(d: Design) -> Evaluation {
+        let s = d.added_preload_kg / 1000.0 + 2.0 * (d.catenary_length_m - 43.88).abs();
+        let v = (6.0 - s).max(0.0) / 6.0;
+        Evaluation {
+            design: d,
+            worst_mm: Some(175.0 * (1.0 + v)),
+            tension: None,
+            cost: cost(&weights(), &space().baseline, &d),
+            violation: v,
+            feasible: v == 0.0,
+            binding: (v > 0.0).then(|| "amplitude".into()),
+            error: None,
+        }
+    }
+
+    #[test]
+    fn finds_the_cheaper_escape_of_a_synthetic_band() {
+        let sp = space();
+        let (_, _, g) = grid(
+            &sp,
+            (Variable::AddedPreload, Variable::CatenaryLength),
+            ((0.0, 20_000.0), (30.0, 60.0)),
+            5,
+            &synthetic,
+        );
+        let seeds: Vec<Evaluation> = g.into_iter().flatten().collect();
+        let out = minimise(&sp, &weights(), &seeds, 200, &synthetic);
+        let best = out.best.expect("feasible");
+        assert!(matches!(
+            out.status,
+            DesignStatus::Converged | DesignStatus::IterationLimit
+        ));
+        assert!(best.feasible);
+        // The optimum is J = 3 (ΔL = ±3 m, no preload).
+        assert!(best.cost < 3.2 && best.cost >= 3.0 - 1e-9, "{best:?}");
+        assert!(best.design.added_preload_kg < 300.0);
+        assert!(out.history.len() > seeds.len());
+    }
+
+    #[test]
+    fn a_feasible_baseline_and_an_infeasible_box_are_values() {
+        let sp = space();
+        let ok = |d: Design| Evaluation {
+            feasible: true,
+            violation: 0.0,
+            ..synthetic(d)
+        };
+        let out = minimise(&sp, &weights(), &[], 50, &ok);
+        assert_eq!(out.status, DesignStatus::AlreadyFeasible);
+        assert_eq!(out.best.unwrap().cost, 0.0);
+        let never = |d: Design| Evaluation {
+            feasible: false,
+            violation: 1.0,
+            binding: Some("rope_safety_factor".into()),
+            ..synthetic(d)
+        };
+        let out = minimise(&sp, &weights(), &[], 30, &never);
+        assert_eq!(out.status, DesignStatus::InfeasibleWithinBounds);
+        assert!(out.best.is_none());
+        assert_eq!(out.binding.as_deref(), Some("rope_safety_factor"));
+    }
+
+    #[test]
+    fn scaling_round_trips_and_clamps() {
+        let sp = space();
+        let d = sp.design(&[0.5, 2.0]);
+        assert_eq!(d.added_preload_kg, 10_000.0);
+        assert_eq!(d.catenary_length_m, 60.0);
+        let u = sp.scaled(&d);
+        assert!((u[0] - 0.5).abs() < 1e-12 && (u[1] - 1.0).abs() < 1e-12);
+        assert_eq!(cost(&weights(), &sp.baseline, &sp.baseline), 0.0);
+        let slower = Design {
+            max_speed_m_per_s: 8.31,
+            ..sp.baseline
+        };
+        assert!((cost(&weights(), &sp.baseline, &slower) - 10.0).abs() < 1e-12);
+    }
+}
