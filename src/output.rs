@@ -74,9 +74,21 @@ impl Csv {
     }
 }
 
+/// A length [m] in mm, rounded to 1e-9 mm so that a value written in mm in
+/// a study (0.175 m) comes back exactly (175, not 175.00000000000003).
+pub fn mm_of(metres: f64) -> f64 {
+    (metres * 1e12).round() / 1e9
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn millimetres_come_back_as_written() {
+        assert_eq!(mm_of(0.175), 175.0);
+        assert_eq!(mm_of(0.05), 50.0);
+    }
 
     #[test]
     fn numbers_for_people() {

@@ -322,18 +322,18 @@ fn vertical_modes_out_of_range() {
 
 #[test]
 fn design_bounds_reversed() {
-    let t = common::study_text("p16-friction-hoist.toml") + "\n[design]\ncatenary_length_m = [50, 40]\n";
+    let t = variant("[design]\n", "[design]\ncatenary_length_m = [50, 40]\n");
     expect(&t, &["design.catenary_length_m", "[50, 40]", "upper ≥ lower"]);
 }
 
 #[test]
 fn design_order_without_amplitude() {
-    let t = common::study_text("p16-friction-hoist.toml") + "\n[design]\norders = [4]\n";
+    let t = variant("orders = [2]\n", "orders = [4]\n");
     expect(&t, &["design.orders[0]", "4", "non-zero excitation amplitude"]);
 }
 
 #[test]
 fn design_unknown_key() {
-    let t = common::study_text("p16-friction-hoist.toml") + "\n[design]\npreload_kg = [0, 1]\n";
+    let t = variant("[design]\n", "[design]\npreload_kg = [0, 1]\n");
     expect(&t, &["preload_kg"]);
 }

@@ -8,9 +8,18 @@ mod common;
 
 use std::process::Command;
 
+/// The P16 reproduction study without its `[design]` section.
+fn undesigned() -> String {
+    common::study_text("p16-reproduction.toml")
+        .split("\n[design]")
+        .next()
+        .unwrap()
+        .to_string()
+}
+
 fn quick(dir: &std::path::Path) -> std::path::PathBuf {
     let path = dir.join("quick.toml");
-    let text = common::study_text("p16-reproduction.toml").replace("load_step_kg = 50", "load_step_kg = 500");
+    let text = undesigned().replace("load_step_kg = 50", "load_step_kg = 500");
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -111,7 +120,7 @@ fn bad_values_are_usage_errors() {
 fn preload_search_brackets_and_refines() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("quick.toml");
-    let text = common::study_text("p16-reproduction.toml").replace("load_step_kg = 50", "load_step_kg = 2000");
+    let text = undesigned().replace("load_step_kg = 50", "load_step_kg = 2000");
     std::fs::write(&path, text).unwrap();
     let out = dir.path().join("out");
     let j = optimize_ok(
@@ -155,17 +164,13 @@ fn preload_search_brackets_and_refines() {
 /// `[design]` section.
 fn designed(dir: &std::path::Path, criteria: &str, design: &str) -> std::path::PathBuf {
     let path = dir.join("designed.toml");
-    let text = common::study_text("p16-reproduction.toml")
+    let text = undesigned()
         .replace("load_step_kg = 50", "load_step_kg = 2000")
         .lines()
         .filter(|l| !l.starts_with("permitted_static_tension") && !l.starts_with("static_tension_reading"))
         .collect::<Vec<_>>()
         .join("\n")
         .replacen("[criteria]\n", &format!("[criteria]\n{criteria}\n"), 1)
-        .split("\n[design]")
-        .next()
-        .unwrap()
-        .to_string()
         + "\n[design]\n"
         + design;
     std::fs::write(&path, text).unwrap();

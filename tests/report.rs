@@ -11,7 +11,13 @@ fn quick_study(dir: &Path) -> std::path::PathBuf {
     let text = common::study_text("p16-reproduction.toml")
         .replace("name = \"p16-reproduction\"", "name = \"quick\"")
         .replace("load_step_kg = 50", "load_step_kg = 10000")
-        .replace("frequency_points = 300", "frequency_points = 12");
+        .replace("frequency_points = 300", "frequency_points = 12")
+        .replace("preload_step_kg = 1000", "preload_step_kg = 5000")
+        .replace("preload_tolerance_kg = 10 ", "preload_tolerance_kg = 500 ")
+        .replace("load_step_kg = 200 ", "load_step_kg = 10000 ")
+        .replace("contour_points = 9 ", "contour_points = 3 ")
+        .replace("max_evaluations = 80 ", "max_evaluations = 8 ");
+    assert!(text.contains("contour_points = 3"));
     std::fs::write(&path, text).unwrap();
     path
 }

@@ -1,10 +1,12 @@
-//! The command line: `hoist check`, `hoist simulate`, `hoist run`.
+//! The command line: `hoist check`, `simulate`, `sweep`, `merge`,
+//! `optimize`, `evaluate`, `run`.
 //!
 //! Exit codes: 0 ran and every checked criterion passes; 1 ran but a
 //! criterion fails (e.g. the midspan amplitude exceeds the threshold);
 //! 2 invalid input or an error.
 
 mod check;
+mod evaluate;
 mod optimize;
 mod progress;
 mod run;
@@ -55,6 +57,8 @@ pub enum Command {
     Merge(sweep::MergeArgs),
     /// Sheave wobble tolerances per order (clarabel) that keep the catenary under the threshold(s) over the operating load range.
     Optimize(optimize::Args),
+    /// Evaluate one design for an external driver (Dakota fork interface or JSON): objective and constraint values.
+    Evaluate(evaluate::Args),
     /// Run everything the study asks for and write a report under reports/<study>/.
     Run {
         /// Study file (TOML); default: studies/p16-reproduction.toml.
@@ -92,6 +96,7 @@ pub fn run(cli: Cli) -> Result<Outcome> {
         Command::Sweep(args) => sweep::run(&args, cli.quiet),
         Command::Merge(args) => sweep::merge(&args, cli.quiet),
         Command::Optimize(args) => optimize::run(&args, cli.quiet),
+        Command::Evaluate(args) => evaluate::run(&args, cli.quiet),
         Command::Run { study, out } => {
             let study = study.unwrap_or_else(|| PathBuf::from(DEFAULT_STUDY));
             run::run(&study, out, cli.quiet)

@@ -81,7 +81,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         thresholds.push(super::non_negative_arg("--threshold-mm", t)?);
     }
     if thresholds.is_empty() {
-        thresholds.extend(base.design.thresholds.iter().map(|t| t * 1e3));
+        thresholds.extend(base.design.thresholds.iter().map(|&t| crate::output::mm_of(t)));
     }
     if thresholds.contains(&0.0) {
         return Err(Error::Usage {
@@ -129,19 +129,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
 
     // 1. gains: each order alone at 1 mm over the operating load range
     let orders: Vec<u32> = base.active_orders().iter().map(|o| o.m).collect();
-    let mut s = base.clone();
-    let (lo, hi) = base.payload_range;
-    let step = base
-        .sweep
-        .loads
-        .get(1)
-        .map_or((hi - lo) / 100.0, |l| l - base.sweep.loads[0]);
-    let count = if hi > lo && step > 0.0 {
-        ((hi - lo) / step + 1e-9).floor() as usize + 1
-    } else {
-        1
-    };
-    s.sweep.loads = (0..count).map(|i| lo + i as f64 * step).collect();
+    let mut s = operating_study(&base);
     s.sweep.orders = orders.clone();
     s.sweep.amplitudes = vec![1e-3];
     s.sweep.combined = false;
@@ -238,7 +226,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         Some(to) => Some((0.0, super::non_negative_arg("--preload-to-kg", to)?)),
         None => design.preload_range,
     };
-    let mut preload_results = Vec::new();
+    let mut preload_settings = None;
     if let Some(range) = preload_range {
         let step = super::non_negative_arg("--preload-step-kg", args.preload_step_kg.unwrap_or(design.preload_step))?;
         let tol = super::non_negative_arg(
@@ -252,101 +240,20 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
                 allowed: "must be > 0".into(),
             });
         }
-        let eval_study = criterion_study(&s, &crit_orders);
-        let search = PreloadRun {
-            study: &eval_study,
-            range,
-            step,
-            tol,
-            memo: Default::default(),
-        };
-        for &thr in &thresholds {
-            let (j, passes) = search.run(thr, &dir, quiet)?;
-            all_solved &= passes;
-            preload_results.push(j);
-        }
+        preload_settings = Some(PreloadSettings { range, step, tol });
     }
-
-    // 5. multi-variable design
-    let space = crate::optimize::design::Space::from_study(&base);
-    let mut design_results = Vec::new();
-    let multi = space.variables.iter().any(|v| v.0 != Variable::AddedPreload);
-    if multi && !args.no_design {
-        let mut ds = criterion_study(&base, &crit_orders);
-        let (lo, hi) = base.payload_range;
-        let count = if hi > lo {
-            ((hi - lo) / design.load_step + 1e-9).floor() as usize + 1
-        } else {
-            1
-        };
-        ds.sweep.loads = (0..count).map(|i| lo + i as f64 * design.load_step).collect();
-        if ds.sweep.loads.last().is_some_and(|&l| l < hi) {
-            ds.sweep.loads.push(hi);
-        }
-        let memo: std::sync::Mutex<std::collections::HashMap<[u64; 3], std::result::Result<f64, String>>> =
-            Default::default();
-        let worst = |st: &crate::study::Study| -> Result<f64> {
-            let key = [
-                st.ropes.conveyance_mass.to_bits(),
-                st.catenary_length.to_bits(),
-                st.profile.max_speed.to_bits(),
-            ];
-            if let Some(r) = memo.lock().ok().and_then(|m| m.get(&key).cloned()) {
-                return r.map_err(|reason| Error::Simulation {
-                    time_s: f64::NAN,
-                    reason,
-                });
-            }
-            let r = crate::optimize::preload::worst_case(st, 0.0);
-            if let Ok(mut m) = memo.lock() {
-                m.insert(key, r.as_ref().map(|w| *w).map_err(|e| e.to_string()));
-            }
-            r
-        };
-        let bar = super::progress::Bar::new(quiet);
-        let n = design.contour_points;
-        use crate::sweep::Progress;
-        bar.start(
-            (thresholds.len() * design.max_evaluations + n * n) as u64,
-            "design evaluations",
-        );
-        for &thr in &thresholds {
-            let started = std::time::Instant::now();
-            let eval = |d: crate::optimize::design::Design| {
-                let e = crate::optimize::design::evaluate(&ds, &design.cost, &space.baseline, thr, &worst, d);
-                bar.advance();
-                e
-            };
-            let (mut j, passes) = design_run(&space, design, thr, &eval, &dir)?;
-            all_solved &= passes;
-            // Confirm the chosen design on the fine load grid of the study's sweep.
-            if let Some(best) = j["best"]["design"].as_object().cloned() {
-                let get = |k: &str| best.get(k).and_then(serde_json::Value::as_f64).unwrap_or(f64::NAN);
-                let d = crate::optimize::design::Design {
-                    added_preload_kg: get("added_preload_kg"),
-                    catenary_length_m: get("catenary_length_m"),
-                    max_speed_m_per_s: get("max_speed_m_per_s"),
-                };
-                let fine = criterion_study(&s, &crit_orders);
-                let confirmed = crate::optimize::design::apply(&fine, &d)
-                    .and_then(|st| crate::optimize::preload::worst_case(&st, 0.0));
-                let ok = confirmed.as_ref().is_ok_and(|w| *w <= thr);
-                all_solved &= ok;
-                j["confirmation"] = serde_json::json!({
-                    "load_step_kg": fine.sweep.loads.get(1).map(|l| l - fine.sweep.loads[0]),
-                    "worst_case_mm": confirmed.as_ref().ok(),
-                    "error": confirmed.as_ref().err().map(|e| e.to_string()),
-                    "within_threshold": ok,
-                });
-            }
-            j["wall_s"] = serde_json::json!(started.elapsed().as_secs_f64());
-            if !quiet {
-                eprintln!("design at {thr} mm: {} ({} evaluations)", j["status"], j["evaluations"]);
-            }
-            design_results.push(j);
-        }
-        bar.finish();
-    }
+    let steps = design_steps(
+        &base,
+        &s,
+        &thresholds,
+        &crit_orders,
+        preload_settings,
+        !args.no_design,
+        &dir,
+        quiet,
+    )?;
+    all_solved &= steps.passes;
+    let (preload_results, design_results, space) = (steps.preload, steps.design, steps.space);
 
     let json = serde_json::json!({
         "engine_version": env!("CARGO_PKG_VERSION"),
@@ -383,7 +290,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
 
 /// The study whose load sweep is the amplitude criterion: the given orders
 /// (default: all alone and together) at the study's largest amplitude.
-fn criterion_study(s: &crate::study::Study, orders: &[u32]) -> crate::study::Study {
+pub(super) fn criterion_study(s: &crate::study::Study, orders: &[u32]) -> crate::study::Study {
     let all: Vec<u32> = s.active_orders().iter().map(|o| o.m).collect();
     let amplitude = s.active_orders().iter().map(|o| o.amplitude).fold(0.0, f64::max);
     let mut t = s.clone();
@@ -399,7 +306,7 @@ fn criterion_study(s: &crate::study::Study, orders: &[u32]) -> crate::study::Stu
 
 /// The baseline's rope-tension check and, if a permitted static tension is
 /// set, both of its readings (physics.md §2.4).
-fn tension_section(study: &crate::study::Study) -> serde_json::Value {
+pub(super) fn tension_section(study: &crate::study::Study) -> serde_json::Value {
     let c = crate::limits::check(study, 0.0);
     let readings = study
         .limits
@@ -680,4 +587,161 @@ fn design_run(
         })).collect::<Vec<_>>(),
     });
     Ok((j, passes))
+}
+
+/// The coarse preload scan settings [kg].
+pub(super) struct PreloadSettings {
+    pub range: (f64, f64),
+    pub step: f64,
+    pub tol: f64,
+}
+
+/// The preload search and the multi-variable design results.
+pub(super) struct DesignSteps {
+    pub preload: Vec<serde_json::Value>,
+    pub design: Vec<serde_json::Value>,
+    pub space: crate::optimize::design::Space,
+    /// No search ended infeasible and every confirmation held.
+    pub passes: bool,
+}
+
+/// Steps 3 and 4 of the module doc for each threshold [mm]: the preload
+/// search on `fine` (the operating load grid at the sweep step) and, with
+/// `run_design` and a catenary-length or speed range, the multi-variable
+/// design on the `[design]` load step, confirmed on `fine`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn design_steps(
+    base: &crate::study::Study,
+    fine: &crate::study::Study,
+    thresholds: &[f64],
+    crit_orders: &[u32],
+    preload: Option<PreloadSettings>,
+    run_design: bool,
+    dir: &Path,
+    quiet: bool,
+) -> Result<DesignSteps> {
+    let mut preload_results = Vec::new();
+    let mut all_solved = true;
+    let design = &base.design;
+    if let Some(PreloadSettings { range, step, tol }) = preload {
+        let eval_study = criterion_study(fine, crit_orders);
+        let search = PreloadRun {
+            study: &eval_study,
+            range,
+            step,
+            tol,
+            memo: Default::default(),
+        };
+        for &thr in thresholds {
+            let (j, passes) = search.run(thr, dir, quiet)?;
+            all_solved &= passes;
+            preload_results.push(j);
+        }
+    }
+
+    // 5. multi-variable design
+    let space = crate::optimize::design::Space::from_study(base);
+    let mut design_results = Vec::new();
+    let multi = space.variables.iter().any(|v| v.0 != Variable::AddedPreload);
+    if multi && run_design {
+        let mut ds = criterion_study(base, crit_orders);
+        let (lo, hi) = base.payload_range;
+        let count = if hi > lo {
+            ((hi - lo) / design.load_step + 1e-9).floor() as usize + 1
+        } else {
+            1
+        };
+        ds.sweep.loads = (0..count).map(|i| lo + i as f64 * design.load_step).collect();
+        if ds.sweep.loads.last().is_some_and(|&l| l < hi) {
+            ds.sweep.loads.push(hi);
+        }
+        let memo: std::sync::Mutex<std::collections::HashMap<[u64; 3], std::result::Result<f64, String>>> =
+            Default::default();
+        let worst = |st: &crate::study::Study| -> Result<f64> {
+            let key = [
+                st.ropes.conveyance_mass.to_bits(),
+                st.catenary_length.to_bits(),
+                st.profile.max_speed.to_bits(),
+            ];
+            if let Some(r) = memo.lock().ok().and_then(|m| m.get(&key).cloned()) {
+                return r.map_err(|reason| Error::Simulation {
+                    time_s: f64::NAN,
+                    reason,
+                });
+            }
+            let r = crate::optimize::preload::worst_case(st, 0.0);
+            if let Ok(mut m) = memo.lock() {
+                m.insert(key, r.as_ref().map(|w| *w).map_err(|e| e.to_string()));
+            }
+            r
+        };
+        let bar = super::progress::Bar::new(quiet);
+        let n = design.contour_points;
+        use crate::sweep::Progress;
+        bar.start(
+            (thresholds.len() * design.max_evaluations + n * n) as u64,
+            "design evaluations",
+        );
+        for &thr in thresholds {
+            let started = std::time::Instant::now();
+            let eval = |d: crate::optimize::design::Design| {
+                let e = crate::optimize::design::evaluate(&ds, &design.cost, &space.baseline, thr, &worst, d);
+                bar.advance();
+                e
+            };
+            let (mut j, passes) = design_run(&space, design, thr, &eval, dir)?;
+            all_solved &= passes;
+            // Confirm the chosen design on the fine load grid of the study's sweep.
+            if let Some(best) = j["best"]["design"].as_object().cloned() {
+                let get = |k: &str| best.get(k).and_then(serde_json::Value::as_f64).unwrap_or(f64::NAN);
+                let d = crate::optimize::design::Design {
+                    added_preload_kg: get("added_preload_kg"),
+                    catenary_length_m: get("catenary_length_m"),
+                    max_speed_m_per_s: get("max_speed_m_per_s"),
+                };
+                let fine = criterion_study(fine, crit_orders);
+                let confirmed = crate::optimize::design::apply(&fine, &d)
+                    .and_then(|st| crate::optimize::preload::worst_case(&st, 0.0));
+                let ok = confirmed.as_ref().is_ok_and(|w| *w <= thr);
+                all_solved &= ok;
+                j["confirmation"] = serde_json::json!({
+                    "load_step_kg": fine.sweep.loads.get(1).map(|l| l - fine.sweep.loads[0]),
+                    "worst_case_mm": confirmed.as_ref().ok(),
+                    "error": confirmed.as_ref().err().map(|e| e.to_string()),
+                    "within_threshold": ok,
+                });
+            }
+            j["wall_s"] = serde_json::json!(started.elapsed().as_secs_f64());
+            if !quiet {
+                eprintln!("design at {thr} mm: {} ({} evaluations)", j["status"], j["evaluations"]);
+            }
+            design_results.push(j);
+        }
+        bar.finish();
+    }
+
+    Ok(DesignSteps {
+        preload: preload_results,
+        design: design_results,
+        space,
+        passes: all_solved,
+    })
+}
+
+/// The study on its operating load range at the sweep's load step.
+pub(super) fn operating_study(base: &crate::study::Study) -> crate::study::Study {
+    let mut s = base.clone();
+    let (lo, hi) = base.payload_range;
+    let step = base
+        .sweep
+        .loads
+        .get(1)
+        .map_or((hi - lo) / 100.0, |l| l - base.sweep.loads[0]);
+    let count = if hi > lo && step > 0.0 {
+        ((hi - lo) / step + 1e-9).floor() as usize + 1
+    } else {
+        1
+    };
+    s.sweep.loads = (0..count).map(|i| lo + i as f64 * step).collect();
+    s
 }

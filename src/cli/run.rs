@@ -171,7 +171,14 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         None
     };
     let sweep_fails = sweep.as_ref().is_some_and(|s| s.outcome == Outcome::CriterionFails);
-    let mut report = markdown(
+    let (design_row, design_md) = if study.design_requested {
+        let (row, md) = design_step(&study, &dir, quiet)?;
+        laps.lap("design optimisation");
+        (row, md)
+    } else {
+        (String::new(), String::new())
+    };
+    let (mut report, tension_fails) = markdown(
         &study,
         &rows,
         exceed,
@@ -179,10 +186,12 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         history_file.as_deref(),
         sweep.as_ref(),
         conv.as_ref(),
+        &design_row,
     );
     if let Some(sw) = &sweep {
         report.push_str(&sweep_markdown(&study, sw));
     }
+    report.push_str(&design_md);
     crate::report::html::write_documents(&dir, &report, &format!("Catenary vibration report: {}", study.name))?;
     laps.lap("report");
     crate::report::manifest::write(
@@ -197,7 +206,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
     if !quiet {
         eprintln!("report written to {}", dir.join("report.md").display());
     }
-    Ok(if exceed > 0 || failures > 0 || sweep_fails {
+    Ok(if exceed > 0 || failures > 0 || sweep_fails || tension_fails {
         Outcome::CriterionFails
     } else {
         Outcome::Pass
@@ -296,6 +305,7 @@ fn sweep_markdown(study: &Study, sw: &super::sweep::SweepOutputs) -> String {
     o
 }
 
+#[allow(clippy::too_many_arguments)]
 fn markdown(
     study: &Study,
     rows: &[Row],
@@ -304,7 +314,8 @@ fn markdown(
     history: Option<&str>,
     sweep: Option<&super::sweep::SweepOutputs>,
     conv: Option<&Convergence>,
-) -> String {
+    design_row: &str,
+) -> (String, bool) {
     let mut o = String::new();
     let thr = crate::output::num(study.amplitude_threshold * 1e3);
     let worst = rows
@@ -378,7 +389,7 @@ fn markdown(
             c.tight_rtol * 1e3
         );
     }
-    unchecked_criteria_and_inputs(&mut o, study);
+    let tension_fails = criteria_rows_and_inputs(&mut o, study, design_row);
     let d = derived::derive(study);
     let _ = writeln!(
         o,
@@ -462,7 +473,7 @@ fn markdown(
     }
     let _ = writeln!(
         o,
-        "\n## Model and limitations\n\n- Catenary: axially moving string of constant length, Galerkin with {} sine modes (physics.md §1.5 eqs. 32–34), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Tension law `{}`; phase law `{}`; modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the cubic Hermite interpolant of every step.\n- Vertical ropes, drum winders, rope safety factors and static-tension limits are not modelled yet.",
+        "\n## Model and limitations\n\n- Catenary: axially moving string of constant length, Galerkin with {} sine modes (physics.md §1.5 eqs. 32–34), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Tension law `{}`; phase law `{}`; modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the cubic Hermite interpolant of every step.\n- Rope tensions are quasistatic (eq. 30); the vibratory rope force is not added to them.",
         study.modes,
         study.tension_law.name(),
         study.phase_law.name(),
@@ -474,19 +485,48 @@ fn markdown(
         },
         study.solver.rtol
     );
-    o
+    (o, tension_fails)
 }
 
-/// The summary rows of the criteria not modelled yet, closing the summary
-/// table, and the inputs table (shared by every report).
-pub(super) fn unchecked_criteria_and_inputs(o: &mut String, study: &Study) {
-    let _ = writeln!(o, "| rope safety factor | NOT CHECKED | not modelled yet |");
-    let _ = writeln!(
-        o,
-        "| static tension / tension difference | NOT CHECKED | not modelled yet |\n"
-    );
+/// The summary rows of the rope-tension criteria and `extra_rows` (e.g.
+/// the recommended design change), closing the summary table, then the
+/// inputs table and the rope-tension section (shared by every report).
+/// Returns true if a checked tension criterion fails.
+pub(super) fn criteria_rows_and_inputs(o: &mut String, study: &Study, extra_rows: &str) -> bool {
+    let (rows, fails) = crate::report::criteria::tension_rows(study);
+    let _ = writeln!(o, "{rows}{extra_rows}");
     let _ = writeln!(o, "## Inputs\n\n| quantity | value |\n|---|---|");
     for (k, v) in super::check::inputs_table(study) {
         let _ = writeln!(o, "| {k} | {v} |");
     }
+    o.push_str(&crate::report::criteria::tension_section(study));
+    fails
+}
+
+/// The study's `[design]` searches (preload, multi-variable) at its design
+/// thresholds, written to `optimization.json` and the charts; returns the
+/// summary row and the report section.
+fn design_step(study: &Study, dir: &Path, quiet: bool) -> Result<(String, String)> {
+    let d = &study.design;
+    let fine = super::optimize::operating_study(study);
+    let thresholds: Vec<f64> = d.thresholds.iter().map(|&t| crate::output::mm_of(t)).collect();
+    let preload = d.preload_range.map(|range| super::optimize::PreloadSettings {
+        range,
+        step: d.preload_step,
+        tol: d.preload_tolerance,
+    });
+    let steps = super::optimize::design_steps(study, &fine, &thresholds, &d.orders, preload, true, dir, quiet)?;
+    let json = serde_json::json!({
+        "engine_version": env!("CARGO_PKG_VERSION"),
+        "study": study.name,
+        "tension": super::optimize::tension_section(study),
+        "preload": steps.preload,
+        "design_space": steps.space,
+        "design": steps.design,
+    });
+    write_atomic(
+        &dir.join("optimization.json"),
+        serde_json::to_string_pretty(&json).expect("json").as_bytes(),
+    )?;
+    Ok(crate::report::criteria::design_section(&steps.preload, &steps.design))
 }

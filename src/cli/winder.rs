@@ -145,7 +145,7 @@ pub fn run(study: &Study, study_bytes: &[u8], out: Option<PathBuf>, quiet: bool,
         serde_json::to_string_pretty(&summary).expect("json").as_bytes(),
     )?;
     laps.lap("files and charts");
-    let report = markdown(study, &sets, &other_sets, &conv, &amplitudes);
+    let (report, tension_fails) = markdown(study, &sets, &other_sets, &conv, &amplitudes);
     crate::report::html::write_documents(&dir, &report, &format!("Rope vibration report: {}", study.name))?;
     laps.lap("report");
     crate::report::manifest::write(
@@ -160,7 +160,7 @@ pub fn run(study: &Study, study_bytes: &[u8], out: Option<PathBuf>, quiet: bool,
         }),
     )?;
     say(format!("report written to {}", dir.join("report.md").display()));
-    Ok(if exceed > 0 || !converged(&conv) {
+    Ok(if exceed > 0 || !converged(&conv) || tension_fails {
         Outcome::CriterionFails
     } else {
         Outcome::Pass
@@ -402,7 +402,7 @@ fn summary_json(
     })
 }
 
-fn markdown(study: &Study, sets: &[OrderSet], other: &[OrderSet], conv: &[ConvRow], amps: &[f64]) -> String {
+fn markdown(study: &Study, sets: &[OrderSet], other: &[OrderSet], conv: &[ConvRow], amps: &[f64]) -> (String, bool) {
     let mut o = String::new();
     let thr = study.amplitude_threshold;
     let d = study.rope_spacing;
@@ -461,7 +461,7 @@ fn markdown(study: &Study, sets: &[OrderSet], other: &[OrderSet], conv: &[ConvRo
         if ok { "PASS" } else { "FAIL" },
         detail.join("; ")
     );
-    super::run::unchecked_criteria_and_inputs(&mut o, study);
+    let tension_fails = super::run::criteria_rows_and_inputs(&mut o, study, "");
 
     // Totals
     let _ = writeln!(
@@ -611,5 +611,5 @@ fn markdown(study: &Study, sets: &[OrderSet], other: &[OrderSet], conv: &[ConvRo
         },
         study.solver.rtol
     );
-    o
+    (o, tension_fails)
 }

@@ -3,5 +3,6 @@
 //! gains of a load sweep ([`tolerance`]).
 
 pub mod design;
+pub mod external;
 pub mod preload;
 pub mod tolerance;

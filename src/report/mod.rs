@@ -2,5 +2,6 @@
 //! and the run manifest. The Markdown is the one source; the HTML is
 //! rendered from it, so both carry the same numbers.
 
+pub mod criteria;
 pub mod html;
 pub mod manifest;

@@ -339,6 +339,13 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     )?;
 
     let design_requested = raw.design.is_some();
+    if design_requested && raw.hoist.kind == super::HoistKind::DrumWinder {
+        return c.fail(
+            "design",
+            "(section present)",
+            "the design optimiser covers friction hoists only (its criterion is the catenary load sweep); remove [design] from a drum-winder study",
+        );
+    }
     let design = design_spec(
         &c,
         &raw.design.unwrap_or_default(),

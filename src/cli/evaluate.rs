@@ -1,0 +1,113 @@
+//! `hoist evaluate`: one design evaluation for an external driver (Dakota,
+//! OpenMDAO, pymoo); formats in `optimize::external`.
+//!
+//! The amplitude criterion is the one of `hoist optimize`: the worst case
+//! over the operating load range at the sweep's load step, for the
+//! `[design]` orders (default every order alone and all together), at the
+//! study's largest wobble amplitude. Exit codes: 0 evaluated (feasible or
+//! not: the numbers say which), 1 the design could not be evaluated (the
+//! results file says `FAIL`, Dakota's failure capturing), 2 invalid input.
+
+use super::Outcome;
+use crate::error::{Error, Result};
+use crate::optimize::design::{Space, evaluate};
+use crate::optimize::external::{self, Format};
+use crate::output::write_atomic;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Study file (TOML): the baseline design and the criteria.
+    pub study: PathBuf,
+    /// Parameters file; Dakota passes it as the next-to-last argument.
+    #[arg(value_name = "PARAMS")]
+    pub params_pos: Option<PathBuf>,
+    /// Results file; Dakota passes it as the last argument.
+    #[arg(value_name = "RESULTS")]
+    pub results_pos: Option<PathBuf>,
+    /// Parameters file (instead of the positional PARAMS).
+    #[arg(long, conflicts_with = "params_pos")]
+    pub params: Option<PathBuf>,
+    /// Results file (instead of the positional RESULTS).
+    #[arg(long, conflicts_with = "results_pos")]
+    pub results: Option<PathBuf>,
+    /// File format; default: json for a `.json` parameters file, else dakota.
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
+    /// Amplitude threshold [mm]; default: the first of `design.thresholds_mm`,
+    /// else `criteria.amplitude_threshold_mm`.
+    #[arg(long)]
+    pub threshold_mm: Option<f64>,
+}
+
+fn required(v: &Option<PathBuf>, name: &str) -> Result<PathBuf> {
+    v.clone().ok_or_else(|| Error::Usage {
+        option: name.into(),
+        value: "(missing)".into(),
+        allowed: format!("give {name} FILE or the positional PARAMS RESULTS (as Dakota's fork interface does)"),
+    })
+}
+
+pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
+    let params_path = required(&args.params.clone().or(args.params_pos.clone()), "--params")?;
+    let results_path = required(&args.results.clone().or(args.results_pos.clone()), "--results")?;
+    let study = crate::study::load(&args.study)?;
+    if study.kind == crate::study::HoistKind::DrumWinder {
+        return Err(Error::Usage {
+            option: "STUDY".into(),
+            value: args.study.display().to_string(),
+            allowed: "a friction-hoist study: the criterion is the catenary load sweep".into(),
+        });
+    }
+    let format = args.format.unwrap_or(
+        if params_path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+            Format::Json
+        } else {
+            Format::Dakota
+        },
+    );
+    let text = std::fs::read_to_string(&params_path).map_err(|e| Error::io(&params_path, e))?;
+    let params = match format {
+        Format::Dakota => external::parse_dakota(&text, &params_path)?,
+        Format::Json => external::parse_json(&text, &params_path)?,
+    };
+    let threshold = match args.threshold_mm {
+        Some(t) if t.is_finite() && t > 0.0 => t,
+        Some(t) => {
+            return Err(Error::Usage {
+                option: "--threshold-mm".into(),
+                value: t.to_string(),
+                allowed: "must be a finite number > 0".into(),
+            });
+        }
+        None => crate::output::mm_of(study.design.thresholds[0]),
+    };
+    let space = Space::from_study(&study);
+    let design = external::design_of(&params, space.baseline, &params_path)?;
+    let fine = super::optimize::criterion_study(&super::optimize::operating_study(&study), &study.design.orders);
+    let worst = |s: &crate::study::Study| crate::optimize::preload::worst_case(s, 0.0);
+    let e = evaluate(&fine, &study.design.cost, &space.baseline, threshold, &worst, design);
+    let selected = match external::responses(&e, threshold) {
+        Some(all) => Some(external::select(&params, &all, &params_path)?),
+        None => None,
+    };
+    let text = external::results_text(format, selected.as_deref(), &e, threshold);
+    write_atomic(&results_path, text.as_bytes())?;
+    if !quiet {
+        match &e.error {
+            None => eprintln!(
+                "evaluated {:?}: worst {:.3} mm (threshold {threshold} mm), cost {:.4}, {}",
+                e.design,
+                e.worst_mm.unwrap_or(f64::NAN),
+                e.cost,
+                if e.feasible { "feasible" } else { "infeasible" }
+            ),
+            Some(err) => eprintln!("design could not be evaluated: {err}"),
+        }
+    }
+    Ok(if selected.is_some() {
+        Outcome::Pass
+    } else {
+        Outcome::CriterionFails
+    })
+}

@@ -1,0 +1,151 @@
+//! `hoist evaluate` through the binary, as Dakota's fork interface calls it
+//! (`hoist evaluate STUDY params.in results.out`) and with JSON files: the
+//! responses equal those of the library's design evaluation, a design that
+//! cannot run writes `FAIL` (exit 1), and bad parameters are errors (exit 2)
+//! that name the file.
+
+mod common;
+
+use std::process::Command;
+
+fn study(dir: &std::path::Path) -> std::path::PathBuf {
+    let path = dir.join("eval.toml");
+    let text = common::study_text("p16-reproduction.toml")
+        .split("\n[design]")
+        .next()
+        .unwrap()
+        .replace("load_step_kg = 50", "load_step_kg = 2000")
+        + "\n[design]\nthresholds_mm = [50]\norders = [2]\n";
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn evaluate(args: &[&std::ffi::OsStr]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "evaluate"])
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+const PARAMS: &str = "                                          2 variables
+                      4.200000000000000e+03 added_preload_kg
+                      4.100000000000000e+01 catenary_length_m
+                                          3 functions
+                                          1 ASV_1:cost
+                                          1 ASV_2:amplitude_excess_mm
+                                          1 ASV_3:static_tension_side_total_excess
+                                          2 derivative_variables
+                                          1 DVV_1:added_preload_kg
+                                          2 DVV_2:catenary_length_m
+                                          0 analysis_components
+                                        1:1 eval_id
+";
+
+#[test]
+fn dakota_files_carry_the_library_evaluation() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = study(dir.path());
+    let params = dir.path().join("params.in");
+    let results = dir.path().join("results.out");
+    std::fs::write(&params, PARAMS).unwrap();
+    let run = evaluate(&[s.as_os_str(), params.as_os_str(), results.as_os_str()]);
+    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = std::fs::read_to_string(&results).unwrap();
+    let rows: Vec<(f64, String)> = text
+        .lines()
+        .map(|l| {
+            let mut it = l.split_whitespace();
+            (it.next().unwrap().parse().unwrap(), it.next().unwrap().to_string())
+        })
+        .collect();
+    let names: Vec<&str> = rows.iter().map(|r| r.1.as_str()).collect();
+    assert_eq!(
+        names,
+        ["cost", "amplitude_excess_mm", "static_tension_side_total_excess"]
+    );
+
+    // The same design through the library.
+    let st = hoist::study::load(&s).unwrap();
+    let space = hoist::optimize::design::Space::from_study(&st);
+    let d = hoist::optimize::design::Design {
+        added_preload_kg: 4200.0,
+        catenary_length_m: 41.0,
+        ..space.baseline
+    };
+    let applied = hoist::optimize::design::apply(&st, &d).unwrap();
+    let mut crit = applied.clone();
+    crit.sweep.orders = vec![2];
+    crit.sweep.amplitudes = vec![1e-3];
+    crit.sweep.combined = false;
+    crit.sweep.loads = (0..=10).map(|i| f64::from(i) * 2000.0).collect();
+    let worst = hoist::optimize::preload::worst_case(&crit, 0.0).unwrap();
+    let check = hoist::limits::check(&applied, 0.0);
+    // J = 4.2 t × 1 + 2.88 m × 1
+    assert!((rows[0].0 - (4.2 + 2.88)).abs() < 1e-9, "{}", rows[0].0);
+    assert!((rows[1].0 - (worst - 50.0)).abs() < 1e-9, "{} vs {worst}", rows[1].0);
+    let side = check.get("static_tension_side_total").unwrap();
+    assert!((rows[2].0 + side.margin).abs() < 1e-9);
+
+    // JSON with flags gives the same numbers.
+    let pj = dir.path().join("p.json");
+    let rj = dir.path().join("r.json");
+    std::fs::write(
+        &pj,
+        r#"{"variables": {"added_preload_kg": 4200, "catenary_length_m": 41}}"#,
+    )
+    .unwrap();
+    let run = evaluate(&[
+        s.as_os_str(),
+        "--params".as_ref(),
+        pj.as_os_str(),
+        "--results".as_ref(),
+        rj.as_os_str(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&rj).unwrap()).unwrap();
+    assert_eq!(j["status"], "ok");
+    assert_eq!(j["responses"]["amplitude_excess_mm"].as_f64().unwrap(), rows[1].0);
+    assert_eq!(j["responses"]["worst_case_mm"].as_f64().unwrap(), worst);
+    assert_eq!(j["feasible"], worst <= 50.0);
+}
+
+#[test]
+fn a_design_that_cannot_run_fails_and_bad_files_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = study(dir.path());
+    let params = dir.path().join("params.in");
+    let results = dir.path().join("results.out");
+    // Faster than the travel allows: not evaluated, Dakota's FAIL.
+    std::fs::write(
+        &params,
+        "1 variables\n60 max_speed_m_per_s\n1 functions\n1 ASV_1:cost\n",
+    )
+    .unwrap();
+    let run = evaluate(&[s.as_os_str(), params.as_os_str(), results.as_os_str()]);
+    assert_eq!(run.status.code(), Some(1), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(std::fs::read_to_string(&results).unwrap().starts_with("FAIL"));
+    for (text, part) in [
+        (
+            "1 variables\n5 preload\n1 functions\n1 ASV_1:cost\n",
+            "added_preload_kg",
+        ),
+        (
+            "1 variables\n5 added_preload_kg\n1 functions\n2 ASV_1:cost\n",
+            "numerical_gradients",
+        ),
+        ("2 variables\n", "variable"),
+    ] {
+        std::fs::write(&params, text).unwrap();
+        let run = evaluate(&[s.as_os_str(), params.as_os_str(), results.as_os_str()]);
+        assert_eq!(run.status.code(), Some(2), "{text}");
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(
+            err.contains("params.in") && err.contains(part) && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+    let run = evaluate(&[s.as_os_str(), params.as_os_str()]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--results"));
+}
