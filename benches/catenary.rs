@@ -45,7 +45,7 @@ fn p16_cycle_order2(bencher: divan::Bencher) {
     let s = p16("p16-reproduction.toml");
     let case = Case {
         payload: 3000.0,
-        orders: vec![Order { m: 2, amplitude: 1e-3 }],
+        orders: vec![Order::new(2, 1e-3)],
     };
     bencher.bench_local(|| {
         let r = simulate_cycle(&s, &case, false).expect("cycle runs");

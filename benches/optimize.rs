@@ -4,6 +4,9 @@
 //! orders of synthetic gains. A full preload search is about 20–25 such
 //! evaluations. Each bench checks its result.
 //!
+//! The multi-variable design evaluates one design at the `[design]` load
+//! step (101 loads, order 2) with its tension check: `design_evaluation_*`.
+//!
 //! Run: `cargo bench --bench optimize`.
 
 use hoist::optimize::preload::worst_case;
@@ -46,5 +49,28 @@ fn tolerance_lp_401_loads(bencher: divan::Bencher) {
         let plan = admissible_tolerances(&gains, 175.0, &[1.0, 1.0, 1.0], &[(0.01, 10.0); 3]);
         assert_eq!(plan.status, Status::Solved);
         plan
+    });
+}
+
+#[divan::bench(sample_count = 10)]
+fn design_evaluation_p16_101_loads(bencher: divan::Bencher) {
+    use hoist::optimize::design::{Design, Space, evaluate};
+    let mut s = hoist::study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml"))
+        .expect("bundled study loads");
+    s.sweep.loads = (0..=100).map(|i| i as f64 * 200.0).collect();
+    s.sweep.orders = vec![2];
+    s.sweep.amplitudes = vec![1e-3];
+    s.sweep.combined = false;
+    let space = Space::from_study(&s);
+    let d = Design {
+        added_preload_kg: 700.0,
+        catenary_length_m: 42.1,
+        ..space.baseline
+    };
+    let worst = |st: &hoist::study::Study| worst_case(st, 0.0);
+    bencher.bench_local(|| {
+        let e = evaluate(&s, &s.design.cost, &space.baseline, 50.0, &worst, d);
+        assert!(e.error.is_none() && e.worst_mm.is_some_and(|w| w > 0.0), "{e:?}");
+        e
     });
 }

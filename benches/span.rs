@@ -96,7 +96,7 @@ fn p16_coupled_vertical_cycle(bencher: divan::Bencher) {
     let s = load("p16-friction-hoist.toml");
     let case = Case {
         payload: 0.0,
-        orders: vec![hoist::model::excitation::Order { m: 1, amplitude: 5e-3 }],
+        orders: vec![hoist::model::excitation::Order::new(1, 5e-3)],
     };
     bencher.bench_local(|| {
         let r = simulate_span(&s, &case, SpanKind::Vertical, None, false).expect("cycle runs");

@@ -337,3 +337,18 @@ fn design_unknown_key() {
     let t = variant("[design]\n", "[design]\npreload_kg = [0, 1]\n");
     expect(&t, &["preload_kg"]);
 }
+
+#[test]
+fn phase_samples_without_the_combined_case() {
+    let t = variant("combined = true", "combined = false").replace("phase_samples = 8", "phase_samples = 3");
+    expect(&t, &["sweep.phase_samples", "3", "combined"]);
+}
+
+#[test]
+fn phase_out_of_range() {
+    let t = variant(
+        "amplitudes_mm = [1.0, 1.0, 1.0]",
+        "amplitudes_mm = [1.0, 1.0, 1.0]\nphases_deg = [0, 400]",
+    );
+    expect(&t, &["excitation.phases_deg[1]", "400", "degrees"]);
+}

@@ -22,7 +22,7 @@ fn lowering_mirrors_lifting_frequencies() {
     let lower = study::revalidate(lower).unwrap();
     let case = Case {
         payload: 20_000.0,
-        orders: vec![Order { m: 2, amplitude: 1e-3 }],
+        orders: vec![Order::new(2, 1e-3)],
     };
     let a = simulate_cycle(&lift, &case, false).unwrap();
     let b = simulate_cycle(&lower, &case, false).unwrap();

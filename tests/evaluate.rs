@@ -10,12 +10,7 @@ use std::process::Command;
 
 fn study(dir: &std::path::Path) -> std::path::PathBuf {
     let path = dir.join("eval.toml");
-    let text = common::study_text("p16-reproduction.toml")
-        .split("\n[design]")
-        .next()
-        .unwrap()
-        .replace("load_step_kg = 50", "load_step_kg = 2000")
-        + "\n[design]\nthresholds_mm = [50]\norders = [2]\n";
+    let text = common::reproduction_with(2000, "thresholds_mm = [50]\norders = [2]\n");
     std::fs::write(&path, text).unwrap();
     path
 }

@@ -7,6 +7,7 @@
 mod common;
 
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 use std::process::Command;
 
 /// Values a person or a script might pass by mistake.
@@ -64,18 +65,13 @@ fn call() -> impl Strategy<Value = Call> {
 
 fn small_study(dir: &std::path::Path) -> std::path::PathBuf {
     let path = dir.join("small.toml");
-    let text = common::study_text("p16-reproduction.toml")
-        .split("\n[design]")
-        .next()
-        .unwrap()
-        .replace("load_step_kg = 50", "load_step_kg = 10000")
-        + "\n[design]\nthresholds_mm = [50]\norders = [2]\n";
+    let text = common::reproduction_with(10000, "thresholds_mm = [50]\norders = [2]\n");
     std::fs::write(&path, text).unwrap();
     path
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 40, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 40, failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/regressions/fuzz_cli.txt"))), .. ProptestConfig::default() })]
 
     #[test]
     fn command_line_values_never_panic(c in call()) {

@@ -5,6 +5,7 @@
 mod common;
 
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 use toml::Value;
 
 /// Paths (section, key) of every scalar in the bundled study.
@@ -114,7 +115,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: None, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/regressions/fuzz_study.txt"))), .. ProptestConfig::default() })]
 
     #[test]
     fn mutated_studies_never_panic(muts in prop::collection::vec(mutation(), 1..4)) {

@@ -24,7 +24,7 @@ fn exact_stage_matches_time_stepping() {
     let s = study::load(&common::study_path("p16-reproduction.toml")).unwrap();
     for payload in [0.0, 2500.0, 3000.0, 12_000.0, 30_000.0] {
         for m in [1, 2, 3] {
-            let (a, b, intervals) = both(&s, payload, vec![Order { m, amplitude: 1e-3 }]);
+            let (a, b, intervals) = both(&s, payload, vec![Order::new(m, 1e-3)]);
             assert!(intervals > 0, "the reproduction law's constant-speed stage is LTI");
             assert!(
                 (a - b).abs() < 1e-4 * b,
@@ -32,9 +32,21 @@ fn exact_stage_matches_time_stepping() {
             );
         }
     }
-    let all: Vec<Order> = (1..=3).map(|m| Order { m, amplitude: 1e-3 }).collect();
+    let all: Vec<Order> = (1..=3).map(|m| Order::new(m, 1e-3)).collect();
     let (a, b, _) = both(&s, 2500.0, all);
     assert!((a - b).abs() < 1e-4 * b, "combined: {a} vs {b}");
+    // With wobble phases: the exact stage carries φ_m like the time stepping,
+    // and the phases change the combined peak.
+    let phased: Vec<Order> = (1..=3)
+        .map(|m| Order {
+            m,
+            amplitude: 1e-3,
+            phase: 0.7 * f64::from(m),
+        })
+        .collect();
+    let (pa, pb, _) = both(&s, 2500.0, phased);
+    assert!((pa - pb).abs() < 1e-4 * pb, "phased: {pa} vs {pb}");
+    assert!((pa - a).abs() > 1e-3 * a, "phases must matter: {pa} vs {a}");
 }
 
 #[test]
@@ -43,7 +55,7 @@ fn exact_stage_with_damping_and_paper_phase() {
     s.damping_ratio = 0.01;
     s.phase_law = PhaseLaw::Paper;
     for payload in [0.0, 3000.0] {
-        let (a, b, _) = both(&s, payload, vec![Order { m: 2, amplitude: 1e-3 }]);
+        let (a, b, _) = both(&s, payload, vec![Order::new(2, 1e-3)]);
         assert!((a - b).abs() < 1e-4 * b, "{payload} kg: {a} vs {b}");
     }
 }
@@ -55,7 +67,7 @@ fn exact_stage_with_damping_and_paper_phase() {
 fn slowly_drifting_tension_uses_blocks() {
     let s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
     for (payload, m) in [(0.0, 2), (0.0, 3), (350.0, 3), (20_000.0, 3), (29_800.0, 3)] {
-        let (a, b, intervals) = both(&s, payload, vec![Order { m, amplitude: 1e-3 }]);
+        let (a, b, intervals) = both(&s, payload, vec![Order::new(m, 1e-3)]);
         assert!(intervals > 0);
         assert!(
             (a - b).abs() < 1e-4 * b,
@@ -71,7 +83,7 @@ fn not_used_when_the_tension_varies_much() {
     let mut s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
     s.ropes.rho_tail = 6.0;
     let s = study::revalidate(s).unwrap();
-    let (a, b, intervals) = both(&s, 0.0, vec![Order { m: 2, amplitude: 1e-3 }]);
+    let (a, b, intervals) = both(&s, 0.0, vec![Order::new(2, 1e-3)]);
     assert_eq!(intervals, 0);
     assert!((a - b).abs() < 1e-12 * b);
 }

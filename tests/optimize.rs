@@ -8,18 +8,9 @@ mod common;
 
 use std::process::Command;
 
-/// The P16 reproduction study without its `[design]` section.
-fn undesigned() -> String {
-    common::study_text("p16-reproduction.toml")
-        .split("\n[design]")
-        .next()
-        .unwrap()
-        .to_string()
-}
-
 fn quick(dir: &std::path::Path) -> std::path::PathBuf {
     let path = dir.join("quick.toml");
-    let text = undesigned().replace("load_step_kg = 50", "load_step_kg = 500");
+    let text = common::reproduction_with(500, "");
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -120,7 +111,7 @@ fn bad_values_are_usage_errors() {
 fn preload_search_brackets_and_refines() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("quick.toml");
-    let text = undesigned().replace("load_step_kg = 50", "load_step_kg = 2000");
+    let text = common::reproduction_with(2000, "");
     std::fs::write(&path, text).unwrap();
     let out = dir.path().join("out");
     let j = optimize_ok(
@@ -164,8 +155,7 @@ fn preload_search_brackets_and_refines() {
 /// `[design]` section.
 fn designed(dir: &std::path::Path, criteria: &str, design: &str) -> std::path::PathBuf {
     let path = dir.join("designed.toml");
-    let text = undesigned()
-        .replace("load_step_kg = 50", "load_step_kg = 2000")
+    let text = common::reproduction_with(2000, "")
         .lines()
         .filter(|l| !l.starts_with("permitted_static_tension") && !l.starts_with("static_tension_reading"))
         .collect::<Vec<_>>()

@@ -15,7 +15,7 @@ fn load(name: &str) -> Study {
 fn max_mm(s: &Study, payload: f64, m: u32) -> f64 {
     let case = Case {
         payload,
-        orders: vec![Order { m, amplitude: 1e-3 }],
+        orders: vec![Order::new(m, 1e-3)],
     };
     simulate_cycle(s, &case, false).unwrap().max_abs_midspan * 1e3
 }

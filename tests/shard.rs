@@ -24,7 +24,10 @@ fn three_shards_merge_to_the_unsharded_sweep() {
     let text = common::study_text("p16-friction-hoist.toml")
         .replace("name = \"p16-friction-hoist\"", "name = \"shards\"")
         .replace("load_step_kg = 50", "load_step_kg = 1500")
-        .replace("frequency_points = 300", "frequency_points = 4");
+        .replace("frequency_points = 300", "frequency_points = 4")
+        .replace("phase_samples = 8 ", "phase_samples = 2 ")
+        .replace("phase_seed = 2026 ", "phase_seed = 11 ");
+    assert!(text.contains("phase_samples = 2"));
     std::fs::write(&study, text).unwrap();
 
     // three shard processes, each in its own folder

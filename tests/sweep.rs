@@ -24,7 +24,12 @@ fn parallel_equals_sequential_bit_for_bit() {
         let s = small(name);
         let par = load::run(&s, true, &Silent);
         let seq = load::run(&s, false, &Silent);
-        assert_eq!(par.len(), 11 * 4 * 2);
+        // 3 orders, all together and (physical study) 8 random-phase samples.
+        assert_eq!(par.len(), 11 * (4 + s.sweep.phase_samples as usize) * 2);
+        assert_eq!(
+            par.iter().filter(|r| r.order.starts_with("all#")).count() > 0,
+            s.sweep.phase_samples > 0
+        );
         for (a, b) in par.iter().zip(&seq) {
             assert_eq!(a.load_kg.to_bits(), b.load_kg.to_bits());
             assert_eq!(a.order, b.order);
@@ -34,6 +39,7 @@ fn parallel_equals_sequential_bit_for_bit() {
                 "{a:?} vs {b:?}"
             );
             assert_eq!(a.time_of_max_s.map(f64::to_bits), b.time_of_max_s.map(f64::to_bits));
+            assert_eq!(a.phases_deg, b.phases_deg);
         }
     }
 }
@@ -43,12 +49,14 @@ fn rows_are_in_grid_order_and_scale_linearly() {
     let s = small("p16-friction-hoist.toml");
     let rows = load::run(&s, true, &Silent);
     let mut k = 0;
+    let mut labels: Vec<String> = ["1", "2", "3", "all"].map(String::from).to_vec();
+    labels.extend((1..=s.sweep.phase_samples).map(|k| format!("all#{k}")));
     for &l in &s.sweep.loads {
-        for o in ["1", "2", "3", "all"] {
+        for o in &labels {
             for a in [1.0, 4.0] {
                 assert_eq!(
                     (rows[k].load_kg, rows[k].order.as_str(), rows[k].amplitude_mm),
-                    (l, o, a)
+                    (l, o.as_str(), a)
                 );
                 k += 1;
             }
@@ -63,7 +71,7 @@ fn rows_are_in_grid_order_and_scale_linearly() {
         &s,
         &Case {
             payload: 6000.0,
-            orders: vec![Order { m: 2, amplitude: 4e-3 }],
+            orders: vec![Order::new(2, 4e-3)],
         },
         false,
     )
@@ -199,7 +207,7 @@ fn hoist_sweep_writes_csv_json_and_charts() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "load_kg,order,amplitude_mm,max_abs_midspan_mm,time_of_max_s,f1_min_hz,f1_max_hz,max_tension_kn,status"
+        "load_kg,order,amplitude_mm,max_abs_midspan_mm,time_of_max_s,f1_min_hz,f1_max_hz,max_tension_kn,status,phases_deg"
     );
     assert_eq!(lines.count(), 4 * 4 * 5);
     let json: serde_json::Value =

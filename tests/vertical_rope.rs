@@ -381,7 +381,7 @@ fn coupled_vertical_rope_is_weakly_nonlinear() {
     let coupled = p16_vertical(4);
     let case = |a: f64| Case {
         payload: 0.0,
-        orders: vec![Order { m: 1, amplitude: a }],
+        orders: vec![Order::new(1, a)],
     };
     let small = 5e-5;
     let p = simulate_span(&plain, &case(small), SpanKind::Vertical, None, false).unwrap();

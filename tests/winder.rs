@@ -86,7 +86,7 @@ fn lowering_runs_the_cycle_backwards() {
     assert!((low.ropes.vertical_length(low.profile.travel()) - 1600.0).abs() < 1e-3);
     let case = Case {
         payload: 0.0,
-        orders: vec![Order { m: 1, amplitude: 3e-3 }],
+        orders: vec![Order::new(1, 3e-3)],
     };
     let up = simulate_span(&study, &case, SpanKind::Vertical, Some(8), true).unwrap();
     let down = simulate_span(&low, &case, SpanKind::Vertical, Some(8), true).unwrap();
@@ -102,7 +102,7 @@ fn roller_guides_matter_and_stiff_guides_clamp() {
     let base = p19().in_direction(Direction::Lowering);
     let case = Case {
         payload: 0.0,
-        orders: vec![Order { m: 1, amplitude: 3e-3 }],
+        orders: vec![Order::new(1, 3e-3)],
     };
     let run = |end: FarEnd, k: f64| {
         let mut s = base.clone();
@@ -255,7 +255,7 @@ fn winder_chain_coupling_vanishes_at_small_amplitude() {
     coupled.vertical.longitudinal_modes = 2;
     let case = Case {
         payload: 0.0,
-        orders: vec![Order { m: 2, amplitude: 3e-5 }],
+        orders: vec![Order::new(2, 3e-5)],
     };
     for span in [SpanKind::Catenary, SpanKind::Vertical] {
         let plain = simulate_span(&base, &case, span, Some(8), false).unwrap();

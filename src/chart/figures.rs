@@ -59,6 +59,31 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
             color: i,
             dashed: false,
         });
+        // The worst over the random-phase samples of the combined case.
+        if order == "all" && study.sweep.phase_samples > 0 {
+            let mut worst: std::collections::BTreeMap<u64, (f64, f64)> = Default::default();
+            for r in rows
+                .iter()
+                .filter(|r| r.order.starts_with("all#") && (r.amplitude_mm - a * 1e3).abs() < 1e-9)
+            {
+                if let Some(m) = r.max_abs_midspan_mm {
+                    let e = worst.entry(r.load_kg.to_bits()).or_insert((r.load_kg, m));
+                    e.1 = e.1.max(m);
+                }
+            }
+            let mut points: Vec<(f64, f64)> = worst.into_values().collect();
+            points.sort_by(|p, q| p.0.total_cmp(&q.0));
+            series.push(Series {
+                label: format!(
+                    "A = {} mm, worst of {} random phase sets",
+                    crate::output::num(a * 1e3),
+                    study.sweep.phase_samples
+                ),
+                points,
+                color: i,
+                dashed: true,
+            });
+        }
     }
     let what = if order == "all" {
         "all orders together".to_string()
@@ -317,7 +342,7 @@ pub fn excitation(study: &Study, amplitude: f64) -> Figure {
         .iter()
         .enumerate()
         .map(|(i, &m)| {
-            let exc = study.excitation(vec![Order { m, amplitude }]);
+            let exc = study.excitation(vec![Order::new(m, amplitude)]);
             let pts = grid
                 .iter()
                 .map(|&(k, t)| (t, exc.at(t, &study.profile.in_stage(k, t)).e * 1e3))

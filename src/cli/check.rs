@@ -27,7 +27,18 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
     let orders: Vec<String> = s
         .orders
         .iter()
-        .map(|o| format!("{}: {} mm", o.m, num(o.amplitude * 1e3)))
+        .map(|o| {
+            if s.orders.iter().any(|q| q.phase != 0.0) {
+                format!(
+                    "{}: {} mm at φ = {}°",
+                    o.m,
+                    num(o.amplitude * 1e3),
+                    num(o.phase.to_degrees())
+                )
+            } else {
+                format!("{}: {} mm", o.m, num(o.amplitude * 1e3))
+            }
+        })
         .collect();
     vec![
         ("study".into(), format!("{} ({})", s.name, s.source.display())),
@@ -86,6 +97,14 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
         ("head sheave radius R".into(), format!("{} m", s.sheave_radius)),
         ("wobble amplitudes".into(), orders.join(", ")),
         ("phase law".into(), s.phase_law.name().into()),
+        (
+            "random phase samples of the combined case".into(),
+            if s.sweep.phase_samples == 0 {
+                "none (the study's phases)".into()
+            } else {
+                format!("{} per load, seed {}", s.sweep.phase_samples, s.sweep.phase_seed)
+            },
+        ),
         ("Galerkin modes N".into(), s.modes.to_string()),
         (
             "vertical rope modes N_v".into(),

@@ -183,7 +183,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
                     orders: orders
                         .iter()
                         .zip(&plan.tolerances)
-                        .map(|(&m, b)| Order { m, amplitude: b * 1e-3 })
+                        .map(|(&m, b)| Order::new(m, b * 1e-3))
                         .collect(),
                 };
                 let r = simulate_cycle(&s, &case, false)?;

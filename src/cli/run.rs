@@ -125,6 +125,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
                     format!("{:.5}", s.catenary_f1_hz_max),
                     format!("{:.3}", s.max_tension_kn),
                     "ok".into(),
+                    String::new(),
                 ]);
                 summaries.push(serde_json::to_value(&s).expect("summary serialises"));
             }
@@ -141,6 +142,7 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
                     String::new(),
                     String::new(),
                     format!("failed: {msg}"),
+                    String::new(),
                 ]);
                 summaries.push(serde_json::json!({
                     "load_kg": r.case.payload, "order": r.choice.to_string(), "status": format!("failed: {e}")

@@ -81,6 +81,7 @@ pub fn load_sweep_csv(rows: &[load::LoadRow]) -> Csv {
             opt(r.f1_max_hz, 6),
             opt(r.max_tension_kn, 4),
             r.status.clone(),
+            r.phases_deg.clone(),
         ]);
     }
     csv
@@ -326,7 +327,7 @@ pub fn write_all(
             for &m in &study.sweep.orders {
                 let case = Case {
                     payload,
-                    orders: vec![Order { m, amplitude: amp }],
+                    orders: vec![Order::new(m, amp)],
                 };
                 if let Ok(r) = simulate_cycle(study, &case, true) {
                     cases.push((format!("order {m}, {payload} kg, A = {} mm", num(amp * 1e3)), r.history));

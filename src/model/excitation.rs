@@ -1,4 +1,5 @@
-//! Head-sheave axial wobble: e(t) = Σ_m A_m sin(m θ(t)) (physics.md §1.3).
+//! Head-sheave axial wobble: e(t) = Σ_m A_m sin(m θ(t) + φ_m) (physics.md §1.3;
+//! the papers use φ_m = 0, the study may set the phases or sample them).
 //!
 //! Symbols: `e` sheave-end lateral displacement [m], `ed` = ė [m/s],
 //! `edd` = ë [m/s²], `theta` sheave rotation angle θ [rad], `radius` R [m],
@@ -68,6 +69,19 @@ pub struct Order {
     pub m: u32,
     /// Amplitude A_m [m].
     pub amplitude: f64,
+    /// Phase φ_m [rad]: e_m = A_m sin(m θ + φ_m).
+    pub phase: f64,
+}
+
+impl Order {
+    /// Order m with amplitude A_m [m] and zero phase (the papers' case).
+    pub fn new(m: u32, amplitude: f64) -> Order {
+        Order {
+            m,
+            amplitude,
+            phase: 0.0,
+        }
+    }
 }
 
 /// Sheave-end excitation value and its first two time derivatives.
@@ -118,9 +132,12 @@ impl Excitation {
         while m <= max_m {
             for o in self.orders.iter().filter(|o| o.m == m) {
                 let mf = f64::from(m);
-                out.e += o.amplitude * s_m;
-                out.ed += o.amplitude * mf * thd * c_m;
-                out.edd += o.amplitude * (mf * thdd * c_m - mf * mf * thd * thd * s_m);
+                // sin(mθ + φ), cos(mθ + φ)
+                let (sp, cp) = if o.phase == 0.0 { (0.0, 1.0) } else { o.phase.sin_cos() };
+                let (s, c) = (s_m * cp + c_m * sp, c_m * cp - s_m * sp);
+                out.e += o.amplitude * s;
+                out.ed += o.amplitude * mf * thd * c;
+                out.edd += o.amplitude * (mf * thdd * c - mf * mf * thd * thd * s);
             }
             let s_next = 2.0 * c1 * s_m - s_prev;
             let c_next = 2.0 * c1 * c_m - c_prev;
@@ -149,6 +166,46 @@ mod tests {
     use super::*;
     use crate::model::motion::Profile;
 
+    /// A_m sin(mθ + φ_m) with its derivatives: e against the closed form,
+    /// ė and ë against central differences within the constant-speed stage.
+    #[test]
+    fn phases_shift_each_order() {
+        let p = p16_profile();
+        let ex = Excitation {
+            orders: vec![
+                Order {
+                    m: 1,
+                    amplitude: 1e-3,
+                    phase: 0.4,
+                },
+                Order {
+                    m: 3,
+                    amplitude: 2e-3,
+                    phase: -1.1,
+                },
+            ],
+            radius: 2.25,
+            law: PhaseLaw::RopeTravel,
+        };
+        let (t, h) = (30.0, 1e-5);
+        let at = |t: f64| ex.at(t, &p.in_stage(1, t));
+        let th = p.in_stage(1, t).s / 2.25;
+        let e = 1e-3 * (th + 0.4).sin() + 2e-3 * (3.0 * th - 1.1).sin();
+        assert!((at(t).e - e).abs() < 1e-15);
+        let ed = (at(t + h).e - at(t - h).e) / (2.0 * h);
+        let edd = (at(t + h).ed - at(t - h).ed) / (2.0 * h);
+        assert!(
+            (at(t).ed - ed).abs() < 1e-7 * ed.abs().max(1e-3),
+            "{} vs {ed}",
+            at(t).ed
+        );
+        assert!(
+            (at(t).edd - edd).abs() < 1e-6 * edd.abs().max(1e-3),
+            "{} vs {edd}",
+            at(t).edd
+        );
+    }
+
     fn p16_profile() -> Profile {
         Profile {
             max_speed: 9.31,
@@ -158,7 +215,7 @@ mod tests {
 
     fn exc(law: PhaseLaw, orders: &[(u32, f64)]) -> Excitation {
         Excitation {
-            orders: orders.iter().map(|&(m, amplitude)| Order { m, amplitude }).collect(),
+            orders: orders.iter().map(|&(m, amplitude)| Order::new(m, amplitude)).collect(),
             radius: 2.25,
             law,
         }

@@ -20,6 +20,8 @@ use nalgebra::{Complex, DMatrix, DVector};
 struct Harmonic {
     /// Order m_k.
     m: f64,
+    /// Phase φ_k [rad].
+    phase: f64,
     /// Re Y_k (coefficient of sin φ_k) and Im Y_k (of cos φ_k).
     sin_part: Vec<f64>,
     cos_part: Vec<f64>,
@@ -120,6 +122,7 @@ impl ConstantStage {
             }
             harmonics.push(Harmonic {
                 m,
+                phase: o.phase,
                 sin_part: y.iter().map(|z| z.re).collect(),
                 cos_part: y.iter().map(|z| z.im).collect(),
             });
@@ -137,7 +140,7 @@ impl ConstantStage {
     /// The particular solution at sheave angle θ, added into `out`.
     fn add_particular(&self, theta: f64, sign: f64, out: &mut [f64]) {
         for h in &self.harmonics {
-            let (s, c) = (h.m * theta).sin_cos();
+            let (s, c) = (h.m * theta + h.phase).sin_cos();
             for ((o, &ps), &pc) in out.iter_mut().zip(&h.sin_part).zip(&h.cos_part) {
                 *o += sign * (ps * s + pc * c);
             }

@@ -116,6 +116,7 @@ pub struct VerticalSection {
 #[serde(deny_unknown_fields)]
 pub struct ExcitationSection {
     pub amplitudes_mm: Vec<f64>,
+    pub phases_deg: Option<Vec<f64>>,
     pub phase_law: Option<PhaseLaw>,
 }
 
@@ -200,4 +201,6 @@ pub struct SweepSection {
     pub frequency_points: Option<i64>,
     pub speed_from_m_per_s: Option<f64>,
     pub speed_to_m_per_s: Option<f64>,
+    pub phase_samples: Option<i64>,
+    pub phase_seed: Option<i64>,
 }

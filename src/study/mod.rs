@@ -51,6 +51,11 @@ pub struct SweepSpec {
     pub frequency_points: usize,
     /// Maximum-speed range of the speed resonance map [m/s].
     pub speed_range: (f64, f64),
+    /// Random wobble-phase samples of the combined case per load (0: none).
+    pub phase_samples: u32,
+    /// Seed of the phase samples; each case's phases follow from the seed,
+    /// its load and its sample number (not from the thread or shard).
+    pub phase_seed: u64,
 }
 
 /// The vertical rope model of a study (the `[vertical]` section, the
@@ -194,16 +199,16 @@ impl Study {
                 .map(|o| Order {
                     m: o.m,
                     amplitude: amplitude.unwrap_or(o.amplitude),
+                    phase: o.phase,
                 })
                 .filter(|o| o.amplitude > 0.0)
                 .collect(),
             OrderChoice::One(m) => {
-                let from_study = self
+                let (from_study, phase) = self
                     .orders
                     .iter()
                     .find(|o| o.m == m)
-                    .map(|o| o.amplitude)
-                    .unwrap_or(0.0);
+                    .map_or((0.0, 0.0), |o| (o.amplitude, o.phase));
                 let a = amplitude.unwrap_or(from_study);
                 if a <= 0.0 {
                     return Err(Error::Usage {
@@ -215,7 +220,7 @@ impl Study {
                         ),
                     });
                 }
-                vec![Order { m, amplitude: a }]
+                vec![Order { m, amplitude: a, phase }]
             }
         };
         Ok(orders)

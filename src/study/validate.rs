@@ -59,7 +59,14 @@ impl Checker<'_> {
 }
 
 fn list(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+    let short = |x: f64| {
+        if x != 0.0 && x.is_finite() && !(1e-4..1e15).contains(&x.abs()) {
+            format!("{x:e}")
+        } else {
+            x.to_string()
+        }
+    };
+    let items: Vec<String> = v.iter().map(|&x| short(x)).collect();
     format!("[{}]", items.join(", "))
 }
 
@@ -241,12 +248,35 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             "must list at least one order's amplitude (order 1 first) in mm",
         );
     }
+    let phases = raw.excitation.phases_deg.clone().unwrap_or_default();
+    if phases.len() > amps.len() {
+        return c.fail(
+            "excitation.phases_deg",
+            list(&phases),
+            format!(
+                "must have at most one phase per order ({} amplitudes given)",
+                amps.len()
+            ),
+        );
+    }
     let mut orders = Vec::with_capacity(amps.len());
     for (i, &a) in amps.iter().enumerate() {
         let a = c.non_negative(&format!("excitation.amplitudes_mm[{i}]"), a)?;
+        let phase = match phases.get(i) {
+            Some(&p) if p.is_finite() && p.abs() <= 360.0 => p.to_radians(),
+            Some(&p) => {
+                return c.fail(
+                    &format!("excitation.phases_deg[{i}]"),
+                    p,
+                    "must be a finite angle from −360 to 360 degrees",
+                );
+            }
+            None => 0.0,
+        };
         orders.push(Order {
             m: i as u32 + 1,
             amplitude: a * 1e-3,
+            phase,
         });
     }
     if orders.iter().all(|o| o.amplitude == 0.0) {
@@ -558,16 +588,28 @@ fn sweep_spec(
         "sweep.speed_to_m_per_s",
         raw.speed_to_m_per_s.unwrap_or(2.0 * max_speed),
     )?;
+    let phase_samples = c.in_range("sweep.phase_samples", raw.phase_samples.unwrap_or(0), 0, 10_000)? as u32;
+    let combined = raw.combined.unwrap_or(true);
+    if phase_samples > 0 && !(combined && sweep_orders.len() > 1) {
+        return c.fail(
+            "sweep.phase_samples",
+            phase_samples,
+            "samples the phases of the combined case: needs sweep.combined = true and at least two orders",
+        );
+    }
+    let phase_seed = c.in_range("sweep.phase_seed", raw.phase_seed.unwrap_or(0), 0, i64::MAX)? as u64;
     Ok(super::SweepSpec {
         loads,
         orders: sweep_orders,
         amplitudes,
-        combined: raw.combined.unwrap_or(true),
+        combined,
         margin,
         frequency_load,
         frequency_range: (w_lo, w_hi),
         frequency_points: points,
         speed_range: (v_lo, v_hi),
+        phase_samples,
+        phase_seed,
     })
 }
 

@@ -66,11 +66,12 @@ impl Journal {
     /// The stable id of a task of this study with these amplitudes.
     pub fn id(&self, task: &Task, amplitudes: &[f64]) -> String {
         let amps: Vec<String> = amplitudes.iter().map(|a| format!("{:016x}", a.to_bits())).collect();
+        // Sample 0 keeps the id it had before phase samples existed.
         let text = format!(
             "{}|{:016x}|{}|{}",
             self.key,
             task.load.to_bits(),
-            task.choice,
+            task.label(),
             amps.join(",")
         );
         sha256_hex(text.as_bytes())[..24].to_string()

@@ -14,7 +14,7 @@ use crate::solve::{Case, simulate_cycle};
 use crate::study::{self, Study};
 
 /// The columns of `load_sweep.csv` (and of `cases.csv` in `hoist run`).
-pub const COLUMNS: [&str; 9] = [
+pub const COLUMNS: [&str; 10] = [
     "load_kg",
     "order",
     "amplitude_mm",
@@ -24,13 +24,14 @@ pub const COLUMNS: [&str; 9] = [
     "f1_max_hz",
     "max_tension_kn",
     "status",
+    "phases_deg",
 ];
 
 /// One row of `load_sweep.csv`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LoadRow {
     pub load_kg: f64,
-    /// "1", "2", … or "all".
+    /// "1", "2", … or "all"; "all#k" for random-phase sample k of the combined case.
     pub order: String,
     pub amplitude_mm: f64,
     pub max_abs_midspan_mm: Option<f64>,
@@ -40,6 +41,9 @@ pub struct LoadRow {
     pub max_tension_kn: Option<f64>,
     /// "ok", or why the case has no result.
     pub status: String,
+    /// Phases φ_m of a random-phase sample [deg], ";"-separated (empty: the study's phases).
+    #[serde(default)]
+    pub phases_deg: String,
 }
 
 /// One simulated (load, order) pair.
@@ -47,6 +51,19 @@ pub struct LoadRow {
 pub struct Task {
     pub load: f64,
     pub choice: OrderChoice,
+    /// Random-phase sample of the combined case (0: the study's phases).
+    pub sample: u32,
+}
+
+impl Task {
+    /// The `order` column of its rows.
+    pub fn label(&self) -> String {
+        if self.sample == 0 {
+            self.choice.to_string()
+        } else {
+            format!("{}#{}", self.choice, self.sample)
+        }
+    }
 }
 
 /// The simulations the sweep needs, in grid order.
@@ -56,16 +73,51 @@ pub fn tasks(study: &Study) -> Vec<Task> {
     if spec.combined && spec.orders.len() > 1 {
         choices.push(OrderChoice::All);
     }
+    let samples = if spec.combined && spec.orders.len() > 1 {
+        spec.phase_samples
+    } else {
+        0
+    };
     spec.loads
         .iter()
-        .flat_map(|&load| choices.iter().map(move |&choice| Task { load, choice }))
+        .flat_map(|&load| {
+            choices
+                .iter()
+                .map(move |&choice| Task {
+                    load,
+                    choice,
+                    sample: 0,
+                })
+                .chain((1..=samples).map(move |sample| Task {
+                    load,
+                    choice: OrderChoice::All,
+                    sample,
+                }))
+        })
         .collect()
 }
 
-fn orders_of(study: &Study, choice: OrderChoice, amplitude: f64) -> Vec<Order> {
-    match choice {
-        OrderChoice::One(m) => vec![Order { m, amplitude }],
-        OrderChoice::All => study.sweep.orders.iter().map(|&m| Order { m, amplitude }).collect(),
+/// The orders of a task: the study's phases, or those of its random-phase sample.
+fn orders_of(study: &Study, task: &Task, amplitude: f64) -> Vec<Order> {
+    let phase_of = |m: u32| study.orders.iter().find(|o| o.m == m).map_or(0.0, |o| o.phase);
+    match task.choice {
+        OrderChoice::One(m) => vec![Order {
+            m,
+            amplitude,
+            phase: phase_of(m),
+        }],
+        OrderChoice::All => {
+            let ms = &study.sweep.orders;
+            let random = super::phases::sample(study.sweep.phase_seed, task.load, task.sample, ms.len());
+            ms.iter()
+                .zip(random)
+                .map(|(&m, r)| Order {
+                    m,
+                    amplitude,
+                    phase: if task.sample == 0 { phase_of(m) } else { r },
+                })
+                .collect()
+        }
     }
 }
 
@@ -73,9 +125,19 @@ fn orders_of(study: &Study, choice: OrderChoice, amplitude: f64) -> Vec<Order> {
 fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
     let amps = &study.sweep.amplitudes;
     let a0 = amps[0];
+    let orders = orders_of(study, task, a0);
+    let phases_deg = if task.sample == 0 {
+        String::new()
+    } else {
+        orders
+            .iter()
+            .map(|o| format!("{:.3}", o.phase.to_degrees()))
+            .collect::<Vec<_>>()
+            .join(";")
+    };
     let row = |a: f64| LoadRow {
         load_kg: task.load,
-        order: task.choice.to_string(),
+        order: task.label(),
         amplitude_mm: a * 1e3,
         max_abs_midspan_mm: None,
         time_of_max_s: None,
@@ -83,13 +145,14 @@ fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
         f1_max_hz: None,
         max_tension_kn: None,
         status: String::new(),
+        phases_deg: phases_deg.clone(),
     };
     let outcome = study::check_load(study, task.load)
         .map_err(|e| format!("infeasible: {e}"))
         .and_then(|()| {
             let case = Case {
                 payload: task.load,
-                orders: orders_of(study, task.choice, a0),
+                orders: orders.clone(),
             };
             simulate_cycle(study, &case, false).map_err(|e| format!("failed: {e}"))
         });

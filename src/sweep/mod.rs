@@ -9,6 +9,7 @@ pub mod frequency;
 pub mod journal;
 pub mod load;
 pub mod orders;
+pub mod phases;
 pub mod resonance;
 
 /// Receives progress from long loops; the CLI shows a bar, tests ignore it.

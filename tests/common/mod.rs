@@ -69,3 +69,19 @@ pub fn hoist_run(study: &Path, out: &Path) -> std::process::Output {
         .output()
         .unwrap()
 }
+
+/// The P16 reproduction study without its `[design]` section, with the
+/// sweep's load step set to `load_step_kg` and, if given, a small `[design]`
+/// section appended.
+pub fn reproduction_with(load_step_kg: u32, design: &str) -> String {
+    let text = study_text("p16-reproduction.toml")
+        .split("\n[design]")
+        .next()
+        .unwrap()
+        .replace("load_step_kg = 50", &format!("load_step_kg = {load_step_kg}"));
+    if design.is_empty() {
+        text
+    } else {
+        format!("{text}\n[design]\n{design}")
+    }
+}
