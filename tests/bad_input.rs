@@ -352,3 +352,16 @@ fn phase_out_of_range() {
     );
     expect(&t, &["excitation.phases_deg[1]", "400", "degrees"]);
 }
+
+#[test]
+fn cycle_longer_than_an_hour() {
+    let t = variant(
+        "stage_durations_s = [13.3, 59.4, 13.3]",
+        "stage_durations_s = [13.3, 1e9, 13.3]",
+    )
+    .replace(
+        "initial_vertical_rope_length_m = 699",
+        "initial_vertical_rope_length_m = 1e10",
+    );
+    expect(&t, &["cycle.stage_durations_s", "at most 3600 s"]);
+}

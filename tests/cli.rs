@@ -149,3 +149,37 @@ fn run_exits_1_when_the_threshold_is_exceeded() {
     let out = common::hoist_run(&path, &dir.path().join("r"));
     assert_eq!(out.status.code(), Some(0));
 }
+
+/// The rope-tension verdicts of the report: a permitted static tension
+/// below the side total fails the run (exit 1) with the criterion named,
+/// and a safety-factor rule from the table is marked UNVERIFIED.
+#[test]
+fn run_reports_tension_verdicts_and_rule_provenance() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("tension.toml");
+    let full = common::study_text("p16-friction-hoist.toml");
+    let base = full[..full.find("\n[sweep]").unwrap()]
+        .replace("name = \"p16-friction-hoist\"", "name = \"tension\"")
+        .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [20000]");
+    let strict = base.replace(
+        "permitted_static_tension_n = 900e3",
+        "permitted_static_tension_n = 500e3\nrope_minimum_breaking_force_n = 1.6e6\nsafety_factor_rule = \"cn-friction-material\"",
+    );
+    assert!(strict.contains("500e3"));
+    std::fs::write(&path, &strict).unwrap();
+    let out = common::hoist_run(&path, &dir.path().join("r"));
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let report = std::fs::read_to_string(dir.path().join("r/report.md")).unwrap();
+    assert!(
+        report.contains("| static tension ≤ 500 kN (read as side total and per rope) | **FAIL** |"),
+        "{report}"
+    );
+    // 1.6 MN / 213.88 kN = 7.48 ≥ 7.2 − 0.0005·699 = 6.85
+    assert!(report.contains("| rope safety factor ≥ 6.851 | **PASS** |"), "{report}");
+    assert!(report.contains("UNVERIFIED") && report.contains("cn-friction-material"));
+    assert!(report.contains("| static tension difference | NOT CHECKED |"));
+    // With the published 900 kN it passes.
+    std::fs::write(&path, strict.replace("500e3", "900e3")).unwrap();
+    let out = common::hoist_run(&path, &dir.path().join("r"));
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -71,7 +71,7 @@ fn small_study(dir: &std::path::Path) -> std::path::PathBuf {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 40, failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/regressions/fuzz_cli.txt"))), .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("HOIST_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(40), failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/regressions/fuzz_cli.txt"))), .. ProptestConfig::default() })]
 
     #[test]
     fn command_line_values_never_panic(c in call()) {

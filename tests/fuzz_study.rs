@@ -115,7 +115,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/regressions/fuzz_study.txt"))), .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: std::env::var("HOIST_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(300), failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/regressions/fuzz_study.txt"))), .. ProptestConfig::default() })]
 
     #[test]
     fn mutated_studies_never_panic(muts in prop::collection::vec(mutation(), 1..4)) {
@@ -157,6 +157,9 @@ proptest! {
                     prop_assert!(r.catenary_tension_kn.0 > 0.0);
                 }
                 prop_assert!(study.modes >= 1 && study.catenary_length > 0.0);
+                let c = hoist::limits::check(&study, 0.0);
+                prop_assert!(c.max_rope_tension_n.is_finite() && c.max_rope_tension_n > 0.0, "{c:?}");
+                prop_assert!(c.constraints.iter().all(|k| k.value.is_finite() && k.limit.is_finite()), "{c:?}");
                 let map = hoist::sweep::resonance::map(&study);
                 prop_assert!(map.modes.iter().all(|m| m.constant_speed_hz.iter().all(|f| f.is_finite() && *f > 0.0)));
             }

@@ -88,6 +88,8 @@ fn bad_values_are_usage_errors() {
         vec!["--threshold-mm", "-3"],
         vec!["--threshold-mm", "0"],
         vec!["--max-tolerance-mm", "0.001", "--min-tolerance-mm", "0.01"],
+        // found by tests/fuzz_cli.rs: a 656 861-point coarse scan (hours of sweeps)
+        vec!["--preload-to-kg", "656860.4968905114", "--preload-step-kg", "1"],
     ] {
         let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
             .args(["-q", "optimize"])

@@ -240,6 +240,17 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
                 allowed: "must be > 0".into(),
             });
         }
+        let points = (range.1 - range.0) / step;
+        if points > MAX_PRELOAD_POINTS as f64 {
+            return Err(Error::Usage {
+                option: "--preload-step-kg".into(),
+                value: format!("{step} (with a preload range of {} – {} kg)", range.0, range.1),
+                allowed: format!(
+                    "the coarse scan would need {:.0} load sweeps; at most {MAX_PRELOAD_POINTS}: give a larger step (the refinement resolves to --preload-tol-kg)",
+                    points.ceil() + 1.0
+                ),
+            });
+        }
         preload_settings = Some(PreloadSettings { range, step, tol });
     }
     let steps = design_steps(
@@ -588,6 +599,9 @@ fn design_run(
     });
     Ok((j, passes))
 }
+
+/// Largest coarse preload grid (each point is a full load sweep).
+pub(super) const MAX_PRELOAD_POINTS: usize = 1000;
 
 /// The coarse preload scan settings [kg].
 pub(super) struct PreloadSettings {

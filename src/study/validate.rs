@@ -450,9 +450,26 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     Ok(study)
 }
 
-/// The rope must stay taut and the catenary speed below its transverse wave
-/// speed over the whole cycle and every analysed payload.
+/// Longest hoisting cycle a study may have [s] (a slow 2 m/s hoist over
+/// 2000 m takes about 1000 s).
+const MAX_CYCLE_S: f64 = 3600.0;
+
+/// The cycle is at most [`MAX_CYCLE_S`] long, the rope stays taut and the
+/// catenary speed below its transverse wave speed over the whole cycle and
+/// every analysed payload.
 pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
+    let t = s.profile.duration();
+    if t > MAX_CYCLE_S {
+        let c = &Checker { path: &s.source };
+        return c.fail(
+            "cycle.stage_durations_s",
+            list(&s.profile.durations),
+            format!(
+                "the cycle lasts {t:.0} s at v_max = {} m/s; at most {MAX_CYCLE_S} s (every case integrates the whole cycle)",
+                s.profile.max_speed
+            ),
+        );
+    }
     let mut loads: Vec<f64> = vec![s.payload_range.0, s.payload_range.1, s.full_payload];
     loads.extend(&s.analysis_loads);
     check_loads(s, &loads)
@@ -780,11 +797,25 @@ fn design_spec(
         }
         design_orders.push(m);
     }
+    let preload_step = c.positive("design.preload_step_kg", raw.preload_step_kg.unwrap_or(1000.0))?;
+    if let Some((lo, hi)) = preload_range {
+        let points = (hi - lo) / preload_step;
+        if points > 1000.0 {
+            return c.fail(
+                "design.preload_step_kg",
+                preload_step,
+                format!(
+                    "the coarse scan of design.added_preload_kg would need {:.0} load sweeps; at most 1000",
+                    points.ceil() + 1.0
+                ),
+            );
+        }
+    }
     let weight = |field: &str, v: Option<f64>, default: f64| c.non_negative(field, v.unwrap_or(default));
     let span = payload_range.1 - payload_range.0;
     Ok(super::DesignSpec {
         preload_range,
-        preload_step: c.positive("design.preload_step_kg", raw.preload_step_kg.unwrap_or(1000.0))?,
+        preload_step,
         preload_tolerance: c.positive("design.preload_tolerance_kg", raw.preload_tolerance_kg.unwrap_or(10.0))?,
         catenary_length_range,
         speed_range,
