@@ -23,19 +23,16 @@ fn evaluate(args: &[&std::ffi::OsStr]) -> std::process::Output {
         .unwrap()
 }
 
-const PARAMS: &str = "                                          2 variables
-                      4.200000000000000e+03 added_preload_kg
-                      4.100000000000000e+01 catenary_length_m
-                                          3 functions
-                                          1 ASV_1:cost
-                                          1 ASV_2:amplitude_excess_mm
-                                          1 ASV_3:static_tension_side_total_excess
-                                          2 derivative_variables
-                                          1 DVV_1:added_preload_kg
-                                          2 DVV_2:catenary_length_m
-                                          0 analysis_components
-                                        1:1 eval_id
-";
+/// Dakota's parameters file: 4200 kg, 41 m; responses cost,
+/// amplitude_excess_mm and a third one Dakota calls `response_fn_3`, which is
+/// taken by position (the third response, amplitude_excess_mm).
+fn params_text() -> String {
+    std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/drivers/dakota-params-example.in"),
+    )
+    .unwrap()
+    .replace("ASV_3:response_fn_3", "ASV_3:static_tension_side_total_excess")
+}
 
 #[test]
 fn dakota_files_carry_the_library_evaluation() {
@@ -43,7 +40,7 @@ fn dakota_files_carry_the_library_evaluation() {
     let s = study(dir.path());
     let params = dir.path().join("params.in");
     let results = dir.path().join("results.out");
-    std::fs::write(&params, PARAMS).unwrap();
+    std::fs::write(&params, params_text()).unwrap();
     let run = evaluate(&[s.as_os_str(), params.as_os_str(), results.as_os_str()]);
     assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
     let text = std::fs::read_to_string(&results).unwrap();

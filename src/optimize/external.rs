@@ -261,26 +261,15 @@ pub fn results_text(
 mod tests {
     use super::*;
 
-    const DAKOTA: &str = "                                          2 variables
-                      4.000000000000000e+03 added_preload_kg
-                      4.200000000000000e+01 catenary_length_m
-                                          3 functions
-                                          1 ASV_1:cost
-                                          1 ASV_2:amplitude_excess_mm
-                                          1 ASV_3:response_fn_3
-                                          2 derivative_variables
-                                          1 DVV_1:added_preload_kg
-                                          2 DVV_2:catenary_length_m
-                                          0 analysis_components
-                                        1:1 eval_id
-";
+    /// A parameters file as Dakota writes it (also used by `tests/evaluate.rs`).
+    const DAKOTA: &str = include_str!("../../studies/drivers/dakota-params-example.in");
 
     #[test]
     fn reads_a_dakota_parameters_file() {
         let p = parse_dakota(DAKOTA, Path::new("params.in")).unwrap();
         assert_eq!(
             p.variables,
-            vec![("added_preload_kg".into(), 4000.0), ("catenary_length_m".into(), 42.0)]
+            vec![("added_preload_kg".into(), 4200.0), ("catenary_length_m".into(), 41.0)]
         );
         assert_eq!(p.responses.len(), 3);
         assert_eq!(p.responses[1], ("amplitude_excess_mm".into(), 1));
