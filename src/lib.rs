@@ -16,12 +16,17 @@
 //!   │ study::validate    SI units, ranges, cross-field checks      -> Study
 //!   │ model::*           kinematics, tension, excitation, catenary, span, vertical rope
 //!   │ solve::*           ODE integration of one case               -> CycleResult
-//!   └ cli::*             check / simulate / run, CSV/JSON/Markdown -> reports/<name>/
+//!   │ sweep::*, limits, optimize::*   sweeps, tension checks, design search
+//!   └ cli::*             check / simulate / sweep / optimize / evaluate / run -> reports/<name>/
 //! ```
 //!
 //! Module map: [`study`] (input), [`model`] (physics), [`solve`]
-//! (integration), [`output`] (atomic file writing, CSV), [`cli`]
-//! (commands), [`error`] (the one error type).
+//! (integration), [`sweep`] (load sweeps, resonance map, random phases),
+//! [`limits`] (rope-tension criteria and the safety-factor rule table),
+//! [`optimize`] (tolerances, preload search, multi-variable design, external
+//! drivers), [`chart`] and [`report`] (figures, Markdown/HTML, manifest),
+//! [`output`] (atomic file writing, CSV), [`cli`] (commands), [`error`] (the
+//! one error type).
 //!
 //! Physics and equation numbers follow `shared/physics.md` (P16: Shock and
 //! Vibration 2016, 8598749; P19: Shock and Vibration 2019, 7026125).

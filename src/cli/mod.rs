@@ -28,7 +28,7 @@ pub const DEFAULT_STUDY: &str = "studies/p16-reproduction.toml";
     name = "hoist",
     version,
     about,
-    after_help = "Exit codes: 0 ran and every checked criterion passes; 1 ran but a criterion fails; 2 invalid input or an error."
+    after_help = "Exit codes: 0 ran and every checked criterion passes; 1 ran but a criterion fails (amplitude, rope safety factor, static tension or tension difference); 2 invalid input or an error. `hoist evaluate`: 0 evaluated (feasible or not), 1 the design could not be evaluated (FAIL written), 2 invalid input."
 )]
 pub struct Cli {
     /// No progress or summary on stderr.
