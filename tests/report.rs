@@ -150,6 +150,35 @@ fn drum_winder_report_end_to_end() {
         assert!((sum / all - 1.0).abs() < 0.03, "{r}");
     }
     assert_eq!(summary["converged"], true);
+    // Per-order tolerances for any phase: Σ g_m B_m ≤ limit in every
+    // direction, equal in a binding one, and the report carries them.
+    let any = summary["any_phase_tolerances_5pct_half_spacing"].as_array().unwrap();
+    assert_eq!(any.len(), 2);
+    for a in any {
+        assert_eq!(a["status"], "solved", "{a}");
+        let limit = a["limit_mm"].as_f64().unwrap();
+        let b: Vec<f64> = a["tolerances_mm"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let mut tightest: f64 = 0.0;
+        for g in a["gains_mm_per_mm_by_direction"].as_array().unwrap() {
+            let total: f64 = g
+                .as_array()
+                .unwrap()
+                .iter()
+                .zip(&b)
+                .map(|(g, b)| g.as_f64().unwrap() * b)
+                .sum();
+            assert!(total <= limit * (1.0 + 1e-6), "{a}");
+            tightest = tightest.max(total);
+        }
+        assert!(tightest > limit * (1.0 - 1e-4), "a direction binds: {a}");
+        let row = b.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" / ");
+        assert!(md.contains(&row), "report.md lacks {row}");
+    }
     for f in [
         "orders_vertical_lowering.csv",
         "tolerance_catenary_lifting.csv",

@@ -353,6 +353,95 @@ fn cases_csv(study: &Study, sets: &[OrderSet], other: &[OrderSet]) -> Csv {
 }
 
 /// Largest equal wobble amplitude B [m] keeping the total under `limit` [m].
+/// Per-order tolerances of one span for any phase between the orders.
+struct AnyPhase {
+    span: SpanKind,
+    orders: Vec<u32>,
+    /// g_m per direction [mm per mm].
+    gains: Vec<Vec<f64>>,
+    plan: crate::optimize::tolerance::TolerancePlan,
+    binding: Vec<Direction>,
+}
+
+/// Per-order tolerances B_m that keep each span under `limit` [m] for any
+/// phase between the orders: clarabel on the gains g_m = max|w_m| / A_m of
+/// both directions (Σ_m g_m B_m ≤ limit, maximise Σ log B_m; issue 5, item 5).
+fn any_phase_plans(sets: &[OrderSet], limit: f64) -> Vec<AnyPhase> {
+    use crate::optimize::tolerance::admissible_tolerances;
+    let mut out = Vec::new();
+    for span in [SpanKind::Catenary, SpanKind::Vertical] {
+        let of: Vec<&OrderSet> = sets.iter().filter(|s| s.span == span).collect();
+        let Some(first) = of.first() else { continue };
+        let gains: Vec<Vec<f64>> = of
+            .iter()
+            .map(|set| {
+                set.orders
+                    .iter()
+                    .map(|(ord, r)| r.max_abs_midspan / ord.amplitude)
+                    .collect()
+            })
+            .collect();
+        let n = first.orders.len();
+        let plan = admissible_tolerances(&gains, limit * 1e3, &vec![1.0; n], &vec![(0.01, 10.0); n]);
+        out.push(AnyPhase {
+            span,
+            orders: first.orders.iter().map(|(ord, _)| ord.m).collect(),
+            binding: plan.binding_loads.iter().map(|&k| of[k].direction).collect(),
+            gains,
+            plan,
+        });
+    }
+    out
+}
+
+fn any_phase_json(sets: &[OrderSet], limit: f64) -> serde_json::Value {
+    let rows: Vec<serde_json::Value> = any_phase_plans(sets, limit)
+        .iter()
+        .map(|a| {
+            serde_json::json!({
+                "span": a.span.name(),
+                "limit_mm": limit * 1e3,
+                "orders": a.orders,
+                "gains_mm_per_mm_by_direction": a.gains,
+                "status": a.plan.status,
+                "tolerances_mm": a.plan.tolerances,
+                "binding_directions": a.binding.iter().map(|d| d.name()).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    serde_json::json!(rows)
+}
+
+fn any_phase_tolerances(sets: &[OrderSet], limit: f64) -> String {
+    use crate::optimize::tolerance::Status;
+    let mut o = format!(
+        "\nPer-order tolerances for **any phase** between the orders (clarabel: maximise Σ log B_m subject to Σ_m g_m·B_m ≤ {} mm in both directions, g_m = max |w_m| per mm of order m alone, 0.01 ≤ B_m ≤ 10 mm). They hold whatever the phases; the equal-B values above hold for the phases of the runs only.\n\n| span | orders | B_m [mm] | binding direction |\n|---|---|---|---|\n",
+        num(limit * 1e3)
+    );
+    for a in any_phase_plans(sets, limit) {
+        let b = if a.plan.status == Status::Solved {
+            a.plan
+                .tolerances
+                .iter()
+                .map(|b| format!("{b:.3}"))
+                .collect::<Vec<_>>()
+                .join(" / ")
+        } else {
+            format!("{:?}", a.plan.status)
+        };
+        let orders: Vec<String> = a.orders.iter().map(u32::to_string).collect();
+        let binding: Vec<&str> = a.binding.iter().map(|d| d.name()).collect();
+        let _ = writeln!(
+            o,
+            "| {} | {} | {b} | {} |",
+            a.span.name(),
+            orders.join(" / "),
+            binding.join(", ")
+        );
+    }
+    o
+}
+
 fn admissible_amplitude(set: &OrderSet, limit: f64) -> f64 {
     limit / set.summed_max_at(1.0)
 }
@@ -396,6 +485,7 @@ fn summary_json(
         "spans_above_threshold": exceed,
         "converged": converged(conv),
         "results": results,
+        "any_phase_tolerances_5pct_half_spacing": any_phase_json(sets, 0.05 * 0.5 * d),
         "convergence": conv.iter().map(|r| serde_json::json!({
             "span": r.span.name(), "direction": r.direction.name(), "modes": r.modes,
             "rtol": r.rtol, "combined_max_mm": r.max_mm })).collect::<Vec<_>>(),
@@ -550,6 +640,7 @@ fn markdown(study: &Study, sets: &[OrderSet], other: &[OrderSet], conv: &[ConvRo
             admissible_amplitude(set, thr) * 1e3
         );
     }
+    o.push_str(&any_phase_tolerances(sets, 0.05 * 0.5 * d));
     for set in sets {
         let s = stem(set.span, set.direction);
         let _ = writeln!(
