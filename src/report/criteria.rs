@@ -173,6 +173,33 @@ pub fn tension_section(study: &Study) -> String {
     o
 }
 
+/// "name ±margin unit; …" of a JSON list of constraints ("–" if none).
+fn tension_margins(constraints: &serde_json::Value) -> String {
+    let items: Vec<String> = constraints
+        .as_array()
+        .map(|cs| {
+            cs.iter()
+                .map(|c| {
+                    format!(
+                        "{} {:+.2}{}",
+                        c["name"].as_str().unwrap_or("?").replace('_', " "),
+                        c["margin"].as_f64().unwrap_or(f64::NAN),
+                        c["unit"]
+                            .as_str()
+                            .filter(|u| !u.is_empty())
+                            .map_or(String::new(), |u| format!(" {u}"))
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    if items.is_empty() {
+        "–".into()
+    } else {
+        items.join("; ")
+    }
+}
+
 fn num(v: &serde_json::Value) -> String {
     v.as_f64().map_or("–".into(), |x| format!("{x:.2}"))
 }
@@ -201,13 +228,14 @@ pub fn design_section(preload: &[serde_json::Value], design: &[serde_json::Value
     if !preload.is_empty() {
         let _ = writeln!(
             o,
-            "\n### Smallest added preload\n\nCoarse parallel scan of the added preload on both conveyances, the first passing bracket refined with Brent's method; the answer is the smallest evaluated passing preload.\n\n| threshold [mm] | orders | status | added preload [kg] | worst case [mm] | margin [mm] | max rope tension before → after [kN] | binding constraint |\n|---|---|---|---|---|---|---|---|"
+            "\n### Smallest added preload\n\nCoarse parallel scan of the added preload on both conveyances, the first passing bracket refined with Brent's method; the answer is the smallest evaluated passing preload.\n\n| threshold [mm] | orders | status | added preload [kg] | worst case [mm] | margin [mm] | max rope tension before → after [kN] | tension margins after | binding constraint |\n|---|---|---|---|---|---|---|---|---|"
         );
         let mut charts = String::new();
         for p in preload {
+            let margins = tension_margins(&p["tension_after"]["constraints"]);
             let _ = writeln!(
                 o,
-                "| {} | {} | {} | {} | {} | {} | {} → {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} → {} | {margins} | {} |",
                 threshold(&p["threshold_mm"]),
                 p["orders"],
                 status(&p["status"]),
@@ -244,14 +272,14 @@ pub fn design_section(preload: &[serde_json::Value], design: &[serde_json::Value
     if !design.is_empty() {
         let _ = writeln!(
             o,
-            "\n### Multi-variable design\n\nCost J = w_p·Δp/1000 kg + w_L·|ΔL_c| + w_v·max(0, v₀ − v), minimised by Nelder–Mead with an exterior penalty from the cheapest feasible point of the contour grid; the answer is the cheapest design evaluated feasible, confirmed on the sweep's load grid.\n\n| threshold [mm] | status | added preload [kg] | catenary length [m] | max speed [m/s] | worst case [mm] | confirmed worst [mm] | cost J | evaluations |\n|---|---|---|---|---|---|---|---|---|"
+            "\n### Multi-variable design\n\nCost J = w_p·Δp/1000 kg + w_L·|ΔL_c| + w_v·max(0, v₀ − v), minimised by Nelder–Mead with an exterior penalty from the cheapest feasible point of the contour grid; the answer is the cheapest design evaluated feasible, confirmed on the sweep's load grid.\n\n| threshold [mm] | status | added preload [kg] | catenary length [m] | max speed [m/s] | worst case [mm] | confirmed worst [mm] | cost J | tension margins | evaluations |\n|---|---|---|---|---|---|---|---|---|---|"
         );
         let mut charts = String::new();
         for d in design {
             let b = &d["best"];
             let _ = writeln!(
                 o,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 threshold(&d["threshold_mm"]),
                 status(&d["status"]),
                 b["design"]["added_preload_kg"]
@@ -262,6 +290,7 @@ pub fn design_section(preload: &[serde_json::Value], design: &[serde_json::Value
                 mm3(&b["worst_mm"]),
                 mm3(&d["confirmation"]["worst_case_mm"]),
                 b["cost"].as_f64().map_or("–".into(), |x| format!("{x:.3}")),
+                tension_margins(&b["tension"]["constraints"]),
                 d["evaluations"]
             );
             let t = crate::output::num(d["threshold_mm"].as_f64().unwrap_or(0.0));
