@@ -157,14 +157,8 @@ fn preload_search_brackets_and_refines() {
 /// `[design]` section.
 fn designed(dir: &std::path::Path, criteria: &str, design: &str) -> std::path::PathBuf {
     let path = dir.join("designed.toml");
-    let text = common::reproduction_with(2000, "")
-        .lines()
-        .filter(|l| !l.starts_with("permitted_static_tension") && !l.starts_with("static_tension_reading"))
-        .collect::<Vec<_>>()
-        .join("\n")
-        .replacen("[criteria]\n", &format!("[criteria]\n{criteria}\n"), 1)
-        + "\n[design]\n"
-        + design;
+    let text =
+        common::replace_tension_criteria(&common::reproduction_with(2000, ""), criteria) + "\n[design]\n" + design;
     std::fs::write(&path, text).unwrap();
     path
 }

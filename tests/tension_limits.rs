@@ -9,15 +9,8 @@ mod common;
 use hoist::limits::check;
 
 fn with_criteria(extra: &str) -> Result<hoist::study::Study, hoist::Error> {
-    let text = common::study_text("p16-reproduction.toml");
     // The bundled limits are replaced by the test's.
-    let text = text
-        .lines()
-        .filter(|l| !l.starts_with("permitted_static_tension_n") && !l.starts_with("static_tension_reading"))
-        .collect::<Vec<_>>()
-        .join("\n")
-        + "\n";
-    let text = text.replacen("[criteria]\n", &format!("[criteria]\n{extra}\n"), 1);
+    let text = common::replace_tension_criteria(&common::study_text("p16-reproduction.toml"), extra);
     hoist::study::parse(&text, std::path::Path::new("p16-test.toml"))
 }
 

@@ -336,13 +336,11 @@ fn tension_lines(study: &crate::study::Study) -> Vec<crate::chart::RefLine> {
     use crate::limits::{SafetySource, StaticReading};
     let l = &study.limits;
     let mut lines = Vec::new();
-    if let (Some(fb), Some(src)) = (l.minimum_breaking_force, &l.safety) {
-        let (n, name) = match src {
-            SafetySource::Rule(r) => (
-                r.required(study.longest_vertical_length()),
-                format!("rule {}{}", r.id, if r.verified { "" } else { ", UNVERIFIED" }),
-            ),
-            SafetySource::Given { factor } => (*factor, "study file".to_string()),
+    let required = crate::limits::check(study, 0.0).required_safety_factor;
+    if let (Some(fb), Some(src), Some(n)) = (l.minimum_breaking_force, &l.safety, required) {
+        let name = match src {
+            SafetySource::Rule(r) => format!("rule {}{}", r.id, if r.verified { "" } else { ", UNVERIFIED" }),
+            SafetySource::Given { .. } => "study file".to_string(),
         };
         lines.push(crate::chart::RefLine {
             at: fb / n / 1e3,
@@ -510,7 +508,7 @@ fn design_run(
     thr: f64,
     eval: &(dyn Fn(crate::optimize::design::Design) -> crate::optimize::design::Evaluation + Sync),
     dir: &Path,
-) -> Result<(serde_json::Value, bool)> {
+) -> Result<(serde_json::Value, bool, Option<crate::optimize::design::Design>)> {
     use crate::optimize::design::{self as dz, DesignStatus};
     let n = design.contour_points;
     let vars = &space.variables;
@@ -558,16 +556,11 @@ fn design_run(
             .iter()
             .map(|col| col.iter().map(|e| e.worst_mm.unwrap_or(f64::NAN)).collect())
             .collect();
-        let get = |v: Variable, d: &dz::Design| match v {
-            Variable::AddedPreload => d.added_preload_kg,
-            Variable::CatenaryLength => d.catenary_length_m,
-            Variable::MaxSpeed => d.max_speed_m_per_s,
-        };
         let path: Vec<(f64, f64)> = out.history[seeds.len().min(out.history.len())..]
             .iter()
-            .map(|e| (get(ax, &e.design), get(ay, &e.design)))
+            .map(|e| (ax.get(&e.design), ay.get(&e.design)))
             .collect();
-        let chosen = out.best.as_ref().map(|e| (get(ax, &e.design), get(ay, &e.design)));
+        let chosen = out.best.as_ref().map(|e| (ax.get(&e.design), ay.get(&e.design)));
         crate::chart::write(
             &crate::chart::figures::design_contour(
                 &format!("worst-case amplitude over the operating loads (threshold {tag} mm)"),
@@ -597,7 +590,7 @@ fn design_run(
             "violation": e.violation, "feasible": e.feasible, "binding": e.binding, "error": e.error,
         })).collect::<Vec<_>>(),
     });
-    Ok((j, passes))
+    Ok((j, passes, out.best.map(|e| e.design)))
 }
 
 /// Largest coarse preload grid (each point is a full load sweep).
@@ -689,6 +682,7 @@ pub(super) fn design_steps(
             }
             r
         };
+        let fine = criterion_study(fine, crit_orders);
         let bar = super::progress::Bar::new(quiet);
         let n = design.contour_points;
         use crate::sweep::Progress;
@@ -703,17 +697,10 @@ pub(super) fn design_steps(
                 bar.advance();
                 e
             };
-            let (mut j, passes) = design_run(&space, design, thr, &eval, dir)?;
+            let (mut j, passes, best) = design_run(&space, design, thr, &eval, dir)?;
             all_solved &= passes;
             // Confirm the chosen design on the fine load grid of the study's sweep.
-            if let Some(best) = j["best"]["design"].as_object().cloned() {
-                let get = |k: &str| best.get(k).and_then(serde_json::Value::as_f64).unwrap_or(f64::NAN);
-                let d = crate::optimize::design::Design {
-                    added_preload_kg: get("added_preload_kg"),
-                    catenary_length_m: get("catenary_length_m"),
-                    max_speed_m_per_s: get("max_speed_m_per_s"),
-                };
-                let fine = criterion_study(fine, crit_orders);
+            if let Some(d) = best {
                 let confirmed = crate::optimize::design::apply(&fine, &d)
                     .and_then(|st| crate::optimize::preload::worst_case(&st, 0.0));
                 let ok = confirmed.as_ref().is_ok_and(|w| *w <= thr);

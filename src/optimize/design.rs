@@ -55,7 +55,8 @@ impl Variable {
         }
     }
 
-    fn get(self, d: &Design) -> f64 {
+    /// Its value in a design.
+    pub fn get(self, d: &Design) -> f64 {
         match self {
             Variable::AddedPreload => d.added_preload_kg,
             Variable::CatenaryLength => d.catenary_length_m,
@@ -63,7 +64,8 @@ impl Variable {
         }
     }
 
-    fn set(self, d: &mut Design, v: f64) {
+    /// Set its value in a design.
+    pub fn set(self, d: &mut Design, v: f64) {
         match self {
             Variable::AddedPreload => d.added_preload_kg = v,
             Variable::CatenaryLength => d.catenary_length_m = v,

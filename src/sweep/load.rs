@@ -108,14 +108,14 @@ fn orders_of(study: &Study, task: &Task, amplitude: f64) -> Vec<Order> {
         }],
         OrderChoice::All => {
             let ms = &study.sweep.orders;
-            let random = super::phases::sample(study.sweep.phase_seed, task.load, task.sample, ms.len());
+            let phases: Vec<f64> = if task.sample == 0 {
+                ms.iter().map(|&m| phase_of(m)).collect()
+            } else {
+                super::phases::sample(study.sweep.phase_seed, task.load, task.sample, ms.len())
+            };
             ms.iter()
-                .zip(random)
-                .map(|(&m, r)| Order {
-                    m,
-                    amplitude,
-                    phase: if task.sample == 0 { phase_of(m) } else { r },
-                })
+                .zip(phases)
+                .map(|(&m, phase)| Order { m, amplitude, phase })
                 .collect()
         }
     }

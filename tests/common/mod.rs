@@ -85,3 +85,15 @@ pub fn reproduction_with(load_step_kg: u32, design: &str) -> String {
         format!("{text}\n[design]\n{design}")
     }
 }
+
+/// A study text with its bundled rope-tension criteria replaced by `criteria`
+/// (lines for the `[criteria]` section).
+pub fn replace_tension_criteria(text: &str, criteria: &str) -> String {
+    let kept = text
+        .lines()
+        .filter(|l| !l.starts_with("permitted_static_tension") && !l.starts_with("static_tension_reading"))
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n";
+    kept.replacen("[criteria]\n", &format!("[criteria]\n{criteria}\n"), 1)
+}
