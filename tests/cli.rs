@@ -119,8 +119,8 @@ fn run_default_study_writes_a_report() {
     let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(report.contains("## Summary") && report.contains("conveyance_and_payload"));
     let cases = std::fs::read_to_string(dir.path().join("cases.csv")).unwrap();
-    // 5 loads × (3 orders + all)
-    assert_eq!(cases.lines().count(), 1 + 20);
+    // 5 loads × (3 orders at their worst phases + all at the study's + worst)
+    assert_eq!(cases.lines().count(), 1 + 25);
     // The report carries the same worst amplitude as the JSON.
     let worst = summary["cases"]
         .as_array()

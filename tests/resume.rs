@@ -73,7 +73,7 @@ fn killed_sweep_resumes_to_identical_results() {
     }
     assert!(!journal.exists(), "the journal is removed once the sweep is complete");
     let csv = std::fs::read_to_string(a.join("load_sweep.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 301 * 4 * 5);
+    assert_eq!(csv.lines().count(), 1 + 301 * 5 * 5);
 }
 
 #[test]

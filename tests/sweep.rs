@@ -24,8 +24,9 @@ fn parallel_equals_sequential_bit_for_bit() {
         let s = small(name);
         let par = load::run(&s, true, &Silent);
         let seq = load::run(&s, false, &Silent);
-        // 3 orders, all together and (physical study) 8 random-phase samples.
-        assert_eq!(par.len(), 11 * (4 + s.sweep.phase_samples as usize) * 2);
+        // 3 orders, all together, the worst phases and (physical study) 8
+        // random-phase samples.
+        assert_eq!(par.len(), 11 * (5 + s.sweep.phase_samples as usize) * 2);
         assert_eq!(
             par.iter().filter(|r| r.order.starts_with("all#")).count() > 0,
             s.sweep.phase_samples > 0
@@ -49,7 +50,7 @@ fn rows_are_in_grid_order_and_scale_linearly() {
     let s = small("p16-friction-hoist.toml");
     let rows = load::run(&s, true, &Silent);
     let mut k = 0;
-    let mut labels: Vec<String> = ["1", "2", "3", "all"].map(String::from).to_vec();
+    let mut labels: Vec<String> = ["1", "2", "3", "all", "worst"].map(String::from).to_vec();
     labels.extend((1..=s.sweep.phase_samples).map(|k| format!("all#{k}")));
     for &l in &s.sweep.loads {
         for o in &labels {
@@ -62,23 +63,29 @@ fn rows_are_in_grid_order_and_scale_linearly() {
             }
         }
     }
-    // The 4 mm row (scaled) against a direct 4 mm simulation.
+    // The 4 mm row (scaled, at its worst phase) against a direct 4 mm
+    // simulation at the phase the row reports.
     let r = rows
         .iter()
         .find(|r| r.load_kg == 6000.0 && r.order == "2" && r.amplitude_mm == 4.0)
         .unwrap();
+    let phase = r.phases_deg.parse::<f64>().unwrap().to_radians();
     let direct = simulate_cycle(
         &s,
         &Case {
             payload: 6000.0,
-            orders: vec![Order::new(2, 4e-3)],
+            orders: vec![Order {
+                m: 2,
+                amplitude: 4e-3,
+                phase,
+            }],
         },
         false,
     )
     .unwrap();
     let scaled = r.max_abs_midspan_mm.unwrap();
     assert!(
-        (scaled - direct.max_abs_midspan * 1e3).abs() < 1e-6 * scaled,
+        (scaled - direct.max_abs_midspan * 1e3).abs() < 1e-4 * scaled,
         "{scaled} vs {}",
         direct.max_abs_midspan * 1e3
     );
@@ -96,7 +103,7 @@ fn infeasible_case_is_recorded_and_the_sweep_completes() {
     s.sweep.loads = vec![0.0, 20_000.0];
     s.sweep.amplitudes = vec![1e-3];
     let rows = load::run(&s, true, &Silent);
-    assert_eq!(rows.len(), 2 * 4);
+    assert_eq!(rows.len(), 2 * 5);
     for r in &rows {
         if r.load_kg == 0.0 {
             assert!(
@@ -209,10 +216,10 @@ fn hoist_sweep_writes_csv_json_and_charts() {
         lines.next().unwrap(),
         "load_kg,order,amplitude_mm,max_abs_midspan_mm,time_of_max_s,f1_min_hz,f1_max_hz,max_tension_kn,status,phases_deg"
     );
-    assert_eq!(lines.count(), 4 * 4 * 5);
+    assert_eq!(lines.count(), 4 * 5 * 5);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("load_sweep.json")).unwrap()).unwrap();
-    assert_eq!(json.as_array().unwrap().len(), 80);
+    assert_eq!(json.as_array().unwrap().len(), 100);
     for stem in [
         "load_sweep_order1",
         "load_sweep_order2",

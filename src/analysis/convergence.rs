@@ -8,8 +8,8 @@
 use super::verdict::{Status, Verdict};
 use crate::error::Result;
 use crate::model::tension::Direction;
+use crate::solve::Case;
 use crate::solve::span_cycle::{SpanKind, simulate_span};
-use crate::solve::{Case, simulate_cycle};
 use crate::study::Study;
 use rayon::prelude::*;
 
@@ -165,15 +165,16 @@ pub fn verdict(checks: &[Check], limit: f64) -> Verdict {
     }
 }
 
-/// The friction-hoist catenary: the governing `case` at N, 2N and rtol/10.
-pub fn catenary(study: &Study, case: &Case) -> Result<Check> {
+/// The friction-hoist catenary: the governing case's maximum [m], as
+/// `measure` computes it for a study variant, at N, 2N and rtol/10.
+pub fn catenary(study: &Study, measure: &(dyn Fn(&Study) -> Result<f64> + Sync)) -> Result<Check> {
     let mut more = study.clone();
     more.modes *= 2;
     let mut tighter = study.clone();
     tighter.solver.rtol = tight(study.solver.rtol);
     let runs: Vec<Result<f64>> = [study, &more, &tighter]
         .par_iter()
-        .map(|s| simulate_cycle(s, case, false).map(|r| r.max_abs_midspan * 1e3))
+        .map(|s| measure(s).map(|m| m * 1e3))
         .collect();
     let [base, double, tightened]: [Result<f64>; 3] = runs.try_into().unwrap_or_else(|_| unreachable!());
     let (base, double, tightened) = (base?, double?, tightened?);

@@ -11,9 +11,11 @@ use super::sweep::{self, SweepAnalysis};
 use super::verdict::{self, Judged, Verdict};
 use super::{Laps, StudyInfo, TensionSection};
 use crate::error::Result;
-use crate::model::excitation::OrderChoice;
+use crate::model::excitation::{Order, OrderChoice};
 use crate::progress::Progress;
+use crate::solve::envelope::simulate_envelope;
 use crate::solve::{Case, Sample, simulate_cycle};
+use crate::study::PhaseCriterion;
 use crate::study::Study;
 use crate::study::derived::{self, Derived};
 use crate::sweep::journal::Journal;
@@ -37,6 +39,130 @@ impl CaseRow {
     pub fn label(&self) -> String {
         format!("load {} kg, order {}", crate::output::num(self.load_kg), self.order)
     }
+
+    /// The case as one direct run: its orders at its phases.
+    pub fn direct_case(&self) -> Case {
+        let phases = self.summary.as_ref().map(|s| s.phases_deg.clone()).unwrap_or_default();
+        Case {
+            payload: self.load_kg,
+            orders: self
+                .amplitudes_mm
+                .iter()
+                .enumerate()
+                .map(|(j, &(m, a))| Order {
+                    m,
+                    amplitude: a * 1e-3,
+                    phase: phases.get(j).map_or(0.0, |p| p.to_radians()),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// How a case's maximum is computed, again for the convergence check.
+enum Measure {
+    /// A direct run of the case.
+    Direct(Case),
+    /// One maximum of the worst-phase envelope of the case.
+    Envelope(Case, Pick),
+}
+
+/// Which maximum of an envelope.
+#[derive(Clone, Copy)]
+enum Pick {
+    Order(usize),
+    Study,
+    Worst,
+}
+
+impl Measure {
+    /// The case's maximum [m] under `study` (a variant of the study).
+    fn max(&self, study: &Study) -> Result<f64> {
+        match self {
+            Measure::Direct(c) => Ok(simulate_cycle(study, c, false)?.max_abs_midspan),
+            Measure::Envelope(c, pick) => {
+                let env = simulate_envelope(study, c, &[])?;
+                Ok(match pick {
+                    Pick::Order(j) => env.worst_per_order[*j].max,
+                    Pick::Study => env.study.max,
+                    Pick::Worst => env.worst.max,
+                })
+            }
+        }
+    }
+}
+
+/// The analysis cases and how to measure each again: with the worst-phase
+/// criterion one envelope per load gives each order alone at its worst
+/// phase, all together at the study's phases and at the worst phases; with
+/// the study's phases, one run per case.
+fn analysis_cases(study: &Study, progress: &dyn Progress) -> Result<(Vec<CaseRow>, Vec<Measure>)> {
+    if study.phase_criterion == PhaseCriterion::Study {
+        let list = cases(study)?;
+        progress.start(list.len() as u64, "analysis cases");
+        let results = crate::sweep::map_cases(&list, true, progress, |(case, _)| simulate_cycle(study, case, false));
+        progress.finish();
+        let rows = list
+            .iter()
+            .zip(&results)
+            .map(|((case, choice), r)| CaseRow {
+                load_kg: case.payload,
+                order: choice.to_string(),
+                amplitudes_mm: case.orders.iter().map(|o| (o.m, o.amplitude * 1e3)).collect(),
+                summary: r.as_ref().ok().map(|r| Summary::new(study, case, *choice, r)),
+                error: r.as_ref().err().map(|e| e.to_string()),
+            })
+            .collect();
+        let measures = list.into_iter().map(|(c, _)| Measure::Direct(c)).collect();
+        return Ok((rows, measures));
+    }
+    let orders = study.active_orders();
+    let loads = &study.analysis_loads;
+    progress.start(loads.len() as u64, "analysis cases (worst phase)");
+    let envelopes = crate::sweep::map_cases(loads, true, progress, |&payload| {
+        let case = Case {
+            payload,
+            orders: orders.clone(),
+        };
+        let env = simulate_envelope(study, &case, &[]);
+        (case, env)
+    });
+    progress.finish();
+    let (mut rows, mut measures) = (Vec::new(), Vec::new());
+    for (case, env) in envelopes {
+        let mut entries: Vec<(String, Vec<Order>, Pick)> = orders
+            .iter()
+            .enumerate()
+            .map(|(j, o)| (o.m.to_string(), vec![*o], Pick::Order(j)))
+            .collect();
+        if orders.len() > 1 {
+            entries.push(("all".into(), orders.clone(), Pick::Study));
+            entries.push(("worst".into(), orders.clone(), Pick::Worst));
+        }
+        for (label, os, pick) in entries {
+            let one = Case {
+                payload: case.payload,
+                orders: os.clone(),
+            };
+            let summary = env.as_ref().ok().map(|e| {
+                let (peak, worst) = match pick {
+                    Pick::Order(j) => (&e.worst_per_order[j], true),
+                    Pick::Study => (&e.study, false),
+                    Pick::Worst => (&e.worst, true),
+                };
+                Summary::of_peak(study, &one, &label, peak, e, worst)
+            });
+            rows.push(CaseRow {
+                load_kg: case.payload,
+                order: label,
+                amplitudes_mm: os.iter().map(|o| (o.m, o.amplitude * 1e3)).collect(),
+                summary,
+                error: env.as_ref().err().map(|e| e.to_string()),
+            });
+            measures.push(Measure::Envelope(case.clone(), pick));
+        }
+    }
+    Ok((rows, measures))
 }
 
 /// The governing case: the largest amplitude, with its history.
@@ -94,43 +220,38 @@ pub fn cases(study: &Study) -> Result<Vec<(Case, OrderChoice)>> {
     Ok(out)
 }
 
+/// The phases an amplitude verdict holds for, in words.
+pub fn phases_text(study: &Study) -> &'static str {
+    match study.phase_criterion {
+        PhaseCriterion::Worst => "any wobble phases",
+        PhaseCriterion::Study => "the study's wobble phases",
+    }
+}
+
 /// Run everything the study asks for.
 pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<FrictionRun> {
     let mut laps = Laps::start();
     // 1. the analysis cases
-    let list = cases(study)?;
-    progress.start(list.len() as u64, "analysis cases");
-    let results = crate::sweep::map_cases(&list, true, progress, |(case, _)| simulate_cycle(study, case, false));
-    progress.finish();
-    let rows: Vec<CaseRow> = list
-        .iter()
-        .zip(&results)
-        .map(|((case, choice), r)| CaseRow {
-            load_kg: case.payload,
-            order: choice.to_string(),
-            amplitudes_mm: case.orders.iter().map(|o| (o.m, o.amplitude * 1e3)).collect(),
-            summary: r.as_ref().ok().map(|r| Summary::new(study, case, *choice, r)),
-            error: r.as_ref().err().map(|e| e.to_string()),
-        })
-        .collect();
+    let (rows, measures) = analysis_cases(study, progress)?;
     laps.lap("analysis cases");
 
     // 2. the governing case: its history and its convergence
-    let governing = results
+    let governing = rows
         .iter()
         .enumerate()
-        .filter_map(|(i, r)| r.as_ref().ok().map(|r| (i, r.max_abs_midspan)))
+        .filter_map(|(i, r)| r.summary.as_ref().map(|s| (i, s.max_abs_midspan_mm)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| i);
     let mut conv = None;
     let mut gov = None;
     if let Some(i) = governing {
-        let case = &list[i].0;
         progress.note(&format!("governing case {}: history and convergence", rows[i].label()));
-        let history = simulate_cycle(study, case, true)?.history;
+        // The history at the case's phases (for a worst-phase case, the
+        // phases that reach it).
+        let history = simulate_cycle(study, &rows[i].direct_case(), true)?.history;
         gov = Some(Governing { index: i, history });
         laps.lap("governing history");
-        conv = Some(convergence::catenary(study, case)?);
+        conv = Some(convergence::catenary(study, &|s: &Study| measures[i].max(s))?);
         laps.lap("convergence check");
     }
 
@@ -167,8 +288,9 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
     let mut verdicts = vec![verdict::amplitude(
         "amplitude",
         format!(
-            "catenary midspan amplitude ≤ {} mm",
-            crate::output::num(study.amplitude_threshold * 1e3)
+            "catenary midspan amplitude ≤ {} mm ({})",
+            crate::output::num(study.amplitude_threshold * 1e3),
+            phases_text(study)
         ),
         study.amplitude_threshold,
         &judged,

@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::excitation::OrderChoice;
+use crate::solve::envelope::{Envelope, Peak};
 use crate::solve::span_cycle::{SpanKind, SpanResult, SpanSample, simulate_span};
 use crate::solve::{Case, CycleResult, simulate_cycle};
 use crate::study::{self, HoistKind, Study};
@@ -62,6 +63,11 @@ pub struct Summary {
     pub exact_intervals: u64,
     /// Where the time history was written (set by the caller).
     pub history_csv: Option<String>,
+    /// The phases of the case [deg]: the worst phases that reach a
+    /// worst-phase maximum (docs/model.md eq. (51)), else the study's.
+    pub phases_deg: Vec<f64>,
+    /// How the phases were chosen: "worst" or "study".
+    pub phases: &'static str,
 }
 
 /// The threshold in mm without float noise (175.00000000000003 → 175).
@@ -113,6 +119,36 @@ impl Summary {
             max_sheave_transverse_strain: None,
             max_sheave_longitudinal_strain: None,
             max_vibratory_axial_force_kn: None,
+            phases_deg: case.orders.iter().map(|o| o.phase.to_degrees()).collect(),
+            phases: "study",
+        }
+    }
+
+    /// The summary of one maximum of the worst-phase envelope of `case`
+    /// (its orders at their amplitudes): `peak` with its phases, labelled
+    /// `label` ("1", …, "all", "worst").
+    pub fn of_peak(study: &Study, case: &Case, label: &str, peak: &Peak, env: &Envelope, worst: bool) -> Self {
+        let s = Self::common(
+            study,
+            case,
+            OrderChoice::All,
+            SpanKind::Catenary,
+            study.modes,
+            peak.max,
+            peak.time,
+            &env.stats,
+        );
+        let r = &env.ranges;
+        Summary {
+            order: label.into(),
+            catenary_f1_hz_constant_speed: 0.5 * (r.f1_constant_speed.0 + r.f1_constant_speed.1),
+            catenary_f1_hz_min: r.f1_range.0,
+            catenary_f1_hz_max: r.f1_range.1,
+            max_tension_kn: r.max_rope_tension / 1e3,
+            max_catenary_tension_kn: r.catenary_tension_range.1 / 1e3,
+            phases_deg: peak.phases.iter().map(|p| p.to_degrees()).collect(),
+            phases: if worst { "worst" } else { "study" },
+            ..s
         }
     }
 
@@ -231,6 +267,15 @@ pub fn revalidated_for_load(mut study: Study, payload: f64) -> Result<Study> {
 /// a drum winder; with `All` on the span model the orders also run alone.
 pub fn simulate(study: &Study, case: &Case, choice: OrderChoice, span: SpanKind) -> Result<(Summary, Simulated)> {
     if span == SpanKind::Vertical || study.kind == HoistKind::DrumWinder {
+        if choice == OrderChoice::Worst {
+            return Err(Error::Usage {
+                option: "--order".into(),
+                value: "worst".into(),
+                allowed:
+                    "the worst-phase envelope covers the friction-hoist catenary: give an order or `all` for a span"
+                        .into(),
+            });
+        }
         let result = simulate_span(study, case, span, None, true)?;
         let mut summary = Summary::of_span(study, case, choice, span, &result);
         let mut set = None;
@@ -242,8 +287,35 @@ pub fn simulate(study: &Study, case: &Case, choice: OrderChoice, span: SpanKind)
         }
         Ok((summary, Simulated::Span(result, set)))
     } else {
-        let result = simulate_cycle(study, case, true)?;
-        let summary = Summary::new(study, case, choice, &result);
+        // `worst`, and one order under the worst-phase criterion: the
+        // envelope finds the phases (docs/model.md eq. (51)), a direct run
+        // at them gives the history (and reproduces the maximum).
+        let worst = choice == OrderChoice::Worst
+            || (matches!(choice, OrderChoice::One(_)) && study.phase_criterion == crate::study::PhaseCriterion::Worst);
+        let direct = if worst {
+            let env = crate::solve::envelope::simulate_envelope(study, case, &[])?;
+            let phases = if choice == OrderChoice::Worst {
+                env.worst.phases
+            } else {
+                env.worst_per_order[0].phases.clone()
+            };
+            Case {
+                payload: case.payload,
+                orders: case
+                    .orders
+                    .iter()
+                    .zip(phases)
+                    .map(|(o, phase)| crate::model::excitation::Order { phase, ..*o })
+                    .collect(),
+            }
+        } else {
+            case.clone()
+        };
+        let result = simulate_cycle(study, &direct, true)?;
+        let mut summary = Summary::new(study, &direct, choice, &result);
+        if worst {
+            summary.phases = "worst";
+        }
         Ok((summary, Simulated::Catenary(result)))
     }
 }

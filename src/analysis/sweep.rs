@@ -79,8 +79,9 @@ pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
     verdict::amplitude(
         "sweep_amplitude",
         format!(
-            "load sweep over the operating range ≤ {} mm",
-            crate::output::num(study.amplitude_threshold * 1e3)
+            "load sweep over the operating range ≤ {} mm ({})",
+            crate::output::num(study.amplitude_threshold * 1e3),
+            super::friction::phases_text(study)
         ),
         study.amplitude_threshold,
         &cases,

@@ -3,12 +3,21 @@
 //! from a load sweep at 1 mm per order, the largest admissible tolerances by
 //! Clarabel for each threshold, and a time-domain confirmation under the
 //! combined excitation at the binding loads.
+//!
+//! Under the worst-phase criterion the gains are each order's worst-phase
+//! maximum max_t Z_m (eq. (52)), so Σ_m g_m B_m ≤ threshold bounds the
+//! response for any phases (it bounds Σ_m B_m Z_m(t) at every instant), and
+//! the confirmation is the worst over all phases at the answer. Under the
+//! study's phases the gains are the single-order maxima at those phases, and
+//! the plan holds for those phases only.
 
 use crate::error::{Error, Result};
 use crate::model::excitation::Order;
 use crate::optimize::tolerance::{Status, TolerancePlan, admissible_tolerances};
 use crate::progress::Progress;
+use crate::solve::envelope::simulate_envelope;
 use crate::solve::{Case, simulate_cycle};
+use crate::study::PhaseCriterion;
 use crate::study::Study;
 
 /// One order's tolerance.
@@ -109,11 +118,16 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
                         .map(|(&m, b)| Order::new(m, b * 1e-3))
                         .collect(),
                 };
-                let r = simulate_cycle(s, &case, false)?;
+                // Under the worst-phase criterion the confirmation is the
+                // worst over all phases (docs/model.md eq. (52)).
+                let max = match s.phase_criterion {
+                    PhaseCriterion::Worst => simulate_envelope(s, &case, &[])?.worst.max,
+                    PhaseCriterion::Study => simulate_cycle(s, &case, false)?.max_abs_midspan,
+                };
                 confirmation.push(Confirmation {
                     load_kg: loads[k],
-                    combined_max_mm: r.max_abs_midspan * 1e3,
-                    within_threshold: r.max_abs_midspan * 1e3 <= thr * (1.0 + 1e-6),
+                    combined_max_mm: max * 1e3,
+                    within_threshold: max * 1e3 <= thr * (1.0 + 1e-6),
                 });
             }
         }

@@ -151,7 +151,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
         let mut v = verdict::amplitude(
             &format!("{}_amplitude", span.name()),
             format!(
-                "{} midpoint amplitude ≤ {} (all orders together)",
+                "{} midpoint amplitude ≤ {} (all orders together, the study's wobble phases)",
                 span.name(),
                 study.threshold_text()
             ),

@@ -85,10 +85,13 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
             });
         }
     }
-    let what = if order == "all" {
-        "all orders together".to_string()
-    } else {
-        format!("order {order}")
+    let worst = study.phase_criterion == crate::study::PhaseCriterion::Worst;
+    let what = match order {
+        "all" if worst => "all orders together at the study's phases".to_string(),
+        "all" => "all orders together".to_string(),
+        "worst" => "all orders at their worst phases".to_string(),
+        _ if worst => format!("order {order} at its worst phase"),
+        _ => format!("order {order}"),
     };
     Figure {
         panels: vec![Panel {

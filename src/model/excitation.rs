@@ -42,6 +42,8 @@ pub enum OrderChoice {
     One(u32),
     /// All orders of the study together.
     All,
+    /// All orders together at their worst phases (docs/model.md eq. (51)).
+    Worst,
 }
 
 impl std::str::FromStr for OrderChoice {
@@ -50,10 +52,13 @@ impl std::str::FromStr for OrderChoice {
         if s.eq_ignore_ascii_case("all") {
             return Ok(OrderChoice::All);
         }
+        if s.eq_ignore_ascii_case("worst") {
+            return Ok(OrderChoice::Worst);
+        }
         match s.parse::<u32>() {
             Ok(m) if (1..=50).contains(&m) => Ok(OrderChoice::One(m)),
             _ => Err(format!(
-                "'{s}' is not a wobble order: give an integer from 1 to 50 or 'all'"
+                "'{s}' is not a wobble order: give an integer from 1 to 50, 'all' or 'worst'"
             )),
         }
     }
@@ -64,6 +69,7 @@ impl std::fmt::Display for OrderChoice {
         match self {
             OrderChoice::One(m) => write!(f, "{m}"),
             OrderChoice::All => write!(f, "all"),
+            OrderChoice::Worst => write!(f, "worst"),
         }
     }
 }

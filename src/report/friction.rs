@@ -9,6 +9,11 @@ use crate::study::Study;
 use std::fmt::Write;
 use std::path::Path;
 
+/// Phases [deg] for a table cell: "0;90;180".
+fn degrees(p: &[f64]) -> String {
+    p.iter().map(|d| format!("{d:.1}")).collect::<Vec<_>>().join(";")
+}
+
 /// `cases.csv`: one row per analysis case, each order's amplitude in its
 /// own column.
 pub fn cases_csv(study: &Study, run: &FrictionRun) -> Csv {
@@ -22,6 +27,8 @@ pub fn cases_csv(study: &Study, run: &FrictionRun) -> Csv {
         "f1_max_hz",
         "max_tension_kn",
         "status",
+        "phases",
+        "phases_deg",
     ] {
         cols.push(c.into());
     }
@@ -41,10 +48,13 @@ pub fn cases_csv(study: &Study, run: &FrictionRun) -> Csv {
                 format!("{:.5}", s.catenary_f1_hz_max),
                 format!("{:.3}", s.max_tension_kn),
                 "ok".into(),
+                s.phases.into(),
+                degrees(&s.phases_deg),
             ]),
             (None, e) => {
                 row.extend(std::iter::repeat_n(String::new(), 5));
                 row.push(format!("failed: {}", e.as_deref().unwrap_or("").replace(',', ";")));
+                row.extend([String::new(), String::new()]);
             }
         }
         csv.row(&row);
@@ -143,18 +153,25 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     }
     let _ = writeln!(
         o,
-        "\n## Results\n\nMaximum |y(L_c/2, t)| over the whole hoisting cycle, from rest.\n\n| load [kg] | order | max midspan [mm] | t of max [s] | f₁ range [Hz] | max rope tension [kN] | status |\n|---|---|---|---|---|---|---|"
+        "\n## Results\n\nMaximum |y(L_c/2, t)| over the whole hoisting cycle, from rest. {}\n\n| load [kg] | order | max midspan [mm] | t of max [s] | phases [°] | f₁ range [Hz] | max rope tension [kN] | status |\n|---|---|---:|---:|---|---|---:|---|",
+        match study.phase_criterion {
+            crate::study::PhaseCriterion::Worst =>
+                "Each order alone and `worst` are at the phases that maximise them (docs/model.md eq. (51)): bounds for any phases; `all` is at the study's phases.",
+            crate::study::PhaseCriterion::Study =>
+                "Every case is at the study's phases (`criteria.phases = \"study\"`): the values are not bounds for other phases.",
+        }
     );
     for r in &run.cases {
         match &r.summary {
             Some(x) => {
                 let _ = writeln!(
                     o,
-                    "| {} | {} | {:.3} | {:.2} | {:.4} – {:.4} | {:.2} | {} |",
+                    "| {} | {} | {:.3} | {:.2} | {} | {:.4} – {:.4} | {:.2} | {} |",
                     num(r.load_kg),
                     r.order,
                     x.max_abs_midspan_mm,
                     x.time_of_max_s,
+                    degrees(&x.phases_deg).replace(';', " / "),
                     x.catenary_f1_hz_min,
                     x.catenary_f1_hz_max,
                     x.max_tension_kn,
@@ -164,7 +181,7 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
             None => {
                 let _ = writeln!(
                     o,
-                    "| {} | {} | – | – | – | – | failed: {} |",
+                    "| {} | {} | – | – | – | – | – | failed: {} |",
                     num(r.load_kg),
                     r.order,
                     r.error.as_deref().unwrap_or("")

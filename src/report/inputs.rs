@@ -138,6 +138,15 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
         ("rope spacing".into(), format!("{} mm", num(s.rope_spacing * 1e3))),
         ("amplitude threshold".into(), s.threshold_text()),
         (
+            "wobble phases judged".into(),
+            match s.phase_criterion {
+                crate::study::PhaseCriterion::Worst => {
+                    "worst (any phases: the exact envelope of docs/model.md eq. (51))".into()
+                }
+                crate::study::PhaseCriterion::Study => "the study's phases only (`criteria.phases = \"study\"`)".into(),
+            },
+        ),
+        (
             "convergence limit ε".into(),
             format!("{} % (N vs 2N, rtol vs rtol/10)", num(s.convergence_limit * 100.0)),
         ),

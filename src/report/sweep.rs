@@ -40,6 +40,9 @@ fn charted_orders(study: &Study) -> Vec<String> {
     let mut orders: Vec<String> = study.sweep.orders.iter().map(|m| m.to_string()).collect();
     if study.sweep.combined && study.sweep.orders.len() > 1 {
         orders.push("all".into());
+        if study.phase_criterion == crate::study::PhaseCriterion::Worst {
+            orders.push("worst".into());
+        }
     }
     orders
 }

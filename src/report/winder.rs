@@ -186,7 +186,7 @@ pub fn summary_json(study: &Study, run: &WinderRun) -> serde_json::Value {
 fn any_phase_section(run: &WinderRun) -> String {
     let limit = run.any_phase.first().map_or(0.0, |a| a.limit_mm);
     let mut o = format!(
-        "\nPer-order tolerances for **any phase** between the orders (docs/model.md eq. (48), Clarabel: maximise Σ log B_m subject to Σ_m g_m·B_m ≤ {} mm in both directions, g_m = max |w_m| per mm of order m alone, 0.01 ≤ B_m ≤ 10 mm). They hold whatever the phases; the equal-B values above hold for the phases of the runs only.\n\n| span | orders | B_m [mm] | binding direction |\n|---|---|---|---|\n",
+        "\nPer-order tolerances from the single-order maxima (docs/model.md eq. (48), Clarabel: maximise Σ log B_m subject to Σ_m g_m·B_m ≤ {} mm in both directions, g_m = max |w_m| per mm of order m alone at its study phase, 0.01 ≤ B_m ≤ 10 mm). The sum of the maxima bounds the total for any relative phase between the orders, but each order's own maximum is taken at its study phase only (from rest it changes by a few per cent with the phase), so this is not a bound for every phase; the equal-B values above hold for the study's phases.\n\n| span | orders | B_m [mm] | binding direction |\n|---|---|---|---|\n",
         num(limit)
     );
     for a in &run.any_phase {

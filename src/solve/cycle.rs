@@ -3,7 +3,7 @@
 //! the study through the one cycle driver ([`super::driver`]).
 
 use super::dop853::{Stats, Tolerances};
-use super::driver::{self, CycleModel};
+use super::driver::{self, CycleModel, Midpoint};
 use super::lti::ConstantStage;
 use crate::error::Result;
 use crate::model::catenary::{Catenary, OperatingPoint, moving_string_frequency};
@@ -67,7 +67,8 @@ pub struct CycleResult {
 /// The hoist as seen by the catenary at time t of stage k.
 pub struct Drive<'a> {
     study: &'a Study,
-    payload: f64,
+    /// Payload M_l of the case [kg].
+    pub payload: f64,
     excitation: Excitation,
     /// Sign of the rope speed along x (pulley → sheave): −1 lifting, +1 lowering.
     v_sign: f64,
@@ -84,7 +85,8 @@ impl<'a> Drive<'a> {
         }
     }
 
-    fn kinematics(&self, k: usize, t: f64) -> Kinematics {
+    /// The kinematics at (k, t).
+    pub fn kinematics(&self, k: usize, t: f64) -> Kinematics {
         self.study.profile.in_stage(k, t)
     }
 
@@ -102,6 +104,15 @@ impl<'a> Drive<'a> {
 
     /// Operating point of the catenary ODE at (k, t).
     pub fn op(&self, k: usize, t: f64) -> OperatingPoint {
+        let (mut op, kin) = self.op_without_end(k, t);
+        // 3. sheave-end forcing
+        op.end = self.excitation.at(t, &kin);
+        op
+    }
+
+    /// The operating point at (k, t) without the sheave-end motion, and the
+    /// kinematics it came from.
+    pub fn op_without_end(&self, k: usize, t: f64) -> (OperatingPoint, Kinematics) {
         // 1. kinematics at t
         let kin = self.kinematics(k, t);
         // 2. tension (docs/model.md eqs. (8a)–(8c))
@@ -109,13 +120,18 @@ impl<'a> Drive<'a> {
             .study
             .ropes
             .catenary_tension(self.study.tension_law, self.payload, &kin);
-        // 3. sheave-end forcing
-        OperatingPoint {
+        let op = OperatingPoint {
             c2: tc / self.study.ropes.rho,
             v: self.v_sign * kin.v,
             ax: self.v_sign * kin.a,
-            end: self.excitation.at(t, &kin),
-        }
+            end: EndMotion::default(),
+        };
+        (op, kin)
+    }
+
+    /// The sheave wobble of the case.
+    pub fn excitation(&self) -> &Excitation {
+        &self.excitation
     }
 
     /// The exact propagators of the constant-speed stage [t1, t2], when the
@@ -126,6 +142,19 @@ impl<'a> Drive<'a> {
     /// its midpoint tension; the block count keeps r per block below
     /// `BLOCK_DRIFT`. None: time-step the stage.
     pub fn constant_stage(&self, cat: &Catenary, t1: f64, t2: f64, dt_max: f64) -> Option<Vec<ConstantStage>> {
+        self.constant_stage_of(cat, std::slice::from_ref(&self.excitation), t1, t2, dt_max)
+    }
+
+    /// [`Drive::constant_stage`] for one block per excitation of `excs`
+    /// (the forcing columns of the worst-phase envelope).
+    pub fn constant_stage_of(
+        &self,
+        cat: &Catenary,
+        excs: &[Excitation],
+        t1: f64,
+        t2: f64,
+        dt_max: f64,
+    ) -> Option<Vec<ConstantStage>> {
         let (a, b) = (self.op(1, t1), self.op(1, t2));
         if a.ax != 0.0 || (a.v - b.v).abs() > 1e-12 * a.v.abs().max(1.0) {
             return None;
@@ -149,7 +178,7 @@ impl<'a> Drive<'a> {
                 let ta = t1 + (t2 - t1) * j as f64 / blocks as f64;
                 let tb = t1 + (t2 - t1) * (j + 1) as f64 / blocks as f64;
                 let mid = self.op(1, 0.5 * (ta + tb));
-                ConstantStage::new(cat, &mid, &self.excitation, omega, ta, tb, dt_max)
+                ConstantStage::blocks(cat, &mid, excs, omega, ta, tb, dt_max)
             })
             .collect()
     }
@@ -162,7 +191,7 @@ impl<'a> Drive<'a> {
 
     /// The highest frequency the solution must resolve [Hz]: the catenary
     /// f₁ or the fastest excitation over the cycle.
-    fn reference_frequency(&self) -> f64 {
+    pub fn reference_frequency(&self) -> f64 {
         let b = self.study.profile.boundaries();
         let mut f = self.excitation.fastest_frequency_hz(&self.study.profile);
         for k in 0..3 {
@@ -181,8 +210,6 @@ struct CatenaryCycle<'a> {
 }
 
 impl CycleModel for CatenaryCycle<'_> {
-    type Sample = Sample;
-
     fn dim(&self) -> usize {
         self.cat.dim()
     }
@@ -190,6 +217,22 @@ impl CycleModel for CatenaryCycle<'_> {
     fn derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
         self.cat.derivative(&self.drive.op(k, t), y, dy);
     }
+
+    fn stage_jump(&self, k: usize, t: f64, y: &mut [f64]) {
+        driver::midpoint_stage_jump(self, k, t, y);
+    }
+
+    fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<Vec<ConstantStage>> {
+        self.drive.constant_stage(&self.cat, t1, t2, dt_max)
+    }
+
+    fn sheave_angle(&self, k: usize, t: f64) -> f64 {
+        self.drive.excitation.angle(t, &self.drive.kinematics(k, t)).0
+    }
+}
+
+impl Midpoint for CatenaryCycle<'_> {
+    type Sample = Sample;
 
     fn end(&self, k: usize, t: f64) -> EndMotion {
         self.drive.end(k, t)
@@ -219,45 +262,26 @@ impl CycleModel for CatenaryCycle<'_> {
             catenary_tension: d.catenary_tension(k, t),
         }
     }
-
-    fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<Vec<ConstantStage>> {
-        self.drive.constant_stage(&self.cat, t1, t2, dt_max)
-    }
-
-    fn sheave_angle(&self, k: usize, t: f64) -> f64 {
-        self.drive.excitation.angle(t, &self.drive.kinematics(k, t)).0
-    }
 }
 
-/// Run one hoisting cycle of `case` from rest.
-pub fn simulate_cycle(study: &Study, case: &Case, record_history: bool) -> Result<CycleResult> {
-    let drive = Drive::new(study, case);
-    let cat = Catenary::new(study.modes, study.catenary_length, study.damping_ratio);
-    let n = cat.dim();
+/// The tensions and frequencies of a case over the cycle, at the stage ends
+/// (tension is linear in the travel within a stage, so its extremes lie
+/// there).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Ranges {
+    /// Maximum quasistatic rope tension at the head sheave, docs/model.md eq. (6) [N].
+    pub max_rope_tension: f64,
+    /// Minimum and maximum catenary tension [N].
+    pub catenary_tension_range: (f64, f64),
+    /// Catenary f₁ at the start and end of the constant-speed stage [Hz].
+    pub f1_constant_speed: (f64, f64),
+    /// Lowest and highest catenary f₁ [Hz].
+    pub f1_range: (f64, f64),
+}
 
-    // Tolerances in the energy norm: modal displacements q_m to atol [m],
-    // modal velocities q̇_m to atol·ω_m (ω_m = m ω₁), i.e. every mode's
-    // error is measured as a displacement amplitude.
-    let amp = drive.excitation.total_amplitude().max(1e-6);
-    let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
-    let omega1 = 2.0 * PI * drive.f1(0, 0.0);
-    let mut atol = vec![atol_q; n];
-    for (m, a) in atol[study.modes..].iter_mut().enumerate() {
-        *a *= omega1 * (m + 1) as f64;
-    }
-    let tol = Tolerances {
-        rtol: study.solver.rtol,
-        atol,
-    };
-    let hmax = 0.1 / drive.reference_frequency();
-
-    let model = CatenaryCycle { cat, drive };
-    let run = driver::drive(&model, study, &tol, hmax, record_history)?;
-    let drive = &model.drive;
+/// The [`Ranges`] of the case `drive` drives.
+pub fn ranges(study: &Study, drive: &Drive) -> Ranges {
     let b = study.profile.boundaries();
-
-    // Tensions and frequencies at the stage ends (tension is linear in the
-    // travel within a stage, so its extremes lie there).
     let mut tc_range = (f64::INFINITY, f64::NEG_INFINITY);
     let mut f1_range = (f64::INFINITY, f64::NEG_INFINITY);
     for k in 0..3 {
@@ -268,13 +292,51 @@ pub fn simulate_cycle(study: &Study, case: &Case, record_history: bool) -> Resul
             f1_range = (f1_range.0.min(f1), f1_range.1.max(f1));
         }
     }
-    Ok(CycleResult {
-        max_abs_midspan: run.max_abs_midspan,
-        time_of_max: run.time_of_max,
-        max_rope_tension: study.ropes.max_top_tension(&study.profile, case.payload),
+    Ranges {
+        max_rope_tension: study.ropes.max_top_tension(&study.profile, drive.payload),
         catenary_tension_range: tc_range,
         f1_constant_speed: (drive.f1(1, b[1]), drive.f1(1, b[2])),
         f1_range,
+    }
+}
+
+/// Tolerances in the energy norm for `blocks` copies of a catenary state of
+/// dimension `n` (docs/model.md §9): modal displacements q_m to atol [m]
+/// (default rtol × `amp`), modal velocities q̇_m to atol·ω_m (ω_m = m ω₁),
+/// i.e. every mode's error is measured as a displacement amplitude.
+pub(crate) fn tolerances(study: &Study, drive: &Drive, n: usize, amp: f64, blocks: usize) -> Tolerances {
+    let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
+    let omega1 = 2.0 * PI * drive.f1(0, 0.0);
+    let mut atol = vec![atol_q; n];
+    for (m, a) in atol[n / 2..].iter_mut().enumerate() {
+        *a *= omega1 * (m + 1) as f64;
+    }
+    Tolerances {
+        rtol: study.solver.rtol,
+        atol: atol.repeat(blocks),
+    }
+}
+
+/// Run one hoisting cycle of `case` from rest.
+pub fn simulate_cycle(study: &Study, case: &Case, record_history: bool) -> Result<CycleResult> {
+    let drive = Drive::new(study, case);
+    let cat = Catenary::new(study.modes, study.catenary_length, study.damping_ratio);
+    let n = cat.dim();
+
+    let amp = drive.excitation.total_amplitude().max(1e-6);
+    let tol = tolerances(study, &drive, n, amp, 1);
+    let hmax = 0.1 / drive.reference_frequency();
+
+    let model = CatenaryCycle { cat, drive };
+    let run = driver::track(&model, study, &tol, hmax, record_history)?;
+    let r = ranges(study, &model.drive);
+    Ok(CycleResult {
+        max_abs_midspan: run.max_abs_midspan,
+        time_of_max: run.time_of_max,
+        max_rope_tension: r.max_rope_tension,
+        catenary_tension_range: r.catenary_tension_range,
+        f1_constant_speed: r.f1_constant_speed,
+        f1_range: r.f1_range,
         stats: run.stats,
         history: run.history,
     })

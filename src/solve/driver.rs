@@ -20,23 +20,13 @@ use crate::study::Study;
 /// 2) selects the kinematic formula, so a boundary is approached from the
 /// stage being integrated.
 pub trait CycleModel {
-    /// One row of the time history.
-    type Sample;
     /// State dimension.
     fn dim(&self) -> usize;
     /// dy/dt at (k, t); no allocation (the hot path).
     fn derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]);
-    /// The sheave-end motion e, ė, ë at (k, t).
-    fn end(&self, k: usize, t: f64) -> EndMotion;
-    /// Midpoint displacement w(½) [m].
-    fn midspan(&self, y: &[f64], e: f64) -> f64;
-    /// ∂w(½)/∂t [m/s].
-    fn midspan_rate(&self, y: &[f64], ed: f64) -> f64;
-    /// Keep the interior velocity continuous when ė jumps by `jump`.
-    fn apply_end_velocity_jump(&self, y: &mut [f64], jump: f64);
-    /// The history row at (k, t) with the midpoint `midspan` and the state
-    /// of the nearer step end.
-    fn sample(&self, k: usize, t: f64, y: &[f64], midspan: f64) -> Self::Sample;
+    /// At the start `t` of stage `k` with the papers' phase law, keep the
+    /// interior velocities continuous across the jump of ė (eq. (22)).
+    fn stage_jump(&self, k: usize, t: f64, y: &mut [f64]);
     /// The exact propagators of the constant-speed stage [t1, t2] sampled at
     /// most `dt_max` apart, if the model is linear time-invariant there.
     fn exact_stage(&self, _t1: f64, _t2: f64, _dt_max: f64) -> Option<Vec<ConstantStage>> {
@@ -48,7 +38,34 @@ pub trait CycleModel {
     }
 }
 
-/// What a cycle produced, for any model.
+/// Follows the state of a model through a cycle.
+pub trait Observer<M: CycleModel> {
+    /// The initial state at t = 0.
+    fn begin(&mut self, model: &M, y0: &[f64]);
+    /// Stage `k` starts.
+    fn stage(&mut self, k: usize);
+    /// One accepted step (or exact interval) from (t0, y0) to (t1, y1).
+    fn accepted(&mut self, model: &M, t0: f64, y0: &[f64], t1: f64, y1: &[f64]);
+}
+
+/// A model with one midpoint signal, followed by [`track`].
+pub trait Midpoint: CycleModel {
+    /// One row of the time history.
+    type Sample;
+    /// The sheave-end motion e, ė, ë at (k, t).
+    fn end(&self, k: usize, t: f64) -> EndMotion;
+    /// Midpoint displacement w(½) [m].
+    fn midspan(&self, y: &[f64], e: f64) -> f64;
+    /// ∂w(½)/∂t [m/s].
+    fn midspan_rate(&self, y: &[f64], ed: f64) -> f64;
+    /// Keep the interior velocity continuous when ė jumps by `jump`.
+    fn apply_end_velocity_jump(&self, y: &mut [f64], jump: f64);
+    /// The history row at (k, t) with the midpoint `midspan` and the state
+    /// of the nearer step end.
+    fn sample(&self, k: usize, t: f64, y: &[f64], midspan: f64) -> Self::Sample;
+}
+
+/// What a cycle produced, for a [`Midpoint`] model.
 pub struct Driven<S> {
     /// max_t |w(½, t)| [m] and its time [s].
     pub max_abs_midspan: f64,
@@ -60,21 +77,31 @@ pub struct Driven<S> {
 }
 
 /// Follows the midpoint through every accepted step.
-struct Tracker<'a, M: CycleModel> {
-    model: &'a M,
+struct Tracker<S> {
     stage: usize,
     max_abs: f64,
     time_of_max: f64,
     dt_out: Option<f64>,
     next_sample: usize,
-    history: Vec<M::Sample>,
+    history: Vec<S>,
     /// The end motion at the previous step's end (the next step's start).
     last_end: Option<(f64, EndMotion)>,
 }
 
-impl<M: CycleModel> StepObserver for Tracker<'_, M> {
-    fn accepted(&mut self, t0: f64, y0: &[f64], _f0: &[f64], t1: f64, y1: &[f64], _f1: &[f64]) {
-        let m = self.model;
+impl<M: Midpoint> Observer<M> for Tracker<M::Sample> {
+    fn begin(&mut self, m: &M, y0: &[f64]) {
+        if self.dt_out.is_some() {
+            let s = m.sample(0, 0.0, y0, m.midspan(y0, m.end(0, 0.0).e));
+            self.history.push(s);
+        }
+    }
+
+    fn stage(&mut self, k: usize) {
+        self.stage = k;
+        self.last_end = None;
+    }
+
+    fn accepted(&mut self, m: &M, t0: f64, y0: &[f64], t1: f64, y1: &[f64]) {
         let e0 = match self.last_end {
             Some((t, e)) if t == t0 => e,
             _ => m.end(self.stage, t0),
@@ -113,22 +140,23 @@ impl<M: CycleModel> StepObserver for Tracker<'_, M> {
     }
 }
 
-/// Run one cycle of `model` from rest with the study's stages, phase law,
-/// exact-stage option and output interval.
-pub fn drive<M: CycleModel>(
+/// The velocity-jump correction of a [`Midpoint`] model: ė from the two
+/// stages' formulas at t.
+pub fn midpoint_stage_jump<M: Midpoint>(m: &M, k: usize, t: f64, y: &mut [f64]) {
+    let jump = m.end(k, t).ed - m.end(k - 1, t).ed;
+    m.apply_end_velocity_jump(y, jump);
+}
+
+/// Run one cycle of a [`Midpoint`] model from rest: the maximum |w(½, t)|
+/// on the Hermite interpolant of every step, and the history.
+pub fn track<M: Midpoint>(
     model: &M,
     study: &Study,
     tol: &Tolerances,
     hmax: f64,
     record_history: bool,
 ) -> Result<Driven<M::Sample>> {
-    let n = model.dim();
-    let b = study.profile.boundaries();
-    let mut y = vec![0.0; n];
-    let mut solver = Dop853::new(n);
-    let mut stats = Stats::default();
     let mut tracker = Tracker {
-        model,
         stage: 0,
         max_abs: 0.0,
         time_of_max: 0.0,
@@ -137,46 +165,7 @@ pub fn drive<M: CycleModel>(
         history: Vec::new(),
         last_end: None,
     };
-    if record_history {
-        let s = model.sample(0, 0.0, &y, model.midspan(&y, model.end(0, 0.0).e));
-        tracker.history.push(s);
-    }
-    let mut h = None;
-    for k in 0..3 {
-        if b[k + 1] <= b[k] {
-            continue;
-        }
-        if k > 0 && study.phase_law == PhaseLaw::Paper {
-            // ė jumps with the paper's phase law: keep ẇ continuous (eq. (22)).
-            let jump = model.end(k, b[k]).ed - model.end(k - 1, b[k]).ed;
-            model.apply_end_velocity_jump(&mut y, jump);
-        }
-        tracker.stage = k;
-        tracker.last_end = None;
-        if k == 1
-            && study.solver.exact_constant_speed
-            && let Some(blocks) = model.exact_stage(b[1], b[2], hmax / 2.0)
-        {
-            for exact in &blocks {
-                exact.propagate(
-                    &mut y,
-                    |t| model.sheave_angle(1, t),
-                    |t0, y0, t1, y1| tracker.accepted(t0, y0, &[], t1, y1, &[]),
-                );
-                stats.exact_intervals += exact.intervals as u64;
-            }
-            if !y.iter().all(|v| v.is_finite()) {
-                return Err(Error::Simulation {
-                    time_s: Some(b[2]),
-                    reason: "non-finite state in the constant-speed stage".into(),
-                });
-            }
-            continue;
-        }
-        let rhs = |t: f64, y: &[f64], dy: &mut [f64]| model.derivative(k, t, y, dy);
-        let h_next = solver.integrate(rhs, b[k], b[k + 1], &mut y, h, hmax, tol, &mut stats, &mut tracker)?;
-        h = Some(h_next);
-    }
+    let stats = drive(model, study, tol, hmax, &mut tracker)?;
     if !tracker.max_abs.is_finite() {
         return Err(Error::Simulation {
             time_s: Some(tracker.time_of_max),
@@ -189,4 +178,69 @@ pub fn drive<M: CycleModel>(
         stats,
         history: tracker.history,
     })
+}
+
+/// Adapts an [`Observer`] to the integrator's step callback.
+struct Steps<'a, M: CycleModel, O: Observer<M>> {
+    model: &'a M,
+    observer: &'a mut O,
+}
+
+impl<M: CycleModel, O: Observer<M>> StepObserver for Steps<'_, M, O> {
+    fn accepted(&mut self, t0: f64, y0: &[f64], _f0: &[f64], t1: f64, y1: &[f64], _f1: &[f64]) {
+        self.observer.accepted(self.model, t0, y0, t1, y1);
+    }
+}
+
+/// Run one cycle of `model` from rest with the study's stages, phase law
+/// and exact-stage option; `observer` sees every step. Returns the
+/// integrator statistics.
+pub fn drive<M: CycleModel, O: Observer<M>>(
+    model: &M,
+    study: &Study,
+    tol: &Tolerances,
+    hmax: f64,
+    observer: &mut O,
+) -> Result<Stats> {
+    let n = model.dim();
+    let b = study.profile.boundaries();
+    let mut y = vec![0.0; n];
+    let mut solver = Dop853::new(n);
+    let mut stats = Stats::default();
+    observer.begin(model, &y);
+    let mut h = None;
+    for k in 0..3 {
+        if b[k + 1] <= b[k] {
+            continue;
+        }
+        if k > 0 && study.phase_law == PhaseLaw::Paper {
+            model.stage_jump(k, b[k], &mut y);
+        }
+        observer.stage(k);
+        if k == 1
+            && study.solver.exact_constant_speed
+            && let Some(blocks) = model.exact_stage(b[1], b[2], hmax / 2.0)
+        {
+            for exact in &blocks {
+                exact.propagate(
+                    &mut y,
+                    |t| model.sheave_angle(1, t),
+                    |t0, y0, t1, y1| observer.accepted(model, t0, y0, t1, y1),
+                );
+                stats.exact_intervals += exact.intervals as u64;
+            }
+            if !y.iter().all(|v| v.is_finite()) {
+                return Err(Error::Simulation {
+                    time_s: Some(b[2]),
+                    reason: "non-finite state in the constant-speed stage".into(),
+                });
+            }
+            continue;
+        }
+        let rhs = |t: f64, y: &[f64], dy: &mut [f64]| model.derivative(k, t, y, dy);
+        let mut steps = Steps { model, observer };
+        let h_next = solver.integrate(rhs, b[k], b[k + 1], &mut y, h, hmax, tol, &mut stats, &mut steps)?;
+        h = Some(h_next);
+    }
+    Ok(stats)
 }

@@ -27,6 +27,40 @@ impl Cubic {
         }
     }
 
+    /// p ≡ 0 over [t0, t1].
+    pub fn zero(t0: f64, t1: f64) -> Self {
+        Cubic {
+            a: 0.0,
+            b: 0.0,
+            c: 0.0,
+            d: 0.0,
+            t0,
+            h: t1 - t0,
+        }
+    }
+
+    /// k·p.
+    pub fn scaled(&self, k: f64) -> Self {
+        Cubic {
+            a: k * self.a,
+            b: k * self.b,
+            c: k * self.c,
+            d: k * self.d,
+            ..*self
+        }
+    }
+
+    /// p + q of two cubics over the same step.
+    pub fn plus(&self, q: &Cubic) -> Self {
+        Cubic {
+            a: self.a + q.a,
+            b: self.b + q.b,
+            c: self.c + q.c,
+            d: self.d + q.d,
+            ..*self
+        }
+    }
+
     /// Value at time t.
     pub fn at(&self, t: f64) -> f64 {
         let s = (t - self.t0) / self.h;

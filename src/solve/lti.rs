@@ -27,11 +27,15 @@ struct Harmonic {
     cos_part: Vec<f64>,
 }
 
-/// The exact propagator of one constant-speed stage.
+/// The exact propagator of one constant-speed stage, for one or several
+/// independent copies (blocks) of the same catenary, each under its own
+/// excitation (the forcing columns of the worst-phase envelope).
 pub struct ConstantStage {
+    /// Dimension of one block.
     dim: usize,
     phi: Vec<f64>,
-    harmonics: Vec<Harmonic>,
+    /// The harmonics of each block.
+    harmonics: Vec<Vec<Harmonic>>,
     /// Start of the stage or block [s].
     pub t0: f64,
     /// Sample interval Δ [s].
@@ -80,6 +84,21 @@ impl ConstantStage {
         t1: f64,
         dt_max: f64,
     ) -> Option<Self> {
+        Self::blocks(cat, op, std::slice::from_ref(exc), omega, t0, t1, dt_max)
+    }
+
+    /// [`ConstantStage::new`] for one block per excitation in `excs`, all
+    /// sharing one propagator e^{SΔ}; the state is the blocks one after
+    /// another.
+    pub fn blocks(
+        cat: &Catenary,
+        op: &OperatingPoint,
+        excs: &[Excitation],
+        omega: f64,
+        t0: f64,
+        t1: f64,
+        dt_max: f64,
+    ) -> Option<Self> {
         let dim = cat.dim();
         let s = DMatrix::from_row_slice(dim, dim, &cat.state_matrix(op));
         let intervals = ((t1 - t0) / dt_max).ceil().max(1.0) as usize;
@@ -88,49 +107,53 @@ impl ConstantStage {
         // Column-major, so Φ z is a sequence of vectorisable axpy passes.
         let phi: Vec<f64> = phi_m.as_slice().to_vec();
         let sc: DMatrix<Complex<f64>> = s.map(|x| Complex::new(x, 0.0));
-        let mut harmonics = Vec::new();
+        let mut all = Vec::new();
         let mut a = vec![0.0; dim];
         let mut b = vec![0.0; dim];
-        for o in exc.orders.iter().filter(|o| o.amplitude != 0.0) {
-            let m = f64::from(o.m);
-            let w = m * omega;
-            let amp = o.amplitude;
-            // e = A sin φ: the sin φ and cos φ parts of the forcing.
-            cat.end_forcing(
-                op,
-                EndMotion {
-                    e: amp,
-                    ed: 0.0,
-                    edd: -amp * w * w,
-                },
-                &mut a,
-            );
-            cat.end_forcing(
-                op,
-                EndMotion {
-                    e: 0.0,
-                    ed: amp * w,
-                    edd: 0.0,
-                },
-                &mut b,
-            );
-            let rhs = DVector::from_iterator(dim, a.iter().zip(&b).map(|(&x, &y)| Complex::new(x, y)));
-            let lhs = DMatrix::<Complex<f64>>::identity(dim, dim) * Complex::new(0.0, w) - &sc;
-            let y = lhs.lu().solve(&rhs)?;
-            if !y.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
-                return None;
+        for exc in excs {
+            let mut harmonics = Vec::new();
+            for o in exc.orders.iter().filter(|o| o.amplitude != 0.0) {
+                let m = f64::from(o.m);
+                let w = m * omega;
+                let amp = o.amplitude;
+                // e = A sin φ: the sin φ and cos φ parts of the forcing.
+                cat.end_forcing(
+                    op,
+                    EndMotion {
+                        e: amp,
+                        ed: 0.0,
+                        edd: -amp * w * w,
+                    },
+                    &mut a,
+                );
+                cat.end_forcing(
+                    op,
+                    EndMotion {
+                        e: 0.0,
+                        ed: amp * w,
+                        edd: 0.0,
+                    },
+                    &mut b,
+                );
+                let rhs = DVector::from_iterator(dim, a.iter().zip(&b).map(|(&x, &y)| Complex::new(x, y)));
+                let lhs = DMatrix::<Complex<f64>>::identity(dim, dim) * Complex::new(0.0, w) - &sc;
+                let y = lhs.lu().solve(&rhs)?;
+                if !y.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+                    return None;
+                }
+                harmonics.push(Harmonic {
+                    m,
+                    phase: o.phase,
+                    sin_part: y.iter().map(|z| z.re).collect(),
+                    cos_part: y.iter().map(|z| z.im).collect(),
+                });
             }
-            harmonics.push(Harmonic {
-                m,
-                phase: o.phase,
-                sin_part: y.iter().map(|z| z.re).collect(),
-                cos_part: y.iter().map(|z| z.im).collect(),
-            });
+            all.push(harmonics);
         }
         Some(ConstantStage {
             dim,
             phi,
-            harmonics,
+            harmonics: all,
             t0,
             dt,
             intervals,
@@ -139,10 +162,12 @@ impl ConstantStage {
 
     /// The particular solution at sheave angle θ, added into `out`.
     fn add_particular(&self, theta: f64, sign: f64, out: &mut [f64]) {
-        for h in &self.harmonics {
-            let (s, c) = (h.m * theta + h.phase).sin_cos();
-            for ((o, &ps), &pc) in out.iter_mut().zip(&h.sin_part).zip(&h.cos_part) {
-                *o += sign * (ps * s + pc * c);
+        for (block, harmonics) in out.chunks_exact_mut(self.dim).zip(&self.harmonics) {
+            for h in harmonics {
+                let (s, c) = (h.m * theta + h.phase).sin_cos();
+                for ((o, &ps), &pc) in block.iter_mut().zip(&h.sin_part).zip(&h.cos_part) {
+                    *o += sign * (ps * s + pc * c);
+                }
             }
         }
     }
@@ -154,15 +179,17 @@ impl ConstantStage {
         let t0 = self.t0;
         let mut z = y.to_vec();
         self.add_particular(theta(t0), -1.0, &mut z);
-        let mut z_next = vec![0.0; d];
+        let mut z_next = vec![0.0; y.len()];
         let mut y_prev = y.to_vec();
         let mut t_prev = t0;
         for j in 1..=self.intervals {
             let t = t0 + j as f64 * self.dt;
             z_next.fill(0.0);
-            for (col, &zj) in self.phi.chunks_exact(d).zip(&z) {
-                for (zn, &p) in z_next.iter_mut().zip(col) {
-                    *zn += p * zj;
+            for (zb, znb) in z.chunks_exact(d).zip(z_next.chunks_exact_mut(d)) {
+                for (col, &zj) in self.phi.chunks_exact(d).zip(zb) {
+                    for (zn, &p) in znb.iter_mut().zip(col) {
+                        *zn += p * zj;
+                    }
                 }
             }
             std::mem::swap(&mut z, &mut z_next);

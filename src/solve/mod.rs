@@ -4,6 +4,7 @@
 pub mod cycle;
 pub mod dop853;
 pub mod driver;
+pub mod envelope;
 pub mod harmonic;
 pub mod hermite;
 pub mod lti;

@@ -15,7 +15,7 @@
 
 use super::cycle::Case;
 use super::dop853::{Stats, Tolerances};
-use super::driver::{self, CycleModel};
+use super::driver::{self, CycleModel, Midpoint};
 use crate::error::Result;
 use crate::model::excitation::{EndMotion, Excitation};
 use crate::model::motion::Kinematics;
@@ -315,8 +315,6 @@ struct SpanCycle<'a> {
 }
 
 impl CycleModel for SpanCycle<'_> {
-    type Sample = SpanSample;
-
     fn dim(&self) -> usize {
         self.model.dim()
     }
@@ -324,6 +322,14 @@ impl CycleModel for SpanCycle<'_> {
     fn derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
         self.model.derivative(&self.drive, k, t, y, dy);
     }
+
+    fn stage_jump(&self, k: usize, t: f64, y: &mut [f64]) {
+        driver::midpoint_stage_jump(self, k, t, y);
+    }
+}
+
+impl Midpoint for SpanCycle<'_> {
+    type Sample = SpanSample;
 
     fn end(&self, k: usize, t: f64) -> EndMotion {
         self.drive.end(k, t)
@@ -457,7 +463,7 @@ pub fn simulate_span(
     let hmax = 0.1 / drive.excitation.fastest_frequency_hz(&study.profile).max(f1_range.0);
 
     let cycle = SpanCycle { model: span, drive };
-    let run = driver::drive(&cycle, study, &tol, hmax, record_history)?;
+    let run = driver::track(&cycle, study, &tol, hmax, record_history)?;
     Ok(SpanResult {
         max_abs_midspan: run.max_abs_midspan,
         time_of_max: run.time_of_max,

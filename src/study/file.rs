@@ -198,6 +198,27 @@ pub struct CriteriaSection {
     pub distance_proportion_percent: Option<f64>,
     pub distance_proportion_of: Option<ProportionOf>,
     pub tolerance_curve_amplitudes_mm: Option<Vec<f64>>,
+    pub phases: Option<PhaseCriterion>,
+}
+
+/// Which wobble phases the amplitude criteria judge (docs/model.md §11).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PhaseCriterion {
+    /// The worst phases, exactly (eq. (51)): a bound for any phases.
+    Worst,
+    /// The study's phases (zero, or `excitation.phases_deg`).
+    Study,
+}
+
+impl PhaseCriterion {
+    /// The name used in study files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            PhaseCriterion::Worst => "worst",
+            PhaseCriterion::Study => "study",
+        }
+    }
 }
 
 /// What a distance proportion is measured against (docs/model.md eq. (42)).

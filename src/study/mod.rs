@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::model::excitation::{Excitation, Order, OrderChoice, PhaseLaw};
 use crate::model::motion::Profile;
 use crate::model::tension::{RopeSystem, TensionLaw};
-pub use file::{HoistKind, ProportionOf};
+pub use file::{HoistKind, PhaseCriterion, ProportionOf};
 use std::path::{Path, PathBuf};
 
 /// Integrator settings.
@@ -243,6 +243,8 @@ pub struct Study {
     pub tolerance_curves: Vec<f64>,
     /// Sources and published values (`[reference]`).
     pub reference: Reference,
+    /// Which phases the amplitude criteria judge (`criteria.phases`).
+    pub phase_criterion: PhaseCriterion,
 }
 
 impl Study {
@@ -259,7 +261,7 @@ impl Study {
     /// for the chosen order(s) (with `All`: for every listed order).
     pub fn orders_for(&self, choice: OrderChoice, amplitude: Option<f64>) -> Result<Vec<Order>> {
         let orders: Vec<Order> = match choice {
-            OrderChoice::All => self
+            OrderChoice::All | OrderChoice::Worst => self
                 .orders
                 .iter()
                 .map(|o| Order {

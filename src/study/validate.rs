@@ -490,6 +490,17 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         distance_proportion,
         tolerance_curves,
         reference: reference(&c, &raw.reference, raw.hoist.kind)?,
+        phase_criterion: match (raw.hoist.kind, raw.criteria.phases) {
+            (super::HoistKind::Friction, p) => p.unwrap_or(super::PhaseCriterion::Worst),
+            (super::HoistKind::DrumWinder, Some(super::PhaseCriterion::Worst)) => {
+                return c.fail(
+                    "criteria.phases",
+                    "\"worst\"",
+                    "the exact worst-phase envelope covers the friction-hoist catenary; a drum winder's spans are judged at the study's phases: give \"study\" or leave the key out",
+                );
+            }
+            (super::HoistKind::DrumWinder, _) => super::PhaseCriterion::Study,
+        },
     };
     if study.kind == super::HoistKind::DrumWinder
         && study.vertical.longitudinal_modes > 0

@@ -40,7 +40,8 @@ pub struct LoadRow {
     pub max_tension_kn: Option<f64>,
     /// "ok", or why the case has no result.
     pub status: String,
-    /// Phases φ_m of a random-phase sample [deg], ";"-separated (empty: the study's phases).
+    /// Phases φ_m [deg], ";"-separated, of a random-phase sample or of a
+    /// worst-phase row (the phases that reach it); empty: the study's phases.
     #[serde(default)]
     pub phases_deg: String,
 }
@@ -65,9 +66,23 @@ impl Task {
     }
 }
 
-/// The simulations the sweep needs, in grid order.
+/// The simulations the sweep needs, in grid order. With the worst-phase
+/// criterion one task per load covers every row of that load (the envelope
+/// of docs/model.md eq. (51) gives each order alone, all together at the
+/// study's and at the worst phases, and the random samples).
 pub fn tasks(study: &Study) -> Vec<Task> {
     let spec = &study.sweep;
+    if study.phase_criterion == crate::study::PhaseCriterion::Worst {
+        return spec
+            .loads
+            .iter()
+            .map(|&load| Task {
+                load,
+                choice: OrderChoice::Worst,
+                sample: 0,
+            })
+            .collect();
+    }
     let mut choices: Vec<OrderChoice> = spec.orders.iter().map(|&m| OrderChoice::One(m)).collect();
     if spec.combined && spec.orders.len() > 1 {
         choices.push(OrderChoice::All);
@@ -105,7 +120,7 @@ fn orders_of(study: &Study, task: &Task, amplitude: f64) -> Vec<Order> {
             amplitude,
             phase: phase_of(m),
         }],
-        OrderChoice::All => {
+        OrderChoice::All | OrderChoice::Worst => {
             let ms = &study.sweep.orders;
             let phases: Vec<f64> = if task.sample == 0 {
                 ms.iter().map(|&m| phase_of(m)).collect()
@@ -120,19 +135,110 @@ fn orders_of(study: &Study, task: &Task, amplitude: f64) -> Vec<Order> {
     }
 }
 
+/// The phases [rad] in the `phases_deg` column.
+fn degrees(phases: &[f64]) -> String {
+    phases
+        .iter()
+        .map(|p| format!("{:.3}", p.to_degrees()))
+        .collect::<Vec<_>>()
+        .join(";")
+}
+
+/// The rows of the envelope task of one load: each order alone at its worst
+/// phase, then (combined) all orders at the study's phases (`all`), at their
+/// worst phases (`worst`) and at each random sample (`all#k`); each at every
+/// sweep amplitude (linear scaling).
+fn run_envelope_task(study: &Study, task: &Task) -> Vec<LoadRow> {
+    let spec = &study.sweep;
+    let amps = &spec.amplitudes;
+    let a0 = amps[0];
+    let orders = orders_of(study, task, a0);
+    let combined = spec.combined && spec.orders.len() > 1;
+    let samples: Vec<Vec<f64>> = if combined {
+        (1..=spec.phase_samples)
+            .map(|k| super::phases::sample(spec.phase_seed, task.load, k, orders.len()))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut labels: Vec<(String, String)> = spec.orders.iter().map(|m| (m.to_string(), String::new())).collect();
+    if combined {
+        labels.push(("all".into(), String::new()));
+        labels.push(("worst".into(), String::new()));
+        labels.extend(
+            samples
+                .iter()
+                .enumerate()
+                .map(|(k, p)| (format!("all#{}", k + 1), degrees(p))),
+        );
+    }
+    let outcome = study::check_load(study, task.load)
+        .map_err(|e| format!("infeasible: {e}"))
+        .and_then(|()| {
+            let case = Case {
+                payload: task.load,
+                orders: orders.clone(),
+            };
+            crate::solve::envelope::simulate_envelope(study, &case, &samples).map_err(|e| format!("failed: {e}"))
+        });
+    let mut rows = Vec::new();
+    for (i, (label, sample_phases)) in labels.iter().enumerate() {
+        let peak = outcome.as_ref().ok().map(|env| {
+            let n = spec.orders.len();
+            match i {
+                i if i < n => &env.worst_per_order[i],
+                i if i == n => &env.study,
+                i if i == n + 1 => &env.worst,
+                i => &env.samples[i - n - 2],
+            }
+        });
+        let phases_deg = match (peak, i) {
+            (Some(p), i) if i < spec.orders.len() || i == spec.orders.len() + 1 => degrees(&p.phases),
+            _ => sample_phases.clone(),
+        };
+        for &a in amps {
+            let mut r = LoadRow {
+                load_kg: task.load,
+                order: label.clone(),
+                amplitude_mm: a * 1e3,
+                max_abs_midspan_mm: None,
+                time_of_max_s: None,
+                f1_min_hz: None,
+                f1_max_hz: None,
+                max_tension_kn: None,
+                status: String::new(),
+                phases_deg: phases_deg.clone(),
+            };
+            match (&outcome, peak) {
+                (Ok(env), Some(p)) => {
+                    r.max_abs_midspan_mm = Some(p.max * (a / a0) * 1e3);
+                    r.time_of_max_s = Some(p.time);
+                    r.f1_min_hz = Some(env.ranges.f1_range.0);
+                    r.f1_max_hz = Some(env.ranges.f1_range.1);
+                    r.max_tension_kn = Some(env.ranges.max_rope_tension / 1e3);
+                    r.status = "ok".into();
+                }
+                (Err(msg), _) => r.status = msg.replace(['\n', ','], " "),
+                _ => {}
+            }
+            rows.push(r);
+        }
+    }
+    rows
+}
+
 /// Rows of one task: one per amplitude.
 pub(crate) fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
+    if task.choice == OrderChoice::Worst {
+        return run_envelope_task(study, task);
+    }
     let amps = &study.sweep.amplitudes;
     let a0 = amps[0];
     let orders = orders_of(study, task, a0);
     let phases_deg = if task.sample == 0 {
         String::new()
     } else {
-        orders
-            .iter()
-            .map(|o| format!("{:.3}", o.phase.to_degrees()))
-            .collect::<Vec<_>>()
-            .join(";")
+        degrees(&orders.iter().map(|o| o.phase).collect::<Vec<_>>())
     };
     let row = |a: f64| LoadRow {
         load_kg: task.load,

@@ -1,0 +1,500 @@
+//! The worst wobble phase, exactly (docs/model.md eqs. (51)–(52)).
+//!
+//! The friction-hoist catenary is linear in the sheave motion. With S_m(t)
+//! the response to sin(mθ) and C_m(t) the response to cos(mθ), at 1 mm each,
+//! the response to e = Σ_m A_m sin(mθ + φ_m) is
+//!
+//!   y(t) = Σ_m A_m (cos φ_m S_m(t) + sin φ_m C_m(t)),
+//!
+//! so at each instant the largest |y| over all phases is Σ_m A_m Z_m(t) with
+//! Z_m = √(S_m² + C_m²), reached at φ_m = atan2(C_m, S_m). The worst case over
+//! all phases is the maximum of that envelope over the cycle: no sampling of
+//! phases. The 2M responses are integrated together as 2M copies of the
+//! catenary state sharing one step-size control (and, in the constant-speed
+//! stage, one exact propagator), so they share one time grid.
+//!
+//! **Sampling.** Each response is a cubic Hermite interpolant over a step;
+//! the envelope (not a cubic) is evaluated at [`POINTS`] + 1 points per step
+//! and refined by golden-section search around the best of them, to 1e-3 of
+//! the step. The envelope holds frequencies up to about twice the fastest
+//! response, so with steps at most a tenth of its period the sampled maximum
+//! is within the Hermite interpolation error (≈ (ωh)⁴/384) of the
+//! interpolants' maximum.
+
+use super::cycle::{Case, Drive};
+use super::dop853::Stats;
+use super::driver::{self, CycleModel, Observer};
+use super::hermite::Cubic;
+use super::lti::ConstantStage;
+use crate::error::{Error, Result};
+use crate::model::catenary::Catenary;
+use crate::model::excitation::{EndMotion, Excitation, Order};
+use crate::study::Study;
+use std::f64::consts::FRAC_PI_2;
+
+/// Interior evaluation points of the envelope per step (before refinement).
+pub const POINTS: usize = 8;
+
+/// The unit amplitude of each forcing column [m].
+const UNIT: f64 = 1e-3;
+
+/// One maximum over the cycle.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Peak {
+    /// The largest |y(L_c/2, t)| [m].
+    pub max: f64,
+    /// When [s].
+    pub time: f64,
+    /// The phases φ_m [rad] that reach it (the study's for a study-phase peak).
+    pub phases: Vec<f64>,
+}
+
+/// The worst-phase and study-phase maxima of one case.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Envelope {
+    /// The orders of the case, with their amplitudes [m] and study phases.
+    pub orders: Vec<Order>,
+    /// All orders together at their worst phases: max_t Σ_m A_m Z_m(t).
+    pub worst: Peak,
+    /// Each order alone at its worst phase: max_t A_m Z_m(t).
+    pub worst_per_order: Vec<Peak>,
+    /// All orders together at the study's phases.
+    pub study: Peak,
+    /// Each order alone at its study phase.
+    pub study_per_order: Vec<Peak>,
+    /// All orders together at each of the extra phase sets asked for (e.g.
+    /// random samples): exact maxima from the same columns.
+    pub samples: Vec<Peak>,
+    /// Tensions and frequencies of the case over the cycle.
+    pub ranges: super::cycle::Ranges,
+    /// Integrator statistics (one integration of all 2M columns).
+    pub stats: Stats,
+}
+
+/// The 2M forcing columns of one case as one model.
+struct Columns<'a> {
+    cat: Catenary,
+    drive: Drive<'a>,
+    /// Column 2j: sin(m_j θ), column 2j + 1: cos(m_j θ), 1 mm each.
+    columns: Vec<Excitation>,
+    /// The orders m_j.
+    orders: Vec<u32>,
+}
+
+/// The largest order count the stack buffers take (validation allows 50).
+const MAX_ORDERS: usize = 64;
+
+impl Columns<'_> {
+    fn block(&self) -> usize {
+        self.cat.dim()
+    }
+
+    /// The end motions of every column at (k, t), into `out` (2M values):
+    /// sin(mθ) and cos(mθ) by the Chebyshev recurrence from one sin_cos.
+    fn ends_into(&self, k: usize, t: f64, out: &mut [EndMotion]) {
+        let kin = self.drive.kinematics(k, t);
+        let (th, thd, thdd) = self.drive.excitation().angle(t, &kin);
+        let (s1, c1) = th.sin_cos();
+        let (mut s_prev, mut c_prev, mut s_m, mut c_m) = (0.0, 1.0, s1, c1);
+        let mut m = 1u32;
+        for (j, &order) in self.orders.iter().enumerate() {
+            while m < order {
+                let (s_next, c_next) = (2.0 * c1 * s_m - s_prev, 2.0 * c1 * c_m - c_prev);
+                (s_prev, c_prev, s_m, c_m) = (s_m, c_m, s_next, c_next);
+                m += 1;
+            }
+            let mf = f64::from(order);
+            let (w, w2) = (mf * thd, mf * mf * thd * thd);
+            out[2 * j] = EndMotion {
+                e: UNIT * s_m,
+                ed: UNIT * w * c_m,
+                edd: UNIT * (mf * thdd * c_m - w2 * s_m),
+            };
+            out[2 * j + 1] = EndMotion {
+                e: UNIT * c_m,
+                ed: -UNIT * w * s_m,
+                edd: -UNIT * (mf * thdd * s_m + w2 * c_m),
+            };
+        }
+    }
+
+    fn ends(&self, k: usize, t: f64) -> Vec<EndMotion> {
+        let mut out = vec![EndMotion::default(); self.columns.len()];
+        self.ends_into(k, t, &mut out);
+        out
+    }
+}
+
+impl CycleModel for Columns<'_> {
+    fn dim(&self) -> usize {
+        self.block() * self.columns.len()
+    }
+
+    fn derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
+        let n = self.block();
+        let (mut op, _) = self.drive.op_without_end(k, t);
+        // A small stack buffer for the usual few orders (zeroing a large one
+        // at every call costs more than the forcing itself).
+        let mut stack = [EndMotion::default(); 16];
+        let mut heap = Vec::new();
+        let ends: &mut [EndMotion] = if self.columns.len() <= stack.len() {
+            &mut stack[..self.columns.len()]
+        } else {
+            heap.resize(self.columns.len(), EndMotion::default());
+            &mut heap
+        };
+        self.ends_into(k, t, ends);
+        for ((end, yb), dyb) in ends.iter().zip(y.chunks_exact(n)).zip(dy.chunks_exact_mut(n)) {
+            op.end = *end;
+            self.cat.derivative(&op, yb, dyb);
+        }
+    }
+
+    fn stage_jump(&self, k: usize, t: f64, y: &mut [f64]) {
+        let n = self.block();
+        let (before, after) = (self.ends(k - 1, t), self.ends(k, t));
+        for ((b, a), yb) in before.iter().zip(&after).zip(y.chunks_exact_mut(n)) {
+            self.cat.apply_end_velocity_jump(yb, a.ed - b.ed);
+        }
+    }
+
+    fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<Vec<ConstantStage>> {
+        self.drive.constant_stage_of(&self.cat, &self.columns, t1, t2, dt_max)
+    }
+
+    fn sheave_angle(&self, k: usize, t: f64) -> f64 {
+        self.drive.excitation().angle(t, &self.drive.kinematics(k, t)).0
+    }
+}
+
+/// A running maximum.
+#[derive(Clone, Copy)]
+struct Best {
+    max: f64,
+    time: f64,
+}
+
+/// Follows the envelopes and the study-phase responses through every step.
+struct Follow {
+    /// A_m / 1 mm, and the study phases.
+    scale: Vec<f64>,
+    phases: Vec<f64>,
+    stage: usize,
+    last_ends: Option<(f64, Vec<EndMotion>)>,
+    worst: Best,
+    worst_phases: Vec<f64>,
+    worst_m: Vec<(Best, f64)>,
+    study: Best,
+    study_m: Vec<Best>,
+    /// Extra phase sets and their running maxima.
+    sets: Vec<Vec<f64>>,
+    sets_best: Vec<Best>,
+}
+
+impl Follow {
+    /// Σ_m s_m √(S_m² + C_m²) at t from the per-column cubics.
+    fn envelope(&self, cubics: &[Cubic], t: f64) -> f64 {
+        cubics
+            .chunks_exact(2)
+            .zip(&self.scale)
+            .map(|(sc, a)| a * norm(sc[0].at(t), sc[1].at(t)))
+            .sum()
+    }
+
+    /// The maximum over [t0, t1] of `f`: the best of `POINTS` + 1 samples,
+    /// refined by golden-section search in the bracket around it to 1e-3 of
+    /// the step (the value is then within ~1e-7 of the bracket's maximum) —
+    /// unless the best sample is more than 1 % below `best` so far, which
+    /// the refinement could not overtake.
+    fn step_max(t0: f64, t1: f64, best: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
+        let h = t1 - t0;
+        let ts: Vec<f64> = (0..=POINTS).map(|i| t0 + h * i as f64 / POINTS as f64).collect();
+        let vs: Vec<f64> = ts.iter().map(|&t| f(t)).collect();
+        let (i, _) = vs
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .expect("at least two samples");
+        if vs[i] < 0.99 * best {
+            return (vs[i], ts[i]);
+        }
+        let (mut a, mut b) = (ts[i.saturating_sub(1)], ts[(i + 1).min(POINTS)]);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+        let (mut fc, mut fd) = (f(c), f(d));
+        while b - a > 1e-3 * h {
+            if fc > fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - g * (b - a);
+                fc = f(c);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + g * (b - a);
+                fd = f(d);
+            }
+        }
+        let (tm, vm) = if fc > fd { (c, fc) } else { (d, fd) };
+        if vm > vs[i] { (vm, tm) } else { (vs[i], ts[i]) }
+    }
+}
+
+impl Observer<Columns<'_>> for Follow {
+    fn begin(&mut self, _model: &Columns, _y0: &[f64]) {}
+
+    fn stage(&mut self, k: usize) {
+        self.stage = k;
+        self.last_ends = None;
+    }
+
+    fn accepted(&mut self, m: &Columns, t0: f64, y0: &[f64], t1: f64, y1: &[f64]) {
+        let n = m.block();
+        let e0 = match self.last_ends.take() {
+            Some((t, e)) if t == t0 => e,
+            _ => m.ends(self.stage, t0),
+        };
+        let e1 = m.ends(self.stage, t1);
+        let cubics: Vec<Cubic> = (0..m.columns.len())
+            .map(|c| {
+                let (a, b) = (&y0[c * n..(c + 1) * n], &y1[c * n..(c + 1) * n]);
+                super::hermite::midspan_cubic(
+                    t0,
+                    a,
+                    &e0[c],
+                    t1,
+                    b,
+                    &e1[c],
+                    |y, e| m.cat.midspan(y, e),
+                    |y, ed| m.cat.midspan_rate(y, ed),
+                )
+            })
+            .collect();
+        self.last_ends = Some((t1, e1));
+        // 1. all orders at their worst phases: the envelope Σ_m A_m Z_m
+        let (v, t) = Self::step_max(t0, t1, self.worst.max, |t| self.envelope(&cubics, t));
+        if v > self.worst.max {
+            self.worst = Best { max: v, time: t };
+            self.worst_phases = cubics
+                .chunks_exact(2)
+                .map(|sc| sc[1].at(t).atan2(sc[0].at(t)))
+                .collect();
+        }
+        // 2. each order alone at its worst phase
+        for (j, sc) in cubics.chunks_exact(2).enumerate() {
+            let a = self.scale[j];
+            let best = self.worst_m[j].0.max;
+            let (v, t) = Self::step_max(t0, t1, best, |t| a * norm(sc[0].at(t), sc[1].at(t)));
+            if v > best {
+                self.worst_m[j] = (Best { max: v, time: t }, sc[1].at(t).atan2(sc[0].at(t)));
+            }
+        }
+        // 3. the study's phases: linear combinations of the cubics, exact maxima
+        let mut all = Cubic::zero(t0, t1);
+        for (j, sc) in cubics.chunks_exact(2).enumerate() {
+            let (s, c) = self.phases[j].sin_cos();
+            let one = sc[0].scaled(self.scale[j] * c).plus(&sc[1].scaled(self.scale[j] * s));
+            let (v, t) = one.max_abs();
+            if v > self.study_m[j].max {
+                self.study_m[j] = Best { max: v, time: t };
+            }
+            all = all.plus(&one);
+        }
+        let (v, t) = all.max_abs();
+        if v > self.study.max {
+            self.study = Best { max: v, time: t };
+        }
+        // 4. extra phase sets
+        for (set, best) in self.sets.iter().zip(self.sets_best.iter_mut()) {
+            let mut p = Cubic::zero(t0, t1);
+            for (j, sc) in cubics.chunks_exact(2).enumerate() {
+                let (s, c) = set[j].sin_cos();
+                p = p
+                    .plus(&sc[0].scaled(self.scale[j] * c))
+                    .plus(&sc[1].scaled(self.scale[j] * s));
+            }
+            let (v, t) = p.max_abs();
+            if v > best.max {
+                *best = Best { max: v, time: t };
+            }
+        }
+    }
+}
+
+/// √(a² + b²) (no overflow guard needed at rope displacements).
+fn norm(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
+}
+
+/// Simulate the forcing columns of `case` (its orders' amplitudes A_m and
+/// study phases φ_m) and return the worst-phase and study-phase maxima, and
+/// the maxima at each phase set of `sets` (one phase per order of the case).
+pub fn simulate_envelope(study: &Study, case: &Case, sets: &[Vec<f64>]) -> Result<Envelope> {
+    let given: Vec<Order> = case.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect();
+    // The columns run in ascending order (the recurrence of the forcing);
+    // results come back in the order given.
+    let mut perm: Vec<usize> = (0..given.len()).collect();
+    perm.sort_by_key(|&i| given[i].m);
+    let orders: Vec<Order> = perm.iter().map(|&i| given[i]).collect();
+    let sets: Vec<Vec<f64>> = sets
+        .iter()
+        .map(|p| {
+            if p.len() == given.len() {
+                perm.iter().map(|&i| p[i]).collect()
+            } else {
+                p.clone()
+            }
+        })
+        .collect();
+    let sets = &sets[..];
+    if sets.iter().any(|p| p.len() != orders.len()) {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: "a phase set needs one phase per order".into(),
+        });
+    }
+    if orders.is_empty() {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: "the worst-phase envelope needs at least one order with an amplitude".into(),
+        });
+    }
+    // The drive carries the case's orders for its frequency scales (step
+    // limit), the columns carry the forcing.
+    let drive = Drive::new(study, case);
+    let cat = Catenary::new(study.modes, study.catenary_length, study.damping_ratio);
+    let n = cat.dim();
+    let columns: Vec<Excitation> = orders
+        .iter()
+        .flat_map(|o| {
+            [0.0, FRAC_PI_2].map(|phase| {
+                study.excitation(vec![Order {
+                    m: o.m,
+                    amplitude: UNIT,
+                    phase,
+                }])
+            })
+        })
+        .collect();
+    let tol = super::cycle::tolerances(study, &drive, n, UNIT, columns.len());
+    let hmax = 0.1 / drive.reference_frequency();
+    if orders.len() > MAX_ORDERS {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: format!("at most {MAX_ORDERS} orders in the worst-phase envelope"),
+        });
+    }
+    let ms: Vec<u32> = orders.iter().map(|o| o.m).collect();
+    if ms.windows(2).any(|w| w[0] == w[1]) {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: "the worst-phase envelope needs distinct orders".into(),
+        });
+    }
+    let model = Columns {
+        cat,
+        drive,
+        orders: ms,
+        columns,
+    };
+    let zero = Best { max: 0.0, time: 0.0 };
+    let mut follow = Follow {
+        scale: orders.iter().map(|o| o.amplitude / UNIT).collect(),
+        phases: orders.iter().map(|o| o.phase).collect(),
+        stage: 0,
+        last_ends: None,
+        worst: zero,
+        worst_phases: vec![0.0; orders.len()],
+        worst_m: vec![(zero, 0.0); orders.len()],
+        study: zero,
+        study_m: vec![zero; orders.len()],
+        sets: sets.to_vec(),
+        sets_best: vec![zero; sets.len()],
+    };
+    let stats = driver::drive(&model, study, &tol, hmax, &mut follow)?;
+    if !follow.worst.max.is_finite() {
+        return Err(Error::Simulation {
+            time_s: Some(follow.worst.time),
+            reason: "non-finite midspan displacement".into(),
+        });
+    }
+    let study_phases: Vec<f64> = orders.iter().map(|o| o.phase).collect();
+    // position of given order i in the sorted columns
+    let mut at = vec![0; perm.len()];
+    for (sorted, &i) in perm.iter().enumerate() {
+        at[i] = sorted;
+    }
+    let back = |v: &[f64]| -> Vec<f64> { at.iter().map(|&j| v[j]).collect() };
+    let env = Envelope {
+        worst: Peak {
+            max: follow.worst.max,
+            time: follow.worst.time,
+            phases: follow
+                .worst_phases
+                .iter()
+                .map(|p| p.rem_euclid(std::f64::consts::TAU))
+                .collect(),
+        },
+        worst_per_order: follow
+            .worst_m
+            .iter()
+            .map(|(b, p)| Peak {
+                max: b.max,
+                time: b.time,
+                phases: vec![p.rem_euclid(std::f64::consts::TAU)],
+            })
+            .collect(),
+        study: Peak {
+            max: follow.study.max,
+            time: follow.study.time,
+            phases: study_phases.clone(),
+        },
+        study_per_order: follow
+            .study_m
+            .iter()
+            .zip(&study_phases)
+            .map(|(b, &p)| Peak {
+                max: b.max,
+                time: b.time,
+                phases: vec![p],
+            })
+            .collect(),
+        samples: follow
+            .sets_best
+            .iter()
+            .zip(sets)
+            .map(|(b, p)| Peak {
+                max: b.max,
+                time: b.time,
+                phases: p.clone(),
+            })
+            .collect(),
+        ranges: super::cycle::ranges(study, &model.drive),
+        orders,
+        stats,
+    };
+    Ok(Envelope {
+        worst: Peak {
+            phases: back(&env.worst.phases),
+            ..env.worst
+        },
+        worst_per_order: at.iter().map(|&j| env.worst_per_order[j].clone()).collect(),
+        study: Peak {
+            phases: back(&env.study.phases),
+            ..env.study
+        },
+        study_per_order: at.iter().map(|&j| env.study_per_order[j].clone()).collect(),
+        samples: env
+            .samples
+            .iter()
+            .map(|p| Peak {
+                phases: back(&p.phases),
+                ..p.clone()
+            })
+            .collect(),
+        orders: given,
+        ..env
+    })
+}
