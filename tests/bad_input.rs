@@ -365,3 +365,32 @@ fn cycle_longer_than_an_hour() {
     );
     expect(&t, &["cycle.stage_durations_s", "at most 3600 s"]);
 }
+
+/// `hoist.rope_tension_deviation_percent`: 0 ≤ d < 100, friction hoists,
+/// the `conveyance_and_payload` law (docs/model.md eq. (54)).
+#[test]
+fn rope_tension_deviation_out_of_range() {
+    let base = common::study_text("p16-reproduction.toml");
+    let line = "# rope_tension_deviation_percent = 10";
+    assert!(base.contains(line));
+    for (value, why) in [("-5", "0 ≤ d < 100"), ("100", "0 ≤ d < 100"), ("250", "0 ≤ d < 100")] {
+        expect(
+            &base.replacen(line, &format!("rope_tension_deviation_percent = {value}"), 1),
+            &[&format!("hoist.rope_tension_deviation_percent = {value}"), why],
+        );
+    }
+    // Not under the physical study's top_of_vertical_rope law.
+    expect(
+        &variant("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 10\n"),
+        &[
+            "hoist.rope_tension_deviation_percent = 10",
+            "conveyance_and_payload",
+            "top_of_vertical_rope",
+        ],
+    );
+    // Not for the single equivalent rope of a drum winder.
+    expect(
+        &winder_variant("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 5\n"),
+        &["hoist.rope_tension_deviation_percent = 5", "drum winder"],
+    );
+}

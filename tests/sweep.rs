@@ -214,7 +214,7 @@ fn hoist_sweep_writes_csv_json_and_charts() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "load_kg,order,amplitude_mm,max_abs_midspan_mm,time_of_max_s,f1_min_hz,f1_max_hz,max_tension_kn,status,phases_deg"
+        "load_kg,order,amplitude_mm,max_abs_midspan_mm,time_of_max_s,f1_min_hz,f1_max_hz,max_tension_kn,status,phases_deg,tension_factor"
     );
     assert_eq!(lines.count(), 4 * 5 * 5);
     let json: serde_json::Value =

@@ -228,6 +228,21 @@ pub fn phases_text(study: &Study) -> &'static str {
     }
 }
 
+/// Which rope an amplitude criterion judges: with a rope tension deviation
+/// the sweep judges the worst rope (`rope = true`), the analysis cases the
+/// mean rope; "" without a deviation.
+pub fn rope_text(study: &Study, rope: bool) -> String {
+    let d = study.rope_tension_deviation;
+    match (d > 0.0, rope) {
+        (false, _) => String::new(),
+        (true, true) => format!(
+            ", any rope within ±{} % of the mean tension",
+            crate::output::num(d * 100.0)
+        ),
+        (true, false) => ", the mean rope tension".into(),
+    }
+}
+
 /// Run everything the study asks for.
 pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<FrictionRun> {
     let mut laps = Laps::start();
@@ -288,9 +303,10 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
     let mut verdicts = vec![verdict::amplitude(
         "amplitude",
         format!(
-            "catenary midspan amplitude ≤ {} mm ({})",
+            "catenary midspan amplitude ≤ {} mm ({}{})",
             crate::output::num(study.amplitude_threshold * 1e3),
-            phases_text(study)
+            phases_text(study),
+            rope_text(study, false)
         ),
         study.amplitude_threshold,
         &judged,

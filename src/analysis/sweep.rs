@@ -65,9 +65,11 @@ pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
         .filter(|r| judged(study, r))
         .map(|r| Judged {
             case: format!(
-                "{} kg, order {}, A = {} mm",
+                "{} kg, order {}{}, A = {} mm",
                 crate::output::num(r.load_kg),
                 r.order,
+                r.tension_factor
+                    .map_or(String::new(), |f| format!(" (rope tension factor {f:.4})")),
                 crate::output::num(r.amplitude_mm)
             ),
             max: match (r.max_abs_midspan_mm, r.time_of_max_s) {
@@ -79,9 +81,10 @@ pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
     verdict::amplitude(
         "sweep_amplitude",
         format!(
-            "load sweep over the operating range ≤ {} mm ({})",
+            "load sweep over the operating range ≤ {} mm ({}{})",
             crate::output::num(study.amplitude_threshold * 1e3),
-            super::friction::phases_text(study)
+            super::friction::phases_text(study),
+            super::friction::rope_text(study, true)
         ),
         study.amplitude_threshold,
         &cases,

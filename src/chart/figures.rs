@@ -84,6 +84,24 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
                 dashed: true,
             });
         }
+        // The worst rope within the tension deviation (docs/model.md eq. (54)).
+        if study.rope_tension_deviation > 0.0 {
+            let rope = format!("{order}{}", crate::sweep::deviation::ROPE);
+            series.push(Series {
+                label: format!(
+                    "A = {} mm, worst rope within ±{} % tension",
+                    crate::output::num(a * 1e3),
+                    crate::output::num(study.rope_tension_deviation * 100.0)
+                ),
+                points: rows
+                    .iter()
+                    .filter(|r| r.order == rope && (r.amplitude_mm - a * 1e3).abs() < 1e-9)
+                    .filter_map(|r| r.max_abs_midspan_mm.map(|m| (r.load_kg, m)))
+                    .collect(),
+                color: i,
+                dashed: true,
+            });
+        }
     }
     let worst = study.phase_criterion == crate::study::PhaseCriterion::Worst;
     let what = match order {

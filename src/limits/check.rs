@@ -45,10 +45,13 @@ pub struct Constraint {
 pub struct TensionCheck {
     /// Added conveyance preload of this design [kg].
     pub added_preload_kg: f64,
-    /// Maximum quasistatic tension of one head rope over the cycle [N].
+    /// Maximum quasistatic tension of the heaviest head rope over the cycle [N].
     pub max_rope_tension_n: f64,
-    /// Maximum static tension of one head rope [N].
+    /// Maximum static tension of the heaviest head rope [N].
     pub max_static_rope_tension_n: f64,
+    /// The heaviest rope's share of the mean tension, 1 + d (docs/model.md
+    /// eq. (53)); 1 when the ropes share the load equally.
+    pub heaviest_rope_factor: f64,
     /// Total static tension of the head ropes on the heavy side [N].
     pub side_static_total_n: f64,
     /// Largest static tension difference between the sides (loaded against
@@ -196,9 +199,21 @@ pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
     let (lo, hi) = study.payload_range;
     let (dyn_a, stat_a) = side_maxima(&ropes, study, hi);
     let (dyn_b, stat_b) = side_maxima(&other, study, if counterweight { 0.0 } else { hi });
-    let max_dynamic = dyn_a.max(dyn_b);
-    let max_static = stat_a.max(stat_b);
+    // Per rope: the heaviest rope carries (1 + d) × the mean (docs/model.md
+    // eq. (53)); the side totals are the mean times n_h.
+    let heaviest = 1.0 + study.rope_tension_deviation;
+    let mean_static = stat_a.max(stat_b);
+    let max_dynamic = heaviest * dyn_a.max(dyn_b);
+    let max_static = heaviest * mean_static;
     let n = f64::from(ropes.head_ropes);
+    let heaviest_text = if study.rope_tension_deviation > 0.0 {
+        format!(
+            " (the heaviest rope: (1 + d) × the mean, d = {} %)",
+            crate::output::num(study.rope_tension_deviation * 100.0)
+        )
+    } else {
+        String::new()
+    };
     let mut difference: f64 = 0.0;
     for s in [0.0, travel] {
         if counterweight {
@@ -231,7 +246,7 @@ pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
         constraints.push(Constraint {
             name: "rope_safety_factor",
             description: format!(
-                "F_b / max static rope tension = {:.0} kN / {:.2} kN ≥ {n_req:.3} from {from} at H = {h:.1} m (dynamic factor F_b / {:.2} kN = {:.3})",
+                "F_b / max static rope tension = {:.0} kN / {:.2} kN ≥ {n_req:.3} from {from} at H = {h:.1} m (dynamic factor F_b / {:.2} kN = {:.3}){heaviest_text}",
                 fb / 1e3,
                 max_static / 1e3,
                 max_dynamic / 1e3,
@@ -254,14 +269,14 @@ pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
                     "total static tension of the {} head ropes on the heavy side",
                     ropes.head_ropes
                 ),
-                n * max_static,
+                n * mean_static,
                 limit,
             ));
         }
         if matches!(reading, StaticReading::PerRope | StaticReading::Both) {
             constraints.push(le(
                 "static_tension_per_rope",
-                "maximum static tension of one rope".into(),
+                format!("maximum static tension of one rope{heaviest_text}"),
                 max_static,
                 limit,
             ));
@@ -307,7 +322,8 @@ pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
         added_preload_kg: added_preload,
         max_rope_tension_n: max_dynamic,
         max_static_rope_tension_n: max_static,
-        side_static_total_n: n * max_static,
+        heaviest_rope_factor: heaviest,
+        side_static_total_n: n * mean_static,
         static_difference_n: difference,
         suspended_length_m: h,
         safety_factor_dynamic: fb.map(|f| f / max_dynamic),

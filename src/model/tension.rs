@@ -89,6 +89,9 @@ pub struct RopeSystem {
     pub tail_length0: f64,
     /// Direction of the analysed conveyance.
     pub direction: Direction,
+    /// The analysed rope's share f of the mean catenary tension
+    /// (docs/model.md eq. (53)); 1 for the mean rope.
+    pub tension_factor: f64,
 }
 
 impl RopeSystem {
@@ -147,6 +150,11 @@ impl RopeSystem {
 
     /// Catenary tension T_c [N] per head rope under the chosen law.
     pub fn catenary_tension(&self, law: TensionLaw, payload: f64, k: &Kinematics) -> f64 {
+        self.tension_factor * self.mean_catenary_tension(law, payload, k)
+    }
+
+    /// Catenary tension [N] of the mean head rope under the chosen law.
+    fn mean_catenary_tension(&self, law: TensionLaw, payload: f64, k: &Kinematics) -> f64 {
         match law {
             TensionLaw::TopOfVerticalRope => self.top_tension(payload, k),
             TensionLaw::ConveyanceAndPayload => {
@@ -198,6 +206,7 @@ mod tests {
             vertical_length0: 699.0,
             tail_length0: 14.0,
             direction: Direction::Lifting,
+            tension_factor: 1.0,
         }
     }
 

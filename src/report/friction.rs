@@ -66,8 +66,9 @@ pub fn cases_csv(study: &Study, run: &FrictionRun) -> Csv {
 fn engine_value(run: &FrictionRun, quantity: &str) -> Option<f64> {
     let t = &run.tension.baseline;
     match quantity {
-        "max_rope_tension_kn" => Some(t.max_rope_tension_n / 1e3),
-        "max_static_rope_tension_kn" => Some(t.max_static_rope_tension_n / 1e3),
+        // Published tensions are of the mean rope.
+        "max_rope_tension_kn" => Some(t.max_rope_tension_n / t.heaviest_rope_factor / 1e3),
+        "max_static_rope_tension_kn" => Some(t.max_static_rope_tension_n / t.heaviest_rope_factor / 1e3),
         _ => None,
     }
 }

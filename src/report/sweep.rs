@@ -30,6 +30,7 @@ pub fn load_sweep_csv(rows: &[LoadRow]) -> Csv {
             opt(r.max_tension_kn, 4),
             r.status.clone(),
             r.phases_deg.clone(),
+            opt(r.tension_factor, 6),
         ]);
     }
     csv
@@ -176,7 +177,11 @@ pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
         num(thr)
     );
     let charted = charted_orders(study);
-    for ord in &charted {
+    let mut tabled = charted.clone();
+    if study.rope_tension_deviation > 0.0 {
+        tabled.extend(charted.iter().map(|o| format!("{o}{}", crate::sweep::deviation::ROPE)));
+    }
+    for ord in &tabled {
         for &a in &spec.amplitudes {
             let sel: Vec<_> = sw
                 .rows

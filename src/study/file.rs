@@ -91,6 +91,7 @@ pub struct HoistSection {
     pub wrap_angle_deg: Option<f64>,
     pub other_side: Option<crate::limits::OtherSide>,
     pub counterweight_mass_kg: Option<f64>,
+    pub rope_tension_deviation_percent: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

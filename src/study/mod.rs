@@ -245,6 +245,10 @@ pub struct Study {
     pub reference: Reference,
     /// Which phases the amplitude criteria judge (`criteria.phases`).
     pub phase_criterion: PhaseCriterion,
+    /// Rope-to-rope tension deviation d (`hoist.rope_tension_deviation_percent`),
+    /// a fraction: each head rope carries a factor f ∈ [1 − d, 1 + d] of the
+    /// mean tension (docs/model.md eqs. (53)–(54)). 0 for a drum winder.
+    pub rope_tension_deviation: f64,
 }
 
 impl Study {

@@ -171,6 +171,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         vertical_length0: lv0,
         tail_length0: lt0,
         direction,
+        tension_factor: 1.0,
     };
     if ropes.vertical_length(travel) <= 0.0 {
         return c.fail(
@@ -205,6 +206,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     // Catenary and sheave.
     let catenary_length = c.positive("catenary.length_m", raw.catenary.length_m)?;
     let tension_law = raw.catenary.tension_law.unwrap_or(TensionLaw::TopOfVerticalRope);
+    let rope_tension_deviation = tension_deviation(&c, &raw)?;
     let sheave_radius = 0.5 * c.positive("sheave.diameter_m", raw.sheave.diameter_m)?;
     let angle_deg = raw.catenary.angle_deg.unwrap_or(0.0);
     if !(angle_deg.is_finite() && (0.0..90.0).contains(&angle_deg)) {
@@ -501,6 +503,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             }
             (super::HoistKind::DrumWinder, _) => super::PhaseCriterion::Study,
         },
+        rope_tension_deviation,
     };
     if study.kind == super::HoistKind::DrumWinder
         && study.vertical.longitudinal_modes > 0
@@ -798,6 +801,46 @@ fn tension_limits(
         other_side,
         counterweight_mass,
     })
+}
+
+/// `hoist.rope_tension_deviation_percent` as a fraction (docs/model.md
+/// eqs. (53)–(54)): friction hoists only, 0 ≤ d < 100 %, and only under the
+/// `conveyance_and_payload` tension law, where a rope's tension factor is an
+/// exact shift of the load.
+fn tension_deviation(c: &Checker, raw: &StudyFile) -> Result<f64> {
+    const FIELD: &str = "hoist.rope_tension_deviation_percent";
+    let Some(d) = raw.hoist.rope_tension_deviation_percent else {
+        return Ok(0.0);
+    };
+    if !(d.is_finite() && (0.0..100.0).contains(&d)) {
+        return c.fail(
+            FIELD,
+            d,
+            "a percentage 0 ≤ d < 100: each head rope's tension lies within ±d % of the mean",
+        );
+    }
+    if d == 0.0 {
+        return Ok(0.0);
+    }
+    if raw.hoist.kind == super::HoistKind::DrumWinder {
+        return c.fail(
+            FIELD,
+            d,
+            "not applicable to a drum winder: it is modelled as one equivalent rope; leave the key out",
+        );
+    }
+    let law = raw.catenary.tension_law.unwrap_or(TensionLaw::TopOfVerticalRope);
+    if law != TensionLaw::ConveyanceAndPayload {
+        return c.fail(
+            FIELD,
+            d,
+            format!(
+                "a rope tension deviation is built for catenary.tension_law = \"conveyance_and_payload\" only (a tension factor is then an exact load shift, docs/model.md eq. (54)); under \"{}\" it is not available yet: leave the key out or 0",
+                law.name()
+            ),
+        );
+    }
+    Ok(d / 100.0)
 }
 
 /// The friction drive of `[hoist]` and the slip factors of `[criteria]`

@@ -118,7 +118,8 @@ pub fn run_resumable(
     progress: &dyn Progress,
     journal: &Journal,
 ) -> crate::Result<Vec<LoadRow>> {
-    run_tasks_resumable(study, &tasks(study), parallel, progress, journal)
+    let rows = run_tasks_resumable(study, &tasks(study), parallel, progress, journal)?;
+    Ok(super::deviation::fold(study, rows))
 }
 
 /// [`run_resumable`] over a given list of tasks; rows in the list's order.

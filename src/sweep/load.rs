@@ -13,7 +13,7 @@ use crate::solve::{Case, simulate_cycle};
 use crate::study::{self, Study};
 
 /// The columns of `load_sweep.csv` (and of `cases.csv` in `hoist run`).
-pub const COLUMNS: [&str; 10] = [
+pub const COLUMNS: [&str; 11] = [
     "load_kg",
     "order",
     "amplitude_mm",
@@ -24,6 +24,7 @@ pub const COLUMNS: [&str; 10] = [
     "max_tension_kn",
     "status",
     "phases_deg",
+    "tension_factor",
 ];
 
 /// One row of `load_sweep.csv`.
@@ -44,6 +45,10 @@ pub struct LoadRow {
     /// worst-phase row (the phases that reach it); empty: the study's phases.
     #[serde(default)]
     pub phases_deg: String,
+    /// The tension factor f of the rope that reaches a worst-rope row
+    /// (`…/rope`, docs/model.md eq. (54)); empty for the mean rope.
+    #[serde(default)]
+    pub tension_factor: Option<f64>,
 }
 
 /// One simulated (load, order) pair.
@@ -73,10 +78,9 @@ impl Task {
 pub fn tasks(study: &Study) -> Vec<Task> {
     let spec = &study.sweep;
     if study.phase_criterion == crate::study::PhaseCriterion::Worst {
-        return spec
-            .loads
-            .iter()
-            .map(|&load| Task {
+        return super::deviation::simulated_loads(study)
+            .into_iter()
+            .map(|load| Task {
                 load,
                 choice: OrderChoice::Worst,
                 sample: 0,
@@ -92,9 +96,9 @@ pub fn tasks(study: &Study) -> Vec<Task> {
     } else {
         0
     };
-    spec.loads
-        .iter()
-        .flat_map(|&load| {
+    super::deviation::simulated_loads(study)
+        .into_iter()
+        .flat_map(|load| {
             choices
                 .iter()
                 .map(move |&choice| Task {
@@ -208,6 +212,7 @@ fn run_envelope_task(study: &Study, task: &Task) -> Vec<LoadRow> {
                 max_tension_kn: None,
                 status: String::new(),
                 phases_deg: phases_deg.clone(),
+                tension_factor: None,
             };
             match (&outcome, peak) {
                 (Ok(env), Some(p)) => {
@@ -251,6 +256,7 @@ pub(crate) fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
         max_tension_kn: None,
         status: String::new(),
         phases_deg: phases_deg.clone(),
+        tension_factor: None,
     };
     let outcome = study::check_load(study, task.load)
         .map_err(|e| format!("infeasible: {e}"))
@@ -286,7 +292,7 @@ pub fn run(study: &Study, parallel: bool, progress: &dyn Progress) -> Vec<LoadRo
     progress.start(tasks.len() as u64, "load sweep");
     let rows = map_cases(&tasks, parallel, progress, |t| run_task(study, t));
     progress.finish();
-    rows.into_iter().flatten().collect()
+    super::deviation::fold(study, rows.into_iter().flatten().collect())
 }
 
 /// The tasks `index % of == shard` of the sweep (deterministic, so N

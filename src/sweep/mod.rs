@@ -5,6 +5,7 @@
 //! parallel with rayon across cases (never inside one solve); results come
 //! back in grid order, identical bit for bit to a sequential run.
 
+pub mod deviation;
 pub mod frequency;
 pub mod journal;
 pub mod load;

@@ -1,0 +1,116 @@
+//! Rope-to-rope tension deviation (docs/model.md eqs. (53)–(54)): the
+//! worst-rope rows of the load sweep come from equivalent payloads (eq. (54));
+//! they are checked against runs of the catenary model whose tension is
+//! scaled by the rope's factor directly (eq. (53)), an independent route
+//! through the model.
+
+mod common;
+
+use hoist::model::excitation::Order;
+use hoist::solve::Case;
+use hoist::solve::envelope::simulate_envelope;
+use hoist::study::Study;
+use hoist::sweep::{Silent, deviation, load};
+
+fn study(percent: u32) -> Study {
+    let text = common::study_text("p16-reproduction.toml").replace(
+        "# rope_tension_deviation_percent = 10",
+        &format!("rope_tension_deviation_percent = {percent}"),
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("deviation.toml");
+    std::fs::write(&path, text).unwrap();
+    hoist::study::load(&path).unwrap()
+}
+
+/// The worst order-2 amplitude of a rope whose tension is f × the mean at
+/// `load` [kg], from the model with the tension scaled (eq. (53)) [mm].
+fn with_factor(s: &Study, load: f64, f: f64) -> f64 {
+    let mut t = s.clone();
+    t.ropes.tension_factor = f;
+    let case = Case {
+        payload: load,
+        orders: vec![Order::new(2, 1e-3)],
+    };
+    simulate_envelope(&t, &case, &[]).unwrap().worst_per_order[0].max * 1e3
+}
+
+/// Near the order-2 resonance (2000–4000 kg, 250 kg grid, ±10 %): each
+/// worst-rope row equals a run at its reported factor, is never below the
+/// mean rope, and no factor of a scan at the grid's own resolution nor at
+/// five times finer beats it by more than the solver and grid allow.
+#[test]
+fn worst_rope_rows_match_runs_with_scaled_tension() {
+    let mut s = study(10);
+    s.sweep.loads = hoist::grid::uniform(2000.0, 4000.0, 250.0);
+    s.sweep.orders = vec![2];
+    s.sweep.amplitudes = vec![1e-3];
+    let rows = load::run(&s, true, &Silent);
+    assert_eq!(
+        rows.len(),
+        2 * s.sweep.loads.len(),
+        "one nominal and one worst-rope row per load"
+    );
+    let mc = s.ropes.conveyance_mass;
+    for &l in &[2000.0, 3000.0, 4000.0] {
+        let nominal = rows.iter().find(|r| r.load_kg == l && r.order == "2").unwrap();
+        let rope = rows.iter().find(|r| r.load_kg == l && r.order == "2/rope").unwrap();
+        let (v, f) = (rope.max_abs_midspan_mm.unwrap(), rope.tension_factor.unwrap());
+        assert!(
+            v >= nominal.max_abs_midspan_mm.unwrap(),
+            "{l} kg: rope {v} below nominal"
+        );
+        assert!((0.9 - 1e-12..=1.1 + 1e-12).contains(&f), "{l} kg: factor {f}");
+        let direct = with_factor(&s, l, f);
+        assert!(
+            (direct / v - 1.0).abs() < 1e-6,
+            "{l} kg: run at f = {f}: {direct} vs row {v}"
+        );
+        // A scan of the factors five times finer than the load grid.
+        let step = 250.0 / 5.0 / (mc + l);
+        let n = (0.2 / step).floor() as usize;
+        let finest = (0..=n)
+            .map(|k| with_factor(&s, l, 0.9 + k as f64 * step))
+            .fold(0.0, f64::max);
+        assert!(
+            finest <= v * 1.02,
+            "{l} kg: a finer factor scan reaches {finest} against {v}"
+        );
+        println!(
+            "{l} kg: nominal {:.3} mm, worst rope {v:.3} mm at f = {f:.4}, 5x finer factor scan {finest:.3} mm",
+            nominal.max_abs_midspan_mm.unwrap()
+        );
+    }
+}
+
+/// The window of eq. (54) is what the rope factors span: its ends carry
+/// (1 ± d) × the mean tension.
+#[test]
+fn window_ends_carry_the_extreme_factors() {
+    let s = study(5);
+    let mc = s.ropes.conveyance_mass;
+    let (lo, hi) = deviation::window(&s, 3000.0);
+    assert!(((mc + lo) / (mc + 3000.0) - 0.95).abs() < 1e-12);
+    assert!(((mc + hi) / (mc + 3000.0) - 1.05).abs() < 1e-12);
+}
+
+/// The per-rope tension criteria read the heaviest rope, (1 + d) × the
+/// mean; the side totals (and so the slip factors) stay the mean's.
+#[test]
+fn heaviest_rope_carries_the_per_rope_criteria() {
+    let equal = hoist::limits::check(&study(0), 0.0);
+    let spread = hoist::limits::check(&study(10), 0.0);
+    let r = spread.max_static_rope_tension_n / equal.max_static_rope_tension_n;
+    assert!((r - 1.1).abs() < 1e-12, "{r}");
+    assert!((spread.max_rope_tension_n / equal.max_rope_tension_n - 1.1).abs() < 1e-12);
+    assert_eq!(spread.side_static_total_n, equal.side_static_total_n);
+    assert_eq!(spread.slip_factor_static, equal.slip_factor_static);
+    let per_rope = |c: &hoist::limits::TensionCheck| {
+        c.constraints
+            .iter()
+            .find(|k| k.name == "static_tension_per_rope")
+            .map(|k| k.value)
+            .unwrap()
+    };
+    assert!((per_rope(&spread) / per_rope(&equal) - 1.1).abs() < 1e-12);
+}
