@@ -152,8 +152,46 @@ pub fn run(study: &Study, settings: &Settings, progress: &dyn Progress) -> Resul
         progress,
     )?;
     let mut verdicts = super::tension_verdicts(study, &tension.baseline);
+    let list = |b: &[super::tolerance::OrderTolerance]| {
+        b.iter()
+            .map(|b| format!("B{} = {:.3} mm", b.order, b.tolerance_mm))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     for p in &spec.plans {
         let t = crate::output::num(p.threshold_mm);
+        if let Some(e) = &p.exact {
+            let solved = !e.tolerances_mm.is_empty();
+            verdicts.push(Verdict {
+                criterion: "tolerance_specification".into(),
+                title: format!("wobble tolerances keep the catenary ≤ {t} mm for any phases (exact envelope)"),
+                status: if solved && e.worst_mm <= p.threshold_mm * (1.0 + 1e-6) {
+                    Status::Pass
+                } else {
+                    Status::Fail
+                },
+                detail: if solved {
+                    format!(
+                        "{} ({}, {} rounds, {} cuts; worst over all phases and loads {:.2} mm at {} kg); the simpler any-phase bound Σ B_m max_t Z_m gives {}; the maxima at the study's phases alone (not a bound for every phase) would give {}",
+                        list(&e.tolerances_mm),
+                        e.status,
+                        e.rounds,
+                        e.cuts,
+                        e.worst_mm,
+                        crate::output::num(e.worst_load_kg),
+                        list(&p.tolerances_mm),
+                        p.study_phase_mm.as_deref().map_or("–".into(), list)
+                    )
+                } else {
+                    format!("no tolerances: {}", e.status)
+                },
+                reason: None,
+                value: solved.then_some(e.worst_mm),
+                limit: Some(p.threshold_mm),
+                unit: "mm".into(),
+            });
+            continue;
+        }
         verdicts.push(Verdict {
             criterion: "tolerance_specification".into(),
             title: format!("wobble tolerances keep the catenary ≤ {t} mm"),

@@ -7,9 +7,15 @@
 //! Under the worst-phase criterion the gains are each order's worst-phase
 //! maximum max_t Z_m (eq. (52)), so Σ_m g_m B_m ≤ threshold bounds the
 //! response for any phases (it bounds Σ_m B_m Z_m(t) at every instant), and
-//! the confirmation is the worst over all phases at the answer. Under the
-//! study's phases the gains are the single-order maxima at those phases, and
-//! the plan holds for those phases only.
+//! the confirmation is the worst over all phases at the answer. That bound
+//! adds maxima reached at different instants; the exact plan
+//! ([`EnvelopePlan`], eq. (48b)) asks Σ_m Z_m(t, load) B_m ≤ threshold at every
+//! instant and load, by constraint generation: solve with the cuts found so
+//! far, find each load's worst instant at the answer (one envelope run per
+//! load), add the violated ones, repeat. Under the study's phases the gains
+//! are the single-order maxima at those phases, and the plan holds for those
+//! phases only. With a rope tension deviation the loads include the
+//! equivalent payloads of eq. (54), so the plans hold for the worst rope.
 
 use crate::error::{Error, Result};
 use crate::model::excitation::Order;
@@ -46,6 +52,128 @@ pub struct ThresholdPlan {
     pub at_upper_bound: Vec<bool>,
     pub worst_bound_mm: f64,
     pub confirmation: Vec<Confirmation>,
+    /// Under the worst-phase criterion: the exact plan on the phase envelope.
+    pub exact: Option<EnvelopePlan>,
+    /// Under the worst-phase criterion, for comparison: the plan from each
+    /// order's maximum at the study's phases (what the engine specified
+    /// before the worst-phase criterion; not a bound for every phase).
+    pub study_phase_mm: Option<Vec<OrderTolerance>>,
+}
+
+/// The tolerance plan on the exact phase envelope (docs/model.md eq. (48b)).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EnvelopePlan {
+    /// `converged` (the worst case at the answer within 0.1 % of the
+    /// threshold before the final scaling), `iteration_limit`, or why the
+    /// solver found none.
+    pub status: String,
+    /// The admissible tolerances, scaled by min(1, threshold / worst) so that
+    /// the worst case over all phases and loads holds exactly.
+    pub tolerances_mm: Vec<OrderTolerance>,
+    /// Solve–check rounds and the cutting planes (load, instant) added.
+    pub rounds: usize,
+    pub cuts: usize,
+    /// The worst case over all phases and loads at the answer, from envelope
+    /// runs [mm] (≤ the threshold), where, and at which phases.
+    pub worst_mm: f64,
+    pub worst_load_kg: f64,
+    pub worst_phases_deg: Vec<f64>,
+}
+
+/// Solve–check rounds of the exact plan before it stops.
+const MAX_ROUNDS: usize = 25;
+
+/// One load's worst case over all phases at a tolerance plan.
+struct LoadWorst {
+    /// max_t Σ_m B_m Z_m(t) [mm].
+    max_mm: f64,
+    /// The cut Z_m(t*) [mm per mm].
+    cut: Vec<f64>,
+    /// The phases that reach it [deg].
+    phases_deg: Vec<f64>,
+}
+
+/// Each load's worst case over all phases with `orders` at `b_mm` [mm].
+fn worst_at(s: &Study, loads: &[f64], orders: &[u32], b_mm: &[f64], progress: &dyn Progress) -> Result<Vec<LoadWorst>> {
+    progress.start(loads.len() as u64, "exact tolerance check");
+    let out = crate::sweep::map_cases(loads, true, progress, |&load| {
+        let case = Case {
+            payload: load,
+            orders: orders
+                .iter()
+                .zip(b_mm)
+                .map(|(&m, &b)| Order::new(m, b * 1e-3))
+                .collect(),
+        };
+        simulate_envelope(s, &case, &[]).map(|e| LoadWorst {
+            max_mm: e.worst.max * 1e3,
+            cut: e.worst_unit.iter().map(|z| z * 1e3).collect(),
+            phases_deg: e.worst.phases.iter().map(|p| p.to_degrees()).collect(),
+        })
+    });
+    progress.finish();
+    out.into_iter().collect()
+}
+
+/// The exact plan at `thr` [mm], starting from `first_cuts` (mm per mm).
+fn envelope_plan(
+    s: &Study,
+    loads: &[f64],
+    orders: &[u32],
+    first_cuts: &[Vec<f64>],
+    thr: f64,
+    bounds: &[(f64, f64)],
+    progress: &dyn Progress,
+) -> Result<EnvelopePlan> {
+    let weights = vec![1.0; orders.len()];
+    let mut cuts: Vec<Vec<f64>> = first_cuts.to_vec();
+    let named = |b: &[f64]| -> Vec<OrderTolerance> {
+        orders
+            .iter()
+            .zip(b)
+            .map(|(&order, &tolerance_mm)| OrderTolerance { order, tolerance_mm })
+            .collect()
+    };
+    let mut round = 0;
+    loop {
+        round += 1;
+        let plan = admissible_tolerances(&cuts, thr, &weights, bounds);
+        if plan.status != Status::Solved {
+            return Ok(EnvelopePlan {
+                status: super::tolerance_status_text(&plan.status),
+                tolerances_mm: Vec::new(),
+                rounds: round,
+                cuts: cuts.len(),
+                worst_mm: f64::NAN,
+                worst_load_kg: f64::NAN,
+                worst_phases_deg: Vec::new(),
+            });
+        }
+        let b = plan.tolerances;
+        let at = worst_at(s, loads, orders, &b, progress)?;
+        let (k, worst) = at
+            .iter()
+            .enumerate()
+            .map(|(k, a)| (k, a.max_mm))
+            .max_by(|x, y| x.1.total_cmp(&y.1))
+            .unwrap_or((0, 0.0));
+        let converged = worst <= thr * (1.0 + 1e-3);
+        if converged || round == MAX_ROUNDS {
+            // The response is linear in B: scaling by thr/worst makes the
+            // worst case over all phases and loads exactly the threshold.
+            let scale = (thr / worst).min(1.0);
+            return Ok(EnvelopePlan {
+                status: if converged { "converged" } else { "iteration_limit" }.into(),
+                tolerances_mm: named(&b.iter().map(|x| x * scale).collect::<Vec<_>>()),
+                rounds: round,
+                cuts: cuts.len(),
+                worst_mm: worst * scale,
+                worst_load_kg: loads[k],
+                worst_phases_deg: at[k].phases_deg.clone(),
+            });
+        }
+        cuts.extend(at.into_iter().filter(|a| a.max_mm > thr * (1.0 + 1e-9)).map(|a| a.cut));
+    }
 }
 
 impl ThresholdPlan {
@@ -80,20 +208,60 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
     g.sweep.amplitudes = vec![1e-3];
     g.sweep.combined = false;
     g.sweep.phase_samples = 0;
-    let rows = crate::sweep::load::run(&g, true, progress);
-    let loads = g.sweep.loads.clone();
+    let worst = s.phase_criterion == PhaseCriterion::Worst;
+    // Under the worst criterion every simulated payload (with a deviation,
+    // the equivalent ones of eq. (54) too) is a load of the plans.
+    let loads = if worst {
+        crate::sweep::deviation::simulated_loads(&g)
+    } else {
+        g.sweep.loads.clone()
+    };
     let mut gains = vec![vec![f64::NAN; orders.len()]; loads.len()];
+    let mut study_gains = gains.clone();
+    let mut first_cuts = Vec::new();
     let mut failed = Vec::new();
-    for r in &rows {
-        let (Some(k), Some(j)) = (
-            loads.iter().position(|l| (l - r.load_kg).abs() < 1e-9),
-            orders.iter().position(|m| m.to_string() == r.order),
-        ) else {
-            continue;
+    if worst {
+        progress.start(loads.len() as u64, "tolerance gains");
+        let unit: Vec<Order> = orders.iter().map(|&m| Order::new(m, 1e-3)).collect();
+        let runs = crate::sweep::map_cases(&loads, true, progress, |&payload| {
+            crate::study::check_load(s, payload).and_then(|()| {
+                let case = Case {
+                    payload,
+                    orders: unit.clone(),
+                };
+                simulate_envelope(s, &case, &[])
+            })
+        });
+        progress.finish();
+        for (k, run) in runs.into_iter().enumerate() {
+            match run {
+                Ok(e) => {
+                    gains[k] = e.worst_per_order.iter().map(|p| p.max * 1e3).collect();
+                    study_gains[k] = e.study_per_order.iter().map(|p| p.max * 1e3).collect();
+                    first_cuts.push(e.worst_unit.iter().map(|z| z * 1e3).collect());
+                }
+                Err(e) => failed.push(format!("{} kg: {e}", loads[k])),
+            }
+        }
+    } else {
+        let rows = crate::sweep::load::run(&g, true, progress);
+        // With a deviation, each order's worst rope (docs/model.md eq. (54)).
+        let suffix = if s.rope_tension_deviation > 0.0 {
+            crate::sweep::deviation::ROPE
+        } else {
+            ""
         };
-        match r.max_abs_midspan_mm {
-            Some(v) => gains[k][j] = v / r.amplitude_mm,
-            None => failed.push(format!("{} kg order {}: {}", r.load_kg, r.order, r.status)),
+        for r in &rows {
+            let (Some(k), Some(j)) = (
+                loads.iter().position(|l| (l - r.load_kg).abs() < 1e-9),
+                orders.iter().position(|m| format!("{m}{suffix}") == r.order),
+            ) else {
+                continue;
+            };
+            match r.max_abs_midspan_mm {
+                Some(v) => gains[k][j] = v / r.amplitude_mm,
+                None => failed.push(format!("{} kg order {}: {}", r.load_kg, r.order, r.status)),
+            }
         }
     }
     if !failed.is_empty() {
@@ -150,6 +318,19 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
             worst_bound_mm: plan.worst_bound,
             status: plan.status,
             confirmation,
+            exact: if worst {
+                Some(envelope_plan(s, &loads, &orders, &first_cuts, thr, &bounds, progress)?)
+            } else {
+                None
+            },
+            study_phase_mm: worst.then(|| {
+                let p = admissible_tolerances(&study_gains, thr, &weights, &bounds);
+                orders
+                    .iter()
+                    .zip(&p.tolerances)
+                    .map(|(&order, &tolerance_mm)| OrderTolerance { order, tolerance_mm })
+                    .collect()
+            }),
         });
     }
     Ok(ToleranceSpec {

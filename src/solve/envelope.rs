@@ -56,6 +56,10 @@ pub struct Envelope {
     pub orders: Vec<Order>,
     /// All orders together at their worst phases: max_t Σ_m A_m Z_m(t).
     pub worst: Peak,
+    /// Z_m(t*) [m] of each order's 1 mm columns at the instant t* of
+    /// `worst`: the worst case is Σ_m (A_m / 1 mm) Z_m(t*), and the row
+    /// Z_m(t*) is a cutting plane of the tolerance plan (docs/model.md eq. (48b)).
+    pub worst_unit: Vec<f64>,
     /// Each order alone at its worst phase: max_t A_m Z_m(t).
     pub worst_per_order: Vec<Peak>,
     /// All orders together at the study's phases.
@@ -183,6 +187,7 @@ struct Follow {
     last_ends: Option<(f64, Vec<EndMotion>)>,
     worst: Best,
     worst_phases: Vec<f64>,
+    worst_unit: Vec<f64>,
     worst_m: Vec<(Best, f64)>,
     study: Best,
     study_m: Vec<Best>,
@@ -280,6 +285,10 @@ impl Observer<Columns<'_>> for Follow {
             self.worst_phases = cubics
                 .chunks_exact(2)
                 .map(|sc| sc[1].at(t).atan2(sc[0].at(t)))
+                .collect();
+            self.worst_unit = cubics
+                .chunks_exact(2)
+                .map(|sc| norm(sc[0].at(t), sc[1].at(t)))
                 .collect();
         }
         // 2. each order alone at its worst phase
@@ -407,6 +416,7 @@ pub fn simulate_envelope(study: &Study, case: &Case, sets: &[Vec<f64>]) -> Resul
         last_ends: None,
         worst: zero,
         worst_phases: vec![0.0; orders.len()],
+        worst_unit: vec![0.0; orders.len()],
         worst_m: vec![(zero, 0.0); orders.len()],
         study: zero,
         study_m: vec![zero; orders.len()],
@@ -437,6 +447,7 @@ pub fn simulate_envelope(study: &Study, case: &Case, sets: &[Vec<f64>]) -> Resul
                 .map(|p| p.rem_euclid(std::f64::consts::TAU))
                 .collect(),
         },
+        worst_unit: follow.worst_unit.clone(),
         worst_per_order: follow
             .worst_m
             .iter()
@@ -480,6 +491,7 @@ pub fn simulate_envelope(study: &Study, case: &Case, sets: &[Vec<f64>]) -> Resul
             phases: back(&env.worst.phases),
             ..env.worst
         },
+        worst_unit: back(&env.worst_unit),
         worst_per_order: at.iter().map(|&j| env.worst_per_order[j].clone()).collect(),
         study: Peak {
             phases: back(&env.study.phases),
