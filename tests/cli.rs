@@ -129,6 +129,28 @@ fn run_default_study_writes_a_report() {
         .map(|c| c["max_abs_midspan_mm"].as_f64().unwrap())
         .fold(0.0, f64::max);
     assert!(report.contains(&format!("worst {worst:.2} mm (")), "{worst}");
+    // The Robustness section: at the governing load the worst phases are
+    // never below the study's phases and carry the sweep verdict's value.
+    let cell = |row: &str| -> f64 {
+        let line = report
+            .lines()
+            .find(|l| l.starts_with(row))
+            .unwrap_or_else(|| panic!("no row {row:?}"));
+        line.split('|').nth(2).unwrap().trim().parse().unwrap()
+    };
+    assert!(report.contains("## Robustness"));
+    let nominal = cell("| all orders, the study's phases (nominal) |");
+    let worst_phase = cell("| all orders, their worst phases (eq. (52)) |");
+    assert!(worst_phase >= nominal, "{worst_phase} < {nominal}");
+    let sweep = summary["verdicts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|v| v["criterion"] == "sweep_amplitude")
+        .unwrap()["value"]
+        .as_f64()
+        .unwrap();
+    assert!((worst_phase - sweep).abs() < 0.006, "{worst_phase} vs {sweep}");
 }
 
 #[test]

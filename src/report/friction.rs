@@ -232,6 +232,7 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
         study.solver.rtol
     );
     if let Some(s) = &run.sweep {
+        o.push_str(&super::sweep::robustness(study, s));
         o.push_str(&super::sweep::markdown(study, s));
     }
     o.push_str(&design_md);

@@ -152,6 +152,188 @@ pub fn write_rest(dir: &Path, study: &Study, s: &SweepAnalysis, charts: bool) ->
     )
 }
 
+/// The *Robustness* section: at the governing load of the sweep (the largest
+/// judged row at the study's amplitude), the response at the study's phases
+/// beside the worst phases, the random samples and the worst rope, with the
+/// phases and the tension factor that reach them, and which unknown moves
+/// the answer most.
+pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
+    let mut o = String::new();
+    let thr = study.amplitude_threshold * 1e3;
+    let design_mm = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max) * 1e3;
+    let at_design = |r: &&LoadRow| {
+        crate::analysis::sweep::judged(study, r) && (r.amplitude_mm - design_mm).abs() < 1e-9 * design_mm.max(1.0)
+    };
+    let Some(governing) = sw
+        .rows
+        .iter()
+        .filter(at_design)
+        .filter(|r| r.max_abs_midspan_mm.is_some() && !crate::sweep::deviation::is_rope(r))
+        .reduce(|a, b| {
+            if b.max_abs_midspan_mm > a.max_abs_midspan_mm {
+                b
+            } else {
+                a
+            }
+        })
+    else {
+        return o;
+    };
+    let load = governing.load_kg;
+    let here: Vec<&LoadRow> = sw.rows.iter().filter(at_design).filter(|r| r.load_kg == load).collect();
+    let find = |label: &str| here.iter().find(|r| r.order == label).copied();
+    let combined = study.sweep.combined && study.sweep.orders.len() > 1;
+    let worst_criterion = study.phase_criterion == crate::study::PhaseCriterion::Worst;
+    let mut lines: Vec<(String, &LoadRow)> = Vec::new();
+    if combined {
+        if let Some(r) = find("all") {
+            lines.push(("all orders, the study's phases (nominal)".into(), r));
+        }
+        if let Some(r) = find("worst") {
+            lines.push(("all orders, their worst phases (eq. (52))".into(), r));
+        }
+        let samples = here.iter().filter(|r| r.order.starts_with("all#")).max_by(|a, b| {
+            a.max_abs_midspan_mm
+                .unwrap_or(0.0)
+                .total_cmp(&b.max_abs_midspan_mm.unwrap_or(0.0))
+        });
+        if let Some(r) = samples {
+            lines.push((
+                format!(
+                    "all orders, the worst of {} random phase sets",
+                    study.sweep.phase_samples
+                ),
+                r,
+            ));
+        }
+    }
+    for m in &study.sweep.orders {
+        if let Some(r) = find(&m.to_string()) {
+            let what = if worst_criterion {
+                "at its worst phase"
+            } else {
+                "at its study phase"
+            };
+            lines.push((format!("order {m} alone, {what}"), r));
+        }
+    }
+    let rope_label = if combined && worst_criterion {
+        "worst"
+    } else if combined {
+        "all"
+    } else {
+        ""
+    };
+    if study.rope_tension_deviation > 0.0
+        && !rope_label.is_empty()
+        && let Some(r) = find(&format!("{rope_label}{}", crate::sweep::deviation::ROPE))
+    {
+        lines.push((
+            format!(
+                "all orders at {}, worst rope within ±{} % tension (eq. (54))",
+                if worst_criterion {
+                    "their worst phases"
+                } else {
+                    "the study's phases"
+                },
+                num(study.rope_tension_deviation * 100.0)
+            ),
+            r,
+        ));
+    }
+    let _ = writeln!(
+        o,
+        "
+## Robustness
+
+The unknowns at design time are the relative phases of the wobble orders{} At the governing load of the sweep, {} kg, A = {} mm per order:
+
+| case | max amplitude [mm] | t [s] | phases [°] | rope tension factor |
+|---|---:|---:|---|---:|",
+        if study.rope_tension_deviation > 0.0 {
+            " and the rope-to-rope tension deviation."
+        } else {
+            " (and, not set in this study, the rope-to-rope tension deviation: `hoist.rope_tension_deviation_percent`)."
+        },
+        num(load),
+        num(design_mm)
+    );
+    for (what, r) in &lines {
+        let phases = if r.phases_deg.is_empty() {
+            "the study's".to_string()
+        } else {
+            r.phases_deg
+                .split(';')
+                .filter_map(|p| p.parse::<f64>().ok())
+                .map(|p| format!("{p:.0}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let _ = writeln!(
+            o,
+            "| {what} | {} | {} | {phases} | {} |",
+            opt(r.max_abs_midspan_mm, 2),
+            opt(r.time_of_max_s, 2),
+            r.tension_factor.map_or("1".into(), |f| format!("{f:.4}"))
+        );
+    }
+    let value = |label: &str| find(label).and_then(|r| r.max_abs_midspan_mm);
+    if combined {
+        let nominal = value("all");
+        let phase = value("worst");
+        let rope = value(&format!("{rope_label}{}", crate::sweep::deviation::ROPE));
+        let mut text = String::new();
+        if let (Some(n), Some(w)) = (nominal, phase) {
+            let _ = write!(
+                text,
+                "The wobble phases move the answer by {:+.2} mm ({:+.1} %) from the study's phases to the worst.",
+                w - n,
+                (w / n - 1.0) * 100.0
+            );
+            if let Some(r) = rope {
+                let rope_full = format!("{rope_label}{}", crate::sweep::deviation::ROPE);
+                let above = |label: &str| {
+                    let loads: Vec<f64> = sw
+                        .rows
+                        .iter()
+                        .filter(at_design)
+                        .filter(|q| q.order == label && q.max_abs_midspan_mm.is_some_and(|v| v > thr))
+                        .map(|q| q.load_kg)
+                        .collect();
+                    match (loads.first(), loads.last()) {
+                        (Some(a), Some(b)) => format!("{} loads ({} – {} kg)", loads.len(), num(*a), num(*b)),
+                        _ => "no load".into(),
+                    }
+                };
+                let _ = write!(
+                    text,
+                    " The rope tension deviation adds {:+.2} mm at this load; its effect is to bring neighbouring loads into resonance: above {} mm, {} for the mean rope against {} for the worst rope.",
+                    r - w,
+                    num(thr),
+                    above(rope_label),
+                    above(&rope_full)
+                );
+            }
+        }
+        let _ = writeln!(
+            o,
+            "
+{text} The summary's amplitude verdicts judge {}{}.",
+            if worst_criterion {
+                "the worst phases (`criteria.phases = \"worst\"`), so they hold for any phases"
+            } else {
+                "the study's phases only (`criteria.phases = \"study\"`)"
+            },
+            if study.rope_tension_deviation > 0.0 {
+                " and, in the load sweep, the worst rope"
+            } else {
+                ""
+            }
+        );
+    }
+    o
+}
+
 /// The load-sweep and resonance-map sections of the report.
 pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
     let mut o = String::new();
