@@ -81,7 +81,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         .build()
         .map_err(|e| crate::Error::Usage {
             option: "--threads".into(),
-            value: format!("{:?}", args.threads),
+            value: args.threads.map_or("(default)".into(), |t| t.to_string()),
             allowed: e.to_string(),
         })?;
     let bar = Bar::new(quiet);

@@ -51,6 +51,47 @@ pub struct LoadRow {
     pub tension_factor: Option<f64>,
 }
 
+impl LoadRow {
+    /// A row of `order` at `load_kg` and `amplitude_mm` with no result yet.
+    fn pending(load_kg: f64, order: String, amplitude_mm: f64, phases_deg: String) -> Self {
+        LoadRow {
+            load_kg,
+            order,
+            amplitude_mm,
+            max_abs_midspan_mm: None,
+            time_of_max_s: None,
+            f1_min_hz: None,
+            f1_max_hz: None,
+            max_tension_kn: None,
+            status: String::new(),
+            phases_deg,
+            tension_factor: None,
+        }
+    }
+
+    /// The row with its result: the maximum `max_m` [m] at `time_s` [s], the
+    /// f₁ range [Hz] and the largest rope tension [N] of the case.
+    fn with_result(self, max_m: f64, time_s: f64, f1_hz: (f64, f64), max_tension_n: f64) -> Self {
+        LoadRow {
+            max_abs_midspan_mm: Some(max_m * 1e3),
+            time_of_max_s: Some(time_s),
+            f1_min_hz: Some(f1_hz.0),
+            f1_max_hz: Some(f1_hz.1),
+            max_tension_kn: Some(max_tension_n / 1e3),
+            status: "ok".into(),
+            ..self
+        }
+    }
+
+    /// The row of a case that could not run, with why (CSV-safe).
+    fn failed(self, why: &str) -> Self {
+        LoadRow {
+            status: why.replace(['\n', ','], " "),
+            ..self
+        }
+    }
+}
+
 /// One simulated (load, order) pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Task {
@@ -201,32 +242,17 @@ fn run_envelope_task(study: &Study, task: &Task) -> Vec<LoadRow> {
             _ => sample_phases.clone(),
         };
         for &a in amps {
-            let mut r = LoadRow {
-                load_kg: task.load,
-                order: label.clone(),
-                amplitude_mm: a * 1e3,
-                max_abs_midspan_mm: None,
-                time_of_max_s: None,
-                f1_min_hz: None,
-                f1_max_hz: None,
-                max_tension_kn: None,
-                status: String::new(),
-                phases_deg: phases_deg.clone(),
-                tension_factor: None,
-            };
-            match (&outcome, peak) {
-                (Ok(env), Some(p)) => {
-                    r.max_abs_midspan_mm = Some(p.max * (a / a0) * 1e3);
-                    r.time_of_max_s = Some(p.time);
-                    r.f1_min_hz = Some(env.ranges.f1_range.0);
-                    r.f1_max_hz = Some(env.ranges.f1_range.1);
-                    r.max_tension_kn = Some(env.ranges.max_rope_tension / 1e3);
-                    r.status = "ok".into();
-                }
-                (Err(msg), _) => r.status = msg.replace(['\n', ','], " "),
-                _ => {}
-            }
-            rows.push(r);
+            let r = LoadRow::pending(task.load, label.clone(), a * 1e3, phases_deg.clone());
+            rows.push(match (&outcome, peak) {
+                (Ok(env), Some(p)) => r.with_result(
+                    p.max * (a / a0),
+                    p.time,
+                    env.ranges.f1_range,
+                    env.ranges.max_rope_tension,
+                ),
+                (Err(msg), _) => r.failed(msg),
+                _ => r,
+            });
         }
     }
     rows
@@ -245,19 +271,6 @@ pub(crate) fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
     } else {
         degrees(&orders.iter().map(|o| o.phase).collect::<Vec<_>>())
     };
-    let row = |a: f64| LoadRow {
-        load_kg: task.load,
-        order: task.label(),
-        amplitude_mm: a * 1e3,
-        max_abs_midspan_mm: None,
-        time_of_max_s: None,
-        f1_min_hz: None,
-        f1_max_hz: None,
-        max_tension_kn: None,
-        status: String::new(),
-        phases_deg: phases_deg.clone(),
-        tension_factor: None,
-    };
     let outcome = study::check_load(study, task.load)
         .map_err(|e| format!("infeasible: {e}"))
         .and_then(|()| {
@@ -269,19 +282,16 @@ pub(crate) fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
         });
     amps.iter()
         .map(|&a| {
-            let mut r = row(a);
+            let r = LoadRow::pending(task.load, task.label(), a * 1e3, phases_deg.clone());
             match &outcome {
-                Ok(res) => {
-                    r.max_abs_midspan_mm = Some(res.max_abs_midspan * (a / a0) * 1e3);
-                    r.time_of_max_s = Some(res.time_of_max);
-                    r.f1_min_hz = Some(res.f1_range.0);
-                    r.f1_max_hz = Some(res.f1_range.1);
-                    r.max_tension_kn = Some(res.max_rope_tension / 1e3);
-                    r.status = "ok".into();
-                }
-                Err(msg) => r.status = msg.replace(['\n', ','], " "),
+                Ok(res) => r.with_result(
+                    res.max_abs_midspan * (a / a0),
+                    res.time_of_max,
+                    res.f1_range,
+                    res.max_rope_tension,
+                ),
+                Err(msg) => r.failed(msg),
             }
-            r
         })
         .collect()
 }
