@@ -88,6 +88,15 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
     let tiny = 1e-9 * (1.0 + own.iter().fold(0.0f64, |a, l| a.max(l.abs())));
     let is_own = |l: f64| own.iter().any(|&x| (x - l).abs() <= tiny);
     let mc = study.ropes.conveyance_mass;
+    // Rows of each (label, amplitude) in load order (the grid order), so a
+    // window is a binary search rather than a scan of every row.
+    let mut series: std::collections::HashMap<(&str, u64), Vec<&LoadRow>> = Default::default();
+    for r in &rows {
+        series
+            .entry((r.order.as_str(), r.amplitude_mm.to_bits()))
+            .or_default()
+            .push(r);
+    }
     let mut out = Vec::with_capacity(rows.len() * 2);
     let mut i = 0;
     while i < rows.len() {
@@ -97,11 +106,10 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
             out.extend_from_slice(&rows[i..j]);
             let (lo, hi) = window(study, load);
             for r in rows[i..j].iter().filter(|r| !r.order.contains('#')) {
-                let inside = rows
-                    .iter()
-                    .filter(|q| q.order == r.order && q.amplitude_mm == r.amplitude_mm)
-                    .filter(|q| q.load_kg >= lo - tiny && q.load_kg <= hi + tiny);
-                out.push(worst_of(r, inside, load, mc));
+                let same = &series[&(r.order.as_str(), r.amplitude_mm.to_bits())];
+                let from = same.partition_point(|q| q.load_kg < lo - tiny);
+                let to = same.partition_point(|q| q.load_kg <= hi + tiny);
+                out.push(worst_of(r, same[from..to].iter().copied(), load, mc));
             }
         }
         i = j;
