@@ -26,8 +26,13 @@ fn three_shards_merge_to_the_unsharded_sweep() {
         .replace("load_step_kg = 50", "load_step_kg = 1500")
         .replace("frequency_points = 300", "frequency_points = 4")
         .replace("phase_samples = 8 ", "phase_samples = 2 ")
-        .replace("phase_seed = 2026 ", "phase_seed = 11 ");
-    assert!(text.contains("phase_samples = 2"));
+        .replace("phase_seed = 2026 ", "phase_seed = 11 ")
+        // the uncertainty bands shard with the sweep (one task numbering)
+        .replace(
+            "\n[design]",
+            "\n[uncertainty]\nsamples = 3\nload_step_kg = 10000\nmax_speed_m_per_s = { distribution = \"uniform\", min = 9.0, max = 9.5 }\n\n[design]",
+        );
+    assert!(text.contains("phase_samples = 2") && text.contains("[uncertainty]"));
     std::fs::write(&study, text).unwrap();
 
     // three shard processes, each in its own folder
@@ -93,6 +98,9 @@ fn three_shards_merge_to_the_unsharded_sweep() {
         "load_sweep.json",
         "crossings.csv",
         "amplitude_frequency.csv",
+        "uncertainty_bands.csv",
+        "uncertainty_cases.csv",
+        "uncertainty.json",
     ] {
         let same = std::fs::read(d.join("m").join(f)).unwrap() == std::fs::read(d.join("u").join(f)).unwrap();
         assert!(same, "{f} differs between merged and unsharded");

@@ -47,6 +47,10 @@ pub struct SweepAnalysis {
     /// The verdict over the rows inside the operating range at amplitudes
     /// up to the study's own.
     pub verdict: Verdict,
+    /// The uncertainty bands, when the study has `[uncertainty]`.
+    pub uncertainty: Option<crate::sweep::uncertainty::Bands>,
+    /// Wall time of the uncertainty bands [s].
+    pub uncertainty_wall_s: f64,
 }
 
 /// Does a sweep row count for the verdict? Inside the operating load
@@ -109,6 +113,14 @@ pub fn run(
         None => (load::run(study, parallel, progress), 0),
     };
     let wall_s = started.elapsed().as_secs_f64();
+    let started = std::time::Instant::now();
+    let uncertainty = match &study.uncertainty {
+        Some(spec) => Some(crate::sweep::uncertainty::run(
+            study, spec, parallel, progress, journal,
+        )?),
+        None => None,
+    };
+    let uncertainty_wall_s = started.elapsed().as_secs_f64();
     let map = resonance::map(study);
     let fl = study.sweep.frequency_load;
     let amp = study.sweep.amplitudes[0];
@@ -168,5 +180,7 @@ pub fn run(
         threads: rayon::current_num_threads(),
         parallel,
         verdict,
+        uncertainty,
+        uncertainty_wall_s,
     })
 }

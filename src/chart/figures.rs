@@ -132,7 +132,7 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
                 "operating load range".into(),
             )),
             y_range: None,
-            cells: vec![],
+            ..Default::default()
         }],
         width: W,
         height: 600,
@@ -192,7 +192,7 @@ pub fn amplitude_frequency(study: &Study, load: f64, amplitude: f64, points: &[F
             vlines,
             x_band: None,
             y_range: Some((0.0, cap)),
-            cells: vec![],
+            ..Default::default()
         }],
         width: W,
         height: 600,
@@ -745,6 +745,7 @@ pub fn design_contour(
             cells,
             x_band: None,
             y_range: Some((ey[0].0, ey[ey.len() - 1].1)),
+            ..Default::default()
         }],
         width: W,
         height: 700,

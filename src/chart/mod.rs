@@ -13,6 +13,7 @@ use std::path::Path;
 use std::sync::Once;
 
 pub mod figures;
+pub mod uncertainty;
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -51,6 +52,26 @@ pub struct Cell {
     pub shade: f64,
 }
 
+/// A shaded area between two curves on the same x values (e.g. a 5–95 %
+/// percentile band).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Area {
+    pub label: String,
+    pub lower: Vec<(f64, f64)>,
+    pub upper: Vec<(f64, f64)>,
+    /// Index into the palette.
+    pub color: usize,
+}
+
+/// A filled bar (a rectangle in data coordinates), e.g. of a tornado chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bar {
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    /// Index into the palette.
+    pub color: usize,
+}
+
 /// One plot area.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Panel {
@@ -66,6 +87,16 @@ pub struct Panel {
     pub y_range: Option<(f64, f64)>,
     /// Shaded map cells drawn under everything else.
     pub cells: Vec<Cell>,
+    /// Shaded areas between two curves, drawn under the lines.
+    pub areas: Vec<Area>,
+    /// Filled bars, drawn under the lines.
+    pub bars: Vec<Bar>,
+    /// Legend entries of the bars: (palette index, label).
+    pub bar_legend: Vec<(usize, String)>,
+    /// Text at data coordinates (its top-left corner).
+    pub notes: Vec<(f64, f64, String)>,
+    /// No numbers on the y axis (a category axis named by `notes`).
+    pub hide_y_ticks: bool,
 }
 
 /// Panels stacked vertically.
@@ -118,7 +149,10 @@ where
             .iter()
             .flat_map(|s| s.points.iter().map(|q| q.0))
             .chain(p.vlines.iter().map(|l| l.at))
-            .chain(p.cells.iter().flat_map(|c| [c.x.0, c.x.1])),
+            .chain(p.cells.iter().flat_map(|c| [c.x.0, c.x.1]))
+            .chain(p.areas.iter().flat_map(|a| a.lower.iter().chain(&a.upper).map(|q| q.0)))
+            .chain(p.bars.iter().flat_map(|b| [b.x.0, b.x.1]))
+            .chain(p.notes.iter().map(|n| n.0)),
     );
     let (y0, y1) = p.y_range.unwrap_or_else(|| {
         range_of(
@@ -126,7 +160,10 @@ where
                 .iter()
                 .flat_map(|s| s.points.iter().map(|q| q.1))
                 .chain(p.hlines.iter().map(|l| l.at))
-                .chain(p.cells.iter().flat_map(|c| [c.y.0, c.y.1])),
+                .chain(p.cells.iter().flat_map(|c| [c.y.0, c.y.1]))
+                .chain(p.areas.iter().flat_map(|a| a.lower.iter().chain(&a.upper).map(|q| q.1)))
+                .chain(p.bars.iter().flat_map(|b| [b.y.0, b.y.1]))
+                .chain(p.notes.iter().map(|n| n.1)),
         )
     });
     let mut chart = ChartBuilder::on(area)
@@ -135,21 +172,52 @@ where
         .x_label_area_size(42)
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(&p.x_label)
+    let no_ticks = |_: &f64| String::new();
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(&p.x_label)
         .y_desc(&p.y_label)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 16))
         .light_line_style(TRANSPARENT)
-        .bold_line_style(RGBColor(225, 225, 225))
-        .draw()?;
+        .bold_line_style(RGBColor(225, 225, 225));
+    if p.hide_y_ticks {
+        mesh.y_label_formatter(&no_ticks);
+    }
+    mesh.draw()?;
     chart.draw_series(p.cells.iter().map(|c| {
         let f = c.shade.clamp(0.0, 1.0);
         let mix = |full: u8| (255.0 - (255.0 - f64::from(full)) * f).round() as u8;
         let fill = RGBColor(mix(214), mix(39), mix(40)).filled();
         Rectangle::new([(c.x.0, c.y.0), (c.x.1, c.y.1)], fill)
     }))?;
+    for a in &p.areas {
+        let style = color(a.color).mix(0.22).filled();
+        let outline: Vec<(f64, f64)> = a.lower.iter().chain(a.upper.iter().rev()).copied().collect();
+        let drawn = chart.draw_series(std::iter::once(Polygon::new(outline, style)))?;
+        if !a.label.is_empty() {
+            drawn
+                .label(a.label.as_str())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], style));
+        }
+    }
+    for b in &p.bars {
+        let style = color(b.color).mix(0.8).filled();
+        chart.draw_series(std::iter::once(Rectangle::new([(b.x.0, b.y.0), (b.x.1, b.y.1)], style)))?;
+    }
+    for (c, label) in &p.bar_legend {
+        let style = color(*c).mix(0.8).filled();
+        chart
+            .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())?
+            .label(label.as_str())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], style));
+    }
+    for (x, y, text) in &p.notes {
+        chart.draw_series(std::iter::once(Text::new(
+            text.clone(),
+            (*x, *y),
+            ("sans-serif", 13).into_font().color(&RGBColor(40, 40, 40)),
+        )))?;
+    }
     if let Some((a, b, label)) = &p.x_band {
         let style = RGBColor(255, 200, 0).mix(0.18).filled();
         chart
@@ -211,6 +279,8 @@ where
     }
     let has_legend = p.series.iter().any(|s| !s.label.is_empty())
         || p.hlines.iter().any(|l| !l.label.is_empty())
+        || p.areas.iter().any(|a| !a.label.is_empty())
+        || !p.bar_legend.is_empty()
         || p.x_band.is_some();
     if has_legend {
         chart

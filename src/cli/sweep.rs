@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::output::write_atomic;
 use crate::study::{self, Study};
 use crate::sweep::journal::Journal;
-use crate::sweep::load;
+use crate::sweep::{load, uncertainty};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
@@ -98,12 +98,16 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         let journal = Journal::for_study(&path, &study)?;
         let tasks = load::shard_tasks(&study, shard, of);
         pool.install(|| crate::sweep::journal::run_tasks_resumable(&study, &tasks, parallel, &bar, &journal))?;
+        // The bands' tasks continue the numbering of the sweep's.
+        let mut count = tasks.len();
+        if let Some(spec) = &study.uncertainty {
+            let offset = load::tasks(&study).len();
+            let bands = uncertainty::shard_tasks(&study, spec, offset, shard, of);
+            pool.install(|| uncertainty::run_tasks(&study, spec, &bands, parallel, &bar, Some(&journal)))?;
+            count += bands.len();
+        }
         if !quiet {
-            eprintln!(
-                "shard {shard} of {of}: {} tasks written to {}",
-                tasks.len(),
-                path.display()
-            );
+            eprintln!("shard {shard} of {of}: {count} tasks written to {}", path.display());
         }
         return Ok(Outcome::Pass);
     }
@@ -142,11 +146,24 @@ pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
     write_atomic(&dir.join(JOURNAL), text.as_bytes())?;
     let journal = Journal::for_study(&dir.join(JOURNAL), &study)?;
     let amps = &study.sweep.amplitudes;
-    let missing: Vec<String> = load::tasks(&study)
+    let mut missing: Vec<String> = load::tasks(&study)
         .iter()
         .filter(|t| journal.finished(&journal.id(t, amps)).is_none())
         .map(|t| format!("{} ({} kg, order {})", journal.id(t, amps), t.load, t.choice))
         .collect();
+    let mut total = load::tasks(&study).len();
+    if let Some(spec) = &study.uncertainty {
+        let cases = uncertainty::cases(&study, spec);
+        let bands = uncertainty::tasks(&study, spec);
+        total += bands.len();
+        missing.extend(
+            bands
+                .iter()
+                .map(|t| (uncertainty::id(&journal, &cases[t.case], t, spec), t))
+                .filter(|(id, _)| journal.finished(id).is_none())
+                .map(|(id, t)| format!("{id} (uncertainty {}, {} kg)", cases[t.case].label, t.task.load)),
+        );
+    }
     drop(journal);
     if !missing.is_empty() {
         let _ = std::fs::remove_file(dir.join(JOURNAL));
@@ -157,7 +174,7 @@ pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
             allowed: format!(
                 "{} of {} tasks are missing (run their shards first): {}{}",
                 missing.len(),
-                load::tasks(&study).len(),
+                total,
                 shown.join(", "),
                 if missing.len() > shown.len() { ", …" } else { "" }
             ),

@@ -11,6 +11,7 @@ pub mod html;
 pub mod inputs;
 pub mod manifest;
 pub mod sweep;
+pub mod uncertainty;
 pub mod winder;
 
 use crate::analysis::StudyInfo;

@@ -98,13 +98,17 @@ pub fn write_rest(dir: &Path, study: &Study, s: &SweepAnalysis, charts: bool) ->
         ]);
     }
     af.write(&dir.join("amplitude_frequency.csv"))?;
+    if let Some(b) = &s.uncertainty {
+        super::uncertainty::write(dir, study, b, charts)?;
+    }
     if charts {
+        let banded = chart::uncertainty::band_chart(study);
         for o in charted_orders(study) {
-            chart::write(
-                &figures::load_sweep(study, &s.rows, &o),
-                dir,
-                &format!("load_sweep_order{o}"),
-            )?;
+            let mut fig = figures::load_sweep(study, &s.rows, &o);
+            if let Some(b) = s.uncertainty.as_ref().filter(|_| o == banded) {
+                chart::uncertainty::add_bands(&mut fig.panels[0], b);
+            }
+            chart::write(&fig, dir, &format!("load_sweep_order{o}"))?;
         }
         let amp = s.frequency_amplitude_mm * 1e-3;
         chart::write(
@@ -142,6 +146,7 @@ pub fn write_rest(dir: &Path, study: &Study, s: &SweepAnalysis, charts: bool) ->
         "verdict": s.verdict,
         "verdict_rule": "operating load range, amplitude up to the study's design amplitude",
         "load_sweep_wall_s": s.wall_s,
+        "uncertainty_wall_s": s.uncertainty.as_ref().map(|_| s.uncertainty_wall_s),
         "tasks_resumed_from_journal": s.resumed,
         "threads": s.threads,
         "parallel": s.parallel,
@@ -278,12 +283,14 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
         );
     }
     let value = |label: &str| find(label).and_then(|r| r.max_abs_midspan_mm);
+    let mut swings = (None, None);
     if combined {
         let nominal = value("all");
         let phase = value("worst");
         let rope = value(&format!("{rope_label}{}", crate::sweep::deviation::ROPE));
         let mut text = String::new();
         if let (Some(n), Some(w)) = (nominal, phase) {
+            swings = (Some(w - n), rope.map(|r| r - w));
             let _ = write!(
                 text,
                 "The wobble phases move the answer by {:+.2} mm ({:+.1} %) from the study's phases to the worst.",
@@ -330,6 +337,15 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
                 ""
             }
         );
+    }
+    if let Some(b) = &sw.uncertainty {
+        o.push_str(&super::uncertainty::markdown(
+            study,
+            b,
+            sw.uncertainty_wall_s,
+            swings.0,
+            swings.1,
+        ));
     }
     o
 }

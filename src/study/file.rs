@@ -40,6 +40,7 @@ pub struct StudyFile {
     #[serde(default)]
     pub vertical: VerticalSection,
     pub design: Option<DesignSection>,
+    pub uncertainty: Option<super::uncertainty::UncertaintySection>,
     #[serde(default)]
     pub reference: ReferenceSection,
 }

@@ -6,6 +6,7 @@
 
 pub mod derived;
 pub mod file;
+pub mod uncertainty;
 mod validate;
 
 use crate::error::{Error, Result};
@@ -249,6 +250,8 @@ pub struct Study {
     /// a fraction: each head rope carries a factor f ∈ [1 − d, 1 + d] of the
     /// mean tension (docs/model.md eqs. (53)–(54)). 0 for a drum winder.
     pub rope_tension_deviation: f64,
+    /// The uncertainty bands (`[uncertainty]`), if the study asks for them.
+    pub uncertainty: Option<uncertainty::UncertaintySpec>,
 }
 
 impl Study {

@@ -424,6 +424,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         sheave_radius,
     )?;
 
+    let raw_uncertainty = raw.uncertainty.clone();
     let design_requested = raw.design.is_some();
     if design_requested && raw.hoist.kind == super::HoistKind::DrumWinder {
         return c.fail(
@@ -504,6 +505,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             (super::HoistKind::DrumWinder, _) => super::PhaseCriterion::Study,
         },
         rope_tension_deviation,
+        uncertainty: None,
     };
     if study.kind == super::HoistKind::DrumWinder
         && study.vertical.longitudinal_modes > 0
@@ -519,6 +521,9 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     let mut study = study;
     if study.vertical.modes == 0 {
         study.vertical.modes = super::recommended_vertical_modes(&study);
+    }
+    if let Some(u) = &raw_uncertainty {
+        study.uncertainty = Some(super::uncertainty::validate(&study, u)?);
     }
     Ok(study)
 }

@@ -67,10 +67,21 @@ impl Journal {
 
     /// The stable id of a task of this study with these amplitudes.
     pub fn id(&self, task: &Task, amplitudes: &[f64]) -> String {
+        self.id_scoped("", task, amplitudes)
+    }
+
+    /// The id of a task run under `scope` (e.g. one case of the
+    /// uncertainty bands); the empty scope is the load sweep's own.
+    pub fn id_scoped(&self, scope: &str, task: &Task, amplitudes: &[f64]) -> String {
         let amps: Vec<String> = amplitudes.iter().map(|a| format!("{:016x}", a.to_bits())).collect();
         // Sample 0 keeps the id it had before phase samples existed.
+        let scope = if scope.is_empty() {
+            String::new()
+        } else {
+            format!("{scope}|")
+        };
         let text = format!(
-            "{}|{:016x}|{}|{}",
+            "{}|{scope}{:016x}|{}|{}",
             self.key,
             task.load.to_bits(),
             task.label(),

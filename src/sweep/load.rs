@@ -53,7 +53,7 @@ pub struct LoadRow {
 
 impl LoadRow {
     /// A row of `order` at `load_kg` and `amplitude_mm` with no result yet.
-    fn pending(load_kg: f64, order: String, amplitude_mm: f64, phases_deg: String) -> Self {
+    pub(crate) fn pending(load_kg: f64, order: String, amplitude_mm: f64, phases_deg: String) -> Self {
         LoadRow {
             load_kg,
             order,
@@ -84,7 +84,7 @@ impl LoadRow {
     }
 
     /// The row of a case that could not run, with why (CSV-safe).
-    fn failed(self, why: &str) -> Self {
+    pub(crate) fn failed(self, why: &str) -> Self {
         LoadRow {
             status: why.replace(['\n', ','], " "),
             ..self

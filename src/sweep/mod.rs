@@ -8,10 +8,12 @@
 pub mod deviation;
 pub mod frequency;
 pub mod journal;
+pub mod lhs;
 pub mod load;
 pub mod orders;
 pub mod phases;
 pub mod resonance;
+pub mod uncertainty;
 
 pub use crate::progress::{Progress, Silent};
 

@@ -1,0 +1,171 @@
+//! Charts of the uncertainty bands (docs/model.md §12b): the 5–95 %
+//! band and median on the load-sweep chart, the exceedance probability
+//! against load, and the tornado of one-at-a-time parameter bounds.
+
+use super::{Area, Bar, Figure, Panel, RefLine, Series};
+use crate::output::num;
+use crate::study::Study;
+use crate::sweep::uncertainty::Bands;
+
+/// The load-sweep chart that carries the bands: the criterion's combined
+/// case ("worst" or "all"), or the first order when orders run alone only.
+pub fn band_chart(study: &Study) -> String {
+    if study.sweep.combined && study.sweep.orders.len() > 1 {
+        if study.phase_criterion == crate::study::PhaseCriterion::Worst {
+            "worst".into()
+        } else {
+            "all".into()
+        }
+    } else {
+        study.sweep.orders.first().map_or("1".into(), u32::to_string)
+    }
+}
+
+/// The uncertain parameters in words, e.g. "ρ, Lc, ζ".
+fn parameters(b: &Bands) -> String {
+    b.spec
+        .parameters
+        .iter()
+        .map(|u| u.parameter.label().rsplit(' ').next().unwrap_or_default().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Add the 5–95 % band and the median of `b` to a load-sweep panel.
+pub fn add_bands(panel: &mut Panel, b: &Bands) {
+    let pts = |f: fn(&crate::sweep::uncertainty::Spread) -> f64| -> Vec<(f64, f64)> {
+        b.bands
+            .iter()
+            .filter_map(|x| x.spread.as_ref().map(|s| (x.load_kg, f(s))))
+            .collect()
+    };
+    panel.areas.push(Area {
+        label: format!(
+            "5–95 % of {} samples of {} (A = {} mm)",
+            b.spec.samples,
+            parameters(b),
+            num(b.spec.amplitude * 1e3)
+        ),
+        lower: pts(|s| s.p5_mm),
+        upper: pts(|s| s.p95_mm),
+        color: 3,
+    });
+    panel.series.push(Series {
+        label: "median of the samples".into(),
+        points: pts(|s| s.p50_mm),
+        color: 3,
+        dashed: true,
+    });
+}
+
+/// The probability that the worst-case amplitude exceeds the threshold,
+/// against load.
+pub fn exceedance(study: &Study, b: &Bands) -> Figure {
+    let points: Vec<(f64, f64)> = b
+        .bands
+        .iter()
+        .filter_map(|x| x.spread.as_ref().map(|s| (x.load_kg, 100.0 * s.exceedance)))
+        .collect();
+    Figure {
+        panels: vec![Panel {
+            title: format!(
+                "{}: probability of exceeding {} mm ({} samples of {})",
+                study.name,
+                num(b.threshold_mm),
+                b.spec.samples,
+                parameters(b)
+            ),
+            x_label: "hoisting load [kg]".into(),
+            y_label: "P(amplitude > threshold) [%]".into(),
+            series: vec![Series {
+                label: String::new(),
+                points,
+                color: 1,
+                dashed: false,
+            }],
+            y_range: Some((-2.0, 102.0)),
+            ..Default::default()
+        }],
+        width: 1000,
+        height: 450,
+    }
+}
+
+/// One bar pair per parameter: the peak over the operating range with the
+/// parameter at its min (upper half) and at its max (lower half), drawn
+/// from the nominal peak; largest swing on top.
+pub fn tornado(study: &Study, b: &Bands) -> Figure {
+    let nominal = b.nominal.peak_mm.unwrap_or(0.0);
+    let n = b.tornado.len();
+    let mut bars = Vec::new();
+    let mut notes = Vec::new();
+    let (mut lo, mut hi) = (nominal, nominal);
+    for bar in &b.tornado {
+        for v in [bar.min_peak_mm, bar.max_peak_mm].into_iter().flatten() {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    let pad = 0.05 * (hi - lo).max(1.0);
+    let left = lo - 0.45 * (hi - lo).max(1.0) - pad;
+    for (k, bar) in b.tornado.iter().enumerate() {
+        let y = (n - 1 - k) as f64;
+        if let Some(v) = bar.min_peak_mm {
+            bars.push(Bar {
+                x: (nominal.min(v), nominal.max(v)),
+                y: (y, y + 0.3),
+                color: 0,
+            });
+        }
+        if let Some(v) = bar.max_peak_mm {
+            bars.push(Bar {
+                x: (nominal.min(v), nominal.max(v)),
+                y: (y - 0.3, y),
+                color: 1,
+            });
+        }
+        let p = bar.parameter;
+        let unit = if p.unit().is_empty() {
+            String::new()
+        } else {
+            format!(" {}", p.unit())
+        };
+        notes.push((
+            left,
+            y + 0.12,
+            format!("{} {}–{}{unit}", p.label(), num(bar.min_value), num(bar.max_value)),
+        ));
+    }
+    Figure {
+        panels: vec![Panel {
+            title: format!(
+                "{}: peak amplitude over the operating range, one parameter at a time at its bounds",
+                study.name
+            ),
+            x_label: format!(
+                "peak worst-case amplitude [mm]; dashed: the study's values ({nominal:.1} mm){}",
+                if b.threshold_mm <= hi + pad {
+                    format!(", the threshold ({} mm)", num(b.threshold_mm))
+                } else {
+                    String::new()
+                }
+            ),
+            y_label: String::new(),
+            bars,
+            bar_legend: vec![(0, "parameter at its min".into()), (1, "parameter at its max".into())],
+            notes,
+            vlines: std::iter::once(nominal)
+                .chain((b.threshold_mm <= hi + pad).then_some(b.threshold_mm))
+                .map(|at| RefLine {
+                    at,
+                    label: String::new(),
+                })
+                .collect(),
+            y_range: Some((-0.6, n as f64 - 0.1 + 0.5)),
+            hide_y_ticks: true,
+            ..Default::default()
+        }],
+        width: 1000,
+        height: 140 + 70 * n as u32,
+    }
+}

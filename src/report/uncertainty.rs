@@ -1,0 +1,264 @@
+//! The files and the report text of the uncertainty bands:
+//! `uncertainty_bands.csv`, `uncertainty_cases.csv`, `uncertainty_tornado.csv`,
+//! `uncertainty.json` and the exceedance and tornado charts.
+
+use crate::chart;
+use crate::error::Result;
+use crate::output::{Csv, num, write_atomic};
+use crate::study::Study;
+use crate::study::uncertainty::Distribution;
+use crate::sweep::uncertainty::{Bands, CaseResult};
+use std::fmt::Write;
+use std::path::Path;
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map(|x| format!("{x:.digits$}")).unwrap_or_default()
+}
+
+/// The first reason a case has no result at some load ("ok" if none).
+fn status(c: &CaseResult) -> String {
+    c.status
+        .iter()
+        .find(|s| *s != "ok")
+        .map_or("ok".into(), |s| s.replace(['\n', ','], " "))
+}
+
+/// Write the files (and, with `charts`, the charts) of the bands.
+pub fn write(dir: &Path, study: &Study, b: &Bands, charts: bool) -> Result<()> {
+    let mut bands = Csv::new(&[
+        "load_kg",
+        "nominal_mm",
+        "p5_mm",
+        "p50_mm",
+        "p95_mm",
+        "exceedance_probability",
+        "samples",
+        "failed_samples",
+    ]);
+    for (i, x) in b.bands.iter().enumerate() {
+        let s = x.spread.as_ref();
+        bands.row(&[
+            num(x.load_kg),
+            opt(b.nominal.worst_mm[i], 6),
+            opt(s.map(|s| s.p5_mm), 6),
+            opt(s.map(|s| s.p50_mm), 6),
+            opt(s.map(|s| s.p95_mm), 6),
+            opt(s.map(|s| s.exceedance), 6),
+            s.map_or(0, |s| s.count).to_string(),
+            x.failed.to_string(),
+        ]);
+    }
+    bands.write(&dir.join("uncertainty_bands.csv"))?;
+    let mut columns = vec!["case"];
+    columns.extend(b.spec.parameters.iter().map(|u| u.parameter.key()));
+    columns.extend(["peak_mm", "peak_load_kg", "status"]);
+    let mut cases = Csv::new(&columns);
+    for c in std::iter::once(&b.nominal).chain(&b.bounds).chain(&b.samples) {
+        let mut row = vec![c.label.clone()];
+        row.extend(c.values.iter().map(|&v| format!("{v:e}")));
+        row.extend([
+            opt(c.peak_mm, 6),
+            c.peak_load_kg.map(num).unwrap_or_default(),
+            status(c),
+        ]);
+        cases.row(&row);
+    }
+    cases.write(&dir.join("uncertainty_cases.csv"))?;
+    let mut tornado = Csv::new(&[
+        "parameter",
+        "nominal_value",
+        "min_value",
+        "max_value",
+        "peak_at_min_mm",
+        "peak_at_max_mm",
+        "nominal_peak_mm",
+        "swing_mm",
+    ]);
+    for t in &b.tornado {
+        tornado.row(&[
+            t.parameter.key().into(),
+            format!("{:e}", t.parameter.nominal(study)),
+            format!("{:e}", t.min_value),
+            format!("{:e}", t.max_value),
+            opt(t.min_peak_mm, 6),
+            opt(t.max_peak_mm, 6),
+            opt(b.nominal.peak_mm, 6),
+            opt(t.swing_mm, 6),
+        ]);
+    }
+    tornado.write(&dir.join("uncertainty_tornado.csv"))?;
+    write_atomic(
+        &dir.join("uncertainty.json"),
+        serde_json::to_string(b).expect("bands serialise").as_bytes(),
+    )?;
+    if charts {
+        chart::write(&chart::uncertainty::exceedance(study, b), dir, "uncertainty_exceedance")?;
+        chart::write(&chart::uncertainty::tornado(study, b), dir, "uncertainty_tornado")?;
+    }
+    Ok(())
+}
+
+/// A distribution in words.
+fn describe(d: Distribution, unit: &str) -> String {
+    let u = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    match d {
+        Distribution::Uniform { min, max } => format!("uniform {} – {}{u}", num(min), num(max)),
+        Distribution::LogUniform { min, max } => format!("log-uniform {} – {}{u}", num(min), num(max)),
+        Distribution::Normal {
+            mean,
+            std_dev,
+            min,
+            max,
+        } => format!(
+            "normal, mean {}, σ {}, truncated at {} – {}{u}",
+            num(mean),
+            num(std_dev),
+            num(min),
+            num(max)
+        ),
+    }
+}
+
+/// The *Uncertainty bands* part of the Robustness section; `phase_swing_mm`
+/// and `rope_swing_mm` are what the phases and the rope deviation move at
+/// the governing load (for the comparison of the unknowns).
+pub fn markdown(
+    study: &Study,
+    b: &Bands,
+    wall_s: f64,
+    phase_swing_mm: Option<f64>,
+    rope_swing_mm: Option<f64>,
+) -> String {
+    let mut o = String::new();
+    let spec = &b.spec;
+    let _ = writeln!(
+        o,
+        "\n### Uncertainty bands\n\n{} Latin-hypercube samples (seed {}, docs/model.md eqs. (55)–(57)) of the uncertain parameters below, each sample a load sweep of the criterion (each order alone and all together, {}{}) at A = {} mm per order on {} loads every {} kg over the operating range; plus each parameter alone at its bounds ({} cases, {:.1} s). A resonance peak narrower than {} kg can fall between the band's loads.\n\n| parameter | study value | distribution |\n|---|---:|---|",
+        spec.samples,
+        spec.seed,
+        super::super::analysis::friction::phases_text(study),
+        super::super::analysis::friction::rope_text(study, true),
+        num(spec.amplitude * 1e3),
+        spec.loads.len(),
+        num(spec.load_step),
+        1 + 2 * spec.parameters.len() + spec.samples,
+        wall_s,
+        num(spec.load_step)
+    );
+    for u in &spec.parameters {
+        let p = u.parameter;
+        let _ = writeln!(
+            o,
+            "| {}{} | {} | {} |",
+            p.label(),
+            if p.acts_on_catenary() {
+                ""
+            } else {
+                " (does not enter the friction-hoist catenary model)"
+            },
+            num(p.nominal(study)),
+            describe(u.distribution, p.unit())
+        );
+    }
+    let thr = b.threshold_mm;
+    if let (Some(n), Some(s)) = (b.nominal.peak_mm, &b.peak) {
+        let above = (s.exceedance * s.count as f64).round() as usize;
+        let _ = writeln!(
+            o,
+            "\nPeak over the operating range: {n:.2} mm at the study's values; over the samples 5 % {:.2}, median {:.2}, 95 % {:.2} mm. **{above} of {} samples ({:.0} %) exceed {} mm somewhere in the operating range.**{}",
+            s.p5_mm,
+            s.p50_mm,
+            s.p95_mm,
+            s.count,
+            100.0 * s.exceedance,
+            num(thr),
+            if b.failed_samples > 0 {
+                format!(
+                    " {} samples failed at some load and are left out (`uncertainty_cases.csv` says why).",
+                    b.failed_samples
+                )
+            } else {
+                String::new()
+            }
+        );
+    }
+    let worst_load = b
+        .bands
+        .iter()
+        .filter_map(|x| x.spread.map(|s| (x.load_kg, s.exceedance)))
+        .max_by(|a, c| a.1.total_cmp(&c.1));
+    if let Some((l, p)) = worst_load.filter(|w| w.1 > 0.0) {
+        let _ = writeln!(
+            o,
+            "The probability of exceeding {} mm is highest at {} kg: {:.0} %.",
+            num(thr),
+            num(l),
+            100.0 * p
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\n![probability of exceeding the threshold](uncertainty_exceedance.svg)\n\nThe shaded band on the load-sweep chart `load_sweep_order{}` is the 5–95 % range of the samples, the dashed line their median.\n\n![tornado](uncertainty_tornado.svg)\n\n| parameter | at min [mm] | at max [mm] | largest change [mm] |\n|---|---:|---:|---:|",
+        chart::uncertainty::band_chart(study)
+    );
+    for t in &b.tornado {
+        let _ = writeln!(
+            o,
+            "| {} {} – {} {} | {} | {} | {} |",
+            t.parameter.label(),
+            num(t.min_value),
+            num(t.max_value),
+            t.parameter.unit(),
+            opt(t.min_peak_mm, 2),
+            opt(t.max_peak_mm, 2),
+            opt(t.swing_mm, 2)
+        );
+    }
+    // Which unknown moves the answer most.
+    let mut unknowns: Vec<(String, f64)> = Vec::new();
+    if let Some(v) = phase_swing_mm {
+        unknowns.push((
+            "the wobble phases (study's → worst, at the governing load)".into(),
+            v.abs(),
+        ));
+    }
+    if let Some(v) = rope_swing_mm {
+        unknowns.push(("the rope tension deviation (at the governing load)".into(), v.abs()));
+    }
+    if let Some(t) = b.tornado.first()
+        && let Some(v) = t.swing_mm
+    {
+        unknowns.push((
+            format!("{} alone at its bounds (peak over the range)", t.parameter.label()),
+            v,
+        ));
+    }
+    if let (Some(n), Some(s)) = (b.nominal.peak_mm, &b.peak) {
+        unknowns.push((
+            "the parameters together (95 % of the samples' peaks − the study's peak)".into(),
+            (s.p95_mm - n).abs(),
+        ));
+    }
+    unknowns.sort_by(|a, c| c.1.total_cmp(&a.1));
+    if let Some((what, v)) = unknowns.first() {
+        let rest: Vec<String> = unknowns[1..].iter().map(|(w, v)| format!("{w} {v:.2} mm")).collect();
+        let _ = writeln!(
+            o,
+            "\n**The unknown that moves the amplitude most is {what}: {v:.2} mm**{}.",
+            if rest.is_empty() {
+                String::new()
+            } else {
+                format!(" (then {})", rest.join("; "))
+            }
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nFiles: `uncertainty_bands.csv` (per load), `uncertainty_cases.csv` (per case), `uncertainty_tornado.csv`, `uncertainty.json`. The bands describe the spread of the answer; the PASS/FAIL verdicts above are for the study's values."
+    );
+    o
+}

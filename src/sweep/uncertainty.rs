@@ -1,0 +1,386 @@
+//! Uncertainty bands (`[uncertainty]`, docs/model.md §12b): the load sweep
+//! of the criterion run for Latin-hypercube samples of the uncertain model
+//! parameters, and one parameter at a time at its bounds (the tornado).
+//!
+//! Case 0 is the study itself (nominal); cases 1…2P put parameter i at its
+//! lower (1 + 2i) and upper (2 + 2i) bound with the others nominal; the n
+//! samples follow. Every case runs the same tasks as the load sweep (with
+//! the worst-phase criterion one envelope per load; with a tension
+//! deviation the extended grid and the worst-rope fold) on the band's load
+//! grid at one amplitude, and its worst-case amplitude at a load is the
+//! largest row there: each order alone, all together, worst phases, worst
+//! rope. A task's result is a function of its case and load alone, so the
+//! bands are identical sequential or parallel, sharded or not, resumed or
+//! not.
+
+use super::journal::Journal;
+use super::load::{self, LoadRow, Task};
+use super::{Progress, map_cases};
+use crate::study::Study;
+use crate::study::uncertainty::{Parameter, UncertaintySpec};
+
+/// One parameter set of the bands.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Case {
+    /// "nominal", "<key>=min", "<key>=max" or "sample k" (1-based).
+    pub label: String,
+    /// The value of each uncertain parameter, in the order of the spec.
+    pub values: Vec<f64>,
+}
+
+/// The cases of the bands: nominal, the tornado's bounds, the samples.
+pub fn cases(study: &Study, spec: &UncertaintySpec) -> Vec<Case> {
+    let nominal: Vec<f64> = spec.parameters.iter().map(|u| u.parameter.nominal(study)).collect();
+    let mut out = vec![Case {
+        label: "nominal".into(),
+        values: nominal.clone(),
+    }];
+    for (i, u) in spec.parameters.iter().enumerate() {
+        let (lo, hi) = u.distribution.bounds();
+        for (end, v) in [("min", lo), ("max", hi)] {
+            let mut values = nominal.clone();
+            values[i] = v;
+            out.push(Case {
+                label: format!("{}={end}", u.parameter.key()),
+                values,
+            });
+        }
+    }
+    let u = super::lhs::latin_hypercube(spec.seed, spec.samples, spec.parameters.len());
+    for (k, row) in u.iter().enumerate() {
+        out.push(Case {
+            label: format!("sample {}", k + 1),
+            values: spec
+                .parameters
+                .iter()
+                .zip(row)
+                .map(|(p, &x)| p.distribution.quantile(x))
+                .collect(),
+        });
+    }
+    out
+}
+
+/// The study of one case: the parameters set, the sweep on the band's load
+/// grid at the band's amplitude, no random-phase samples.
+pub fn case_study(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Result<Study, String> {
+    let mut s = study.clone();
+    for (u, &v) in spec.parameters.iter().zip(values) {
+        u.parameter.apply(&mut s, v)?;
+    }
+    s.sweep.loads = spec.loads.clone();
+    s.sweep.amplitudes = vec![spec.amplitude];
+    s.sweep.phase_samples = 0;
+    s.uncertainty = None;
+    crate::study::revalidate(s).map_err(|e| e.to_string())
+}
+
+/// One simulation of the bands: a load-sweep task of one case.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CaseTask {
+    pub case: usize,
+    pub task: Task,
+}
+
+/// Every task of the bands, case by case in the order of [`cases`].
+pub fn tasks(study: &Study, spec: &UncertaintySpec) -> Vec<CaseTask> {
+    let n = cases(study, spec).len();
+    let nominal = case_study(study, spec, &cases(study, spec)[0].values);
+    let per_case = nominal.map(|s| load::tasks(&s)).unwrap_or_default();
+    (0..n)
+        .flat_map(|case| per_case.iter().map(move |&task| CaseTask { case, task }))
+        .collect()
+}
+
+/// The journal id of a task of case `c`.
+pub fn id(journal: &Journal, c: &Case, t: &CaseTask, spec: &UncertaintySpec) -> String {
+    let values: Vec<String> = c.values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
+    journal.id_scoped(
+        &format!("uncertainty|{}|{}", c.label, values.join(",")),
+        &t.task,
+        &[spec.amplitude],
+    )
+}
+
+/// The rows of one task (failed rows when its case has no valid study).
+fn run_one(built: &Result<Study, String>, t: &CaseTask, spec: &UncertaintySpec) -> Vec<LoadRow> {
+    match built {
+        Ok(s) => load::run_task(s, &t.task),
+        Err(why) => {
+            vec![LoadRow::pending(t.task.load, t.task.label(), spec.amplitude * 1e3, String::new()).failed(why)]
+        }
+    }
+}
+
+/// Run `tasks` (a subset of [`tasks`]), taking finished ones from `journal`
+/// and recording new ones in it; rows per task in the list's order.
+pub fn run_tasks(
+    study: &Study,
+    spec: &UncertaintySpec,
+    tasks: &[CaseTask],
+    parallel: bool,
+    progress: &dyn Progress,
+    journal: Option<&Journal>,
+) -> crate::Result<Vec<Vec<LoadRow>>> {
+    let cases = cases(study, spec);
+    let built: Vec<Result<Study, String>> = cases.iter().map(|c| case_study(study, spec, &c.values)).collect();
+    progress.start(tasks.len() as u64, "uncertainty bands");
+    let rows = map_cases(tasks, parallel, progress, |t| match journal {
+        Some(j) => {
+            let id = id(j, &cases[t.case], t, spec);
+            if let Some(rows) = j.finished(&id) {
+                return Ok(rows.clone());
+            }
+            let rows = run_one(&built[t.case], t, spec);
+            j.record(&id, &rows)?;
+            Ok(rows)
+        }
+        None => Ok(run_one(&built[t.case], t, spec)),
+    });
+    progress.finish();
+    rows.into_iter().collect()
+}
+
+/// The tasks `index % of == shard` of the bands, counting on from the load
+/// sweep's `offset` tasks (one numbering over both, as `hoist sweep --shard`).
+pub fn shard_tasks(study: &Study, spec: &UncertaintySpec, offset: usize, shard: usize, of: usize) -> Vec<CaseTask> {
+    tasks(study, spec)
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| (i + offset) % of == shard)
+        .map(|(_, t)| t)
+        .collect()
+}
+
+/// The worst-case amplitude of one case at each band load.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CaseResult {
+    pub label: String,
+    pub values: Vec<f64>,
+    /// Worst-case amplitude [mm] at each load of the band (None: failed).
+    pub worst_mm: Vec<Option<f64>>,
+    /// "ok" or why the load has no result.
+    pub status: Vec<String>,
+    /// The largest of `worst_mm` over the loads [mm] (None if a load failed).
+    pub peak_mm: Option<f64>,
+    /// The load of the peak [kg].
+    pub peak_load_kg: Option<f64>,
+}
+
+impl CaseResult {
+    /// A case from its folded rows.
+    fn of(case: &Case, spec: &UncertaintySpec, rows: &[LoadRow]) -> CaseResult {
+        let mut worst_mm = Vec::with_capacity(spec.loads.len());
+        let mut status = Vec::with_capacity(spec.loads.len());
+        for &l in &spec.loads {
+            let at: Vec<&LoadRow> = rows.iter().filter(|r| r.load_kg == l).collect();
+            let failed = at.iter().find(|r| r.max_abs_midspan_mm.is_none());
+            match (failed, at.is_empty()) {
+                (Some(r), _) => {
+                    worst_mm.push(None);
+                    status.push(r.status.clone());
+                }
+                (None, true) => {
+                    worst_mm.push(None);
+                    status.push(rows.first().map_or("no rows".into(), |r| r.status.clone()));
+                }
+                (None, false) => {
+                    worst_mm.push(at.iter().filter_map(|r| r.max_abs_midspan_mm).reduce(f64::max));
+                    status.push("ok".into());
+                }
+            }
+        }
+        let all_ok = worst_mm.iter().all(Option::is_some);
+        let peak = worst_mm
+            .iter()
+            .zip(&spec.loads)
+            .filter_map(|(w, &l)| w.map(|w| (w, l)))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .filter(|_| all_ok);
+        CaseResult {
+            label: case.label.clone(),
+            values: case.values.clone(),
+            worst_mm,
+            status,
+            peak_mm: peak.map(|p| p.0),
+            peak_load_kg: peak.map(|p| p.1),
+        }
+    }
+}
+
+/// The sample percentile q ∈ [0, 1] of ascending `sorted` values, linear
+/// between order statistics at h = (n − 1) q (Hyndman–Fan type 7, eq. (57)).
+pub fn percentile(sorted: &[f64], q: f64) -> f64 {
+    let n = sorted.len();
+    let h = (n - 1) as f64 * q.clamp(0.0, 1.0);
+    let lo = h.floor() as usize;
+    let hi = (lo + 1).min(n - 1);
+    sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
+}
+
+/// Percentiles and the exceedance probability of a set of values.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Spread {
+    pub p5_mm: f64,
+    pub p50_mm: f64,
+    pub p95_mm: f64,
+    /// Fraction of the samples above the threshold.
+    pub exceedance: f64,
+    /// Samples with a result.
+    pub count: usize,
+}
+
+impl Spread {
+    /// The spread of `values` [mm] against `threshold_mm` (None: no values).
+    pub fn of(values: impl Iterator<Item = f64>, threshold_mm: f64) -> Option<Spread> {
+        let mut v: Vec<f64> = values.collect();
+        if v.is_empty() {
+            return None;
+        }
+        v.sort_by(f64::total_cmp);
+        Some(Spread {
+            p5_mm: percentile(&v, 0.05),
+            p50_mm: percentile(&v, 0.5),
+            p95_mm: percentile(&v, 0.95),
+            exceedance: v.iter().filter(|&&x| x > threshold_mm).count() as f64 / v.len() as f64,
+            count: v.len(),
+        })
+    }
+}
+
+/// The band at one load.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Band {
+    pub load_kg: f64,
+    pub spread: Option<Spread>,
+    /// Samples whose case failed at this load.
+    pub failed: usize,
+}
+
+/// One bar of the tornado: the peak over the operating range with one
+/// parameter at each bound, the others nominal.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TornadoBar {
+    pub parameter: Parameter,
+    pub min_value: f64,
+    pub max_value: f64,
+    pub min_peak_mm: Option<f64>,
+    pub max_peak_mm: Option<f64>,
+    /// The larger |change| of the peak from the nominal peak [mm].
+    pub swing_mm: Option<f64>,
+}
+
+/// Everything the bands produced.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Bands {
+    pub spec: UncertaintySpec,
+    pub threshold_mm: f64,
+    pub nominal: CaseResult,
+    /// The tornado's cases: each parameter at its min, then at its max.
+    pub bounds: Vec<CaseResult>,
+    pub samples: Vec<CaseResult>,
+    /// The band at each load.
+    pub bands: Vec<Band>,
+    /// The spread of each sample's peak over the operating range (its
+    /// exceedance: the probability that the threshold is exceeded
+    /// somewhere in the range).
+    pub peak: Option<Spread>,
+    /// Samples that failed somewhere (no peak).
+    pub failed_samples: usize,
+    /// Bars, largest swing first.
+    pub tornado: Vec<TornadoBar>,
+}
+
+/// The bands from every case's rows (in the order of [`cases`]).
+pub fn summarise(study: &Study, spec: &UncertaintySpec, rows: Vec<Vec<LoadRow>>) -> Bands {
+    let cases = cases(study, spec);
+    let per_case = load::tasks(&case_study(study, spec, &cases[0].values).unwrap_or_else(|_| study.clone())).len();
+    let mut results = Vec::with_capacity(cases.len());
+    let mut it = rows.into_iter();
+    for c in &cases {
+        let rows: Vec<LoadRow> = it.by_ref().take(per_case.max(1)).flatten().collect();
+        let folded = match case_study(study, spec, &c.values) {
+            Ok(s) => super::deviation::fold(&s, rows),
+            Err(_) => rows,
+        };
+        results.push(CaseResult::of(c, spec, &folded));
+    }
+    let threshold_mm = study.amplitude_threshold * 1e3;
+    let p = spec.parameters.len();
+    let samples = results.split_off(1 + 2 * p);
+    let bounds = results.split_off(1);
+    let nominal = results.pop().expect("the nominal case");
+    let bands = spec
+        .loads
+        .iter()
+        .enumerate()
+        .map(|(i, &load_kg)| Band {
+            load_kg,
+            spread: Spread::of(samples.iter().filter_map(|s| s.worst_mm[i]), threshold_mm),
+            failed: samples.iter().filter(|s| s.worst_mm[i].is_none()).count(),
+        })
+        .collect();
+    let mut tornado: Vec<TornadoBar> = spec
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(i, u)| {
+            let (lo, hi) = (&bounds[2 * i], &bounds[2 * i + 1]);
+            let swing = match (nominal.peak_mm, lo.peak_mm, hi.peak_mm) {
+                (Some(n), Some(a), Some(b)) => Some((a - n).abs().max((b - n).abs())),
+                _ => None,
+            };
+            TornadoBar {
+                parameter: u.parameter,
+                min_value: u.distribution.bounds().0,
+                max_value: u.distribution.bounds().1,
+                min_peak_mm: lo.peak_mm,
+                max_peak_mm: hi.peak_mm,
+                swing_mm: swing,
+            }
+        })
+        .collect();
+    tornado.sort_by(|a, b| b.swing_mm.unwrap_or(-1.0).total_cmp(&a.swing_mm.unwrap_or(-1.0)));
+    Bands {
+        spec: spec.clone(),
+        threshold_mm,
+        peak: Spread::of(samples.iter().filter_map(|s| s.peak_mm), threshold_mm),
+        failed_samples: samples.iter().filter(|s| s.peak_mm.is_none()).count(),
+        nominal,
+        bounds,
+        samples,
+        bands,
+        tornado,
+    }
+}
+
+/// Run the bands of `study` (resumable through `journal`).
+pub fn run(
+    study: &Study,
+    spec: &UncertaintySpec,
+    parallel: bool,
+    progress: &dyn Progress,
+    journal: Option<&Journal>,
+) -> crate::Result<Bands> {
+    let all = tasks(study, spec);
+    let rows = run_tasks(study, spec, &all, parallel, progress, journal)?;
+    Ok(summarise(study, spec, rows))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_of_a_known_set() {
+        let v: Vec<f64> = (1..=101).map(f64::from).collect();
+        assert_eq!(percentile(&v, 0.05), 6.0);
+        assert_eq!(percentile(&v, 0.5), 51.0);
+        assert_eq!(percentile(&v, 0.95), 96.0);
+        // Between order statistics: h = 3 × 0.5 = 1.5.
+        assert_eq!(percentile(&[1.0, 2.0, 4.0, 8.0], 0.5), 3.0);
+        assert_eq!(percentile(&[7.0], 0.95), 7.0);
+        let s = Spread::of(v.iter().copied(), 90.0).unwrap();
+        assert!((s.exceedance - 11.0 / 101.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,229 @@
+//! Uncertainty bands (`[uncertainty]`): percentiles and exceedance on a
+//! case whose distribution is known, bit-identical results sequential vs
+//! parallel, sharded vs whole and resumed, and clear errors for bad input.
+
+mod common;
+
+use hoist::progress::Silent;
+use hoist::solve::Case;
+use hoist::solve::envelope::simulate_envelope;
+use hoist::study::Study;
+use hoist::sweep::journal::Journal;
+use hoist::sweep::uncertainty;
+
+/// The reproduction study with a small sweep, its operating range set to
+/// `range` and the given `[uncertainty]` lines.
+fn study_text(range: &str, section: &str) -> String {
+    let text = common::reproduction_with(2500, "")
+        .replace("amplitudes_mm = [1, 2, 3, 4, 5]", "amplitudes_mm = [1]")
+        .replace("frequency_points = 300", "frequency_points = 4")
+        .replace("payload_range_kg = [0, 20000]", &format!("payload_range_kg = {range}"))
+        .replace("loads_kg = [0, 2500, 5000, 10000, 20000]", "loads_kg = [3000]");
+    format!("{text}\n[uncertainty]\n{section}\n")
+}
+
+fn parse(text: &str) -> Study {
+    hoist::study::parse(text, "uncertainty.toml".as_ref()).unwrap()
+}
+
+/// The worst-case amplitude [mm] over every phase of the three orders at
+/// `load` with damping ratio `zeta`, from a direct envelope run.
+fn worst_mm(study: &Study, load: f64, zeta: f64) -> f64 {
+    let mut s = study.clone();
+    s.damping_ratio = zeta;
+    let orders = s
+        .orders_for(hoist::model::excitation::OrderChoice::Worst, None)
+        .unwrap();
+    let case = Case { payload: load, orders };
+    simulate_envelope(&s, &case, &[]).unwrap().worst.max * 1e3
+}
+
+/// One uncertain parameter with a monotone effect: the amplitude at the
+/// order-2 resonance falls as the damping ratio rises, so the amplitude's
+/// q-percentile is the amplitude at the damping ratio's (1 − q)-quantile.
+/// With n Latin-hypercube samples the sample quantile of the input lies
+/// within 2/n of the exact one, which brackets the 95 % and 5 % points;
+/// and a threshold at the amplitude of the 30 % quantile is exceeded by
+/// exactly 30 % of the samples (0.3 n is a stratum boundary).
+#[test]
+fn percentiles_and_exceedance_follow_a_known_distribution() {
+    let n = 40;
+    let text = study_text(
+        "[3000, 3000]",
+        &format!(
+            "samples = {n}\nseed = 5\nmodal_damping_ratio = {{ distribution = \"log_uniform\", min = 0.001, max = 0.01 }}"
+        ),
+    );
+    let mut study = parse(&text);
+    let spec = study.uncertainty.clone().unwrap();
+    assert_eq!(spec.loads, vec![3000.0]);
+    let dist = spec.parameters[0].distribution;
+    let zeta_30 = dist.quantile(0.3);
+    // log-uniform: the 30 % point is 0.001 × 10^0.3
+    assert!((zeta_30 - 0.001 * 10f64.powf(0.3)).abs() < 1e-15);
+    study.amplitude_threshold = worst_mm(&study, 3000.0, zeta_30) * 1e-3;
+    let b = uncertainty::run(&study, &spec, true, &Silent, None).unwrap();
+
+    // monotone in the damping ratio (the premise of the test)
+    let mut by_zeta: Vec<(f64, f64)> = b
+        .samples
+        .iter()
+        .map(|s| (s.values[0], s.worst_mm[0].unwrap()))
+        .collect();
+    by_zeta.sort_by(|a, c| a.0.total_cmp(&c.0));
+    assert!(by_zeta.windows(2).all(|w| w[1].1 < w[0].1), "{by_zeta:?}");
+
+    let s = b.bands[0].spread.unwrap();
+    assert_eq!(s.count, n);
+    let (p95_lo, p95_hi) = (
+        worst_mm(&study, 3000.0, dist.quantile(0.05 + 2.0 / n as f64)),
+        worst_mm(&study, 3000.0, dist.quantile((0.05 - 2.0 / n as f64).max(0.0))),
+    );
+    assert!(
+        p95_lo <= s.p95_mm && s.p95_mm <= p95_hi,
+        "{p95_lo} ≤ {} ≤ {p95_hi}",
+        s.p95_mm
+    );
+    let (p5_lo, p5_hi) = (
+        worst_mm(&study, 3000.0, dist.quantile(1.0)),
+        worst_mm(&study, 3000.0, dist.quantile(0.95 - 2.0 / n as f64)),
+    );
+    assert!(p5_lo <= s.p5_mm && s.p5_mm <= p5_hi, "{p5_lo} ≤ {} ≤ {p5_hi}", s.p5_mm);
+    let (p50_lo, p50_hi) = (
+        worst_mm(&study, 3000.0, dist.quantile(0.5 + 2.0 / n as f64)),
+        worst_mm(&study, 3000.0, dist.quantile(0.5 - 2.0 / n as f64)),
+    );
+    assert!(
+        p50_lo <= s.p50_mm && s.p50_mm <= p50_hi,
+        "{p50_lo} ≤ {} ≤ {p50_hi}",
+        s.p50_mm
+    );
+    assert_eq!(s.exceedance, 0.3, "{by_zeta:?}");
+
+    // the tornado: the bounds are direct runs at min and max
+    let t = &b.tornado[0];
+    assert!((t.min_peak_mm.unwrap() - worst_mm(&study, 3000.0, 0.001)).abs() < 1e-9);
+    assert!((t.max_peak_mm.unwrap() - worst_mm(&study, 3000.0, 0.01)).abs() < 1e-9);
+    assert!((b.nominal.peak_mm.unwrap() - worst_mm(&study, 3000.0, 0.0)).abs() < 1e-9);
+}
+
+const SECTION: &str = "samples = 5\nseed = 3\nload_step_kg = 10000\n\
+catenary_length_m = { distribution = \"uniform\", min = 43.5, max = 44.3 }\n\
+rope_linear_density_kg_per_m = { distribution = \"normal\", mean = 7.706, std_dev = 0.08, min = 7.55, max = 7.86 }";
+
+/// Sequential, parallel, three shards merged through a journal, and a
+/// re-run from a complete journal give the same bands, bit for bit.
+#[test]
+fn bands_are_identical_sequential_parallel_sharded_and_resumed() {
+    let study = parse(&study_text("[0, 20000]", SECTION));
+    let spec = study.uncertainty.clone().unwrap();
+    assert_eq!(spec.loads, vec![0.0, 10000.0, 20000.0]);
+    let par = uncertainty::run(&study, &spec, true, &Silent, None).unwrap();
+    let seq = uncertainty::run(&study, &spec, false, &Silent, None).unwrap();
+    assert_eq!(par, seq);
+    assert_eq!(par.samples.len(), 5);
+    assert_eq!(par.bounds.len(), 4);
+
+    let dir = tempfile::tempdir().unwrap();
+    let mut merged = String::new();
+    for shard in 0..3 {
+        let path = dir.path().join(format!("s{shard}.jsonl"));
+        let j = Journal::open(&path, b"study bytes").unwrap();
+        let tasks = uncertainty::shard_tasks(&study, &spec, 7, shard, 3);
+        uncertainty::run_tasks(&study, &spec, &tasks, true, &Silent, Some(&j)).unwrap();
+        drop(j);
+        merged.push_str(&std::fs::read_to_string(&path).unwrap());
+    }
+    let path = dir.path().join("merged.jsonl");
+    std::fs::write(&path, merged).unwrap();
+    let j = Journal::open(&path, b"study bytes").unwrap();
+    let all = uncertainty::tasks(&study, &spec);
+    assert_eq!(j.finished_count(), all.len(), "the shards cover every task once");
+    let resumed = uncertainty::run(&study, &spec, true, &Silent, Some(&j)).unwrap();
+    assert_eq!(resumed, par);
+
+    // Every sample lies inside its distribution's bounds, and the
+    // stratification holds in each dimension.
+    for (i, u) in spec.parameters.iter().enumerate() {
+        let (lo, hi) = u.distribution.bounds();
+        let mut strata: Vec<usize> = par
+            .samples
+            .iter()
+            .map(|s| {
+                assert!((lo..=hi).contains(&s.values[i]));
+                (u.distribution.cdf(s.values[i]) * 5.0).floor() as usize
+            })
+            .collect();
+        strata.sort();
+        assert_eq!(strata, vec![0, 1, 2, 3, 4]);
+    }
+}
+
+fn rejected(section: &str, parts: &[&str]) {
+    let err = hoist::study::parse(&study_text("[0, 20000]", section), "bad.toml".as_ref())
+        .expect_err("must be rejected")
+        .to_string();
+    for p in parts {
+        assert!(err.contains(p), "{err:?} lacks {p:?}");
+    }
+}
+
+#[test]
+fn bad_uncertainty_input_is_named() {
+    rejected(
+        "catenary_length_m = { distribution = \"uniform\", min = 44, max = 43 }",
+        &["uncertainty.catenary_length_m.max", "43", "min < max"],
+    );
+    rejected(
+        "catenary_length_m = { distribution = \"gamma\", min = 43, max = 44 }",
+        &["uncertainty.catenary_length_m.distribution", "gamma", "log_uniform"],
+    );
+    rejected(
+        "rope_linear_density_kg_per_m = { distribution = \"normal\", min = 7, max = 8, mean = 7.5 }",
+        &["uncertainty.rope_linear_density_kg_per_m.std_dev", "mean and std_dev"],
+    );
+    rejected(
+        "rope_linear_density_kg_per_m = { distribution = \"normal\", min = 7, max = 8, mean = 9, std_dev = 0.1 }",
+        &["uncertainty.rope_linear_density_kg_per_m.mean", "within [min, max]"],
+    );
+    rejected(
+        "modal_damping_ratio = { distribution = \"log_uniform\", min = 0, max = 0.01 }",
+        &["uncertainty.modal_damping_ratio.min", "> 0"],
+    );
+    rejected(
+        "catenary_length_m = { distribution = \"uniform\", min = 43, max = 44, std_dev = 1 }",
+        &["uncertainty.catenary_length_m.std_dev", "only a \"normal\""],
+    );
+    rejected(
+        "max_speed_m_per_s = { distribution = \"uniform\", min = 9, max = 60 }",
+        &["uncertainty.max_speed_m_per_s.max", "60", "too short"],
+    );
+    rejected(
+        "samples = 0\ncatenary_length_m = { distribution = \"uniform\", min = 43, max = 44 }",
+        &["uncertainty.samples", "1 to"],
+    );
+    rejected("samples = 4", &["uncertainty", "at least one uncertain parameter"]);
+    rejected(
+        "tension_cable = { distribution = \"uniform\", min = 1, max = 2 }",
+        &["tension_cable"],
+    );
+    // no [sweep]: nothing to draw the bands on
+    let text = study_text(
+        "[0, 20000]",
+        "catenary_length_m = { distribution = \"uniform\", min = 43, max = 44 }",
+    );
+    let start = text.find("\n[sweep]").unwrap();
+    let end = start + 1 + text[start + 1..].find("\n[").unwrap();
+    let no_sweep = format!("{}{}", &text[..start], &text[end..]);
+    let err = hoist::study::parse(&no_sweep, "bad.toml".as_ref())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("needs a [sweep] section"), "{err}");
+    // a drum winder has no load sweep
+    let winder = common::study_text("p19-winding-hoist.toml")
+        + "\n[uncertainty]\ncatenary_length_m = { distribution = \"uniform\", min = 60, max = 70 }\n";
+    let err = hoist::study::parse(&winder, "bad.toml".as_ref())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("drum winder"), "{err}");
+}
