@@ -65,3 +65,44 @@ fn p16_order2_601_cycles_sequential(bencher: divan::Bencher) {
     s.sweep.orders = vec![2];
     bencher.bench_local(|| load::run(&s, false, &Silent));
 }
+
+fn bundled(name: &str) -> study::Study {
+    study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("studies/{name}.toml"))).expect("bundled study")
+}
+
+/// The robust load sweep of issue 13: 601 loads (0–30 000 kg at 50 kg),
+/// orders 1–3 at 1 mm, worst phases, and for the reproduction law a ±10 %
+/// rope tension deviation (the physical `top_of_vertical_rope` study has no
+/// deviation model yet). Target: ≤ 10 s on 2 cores.
+#[divan::bench(args = ["p16-reproduction", "p16-friction-hoist"], sample_count = 1, sample_size = 1)]
+fn robust_sweep_601_loads(bencher: divan::Bencher, name: &str) {
+    let mut s = bundled(name);
+    s.sweep.loads = (0..=600).map(|i| 50.0 * i as f64).collect();
+    s.sweep.amplitudes = vec![1e-3];
+    s.sweep.phase_samples = 0;
+    if s.tension_law == hoist::model::tension::TensionLaw::ConveyanceAndPayload {
+        s.rope_tension_deviation = 0.10;
+    }
+    bencher.bench_local(|| {
+        let rows = load::run(&s, true, &Silent);
+        assert!(rows.iter().all(|r| r.status == "ok"));
+        rows
+    });
+}
+
+/// A 64-sample uncertainty band on a 100 kg load grid (201 loads over the
+/// operating range) with the bundled study's uncertain parameters, plus the
+/// tornado's bounds. Target: ≤ 60 s on 2 cores.
+#[divan::bench(args = ["p16-reproduction", "p16-friction-hoist"], sample_count = 1, sample_size = 1)]
+fn uncertainty_64_samples_100kg(bencher: divan::Bencher, name: &str) {
+    let s = bundled(name);
+    let mut spec = s.uncertainty.clone().expect("the bundled study has [uncertainty]");
+    spec.samples = 64;
+    spec.load_step = 100.0;
+    spec.loads = hoist::grid::covering(s.payload_range.0, s.payload_range.1, 100.0);
+    bencher.bench_local(|| {
+        let b = hoist::sweep::uncertainty::run(&s, &spec, true, &Silent, None).unwrap();
+        assert_eq!(b.failed_samples, 0);
+        b
+    });
+}

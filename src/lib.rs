@@ -36,6 +36,7 @@ pub mod analysis;
 pub mod chart;
 pub mod cli;
 pub mod error;
+pub mod golden;
 pub mod grid;
 pub mod limits;
 pub mod model;

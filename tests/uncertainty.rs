@@ -204,6 +204,10 @@ fn bad_uncertainty_input_is_named() {
     );
     rejected("samples = 4", &["uncertainty", "at least one uncertain parameter"]);
     rejected(
+        "samples = 100000\nload_step_kg = 2\ncatenary_length_m = { distribution = \"uniform\", min = 43, max = 44 }",
+        &["uncertainty.samples", "(case, load) runs; at most 2000000"],
+    );
+    rejected(
         "tension_cable = { distribution = \"uniform\", min = 1, max = 2 }",
         &["tension_cable"],
     );
@@ -226,4 +230,31 @@ fn bad_uncertainty_input_is_named() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("drum winder"), "{err}");
+}
+
+/// Under the `conveyance_and_payload` law the catenary depends on the
+/// density and the tension only through T/ρ, so a density ρ' moves the
+/// resonance to the payload (M_c + M)ρ'/ρ − M_c and leaves its peak
+/// unchanged: the tornado's refined peaks at the density bounds equal the
+/// nominal peak, at the shifted loads.
+#[test]
+fn a_density_change_is_a_load_shift_under_the_reproduction_law() {
+    let study = parse(&study_text(
+        "[0, 20000]",
+        "samples = 1\nload_step_kg = 1000\nrope_linear_density_kg_per_m = { distribution = \"uniform\", min = 7.55, max = 7.86 }",
+    ));
+    let spec = study.uncertainty.clone().unwrap();
+    let b = uncertainty::run(&study, &spec, true, &Silent, None).unwrap();
+    let (n, at) = (b.nominal.peak_mm.unwrap(), b.nominal.peak_load_kg.unwrap());
+    assert!((at - 3000.0).abs() < 100.0, "the order-2 resonance near 3000 kg: {at}");
+    let mc = study.ropes.conveyance_mass;
+    for (case, rho) in b.bounds.iter().zip([7.55, 7.86]) {
+        let peak = case.peak_mm.unwrap();
+        assert!((peak - n).abs() < 1e-4 * n, "{}: {peak} vs {n}", case.label);
+        let shifted = (mc + at) * rho / study.ropes.rho - mc;
+        let found = case.peak_load_kg.unwrap();
+        assert!((found - shifted).abs() < 5.0, "{}: {found} vs {shifted}", case.label);
+        // the band's own grid misses the shifted peak
+        assert!(case.grid_peak_mm.unwrap() < peak);
+    }
 }

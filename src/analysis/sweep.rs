@@ -108,7 +108,10 @@ pub fn run(
     let (rows, resumed) = match journal {
         Some(j) => (
             crate::sweep::journal::run_resumable(study, parallel, progress, j)?,
-            j.finished_count(),
+            load::tasks(study)
+                .iter()
+                .filter(|t| j.finished(&j.id(t, &study.sweep.amplitudes)).is_some())
+                .count(),
         ),
         None => (load::run(study, parallel, progress), 0),
     };

@@ -31,7 +31,9 @@ fn parameters(b: &Bands) -> String {
         .join(", ")
 }
 
-/// Add the 5–95 % band and the median of `b` to a load-sweep panel.
+/// Add the 5–95 % band, the median of `b` and the study's own values of
+/// the band's quantity (the largest row at each band load: every order,
+/// all together, worst phases, worst rope) to a load-sweep panel.
 pub fn add_bands(panel: &mut Panel, b: &Bands) {
     let pts = |f: fn(&crate::sweep::uncertainty::Spread) -> f64| -> Vec<(f64, f64)> {
         b.bands
@@ -48,12 +50,23 @@ pub fn add_bands(panel: &mut Panel, b: &Bands) {
         ),
         lower: pts(|s| s.p5_mm),
         upper: pts(|s| s.p95_mm),
-        color: 3,
+        color: 7,
+    });
+    panel.series.push(Series {
+        label: "study's values, largest row per band load".into(),
+        points: b
+            .bands
+            .iter()
+            .zip(&b.nominal.worst_mm)
+            .filter_map(|(x, w)| w.map(|w| (x.load_kg, w)))
+            .collect(),
+        color: 5,
+        dashed: false,
     });
     panel.series.push(Series {
         label: "median of the samples".into(),
         points: pts(|s| s.p50_mm),
-        color: 3,
+        color: 7,
         dashed: true,
     });
 }

@@ -151,6 +151,33 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             format!("{} % (N vs 2N, rtol vs rtol/10)", num(s.convergence_limit * 100.0)),
         ),
         ("analysis loads".into(), crate::output::list(&s.analysis_loads, "kg")),
+        (
+            "uncertainty bands".into(),
+            match &s.uncertainty {
+                None => "none (no `[uncertainty]` section)".into(),
+                Some(u) => format!(
+                    "{} Latin-hypercube samples (seed {}) of {}; {} loads every {} kg; {} (case, load) runs with the tornado's bounds",
+                    u.samples,
+                    u.seed,
+                    u.parameters
+                        .iter()
+                        .map(|p| p.parameter.label())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    u.loads.len(),
+                    num(u.load_step),
+                    (1 + 2 * u.parameters.len() + u.samples)
+                        * crate::sweep::deviation::simulated_loads(&Study {
+                            sweep: crate::study::SweepSpec {
+                                loads: u.loads.clone(),
+                                ..s.sweep.clone()
+                            },
+                            ..s.clone()
+                        })
+                        .len()
+                ),
+            },
+        ),
     ]
 }
 

@@ -51,7 +51,7 @@ pub fn write(dir: &Path, study: &Study, b: &Bands, charts: bool) -> Result<()> {
     bands.write(&dir.join("uncertainty_bands.csv"))?;
     let mut columns = vec!["case"];
     columns.extend(b.spec.parameters.iter().map(|u| u.parameter.key()));
-    columns.extend(["peak_mm", "peak_load_kg", "status"]);
+    columns.extend(["peak_mm", "peak_load_kg", "grid_peak_mm", "status"]);
     let mut cases = Csv::new(&columns);
     for c in std::iter::once(&b.nominal).chain(&b.bounds).chain(&b.samples) {
         let mut row = vec![c.label.clone()];
@@ -59,6 +59,7 @@ pub fn write(dir: &Path, study: &Study, b: &Bands, charts: bool) -> Result<()> {
         row.extend([
             opt(c.peak_mm, 6),
             c.peak_load_kg.map(num).unwrap_or_default(),
+            opt(c.grid_peak_mm, 6),
             status(c),
         ]);
         cases.row(&row);
@@ -169,7 +170,7 @@ pub fn markdown(
         let above = (s.exceedance * s.count as f64).round() as usize;
         let _ = writeln!(
             o,
-            "\nPeak over the operating range: {n:.2} mm at the study's values; over the samples 5 % {:.2}, median {:.2}, 95 % {:.2} mm. **{above} of {} samples ({:.0} %) exceed {} mm somewhere in the operating range.**{}",
+            "\nPeak over the operating range (each case's largest band value, refined by golden-section search on the load within one step of it): {n:.2} mm at the study's values; over the samples 5 % {:.2}, median {:.2}, 95 % {:.2} mm. **{above} of {} samples ({:.0} %) exceed {} mm somewhere in the operating range.**{}",
             s.p5_mm,
             s.p50_mm,
             s.p95_mm,

@@ -223,26 +223,8 @@ impl Follow {
         if vs[i] < 0.99 * best {
             return (vs[i], ts[i]);
         }
-        let (mut a, mut b) = (ts[i.saturating_sub(1)], ts[(i + 1).min(POINTS)]);
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-        let (mut fc, mut fd) = (f(c), f(d));
-        while b - a > 1e-3 * h {
-            if fc > fd {
-                b = d;
-                d = c;
-                fd = fc;
-                c = b - g * (b - a);
-                fc = f(c);
-            } else {
-                a = c;
-                c = d;
-                fc = fd;
-                d = a + g * (b - a);
-                fd = f(d);
-            }
-        }
-        let (tm, vm) = if fc > fd { (c, fc) } else { (d, fd) };
+        let (a, b) = (ts[i.saturating_sub(1)], ts[(i + 1).min(POINTS)]);
+        let (tm, vm) = crate::golden::maximise(a, b, 1e-3 * h, f);
         if vm > vs[i] { (vm, tm) } else { (vs[i], ts[i]) }
     }
 }

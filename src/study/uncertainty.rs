@@ -317,6 +317,10 @@ pub struct UncertaintySpec {
 /// The most samples a section may ask for.
 const MAX_SAMPLES: i64 = 100_000;
 
+/// The most (case, load) runs a section may ask for (about a day of runs on
+/// two cores at 25 ms each).
+const MAX_RUNS: usize = 2_000_000;
+
 fn invalid<T>(
     path: &std::path::Path,
     field: &str,
@@ -534,6 +538,20 @@ pub(super) fn validate(study: &Study, raw: &UncertaintySection) -> Result<Uncert
             format!("give at least one uncertain parameter: {}", keys.join(", ")),
         );
     }
+    let loads = crate::grid::covering(lo, hi, step);
+    let runs = (1 + 2 * parameters.len() + samples as usize) * loads.len();
+    if runs > MAX_RUNS {
+        return invalid(
+            path,
+            "uncertainty.samples",
+            samples,
+            format!(
+                "with {} parameters and {} loads this needs {runs} (case, load) runs; at most {MAX_RUNS}: fewer samples or a larger load_step_kg",
+                parameters.len(),
+                loads.len()
+            ),
+        );
+    }
     let design = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max);
     let Some(amplitude) = study
         .sweep
@@ -559,7 +577,7 @@ pub(super) fn validate(study: &Study, raw: &UncertaintySection) -> Result<Uncert
     Ok(UncertaintySpec {
         samples: samples as usize,
         seed: seed as u64,
-        loads: crate::grid::covering(lo, hi, step),
+        loads,
         load_step: step,
         amplitude,
         parameters,

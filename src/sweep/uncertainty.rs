@@ -66,7 +66,11 @@ pub fn cases(study: &Study, spec: &UncertaintySpec) -> Vec<Case> {
 pub fn case_study(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Result<Study, String> {
     let mut s = study.clone();
     for (u, &v) in spec.parameters.iter().zip(values) {
-        u.parameter.apply(&mut s, v)?;
+        // The study's own value is left as it is (re-deriving the speed
+        // profile would move its stage durations by rounding).
+        if v.to_bits() != u.parameter.nominal(study).to_bits() {
+            u.parameter.apply(&mut s, v)?;
+        }
     }
     s.sweep.loads = spec.loads.clone();
     s.sweep.amplitudes = vec![spec.amplitude];
@@ -82,11 +86,19 @@ pub struct CaseTask {
     pub task: Task,
 }
 
+/// The load-sweep tasks of one case (the same for every case: they depend
+/// on the load grid and the tension deviation, not on the parameters).
+fn case_tasks(study: &Study, spec: &UncertaintySpec) -> Vec<Task> {
+    let nominal: Vec<f64> = spec.parameters.iter().map(|u| u.parameter.nominal(study)).collect();
+    case_study(study, spec, &nominal)
+        .map(|s| load::tasks(&s))
+        .unwrap_or_default()
+}
+
 /// Every task of the bands, case by case in the order of [`cases`].
 pub fn tasks(study: &Study, spec: &UncertaintySpec) -> Vec<CaseTask> {
     let n = cases(study, spec).len();
-    let nominal = case_study(study, spec, &cases(study, spec)[0].values);
-    let per_case = nominal.map(|s| load::tasks(&s)).unwrap_or_default();
+    let per_case = case_tasks(study, spec);
     (0..n)
         .flat_map(|case| per_case.iter().map(move |&task| CaseTask { case, task }))
         .collect()
@@ -161,10 +173,15 @@ pub struct CaseResult {
     pub worst_mm: Vec<Option<f64>>,
     /// "ok" or why the load has no result.
     pub status: Vec<String>,
-    /// The largest of `worst_mm` over the loads [mm] (None if a load failed).
+    /// The peak over the operating range [mm] (None if a load failed): the
+    /// largest of `worst_mm`, refined by golden-section search on the load
+    /// within one load step of it (see [`refine`]).
     pub peak_mm: Option<f64>,
-    /// The load of the peak [kg].
+    /// The load of the peak [kg] (with a rope tension deviation, the
+    /// equivalent payload of the rope that reaches it).
     pub peak_load_kg: Option<f64>,
+    /// The largest of `worst_mm` on the band's grid [mm].
+    pub grid_peak_mm: Option<f64>,
 }
 
 impl CaseResult {
@@ -204,6 +221,7 @@ impl CaseResult {
             status,
             peak_mm: peak.map(|p| p.0),
             peak_load_kg: peak.map(|p| p.1),
+            grid_peak_mm: peak.map(|p| p.0),
         }
     }
 }
@@ -291,20 +309,84 @@ pub struct Bands {
     pub tornado: Vec<TornadoBar>,
 }
 
-/// The bands from every case's rows (in the order of [`cases`]).
-pub fn summarise(study: &Study, spec: &UncertaintySpec, rows: Vec<Vec<LoadRow>>) -> Bands {
+/// Golden-section iterations of the peak refinement: the bracket of two
+/// load steps shrinks to 2 × 0.618¹⁴ ≈ 1.5e-3 of a step.
+const REFINE_WIDTH: f64 = 1.5e-3;
+
+/// The worst-case amplitude [mm] of a case at payload `load` [kg] for the
+/// mean rope: the largest row of the tasks `at` moved to `load` (None if
+/// the load cannot run).
+fn mean_rope_at(s: &Study, at: &[Task], load: f64) -> Option<f64> {
+    at.iter()
+        .flat_map(|t| load::run_task(s, &Task { load, ..*t }))
+        .map(|r| r.max_abs_midspan_mm)
+        .try_fold(f64::MIN, |m, v| v.map(|v| m.max(v)))
+}
+
+/// Refine the peak of a case between the band's loads: the largest
+/// mean-rope row over the simulated loads (with a rope tension deviation
+/// these cover every window of the operating range, so their maximum is the
+/// worst rope's peak, eq. (54)), then a golden-section search of the load
+/// within one step on either side of it (a local maximum: a resonance peak
+/// narrower than the step is found if the grid point nearest it is the
+/// best). Returns (peak [mm], its load [kg]); None if the case failed.
+pub fn refine(s: &Study, rows: &[LoadRow]) -> Option<(f64, f64)> {
+    let simulated = super::deviation::simulated_loads(s);
+    let best = rows
+        .iter()
+        .filter(|r| !super::deviation::is_rope(r))
+        .try_fold(None::<(f64, f64)>, |b, r| {
+            let v = r.max_abs_midspan_mm?;
+            Some(match b {
+                Some(b) if b.0 >= v => Some(b),
+                _ => Some((v, r.load_kg)),
+            })
+        })??;
+    let i = simulated.iter().position(|&l| l == best.1)?;
+    let lo = simulated[i.saturating_sub(1)];
+    let hi = simulated[(i + 1).min(simulated.len() - 1)];
+    if hi <= lo {
+        return Some(best);
+    }
+    let at: Vec<Task> = load::tasks(s).into_iter().filter(|t| t.load == best.1).collect();
+    let (load, v) = crate::golden::maximise(lo, hi, REFINE_WIDTH * (hi - lo), |l| {
+        mean_rope_at(s, &at, l).unwrap_or(f64::MIN)
+    });
+    Some(if v > best.0 { (v, load) } else { best })
+}
+
+/// The bands from every case's rows (in the order of [`cases`]), each
+/// case's peak refined between the band's loads ([`refine`]).
+pub fn summarise(
+    study: &Study,
+    spec: &UncertaintySpec,
+    rows: Vec<Vec<LoadRow>>,
+    parallel: bool,
+    progress: &dyn Progress,
+) -> Bands {
     let cases = cases(study, spec);
-    let per_case = load::tasks(&case_study(study, spec, &cases[0].values).unwrap_or_else(|_| study.clone())).len();
-    let mut results = Vec::with_capacity(cases.len());
+    let per_case = case_tasks(study, spec).len();
+    let mut grouped = Vec::with_capacity(cases.len());
     let mut it = rows.into_iter();
     for c in &cases {
         let rows: Vec<LoadRow> = it.by_ref().take(per_case.max(1)).flatten().collect();
-        let folded = match case_study(study, spec, &c.values) {
-            Ok(s) => super::deviation::fold(&s, rows),
-            Err(_) => rows,
-        };
-        results.push(CaseResult::of(c, spec, &folded));
+        grouped.push((c, case_study(study, spec, &c.values), rows));
     }
+    progress.start(grouped.len() as u64, "uncertainty peaks");
+    let mut results = map_cases(&grouped, parallel, progress, |(c, built, rows)| {
+        let Ok(s) = built else {
+            return CaseResult::of(c, spec, rows);
+        };
+        let mut r = CaseResult::of(c, spec, &super::deviation::fold(s, rows.clone()));
+        if r.peak_mm.is_some()
+            && let Some((v, load)) = refine(s, rows)
+        {
+            r.peak_mm = Some(v.max(r.peak_mm.unwrap_or(v)));
+            r.peak_load_kg = Some(load);
+        }
+        r
+    });
+    progress.finish();
     let threshold_mm = study.amplitude_threshold * 1e3;
     let p = spec.parameters.len();
     let samples = results.split_off(1 + 2 * p);
@@ -364,7 +446,7 @@ pub fn run(
 ) -> crate::Result<Bands> {
     let all = tasks(study, spec);
     let rows = run_tasks(study, spec, &all, parallel, progress, journal)?;
-    Ok(summarise(study, spec, rows))
+    Ok(summarise(study, spec, rows, parallel, progress))
 }
 
 #[cfg(test)]

@@ -11,9 +11,19 @@ pub fn study_path(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("studies").join(name)
 }
 
-/// Text of a bundled study.
+/// Text of a bundled study without its `[uncertainty]` section (tests
+/// that derive studies from it add their own bands when they need them;
+/// `tests/committed_reports.rs` runs the bundled files as they are).
 pub fn study_text(name: &str) -> String {
-    std::fs::read_to_string(study_path(name)).unwrap()
+    let text = std::fs::read_to_string(study_path(name)).unwrap();
+    match text.find("\n[uncertainty]") {
+        Some(start) => {
+            let rest = &text[start + 1..];
+            let end = rest.find("\n[").map_or(text.len(), |e| start + 1 + e + 1);
+            format!("{}{}", &text[..start + 1], &text[end..])
+        }
+        None => text,
+    }
 }
 
 /// max |y(L/2)| over [t0, t1] at constant c², V under e = A sin(Ωt).
