@@ -166,15 +166,7 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
                         .join(", "),
                     u.loads.len(),
                     num(u.load_step),
-                    (1 + 2 * u.parameters.len() + u.samples)
-                        * crate::sweep::deviation::simulated_loads(&Study {
-                            sweep: crate::study::SweepSpec {
-                                loads: u.loads.clone(),
-                                ..s.sweep.clone()
-                            },
-                            ..s.clone()
-                        })
-                        .len()
+                    crate::sweep::uncertainty::tasks(s, u).len()
                 ),
             },
         ),

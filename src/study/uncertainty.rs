@@ -173,6 +173,19 @@ impl Distribution {
         }
     }
 
+    /// Φ((min − μ)/σ) and Φ((max − μ)/σ) of a truncated normal; (0, 1) otherwise.
+    fn truncation(self) -> (f64, f64) {
+        match self {
+            Distribution::Normal {
+                mean,
+                std_dev,
+                min,
+                max,
+            } => (normal_cdf((min - mean) / std_dev), normal_cdf((max - mean) / std_dev)),
+            _ => (0.0, 1.0),
+        }
+    }
+
     /// The value with cumulative probability `u` ∈ [0, 1], x = F⁻¹(u) (eq. (56)).
     pub fn quantile(self, u: f64) -> f64 {
         let u = u.clamp(0.0, 1.0);
@@ -185,8 +198,7 @@ impl Distribution {
                 min,
                 max,
             } => {
-                let pa = normal_cdf((min - mean) / std_dev);
-                let pb = normal_cdf((max - mean) / std_dev);
+                let (pa, pb) = self.truncation();
                 (mean + std_dev * normal_quantile(pa + u * (pb - pa))).clamp(min, max)
             }
         }
@@ -204,14 +216,8 @@ impl Distribution {
         match self {
             Distribution::Uniform { min, max } => (x - min) / (max - min),
             Distribution::LogUniform { min, max } => (x.ln() - min.ln()) / (max.ln() - min.ln()),
-            Distribution::Normal {
-                mean,
-                std_dev,
-                min,
-                max,
-            } => {
-                let pa = normal_cdf((min - mean) / std_dev);
-                let pb = normal_cdf((max - mean) / std_dev);
+            Distribution::Normal { mean, std_dev, .. } => {
+                let (pa, pb) = self.truncation();
                 (normal_cdf((x - mean) / std_dev) - pa) / (pb - pa)
             }
         }
