@@ -131,8 +131,29 @@ fn zero_modes() {
 fn wrong_type() {
     expect(
         &variant("modes = 10", "modes = \"ten\""),
-        &["modes", "invalid type", "line"],
+        &["`model.modes` must be a whole number, not string \"ten\"", "line"],
     );
+}
+
+#[test]
+fn string_for_a_number_names_the_unit() {
+    expect(
+        &variant("max_speed_m_per_s = 9.31", "max_speed_m_per_s = \"9.31\""),
+        &[
+            "`cycle.max_speed_m_per_s` must be a number in m/s",
+            "without quotes",
+            "line",
+        ],
+    );
+}
+
+#[test]
+fn missing_section_names_its_keys() {
+    let text = std::fs::read_to_string(common::study_path("p16-friction-hoist.toml")).unwrap();
+    let start = text.find("\n[sheave]").unwrap() + 1;
+    let end = start + text[start..].find("\n[").unwrap() + 1;
+    let without = format!("{}{}", &text[..start], &text[end..]);
+    expect(&without, &["the section [sheave] is missing", "`diameter_m`"]);
 }
 
 #[test]
@@ -393,4 +414,21 @@ fn rope_tension_deviation_out_of_range() {
         &winder_variant("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 5\n"),
         &["hoist.rope_tension_deviation_percent = 5", "drum winder"],
     );
+}
+
+/// A missing study file is named once with its OS error, not once more as
+/// a "caused by" line.
+#[test]
+fn missing_file_error_is_printed_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("nope.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .arg("check")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("nope.toml"), "{stderr}");
+    assert_eq!(stderr.matches("os error 2").count(), 1, "{stderr}");
 }

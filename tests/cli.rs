@@ -168,7 +168,7 @@ fn run_exits_1_when_the_threshold_is_exceeded() {
     let out = common::hoist_run(&path, &dir.path().join("r"));
     assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
     let report = std::fs::read_to_string(dir.path().join("r/report.md")).unwrap();
-    assert!(report.contains("**FAIL**"));
+    assert!(report.contains("**✘ FAIL**"));
     // and passes with the real threshold
     let relaxed = std::fs::read_to_string(&path)
         .unwrap()
@@ -200,24 +200,97 @@ fn run_reports_tension_verdicts_and_rule_provenance() {
     let report = std::fs::read_to_string(dir.path().join("r/report.md")).unwrap();
     // 4 × 199.62 kN = 798.48 kN on one side > 500 kN; one rope's 199.62 kN < 500 kN
     assert!(
-        report.contains("| static tension of one side ≤ 500 kN | **FAIL** |"),
+        report.contains("| static tension of one side ≤ 500 kN | **✘ FAIL** |"),
         "{report}"
     );
     assert!(
-        report.contains("| static tension per rope ≤ 500 kN | **PASS** |"),
+        report.contains("| static tension per rope ≤ 500 kN | **✔ PASS** |"),
         "{report}"
     );
     // The factor the rules define: 1.6 MN / 199.62 kN static = 8.015 ≥ 7.2 − 0.0005·699 = 6.85
     // (the dynamic factor 1.6 MN / 213.88 kN = 7.48 is shown beside it).
-    assert!(report.contains("| rope safety factor ≥ 6.851 | **PASS** |"), "{report}");
+    assert!(
+        report.contains("| rope safety factor ≥ 6.851 | **✔ PASS** |"),
+        "{report}"
+    );
     assert!(
         report.contains("1600 kN / 199.62 kN") && report.contains("= 7.481)"),
         "{report}"
     );
     assert!(report.contains("UNVERIFIED") && report.contains("cn-friction-material"));
-    assert!(report.contains("| static tension difference | NOT CHECKED |"));
+    assert!(report.contains("| static tension difference | ○ NOT CHECKED |"));
     // With the published 900 kN it passes.
     std::fs::write(&path, strict.replace("500e3", "900e3")).unwrap();
     let out = common::hoist_run(&path, &dir.path().join("r"));
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// `hoist check` lists the warnings of a valid study, and `--strict` turns
+/// them into an error (exit 2) that names them.
+#[test]
+fn check_warns_and_strict_refuses() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("warn.toml");
+    let text = common::study_text("p16-friction-hoist.toml")
+        .replace("modes = 48 ", "modes = 10 ")
+        .replace("amplitude_threshold_mm = 175", "amplitude_threshold_mm = 200");
+    std::fs::write(&path, text).unwrap();
+    let run = |strict: bool| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"));
+        c.arg("check");
+        if strict {
+            c.arg("--strict");
+        }
+        c.arg(&path).output().unwrap()
+    };
+    let out = run(false);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("valid, with 2 warnings"), "{text}");
+    assert!(text.contains("warning: vertical.modes = 10 is below the 48"), "{text}");
+    assert!(text.contains("above half the rope spacing (175 mm)"), "{text}");
+    let out = run(true);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--strict") && err.contains("vertical.modes = 10"), "{err}");
+    // the bundled friction study has none
+    let clean = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["check", "--strict"])
+        .arg(common::study_path("p16-friction-hoist.toml"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        clean.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&clean.stdout)
+    );
+}
+
+/// Without `--out`, `hoist simulate` writes under `hoist-out/<study>/` of
+/// the working directory, not into a report folder; it ends with its
+/// verdict on stderr.
+#[test]
+fn simulate_defaults_to_hoist_out_and_prints_its_verdict() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .current_dir(dir.path())
+        .arg("simulate")
+        .arg(common::study_path("p16-reproduction.toml"))
+        .args(["--load-kg", "3000", "--order", "2"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(
+        dir.path()
+            .join("hoist-out/p16-reproduction/history_load3000kg_order2.csv")
+            .is_file()
+    );
+    assert!(!dir.path().join("reports").exists());
+    assert!(
+        stderr.contains("PASS  catenary midpoint amplitude ≤ 175 mm"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("overall: PASS"), "{stderr}");
 }

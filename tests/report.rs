@@ -2,9 +2,20 @@
 //! same numbers in Markdown, HTML and JSON, a manifest that identifies the
 //! study, and committed reports that are current.
 
+#[path = "common/browser.rs"]
+mod browser;
 mod common;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// A fresh output folder under the test target's scratch space, kept after
+/// the test so its browser screenshot can be looked at.
+fn kept_out(name: &str) -> PathBuf {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report").join(name);
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    out
+}
 
 fn quick_study(dir: &Path) -> std::path::PathBuf {
     let path = dir.join("quick.toml");
@@ -26,7 +37,7 @@ fn quick_study(dir: &Path) -> std::path::PathBuf {
 fn html_is_self_contained_and_carries_the_json_numbers() {
     let dir = tempfile::tempdir().unwrap();
     let study = quick_study(dir.path());
-    let out = dir.path().join("out");
+    let out = kept_out("quick");
     let run = common::hoist_run(&study, &out);
     let code = run.status.code().unwrap();
     assert!(code == 0 || code == 1, "{}", String::from_utf8_lossy(&run.stderr));
@@ -41,7 +52,18 @@ fn html_is_self_contained_and_carries_the_json_numbers() {
     assert!(charts >= 10, "{charts} charts");
     assert_eq!(doc.select(&sel("figure > svg")).count(), charts);
     assert_eq!(doc.select(&sel("img, link, script")).count(), 0);
-    assert!(doc.select(&sel("[src], [href]")).next().is_none());
+    assert!(doc.select(&sel("[src]")).next().is_none());
+    // links: DOIs, and the data files the report names, which exist
+    let mut linked = 0;
+    for a in doc.select(&sel("a[href]")) {
+        let href = a.value().attr("href").unwrap();
+        if !href.starts_with("https://doi.org/") {
+            assert!(out.join(href).is_file(), "link to a missing file: {href}");
+            linked += 1;
+        }
+    }
+    assert!(linked >= 3, "{linked} data files linked");
+    assert!(md.contains("[`cases.csv`](cases.csv)"), "report.md links its files");
     assert_eq!(doc.select(&sel("style")).count(), 1);
     assert!(doc.select(&sel("table")).count() >= 5);
 
@@ -50,7 +72,7 @@ fn html_is_self_contained_and_carries_the_json_numbers() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let text: String = doc.root_element().text().collect();
     for case in summary["cases"].as_array().unwrap() {
-        let v = format!("{:.3}", case["max_abs_midspan_mm"].as_f64().unwrap());
+        let v = format!("{:.2}", case["max_abs_midspan_mm"].as_f64().unwrap());
         assert!(md.contains(&v), "report.md lacks {v}");
         assert!(text.contains(&v), "report.html lacks {v}");
     }
@@ -62,6 +84,9 @@ fn html_is_self_contained_and_carries_the_json_numbers() {
     assert_eq!(manifest["study_sha256"], hash.as_str());
     assert!(manifest["steps"].as_array().unwrap().len() >= 4);
     assert!(manifest["finished_utc"].as_str().unwrap() >= manifest["started_utc"].as_str().unwrap());
+
+    // and a real browser renders it: no errors, every chart visible
+    browser::check_report(&out, charts);
 }
 
 #[test]
@@ -123,8 +148,7 @@ fn committed_reports_are_current() {
 /// (both spans under the 125 mm threshold, converged).
 #[test]
 fn drum_winder_report_end_to_end() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("p19");
+    let out = kept_out("p19");
     let run = common::hoist_run(&common::study_path("p19-winding-hoist.toml"), &out);
     assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
@@ -200,4 +224,5 @@ fn drum_winder_report_end_to_end() {
             "{header}"
         );
     }
+    browser::check_report(&out, charts);
 }

@@ -167,15 +167,25 @@ pub fn verdict(checks: &[Check], limit: f64) -> Verdict {
 
 /// The friction-hoist catenary: the governing case's maximum [m], as
 /// `measure` computes it for a study variant, at N, 2N and rtol/10.
-pub fn catenary(study: &Study, measure: &(dyn Fn(&Study) -> Result<f64> + Sync)) -> Result<Check> {
+pub fn catenary(
+    study: &Study,
+    measure: &(dyn Fn(&Study) -> Result<f64> + Sync),
+    progress: &dyn crate::progress::Progress,
+) -> Result<Check> {
     let mut more = study.clone();
     more.modes *= 2;
     let mut tighter = study.clone();
     tighter.solver.rtol = tight(study.solver.rtol);
+    progress.start(3, "convergence runs");
     let runs: Vec<Result<f64>> = [study, &more, &tighter]
         .par_iter()
-        .map(|s| measure(s).map(|m| m * 1e3))
+        .map(|s| {
+            let m = measure(s).map(|m| m * 1e3);
+            progress.advance();
+            m
+        })
         .collect();
+    progress.finish();
     let [base, double, tightened]: [Result<f64>; 3] = runs.try_into().unwrap_or_else(|_| unreachable!());
     let (base, double, tightened) = (base?, double?, tightened?);
     let rung = |modes, rtol, max_mm| Rung { modes, rtol, max_mm };
@@ -193,7 +203,7 @@ pub fn catenary(study: &Study, measure: &(dyn Fn(&Study) -> Result<f64> + Sync))
 /// Both spans of a drum winder in both directions under `case`: the
 /// vertical rope over the ladder 4, 10, 20, 30, N, 2N, the catenary at N
 /// and 2N, each also at rtol/10, all in parallel.
-pub fn winder(study: &Study, case: &Case) -> Result<Vec<Check>> {
+pub fn winder(study: &Study, case: &Case, progress: &dyn crate::progress::Progress) -> Result<Vec<Check>> {
     let nv = study.vertical.modes;
     let nc = study.modes;
     let rtol = study.solver.rtol;
@@ -211,18 +221,23 @@ pub fn winder(study: &Study, case: &Case) -> Result<Vec<Check>> {
         }
         jobs.push((SpanKind::Catenary, d, nc, tol));
     }
-    let runs: Vec<Rung> = jobs
+    progress.start(jobs.len() as u64, "convergence runs");
+    let runs: Result<Vec<Rung>> = jobs
         .par_iter()
         .map(|&(span, d, n, r)| {
             let mut s = study.in_direction(d);
             s.solver.rtol = r;
-            simulate_span(&s, case, span, Some(n), false).map(|res| Rung {
+            let rung = simulate_span(&s, case, span, Some(n), false).map(|res| Rung {
                 modes: n,
                 rtol: r,
                 max_mm: res.max_abs_midspan * 1e3,
-            })
+            });
+            progress.advance();
+            rung
         })
-        .collect::<Result<Vec<_>>>()?;
+        .collect::<Result<Vec<_>>>();
+    progress.finish();
+    let runs = runs?;
     let mut checks = Vec::new();
     for span in [SpanKind::Catenary, SpanKind::Vertical] {
         for d in [Direction::Lifting, Direction::Lowering] {

@@ -207,7 +207,7 @@ impl PreloadRun<'_> {
     }
 
     /// Search at one threshold [mm].
-    fn run(&self, thr: f64) -> Result<PreloadResult> {
+    fn run(&self, thr: f64, progress: &dyn Progress) -> Result<PreloadResult> {
         let (lo, hi) = self.settings.range;
         let check = |p: f64| crate::limits::check(self.study, p);
         let started = std::time::Instant::now();
@@ -225,7 +225,7 @@ impl PreloadRun<'_> {
                 .into_iter()
                 .filter(|&g| g > p0),
         );
-        let mut out = preload::search(&grid, thr, self.settings.tol, &|p| self.worst(p))?;
+        let mut out = preload::search(&grid, thr, self.settings.tol, &|p| self.worst(p), progress)?;
         if p0 > lo && out.status == PreloadStatus::AlreadyFeasible {
             out.status = PreloadStatus::Converged;
         }
@@ -416,7 +416,7 @@ pub fn searches(
         };
         for &thr in thresholds {
             progress.note(&format!("preload search at {} mm", crate::output::num(thr)));
-            preload_results.push(search.run(thr)?);
+            preload_results.push(search.run(thr, progress)?);
         }
     }
 

@@ -37,7 +37,11 @@ pub struct CaseRow {
 impl CaseRow {
     /// The case in words.
     pub fn label(&self) -> String {
-        format!("load {} kg, order {}", crate::output::num(self.load_kg), self.order)
+        format!(
+            "load {} kg, {}",
+            crate::output::num(self.load_kg),
+            crate::model::excitation::order_words(&self.order)
+        )
     }
 
     /// The case as one direct run: its orders at its phases.
@@ -266,7 +270,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         let history = simulate_cycle(study, &rows[i].direct_case(), true)?.history;
         gov = Some(Governing { index: i, history });
         laps.lap("governing history");
-        conv = Some(convergence::catenary(study, &|s: &Study| measures[i].max(s))?);
+        conv = Some(convergence::catenary(study, &|s: &Study| measures[i].max(s), progress)?);
         laps.lap("convergence check");
     }
 

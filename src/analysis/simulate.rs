@@ -222,7 +222,11 @@ impl Summary {
             ),
             threshold,
             &[super::verdict::Judged {
-                case: format!("load {} kg, order {}", crate::output::num(self.load_kg), self.order),
+                case: format!(
+                    "load {} kg, {}",
+                    crate::output::num(self.load_kg),
+                    crate::model::excitation::order_words(&self.order)
+                ),
                 max: Ok((self.max_abs_midspan_mm * 1e-3, self.time_of_max_s)),
             }],
         )

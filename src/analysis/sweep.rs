@@ -69,9 +69,9 @@ pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
         .filter(|r| judged(study, r))
         .map(|r| Judged {
             case: format!(
-                "{} kg, order {}{}, A = {} mm",
+                "{} kg, {}{}, A = {} mm",
                 crate::output::num(r.load_kg),
-                r.order,
+                crate::model::excitation::order_words(&r.order),
                 r.tension_factor
                     .map_or(String::new(), |f| format!(" (rope tension factor {f:.4})")),
                 crate::output::num(r.amplitude_mm)

@@ -35,6 +35,16 @@ impl Status {
         }
     }
 
+    /// The symbol printed beside the word in reports, so a verdict does
+    /// not rest on colour alone: ✔ PASS, ✘ FAIL, ○ NOT CHECKED.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Status::Pass => "✔",
+            Status::Fail => "✘",
+            Status::NotChecked => "○",
+        }
+    }
+
     fn of(pass: bool) -> Status {
         if pass { Status::Pass } else { Status::Fail }
     }

@@ -127,12 +127,11 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let other_sets = run_all(&other, "other phase law")?;
     laps.lap("other phase law");
     // 3. convergence: modes and tolerance, combined excitation
-    progress.note("convergence runs");
     let case = Case {
         payload,
         orders: study.active_orders(),
     };
-    let conv = convergence::winder(study, &case)?;
+    let conv = convergence::winder(study, &case, progress)?;
     laps.lap("convergence");
 
     // 4. verdicts

@@ -114,9 +114,9 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
     Figure {
         panels: vec![Panel {
             title: format!(
-                "{}: max catenary midspan amplitude, {what} ({} law)",
+                "{}: max catenary midspan amplitude, {what} ({})",
                 study.name,
-                study.tension_law.name()
+                study.tension_law.label()
             ),
             x_label: "hoisting load [kg]".into(),
             y_label: "max |y(Lc/2)| [mm]".into(),
@@ -182,7 +182,7 @@ pub fn amplitude_frequency(study: &Study, load: f64, amplitude: f64, points: &[F
                     dashed: false,
                 },
                 Series {
-                    label: "steady state, closed form".into(),
+                    label: "steady state, closed form (unbounded at an undamped resonance: cut at the top)".into(),
                     points: cf,
                     color: 1,
                     dashed: true,
@@ -256,9 +256,9 @@ pub fn resonance_map(study: &Study, map: &ResonanceMap) -> Figure {
         panels: vec![
             Panel {
                 title: format!(
-                    "{}: catenary natural frequencies vs load ({} law)",
+                    "{}: catenary natural frequencies vs load ({})",
                     study.name,
-                    study.tension_law.name()
+                    study.tension_law.label()
                 ),
                 x_label: "hoisting load [kg]".into(),
                 y_label: "frequency [Hz]".into(),
@@ -375,9 +375,9 @@ pub fn excitation(study: &Study, amplitude: f64) -> Figure {
                 .collect();
             let title = if i == 0 {
                 format!(
-                    "{}: sheave-end excitation, order {m} ({} phase law)",
+                    "{}: sheave-end excitation, order {m} ({})",
                     study.name,
-                    study.phase_law.name()
+                    study.phase_law.label()
                 )
             } else {
                 format!("order {m}")
@@ -731,9 +731,14 @@ pub fn design_contour(
         });
         hlines.push(RefLine {
             at: y,
-            label: String::new(),
+            label: "chosen design (where this line meets the vertical one)".into(),
         });
     }
+    // The colour key: four shades with the amplitude they stand for.
+    let cell_legend = [0.25, 0.5, 0.75, 1.0]
+        .iter()
+        .map(|f| (0.85 * f, format!("{} mm", crate::output::num((f * top).round()))))
+        .collect();
     Figure {
         panels: vec![Panel {
             title: title.into(),
@@ -743,6 +748,7 @@ pub fn design_contour(
             hlines,
             vlines,
             cells,
+            cell_legend,
             x_band: None,
             y_range: Some((ey[0].0, ey[ey.len() - 1].1)),
             ..Default::default()

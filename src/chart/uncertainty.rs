@@ -120,7 +120,6 @@ pub fn tornado(study: &Study, b: &Bands) -> Figure {
         }
     }
     let pad = 0.05 * (hi - lo).max(1.0);
-    let left = lo - 0.45 * (hi - lo).max(1.0) - pad;
     for (k, bar) in b.tornado.iter().enumerate() {
         let y = (n - 1 - k) as f64;
         if let Some(v) = bar.min_peak_mm {
@@ -144,8 +143,7 @@ pub fn tornado(study: &Study, b: &Bands) -> Figure {
             format!(" {}", p.unit())
         };
         notes.push((
-            left,
-            y + 0.12,
+            y,
             format!("{} {}–{}{unit}", p.label(), num(bar.min_value), num(bar.max_value)),
         ));
     }
@@ -155,25 +153,20 @@ pub fn tornado(study: &Study, b: &Bands) -> Figure {
                 "{}: peak amplitude over the operating range, one parameter at a time at its bounds",
                 study.name
             ),
-            x_label: format!(
-                "peak worst-case amplitude [mm]; dashed: the study's values ({nominal:.1} mm){}",
-                if b.threshold_mm <= hi + pad {
-                    format!(", the threshold ({} mm)", num(b.threshold_mm))
-                } else {
-                    String::new()
-                }
-            ),
+            x_label: "peak worst-case amplitude over the operating range [mm]".into(),
             y_label: String::new(),
             bars,
             bar_legend: vec![(0, "parameter at its min".into()), (1, "parameter at its max".into())],
-            notes,
-            vlines: std::iter::once(nominal)
-                .chain((b.threshold_mm <= hi + pad).then_some(b.threshold_mm))
-                .map(|at| RefLine {
-                    at,
-                    label: String::new(),
-                })
-                .collect(),
+            y_categories: notes,
+            vlines: std::iter::once(RefLine {
+                at: nominal,
+                label: format!("study's values {nominal:.1} mm"),
+            })
+            .chain((b.threshold_mm <= hi + pad).then(|| RefLine {
+                at: b.threshold_mm,
+                label: format!("threshold {} mm", num(b.threshold_mm)),
+            }))
+            .collect(),
             y_range: Some((-0.6, n as f64 - 0.1 + 0.5)),
             hide_y_ticks: true,
             ..Default::default()

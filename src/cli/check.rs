@@ -1,20 +1,35 @@
-//! `hoist check`: validate a study and print what it resolves to.
+//! `hoist check`: validate a study and print what it resolves to, with its
+//! warnings (`study::warnings`); `--strict` makes a warning an error.
 
 use super::Outcome;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::study::{self, derived};
 use std::path::Path;
 
-pub fn run(path: &Path, json: bool) -> Result<Outcome> {
+pub fn run(path: &Path, json: bool, strict: bool) -> Result<Outcome> {
     let study = study::load(path)?;
     let d = derived::derive(&study);
+    let warnings = study::warnings::warnings(&study);
     if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&d).expect("derived values serialise")
-        );
+        let mut v = serde_json::to_value(&d).expect("derived values serialise");
+        if let Some(m) = v.as_object_mut() {
+            m.insert("warnings".into(), serde_json::json!(warnings));
+        }
+        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
     } else {
         print!("{}", crate::report::inputs::render(&study, &d));
+    }
+    if strict && !warnings.is_empty() {
+        return Err(Error::Invalid {
+            path: path.to_path_buf(),
+            field: "hoist check --strict".into(),
+            value: format!(
+                "{} warning{}",
+                warnings.len(),
+                if warnings.len() == 1 { "" } else { "s" }
+            ),
+            allowed: format!("no warnings allowed under --strict: {}", warnings.join("; ")),
+        });
     }
     Ok(Outcome::Pass)
 }

@@ -29,7 +29,7 @@ pub const DEFAULT_STUDY: &str = "studies/p16-reproduction.toml";
     name = "hoist",
     version,
     about,
-    after_help = "Exit codes: 0 ran and every checked criterion passes; 1 ran but a criterion fails (amplitude or a case that could not be simulated, convergence, rope safety factor, static tension, tension difference, slip factors; for `optimize` also a tolerance or search that fails); 2 invalid input or an error. NOT CHECKED criteria do not change the exit code. `hoist evaluate`: 0 evaluated (feasible or not), 1 the design could not be evaluated (FAIL written), 2 invalid input."
+    after_help = "Exit codes: 0 ran and every checked criterion passes; 1 ran but a criterion fails (amplitude or a case that could not be simulated, convergence, rope safety factor, static tension, tension difference, slip factors; for `optimize` also a tolerance or search that fails); 2 invalid input or an error (and `hoist check --strict` with a warning). NOT CHECKED criteria do not change the exit code. `hoist evaluate`: 0 evaluated (feasible or not), 1 the design could not be evaluated (FAIL written), 2 invalid input."
 )]
 pub struct Cli {
     /// No progress or summary on stderr.
@@ -49,10 +49,15 @@ pub enum Command {
         /// Print the derived values as JSON.
         #[arg(long)]
         json: bool,
+        /// Treat warnings (mode count below the recommendation, an
+        /// unverified rule, a threshold above half the spacing, …) as
+        /// errors: exit 2.
+        #[arg(long)]
+        strict: bool,
     },
     /// Simulate one hoisting cycle of one case and write its time history.
     Simulate(simulate::Args),
-    /// Load sweep, resonance map, amplitude–frequency curve and charts under reports/<study>/.
+    /// Load sweep, resonance map, amplitude–frequency curve and charts under hoist-out/<study>/.
     Sweep(sweep::Args),
     /// Check that sweep shards cover the whole grid and write the files of an unsharded sweep.
     Merge(sweep::MergeArgs),
@@ -73,7 +78,7 @@ pub enum Command {
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<Outcome> {
     match cli.command {
-        Command::Check { study, json } => check::run(&study, json),
+        Command::Check { study, json, strict } => check::run(&study, json, strict),
         Command::Simulate(args) => simulate::run(&args, cli.quiet),
         Command::Sweep(args) => sweep::run(&args, cli.quiet),
         Command::Merge(args) => sweep::merge(&args, cli.quiet),
@@ -104,15 +109,32 @@ pub fn print_verdicts(verdicts: &[Verdict], quiet: bool) {
     if failed == 0 {
         eprintln!("overall: PASS");
     } else {
-        eprintln!("overall: FAIL ({failed} criteria fail)");
+        let what = if failed == 1 {
+            "criterion fails"
+        } else {
+            "criteria fail"
+        };
+        eprintln!("overall: FAIL ({failed} {what})");
     }
 }
 
-/// The output folder: the one given, else `reports/<study name>`.
-pub fn out_dir(out: &Option<PathBuf>, study: &crate::study::Study) -> PathBuf {
+/// The folder of `hoist run`'s report: the one given, else
+/// `reports/<study name>` (the committed reports of the bundled studies).
+pub fn report_dir(out: &Option<PathBuf>, study: &crate::study::Study) -> PathBuf {
     out.clone()
         .unwrap_or_else(|| std::path::Path::new("reports").join(&study.name))
 }
+
+/// The output folder of `simulate`, `sweep`, `merge` and `optimize`: the
+/// one given, else `hoist-out/<study name>`, so that everyday use does not
+/// add files to a report folder (`hoist-out/` is ignored by git here).
+pub fn out_dir(out: &Option<PathBuf>, study: &crate::study::Study) -> PathBuf {
+    out.clone()
+        .unwrap_or_else(|| std::path::Path::new(DEFAULT_OUT).join(&study.name))
+}
+
+/// The default parent folder of [`out_dir`].
+pub const DEFAULT_OUT: &str = "hoist-out";
 
 /// Parse a non-negative finite number given on the command line.
 pub use crate::error::non_negative_option as non_negative_arg;

@@ -17,7 +17,7 @@ use std::path::PathBuf;
 pub struct Args {
     /// Study file (TOML).
     pub study: PathBuf,
-    /// Output folder; default: reports/<study name>.
+    /// Output folder; default: hoist-out/<study name>.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Amplitude thresholds [mm] to specify tolerances for (repeatable);

@@ -3,31 +3,34 @@
 //! stderr unless `-q`.
 
 use crate::progress::Progress;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 
 pub struct Bar {
     bar: ProgressBar,
     quiet: bool,
+    /// Drawn at all (a terminal, not `-q`); nothing is drawn before the
+    /// first step starts.
+    visible: bool,
 }
 
 impl Bar {
     pub fn new(quiet: bool) -> Self {
-        let bar = if quiet || !std::io::stderr().is_terminal() {
-            ProgressBar::hidden()
-        } else {
-            ProgressBar::new(0)
-        };
+        let visible = !quiet && std::io::stderr().is_terminal();
+        let bar = ProgressBar::hidden();
         if let Ok(style) = ProgressStyle::with_template("{msg:>20} [{bar:40}] {pos}/{len} {elapsed_precise} ETA {eta}")
         {
             bar.set_style(style.progress_chars("=> "));
         }
-        Bar { bar, quiet }
+        Bar { bar, quiet, visible }
     }
 }
 
 impl Progress for Bar {
     fn start(&self, total: u64, what: &str) {
+        if self.visible && self.bar.is_hidden() {
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
         self.bar.reset();
         self.bar.set_length(total);
         self.bar.set_message(what.to_string());

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
     let started = crate::report::manifest::unix_now();
     let study = study::load(path)?;
-    let dir = super::out_dir(&out, &study);
+    let dir = super::report_dir(&out, &study);
     let bar = Bar::new(quiet);
     let journal = if study.sweep_requested && study.kind == study::HoistKind::Friction {
         Some(Journal::for_study(&dir.join(super::sweep::JOURNAL), &study)?)
@@ -33,6 +33,19 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         j.finish()?;
     }
     super::print_verdicts(result.verdicts(), quiet);
+    if let (Analysis::Friction(r), false) = (&result, quiet)
+        && let Some(d) = &r.design
+    {
+        for rec in crate::report::criteria::recommendations(d) {
+            eprintln!(
+                "recommended design change at {} mm: {} ({}; criterion: {})",
+                crate::output::num(rec.threshold_mm),
+                rec.change,
+                rec.status,
+                rec.criterion
+            );
+        }
+    }
     if !quiet {
         eprintln!(
             "report written to {} and {}",

@@ -27,7 +27,7 @@ pub struct Args {
     /// Print one JSON object instead of the text summary.
     #[arg(long)]
     pub json: bool,
-    /// Folder for the time-history CSV; default: reports/<study name>.
+    /// Folder for the time-history CSV; default: hoist-out/<study name>.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Span to simulate: the catenary, or the vertical rope (default: catenary).
@@ -66,6 +66,15 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     };
     let dir = super::out_dir(&args.out, &study);
     let order = args.order.to_string();
+    if !quiet {
+        eprintln!(
+            "simulating one {} cycle of the {} span at {} kg, {}…",
+            study.ropes.direction.name(),
+            args.span.name(),
+            crate::output::num(payload),
+            crate::model::excitation::order_words(&order)
+        );
+    }
     let (mut summary, result) = simulate(&study, &case, args.order, args.span)?;
     let path = match &result {
         Simulated::Span(r, _) => {
@@ -93,7 +102,9 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     } else {
         print_summary(&summary, quiet);
     }
-    Ok(Outcome::of(&[summary.verdict(study.amplitude_threshold)]))
+    let verdict = summary.verdict(study.amplitude_threshold);
+    super::print_verdicts(std::slice::from_ref(&verdict), quiet);
+    Ok(Outcome::of(&[verdict]))
 }
 
 fn print_summary(s: &Summary, quiet: bool) {
@@ -101,8 +112,15 @@ fn print_summary(s: &Summary, quiet: bool) {
         return;
     }
     println!(
-        "{}: {} span, {}, load {} kg, order {}, {} law, {} phase, {} modes",
-        s.study, s.span, s.direction, s.load_kg, s.order, s.tension_law, s.phase_law, s.modes
+        "{}: {} span, {}, load {} kg, {}, {} law, {} phase law, {} modes",
+        s.study,
+        s.span,
+        s.direction,
+        crate::output::num(s.load_kg),
+        crate::model::excitation::order_words(&s.order),
+        s.tension_law.replace('_', " "),
+        s.phase_law.replace('_', " "),
+        s.modes
     );
     println!(
         "  max |midspan| {:.3} mm at t = {:.3} s (threshold {} mm: {})",
@@ -118,6 +136,16 @@ fn print_summary(s: &Summary, quiet: bool) {
     ) {
         println!(
             "  sheave end: max transverse strain {et:.3e}, longitudinal strain {el:.3e}, vibratory axial force {f:.3} kN"
+        );
+    }
+    if s.phases == "worst" && !s.phases_deg.is_empty() {
+        println!(
+            "  wobble phases φ_m that reach it: {}",
+            s.phases_deg
+                .iter()
+                .map(|x| format!("{x:.1}°"))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
     }
     if let Some(sum) = s.orders_summed_max_mm {

@@ -1,5 +1,5 @@
 //! `hoist sweep`: the load sweep, the resonance map, the amplitude–frequency
-//! curve and the P16 figures, written under `reports/<study>/`.
+//! curve and the P16 figures, written under `hoist-out/<study>/` (or `--out`).
 
 use super::Outcome;
 use super::progress::Bar;
@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 pub struct Args {
     /// Study file (TOML).
     pub study: PathBuf,
-    /// Output folder; default: reports/<study name>.
+    /// Output folder; default: hoist-out/<study name>.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run the cases one after another (same results as parallel, bit for bit).
@@ -44,7 +44,7 @@ pub struct MergeArgs {
     /// Folders holding `load_sweep.shard-*.jsonl` files.
     #[arg(required = true)]
     pub shards: Vec<PathBuf>,
-    /// Output folder; default: reports/<study name>.
+    /// Output folder; default: hoist-out/<study name>.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Skip the charts (CSV and JSON only).

@@ -27,6 +27,14 @@ impl PhaseLaw {
             PhaseLaw::Paper => "paper",
         }
     }
+
+    /// The law in words, for titles and reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            PhaseLaw::RopeTravel => "θ = s/R (rope travel)",
+            PhaseLaw::Paper => "θ = v·t/R (as printed in the papers)",
+        }
+    }
 }
 
 /// Excitation frequency of wobble order m at rope speed v [m/s] on a sheave
@@ -71,6 +79,21 @@ impl std::fmt::Display for OrderChoice {
             OrderChoice::All => write!(f, "all"),
             OrderChoice::Worst => write!(f, "worst"),
         }
+    }
+}
+
+/// An order label of the result files (`2`, `all`, `worst`, `all#3`) in
+/// words for reports and the terminal: "order 2", "all orders at their
+/// worst phases", "all orders at the study's phases", "all orders, random
+/// phase set 3".
+pub fn order_words(label: &str) -> String {
+    match label {
+        "worst" => "all orders at their worst phases".into(),
+        "all" => "all orders at the study's phases".into(),
+        l => match l.strip_prefix("all#") {
+            Some(k) => format!("all orders, random phase set {k}"),
+            None => format!("order {l}"),
+        },
     }
 }
 

@@ -66,6 +66,15 @@ impl TensionLaw {
             TensionLaw::Static => "static",
         }
     }
+
+    /// The law in words, for titles and reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            TensionLaw::TopOfVerticalRope => "tension at the top of the vertical rope",
+            TensionLaw::ConveyanceAndPayload => "conveyance-and-payload tension",
+            TensionLaw::Static => "static tension",
+        }
+    }
 }
 
 /// The rope system of one side of a friction hoist.

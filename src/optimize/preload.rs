@@ -73,12 +73,20 @@ pub fn search(
     threshold: f64,
     tol_kg: f64,
     worst: &(dyn Fn(f64) -> Result<f64> + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<PreloadOutcome> {
     use rayon::prelude::*;
-    let coarse: Vec<(f64, f64)> = grid
+    progress.start(grid.len() as u64, "preload scan");
+    let coarse = grid
         .par_iter()
-        .map(|&p| worst(p).map(|w| (p, w)))
-        .collect::<Result<Vec<_>>>()?;
+        .map(|&p| {
+            let w = worst(p).map(|w| (p, w));
+            progress.advance();
+            w
+        })
+        .collect::<Result<Vec<_>>>();
+    progress.finish();
+    let coarse: Vec<(f64, f64)> = coarse?;
     let seen = Mutex::new(coarse.clone());
     let finish = |status, best: Option<(f64, f64)>, seen: Mutex<Vec<(f64, f64)>>| {
         let history = seen.into_inner().unwrap_or_default();
@@ -167,7 +175,7 @@ mod tests {
         let r = |m: f64| 10.0 + 190.0 * (-((m - 5000.0) / 1000.0).powi(2)).exp();
         let f = |p: f64| -> Result<f64> { Ok(if p <= 5000.0 { r(5000.0) } else { r(p) }) };
         let grid: Vec<f64> = (0..=20).map(|i| i as f64 * 1000.0).collect();
-        let out = search(&grid, 175.0, 1.0, &f).unwrap();
+        let out = search(&grid, 175.0, 1.0, &f, &crate::sweep::Silent).unwrap();
         let exact = 5000.0 + 1000.0 * (190.0f64 / 165.0).ln().sqrt();
         assert_eq!(out.status, PreloadStatus::Converged);
         let p = out.preload_kg.unwrap();
@@ -179,10 +187,10 @@ mod tests {
     #[test]
     fn already_feasible_and_infeasible_are_values() {
         let grid = [0.0, 1000.0, 2000.0];
-        let low = search(&grid, 175.0, 1.0, &|_| Ok(100.0)).unwrap();
+        let low = search(&grid, 175.0, 1.0, &|_| Ok(100.0), &crate::sweep::Silent).unwrap();
         assert_eq!(low.status, PreloadStatus::AlreadyFeasible);
         assert_eq!(low.preload_kg, Some(0.0));
-        let high = search(&grid, 175.0, 1.0, &|_| Ok(300.0)).unwrap();
+        let high = search(&grid, 175.0, 1.0, &|_| Ok(300.0), &crate::sweep::Silent).unwrap();
         assert_eq!(high.status, PreloadStatus::InfeasibleWithinBounds);
         assert_eq!(high.preload_kg, None);
         assert_eq!(high.curve.len(), 3);

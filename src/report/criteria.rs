@@ -11,11 +11,12 @@ use crate::output::num;
 use crate::study::Study;
 use std::fmt::Write as _;
 
-/// The verdict as printed in a table: PASS and FAIL bold.
+/// The verdict as printed in a table: symbol and word, PASS and FAIL
+/// bold (the HTML colours them: `report::html`).
 pub fn status_cell(s: Status) -> String {
     match s {
-        Status::NotChecked => s.label().to_string(),
-        _ => format!("**{}**", s.label()),
+        Status::NotChecked => format!("{} {}", s.symbol(), s.label()),
+        _ => format!("**{} {}**", s.symbol(), s.label()),
     }
 }
 
@@ -32,12 +33,12 @@ pub fn summary(verdicts: &[Verdict], extra: &str) -> String {
     let _ = match Outcome::of(verdicts) {
         Outcome::Pass => writeln!(
             o,
-            "**Overall: PASS**: all {checked} checked criteria pass ({} not checked).\n",
+            "**Overall: ✔ PASS**: all {checked} checked criteria pass ({} not checked).\n",
             verdicts.len() - checked
         ),
         Outcome::CriterionFails => writeln!(
             o,
-            "**Overall: FAIL**: {} of {checked} checked criteria fail: {}.\n",
+            "**Overall: ✘ FAIL**: {} of {checked} checked criteria fail: {}.\n",
             failed.len(),
             failed.join("; ")
         ),
@@ -187,7 +188,6 @@ fn orders_text(orders: &[u32], combined: bool) -> String {
 /// The summary row with the recommended design change, and the "Design
 /// optimisation" section.
 pub fn design_section(s: &DesignSearches) -> (String, String) {
-    let mut rec = Vec::new();
     let mut o = String::from(
         "\n## Design optimisation\n\nThe amplitude criterion of the searches is the worst case over the operating load range of the criterion orders (each alone, and all together when no orders are chosen), at the study's wobble amplitude; the tension criteria are those of the summary, evaluated again for each design (docs/model.md §12). Statuses are values: already feasible, converged, iteration limit, infeasible within bounds.\n",
     );
@@ -205,8 +205,8 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
                 orders_text(&p.orders, p.combined),
                 status_text(&p.status),
                 opt(p.added_preload_kg, 0),
-                opt(p.worst_case_mm, 3),
-                opt(p.amplitude_margin_mm, 3),
+                opt(p.worst_case_mm, 2),
+                opt(p.amplitude_margin_mm, 2),
                 p.max_rope_tension_kn_before,
                 opt(p.max_rope_tension_kn_after, 2),
                 tension_margins(p.tension_after.as_ref()),
@@ -216,14 +216,6 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
                 charts,
                 "\n![preload curve at {t} mm](preload_curve_{t}mm.svg)\n\n*Worst case against added preload with the threshold; rope tension with its limits. Read the chosen preload where the curve first stays under the threshold.*"
             );
-            let binding = p.binding_constraint.as_deref().unwrap_or("");
-            rec.push(match (p.status, p.added_preload_kg) {
-                (PreloadStatus::AlreadyFeasible, Some(_)) => format!("{t} mm: no preload needed"),
-                (PreloadStatus::Converged, Some(kg)) => {
-                    format!("{t} mm: add {kg:.0} kg preload to each conveyance")
-                }
-                _ => format!("{t} mm: preload alone cannot pass ({binding})"),
-            });
         }
         o.push_str(&charts);
     }
@@ -243,8 +235,8 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
                 opt(b.map(|b| b.design.added_preload_kg), 0),
                 opt(b.map(|b| b.design.catenary_length_m), 2),
                 opt(b.map(|b| b.design.max_speed_m_per_s), 2),
-                opt(b.and_then(|b| b.worst_mm), 3),
-                opt(d.confirmation.as_ref().and_then(|c| c.worst_case_mm), 3),
+                opt(b.and_then(|b| b.worst_mm), 2),
+                opt(d.confirmation.as_ref().and_then(|c| c.worst_case_mm), 2),
                 opt(b.map(|b| b.cost), 3),
                 tension_margins(b.and_then(|b| b.tension.as_ref())),
                 d.evaluations
@@ -252,27 +244,147 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
             if d.contour_grid.axes.is_some() {
                 let _ = writeln!(
                     charts,
-                    "\n![design map at {t} mm](design_contour_{t}mm.svg)\n\n*Worst-case amplitude over two design variables (darker is larger) with the threshold contour; designs on the light side of the solid line pass. The dashed path is the optimiser's evaluations.*"
+                    "\n![design map at {t} mm](design_contour_{t}mm.svg)\n\n*Worst-case amplitude over two design variables (darker is larger; the key under the map gives the shades). The threshold contour (solid) and half the threshold (dashed) appear where the map crosses those levels, the optimiser's evaluations off the grid as a blue dashed path; the grey lines cross at the chosen design.*"
                 );
-            }
-            if let Some(b) = b {
-                let why = if d.status == DesignStatus::IterationLimit {
-                    " (the search stopped at its evaluation limit)"
-                } else {
-                    ""
-                };
-                rec.push(format!(
-                    "{t} mm, cheapest design evaluated: preload +{:.0} kg, L_c = {:.2} m, v = {:.2} m/s (J = {:.3}){why}",
-                    b.design.added_preload_kg, b.design.catenary_length_m, b.design.max_speed_m_per_s, b.cost
-                ));
             }
         }
         o.push_str(&charts);
     }
+    let rec = recommendations(s);
     let row = if rec.is_empty() {
         String::new()
     } else {
-        format!("| recommended design change | – | {} |\n", rec.join("; "))
+        let text: Vec<String> = rec
+            .iter()
+            .map(|r| format!("{} mm: {} ({})", num(r.threshold_mm), r.change, r.status))
+            .collect();
+        format!(
+            "| recommended design change | – | {}; criterion of the searches: {} (details under *Design optimisation*) |\n",
+            text.join("; "),
+            rec[0].criterion
+        )
     };
+    if !rec.is_empty() {
+        let mut table = String::from(
+            "\n### Recommended design change\n\nOne change per threshold: the cheapest passing answer of the searches below by the study's cost weights (a preload alone costs w_p·Δp/1000 kg), with the status of the search that found it. The other answers are alternatives.\n\n| threshold [mm] | recommended change | status | criterion of the searches |\n|---:|---|---|---|\n",
+        );
+        for r in &rec {
+            let _ = writeln!(
+                table,
+                "| {} | {} | {} | {} |",
+                num(r.threshold_mm),
+                r.change,
+                r.status,
+                r.criterion
+            );
+        }
+        let at = o.find("\n### ").unwrap_or(o.len());
+        o.insert_str(at, &table);
+    }
     (row, o)
+}
+
+/// One threshold's recommended design change.
+pub struct Recommendation {
+    pub threshold_mm: f64,
+    /// The change in words ("add 4108 kg preload to each conveyance").
+    pub change: String,
+    /// How the search that found it ended, in words.
+    pub status: String,
+    /// The amplitude criterion of the searches, in words.
+    pub criterion: String,
+}
+
+/// The orders a search judged, in words.
+fn criterion_words(orders: &[u32], combined: bool) -> String {
+    let list: Vec<String> = orders.iter().map(u32::to_string).collect();
+    match (orders.len(), combined) {
+        (1, _) => format!("order {} alone (`design.orders`)", list[0]),
+        (_, true) => format!("orders {} each alone and all together", list.join(", ")),
+        _ => format!("orders {} each alone (`design.orders`)", list.join(", ")),
+    }
+}
+
+/// Per threshold: no change when the baseline passes; else the cheaper of
+/// the smallest passing preload and the multi-variable design (feasible
+/// and confirmed), by the study's cost weights.
+pub fn recommendations(s: &DesignSearches) -> Vec<Recommendation> {
+    let mut thresholds: Vec<f64> = s
+        .preload
+        .iter()
+        .map(|p| p.threshold_mm)
+        .chain(s.design.iter().map(|d| d.threshold_mm))
+        .collect();
+    thresholds.sort_by(f64::total_cmp);
+    thresholds.dedup();
+    let criterion = s
+        .preload
+        .first()
+        .map(|p| criterion_words(&p.orders, p.combined))
+        .unwrap_or_else(|| "the searches' orders (see below)".into());
+    thresholds
+        .into_iter()
+        .map(|t| {
+            let preload = s.preload.iter().find(|p| p.threshold_mm == t);
+            let design = s.design.iter().find(|d| d.threshold_mm == t);
+            let mut options: Vec<(f64, String, String)> = Vec::new();
+            if let Some(p) = preload {
+                match (p.status, p.added_preload_kg) {
+                    (PreloadStatus::AlreadyFeasible, Some(_)) => {
+                        return Recommendation {
+                            threshold_mm: t,
+                            change: "none: the study's design already passes".into(),
+                            status: "already feasible".into(),
+                            criterion: criterion.clone(),
+                        };
+                    }
+                    (PreloadStatus::Converged, Some(kg)) => options.push((
+                        s.design_cost.per_tonne_preload * kg / 1000.0,
+                        format!("add {kg:.0} kg preload to each conveyance"),
+                        "preload search converged".into(),
+                    )),
+                    _ => {}
+                }
+            }
+            if let Some(d) = design
+                && let Some(b) = &d.best
+                && d.status != DesignStatus::InfeasibleWithinBounds
+                && d.confirmation.as_ref().is_none_or(|c| c.within_threshold)
+            {
+                let status = match d.status {
+                    DesignStatus::IterationLimit => {
+                        "design search stopped at its iteration limit: a cheaper design may exist".to_string()
+                    }
+                    other => format!("design search {}", status_text(&other)),
+                };
+                options.push((
+                    b.cost,
+                    format!(
+                        "preload +{:.0} kg, L_c = {:.2} m, v = {:.2} m/s (cost J = {:.3})",
+                        b.design.added_preload_kg, b.design.catenary_length_m, b.design.max_speed_m_per_s, b.cost
+                    ),
+                    status,
+                ));
+            }
+            match options.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)) {
+                Some((_, change, status)) => Recommendation {
+                    threshold_mm: t,
+                    change,
+                    status,
+                    criterion: criterion.clone(),
+                },
+                None => Recommendation {
+                    threshold_mm: t,
+                    change: format!(
+                        "none found within the bounds ({})",
+                        preload
+                            .and_then(|p| p.binding_constraint.clone())
+                            .unwrap_or_else(|| "see the searches below".into())
+                    ),
+                    status: "infeasible within bounds".into(),
+                    criterion: criterion.clone(),
+                },
+            }
+        })
+        .collect()
 }

@@ -167,7 +167,7 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
             Some(x) => {
                 let _ = writeln!(
                     o,
-                    "| {} | {} | {:.3} | {:.2} | {} | {:.4} – {:.4} | {:.2} | {} |",
+                    "| {} | {} | {:.2} | {:.2} | {} | {:.4} – {:.4} | {:.2} | {} |",
                     num(r.load_kg),
                     r.order,
                     x.max_abs_midspan_mm,
@@ -217,11 +217,11 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     }
     let _ = writeln!(
         o,
-        "\n## Model and limitations\n\n- Catenary: axially moving string of constant length, Galerkin with {} sine modes (docs/model.md §6, eqs. (13)–(19)), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Catenary tension law `{}` (eq. ({})); phase law `{}` (eq. ({})); modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the cubic Hermite interpolant of every step (§9).\n- Rope tensions are quasistatic (eq. (6)); the vibratory rope force is not added to them.",
+        "\n## Model and limitations\n\n- Catenary: axially moving string of constant length, Galerkin with {} sine modes (docs/model.md §6, eqs. (13)–(19)), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Catenary tension: {} (eq. ({})); phase law {} (eq. ({})); modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the cubic Hermite interpolant of every step (§9).\n- Rope tensions are quasistatic (eq. (6)); the vibratory rope force is not added to them.",
         study.modes,
-        study.tension_law.name(),
+        study.tension_law.label(),
         super::tension_law_equation(study.tension_law),
-        study.phase_law.name(),
+        study.phase_law.label(),
         super::phase_law_equation(study.phase_law),
         study.damping_ratio,
         if study.damping_ratio == 0.0 {

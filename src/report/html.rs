@@ -9,7 +9,39 @@ use std::path::Path;
 const CSS: &str = "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1050px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\
 table{border-collapse:collapse;margin:1em 0;font-size:0.92em}th,td{border:1px solid #bbb;padding:0.3em 0.6em;text-align:left}\
 th{background:#f0f0f0}code{background:#f5f5f5;padding:0 0.2em}figure{margin:1.5em 0}svg{max-width:100%;height:auto}\
-h1{border-bottom:2px solid #444}h2{border-bottom:1px solid #ccc;margin-top:2em}";
+h1{border-bottom:2px solid #444}h2{border-bottom:1px solid #ccc;margin-top:2em}td{font-variant-numeric:tabular-nums}\
+.verdict-pass{color:#1b6e2d}.verdict-fail{color:#b3261e}.verdict-nc{color:#666}\
+.overall{padding:0.6em 1em;border-left:6px solid #666;background:#f4f4f4;font-size:1.1em}\
+.overall.verdict-pass{border-color:#1b6e2d;background:#e7f4ea;color:#222}.overall.verdict-fail{border-color:#b3261e;background:#fbe9e7;color:#222}\
+@media print{body{max-width:none;margin:0;font-size:10pt}h2{break-before:page}h2:first-of-type{break-before:auto}\
+figure,svg,tr{break-inside:avoid}h2,h3{break-after:avoid}a{color:inherit;text-decoration:none}\
+.overall,.verdict-pass,.verdict-fail{-webkit-print-color-adjust:exact;print-color-adjust:exact}}";
+
+/// Colour the verdicts the Markdown marks with their symbols
+/// (`report::criteria::status_cell`): the word keeps its symbol, so the
+/// verdict does not rest on colour alone.
+fn mark_verdicts(body: &str) -> String {
+    body.replace(
+        "<strong>✔ PASS</strong>",
+        "<strong class=\"verdict-pass\">✔ PASS</strong>",
+    )
+    .replace(
+        "<strong>✘ FAIL</strong>",
+        "<strong class=\"verdict-fail\">✘ FAIL</strong>",
+    )
+    .replace(
+        "<td>○ NOT CHECKED</td>",
+        "<td><span class=\"verdict-nc\">○ NOT CHECKED</span></td>",
+    )
+    .replace(
+        "<p><strong>Overall: ✔ PASS</strong>",
+        "<p class=\"overall verdict-pass\"><strong>Overall: ✔ PASS</strong>",
+    )
+    .replace(
+        "<p><strong>Overall: ✘ FAIL</strong>",
+        "<p class=\"overall verdict-fail\"><strong>Overall: ✘ FAIL</strong>",
+    )
+}
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -46,15 +78,114 @@ pub fn render(markdown: &str, title: &str, dir: &Path) -> Result<String> {
     }
     let mut body = String::new();
     html::push_html(&mut body, events.into_iter());
+    let body = mark_verdicts(&body);
     Ok(format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
         escape(title)
     ))
 }
 
+/// The data files a report names: every `` `name.csv` `` or `` `name.json` ``
+/// (inline code, a plain file name) that exists in `dir` becomes a relative
+/// link, so the reader of either rendering can open it.
+pub fn link_files(markdown: &str, dir: &Path) -> String {
+    let mut out = String::with_capacity(markdown.len());
+    let mut rest = markdown;
+    while let Some(start) = rest.find('`') {
+        let after = &rest[start + 1..];
+        let Some(len) = after.find('`') else { break };
+        let name = &after[..len];
+        let is_file = (name.ends_with(".csv") || name.ends_with(".json"))
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
+            && dir.join(name).is_file();
+        let preceded = rest[..start].ends_with('[');
+        out.push_str(&rest[..start]);
+        if is_file && !preceded {
+            out.push_str(&format!("[`{name}`]({name})"));
+        } else {
+            out.push_str(&rest[start..start + len + 2]);
+        }
+        rest = &after[len + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Right-align the numeric columns of every Markdown table: a column whose
+/// body cells all start with a number (a unit may follow) or are a dash.
+pub fn align_numeric_columns(markdown: &str) -> String {
+    let lines: Vec<&str> = markdown.lines().collect();
+    let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    let cells = |l: &str| -> Vec<String> {
+        let t = l.trim();
+        let t = t.strip_prefix('|').unwrap_or(t);
+        let t = t.strip_suffix('|').unwrap_or(t);
+        t.split('|').map(|c| c.trim().to_string()).collect()
+    };
+    let is_rule = |l: &str| {
+        let t = l.trim();
+        t.starts_with('|') && t.len() > 2 && t.chars().all(|c| "|-: ".contains(c))
+    };
+    let mut i = 1;
+    while i < lines.len() {
+        if !(is_rule(lines[i]) && lines[i - 1].trim_start().starts_with('|')) {
+            i += 1;
+            continue;
+        }
+        let rule = cells(lines[i]);
+        let mut end = i + 1;
+        while end < lines.len() && lines[end].trim_start().starts_with('|') {
+            end += 1;
+        }
+        let body: Vec<Vec<String>> = lines[i + 1..end].iter().map(|l| cells(l)).collect();
+        let aligned: Vec<String> = rule
+            .iter()
+            .enumerate()
+            .map(|(j, r)| {
+                let column: Vec<&str> = body.iter().filter_map(|row| row.get(j).map(String::as_str)).collect();
+                let numeric = column.iter().any(|c| numeric_cell(c) == Some(true))
+                    && column.iter().all(|c| numeric_cell(c).is_some());
+                if numeric && !r.contains(':') {
+                    "---:".to_string()
+                } else {
+                    r.clone()
+                }
+            })
+            .collect();
+        out[i] = format!("|{}|", aligned.join("|"));
+        i = end;
+    }
+    let mut s = out.join("\n");
+    if markdown.ends_with('\n') {
+        s.push('\n');
+    }
+    s
+}
+
+/// Some(true) for a number (with an optional short unit or range after it),
+/// Some(false) for an empty or dash cell, None for text.
+fn numeric_cell(cell: &str) -> Option<bool> {
+    let c = cell.trim_matches('*').trim();
+    if c.is_empty() || c == "–" || c == "-" || c == "—" {
+        return Some(false);
+    }
+    let c = c
+        .strip_prefix('−')
+        .or_else(|| c.strip_prefix(['+', '-', '≤', '≥', '~']))
+        .unwrap_or(c);
+    let digits = c
+        .find(|ch: char| !(ch.is_ascii_digit() || ch == '.' || ch == ','))
+        .unwrap_or(c.len());
+    let head = &c[..digits];
+    (!head.is_empty() && head.starts_with(|ch: char| ch.is_ascii_digit()) && c.len() - digits <= 16).then_some(true)
+}
+
 /// Write `report.md` and its self-contained rendering `report.html` into
-/// `dir` (both atomically).
+/// `dir` (both atomically), after the data files: the files the report
+/// names are linked and numeric table columns right-aligned.
 pub fn write_documents(dir: &Path, markdown: &str, title: &str) -> Result<()> {
+    let markdown = align_numeric_columns(&link_files(markdown, dir));
+    let markdown = markdown.as_str();
     crate::output::write_atomic(&dir.join("report.md"), markdown.as_bytes())?;
     let html = render(markdown, title, dir)?;
     crate::output::write_atomic(&dir.join("report.html"), html.as_bytes())

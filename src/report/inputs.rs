@@ -39,7 +39,10 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
         ),
         ("rope linear density ρ".into(), format!("{} kg/m", r.rho)),
         ("tail rope linear density ρ_t".into(), format!("{} kg/m", r.rho_tail)),
-        ("rope axial stiffness EA".into(), format!("{:.4e} N", s.axial_stiffness)),
+        (
+            "rope axial stiffness EA".into(),
+            format!("{} MN", num(s.axial_stiffness / 1e6)),
+        ),
         ("gravity g".into(), format!("{} m/s²", r.g)),
         (
             "friction drive (slip check)".into(),
@@ -72,9 +75,9 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
         (
             "acceleration / deceleration".into(),
             format!(
-                "{:.4} / {:.4} m/s²",
-                s.profile.stage_acceleration(0),
-                -s.profile.stage_acceleration(2)
+                "{} / {} m/s²",
+                num((s.profile.stage_acceleration(0) * 1e4).round() / 1e4),
+                num((-s.profile.stage_acceleration(2) * 1e4).round() / 1e4)
             ),
         ),
         (
@@ -90,10 +93,26 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             "catenary slope θ".into(),
             format!("{}°", num(s.catenary_angle.to_degrees())),
         ),
-        ("catenary tension law".into(), s.tension_law.name().into()),
+        (
+            "catenary tension law".into(),
+            format!(
+                "{} (docs/model.md eq. ({}); `{}`)",
+                s.tension_law.label(),
+                super::tension_law_equation(s.tension_law),
+                s.tension_law.name()
+            ),
+        ),
         ("head sheave radius R".into(), format!("{} m", s.sheave_radius)),
         ("wobble amplitudes".into(), orders.join(", ")),
-        ("phase law".into(), s.phase_law.name().into()),
+        (
+            "phase law".into(),
+            format!(
+                "{} (docs/model.md eq. ({}); `{}`)",
+                s.phase_law.label(),
+                super::phase_law_equation(s.phase_law),
+                s.phase_law.name()
+            ),
+        ),
         (
             "random phase samples of the combined case".into(),
             if s.sweep.phase_samples == 0 {
@@ -131,7 +150,7 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
                 s.solver
                     .atol
                     .map(|a| format!("{} mm", a * 1e3))
-                    .unwrap_or_else(|| "rtol × Σ|A_m|".into())
+                    .unwrap_or_else(|| "rtol × Σ_m A_m (the sum of the wobble amplitudes)".into())
             ),
         ),
         ("history interval".into(), format!("{} s", s.solver.output_interval)),
@@ -185,7 +204,21 @@ fn other_side_text(s: &Study) -> String {
 /// the catenary by stage and the rope tensions.
 pub fn render(s: &Study, d: &derived::Derived) -> String {
     let mut o = String::new();
-    let _ = writeln!(o, "Study {} is valid.\n\nInputs (defaults applied):", s.name);
+    let warnings = crate::study::warnings::warnings(s);
+    match warnings.len() {
+        0 => {
+            let _ = writeln!(o, "Study {} is valid.", s.name);
+        }
+        n => {
+            let _ = writeln!(
+                o,
+                "Study {} is valid, with {n} warning{} (listed at the end).",
+                s.name,
+                if n == 1 { "" } else { "s" }
+            );
+        }
+    }
+    let _ = writeln!(o, "\nInputs (defaults applied):");
     for (k, v) in inputs_table(s) {
         let _ = writeln!(o, "  {k:<38} {v}");
     }
@@ -209,8 +242,8 @@ pub fn render(s: &Study, d: &derived::Derived) -> String {
     }
     let _ = writeln!(
         o,
-        "\nCatenary by stage (start → end; tension law {}):\n  {:>9} {:<15} {:>17} {:>17} {:>15} {:>17}",
-        s.tension_law.name(),
+        "\nCatenary by stage (start → end; {}):\n  {:>9} {:<15} {:>17} {:>17} {:>15} {:>17}",
+        s.tension_law.label(),
         "load_kg",
         "stage",
         "T_c [kN]",
@@ -245,6 +278,12 @@ pub fn render(s: &Study, d: &derived::Derived) -> String {
             "  {:>9} {:>20.2} {:>20.2} {:>22.2}",
             r.payload_kg, r.static_tension_per_rope_kn, r.static_tension_side_kn, r.max_rope_tension_kn
         );
+    }
+    if !warnings.is_empty() {
+        let _ = writeln!(o, "\nWarnings:");
+        for w in &warnings {
+            let _ = writeln!(o, "  warning: {w}");
+        }
     }
     o
 }

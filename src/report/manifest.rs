@@ -5,6 +5,35 @@
 pub use crate::output::sha256_hex;
 use std::time::{SystemTime, UNIX_EPOCH};
 
+/// The engine's source revision: the commit hash, with `+modified` when
+/// the engine's tracked sources differed from it at build time (`unknown`
+/// outside a git checkout; `src/build.rs`).
+pub const SOURCE_REVISION: &str = env!("HOIST_SOURCE_REVISION");
+
+/// The command line of this process, program by its file name, arguments
+/// with spaces quoted: `hoist -q run studies/p16-reproduction.toml`.
+pub fn command_line() -> String {
+    let mut args = std::env::args();
+    let program = args
+        .next()
+        .map(|p| {
+            std::path::Path::new(&p)
+                .file_name()
+                .map_or(p.clone(), |f| f.to_string_lossy().into_owned())
+        })
+        .unwrap_or_else(|| "hoist".into());
+    std::iter::once(program)
+        .chain(args.map(|a| {
+            if a.is_empty() || a.contains(char::is_whitespace) {
+                format!("'{a}'")
+            } else {
+                a
+            }
+        }))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// Seconds since the Unix epoch.
 pub fn unix_now() -> f64 {
     SystemTime::now()
@@ -49,6 +78,8 @@ pub fn write(
     let finished = unix_now();
     let mut manifest = serde_json::json!({
         "engine_version": env!("CARGO_PKG_VERSION"),
+        "source_revision": SOURCE_REVISION,
+        "command": command_line(),
         "study_name": study.name,
         "study_file": study.source.display().to_string(),
         "study_sha256": study.sha256,

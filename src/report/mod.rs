@@ -47,15 +47,23 @@ pub fn write_documents(
     manifest::write(dir, study, started_unix_s, docs.steps, docs.extra)
 }
 
-/// The line under a report's title: engine, study file and hash, date.
+/// The header block under a report's title: study, engine version and
+/// source revision, date, the study file's full SHA-256 and the command
+/// that produced the report.
 pub fn provenance(s: &StudyInfo) -> String {
-    format!(
-        "Engine hoist {} · study `{}` (SHA-256 `{}`) · generated {}\n\n",
+    let mut o = String::from("| report of | |\n|---|---|\n");
+    let _ = writeln!(o, "| study | {} (`{}`) |", s.name, s.file);
+    let _ = writeln!(
+        o,
+        "| engine | hoist {}, source revision `{}` |",
         s.engine_version,
-        s.file,
-        &s.sha256[..s.sha256.len().min(16)],
-        manifest::iso_utc(manifest::unix_now())
-    )
+        manifest::SOURCE_REVISION
+    );
+    let _ = writeln!(o, "| generated | {} |", manifest::iso_utc(manifest::unix_now()));
+    let _ = writeln!(o, "| study SHA-256 | `{}` |", s.sha256);
+    let _ = writeln!(o, "| command | `{}` |", manifest::command_line());
+    o.push('\n');
+    o
 }
 
 /// The inputs table of every report.
@@ -63,6 +71,13 @@ pub fn inputs_section(study: &Study) -> String {
     let mut o = String::from("\n## Inputs\n\n| quantity | value |\n|---|---|\n");
     for (k, v) in inputs::inputs_table(study) {
         let _ = writeln!(o, "| {k} | {v} |");
+    }
+    let warnings = crate::study::warnings::warnings(study);
+    if !warnings.is_empty() {
+        o.push_str("\n**Warnings** (as `hoist check` prints them):\n\n");
+        for w in warnings {
+            let _ = writeln!(o, "- ⚠ {w}");
+        }
     }
     o
 }
@@ -84,16 +99,16 @@ pub fn phase_law_equation(law: PhaseLaw) -> &'static str {
     }
 }
 
-/// The "Sources" section: the publications the study names, and where the
-/// model is documented.
+/// The "References" section: the publications the study names (full
+/// citation and DOI link), and where the model is documented.
 pub fn sources(study: &Study) -> String {
     let mut o = String::from(
-        "\n## Sources\n\nThe model, its equations and the errors found in the source papers are documented in `docs/model.md` of the engine; its checks in `docs/validation.md`.\n",
+        "\n## References\n\nThe model, its equations and the errors found in the source papers are documented in `docs/model.md` of the engine; its checks in `docs/validation.md`.\n",
     );
     for r in &study.reference.sources {
         let _ = write!(o, "\n- **[{}]** {}", r.label, r.citation);
         if let Some(doi) = &r.doi {
-            let _ = write!(o, ", doi:{doi}");
+            let _ = write!(o, ", doi:[{doi}](https://doi.org/{doi})");
         }
         o.push('\n');
     }

@@ -231,8 +231,8 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     // Totals
     let _ = writeln!(
         o,
-        "\n## Totals at the study amplitudes\n\nMaximum over the cycle of the midpoint displacement: each order alone, the sum of the single-order histories, and one run with all orders together (phase law `{}`, docs/model.md eq. ({})). For this linear model the last two agree up to the 0.01 s sampling of the sum. Distance proportion (eq. (42)) against half the spacing d/2 = {} m and against d.\n\n| span | direction | per order [mm] | Σ orders [mm] | combined [mm] | at t [s] | P (d/2) [%] | P (d) [%] |\n|---|---|---:|---:|---:|---:|---:|---:|",
-        run.phase_law.name(),
+        "\n## Totals at the study amplitudes\n\nMaximum over the cycle of the midpoint displacement: each order alone, the sum of the single-order histories, and one run with all orders together (phase law {}, docs/model.md eq. ({})). For this linear model the last two agree up to the 0.01 s sampling of the sum. Distance proportion (eq. (42)) against half the spacing d/2 = {} m and against d.\n\n| span | direction | per order [mm] | Σ orders [mm] | combined [mm] | at t [s] | P (d/2) [%] | P (d) [%] |\n|---|---|---:|---:|---:|---:|---:|---:|",
+        run.phase_law.label(),
         super::phase_law_equation(run.phase_law),
         num(0.5 * d)
     );
@@ -260,8 +260,8 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     }
     let _ = writeln!(
         o,
-        "\nThe same under phase law `{}` (eq. ({}); §13.3 explains why the papers' law θ = v(t)·t/R doubles the frequency while accelerating and sweeps spurious frequencies while decelerating):\n\n| span | direction | per order [mm] | Σ orders [mm] | combined [mm] |\n|---|---|---:|---:|---:|",
-        run.other_law.name(),
+        "\nThe same under phase law {} (eq. ({}); §13.3 explains why the papers' law θ = v(t)·t/R doubles the frequency while accelerating and sweeps spurious frequencies while decelerating):\n\n| span | direction | per order [mm] | Σ orders [mm] | combined [mm] |\n|---|---|---:|---:|---:|",
+        run.other_law.label(),
         super::phase_law_equation(run.other_law)
     );
     for set in &run.other_sets {
@@ -338,7 +338,7 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
             });
             let _ = writeln!(
                 o,
-                "| {} | {} | {} | {:e} | {:.3} | {ch} |",
+                "| {} | {} | {} | {:e} | {:.2} | {ch} |",
                 c.span,
                 c.direction.name(),
                 r.modes,
@@ -349,7 +349,7 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
         }
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {:e} | {:.3} | {:.2} % (rtol) |",
+            "| {} | {} | {} | {:e} | {:.2} | {:.2} % (rtol) |",
             c.span,
             c.direction.name(),
             c.tight_rtol.modes,
@@ -379,9 +379,9 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
         } else {
             String::new()
         },
-        study.tension_law.name(),
+        study.tension_law.label(),
         super::tension_law_equation(study.tension_law),
-        run.phase_law.name(),
+        run.phase_law.label(),
         study.damping_ratio,
         if study.vertical.longitudinal_modes > 0 {
             format!(

@@ -6,8 +6,10 @@
 
 pub mod derived;
 pub mod file;
+pub mod toml_error;
 pub mod uncertainty;
 mod validate;
+pub mod warnings;
 
 use crate::error::{Error, Result};
 use crate::model::excitation::{Excitation, Order, OrderChoice, PhaseLaw};
@@ -377,7 +379,7 @@ pub fn recommended_vertical_modes(study: &Study) -> usize {
 pub fn parse(text: &str, path: &Path) -> Result<Study> {
     let raw: file::StudyFile = toml::from_str(text).map_err(|e| Error::Parse {
         path: path.to_path_buf(),
-        message: e.to_string().trim_end().to_string(),
+        message: toml_error::describe(&e, text),
     })?;
     let mut study = validate::validate(raw, path)?;
     study.sha256 = crate::output::sha256_hex(text.as_bytes());

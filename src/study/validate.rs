@@ -277,7 +277,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         };
         orders.push(Order {
             m: i as u32 + 1,
-            amplitude: a * 1e-3,
+            amplitude: a / 1e3,
             phase,
         });
     }
@@ -316,7 +316,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         return c.fail("solver.rtol", rtol, "must be from 1e-13 to 1e-2");
     }
     let atol = match raw.solver.atol_mm {
-        Some(v) => Some(c.positive("solver.atol_mm", v)? * 1e-3),
+        Some(v) => Some(c.positive("solver.atol_mm", v)? / 1e3),
         None => None,
     };
     let output_interval = c.positive("solver.output_interval_s", raw.solver.output_interval_s.unwrap_or(0.01))?;
@@ -332,7 +332,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     let rope_spacing = c.positive(
         "criteria.rope_spacing_mm",
         raw.criteria.rope_spacing_mm.unwrap_or(350.0),
-    )? * 1e-3;
+    )? / 1e3;
     let distance_proportion = match (
         raw.criteria.distance_proportion_percent,
         raw.criteria.distance_proportion_of,
@@ -358,7 +358,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         (None, None) => None,
     };
     let amplitude_threshold = match (raw.criteria.amplitude_threshold_mm, distance_proportion) {
-        (Some(v), None) => c.positive("criteria.amplitude_threshold_mm", v)? * 1e-3,
+        (Some(v), None) => c.positive("criteria.amplitude_threshold_mm", v)? / 1e3,
         (Some(v), Some(_)) => {
             return c.fail(
                 "criteria.amplitude_threshold_mm",
@@ -382,7 +382,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     }
     let mut tolerance_curves = Vec::new();
     for (i, &b) in raw.criteria.tolerance_curve_amplitudes_mm.iter().flatten().enumerate() {
-        tolerance_curves.push(c.positive(&format!("criteria.tolerance_curve_amplitudes_mm[{i}]"), b)? * 1e-3);
+        tolerance_curves.push(c.positive(&format!("criteria.tolerance_curve_amplitudes_mm[{i}]"), b)? / 1e3);
     }
     if tolerance_curves.len() > 20 {
         return c.fail(
@@ -647,7 +647,7 @@ fn sweep_spec(
         Some(list) => {
             let mut v = Vec::new();
             for (i, &a) in list.iter().enumerate() {
-                v.push(c.positive(&format!("sweep.amplitudes_mm[{i}]"), a)? * 1e-3);
+                v.push(c.positive(&format!("sweep.amplitudes_mm[{i}]"), a)? / 1e3);
             }
             v
         }
@@ -1077,7 +1077,7 @@ fn design_spec(
         Some(v) => {
             let mut t = Vec::new();
             for (i, &x) in v.iter().enumerate() {
-                t.push(c.positive(&format!("design.thresholds_mm[{i}]"), x)? * 1e-3);
+                t.push(c.positive(&format!("design.thresholds_mm[{i}]"), x)? / 1e3);
             }
             t
         }
@@ -1118,7 +1118,7 @@ fn design_spec(
         preload_tolerance: c.positive("design.preload_tolerance_kg", raw.preload_tolerance_kg.unwrap_or(10.0))?,
         catenary_length_range,
         speed_range,
-        tolerance_range: (tlo * 1e-3, thi * 1e-3),
+        tolerance_range: (tlo / 1e3, thi / 1e3),
         thresholds,
         orders: design_orders,
         cost: super::CostWeights {

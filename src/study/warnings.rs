@@ -1,0 +1,51 @@
+//! Warnings about a valid study: choices the engine accepts but an
+//! engineer should know about before signing its answer. `hoist check`
+//! prints them (`--strict` makes them errors) and every report lists them
+//! under its inputs.
+
+use super::{HoistKind, PhaseCriterion, Study};
+use crate::limits::SafetySource;
+use crate::output::num;
+
+/// The warnings of `study`, each one sentence with the fix.
+pub fn warnings(study: &Study) -> Vec<String> {
+    let mut w = Vec::new();
+    let recommended = super::recommended_vertical_modes(study);
+    let vertical_judged = study.kind == HoistKind::DrumWinder;
+    if study.vertical.modes < recommended {
+        w.push(format!(
+            "vertical.modes = {} is below the {} the mode-count rule of docs/model.md §7 recommends{}: raise it, or check convergence",
+            study.vertical.modes,
+            recommended,
+            if vertical_judged {
+                " for the vertical rope this study judges"
+            } else {
+                " (used by `hoist simulate --span vertical`)"
+            }
+        ));
+    }
+    let half = 0.5 * study.rope_spacing;
+    if study.amplitude_threshold > half * (1.0 + 1e-12) {
+        w.push(format!(
+            "criteria.amplitude_threshold_mm = {} is above half the rope spacing ({} mm): adjacent catenaries swinging towards each other can touch before either reaches it",
+            num(study.amplitude_threshold * 1e3),
+            num(half * 1e3)
+        ));
+    }
+    if let Some(SafetySource::Rule(r)) = &study.limits.safety
+        && !r.verified
+    {
+        w.push(format!(
+            "criteria.safety_factor_rule = \"{}\" is marked UNVERIFIED (not checked against the regulation text: {}): confirm the required factor before relying on its verdict",
+            r.id, r.source
+        ));
+    }
+    if study.phase_criterion == PhaseCriterion::Study {
+        w.push(if study.kind == HoistKind::DrumWinder {
+            "a drum winder's spans are judged at the study's wobble phases (the worst-phase envelope covers the friction-hoist catenary only): the amplitudes are not a bound for every phase".to_string()
+        } else {
+            "criteria.phases = \"study\": the amplitudes hold for the study's wobble phases only, not for every phase (leave the key out for the worst phase)".to_string()
+        });
+    }
+    w
+}
