@@ -139,6 +139,15 @@ pub fn verdict(checks: &[Check], limit: f64) -> Verdict {
                     if settled { "settled" } else { "not settled" }
                 ));
             }
+            let m: Vec<f64> = c.ladder.iter().map(|r| r.max_mm).collect();
+            let monotonic = m.windows(2).all(|w| w[1] >= w[0]) || m.windows(2).all(|w| w[1] <= w[0]);
+            if !monotonic {
+                s.push_str(&format!(
+                    " (the ladder's maxima {} mm at N = {} are not monotonic: the verdict rests on the change from N to 2N and its fall from the rung before, not on a monotonic approach)",
+                    m.iter().map(|x| format!("{x:.2}")).collect::<Vec<_>>().join(" / "),
+                    c.ladder.iter().map(|r| r.modes.to_string()).collect::<Vec<_>>().join(" / ")
+                ));
+            }
             s
         })
         .collect();

@@ -65,7 +65,7 @@ pub fn tension_section(study: &Study, t: &TensionSection) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "\n## Rope tensions and rule provenance\n\nAt the head sheave, per head rope unless stated, heaviest operating payload, both directions (docs/model.md eqs. (6)–(7)){}.\n\n| quantity | value |\n|---|---|\n| max quasistatic rope tension (accelerating) | {:.2} kN |\n| max static rope tension | {:.2} kN |\n| total static tension of one side ({} ropes) | {:.2} kN |\n| static tension difference (loaded against empty) | {:.2} kN |\n| maximum suspended length H | {:.1} m |",
+        "\n## Rope tensions and rule provenance\n\nAt the head sheave, per head rope unless stated, heaviest operating payload, both directions (docs/model.md eqs. (6)–(7)){}.\n\n| quantity | value |\n|---|---|\n| max quasistatic rope tension (accelerating) | {:.2} kN |\n| max static rope tension | {:.2} kN |\n| total static tension of one side ({}) | {:.2} kN |\n| static tension difference (loaded against empty) | {:.2} kN |\n| maximum suspended length H | {:.1} m |",
         if c.heaviest_rope_factor > 1.0 {
             format!(
                 "; per rope means the heaviest rope, {:.3} × the mean (rope tension deviation, eq. (53)); the side totals are of the mean",
@@ -76,7 +76,10 @@ pub fn tension_section(study: &Study, t: &TensionSection) -> String {
         },
         c.max_rope_tension_n / 1e3,
         c.max_static_rope_tension_n / 1e3,
-        study.ropes.head_ropes,
+        match study.ropes.head_ropes {
+            1 => "1 rope".to_string(),
+            n => format!("{n} ropes"),
+        },
         c.side_static_total_n / 1e3,
         c.static_difference_n / 1e3,
         c.suspended_length_m

@@ -38,7 +38,14 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             format!("{} / {}", r.head_ropes, r.tail_ropes),
         ),
         ("rope linear density ρ".into(), format!("{} kg/m", r.rho)),
-        ("tail rope linear density ρ_t".into(), format!("{} kg/m", r.rho_tail)),
+        (
+            "tail rope linear density ρ_t".into(),
+            if r.tail_ropes == 0 {
+                "– (no tail rope)".into()
+            } else {
+                format!("{} kg/m", r.rho_tail)
+            },
+        ),
         (
             "rope axial stiffness EA".into(),
             format!("{} MN", num(s.axial_stiffness / 1e6)),
@@ -58,10 +65,22 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             },
         ),
         ("conveyance self-mass M_c".into(), format!("{} kg", r.conveyance_mass)),
-        ("full payload".into(), format!("{} kg", s.full_payload)),
+        ("full payload".into(), format!("{} kg", num(s.full_payload))),
         (
             "payload range".into(),
-            format!("{} – {} kg", s.payload_range.0, s.payload_range.1),
+            if s.payload_range.0 == s.payload_range.1 {
+                format!(
+                    "{} kg only{}",
+                    num(s.payload_range.0),
+                    if s.full_payload == 0.0 {
+                        " (no payload: the conveyance mass is the whole suspended end mass)"
+                    } else {
+                        ""
+                    }
+                )
+            } else {
+                format!("{} – {} kg", num(s.payload_range.0), num(s.payload_range.1))
+            },
         ),
         ("direction".into(), r.direction.name().into()),
         ("maximum speed".into(), format!("{} m/s", s.profile.max_speed)),
