@@ -1,20 +1,32 @@
-//! Build script: records the source revision (`git describe`-like: the
-//! commit hash, `+modified` when tracked files differ from it, `unknown`
-//! outside a git checkout) as `HOIST_SOURCE_REVISION`, for the report's
-//! header and `manifest.json`.
+//! Build script: records the source revision (the commit hash, `+modified`
+//! when the engine's tracked sources differ from it, `unknown` outside its
+//! own git checkout) as `HOIST_SOURCE_REVISION`, for the report's header
+//! and `manifest.json`.
 
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn git(args: &[&str]) -> Option<String> {
-    let out = Command::new("git").args(args).output().ok()?;
+    let out = Command::new("git")
+        .arg("--no-optional-locks")
+        .args(args)
+        .output()
+        .ok()?;
     out.status
         .success()
         .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
 fn main() {
-    let revision = match git(&["rev-parse", "--short=12", "HEAD"]) {
-        Some(hash) => {
+    let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default());
+    // Only this package's own checkout counts (not a repository around a
+    // vendored or unpacked copy).
+    let own = git(&["rev-parse", "--show-toplevel"])
+        .and_then(|t| Path::new(&t).canonicalize().ok())
+        .zip(root.canonicalize().ok())
+        .is_some_and(|(t, r)| t == r);
+    let revision = match (own, git(&["rev-parse", "--short=12", "HEAD"])) {
+        (true, Some(hash)) => {
             let modified = git(&[
                 "status",
                 "--porcelain",
@@ -27,16 +39,27 @@ fn main() {
             .is_some_and(|s| !s.is_empty());
             if modified { format!("{hash}+modified") } else { hash }
         }
-        None => "unknown".to_string(),
+        _ => "unknown".to_string(),
     };
     println!("cargo:rustc-env=HOIST_SOURCE_REVISION={revision}");
-    // Re-run when HEAD moves or the index changes (a commit, a checkout).
-    if let Some(dir) = git(&["rev-parse", "--git-dir"]) {
+    // Re-run when HEAD moves or the index changes (a commit, a checkout);
+    // only paths that exist (cargo re-runs for a missing one every time).
+    if own {
         for f in ["HEAD", "index", "packed-refs"] {
-            println!("cargo:rerun-if-changed={dir}/{f}");
+            if let Some(p) = git(&["rev-parse", "--git-path", f]) {
+                let p = root.join(p);
+                if p.exists() {
+                    println!("cargo:rerun-if-changed={}", p.display());
+                }
+            }
         }
-        if let Some(r) = git(&["symbolic-ref", "-q", "HEAD"]) {
-            println!("cargo:rerun-if-changed={dir}/{r}");
+        if let Some(r) = git(&["symbolic-ref", "-q", "HEAD"])
+            && let Some(p) = git(&["rev-parse", "--git-path", &r])
+        {
+            let p = root.join(p);
+            if p.exists() {
+                println!("cargo:rerun-if-changed={}", p.display());
+            }
         }
     }
     println!("cargo:rerun-if-changed=src");

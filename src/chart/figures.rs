@@ -735,10 +735,17 @@ pub fn design_contour(
         });
     }
     // The colour key: four shades with the amplitude they stand for.
-    let cell_legend = [0.25, 0.5, 0.75, 1.0]
+    let sig2 = |x: f64| {
+        let d = (1 - x.abs().max(1e-12).log10().floor() as i32).max(0) as usize;
+        format!("{x:.d$}")
+    };
+    let mut cell_legend: Vec<(f64, String)> = [0.25, 0.5, 0.75, 1.0]
         .iter()
-        .map(|f| (0.85 * f, format!("{} mm", crate::output::num((f * top).round()))))
+        .map(|f| (0.85 * f, format!("{} mm", sig2(f * top))))
         .collect();
+    if worst_mm.iter().flatten().any(|v| !v.is_finite()) {
+        cell_legend.push((1.0, "could not run".into()));
+    }
     Figure {
         panels: vec![Panel {
             title: title.into(),

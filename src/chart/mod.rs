@@ -284,8 +284,10 @@ where
     // over a 4 mm response) would squash the data into one pixel row: it
     // stays off the axis and its legend entry says so.
     let (dlo, dhi) = data_y().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    // Within twice the data's own axis span (as padded for flat data).
     let reach = if dlo.is_finite() {
-        2.0 * (dhi - dlo).max(1e-12 * dhi.abs())
+        let (plo, phi) = range_of([dlo, dhi].into_iter());
+        2.0 * (phi - plo)
     } else {
         f64::INFINITY
     };
@@ -325,6 +327,19 @@ where
     for s in p.series.iter().filter(|s| !s.label.is_empty()) {
         let c = color(s.color).to_rgba();
         entries.push((s.label.clone(), Sample::Line(c, 2, s.dashed.then_some((7, 4)))));
+    }
+    // The legend takes at most 40 % of the panel; what does not fit is
+    // counted in a last entry.
+    let max_rows = ((area.dim_in_pixel().1 as f64 * 0.4) as u32).saturating_sub(8) / LEGEND_ROW;
+    let (_, columns) = legend_height(area, &entries);
+    let capacity = (max_rows.max(1) * columns) as usize;
+    if entries.len() > capacity {
+        let hidden = entries.len() + 1 - capacity;
+        entries.truncate(capacity - 1);
+        entries.push((
+            format!("… and {hidden} more series (see the CSV)"),
+            Sample::Fill(RGBColor(255, 255, 255).to_rgba()),
+        ));
     }
     let (legend_h, columns) = legend_height(area, &entries);
     let (h_total, _) = (area.dim_in_pixel().1, 0);

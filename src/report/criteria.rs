@@ -349,6 +349,19 @@ pub fn recommendations(s: &DesignSearches) -> Vec<Recommendation> {
                     _ => {}
                 }
             }
+            let none_needed = Recommendation {
+                threshold_mm: t,
+                change: "none: the study's design already passes".into(),
+                status: "already feasible".into(),
+                criterion: criterion.clone(),
+            };
+            if preload.is_none()
+                && let Some(d) = design
+                && d.status == DesignStatus::AlreadyFeasible
+                && d.confirmation.as_ref().is_none_or(|c| c.within_threshold)
+            {
+                return none_needed;
+            }
             if let Some(d) = design
                 && let Some(b) = &d.best
                 && d.status != DesignStatus::InfeasibleWithinBounds
@@ -376,17 +389,37 @@ pub fn recommendations(s: &DesignSearches) -> Vec<Recommendation> {
                     status,
                     criterion: criterion.clone(),
                 },
-                None => Recommendation {
-                    threshold_mm: t,
-                    change: format!(
-                        "none found within the bounds ({})",
-                        preload
-                            .and_then(|p| p.binding_constraint.clone())
-                            .unwrap_or_else(|| "see the searches below".into())
-                    ),
-                    status: "infeasible within bounds".into(),
-                    criterion: criterion.clone(),
-                },
+                None => {
+                    // Why: the design's confirmation, else a binding constraint.
+                    let unconfirmed = design.and_then(|d| {
+                        d.confirmation
+                            .as_ref()
+                            .filter(|c| !c.within_threshold)
+                            .map(|c| match (c.worst_case_mm, &c.error) {
+                                (Some(w), _) => format!(
+                                    "the design search's answer reaches {w:.2} mm > {} mm on the sweep's finer load grid",
+                                    num(t)
+                                ),
+                                (None, Some(e)) => format!("the design search's answer could not be confirmed: {e}"),
+                                (None, None) => "the design search's answer could not be confirmed".into(),
+                            })
+                    });
+                    let why = unconfirmed
+                        .clone()
+                        .or_else(|| preload.and_then(|p| p.binding_constraint.clone()))
+                        .or_else(|| design.and_then(|d| d.binding_constraint.clone()))
+                        .unwrap_or_else(|| "see the searches below".into());
+                    Recommendation {
+                        threshold_mm: t,
+                        change: format!("none found within the bounds ({why})"),
+                        status: if unconfirmed.is_some() {
+                            "design not confirmed".into()
+                        } else {
+                            "infeasible within bounds".into()
+                        },
+                        criterion: criterion.clone(),
+                    }
+                }
             }
         })
         .collect()

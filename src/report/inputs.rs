@@ -304,5 +304,12 @@ pub fn render(s: &Study, d: &derived::Derived) -> String {
             let _ = writeln!(o, "  warning: {w}");
         }
     }
+    let notes = crate::study::warnings::notes(s);
+    if !notes.is_empty() {
+        let _ = writeln!(o, "\nNotes:");
+        for n in &notes {
+            let _ = writeln!(o, "  note: {n}");
+        }
+    }
     o
 }

@@ -79,6 +79,13 @@ pub fn inputs_section(study: &Study) -> String {
             let _ = writeln!(o, "- ⚠ {w}");
         }
     }
+    let notes = crate::study::warnings::notes(study);
+    if !notes.is_empty() {
+        o.push_str("\n**Notes:**\n\n");
+        for n in notes {
+            let _ = writeln!(o, "- {n}");
+        }
+    }
     o
 }
 

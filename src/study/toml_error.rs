@@ -27,7 +27,9 @@ pub const REQUIRED_SECTIONS: [(&str, &[&str]); 8] = [
 
 /// The unit a key's name ends with, in words ("m/s", "kg"), if any.
 pub fn unit_of_key(key: &str) -> Option<&'static str> {
+    // Longest suffix first: `_rad_per_s` before `_s`, `_m_per_s2` before `_m`.
     const UNITS: [(&str, &str); 18] = [
+        ("_rad_per_s", "rad/s"),
         ("_m_per_s2", "m/s²"),
         ("_m_per_s", "m/s"),
         ("_kg_per_m", "kg/m"),
@@ -42,7 +44,6 @@ pub fn unit_of_key(key: &str) -> Option<&'static str> {
         ("_kn", "kN"),
         ("_s", "s"),
         ("_hz", "Hz"),
-        ("_rad_per_s", "rad/s"),
         ("_deg", "degrees"),
         ("_percent", "%"),
         ("_mpa", "MPa"),
@@ -72,6 +73,13 @@ fn locate(text: &str, at: usize) -> (usize, usize, &str) {
     (line, column, &text[start..end])
 }
 
+/// The name of a `[section]` or `[[array.table]]` header line, without its
+/// brackets and any trailing comment.
+fn header_name(line: &str) -> String {
+    let line = line.split('#').next().unwrap_or(line).trim();
+    line.trim_start_matches('[').trim_end_matches(']').trim().to_string()
+}
+
 /// The dotted key a byte position belongs to: the `[section]` above it and
 /// the key of its line (`section.key`).
 fn key_at(text: &str, at: usize) -> Option<String> {
@@ -81,8 +89,8 @@ fn key_at(text: &str, at: usize) -> Option<String> {
         .lines()
         .rev()
         .map(str::trim)
-        .find(|l| l.starts_with('[') && !l.starts_with("[["))
-        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+        .find(|l| l.starts_with('['))
+        .map(header_name);
     Some(match section {
         Some(s) => format!("{s}.{key}"),
         None => key.to_string(),
@@ -139,12 +147,7 @@ pub fn describe(error: &toml::de::Error, text: &str) -> String {
         .strip_prefix("missing field `")
         .and_then(|m| m.strip_suffix('`'))
     {
-        let section = key_at(text, span.start).or_else(|| {
-            source
-                .trim()
-                .strip_prefix('[')
-                .map(|s| s.trim_end_matches(']').trim().to_string())
-        });
+        let section = key_at(text, span.start).or_else(|| source.trim().starts_with('[').then(|| header_name(source)));
         match section {
             Some(s) => format!("[{s}] lacks the required key `{field}`"),
             None => format!("the required key `{field}` is missing"),
@@ -205,5 +208,15 @@ mod tests {
         assert!(!m.contains("f64"), "{m}");
         let m = error_of(&MINIMAL.replace("head_ropes = 4", "head_ropes = 4.5"));
         assert!(m.contains("`hoist.head_ropes` must be a whole number"), "{m}");
+        // a header with a comment, and the unit of a longer suffix
+        let m = error_of(
+            &MINIMAL
+                .replace("[cycle]\n", "[cycle]  # the drive\n")
+                .replace("max_speed_m_per_s = 9.31", "max_speed_m_per_s = true"),
+        );
+        assert!(m.contains("`cycle.max_speed_m_per_s` must be a number in m/s"), "{m}");
+        assert_eq!(unit_of_key("omega_rad_per_s"), Some("rad/s"));
+        assert_eq!(unit_of_key("acceleration_m_per_s2"), Some("m/s²"));
+        assert_eq!(unit_of_key("length_m"), Some("m"));
     }
 }

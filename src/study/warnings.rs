@@ -1,7 +1,7 @@
 //! Warnings about a valid study: choices the engine accepts but an
-//! engineer should know about before signing its answer. `hoist check`
-//! prints them (`--strict` makes them errors) and every report lists them
-//! under its inputs.
+//! engineer should know about before signing its answer, and notes on what
+//! the engine cannot judge for it. `hoist check` prints both (`--strict`
+//! makes a warning an error) and every report lists them under its inputs.
 
 use super::{HoistKind, PhaseCriterion, Study};
 use crate::limits::SafetySource;
@@ -26,8 +26,12 @@ pub fn warnings(study: &Study) -> Vec<String> {
     }
     let half = 0.5 * study.rope_spacing;
     if study.amplitude_threshold > half * (1.0 + 1e-12) {
+        let key = match study.distance_proportion {
+            Some(_) => "the threshold set by criteria.distance_proportion_percent",
+            None => "criteria.amplitude_threshold_mm",
+        };
         w.push(format!(
-            "criteria.amplitude_threshold_mm = {} is above half the rope spacing ({} mm): adjacent catenaries swinging towards each other can touch before either reaches it",
+            "{key} = {} mm is above half the rope spacing ({} mm): adjacent catenaries swinging towards each other can touch before either reaches it",
             num(study.amplitude_threshold * 1e3),
             num(half * 1e3)
         ));
@@ -40,12 +44,20 @@ pub fn warnings(study: &Study) -> Vec<String> {
             r.id, r.source
         ));
     }
-    if study.phase_criterion == PhaseCriterion::Study {
-        w.push(if study.kind == HoistKind::DrumWinder {
-            "a drum winder's spans are judged at the study's wobble phases (the worst-phase envelope covers the friction-hoist catenary only): the amplitudes are not a bound for every phase".to_string()
-        } else {
-            "criteria.phases = \"study\": the amplitudes hold for the study's wobble phases only, not for every phase (leave the key out for the worst phase)".to_string()
-        });
+    if study.phase_criterion == PhaseCriterion::Study && study.kind == HoistKind::Friction {
+        w.push(
+            "criteria.phases = \"study\": the amplitudes hold for the study's wobble phases only, not for every phase (leave the key out for the worst phase)".to_string(),
+        );
     }
     w
+}
+
+/// Notes about a study: limits of what the engine can judge for it that
+/// no key of the study can change (not errors under `hoist check --strict`).
+pub fn notes(study: &Study) -> Vec<String> {
+    let mut n = Vec::new();
+    if study.kind == HoistKind::DrumWinder {
+        n.push("a drum winder's spans are judged at the study's wobble phases (the worst-phase envelope covers the friction-hoist catenary only): the amplitudes are not a bound for every phase".to_string());
+    }
+    n
 }

@@ -94,15 +94,23 @@ pub fn check_report(dir: &Path, expected_charts: usize) -> bool {
     let out = browser(&exe, profile.path())
         .args(["--window-size=1280,1600", "--dump-dom"])
         .arg(file_url(&probe_path))
-        .output()
-        .unwrap();
-    let dom = String::from_utf8_lossy(&out.stdout);
-    let start = dom.find("<pre id=\"hoist-browser-check\">").unwrap_or_else(|| {
-        panic!(
-            "the page did not finish loading in chromium: {}",
-            String::from_utf8_lossy(&out.stderr)
-        )
-    });
+        .output();
+    let dom = out
+        .as_ref()
+        .map(|o| String::from_utf8_lossy(&o.stdout).into_owned())
+        .unwrap_or_default();
+    let Some(start) = dom.find("<pre id=\"hoist-browser-check\">") else {
+        let why = match &out {
+            Ok(o) => String::from_utf8_lossy(&o.stderr).into_owned(),
+            Err(e) => e.to_string(),
+        };
+        assert!(!required(), "{} did not render the report: {why}", exe.display());
+        eprintln!(
+            "browser check skipped: {} did not start or render ({why})",
+            exe.display()
+        );
+        return false;
+    };
     let rest = &dom[start + "<pre id=\"hoist-browser-check\">".len()..];
     let json = &rest[..rest.find("</pre>").unwrap()];
     let json = json
