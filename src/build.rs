@@ -45,19 +45,11 @@ fn main() {
     // Re-run when HEAD moves or the index changes (a commit, a checkout);
     // only paths that exist (cargo re-runs for a missing one every time).
     if own {
-        for f in ["HEAD", "index", "packed-refs"] {
-            if let Some(p) = git(&["rev-parse", "--git-path", f]) {
-                let p = root.join(p);
-                if p.exists() {
-                    println!("cargo:rerun-if-changed={}", p.display());
-                }
-            }
-        }
-        if let Some(r) = git(&["symbolic-ref", "-q", "HEAD"])
-            && let Some(p) = git(&["rev-parse", "--git-path", &r])
-        {
-            let p = root.join(p);
-            if p.exists() {
+        let branch = git(&["symbolic-ref", "-q", "HEAD"]);
+        for f in ["HEAD", "index", "packed-refs"].into_iter().chain(branch.as_deref()) {
+            if let Some(p) = git(&["rev-parse", "--git-path", f]).map(|p| root.join(p))
+                && p.exists()
+            {
                 println!("cargo:rerun-if-changed={}", p.display());
             }
         }

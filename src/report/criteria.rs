@@ -2,7 +2,7 @@
 //! verdicts, the rope-tension section with the rule provenance, and the
 //! design-search section.
 
-use crate::analysis::design::DesignSearches;
+use crate::analysis::design::{DesignResult, DesignSearches};
 use crate::analysis::{Outcome, Status, TensionSection, Verdict, status_text};
 use crate::limits::SafetySource;
 use crate::optimize::design::DesignStatus;
@@ -328,19 +328,25 @@ pub fn recommendations(s: &DesignSearches) -> Vec<Recommendation> {
     thresholds
         .into_iter()
         .map(|t| {
+            let rec = |change: String, status: String| Recommendation {
+                threshold_mm: t,
+                change,
+                status,
+                criterion: criterion.clone(),
+            };
+            let none_needed = || {
+                rec(
+                    "none: the study's design already passes".into(),
+                    "already feasible".into(),
+                )
+            };
+            let confirmed = |d: &DesignResult| d.confirmation.as_ref().is_none_or(|c| c.within_threshold);
             let preload = s.preload.iter().find(|p| p.threshold_mm == t);
             let design = s.design.iter().find(|d| d.threshold_mm == t);
             let mut options: Vec<(f64, String, String)> = Vec::new();
             if let Some(p) = preload {
                 match (p.status, p.added_preload_kg) {
-                    (PreloadStatus::AlreadyFeasible, Some(_)) => {
-                        return Recommendation {
-                            threshold_mm: t,
-                            change: "none: the study's design already passes".into(),
-                            status: "already feasible".into(),
-                            criterion: criterion.clone(),
-                        };
-                    }
+                    (PreloadStatus::AlreadyFeasible, Some(_)) => return none_needed(),
                     (PreloadStatus::Converged, Some(kg)) => options.push((
                         s.design_cost.per_tonne_preload * kg / 1000.0,
                         format!("add {kg:.0} kg preload to each conveyance"),
@@ -349,23 +355,17 @@ pub fn recommendations(s: &DesignSearches) -> Vec<Recommendation> {
                     _ => {}
                 }
             }
-            let none_needed = Recommendation {
-                threshold_mm: t,
-                change: "none: the study's design already passes".into(),
-                status: "already feasible".into(),
-                criterion: criterion.clone(),
-            };
             if preload.is_none()
                 && let Some(d) = design
                 && d.status == DesignStatus::AlreadyFeasible
-                && d.confirmation.as_ref().is_none_or(|c| c.within_threshold)
+                && confirmed(d)
             {
-                return none_needed;
+                return none_needed();
             }
             if let Some(d) = design
                 && let Some(b) = &d.best
                 && d.status != DesignStatus::InfeasibleWithinBounds
-                && d.confirmation.as_ref().is_none_or(|c| c.within_threshold)
+                && confirmed(d)
             {
                 let status = match d.status {
                     DesignStatus::IterationLimit => {
@@ -382,45 +382,33 @@ pub fn recommendations(s: &DesignSearches) -> Vec<Recommendation> {
                     status,
                 ));
             }
-            match options.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)) {
-                Some((_, change, status)) => Recommendation {
-                    threshold_mm: t,
-                    change,
-                    status,
-                    criterion: criterion.clone(),
-                },
-                None => {
-                    // Why: the design's confirmation, else a binding constraint.
-                    let unconfirmed = design.and_then(|d| {
-                        d.confirmation
-                            .as_ref()
-                            .filter(|c| !c.within_threshold)
-                            .map(|c| match (c.worst_case_mm, &c.error) {
-                                (Some(w), _) => format!(
-                                    "the design search's answer reaches {w:.2} mm > {} mm on the sweep's finer load grid",
-                                    num(t)
-                                ),
-                                (None, Some(e)) => format!("the design search's answer could not be confirmed: {e}"),
-                                (None, None) => "the design search's answer could not be confirmed".into(),
-                            })
-                    });
-                    let why = unconfirmed
-                        .clone()
-                        .or_else(|| preload.and_then(|p| p.binding_constraint.clone()))
-                        .or_else(|| design.and_then(|d| d.binding_constraint.clone()))
-                        .unwrap_or_else(|| "see the searches below".into());
-                    Recommendation {
-                        threshold_mm: t,
-                        change: format!("none found within the bounds ({why})"),
-                        status: if unconfirmed.is_some() {
-                            "design not confirmed".into()
-                        } else {
-                            "infeasible within bounds".into()
-                        },
-                        criterion: criterion.clone(),
-                    }
-                }
+            if let Some((_, change, status)) = options.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)) {
+                return rec(change, status);
             }
+            // Why none: the design's failed confirmation, else a binding constraint.
+            let unconfirmed = design.and_then(|d| {
+                d.confirmation
+                    .as_ref()
+                    .filter(|c| !c.within_threshold)
+                    .map(|c| match (c.worst_case_mm, &c.error) {
+                        (Some(w), _) => format!(
+                            "the design search's answer reaches {w:.2} mm > {} mm on the sweep's finer load grid",
+                            num(t)
+                        ),
+                        (None, Some(e)) => format!("the design search's answer could not be confirmed: {e}"),
+                        (None, None) => "the design search's answer could not be confirmed".into(),
+                    })
+            });
+            let status = if unconfirmed.is_some() {
+                "design not confirmed"
+            } else {
+                "infeasible within bounds"
+            };
+            let why = unconfirmed
+                .or_else(|| preload.and_then(|p| p.binding_constraint.clone()))
+                .or_else(|| design.and_then(|d| d.binding_constraint.clone()))
+                .unwrap_or_else(|| "see the searches below".into());
+            rec(format!("none found within the bounds ({why})"), status.into())
         })
         .collect()
 }

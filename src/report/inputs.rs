@@ -114,22 +114,20 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
         ),
         (
             "catenary tension law".into(),
-            format!(
-                "{} (docs/model.md eq. ({}); `{}`)",
+            law_text(
                 s.tension_law.label(),
                 super::tension_law_equation(s.tension_law),
-                s.tension_law.name()
+                s.tension_law.name(),
             ),
         ),
         ("head sheave radius R".into(), format!("{} m", s.sheave_radius)),
         ("wobble amplitudes".into(), orders.join(", ")),
         (
             "phase law".into(),
-            format!(
-                "{} (docs/model.md eq. ({}); `{}`)",
+            law_text(
                 s.phase_law.label(),
                 super::phase_law_equation(s.phase_law),
-                s.phase_law.name()
+                s.phase_law.name(),
             ),
         ),
         (
@@ -298,18 +296,21 @@ pub fn render(s: &Study, d: &derived::Derived) -> String {
             r.payload_kg, r.static_tension_per_rope_kn, r.static_tension_side_kn, r.max_rope_tension_kn
         );
     }
-    if !warnings.is_empty() {
-        let _ = writeln!(o, "\nWarnings:");
-        for w in &warnings {
-            let _ = writeln!(o, "  warning: {w}");
-        }
-    }
-    let notes = crate::study::warnings::notes(s);
-    if !notes.is_empty() {
-        let _ = writeln!(o, "\nNotes:");
-        for n in &notes {
-            let _ = writeln!(o, "  note: {n}");
+    for (heading, tag, lines) in [
+        ("Warnings", "warning", warnings),
+        ("Notes", "note", crate::study::warnings::notes(s)),
+    ] {
+        if !lines.is_empty() {
+            let _ = writeln!(o, "\n{heading}:");
+            for l in &lines {
+                let _ = writeln!(o, "  {tag}: {l}");
+            }
         }
     }
     o
+}
+
+/// A law in words with its equation and study-file name.
+fn law_text(label: &str, equation: &str, name: &str) -> String {
+    format!("{label} (docs/model.md eq. ({equation}); `{name}`)")
 }

@@ -72,18 +72,19 @@ pub fn inputs_section(study: &Study) -> String {
     for (k, v) in inputs::inputs_table(study) {
         let _ = writeln!(o, "| {k} | {v} |");
     }
-    let warnings = crate::study::warnings::warnings(study);
-    if !warnings.is_empty() {
-        o.push_str("\n**Warnings** (as `hoist check` prints them):\n\n");
-        for w in warnings {
-            let _ = writeln!(o, "- ⚠ {w}");
-        }
-    }
-    let notes = crate::study::warnings::notes(study);
-    if !notes.is_empty() {
-        o.push_str("\n**Notes:**\n\n");
-        for n in notes {
-            let _ = writeln!(o, "- {n}");
+    for (heading, mark, lines) in [
+        (
+            "**Warnings** (as `hoist check` prints them):",
+            "⚠ ",
+            crate::study::warnings::warnings(study),
+        ),
+        ("**Notes:**", "", crate::study::warnings::notes(study)),
+    ] {
+        if !lines.is_empty() {
+            let _ = writeln!(o, "\n{heading}\n");
+            for l in lines {
+                let _ = writeln!(o, "- {mark}{l}");
+            }
         }
     }
     o
