@@ -43,6 +43,19 @@ fn dakota_files_carry_the_library_evaluation() {
     std::fs::write(&params, params_text()).unwrap();
     let run = evaluate(&[s.as_os_str(), params.as_os_str(), results.as_os_str()]);
     assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    // Without -q the terminal says the verdict of each criterion, in words.
+    let loud = Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .arg("evaluate")
+        .args([s.as_os_str(), params.as_os_str(), results.as_os_str()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&loud.stderr);
+    assert!(
+        err.contains("worst catenary amplitude over the operating loads ≤")
+            && err.contains("static tension of one side ≤ 900 kN")
+            && err.contains("overall: "),
+        "{err}"
+    );
     let text = std::fs::read_to_string(&results).unwrap();
     let rows: Vec<(f64, String)> = text
         .lines()

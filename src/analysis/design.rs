@@ -491,6 +491,43 @@ pub fn evaluate_design(study: &Study, threshold_mm: f64, design: Design) -> Eval
     dz::evaluate(&fine, &study.design.cost, &baseline, threshold_mm, &worst, design)
 }
 
+/// The verdicts of one evaluated design (`hoist evaluate`): its amplitude
+/// criterion against `threshold_mm`, then its rope-tension criteria.
+pub fn evaluation_verdicts(study: &Study, threshold_mm: f64, e: &Evaluation) -> Vec<super::Verdict> {
+    use super::verdict::{Judged, amplitude};
+    let list: Vec<String> = study.design.orders.iter().map(u32::to_string).collect();
+    let orders = match list.len() {
+        0 => "every order alone and all together".to_string(),
+        1 => format!("order {} alone (`design.orders`)", list[0]),
+        _ => format!("orders {} each alone (`design.orders`)", list.join(", ")),
+    };
+    let max = match (e.worst_mm, &e.error) {
+        (Some(w), _) => Ok((w * 1e-3, f64::NAN)),
+        (None, Some(err)) => Err(err.clone()),
+        (None, None) => Err("no worst case".into()),
+    };
+    let mut v = amplitude(
+        "amplitude",
+        format!(
+            "worst catenary amplitude over the operating loads ≤ {} mm ({orders})",
+            crate::output::num(threshold_mm)
+        ),
+        threshold_mm * 1e-3,
+        &[Judged {
+            case: "the design".into(),
+            max,
+        }],
+    );
+    if let Some(w) = e.worst_mm {
+        v.detail = format!("worst {w:.2} mm (margin {:+.2} mm)", threshold_mm - w);
+    }
+    let mut out = vec![v];
+    if let Some(t) = &e.tension {
+        out.extend(super::tension_verdicts(study, t));
+    }
+    out
+}
+
 /// The searches `hoist run` makes for a study with a `[design]` section, at
 /// its design thresholds and orders.
 pub fn from_study(study: &Study, progress: &dyn Progress) -> Result<DesignSearches> {

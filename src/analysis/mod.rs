@@ -168,7 +168,7 @@ pub fn search_verdicts(s: &design::DesignSearches) -> Vec<Verdict> {
             status: if ok { Status::Pass } else { Status::Fail },
             detail: match p.added_preload_kg {
                 Some(kg) if ok => format!(
-                    "+{} kg ({}), worst {:.3} mm",
+                    "+{} kg ({}), worst {:.2} mm",
                     crate::output::num(kg.round()),
                     status_text(&p.status),
                     p.worst_case_mm.unwrap_or(f64::NAN)
@@ -189,7 +189,21 @@ pub fn search_verdicts(s: &design::DesignSearches) -> Vec<Verdict> {
             criterion: "design_search".into(),
             title: format!("a design within the bounds keeps the catenary ≤ {t} mm"),
             status: if ok { Status::Pass } else { Status::Fail },
-            detail: format!("{}, {} evaluations", status_text(&d.status), d.evaluations),
+            detail: match &d.confirmation {
+                Some(c) if !confirmed => format!(
+                    "on its own load grid the search ends {} after {} evaluations, but the chosen design {} on the sweep's finer load grid{}",
+                    status_text(&d.status),
+                    d.evaluations,
+                    match (c.worst_case_mm, &c.error) {
+                        (Some(w), _) => format!("reaches {w:.2} mm > {t} mm"),
+                        (None, Some(e)) => format!("could not be confirmed ({e})"),
+                        (None, None) => "could not be confirmed".into(),
+                    },
+                    c.load_step_kg
+                        .map_or(String::new(), |s| format!(" (every {} kg)", crate::output::num(s)))
+                ),
+                _ => format!("{}, {} evaluations", status_text(&d.status), d.evaluations),
+            },
             reason: if !confirmed {
                 Some("the chosen design exceeds the threshold on the sweep's finer load grid".into())
             } else if !ok {

@@ -213,24 +213,39 @@ fn peak(r: &SpanResult, f: impl Fn(&SpanSample) -> f64) -> f64 {
 impl Summary {
     /// The amplitude verdict of this one case (docs/model.md eq. (41)).
     pub fn verdict(&self, threshold: f64) -> super::Verdict {
-        super::verdict::amplitude(
-            "amplitude",
-            format!(
-                "{} midpoint amplitude ≤ {} mm",
-                self.span,
-                crate::output::num(threshold * 1e3)
-            ),
+        case_verdict(
+            self.span,
+            self.load_kg,
+            &self.order,
             threshold,
-            &[super::verdict::Judged {
-                case: format!(
-                    "load {} kg, {}",
-                    crate::output::num(self.load_kg),
-                    crate::model::excitation::order_words(&self.order)
-                ),
-                max: Ok((self.max_abs_midspan_mm * 1e-3, self.time_of_max_s)),
-            }],
+            Ok((self.max_abs_midspan_mm * 1e-3, self.time_of_max_s)),
         )
     }
+}
+
+/// The amplitude verdict of one simulated case against `threshold` [m]:
+/// its maximum [m] and time [s], or why it could not be simulated (then
+/// FAIL: the criterion is not established).
+pub fn case_verdict(
+    span: &str,
+    load_kg: f64,
+    order: &str,
+    threshold: f64,
+    max: std::result::Result<(f64, f64), String>,
+) -> super::Verdict {
+    super::verdict::amplitude(
+        "amplitude",
+        format!("{span} midpoint amplitude ≤ {} mm", crate::output::num(threshold * 1e3)),
+        threshold,
+        &[super::verdict::Judged {
+            case: format!(
+                "load {} kg, {}",
+                crate::output::num(load_kg),
+                crate::model::excitation::order_words(order)
+            ),
+            max,
+        }],
+    )
 }
 
 /// What one `hoist simulate` produced.

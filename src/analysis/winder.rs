@@ -49,10 +49,14 @@ pub struct AnyPhase {
     pub binding_directions: Vec<Direction>,
 }
 
+/// The range searched for each per-order tolerance B_m [mm]: a value at
+/// the upper end means the order is not what limits the span.
+pub const TOLERANCE_BOUNDS_MM: (f64, f64) = (0.01, 10.0);
+
 /// Per-order tolerances B_m that keep each span under `limit` [m] for any
 /// phase between the orders: Clarabel on the gains g_m = max|w_m| / A_m of
 /// both directions (Σ_m g_m B_m ≤ limit, maximise Σ log B_m; docs/model.md
-/// eq. (48)), B_m from 0.01 to 10 mm.
+/// eq. (48)), B_m within [`TOLERANCE_BOUNDS_MM`].
 pub fn any_phase_plans(sets: &[OrderSet], limit: f64) -> Vec<AnyPhase> {
     let mut out = Vec::new();
     for span in SPANS {
@@ -68,7 +72,7 @@ pub fn any_phase_plans(sets: &[OrderSet], limit: f64) -> Vec<AnyPhase> {
             })
             .collect();
         let n = first.orders.len();
-        let plan = admissible_tolerances(&gains, limit * 1e3, &vec![1.0; n], &vec![(0.01, 10.0); n]);
+        let plan = admissible_tolerances(&gains, limit * 1e3, &vec![1.0; n], &vec![TOLERANCE_BOUNDS_MM; n]);
         out.push(AnyPhase {
             span,
             limit_mm: limit * 1e3,

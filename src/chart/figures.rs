@@ -416,7 +416,9 @@ const HISTORY_POINTS: usize = 2400;
 /// Per-order midpoint histories of one span and their sum (P19 Figs. 3–10):
 /// one panel per order, then the sum ([P19] eq. (22)) with the combined-excitation
 /// run dashed on top.
-pub fn order_histories(title: &str, set: &OrderSet) -> Figure {
+/// `threshold` is the amplitude limit [mm] with its label, drawn at ± on
+/// the sum panel.
+pub fn order_histories(title: &str, set: &OrderSet, threshold: (f64, &str)) -> Figure {
     let t = set.times();
     let mut panels: Vec<Panel> = set
         .orders
@@ -460,6 +462,16 @@ pub fn order_histories(title: &str, set: &OrderSet) -> Figure {
                 points: decimate(&combined, HISTORY_POINTS),
                 color: 4,
                 dashed: true,
+            },
+        ],
+        hlines: vec![
+            RefLine {
+                at: threshold.0,
+                label: format!("threshold ±{}", threshold.1),
+            },
+            RefLine {
+                at: -threshold.0,
+                label: String::new(),
             },
         ],
         ..Panel::default()

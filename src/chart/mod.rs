@@ -313,8 +313,24 @@ where
     for (shade, label) in &p.cell_legend {
         entries.push((label.clone(), Sample::Fill(cell_color(*shade).to_rgba())));
     }
+    // Each labelled reference line gets the next style; an unlabelled one
+    // (e.g. the −threshold mirror of +threshold) shares the style of the
+    // labelled line before it.
+    let hline_style: Vec<usize> = p
+        .hlines
+        .iter()
+        .scan(None::<usize>, |last, l| {
+            let k = match (*last, l.label.is_empty()) {
+                (Some(k), true) => k,
+                (Some(k), false) => k + 1,
+                (None, _) => 0,
+            };
+            *last = Some(k);
+            Some(k % REF_STYLES.len())
+        })
+        .collect();
     for (i, l) in p.hlines.iter().enumerate().filter(|(_, l)| !l.label.is_empty()) {
-        let (c, dash) = REF_STYLES[i % REF_STYLES.len()];
+        let (c, dash) = REF_STYLES[hline_style[i]];
         let label = if shown(l.at) {
             l.label.clone()
         } else if l.at > dhi {
@@ -420,7 +436,7 @@ where
         )))?;
     }
     for (i, l) in p.hlines.iter().enumerate().filter(|(_, l)| shown(l.at)) {
-        let (c, (dash, gap)) = REF_STYLES[i % REF_STYLES.len()];
+        let (c, (dash, gap)) = REF_STYLES[hline_style[i]];
         let style = ShapeStyle {
             color: c.to_rgba(),
             filled: false,
@@ -569,6 +585,92 @@ mod tests {
         assert_eq!(tick_label(1.2e-17, 10.0), "0");
         assert_eq!(tick_label(0.1 + 0.2, 1.0), "0.3");
         assert_eq!(tick_label(-2.5, 10.0), "-2.5");
+    }
+
+    /// The SVG parses, and every legend entry lies under the data of its
+    /// own panel and above the next panel: a legend never covers data,
+    /// however many series it names.
+    #[test]
+    fn legends_never_cover_the_data() {
+        let panel = |n: usize, tag: &str| Panel {
+            title: format!("panel {tag}"),
+            series: (0..n)
+                .map(|i| Series {
+                    label: format!("{tag} series {i}"),
+                    // Each series spans the whole x range and y range, so
+                    // any legend inside the plot would overlap one of them.
+                    points: (0..=50)
+                        .map(|k| (k as f64, ((k + i) % 7) as f64 * 10.0 - 30.0))
+                        .collect(),
+                    color: i,
+                    dashed: i % 2 == 1,
+                })
+                .collect(),
+            hlines: vec![RefLine {
+                at: 25.0,
+                label: format!("{tag} threshold"),
+            }],
+            ..Panel::default()
+        };
+        let fig = Figure {
+            panels: vec![panel(9, "upper"), panel(3, "lower")],
+            width: 800,
+            height: 900,
+        };
+        let text = svg(&fig).unwrap();
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        let num = |n: &roxmltree::Node, a: &str| n.attribute(a).and_then(|v| v.parse::<f64>().ok());
+        // Data lines: polylines of more than two points (legend samples and
+        // reference lines have two).
+        let data_y = |colour: RGBColor| -> (f64, f64) {
+            let hex = format!("#{:02X}{:02X}{:02X}", colour.0, colour.1, colour.2);
+            doc.descendants()
+                .filter(|n| n.has_tag_name("polyline"))
+                .filter(|n| n.attribute("stroke").is_some_and(|s| s.eq_ignore_ascii_case(&hex)))
+                .filter_map(|n| n.attribute("points"))
+                .filter(|p| p.split_whitespace().count() > 2)
+                .flat_map(|p| {
+                    p.split_whitespace()
+                        .filter_map(|xy| xy.split(',').nth(1)?.parse::<f64>().ok())
+                        .collect::<Vec<_>>()
+                })
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)))
+        };
+        let legend_y = |label: &str| -> f64 {
+            doc.descendants()
+                .filter(|n| n.has_tag_name("text"))
+                .find(|n| n.text().is_some_and(|t| t.trim() == label))
+                .and_then(|n| num(&n, "y"))
+                .unwrap_or_else(|| panic!("no legend entry {label}"))
+        };
+        // Palette colours 0..9 are shared by the two panels' series 0..3:
+        // take the upper panel's bottom from its own colours 3..8.
+        let upper_bottom = (3..8).map(|i| data_y(color(i)).1).fold(f64::NEG_INFINITY, f64::max);
+        let lower_top = 450.0;
+        assert!(
+            upper_bottom > 100.0 && upper_bottom < lower_top,
+            "upper data end {upper_bottom}"
+        );
+        for i in 0..9 {
+            let y = legend_y(&format!("upper series {i}"));
+            assert!(
+                y > upper_bottom && y < lower_top,
+                "upper legend {i} at y = {y}, data down to {upper_bottom}"
+            );
+        }
+        let y = legend_y("upper threshold");
+        assert!(y > upper_bottom && y < lower_top, "threshold legend at {y}");
+        // The lower panel's own data (colours 0..2 also drawn above) ends
+        // above its legend.
+        let (_, lower_bottom) = data_y(color(0));
+        assert!(lower_bottom > lower_top, "lower data end {lower_bottom}");
+        for label in ["lower series 0", "lower series 2", "lower threshold"] {
+            let y = legend_y(label);
+            assert!(
+                y > lower_bottom && y <= 900.0,
+                "{label} at y = {y}, data down to {lower_bottom}"
+            );
+        }
     }
 
     #[test]

@@ -91,18 +91,28 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     let text = external::results_text(format, selected.as_deref(), &e, threshold);
     write_atomic(&results_path, text.as_bytes())?;
     if !quiet {
-        match &e.error {
-            None => eprintln!(
-                "evaluated preload +{} kg, L_c = {} m, v = {} m/s: worst {:.3} mm (threshold {threshold} mm), cost {:.4}, {}",
-                crate::output::num(e.design.added_preload_kg),
-                crate::output::num(e.design.catenary_length_m),
-                crate::output::num(e.design.max_speed_m_per_s),
-                e.worst_mm.unwrap_or(f64::NAN),
-                e.cost,
-                if e.feasible { "feasible" } else { "infeasible" }
-            ),
-            Some(err) => eprintln!("design could not be evaluated: {err}"),
-        }
+        eprintln!(
+            "design: preload +{} kg, L_c = {} m, v = {} m/s; cost J = {:.3}; {}",
+            crate::output::num(e.design.added_preload_kg),
+            crate::output::num(e.design.catenary_length_m),
+            crate::output::num(e.design.max_speed_m_per_s),
+            e.cost,
+            match (&e.error, e.feasible) {
+                (Some(err), _) => format!("could not be evaluated: {err}"),
+                (None, true) => "feasible".into(),
+                (None, false) => format!(
+                    "infeasible ({})",
+                    e.binding.as_deref().unwrap_or("a constraint is violated")
+                ),
+            }
+        );
+    }
+    super::print_verdicts(
+        &crate::analysis::design::evaluation_verdicts(&study, threshold, &e),
+        quiet,
+    );
+    if !quiet {
+        eprintln!("results written to {}", results_path.display());
     }
     Ok(if selected.is_some() {
         Outcome::Pass

@@ -2,7 +2,7 @@
 //! its history written as CSV and its summary printed.
 
 use super::{OrderChoice, Outcome, non_negative_arg};
-use crate::analysis::simulate::{Simulated, Summary, revalidated_for_load, simulate};
+use crate::analysis::simulate::{Simulated, Summary, case_verdict, revalidated_for_load, simulate};
 use crate::error::{Error, Result};
 use crate::model::tension::Direction;
 use crate::report::history;
@@ -75,7 +75,26 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
             crate::model::excitation::order_words(&order)
         );
     }
-    let (mut summary, result) = simulate(&study, &case, args.order, args.span)?;
+    let (mut summary, result) = match simulate(&study, &case, args.order, args.span) {
+        Ok(r) => r,
+        // A diverging run is a FAIL of the amplitude criterion (exit 1), as
+        // a case that cannot be simulated is in `hoist run`.
+        Err(e @ Error::Simulation { .. }) => {
+            let verdict = case_verdict(
+                args.span.name(),
+                payload,
+                &order,
+                study.amplitude_threshold,
+                Err(e.to_string()),
+            );
+            if quiet {
+                eprintln!("{e}");
+            }
+            super::print_verdicts(std::slice::from_ref(&verdict), quiet);
+            return Ok(Outcome::of(&[verdict]));
+        }
+        Err(e) => return Err(e),
+    };
     let path = match &result {
         Simulated::Span(r, _) => {
             let path = dir.join(history::span_history_name(

@@ -120,7 +120,11 @@ pub fn align_numeric_columns(markdown: &str) -> String {
         let t = l.trim();
         let t = t.strip_prefix('|').unwrap_or(t);
         let t = t.strip_suffix('|').unwrap_or(t);
-        t.split('|').map(|c| c.trim().to_string()).collect()
+        // A `\|` inside a cell is text, not a column break.
+        t.replace("\\|", "\u{1}")
+            .split('|')
+            .map(|c| c.trim().replace('\u{1}', "|"))
+            .collect()
     };
     let is_rule = |l: &str| {
         let t = l.trim();
@@ -189,4 +193,24 @@ pub fn write_documents(dir: &Path, markdown: &str, title: &str) -> Result<()> {
     crate::output::write_atomic(&dir.join("report.md"), markdown.as_bytes())?;
     let html = render(markdown, title, dir)?;
     crate::output::write_atomic(&dir.join("report.html"), html.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A `|` in study text stays inside its cell, in both renderings.
+    #[test]
+    fn a_pipe_in_study_text_stays_in_its_cell() {
+        let dir = std::env::temp_dir();
+        let note = super::super::cell("max |w| over\nthe cycle");
+        assert_eq!(note, "max \\|w\\| over the cycle");
+        let md = format!("| quantity | note |\n|---|---|\n| 12.5 mm | {note} |\n");
+        let html = render(&md, "t", &dir).unwrap();
+        assert_eq!(html.matches("<td").count(), 2, "{html}");
+        assert!(html.contains("max |w| over the cycle"), "{html}");
+        // The alignment pass counts the escaped pipe as text: two columns.
+        let aligned = align_numeric_columns(&md);
+        assert!(aligned.contains("|---:|---|"), "{aligned}");
+    }
 }

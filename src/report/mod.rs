@@ -52,7 +52,7 @@ pub fn write_documents(
 /// that produced the report.
 pub fn provenance(s: &StudyInfo) -> String {
     let mut o = String::from("| report of | |\n|---|---|\n");
-    let _ = writeln!(o, "| study | {} (`{}`) |", s.name, s.file);
+    let _ = writeln!(o, "| study | {} (`{}`) |", cell(&s.name), cell(&s.file));
     let _ = writeln!(
         o,
         "| engine | hoist {}, source revision `{}` |",
@@ -66,11 +66,20 @@ pub fn provenance(s: &StudyInfo) -> String {
     o
 }
 
+/// Text from the study as one Markdown table cell: `|` escaped, line
+/// breaks joined (a `|` in a note would otherwise end the cell).
+pub fn cell(text: &str) -> String {
+    text.split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .replace('|', "\\|")
+}
+
 /// The inputs table of every report.
 pub fn inputs_section(study: &Study) -> String {
     let mut o = String::from("\n## Inputs\n\n| quantity | value |\n|---|---|\n");
     for (k, v) in inputs::inputs_table(study) {
-        let _ = writeln!(o, "| {k} | {v} |");
+        let _ = writeln!(o, "| {} | {} |", cell(&k), cell(&v));
     }
     for (heading, mark, lines) in [
         (
@@ -144,8 +153,8 @@ pub fn published_section(study: &Study, engine: impl Fn(&str) -> Option<f64>) ->
         let _ = writeln!(
             o,
             "| {} | {} | {} {unit} | {} | {} | {} |",
-            v.source,
-            v.description,
+            cell(&v.source),
+            cell(&v.description),
             num(v.value),
             e.map_or("–".into(), |e| format!("{e:.2} {unit}")),
             e.map_or("–".into(), |e| {
@@ -156,7 +165,7 @@ pub fn published_section(study: &Study, engine: impl Fn(&str) -> Option<f64>) ->
                     format!("{d:+.1} %")
                 }
             }),
-            v.note.as_deref().unwrap_or("")
+            cell(v.note.as_deref().unwrap_or(""))
         );
     }
     o

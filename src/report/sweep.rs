@@ -421,10 +421,11 @@ pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
         let _ = writeln!(o, "| – | – | – | no crossing in the mapped ranges | – |");
     }
     for c in &sw.map.crossings {
-        let unit = if c.axis == "load" { "kg" } else { "m/s" };
+        // kg to 1, m/s to 0.01.
+        let (unit, digits) = if c.axis == "load" { ("kg", 0) } else { ("m/s", 2) };
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {:.2} {unit} | {:.2} – {:.2} {unit} |",
+            "| {} | {} | {} | {:.digits$} {unit} | {:.digits$} – {:.digits$} {unit} |",
             c.order, c.mode, c.axis, c.value, c.band.0, c.band.1
         );
     }

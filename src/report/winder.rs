@@ -1,7 +1,7 @@
 //! The report of a drum-winder run: `report.md` and `report.html`, the
 //! per-order and tolerance CSVs and charts, `cases.csv` and `summary.json`.
 
-use crate::analysis::winder::{AnyPhase, WinderRun, admissible_amplitude};
+use crate::analysis::winder::{AnyPhase, TOLERANCE_BOUNDS_MM, WinderRun, admissible_amplitude};
 use crate::chart::{self, figures};
 use crate::error::Result;
 use crate::model::span::FarEnd;
@@ -186,15 +186,23 @@ pub fn summary_json(study: &Study, run: &WinderRun) -> serde_json::Value {
 fn any_phase_section(run: &WinderRun) -> String {
     let limit = run.any_phase.first().map_or(0.0, |a| a.limit_mm);
     let mut o = format!(
-        "\nPer-order tolerances from the single-order maxima (docs/model.md eq. (48), Clarabel: maximise Σ log B_m subject to Σ_m g_m·B_m ≤ {} mm in both directions, g_m = max |w_m| per mm of order m alone at its study phase, 0.01 ≤ B_m ≤ 10 mm). The sum of the maxima bounds the total for any relative phase between the orders, but each order's own maximum is taken at its study phase only (from rest it changes by a few per cent with the phase), so this is not a bound for every phase; the equal-B values above hold for the study's phases.\n\n| span | orders | B_m [mm] | binding direction |\n|---|---|---|---|\n",
-        num(limit)
+        "\nPer-order tolerances from the single-order maxima (docs/model.md eq. (48), Clarabel: maximise Σ log B_m subject to Σ_m g_m·B_m ≤ {} mm in both directions, g_m = max |w_m| per mm of order m alone at its study phase, {} ≤ B_m ≤ {} mm; a B_m marked \"(upper bound)\" is not limited by the threshold, only by the search range). The sum of the maxima bounds the total for any relative phase between the orders, but each order's own maximum is taken at its study phase only (from rest it changes by a few per cent with the phase), so this is not a bound for every phase; the equal-B values above hold for the study's phases.\n\n| span | orders | B_m [mm] | binding direction |\n|---|---|---|---|\n",
+        num(limit),
+        num(TOLERANCE_BOUNDS_MM.0),
+        num(TOLERANCE_BOUNDS_MM.1)
     );
     for a in &run.any_phase {
         let b = if a.plan.status == Status::Solved {
             a.plan
                 .tolerances
                 .iter()
-                .map(|b| format!("{b:.3}"))
+                .map(|&b| {
+                    if b >= TOLERANCE_BOUNDS_MM.1 * (1.0 - 1e-4) {
+                        format!("{b:.2} (upper bound)")
+                    } else {
+                        format!("{b:.2}")
+                    }
+                })
                 .collect::<Vec<_>>()
                 .join(" / ")
         } else {
@@ -287,7 +295,7 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     }
     let _ = writeln!(
         o,
-        "\nEach chart shows each order alone, then their sum with the combined run dashed on top. Where the total approaches the threshold the adjacent ropes can touch."
+        "\nEach chart shows each order alone, then their sum with the combined run dashed on top. The sum panel carries the ±threshold lines: where the total approaches them the adjacent ropes can touch."
     );
 
     // Tolerances
@@ -302,7 +310,7 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     for set in &run.sets {
         let totals: Vec<String> = amps
             .iter()
-            .map(|&b| format!("{:.1}", set.summed_max_at(b) * 1e3))
+            .map(|&b| format!("{:.2}", set.summed_max_at(b) * 1e3))
             .collect();
         let _ = writeln!(
             o,
@@ -406,7 +414,12 @@ pub fn write(dir: &Path, study: &Study, run: &WinderRun, started_unix_s: f64) ->
         orders_csv(set).write(&dir.join(format!("orders_{s}.csv")))?;
         tolerance_csv(set, amps, study.rope_spacing).write(&dir.join(format!("tolerance_{s}.csv")))?;
         let title = format!("{} {}", set.span.name(), set.direction.name());
-        chart::write(&figures::order_histories(&title, set), dir, &format!("orders_{s}"))?;
+        let threshold = (study.amplitude_threshold * 1e3, study.threshold_text());
+        chart::write(
+            &figures::order_histories(&title, set, (threshold.0, &threshold.1)),
+            dir,
+            &format!("orders_{s}"),
+        )?;
         chart::write(
             &figures::tolerance_curves(&title, set, amps, study.rope_spacing, study.amplitude_threshold),
             dir,
