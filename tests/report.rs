@@ -200,7 +200,18 @@ fn drum_winder_report_end_to_end() {
             tightest = tightest.max(total);
         }
         assert!(tightest > limit * (1.0 - 1e-4), "a direction binds: {a}");
-        let row = b.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" / ");
+        // mm to 0.01; a tolerance at the search's 10 mm bound is marked.
+        let row = b
+            .iter()
+            .map(|&x| {
+                if x >= 10.0 * (1.0 - 1e-4) {
+                    format!("{x:.2} (upper bound)")
+                } else {
+                    format!("{x:.2}")
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(" / ");
         assert!(md.contains(&row), "report.md lacks {row}");
     }
     for f in [

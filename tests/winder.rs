@@ -37,6 +37,7 @@ fn orders_superpose() {
             0.0,
             &study.active_orders(),
             Some(modes),
+            &hoist::progress::Silent,
         )
         .unwrap();
         let sum = set.summed_at_study();

@@ -284,7 +284,13 @@ pub fn revalidated_for_load(mut study: Study, payload: f64) -> Result<Study> {
 /// Simulate one cycle of `case` on `span` with its history; the summary and
 /// the result. The span model runs for `--span vertical` and for any span of
 /// a drum winder; with `All` on the span model the orders also run alone.
-pub fn simulate(study: &Study, case: &Case, choice: OrderChoice, span: SpanKind) -> Result<(Summary, Simulated)> {
+pub fn simulate(
+    study: &Study,
+    case: &Case,
+    choice: OrderChoice,
+    span: SpanKind,
+    progress: &dyn crate::progress::Progress,
+) -> Result<(Summary, Simulated)> {
     if span == SpanKind::Vertical || study.kind == HoistKind::DrumWinder {
         if choice == OrderChoice::Worst {
             return Err(Error::Usage {
@@ -295,14 +301,32 @@ pub fn simulate(study: &Study, case: &Case, choice: OrderChoice, span: SpanKind)
                         .into(),
             });
         }
-        let result = simulate_span(study, case, span, None, true)?;
+        // With several orders, each alone and all together in parallel (the
+        // combined run of the set is the case's own run).
+        let several = choice == OrderChoice::All && case.orders.len() > 1;
+        progress.start(if several { case.orders.len() as u64 + 1 } else { 1 }, "span cycles");
+        let (result, set) = if several {
+            let s = run_orders(
+                study,
+                span,
+                study.ropes.direction,
+                case.payload,
+                &case.orders,
+                None,
+                progress,
+            );
+            progress.finish();
+            let s = s?;
+            (s.combined.clone(), Some(s))
+        } else {
+            let r = simulate_span(study, case, span, None, true);
+            progress.finish();
+            (r?, None)
+        };
         let mut summary = Summary::of_span(study, case, choice, span, &result);
-        let mut set = None;
-        if choice == OrderChoice::All && case.orders.len() > 1 {
-            let s = run_orders(study, span, study.ropes.direction, case.payload, &case.orders, None)?;
+        if let Some(s) = &set {
             summary.orders_summed_max_mm = Some(s.summed_max().0 * 1e3);
             summary.per_order_max_mm = Some(s.orders.iter().map(|(o, r)| (o.m, r.max_abs_midspan * 1e3)).collect());
-            set = Some(s);
         }
         Ok((summary, Simulated::Span(result, set)))
     } else {

@@ -111,12 +111,13 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let mut laps = Laps::start();
     let payload = study.payload_range.0;
     let run_all = |s: &Study, what: &str| -> Result<Vec<OrderSet>> {
-        progress.start((SPANS.len() * DIRECTIONS.len()) as u64, what);
+        let orders = s.active_orders();
+        let runs = SPANS.len() * DIRECTIONS.len() * (orders.len() + 1);
+        progress.start(runs as u64, what);
         let mut sets = Vec::new();
         for span in SPANS {
             for d in DIRECTIONS {
-                sets.push(run_orders(s, span, d, payload, &s.active_orders(), None)?);
-                progress.advance();
+                sets.push(run_orders(s, span, d, payload, &orders, None, progress)?);
             }
         }
         progress.finish();

@@ -480,7 +480,7 @@ pub fn order_histories(title: &str, set: &OrderSet, threshold: (f64, &str)) -> F
 }
 
 /// Window of the amplitude envelope in the tolerance charts [s].
-const ENVELOPE_S: f64 = 0.5;
+pub const ENVELOPE_S: f64 = 0.5;
 
 /// The envelope max |w| over consecutive windows of `window` seconds, one
 /// point per window at its centre.

@@ -75,7 +75,8 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
             crate::model::excitation::order_words(&order)
         );
     }
-    let (mut summary, result) = match simulate(&study, &case, args.order, args.span) {
+    let bar = super::progress::Bar::new(quiet);
+    let (mut summary, result) = match simulate(&study, &case, args.order, args.span, &bar) {
         Ok(r) => r,
         // A diverging run is a FAIL of the amplitude criterion (exit 1), as
         // a case that cannot be simulated is in `hoist run`.

@@ -66,6 +66,11 @@ pub fn provenance(s: &StudyInfo) -> String {
     o
 }
 
+/// A chart in the Markdown with the line under it that says what it shows.
+pub fn figure(alt: &str, stem: &str, caption: &str) -> String {
+    format!("\n![{alt}]({stem}.svg)\n\n*{caption}*\n")
+}
+
 /// Text from the study as one Markdown table cell: `|` escaped, line
 /// breaks joined (a `|` in a note would otherwise end the cell).
 pub fn cell(text: &str) -> String {

@@ -405,7 +405,14 @@ pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
         }
     }
     for ord in &charted {
-        let _ = writeln!(o, "\n![load sweep, order {ord}](load_sweep_order{ord}.svg)");
+        o.push_str(&super::figure(
+            &format!("load sweep, order {ord}"),
+            &format!("load_sweep_order{ord}"),
+            &format!(
+                "Maximum midspan amplitude over the cycle against hoisting load, {}, one line per wobble amplitude A; dashed: the threshold; shaded: the operating load range.",
+                crate::model::excitation::order_words(ord)
+            ),
+        ));
     }
     let _ = writeln!(
         o,
@@ -430,20 +437,42 @@ pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
         );
     }
     let mut figures = vec![
-        ("resonance map", "resonance_map".to_string()),
-        ("amplitude–frequency", "amplitude_frequency".to_string()),
-        ("motion profile", "motion_profile".to_string()),
-        ("sheave-end excitation", "excitation".to_string()),
+        (
+            "resonance map".to_string(),
+            "resonance_map".to_string(),
+            format!(
+                "Top: the catenary's natural frequencies at maximum speed (solid) and their range over the cycle (dashed) against load, with each wobble order's excitation frequency at maximum speed (horizontal lines); shaded: the operating load range. Bottom: the same frequencies and the order lines against maximum speed at {} kg. Where an order line meets a natural frequency, that order resonates.",
+                num(sw.map.speed_map_load_kg)
+            ),
+        ),
+        (
+            "amplitude–frequency".to_string(),
+            "amplitude_frequency".to_string(),
+            "Maximum midspan amplitude against the excitation frequency at a fixed catenary: the time-domain response from rest over the constant-speed dwell (solid) and the closed-form steady state (dashed); the grey verticals are the wobble orders at maximum speed.".to_string(),
+        ),
+        (
+            "motion profile".to_string(),
+            "motion_profile".to_string(),
+            "The hoisting cycle: tail-rope and vertical-rope lengths, speed and acceleration against time.".to_string(),
+        ),
+        (
+            "sheave-end excitation".to_string(),
+            "excitation".to_string(),
+            "The axial wobble of the sheave at the catenary's end, e(t), for each order alone at the chart's amplitude, over the cycle.".to_string(),
+        ),
     ];
     for h in &sw.histories {
-        figures.push(if h.stem == "midspan_full_load" {
-            ("midspan, full load", h.stem.clone())
-        } else {
-            ("midspan, no load", h.stem.clone())
-        });
+        figures.push((
+            format!("midspan, {}", h.what),
+            h.stem.clone(),
+            format!(
+                "Midspan displacement y(L_c/2, t) over the cycle at {}, one panel per wobble order alone (its load and amplitude in the panel's title).",
+                h.what
+            ),
+        ));
     }
-    for (title, stem) in figures {
-        let _ = writeln!(o, "\n![{title}]({stem}.svg)");
+    for (alt, stem, caption) in figures {
+        o.push_str(&super::figure(&alt, &stem, &caption));
     }
     o
 }

@@ -203,7 +203,7 @@ pub fn markdown(
     }
     let _ = writeln!(
         o,
-        "\n![probability of exceeding the threshold](uncertainty_exceedance.svg)\n\nThe shaded band on the load-sweep chart `load_sweep_order{}` is the 5–95 % range of the samples, the dashed line their median.\n\n![tornado](uncertainty_tornado.svg)\n\n| parameter | at min [mm] | at max [mm] | largest change [mm] |\n|---|---:|---:|---:|",
+        "\n![probability of exceeding the threshold](uncertainty_exceedance.svg)\n\n*The share of the samples whose worst-case amplitude exceeds the threshold, at each load of the band. The shaded band on the load-sweep chart `load_sweep_order{}` is the 5–95 % range of the samples, the dashed line their median.*\n\n![tornado](uncertainty_tornado.svg)\n\n*The peak worst-case amplitude over the operating range with each uncertain parameter alone at its lower bound (blue) and its upper bound (red), drawn from the study's values; the threshold and the study's value are the dashed lines; the longest bar is the unknown that matters most.*\n\n| parameter | at min [mm] | at max [mm] | largest change [mm] |\n|---|---:|---:|---:|",
         chart::uncertainty::band_chart(study)
     );
     for t in &b.tornado {

@@ -285,18 +285,16 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     }
     o.push_str(&super::published_section(study, |q| engine_value(run, thr, q)));
     for set in &run.sets {
-        let _ = writeln!(
-            o,
-            "\n![{} {}: per-order histories](orders_{}.svg)",
-            set.span.name(),
-            set.direction.name(),
-            stem(set)
-        );
+        o.push_str(&super::figure(
+            &format!("{} {}: per-order histories", set.span.name(), set.direction.name()),
+            &format!("orders_{}", stem(set)),
+            &format!(
+                "Midpoint displacement of the {} span, {}, against time: each order alone, then their sum with the combined run dashed on top and the ±threshold lines; where the total approaches them the adjacent ropes can touch.",
+                set.span.name(),
+                set.direction.name()
+            ),
+        ));
     }
-    let _ = writeln!(
-        o,
-        "\nEach chart shows each order alone, then their sum with the combined run dashed on top. The sum panel carries the ±threshold lines: where the total approaches them the adjacent ropes can touch."
-    );
 
     // Tolerances
     let list: Vec<String> = amps.iter().map(|b| num(b * 1e3)).collect();
@@ -323,13 +321,16 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     }
     o.push_str(&any_phase_section(run));
     for set in &run.sets {
-        let _ = writeln!(
-            o,
-            "\n![{} {}: tolerance curves](tolerance_{}.svg)",
-            set.span.name(),
-            set.direction.name(),
-            stem(set)
-        );
+        o.push_str(&super::figure(
+            &format!("{} {}: tolerance curves", set.span.name(), set.direction.name()),
+            &format!("tolerance_{}", stem(set)),
+            &format!(
+                "{} span, {}: the envelope of the total midpoint displacement over {} s windows for each equal wobble amplitude B, with the threshold (top), and the same as a distance proportion of the rope spacing (bottom).",
+                set.span.name(),
+                set.direction.name(),
+                num(figures::ENVELOPE_S)
+            ),
+        ));
     }
 
     // Convergence

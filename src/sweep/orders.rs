@@ -12,6 +12,7 @@
 use crate::error::Result;
 use crate::model::excitation::Order;
 use crate::model::tension::Direction;
+use crate::progress::Progress;
 use crate::solve::Case;
 use crate::solve::span_cycle::{SpanKind, SpanResult, simulate_span};
 use crate::study::Study;
@@ -109,7 +110,8 @@ pub fn distance_proportion(w: f64, d: f64, half_spacing: bool) -> f64 {
 
 /// Run each of `orders` alone and all together on `span` in `direction`
 /// at `payload`, with `modes` sine modes (None: the study's), in parallel;
-/// histories at the study's output interval.
+/// histories at the study's output interval. `progress` advances once per
+/// finished run (orders + 1 of them); the caller starts and finishes it.
 pub fn run_orders(
     study: &Study,
     span: SpanKind,
@@ -117,6 +119,7 @@ pub fn run_orders(
     payload: f64,
     orders: &[Order],
     modes: Option<usize>,
+    progress: &dyn Progress,
 ) -> Result<OrderSet> {
     let s = study.in_direction(direction);
     let active: Vec<Order> = orders.to_vec();
@@ -129,7 +132,9 @@ pub fn run_orders(
                 payload,
                 orders: orders.clone(),
             };
-            simulate_span(&s, &case, span, modes, true)
+            let r = simulate_span(&s, &case, span, modes, true);
+            progress.advance();
+            r
         })
         .collect();
     let mut results = results.into_iter().collect::<Result<Vec<_>>>()?;
