@@ -1,8 +1,11 @@
 //! Benchmarks of the span model (vertical rope, drum-winder catenary): the
-//! right-hand side at 60 modes with a guided conveyance, one P19
-//! vertical-rope cycle (120 s, 60 modes, rtol 1e-7), one P19 catenary cycle
-//! and one P16 coupled vertical-rope cycle (48 + 4 + 1 modes). Each bench
-//! checks its result so a fast wrong answer cannot pass unnoticed.
+//! right-hand side at 60 modes with a guided conveyance, in its integrated
+//! form (docs/model.md eq. (27b)) beside the nine moments as defined (the
+//! form before it, kept as `Span::derivative_full`), one P19 vertical-rope
+//! cycle (120 s, 60 modes, rtol 1e-7, all orders), the case of one
+//! P19 lifting cycle of order 2 at rtol 1e-9, one P19 catenary cycle and one
+//! P16 coupled vertical-rope cycle (48 + 4 + 1 modes). Each bench checks its
+//! result so a fast wrong answer cannot pass unnoticed.
 //!
 //! Run: `cargo bench --bench span`.
 
@@ -21,8 +24,10 @@ fn load(name: &str) -> study::Study {
     study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies").join(name)).expect("bundled study loads")
 }
 
-#[divan::bench]
-fn rhs_60_modes_guided(bencher: divan::Bencher) {
+/// The right-hand side in its integrated form (what the cycles use) and
+/// from the nine moments as defined.
+#[divan::bench(args = ["integrated", "defined"])]
+fn rhs_60_modes_guided(bencher: divan::Bencher, form: &str) {
     let span = Span::new(60, FarEnd::Guided, 0.0);
     let y: Vec<f64> = (0..span.dim()).map(|i| 1e-3 * (i as f64 + 1.0).recip()).collect();
     let mut dy = vec![0.0; span.dim()];
@@ -45,9 +50,36 @@ fn rhs_60_modes_guided(bencher: divan::Bencher) {
             edd: -6e-2,
         },
     };
+    let full = form == "defined";
     bencher.bench_local(|| {
-        span.derivative(divan::black_box(&op), divan::black_box(&y), &mut dy);
+        if full {
+            span.derivative_full(divan::black_box(&op), divan::black_box(&y), &mut dy);
+        } else {
+            span.derivative(divan::black_box(&op), divan::black_box(&y), &mut dy);
+        }
         assert!(dy[span.dofs()].is_finite());
+    });
+}
+
+/// One P19 vertical-rope lifting cycle of order 2 alone at 3 mm, 60 modes,
+/// rtol 1e-9, down to the study's 20 m minimum length.
+#[divan::bench(sample_count = 3)]
+fn p19_vertical_lifting_order2_rtol_1e9(bencher: divan::Bencher) {
+    let mut s = load("p19-winding-hoist.toml");
+    s.solver.rtol = 1e-9;
+    let case = Case {
+        payload: 0.0,
+        orders: s.active_orders().into_iter().filter(|o| o.m == 2).collect(),
+    };
+    assert_eq!(case.orders.len(), 1);
+    bencher.bench_local(|| {
+        let r = simulate_span(&s, &case, SpanKind::Vertical, None, false).expect("cycle runs");
+        assert!(
+            r.max_abs_midspan > 0.03 && r.max_abs_midspan < 0.05,
+            "{}",
+            r.max_abs_midspan
+        );
+        r
     });
 }
 

@@ -154,13 +154,35 @@ pub(crate) struct Moments {
     pub f_c1: Vec<f64>,
     pub f_t0: Vec<f64>,
     pub f_t1: Vec<f64>,
+    /// The fast form of the field terms (see [`Moments::subtract_field_terms`]):
+    /// per row j whose test function vanishes at both ends, the
+    /// interleaved (∫Φ_i'Φ_j, ∫ψΦ_i'Φ_j, ∫ψΦ_i'Φ_j', ∫ψ²Φ_i'Φ_j') of
+    /// every column i; None when ∫Φ_i'Φ_j' is not diagonal on those rows.
+    fast: Option<FastRows>,
+}
+
+/// The field terms of the rows whose test function Φ_j vanishes at ψ = 0
+/// and ψ = 1, after integration by parts (docs/model.md eq. (27b)):
+/// ∫ψ^kΦ_i''Φ_j = −k∫ψ^(k−1)Φ_i'Φ_j − ∫ψ^kΦ_i'Φ_j', so the seven moment
+/// matrices of the stiffness and the two of the damping reduce to four
+/// dense ones and the diagonal of ∫Φ_i'Φ_j'.
+#[derive(Debug, Clone)]
+struct FastRows {
+    /// Rows j taking the fast form (ascending); the others keep the full one.
+    rows: Vec<usize>,
+    /// Per listed row, per column: [B0, B1, S1, S2].
+    entries: Vec<[f64; 4]>,
+    /// ∫Φ_j'Φ_j' of each listed row.
+    s0_diag: Vec<f64>,
+    /// Rows not listed.
+    others: Vec<usize>,
 }
 
 impl Moments {
     /// By Gauss–Legendre quadrature with `points` nodes; `basis(i, ψ)` gives
     /// (Φ_i, Φ_i', Φ_i'').
     pub fn new(n: usize, points: usize, basis: impl Fn(usize, f64) -> (f64, f64, f64)) -> Self {
-        let mut mats = vec![vec![0.0; n * n]; 8];
+        let mut mats = vec![vec![0.0; n * n]; 9];
         let mut vecs = vec![vec![0.0; n]; 5];
         let mut vals = vec![(0.0, 0.0, 0.0); n];
         for (psi, w) in gauss_legendre(points) {
@@ -186,10 +208,12 @@ impl Moments {
                     mats[5][k] += w * p2 * ddi * fj;
                     mats[6][k] += w * di * dj;
                     mats[7][k] += w * psi * di * dj;
+                    mats[8][k] += w * p2 * di * dj;
                 }
             }
         }
-        let [m0, b0, b1, d0, d1, d2, s0, s1]: [Vec<f64>; 8] = mats.try_into().unwrap_or_else(|_| unreachable!());
+        let [m0, b0, b1, d0, d1, d2, s0, s1, s2]: [Vec<f64>; 9] = mats.try_into().unwrap_or_else(|_| unreachable!());
+        let fast = FastRows::new(n, &basis, &b0, &b1, &s0, &s1, &s2);
         let [f_ramp, f_c0, f_c1, f_t0, f_t1]: [Vec<f64>; 5] = vecs.try_into().unwrap_or_else(|_| unreachable!());
         Moments {
             n,
@@ -206,24 +230,56 @@ impl Moments {
             f_c1,
             f_t0,
             f_t1,
+            fast,
         }
     }
 
     /// r_j −= Σ_i [ρ(β²Φ_i'' + γΦ_i')Φ_j + (T₀S0 + T₁S1)/l²]x_i + 2ρ∫βΦ_i'Φ_j ẋ_i:
     /// the convective and tension terms of the weak form of ρD²f − (T f_x)_x
     /// (`t0`, `t1` may be any stiffness, e.g. EA for the longitudinal field).
+    /// Rows whose test function vanishes at both ends take the integrated
+    /// form of [`FastRows`]; the others the nine moments as defined.
     pub fn subtract_field_terms(&self, op: &SpanOp, t0: f64, t1: f64, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        let k = FieldCoefficients::new(op, t0, t1);
+        match &self.fast {
+            Some(f) => {
+                f.subtract(&k, x, xd, r);
+                for &j in &f.others {
+                    self.subtract_row(&k, j, x, xd, r);
+                }
+            }
+            None => {
+                for j in 0..self.n {
+                    self.subtract_row(&k, j, x, xd, r);
+                }
+            }
+        }
+    }
+
+    /// The field terms as defined, without the integrated form (the
+    /// reference of the fast one).
+    pub fn subtract_field_terms_full(&self, op: &SpanOp, t0: f64, t1: f64, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        let k = FieldCoefficients::new(op, t0, t1);
+        for j in 0..self.n {
+            self.subtract_row(&k, j, x, xd, r);
+        }
+    }
+
+    /// Row j of the field terms from the nine moments.
+    fn subtract_row(&self, k: &FieldCoefficients, j: usize, x: &[f64], xd: &[f64], r: &mut [f64]) {
         let n = self.n;
-        let (b0, b1, g0, g1) = op.convection();
-        let rho = op.rho;
-        let il2 = 1.0 / (op.length * op.length);
-        let k_d0 = rho * b0 * b0;
-        let k_d1 = rho * 2.0 * b0 * b1;
-        let k_d2 = rho * b1 * b1;
-        let (k_b0, k_b1) = (rho * g0, rho * g1);
-        let (k_s0, k_s1) = (t0 * il2, t1 * il2);
-        let (c_b0, c_b1) = (2.0 * rho * b0, 2.0 * rho * b1);
-        for j in 0..n {
+        let FieldCoefficients {
+            k_d0,
+            k_d1,
+            k_d2,
+            k_b0,
+            k_b1,
+            k_s0,
+            k_s1,
+            c_b0,
+            c_b1,
+        } = *k;
+        {
             let row = j * n..(j + 1) * n;
             let (b0r, b1r) = (&self.b0[row.clone()], &self.b1[row.clone()]);
             let (d0r, d1r, d2r) = (&self.d0[row.clone()], &self.d1[row.clone()], &self.d2[row.clone()]);
@@ -244,6 +300,110 @@ impl Moments {
         }
     }
 }
+
+/// The scalar coefficients of the field terms at one instant: stiffness
+/// k_·· of the moments D0…D2, B0, B1, S0, S1 and damping c_·· of B0, B1.
+#[derive(Debug, Clone, Copy)]
+struct FieldCoefficients {
+    k_d0: f64,
+    k_d1: f64,
+    k_d2: f64,
+    k_b0: f64,
+    k_b1: f64,
+    k_s0: f64,
+    k_s1: f64,
+    c_b0: f64,
+    c_b1: f64,
+}
+
+impl FieldCoefficients {
+    fn new(op: &SpanOp, t0: f64, t1: f64) -> Self {
+        let (b0, b1, g0, g1) = op.convection();
+        let rho = op.rho;
+        let il2 = 1.0 / (op.length * op.length);
+        FieldCoefficients {
+            k_d0: rho * b0 * b0,
+            k_d1: rho * 2.0 * b0 * b1,
+            k_d2: rho * b1 * b1,
+            k_b0: rho * g0,
+            k_b1: rho * g1,
+            k_s0: t0 * il2,
+            k_s1: t1 * il2,
+            c_b0: 2.0 * rho * b0,
+            c_b1: 2.0 * rho * b1,
+        }
+    }
+}
+
+impl FastRows {
+    /// The fast rows of a basis, or None when ∫Φ_i'Φ_j' has off-diagonal
+    /// entries on them (then the integrated form saves nothing).
+    fn new(
+        n: usize,
+        basis: &impl Fn(usize, f64) -> (f64, f64, f64),
+        b0: &[f64],
+        b1: &[f64],
+        s0: &[f64],
+        s1: &[f64],
+        s2: &[f64],
+    ) -> Option<Self> {
+        let (rows, others): (Vec<usize>, Vec<usize>) =
+            (0..n).partition(|&j| basis(j, 0.0).0.abs() < 1e-12 && basis(j, 1.0).0.abs() < 1e-12);
+        if rows.is_empty() || n > MAX_FAST {
+            return None;
+        }
+        let scale = rows.iter().map(|&j| s0[j * n + j].abs()).fold(0.0, f64::max);
+        let diagonal = rows
+            .iter()
+            .all(|&j| (0..n).all(|i| i == j || s0[j * n + i].abs() <= 1e-10 * scale));
+        if !diagonal {
+            return None;
+        }
+        let entries = rows
+            .iter()
+            .flat_map(|&j| (0..n).map(move |i| j * n + i))
+            .map(|k| [b0[k], b1[k], s1[k], s2[k]])
+            .collect();
+        Some(FastRows {
+            s0_diag: rows.iter().map(|&j| s0[j * n + j]).collect(),
+            rows,
+            entries,
+            others,
+        })
+    }
+
+    /// r_j −= the field terms of each fast row: with D0 = −S0, D1 = −B0 − S1
+    /// and D2 = −2B1 − S2 the stiffness is (k_s0 − k_d0)S0 + (k_b0 − k_d1)B0
+    /// + (k_b1 − 2k_d2)B1 + (k_s1 − k_d1)S1 − k_d2 S2.
+    fn subtract(&self, k: &FieldCoefficients, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        let n = x.len();
+        let a_s0 = k.k_s0 - k.k_d0;
+        let (a_b0, a_b1) = (k.k_b0 - k.k_d1, k.k_b1 - 2.0 * k.k_d2);
+        let (a_s1, a_s2) = (k.k_s1 - k.k_d1, -k.k_d2);
+        // What each moment multiplies, per column, on the stack.
+        let mut u = [[0.0f64; 4]; MAX_FAST];
+        for (ui, (&xi, &vi)) in u.iter_mut().zip(x.iter().zip(xd)) {
+            *ui = [a_b0 * xi + k.c_b0 * vi, a_b1 * xi + k.c_b1 * vi, a_s1 * xi, a_s2 * xi];
+        }
+        let u = &u[..n];
+        for (row, &j) in self.rows.iter().enumerate() {
+            let e = &self.entries[row * n..(row + 1) * n];
+            // Four independent partial sums (one per moment) so the adds
+            // of consecutive columns do not wait on each other.
+            let mut acc = [0.0f64; 4];
+            for (m, w) in e.iter().zip(u) {
+                for k in 0..4 {
+                    acc[k] += m[k] * w[k];
+                }
+            }
+            r[j] -= (acc[0] + acc[1]) + (acc[2] + acc[3]) + a_s0 * self.s0_diag[row] * x[j];
+        }
+    }
+}
+
+/// The largest basis that takes the fast form (its per-column products
+/// live on the stack).
+const MAX_FAST: usize = 512;
 
 /// Trial function i (0-based) of a span with `modes` sines: value, slope, curvature at ψ.
 fn basis(i: usize, modes: usize, psi: f64) -> (f64, f64, f64) {
@@ -283,16 +443,31 @@ impl Span {
 
     /// Right-hand side dy/dt; no allocation.
     pub fn derivative(&self, op: &SpanOp, y: &[f64], dy: &mut [f64]) {
+        self.derivative_with(op, y, dy, false);
+    }
+
+    /// The same from the nine moments as defined, without the integrated
+    /// form of the field terms: the reference of tests and benches.
+    #[doc(hidden)]
+    pub fn derivative_full(&self, op: &SpanOp, y: &[f64], dy: &mut [f64]) {
+        self.derivative_with(op, y, dy, true);
+    }
+
+    fn derivative_with(&self, op: &SpanOp, y: &[f64], dy: &mut [f64], full: bool) {
         let n = self.n;
         let (x, xd) = y.split_at(n);
         let (dx, dxd) = dy.split_at_mut(n);
-        self.residual(op, x, xd, dxd);
+        self.residual_with(op, x, xd, dxd, full);
         self.apply_inverse_mass(op, x, xd, dxd);
         dx.copy_from_slice(xd);
     }
 
     /// The residual r = F − C Ẋ − K X of the rope (without the guide terms).
     pub(crate) fn residual(&self, op: &SpanOp, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        self.residual_with(op, x, xd, r, false);
+    }
+
+    fn residual_with(&self, op: &SpanOp, x: &[f64], xd: &[f64], r: &mut [f64], full: bool) {
         let m = &self.mom;
         // 1. forcing by the sheave-end motion, F of the module doc
         let (b0, b1, g0, g1) = op.convection();
@@ -307,7 +482,11 @@ impl Span {
             r[j] = -fe * m.f_ramp[j] + f0 * m.f_c0[j] + f1 * m.f_c1[j] + ft0 * m.f_t0[j] + ft1 * m.f_t1[j];
         }
         // 2. convective and tension terms
-        m.subtract_field_terms(op, op.t0, op.t1, x, xd, r);
+        if full {
+            m.subtract_field_terms_full(op, op.t0, op.t1, x, xd, r);
+        } else {
+            m.subtract_field_terms(op, op.t0, op.t1, x, xd, r);
+        }
         // 3. modal damping of the sine modes
         if self.damping_ratio > 0.0 {
             let c_bar = ((op.t0 + 0.5 * op.t1) / rho).max(0.0).sqrt();
@@ -446,5 +625,100 @@ impl Span {
         };
         let s = super::modal::probe_state_matrix(self.dim(), |y, dy| undamped.derivative(&frozen, y, dy));
         super::modal::oscillation_frequencies(&s, self.dim())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn op(length: f64, lifting: bool) -> SpanOp {
+        let s = if lifting { -1.0 } else { 1.0 };
+        SpanOp {
+            length,
+            length_rate: 15.0 * s,
+            length_acc: -0.8 * s,
+            v: 15.0 * s,
+            v_rate: -0.8 * s,
+            rho: 8.53,
+            t0: 560_000.0,
+            t1: -66_000.0,
+            end_mass: 50_000.0,
+            guide_stiffness: 5.8e5,
+            guide_damping: 8e4,
+            axial_end_mass: 50_000.0,
+            end: EndMotion {
+                e: 1e-3,
+                ed: 4e-3,
+                edd: -6e-2,
+            },
+        }
+    }
+
+    /// A deterministic state with every entry nonzero.
+    fn state(n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| 1e-3 * ((i as f64 * 0.7).sin() + 0.3) / (1.0 + i as f64).sqrt())
+            .collect()
+    }
+
+    /// The integrated form of the field terms (eq. (27b)) equals the nine
+    /// moments as defined, for both far ends, with damping, at a long and a
+    /// short length and both directions.
+    #[test]
+    fn integrated_field_terms_equal_the_defined_ones() {
+        for (modes, end, zeta) in [
+            (60, FarEnd::Clamped, 0.0),
+            (60, FarEnd::Guided, 0.02),
+            (7, FarEnd::Guided, 0.0),
+        ] {
+            let span = Span::new(modes, end, zeta);
+            assert!(span.mom.fast.is_some(), "the sine rows take the fast form");
+            let y = state(span.dim());
+            for (l, lifting) in [(1600.0, true), (20.0, true), (300.0, false)] {
+                let o = op(l, lifting);
+                let (mut fast, mut full) = (vec![0.0; span.dim()], vec![0.0; span.dim()]);
+                span.derivative(&o, &y, &mut fast);
+                span.derivative_full(&o, &y, &mut full);
+                let scale = full.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                for (i, (a, b)) in fast.iter().zip(&full).enumerate() {
+                    assert!(
+                        (a - b).abs() <= 1e-9 * scale,
+                        "N = {modes}, {end:?}, l = {l}: row {i}: {a} vs {b} (scale {scale})"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A basis whose extra functions do not vanish at the ends (the
+    /// longitudinal chain's ramps) keeps the defined form on those rows.
+    #[test]
+    fn rows_with_nonzero_ends_keep_the_defined_form() {
+        let sines = 12;
+        let b = |i: usize, psi: f64| {
+            if i < sines {
+                basis(i, sines, psi)
+            } else if i == sines {
+                (psi, 1.0, 0.0)
+            } else {
+                (1.0 - psi, -1.0, 0.0)
+            }
+        };
+        let n = sines + 2;
+        let m = Moments::new(n, 3 * sines + 48, b);
+        let fast = m.fast.as_ref().expect("the sine rows are fast");
+        assert_eq!(fast.others, vec![sines, sines + 1]);
+        let (x, xd) = (state(n), state(n + 3)[3..].to_vec());
+        for (l, lifting) in [(80.0, true), (900.0, false)] {
+            let o = op(l, lifting);
+            let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+            m.subtract_field_terms(&o, 2.0e8, 0.0, &x, &xd, &mut a);
+            m.subtract_field_terms_full(&o, 2.0e8, 0.0, &x, &xd, &mut b);
+            let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for (i, (p, q)) in a.iter().zip(&b).enumerate() {
+                assert!((p - q).abs() <= 1e-9 * scale, "row {i}: {p} vs {q}");
+            }
+        }
     }
 }
