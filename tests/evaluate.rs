@@ -53,7 +53,8 @@ fn dakota_files_carry_the_library_evaluation() {
     assert!(
         err.contains("worst catenary amplitude over the operating loads ≤")
             && err.contains("static tension of one side ≤ 900 kN")
-            && err.contains("overall: "),
+            && err.contains("design: preload +4200 kg")
+            && !err.contains("overall: "),
         "{err}"
     );
     let text = std::fs::read_to_string(&results).unwrap();

@@ -40,7 +40,9 @@ fn p19_maxima_equal_those_of_the_defined_form() {
             .iter()
             .map(|o| o["max_mm"].as_f64().unwrap())
             .collect();
-        for (k, (x, y)) in b["per_order_max_mm"].as_array().unwrap().iter().zip(&per).enumerate() {
+        let was = b["per_order_max_mm"].as_array().unwrap();
+        assert_eq!(was.len(), per.len(), "{what}: the orders");
+        for (k, (x, y)) in was.iter().zip(&per).enumerate() {
             close(x.as_f64().unwrap(), *y, &format!("{what}, order {}", k + 1));
         }
         for field in ["combined_max_mm", "sum_of_orders_max_mm"] {

@@ -107,11 +107,10 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
             }
         );
     }
-    super::print_verdicts(
-        &crate::analysis::design::evaluation_verdicts(&study, threshold, &e),
-        quiet,
-    );
     if !quiet {
+        // The verdicts of the design; the exit code says only whether it
+        // could be evaluated (Dakota's convention), so no overall line.
+        super::print_verdict_lines(&crate::analysis::design::evaluation_verdicts(&study, threshold, &e));
         eprintln!("results written to {}", results_path.display());
     }
     Ok(if selected.is_some() {

@@ -91,20 +91,26 @@ pub fn run(cli: Cli) -> Result<Outcome> {
     }
 }
 
+/// One line per criterion on stderr: status, title, detail and reason.
+pub fn print_verdict_lines(verdicts: &[Verdict]) {
+    for v in verdicts {
+        let detail = match (&v.reason, v.status) {
+            (Some(r), Status::NotChecked) => r.clone(),
+            (Some(r), _) if v.detail.is_empty() => r.clone(),
+            (Some(r), _) => format!("{}; {r}", v.detail),
+            (None, _) => v.detail.clone(),
+        };
+        eprintln!("{:>11}  {}: {detail}", v.status.label(), v.title);
+    }
+}
+
 /// Print the verdicts of a run on stderr (unless `quiet`): one line per
 /// checked criterion, then the overall verdict.
 pub fn print_verdicts(verdicts: &[Verdict], quiet: bool) {
     if quiet {
         return;
     }
-    for v in verdicts {
-        let detail = match (&v.reason, v.status) {
-            (Some(r), Status::NotChecked) => r.clone(),
-            (Some(r), _) => format!("{}; {r}", v.detail),
-            (None, _) => v.detail.clone(),
-        };
-        eprintln!("{:>11}  {}: {detail}", v.status.label(), v.title);
-    }
+    print_verdict_lines(verdicts);
     let failed = verdicts.iter().filter(|v| v.status == Status::Fail).count();
     if failed == 0 {
         eprintln!("overall: PASS");

@@ -88,7 +88,18 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
                 study.amplitude_threshold,
                 Err(e.to_string()),
             );
-            if quiet {
+            if args.json {
+                let failed = serde_json::json!({
+                    "study": study.name,
+                    "span": args.span.name(),
+                    "load_kg": payload,
+                    "order": order,
+                    "error": e.to_string(),
+                    "time_s": match &e { Error::Simulation { time_s, .. } => *time_s, _ => None },
+                    "verdict": verdict,
+                });
+                println!("{}", serde_json::to_string_pretty(&failed).expect("summary serialises"));
+            } else if quiet {
                 eprintln!("{e}");
             }
             super::print_verdicts(std::slice::from_ref(&verdict), quiet);

@@ -176,6 +176,8 @@ struct FastRows {
     s0_diag: Vec<f64>,
     /// Rows not listed.
     others: Vec<usize>,
+    /// Size of the basis (columns per row).
+    n: usize,
 }
 
 impl Moments {
@@ -352,10 +354,10 @@ impl FastRows {
         if rows.is_empty() || n > MAX_FAST {
             return None;
         }
-        let scale = rows.iter().map(|&j| s0[j * n + j].abs()).fold(0.0, f64::max);
-        let diagonal = rows
-            .iter()
-            .all(|&j| (0..n).all(|i| i == j || s0[j * n + i].abs() <= 1e-10 * scale));
+        // Off-diagonal entries against the geometric mean of their diagonals.
+        let diagonal = rows.iter().all(|&j| {
+            (0..n).all(|i| i == j || s0[j * n + i].abs() <= 1e-10 * (s0[j * n + j] * s0[i * n + i]).abs().sqrt())
+        });
         if !diagonal {
             return None;
         }
@@ -369,6 +371,7 @@ impl FastRows {
             rows,
             entries,
             others,
+            n,
         })
     }
 
@@ -376,12 +379,22 @@ impl FastRows {
     /// and D2 = −2B1 − S2 the stiffness is (k_s0 − k_d0)S0 + (k_b0 − k_d1)B0
     /// + (k_b1 − 2k_d2)B1 + (k_s1 − k_d1)S1 − k_d2 S2.
     fn subtract(&self, k: &FieldCoefficients, x: &[f64], xd: &[f64], r: &mut [f64]) {
-        let n = x.len();
+        // A small buffer for small bases: it is cleared on every call.
+        if self.n <= 64 {
+            self.subtract_in::<64>(k, x, xd, r)
+        } else {
+            self.subtract_in::<MAX_FAST>(k, x, xd, r)
+        }
+    }
+
+    fn subtract_in<const M: usize>(&self, k: &FieldCoefficients, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        let n = self.n;
+        debug_assert!(x.len() == n && xd.len() == n && n <= M);
         let a_s0 = k.k_s0 - k.k_d0;
         let (a_b0, a_b1) = (k.k_b0 - k.k_d1, k.k_b1 - 2.0 * k.k_d2);
         let (a_s1, a_s2) = (k.k_s1 - k.k_d1, -k.k_d2);
         // What each moment multiplies, per column, on the stack.
-        let mut u = [[0.0f64; 4]; MAX_FAST];
+        let mut u = [[0.0f64; 4]; M];
         for (ui, (&xi, &vi)) in u.iter_mut().zip(x.iter().zip(xd)) {
             *ui = [a_b0 * xi + k.c_b0 * vi, a_b1 * xi + k.c_b1 * vi, a_s1 * xi, a_s2 * xi];
         }

@@ -125,16 +125,29 @@ pub fn run_orders(
     let active: Vec<Order> = orders.to_vec();
     let mut cases: Vec<Vec<Order>> = active.iter().map(|o| vec![*o]).collect();
     cases.push(active.clone());
+    let combined_index = cases.len() - 1;
     let results: Vec<Result<SpanResult>> = cases
         .par_iter()
-        .map(|orders| {
+        .enumerate()
+        .map(|(k, orders)| {
             let case = Case {
                 payload,
                 orders: orders.clone(),
             };
             let r = simulate_span(&s, &case, span, modes, true);
             progress.advance();
-            r
+            // A failed run says which of the set it was.
+            r.map_err(|e| match e {
+                crate::error::Error::Simulation { time_s, reason } => crate::error::Error::Simulation {
+                    time_s,
+                    reason: if k == combined_index {
+                        format!("all orders together: {reason}")
+                    } else {
+                        format!("order {} alone: {reason}", orders[0].m)
+                    },
+                },
+                other => other,
+            })
         })
         .collect();
     let mut results = results.into_iter().collect::<Result<Vec<_>>>()?;
