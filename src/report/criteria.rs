@@ -215,10 +215,11 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
                 tension_margins(p.tension_after.as_ref()),
                 p.binding_constraint.as_deref().unwrap_or("–")
             );
-            let _ = writeln!(
-                charts,
-                "\n![preload curve at {t} mm](preload_curve_{t}mm.svg)\n\n*Worst case against added preload with the threshold; rope tension with its limits. Read the chosen preload where the curve first stays under the threshold.*"
-            );
+            charts.push_str(&super::figure(
+                &format!("preload curve at {t} mm"),
+                &format!("preload_curve_{t}mm"),
+                "Worst case against added preload with the threshold; rope tension with its limits. Read the chosen preload where the curve first stays under the threshold.",
+            ));
         }
         o.push_str(&charts);
     }
@@ -245,10 +246,11 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
                 d.evaluations
             );
             if d.contour_grid.axes.is_some() {
-                let _ = writeln!(
-                    charts,
-                    "\n![design map at {t} mm](design_contour_{t}mm.svg)\n\n*Worst-case amplitude over two design variables (darker is larger; the key under the map gives the shades). The threshold contour (solid) and half the threshold (dashed) appear where the map crosses those levels, the optimiser's evaluations off the grid as a blue dashed path; the grey lines cross at the chosen design.*"
-                );
+                charts.push_str(&super::figure(
+                    &format!("design map at {t} mm"),
+                    &format!("design_contour_{t}mm"),
+                    "Worst-case amplitude over two design variables (darker is larger; the key under the map gives the shades). The threshold contour (solid) and half the threshold (dashed) appear where the map crosses those levels, the optimiser's evaluations off the grid as a blue dashed path; the grey lines cross at the chosen design.",
+                ));
             }
         }
         o.push_str(&charts);
