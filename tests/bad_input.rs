@@ -432,3 +432,76 @@ fn missing_file_error_is_printed_once() {
     assert!(stderr.contains("nope.toml"), "{stderr}");
     assert_eq!(stderr.matches("os error 2").count(), 1, "{stderr}");
 }
+
+/// The P19 study with `extra` as its whole `[design]` section.
+fn winder_design(extra: &str) -> String {
+    let base = common::without_section(&common::study_text("p19-winding-hoist.toml"), "design");
+    format!("{base}\n[design]\n{extra}\n")
+}
+
+#[test]
+fn winder_design_with_a_friction_key() {
+    expect(
+        &winder_design("added_preload_kg = [0, 1000]"),
+        &[
+            "design.added_preload_kg",
+            "friction-hoist key",
+            "design.sheave_height_m",
+        ],
+    );
+}
+
+#[test]
+fn winder_design_bounds_reversed() {
+    expect(
+        &winder_design("sheave_height_m = [80, 40]"),
+        &["design.sheave_height_m", "[80, 40]", "upper ≥ lower"],
+    );
+}
+
+#[test]
+fn winder_tolerance_variable_and_fixed_amplitudes() {
+    expect(
+        &winder_design("tolerance_mm = [1, 10]\nwobble_amplitudes_mm = [3]"),
+        &["design.wobble_amplitudes_mm", "not both"],
+    );
+}
+
+#[test]
+fn winder_wobble_amplitude_negative() {
+    expect(
+        &winder_design("wobble_amplitudes_mm = [3, -1]"),
+        &["design.wobble_amplitudes_mm[1] = -1", "> 0"],
+    );
+}
+
+#[test]
+fn winder_design_needs_the_linear_model() {
+    let t =
+        winder_design("sheave_distance_m = [40, 70]").replacen("longitudinal_modes = 0", "longitudinal_modes = 4", 1);
+    expect(&t, &["vertical.longitudinal_modes = 4", "transverse-only"]);
+}
+
+#[test]
+fn friction_design_with_a_sheave_position() {
+    expect(
+        &variant("[design]\n", "[design]\nsheave_distance_m = [40, 60]\n"),
+        &["design.sheave_distance_m", "drum-winder key"],
+    );
+}
+
+#[test]
+fn fleet_angle_limit_without_a_drum_width() {
+    expect(
+        &winder_variant("[criteria]\n", "[criteria]\nmax_fleet_angle_deg = 1.5\n"),
+        &["criteria.max_fleet_angle_deg = 1.5", "hoist.drum_rope_width_m"],
+    );
+}
+
+#[test]
+fn drum_width_on_a_friction_hoist() {
+    expect(
+        &variant("[hoist]\n", "[hoist]\ndrum_rope_width_m = 2\n"),
+        &["hoist.drum_rope_width_m", "drum winders only"],
+    );
+}

@@ -157,7 +157,8 @@ fn drum_winder_report_end_to_end() {
     assert!(doc.errors.is_empty(), "HTML parse errors: {:?}", doc.errors);
     let sel = |s: &str| scraper::Selector::parse(s).unwrap();
     let charts = md.matches("![").count();
-    assert_eq!(charts, 8);
+    // 8 charts of the spans, one design contour per design search (B = 3, 4, 6 mm).
+    assert_eq!(charts, 8 + 3);
     assert_eq!(doc.select(&sel("figure > svg")).count(), charts);
     assert_eq!(doc.select(&sel("img, link, script")).count(), 0);
     let summary: serde_json::Value =
@@ -174,6 +175,23 @@ fn drum_winder_report_end_to_end() {
         assert!((sum / all - 1.0).abs() < 0.03, "{r}");
     }
     assert_eq!(summary["converged"], true);
+    // The design answer: one search per wobble amplitude, and the admissible
+    // tolerance at the current design equal to the smallest admissible B of
+    // the order sets (from the summed single-order histories: another path).
+    let opt: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap();
+    let w = &opt["drum_winder_design"];
+    assert_eq!(w["searches"].as_array().unwrap().len(), 3);
+    let from_sets = results[..4]
+        .iter()
+        .map(|r| r["admissible_b_mm_threshold"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    let adm = w["admissible_tolerance_mm"].as_f64().unwrap();
+    assert!((adm / from_sets - 1.0).abs() < 5e-3, "{adm} vs {from_sets}");
+    assert!(md.contains("| recommended design change |") && md.contains("\n## Design\n"));
+    for tag in ["_B3mm", "_B4mm", "_B6mm"] {
+        assert!(out.join(format!("design_history{tag}.csv")).is_file(), "{tag}");
+    }
     // Per-order tolerances for any phase: Σ g_m B_m ≤ limit in every
     // direction, equal in a binding one, and the report carries them.
     let any = summary["any_phase_tolerances"].as_array().unwrap();

@@ -343,7 +343,7 @@ pub fn smallest_passing_preload(study: &Study, lo: f64, hi: f64, tol: f64) -> Op
 }
 
 /// The multi-variable design at one threshold [mm].
-fn design_run(
+pub(crate) fn design_run(
     space: &Space,
     spec: &crate::study::DesignSpec,
     thr: f64,

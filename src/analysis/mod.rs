@@ -29,6 +29,7 @@ pub mod sweep;
 pub mod tolerance;
 pub mod verdict;
 pub mod winder;
+pub mod winder_design;
 
 pub use verdict::{Outcome, Status, Verdict};
 

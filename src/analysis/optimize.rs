@@ -229,3 +229,42 @@ pub fn run(study: &Study, settings: &Settings, progress: &dyn Progress) -> Resul
         verdicts,
     })
 }
+
+/// What `hoist optimize` produced for a drum winder.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct WinderOptimizeRun {
+    pub study: StudyInfo,
+    pub tension: TensionSection,
+    pub design: super::winder_design::WinderDesign,
+    pub verdicts: Vec<Verdict>,
+}
+
+impl WinderOptimizeRun {
+    /// The exit outcome.
+    pub fn outcome(&self) -> Outcome {
+        Outcome::of(&self.verdicts)
+    }
+}
+
+/// Run the design optimisation of a drum-winder study: the rope-tension
+/// check of the baseline and the drum-winder design searches
+/// (`analysis::winder_design`).
+pub fn run_winder(study: &Study, progress: &dyn Progress) -> Result<WinderOptimizeRun> {
+    if study.kind != HoistKind::DrumWinder {
+        return Err(Error::Usage {
+            option: "STUDY".into(),
+            value: study.source.display().to_string(),
+            allowed: "a drum-winder study".into(),
+        });
+    }
+    let tension = TensionSection::of(study);
+    let design = super::winder_design::searches(study, progress)?;
+    let mut verdicts = super::tension_verdicts(study, &tension.baseline);
+    verdicts.extend(super::winder_design::verdicts(&design));
+    Ok(WinderOptimizeRun {
+        study: StudyInfo::of(study),
+        tension,
+        design,
+        verdicts,
+    })
+}

@@ -3,7 +3,8 @@
 //! all together, under the study's phase law and the other one; the totals
 //! of the single-order histories ([P19] eq. (22)); tolerance curves; the
 //! admissible equal wobble amplitude; per-order tolerances for any phase;
-//! the convergence ladder; and the verdicts.
+//! the convergence ladder; the design searches of a `[design]` section
+//! (`analysis::winder_design`); and the verdicts.
 
 use super::convergence::{self, Check};
 use super::verdict::{self, Judged, Verdict};
@@ -103,6 +104,8 @@ pub struct WinderRun {
     pub any_phase: Vec<AnyPhase>,
     pub tension: TensionSection,
     pub verdicts: Vec<Verdict>,
+    /// The design searches of a study with a `[design]` section.
+    pub design: Option<super::winder_design::WinderDesign>,
     pub steps: Vec<(String, f64)>,
 }
 
@@ -181,7 +184,17 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     verdicts.push(convergence::verdict(&conv, study.convergence_limit));
     let tension = TensionSection::of(study);
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
+    // 5. the design searches (their answers are the report's recommended
+    //    change, not verdicts of the current design; `hoist optimize` judges them)
+    let design = if study.design_requested {
+        let d = super::winder_design::searches(study, progress)?;
+        laps.lap("design searches");
+        Some(d)
+    } else {
+        None
+    };
     Ok(WinderRun {
+        design,
         study: StudyInfo::of(study),
         payload_kg: payload,
         phase_law: study.phase_law,

@@ -1,10 +1,11 @@
 //! `hoist evaluate`: one design evaluation for an external driver (Dakota,
 //! OpenMDAO, pymoo); formats in `optimize::external`.
 //!
-//! The amplitude criterion is the one of `hoist optimize`: the worst case
-//! over the operating load range at the sweep's load step, for the
-//! `[design]` orders (default every order alone and all together), at the
-//! study's largest wobble amplitude. Exit codes: 0 evaluated (feasible or
+//! The amplitude criterion is the one of `hoist optimize`: for a friction
+//! hoist the worst case over the operating load range at the sweep's load
+//! step, for the `[design]` orders (default every order alone and all
+//! together), at the study's largest wobble amplitude; for a drum winder the
+//! worst of both spans and directions with all orders together. Exit codes: 0 evaluated (feasible or
 //! not: the numbers say which), 1 the design could not be evaluated (the
 //! results file says `FAIL`, Dakota's failure capturing), 2 invalid input.
 
@@ -52,13 +53,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     let params_path = required(&args.params.clone().or(args.params_pos.clone()), "--params")?;
     let results_path = required(&args.results.clone().or(args.results_pos.clone()), "--results")?;
     let study = crate::study::load(&args.study)?;
-    if study.kind == crate::study::HoistKind::DrumWinder {
-        return Err(Error::Usage {
-            option: "STUDY".into(),
-            value: args.study.display().to_string(),
-            allowed: "a friction-hoist study: the criterion is the catenary load sweep".into(),
-        });
-    }
+    let winder = study.kind == crate::study::HoistKind::DrumWinder;
     let format = args.format.unwrap_or(
         if params_path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
             Format::Json
@@ -83,7 +78,11 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         None => crate::output::mm_of(study.design.thresholds[0]),
     };
     let design = external::design_of(&params, Space::from_study(&study).baseline, &params_path)?;
-    let e = crate::analysis::design::evaluate_design(&study, threshold, design);
+    let e = if winder {
+        crate::analysis::winder_design::evaluate_design(&study, threshold, design)
+    } else {
+        crate::analysis::design::evaluate_design(&study, threshold, design)
+    };
     let selected = match external::responses(&e, threshold) {
         Some(all) => Some(external::select(&params, &all, &params_path)?),
         None => None,
@@ -92,10 +91,17 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     write_atomic(&results_path, text.as_bytes())?;
     if !quiet {
         eprintln!(
-            "design: preload +{} kg, L_c = {} m, v = {} m/s; cost J = {:.3}; {}",
-            crate::output::num(e.design.added_preload_kg),
-            crate::output::num(e.design.catenary_length_m),
-            crate::output::num(e.design.max_speed_m_per_s),
+            "design: {}; cost J = {:.3}; {}",
+            if winder {
+                crate::analysis::winder_design::design_text(&e.design)
+            } else {
+                format!(
+                    "preload +{} kg, L_c = {} m, v = {} m/s",
+                    crate::output::num(e.design.added_preload_kg),
+                    crate::output::num(e.design.catenary_length_m),
+                    crate::output::num(e.design.max_speed_m_per_s)
+                )
+            },
             e.cost,
             match (&e.error, e.feasible) {
                 (Some(err), _) => format!("could not be evaluated: {err}"),
@@ -110,7 +116,11 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     if !quiet {
         // The verdicts of the design; the exit code says only whether it
         // could be evaluated (Dakota's convention), so no overall line.
-        super::print_verdict_lines(&crate::analysis::design::evaluation_verdicts(&study, threshold, &e));
+        super::print_verdict_lines(&if winder {
+            crate::analysis::winder_design::evaluation_verdicts(&study, threshold, &e)
+        } else {
+            crate::analysis::design::evaluation_verdicts(&study, threshold, &e)
+        });
         eprintln!("results written to {}", results_path.display());
     }
     Ok(if selected.is_some() {

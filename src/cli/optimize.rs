@@ -67,13 +67,55 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         orders: args.orders.clone(),
         no_design: args.no_design,
     };
-    let settings = Settings::resolve(&base, &overrides)?;
     let dir = super::out_dir(&args.out, &base);
     let bar = super::progress::Bar::new(quiet);
+    if base.kind == crate::study::HoistKind::DrumWinder {
+        return run_winder(args, &base, &overrides, &dir, &bar, quiet);
+    }
+    let settings = Settings::resolve(&base, &overrides)?;
     let result = optimize::run(&base, &settings, &bar)?;
     crate::report::design::write_optimize(&dir, &base, &result)?;
     super::print_verdicts(&result.verdicts, quiet);
     if !quiet {
+        eprintln!("written {}", dir.join("optimization.json").display());
+    }
+    Ok(result.outcome())
+}
+
+/// `hoist optimize` of a drum winder: the options of the friction-hoist
+/// searches do not apply.
+fn run_winder(
+    args: &Args,
+    base: &study::Study,
+    o: &Overrides,
+    dir: &std::path::Path,
+    bar: &super::progress::Bar,
+    quiet: bool,
+) -> Result<Outcome> {
+    let given = [
+        ("--threshold-mm", !o.thresholds_mm.is_empty()),
+        ("--min-tolerance-mm", o.min_tolerance_mm.is_some()),
+        ("--max-tolerance-mm", o.max_tolerance_mm.is_some()),
+        ("--preload-to-kg", o.preload_to_kg.is_some()),
+        ("--preload-step-kg", o.preload_step_kg.is_some()),
+        ("--preload-tol-kg", o.preload_tol_kg.is_some()),
+        ("--order", !o.orders.is_empty()),
+        ("--no-design", o.no_design),
+    ];
+    if let Some((option, _)) = given.iter().find(|g| g.1) {
+        return Err(crate::error::Error::Usage {
+            option: (*option).into(),
+            value: args.study.display().to_string(),
+            allowed: "a friction-hoist option: a drum winder's design is set in the study's [design] section (design.sheave_height_m, design.sheave_distance_m, design.max_speed_m_per_s, design.tolerance_mm or design.wobble_amplitudes_mm) against criteria threshold".into(),
+        });
+    }
+    let result = optimize::run_winder(base, bar)?;
+    crate::report::design::write_winder_optimize(dir, base, &result)?;
+    super::print_verdicts(&result.verdicts, quiet);
+    if !quiet {
+        if let Some(b) = result.design.admissible_tolerance_mm {
+            eprintln!("admissible equal tolerance at the current design: B = {b:.2} mm per order");
+        }
         eprintln!("written {}", dir.join("optimization.json").display());
     }
     Ok(result.outcome())

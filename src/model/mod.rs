@@ -24,6 +24,7 @@
 
 pub mod catenary;
 pub mod excitation;
+pub mod headframe;
 pub mod modal;
 pub mod motion;
 pub mod quadrature;

@@ -13,7 +13,7 @@
 use super::motion::Kinematics;
 
 /// Direction of the conveyance whose ropes are analysed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Direction {
     /// The conveyance rises: l(t) = l₀ − s(t), the catenary rope runs from

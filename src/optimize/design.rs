@@ -19,13 +19,18 @@
 //! grid), else the least-violating one.
 
 use crate::error::Result;
-use crate::limits::TensionCheck;
+use crate::limits::{Constraint, TensionCheck};
+use crate::model::tension::Direction;
+use crate::solve::span_cycle::SpanKind;
 use crate::study::{CostWeights, Study};
 use argmin::core::{CostFunction, Executor, State, TerminationReason, TerminationStatus};
 use argmin::solver::neldermead::NelderMead;
 use std::sync::Mutex;
 
-/// One design: the values of all three variables (fixed ones at baseline).
+/// One design: the values of all its variables (fixed ones at baseline).
+/// A drum winder's design also carries the head-sheave position and the
+/// wobble tolerance (None for a friction hoist); its catenary length and
+/// slope follow from the position (docs/model.md eq. (58)).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Design {
     /// Added conveyance preload on both conveyances [kg].
@@ -34,6 +39,51 @@ pub struct Design {
     pub catenary_length_m: f64,
     /// Maximum hoisting speed v_max [m/s].
     pub max_speed_m_per_s: f64,
+    /// Drum winder: head-sheave height above the drum axis H [m].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sheave_height_m: Option<f64>,
+    /// Drum winder: horizontal distance from the drum axis to the head-sheave axis D [m].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sheave_distance_m: Option<f64>,
+    /// Drum winder: catenary slope θ [°] (eq. (58)).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub catenary_angle_deg: Option<f64>,
+    /// Drum winder: the equal per-order wobble tolerance B [mm].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance_mm: Option<f64>,
+}
+
+impl Design {
+    /// A friction-hoist design.
+    pub fn friction(added_preload_kg: f64, catenary_length_m: f64, max_speed_m_per_s: f64) -> Design {
+        Design {
+            added_preload_kg,
+            catenary_length_m,
+            max_speed_m_per_s,
+            sheave_height_m: None,
+            sheave_distance_m: None,
+            catenary_angle_deg: None,
+            tolerance_mm: None,
+        }
+    }
+
+    /// A drum-winder design: head sheave at (H, D) [m], speed [m/s],
+    /// tolerance B [mm]; the catenary follows from eq. (58).
+    pub fn winder(height_m: f64, distance_m: f64, max_speed_m_per_s: f64, tolerance_mm: f64) -> Design {
+        let mut d = Design::friction(0.0, 0.0, max_speed_m_per_s);
+        d.tolerance_mm = Some(tolerance_mm);
+        d.place_sheave(height_m, distance_m);
+        d
+    }
+
+    /// Move the head sheave to (H, D) [m] and update the catenary.
+    fn place_sheave(&mut self, height_m: f64, distance_m: f64) {
+        let (l, th) = crate::model::headframe::catenary_of(height_m, distance_m);
+        self.sheave_height_m = Some(height_m);
+        self.sheave_distance_m = Some(distance_m);
+        self.catenary_length_m = l;
+        self.catenary_angle_deg = Some(th.to_degrees());
+    }
 }
 
 /// A design variable.
@@ -43,6 +93,12 @@ pub enum Variable {
     AddedPreload,
     CatenaryLength,
     MaxSpeed,
+    /// Drum winder: head-sheave height H.
+    SheaveHeight,
+    /// Drum winder: head-sheave horizontal distance D.
+    SheaveDistance,
+    /// Drum winder: equal per-order wobble tolerance B.
+    Tolerance,
 }
 
 impl Variable {
@@ -52,24 +108,33 @@ impl Variable {
             Variable::AddedPreload => "added preload [kg]",
             Variable::CatenaryLength => "catenary length [m]",
             Variable::MaxSpeed => "maximum speed [m/s]",
+            Variable::SheaveHeight => "head-sheave height above the drum axis [m]",
+            Variable::SheaveDistance => "head-sheave distance from the drum axis [m]",
+            Variable::Tolerance => "wobble tolerance per order [mm]",
         }
     }
 
-    /// Its value in a design.
+    /// Its value in a design (NaN when the design does not have it).
     pub fn get(self, d: &Design) -> f64 {
         match self {
             Variable::AddedPreload => d.added_preload_kg,
             Variable::CatenaryLength => d.catenary_length_m,
             Variable::MaxSpeed => d.max_speed_m_per_s,
+            Variable::SheaveHeight => d.sheave_height_m.unwrap_or(f64::NAN),
+            Variable::SheaveDistance => d.sheave_distance_m.unwrap_or(f64::NAN),
+            Variable::Tolerance => d.tolerance_mm.unwrap_or(f64::NAN),
         }
     }
 
-    /// Set its value in a design.
+    /// Set its value in a design (the sheave position also moves the catenary).
     pub fn set(self, d: &mut Design, v: f64) {
         match self {
             Variable::AddedPreload => d.added_preload_kg = v,
             Variable::CatenaryLength => d.catenary_length_m = v,
             Variable::MaxSpeed => d.max_speed_m_per_s = v,
+            Variable::SheaveHeight => d.place_sheave(v, d.sheave_distance_m.unwrap_or(0.0)),
+            Variable::SheaveDistance => d.place_sheave(d.sheave_height_m.unwrap_or(0.0), v),
+            Variable::Tolerance => d.tolerance_mm = Some(v),
         }
     }
 }
@@ -82,10 +147,33 @@ pub struct Space {
 }
 
 impl Space {
-    /// The variables the study's `[design]` section gives bounds for.
+    /// The variables the study's `[design]` section gives bounds for. A
+    /// drum winder's baseline sheave position follows from the study's
+    /// catenary (eq. (58)) and its baseline tolerance is the largest study
+    /// amplitude; its variables come in the order distance, speed, height
+    /// (the contour chart shows the first two), then the tolerance.
     pub fn from_study(study: &Study) -> Space {
         let d = &study.design;
         let mut variables = Vec::new();
+        if study.kind == crate::study::HoistKind::DrumWinder {
+            let (h, dist) = crate::model::headframe::position_of(study.catenary_length, study.catenary_angle);
+            let b0 = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max) * 1e3;
+            let pairs = [
+                (Variable::SheaveDistance, d.sheave_distance_range),
+                (Variable::MaxSpeed, d.speed_range),
+                (Variable::SheaveHeight, d.sheave_height_range),
+                (
+                    Variable::Tolerance,
+                    d.tolerance_variable
+                        .then_some((d.tolerance_range.0 * 1e3, d.tolerance_range.1 * 1e3)),
+                ),
+            ];
+            variables.extend(pairs.into_iter().filter_map(|(v, b)| b.map(|b| (v, b))));
+            return Space {
+                variables,
+                baseline: Design::winder(h, dist, study.profile.max_speed, b0),
+            };
+        }
         if let Some(b) = d.preload_range {
             variables.push((Variable::AddedPreload, b));
         }
@@ -97,11 +185,7 @@ impl Space {
         }
         Space {
             variables,
-            baseline: Design {
-                added_preload_kg: 0.0,
-                catenary_length_m: study.catenary_length,
-                max_speed_m_per_s: study.profile.max_speed,
-            },
+            baseline: Design::friction(0.0, study.catenary_length, study.profile.max_speed),
         }
     }
 
@@ -129,19 +213,54 @@ impl Space {
     }
 }
 
-/// J: the weighted change of a design from the baseline.
+/// J: the weighted change of a design from the baseline (docs/model.md
+/// eqs. (49) and (60)).
 pub fn cost(w: &CostWeights, base: &Design, d: &Design) -> f64 {
+    let change = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (Some(a), Some(b)) => (a - b).abs(),
+        _ => 0.0,
+    };
+    let tightened = match (base.tolerance_mm, d.tolerance_mm) {
+        (Some(b0), Some(b)) => (b0 - b).max(0.0),
+        _ => 0.0,
+    };
     w.per_tonne_preload * (d.added_preload_kg - base.added_preload_kg).abs() / 1000.0
         + w.per_m_catenary * (d.catenary_length_m - base.catenary_length_m).abs()
         + w.per_m_per_s_speed_loss * (base.max_speed_m_per_s - d.max_speed_m_per_s).max(0.0)
+        + w.per_m_sheave_height * change(d.sheave_height_m, base.sheave_height_m)
+        + w.per_m_sheave_distance * change(d.sheave_distance_m, base.sheave_distance_m)
+        + w.per_mm_tolerance * tightened
 }
 
 /// The study with a design applied (preload added, catenary length and the
-/// speed profile at the same travel and accelerations), checked again.
+/// speed profile at the same travel and accelerations; for a drum winder
+/// also the catenary slope of the sheave position and the tolerance B as
+/// the largest order amplitude, the others in proportion), checked again.
 pub fn apply(study: &Study, d: &Design) -> Result<Study> {
     let mut s = study.clone();
     s.ropes.conveyance_mass += d.added_preload_kg;
     s.catenary_length = d.catenary_length_m;
+    if let Some(th) = d.catenary_angle_deg {
+        s.catenary_angle = th.to_radians();
+    }
+    if let Some(b) = d.tolerance_mm {
+        // B is the largest amplitude; the others keep their ratios to it
+        // (equal amplitudes when the tolerance is a variable).
+        let top = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max);
+        if top > 0.0 {
+            for o in s.orders.iter_mut() {
+                o.amplitude *= b * 1e-3 / top;
+            }
+        }
+    }
+    if !(s.catenary_length.is_finite() && s.catenary_length > 0.0) {
+        return Err(crate::Error::Invalid {
+            path: study.source.clone(),
+            field: "design".into(),
+            value: format!("catenary length {} m", s.catenary_length),
+            allowed: "a catenary longer than 0 m (a head sheave away from the drum axis)".into(),
+        });
+    }
     if d.max_speed_m_per_s != study.profile.max_speed {
         s.profile = study
             .profile
@@ -176,6 +295,43 @@ pub struct Evaluation {
     pub binding: Option<String>,
     /// Why the design could not be evaluated.
     pub error: Option<String>,
+    /// Drum winder with `hoist.drum_rope_width_m`: the fleet-angle constraint
+    /// (docs/model.md eq. (59)), in degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fleet_angle: Option<Constraint>,
+    /// Drum winder: the maximum of each span and direction [mm].
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub spans: Vec<SpanMaximum>,
+}
+
+/// The maximum midpoint amplitude of one span in one direction.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SpanMaximum {
+    pub span: SpanKind,
+    pub direction: Direction,
+    pub max_mm: f64,
+}
+
+/// The fleet-angle constraint of a drum-winder study with a drum rope
+/// width (docs/model.md eq. (59)): α = atan(W / (2 l_c)) ≤ α_max, in degrees.
+pub fn fleet_angle_check(s: &Study) -> Option<Constraint> {
+    let w = s.drum_rope_width?;
+    let a = crate::model::headframe::fleet_angle(w, s.catenary_length).to_degrees();
+    let limit = s.max_fleet_angle.to_degrees();
+    Some(Constraint {
+        name: "fleet_angle",
+        description: format!(
+            "fleet angle atan(W / (2 l_c)) with W = {w} m and l_c = {:.2} m",
+            s.catenary_length
+        ),
+        value: a,
+        limit,
+        unit: "°",
+        margin: limit - a,
+        passes: a <= limit,
+        unverified_rule: false,
+        improves_with_preload: false,
+    })
 }
 
 /// Evaluate one design: `worst` gives the worst-case amplitude [mm] of a
@@ -188,6 +344,24 @@ pub fn evaluate(
     worst: &(dyn Fn(&Study) -> Result<f64> + Sync),
     d: Design,
 ) -> Evaluation {
+    let parts = |s: &Study| worst(s).map(|w| (w, Vec::new()));
+    evaluate_parts(study, weights, base, threshold_mm, &parts, d)
+}
+
+/// A criterion that gives the worst case [mm] and the maximum of each span
+/// and direction of a study.
+pub type SpanCriterion<'a> = dyn Fn(&Study) -> Result<(f64, Vec<SpanMaximum>)> + Sync + 'a;
+
+/// [`evaluate`] with a criterion that also gives the maximum of each span
+/// and direction (drum winders); the fleet angle joins the constraints.
+pub fn evaluate_parts(
+    study: &Study,
+    weights: &CostWeights,
+    base: &Design,
+    threshold_mm: f64,
+    worst: &SpanCriterion,
+    d: Design,
+) -> Evaluation {
     let j = cost(weights, base, &d);
     let fail = |e: String| Evaluation {
         design: d,
@@ -198,20 +372,23 @@ pub fn evaluate(
         feasible: false,
         binding: Some("design could not be evaluated".into()),
         error: Some(e),
+        fleet_angle: None,
+        spans: Vec::new(),
     };
     let s = match apply(study, &d) {
         Ok(s) => s,
         Err(e) => return fail(e.to_string()),
     };
-    let w = match worst(&s) {
+    let (w, spans) = match worst(&s) {
         Ok(w) => w,
         Err(e) => return fail(e.to_string()),
     };
     // The preload is already in `s`.
     let tension = crate::limits::check(&s, 0.0);
+    let fleet = fleet_angle_check(&s);
     let mut v = (w / threshold_mm - 1.0).max(0.0);
     let mut binding = (w > threshold_mm).then(|| format!("amplitude: worst {w:.2} mm > threshold {threshold_mm} mm"));
-    for c in &tension.constraints {
+    for c in tension.constraints.iter().chain(&fleet) {
         if !c.passes {
             v += (-c.margin / c.limit.abs().max(1e-12)).max(0.0);
             binding.get_or_insert_with(|| format!("{}: {:.4} vs limit {:.4} {}", c.name, c.value, c.limit, c.unit));
@@ -226,6 +403,8 @@ pub fn evaluate(
         violation: v,
         binding,
         error: None,
+        fleet_angle: fleet,
+        spans,
     }
 }
 
@@ -420,6 +599,9 @@ mod tests {
             per_tonne_preload: 1.0,
             per_m_catenary: 1.0,
             per_m_per_s_speed_loss: 10.0,
+            per_m_sheave_height: 0.0,
+            per_m_sheave_distance: 0.0,
+            per_mm_tolerance: 0.0,
         }
     }
 
@@ -429,11 +611,7 @@ mod tests {
                 (Variable::AddedPreload, (0.0, 20_000.0)),
                 (Variable::CatenaryLength, (30.0, 60.0)),
             ],
-            baseline: Design {
-                added_preload_kg: 0.0,
-                catenary_length_m: 43.88,
-                max_speed_m_per_s: 9.31,
-            },
+            baseline: Design::friction(0.0, 43.88, 9.31),
         }
     }
 
@@ -453,6 +631,8 @@ mod tests {
             feasible: v == 0.0,
             binding: (v > 0.0).then(|| "amplitude".into()),
             error: None,
+            fleet_angle: None,
+            spans: Vec::new(),
         }
     }
 

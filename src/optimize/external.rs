@@ -10,14 +10,17 @@
 //!   (`responses` optional: default all).
 //!
 //! Variables (descriptors): `added_preload_kg`, `catenary_length_m`,
-//! `max_speed_m_per_s`; any left out stay at the study's baseline.
+//! `max_speed_m_per_s`; for a drum winder `sheave_height_m`,
+//! `sheave_distance_m`, `max_speed_m_per_s`, `tolerance_mm`; any left out
+//! stay at the study's baseline.
 //!
 //! **Responses** (all "≤ 0 is feasible" for the constraints, Dakota's
 //! default upper bound of a nonlinear inequality):
 //! `cost` (J of [`super::design::cost`]), `worst_case_mm`,
 //! `amplitude_excess_mm` (worst − threshold), and for each rope-tension
 //! criterion of the study `<name>_excess` (its negative margin, in kN or,
-//! for the safety factor, in units of the factor). A Dakota descriptor that
+//! for the safety factor, in units of the factor), then for a drum winder
+//! with a drum rope width `fleet_angle_excess` [°]. A Dakota descriptor that
 //! is not one of these is taken by position in this order.
 
 use super::design::{Design, Evaluation};
@@ -143,26 +146,42 @@ pub fn parse_json(text: &str, path: &Path) -> Result<Params> {
     })
 }
 
-/// The design of `params` (unset variables at `baseline`).
+/// The variable names `evaluate` understands for a drum winder.
+pub const WINDER_VARIABLES: [&str; 4] = [
+    "sheave_height_m",
+    "sheave_distance_m",
+    "max_speed_m_per_s",
+    "tolerance_mm",
+];
+
+/// The design of `params` (unset variables at `baseline`). A drum-winder
+/// baseline (one with a sheave position) takes [`WINDER_VARIABLES`], a
+/// friction hoist's [`VARIABLES`].
 pub fn design_of(params: &Params, baseline: Design, path: &Path) -> Result<Design> {
+    use super::design::Variable;
+    let winder = baseline.sheave_height_m.is_some();
     let mut d = baseline;
     for (name, x) in &params.variables {
         if !x.is_finite() {
             return Err(bad(path, name, x.to_string(), "a finite number"));
         }
-        match name.as_str() {
-            "added_preload_kg" => d.added_preload_kg = *x,
-            "catenary_length_m" => d.catenary_length_m = *x,
-            "max_speed_m_per_s" => d.max_speed_m_per_s = *x,
-            other => {
-                return Err(bad(
-                    path,
-                    "variables",
-                    other,
-                    format!("one of {}", VARIABLES.join(", ")),
-                ));
+        let var = match (winder, name.as_str()) {
+            (false, "added_preload_kg") => Variable::AddedPreload,
+            (false, "catenary_length_m") => Variable::CatenaryLength,
+            (_, "max_speed_m_per_s") => Variable::MaxSpeed,
+            (true, "sheave_height_m") => Variable::SheaveHeight,
+            (true, "sheave_distance_m") => Variable::SheaveDistance,
+            (true, "tolerance_mm") => Variable::Tolerance,
+            (_, other) => {
+                let names = if winder {
+                    format!("one of {} (a drum winder)", WINDER_VARIABLES.join(", "))
+                } else {
+                    format!("one of {}", VARIABLES.join(", "))
+                };
+                return Err(bad(path, "variables", other, names));
             }
-        }
+        };
+        var.set(&mut d, *x);
     }
     Ok(d)
 }
@@ -177,7 +196,12 @@ pub fn responses(e: &Evaluation, threshold_mm: f64) -> Option<Vec<(String, f64)>
         ("worst_case_mm".to_string(), w),
         ("amplitude_excess_mm".to_string(), w - threshold_mm),
     ];
-    out.extend(t.constraints.iter().map(|c| (format!("{}_excess", c.name), -c.margin)));
+    out.extend(
+        t.constraints
+            .iter()
+            .chain(&e.fleet_angle)
+            .map(|c| (format!("{}_excess", c.name), -c.margin)),
+    );
     Some(out)
 }
 
@@ -250,6 +274,8 @@ pub fn results_text(
                 "binding": e.binding,
                 "design": e.design,
                 "tension": e.tension,
+                "fleet_angle": e.fleet_angle,
+                "spans": e.spans,
                 "error": e.error,
             });
             serde_json::to_string_pretty(&j).expect("json") + "\n"
@@ -317,11 +343,7 @@ mod tests {
             variables: vec![("speed".into(), 1.0)],
             responses: vec![],
         };
-        let base = Design {
-            added_preload_kg: 0.0,
-            catenary_length_m: 40.0,
-            max_speed_m_per_s: 9.0,
-        };
+        let base = Design::friction(0.0, 40.0, 9.0);
         let e = design_of(&unknown, base, p).unwrap_err().to_string();
         assert!(e.contains("speed") && e.contains("added_preload_kg"), "{e}");
     }

@@ -3,7 +3,8 @@
 //! `design_contour_<T>mm.*`, `tolerance_gains.csv` and `optimization.json`.
 
 use crate::analysis::design::{DesignResult, DesignSearches, PreloadResult};
-use crate::analysis::optimize::OptimizeRun;
+use crate::analysis::optimize::{OptimizeRun, WinderOptimizeRun};
+use crate::analysis::winder_design::{WinderDesign, WinderSearch};
 use crate::analysis::{StudyInfo, TensionSection};
 use crate::chart::{self, RefLine, figures};
 use crate::error::Result;
@@ -205,6 +206,159 @@ pub fn write_optimize(dir: &Path, study: &Study, r: &OptimizeRun) -> Result<()> 
         "design": r.searches.design,
         "verdicts": r.verdicts,
         "outcome": r.outcome(),
+    });
+    write_atomic(
+        &dir.join("optimization.json"),
+        serde_json::to_string_pretty(&json).expect("json").as_bytes(),
+    )
+}
+
+/// The file tag of a drum-winder search: `_B6mm`, or empty when the
+/// tolerance is a variable or the study's amplitudes are used.
+pub fn winder_tag(s: &WinderSearch) -> String {
+    s.wobble_amplitude_mm
+        .map_or(String::new(), |b| format!("_B{}mm", num(b)))
+}
+
+/// The history CSV and the contour chart of each drum-winder search.
+pub fn write_winder_searches(dir: &Path, w: &WinderDesign) -> Result<()> {
+    use crate::model::tension::Direction;
+    use crate::solve::span_cycle::SpanKind;
+    let cases = [
+        (SpanKind::Catenary, Direction::Lifting),
+        (SpanKind::Catenary, Direction::Lowering),
+        (SpanKind::Vertical, Direction::Lifting),
+        (SpanKind::Vertical, Direction::Lowering),
+    ];
+    for s in &w.searches {
+        let tag = winder_tag(s);
+        let d = &s.result;
+        let mut csv = Csv::new(&[
+            "evaluation",
+            "sheave_height_m",
+            "sheave_distance_m",
+            "catenary_length_m",
+            "catenary_angle_deg",
+            "max_speed_m_per_s",
+            "tolerance_mm",
+            "worst_case_mm",
+            "catenary_lifting_mm",
+            "catenary_lowering_mm",
+            "vertical_lifting_mm",
+            "vertical_lowering_mm",
+            "fleet_angle_deg",
+            "cost",
+            "violation",
+            "feasible",
+            "binding",
+        ]);
+        let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+        for (k, e) in d.history.iter().enumerate() {
+            let mut row = vec![
+                k.to_string(),
+                opt(e.design.sheave_height_m),
+                opt(e.design.sheave_distance_m),
+                format!("{}", e.design.catenary_length_m),
+                opt(e.design.catenary_angle_deg),
+                format!("{}", e.design.max_speed_m_per_s),
+                opt(e.design.tolerance_mm),
+                e.worst_mm.map_or(String::new(), |w| format!("{w:.4}")),
+            ];
+            for (span, dir) in cases {
+                row.push(
+                    e.spans
+                        .iter()
+                        .find(|m| m.span == span && m.direction == dir)
+                        .map_or(String::new(), |m| format!("{:.4}", m.max_mm)),
+                );
+            }
+            row.extend([
+                e.fleet_angle
+                    .as_ref()
+                    .map_or(String::new(), |c| format!("{:.4}", c.value)),
+                format!("{:.6}", e.cost),
+                format!("{:.6}", e.violation),
+                e.feasible.to_string(),
+                e.binding.clone().unwrap_or_default().replace(',', ";"),
+            ]);
+            csv.row(&row);
+        }
+        csv.write(&dir.join(format!("design_history{tag}.csv")))?;
+        if let Some([ax, ay]) = d.contour_grid.axes {
+            let g = &d.contour_grid;
+            let chosen = d.best.as_ref().map(|e| (ax.get(&e.design), ay.get(&e.design)));
+            let at = s
+                .wobble_amplitude_mm
+                .map_or(String::new(), |b| format!(", B = {} mm per order", num(b)));
+            chart::write(
+                &figures::design_contour(
+                    &format!(
+                        "worst of both spans and directions (threshold {} mm{at})",
+                        num(w.threshold_mm)
+                    ),
+                    (ax.label(), ay.label()),
+                    &g.x,
+                    &g.y,
+                    &g.worst_mm,
+                    w.threshold_mm,
+                    &d.path,
+                    chosen,
+                ),
+                dir,
+                &format!("design_contour{tag}"),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The JSON of a drum-winder design (for `optimization.json`).
+pub fn winder_json(w: &WinderDesign) -> serde_json::Value {
+    serde_json::json!({
+        "problem": "minimise J (docs/model.md eq. (60)) over the head-sheave position, the maximum speed and the wobble tolerance, subject to both spans in both directions ≤ the threshold (all orders together, the study's phases), the rope-tension criteria and the fleet angle",
+        "threshold_mm": w.threshold_mm,
+        "design_space": w.space,
+        "design_cost": {
+            "formula": "J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B)",
+            "weights": {
+                "per_m_sheave_height": w.cost.per_m_sheave_height,
+                "per_m_sheave_distance": w.cost.per_m_sheave_distance,
+                "per_m_per_s_speed_loss": w.cost.per_m_per_s_speed_loss,
+                "per_mm_tolerance": w.cost.per_mm_tolerance,
+            },
+        },
+        "current_per_mm": w.current_per_mm,
+        "admissible_tolerance_mm": w.admissible_tolerance_mm,
+        "searches": w.searches,
+        "span_runs": w.span_runs,
+    })
+}
+
+/// Every file of `hoist optimize` for a drum winder.
+pub fn write_winder_optimize(dir: &Path, _study: &Study, r: &WinderOptimizeRun) -> Result<()> {
+    write_winder_searches(dir, &r.design)?;
+    let json = serde_json::json!({
+        "engine_version": r.study.engine_version,
+        "study": r.study.name,
+        "study_file": r.study.file,
+        "tension": r.tension,
+        "drum_winder_design": winder_json(&r.design),
+        "verdicts": r.verdicts,
+        "outcome": r.outcome(),
+    });
+    write_atomic(
+        &dir.join("optimization.json"),
+        serde_json::to_string_pretty(&json).expect("json").as_bytes(),
+    )
+}
+
+/// `optimization.json` of `hoist run` for a drum winder.
+pub fn write_winder_run_json(dir: &Path, study: &StudyInfo, tension: &TensionSection, w: &WinderDesign) -> Result<()> {
+    let json = serde_json::json!({
+        "engine_version": study.engine_version,
+        "study": study.name,
+        "tension": tension,
+        "drum_winder_design": winder_json(w),
     });
     write_atomic(
         &dir.join("optimization.json"),

@@ -2,6 +2,7 @@
 //! per-order and tolerance CSVs and charts, `cases.csv` and `summary.json`.
 
 use crate::analysis::winder::{AnyPhase, TOLERANCE_BOUNDS_MM, WinderRun, admissible_amplitude};
+use crate::analysis::winder_design::WinderDesign;
 use crate::chart::{self, figures};
 use crate::error::Result;
 use crate::model::span::FarEnd;
@@ -232,7 +233,20 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     if !study.description.is_empty() {
         let _ = writeln!(o, "{}\n", study.description.trim());
     }
-    o.push_str(&super::criteria::summary(&run.verdicts, ""));
+    let design_row = run.design.as_ref().map_or(String::new(), |w| {
+        format!(
+            "| recommended design change | – | {}; at the current design equal tolerances up to B = {} keep both spans under {} mm (details under *Design*) |\n",
+            w.searches
+                .iter()
+                .map(crate::analysis::winder_design::recommendation)
+                .collect::<Vec<_>>()
+                .join("; "),
+            w.admissible_tolerance_mm
+                .map_or("–".into(), |b| format!("{b:.2} mm")),
+            num(w.threshold_mm)
+        )
+    });
+    o.push_str(&super::criteria::summary(&run.verdicts, &design_row));
     o.push_str(&super::inputs_section(study));
     o.push_str(&super::criteria::tension_section(study, &run.tension));
 
@@ -368,6 +382,10 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
         );
     }
 
+    if let Some(w) = &run.design {
+        o.push_str(&design_section(study, w));
+    }
+
     // Model
     let _ = writeln!(
         o,
@@ -407,6 +425,131 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     o
 }
 
+/// The design section of a drum winder with `[design]`.
+pub fn design_section(study: &Study, w: &WinderDesign) -> String {
+    use crate::optimize::design::Variable;
+    let mut o = String::new();
+    let thr = num(w.threshold_mm);
+    let vars: Vec<String> = w
+        .space
+        .variables
+        .iter()
+        .map(|(v, (lo, hi))| format!("{} from {} to {}", v.label(), num(*lo), num(*hi)))
+        .collect();
+    let base = &w.space.baseline;
+    let _ = writeln!(
+        o,
+        "\n## Design\n\nThe cheapest change that keeps both spans, lifting and lowering, under {thr} mm with all orders together at the study's phases (docs/model.md §12, eqs. (58)–(60)), with the rope-tension criteria{} as constraints. Variables: {}. The current design: {}. Cost J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B) with w_H = {} per m, w_D = {} per m, w_v = {} per m/s, w_B = {} per mm.\n\nThe search: a {n}×{n} grid of the first two variables (the contour chart), then Nelder–Mead (argmin) on the penalised cost (eq. (50)) from the grid's best point, at most {} evaluations; the answer is the cheapest design evaluated feasible. The spans are linear in the wobble, so each span is run once per geometry and speed at 1 mm and scaled; the vertical rope does not see the sheave position and is run once per speed and direction ({} span runs in {:.0} s). Each chosen design is checked again at v_max × (1 ± {} %) and with the sheave moved by ± {} m in H and in D: an undamped span's maximum can jump across a resonance band within a small change, and a design that passes only at its own point is not one to build.",
+        if study.drum_rope_width.is_some() {
+            format!(
+                " and the fleet angle atan(W/(2 l_c)) ≤ {}° (eq. (59))",
+                num(study.max_fleet_angle.to_degrees())
+            )
+        } else {
+            " (the fleet angle is not checked: no `hoist.drum_rope_width_m`)".to_string()
+        },
+        if vars.is_empty() {
+            "none".to_string()
+        } else {
+            vars.join("; ")
+        },
+        crate::analysis::winder_design::design_text(base),
+        num(w.cost.per_m_sheave_height),
+        num(w.cost.per_m_sheave_distance),
+        num(w.cost.per_m_per_s_speed_loss),
+        num(w.cost.per_mm_tolerance),
+        study.design.max_evaluations,
+        w.span_runs,
+        w.wall_s,
+        num(study.design.check_speed * 100.0),
+        num(study.design.check_position),
+        n = study.design.contour_points,
+    );
+    let _ = writeln!(
+        o,
+        "\n**At the current design**, per mm of wobble on every order, and the largest equal tolerance that keeps both spans under {thr} mm (Y_thr ÷ the worst per mm): **B = {}**.\n\n| span | direction | max per mm [mm/mm] | admissible B [mm] | variables that act on it |\n|---|---|---:|---:|---|",
+        w.admissible_tolerance_mm
+            .map_or("– (the current design could not run)".into(), |b| format!(
+                "{b:.2} mm"
+            ))
+    );
+    for m in &w.current_per_mm {
+        let acting: Vec<&str> = [
+            Variable::SheaveHeight,
+            Variable::SheaveDistance,
+            Variable::MaxSpeed,
+            Variable::Tolerance,
+        ]
+        .into_iter()
+        .filter(|v| crate::analysis::winder_design::acts_on(*v, m.span))
+        .map(|v| match v {
+            Variable::SheaveHeight => "sheave height",
+            Variable::SheaveDistance => "sheave distance",
+            Variable::MaxSpeed => "speed",
+            _ => "tolerance",
+        })
+        .collect();
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.3} | {:.2} | {} |",
+            m.span.name(),
+            m.direction.name(),
+            m.max_mm,
+            w.threshold_mm / m.max_mm,
+            acting.join(", ")
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\n| B [mm per order] | outcome | chosen design | cost J | worst [mm] | at its neighbours | at the current design |\n|---:|---|---|---:|---:|---|---|"
+    );
+    for sr in &w.searches {
+        let r = &sr.result;
+        let b = sr.wobble_amplitude_mm.map_or("variable".to_string(), num);
+        let near = match &sr.neighbourhood {
+            Some(n) => format!(
+                "{} (worst {})",
+                if n.holds { "✔ holds" } else { "✘ fails" },
+                n.worst_mm.map_or("–".into(), |x| format!("{x:.2} mm"))
+            ),
+            None => "–".into(),
+        };
+        let _ = writeln!(
+            o,
+            "| {b} | {} | {} | {} | {} | {near} | {} |",
+            crate::analysis::status_text(&r.status),
+            r.best
+                .as_ref()
+                .map_or("none feasible".into(), |e| crate::analysis::winder_design::design_text(
+                    &e.design
+                )),
+            r.best.as_ref().map_or("–".into(), |e| format!("{:.2}", e.cost)),
+            r.best
+                .as_ref()
+                .and_then(|e| e.worst_mm)
+                .map_or("–".into(), |x| format!("{x:.2}")),
+            super::cell(&sr.levers)
+        );
+    }
+    for sr in &w.searches {
+        if sr.result.contour_grid.axes.is_none() {
+            continue;
+        }
+        let tag = super::design::winder_tag(sr);
+        let at = sr
+            .wobble_amplitude_mm
+            .map_or(String::new(), |b| format!(" at B = {} mm per order", num(b)));
+        o.push_str(&super::figure(
+            &format!("design contour{at}"),
+            &format!("design_contour{tag}"),
+            &format!(
+                "The worst of both spans and directions over the first two design variables{at}, the others at the current design; the solid line is the {thr} mm threshold (absent when no grid point passes), the dashed blue path the optimiser's evaluations, the crossing lines the chosen design. History: `design_history{tag}.csv`."
+            ),
+        ));
+    }
+    o
+}
+
 /// Write every file of a drum-winder run into `dir`.
 pub fn write(dir: &Path, study: &Study, run: &WinderRun, started_unix_s: f64) -> Result<()> {
     let amps = &run.tolerance_amplitudes;
@@ -428,6 +571,10 @@ pub fn write(dir: &Path, study: &Study, run: &WinderRun, started_unix_s: f64) ->
         )?;
     }
     cases_csv(study, run).write(&dir.join("cases.csv"))?;
+    if let Some(w) = &run.design {
+        super::design::write_winder_searches(dir, w)?;
+        super::design::write_winder_run_json(dir, &run.study, &run.tension, w)?;
+    }
     let docs = super::Documents {
         summary: summary_json(study, run),
         markdown: markdown(study, run),

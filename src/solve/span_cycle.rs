@@ -27,7 +27,7 @@ use crate::study::Study;
 use std::f64::consts::PI;
 
 /// Which span of the hoist is simulated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum SpanKind {
     /// The catenary between the head sheave and the drum or friction pulley.

@@ -93,6 +93,7 @@ pub struct HoistSection {
     pub other_side: Option<crate::limits::OtherSide>,
     pub counterweight_mass_kg: Option<f64>,
     pub rope_tension_deviation_percent: Option<f64>,
+    pub drum_rope_width_m: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -201,6 +202,7 @@ pub struct CriteriaSection {
     pub distance_proportion_of: Option<ProportionOf>,
     pub tolerance_curve_amplitudes_mm: Option<Vec<f64>>,
     pub phases: Option<PhaseCriterion>,
+    pub max_fleet_angle_deg: Option<f64>,
 }
 
 /// Which wobble phases the amplitude criteria judge (docs/model.md §11).
@@ -269,6 +271,14 @@ pub struct DesignSection {
     pub load_step_kg: Option<f64>,
     pub contour_points: Option<i64>,
     pub max_evaluations: Option<i64>,
+    pub sheave_height_m: Option<Vec<f64>>,
+    pub sheave_distance_m: Option<Vec<f64>>,
+    pub wobble_amplitudes_mm: Option<Vec<f64>>,
+    pub cost_per_m_sheave_height: Option<f64>,
+    pub cost_per_m_sheave_distance: Option<f64>,
+    pub cost_per_mm_tolerance: Option<f64>,
+    pub check_speed_percent: Option<f64>,
+    pub check_position_m: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -90,6 +90,19 @@ pub struct CostWeights {
     pub per_m_catenary: f64,
     /// Per m/s of maximum-speed reduction (throughput).
     pub per_m_per_s_speed_loss: f64,
+    /// Drum winder: per metre of head-sheave height change (headframe).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub per_m_sheave_height: f64,
+    /// Drum winder: per metre of head-sheave horizontal shift (headframe, winder house).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub per_m_sheave_distance: f64,
+    /// Drum winder: per mm of wobble tolerance tightened below the study's amplitude (machining).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub per_mm_tolerance: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The design variables and optimiser settings (`[design]`, defaults applied).
@@ -119,6 +132,24 @@ pub struct DesignSpec {
     pub contour_points: usize,
     /// Evaluation budget of the multi-variable optimiser.
     pub max_evaluations: usize,
+    /// Drum winder: bounds of the head-sheave height above the drum axis H [m].
+    pub sheave_height_range: Option<(f64, f64)>,
+    /// Drum winder: bounds of the horizontal distance D from the drum axis
+    /// to the head-sheave axis [m].
+    pub sheave_distance_range: Option<(f64, f64)>,
+    /// Drum winder: the equal per-order wobble tolerance B is a design
+    /// variable within `tolerance_range` (`design.tolerance_mm` given).
+    pub tolerance_variable: bool,
+    /// Drum winder: the equal per-order wobble amplitudes B [m] at which the
+    /// cheapest change of geometry and speed is searched, one search each
+    /// (`design.wobble_amplitudes_mm`; empty: the study's amplitudes).
+    pub wobble_amplitudes: Vec<f64>,
+    /// Drum winder: the chosen design is checked again at v_max (1 ± this) [-]
+    /// (`design.check_speed_percent`).
+    pub check_speed: f64,
+    /// Drum winder: … and with the head sheave moved by ± this in H and in D [m]
+    /// (`design.check_position_m`).
+    pub check_position: f64,
 }
 
 /// A publication a study reproduces.
@@ -254,6 +285,11 @@ pub struct Study {
     pub rope_tension_deviation: f64,
     /// The uncertainty bands (`[uncertainty]`), if the study asks for them.
     pub uncertainty: Option<uncertainty::UncertaintySpec>,
+    /// Drum winder: width of the drum face the rope is wound across W [m]
+    /// (`hoist.drum_rope_width_m`), for the fleet angle (docs/model.md eq. (56)).
+    pub drum_rope_width: Option<f64>,
+    /// Largest fleet angle allowed α_max [rad] (`criteria.max_fleet_angle_deg`).
+    pub max_fleet_angle: f64,
 }
 
 impl Study {

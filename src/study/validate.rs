@@ -426,20 +426,20 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
 
     let raw_uncertainty = raw.uncertainty.clone();
     let design_requested = raw.design.is_some();
-    if design_requested && raw.hoist.kind == super::HoistKind::DrumWinder {
-        return c.fail(
-            "design",
-            "(section present)",
-            "the design optimiser covers friction hoists only (its criterion is the catenary load sweep); remove [design] from a drum-winder study",
-        );
+    let raw_design = raw.design.unwrap_or_default();
+    design_keys_for_kind(&c, &raw_design, raw.hoist.kind)?;
+    let mut design = design_spec(&c, &raw_design, amplitude_threshold, &orders, payload_range)?;
+    if raw.hoist.kind == super::HoistKind::DrumWinder {
+        winder_design(&c, &raw_design, &orders, &mut design)?;
+        if design_requested && raw.vertical.longitudinal_modes.unwrap_or(0) > 0 {
+            return c.fail(
+                "vertical.longitudinal_modes",
+                raw.vertical.longitudinal_modes.unwrap_or(0),
+                "must be 0 with a [design] section: the drum-winder design scales the response with the wobble amplitude, which holds for the transverse-only (linear) model only",
+            );
+        }
     }
-    let design = design_spec(
-        &c,
-        &raw.design.unwrap_or_default(),
-        amplitude_threshold,
-        &orders,
-        payload_range,
-    )?;
+    let (drum_rope_width, max_fleet_angle) = fleet_angle_inputs(&c, &raw.hoist, &raw.criteria)?;
 
     let study = Study {
         source: path.to_path_buf(),
@@ -506,6 +506,8 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         },
         rope_tension_deviation,
         uncertainty: None,
+        drum_rope_width,
+        max_fleet_angle,
     };
     if study.kind == super::HoistKind::DrumWinder
         && study.vertical.longitudinal_modes > 0
@@ -1044,6 +1046,172 @@ fn bounds(c: &Checker, field: &str, v: &[f64], positive: bool) -> Result<(f64, f
     Ok((lo, hi))
 }
 
+/// Keys of `[design]` that only one hoist kind has: a drum winder has no
+/// preload, payload range or catenary length of its own (the catenary
+/// follows from the head-sheave position, docs/model.md eq. (58)); a
+/// friction hoist has no head-sheave position or wobble-amplitude list.
+fn design_keys_for_kind(c: &Checker, raw: &super::file::DesignSection, kind: super::HoistKind) -> Result<()> {
+    let (present, why): (Vec<(&str, bool)>, &str) = match kind {
+        super::HoistKind::DrumWinder => (
+            vec![
+                ("design.added_preload_kg", raw.added_preload_kg.is_some()),
+                ("design.preload_step_kg", raw.preload_step_kg.is_some()),
+                ("design.preload_tolerance_kg", raw.preload_tolerance_kg.is_some()),
+                ("design.cost_per_tonne_preload", raw.cost_per_tonne_preload.is_some()),
+                ("design.catenary_length_m", raw.catenary_length_m.is_some()),
+                ("design.cost_per_m_catenary", raw.cost_per_m_catenary.is_some()),
+                ("design.load_step_kg", raw.load_step_kg.is_some()),
+                ("design.thresholds_mm", raw.thresholds_mm.is_some()),
+                ("design.orders", raw.orders.is_some()),
+            ],
+            "a friction-hoist key: a drum winder's design varies the head-sheave position (design.sheave_height_m, design.sheave_distance_m), design.max_speed_m_per_s and design.tolerance_mm, against the study's threshold with all orders together",
+        ),
+        super::HoistKind::Friction => (
+            vec![
+                ("design.sheave_height_m", raw.sheave_height_m.is_some()),
+                ("design.sheave_distance_m", raw.sheave_distance_m.is_some()),
+                ("design.wobble_amplitudes_mm", raw.wobble_amplitudes_mm.is_some()),
+                (
+                    "design.cost_per_m_sheave_height",
+                    raw.cost_per_m_sheave_height.is_some(),
+                ),
+                (
+                    "design.cost_per_m_sheave_distance",
+                    raw.cost_per_m_sheave_distance.is_some(),
+                ),
+                ("design.cost_per_mm_tolerance", raw.cost_per_mm_tolerance.is_some()),
+                ("design.check_speed_percent", raw.check_speed_percent.is_some()),
+                ("design.check_position_m", raw.check_position_m.is_some()),
+            ],
+            "a drum-winder key: a friction hoist's design varies design.added_preload_kg, design.catenary_length_m and design.max_speed_m_per_s",
+        ),
+    };
+    match present.iter().find(|(_, p)| *p) {
+        Some((field, _)) => c.fail(field, "(given)", why),
+        None => Ok(()),
+    }
+}
+
+/// The drum-winder part of `[design]` (docs/model.md §12, eqs. (58)–(60)).
+fn winder_design(
+    c: &Checker,
+    raw: &super::file::DesignSection,
+    orders: &[Order],
+    spec: &mut super::DesignSpec,
+) -> Result<()> {
+    spec.sheave_height_range = raw
+        .sheave_height_m
+        .as_deref()
+        .map(|v| bounds(c, "design.sheave_height_m", v, true))
+        .transpose()?;
+    spec.sheave_distance_range = raw
+        .sheave_distance_m
+        .as_deref()
+        .map(|v| bounds(c, "design.sheave_distance_m", v, true))
+        .transpose()?;
+    spec.tolerance_variable = raw.tolerance_mm.is_some();
+    let active: Vec<f64> = orders.iter().map(|o| o.amplitude).filter(|&a| a > 0.0).collect();
+    let equal = active.windows(2).all(|w| (w[0] - w[1]).abs() <= 1e-12 * w[0].max(w[1]));
+    if spec.tolerance_variable && !equal {
+        return c.fail(
+            "design.tolerance_mm",
+            list(raw.tolerance_mm.as_deref().unwrap_or_default()),
+            format!(
+                "the tolerance variable sets one amplitude B on every order; the study's excitation.amplitudes_mm differ ({}): make them equal or leave design.tolerance_mm out",
+                list(&active.iter().map(|a| a * 1e3).collect::<Vec<_>>())
+            ),
+        );
+    }
+    if let Some(v) = raw.wobble_amplitudes_mm.as_deref() {
+        if spec.tolerance_variable {
+            return c.fail(
+                "design.wobble_amplitudes_mm",
+                list(v),
+                "give either design.wobble_amplitudes_mm (searches at fixed tolerances) or design.tolerance_mm (the tolerance as a variable), not both",
+            );
+        }
+        if v.is_empty() || v.len() > 10 {
+            return c.fail(
+                "design.wobble_amplitudes_mm",
+                list(v),
+                "must list 1 to 10 amplitudes in mm",
+            );
+        }
+        for (i, &b) in v.iter().enumerate() {
+            let b = c.positive(&format!("design.wobble_amplitudes_mm[{i}]"), b)?;
+            if b > 1000.0 {
+                return c.fail(
+                    &format!("design.wobble_amplitudes_mm[{i}]"),
+                    b,
+                    "must be at most 1000 mm",
+                );
+            }
+            spec.wobble_amplitudes.push(b / 1e3);
+        }
+    }
+    let weight = |field: &str, v: Option<f64>, default: f64| c.non_negative(field, v.unwrap_or(default));
+    spec.cost.per_tonne_preload = 0.0;
+    spec.cost.per_m_catenary = 0.0;
+    spec.cost.per_m_sheave_height = weight("design.cost_per_m_sheave_height", raw.cost_per_m_sheave_height, 1.0)?;
+    spec.cost.per_m_sheave_distance = weight("design.cost_per_m_sheave_distance", raw.cost_per_m_sheave_distance, 1.0)?;
+    spec.cost.per_mm_tolerance = weight("design.cost_per_mm_tolerance", raw.cost_per_mm_tolerance, 10.0)?;
+    let pct = c.non_negative("design.check_speed_percent", raw.check_speed_percent.unwrap_or(1.0))?;
+    if pct > 20.0 {
+        return c.fail("design.check_speed_percent", pct, "must be at most 20 (%)");
+    }
+    spec.check_speed = pct / 100.0;
+    let dx = c.non_negative("design.check_position_m", raw.check_position_m.unwrap_or(0.5))?;
+    if dx > 10.0 {
+        return c.fail("design.check_position_m", dx, "must be at most 10 m");
+    }
+    spec.check_position = dx;
+    Ok(())
+}
+
+/// `hoist.drum_rope_width_m` [m] and `criteria.max_fleet_angle_deg` [rad]
+/// (docs/model.md eq. (59)); the limit defaults to 1.5°.
+fn fleet_angle_inputs(
+    c: &Checker,
+    hoist: &super::file::HoistSection,
+    criteria: &super::file::CriteriaSection,
+) -> Result<(Option<f64>, f64)> {
+    let width = match hoist.drum_rope_width_m {
+        None => None,
+        Some(_) if hoist.kind == super::HoistKind::Friction => {
+            return c.fail(
+                "hoist.drum_rope_width_m",
+                "(given)",
+                "applies to drum winders only (a friction hoist's rope does not travel across a drum)",
+            );
+        }
+        Some(w) => {
+            let w = c.positive("hoist.drum_rope_width_m", w)?;
+            if w > 20.0 {
+                return c.fail("hoist.drum_rope_width_m", w, "must be at most 20 m");
+            }
+            Some(w)
+        }
+    };
+    let limit = match (criteria.max_fleet_angle_deg, width) {
+        (Some(a), None) => {
+            return c.fail(
+                "criteria.max_fleet_angle_deg",
+                a,
+                "only applies with hoist.drum_rope_width_m (the fleet angle follows from the drum's rope width and the catenary length)",
+            );
+        }
+        (Some(a), Some(_)) => {
+            let a = c.positive("criteria.max_fleet_angle_deg", a)?;
+            if a >= 10.0 {
+                return c.fail("criteria.max_fleet_angle_deg", a, "must be below 10 degrees");
+            }
+            a
+        }
+        (None, _) => 1.5,
+    };
+    Ok((width, limit.to_radians()))
+}
+
 /// The `[design]` section with defaults.
 fn design_spec(
     c: &Checker,
@@ -1129,6 +1297,9 @@ fn design_spec(
                 raw.cost_per_m_per_s_speed_loss,
                 10.0,
             )?,
+            per_m_sheave_height: 0.0,
+            per_m_sheave_distance: 0.0,
+            per_mm_tolerance: 0.0,
         },
         load_step: c.positive(
             "design.load_step_kg",
@@ -1136,5 +1307,11 @@ fn design_spec(
         )?,
         contour_points: c.in_range("design.contour_points", raw.contour_points.unwrap_or(9), 2, 101)? as usize,
         max_evaluations: c.in_range("design.max_evaluations", raw.max_evaluations.unwrap_or(80), 4, 10_000)? as usize,
+        sheave_height_range: None,
+        sheave_distance_range: None,
+        tolerance_variable: false,
+        wobble_amplitudes: Vec::new(),
+        check_speed: 0.0,
+        check_position: 0.0,
     })
 }

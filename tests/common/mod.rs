@@ -107,3 +107,14 @@ pub fn replace_tension_criteria(text: &str, criteria: &str) -> String {
         + "\n";
     kept.replacen("[criteria]\n", &format!("[criteria]\n{criteria}\n"), 1)
 }
+
+/// A study text without its `[name]` section (up to the next section header).
+pub fn without_section(text: &str, name: &str) -> String {
+    let header = format!("\n[{name}]\n");
+    let Some(k) = text.find(&header) else {
+        return text.to_string();
+    };
+    let rest = &text[k + 1..];
+    let end = rest[1..].find("\n[").map_or(rest.len(), |e| e + 2);
+    format!("{}{}", &text[..k + 1], &rest[end..])
+}

@@ -1,0 +1,249 @@
+//! The drum-winder design (docs/model.md §12, eqs. (58)–(60)) on a small
+//! synthetic winder (the P19 rope and conveyance on a 300 m shaft): escapes
+//! known by construction (the tolerance from the linearity, the sheave
+//! distance from the fleet angle), a tension criterion that makes every
+//! design infeasible, and `hoist optimize` end to end.
+
+mod common;
+
+use hoist::analysis::winder_design;
+use hoist::model::tension::Direction;
+use hoist::optimize::design::DesignStatus;
+use hoist::solve::span_cycle::SpanKind;
+use hoist::study::Study;
+use hoist::sweep::orders::run_orders;
+
+/// The P19 winder on a 300 m shaft at 5 m/s, few modes, with `design`
+/// as its `[design]` section and `extra` replacements.
+fn small_winder(design: &str, extra: &[(&str, &str)]) -> String {
+    let mut t = common::without_section(&common::study_text("p19-winding-hoist.toml"), "design");
+    let mut reps = vec![
+        ("max_speed_m_per_s = 15.05559", "max_speed_m_per_s = 5"),
+        (
+            "stage_durations_s = [15.05559, 89.88882, 15.05559]",
+            "stage_durations_s = [5, 55, 5]",
+        ),
+        (
+            "initial_vertical_rope_length_m = 1600",
+            "initial_vertical_rope_length_m = 320",
+        ),
+        ("modes = 60 ", "modes = 12 "),
+        ("modes = 10 ", "modes = 6 "),
+        ("rtol = 1e-7", "rtol = 1e-6"),
+    ];
+    reps.extend_from_slice(extra);
+    for (from, to) in reps {
+        assert!(t.contains(from), "the P19 study lacks {from:?}");
+        t = t.replacen(from, to, 1);
+    }
+    format!("{t}\n[design]\n{design}\n")
+}
+
+fn load(text: &str) -> (tempfile::TempDir, Study) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("winder.toml");
+    std::fs::write(&path, text).unwrap();
+    let s = hoist::study::load(&path).unwrap();
+    (dir, s)
+}
+
+/// The worst combined maximum over both spans and directions [mm] from the
+/// order sets of `hoist run` (an independent path: `run_orders`, one
+/// combined run per span and direction at the study amplitudes).
+fn worst_from_order_sets(s: &Study) -> f64 {
+    let mut worst: f64 = 0.0;
+    for span in [SpanKind::Catenary, SpanKind::Vertical] {
+        for d in [Direction::Lifting, Direction::Lowering] {
+            let set = run_orders(s, span, d, 0.0, &s.active_orders(), None, &hoist::progress::Silent).unwrap();
+            worst = worst.max(set.combined.max_abs_midspan * 1e3);
+        }
+    }
+    worst
+}
+
+/// With only the tolerance free, the cheapest escape is known from the
+/// linearity: B* = Y_thr × B₀ / Y(B₀), at cost w_B (B₀ − B*).
+#[test]
+fn the_tolerance_escape_follows_from_the_linearity() {
+    let (_dir, s) = load(&small_winder(
+        "tolerance_mm = [0.1, 10]\ncost_per_mm_tolerance = 2",
+        &[],
+    ));
+    let y0 = worst_from_order_sets(&s);
+    // A threshold at 70 % of the study's worst case: B* = 0.7 × 3 mm.
+    let thr = 0.7 * y0;
+    let mut st = s.clone();
+    st.amplitude_threshold = thr * 1e-3;
+    let w = winder_design::searches(&st, &hoist::progress::Silent).unwrap();
+    assert_eq!(w.searches.len(), 1);
+    let r = &w.searches[0].result;
+    assert_eq!(r.status, DesignStatus::Converged, "{:?}", r.binding_constraint);
+    let best = r.best.as_ref().unwrap();
+    let b = best.design.tolerance_mm.unwrap();
+    assert!((b / 2.1 - 1.0).abs() < 1e-9, "B = {b} mm, expected 2.1 mm");
+    assert!((best.cost - 2.0 * 0.9).abs() < 1e-8, "cost {}", best.cost);
+    assert!((best.worst_mm.unwrap() / thr - 1.0).abs() < 1e-9);
+    // The admissible tolerance at the current design is the same B*.
+    assert!((w.admissible_tolerance_mm.unwrap() / 2.1 - 1.0).abs() < 1e-9);
+}
+
+/// A drum face so wide that the 80 m catenary breaks the fleet-angle limit:
+/// with only the sheave distance free and a threshold no design reaches,
+/// the cheapest escape is the distance where atan(W/(2 l_c)) = α_max, i.e.
+/// l_c = W / (2 tan α_max), D = √(l_c² − H²).
+#[test]
+fn the_fleet_angle_escape_is_the_distance_that_meets_the_limit() {
+    let text = small_winder(
+        "sheave_distance_m = [40, 120]\nmax_evaluations = 40\ncontour_points = 3",
+        &[
+            ("head_ropes = 1 ", "drum_rope_width_m = 5.0\nhead_ropes = 1 "),
+            ("distance_proportion_percent = 5 ", "distance_proportion_percent = 100 "),
+        ],
+    );
+    let (_dir, s) = load(&text);
+    let h = 80.0 / 2f64.sqrt();
+    let l_star = 2.5 / 1.5f64.to_radians().tan();
+    let d_star = (l_star * l_star - h * h).sqrt();
+    let w = winder_design::searches(&s, &hoist::progress::Silent).unwrap();
+    let r = &w.searches[0].result;
+    let baseline = &w.searches[0].baseline;
+    assert!(!baseline.feasible);
+    assert!(
+        baseline.binding.as_deref().unwrap_or("").starts_with("fleet_angle"),
+        "{:?}",
+        baseline.binding
+    );
+    let best = r.best.as_ref().expect("a feasible design");
+    let d = best.design.sheave_distance_m.unwrap();
+    assert!(d >= d_star - 1e-9, "D = {d} below the limit {d_star}");
+    assert!(d - d_star < 0.02 * (d_star - h), "D = {d} m, expected {d_star:.3} m");
+    // Cost w_D |ΔD| with w_D = 1.
+    assert!((best.cost - (d - h)).abs() < 1e-9);
+    let fa = best.fleet_angle.as_ref().unwrap();
+    assert!(fa.passes && (fa.value - 1.5).abs() < 0.02, "{fa:?}");
+}
+
+/// A minimum breaking force no design can meet: every design is infeasible
+/// and the search names the tension criterion.
+#[test]
+fn a_violated_tension_criterion_makes_every_design_infeasible() {
+    let text = small_winder(
+        "sheave_distance_m = [40, 70]\nmax_speed_m_per_s = [4, 5]\ncontour_points = 2\nmax_evaluations = 8",
+        &[(
+            "distance_proportion_percent = 5 ",
+            "rope_minimum_breaking_force_n = 1e6\nrequired_safety_factor = 7.5\ndistance_proportion_percent = 5 ",
+        )],
+    );
+    let (_dir, s) = load(&text);
+    let w = winder_design::searches(&s, &hoist::progress::Silent).unwrap();
+    let r = &w.searches[0].result;
+    assert_eq!(r.status, DesignStatus::InfeasibleWithinBounds);
+    assert!(
+        r.binding_constraint
+            .as_deref()
+            .unwrap_or("")
+            .contains("rope_safety_factor"),
+        "{:?}",
+        r.binding_constraint
+    );
+    let v = winder_design::verdicts(&w);
+    assert_eq!(v[0].status, hoist::analysis::verdict::Status::Fail);
+    assert!(v[0].reason.as_deref().unwrap_or("").contains("rope_safety_factor"));
+}
+
+/// `hoist optimize` on a drum winder writes optimization.json, the history
+/// and the contour chart, and refuses a friction-hoist option.
+#[test]
+fn hoist_optimize_runs_a_drum_winder() {
+    let text = small_winder(
+        "sheave_distance_m = [40, 70]\nmax_speed_m_per_s = [4, 5]\nwobble_amplitudes_mm = [3, 6]\ncontour_points = 3\nmax_evaluations = 10",
+        &[],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("winder.toml");
+    std::fs::write(&study, &text).unwrap();
+    let out = dir.path().join("out");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "optimize"])
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        matches!(run.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap();
+    let searches = json["drum_winder_design"]["searches"].as_array().unwrap();
+    assert_eq!(searches.len(), 2);
+    assert_eq!(searches[1]["wobble_amplitude_mm"], 6.0);
+    for tag in ["_B3mm", "_B6mm"] {
+        let csv = std::fs::read_to_string(out.join(format!("design_history{tag}.csv"))).unwrap();
+        assert!(csv.lines().count() > 9, "{tag}: {csv}");
+        assert!(out.join(format!("design_contour{tag}.svg")).exists());
+    }
+    let refused = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "optimize"])
+        .arg(&study)
+        .args(["--preload-to-kg", "1000"])
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--preload-to-kg"));
+}
+
+/// `hoist evaluate` on a drum winder: the sheave distance and the speed in,
+/// the cost of eq. (60), the worst case and the per-span maxima out; a
+/// friction-hoist variable is refused.
+#[test]
+fn hoist_evaluate_takes_drum_winder_variables() {
+    let (dir, _) = load(&small_winder("sheave_distance_m = [40, 90]", &[]));
+    let study = dir.path().join("winder.toml");
+    let params = dir.path().join("params.json");
+    let results = dir.path().join("results.json");
+    std::fs::write(
+        &params,
+        r#"{"variables": {"sheave_distance_m": 70, "max_speed_m_per_s": 4.5}}"#,
+    )
+    .unwrap();
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "evaluate"])
+        .arg(&study)
+        .arg("--params")
+        .arg(&params)
+        .arg("--results")
+        .arg(&results)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+    let h = 80.0 / 2f64.sqrt();
+    let cost = (70.0 - h) + 10.0 * 0.5;
+    assert!((r["responses"]["cost"].as_f64().unwrap() - cost).abs() < 1e-9, "{r}");
+    assert_eq!(r["design"]["sheave_distance_m"], 70.0);
+    let l = (70.0f64).hypot(h);
+    assert!((r["design"]["catenary_length_m"].as_f64().unwrap() - l).abs() < 1e-9);
+    let spans = r["spans"].as_array().unwrap();
+    assert_eq!(spans.len(), 4);
+    let worst = spans.iter().map(|m| m["max_mm"].as_f64().unwrap()).fold(0.0, f64::max);
+    assert_eq!(r["responses"]["worst_case_mm"].as_f64().unwrap(), worst);
+    std::fs::write(&params, r#"{"variables": {"added_preload_kg": 1000}}"#).unwrap();
+    let refused = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "evaluate"])
+        .arg(&study)
+        .arg("--params")
+        .arg(&params)
+        .arg("--results")
+        .arg(&results)
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains("added_preload_kg") && err.contains("sheave_distance_m"),
+        "{err}"
+    );
+}
