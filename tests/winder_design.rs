@@ -79,12 +79,79 @@ fn the_tolerance_escape_follows_from_the_linearity() {
     let r = &w.searches[0].result;
     assert_eq!(r.status, DesignStatus::Converged, "{:?}", r.binding_constraint);
     let best = r.best.as_ref().unwrap();
+    // To the integrator's tolerance (the memo runs at 1 mm and scales).
     let b = best.design.tolerance_mm.unwrap();
-    assert!((b / 2.1 - 1.0).abs() < 1e-9, "B = {b} mm, expected 2.1 mm");
-    assert!((best.cost - 2.0 * 0.9).abs() < 1e-8, "cost {}", best.cost);
-    assert!((best.worst_mm.unwrap() / thr - 1.0).abs() < 1e-9);
+    assert!((b / 2.1 - 1.0).abs() < 1e-4, "B = {b} mm, expected 2.1 mm");
+    assert!((best.cost - 2.0 * (3.0 - b)).abs() < 1e-9, "cost {}", best.cost);
+    assert!(best.worst_mm.unwrap() <= thr && best.worst_mm.unwrap() > thr * (1.0 - 1e-9));
     // The admissible tolerance at the current design is the same B*.
-    assert!((w.admissible_tolerance_mm.unwrap() / 2.1 - 1.0).abs() < 1e-9);
+    assert!((w.admissible_tolerance_mm.unwrap() / 2.1 - 1.0).abs() < 1e-4);
+}
+
+/// With the tolerance and the sheave distance free, the baseline passes
+/// with a tighter tolerance; the search still runs (a sheave move may cost
+/// less) and ends no dearer than the tolerance alone.
+#[test]
+fn a_tolerance_that_passes_does_not_end_the_search() {
+    let (_dir, s) = load(&small_winder(
+        "tolerance_mm = [0.1, 10]\nsheave_distance_m = [40, 80]\ncost_per_mm_tolerance = 50\nmax_evaluations = 12",
+        &[],
+    ));
+    let y0 = worst_from_order_sets(&s);
+    let mut st = s.clone();
+    st.amplitude_threshold = 0.7 * y0 * 1e-3;
+    let w = winder_design::searches(&st, &hoist::progress::Silent).unwrap();
+    let r = &w.searches[0].result;
+    assert_ne!(r.status, DesignStatus::AlreadyFeasible);
+    assert!(r.iterations > 0 && r.evaluations > 2, "{} iterations", r.iterations);
+    let best = r.best.as_ref().unwrap();
+    assert!(best.cost <= 50.0 * 0.9 + 1e-9, "cost {}", best.cost);
+    assert!(best.worst_mm.unwrap() <= 0.7 * y0);
+}
+
+/// The memo serves a moved sheave with fresh runs: the per-span maxima of a
+/// design equal the order sets of the applied study, and raising the sheave
+/// by 10 m lengthens the vertical rope by 10 m.
+#[test]
+fn a_moved_sheave_is_run_afresh() {
+    let (_dir, s) = load(&small_winder(
+        "sheave_height_m = [40, 80]\nsheave_distance_m = [40, 80]",
+        &[],
+    ));
+    let base = hoist::optimize::design::Space::from_study(&s).baseline;
+    let h0 = base.sheave_height_m.unwrap();
+    let mut d = base;
+    hoist::optimize::design::Variable::SheaveHeight.set(&mut d, h0 + 10.0);
+    hoist::optimize::design::Variable::SheaveDistance.set(&mut d, 65.0);
+    let applied = hoist::optimize::design::apply(&s, &d).unwrap();
+    assert!((applied.ropes.vertical_length0 - (s.ropes.vertical_length0 + 10.0)).abs() < 1e-9);
+    assert!((applied.vertical.minimum_length - (s.vertical.minimum_length + 10.0)).abs() < 1e-9);
+    assert!((applied.catenary_length - (h0 + 10.0).hypot(65.0)).abs() < 1e-9);
+    let e0 = winder_design::evaluate_design(&s, 125.0, base);
+    let e = winder_design::evaluate_design(&s, 125.0, d);
+    for m in &e.spans {
+        let set = run_orders(
+            &applied,
+            m.span,
+            m.direction,
+            0.0,
+            &applied.active_orders(),
+            None,
+            &hoist::progress::Silent,
+        )
+        .unwrap();
+        // The memo's run is at 1 mm and scaled; the order set's at 3 mm: the
+        // adaptive steps differ, so they agree to the integrator's tolerance
+        // (rtol 1e-6 here), not to rounding.
+        let want = set.combined.max_abs_midspan * 1e3;
+        assert!((m.max_mm / want - 1.0).abs() < 1e-4, "{m:?} vs {want}");
+        let before = e0
+            .spans
+            .iter()
+            .find(|b| b.span == m.span && b.direction == m.direction)
+            .unwrap();
+        assert_ne!(before.max_mm, m.max_mm, "{m:?}: the moved sheave must change the run");
+    }
 }
 
 /// A drum face so wide that the 80 m catenary breaks the fleet-angle limit:
@@ -180,6 +247,19 @@ fn hoist_optimize_runs_a_drum_winder() {
     let searches = json["drum_winder_design"]["searches"].as_array().unwrap();
     assert_eq!(searches.len(), 2);
     assert_eq!(searches[1]["wobble_amplitude_mm"], 6.0);
+    // The baseline at B = 3 mm is the study itself: its worst case equals
+    // the order sets' (one combined run per span and direction).
+    let (_d, s) = load(&text);
+    let want = worst_from_order_sets(&s);
+    let got = searches[0]["baseline"]["worst_mm"].as_f64().unwrap();
+    assert!((got / want - 1.0).abs() < 1e-4, "{got} vs {want}");
+    // The exit code follows the verdicts.
+    let fails = json["verdicts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|v| v["status"] == "fail");
+    assert_eq!(run.status.code(), Some(i32::from(fails)));
     for tag in ["_B3mm", "_B6mm"] {
         let csv = std::fs::read_to_string(out.join(format!("design_history{tag}.csv"))).unwrap();
         assert!(csv.lines().count() > 9, "{tag}: {csv}");

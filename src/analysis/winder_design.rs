@@ -8,9 +8,10 @@
 //! `vertical.longitudinal_modes = 0`), so a response is linear in the wobble:
 //! each span and direction is run once per geometry and speed at 1 mm on
 //! the largest order (the others in proportion) and scaled by B. The
-//! vertical rope does not depend on the catenary, so it is run once per
-//! speed and direction whatever the sheave position; a catenary run depends
-//! on the sheave position and the speed. With the tolerance a variable, it
+//! vertical rope does not depend on the catenary: it sees the sheave height
+//! (raising the sheave by ΔH lengthens it by ΔH) and the speed, not the
+//! horizontal distance, so a move of the sheave away from the drum re-runs
+//! only the catenary. With the tolerance a variable, it
 //! is not searched: at each position and speed the loosest tolerance up to
 //! the study's that keeps the worst case under the threshold follows from
 //! the linearity, B = min(B₀, Y_thr / Y₁), Y₁ the worst case per mm.
@@ -33,12 +34,17 @@ use std::sync::Mutex;
 
 use super::winder::{DIRECTIONS, SPANS};
 
-/// One span run: what its maximum depends on.
+/// One span run: what its maximum depends on among what a design changes.
+/// A [`Criterion`] serves the designs of one study, so what no design
+/// changes (payload, masses, phases, travel, accelerations) is left out.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 struct Key {
     span: SpanKind,
     direction: Direction,
     speed: u64,
+    /// Initial and minimum vertical rope length bits (the sheave height);
+    /// the catenary's tension follows the vertical rope's.
+    vertical: [u64; 2],
     /// Catenary length and slope bits (0 for the vertical rope).
     catenary: [u64; 2],
     /// Order amplitudes relative to the largest.
@@ -69,6 +75,7 @@ fn key(s: &Study, span: SpanKind, direction: Direction) -> Key {
         span,
         direction,
         speed: s.profile.max_speed.to_bits(),
+        vertical: [s.ropes.vertical_length0.to_bits(), s.vertical.minimum_length.to_bits()],
         catenary: match span {
             SpanKind::Catenary => [s.catenary_length.to_bits(), s.catenary_angle.to_bits()],
             SpanKind::Vertical => [0, 0],
@@ -119,11 +126,12 @@ impl Criterion {
         let mut todo: Vec<(Key, &Study, SpanKind, Direction)> = Vec::new();
         {
             let Ok(memo) = self.memo.lock() else { return };
+            let mut queued = std::collections::HashSet::new();
             for s in studies {
                 for span in SPANS {
                     for d in DIRECTIONS {
                         let k = key(s, span, d);
-                        if !memo.contains_key(&k) && !todo.iter().any(|t| t.0 == k) {
+                        if !memo.contains_key(&k) && queued.insert(k.clone()) {
                             todo.push((k, s, span, d));
                         }
                     }
@@ -159,6 +167,16 @@ impl Criterion {
                     .cloned()
                     .unwrap_or_else(|| Err("not run".into()))
                     .map_err(|reason| Error::Simulation { time_s: None, reason })?;
+                if !(per_mm.is_finite() && b.is_finite()) {
+                    return Err(Error::Simulation {
+                        time_s: None,
+                        reason: format!(
+                            "{} {}: the maximum is not a finite number (B = {b} mm)",
+                            span.name(),
+                            d.name()
+                        ),
+                    });
+                }
                 spans.push(SpanMaximum {
                     span,
                     direction: d,
@@ -169,6 +187,20 @@ impl Criterion {
         let worst = spans.iter().map(|m| m.max_mm).fold(0.0, f64::max);
         Ok((worst, spans))
     }
+}
+
+/// The design scales each run with the wobble amplitude: only the
+/// transverse-only (linear) model allows that.
+pub fn check_linear(study: &Study) -> Result<()> {
+    if study.vertical.longitudinal_modes > 0 {
+        return Err(Error::Invalid {
+            path: study.source.clone(),
+            field: "vertical.longitudinal_modes".into(),
+            value: study.vertical.longitudinal_modes.to_string(),
+            allowed: "0 for the drum-winder design: it scales the response with the wobble amplitude, which holds for the transverse-only (linear) model only".into(),
+        });
+    }
+    Ok(())
 }
 
 /// One search of the drum-winder design.
@@ -262,12 +294,13 @@ impl WinderDesign {
     }
 }
 
-/// The variables that act on a span: the vertical rope does not see the
-/// sheave position (docs/model.md §12).
+/// The variables that act on a span: the vertical rope sees the sheave
+/// height (its length) but not the sheave's distance from the drum
+/// (docs/model.md §12).
 pub fn acts_on(v: Variable, span: SpanKind) -> bool {
     match v {
-        Variable::SheaveHeight | Variable::SheaveDistance | Variable::CatenaryLength => span == SpanKind::Catenary,
-        Variable::MaxSpeed | Variable::Tolerance => true,
+        Variable::SheaveDistance | Variable::CatenaryLength => span == SpanKind::Catenary,
+        Variable::SheaveHeight | Variable::MaxSpeed | Variable::Tolerance => true,
         Variable::AddedPreload => false,
     }
 }
@@ -292,20 +325,14 @@ fn levers_text(space: &Space, e: &Evaluation, threshold_mm: f64) -> String {
             .variables
             .iter()
             .filter(|(v, _)| acts_on(*v, span))
-            .map(|(v, _)| match v {
-                Variable::SheaveHeight => "the sheave height",
-                Variable::SheaveDistance => "the sheave distance",
-                Variable::MaxSpeed => "the speed",
-                Variable::Tolerance => "the tolerance",
-                _ => "",
-            })
+            .map(|(v, _)| v.short_name())
             .collect();
         match free.len() {
             0 => "none of the design's variables acts on it".into(),
-            1 => format!("only {} can act on it", free[0]),
+            1 => format!("only the {} can act on it", free[0]),
             _ => format!(
-                "{} and {} can act on it",
-                free[..free.len() - 1].join(", "),
+                "the {} and the {} can act on it",
+                free[..free.len() - 1].join(", the "),
                 free[free.len() - 1]
             ),
         }
@@ -320,7 +347,7 @@ fn levers_text(space: &Space, e: &Evaluation, threshold_mm: f64) -> String {
                 .fold(0.0, f64::max);
             let what = match span {
                 SpanKind::Catenary => "the catenary",
-                SpanKind::Vertical => "the vertical rope (it does not see the sheave position)",
+                SpanKind::Vertical => "the vertical rope (it does not see the sheave's distance from the drum)",
             };
             format!(
                 "{what} exceeds {} mm ({worst:.2} mm): {}",
@@ -359,7 +386,12 @@ fn evaluate(
         && let Ok((worst, _)) = dz::apply(study, &d).and_then(|s| criterion.maxima(&s))
     {
         let per_mm = worst / d.tolerance_mm.unwrap_or(b0);
-        let b = if per_mm > 0.0 { threshold_mm / per_mm } else { hi };
+        // A hair under Y_thr / Y₁, so that rescaling cannot round it over.
+        let b = if per_mm > 0.0 {
+            threshold_mm / per_mm * (1.0 - 1e-12)
+        } else {
+            hi
+        };
         d.tolerance_mm = Some(b.min(b0).min(hi).max(lo));
     }
     dz::evaluate_parts(study, weights, base, threshold_mm, &parts, d)
@@ -369,6 +401,7 @@ fn evaluate(
 /// `design.wobble_amplitudes_mm` (the tolerance fixed), or one with the
 /// tolerance a variable, or one at the study's amplitudes.
 pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> {
+    check_linear(study)?;
     let started = std::time::Instant::now();
     let spec = &study.design;
     let thr = study.amplitude_threshold * 1e3;
@@ -441,8 +474,10 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
             // Feasible at the baseline position and speed, with a tighter tolerance.
             result.status = dz::DesignStatus::Converged;
         }
-        let neighbourhood = result.best.as_ref().map(|best| {
-            let designs = neighbours(&best.design, spec.check_speed, spec.check_position);
+        let designs = result.best.as_ref().map_or(Vec::new(), |b| {
+            neighbours(&b.design, spec.check_speed_fraction, spec.check_position)
+        });
+        let neighbourhood = (!designs.is_empty()).then(|| {
             let studies: Vec<Study> = designs.iter().filter_map(|d| dz::apply(&s, d).ok()).collect();
             criterion.prepare(&studies);
             // At the chosen tolerance: the neighbours do not re-choose it.
@@ -456,7 +491,7 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
                     .total_cmp(&b.worst_mm.unwrap_or(f64::INFINITY))
             });
             Neighbourhood {
-                speed_percent: spec.check_speed * 100.0,
+                speed_percent: spec.check_speed_fraction * 100.0,
                 position_m: spec.check_position,
                 worst_mm: if points.iter().all(|e| e.worst_mm.is_some()) {
                     worst.and_then(|e| e.worst_mm)
@@ -470,7 +505,7 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
         });
         out.push(WinderSearch {
             wobble_amplitude_mm: b.map(|b| b * 1e3),
-            levers: levers_text(&sp, &baseline, thr),
+            levers: levers_text(&Space::from_study(&s), &baseline, thr),
             baseline,
             result,
             neighbourhood,
@@ -503,7 +538,8 @@ pub fn evaluate_design(study: &Study, threshold_mm: f64, design: Design) -> Eval
     evaluate(study, &criterion, &study.design.cost, &base, threshold_mm, None, design)
 }
 
-/// A design in words: "H = 56.57 m, D = 60.00 m (l_c = 82.46 m at 43.3°), v = 14.00 m/s, B = 6.00 mm".
+/// A design in words: "sheave H = 56.57 m, D = 60.00 m (l_c = 82.46 m at
+/// 43.3°), v_max = 14.00 m/s, B = 6.00 mm per order".
 pub fn design_text(d: &Design) -> String {
     let mut parts = Vec::new();
     if let (Some(h), Some(x), Some(th)) = (d.sheave_height_m, d.sheave_distance_m, d.catenary_angle_deg) {

@@ -54,6 +54,9 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     let results_path = required(&args.results.clone().or(args.results_pos.clone()), "--results")?;
     let study = crate::study::load(&args.study)?;
     let winder = study.kind == crate::study::HoistKind::DrumWinder;
+    if winder {
+        crate::analysis::winder_design::check_linear(&study)?;
+    }
     let format = args.format.unwrap_or(
         if params_path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
             Format::Json

@@ -114,6 +114,18 @@ impl Variable {
         }
     }
 
+    /// Its name in a sentence ("the … can act on it").
+    pub fn short_name(self) -> &'static str {
+        match self {
+            Variable::AddedPreload => "preload",
+            Variable::CatenaryLength => "catenary length",
+            Variable::MaxSpeed => "speed",
+            Variable::SheaveHeight => "sheave height",
+            Variable::SheaveDistance => "sheave distance",
+            Variable::Tolerance => "tolerance",
+        }
+    }
+
     /// Its value in a design (NaN when the design does not have it).
     pub fn get(self, d: &Design) -> f64 {
         match self {
@@ -234,16 +246,41 @@ pub fn cost(w: &CostWeights, base: &Design, d: &Design) -> f64 {
 
 /// The study with a design applied (preload added, catenary length and the
 /// speed profile at the same travel and accelerations; for a drum winder
-/// also the catenary slope of the sheave position and the tolerance B as
-/// the largest order amplitude, the others in proportion), checked again.
+/// also the catenary slope of the sheave position, the vertical rope
+/// lengthened by the rise of the sheave ΔH, and the tolerance B as the
+/// largest order amplitude, the others in proportion), checked again.
 pub fn apply(study: &Study, d: &Design) -> Result<Study> {
     let mut s = study.clone();
     s.ropes.conveyance_mass += d.added_preload_kg;
     s.catenary_length = d.catenary_length_m;
     if let Some(th) = d.catenary_angle_deg {
+        if !(th.is_finite() && (0.0..90.0).contains(&th)) {
+            return Err(crate::Error::Invalid {
+                path: study.source.clone(),
+                field: "design".into(),
+                value: format!("catenary slope {th}°"),
+                allowed: "a head sheave above the drum axis and away from it (H > 0, D > 0: 0° ≤ θ < 90°)".into(),
+            });
+        }
         s.catenary_angle = th.to_radians();
     }
+    // Raising the head sheave by ΔH lengthens the vertical rope by ΔH at
+    // every point of the cycle (the shaft's stations stay where they are).
+    if let Some(h) = d.sheave_height_m {
+        let h0 = study.catenary_length * study.catenary_angle.sin();
+        let dh = h - h0;
+        s.ropes.vertical_length0 += dh;
+        s.vertical.minimum_length += dh;
+    }
     if let Some(b) = d.tolerance_mm {
+        if !(b.is_finite() && b > 0.0) {
+            return Err(crate::Error::Invalid {
+                path: study.source.clone(),
+                field: "design.tolerance_mm".into(),
+                value: b.to_string(),
+                allowed: "a tolerance > 0 mm".into(),
+            });
+        }
         // B is the largest amplitude; the others keep their ratios to it
         // (equal amplitudes when the tolerance is a variable).
         let top = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max);
@@ -517,7 +554,9 @@ pub fn minimise(
             history,
         }
     };
-    if baseline.feasible || space.variables.is_empty() {
+    // A feasible baseline that costs something (a drum winder's tolerance
+    // tightened to pass) is only a start: a cheaper move may exist.
+    if (baseline.feasible && baseline.cost == 0.0) || space.variables.is_empty() {
         let status = if baseline.feasible {
             DesignStatus::AlreadyFeasible
         } else {

@@ -181,6 +181,14 @@ pub fn design_of(params: &Params, baseline: Design, path: &Path) -> Result<Desig
                 return Err(bad(path, "variables", other, names));
             }
         };
+        if winder && *x <= 0.0 {
+            return Err(bad(
+                path,
+                name,
+                x.to_string(),
+                "a number > 0 (the sheave above the drum axis and away from it, a positive speed and tolerance)",
+            ));
+        }
         var.set(&mut d, *x);
     }
     Ok(d)
@@ -266,7 +274,7 @@ pub fn results_text(
                 .iter()
                 .map(|(n, v, _)| (n.clone(), serde_json::json!(v)))
                 .collect();
-            let j = serde_json::json!({
+            let mut j = serde_json::json!({
                 "status": if selected.is_some() { "ok" } else { "failed" },
                 "responses": responses,
                 "threshold_mm": threshold_mm,
@@ -274,10 +282,15 @@ pub fn results_text(
                 "binding": e.binding,
                 "design": e.design,
                 "tension": e.tension,
-                "fleet_angle": e.fleet_angle,
-                "spans": e.spans,
                 "error": e.error,
             });
+            // Drum winders only.
+            if let Some(c) = &e.fleet_angle {
+                j["fleet_angle"] = serde_json::json!(c);
+            }
+            if !e.spans.is_empty() {
+                j["spans"] = serde_json::json!(e.spans);
+            }
             serde_json::to_string_pretty(&j).expect("json") + "\n"
         }
     }

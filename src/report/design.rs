@@ -220,6 +220,14 @@ pub fn winder_tag(s: &WinderSearch) -> String {
         .map_or(String::new(), |b| format!("_B{}mm", num(b)))
 }
 
+/// The tolerance is a variable of the drum-winder design.
+pub fn tolerance_free(w: &WinderDesign) -> bool {
+    w.space
+        .variables
+        .iter()
+        .any(|v| v.0 == crate::optimize::design::Variable::Tolerance)
+}
+
 /// The history CSV and the contour chart of each drum-winder search.
 pub fn write_winder_searches(dir: &Path, w: &WinderDesign) -> Result<()> {
     use crate::model::tension::Direction;
@@ -284,7 +292,9 @@ pub fn write_winder_searches(dir: &Path, w: &WinderDesign) -> Result<()> {
             csv.row(&row);
         }
         csv.write(&dir.join(format!("design_history{tag}.csv")))?;
-        if let Some([ax, ay]) = d.contour_grid.axes {
+        // With the tolerance a variable every grid point is chosen to sit at
+        // the threshold: the map would be flat.
+        if let (Some([ax, ay]), false) = (d.contour_grid.axes, tolerance_free(w)) {
             let g = &d.contour_grid;
             let chosen = d.best.as_ref().map(|e| (ax.get(&e.design), ay.get(&e.design)));
             let at = s
@@ -357,6 +367,7 @@ pub fn write_winder_run_json(dir: &Path, study: &StudyInfo, tension: &TensionSec
     let json = serde_json::json!({
         "engine_version": study.engine_version,
         "study": study.name,
+        "study_file": study.file,
         "tension": tension,
         "drum_winder_design": winder_json(w),
     });

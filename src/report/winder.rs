@@ -439,7 +439,7 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
     let base = &w.space.baseline;
     let _ = writeln!(
         o,
-        "\n## Design\n\nThe cheapest change that keeps both spans, lifting and lowering, under {thr} mm with all orders together at the study's phases (docs/model.md §12, eqs. (58)–(60)), with the rope-tension criteria{} as constraints. Variables: {}. The current design: {}. Cost J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B) with w_H = {} per m, w_D = {} per m, w_v = {} per m/s, w_B = {} per mm.\n\nThe search: a {n}×{n} grid of the first two variables (the contour chart), then Nelder–Mead (argmin) on the penalised cost (eq. (50)) from the grid's best point, at most {} evaluations; the answer is the cheapest design evaluated feasible. The spans are linear in the wobble, so each span is run once per geometry and speed at 1 mm and scaled; the vertical rope does not see the sheave position and is run once per speed and direction ({} span runs in {:.0} s). Each chosen design is checked again at v_max × (1 ± {} %) and with the sheave moved by ± {} m in H and in D: an undamped span's maximum can jump across a resonance band within a small change, and a design that passes only at its own point is not one to build.",
+        "\n## Design\n\nThe cheapest change that keeps both spans, lifting and lowering, under {thr} mm with all orders together at the study's phases (docs/model.md §12, eqs. (58)–(60)), with the rope-tension criteria{} as constraints. Variables: {}. The current design: {}. Cost J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B) with w_H = {} per m, w_D = {} per m, w_v = {} per m/s, w_B = {} per mm.\n\nThe search: a {n}×{n} grid of the first two variables (the contour chart), then Nelder–Mead (argmin) on the penalised cost (eq. (50)) from the grid's best point, at most {} evaluations; the answer is the cheapest design evaluated feasible. The spans are linear in the wobble, so each span is run once per geometry and speed at 1 mm and scaled; the vertical rope sees the sheave height (its length changes by ΔH) and the speed, not the sheave's distance from the drum, so a move away from the drum re-runs only the catenary ({} span runs in {:.0} s). Each chosen design is checked again at v_max × (1 ± {} %) and with the sheave moved by ± {} m in H and in D: an undamped span's maximum can jump across a resonance band within a small change, and a design that passes only at its own point is not one to build.",
         if study.drum_rope_width.is_some() {
             format!(
                 " and the fleet angle atan(W/(2 l_c)) ≤ {}° (eq. (59))",
@@ -461,13 +461,13 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
         study.design.max_evaluations,
         w.span_runs,
         w.wall_s,
-        num(study.design.check_speed * 100.0),
+        num(study.design.check_speed_fraction * 100.0),
         num(study.design.check_position),
         n = study.design.contour_points,
     );
     let _ = writeln!(
         o,
-        "\n**At the current design**, per mm of wobble on every order, and the largest equal tolerance that keeps both spans under {thr} mm (Y_thr ÷ the worst per mm): **B = {}**.\n\n| span | direction | max per mm [mm/mm] | admissible B [mm] | variables that act on it |\n|---|---|---:|---:|---|",
+        "\n**At the current design**, per mm of wobble on the largest order (the others in the study's proportion), and the largest tolerance that keeps both spans under {thr} mm (Y_thr ÷ the worst per mm): **B = {}**. These come from one combined run per span and direction, its maximum over the dense output; the summary's admissible amplitudes come from the sum of the single-order histories sampled every output interval and can differ in the last digit.\n\n| span | direction | max per mm [mm/mm] | admissible B [mm] | variables that act on it |\n|---|---|---:|---:|---|",
         w.admissible_tolerance_mm
             .map_or("– (the current design could not run)".into(), |b| format!(
                 "{b:.2} mm"
@@ -482,20 +482,19 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
         ]
         .into_iter()
         .filter(|v| crate::analysis::winder_design::acts_on(*v, m.span))
-        .map(|v| match v {
-            Variable::SheaveHeight => "sheave height",
-            Variable::SheaveDistance => "sheave distance",
-            Variable::MaxSpeed => "speed",
-            _ => "tolerance",
-        })
+        .map(Variable::short_name)
         .collect();
         let _ = writeln!(
             o,
-            "| {} | {} | {:.3} | {:.2} | {} |",
+            "| {} | {} | {:.3} | {} | {} |",
             m.span.name(),
             m.direction.name(),
             m.max_mm,
-            w.threshold_mm / m.max_mm,
+            if m.max_mm > 0.0 {
+                format!("{:.2}", w.threshold_mm / m.max_mm)
+            } else {
+                "–".into()
+            },
             acting.join(", ")
         );
     }
@@ -532,7 +531,7 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
         );
     }
     for sr in &w.searches {
-        if sr.result.contour_grid.axes.is_none() {
+        if sr.result.contour_grid.axes.is_none() || super::design::tolerance_free(w) {
             continue;
         }
         let tag = super::design::winder_tag(sr);

@@ -144,9 +144,9 @@ pub struct DesignSpec {
     /// cheapest change of geometry and speed is searched, one search each
     /// (`design.wobble_amplitudes_mm`; empty: the study's amplitudes).
     pub wobble_amplitudes: Vec<f64>,
-    /// Drum winder: the chosen design is checked again at v_max (1 ± this) [-]
-    /// (`design.check_speed_percent`).
-    pub check_speed: f64,
+    /// Drum winder: the chosen design is checked again at v_max (1 ± this),
+    /// a fraction (`design.check_speed_percent` / 100).
+    pub check_speed_fraction: f64,
     /// Drum winder: … and with the head sheave moved by ± this in H and in D [m]
     /// (`design.check_position_m`).
     pub check_position: f64,
@@ -286,7 +286,7 @@ pub struct Study {
     /// The uncertainty bands (`[uncertainty]`), if the study asks for them.
     pub uncertainty: Option<uncertainty::UncertaintySpec>,
     /// Drum winder: width of the drum face the rope is wound across W [m]
-    /// (`hoist.drum_rope_width_m`), for the fleet angle (docs/model.md eq. (56)).
+    /// (`hoist.drum_rope_width_m`), for the fleet angle (docs/model.md eq. (59)).
     pub drum_rope_width: Option<f64>,
     /// Largest fleet angle allowed α_max [rad] (`criteria.max_fleet_angle_deg`).
     pub max_fleet_angle: f64,

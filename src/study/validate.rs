@@ -1159,7 +1159,7 @@ fn winder_design(
     if pct > 20.0 {
         return c.fail("design.check_speed_percent", pct, "must be at most 20 (%)");
     }
-    spec.check_speed = pct / 100.0;
+    spec.check_speed_fraction = pct / 100.0;
     let dx = c.non_negative("design.check_position_m", raw.check_position_m.unwrap_or(0.5))?;
     if dx > 10.0 {
         return c.fail("design.check_position_m", dx, "must be at most 10 m");
@@ -1311,7 +1311,7 @@ fn design_spec(
         sheave_distance_range: None,
         tolerance_variable: false,
         wobble_amplitudes: Vec::new(),
-        check_speed: 0.0,
+        check_speed_fraction: 0.0,
         check_position: 0.0,
     })
 }
