@@ -441,6 +441,7 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
             Some(b) => at_equal_amplitude(study, b),
             None => study.clone(),
         };
+        let search_started = std::time::Instant::now();
         let mut sp = Space::from_study(&s);
         // The tolerance follows from the linearity, not from the simplex.
         sp.variables.retain(|(v, _)| *v != Variable::Tolerance);
@@ -470,6 +471,8 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
             e
         };
         let mut result = super::design::design_run(&sp, spec, thr, &counted);
+        // The grid's batch of runs belongs to this search's time.
+        result.wall_s = search_started.elapsed().as_secs_f64();
         if result.status == dz::DesignStatus::AlreadyFeasible && result.best.as_ref().is_some_and(|e| e.cost > 0.0) {
             // Feasible at the baseline position and speed, with a tighter tolerance.
             result.status = dz::DesignStatus::Converged;
