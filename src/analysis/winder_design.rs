@@ -656,7 +656,8 @@ pub fn recommendation(s: &WinderSearch) -> String {
                 .map_or("–".into(), |w| format!("{w:.2} mm"))
         ),
         (None, _) => format!(
-            "{at}: none within the bounds ({})",
+            "{at}: none of the {} designs evaluated within the bounds passes (closest: {}); the search is not exhaustive",
+            s.result.evaluations,
             s.result
                 .binding_constraint
                 .as_deref()
