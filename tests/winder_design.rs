@@ -289,15 +289,18 @@ fn hoist_evaluate_takes_drum_winder_variables() {
         r#"{"variables": {"sheave_distance_m": 70, "max_speed_m_per_s": 4.5}}"#,
     )
     .unwrap();
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
-        .args(["-q", "evaluate"])
-        .arg(&study)
-        .arg("--params")
-        .arg(&params)
-        .arg("--results")
-        .arg(&results)
-        .output()
-        .unwrap();
+    let evaluate = || {
+        std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+            .args(["-q", "evaluate"])
+            .arg(&study)
+            .arg("--params")
+            .arg(&params)
+            .arg("--results")
+            .arg(&results)
+            .output()
+            .unwrap()
+    };
+    let run = evaluate();
     assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
     let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
     let h = 80.0 / 2f64.sqrt();
@@ -311,15 +314,7 @@ fn hoist_evaluate_takes_drum_winder_variables() {
     let worst = spans.iter().map(|m| m["max_mm"].as_f64().unwrap()).fold(0.0, f64::max);
     assert_eq!(r["responses"]["worst_case_mm"].as_f64().unwrap(), worst);
     std::fs::write(&params, r#"{"variables": {"added_preload_kg": 1000}}"#).unwrap();
-    let refused = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
-        .args(["-q", "evaluate"])
-        .arg(&study)
-        .arg("--params")
-        .arg(&params)
-        .arg("--results")
-        .arg(&results)
-        .output()
-        .unwrap();
+    let refused = evaluate();
     assert_eq!(refused.status.code(), Some(2));
     let err = String::from_utf8_lossy(&refused.stderr);
     assert!(

@@ -491,16 +491,10 @@ pub fn evaluate_design(study: &Study, threshold_mm: f64, design: Design) -> Eval
     dz::evaluate(&fine, &study.design.cost, &baseline, threshold_mm, &worst, design)
 }
 
-/// The verdicts of one evaluated design (`hoist evaluate`): its amplitude
-/// criterion against `threshold_mm`, then its rope-tension criteria.
-pub fn evaluation_verdicts(study: &Study, threshold_mm: f64, e: &Evaluation) -> Vec<super::Verdict> {
+/// The amplitude verdict of one evaluated design against `threshold_mm`:
+/// "worst W mm{at} (margin M mm)", or the reason it could not be evaluated.
+pub fn evaluated_amplitude(title: String, threshold_mm: f64, e: &Evaluation, at: &str) -> super::Verdict {
     use super::verdict::{Judged, amplitude};
-    let list: Vec<String> = study.design.orders.iter().map(u32::to_string).collect();
-    let orders = match list.len() {
-        0 => "every order alone and all together".to_string(),
-        1 => format!("order {} alone (`design.orders`)", list[0]),
-        _ => format!("orders {} each alone (`design.orders`)", list.join(", ")),
-    };
     let max = match (e.worst_mm, &e.error) {
         (Some(w), _) => Ok((w * 1e-3, f64::NAN)),
         (None, Some(err)) => Err(err.clone()),
@@ -508,10 +502,7 @@ pub fn evaluation_verdicts(study: &Study, threshold_mm: f64, e: &Evaluation) -> 
     };
     let mut v = amplitude(
         "amplitude",
-        format!(
-            "worst catenary amplitude over the operating loads ≤ {} mm ({orders})",
-            crate::output::num(threshold_mm)
-        ),
+        title,
         threshold_mm * 1e-3,
         &[Judged {
             case: "the design".into(),
@@ -519,8 +510,29 @@ pub fn evaluation_verdicts(study: &Study, threshold_mm: f64, e: &Evaluation) -> 
         }],
     );
     if let Some(w) = e.worst_mm {
-        v.detail = format!("worst {w:.2} mm (margin {:+.2} mm)", threshold_mm - w);
+        v.detail = format!("worst {w:.2} mm{at} (margin {:+.2} mm)", threshold_mm - w);
     }
+    v
+}
+
+/// The verdicts of one evaluated design (`hoist evaluate`): its amplitude
+/// criterion against `threshold_mm`, then its rope-tension criteria.
+pub fn evaluation_verdicts(study: &Study, threshold_mm: f64, e: &Evaluation) -> Vec<super::Verdict> {
+    let list: Vec<String> = study.design.orders.iter().map(u32::to_string).collect();
+    let orders = match list.len() {
+        0 => "every order alone and all together".to_string(),
+        1 => format!("order {} alone (`design.orders`)", list[0]),
+        _ => format!("orders {} each alone (`design.orders`)", list.join(", ")),
+    };
+    let v = evaluated_amplitude(
+        format!(
+            "worst catenary amplitude over the operating loads ≤ {} mm ({orders})",
+            crate::output::num(threshold_mm)
+        ),
+        threshold_mm,
+        e,
+        "",
+    );
     let mut out = vec![v];
     if let Some(t) = &e.tension {
         out.extend(super::tension_verdicts(study, t));

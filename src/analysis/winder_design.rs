@@ -670,32 +670,21 @@ pub fn recommendation(s: &WinderSearch) -> String {
 /// amplitude criterion against `threshold_mm`, its rope-tension criteria,
 /// then the fleet angle when the study gives a drum rope width.
 pub fn evaluation_verdicts(study: &Study, threshold_mm: f64, e: &Evaluation) -> Vec<super::Verdict> {
-    use super::verdict::{Judged, Status, Verdict, amplitude};
-    let max = match (e.worst_mm, &e.error) {
-        (Some(w), _) => Ok((w * 1e-3, f64::NAN)),
-        (None, Some(err)) => Err(err.clone()),
-        (None, None) => Err("no worst case".into()),
-    };
-    let mut v = amplitude(
-        "amplitude",
+    use super::verdict::{Status, Verdict};
+    let at = e
+        .spans
+        .iter()
+        .max_by(|a, b| a.max_mm.total_cmp(&b.max_mm))
+        .map_or(String::new(), |m| format!(", {} {}", m.span.name(), m.direction.name()));
+    let v = super::design::evaluated_amplitude(
         format!(
             "worst of both spans and directions ≤ {} mm (all orders together, the study's phases)",
             crate::output::num(threshold_mm)
         ),
-        threshold_mm * 1e-3,
-        &[Judged {
-            case: "the design".into(),
-            max,
-        }],
+        threshold_mm,
+        e,
+        &at,
     );
-    if let Some(w) = e.worst_mm {
-        let at = e
-            .spans
-            .iter()
-            .max_by(|a, b| a.max_mm.total_cmp(&b.max_mm))
-            .map_or(String::new(), |m| format!(", {} {}", m.span.name(), m.direction.name()));
-        v.detail = format!("worst {w:.2} mm{at} (margin {:+.2} mm)", threshold_mm - w);
-    }
     let mut out = vec![v];
     if let Some(t) = &e.tension {
         out.extend(super::tension_verdicts(study, t));
