@@ -25,9 +25,11 @@
 pub mod catenary;
 pub mod excitation;
 pub mod headframe;
+pub(crate) mod matvec;
 pub mod modal;
 pub mod motion;
 pub mod quadrature;
+pub(crate) mod sine_field;
 pub mod span;
 pub mod tension;
 pub mod vertical;

@@ -46,7 +46,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::excitation::EndMotion;
+use super::matvec::{RowMajor, simd_available};
 use super::quadrature::gauss_legendre;
+use super::sine_field::{Integrated, SineRows};
 use std::f64::consts::{PI, SQRT_2};
 
 /// Condition at the far end ψ = 1 of the span.
@@ -154,36 +156,70 @@ pub(crate) struct Moments {
     pub f_c1: Vec<f64>,
     pub f_t0: Vec<f64>,
     pub f_t1: Vec<f64>,
-    /// The fast form of the field terms (see [`Moments::subtract_field_terms`]):
-    /// per row j whose test function vanishes at both ends, the
-    /// interleaved (∫Φ_i'Φ_j, ∫ψΦ_i'Φ_j, ∫ψΦ_i'Φ_j', ∫ψ²Φ_i'Φ_j') of
-    /// every column i; None when ∫Φ_i'Φ_j' is not diagonal on those rows.
-    fast: Option<FastRows>,
+    /// The fast form of the field terms on the sine rows (see
+    /// [`Moments::subtract_field_terms`]).
+    fast: SineRows,
+    /// Sine modes N: the first N functions of the basis.
+    sines: usize,
+    /// The rows of the other functions, as defined, for the fast path.
+    others: OtherRows,
 }
 
-/// The field terms of the rows whose test function Φ_j vanishes at ψ = 0
-/// and ψ = 1, after integration by parts (docs/model.md eq. (27b)):
-/// ∫ψ^kΦ_i''Φ_j = −k∫ψ^(k−1)Φ_i'Φ_j − ∫ψ^kΦ_i'Φ_j', so the seven moment
-/// matrices of the stiffness and the two of the damping reduce to four
-/// dense ones and the diagonal of ∫Φ_i'Φ_j'.
+/// The rows j ≥ N (test functions that do not vanish at both ends) in the
+/// defined form: per row the seven stiffness moments [D₀, D₁, D₂, B₀, B₁,
+/// S₀, S₁] against x and the two damping ones [B₀, B₁] against ẋ, as one
+/// matrix–vector product each.
 #[derive(Debug, Clone)]
-struct FastRows {
-    /// Rows j taking the fast form (ascending); the others keep the full one.
-    rows: Vec<usize>,
-    /// Per listed row, per column: [B0, B1, S1, S2].
-    entries: Vec<[f64; 4]>,
-    /// ∫Φ_j'Φ_j' of each listed row.
-    s0_diag: Vec<f64>,
-    /// Rows not listed.
-    others: Vec<usize>,
-    /// Size of the basis (columns per row).
-    n: usize,
+struct OtherRows {
+    stiffness: RowMajor,
+    damping: RowMajor,
+    simd: bool,
+}
+
+impl OtherRows {
+    fn subtract(&self, k: &FieldCoefficients, sines: usize, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        let rows = self.damping.rows / 2;
+        if rows == 0 {
+            return;
+        }
+        // Padded copies of x and ẋ and the nine products per row: on the
+        // stack for the usual sizes, the heap beyond.
+        const STACK: usize = 2 * 128 + 9 * 4;
+        let need = 2 * self.stiffness.cols + 9 * rows;
+        if need <= STACK {
+            self.subtract_in(k, sines, x, xd, r, &mut [0.0; STACK]);
+        } else {
+            self.subtract_in(k, sines, x, xd, r, &mut vec![0.0; need]);
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn subtract_in(&self, k: &FieldCoefficients, sines: usize, x: &[f64], xd: &[f64], r: &mut [f64], buf: &mut [f64]) {
+        let (n, cols, rows) = (x.len(), self.stiffness.cols, self.damping.rows / 2);
+        let (xp, rest) = buf.split_at_mut(cols);
+        let (vp, rest) = rest.split_at_mut(cols);
+        let (ks, rest) = rest.split_at_mut(7 * rows);
+        let kd = &mut rest[..2 * rows];
+        xp[..n].copy_from_slice(x);
+        xp[n..].fill(0.0);
+        vp[..n].copy_from_slice(xd);
+        vp[n..].fill(0.0);
+        self.stiffness.mul_vec(xp, ks, self.simd);
+        self.damping.mul_vec(vp, kd, self.simd);
+        let kk = [k.k_d0, k.k_d1, k.k_d2, k.k_b0, k.k_b1, k.k_s0, k.k_s1];
+        for o in 0..rows {
+            let stiff: f64 = kk.iter().zip(&ks[7 * o..7 * o + 7]).map(|(a, b)| a * b).sum();
+            r[sines + o] -= stiff + k.c_b0 * kd[2 * o] + k.c_b1 * kd[2 * o + 1];
+        }
+    }
 }
 
 impl Moments {
     /// By Gauss–Legendre quadrature with `points` nodes; `basis(i, ψ)` gives
-    /// (Φ_i, Φ_i', Φ_i'').
-    pub fn new(n: usize, points: usize, basis: impl Fn(usize, f64) -> (f64, f64, f64)) -> Self {
+    /// (Φ_i, Φ_i', Φ_i''), and its first `sines` functions must be
+    /// √2 sin(iπψ), i = 1 … `sines` (their rows take the closed forms of
+    /// [`SineRows`]).
+    pub fn new(n: usize, sines: usize, points: usize, basis: impl Fn(usize, f64) -> (f64, f64, f64)) -> Self {
         let mut mats = vec![vec![0.0; n * n]; 9];
         let mut vecs = vec![vec![0.0; n]; 5];
         let mut vals = vec![(0.0, 0.0, 0.0); n];
@@ -215,7 +251,26 @@ impl Moments {
             }
         }
         let [m0, b0, b1, d0, d1, d2, s0, s1, s2]: [Vec<f64>; 9] = mats.try_into().unwrap_or_else(|_| unreachable!());
-        let fast = FastRows::new(n, &basis, &b0, &b1, &s0, &s1, &s2);
+        debug_assert!(sines <= n);
+        let fast = SineRows::new(sines, n, |p, c| {
+            let k = p * n + sines + c;
+            [b0[k], b1[k], s1[k], s2[k]]
+        });
+        let mut stiffness = RowMajor::zeros(7 * (n - sines), n);
+        let mut damping = RowMajor::zeros(2 * (n - sines), n);
+        for (o, j) in (sines..n).enumerate() {
+            for (m, mat) in [&d0, &d1, &d2, &b0, &b1, &s0, &s1].into_iter().enumerate() {
+                stiffness.row_mut(7 * o + m)[..n].copy_from_slice(&mat[j * n..(j + 1) * n]);
+            }
+            for (m, mat) in [&b0, &b1].into_iter().enumerate() {
+                damping.row_mut(2 * o + m)[..n].copy_from_slice(&mat[j * n..(j + 1) * n]);
+            }
+        }
+        let others = OtherRows {
+            stiffness,
+            damping,
+            simd: simd_available(),
+        };
         let [f_ramp, f_c0, f_c1, f_t0, f_t1]: [Vec<f64>; 5] = vecs.try_into().unwrap_or_else(|_| unreachable!());
         Moments {
             n,
@@ -233,29 +288,21 @@ impl Moments {
             f_t0,
             f_t1,
             fast,
+            sines,
+            others,
         }
     }
 
     /// r_j −= Σ_i [ρ(β²Φ_i'' + γΦ_i')Φ_j + (T₀S0 + T₁S1)/l²]x_i + 2ρ∫βΦ_i'Φ_j ẋ_i:
     /// the convective and tension terms of the weak form of ρD²f − (T f_x)_x
     /// (`t0`, `t1` may be any stiffness, e.g. EA for the longitudinal field).
-    /// Rows whose test function vanishes at both ends take the integrated
-    /// form of [`FastRows`]; the others the nine moments as defined.
+    /// The sine rows take the integrated form of eq. (27b) in the closed
+    /// forms of [`SineRows`]; the rows of the other functions the nine
+    /// moments as defined.
     pub fn subtract_field_terms(&self, op: &SpanOp, t0: f64, t1: f64, x: &[f64], xd: &[f64], r: &mut [f64]) {
         let k = FieldCoefficients::new(op, t0, t1);
-        match &self.fast {
-            Some(f) => {
-                f.subtract(&k, x, xd, r);
-                for &j in &f.others {
-                    self.subtract_row(&k, j, x, xd, r);
-                }
-            }
-            None => {
-                for j in 0..self.n {
-                    self.subtract_row(&k, j, x, xd, r);
-                }
-            }
-        }
+        self.fast.subtract(&k.integrated(), x, xd, r);
+        self.others.subtract(&k, self.sines, x, xd, r);
     }
 
     /// The field terms as defined, without the integrated form (the
@@ -319,6 +366,22 @@ struct FieldCoefficients {
 }
 
 impl FieldCoefficients {
+    /// The coefficients of the integrated form (eq. (27b)): with
+    /// D0 = −S0, D1 = −B0 − S1 and D2 = −2B1 − S2 the stiffness is
+    /// (k_s0 − k_d0)S0 + (k_b0 − k_d1)B0 + (k_b1 − 2k_d2)B1
+    /// + (k_s1 − k_d1)S1 − k_d2 S2.
+    fn integrated(&self) -> Integrated {
+        Integrated {
+            a_s0: self.k_s0 - self.k_d0,
+            a_b0: self.k_b0 - self.k_d1,
+            a_b1: self.k_b1 - 2.0 * self.k_d2,
+            a_s1: self.k_s1 - self.k_d1,
+            a_s2: -self.k_d2,
+            c_b0: self.c_b0,
+            c_b1: self.c_b1,
+        }
+    }
+
     fn new(op: &SpanOp, t0: f64, t1: f64) -> Self {
         let (b0, b1, g0, g1) = op.convection();
         let rho = op.rho;
@@ -336,87 +399,6 @@ impl FieldCoefficients {
         }
     }
 }
-
-impl FastRows {
-    /// The fast rows of a basis, or None when ∫Φ_i'Φ_j' has off-diagonal
-    /// entries on them (then the integrated form saves nothing).
-    fn new(
-        n: usize,
-        basis: &impl Fn(usize, f64) -> (f64, f64, f64),
-        b0: &[f64],
-        b1: &[f64],
-        s0: &[f64],
-        s1: &[f64],
-        s2: &[f64],
-    ) -> Option<Self> {
-        let (rows, others): (Vec<usize>, Vec<usize>) =
-            (0..n).partition(|&j| basis(j, 0.0).0.abs() < 1e-12 && basis(j, 1.0).0.abs() < 1e-12);
-        if rows.is_empty() || n > MAX_FAST {
-            return None;
-        }
-        // Off-diagonal entries against the geometric mean of their diagonals.
-        let diagonal = rows.iter().all(|&j| {
-            (0..n).all(|i| i == j || s0[j * n + i].abs() <= 1e-10 * (s0[j * n + j] * s0[i * n + i]).abs().sqrt())
-        });
-        if !diagonal {
-            return None;
-        }
-        let entries = rows
-            .iter()
-            .flat_map(|&j| (0..n).map(move |i| j * n + i))
-            .map(|k| [b0[k], b1[k], s1[k], s2[k]])
-            .collect();
-        Some(FastRows {
-            s0_diag: rows.iter().map(|&j| s0[j * n + j]).collect(),
-            rows,
-            entries,
-            others,
-            n,
-        })
-    }
-
-    /// r_j −= the field terms of each fast row: with D0 = −S0, D1 = −B0 − S1
-    /// and D2 = −2B1 − S2 the stiffness is (k_s0 − k_d0)S0 + (k_b0 − k_d1)B0
-    /// + (k_b1 − 2k_d2)B1 + (k_s1 − k_d1)S1 − k_d2 S2.
-    fn subtract(&self, k: &FieldCoefficients, x: &[f64], xd: &[f64], r: &mut [f64]) {
-        // A small buffer for small bases: it is cleared on every call.
-        if self.n <= 64 {
-            self.subtract_in::<64>(k, x, xd, r)
-        } else {
-            self.subtract_in::<MAX_FAST>(k, x, xd, r)
-        }
-    }
-
-    fn subtract_in<const M: usize>(&self, k: &FieldCoefficients, x: &[f64], xd: &[f64], r: &mut [f64]) {
-        let n = self.n;
-        debug_assert!(x.len() == n && xd.len() == n && n <= M);
-        let a_s0 = k.k_s0 - k.k_d0;
-        let (a_b0, a_b1) = (k.k_b0 - k.k_d1, k.k_b1 - 2.0 * k.k_d2);
-        let (a_s1, a_s2) = (k.k_s1 - k.k_d1, -k.k_d2);
-        // What each moment multiplies, per column, on the stack.
-        let mut u = [[0.0f64; 4]; M];
-        for (ui, (&xi, &vi)) in u.iter_mut().zip(x.iter().zip(xd)) {
-            *ui = [a_b0 * xi + k.c_b0 * vi, a_b1 * xi + k.c_b1 * vi, a_s1 * xi, a_s2 * xi];
-        }
-        let u = &u[..n];
-        for (row, &j) in self.rows.iter().enumerate() {
-            let e = &self.entries[row * n..(row + 1) * n];
-            // Four independent partial sums (one per moment) so the adds
-            // of consecutive columns do not wait on each other.
-            let mut acc = [0.0f64; 4];
-            for (m, w) in e.iter().zip(u) {
-                for k in 0..4 {
-                    acc[k] += m[k] * w[k];
-                }
-            }
-            r[j] -= (acc[0] + acc[1]) + (acc[2] + acc[3]) + a_s0 * self.s0_diag[row] * x[j];
-        }
-    }
-}
-
-/// The largest basis that takes the fast form (its per-column products
-/// live on the stack).
-const MAX_FAST: usize = 512;
 
 /// Trial function i (0-based) of a span with `modes` sines: value, slope, curvature at ψ.
 fn basis(i: usize, modes: usize, psi: f64) -> (f64, f64, f64) {
@@ -438,7 +420,7 @@ impl Span {
             far_end,
             damping_ratio,
             n,
-            mom: Moments::new(n, 3 * modes + 48, |i, psi| basis(i, modes, psi)),
+            mom: Moments::new(n, modes, 3 * modes + 48, |i, psi| basis(i, modes, psi)),
             mid: (0..n).map(|i| basis(i, modes, 0.5).0).collect(),
             slope0: (0..n).map(|i| basis(i, modes, 0.0).1).collect(),
         }
@@ -686,7 +668,6 @@ mod tests {
             (7, FarEnd::Guided, 0.0),
         ] {
             let span = Span::new(modes, end, zeta);
-            assert!(span.mom.fast.is_some(), "the sine rows take the fast form");
             let y = state(span.dim());
             for (l, lifting) in [(1600.0, true), (20.0, true), (300.0, false)] {
                 let o = op(l, lifting);
@@ -719,9 +700,7 @@ mod tests {
             }
         };
         let n = sines + 2;
-        let m = Moments::new(n, 3 * sines + 48, b);
-        let fast = m.fast.as_ref().expect("the sine rows are fast");
-        assert_eq!(fast.others, vec![sines, sines + 1]);
+        let m = Moments::new(n, sines, 3 * sines + 48, b);
         let (x, xd) = (state(n), state(n + 3)[3..].to_vec());
         for (l, lifting) in [(80.0, true), (900.0, false)] {
             let o = op(l, lifting);
@@ -732,6 +711,33 @@ mod tests {
             for (i, (p, q)) in a.iter().zip(&b).enumerate() {
                 assert!((p - q).abs() <= 1e-9 * scale, "row {i}: {p} vs {q}");
             }
+        }
+    }
+
+    /// The closed forms of eq. (27c) equal the quadrature moments of the
+    /// sine block (B₀, B₁, S₁, S₂ as defined), at 7 and 60 modes.
+    #[test]
+    fn closed_form_moments_equal_the_quadrature() {
+        for sines in [7, 60] {
+            let m = Moments::new(sines + 1, sines, 3 * sines + 48, |i, psi| basis(i, sines, psi));
+            let n = m.n;
+            let mut worst = 0.0f64;
+            for p in 0..sines {
+                for q in 0..sines {
+                    let k = p * n + q;
+                    let s2: f64 = gauss_legendre(3 * sines + 48)
+                        .iter()
+                        .map(|&(psi, w)| w * psi * psi * basis(q, sines, psi).1 * basis(p, sines, psi).1)
+                        .sum();
+                    let quad = [m.b0[k], m.b1[k], m.s1[k], s2];
+                    let closed = m.fast.moments(p, q);
+                    for (a, b) in quad.iter().zip(&closed) {
+                        let scale = 1.0 + ((p + 1) * (q + 1)) as f64;
+                        worst = worst.max((a - b).abs() / scale);
+                    }
+                }
+            }
+            assert!(worst < 1e-10, "N = {sines}: worst scaled difference {worst}");
         }
     }
 }

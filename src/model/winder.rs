@@ -77,7 +77,7 @@ impl ChainPart {
     fn new(lateral: &Span, sines: usize, extra: &[Trial], map: Vec<usize>) -> Self {
         let n = sines + extra.len();
         let b = |i: usize, psi: f64| chain_basis(i, sines, extra, psi);
-        let mom = Moments::new(n, 3 * sines + 48, b);
+        let mom = Moments::new(n, sines, 3 * sines + 48, b);
         // The cubic coupling holds wavenumbers up to ~4Nπ (see model::vertical).
         let quad = gauss_legendre(5 * lateral.modes.max(sines) + 64);
         let nl = lateral.dofs();

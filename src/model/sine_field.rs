@@ -1,0 +1,181 @@
+//! The field terms of the sine rows of a span in closed form
+//! (docs/model.md eq. (27c)): the fast form of the right-hand side.
+//!
+//! For φ_p = √2 sin(pπψ) (p, q = 1 … N the row and column mode numbers,
+//! σ = (−1)^(p+q)) the four dense moments of eq. (27b) are, off the
+//! diagonal,
+//!
+//! * B₀ = ∫φ_q'φ_p = K_pq when p + q is odd, 0 otherwise,
+//! * B₁ = ∫ψφ_q'φ_p = −½σK_pq,
+//! * S₁ = ∫ψφ_q'φ_p' = −G_pq when p + q is odd, 0 otherwise,
+//! * S₂ = ∫ψ²φ_q'φ_p' = σG_pq,
+//!
+//! with K_pq = 4pq/(p² − q²) and G_pq = 4pq(p² + q²)/(p² − q²)², and on it
+//! B₀ = 0, B₁ = −½, S₁ = p²π²/2, S₂ = p²π²/3 + ½, S₀ = p²π². Writing
+//! B₀ = ½(K − σK) and S₁ = −½(G − σG), the sum B₀u₀ + B₁u₁ + S₁u₂ + S₂u₃ is
+//! K(a + σb) + G(c + σd) with a = ½u₀, b = −½(u₀ + u₁), c = −½u₂,
+//! d = ½u₂ + u₃: one pass over K and one over G instead of four dense
+//! matrices, so the right-hand side reads half the memory and does half
+//! the multiply–adds. The rows of each parity share the vector
+//! [a + σb | c + σd] and form one matrix–vector product
+//! ([`super::matvec`]).
+//!
+//! Trial functions other than the sines (the guided end's ψ, the ramps of
+//! the longitudinal chain) enter as extra columns with their quadrature
+//! moments.
+
+// The row loops index several arrays in step.
+#![allow(clippy::needless_range_loop)]
+
+use super::matvec::{RowMajor, simd_available};
+use std::f64::consts::PI;
+
+/// The per-instant coefficients of the integrated field terms of eq. (27b)
+/// on one row: r_p −= Σ_q [B₀u₀ + B₁u₁ + S₁u₂ + S₂u₃]_pq + a_s0 S₀ x_p with
+/// u₀ = a_b0 x + c_b0 ẋ, u₁ = a_b1 x + c_b1 ẋ, u₂ = a_s1 x, u₃ = a_s2 x.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Integrated {
+    pub a_s0: f64,
+    pub a_b0: f64,
+    pub a_b1: f64,
+    pub a_s1: f64,
+    pub a_s2: f64,
+    pub c_b0: f64,
+    pub c_b1: f64,
+}
+
+/// The sine rows of a basis whose first N functions are √2 sin(pπψ),
+/// p = 1 … N.
+#[derive(Debug, Clone)]
+pub(crate) struct SineRows {
+    /// Sine modes N.
+    sines: usize,
+    /// All columns n (sines, then the extra trial functions).
+    n: usize,
+    /// Per parity (0: odd modes p = 1, 3, …; 1: even modes), the rows
+    /// [K_p· | G_p· | extra columns]: the K and G halves padded to `half`
+    /// columns each, then [B₀, B₁, S₁, S₂] of every extra column. The
+    /// diagonal slots hold K_pp = 1 and G_pp = p²π²/3 + ½, so that with
+    /// z_K = a + b = −½u₁ and z_G = c + d = u₃ there they give B₁ = −½ and
+    /// S₂ (B₀ = 0); S₁ = p²π²/2 and S₀ = p²π² multiply x_p alone and are
+    /// added apart.
+    rows: [RowMajor; 2],
+    /// Padded width of the K and of the G half.
+    half: usize,
+    /// (pπ)² of each sine row.
+    k2: Vec<f64>,
+    /// Whether the AVX2/FMA kernel runs.
+    simd: bool,
+}
+
+impl SineRows {
+    /// The closed forms for `sines` modes; `extra(p, c)` gives the
+    /// quadrature moments [B₀, B₁, S₁, S₂] of sine row p (0-based) against
+    /// extra column c.
+    pub fn new(sines: usize, n: usize, extra: impl Fn(usize, usize) -> [f64; 4]) -> Self {
+        let half = RowMajor::zeros(1, sines).cols;
+        let extras = n - sines;
+        let k2: Vec<f64> = (1..=sines).map(|p| (p as f64 * PI).powi(2)).collect();
+        let mut rows =
+            [0, 1].map(|parity| RowMajor::zeros(sines.div_ceil(2) - parity * (sines % 2), 2 * half + 4 * extras));
+        for p in 1..=sines {
+            let row = rows[(p + 1) % 2].row_mut((p - 1) / 2);
+            for q in 1..=sines {
+                let (pf, qf) = (p as f64, q as f64);
+                let d = pf * pf - qf * qf;
+                (row[q - 1], row[half + q - 1]) = if q == p {
+                    (1.0, k2[p - 1] / 3.0 + 0.5)
+                } else {
+                    (4.0 * pf * qf / d, 4.0 * pf * qf * (pf * pf + qf * qf) / (d * d))
+                };
+            }
+            for c in 0..extras {
+                row[2 * half + 4 * c..2 * half + 4 * c + 4].copy_from_slice(&extra(p - 1, c));
+            }
+        }
+        SineRows {
+            sines,
+            n,
+            rows,
+            half,
+            k2,
+            simd: simd_available(),
+        }
+    }
+
+    /// The closed-form moments [B₀, B₁, S₁, S₂] of sine row p against sine
+    /// column q (both 0-based) as stored, for tests.
+    #[cfg(test)]
+    pub fn moments(&self, p: usize, q: usize) -> [f64; 4] {
+        let m = &self.rows[p % 2];
+        let row = &m.data[(p / 2) * m.cols..];
+        let (k, g) = (row[q], row[self.half + q]);
+        if p == q {
+            return [0.0, -0.5 * k, 0.5 * self.k2[p], g];
+        }
+        let sigma = if (p + q).is_multiple_of(2) { 1.0 } else { -1.0 };
+        let odd = if sigma < 0.0 { 1.0 } else { 0.0 };
+        [odd * k, -0.5 * sigma * k, -odd * g, sigma * g]
+    }
+
+    /// r_p −= the field terms of every sine row p (`x`, `xd`, `r` over all
+    /// n columns; the rows of the extra functions are left alone).
+    pub fn subtract(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64]) {
+        // The two z vectors and the products: on the stack for the usual
+        // sizes, the heap beyond.
+        let cols = self.rows[0].cols;
+        let need = 2 * cols + self.half;
+        if need <= 512 {
+            self.subtract_in(k, x, xd, r, &mut [0.0; 512])
+        } else if need <= 4096 {
+            self.subtract_in(k, x, xd, r, &mut [0.0; 4096])
+        } else {
+            self.subtract_in(k, x, xd, r, &mut vec![0.0; need])
+        }
+    }
+
+    fn subtract_in(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64], buf: &mut [f64]) {
+        let (ns, h, cols) = (self.sines, self.half, self.rows[0].cols);
+        debug_assert!(x.len() == self.n && xd.len() == self.n && r.len() >= ns);
+        let (z_odd, rest) = buf.split_at_mut(cols);
+        let (z_even, rest) = rest.split_at_mut(cols);
+        let out = &mut rest[..h];
+        let u = |xi: f64, vi: f64| {
+            [
+                k.a_b0 * xi + k.c_b0 * vi,
+                k.a_b1 * xi + k.c_b1 * vi,
+                k.a_s1 * xi,
+                k.a_s2 * xi,
+            ]
+        };
+        // 1. the vectors [a + σb | c + σd | extra u] of each row parity;
+        //    column mode q + 1 is odd (σ = +1 with the odd rows) when q is
+        //    even
+        for q in 0..ns {
+            let [u0, u1, u2, u3] = u(x[q], xd[q]);
+            let (a, b, c, d) = (0.5 * u0, -0.5 * (u0 + u1), -0.5 * u2, 0.5 * u2 + u3);
+            let (s, o) = ((a + b, c + d), (a - b, c - d));
+            let (zo, ze) = if q % 2 == 0 { (s, o) } else { (o, s) };
+            (z_odd[q], z_odd[h + q]) = zo;
+            (z_even[q], z_even[h + q]) = ze;
+        }
+        for zz in [&mut *z_odd, &mut *z_even] {
+            zz[ns..h].fill(0.0);
+            zz[h + ns..2 * h].fill(0.0);
+            for c in 0..self.n - ns {
+                zz[2 * h + 4 * c..2 * h + 4 * c + 4].copy_from_slice(&u(x[ns + c], xd[ns + c]));
+            }
+            zz[2 * h + 4 * (self.n - ns)..].fill(0.0);
+        }
+        // 2. the products of each parity, then S₁ and S₀ on the diagonal
+        let diag = 0.5 * k.a_s1 + k.a_s0;
+        for (parity, (m, zz)) in self.rows.iter().zip([&*z_odd, &*z_even]).enumerate() {
+            let out = &mut out[..m.rows];
+            m.mul_vec(zz, out, self.simd);
+            for (row, acc) in out.iter().enumerate() {
+                let p = 2 * row + parity;
+                r[p] -= acc + diag * self.k2[p] * x[p];
+            }
+        }
+    }
+}
