@@ -74,11 +74,8 @@ fn p19_vertical_lifting_order2_rtol_1e9(bencher: divan::Bencher) {
     assert_eq!(case.orders.len(), 1);
     bencher.bench_local(|| {
         let r = simulate_span(&s, &case, SpanKind::Vertical, None, false).expect("cycle runs");
-        assert!(
-            r.max_abs_midspan > 0.03 && r.max_abs_midspan < 0.05,
-            "{}",
-            r.max_abs_midspan
-        );
+        // The value of the baseline (commit 885c090) to 3e-5 relative.
+        assert!((r.max_abs_midspan - 0.0385947).abs() < 1e-6, "{}", r.max_abs_midspan);
         r
     });
 }

@@ -44,6 +44,11 @@ pub(crate) struct Integrated {
     pub c_b1: f64,
 }
 
+thread_local! {
+    /// Work space of [`SineRows::subtract`].
+    static SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// The sine rows of a basis whose first N functions are √2 sin(pπψ),
 /// p = 1 … N.
 #[derive(Debug, Clone)]
@@ -121,17 +126,15 @@ impl SineRows {
     /// r_p −= the field terms of every sine row p (`x`, `xd`, `r` over all
     /// n columns; the rows of the extra functions are left alone).
     pub fn subtract(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64]) {
-        // The two z vectors and the products: on the stack for the usual
-        // sizes, the heap beyond.
-        let cols = self.rows[0].cols;
-        let need = 2 * cols + self.half;
-        if need <= 512 {
-            self.subtract_in(k, x, xd, r, &mut [0.0; 512])
-        } else if need <= 4096 {
-            self.subtract_in(k, x, xd, r, &mut [0.0; 4096])
-        } else {
-            self.subtract_in(k, x, xd, r, &mut vec![0.0; need])
-        }
+        // The two z vectors and the products, in a per-thread scratch
+        // buffer (no allocation once it has grown, no clearing).
+        let need = 2 * self.rows[0].cols + self.half;
+        SCRATCH.with_borrow_mut(|buf| {
+            if buf.len() < need {
+                buf.resize(need, 0.0);
+            }
+            self.subtract_in(k, x, xd, r, buf)
+        })
     }
 
     fn subtract_in(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64], buf: &mut [f64]) {

@@ -131,6 +131,9 @@ pub struct Span {
     // Trial functions at ψ = ½ and their slopes at ψ = 0.
     mid: Vec<f64>,
     slope0: Vec<f64>,
+    /// Guided end: ∫Φ_cΦ_c − Σ_i (∫φ_iΦ_c)², the conveyance row's share of
+    /// the Schur complement of the mass matrix (per unit ρ).
+    schur_rope: f64,
 }
 
 /// Moment integrals ∫ψ^k(·) dψ of a basis Φ_i on [0, 1]: matrices row j
@@ -176,21 +179,26 @@ struct OtherRows {
     simd: bool,
 }
 
+thread_local! {
+    /// Work space of [`OtherRows::subtract`].
+    static OTHER_SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 impl OtherRows {
     fn subtract(&self, k: &FieldCoefficients, sines: usize, x: &[f64], xd: &[f64], r: &mut [f64]) {
         let rows = self.damping.rows / 2;
         if rows == 0 {
             return;
         }
-        // Padded copies of x and ẋ and the nine products per row: on the
-        // stack for the usual sizes, the heap beyond.
-        const STACK: usize = 2 * 128 + 9 * 4;
+        // Padded copies of x and ẋ and the nine products per row, in a
+        // per-thread scratch buffer (no allocation once it has grown).
         let need = 2 * self.stiffness.cols + 9 * rows;
-        if need <= STACK {
-            self.subtract_in(k, sines, x, xd, r, &mut [0.0; STACK]);
-        } else {
-            self.subtract_in(k, sines, x, xd, r, &mut vec![0.0; need]);
-        }
+        OTHER_SCRATCH.with_borrow_mut(|buf| {
+            if buf.len() < need {
+                buf.resize(need, 0.0);
+            }
+            self.subtract_in(k, sines, x, xd, r, buf)
+        })
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -415,12 +423,17 @@ impl Span {
     /// Build the model (`modes` ≥ 1 is checked by the study validation).
     pub fn new(modes: usize, far_end: FarEnd, damping_ratio: f64) -> Self {
         let n = modes + usize::from(far_end == FarEnd::Guided);
+        let mom = Moments::new(n, modes, 3 * modes + 48, |i, psi| basis(i, modes, psi));
+        let last = n - 1;
+        let a = &mom.m0[last * n..last * n + last];
+        let schur_rope = mom.m0[last * n + last] - a.iter().map(|ai| ai * ai).sum::<f64>();
         Span {
             modes,
             far_end,
             damping_ratio,
             n,
-            mom: Moments::new(n, modes, 3 * modes + 48, |i, psi| basis(i, modes, psi)),
+            schur_rope,
+            mom,
             mid: (0..n).map(|i| basis(i, modes, 0.5).0).collect(),
             slope0: (0..n).map(|i| basis(i, modes, 0.0).1).collect(),
         }
@@ -510,8 +523,7 @@ impl Span {
                 r[last] -= (op.guide_stiffness * x[last] + op.guide_damping * xd[last]) / l;
                 let a = &m0[last * n..last * n + last];
                 let a_r: f64 = a.iter().zip(&r[..last]).map(|(ai, ri)| ai * ri).sum();
-                let a_a: f64 = a.iter().map(|ai| ai * ai).sum();
-                let schur = rho * (m0[last * n + last] - a_a) + op.end_mass / l;
+                let schur = rho * self.schur_rope + op.end_mass / l;
                 let z = (r[last] - a_r) / schur;
                 for (v, ai) in r[..last].iter_mut().zip(a) {
                     *v = *v / rho - ai * z;
