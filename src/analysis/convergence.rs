@@ -211,8 +211,15 @@ pub fn catenary(
 
 /// Both spans of a drum winder in both directions under `case`: the
 /// vertical rope over the ladder 4, 10, 20, 30, N, 2N, the catenary at N
-/// and 2N, each also at rtol/10, all in parallel.
-pub fn winder(study: &Study, case: &Case, progress: &dyn crate::progress::Progress) -> Result<Vec<Check>> {
+/// and 2N, each also at rtol/10, all in parallel. `known` holds maxima
+/// [mm] of `case` already simulated at the study's N and rtol (span,
+/// direction, max): those runs are not repeated.
+pub fn winder(
+    study: &Study,
+    case: &Case,
+    known: &[(SpanKind, Direction, f64)],
+    progress: &dyn crate::progress::Progress,
+) -> Result<Vec<Check>> {
     let nv = study.vertical.modes;
     let nc = study.modes;
     let rtol = study.solver.rtol;
@@ -230,10 +237,24 @@ pub fn winder(study: &Study, case: &Case, progress: &dyn crate::progress::Progre
         }
         jobs.push((SpanKind::Catenary, d, nc, tol));
     }
-    progress.start(jobs.len() as u64, "convergence runs");
+    let study_n = |span: SpanKind| if span == SpanKind::Vertical { nv } else { nc };
+    let known_max = |&(span, d, n, r): &(SpanKind, Direction, usize, f64)| {
+        (n == study_n(span) && r == rtol)
+            .then(|| known.iter().find(|k| k.0 == span && k.1 == d).map(|k| k.2))
+            .flatten()
+    };
+    let to_run = jobs.iter().filter(|j| known_max(j).is_none()).count();
+    progress.start(to_run as u64, "convergence runs");
     let runs: Result<Vec<Rung>> = jobs
         .par_iter()
         .map(|&(span, d, n, r)| {
+            if let Some(max_mm) = known_max(&(span, d, n, r)) {
+                return Ok(Rung {
+                    modes: n,
+                    rtol: r,
+                    max_mm,
+                });
+            }
             let mut s = study.in_direction(d);
             s.solver.rtol = r;
             let rung = simulate_span(&s, case, span, Some(n), false).map(|res| Rung {

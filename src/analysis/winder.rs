@@ -17,7 +17,7 @@ use crate::progress::Progress;
 use crate::solve::Case;
 use crate::solve::span_cycle::SpanKind;
 use crate::study::Study;
-use crate::sweep::orders::{OrderSet, run_orders};
+use crate::sweep::orders::{OrderSet, run_order_sets};
 
 /// The spans of a drum winder, in report order.
 pub const SPANS: [SpanKind; 2] = [SpanKind::Catenary, SpanKind::Vertical];
@@ -113,33 +113,38 @@ pub struct WinderRun {
 pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let mut laps = Laps::start();
     let payload = study.payload_range.0;
-    let run_all = |s: &Study, what: &str| -> Result<Vec<OrderSet>> {
-        let orders = s.active_orders();
-        let runs = SPANS.len() * DIRECTIONS.len() * (orders.len() + 1);
-        progress.start(runs as u64, what);
-        let mut sets = Vec::new();
-        for span in SPANS {
-            for d in DIRECTIONS {
-                sets.push(run_orders(s, span, d, payload, &orders, None, progress)?);
-            }
-        }
-        progress.finish();
-        Ok(sets)
-    };
-    // 1. per-order runs, both spans and directions, the study's phase law
-    let sets = run_all(study, "per-order runs")?;
-    laps.lap("per-order runs");
-    // 2. the same under the other phase law
+    // 1. per-order runs, both spans and directions, under the study's
+    //    phase law and (for the comparison table) the other one, in one
+    //    parallel pool
     let mut other = study.clone();
     other.phase_law = other_law(study.phase_law);
-    let other_sets = run_all(&other, "other phase law")?;
-    laps.lap("other phase law");
+    let orders = study.active_orders();
+    let pairs = |s| {
+        SPANS
+            .iter()
+            .flat_map(move |&span| DIRECTIONS.map(|d| (s, span, d)))
+            .collect::<Vec<(&Study, SpanKind, Direction)>>()
+    };
+    let both: Vec<(&Study, SpanKind, Direction)> = pairs(study).into_iter().chain(pairs(&other)).collect();
+    progress.start(
+        (both.len() * (orders.len() + 1)) as u64,
+        "per-order runs (both phase laws)",
+    );
+    let mut sets = run_order_sets(&both, payload, &orders, None, progress)?;
+    progress.finish();
+    let other_sets = sets.split_off(SPANS.len() * DIRECTIONS.len());
+    laps.lap("per-order runs (both phase laws)");
+
     // 3. convergence: modes and tolerance, combined excitation
     let case = Case {
         payload,
         orders: study.active_orders(),
     };
-    let conv = convergence::winder(study, &case, progress)?;
+    let known: Vec<(SpanKind, Direction, f64)> = sets
+        .iter()
+        .map(|s| (s.span, s.direction, s.combined.max_abs_midspan * 1e3))
+        .collect();
+    let conv = convergence::winder(study, &case, &known, progress)?;
     laps.lap("convergence");
 
     // 4. verdicts

@@ -138,11 +138,55 @@ impl SineRows {
     }
 
     fn subtract_in(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64], buf: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.simd {
+            // SAFETY: `simd` is true only where the processor has AVX2 and
+            // FMA (`simd_available`).
+            return unsafe { self.subtract_avx2(k, x, xd, r, buf) };
+        }
+        self.subtract_body(k, x, xd, r, buf)
+    }
+
+    /// The same body compiled for AVX2 (its O(n) loops in 256-bit
+    /// registers; the arithmetic, and so the rounding, unchanged).
+    ///
+    /// # Safety
+    /// The processor must have AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn subtract_avx2(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64], buf: &mut [f64]) {
+        self.subtract_body(k, x, xd, r, buf)
+    }
+
+    #[inline(always)]
+    fn subtract_body(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64], buf: &mut [f64]) {
         let (ns, h, cols) = (self.sines, self.half, self.rows[0].cols);
         debug_assert!(x.len() == self.n && xd.len() == self.n && r.len() >= ns);
         let (z_odd, rest) = buf.split_at_mut(cols);
         let (z_even, rest) = rest.split_at_mut(cols);
         let out = &mut rest[..h];
+        // 1. the vectors [a + σb | c + σd | extra u] of each row parity.
+        //    With u₀ = a_b0 x + c_b0 ẋ, u₁ = a_b1 x + c_b1 ẋ, u₂ = a_s1 x and
+        //    u₃ = a_s2 x: a + b = −½u₁, a − b = u₀ + ½u₁, c + d = u₃ and
+        //    c − d = −(u₂ + u₃). Column mode q + 1 is odd (σ = +1 with the
+        //    odd rows) when q is even.
+        let (pk_x, pk_v) = (-0.5 * k.a_b1, -0.5 * k.c_b1);
+        let (mk_x, mk_v) = (k.a_b0 + 0.5 * k.a_b1, k.c_b0 + 0.5 * k.c_b1);
+        let (pg_x, mg_x) = (k.a_s2, -(k.a_s1 + k.a_s2));
+        {
+            let (zo_k, zo_g) = z_odd[..2 * h].split_at_mut(h);
+            let (ze_k, ze_g) = z_even[..2 * h].split_at_mut(h);
+            for q in 0..ns {
+                let (xi, vi) = (x[q], xd[q]);
+                let (plus_k, minus_k) = (pk_x * xi + pk_v * vi, mk_x * xi + mk_v * vi);
+                let (plus_g, minus_g) = (pg_x * xi, mg_x * xi);
+                let even = q % 2 == 0;
+                zo_k[q] = if even { plus_k } else { minus_k };
+                ze_k[q] = if even { minus_k } else { plus_k };
+                zo_g[q] = if even { plus_g } else { minus_g };
+                ze_g[q] = if even { minus_g } else { plus_g };
+            }
+        }
         let u = |xi: f64, vi: f64| {
             [
                 k.a_b0 * xi + k.c_b0 * vi,
@@ -151,17 +195,6 @@ impl SineRows {
                 k.a_s2 * xi,
             ]
         };
-        // 1. the vectors [a + σb | c + σd | extra u] of each row parity;
-        //    column mode q + 1 is odd (σ = +1 with the odd rows) when q is
-        //    even
-        for q in 0..ns {
-            let [u0, u1, u2, u3] = u(x[q], xd[q]);
-            let (a, b, c, d) = (0.5 * u0, -0.5 * (u0 + u1), -0.5 * u2, 0.5 * u2 + u3);
-            let (s, o) = ((a + b, c + d), (a - b, c - d));
-            let (zo, ze) = if q % 2 == 0 { (s, o) } else { (o, s) };
-            (z_odd[q], z_odd[h + q]) = zo;
-            (z_even[q], z_even[h + q]) = ze;
-        }
         for zz in [&mut *z_odd, &mut *z_even] {
             zz[ns..h].fill(0.0);
             zz[h + ns..2 * h].fill(0.0);

@@ -121,46 +121,74 @@ pub fn run_orders(
     modes: Option<usize>,
     progress: &dyn Progress,
 ) -> Result<OrderSet> {
-    let s = study.in_direction(direction);
-    let active: Vec<Order> = orders.to_vec();
-    let mut cases: Vec<Vec<Order>> = active.iter().map(|o| vec![*o]).collect();
-    cases.push(active.clone());
+    let mut sets = run_order_sets(&[(study, span, direction)], payload, orders, modes, progress)?;
+    Ok(sets.pop().expect("one set asked for"))
+}
+
+/// [`run_orders`] for several (study, span, direction) sets at once, every
+/// run of every set in one parallel pool (so that no core waits for the
+/// longest run of a set), the sets returned in the order asked for.
+pub fn run_order_sets(
+    sets: &[(&Study, SpanKind, Direction)],
+    payload: f64,
+    orders: &[Order],
+    modes: Option<usize>,
+    progress: &dyn Progress,
+) -> Result<Vec<OrderSet>> {
+    let studies: Vec<Study> = sets.iter().map(|&(s, _, d)| s.in_direction(d)).collect();
+    let mut cases: Vec<Vec<Order>> = orders.iter().map(|o| vec![*o]).collect();
+    cases.push(orders.to_vec());
     let combined_index = cases.len() - 1;
-    let results: Vec<Result<SpanResult>> = cases
+    // Every (set, case) pair; the vertical rope's runs (the long ones)
+    // first, so that the pool ends on short ones.
+    let mut tasks: Vec<(usize, usize)> = (0..sets.len())
+        .flat_map(|k| (0..cases.len()).map(move |c| (k, c)))
+        .collect();
+    tasks.sort_by_key(|&(k, _)| sets[k].1 != SpanKind::Vertical);
+    let results: Vec<((usize, usize), Result<SpanResult>)> = tasks
         .par_iter()
-        .enumerate()
-        .map(|(k, orders)| {
+        .map(|&(k, c)| {
             let case = Case {
                 payload,
-                orders: orders.clone(),
+                orders: cases[c].clone(),
             };
-            let r = simulate_span(&s, &case, span, modes, true);
+            let r = simulate_span(&studies[k], &case, sets[k].1, modes, true);
             progress.advance();
             // A failed run says which of the set it was.
-            r.map_err(|e| match e {
+            let r = r.map_err(|e| match e {
                 crate::error::Error::Simulation { time_s, reason } => crate::error::Error::Simulation {
                     time_s,
-                    reason: if k == combined_index {
+                    reason: if c == combined_index {
                         format!("all orders together: {reason}")
                     } else {
-                        format!("order {} alone: {reason}", orders[0].m)
+                        format!("order {} alone: {reason}", cases[c][0].m)
                     },
                 },
                 other => other,
-            })
+            });
+            ((k, c), r)
         })
         .collect();
-    let mut results = results.into_iter().collect::<Result<Vec<_>>>()?;
-    let combined = results.pop().expect("the combined case is last");
-    let used = modes.unwrap_or(match span {
-        SpanKind::Vertical => s.vertical.modes,
-        SpanKind::Catenary => s.modes,
-    });
-    Ok(OrderSet {
-        span,
-        direction,
-        modes: used,
-        orders: active.into_iter().zip(results).collect(),
-        combined,
-    })
+    let mut by_set: Vec<Vec<Option<SpanResult>>> = vec![vec![None; cases.len()]; sets.len()];
+    for ((k, c), r) in results {
+        by_set[k][c] = Some(r?);
+    }
+    Ok(by_set
+        .into_iter()
+        .zip(sets.iter().zip(&studies))
+        .map(|(mut runs, (&(_, span, direction), s))| {
+            let combined = runs.pop().flatten().expect("every run of the set finished");
+            let used = modes.unwrap_or(match span {
+                SpanKind::Vertical => s.vertical.modes,
+                SpanKind::Catenary => s.modes,
+            });
+            OrderSet {
+                span,
+                direction,
+                modes: used,
+                orders: orders.iter().copied().zip(runs.into_iter().flatten()).collect(),
+                combined,
+            }
+        })
+        .collect())
 }
