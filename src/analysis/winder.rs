@@ -135,7 +135,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let other_sets = sets.split_off(SPANS.len() * DIRECTIONS.len());
     laps.lap("per-order runs (both phase laws)");
 
-    // 3. convergence: modes and tolerance, combined excitation
+    // 2. convergence: modes and tolerance, combined excitation
     let case = Case {
         payload,
         orders: study.active_orders(),
@@ -147,7 +147,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let conv = convergence::winder(study, &case, &known, progress)?;
     laps.lap("convergence");
 
-    // 4. verdicts
+    // 3. verdicts
     let thr = study.amplitude_threshold;
     let d = study.rope_spacing;
     let mut verdicts = Vec::new();
@@ -189,7 +189,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     verdicts.push(convergence::verdict(&conv, study.convergence_limit));
     let tension = TensionSection::of(study);
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
-    // 5. the design searches (their answers are the report's recommended
+    // 4. the design searches (their answers are the report's recommended
     //    change, not verdicts of the current design; `hoist optimize` judges them)
     let design = if study.design_requested {
         let d = super::winder_design::searches(study, progress)?;

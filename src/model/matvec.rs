@@ -34,13 +34,19 @@ impl RowMajor {
     }
 
     /// out = W z (`z` holds at least `cols` entries; `out` has `rows`).
-    /// `simd` selects the AVX2/FMA kernel (see [`simd_available`]).
+    /// `simd` asks for the AVX2/FMA kernel, which runs only where the
+    /// processor has it ([`simd_available`]); false forces the portable loop.
     pub fn mul_vec(&self, z: &[f64], out: &mut [f64], simd: bool) {
-        assert!(z.len() >= self.cols && out.len() == self.rows && self.data.len() == self.rows * self.cols);
+        assert!(
+            self.cols.is_multiple_of(LANES)
+                && z.len() >= self.cols
+                && out.len() == self.rows
+                && self.data.len() == self.rows * self.cols
+        );
         #[cfg(target_arch = "x86_64")]
-        if simd {
-            // SAFETY: `simd` is true only where the processor has AVX2 and
-            // FMA (`simd_available`), and the lengths are checked above.
+        if simd && simd_available() {
+            // SAFETY: the processor has AVX2 and FMA (checked on the line
+            // above), and the lengths and the column padding are asserted.
             unsafe { avx2::mul_vec(&self.data, self.cols, z, out) };
             return;
         }
@@ -64,7 +70,7 @@ pub(crate) fn simd_available() -> bool {
 /// Row by row, four partial sums per row so that consecutive adds do not
 /// wait on each other.
 fn portable(w: &[f64], cols: usize, z: &[f64], out: &mut [f64]) {
-    for (o, row) in out.iter_mut().zip(w.chunks_exact(cols)) {
+    for (o, row) in out.iter_mut().zip(w.chunks_exact(cols.max(1))) {
         let mut acc = [0.0f64; 4];
         for (wc, zc) in row.chunks_exact(4).zip(z.chunks_exact(4)) {
             for k in 0..4 {

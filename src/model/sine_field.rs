@@ -22,7 +22,8 @@
 //!
 //! Trial functions other than the sines (the guided end's ψ, the ramps of
 //! the longitudinal chain) enter as extra columns with their quadrature
-//! moments.
+//! moments. Their slopes must be constant, so that S₀ = ∫Φ_c'φ_p' vanishes
+//! against every sine row (`Moments::new` checks it).
 
 // The row loops index several arrays in step.
 #![allow(clippy::needless_range_loop)]
@@ -139,9 +140,9 @@ impl SineRows {
 
     fn subtract_in(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64], buf: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if self.simd {
-            // SAFETY: `simd` is true only where the processor has AVX2 and
-            // FMA (`simd_available`).
+        if self.simd && simd_available() {
+            // SAFETY: the processor has AVX2 and FMA (checked on the line
+            // above; the detection is cached).
             return unsafe { self.subtract_avx2(k, x, xd, r, buf) };
         }
         self.subtract_body(k, x, xd, r, buf)

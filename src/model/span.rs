@@ -132,7 +132,8 @@ pub struct Span {
     mid: Vec<f64>,
     slope0: Vec<f64>,
     /// Guided end: ∫Φ_cΦ_c − Σ_i (∫φ_iΦ_c)², the conveyance row's share of
-    /// the Schur complement of the mass matrix (per unit ρ).
+    /// the Schur complement of the mass matrix (per unit ρ); unused, and
+    /// meaningless, for a clamped end.
     schur_rope: f64,
 }
 
@@ -259,7 +260,19 @@ impl Moments {
             }
         }
         let [m0, b0, b1, d0, d1, d2, s0, s1, s2]: [Vec<f64>; 9] = mats.try_into().unwrap_or_else(|_| unreachable!());
-        debug_assert!(sines <= n);
+        assert!(sines <= n);
+        // The fast rows apply S₀ on their diagonal alone: the extra trial
+        // functions must have ∫Φ_c'φ_p' = 0 against every sine (a constant
+        // slope), which holds for ψ and the ramps.
+        for p in 0..sines {
+            for c in sines..n {
+                let scale = (s0[p * n + p] * s0[c * n + c]).abs().sqrt().max(1.0);
+                assert!(
+                    s0[p * n + c].abs() <= 1e-9 * scale,
+                    "trial function {c} is not orthogonal in slope to sine {p}: the closed-form rows do not apply"
+                );
+            }
+        }
         let fast = SineRows::new(sines, n, |p, c| {
             let k = p * n + sines + c;
             [b0[k], b1[k], s1[k], s2[k]]

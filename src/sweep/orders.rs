@@ -128,6 +128,9 @@ pub fn run_orders(
 /// [`run_orders`] for several (study, span, direction) sets at once, every
 /// run of every set in one parallel pool (so that no core waits for the
 /// longest run of a set), the sets returned in the order asked for.
+/// `progress` advances once per finished run (sets × (orders + 1)); when
+/// several runs fail, the error is one of theirs (not necessarily the
+/// first in set order), naming its span, direction and phase law.
 pub fn run_order_sets(
     sets: &[(&Study, SpanKind, Direction)],
     payload: f64,
@@ -140,7 +143,8 @@ pub fn run_order_sets(
     cases.push(orders.to_vec());
     let combined_index = cases.len() - 1;
     // Every (set, case) pair; the vertical rope's runs (the long ones)
-    // first, so that the pool ends on short ones.
+    // first, so that the pool tends to end on short ones (rayon's work
+    // stealing takes from both ends, so this is a hint, not an order).
     let mut tasks: Vec<(usize, usize)> = (0..sets.len())
         .flat_map(|k| (0..cases.len()).map(move |c| (k, c)))
         .collect();
@@ -158,11 +162,17 @@ pub fn run_order_sets(
             let r = r.map_err(|e| match e {
                 crate::error::Error::Simulation { time_s, reason } => crate::error::Error::Simulation {
                     time_s,
-                    reason: if c == combined_index {
-                        format!("all orders together: {reason}")
-                    } else {
-                        format!("order {} alone: {reason}", cases[c][0].m)
-                    },
+                    reason: format!(
+                        "{} {} ({} phase law), {}: {reason}",
+                        sets[k].1.name(),
+                        sets[k].2.name(),
+                        studies[k].phase_law.name(),
+                        if c == combined_index {
+                            "all orders together".to_string()
+                        } else {
+                            format!("order {} alone", cases[c][0].m)
+                        }
+                    ),
                 },
                 other => other,
             });
