@@ -33,10 +33,14 @@ impl RowMajor {
         &mut self.data[r * self.cols..(r + 1) * self.cols]
     }
 
-    /// out = W z (`z` holds at least `cols` entries; `out` has `rows`).
-    /// `simd` asks for the AVX2/FMA kernel, which runs only where the
-    /// processor has it ([`simd_available`]); false forces the portable loop.
-    pub fn mul_vec(&self, z: &[f64], out: &mut [f64], simd: bool) {
+    /// out = W z (`z` holds at least `cols` entries; `out` has `rows`), by
+    /// the AVX2/FMA kernel where the processor has it.
+    pub fn mul_vec(&self, z: &[f64], out: &mut [f64]) {
+        self.mul_vec_with(z, out, true)
+    }
+
+    /// [`RowMajor::mul_vec`]; `simd` false forces the portable loop (tests).
+    pub fn mul_vec_with(&self, z: &[f64], out: &mut [f64], simd: bool) {
         assert!(
             self.cols.is_multiple_of(LANES)
                 && z.len() >= self.cols
@@ -65,6 +69,21 @@ pub(crate) fn simd_available() -> bool {
     {
         false
     }
+}
+
+/// Calls `f` with this thread's scratch buffer of at least `len` entries
+/// (no allocation once it has grown; its contents are left from the last
+/// use, so `f` must write what it reads).
+pub(crate) fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    SCRATCH.with_borrow_mut(|buf| {
+        if buf.len() < len {
+            buf.resize(len, 0.0);
+        }
+        f(&mut buf[..len])
+    })
 }
 
 /// Row by row, four partial sums per row so that consecutive adds do not
@@ -174,7 +193,7 @@ mod tests {
                 .collect();
             for simd in [false, simd_available()] {
                 let mut out = vec![0.0; rows];
-                w.mul_vec(&z, &mut out, simd);
+                w.mul_vec_with(&z, &mut out, simd);
                 for (a, b) in out.iter().zip(&expected) {
                     assert!(
                         (a - b).abs() <= 1e-12 * (1.0 + b.abs()),

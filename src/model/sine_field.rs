@@ -28,7 +28,7 @@
 // The row loops index several arrays in step.
 #![allow(clippy::needless_range_loop)]
 
-use super::matvec::{RowMajor, simd_available};
+use super::matvec::{RowMajor, simd_available, with_scratch};
 use std::f64::consts::PI;
 
 /// The per-instant coefficients of the integrated field terms of eq. (27b)
@@ -43,11 +43,6 @@ pub(crate) struct Integrated {
     pub a_s2: f64,
     pub c_b0: f64,
     pub c_b1: f64,
-}
-
-thread_local! {
-    /// Work space of [`SineRows::subtract`].
-    static SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// The sine rows of a basis whose first N functions are √2 sin(pπψ),
@@ -70,8 +65,6 @@ pub(crate) struct SineRows {
     half: usize,
     /// (pπ)² of each sine row.
     k2: Vec<f64>,
-    /// Whether the AVX2/FMA kernel runs.
-    simd: bool,
 }
 
 impl SineRows {
@@ -105,7 +98,6 @@ impl SineRows {
             rows,
             half,
             k2,
-            simd: simd_available(),
         }
     }
 
@@ -129,18 +121,14 @@ impl SineRows {
     pub fn subtract(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64]) {
         // The two z vectors and the products, in a per-thread scratch
         // buffer (no allocation once it has grown, no clearing).
-        let need = 2 * self.rows[0].cols + self.half;
-        SCRATCH.with_borrow_mut(|buf| {
-            if buf.len() < need {
-                buf.resize(need, 0.0);
-            }
+        with_scratch(2 * self.rows[0].cols + self.half, |buf| {
             self.subtract_in(k, x, xd, r, buf)
         })
     }
 
     fn subtract_in(&self, k: &Integrated, x: &[f64], xd: &[f64], r: &mut [f64], buf: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if self.simd && simd_available() {
+        if simd_available() {
             // SAFETY: the processor has AVX2 and FMA (checked on the line
             // above; the detection is cached).
             return unsafe { self.subtract_avx2(k, x, xd, r, buf) };
@@ -208,7 +196,7 @@ impl SineRows {
         let diag = 0.5 * k.a_s1 + k.a_s0;
         for (parity, (m, zz)) in self.rows.iter().zip([&*z_odd, &*z_even]).enumerate() {
             let out = &mut out[..m.rows];
-            m.mul_vec(zz, out, self.simd);
+            m.mul_vec(zz, out);
             for (row, acc) in out.iter().enumerate() {
                 let p = 2 * row + parity;
                 r[p] -= acc + diag * self.k2[p] * x[p];

@@ -46,7 +46,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::excitation::EndMotion;
-use super::matvec::{RowMajor, simd_available};
+use super::matvec::{RowMajor, with_scratch};
 use super::quadrature::gauss_legendre;
 use super::sine_field::{Integrated, SineRows};
 use std::f64::consts::{PI, SQRT_2};
@@ -177,12 +177,6 @@ pub(crate) struct Moments {
 struct OtherRows {
     stiffness: RowMajor,
     damping: RowMajor,
-    simd: bool,
-}
-
-thread_local! {
-    /// Work space of [`OtherRows::subtract`].
-    static OTHER_SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 impl OtherRows {
@@ -193,11 +187,7 @@ impl OtherRows {
         }
         // Padded copies of x and ẋ and the nine products per row, in a
         // per-thread scratch buffer (no allocation once it has grown).
-        let need = 2 * self.stiffness.cols + 9 * rows;
-        OTHER_SCRATCH.with_borrow_mut(|buf| {
-            if buf.len() < need {
-                buf.resize(need, 0.0);
-            }
+        with_scratch(2 * self.stiffness.cols + 9 * rows, |buf| {
             self.subtract_in(k, sines, x, xd, r, buf)
         })
     }
@@ -213,8 +203,8 @@ impl OtherRows {
         xp[n..].fill(0.0);
         vp[..n].copy_from_slice(xd);
         vp[n..].fill(0.0);
-        self.stiffness.mul_vec(xp, ks, self.simd);
-        self.damping.mul_vec(vp, kd, self.simd);
+        self.stiffness.mul_vec(xp, ks);
+        self.damping.mul_vec(vp, kd);
         let kk = [k.k_d0, k.k_d1, k.k_d2, k.k_b0, k.k_b1, k.k_s0, k.k_s1];
         for o in 0..rows {
             let stiff: f64 = kk.iter().zip(&ks[7 * o..7 * o + 7]).map(|(a, b)| a * b).sum();
@@ -287,11 +277,7 @@ impl Moments {
                 damping.row_mut(2 * o + m)[..n].copy_from_slice(&mat[j * n..(j + 1) * n]);
             }
         }
-        let others = OtherRows {
-            stiffness,
-            damping,
-            simd: simd_available(),
-        };
+        let others = OtherRows { stiffness, damping };
         let [f_ramp, f_c0, f_c1, f_t0, f_t1]: [Vec<f64>; 5] = vecs.try_into().unwrap_or_else(|_| unreachable!());
         Moments {
             n,
