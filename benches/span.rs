@@ -74,8 +74,10 @@ fn p19_vertical_lifting_order2_rtol_1e9(bencher: divan::Bencher) {
     assert_eq!(case.orders.len(), 1);
     bencher.bench_local(|| {
         let r = simulate_span(&s, &case, SpanKind::Vertical, None, false).expect("cycle runs");
-        // The value of the baseline (commit 885c090) to 3e-5 relative.
-        assert!((r.max_abs_midspan - 0.0385947).abs() < 1e-6, "{}", r.max_abs_midspan);
+        // The converged maximum (rtol 1e-12: 38.5959599 mm) to 1e-8 m; the
+        // baseline (commit 885c090) gave 38.5947 mm, 3.2e-5 low, from its
+        // cubic interpolant between steps (docs/model.md §9).
+        assert!((r.max_abs_midspan - 0.0385959599).abs() < 1e-8, "{}", r.max_abs_midspan);
         r
     });
 }

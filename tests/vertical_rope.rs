@@ -416,3 +416,31 @@ fn coupled_vertical_rope_is_weakly_nonlinear() {
     let r = simulate_span(&plain, &case(2e-3), SpanKind::Vertical, None, true).unwrap();
     assert!(r.history.iter().all(|s| s.sheave_longitudinal_strain == 0.0));
 }
+
+/// docs/model.md eq. (33b): the maximum of the P19 vertical rope (order 2,
+/// lifting, 60 modes) is taken on the quintic interpolant of each step, so
+/// it converges with the tolerance: at rtol 1e-7 it is within 2e-6 of the
+/// maximum at 1e-10 (a cubic interpolant, tied to the step sizes, was
+/// 2.9e-4 below it at 1e-7).
+#[test]
+fn p19_maximum_converges_with_the_tolerance() {
+    use hoist::solve::Case;
+    use hoist::solve::span_cycle::{SpanKind, simulate_span};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p19-winding-hoist.toml");
+    let mut s = hoist::study::load(&path).unwrap();
+    let case = Case {
+        payload: 0.0,
+        orders: s.active_orders().into_iter().filter(|o| o.m == 2).collect(),
+    };
+    let mut at = |rtol: f64| {
+        s.solver.rtol = rtol;
+        simulate_span(&s, &case, SpanKind::Vertical, None, false)
+            .unwrap()
+            .max_abs_midspan
+    };
+    let (coarse, fine) = (at(1e-7), at(1e-10));
+    assert!(
+        (coarse / fine - 1.0).abs() < 2e-6,
+        "{coarse} at 1e-7 vs {fine} at 1e-10"
+    );
+}

@@ -124,6 +124,10 @@ pub struct Tolerances {
     pub atol: Vec<f64>,
 }
 
+/// Factors w_i(t) of the absolute tolerances, set from the time t
+/// ([`Dop853::integrate_weighted`]).
+pub type Weights<'a> = dyn FnMut(f64, &mut [f64]) + 'a;
+
 /// Step statistics of one or more integrations.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
 pub struct Stats {
@@ -158,6 +162,10 @@ pub struct Dop853 {
     tmp: Vec<f64>,
     y_new: Vec<f64>,
     f_new: Vec<f64>,
+    /// atol_i times the weights of the step being tried.
+    atol: Vec<f64>,
+    /// The time-dependent factors of atol.
+    weights: Vec<f64>,
     /// Upper bound on accepted plus rejected steps of one `integrate` call.
     pub max_steps: u64,
 }
@@ -171,6 +179,8 @@ impl Dop853 {
             tmp: vec![0.0; n],
             y_new: vec![0.0; n],
             f_new: vec![0.0; n],
+            atol: vec![0.0; n],
+            weights: vec![1.0; n],
             max_steps: 50_000_000,
         }
     }
@@ -261,7 +271,7 @@ impl Dop853 {
                 + B12 * k12[i];
             y_new[i] = y[i] + h * bk;
             if let Some(tol) = tol {
-                let sk = tol.atol[i] + tol.rtol * y[i].abs().max(y_new[i].abs());
+                let sk = self.atol[i] + tol.rtol * y[i].abs().max(y_new[i].abs());
                 let e3 = bk - BHH1 * k1[i] - BHH2 * k9[i] - BHH3 * k12[i];
                 let e5 = ER1 * k1[i]
                     + ER6 * k6[i]
@@ -293,7 +303,7 @@ impl Dop853 {
         let n = self.n as f64;
         let (mut d0, mut d1) = (0.0, 0.0);
         for i in 0..self.n {
-            let sk = tol.atol[i] + tol.rtol * y[i].abs();
+            let sk = self.atol[i] + tol.rtol * y[i].abs();
             d0 += (y[i] / sk).powi(2);
             d1 += (self.k[0][i] / sk).powi(2);
         }
@@ -306,7 +316,7 @@ impl Dop853 {
         f(t + h0, &self.tmp, &mut self.f_new);
         let mut d2 = 0.0;
         for i in 0..self.n {
-            let sk = tol.atol[i] + tol.rtol * y[i].abs();
+            let sk = self.atol[i] + tol.rtol * y[i].abs();
             d2 += ((self.f_new[i] - self.k[0][i]) / sk).powi(2);
         }
         let d2 = (d2 / n).sqrt() / h0;
@@ -325,7 +335,7 @@ impl Dop853 {
     #[allow(clippy::too_many_arguments)]
     pub fn integrate<F, O>(
         &mut self,
-        mut f: F,
+        f: F,
         t0: f64,
         t1: f64,
         y: &mut [f64],
@@ -339,6 +349,42 @@ impl Dop853 {
         F: FnMut(f64, &[f64], &mut [f64]),
         O: StepObserver,
     {
+        self.integrate_weighted(f, t0, t1, y, h_start, hmax, tol, None, stats, observer)
+    }
+
+    /// [`Dop853::integrate`] with absolute tolerances that change with time:
+    /// before each trial step from t, `weights(t, w)` sets factors w_i
+    /// (given as 1) and the step is measured against atol_i·w_i.
+    #[allow(clippy::too_many_arguments)]
+    pub fn integrate_weighted<F, O>(
+        &mut self,
+        mut f: F,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        h_start: Option<f64>,
+        hmax: f64,
+        tol: &Tolerances,
+        mut weights: Option<&mut Weights>,
+        stats: &mut Stats,
+        observer: &mut O,
+    ) -> Result<f64>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]),
+        O: StepObserver,
+    {
+        assert_eq!(tol.atol.len(), self.n, "one absolute tolerance per component");
+        let mut set_atol = |solver: &mut Self, t: f64| match weights.as_mut() {
+            Some(w) => {
+                solver.weights.fill(1.0);
+                w(t, &mut solver.weights);
+                for ((a, &base), &wi) in solver.atol.iter_mut().zip(&tol.atol).zip(&solver.weights) {
+                    *a = base * wi;
+                }
+            }
+            None => solver.atol.copy_from_slice(&tol.atol),
+        };
+        set_atol(self, t0);
         let span = t1 - t0;
         if span <= 0.0 {
             return Ok(h_start.unwrap_or(hmax));
@@ -370,6 +416,7 @@ impl Dop853 {
             if last {
                 h = t1 - t;
             }
+            set_atol(self, t);
             let err = self.trial(&mut f, t, h, y, Some(tol));
             stats.rhs_calls += 11;
             let finite = err.is_finite() && self.y_new.iter().all(|v| v.is_finite());

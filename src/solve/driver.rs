@@ -6,11 +6,11 @@
 //! discontinuous at t₁ and t₂); with the papers' phase law the interior
 //! velocity is kept continuous across the jump of ė (eq. (22)); a stage the
 //! model can solve exactly (eq. (33)) is propagated instead of stepped. The
-//! maximum |w(½, t)| is taken over the cubic Hermite interpolant of every
-//! accepted step, and the history is sampled from it.
+//! maximum |w(½, t)| is taken over the quintic Hermite interpolant of every
+//! accepted step (eq. (33b)), and the history is sampled from it.
 
 use super::dop853::{Dop853, Stats, StepObserver, Tolerances};
-use super::hermite::midspan_cubic;
+use super::hermite::midspan_quintic;
 use super::lti::ConstantStage;
 use crate::error::{Error, Result};
 use crate::model::excitation::{EndMotion, PhaseLaw};
@@ -36,6 +36,22 @@ pub trait CycleModel {
     fn sheave_angle(&self, _k: usize, _t: f64) -> f64 {
         0.0
     }
+    /// Factors w_i (given as 1) of the absolute tolerances at (k, t), for a
+    /// model whose modal frequencies change along the cycle (the rates'
+    /// tolerances follow ω_i(t), docs/model.md §9).
+    fn error_weights(&self, _k: usize, _t: f64, _w: &mut [f64]) {}
+}
+
+/// One accepted step (or exact interval): the states y and their
+/// derivatives f = dy/dt at both ends.
+#[derive(Debug, Clone, Copy)]
+pub struct Step<'a> {
+    pub t0: f64,
+    pub y0: &'a [f64],
+    pub f0: &'a [f64],
+    pub t1: f64,
+    pub y1: &'a [f64],
+    pub f1: &'a [f64],
 }
 
 /// Follows the state of a model through a cycle.
@@ -44,8 +60,8 @@ pub trait Observer<M: CycleModel> {
     fn begin(&mut self, model: &M, y0: &[f64]);
     /// Stage `k` starts.
     fn stage(&mut self, k: usize);
-    /// One accepted step (or exact interval) from (t0, y0) to (t1, y1).
-    fn accepted(&mut self, model: &M, t0: f64, y0: &[f64], t1: f64, y1: &[f64]);
+    /// One accepted step (or exact interval).
+    fn accepted(&mut self, model: &M, step: &Step);
 }
 
 /// A model with one midpoint signal, followed by [`track`].
@@ -101,19 +117,20 @@ impl<M: Midpoint> Observer<M> for Tracker<M::Sample> {
         self.last_end = None;
     }
 
-    fn accepted(&mut self, m: &M, t0: f64, y0: &[f64], t1: f64, y1: &[f64]) {
+    fn accepted(&mut self, m: &M, step: &Step) {
+        let Step { t0, y0, t1, y1, .. } = *step;
         let e0 = match self.last_end {
             Some((t, e)) if t == t0 => e,
             _ => m.end(self.stage, t0),
         };
         let e1 = m.end(self.stage, t1);
         self.last_end = Some((t1, e1));
-        let p = midspan_cubic(
+        let p = midspan_quintic(
             t0,
-            y0,
+            (y0, step.f0),
             &e0,
             t1,
-            y1,
+            (y1, step.f1),
             &e1,
             |y, e| m.midspan(y, e),
             |y, ed| m.midspan_rate(y, ed),
@@ -187,8 +204,9 @@ struct Steps<'a, M: CycleModel, O: Observer<M>> {
 }
 
 impl<M: CycleModel, O: Observer<M>> StepObserver for Steps<'_, M, O> {
-    fn accepted(&mut self, t0: f64, y0: &[f64], _f0: &[f64], t1: f64, y1: &[f64], _f1: &[f64]) {
-        self.observer.accepted(self.model, t0, y0, t1, y1);
+    fn accepted(&mut self, t0: f64, y0: &[f64], f0: &[f64], t1: f64, y1: &[f64], f1: &[f64]) {
+        let step = Step { t0, y0, f0, t1, y1, f1 };
+        self.observer.accepted(self.model, &step);
     }
 }
 
@@ -221,14 +239,38 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
             && study.solver.exact_constant_speed
             && let Some(blocks) = model.exact_stage(b[1], b[2], hmax / 2.0)
         {
+            // The derivatives at the interval ends, for the observer's
+            // interpolants (the end of one interval is the start of the next).
+            let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
+            let mut f0_at = None;
+            let mut calls = 0u64;
             for exact in &blocks {
                 exact.propagate(
                     &mut y,
                     |t| model.sheave_angle(1, t),
-                    |t0, y0, t1, y1| observer.accepted(model, t0, y0, t1, y1),
+                    |t0, y0, t1, y1| {
+                        if f0_at != Some(t0) {
+                            model.derivative(1, t0, y0, &mut f0);
+                            calls += 1;
+                        }
+                        model.derivative(1, t1, y1, &mut f1);
+                        calls += 1;
+                        let step = Step {
+                            t0,
+                            y0,
+                            f0: &f0,
+                            t1,
+                            y1,
+                            f1: &f1,
+                        };
+                        observer.accepted(model, &step);
+                        std::mem::swap(&mut f0, &mut f1);
+                        f0_at = Some(t1);
+                    },
                 );
                 stats.exact_intervals += exact.intervals as u64;
             }
+            stats.rhs_calls += calls;
             if !y.iter().all(|v| v.is_finite()) {
                 return Err(Error::Simulation {
                     time_s: Some(b[2]),
@@ -238,8 +280,20 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
             continue;
         }
         let rhs = |t: f64, y: &[f64], dy: &mut [f64]| model.derivative(k, t, y, dy);
+        let mut weights = |t: f64, w: &mut [f64]| model.error_weights(k, t, w);
         let mut steps = Steps { model, observer };
-        let h_next = solver.integrate(rhs, b[k], b[k + 1], &mut y, h, hmax, tol, &mut stats, &mut steps)?;
+        let h_next = solver.integrate_weighted(
+            rhs,
+            b[k],
+            b[k + 1],
+            &mut y,
+            h,
+            hmax,
+            tol,
+            Some(&mut weights),
+            &mut stats,
+            &mut steps,
+        )?;
         h = Some(h_next);
     }
     Ok(stats)

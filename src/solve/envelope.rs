@@ -13,18 +13,18 @@
 //! catenary state sharing one step-size control (and, in the constant-speed
 //! stage, one exact propagator), so they share one time grid.
 //!
-//! **Sampling.** Each response is a cubic Hermite interpolant over a step;
-//! the envelope (not a cubic) is evaluated at [`POINTS`] + 1 points per step
+//! **Sampling.** Each response is a quintic Hermite interpolant over a step
+//! (eq. (33b)); the envelope (not a polynomial) is evaluated at [`POINTS`] + 1 points per step
 //! and refined by golden-section search around the best of them, to 1e-3 of
 //! the step. The envelope holds frequencies up to about twice the fastest
 //! response, so with steps at most a tenth of its period the sampled maximum
-//! is within the Hermite interpolation error (≈ (ωh)⁴/384) of the
+//! is within the Hermite interpolation error (≈ (ωh)⁶/46 080) of the
 //! interpolants' maximum.
 
 use super::cycle::{Case, Drive};
 use super::dop853::Stats;
-use super::driver::{self, CycleModel, Observer};
-use super::hermite::Cubic;
+use super::driver::{self, CycleModel, Observer, Step};
+use super::hermite::Quintic;
 use super::lti::ConstantStage;
 use crate::error::{Error, Result};
 use crate::model::catenary::Catenary;
@@ -197,9 +197,9 @@ struct Follow {
 }
 
 impl Follow {
-    /// Σ_m s_m √(S_m² + C_m²) at t from the per-column cubics.
-    fn envelope(&self, cubics: &[Cubic], t: f64) -> f64 {
-        cubics
+    /// Σ_m s_m √(S_m² + C_m²) at t from the per-column interps.
+    fn envelope(&self, interps: &[Quintic], t: f64) -> f64 {
+        interps
             .chunks_exact(2)
             .zip(&self.scale)
             .map(|(sc, a)| a * norm(sc[0].at(t), sc[1].at(t)))
@@ -237,22 +237,23 @@ impl Observer<Columns<'_>> for Follow {
         self.last_ends = None;
     }
 
-    fn accepted(&mut self, m: &Columns, t0: f64, y0: &[f64], t1: f64, y1: &[f64]) {
+    fn accepted(&mut self, m: &Columns, step: &Step) {
+        let Step { t0, y0, f0, t1, y1, f1 } = *step;
         let n = m.block();
         let e0 = match self.last_ends.take() {
             Some((t, e)) if t == t0 => e,
             _ => m.ends(self.stage, t0),
         };
         let e1 = m.ends(self.stage, t1);
-        let cubics: Vec<Cubic> = (0..m.columns.len())
+        let interps: Vec<Quintic> = (0..m.columns.len())
             .map(|c| {
-                let (a, b) = (&y0[c * n..(c + 1) * n], &y1[c * n..(c + 1) * n]);
-                super::hermite::midspan_cubic(
+                let block = c * n..(c + 1) * n;
+                super::hermite::midspan_quintic(
                     t0,
-                    a,
+                    (&y0[block.clone()], &f0[block.clone()]),
                     &e0[c],
                     t1,
-                    b,
+                    (&y1[block.clone()], &f1[block]),
                     &e1[c],
                     |y, e| m.cat.midspan(y, e),
                     |y, ed| m.cat.midspan_rate(y, ed),
@@ -261,20 +262,20 @@ impl Observer<Columns<'_>> for Follow {
             .collect();
         self.last_ends = Some((t1, e1));
         // 1. all orders at their worst phases: the envelope Σ_m A_m Z_m
-        let (v, t) = Self::step_max(t0, t1, self.worst.max, |t| self.envelope(&cubics, t));
+        let (v, t) = Self::step_max(t0, t1, self.worst.max, |t| self.envelope(&interps, t));
         if v > self.worst.max {
             self.worst = Best { max: v, time: t };
-            self.worst_phases = cubics
+            self.worst_phases = interps
                 .chunks_exact(2)
                 .map(|sc| sc[1].at(t).atan2(sc[0].at(t)))
                 .collect();
-            self.worst_unit = cubics
+            self.worst_unit = interps
                 .chunks_exact(2)
                 .map(|sc| norm(sc[0].at(t), sc[1].at(t)))
                 .collect();
         }
         // 2. each order alone at its worst phase
-        for (j, sc) in cubics.chunks_exact(2).enumerate() {
+        for (j, sc) in interps.chunks_exact(2).enumerate() {
             let a = self.scale[j];
             let best = self.worst_m[j].0.max;
             let (v, t) = Self::step_max(t0, t1, best, |t| a * norm(sc[0].at(t), sc[1].at(t)));
@@ -282,9 +283,9 @@ impl Observer<Columns<'_>> for Follow {
                 self.worst_m[j] = (Best { max: v, time: t }, sc[1].at(t).atan2(sc[0].at(t)));
             }
         }
-        // 3. the study's phases: linear combinations of the cubics, exact maxima
-        let mut all = Cubic::zero(t0, t1);
-        for (j, sc) in cubics.chunks_exact(2).enumerate() {
+        // 3. the study's phases: linear combinations of the interpolants, exact maxima
+        let mut all = Quintic::zero(t0, t1);
+        for (j, sc) in interps.chunks_exact(2).enumerate() {
             let (s, c) = self.phases[j].sin_cos();
             let one = sc[0].scaled(self.scale[j] * c).plus(&sc[1].scaled(self.scale[j] * s));
             let (v, t) = one.max_abs();
@@ -299,8 +300,8 @@ impl Observer<Columns<'_>> for Follow {
         }
         // 4. extra phase sets
         for (set, best) in self.sets.iter().zip(self.sets_best.iter_mut()) {
-            let mut p = Cubic::zero(t0, t1);
-            for (j, sc) in cubics.chunks_exact(2).enumerate() {
+            let mut p = Quintic::zero(t0, t1);
+            for (j, sc) in interps.chunks_exact(2).enumerate() {
                 let (s, c) = set[j].sin_cos();
                 p = p
                     .plus(&sc[0].scaled(self.scale[j] * c))

@@ -1,27 +1,47 @@
-//! Cubic Hermite interpolation of a scalar signal over one step, from its
-//! values and rates at both ends (dense output of order 3, error
-//! ≈ (ωh)⁴/384 of the amplitude for content at ω).
+//! Quintic Hermite interpolation of a scalar signal over one step, from its
+//! values, rates and accelerations at both ends (docs/model.md eq. (33b);
+//! dense output of order 5, error ≈ (ωh)⁶/46 080 of the amplitude for
+//! content at ω).
+//!
+//! The accelerations come free: the integrator has the state derivative at
+//! both ends of every step, and the second derivative of a linear
+//! functional of the positions is the same functional of the derivative's
+//! velocity half.
 
-/// p(s) = a s³ + b s² + c s + d on s ∈ [0, 1], t = t0 + s h.
+/// p(s) = Σ c_k s^k, k = 0 … 5, on s ∈ [0, 1], t = t0 + s h.
 #[derive(Debug, Clone, Copy)]
-pub struct Cubic {
-    a: f64,
-    b: f64,
-    c: f64,
-    d: f64,
+pub struct Quintic {
+    c: [f64; 6],
     t0: f64,
     h: f64,
 }
 
-impl Cubic {
-    /// From m(t0) = m0, m'(t0) = r0, m(t1) = m1, m'(t1) = r1.
-    pub fn new(t0: f64, m0: f64, r0: f64, t1: f64, m1: f64, r1: f64) -> Self {
+/// The value, rate and acceleration of a signal at one instant.
+#[derive(Debug, Clone, Copy)]
+pub struct Jet {
+    pub value: f64,
+    pub rate: f64,
+    pub acc: f64,
+}
+
+impl Quintic {
+    /// From the jets of the signal at t0 and t1.
+    pub fn new(t0: f64, a: Jet, t1: f64, b: Jet) -> Self {
         let h = t1 - t0;
-        Cubic {
-            a: 2.0 * (m0 - m1) + h * (r0 + r1),
-            b: 3.0 * (m1 - m0) - h * (2.0 * r0 + r1),
-            c: h * r0,
-            d: m0,
+        let (c0, c1, c2) = (a.value, a.rate * h, 0.5 * a.acc * h * h);
+        // p(1), p'(1), p''(1) less the part of c0 + c1 s + c2 s².
+        let d = b.value - (c0 + c1 + c2);
+        let e = b.rate * h - (c1 + 2.0 * c2);
+        let f = b.acc * h * h - 2.0 * c2;
+        Quintic {
+            c: [
+                c0,
+                c1,
+                c2,
+                10.0 * d - 4.0 * e + 0.5 * f,
+                -15.0 * d + 7.0 * e - f,
+                6.0 * d - 3.0 * e + 0.5 * f,
+            ],
             t0,
             h,
         }
@@ -29,11 +49,8 @@ impl Cubic {
 
     /// p ≡ 0 over [t0, t1].
     pub fn zero(t0: f64, t1: f64) -> Self {
-        Cubic {
-            a: 0.0,
-            b: 0.0,
-            c: 0.0,
-            d: 0.0,
+        Quintic {
+            c: [0.0; 6],
             t0,
             h: t1 - t0,
         }
@@ -41,122 +58,222 @@ impl Cubic {
 
     /// k·p.
     pub fn scaled(&self, k: f64) -> Self {
-        Cubic {
-            a: k * self.a,
-            b: k * self.b,
-            c: k * self.c,
-            d: k * self.d,
+        Quintic {
+            c: self.c.map(|c| k * c),
             ..*self
         }
     }
 
-    /// p + q of two cubics over the same step.
-    pub fn plus(&self, q: &Cubic) -> Self {
-        Cubic {
-            a: self.a + q.a,
-            b: self.b + q.b,
-            c: self.c + q.c,
-            d: self.d + q.d,
+    /// p + q of two interpolants over the same step.
+    pub fn plus(&self, q: &Quintic) -> Self {
+        Quintic {
+            c: std::array::from_fn(|i| self.c[i] + q.c[i]),
             ..*self
         }
     }
 
     /// Value at time t.
     pub fn at(&self, t: f64) -> f64 {
-        let s = (t - self.t0) / self.h;
-        ((self.a * s + self.b) * s + self.c) * s + self.d
+        horner(&self.c, (t - self.t0) / self.h)
     }
 
-    /// max |p| over the step and the time where it occurs.
+    /// max |p| over the step and the time where it occurs: at an end or at
+    /// a root of p' (found by [`unit_roots`]).
     pub fn max_abs(&self) -> (f64, f64) {
-        let mut best = (self.d.abs(), 0.0);
+        let mut best = (self.c[0].abs(), 0.0);
         let mut consider = |s: f64| {
-            if (0.0..=1.0).contains(&s) {
-                let v = (((self.a * s + self.b) * s + self.c) * s + self.d).abs();
-                if v > best.0 {
-                    best = (v, s);
-                }
+            let v = horner(&self.c, s).abs();
+            if v > best.0 {
+                best = (v, s);
             }
         };
         consider(1.0);
-        // p'(s) = 3a s² + 2b s + c = 0
-        let (qa, qb, qc) = (3.0 * self.a, 2.0 * self.b, self.c);
-        if qa.abs() > 1e-300 {
-            let disc = qb * qb - 4.0 * qa * qc;
-            if disc >= 0.0 {
-                let r = disc.sqrt();
-                let q = -0.5 * (qb + qb.signum() * r);
-                if q != 0.0 {
-                    consider(q / qa);
-                    consider(qc / q);
-                }
-            }
-        } else if qb.abs() > 1e-300 {
-            consider(-qc / qb);
+        let d: [f64; 5] = std::array::from_fn(|k| (k + 1) as f64 * self.c[k + 1]);
+        let mut roots = [0.0; 5];
+        let count = unit_roots(&d, &mut roots);
+        for &s in &roots[..count] {
+            consider(s);
         }
         (best.0, self.t0 + best.1 * self.h)
     }
 }
 
+/// Σ c_k s^k.
+fn horner(c: &[f64], s: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &ck| acc * s + ck)
+}
+
+/// The real roots in (0, 1) of the polynomial Σ c_k s^k (degree ≤ 5) into
+/// `out`, returning their count. The roots of the derivative split [0, 1]
+/// into pieces on which the polynomial is monotone; a piece whose ends
+/// differ in sign holds one root, found by bisection to 1e-12.
+fn unit_roots(c: &[f64], out: &mut [f64]) -> usize {
+    let deg = match c.iter().rposition(|&v| v != 0.0) {
+        Some(d) => d,
+        None => return 0,
+    };
+    if deg == 0 {
+        return 0;
+    }
+    let mut ends = [0.0; 6];
+    let mut n_ends = 1;
+    if deg > 1 {
+        let d: [f64; 5] = std::array::from_fn(|k| if k < deg { (k + 1) as f64 * c[k + 1] } else { 0.0 });
+        let mut crit = [0.0; 5];
+        let m = unit_roots(&d[..deg], &mut crit);
+        ends[1..=m].copy_from_slice(&crit[..m]);
+        n_ends += m;
+    }
+    ends[n_ends] = 1.0;
+    n_ends += 1;
+    let c = &c[..=deg];
+    let mut count = 0;
+    for w in ends[..n_ends].windows(2) {
+        let (mut a, mut b) = (w[0], w[1]);
+        let (fa, fb) = (horner(c, a), horner(c, b));
+        if fa == 0.0 && a > 0.0 {
+            out[count] = a;
+            count += 1;
+            continue;
+        }
+        if fa * fb >= 0.0 {
+            continue;
+        }
+        let rising = fb > fa;
+        while b - a > 1e-12 {
+            let mid = 0.5 * (a + b);
+            if (horner(c, mid) < 0.0) == rising {
+                a = mid;
+            } else {
+                b = mid;
+            }
+        }
+        out[count] = 0.5 * (a + b);
+        count += 1;
+    }
+    count
+}
+
 use crate::model::excitation::EndMotion;
 
-/// The cubic Hermite interpolant of a midpoint signal over one step, from
-/// the states and end motions at both ends; `value(y, e)` and `rate(y, ė)`
-/// give the midpoint and its rate of a state.
+/// The quintic Hermite interpolant of a midpoint signal over one step, from
+/// the states y, their derivatives f and the end motions at both ends;
+/// `value(y, e)` gives the midpoint of a state and `rate(y, ė)` its rate
+/// (from the velocity half of y), so `rate(f, ë)` is its acceleration.
 #[allow(clippy::too_many_arguments)]
-pub fn midspan_cubic(
+pub fn midspan_quintic(
     t0: f64,
-    y0: &[f64],
+    (y0, f0): (&[f64], &[f64]),
     e0: &EndMotion,
     t1: f64,
-    y1: &[f64],
+    (y1, f1): (&[f64], &[f64]),
     e1: &EndMotion,
     value: impl Fn(&[f64], f64) -> f64,
     rate: impl Fn(&[f64], f64) -> f64,
-) -> Cubic {
-    Cubic::new(
-        t0,
-        value(y0, e0.e),
-        rate(y0, e0.ed),
-        t1,
-        value(y1, e1.e),
-        rate(y1, e1.ed),
-    )
+) -> Quintic {
+    let jet = |y: &[f64], f: &[f64], e: &EndMotion| Jet {
+        value: value(y, e.e),
+        rate: rate(y, e.ed),
+        acc: rate(f, e.edd),
+    };
+    Quintic::new(t0, jet(y0, f0, e0), t1, jet(y1, f1, e1))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn reproduces_a_cubic_and_finds_its_extremum() {
-        // m(t) = (t − 1)³ − 3(t − 1) on [0, 3]: extrema at t = 0 and 2.
-        let m = |t: f64| (t - 1.0).powi(3) - 3.0 * (t - 1.0);
-        let r = |t: f64| 3.0 * (t - 1.0).powi(2) - 3.0;
-        let p = Cubic::new(0.5, m(0.5), r(0.5), 2.5, m(2.5), r(2.5));
-        for t in [0.5, 1.0, 1.7, 2.5] {
-            assert!((p.at(t) - m(t)).abs() < 1e-12);
+    fn jet(m: impl Fn(f64) -> f64, r: impl Fn(f64) -> f64, a: impl Fn(f64) -> f64, t: f64) -> Jet {
+        Jet {
+            value: m(t),
+            rate: r(t),
+            acc: a(t),
         }
+    }
+
+    #[test]
+    fn reproduces_a_quintic_and_finds_its_extrema() {
+        // m(t) = u⁵ − 5u³ + 4u with u = t − 1: four interior extrema.
+        let m = |t: f64| {
+            let u = t - 1.0;
+            u.powi(5) - 5.0 * u.powi(3) + 4.0 * u
+        };
+        let r = |t: f64| {
+            let u = t - 1.0;
+            5.0 * u.powi(4) - 15.0 * u * u + 4.0
+        };
+        let a = |t: f64| {
+            let u = t - 1.0;
+            20.0 * u.powi(3) - 30.0 * u
+        };
+        let (t0, t1) = (-0.9, 2.9);
+        let p = Quintic::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
+        for t in [-0.9, 0.0, 0.7, 1.3, 2.9] {
+            assert!((p.at(t) - m(t)).abs() < 1e-11, "{} vs {}", p.at(t), m(t));
+        }
+        // The largest |m| on [t0, t1]: at an interior root of m' or an end,
+        // by brute force on a fine grid.
+        let fine = (0..=200_000)
+            .map(|i| t0 + (t1 - t0) * i as f64 / 200_000.0)
+            .map(|t| (m(t).abs(), t))
+            .fold((0.0, 0.0), |b, x| if x.0 > b.0 { x } else { b });
         let (v, t) = p.max_abs();
-        assert!((v - 2.0).abs() < 1e-12 && (t - 2.0).abs() < 1e-9, "{v} at {t}");
+        assert!(
+            (v - fine.0).abs() < 1e-9 && (t - fine.1).abs() < 1e-4,
+            "{v} at {t}, grid {fine:?}"
+        );
+    }
+
+    #[test]
+    fn finds_every_root_in_the_unit_interval() {
+        // (s − 0.1)(s − 0.35)(s − 0.6)(s − 0.9)(s − 1.7)
+        let rs = [0.1, 0.35, 0.6, 0.9, 1.7];
+        let mut c = vec![1.0];
+        for r in rs {
+            let mut next = vec![0.0; c.len() + 1];
+            for (k, ck) in c.iter().enumerate() {
+                next[k] -= r * ck;
+                next[k + 1] += ck;
+            }
+            c = next;
+        }
+        let mut out = [0.0; 5];
+        let n = unit_roots(&c, &mut out);
+        assert_eq!(n, 4, "{:?}", &out[..n]);
+        for (got, want) in out[..n].iter().zip(rs) {
+            assert!((got - want).abs() < 1e-10, "{got} vs {want}");
+        }
     }
 
     #[test]
     fn sine_peak_inside_a_step_is_not_missed() {
         let w = 2.0;
         let (t0, t1) = (0.6, 0.95); // peak of sin(2t) at π/4 ≈ 0.785
-        let p = Cubic::new(
-            t0,
-            (w * t0).sin(),
-            w * (w * t0).cos(),
-            t1,
-            (w * t1).sin(),
-            w * (w * t1).cos(),
-        );
+        let m = |t: f64| (w * t).sin();
+        let r = |t: f64| w * (w * t).cos();
+        let a = |t: f64| -w * w * (w * t).sin();
+        let p = Quintic::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
         let (v, t) = p.max_abs();
-        // The documented error bound (ωh)⁴/384 of the amplitude.
-        let bound = (w * (t1 - t0)).powi(4) / 384.0;
+        // The documented error bound (ωh)⁶/46 080 of the amplitude.
+        let bound = (w * (t1 - t0)).powi(6) / 46_080.0;
         assert!((v - 1.0).abs() < 1.5 * bound, "{v}, bound {bound}");
-        assert!((t - std::f64::consts::FRAC_PI_4).abs() < 1e-2);
+        assert!((t - std::f64::consts::FRAC_PI_4).abs() < 1e-3, "{t}");
+    }
+
+    #[test]
+    fn interpolation_error_falls_as_the_sixth_power_of_the_step() {
+        let w = 3.0;
+        let m = |t: f64| (w * t).sin();
+        let r = |t: f64| w * (w * t).cos();
+        let a = |t: f64| -w * w * (w * t).sin();
+        let err = |h: f64| {
+            let p = Quintic::new(0.2, jet(m, r, a, 0.2), 0.2 + h, jet(m, r, a, 0.2 + h));
+            (0..=100)
+                .map(|i| 0.2 + h * i as f64 / 100.0)
+                .map(|t| (p.at(t) - m(t)).abs())
+                .fold(0.0, f64::max)
+        };
+        let order = (err(0.4) / err(0.2)).log2();
+        assert!((5.6..6.4).contains(&order), "observed order {order}");
     }
 }

@@ -37,6 +37,11 @@ pub enum SpanKind {
 }
 
 impl SpanKind {
+    /// 0 for the catenary, 1 for the vertical rope.
+    fn index(self) -> usize {
+        usize::from(self == SpanKind::Vertical)
+    }
+
     /// The name used on the command line and in reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -312,6 +317,7 @@ impl<'a> SpanDrive<'a> {
 struct SpanCycle<'a> {
     model: Model,
     drive: SpanDrive<'a>,
+    scales: ErrorScales,
 }
 
 impl CycleModel for SpanCycle<'_> {
@@ -321,6 +327,10 @@ impl CycleModel for SpanCycle<'_> {
 
     fn derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
         self.model.derivative(&self.drive, k, t, y, dy);
+    }
+
+    fn error_weights(&self, k: usize, t: f64, w: &mut [f64]) {
+        self.scales.weights(&self.drive, k, t, w);
     }
 
     fn stage_jump(&self, k: usize, t: f64, y: &mut [f64]) {
@@ -352,58 +362,126 @@ impl Midpoint for SpanCycle<'_> {
     }
 }
 
-/// Absolute tolerances in the energy norm: lateral coordinates to atol
-/// [m] and their rates to atol·iω₁ with ω₁ the span's lowest f₁ over the
-/// cycle (conservative); longitudinal coordinates to the strain scale of the
-/// wobble, rtol·(Σ|A|)²/l, and their rates at the longitudinal frequencies.
-fn tolerances(study: &Study, drive: &SpanDrive, model: &Model, amp: f64) -> Vec<f64> {
-    let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
-    let b = study.profile.boundaries();
-    let lowest_f1 = |kind: SpanKind| {
-        (0..3)
-            .flat_map(|k| [b[k], b[k + 1]].map(|t| drive.f1_of(kind, k, t)))
-            .fold(f64::INFINITY, f64::min)
-    };
-    let lateral = |span: &Span, kind: SpanKind, pos: &mut [f64], vel: &mut [f64]| {
-        let w1 = 2.0 * PI * lowest_f1(kind);
-        for (i, (p, v)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
-            *p = atol_q;
-            *v = atol_q * w1 * (i + 1).min(span.modes) as f64;
-        }
-    };
-    let l = study.longest_vertical_length();
-    let u_scale = study.solver.rtol * amp * amp / l;
-    let c_l = (study.axial_stiffness / study.ropes.rho).sqrt();
-    let axial = |pos: &mut [f64], vel: &mut [f64]| {
-        for (i, (p, v)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
-            *p = u_scale;
-            *v = u_scale * (2 * i + 1) as f64 * PI * c_l / (2.0 * l);
-        }
-    };
-    let dim = model.dim();
-    let half = dim / 2;
-    let mut atol = vec![0.0; dim];
-    let (pos, vel) = atol.split_at_mut(half);
+/// One part of a span model's state: the positions at `range`, their
+/// rates `half` further on.
+#[derive(Debug, Clone)]
+enum Block {
+    /// The sine coordinates (and a guided end) of one span.
+    Lateral(SpanKind, std::ops::Range<usize>),
+    /// The longitudinal chain.
+    Axial(std::ops::Range<usize>),
+}
+
+/// The blocks of `model`'s state; `kind` is the span of a plain model.
+fn blocks(model: &Model, kind: SpanKind) -> Vec<Block> {
     match model {
-        Model::Plain(s) => lateral(s, drive.kind, pos, vel),
+        Model::Plain(s) => vec![Block::Lateral(kind, 0..s.dofs())],
         Model::Coupled(c) => {
             let n = c.lateral.dofs();
-            lateral(&c.lateral, drive.kind, &mut pos[..n], &mut vel[..n]);
-            axial(&mut pos[n..], &mut vel[n..]);
+            vec![
+                Block::Lateral(SpanKind::Vertical, 0..n),
+                Block::Axial(n..model.dim() / 2),
+            ]
         }
         Model::Winder(w, _) => {
             let (nc, nv) = (w.catenary.dofs(), w.vertical.dofs());
-            lateral(&w.catenary, SpanKind::Catenary, &mut pos[..nc], &mut vel[..nc]);
-            lateral(
-                &w.vertical,
-                SpanKind::Vertical,
-                &mut pos[nc..nc + nv],
-                &mut vel[nc..nc + nv],
-            );
-            axial(&mut pos[nc + nv..], &mut vel[nc + nv..]);
+            vec![
+                Block::Lateral(SpanKind::Catenary, 0..nc),
+                Block::Lateral(SpanKind::Vertical, nc..nc + nv),
+                Block::Axial(nc + nv..model.dim() / 2),
+            ]
         }
     }
-    atol
+}
+
+/// The scales of the error norm of a span cycle (docs/model.md §9).
+#[derive(Debug, Clone)]
+struct ErrorScales {
+    /// The blocks of the state.
+    blocks: Vec<Block>,
+    /// Lowest f₁ over the cycle of the catenary and of the vertical rope
+    /// (what the base tolerances of the rates use) [Hz].
+    lowest_f1: [f64; 2],
+    /// The longest vertical rope l_max [m] (what the base tolerances of the
+    /// longitudinal rates use).
+    longest: f64,
+}
+
+impl ErrorScales {
+    fn new(study: &Study, drive: &SpanDrive, model: &Model) -> Self {
+        let b = study.profile.boundaries();
+        let blocks = blocks(model, drive.kind);
+        let lowest_f1 = [SpanKind::Catenary, SpanKind::Vertical].map(|kind| {
+            let present = blocks.iter().any(|b| matches!(b, Block::Lateral(k, _) if *k == kind));
+            if !present {
+                return 1.0;
+            }
+            (0..3)
+                .flat_map(|k| [b[k], b[k + 1]].map(|t| drive.f1_of(kind, k, t)))
+                .fold(f64::INFINITY, f64::min)
+        });
+        ErrorScales {
+            blocks,
+            lowest_f1,
+            longest: study.longest_vertical_length(),
+        }
+    }
+
+    /// Absolute tolerances in the energy norm: lateral coordinates to atol
+    /// [m] and their rates to atol·iω₁ with ω₁ the span's lowest f₁ over the
+    /// cycle; longitudinal coordinates to the strain scale of the wobble,
+    /// rtol·(Σ|A|)²/l_max, and their rates at the longitudinal frequencies
+    /// (2i + 1)πc_l/(2 l_max). [`ErrorScales::weights`] raises the rates'
+    /// tolerances to the frequencies at each instant.
+    fn tolerances(&self, study: &Study, model: &Model, amp: f64) -> Tolerances {
+        let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
+        let u_scale = study.solver.rtol * amp * amp / self.longest;
+        let c_l = (study.axial_stiffness / study.ropes.rho).sqrt();
+        let dim = model.dim();
+        let half = dim / 2;
+        let mut atol = vec![0.0; dim];
+        for block in &self.blocks {
+            match block {
+                Block::Lateral(kind, r) => {
+                    let w1 = 2.0 * PI * self.lowest_f1[kind.index()];
+                    let modes = match (model, kind) {
+                        (Model::Plain(s), _) => s.modes,
+                        (Model::Coupled(c), _) => c.lateral.modes,
+                        (Model::Winder(w, _), SpanKind::Catenary) => w.catenary.modes,
+                        (Model::Winder(w, _), SpanKind::Vertical) => w.vertical.modes,
+                    };
+                    for (i, j) in r.clone().enumerate() {
+                        atol[j] = atol_q;
+                        atol[half + j] = atol_q * w1 * (i + 1).min(modes) as f64;
+                    }
+                }
+                Block::Axial(r) => {
+                    for (i, j) in r.clone().enumerate() {
+                        atol[j] = u_scale;
+                        atol[half + j] = u_scale * (2 * i + 1) as f64 * PI * c_l / (2.0 * self.longest);
+                    }
+                }
+            }
+        }
+        Tolerances {
+            rtol: study.solver.rtol,
+            atol,
+        }
+    }
+
+    /// The factors of the rates' tolerances at (k, t): f₁(t)/f₁,min for the
+    /// lateral rates of each span, l_max/l_v(t) for the longitudinal ones,
+    /// so that every mode's rate is measured at its frequency at t.
+    fn weights(&self, drive: &SpanDrive, k: usize, t: f64, w: &mut [f64]) {
+        let half = w.len() / 2;
+        for block in &self.blocks {
+            let (factor, range) = match block {
+                Block::Lateral(kind, r) => (drive.f1_of(*kind, k, t) / self.lowest_f1[kind.index()], r),
+                Block::Axial(r) => (self.longest / drive.op_for(SpanKind::Vertical, k, t).length, r),
+            };
+            w[half + range.start..half + range.end].fill(factor.max(1.0));
+        }
+    }
 }
 
 /// Run one hoisting cycle of `case` on `kind` from rest with `modes` sine
@@ -455,14 +533,15 @@ pub fn simulate_span(
         }
     }
     let amp = drive.excitation.total_amplitude().max(1e-6);
-    let atol = tolerances(study, &drive, &span, amp);
-    let tol = Tolerances {
-        rtol: study.solver.rtol,
-        atol,
-    };
+    let scales = ErrorScales::new(study, &drive, &span);
+    let tol = scales.tolerances(study, &span, amp);
     let hmax = 0.1 / drive.excitation.fastest_frequency_hz(&study.profile).max(f1_range.0);
 
-    let cycle = SpanCycle { model: span, drive };
+    let cycle = SpanCycle {
+        model: span,
+        drive,
+        scales,
+    };
     let run = driver::track(&cycle, study, &tol, hmax, record_history)?;
     Ok(SpanResult {
         max_abs_midspan: run.max_abs_midspan,
