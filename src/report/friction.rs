@@ -217,7 +217,7 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     }
     let _ = writeln!(
         o,
-        "\n## Model and limitations\n\n- Catenary: axially moving string of constant length, Galerkin with {} sine modes (docs/model.md §6, eqs. (13)–(19)), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Catenary tension: {} (eq. ({})); phase law {} (eq. ({})); modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the cubic Hermite interpolant of every step (§9).\n- Rope tensions are quasistatic (eq. (6)); the vibratory rope force is not added to them.",
+        "\n## Model and limitations\n\n- Catenary: axially moving string of constant length, Galerkin with {} sine modes (docs/model.md §6, eqs. (13)–(19)), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Catenary tension: {} (eq. ({})); phase law {} (eq. ({})); modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the quintic Hermite interpolant of every step (§9, eq. (33b)).\n- Rope tensions are quasistatic (eq. (6)); the vibratory rope force is not added to them.",
         study.modes,
         study.tension_law.label(),
         super::tension_law_equation(study.tension_law),

@@ -389,7 +389,7 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     // Model
     let _ = writeln!(
         o,
-        "\n## Model and limitations\n\n- Both spans: transverse Galerkin model of a rope span with a linearly varying tension, x from the head sheave, excited by the wobble at the sheave end (docs/model.md §7, eqs. (23)–(27)). Catenary: l_c = {} m, θ = {}°, tension falling by ρ g l_c sin θ towards the drum (eq. (9)); {} sine modes. Vertical rope: length l_v(t) between {} m and {} m, {} sine modes, conveyance end `{}`{}.\n- Tension law `{}` (eq. ({})); phase law `{}`; modal damping ζ = {} (undamped: resonant peaks grow with the dwell time).\n- {}\n- Integrator: DOP853, rtol = {:e}; maxima over the cubic Hermite interpolant of every step (§9).",
+        "\n## Model and limitations\n\n- Both spans: transverse Galerkin model of a rope span with a linearly varying tension, x from the head sheave, excited by the wobble at the sheave end (docs/model.md §7, eqs. (23)–(27)). Catenary: l_c = {} m, θ = {}°, tension falling by ρ g l_c sin θ towards the drum (eq. (9)); {} sine modes. Vertical rope: length l_v(t) between {} m and {} m, {} sine modes, conveyance end `{}`{}.\n- Tension law `{}` (eq. ({})); phase law `{}`; modal damping ζ = {} (undamped: resonant peaks grow with the dwell time).\n- {}\n- Integrator: DOP853, rtol = {:e}; maxima over the quintic Hermite interpolant of every step (§9, eq. (33b)).",
         num(study.catenary_length),
         num(study.catenary_angle.to_degrees()),
         study.modes,

@@ -135,8 +135,7 @@ impl<M: Midpoint> Observer<M> for Tracker<M::Sample> {
             |y, e| m.midspan(y, e),
             |y, ed| m.midspan_rate(y, ed),
         );
-        let (v, t) = p.max_abs();
-        if v > self.max_abs {
+        if let Some((v, t)) = p.max_abs_above(self.max_abs) {
             self.max_abs = v;
             self.time_of_max = t;
         }

@@ -288,14 +288,12 @@ impl Observer<Columns<'_>> for Follow {
         for (j, sc) in interps.chunks_exact(2).enumerate() {
             let (s, c) = self.phases[j].sin_cos();
             let one = sc[0].scaled(self.scale[j] * c).plus(&sc[1].scaled(self.scale[j] * s));
-            let (v, t) = one.max_abs();
-            if v > self.study_m[j].max {
+            if let Some((v, t)) = one.max_abs_above(self.study_m[j].max) {
                 self.study_m[j] = Best { max: v, time: t };
             }
             all = all.plus(&one);
         }
-        let (v, t) = all.max_abs();
-        if v > self.study.max {
+        if let Some((v, t)) = all.max_abs_above(self.study.max) {
             self.study = Best { max: v, time: t };
         }
         // 4. extra phase sets
@@ -307,8 +305,7 @@ impl Observer<Columns<'_>> for Follow {
                     .plus(&sc[0].scaled(self.scale[j] * c))
                     .plus(&sc[1].scaled(self.scale[j] * s));
             }
-            let (v, t) = p.max_abs();
-            if v > best.max {
+            if let Some((v, t)) = p.max_abs_above(best.max) {
                 *best = Best { max: v, time: t };
             }
         }

@@ -64,7 +64,9 @@ impl StepObserver for MaxObserver<'_> {
             |y, e| cat.midspan(y, e),
             |y, ed| cat.midspan_rate(y, ed),
         );
-        self.max_abs = self.max_abs.max(p.max_abs().0);
+        if let Some((v, _)) = p.max_abs_above(self.max_abs) {
+            self.max_abs = v;
+        }
     }
 }
 

@@ -77,6 +77,21 @@ impl Quintic {
         horner(&self.c, (t - self.t0) / self.h)
     }
 
+    /// An upper bound of |p| over the step: Σ|c_k| (s ∈ [0, 1]).
+    pub fn bound(&self) -> f64 {
+        self.c.iter().map(|c| c.abs()).sum()
+    }
+
+    /// [`Quintic::max_abs`] if it exceeds `best`; most steps lie well below
+    /// the maximum so far, and [`Quintic::bound`] says so without the roots.
+    pub fn max_abs_above(&self, best: f64) -> Option<(f64, f64)> {
+        if self.bound() <= best {
+            return None;
+        }
+        let (v, t) = self.max_abs();
+        (v > best).then_some((v, t))
+    }
+
     /// max |p| over the step and the time where it occurs: at an end or at
     /// a root of p' (found by [`unit_roots`]).
     pub fn max_abs(&self) -> (f64, f64) {
@@ -254,6 +269,7 @@ mod tests {
         let a = |t: f64| -w * w * (w * t).sin();
         let p = Quintic::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
         let (v, t) = p.max_abs();
+        assert!(p.bound() >= v && p.max_abs_above(v).is_none() && p.max_abs_above(0.9 * v) == Some((v, t)));
         // The documented error bound (ωh)⁶/46 080 of the amplitude.
         let bound = (w * (t1 - t0)).powi(6) / 46_080.0;
         assert!((v - 1.0).abs() < 1.5 * bound, "{v}, bound {bound}");
