@@ -2,8 +2,9 @@
 //! eq. (27b)) against the nine moments as defined, on the P19 cases: the
 //! committed P19 summary (which `tests/committed_reports.rs` holds equal to a
 //! fresh run) agrees within 1e-4 relative with the same numbers computed
-//! before the change (`tests/fixtures/p19_before_integrated_form.json`),
-//! for both spans, both directions and both phase laws. The right-hand sides
+//! before the change (`tests/fixtures/p19_before_integrated_form.json`, the
+//! revision before it with today's maxima between steps, eq. (33b)), for
+//! both spans, both directions and both phase laws. The right-hand sides
 //! themselves agree to rounding (`model::span` unit tests).
 
 use serde_json::Value;
