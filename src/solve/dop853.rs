@@ -6,8 +6,9 @@
 //!
 //! The integrator allocates its work arrays once; `integrate` does not
 //! allocate. Every accepted step is reported to a [`StepObserver`] with the
-//! state and its derivative at both ends, which is enough for cubic Hermite
-//! dense output of any linear functional of the state.
+//! state and its derivative at both ends, which is enough for quintic
+//! Hermite dense output of any linear functional of the state (its second
+//! derivative is the functional of the derivative's rate half).
 
 // The coefficients are quoted with the digits of the published tables.
 #![allow(clippy::excessive_precision)]
@@ -556,6 +557,46 @@ mod tests {
                 "error ratio {ratio} for a 100× tolerance step: {errs:?}"
             );
         }
+    }
+
+    /// Weights of 1 change nothing; weights that loosen atol as time goes
+    /// on take fewer steps than the fixed atol and stay within the looser
+    /// tolerance.
+    #[test]
+    fn weights_scale_the_absolute_tolerances_in_time() {
+        let omega: f64 = 3.0;
+        let t_end = 20.0;
+        let tol = Tolerances {
+            rtol: 1e-12,
+            atol: vec![1e-10, 1e-10 * omega],
+        };
+        let run = |weights: Option<&mut Weights>| {
+            let mut solver = Dop853::new(2);
+            let mut y = [1.0, 0.0];
+            let mut stats = Stats::default();
+            solver
+                .integrate_weighted(
+                    oscillator(omega),
+                    0.0,
+                    t_end,
+                    &mut y,
+                    None,
+                    1.0,
+                    &tol,
+                    weights,
+                    &mut stats,
+                    &mut NoObserver,
+                )
+                .unwrap();
+            (y, stats.steps)
+        };
+        let fixed = run(None);
+        assert_eq!(run(Some(&mut |_, w: &mut [f64]| w.fill(1.0))), fixed);
+        let mut looser = |t: f64, w: &mut [f64]| w.fill(if t > 10.0 { 1e3 } else { 1.0 });
+        let (y, steps) = run(Some(&mut looser));
+        assert!(steps < fixed.1, "{steps} steps against {}", fixed.1);
+        let exact = (omega * t_end).cos();
+        assert!((y[0] - exact).abs() < 1e-5, "{} vs {exact}", y[0]);
     }
 
     #[test]

@@ -17,9 +17,10 @@
 //! (eq. (33b)); the envelope (not a polynomial) is evaluated at [`POINTS`] + 1 points per step
 //! and refined by golden-section search around the best of them, to 1e-3 of
 //! the step. The envelope holds frequencies up to about twice the fastest
-//! response, so with steps at most a tenth of its period the sampled maximum
-//! is within the Hermite interpolation error (≈ (ωh)⁶/46 080) of the
-//! interpolants' maximum.
+//! response ω, so the search leaves the maximum at most 2·10⁻⁶(ωh)² low
+//! (relative), at most 8·10⁻⁷ with steps no longer than a tenth of the
+//! period 2π/ω: above the interpolation error (≈ (ωh)⁶/46 080) on most
+//! steps, below the integration tolerances used.
 
 use super::cycle::{Case, Drive};
 use super::dop853::Stats;

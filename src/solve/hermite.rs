@@ -208,7 +208,8 @@ mod tests {
 
     #[test]
     fn reproduces_a_quintic_and_finds_its_extrema() {
-        // m(t) = u⁵ − 5u³ + 4u with u = t − 1: four interior extrema.
+        // m(t) = u⁵ − 5u³ + 4u with u = t − 1: three interior extrema on
+        // the step, the largest |m| at u ≈ 1.644.
         let m = |t: f64| {
             let u = t - 1.0;
             u.powi(5) - 5.0 * u.powi(3) + 4.0 * u
@@ -221,9 +222,11 @@ mod tests {
             let u = t - 1.0;
             20.0 * u.powi(3) - 30.0 * u
         };
-        let (t0, t1) = (-0.9, 2.9);
+        // Not symmetric about t = 1 (m is odd about it), so the largest |m|
+        // is at one extremum only.
+        let (t0, t1) = (-0.3, 2.9);
         let p = Quintic::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
-        for t in [-0.9, 0.0, 0.7, 1.3, 2.9] {
+        for t in [-0.3, 0.0, 0.7, 1.3, 2.9] {
             assert!((p.at(t) - m(t)).abs() < 1e-11, "{} vs {}", p.at(t), m(t));
         }
         // The largest |m| on [t0, t1]: at an interior root of m' or an end,

@@ -7,8 +7,9 @@
 //! y_p = Σ_k Im[Y_k e^{iφ_k}], (iω_k I − S) Y_k = F_k, and the free part
 //! z(t + Δ) = Φ z(t), Φ = exp(SΔ) (scaling and squaring with a Taylor
 //! series). Sampling every Δ gives the state exactly (to round-off) at
-//! each sample, so the maximum over the stage comes from the same cubic
-//! Hermite interpolant as the time-stepped stages. This is the speed-up
+//! each sample, so the maximum over the stage comes from the same quintic
+//! Hermite interpolant as the time-stepped stages (docs/model.md eq. (33b);
+//! the cycle driver evaluates the derivative at the samples). This is the speed-up
 //! the sweeps issue allows for the constant-speed stage; `tests/lti.rs`
 //! checks it against full time stepping.
 

@@ -368,8 +368,13 @@ impl Midpoint for SpanCycle<'_> {
 enum Block {
     /// The sine coordinates (and a guided end) of one span.
     Lateral(SpanKind, std::ops::Range<usize>),
-    /// The longitudinal chain.
-    Axial(std::ops::Range<usize>),
+    /// The longitudinal chain; `follows_vertical` when its frequencies
+    /// scale with 1/l_v(t) (the vertical rope's chain alone, not the drum
+    /// winder's, whose catenary part has a fixed length).
+    Axial {
+        range: std::ops::Range<usize>,
+        follows_vertical: bool,
+    },
 }
 
 /// The blocks of `model`'s state; `kind` is the span of a plain model.
@@ -380,7 +385,10 @@ fn blocks(model: &Model, kind: SpanKind) -> Vec<Block> {
             let n = c.lateral.dofs();
             vec![
                 Block::Lateral(SpanKind::Vertical, 0..n),
-                Block::Axial(n..model.dim() / 2),
+                Block::Axial {
+                    range: n..model.dim() / 2,
+                    follows_vertical: true,
+                },
             ]
         }
         Model::Winder(w, _) => {
@@ -388,7 +396,10 @@ fn blocks(model: &Model, kind: SpanKind) -> Vec<Block> {
             vec![
                 Block::Lateral(SpanKind::Catenary, 0..nc),
                 Block::Lateral(SpanKind::Vertical, nc..nc + nv),
-                Block::Axial(nc + nv..model.dim() / 2),
+                Block::Axial {
+                    range: nc + nv..model.dim() / 2,
+                    follows_vertical: false,
+                },
             ]
         }
     }
@@ -455,8 +466,8 @@ impl ErrorScales {
                         atol[half + j] = atol_q * w1 * (i + 1).min(modes) as f64;
                     }
                 }
-                Block::Axial(r) => {
-                    for (i, j) in r.clone().enumerate() {
+                Block::Axial { range, .. } => {
+                    for (i, j) in range.clone().enumerate() {
                         atol[j] = u_scale;
                         atol[half + j] = u_scale * (2 * i + 1) as f64 * PI * c_l / (2.0 * self.longest);
                     }
@@ -469,15 +480,22 @@ impl ErrorScales {
         }
     }
 
-    /// The factors of the rates' tolerances at (k, t): f₁(t)/f₁,min for the
-    /// lateral rates of each span, l_max/l_v(t) for the longitudinal ones,
-    /// so that every mode's rate is measured at its frequency at t.
+    /// The factors of the rates' tolerances at (k, t), at least 1:
+    /// f₁(t)/f₁,min for the lateral rates of each span (the guided end's
+    /// rate with them), l_max/l_v(t) for the vertical rope's longitudinal
+    /// chain, 1 for the drum winder's chain (it spans the catenary, of fixed
+    /// length, and the vertical rope), so that the modes' rates are measured
+    /// at their frequencies at t.
     fn weights(&self, drive: &SpanDrive, k: usize, t: f64, w: &mut [f64]) {
         let half = w.len() / 2;
         for block in &self.blocks {
             let (factor, range) = match block {
                 Block::Lateral(kind, r) => (drive.f1_of(*kind, k, t) / self.lowest_f1[kind.index()], r),
-                Block::Axial(r) => (self.longest / drive.op_for(SpanKind::Vertical, k, t).length, r),
+                Block::Axial {
+                    range,
+                    follows_vertical: true,
+                } => (self.longest / drive.op_for(SpanKind::Vertical, k, t).length, range),
+                Block::Axial { range, .. } => (1.0, range),
             };
             w[half + range.start..half + range.end].fill(factor.max(1.0));
         }
