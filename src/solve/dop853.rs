@@ -497,6 +497,33 @@ mod tests {
         }
     }
 
+    /// The oscillator from (1, 0) over [0, t_end] with adaptive steps.
+    fn run_oscillator(
+        solver: &mut Dop853,
+        omega: f64,
+        t_end: f64,
+        tol: &Tolerances,
+        weights: Option<&mut Weights>,
+    ) -> ([f64; 2], Stats) {
+        let mut y = [1.0, 0.0];
+        let mut stats = Stats::default();
+        solver
+            .integrate_weighted(
+                oscillator(omega),
+                0.0,
+                t_end,
+                &mut y,
+                None,
+                1.0,
+                tol,
+                weights,
+                &mut stats,
+                &mut NoObserver,
+            )
+            .unwrap();
+        (y, stats)
+    }
+
     /// Fixed steps: the global error falls by 2⁸ when h halves.
     #[test]
     fn eighth_order_convergence() {
@@ -530,21 +557,7 @@ mod tests {
                 rtol,
                 atol: vec![rtol, rtol * omega],
             };
-            let mut y = [1.0, 0.0];
-            let mut stats = Stats::default();
-            solver
-                .integrate(
-                    oscillator(omega),
-                    0.0,
-                    t_end,
-                    &mut y,
-                    None,
-                    1.0,
-                    &tol,
-                    &mut stats,
-                    &mut NoObserver,
-                )
-                .unwrap();
+            let (y, stats) = run_oscillator(&mut solver, omega, t_end, &tol, None);
             let err = (y[0] - exact[0]).abs().max((y[1] - exact[1]).abs() / omega);
             errs.push(err);
             assert!(err < 100.0 * rtol * t_end * omega, "rtol {rtol}: error {err}");
@@ -571,23 +584,7 @@ mod tests {
             atol: vec![1e-10, 1e-10 * omega],
         };
         let run = |weights: Option<&mut Weights>| {
-            let mut solver = Dop853::new(2);
-            let mut y = [1.0, 0.0];
-            let mut stats = Stats::default();
-            solver
-                .integrate_weighted(
-                    oscillator(omega),
-                    0.0,
-                    t_end,
-                    &mut y,
-                    None,
-                    1.0,
-                    &tol,
-                    weights,
-                    &mut stats,
-                    &mut NoObserver,
-                )
-                .unwrap();
+            let (y, stats) = run_oscillator(&mut Dop853::new(2), omega, t_end, &tol, weights);
             (y, stats.steps)
         };
         let fixed = run(None);
