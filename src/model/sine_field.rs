@@ -54,14 +54,15 @@ pub(crate) struct SineRows {
     /// All columns n (sines, then the extra trial functions).
     n: usize,
     /// Per parity (0: odd modes p = 1, 3, …; 1: even modes), the rows
-    /// [K_p· | G_p· | extra columns]: the K and G halves padded to `half`
-    /// columns each, then [B₀, B₁, S₁, S₂] of every extra column. The
+    /// [K_p· | G_p· | extra columns]: the K and G halves of `half` = N
+    /// columns each, then [B₀, B₁, S₁, S₂] of every extra column (the row
+    /// padded at its end). The
     /// diagonal slots hold K_pp = 1 and G_pp = p²π²/3 + ½, so that with
     /// z_K = a + b = −½u₁ and z_G = c + d = u₃ there they give B₁ = −½ and
     /// S₂ (B₀ = 0); S₁ = p²π²/2 and S₀ = p²π² multiply x_p alone and are
     /// added apart.
     rows: [RowMajor; 2],
-    /// Padded width of the K and of the G half.
+    /// Width of the K and of the G half (N).
     half: usize,
     /// (pπ)² of each sine row.
     k2: Vec<f64>,
@@ -72,7 +73,9 @@ impl SineRows {
     /// quadrature moments [B₀, B₁, S₁, S₂] of sine row p (0-based) against
     /// extra column c.
     pub fn new(sines: usize, n: usize, extra: impl Fn(usize, usize) -> [f64; 4]) -> Self {
-        let half = RowMajor::zeros(1, sines).cols;
+        // K and G back to back, without padding between them (the kernel
+        // runs over the whole row; padding there would only add traffic).
+        let half = sines;
         let extras = n - sines;
         let k2: Vec<f64> = (1..=sines).map(|p| (p as f64 * PI).powi(2)).collect();
         let mut rows =

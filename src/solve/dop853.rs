@@ -193,6 +193,35 @@ impl Dop853 {
     where
         F: FnMut(f64, &[f64], &mut [f64]),
     {
+        #[cfg(target_arch = "x86_64")]
+        if crate::model::matvec::simd_available() {
+            // SAFETY: the processor has AVX2 and FMA (checked on the line
+            // above; the detection is cached).
+            return unsafe { self.trial_avx2(f, t, h, y, tol) };
+        }
+        self.trial_body(f, t, h, y, tol)
+    }
+
+    /// The same body compiled for AVX2: the stage sums and the error norm
+    /// in 256-bit registers. The arithmetic is the same (no fused
+    /// multiply–adds are formed), so the rounding is too.
+    ///
+    /// # Safety
+    /// The processor must have AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn trial_avx2<F>(&mut self, f: &mut F, t: f64, h: f64, y: &[f64], tol: Option<&Tolerances>) -> f64
+    where
+        F: FnMut(f64, &[f64], &mut [f64]),
+    {
+        self.trial_body(f, t, h, y, tol)
+    }
+
+    #[inline(always)]
+    fn trial_body<F>(&mut self, f: &mut F, t: f64, h: f64, y: &[f64], tol: Option<&Tolerances>) -> f64
+    where
+        F: FnMut(f64, &[f64], &mut [f64]),
+    {
         let n = self.n;
         // tmp = y + h Σ_j a_ij k_j, fused in one pass over the components.
         macro_rules! stage {
@@ -201,9 +230,13 @@ impl Dop853 {
                     let tmp = &mut self.tmp[..n];
                     let y = &y[..n];
                     let k = &self.k;
+                    let coef = [$($a),+];
+                    let src = [$(&k[$src][..n]),+];
                     for i in 0..n {
                         let mut acc = 0.0;
-                        $( acc += $a * k[$src][i]; )+
+                        for (a, ks) in coef.iter().zip(&src) {
+                            acc += a * ks[i];
+                        }
                         tmp[i] = y[i] + h * acc;
                     }
                 }
