@@ -71,18 +71,17 @@ fn bundled(name: &str) -> study::Study {
 }
 
 /// The robust load sweep of issue 13: 601 loads (0–30 000 kg at 50 kg),
-/// orders 1–3 at 1 mm, worst phases, and for the reproduction law a ±10 %
-/// rope tension deviation (the physical `top_of_vertical_rope` study has no
-/// deviation model yet). Target: ≤ 10 s on 2 cores.
+/// orders 1–3 at 1 mm, worst phases, ±10 % rope tension deviation (the
+/// load grid extended to cover the windows of eq. (54), wider for the
+/// physical law, whose window counts the rope's weight). Target: ≤ 10 s on
+/// 2 cores.
 #[divan::bench(args = ["p16-reproduction", "p16-friction-hoist"], sample_count = 1, sample_size = 1)]
 fn robust_sweep_601_loads(bencher: divan::Bencher, name: &str) {
     let mut s = bundled(name);
     s.sweep.loads = (0..=600).map(|i| 50.0 * i as f64).collect();
     s.sweep.amplitudes = vec![1e-3];
     s.sweep.phase_samples = 0;
-    if s.tension_law == hoist::model::tension::TensionLaw::ConveyanceAndPayload {
-        s.rope_tension_deviation = 0.10;
-    }
+    s.rope_tension_deviation = 0.10;
     bencher.bench_local(|| {
         let rows = load::run(&s, true, &Silent);
         assert!(rows.iter().all(|r| r.status == "ok"));

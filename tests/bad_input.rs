@@ -388,7 +388,8 @@ fn cycle_longer_than_an_hour() {
 }
 
 /// `hoist.rope_tension_deviation_percent`: 0 ≤ d < 100, friction hoists,
-/// the `conveyance_and_payload` law (docs/model.md eq. (54)).
+/// and under a law that counts the rope's weight a rope imbalance whose
+/// mismatch (docs/model.md eq. (54b)) stays within half the load step.
 #[test]
 fn rope_tension_deviation_out_of_range() {
     let base = common::study_text("p16-reproduction.toml");
@@ -400,13 +401,23 @@ fn rope_tension_deviation_out_of_range() {
             &[&format!("hoist.rope_tension_deviation_percent = {value}"), why],
         );
     }
-    // Not under the physical study's top_of_vertical_rope law.
+    // Under the physical study's top_of_vertical_rope law the tail rope
+    // balances the head ropes, so eq. (54) holds within 0.47 kg; with an
+    // unbalanced tail it misses by more than half the load step: refused.
+    let physical = variant("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 10\n");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("balanced.toml");
+    std::fs::write(&path, &physical).unwrap();
+    assert!(hoist::study::load(&path).is_ok(), "a balanced tail takes the deviation");
+    let line = "tail_linear_density_kg_per_m = 10.27";
+    assert!(physical.contains(line));
     expect(
-        &variant("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 10\n"),
+        &physical.replacen(line, "tail_linear_density_kg_per_m = 8.0", 1),
         &[
             "hoist.rope_tension_deviation_percent = 10",
-            "conveyance_and_payload",
-            "top_of_vertical_rope",
+            "eq. (54b)",
+            "load step",
+            "balance the tail ropes",
         ],
     );
     // Not for the single equivalent rope of a drum winder.

@@ -17,6 +17,21 @@ fn study(percent: u32) -> Study {
         "# rope_tension_deviation_percent = 10",
         &format!("rope_tension_deviation_percent = {percent}"),
     );
+    from_text(&text)
+}
+
+/// The physical P16 study (`top_of_vertical_rope`: the rope's own weight
+/// in the catenary tension) with a deviation of `percent`.
+fn physical(percent: u32) -> Study {
+    let text = common::study_text("p16-friction-hoist.toml").replacen(
+        "[hoist]\n",
+        &format!("[hoist]\nrope_tension_deviation_percent = {percent}\n"),
+        1,
+    );
+    from_text(&text)
+}
+
+fn from_text(text: &str) -> Study {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("deviation.toml");
     std::fs::write(&path, text).unwrap();
@@ -26,11 +41,16 @@ fn study(percent: u32) -> Study {
 /// The worst order-2 amplitude of a rope whose tension is f × the mean at
 /// `load` [kg], from the model with the tension scaled (eq. (53)) [mm].
 fn with_factor(s: &Study, load: f64, f: f64) -> f64 {
+    with_factor_of_order(s, load, f, 2)
+}
+
+/// The same for order `m`.
+fn with_factor_of_order(s: &Study, load: f64, f: f64, m: u32) -> f64 {
     let mut t = s.clone();
     t.ropes.tension_factor = f;
     let case = Case {
         payload: load,
-        orders: vec![Order::new(2, 1e-3)],
+        orders: vec![Order::new(m, 1e-3)],
     };
     simulate_envelope(&t, &case, &[]).unwrap().worst_per_order[0].max * 1e3
 }
@@ -113,4 +133,101 @@ fn heaviest_rope_carries_the_per_rope_criteria() {
             .unwrap()
     };
     assert!((per_rope(&spread) / per_rope(&equal) - 1.1).abs() < 1e-12);
+}
+
+/// Under `top_of_vertical_rope` the rope's weight scales with the factor
+/// too: eq. (54) with the hanging rope mass at mid-travel W_m gives the
+/// rope's tension exactly at mid-travel and within the mass of eq. (54b)
+/// elsewhere, checked on the tension law itself.
+#[test]
+fn physical_equivalent_payload_carries_the_rope_tension() {
+    let s = physical(10);
+    let (load, f) = (3000.0, 1.08);
+    let eq = deviation::equivalent_load(&s, load, f);
+    let miss = deviation::mismatch_mass(&s);
+    let r = &s.ropes;
+    // The bound by hand: d |n_t ρ_t − n_h ρ| s/2.
+    let by_hand =
+        0.1 * (f64::from(r.tail_ropes) * r.rho_tail - f64::from(r.head_ropes) * r.rho).abs() * 0.5 * s.profile.travel();
+    assert!((miss - by_hand).abs() < 1e-12 && miss > 0.0 && miss < 1.0, "{miss} kg");
+    let mut rope = r.clone();
+    rope.tension_factor = f;
+    let g = r.g;
+    let travel = s.profile.travel();
+    for (i, frac) in [0.0, 0.25, 0.5, 0.75, 1.0].into_iter().enumerate() {
+        let k = hoist::model::motion::Kinematics {
+            s: frac * travel,
+            v: 0.0,
+            a: 0.0,
+        };
+        let worst = rope.catenary_tension(s.tension_law, load, &k);
+        let mean = r.catenary_tension(s.tension_law, eq, &k);
+        let off_kg = (worst - mean).abs() / g * f64::from(r.head_ropes);
+        if i == 2 {
+            assert!(off_kg < 1e-6, "mid-travel: {off_kg} kg");
+        }
+        // |f − 1| / d of the bound, which is reached at the ends.
+        assert!(
+            off_kg <= miss * 0.8 + 1e-9,
+            "at {frac} of the travel: {off_kg} kg against {miss} kg"
+        );
+    }
+}
+
+/// Near the physical study's order-3 resonance (27–30 t, 250 kg grid,
+/// ±10 %): each worst-rope row agrees with a run of the model with the
+/// rope's tension scaled directly (eq. (53)) at its reported factor,
+/// within what the mass of eq. (54b) can move the response (bounded from
+/// the slope between the neighbouring grid loads); no row is below the
+/// mean rope; a factor scan five times finer than the grid does not beat
+/// it by more than the grid allows.
+#[test]
+fn physical_worst_rope_rows_match_runs_with_scaled_tension() {
+    let mut s = physical(10);
+    s.sweep.loads = hoist::grid::uniform(27_000.0, 30_000.0, 250.0);
+    s.sweep.orders = vec![3];
+    s.sweep.amplitudes = vec![1e-3];
+    let rows = load::run(&s, true, &Silent);
+    assert_eq!(rows.len(), 2 * s.sweep.loads.len());
+    let miss = deviation::mismatch_mass(&s);
+    let carried = deviation::carried_mass(&s);
+    let nominal_at = |l: f64| {
+        rows.iter()
+            .find(|r| r.load_kg == l && r.order == "3")
+            .and_then(|r| r.max_abs_midspan_mm)
+    };
+    for &l in &[27_000.0, 28_500.0, 30_000.0] {
+        let nominal = nominal_at(l).unwrap();
+        let rope = rows.iter().find(|r| r.load_kg == l && r.order == "3/rope").unwrap();
+        let (v, f) = (rope.max_abs_midspan_mm.unwrap(), rope.tension_factor.unwrap());
+        assert!(v >= nominal, "{l} kg: rope {v} below nominal {nominal}");
+        assert!((0.9 - 1e-12..=1.1 + 1e-12).contains(&f), "{l} kg: factor {f}");
+        let direct = with_factor_of_order(&s, l, f, 3);
+        // The equivalent payload's own neighbours on the extended grid give
+        // the response's slope per kg; the mismatch moves it by at most
+        // slope × mass (doubled for the curvature), plus the solver's 1e-6.
+        let eq = deviation::equivalent_load(&s, l, f);
+        let (below, above) = (
+            with_factor_of_order(&s, eq - 250.0, 1.0, 3),
+            with_factor_of_order(&s, eq + 250.0, 1.0, 3),
+        );
+        let slope = (above - below).abs() / 500.0;
+        let allowed = 2.0 * slope * miss + 1e-6 * v;
+        assert!(
+            (direct - v).abs() <= allowed,
+            "{l} kg: run at f = {f}: {direct} vs row {v} (allowed {allowed})"
+        );
+        let step = 250.0 / 5.0 / (carried + l);
+        let n = (0.2 / step).floor() as usize;
+        let finest = (0..=n)
+            .map(|k| with_factor_of_order(&s, l, 0.9 + k as f64 * step, 3))
+            .fold(0.0, f64::max);
+        assert!(
+            finest <= v * 1.02,
+            "{l} kg: a finer factor scan reaches {finest} against {v}"
+        );
+        println!(
+            "{l} kg: nominal {nominal:.3} mm, worst rope {v:.3} mm at f = {f:.4} (direct {direct:.4}), 5x finer factor scan {finest:.3} mm; mismatch {miss:.3} kg"
+        );
+    }
 }

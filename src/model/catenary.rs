@@ -71,6 +71,13 @@ impl Catenary {
 
     /// Right-hand side dy/dt of docs/model.md eqs. (16)–(18); no allocation.
     pub fn derivative(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
+        self.derivative_inline(op, y, dy)
+    }
+
+    /// [`Catenary::derivative`], always inlined (so that a caller compiled
+    /// for wider registers compiles it so too).
+    #[inline(always)]
+    pub(crate) fn derivative_inline(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
         let n = self.modes;
         let (q, qd) = y.split_at(n);
         let (dq, dqd) = dy.split_at_mut(n);
@@ -166,7 +173,9 @@ impl Catenary {
 /// in registers. Common mode counts get a fixed-size version the compiler
 /// unrolls and vectorises; all sizes use the same summation order, so the
 /// result does not depend on which version ran.
+#[inline(always)]
 fn add_coupling(g: &[f64], w: &[f64], out: &mut [f64]) {
+    #[inline(always)]
     fn fixed<const N: usize>(g: &[f64], w: &[f64], out: &mut [f64]) {
         let (rows, _) = g.as_chunks::<N>();
         let mut acc = [0.0; N];

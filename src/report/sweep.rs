@@ -337,6 +337,24 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
                 ""
             }
         );
+        if study.rope_tension_deviation > 0.0
+            && study.tension_law != crate::model::tension::TensionLaw::ConveyanceAndPayload
+        {
+            let dev = crate::sweep::deviation::carried_mass(study) - study.ropes.conveyance_mass;
+            let _ = writeln!(
+                o,
+                "
+Under `catenary.tension_law = \"{}\"` ({}), the rope's own weight scales with its tension factor too: each worst-rope value is the mean rope at the equivalent payload of eq. (54), counting the hanging rope mass at mid-travel W_m = {} kg, which carries the rope's tension exactly at mid-travel and within {} kg of conveyance mass elsewhere (eq. (54b), from the imbalance of the tail and head ropes), against the sweep's load step of {} kg.",
+                study.tension_law.name(),
+                study.tension_law.label(),
+                num(dev.round()),
+                num((crate::sweep::deviation::mismatch_mass(study) * 100.0).round() / 100.0),
+                match study.sweep.loads.as_slice() {
+                    [a, b, ..] => num(b - a),
+                    _ => "(one load)".into(),
+                }
+            );
+        }
     }
     if let Some(b) = &sw.uncertainty {
         o.push_str(&super::uncertainty::markdown(

@@ -136,23 +136,13 @@ impl CycleModel for Columns<'_> {
     }
 
     fn derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
-        let n = self.block();
-        let (mut op, _) = self.drive.op_without_end(k, t);
-        // A small stack buffer for the usual few orders (zeroing a large one
-        // at every call costs more than the forcing itself).
-        let mut stack = [EndMotion::default(); 16];
-        let mut heap = Vec::new();
-        let ends: &mut [EndMotion] = if self.columns.len() <= stack.len() {
-            &mut stack[..self.columns.len()]
-        } else {
-            heap.resize(self.columns.len(), EndMotion::default());
-            &mut heap
-        };
-        self.ends_into(k, t, ends);
-        for ((end, yb), dyb) in ends.iter().zip(y.chunks_exact(n)).zip(dy.chunks_exact_mut(n)) {
-            op.end = *end;
-            self.cat.derivative(&op, yb, dyb);
+        #[cfg(target_arch = "x86_64")]
+        if crate::model::matvec::simd_available() {
+            // SAFETY: the processor has AVX2 and FMA (checked on the line
+            // above; the detection is cached).
+            return unsafe { self.derivative_avx2(k, t, y, dy) };
         }
+        self.derivative_body(k, t, y, dy)
     }
 
     fn stage_jump(&self, k: usize, t: f64, y: &mut [f64]) {
@@ -169,6 +159,41 @@ impl CycleModel for Columns<'_> {
 
     fn sheave_angle(&self, k: usize, t: f64) -> f64 {
         self.drive.excitation().angle(t, &self.drive.kinematics(k, t)).0
+    }
+}
+
+impl Columns<'_> {
+    /// [`CycleModel::derivative`] compiled for AVX2: the catenary's modal
+    /// loops of every column in 256-bit registers. The arithmetic is the
+    /// same (no fused multiply–adds are formed), so the rounding is too.
+    ///
+    /// # Safety
+    /// The processor must have AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn derivative_avx2(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.derivative_body(k, t, y, dy)
+    }
+
+    #[inline(always)]
+    fn derivative_body(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
+        let n = self.block();
+        let (mut op, _) = self.drive.op_without_end(k, t);
+        // A small stack buffer for the usual few orders (zeroing a large one
+        // at every call costs more than the forcing itself).
+        let mut stack = [EndMotion::default(); 16];
+        let mut heap = Vec::new();
+        let ends: &mut [EndMotion] = if self.columns.len() <= stack.len() {
+            &mut stack[..self.columns.len()]
+        } else {
+            heap.resize(self.columns.len(), EndMotion::default());
+            &mut heap
+        };
+        self.ends_into(k, t, ends);
+        for ((end, yb), dyb) in ends.iter().zip(y.chunks_exact(n)).zip(dy.chunks_exact_mut(n)) {
+            op.end = *end;
+            self.cat.derivative_inline(&op, yb, dyb);
+        }
     }
 }
 

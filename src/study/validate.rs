@@ -520,6 +520,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         );
     }
     check_tension_over_cycle(&study)?;
+    check_deviation_resolution(&study)?;
     let mut study = study;
     if study.vertical.modes == 0 {
         study.vertical.modes = super::recommended_vertical_modes(&study);
@@ -528,6 +529,35 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         study.uncertainty = Some(super::uncertainty::validate(&study, u)?);
     }
     Ok(study)
+}
+
+/// With a rope tension deviation under a law that counts the rope's weight,
+/// the equivalent payloads of eq. (54) miss the worst rope's tension by up
+/// to the mass of eq. (54b); it must stay within half the sweep's load step,
+/// the resolution the verdicts are read at.
+fn check_deviation_resolution(s: &Study) -> Result<()> {
+    let loads = &s.sweep.loads;
+    if s.rope_tension_deviation == 0.0 || loads.len() < 2 {
+        return Ok(());
+    }
+    let step = (loads[1] - loads[0]).abs();
+    let miss = crate::sweep::deviation::mismatch_mass(s);
+    if miss <= 0.5 * step {
+        return Ok(());
+    }
+    let c = &Checker { path: &s.source };
+    c.fail(
+        "hoist.rope_tension_deviation_percent",
+        s.rope_tension_deviation * 100.0,
+        format!(
+            "with this rope imbalance (n_t ρ_t − n_h ρ = {:.3} kg/m over {:.0} m of travel) the worst rope is matched by an equivalent payload only within {:.1} kg (docs/model.md eq. (54b)), more than half the sweep's {} kg load step; a scan of the tension factor of its own is not built: balance the tail ropes, use a sweep.load_step_kg of at least {:.0} kg, or leave the key out",
+            f64::from(s.ropes.head_ropes) * (s.ropes.tail_density_per_head_rope() - s.ropes.rho),
+            s.profile.travel(),
+            miss,
+            crate::output::num(step),
+            (2.0 * miss).ceil()
+        ),
+    )
 }
 
 /// Longest hoisting cycle a study may have [s] (a slow 2 m/s hoist over
@@ -834,17 +864,6 @@ fn tension_deviation(c: &Checker, raw: &StudyFile) -> Result<f64> {
             FIELD,
             d,
             "not applicable to a drum winder: it is modelled as one equivalent rope; leave the key out",
-        );
-    }
-    let law = raw.catenary.tension_law.unwrap_or(TensionLaw::TopOfVerticalRope);
-    if law != TensionLaw::ConveyanceAndPayload {
-        return c.fail(
-            FIELD,
-            d,
-            format!(
-                "a rope tension deviation is built for catenary.tension_law = \"conveyance_and_payload\" only (a tension factor is then an exact load shift, docs/model.md eq. (54)); under \"{}\" it is not available yet: leave the key out or 0",
-                law.name()
-            ),
         );
     }
     Ok(d / 100.0)

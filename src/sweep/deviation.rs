@@ -1,34 +1,83 @@
-//! Rope-to-rope tension deviation (docs/model.md eqs. (53)–(54)).
+//! Rope-to-rope tension deviation (docs/model.md eqs. (53)–(54b)).
 //!
 //! The head ropes of a multirope friction hoist never share the load
 //! exactly: rope i carries f_i × the mean tension with f_i ∈ [1 − d, 1 + d].
-//! Under the `conveyance_and_payload` tension law (eq. (8b)) the catenary
-//! tension of a rope with factor f at payload M_l equals the mean tension at
-//! the equivalent payload
+//! The mean rope's catenary tension is (M_c + M_l + W(s))·g'/n_h, with W(s)
+//! the hanging rope mass of all head and tail ropes after travel s (0 under
+//! the `conveyance_and_payload` law, eq. (8b)) and g' = g + a_c (g under the
+//! static law). W is linear in s; with W_m its value at mid-travel, a rope
+//! with factor f at payload M_l carries what the mean rope carries at the
+//! *equivalent payload*
 //!
-//!   M_l' = f (M_c + M_l) − M_c,                                   (54)
+//!   M_l' = f (M_c + M_l + W_m) − M_c − W_m,                        (54)
 //!
-//! and the catenary model depends on the payload through that tension only.
-//! The worst rope at M_l is then the largest response over the equivalent
-//! payloads of the window [(1 − d)(M_c + M_l) − M_c, (1 + d)(M_c + M_l) − M_c]:
-//! the sweep runs its own load grid extended on the same step to cover the
-//! windows of its first and last loads, and takes a sliding maximum. The
-//! answer is exact on the load grid (a peak narrower than the load step can
-//! be missed, as by the nominal sweep itself). Equivalent payloads below
-//! zero are model inputs, not loads of the hoist: they are simulated but not
-//! reported as rows of their own.
+//! exactly at mid-travel, and elsewhere within the mass
+//! |f − 1|·|W(s) − W_m| ≤ d·|n_t ρ_t − n_h ρ|·s_travel/2 (eq. (54b)): zero
+//! under (8b) and for a balanced tail rope, 0.47 kg for the bundled P16
+//! hoist at ±10 %. The catenary model depends on the payload through that
+//! tension only, so the worst rope at M_l is the largest response over the
+//! equivalent payloads of its window: the sweep runs its own load grid
+//! extended on the same step to cover the windows of its first and last
+//! loads, and takes a sliding maximum. The answer is exact on the load grid
+//! up to that mass (a peak narrower than the load step can be missed, as by
+//! the nominal sweep itself); the study validation refuses a deviation whose
+//! bound exceeds half the load step. Equivalent payloads below zero are
+//! model inputs, not loads of the hoist: they are simulated but not reported
+//! as rows of their own.
 
 use super::load::LoadRow;
+use crate::model::tension::TensionLaw;
 use crate::study::Study;
 
 /// Suffix of the worst-rope rows' `order` label, e.g. `worst/rope`.
 pub const ROPE: &str = "/rope";
 
+/// The mass [kg] that scales with a rope's tension factor besides the
+/// payload: the conveyance M_c plus, under the laws that count the rope's
+/// weight, the hanging rope mass W_m of all head and tail ropes at
+/// mid-travel (eq. (54)).
+pub fn carried_mass(study: &Study) -> f64 {
+    let r = &study.ropes;
+    let rope = match study.tension_law {
+        TensionLaw::ConveyanceAndPayload => 0.0,
+        TensionLaw::TopOfVerticalRope | TensionLaw::Static => {
+            let mid = 0.5 * study.profile.travel();
+            f64::from(r.head_ropes)
+                * (r.tail_density_per_head_rope() * r.tail_length(mid) + r.rho * r.vertical_length(mid))
+        }
+    };
+    r.conveyance_mass + rope
+}
+
+/// Eq. (54b): the largest mass [kg] by which the equivalent payload's
+/// tension misses the worst rope's over the cycle, d·|n_t ρ_t − n_h ρ|·s/2
+/// (0 under the `conveyance_and_payload` law).
+pub fn mismatch_mass(study: &Study) -> f64 {
+    let r = &study.ropes;
+    match study.tension_law {
+        TensionLaw::ConveyanceAndPayload => 0.0,
+        TensionLaw::TopOfVerticalRope | TensionLaw::Static => {
+            let heads = f64::from(r.head_ropes);
+            study.rope_tension_deviation
+                * (heads * (r.tail_density_per_head_rope() - r.rho)).abs()
+                * 0.5
+                * study.profile.travel()
+        }
+    }
+}
+
 /// Eq. (54): the payload [kg] at which the mean rope carries what a rope
 /// with tension factor `f` carries at payload `load` [kg].
 pub fn equivalent_load(study: &Study, load: f64, f: f64) -> f64 {
-    let mc = study.ropes.conveyance_mass;
+    let mc = carried_mass(study);
     f * (mc + load) - mc
+}
+
+/// The tension factor of a rope at payload `load` whose equivalent
+/// payload is `equivalent` [kg] (eq. (54) solved for f).
+pub fn factor_of(study: &Study, load: f64, equivalent: f64) -> f64 {
+    let mc = carried_mass(study);
+    (mc + equivalent) / (mc + load)
 }
 
 /// The window of equivalent payloads [kg] of the ropes at payload `load`.
@@ -87,7 +136,6 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
     let own = &study.sweep.loads;
     let tiny = 1e-9 * (1.0 + own.iter().fold(0.0f64, |a, l| a.max(l.abs())));
     let is_own = |l: f64| own.iter().any(|&x| (x - l).abs() <= tiny);
-    let mc = study.ropes.conveyance_mass;
     // Rows of each (label, amplitude) in load order (the grid order), so a
     // window is a binary search rather than a scan of every row.
     let mut series: std::collections::HashMap<(&str, u64), Vec<&LoadRow>> = Default::default();
@@ -109,7 +157,7 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
                 let same = &series[&(r.order.as_str(), r.amplitude_mm.to_bits())];
                 let from = same.partition_point(|q| q.load_kg < lo - tiny);
                 let to = same.partition_point(|q| q.load_kg <= hi + tiny);
-                out.push(worst_of(r, same[from..to].iter().copied(), load, mc));
+                out.push(worst_of(study, r, same[from..to].iter().copied(), load));
             }
         }
         i = j;
@@ -118,7 +166,7 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
 }
 
 /// The worst-rope row of `nominal` over the rows of its window.
-fn worst_of<'a>(nominal: &LoadRow, inside: impl Iterator<Item = &'a LoadRow>, load: f64, mc: f64) -> LoadRow {
+fn worst_of<'a>(study: &Study, nominal: &LoadRow, inside: impl Iterator<Item = &'a LoadRow>, load: f64) -> LoadRow {
     let mut best: Option<&LoadRow> = None;
     let mut failed: Option<&LoadRow> = None;
     for q in inside {
@@ -137,17 +185,17 @@ fn worst_of<'a>(nominal: &LoadRow, inside: impl Iterator<Item = &'a LoadRow>, lo
             r.status = format!(
                 "failed at the equivalent payload {} kg (tension factor {:.4}): {}",
                 crate::output::num(q.load_kg),
-                (mc + q.load_kg) / (mc + load),
+                factor_of(study, load, q.load_kg),
                 q.status
             );
-            r.tension_factor = Some((mc + q.load_kg) / (mc + load));
+            r.tension_factor = Some(factor_of(study, load, q.load_kg));
         }
         (None, Some(q)) => {
             r = LoadRow {
                 load_kg: load,
                 order: r.order,
                 amplitude_mm: nominal.amplitude_mm,
-                tension_factor: Some((mc + q.load_kg) / (mc + load)),
+                tension_factor: Some(factor_of(study, load, q.load_kg)),
                 ..q.clone()
             };
         }
