@@ -243,3 +243,46 @@ fn multi_variable_design_end_to_end() {
     let names: Vec<&str> = readings.iter().map(|r| r["reading"].as_str().unwrap()).collect();
     assert_eq!(names, ["side_total", "per_rope"]);
 }
+
+/// A preload is a shift of the load (docs/model.md eq. (54c)): the worst
+/// case at preload k·h read off one continued sweep equals a direct sweep
+/// with the conveyance made heavier by k·h, under the reproduction law and
+/// under the physical law with a ±10 % rope tension deviation (where the
+/// rope's weight and the deviation window enter too).
+#[test]
+fn a_preload_is_a_shift_of_the_load() {
+    use hoist::optimize::preload::{ShiftedSweep, worst_case};
+    let reproduction = hoist::study::load(&common::study_path("p16-reproduction.toml")).unwrap();
+    let mut physical = hoist::study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
+    physical.rope_tension_deviation = 0.10;
+    for mut s in [reproduction, physical] {
+        s.sweep.loads = hoist::grid::uniform(0.0, 2000.0, 500.0);
+        s.sweep.orders = vec![2, 3];
+        s.sweep.amplitudes = vec![1e-3];
+        s.sweep.combined = true;
+        let shifted = ShiftedSweep::run(&s, 5000.0).expect("a uniform grid");
+        assert_eq!(shifted.step_kg, 500.0);
+        let mut seen = Vec::new();
+        for p in [0.0, 2000.0, 5000.0] {
+            let from_shift = shifted.worst(p).expect("a multiple of the step").unwrap();
+            let direct = worst_case(&s, p).unwrap();
+            println!(
+                "{}: preload {p} kg: shifted {from_shift} mm, direct {direct} mm",
+                s.name
+            );
+            assert!(
+                (from_shift / direct - 1.0).abs() < 1e-6,
+                "{}: preload {p} kg: shifted {from_shift} mm vs direct {direct} mm",
+                s.name
+            );
+            seen.push(direct);
+        }
+        assert!(
+            seen.windows(2).any(|w| w[0] != w[1]),
+            "{}: the preloads must differ: {seen:?}",
+            s.name
+        );
+        assert!(shifted.worst(250.0).is_none(), "off the grid");
+        assert!(shifted.worst(5500.0).is_none(), "beyond the continued sweep");
+    }
+}

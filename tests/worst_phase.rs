@@ -156,3 +156,37 @@ fn unsorted_orders_give_the_same_worst_case() {
         assert!((a.worst_per_order[i].max / b.worst_per_order[j].max - 1.0).abs() < 1e-12);
     }
 }
+
+/// The worst-only run (`simulate_worst`, used by the uncertainty bands)
+/// gives the full envelope's all-orders worst case, bit for bit (the same
+/// integration; only the other maxima are skipped), and that worst case
+/// is at least every other maximum of the case: each order alone at its
+/// worst phase, the study's phases, and random phase sets.
+#[test]
+fn worst_only_run_bounds_every_other_maximum() {
+    let s = study();
+    let c = case(3000.0, &[(1, 1e-3, 0.3), (2, 1e-3, 1.1), (3, 1e-3, 2.0)]);
+    let sets: Vec<Vec<f64>> = (0..6)
+        .map(|k| (0..3).map(|j| ((k * 7 + j * 3) % 11) as f64 * 0.57).collect())
+        .collect();
+    let full = simulate_envelope(&s, &c, &sets).unwrap();
+    let worst = hoist::solve::envelope::simulate_worst(&s, &c).unwrap();
+    assert_eq!(worst.worst, full.worst);
+    assert_eq!(worst.worst_unit, full.worst_unit);
+    let others = full
+        .worst_per_order
+        .iter()
+        .chain(full.study_per_order.iter())
+        .chain(std::iter::once(&full.study))
+        .chain(full.samples.iter());
+    for p in others {
+        // The envelope is sampled between steps (docs/model.md §9): a
+        // maximum of another curve may stand above it by that error only.
+        assert!(
+            p.max <= worst.worst.max * (1.0 + 1e-6),
+            "{} above the worst case {}",
+            p.max,
+            worst.worst.max
+        );
+    }
+}

@@ -116,6 +116,12 @@ pub struct PreloadResult {
     pub tension_before: TensionCheck,
     pub tension_after: Option<TensionCheck>,
     pub evaluations: usize,
+    /// The step of the scan [kg]: the load step when every scan point is
+    /// the load sweep shifted by the preload (`load_shift`), else the
+    /// coarse step with a sweep per point.
+    pub scan_step_kg: f64,
+    /// Whether the scan points come from one continued sweep (eq. (54c)).
+    pub load_shift: bool,
     pub wall_s: f64,
     /// (preload [kg], worst case [mm]) sorted by preload.
     pub curve: Vec<(f64, f64)>,
@@ -192,10 +198,17 @@ struct PreloadRun<'a> {
     study: &'a Study,
     settings: PreloadSettings,
     memo: Mutex<HashMap<u64, f64>>,
+    /// The worst case at every multiple of the load step, from one sweep
+    /// (docs/model.md eq. (54c)), run by the first search that needs it;
+    /// None when the load grid is not uniform.
+    shifted: std::sync::OnceLock<Option<preload::ShiftedSweep>>,
 }
 
 impl PreloadRun<'_> {
     fn worst(&self, p: f64) -> Result<f64> {
+        if let Some(w) = self.shifted.get().and_then(Option::as_ref).and_then(|s| s.worst(p)) {
+            return w;
+        }
         if let Some(w) = self.memo.lock().ok().and_then(|m| m.get(&p.to_bits()).copied()) {
             return Ok(w);
         }
@@ -219,12 +232,14 @@ impl PreloadRun<'_> {
             return Ok(self.infeasible(thr, v.map(|k| binding_text(k, hi)), started));
         };
         // 2. The amplitude from there on.
+        //    With the continued sweep every multiple of the load step is
+        //    free, so the scan runs on the load grid itself; otherwise on
+        //    the coarse step, a sweep per point.
+        self.shifted
+            .get_or_init(|| preload::ShiftedSweep::run(self.study, self.settings.range.1));
+        let scan_step = self.scan_step();
         let mut grid = vec![p0];
-        grid.extend(
-            crate::grid::covering(lo, hi, self.settings.step)
-                .into_iter()
-                .filter(|&g| g > p0),
-        );
+        grid.extend(crate::grid::covering(lo, hi, scan_step).into_iter().filter(|&g| g > p0));
         let mut out = preload::search(&grid, thr, self.settings.tol, &|p| self.worst(p), progress)?;
         if p0 > lo && out.status == PreloadStatus::AlreadyFeasible {
             out.status = PreloadStatus::Converged;
@@ -264,6 +279,12 @@ impl PreloadRun<'_> {
             tension_before: before,
             tension_after: at,
             evaluations: out.curve.len(),
+            scan_step_kg: scan_step,
+            load_shift: self
+                .shifted
+                .get()
+                .and_then(Option::as_ref)
+                .is_some_and(|s| s.step_kg == scan_step),
             wall_s: wall,
             curve_tensions: out.curve.iter().map(|&(p, _)| check(p)).collect(),
             curve: out.curve,
@@ -280,6 +301,15 @@ impl PreloadRun<'_> {
 }
 
 impl PreloadRun<'_> {
+    /// The step [kg] of the preload scan: the load step when the continued
+    /// sweep gives every multiple of it, else the coarse step.
+    fn scan_step(&self) -> f64 {
+        match self.shifted.get().and_then(Option::as_ref) {
+            Some(s) if self.settings.range.0.rem_euclid(s.step_kg) < 1e-9 * s.step_kg => s.step_kg,
+            _ => self.settings.step,
+        }
+    }
+
     /// The result when no preload within the bounds passes a criterion that
     /// improves with preload (no amplitude run needed).
     fn infeasible(&self, thr: f64, binding: Option<String>, started: std::time::Instant) -> PreloadResult {
@@ -301,6 +331,8 @@ impl PreloadRun<'_> {
             tension_before: before,
             tension_after: None,
             evaluations: 0,
+            scan_step_kg: self.settings.step,
+            load_shift: false,
             wall_s: started.elapsed().as_secs_f64(),
             curve: Vec::new(),
             curve_tensions: Vec::new(),
@@ -413,6 +445,7 @@ pub fn searches(
             study: &eval_study,
             settings,
             memo: Default::default(),
+            shifted: Default::default(),
         };
         for &thr in thresholds {
             progress.note(&format!("preload search at {} mm", crate::output::num(thr)));

@@ -161,6 +161,97 @@ pub fn worst_case(study: &crate::study::Study, added_preload: f64) -> Result<f64
     Ok(w)
 }
 
+/// The preload as a shift of the load (docs/model.md eq. (54c)): a preload
+/// p adds to the conveyance what a payload adds, and the catenary depends
+/// on the load only through its tension, so the case (p, M_l) is the case
+/// (0, M_l + p) — under every tension law, and with a rope tension
+/// deviation too (its window, eq. (54), is a function of the total mass).
+/// One load sweep over the study's grid continued on its own step by the
+/// largest preload then gives worst(k h) for every multiple k h of the step
+/// h as a sliding maximum, with no sweep of its own.
+#[derive(Debug, Clone)]
+pub struct ShiftedSweep {
+    /// The load step h [kg].
+    pub step_kg: f64,
+    /// The first own load [kg] and the number of own loads n.
+    first: f64,
+    own: usize,
+    /// The largest row at each load of the continued grid (Err: why that
+    /// load has no result).
+    largest: Vec<std::result::Result<f64, String>>,
+}
+
+impl ShiftedSweep {
+    /// Run the continued sweep for preloads up to `max_preload` [kg]; None
+    /// when the study's load grid is not uniform (or has one load).
+    pub fn run(study: &crate::study::Study, max_preload: f64) -> Option<ShiftedSweep> {
+        let loads = &study.sweep.loads;
+        let (first, own) = (*loads.first()?, loads.len());
+        if own < 2 {
+            return None;
+        }
+        let step = loads[1] - loads[0];
+        let uniform = step > 0.0 && loads.windows(2).all(|w| ((w[1] - w[0]) - step).abs() <= 1e-9 * step);
+        if !uniform {
+            return None;
+        }
+        let extra = (max_preload.max(0.0) / step - 1e-9).ceil().max(0.0) as usize;
+        let mut t = study.clone();
+        t.sweep.loads = (0..own + extra).map(|j| first + j as f64 * step).collect();
+        let rows = crate::sweep::load::run(&t, true, &crate::sweep::Silent);
+        let mut largest: Vec<std::result::Result<f64, String>> = vec![Ok(f64::MIN); t.sweep.loads.len()];
+        for r in &rows {
+            let j = ((r.load_kg - first) / step).round();
+            if j < 0.0 || (r.load_kg - (first + j * step)).abs() > 1e-6 * step {
+                continue;
+            }
+            let Some(slot) = largest.get_mut(j as usize) else {
+                continue;
+            };
+            match (r.max_abs_midspan_mm, slot.as_mut()) {
+                (Some(v), Ok(w)) => *w = w.max(v),
+                (None, Ok(_)) => {
+                    *slot = Err(format!("load {} kg, order {}: {}", r.load_kg, r.order, r.status));
+                }
+                (_, Err(_)) => {}
+            }
+        }
+        Some(ShiftedSweep {
+            step_kg: step,
+            first,
+            own,
+            largest,
+        })
+    }
+
+    /// worst(p) [mm] when p is a multiple of the step within the range run
+    /// (None otherwise): the largest row over the own loads shifted by p.
+    pub fn worst(&self, p: f64) -> Option<Result<f64>> {
+        let k = (p / self.step_kg).round();
+        if k < 0.0 || (p - k * self.step_kg).abs() > 1e-9 * self.step_kg.max(1.0) {
+            return None;
+        }
+        let k = k as usize;
+        let window = self.largest.get(k..k + self.own)?;
+        let mut w = f64::MIN;
+        for (j, v) in window.iter().enumerate() {
+            match v {
+                Ok(v) => w = w.max(*v),
+                Err(why) => {
+                    return Some(Err(Error::Simulation {
+                        time_s: None,
+                        reason: format!(
+                            "preload {p} kg (the load {} kg shifted): {why}",
+                            crate::output::num(self.first + (j as f64) * self.step_kg)
+                        ),
+                    }));
+                }
+            }
+        }
+        Some(Ok(w))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

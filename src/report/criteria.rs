@@ -197,7 +197,8 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
     if !s.preload.is_empty() {
         let _ = writeln!(
             o,
-            "\n### Smallest added preload\n\nThe smallest preload at which the slip factors hold (by bisection, where the study checks them) starts a coarse parallel scan of the preload added to both conveyances; the first passing bracket is refined with Brent's method, and the answer is the smallest evaluated passing preload (docs/model.md §12).\n\n| threshold [mm] | orders | status | added preload [kg] | worst case [mm] | margin [mm] | max rope tension before → after [kN] | tension margins after | binding constraint |\n|---|---|---|---|---|---|---|---|---|"
+            "\n### Smallest added preload\n\nThe smallest preload at which the slip factors hold (by bisection, where the study checks them) starts a parallel scan of the preload added to both conveyances; the first passing bracket is refined with Brent's method, and the answer is the smallest evaluated passing preload (docs/model.md §12). {}\n\n| threshold [mm] | orders | status | added preload [kg] | worst case [mm] | margin [mm] | max rope tension before → after [kN] | tension margins after | binding constraint |\n|---|---|---|---|---|---|---|---|---|",
+            scan_text(&s.preload)
         );
         let mut charts = String::new();
         for p in &s.preload {
@@ -413,4 +414,23 @@ pub fn recommendations(s: &DesignSearches) -> Vec<Recommendation> {
             rec(format!("none found within the bounds ({why})"), status.into())
         })
         .collect()
+}
+
+/// How the preload scans ran, in words.
+fn scan_text(results: &[crate::analysis::design::PreloadResult]) -> String {
+    let Some(p) = results.iter().find(|p| p.amplitude_status.is_some()) else {
+        return String::new();
+    };
+    if p.load_shift {
+        format!(
+            "A preload adds to the conveyance what a payload adds, and the catenary depends on the load only through its tension, so the worst case at preload p is the load sweep shifted by p (eq. (54c)): one sweep continued by the largest preload gives every scan point, every {} kg (the load step). The answer holds on that grid; a passing window of preloads narrower than {} kg can be missed, and the refinement within the first passing bracket runs a sweep per point.",
+            num(p.scan_step_kg),
+            num(p.scan_step_kg)
+        )
+    } else {
+        format!(
+            "The scan runs every {} kg with a load sweep per point (the load grid is not uniform, or the preload bounds are off it); a passing window of preloads narrower than the scan step can be missed.",
+            num(p.scan_step_kg)
+        )
+    }
 }

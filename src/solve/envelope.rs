@@ -220,6 +220,9 @@ struct Follow {
     /// Extra phase sets and their running maxima.
     sets: Vec<Vec<f64>>,
     sets_best: Vec<Best>,
+    /// Follow the all-orders worst case alone (the bound of every other
+    /// maximum of the case), skipping each order alone and the study's phases.
+    worst_only: bool,
 }
 
 impl Follow {
@@ -300,6 +303,9 @@ impl Observer<Columns<'_>> for Follow {
                 .map(|sc| norm(sc[0].at(t), sc[1].at(t)))
                 .collect();
         }
+        if self.worst_only {
+            return;
+        }
         // 2. each order alone at its worst phase
         for (j, sc) in interps.chunks_exact(2).enumerate() {
             let a = self.scale[j];
@@ -347,6 +353,19 @@ fn norm(a: f64, b: f64) -> f64 {
 /// study phases φ_m) and return the worst-phase and study-phase maxima, and
 /// the maxima at each phase set of `sets` (one phase per order of the case).
 pub fn simulate_envelope(study: &Study, case: &Case, sets: &[Vec<f64>]) -> Result<Envelope> {
+    envelope_of(study, case, sets, false)
+}
+
+/// The all-orders worst case of `case` alone (its `worst`, `worst_unit`,
+/// `ranges` and `stats`; the other maxima are left at zero, and no phase
+/// sets are followed): the largest of every maximum of the case — each
+/// order alone at its worst phase is below it at every instant, and so is
+/// any fixed set of phases — for about a fifth less work.
+pub fn simulate_worst(study: &Study, case: &Case) -> Result<Envelope> {
+    envelope_of(study, case, &[], true)
+}
+
+fn envelope_of(study: &Study, case: &Case, sets: &[Vec<f64>], worst_only: bool) -> Result<Envelope> {
     let given: Vec<Order> = case.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect();
     // The columns run in ascending order (the recurrence of the forcing);
     // results come back in the order given.
@@ -428,6 +447,7 @@ pub fn simulate_envelope(study: &Study, case: &Case, sets: &[Vec<f64>]) -> Resul
         study_m: vec![zero; orders.len()],
         sets: sets.to_vec(),
         sets_best: vec![zero; sets.len()],
+        worst_only,
     };
     let stats = driver::drive(&model, study, &tol, hmax, &mut follow)?;
     if !follow.worst.max.is_finite() {

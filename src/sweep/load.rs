@@ -258,6 +258,46 @@ fn run_envelope_task(study: &Study, task: &Task) -> Vec<LoadRow> {
     rows
 }
 
+/// The rows of one task that bound all its others, one per amplitude:
+/// with the worst-phase criterion the all-orders worst case (`worst`, or
+/// the one order's row when the sweep has one order), from
+/// [`crate::solve::envelope::simulate_worst`]; otherwise every row of
+/// [`run_task`]. The largest of these is the largest of the task's rows
+/// (the uncertainty bands need nothing else).
+pub(crate) fn run_bounding_task(study: &Study, task: &Task) -> Vec<LoadRow> {
+    if task.choice != OrderChoice::Worst {
+        return run_task(study, task);
+    }
+    let spec = &study.sweep;
+    let (amps, a0) = (&spec.amplitudes, spec.amplitudes[0]);
+    let orders = orders_of(study, task, a0);
+    let label = if spec.combined && spec.orders.len() > 1 {
+        "worst".to_string()
+    } else {
+        spec.orders[0].to_string()
+    };
+    let outcome = study::check_load(study, task.load)
+        .map_err(|e| format!("infeasible: {e}"))
+        .and_then(|()| {
+            let case = Case {
+                payload: task.load,
+                orders,
+            };
+            crate::solve::envelope::simulate_worst(study, &case).map_err(|e| format!("failed: {e}"))
+        });
+    amps.iter()
+        .map(|&a| match &outcome {
+            Ok(env) => LoadRow::pending(task.load, label.clone(), a * 1e3, degrees(&env.worst.phases)).with_result(
+                env.worst.max * (a / a0),
+                env.worst.time,
+                env.ranges.f1_range,
+                env.ranges.max_rope_tension,
+            ),
+            Err(msg) => LoadRow::pending(task.load, label.clone(), a * 1e3, String::new()).failed(msg),
+        })
+        .collect()
+}
+
 /// Rows of one task: one per amplitude.
 pub(crate) fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
     if task.choice == OrderChoice::Worst {

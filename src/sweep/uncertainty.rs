@@ -117,7 +117,7 @@ pub fn id(journal: &Journal, c: &Case, t: &CaseTask, spec: &UncertaintySpec) -> 
 /// The rows of one task (failed rows when its case has no valid study).
 fn run_one(built: &Result<Study, String>, t: &CaseTask, spec: &UncertaintySpec) -> Vec<LoadRow> {
     match built {
-        Ok(s) => load::run_task(s, &t.task),
+        Ok(s) => load::run_bounding_task(s, &t.task),
         Err(why) => {
             vec![LoadRow::pending(t.task.load, t.task.label(), spec.amplitude * 1e3, String::new()).failed(why)]
         }
@@ -318,7 +318,7 @@ const REFINE_WIDTH: f64 = 1.5e-3;
 /// the load cannot run).
 fn mean_rope_at(s: &Study, at: &[Task], load: f64) -> Option<f64> {
     at.iter()
-        .flat_map(|t| load::run_task(s, &Task { load, ..*t }))
+        .flat_map(|t| load::run_bounding_task(s, &Task { load, ..*t }))
         .map(|r| r.max_abs_midspan_mm)
         .try_fold(f64::MIN, |m, v| v.map(|v| m.max(v)))
 }
