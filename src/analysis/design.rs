@@ -125,7 +125,10 @@ pub struct PreloadResult {
     pub wall_s: f64,
     /// (preload [kg], worst case [mm]) sorted by preload.
     pub curve: Vec<(f64, f64)>,
-    /// The tension check at each point of `curve`.
+    /// The tension check at each point of `curve` (in the curve's CSV, not
+    /// in the JSON: one full check per point of a load-step scan would
+    /// swell it to megabytes).
+    #[serde(skip)]
     pub curve_tensions: Vec<TensionCheck>,
     /// The evaluations in the order they were made.
     pub history: Vec<PreloadPoint>,
