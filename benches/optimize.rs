@@ -74,3 +74,41 @@ fn design_evaluation_p16_101_loads(bencher: divan::Bencher) {
         e
     });
 }
+
+/// The robust preload search of issue 13: all orders at their worst phases,
+/// ±10 % rope tension deviation, thresholds 175 and 50 mm, preload 0–20 000
+/// kg (1000 kg coarse step, 10 kg resolution), on the operating range at
+/// the sweep's load step; the scan reads one continued sweep (docs/model.md
+/// eq. (54c)). Target: ≤ 60 s on 2 cores.
+#[divan::bench(args = ["p16-reproduction", "p16-friction-hoist"], sample_count = 1, sample_size = 1)]
+fn robust_preload_search(bencher: divan::Bencher, name: &str) {
+    use hoist::analysis::design::{PreloadSettings, operating_study, searches};
+    let mut s = hoist::study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("studies/{name}.toml")))
+        .expect("bundled study loads");
+    s.rope_tension_deviation = 0.10;
+    s.phase_criterion = hoist::study::PhaseCriterion::Worst;
+    let fine = operating_study(&s);
+    let settings = PreloadSettings {
+        range: (0.0, 20_000.0),
+        step: 1000.0,
+        tol: 10.0,
+    };
+    bencher.bench_local(|| {
+        let out = searches(
+            &s,
+            &fine,
+            &[175.0, 50.0],
+            &[],
+            Some(settings),
+            false,
+            &hoist::sweep::Silent,
+        )
+        .expect("the searches run");
+        assert_eq!(out.preload.len(), 2);
+        assert!(
+            out.preload.iter().all(|p| p.load_shift),
+            "the scan reads the continued sweep"
+        );
+        out
+    });
+}
