@@ -260,6 +260,12 @@ fn a_preload_is_a_shift_of_the_load() {
         s.sweep.orders = vec![2, 3];
         s.sweep.amplitudes = vec![1e-3];
         s.sweep.combined = true;
+        // Random-phase samples are drawn per load value: a shifted sweep
+        // would draw other ones, so it is refused with them (the preload
+        // search drops them under the worst criterion, which bounds them).
+        s.sweep.phase_samples = 4;
+        assert!(ShiftedSweep::run(&s, 5000.0).is_none(), "{}: samples", s.name);
+        s.sweep.phase_samples = 0;
         let shifted = ShiftedSweep::run(&s, 5000.0).expect("a uniform grid");
         assert_eq!(shifted.step_kg, 500.0);
         let mut seen = Vec::new();

@@ -258,3 +258,41 @@ fn a_density_change_is_a_load_shift_under_the_reproduction_law() {
         assert!(case.grid_peak_mm.unwrap() < peak);
     }
 }
+
+/// Under the physical law the deviation window of eq. (54) grows with the
+/// rope density (the rope's weight scales with the tension factor too), so
+/// the bands' tasks cover the widest case's window: every case's simulated
+/// loads lie within the tasks' load range, and the densest case's reach
+/// goes beyond the nominal one's.
+#[test]
+fn band_tasks_cover_every_cases_deviation_window() {
+    let mut s = hoist::study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
+    s.rope_tension_deviation = 0.10;
+    let mut spec = s.uncertainty.clone().expect("the bundled study has [uncertainty]");
+    // A 50 kg grid: the densest rope (+2 %) widens the top window by about
+    // 22 kg, enough to reach one more grid load (not on the bundled 250 kg).
+    spec.load_step = 50.0;
+    spec.loads = hoist::grid::covering(s.payload_range.0, s.payload_range.1, 50.0);
+    s.sweep.loads = spec.loads.clone();
+    let tasks = uncertainty::tasks(&s, &spec);
+    let (lo, hi) = tasks.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
+        (a.min(t.task.load), b.max(t.task.load))
+    });
+    let mut reach = Vec::new();
+    for c in uncertainty::cases(&s, &spec) {
+        let cs = uncertainty::case_study(&s, &spec, &c.values).unwrap();
+        let loads = hoist::sweep::deviation::simulated_loads(&cs);
+        let (first, last) = (loads[0], *loads.last().unwrap());
+        assert!(
+            first >= lo && last <= hi,
+            "{}: [{first}, {last}] outside [{lo}, {hi}]",
+            c.label
+        );
+        reach.push((c.label.clone(), first, last));
+    }
+    let nominal = reach.iter().find(|r| r.0 == "nominal").unwrap();
+    assert!(
+        reach.iter().any(|r| r.2 > nominal.2),
+        "a denser rope must reach further than the nominal {nominal:?}"
+    );
+}

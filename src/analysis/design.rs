@@ -1,6 +1,7 @@
 //! The design searches of a friction hoist (docs/model.md §12): the
 //! smallest added preload per threshold (the slip factors' bound by
-//! bisection, then a coarse parallel scan and Brent refinement) and, with a
+//! bisection, then a scan on the load grid from one continued sweep, eq.
+//! (54c), and Brent refinement) and, with a
 //! catenary-length or speed range, the
 //! multi-variable design (contour grid, Nelder–Mead from its cheapest
 //! feasible point), each confirmed on the sweep's load grid. Results are
@@ -240,7 +241,7 @@ impl PreloadRun<'_> {
         //    the coarse step, a sweep per point.
         self.shifted
             .get_or_init(|| preload::ShiftedSweep::run(self.study, self.settings.range.1));
-        let scan_step = self.scan_step();
+        let (scan_step, load_shift) = self.scan_step();
         let mut grid = vec![p0];
         grid.extend(crate::grid::covering(lo, hi, scan_step).into_iter().filter(|&g| g > p0));
         let mut out = preload::search(&grid, thr, self.settings.tol, &|p| self.worst(p), progress)?;
@@ -283,11 +284,7 @@ impl PreloadRun<'_> {
             tension_after: at,
             evaluations: out.curve.len(),
             scan_step_kg: scan_step,
-            load_shift: self
-                .shifted
-                .get()
-                .and_then(Option::as_ref)
-                .is_some_and(|s| s.step_kg == scan_step),
+            load_shift,
             wall_s: wall,
             curve_tensions: out.curve.iter().map(|&(p, _)| check(p)).collect(),
             curve: out.curve,
@@ -306,10 +303,11 @@ impl PreloadRun<'_> {
 impl PreloadRun<'_> {
     /// The step [kg] of the preload scan: the load step when the continued
     /// sweep gives every multiple of it, else the coarse step.
-    fn scan_step(&self) -> f64 {
+    /// Whether it reads the continued sweep.
+    fn scan_step(&self) -> (f64, bool) {
         match self.shifted.get().and_then(Option::as_ref) {
-            Some(s) if self.settings.range.0.rem_euclid(s.step_kg) < 1e-9 * s.step_kg => s.step_kg,
-            _ => self.settings.step,
+            Some(s) if s.worst(self.settings.range.0).is_some() => (s.step_kg, true),
+            _ => (self.settings.step, false),
         }
     }
 
@@ -443,7 +441,12 @@ pub fn searches(
     let spec = &base.design;
     let mut preload_results = Vec::new();
     if let Some(settings) = preload {
-        let eval_study = criterion_study(fine, crit_orders);
+        let mut eval_study = criterion_study(fine, crit_orders);
+        if eval_study.phase_criterion == crate::study::PhaseCriterion::Worst {
+            // The worst-phase row bounds every random-phase sample; the
+            // samples would only keep the scan off the continued sweep.
+            eval_study.sweep.phase_samples = 0;
+        }
         let search = PreloadRun {
             study: &eval_study,
             settings,

@@ -34,11 +34,13 @@ pub struct Args {
     pub min_tolerance_mm: Option<f64>,
     /// Also search the smallest added conveyance preload [kg] from 0 up to
     /// this bound that keeps the worst case over the operating loads under
-    /// each threshold (coarse parallel scan, then argmin's Brent root
-    /// finder); default: `design.added_preload_kg`.
+    /// each threshold (a scan on the load grid from one continued sweep,
+    /// docs/model.md eq. (54c), then argmin's Brent root finder); default:
+    /// `design.added_preload_kg`.
     #[arg(long)]
     pub preload_to_kg: Option<f64>,
-    /// Coarse step of the preload scan [kg]; default: `design.preload_step_kg`, else 1000.
+    /// Step of the preload scan [kg] when it cannot run on the load grid;
+    /// default: `design.preload_step_kg`, else 1000.
     #[arg(long)]
     pub preload_step_kg: Option<f64>,
     /// Resolution of the refined preload [kg]; default: `design.preload_tolerance_kg`, else 10.

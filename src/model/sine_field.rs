@@ -188,8 +188,6 @@ impl SineRows {
             ]
         };
         for zz in [&mut *z_odd, &mut *z_even] {
-            zz[ns..h].fill(0.0);
-            zz[h + ns..2 * h].fill(0.0);
             for c in 0..self.n - ns {
                 zz[2 * h + 4 * c..2 * h + 4 * c + 4].copy_from_slice(&u(x[ns + c], xd[ns + c]));
             }

@@ -2,8 +2,9 @@
 //! p that brings the worst-case catenary amplitude over the operating load
 //! range under the threshold.
 //!
-//! 1. Scan p on a coarse grid (each point is a full parallel load sweep,
-//!    supplied by the caller as `worst(p)`).
+//! 1. Scan p on a grid (each point `worst(p)` supplied by the caller: a
+//!    full parallel load sweep, or a read of one continued sweep, see
+//!    [`ShiftedSweep`]).
 //! 2. If p = lower bound already passes: done. Otherwise take the first grid
 //!    point that passes; the bracket is [previous point, that point].
 //! 3. Refine the crossing worst(p) = threshold in the bracket with argmin's
@@ -185,6 +186,12 @@ impl ShiftedSweep {
     /// Run the continued sweep for preloads up to `max_preload` [kg]; None
     /// when the study's load grid is not uniform (or has one load).
     pub fn run(study: &crate::study::Study, max_preload: f64) -> Option<ShiftedSweep> {
+        // Random-phase samples are drawn per load value: shifted, they would
+        // be other samples than a direct sweep's.
+        let spec = &study.sweep;
+        if spec.phase_samples > 0 && spec.combined && spec.orders.len() > 1 {
+            return None;
+        }
         let loads = &study.sweep.loads;
         let (first, own) = (*loads.first()?, loads.len());
         if own < 2 {

@@ -423,7 +423,7 @@ fn scan_text(results: &[crate::analysis::design::PreloadResult]) -> String {
     };
     if p.load_shift {
         format!(
-            "A preload adds to the conveyance what a payload adds, and the catenary depends on the load only through its tension, so the worst case at preload p is the load sweep shifted by p (eq. (54c)): one sweep continued by the largest preload gives every scan point, every {} kg (the load step). The answer holds on that grid; a passing window of preloads narrower than {} kg can be missed, and the refinement within the first passing bracket runs a sweep per point.",
+            "A preload adds to the conveyance what a payload adds, and the catenary depends on the load only through its tension, so the worst case at preload p is the load sweep shifted by p (eq. (54c)): one sweep continued by the largest preload gives every scan point on the load grid, every {} kg. The answer holds on that grid; a passing window of preloads narrower than {} kg can be missed, and the slip bound (when off the grid) and the refinement within the first passing bracket run a sweep per point.",
             num(p.scan_step_kg),
             num(p.scan_step_kg)
         )

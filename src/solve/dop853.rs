@@ -202,9 +202,9 @@ impl Dop853 {
         self.trial_body(f, t, h, y, tol)
     }
 
-    /// The same body compiled for AVX2: the stage sums and the error norm
-    /// in 256-bit registers. The arithmetic is the same (no fused
-    /// multiply–adds are formed), so the rounding is too.
+    /// The same body compiled for AVX2: the stage sums in 256-bit
+    /// registers (the error norm's sums stay serial). The arithmetic is the
+    /// same (no fused multiply–adds are formed), so the rounding is too.
     ///
     /// # Safety
     /// The processor must have AVX2 and FMA.

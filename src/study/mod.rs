@@ -433,6 +433,7 @@ pub fn check_load(study: &Study, payload: f64) -> Result<()> {
 /// a payload given on the command line added to `analysis_loads`).
 pub fn revalidate(study: Study) -> Result<Study> {
     validate::check_tension_over_cycle(&study)?;
+    validate::check_deviation_resolution(&study)?;
     Ok(study)
 }
 

@@ -535,7 +535,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
 /// the equivalent payloads of eq. (54) miss the worst rope's tension by up
 /// to the mass of eq. (54b); it must stay within half the sweep's load step,
 /// the resolution the verdicts are read at.
-fn check_deviation_resolution(s: &Study) -> Result<()> {
+pub(super) fn check_deviation_resolution(s: &Study) -> Result<()> {
     let loads = &s.sweep.loads;
     if s.rope_tension_deviation == 0.0 || loads.len() < 2 {
         return Ok(());

@@ -259,16 +259,19 @@ fn run_envelope_task(study: &Study, task: &Task) -> Vec<LoadRow> {
 }
 
 /// The rows of one task that bound all its others, one per amplitude:
-/// with the worst-phase criterion the all-orders worst case (`worst`, or
-/// the one order's row when the sweep has one order), from
+/// with the worst-phase criterion and the combined case (or one order) the
+/// all-orders worst case (`worst`, or the one order's row), from
 /// [`crate::solve::envelope::simulate_worst`]; otherwise every row of
 /// [`run_task`]. The largest of these is the largest of the task's rows
 /// (the uncertainty bands need nothing else).
 pub(crate) fn run_bounding_task(study: &Study, task: &Task) -> Vec<LoadRow> {
-    if task.choice != OrderChoice::Worst {
+    let spec = &study.sweep;
+    // Without the combined case the sweep reports each order alone, and
+    // the all-orders envelope would stand above every row it has.
+    let bounded = spec.orders.len() == 1 || spec.combined;
+    if task.choice != OrderChoice::Worst || !bounded {
         return run_task(study, task);
     }
-    let spec = &study.sweep;
     let (amps, a0) = (&spec.amplitudes, spec.amplitudes[0]);
     let orders = orders_of(study, task, a0);
     let label = if spec.combined && spec.orders.len() > 1 {
@@ -354,4 +357,47 @@ pub fn shard_tasks(study: &Study, shard: usize, of: usize) -> Vec<Task> {
         .filter(|(i, _)| i % of == shard)
         .map(|(_, t)| t)
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn study() -> Study {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml");
+        let mut s = crate::study::load(&path).unwrap();
+        s.sweep.orders = vec![2, 3];
+        s.sweep.amplitudes = vec![1e-3];
+        s.sweep.phase_samples = 0;
+        s.phase_criterion = crate::study::PhaseCriterion::Worst;
+        s
+    }
+
+    fn largest(rows: &[LoadRow]) -> f64 {
+        rows.iter()
+            .filter_map(|r| r.max_abs_midspan_mm)
+            .fold(f64::MIN, f64::max)
+    }
+
+    /// With the combined case the bounding row is `worst` and at least every
+    /// row of the task (to the envelope's sampling); without it the task's
+    /// own rows come back unchanged (the all-orders envelope would stand
+    /// above every row the sweep reports).
+    #[test]
+    fn bounding_rows_bound_the_task_and_keep_its_labels() {
+        let task = Task {
+            load: 3000.0,
+            choice: OrderChoice::Worst,
+            sample: 0,
+        };
+        let mut s = study();
+        s.sweep.combined = true;
+        let (bound, all) = (run_bounding_task(&s, &task), run_task(&s, &task));
+        assert_eq!(bound.iter().map(|r| r.order.as_str()).collect::<Vec<_>>(), ["worst"]);
+        assert!(largest(&bound) >= largest(&all) * (1.0 - 1e-6), "{bound:?} vs {all:?}");
+        s.sweep.combined = false;
+        let (bound, all) = (run_bounding_task(&s, &task), run_task(&s, &task));
+        assert_eq!(bound, all);
+        assert_eq!(bound.iter().map(|r| r.order.as_str()).collect::<Vec<_>>(), ["2", "3"]);
+    }
 }

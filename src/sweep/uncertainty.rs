@@ -86,13 +86,29 @@ pub struct CaseTask {
     pub task: Task,
 }
 
-/// The load-sweep tasks of one case (the same for every case: they depend
-/// on the load grid and the tension deviation, not on the parameters).
+/// The load-sweep tasks of every case: the band's grid and, with a rope
+/// tension deviation, its continuation over the widest window of any case
+/// (under the laws that count the rope's weight the window of eq. (54)
+/// grows with the rope density), so that no case's window is cut. The same
+/// list for every case, in load order.
 fn case_tasks(study: &Study, spec: &UncertaintySpec) -> Vec<Task> {
-    let nominal: Vec<f64> = spec.parameters.iter().map(|u| u.parameter.nominal(study)).collect();
-    case_study(study, spec, &nominal)
-        .map(|s| load::tasks(&s))
-        .unwrap_or_default()
+    let mut all: Vec<Task> = Vec::new();
+    for c in cases(study, spec) {
+        let Ok(s) = case_study(study, spec, &c.values) else {
+            continue;
+        };
+        for t in load::tasks(&s) {
+            let seen = all
+                .iter()
+                .any(|a| a.load.to_bits() == t.load.to_bits() && a.choice == t.choice && a.sample == t.sample);
+            if !seen {
+                all.push(t);
+            }
+        }
+    }
+    // Stable: the tasks of one load keep the order the sweep gives them.
+    all.sort_by(|a, b| a.load.total_cmp(&b.load));
+    all
 }
 
 /// Every task of the bands, case by case in the order of [`cases`].
@@ -332,9 +348,13 @@ fn mean_rope_at(s: &Study, at: &[Task], load: f64) -> Option<f64> {
 /// best). Returns (peak [mm], its load [kg]); None if the case failed.
 pub fn refine(s: &Study, rows: &[LoadRow]) -> Option<(f64, f64)> {
     let simulated = super::deviation::simulated_loads(s);
+    // The tasks cover the widest case's windows; this case's own reach
+    // ends at its simulated loads.
+    let (first, last) = (simulated.first()?, simulated.last()?);
     let best = rows
         .iter()
         .filter(|r| !super::deviation::is_rope(r))
+        .filter(|r| r.load_kg >= *first && r.load_kg <= *last)
         .try_fold(None::<(f64, f64)>, |b, r| {
             let v = r.max_abs_midspan_mm?;
             Some(match b {
