@@ -290,8 +290,21 @@ impl Observer<Columns<'_>> for Follow {
             })
             .collect();
         self.last_ends = Some((t1, e1));
+        // Bounds of each order's Z_m over the step from the interpolants'
+        // coefficients (Z_m ≤ √(b_S² + b_C²)): most steps lie well below
+        // the maxima so far and need no sampling (the maxima are the same;
+        // the margin covers the rounding of the evaluation).
+        let z_bound: Vec<f64> = interps
+            .chunks_exact(2)
+            .zip(&self.scale)
+            .map(|(sc, a)| a * norm(sc[0].bound(), sc[1].bound()) * (1.0 + 1e-12))
+            .collect();
         // 1. all orders at their worst phases: the envelope Σ_m A_m Z_m
-        let (v, t) = Self::step_max(t0, t1, self.worst.max, |t| self.envelope(&interps, t));
+        let (v, t) = if z_bound.iter().sum::<f64>() <= self.worst.max {
+            (0.0, t0)
+        } else {
+            Self::step_max(t0, t1, self.worst.max, |t| self.envelope(&interps, t))
+        };
         if v > self.worst.max {
             self.worst = Best { max: v, time: t };
             self.worst_phases = interps
@@ -310,6 +323,9 @@ impl Observer<Columns<'_>> for Follow {
         for (j, sc) in interps.chunks_exact(2).enumerate() {
             let a = self.scale[j];
             let best = self.worst_m[j].0.max;
+            if z_bound[j] <= best {
+                continue;
+            }
             let (v, t) = Self::step_max(t0, t1, best, |t| a * norm(sc[0].at(t), sc[1].at(t)));
             if v > best {
                 self.worst_m[j] = (Best { max: v, time: t }, sc[1].at(t).atan2(sc[0].at(t)));
