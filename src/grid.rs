@@ -21,6 +21,14 @@ pub fn covering(lo: f64, hi: f64, step: f64) -> Vec<f64> {
     g
 }
 
+/// The step of a grid: its first spacing (None with fewer than two points).
+pub fn step(grid: &[f64]) -> Option<f64> {
+    match grid {
+        [a, b, ..] => Some(b - a),
+        _ => None,
+    }
+}
+
 /// `points` values from lo to hi inclusive (points ≥ 2).
 pub fn linspace(lo: f64, hi: f64, points: usize) -> Vec<f64> {
     (0..points)

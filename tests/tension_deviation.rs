@@ -38,6 +38,15 @@ fn from_text(text: &str) -> Study {
     hoist::study::load(&path).unwrap()
 }
 
+/// The load sweep of order `m` alone at 1 mm on `from`–`to` every 250 kg.
+fn sweep_near(mut s: Study, from: f64, to: f64, m: u32) -> (Study, Vec<hoist::sweep::load::LoadRow>) {
+    s.sweep.loads = hoist::grid::uniform(from, to, 250.0);
+    s.sweep.orders = vec![m];
+    s.sweep.amplitudes = vec![1e-3];
+    let rows = load::run(&s, true, &Silent);
+    (s, rows)
+}
+
 /// The worst order-2 amplitude of a rope whose tension is f × the mean at
 /// `load` [kg], from the model with the tension scaled (eq. (53)) [mm].
 fn with_factor(s: &Study, load: f64, f: f64) -> f64 {
@@ -61,11 +70,7 @@ fn with_factor_of_order(s: &Study, load: f64, f: f64, m: u32) -> f64 {
 /// five times finer beats it by more than the solver and grid allow.
 #[test]
 fn worst_rope_rows_match_runs_with_scaled_tension() {
-    let mut s = study(10);
-    s.sweep.loads = hoist::grid::uniform(2000.0, 4000.0, 250.0);
-    s.sweep.orders = vec![2];
-    s.sweep.amplitudes = vec![1e-3];
-    let rows = load::run(&s, true, &Silent);
+    let (s, rows) = sweep_near(study(10), 2000.0, 4000.0, 2);
     assert_eq!(
         rows.len(),
         2 * s.sweep.loads.len(),
@@ -183,11 +188,7 @@ fn physical_equivalent_payload_carries_the_rope_tension() {
 /// it by more than the grid allows.
 #[test]
 fn physical_worst_rope_rows_match_runs_with_scaled_tension() {
-    let mut s = physical(10);
-    s.sweep.loads = hoist::grid::uniform(27_000.0, 30_000.0, 250.0);
-    s.sweep.orders = vec![3];
-    s.sweep.amplitudes = vec![1e-3];
-    let rows = load::run(&s, true, &Silent);
+    let (s, rows) = sweep_near(physical(10), 27_000.0, 30_000.0, 3);
     assert_eq!(rows.len(), 2 * s.sweep.loads.len());
     let miss = deviation::mismatch_mass(&s);
     let carried = deviation::carried_mass(&s);

@@ -193,11 +193,7 @@ impl ShiftedSweep {
             return None;
         }
         let loads = &study.sweep.loads;
-        let (first, own) = (*loads.first()?, loads.len());
-        if own < 2 {
-            return None;
-        }
-        let step = loads[1] - loads[0];
+        let (first, own, step) = (*loads.first()?, loads.len(), crate::grid::step(loads)?);
         let uniform = step > 0.0 && loads.windows(2).all(|w| ((w[1] - w[0]) - step).abs() <= 1e-9 * step);
         if !uniform {
             return None;

@@ -349,10 +349,7 @@ Under `catenary.tension_law = \"{}\"` ({}), the rope's own weight scales with it
                 study.tension_law.label(),
                 num(dev.round()),
                 num((crate::sweep::deviation::mismatch_mass(study) * 100.0).round() / 100.0),
-                match study.sweep.loads.as_slice() {
-                    [a, b, ..] => num(b - a),
-                    _ => "(one load)".into(),
-                }
+                crate::grid::step(&study.sweep.loads).map_or("(one load)".into(), num)
             );
         }
     }

@@ -536,11 +536,12 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
 /// to the mass of eq. (54b); it must stay within half the sweep's load step,
 /// the resolution the verdicts are read at.
 pub(super) fn check_deviation_resolution(s: &Study) -> Result<()> {
-    let loads = &s.sweep.loads;
-    if s.rope_tension_deviation == 0.0 || loads.len() < 2 {
+    let Some(step) = crate::grid::step(&s.sweep.loads).map(f64::abs) else {
+        return Ok(());
+    };
+    if s.rope_tension_deviation == 0.0 {
         return Ok(());
     }
-    let step = (loads[1] - loads[0]).abs();
     let miss = crate::sweep::deviation::mismatch_mass(s);
     if miss <= 0.5 * step {
         return Ok(());
