@@ -61,22 +61,45 @@ fn exact_stage_with_damping_and_paper_phase() {
 }
 
 /// The physical study's tail is 0.05 % off balance, so T_c drifts by
-/// 1.3e-4 over the constant-speed stage: it is solved in frozen-tension
-/// blocks and still agrees with time stepping.
+/// 1.3e-4 over the constant-speed stage; with the head rope's density at
+/// the ends of its uncertainty range (7.55 and 7.86 kg/m against the
+/// balanced 7.7025) it drifts by about 1 %. The stage is then solved
+/// interval by interval at the midpoint tension of each (docs/model.md eq.
+/// (33c)). At tight tolerances (rtol 1e-11, so that the time-stepped
+/// stages contribute about 1e-9) it agrees with time stepping of the whole
+/// cycle to 5e-8 of the maximum (2.2e-8 seen; the same at rtol 1e-12, so
+/// this is the midpoint rule's own error), with and without damping, one
+/// order and all orders. The frozen-tension blocks this replaced were
+/// 2.5e-5 off at 3000 kg, all orders at their worst phases.
 #[test]
-fn slowly_drifting_tension_uses_blocks() {
-    let s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
-    for (payload, m) in [(0.0, 2), (0.0, 3), (350.0, 3), (20_000.0, 3), (29_800.0, 3)] {
-        let (a, b, intervals) = both(&s, payload, vec![Order::new(m, 1e-3)]);
-        assert!(intervals > 0);
+fn drifting_tension_matches_time_stepping() {
+    let base = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
+    let all: Vec<Order> = (1..=3).map(|m| Order::new(m, 1e-3)).collect();
+    let cases: [(f64, f64, f64, Vec<Order>); 6] = [
+        (7.706, 0.0, 3000.0, all.clone()),
+        (7.706, 0.0, 20_000.0, vec![Order::new(3, 1e-3)]),
+        (7.86, 0.0, 3000.0, all.clone()),
+        (7.86, 0.003, 12_000.0, vec![Order::new(2, 1e-3)]),
+        (7.55, 0.0, 0.0, all.clone()),
+        (7.55, 0.0, 29_800.0, vec![Order::new(3, 1e-3)]),
+    ];
+    for (rho, zeta, payload, orders) in cases {
+        let mut s = base.clone();
+        s.ropes.rho = rho;
+        s.damping_ratio = zeta;
+        s.solver.rtol = 1e-11;
+        let s = study::revalidate(s).unwrap();
+        let (a, b, intervals) = both(&s, payload, orders.clone());
+        assert!(intervals > 0, "ρ = {rho}: the stage must be propagated");
         assert!(
-            (a - b).abs() < 1e-4 * b,
-            "{payload} kg order {m}: blocks {a} vs stepped {b}"
+            (a - b).abs() < 5e-8 * b,
+            "ρ = {rho}, ζ = {zeta}, {payload} kg, {} orders: propagated {a} vs stepped {b}",
+            orders.len()
         );
     }
 }
 
-/// A tail far off balance makes T_c change by more than 1e-3 over the
+/// A tail far off balance makes T_c change by more than 10 % over the
 /// stage: it is time-stepped.
 #[test]
 fn not_used_when_the_tension_varies_much() {

@@ -12,9 +12,10 @@ use crate::model::motion::Kinematics;
 use crate::study::Study;
 use std::f64::consts::PI;
 
-/// Largest relative change of T_c within one block of the constant-speed
-/// stage solved by frozen-tension blocks (see `Drive::constant_stage`).
-pub const BLOCK_DRIFT: f64 = 2e-5;
+/// Largest relative change of T_c over the constant-speed stage that is
+/// solved interval by interval at frozen tensions (see
+/// `Drive::constant_stage`); beyond it the stage is time-stepped.
+pub const MAX_DRIFT: f64 = 0.1;
 
 /// One simulated case: a payload and the wobble orders applied together.
 #[derive(Debug, Clone, PartialEq)]
@@ -134,14 +135,14 @@ impl<'a> Drive<'a> {
         &self.excitation
     }
 
-    /// The exact propagators of the constant-speed stage [t1, t2], when the
-    /// stage is linear time-invariant (constant sheave angle rate, V and
-    /// A_x = 0) with a constant catenary tension: one block. A tension that
-    /// drifts slightly (an off-balance tail: T_c linear in the travel, by a
-    /// relative `r` ≤ 1e-3 over the stage) is split into blocks, each with
-    /// its midpoint tension; the block count keeps r per block below
-    /// `BLOCK_DRIFT`. None: time-step the stage.
-    pub fn constant_stage(&self, cat: &Catenary, t1: f64, t2: f64, dt_max: f64) -> Option<Vec<ConstantStage>> {
+    /// The exact propagator of the constant-speed stage [t1, t2], when V,
+    /// the sheave angle rate and A_x = 0 are constant: with a constant
+    /// catenary tension the stage is linear time-invariant (eq. (33)); a
+    /// tension that drifts with the travel (a tail off balance, by a
+    /// relative `r` ≤ [`MAX_DRIFT`] over the stage) is solved interval by
+    /// interval at each interval's midpoint tension (eq. (33c)). None:
+    /// time-step the stage.
+    pub fn constant_stage(&self, cat: &Catenary, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
         self.constant_stage_of(cat, std::slice::from_ref(&self.excitation), t1, t2, dt_max)
     }
 
@@ -154,7 +155,7 @@ impl<'a> Drive<'a> {
         t1: f64,
         t2: f64,
         dt_max: f64,
-    ) -> Option<Vec<ConstantStage>> {
+    ) -> Option<ConstantStage> {
         let (a, b) = (self.op(1, t1), self.op(1, t2));
         if a.ax != 0.0 || (a.v - b.v).abs() > 1e-12 * a.v.abs().max(1.0) {
             return None;
@@ -165,22 +166,15 @@ impl<'a> Drive<'a> {
             return None;
         }
         let drift = (a.c2 - b.c2).abs() / a.c2;
-        if drift > 1e-3 {
+        if drift > MAX_DRIFT {
             return None;
         }
-        let blocks = if drift <= 1e-12 {
-            1
+        let mid = self.op(1, 0.5 * (t1 + t2));
+        if drift <= 1e-12 {
+            ConstantStage::blocks(cat, &mid, excs, omega, t1, t2, dt_max)
         } else {
-            (drift / BLOCK_DRIFT).ceil().clamp(1.0, 64.0) as usize
-        };
-        (0..blocks)
-            .map(|j| {
-                let ta = t1 + (t2 - t1) * j as f64 / blocks as f64;
-                let tb = t1 + (t2 - t1) * (j + 1) as f64 / blocks as f64;
-                let mid = self.op(1, 0.5 * (ta + tb));
-                ConstantStage::blocks(cat, &mid, excs, omega, ta, tb, dt_max)
-            })
-            .collect()
+            ConstantStage::drifting(cat, &mid, |t| self.op(1, t).c2, excs, omega, (t1, t2), dt_max)
+        }
     }
 
     /// Catenary f₁ (moving-string formula) at (k, t) [Hz].
@@ -222,7 +216,7 @@ impl CycleModel for CatenaryCycle<'_> {
         driver::midpoint_stage_jump(self, k, t, y);
     }
 
-    fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<Vec<ConstantStage>> {
+    fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
         self.drive.constant_stage(&self.cat, t1, t2, dt_max)
     }
 

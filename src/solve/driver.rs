@@ -27,9 +27,9 @@ pub trait CycleModel {
     /// At the start `t` of stage `k` with the papers' phase law, keep the
     /// interior velocities continuous across the jump of ė (eq. (22)).
     fn stage_jump(&self, k: usize, t: f64, y: &mut [f64]);
-    /// The exact propagators of the constant-speed stage [t1, t2] sampled at
-    /// most `dt_max` apart, if the model is linear time-invariant there.
-    fn exact_stage(&self, _t1: f64, _t2: f64, _dt_max: f64) -> Option<Vec<ConstantStage>> {
+    /// The exact propagator of the constant-speed stage [t1, t2] sampled at
+    /// most `dt_max` apart, if the model has one there (eqs. (33), (33c)).
+    fn exact_stage(&self, _t1: f64, _t2: f64, _dt_max: f64) -> Option<ConstantStage> {
         None
     }
     /// The sheave angle θ at (k, t) (for the exact stage) [rad].
@@ -236,39 +236,37 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
         observer.stage(k);
         if k == 1
             && study.solver.exact_constant_speed
-            && let Some(blocks) = model.exact_stage(b[1], b[2], hmax / 2.0)
+            && let Some(exact) = model.exact_stage(b[1], b[2], hmax / 2.0)
         {
             // The derivatives at the interval ends, for the observer's
             // interpolants (the end of one interval is the start of the next).
             let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
             let mut f0_at = None;
             let mut calls = 0u64;
-            for exact in &blocks {
-                exact.propagate(
-                    &mut y,
-                    |t| model.sheave_angle(1, t),
-                    |t0, y0, t1, y1| {
-                        if f0_at != Some(t0) {
-                            model.derivative(1, t0, y0, &mut f0);
-                            calls += 1;
-                        }
-                        model.derivative(1, t1, y1, &mut f1);
+            exact.propagate(
+                &mut y,
+                |t| model.sheave_angle(1, t),
+                |t0, y0, t1, y1| {
+                    if f0_at != Some(t0) {
+                        model.derivative(1, t0, y0, &mut f0);
                         calls += 1;
-                        let step = Step {
-                            t0,
-                            y0,
-                            f0: &f0,
-                            t1,
-                            y1,
-                            f1: &f1,
-                        };
-                        observer.accepted(model, &step);
-                        std::mem::swap(&mut f0, &mut f1);
-                        f0_at = Some(t1);
-                    },
-                );
-                stats.exact_intervals += exact.intervals as u64;
-            }
+                    }
+                    model.derivative(1, t1, y1, &mut f1);
+                    calls += 1;
+                    let step = Step {
+                        t0,
+                        y0,
+                        f0: &f0,
+                        t1,
+                        y1,
+                        f1: &f1,
+                    };
+                    observer.accepted(model, &step);
+                    std::mem::swap(&mut f0, &mut f1);
+                    f0_at = Some(t1);
+                },
+            );
+            stats.exact_intervals += exact.intervals as u64;
             stats.rhs_calls += calls;
             if !y.iter().all(|v| v.is_finite()) {
                 return Err(Error::Simulation {

@@ -153,7 +153,7 @@ impl CycleModel for Columns<'_> {
         }
     }
 
-    fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<Vec<ConstantStage>> {
+    fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
         self.drive.constant_stage_of(&self.cat, &self.columns, t1, t2, dt_max)
     }
 

@@ -13,6 +13,7 @@
 //! the sweeps issue allows for the constant-speed stage; `tests/lti.rs`
 //! checks it against full time stepping.
 
+use super::drifting::Drifting;
 use crate::model::catenary::{Catenary, OperatingPoint};
 use crate::model::excitation::{EndMotion, Excitation};
 use nalgebra::{Complex, DMatrix, DVector};
@@ -34,15 +35,25 @@ struct Harmonic {
 pub struct ConstantStage {
     /// Dimension of one block.
     dim: usize,
-    phi: Vec<f64>,
-    /// The harmonics of each block.
-    harmonics: Vec<Vec<Harmonic>>,
+    kind: Kind,
     /// Start of the stage or block [s].
     pub t0: f64,
     /// Sample interval Δ [s].
     pub dt: f64,
     /// Number of intervals.
     pub intervals: usize,
+}
+
+/// How the stage advances.
+enum Kind {
+    /// Constant T_c: y = y_p + z, z(t + Δ) = e^{SΔ} z(t) (eq. (33)).
+    Constant {
+        phi: Vec<f64>,
+        /// The harmonics of each block.
+        harmonics: Vec<Vec<Harmonic>>,
+    },
+    /// Drifting T_c: each interval frozen at its midpoint tension (eq. (33c)).
+    Drifting(Drifting),
 }
 
 /// exp(A) for a small dense matrix (scaling and squaring, Taylor degree 18).
@@ -153,8 +164,33 @@ impl ConstantStage {
         }
         Some(ConstantStage {
             dim,
-            phi,
-            harmonics: all,
+            kind: Kind::Constant { phi, harmonics: all },
+            t0,
+            dt,
+            intervals,
+        })
+    }
+
+    /// The stage `(t0, t1)` at constant V, A_x = 0 and sheave rate `omega`
+    /// [rad/s] with a tension that drifts (eq. (33c)): `op` carries V and
+    /// A_x, `c2_mid(t)` is c² at time t [m²/s²], sampled at the midpoint
+    /// of each interval (at most `dt_max` long). One block per excitation
+    /// of `excs`. None when the propagators cannot be interpolated.
+    pub fn drifting(
+        cat: &Catenary,
+        op: &OperatingPoint,
+        c2_at: impl Fn(f64) -> f64,
+        excs: &[Excitation],
+        omega: f64,
+        (t0, t1): (f64, f64),
+        dt_max: f64,
+    ) -> Option<Self> {
+        let intervals = ((t1 - t0) / dt_max).ceil().max(1.0) as usize;
+        let dt = (t1 - t0) / intervals as f64;
+        let c2: Vec<f64> = (0..intervals).map(|k| c2_at(t0 + (k as f64 + 0.5) * dt)).collect();
+        Some(ConstantStage {
+            dim: cat.dim(),
+            kind: Kind::Drifting(Drifting::new(cat, op, &c2, excs, omega, dt)?),
             t0,
             dt,
             intervals,
@@ -162,8 +198,8 @@ impl ConstantStage {
     }
 
     /// The particular solution at sheave angle θ, added into `out`.
-    fn add_particular(&self, theta: f64, sign: f64, out: &mut [f64]) {
-        for (block, harmonics) in out.chunks_exact_mut(self.dim).zip(&self.harmonics) {
+    fn add_particular(dim: usize, harmonics: &[Vec<Harmonic>], theta: f64, sign: f64, out: &mut [f64]) {
+        for (block, harmonics) in out.chunks_exact_mut(dim).zip(harmonics) {
             for h in harmonics {
                 let (s, c) = (h.m * theta + h.phase).sin_cos();
                 for ((o, &ps), &pc) in block.iter_mut().zip(&h.sin_part).zip(&h.cos_part) {
@@ -178,27 +214,41 @@ impl ConstantStage {
     pub fn propagate(&self, y: &mut [f64], theta: impl Fn(f64) -> f64, mut each: impl FnMut(f64, &[f64], f64, &[f64])) {
         let d = self.dim;
         let t0 = self.t0;
-        let mut z = y.to_vec();
-        self.add_particular(theta(t0), -1.0, &mut z);
-        let mut z_next = vec![0.0; y.len()];
         let mut y_prev = y.to_vec();
         let mut t_prev = t0;
-        for j in 1..=self.intervals {
-            let t = t0 + j as f64 * self.dt;
-            z_next.fill(0.0);
-            for (zb, znb) in z.chunks_exact(d).zip(z_next.chunks_exact_mut(d)) {
-                for (col, &zj) in self.phi.chunks_exact(d).zip(zb) {
-                    for (zn, &p) in znb.iter_mut().zip(col) {
-                        *zn += p * zj;
+        match &self.kind {
+            Kind::Constant { phi, harmonics } => {
+                let mut z = y.to_vec();
+                Self::add_particular(d, harmonics, theta(t0), -1.0, &mut z);
+                let mut z_next = vec![0.0; y.len()];
+                for j in 1..=self.intervals {
+                    let t = t0 + j as f64 * self.dt;
+                    z_next.fill(0.0);
+                    for (zb, znb) in z.chunks_exact(d).zip(z_next.chunks_exact_mut(d)) {
+                        for (col, &zj) in phi.chunks_exact(d).zip(zb) {
+                            for (zn, &p) in znb.iter_mut().zip(col) {
+                                *zn += p * zj;
+                            }
+                        }
                     }
+                    std::mem::swap(&mut z, &mut z_next);
+                    y.copy_from_slice(&z);
+                    Self::add_particular(d, harmonics, theta(t), 1.0, y);
+                    each(t_prev, &y_prev, t, y);
+                    y_prev.copy_from_slice(y);
+                    t_prev = t;
                 }
             }
-            std::mem::swap(&mut z, &mut z_next);
-            y.copy_from_slice(&z);
-            self.add_particular(theta(t), 1.0, y);
-            each(t_prev, &y_prev, t, y);
-            y_prev.copy_from_slice(y);
-            t_prev = t;
+            Kind::Drifting(drift) => {
+                let mut scratch = drift.scratch();
+                for j in 1..=self.intervals {
+                    let t = t0 + j as f64 * self.dt;
+                    drift.advance(j - 1, theta(t_prev), &y_prev, y, &mut scratch);
+                    each(t_prev, &y_prev, t, y);
+                    y_prev.copy_from_slice(y);
+                    t_prev = t;
+                }
+            }
         }
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod cycle;
 pub mod dop853;
+mod drifting;
 pub mod driver;
 pub mod envelope;
 pub mod harmonic;

@@ -1,0 +1,383 @@
+//! The constant-speed stage with a drifting catenary tension
+//! (docs/model.md eq. (33c)).
+//!
+//! Under a tension law that counts the rope's weight, T_c changes with the
+//! travel when the tail ropes do not balance the head ropes, so c² = T_c/ρ
+//! drifts through the constant-speed stage while V, A_x = 0 and θ̇ = Ω stay
+//! constant. Each sample interval [t_k, t_k + Δ] is solved with the
+//! catenary frozen at the tension of its midpoint (the exponential midpoint
+//! rule, second order in Δ): the sheave motion of order m is carried by the
+//! oscillator o = (sin(mθ + φ), cos(mθ + φ)), ȯ = mΩ (o₂, −o₁), so the
+//! interval is the exact exponential of the augmented system
+//!
+//!   d/dt [y; o] = [[S(c²), B_m], [0, W_m]] [y; o],   W_m = [[0, mΩ], [−mΩ, 0]],
+//!
+//! whose top blocks Φ(c²) = e^{SΔ} and G_m(c²) (the forced response to a
+//! unit wobble over Δ) are entire functions of c²; no particular solution
+//! is needed, so a natural frequency crossing the excitation is no special
+//! case. Φ and G_m are expanded in a Chebyshev series in c² over the
+//! stage's range, from the exponentials at 6 Chebyshev nodes (12 if the
+//! series has not converged at 6), truncated where its coefficients fall
+//! below 1e-11 of each row's scale; so the stage costs a few exponentials
+//! and one combination of three or four matrices per interval. The
+//! midpoint rule's own error is about 2e-8 of the maximum on the P16
+//! catenary with a 1 % drift (`tests/lti.rs`).
+
+use super::lti::expm;
+use crate::model::catenary::{Catenary, OperatingPoint};
+use crate::model::excitation::{EndMotion, Excitation};
+use nalgebra::DMatrix;
+
+/// Chebyshev nodes tried: the series must have converged within them.
+const NODES: [usize; 2] = [6, 12];
+
+/// Chebyshev coefficients smaller than this fraction of each row's largest
+/// entry are dropped; the last two of the series must be below it. The
+/// exponentials' own rounding puts the coefficients' floor near 5e-13 of
+/// the row (seen on the P16 catenary at 10 modes).
+const TOL: f64 = 1e-11;
+
+/// One forcing term of a block: order index into the unit responses, its
+/// order m, amplitude [m] and phase φ [rad].
+struct Term {
+    order: usize,
+    m: f64,
+    amplitude: f64,
+    phase: f64,
+}
+
+/// Interpolated propagators of one drifting stage.
+pub(super) struct Drifting {
+    dim: usize,
+    /// The Chebyshev coefficients of Φ (each column-major dim × dim).
+    phi: Vec<Vec<f64>>,
+    /// The Chebyshev coefficients of G_m for each distinct order (each
+    /// column-major dim × 2; columns: the responses to o₁ = 1 and to o₂ = 1
+    /// at the interval start).
+    forced: Vec<Vec<Vec<f64>>>,
+    /// The forcing terms of each block.
+    blocks: Vec<Vec<Term>>,
+    /// T_k(u) at each interval's midpoint tension (intervals × terms).
+    weights: Vec<f64>,
+    terms: usize,
+}
+
+/// Scratch for one interval: the interpolated Φ and G_m.
+pub(super) struct Scratch {
+    phi: Vec<f64>,
+    forced: Vec<Vec<f64>>,
+}
+
+impl Drifting {
+    /// Set up the stage: `op` carries V and A_x (its c² and end motion are
+    /// ignored), `c2_mid` the squared wave speed at each interval's
+    /// midpoint [m²/s²], `omega` the sheave rate Ω [rad/s] and `dt` the
+    /// interval Δ [s]. None when the Chebyshev series of the propagators
+    /// has not converged within the nodes of [`NODES`] (the caller then
+    /// time-steps).
+    pub(super) fn new(
+        cat: &Catenary,
+        op: &OperatingPoint,
+        c2_mid: &[f64],
+        excs: &[Excitation],
+        omega: f64,
+        dt: f64,
+    ) -> Option<Self> {
+        let dim = cat.dim();
+        let mut ms: Vec<u32> = Vec::new();
+        let blocks: Vec<Vec<Term>> = excs
+            .iter()
+            .map(|exc| {
+                exc.orders
+                    .iter()
+                    .filter(|o| o.amplitude != 0.0)
+                    .map(|o| {
+                        let order = ms.iter().position(|&m| m == o.m).unwrap_or_else(|| {
+                            ms.push(o.m);
+                            ms.len() - 1
+                        });
+                        Term {
+                            order,
+                            m: f64::from(o.m),
+                            amplitude: o.amplitude,
+                            phase: o.phase,
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let lo = c2_mid.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = c2_mid.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+            return None;
+        }
+        let (mid, half) = (0.5 * (hi + lo), 0.5 * (hi - lo));
+        for n in NODES {
+            let u = chebyshev_nodes(n);
+            let values: Vec<Exponentials> = u
+                .iter()
+                .map(|&x| {
+                    Exponentials::at(
+                        cat,
+                        &OperatingPoint {
+                            c2: mid + half * x,
+                            ..*op
+                        },
+                        &ms,
+                        omega,
+                        dt,
+                    )
+                })
+                .collect();
+            let phi = chebyshev_coefficients(&u, &values.iter().map(|v| v.phi.as_slice()).collect::<Vec<_>>());
+            let forced: Vec<Vec<Vec<f64>>> = (0..ms.len())
+                .map(|k| chebyshev_coefficients(&u, &values.iter().map(|v| v.forced[k].as_slice()).collect::<Vec<_>>()))
+                .collect();
+            // Converged: the last two coefficients are negligible; keep the
+            // terms up to the last that is not.
+            let needed = |c: &[Vec<f64>], cols: usize| {
+                let scale = row_scale(&c[0], dim, cols);
+                let small = |k: usize| small_against(&c[k], &scale, dim, cols);
+                if !(small(n - 1) && small(n - 2)) {
+                    return None;
+                }
+                Some((0..n).rev().find(|&k| !small(k)).unwrap_or(0) + 1)
+            };
+            let Some(mut terms) = needed(&phi, dim) else {
+                continue;
+            };
+            let mut converged = true;
+            for f in &forced {
+                match needed(f, 2) {
+                    Some(t) => terms = terms.max(t),
+                    None => converged = false,
+                }
+            }
+            if !converged {
+                continue;
+            }
+            let weights = c2_mid
+                .iter()
+                .flat_map(|&c2| chebyshev_t(((c2 - mid) / half).clamp(-1.0, 1.0), terms))
+                .collect();
+            return Some(Drifting {
+                dim,
+                phi: phi.into_iter().take(terms).collect(),
+                forced: forced
+                    .into_iter()
+                    .map(|f| f.into_iter().take(terms).collect())
+                    .collect(),
+                blocks,
+                weights,
+                terms,
+            });
+        }
+        None
+    }
+
+    /// Scratch buffers for [`Drifting::advance`].
+    pub(super) fn scratch(&self) -> Scratch {
+        Scratch {
+            phi: vec![0.0; self.dim * self.dim],
+            forced: vec![vec![0.0; 2 * self.dim]; self.forced.len()],
+        }
+    }
+
+    /// Advance every block over interval `k` from `y` (at its start, where
+    /// the sheave angle is `theta`) into `out`.
+    pub(super) fn advance(&self, k: usize, theta: f64, y: &[f64], out: &mut [f64], s: &mut Scratch) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::model::matvec::simd_available() {
+            // SAFETY: the processor has AVX2 and FMA (checked on the line
+            // above; the detection is cached).
+            return unsafe { self.advance_avx2(k, theta, y, out, s) };
+        }
+        self.advance_body(k, theta, y, out, s)
+    }
+
+    /// [`Drifting::advance`] compiled for AVX2 (the same arithmetic: no
+    /// fused multiply–adds are formed, so the same rounding).
+    ///
+    /// # Safety
+    /// The processor must have AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn advance_avx2(&self, k: usize, theta: f64, y: &[f64], out: &mut [f64], s: &mut Scratch) {
+        self.advance_body(k, theta, y, out, s)
+    }
+
+    #[inline(always)]
+    fn advance_body(&self, k: usize, theta: f64, y: &[f64], out: &mut [f64], s: &mut Scratch) {
+        let d = self.dim;
+        let w = &self.weights[k * self.terms..(k + 1) * self.terms];
+        combine(&self.phi, w, &mut s.phi);
+        for (f, coefficients) in s.forced.iter_mut().zip(&self.forced) {
+            combine(coefficients, w, f);
+        }
+        for ((yb, ob), terms) in y.chunks_exact(d).zip(out.chunks_exact_mut(d)).zip(&self.blocks) {
+            ob.fill(0.0);
+            for (col, &yj) in s.phi.chunks_exact(d).zip(yb) {
+                for (o, &p) in ob.iter_mut().zip(col) {
+                    *o += p * yj;
+                }
+            }
+            for t in terms {
+                let (o1, o2) = (t.m * theta + t.phase).sin_cos();
+                let (g1, g2) = s.forced[t.order].split_at(d);
+                for ((o, &a), &b) in ob.iter_mut().zip(g1).zip(g2) {
+                    *o += t.amplitude * (a * o1 + b * o2);
+                }
+            }
+        }
+    }
+}
+
+/// out = Σ_k w_k c_k.
+#[inline(always)]
+fn combine(c: &[Vec<f64>], w: &[f64], out: &mut [f64]) {
+    out.fill(0.0);
+    for (v, &wk) in c.iter().zip(w) {
+        for (o, &x) in out.iter_mut().zip(v) {
+            *o += wk * x;
+        }
+    }
+}
+
+/// The n Chebyshev points of the first kind on [−1, 1].
+fn chebyshev_nodes(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| (std::f64::consts::PI * (2 * i + 1) as f64 / (2 * n) as f64).cos())
+        .collect()
+}
+
+/// T_0(x) … T_{n−1}(x).
+fn chebyshev_t(x: f64, n: usize) -> Vec<f64> {
+    let mut t = Vec::with_capacity(n);
+    for k in 0..n {
+        t.push(match k {
+            0 => 1.0,
+            1 => x,
+            _ => 2.0 * x * t[k - 1] - t[k - 2],
+        });
+    }
+    t
+}
+
+/// The coefficients c_k of Σ_k c_k T_k(u) interpolating `values` (one
+/// matrix per node of `u`, the first-kind Chebyshev points).
+fn chebyshev_coefficients(u: &[f64], values: &[&[f64]]) -> Vec<Vec<f64>> {
+    let n = u.len();
+    let len = values[0].len();
+    let t: Vec<Vec<f64>> = u.iter().map(|&x| chebyshev_t(x, n)).collect();
+    (0..n)
+        .map(|k| {
+            let f = if k == 0 { 1.0 / n as f64 } else { 2.0 / n as f64 };
+            (0..len)
+                .map(|e| f * values.iter().zip(&t).map(|(v, ti)| v[e] * ti[k]).sum::<f64>())
+                .collect()
+        })
+        .collect()
+}
+
+/// The largest |entry| of each row of a column-major dim × cols matrix.
+fn row_scale(a: &[f64], dim: usize, cols: usize) -> Vec<f64> {
+    (0..dim)
+        .map(|i| (0..cols).map(|j| a[j * dim + i].abs()).fold(0.0, f64::max))
+        .collect()
+}
+
+/// Whether every entry of `c` is below [`TOL`] of its row's scale.
+fn small_against(c: &[f64], scale: &[f64], dim: usize, cols: usize) -> bool {
+    (0..dim).all(|i| (0..cols).all(|j| c[j * dim + i].abs() <= TOL * scale[i].max(f64::MIN_POSITIVE)))
+}
+
+/// Φ and every order's G_m at one tension.
+struct Exponentials {
+    /// Column-major dim × dim.
+    phi: Vec<f64>,
+    /// Per order, column-major dim × 2.
+    forced: Vec<Vec<f64>>,
+}
+
+impl Exponentials {
+    /// The exponential over Δ of the augmented system of all orders `ms`
+    /// at the operating point `op`: one matrix, dim + 2·orders square.
+    fn at(cat: &Catenary, op: &OperatingPoint, ms: &[u32], omega: f64, dt: f64) -> Self {
+        let dim = cat.dim();
+        let s = cat.state_matrix(op);
+        let size = dim + 2 * ms.len();
+        let mut a = DMatrix::<f64>::zeros(size, size);
+        for i in 0..dim {
+            for j in 0..dim {
+                a[(i, j)] = s[i * dim + j] * dt;
+            }
+        }
+        let mut b1 = vec![0.0; dim];
+        let mut b2 = vec![0.0; dim];
+        for (k, &m) in ms.iter().enumerate() {
+            let w = f64::from(m) * omega;
+            // e = o₁, ė = mΩ o₂, ë = −(mΩ)² o₁ (θ̈ = 0).
+            cat.end_forcing(
+                op,
+                EndMotion {
+                    e: 1.0,
+                    ed: 0.0,
+                    edd: -w * w,
+                },
+                &mut b1,
+            );
+            cat.end_forcing(
+                op,
+                EndMotion {
+                    e: 0.0,
+                    ed: w,
+                    edd: 0.0,
+                },
+                &mut b2,
+            );
+            let c = dim + 2 * k;
+            for i in 0..dim {
+                a[(i, c)] = b1[i] * dt;
+                a[(i, c + 1)] = b2[i] * dt;
+            }
+            a[(c, c + 1)] = w * dt;
+            a[(c + 1, c)] = -w * dt;
+        }
+        let e = expm(&a);
+        let block = |c0: usize, cols: usize| -> Vec<f64> {
+            (c0..c0 + cols)
+                .flat_map(|j| (0..dim).map(move |i| (i, j)))
+                .map(|(i, j)| e[(i, j)])
+                .collect()
+        };
+        Exponentials {
+            phi: block(0, dim),
+            forced: (0..ms.len()).map(|k| block(dim + 2 * k, 2)).collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Chebyshev coefficients at n nodes reproduce a polynomial of
+    /// lower degree exactly (its own coefficients, the rest zero).
+    #[test]
+    fn chebyshev_series_of_a_polynomial() {
+        let u = chebyshev_nodes(8);
+        // p = 2 T_0 − T_1 + 0.5 T_3 + 0.25 T_5.
+        let p = |x: f64| {
+            let t = chebyshev_t(x, 6);
+            2.0 * t[0] - t[1] + 0.5 * t[3] + 0.25 * t[5]
+        };
+        let values: Vec<Vec<f64>> = u.iter().map(|&x| vec![p(x), 3.0 * p(x)]).collect();
+        let refs: Vec<&[f64]> = values.iter().map(|v| v.as_slice()).collect();
+        let c = chebyshev_coefficients(&u, &refs);
+        let want = [2.0, -1.0, 0.0, 0.5, 0.0, 0.25, 0.0, 0.0];
+        for (k, w) in want.iter().enumerate() {
+            assert!((c[k][0] - w).abs() < 1e-14, "c_{k} = {} vs {w}", c[k][0]);
+            assert!((c[k][1] - 3.0 * w).abs() < 1e-14);
+        }
+    }
+}
