@@ -41,7 +41,7 @@ pub struct Catenary {
     pub length: f64,
     /// Modal damping ratio ζ [-].
     pub damping_ratio: f64,
-    g: Vec<f64>,
+    g: Parity,
     kappa: Vec<f64>,
     ramp: Vec<f64>,
     constant: Vec<f64>,
@@ -56,7 +56,7 @@ impl Catenary {
             modes,
             length,
             damping_ratio,
-            g: modal::gyroscopic_matrix(modes, length),
+            g: Parity::new(&modal::gyroscopic_matrix(modes, length), modes),
             kappa: (1..=modes).map(|m| (m as f64 * PI / length).powi(2)).collect(),
             ramp: (1..=modes).map(modal::ramp_projection).collect(),
             constant: (1..=modes).map(modal::constant_projection).collect(),
@@ -169,51 +169,98 @@ impl Catenary {
     }
 }
 
-/// out += Σ_n G[n][·] w_n (rows of G weighted by w), accumulated row by row
-/// in registers. Common mode counts get a fixed-size version the compiler
-/// unrolls and vectorises; all sizes use the same summation order, so the
-/// result does not depend on which version ran.
-#[inline(always)]
-fn add_coupling(g: &[f64], w: &[f64], out: &mut [f64]) {
-    #[inline(always)]
-    fn fixed<const N: usize>(g: &[f64], w: &[f64], out: &mut [f64]) {
-        let (rows, _) = g.as_chunks::<N>();
-        let mut acc = [0.0; N];
-        for (row, &wn) in rows.iter().zip(w) {
-            for m in 0..N {
-                acc[m] += row[m] * wn;
-            }
-        }
-        for (o, a) in out.iter_mut().zip(acc) {
-            *o += a;
+/// The gyroscopic matrix by parity: G_nm ≠ 0 only for n + m odd (eq. (17)),
+/// so the rows of even index (0-based) reach only the odd columns and the
+/// rows of odd index only the even ones. Kept as the two dense blocks, the
+/// coupling skips the zeros (half the products of the full matrix).
+#[derive(Debug, Clone)]
+struct Parity {
+    n: usize,
+    /// Rows n = 0, 2, … at columns m = 1, 3, …: ⌈N/2⌉ × ⌊N/2⌋, row-major.
+    from_even: Vec<f64>,
+    /// Rows n = 1, 3, … at columns m = 0, 2, …: ⌊N/2⌋ × ⌈N/2⌉, row-major.
+    from_odd: Vec<f64>,
+}
+
+impl Parity {
+    /// The blocks of the row-major N × N matrix `g`.
+    fn new(g: &[f64], n: usize) -> Self {
+        let pick = |row0: usize, col0: usize| -> Vec<f64> {
+            (row0..n)
+                .step_by(2)
+                .flat_map(|r| (col0..n).step_by(2).map(move |c| g[r * n + c]))
+                .collect()
+        };
+        Parity {
+            n,
+            from_even: pick(0, 1),
+            from_odd: pick(1, 0),
         }
     }
-    match w.len() {
-        4 => fixed::<4>(g, w, out),
-        6 => fixed::<6>(g, w, out),
-        8 => fixed::<8>(g, w, out),
-        10 => fixed::<10>(g, w, out),
-        12 => fixed::<12>(g, w, out),
-        16 => fixed::<16>(g, w, out),
-        20 => fixed::<20>(g, w, out),
+}
+
+/// out[m] += Σ_n G[n][m] w_n (rows of G weighted by w), over the nonzero
+/// entries only, in ascending n for every m: the same sums, in the same
+/// order, as over the full matrix (the skipped products are zeros).
+/// Common mode counts get a fixed-size version the compiler unrolls and
+/// vectorises.
+#[inline(always)]
+fn add_coupling(g: &Parity, w: &[f64], out: &mut [f64]) {
+    /// acc[j] = Σ_i block[i][j] src[i] for a rows × cols block; out[2j + shift] += acc[j].
+    #[inline(always)]
+    fn half<const R: usize, const C: usize>(block: &[f64], w: &[f64], src0: usize, out: &mut [f64], dst0: usize) {
+        let (rows, _) = block.as_chunks::<C>();
+        let mut acc = [0.0; C];
+        for (i, row) in rows.iter().take(R).enumerate() {
+            let wn = w[src0 + 2 * i];
+            for j in 0..C {
+                acc[j] += row[j] * wn;
+            }
+        }
+        for (j, a) in acc.into_iter().enumerate() {
+            out[dst0 + 2 * j] += a;
+        }
+    }
+    #[inline(always)]
+    fn fixed<const H: usize>(g: &Parity, w: &[f64], out: &mut [f64]) {
+        half::<H, H>(&g.from_even, w, 0, out, 1);
+        half::<H, H>(&g.from_odd, w, 1, out, 0);
+    }
+    fn general(block: &[f64], rows: usize, cols: usize, w: &[f64], src0: usize, out: &mut [f64], dst0: usize) {
+        if cols == 0 {
+            return;
+        }
+        // Stack scratch up to the 200 modes a study may ask for.
+        let mut stack = [0.0; 100];
+        let mut heap = Vec::new();
+        let acc: &mut [f64] = if cols <= stack.len() {
+            &mut stack[..cols]
+        } else {
+            heap.resize(cols, 0.0);
+            &mut heap
+        };
+        for (i, row) in block.chunks_exact(cols).take(rows).enumerate() {
+            let wn = w[src0 + 2 * i];
+            for (a, &gm) in acc.iter_mut().zip(row) {
+                *a += gm * wn;
+            }
+        }
+        for (j, a) in acc.iter().enumerate() {
+            out[dst0 + 2 * j] += a;
+        }
+    }
+    match g.n {
+        4 => fixed::<2>(g, w, out),
+        6 => fixed::<3>(g, w, out),
+        8 => fixed::<4>(g, w, out),
+        10 => fixed::<5>(g, w, out),
+        12 => fixed::<6>(g, w, out),
+        16 => fixed::<8>(g, w, out),
+        20 => fixed::<10>(g, w, out),
         n => {
-            // Stack scratch up to the 200 modes a study may ask for.
-            let mut stack = [0.0; 200];
-            let mut heap = Vec::new();
-            let acc: &mut [f64] = if n <= stack.len() {
-                &mut stack[..n]
-            } else {
-                heap.resize(n, 0.0);
-                &mut heap
-            };
-            for (row, &wn) in g.chunks_exact(n).zip(w) {
-                for (a, &gm) in acc.iter_mut().zip(row) {
-                    *a += gm * wn;
-                }
-            }
-            for (o, a) in out.iter_mut().zip(acc.iter()) {
-                *o += a;
-            }
+            let (even, odd) = (n.div_ceil(2), n / 2);
+            general(&g.from_even, even, odd, w, 0, out, 1);
+            general(&g.from_odd, odd, even, w, 1, out, 0);
         }
     }
 }
@@ -255,19 +302,21 @@ mod tests {
         );
     }
 
-    /// The fixed-size coupling kernels agree with the general one.
+    /// The coupling over the parity blocks equals the sums over the full
+    /// matrix, bit for bit, at fixed-size and general mode counts.
     #[test]
     fn coupling_kernels_agree() {
-        for n in [4usize, 5, 6, 8, 10, 12, 16, 20, 23] {
-            let g = modal::gyroscopic_matrix(n, 43.88);
-            let w: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        for n in [1usize, 2, 4, 5, 6, 8, 10, 12, 16, 20, 23] {
+            let full = modal::gyroscopic_matrix(n, 43.88);
+            let g = Parity::new(&full, n);
+            let w: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37 + 0.1).sin()).collect();
             let mut fast = vec![0.5; n];
             add_coupling(&g, &w, &mut fast);
             let mut slow = vec![0.5; n];
             let mut acc = vec![0.0; n];
             for k in 0..n {
                 for m in 0..n {
-                    acc[m] += g[k * n + m] * w[k];
+                    acc[m] += full[k * n + m] * w[k];
                 }
             }
             for m in 0..n {

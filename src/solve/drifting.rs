@@ -214,13 +214,8 @@ impl Drifting {
         for (f, coefficients) in s.forced.iter_mut().zip(&self.forced) {
             combine(coefficients, w, f);
         }
-        for ((yb, ob), terms) in y.chunks_exact(d).zip(out.chunks_exact_mut(d)).zip(&self.blocks) {
-            ob.fill(0.0);
-            for (col, &yj) in s.phi.chunks_exact(d).zip(yb) {
-                for (o, &p) in ob.iter_mut().zip(col) {
-                    *o += p * yj;
-                }
-            }
+        super::lti::apply_blocks(&s.phi, d, y, out);
+        for (ob, terms) in out.chunks_exact_mut(d).zip(&self.blocks) {
             for t in terms {
                 let (o1, o2) = (t.m * theta + t.phase).sin_cos();
                 let (g1, g2) = s.forced[t.order].split_at(d);

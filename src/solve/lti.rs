@@ -223,14 +223,7 @@ impl ConstantStage {
                 let mut z_next = vec![0.0; y.len()];
                 for j in 1..=self.intervals {
                     let t = t0 + j as f64 * self.dt;
-                    z_next.fill(0.0);
-                    for (zb, znb) in z.chunks_exact(d).zip(z_next.chunks_exact_mut(d)) {
-                        for (col, &zj) in phi.chunks_exact(d).zip(zb) {
-                            for (zn, &p) in znb.iter_mut().zip(col) {
-                                *zn += p * zj;
-                            }
-                        }
-                    }
+                    apply_blocks(phi, d, &z, &mut z_next);
                     std::mem::swap(&mut z, &mut z_next);
                     y.copy_from_slice(&z);
                     Self::add_particular(d, harmonics, theta(t), 1.0, y);
@@ -248,6 +241,42 @@ impl ConstantStage {
                     y_prev.copy_from_slice(y);
                     t_prev = t;
                 }
+            }
+        }
+    }
+}
+
+/// out_b = Φ z_b for every block b of `z` (Φ column-major d × d): a
+/// sequence of axpy passes, compiled for AVX2 where the processor has it
+/// (the same operations in the same order, no fused multiply–adds: the
+/// same rounding).
+pub(super) fn apply_blocks(phi: &[f64], d: usize, z: &[f64], out: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::model::matvec::simd_available() {
+        // SAFETY: the processor has AVX2 and FMA (checked on the line
+        // above; the detection is cached).
+        return unsafe { apply_blocks_avx2(phi, d, z, out) };
+    }
+    apply_blocks_body(phi, d, z, out)
+}
+
+/// [`apply_blocks`] for AVX2.
+///
+/// # Safety
+/// The processor must have AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn apply_blocks_avx2(phi: &[f64], d: usize, z: &[f64], out: &mut [f64]) {
+    apply_blocks_body(phi, d, z, out)
+}
+
+#[inline(always)]
+fn apply_blocks_body(phi: &[f64], d: usize, z: &[f64], out: &mut [f64]) {
+    out.fill(0.0);
+    for (zb, ob) in z.chunks_exact(d).zip(out.chunks_exact_mut(d)) {
+        for (col, &zj) in phi.chunks_exact(d).zip(zb) {
+            for (o, &p) in ob.iter_mut().zip(col) {
+                *o += p * zj;
             }
         }
     }
