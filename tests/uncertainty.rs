@@ -27,10 +27,12 @@ fn parse(text: &str) -> Study {
 }
 
 /// The worst-case amplitude [mm] over every phase of the three orders at
-/// `load` with damping ratio `zeta`, from a direct envelope run.
+/// `load` with damping ratio `zeta`, from a direct envelope run at the
+/// bands' tolerance.
 fn worst_mm(study: &Study, load: f64, zeta: f64) -> f64 {
     let mut s = study.clone();
     s.damping_ratio = zeta;
+    s.solver.rtol = study.uncertainty.as_ref().unwrap().rtol;
     let orders = s
         .orders_for(hoist::model::excitation::OrderChoice::Worst, None)
         .unwrap();
@@ -159,6 +161,46 @@ fn bands_are_identical_sequential_parallel_sharded_and_resumed() {
     }
 }
 
+/// The bands integrate at `uncertainty.rtol` (default the larger of the
+/// study's rtol and 1e-6): every band value, sample and tornado bound is
+/// within 2e-5 (relative; 7.1e-6 seen, 0.0002 mm) of the same bands at the
+/// study's rtol 1e-8, far below the percentiles' sampling error.
+#[test]
+fn the_band_tolerance_moves_the_bands_by_less_than_2e_5() {
+    let study = parse(&study_text("[0, 20000]", SECTION));
+    let spec = study.uncertainty.clone().unwrap();
+    assert_eq!(study.solver.rtol, 1e-8);
+    assert_eq!(spec.rtol, 1e-6);
+    let tight = parse(&study_text(
+        "[0, 20000]",
+        &format!(
+            "{SECTION}
+rtol = 1e-8"
+        ),
+    ));
+    let tight_spec = tight.uncertainty.clone().unwrap();
+    assert_eq!(tight_spec.rtol, 1e-8);
+    let a = uncertainty::run(&study, &spec, true, &Silent, None).unwrap();
+    let b = uncertainty::run(&tight, &tight_spec, true, &Silent, None).unwrap();
+    let mut worst: f64 = 0.0;
+    let mut compare = |x: f64, y: f64| {
+        worst = worst.max((x - y).abs() / y);
+    };
+    for (p, q) in a.bands.iter().zip(&b.bands) {
+        let (p, q) = (p.spread.unwrap(), q.spread.unwrap());
+        compare(p.p5_mm, q.p5_mm);
+        compare(p.p50_mm, q.p50_mm);
+        compare(p.p95_mm, q.p95_mm);
+    }
+    for (p, q) in a.samples.iter().chain(&a.bounds).zip(b.samples.iter().chain(&b.bounds)) {
+        for (x, y) in p.worst_mm.iter().zip(&q.worst_mm) {
+            compare(x.unwrap(), y.unwrap());
+        }
+    }
+    assert!(worst > 0.0, "the tolerances must differ in effect");
+    assert!(worst < 2e-5, "largest relative change {worst:e}");
+}
+
 fn rejected(section: &str, parts: &[&str]) {
     let err = hoist::study::parse(&study_text("[0, 20000]", section), "bad.toml".as_ref())
         .expect_err("must be rejected")
@@ -203,6 +245,10 @@ fn bad_uncertainty_input_is_named() {
         &["uncertainty.samples", "1 to"],
     );
     rejected("samples = 4", &["uncertainty", "at least one uncertain parameter"]);
+    rejected(
+        "rtol = 0\ncatenary_length_m = { distribution = \"uniform\", min = 43, max = 44 }",
+        &["uncertainty.rtol", "1e-13 to 1e-3"],
+    );
     rejected(
         "samples = 100000\nload_step_kg = 2\ncatenary_length_m = { distribution = \"uniform\", min = 43, max = 44 }",
         &["uncertainty.samples", "(case, load) runs; at most 2000000"],

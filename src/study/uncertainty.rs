@@ -18,6 +18,7 @@ pub struct UncertaintySection {
     pub samples: Option<i64>,
     pub seed: Option<i64>,
     pub load_step_kg: Option<f64>,
+    pub rtol: Option<f64>,
     pub rope_linear_density_kg_per_m: Option<DistributionEntry>,
     pub axial_stiffness_n: Option<DistributionEntry>,
     pub catenary_length_m: Option<DistributionEntry>,
@@ -313,12 +314,20 @@ pub struct UncertaintySpec {
     pub loads: Vec<f64>,
     /// The load step [kg].
     pub load_step: f64,
+    /// Relative tolerance of the bands' integrations: `uncertainty.rtol`,
+    /// default the larger of the study's `solver.rtol` and [`BAND_RTOL`].
+    pub rtol: f64,
     /// The wobble amplitude of every order [m]: the largest sweep amplitude
     /// the sweep verdict judges.
     pub amplitude: f64,
     /// The uncertain parameters, in the order of [`Parameter::ALL`].
     pub parameters: Vec<Uncertain>,
 }
+
+/// The default band tolerance floor: the bands are percentiles of a
+/// sample, whose sampling error (about 1/n of the probability) is far above
+/// an integration error of this order (docs/model.md §12b).
+pub const BAND_RTOL: f64 = 1e-6;
 
 /// The most samples a section may ask for.
 const MAX_SAMPLES: i64 = 100_000;
@@ -503,6 +512,10 @@ pub(super) fn validate(study: &Study, raw: &UncertaintySection) -> Result<Uncert
             "gives more than 10001 loads over the operating range; use a larger step",
         );
     }
+    let rtol = raw.rtol.unwrap_or(study.solver.rtol.max(BAND_RTOL));
+    if !(rtol.is_finite() && (1e-13..=1e-3).contains(&rtol)) {
+        return invalid(path, "uncertainty.rtol", rtol, "must be a number from 1e-13 to 1e-3");
+    }
     let entries = [
         &raw.rope_linear_density_kg_per_m,
         &raw.axial_stiffness_n,
@@ -585,6 +598,7 @@ pub(super) fn validate(study: &Study, raw: &UncertaintySection) -> Result<Uncert
         seed: seed as u64,
         loads,
         load_step: step,
+        rtol,
         amplitude,
         parameters,
     })

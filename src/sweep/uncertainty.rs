@@ -62,7 +62,7 @@ pub fn cases(study: &Study, spec: &UncertaintySpec) -> Vec<Case> {
 }
 
 /// The study of one case: the parameters set, the sweep on the band's load
-/// grid at the band's amplitude, no random-phase samples.
+/// grid at the band's amplitude and tolerance, no random-phase samples.
 pub fn case_study(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Result<Study, String> {
     let mut s = study.clone();
     for (u, &v) in spec.parameters.iter().zip(values) {
@@ -75,6 +75,7 @@ pub fn case_study(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Resu
     s.sweep.loads = spec.loads.clone();
     s.sweep.amplitudes = vec![spec.amplitude];
     s.sweep.phase_samples = 0;
+    s.solver.rtol = spec.rtol;
     s.uncertainty = None;
     crate::study::revalidate(s).map_err(|e| e.to_string())
 }
@@ -124,7 +125,12 @@ pub fn tasks(study: &Study, spec: &UncertaintySpec) -> Vec<CaseTask> {
 pub fn id(journal: &Journal, c: &Case, t: &CaseTask, spec: &UncertaintySpec) -> String {
     let values: Vec<String> = c.values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
     journal.id_scoped(
-        &format!("uncertainty|{}|{}", c.label, values.join(",")),
+        &format!(
+            "uncertainty|{}|{}|rtol {:016x}",
+            c.label,
+            values.join(","),
+            spec.rtol.to_bits()
+        ),
         &t.task,
         &[spec.amplitude],
     )
