@@ -192,7 +192,7 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             match &s.uncertainty {
                 None => "none (no `[uncertainty]` section)".into(),
                 Some(u) => format!(
-                    "{} Latin-hypercube samples (seed {}) of {}; {} loads every {} kg; {} (case, load) runs with the tornado's bounds, at rtol {}",
+                    "{} Latin-hypercube samples (seed {}) of {}; {} loads every {} kg; {} (case, load) runs with the tornado's bounds, at rtol {:e}",
                     u.samples,
                     u.seed,
                     u.parameters
@@ -203,7 +203,7 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
                     u.loads.len(),
                     num(u.load_step),
                     crate::sweep::uncertainty::tasks(s, u).len(),
-                    format!("{:e}", u.rtol)
+                    u.rtol
                 ),
             },
         ),

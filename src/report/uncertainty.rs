@@ -138,7 +138,7 @@ pub fn markdown(
     let spec = &b.spec;
     let _ = writeln!(
         o,
-        "\n### Uncertainty bands\n\n{} Latin-hypercube samples (seed {}, docs/model.md eqs. (55)–(57)) of the uncertain parameters below, each sample a load sweep of the criterion (each order alone and all together, {}{}) at A = {} mm per order on {} loads every {} kg over the operating range; plus each parameter alone at its bounds ({} cases, {:.1} s). Integrated at rtol {} (`uncertainty.rtol`; the verdicts at {}): the bands' integration error is far below their sampling error. A resonance peak narrower than {} kg can fall between the band's loads.\n\n| parameter | study value | distribution |\n|---|---:|---|",
+        "\n### Uncertainty bands\n\n{} Latin-hypercube samples (seed {}, docs/model.md eqs. (55)–(57)) of the uncertain parameters below, each sample a load sweep of the criterion (each order alone and all together, {}{}) at A = {} mm per order on {} loads every {} kg over the operating range; plus each parameter alone at its bounds ({} cases, {:.1} s). Integrated at rtol {:e} (`uncertainty.rtol`; the verdicts at {:e}): the bands' integration error is far below their sampling error. A resonance peak narrower than {} kg can fall between the band's loads.\n\n| parameter | study value | distribution |\n|---|---:|---|",
         spec.samples,
         spec.seed,
         super::super::analysis::friction::phases_text(study),
@@ -148,8 +148,8 @@ pub fn markdown(
         num(spec.load_step),
         1 + 2 * spec.parameters.len() + spec.samples,
         wall_s,
-        format!("{:e}", spec.rtol),
-        format!("{:e}", study.solver.rtol),
+        spec.rtol,
+        study.solver.rtol,
         num(spec.load_step)
     );
     for u in &spec.parameters {
