@@ -61,16 +61,18 @@ fn exact_stage_with_damping_and_paper_phase() {
 }
 
 /// The physical study's tail is 0.05 % off balance, so T_c drifts by
-/// 1.3e-4 over the constant-speed stage; with the head rope's density at
+/// 1.2e-4 over the constant-speed stage; with the head rope's density at
 /// the ends of its uncertainty range (7.55 and 7.86 kg/m against the
-/// balanced 7.7025) it drifts by about 1 %. The stage is then solved
-/// interval by interval at the midpoint tension of each (docs/model.md eq.
-/// (33c)). At tight tolerances (rtol 1e-11, so that the time-stepped
-/// stages contribute about 1e-9) it agrees with time stepping of the whole
-/// cycle to 5e-8 of the maximum (2.2e-8 seen; the same at rtol 1e-12, so
-/// this is the midpoint rule's own error), with and without damping, one
-/// order and all orders. The frozen-tension blocks this replaced were
-/// 2.5e-5 off at 3000 kg, all orders at their worst phases.
+/// balanced 7.7025, ±2 %) it drifts by 0.37–0.55 % (by hand: ΔT_c/T_c =
+/// (n_t ρ_t − n_h ρ)·553 m / (M_c + M_l + W) over the stage's travel). The
+/// stage is then solved interval by interval at the midpoint tension of
+/// each (docs/model.md eq. (33c)). At tight tolerances (rtol 1e-11, so
+/// that the time-stepped stages contribute about 1e-9) it agrees with time
+/// stepping of the whole cycle to 5e-8 of the maximum (2.2e-8 seen; the
+/// same at rtol 1e-12, so this is the midpoint rule's own error), with and
+/// without damping, one order and all orders. The frozen-tension blocks
+/// this replaced were 2.5e-5 off at 3000 kg, all orders at their worst
+/// phases.
 #[test]
 fn drifting_tension_matches_time_stepping() {
     let base = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
@@ -99,8 +101,31 @@ fn drifting_tension_matches_time_stepping() {
     }
 }
 
-/// A tail far off balance makes T_c change by more than 10 % over the
-/// stage: it is time-stepped.
+/// Near the 10 % limit: tail ropes of 7.0 kg/m (against the balanced
+/// 10.27) make T_c fall by about 8.9 % over the stage at 0 kg. The midpoint
+/// rule's error grows with the drift rate: against time stepping at rtol
+/// 1e-11 it is within 1e-6 of the maximum (4.8e-7 seen at 3000 kg, order 3;
+/// the time-stepped stages at the default rtol 1e-8 are about as far).
+#[test]
+fn a_drift_near_the_limit_stays_within_1e_6() {
+    let mut s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
+    s.ropes.rho_tail = 7.0;
+    s.solver.rtol = 1e-11;
+    let s = study::revalidate(s).unwrap();
+    let all: Vec<Order> = (1..=3).map(|m| Order::new(m, 1e-3)).collect();
+    for (payload, orders) in [
+        (0.0, all.clone()),
+        (3000.0, vec![Order::new(3, 1e-3)]),
+        (20_000.0, vec![Order::new(2, 1e-3)]),
+    ] {
+        let (a, b, intervals) = both(&s, payload, orders);
+        assert!(intervals > 0, "{payload} kg: the stage must be propagated");
+        assert!((a - b).abs() < 1e-6 * b, "{payload} kg: propagated {a} vs stepped {b}");
+    }
+}
+
+/// A tail far off balance (6 kg/m: T_c falls by about 11.7 % over the
+/// stage) is beyond the 10 % limit: it is time-stepped.
 #[test]
 fn not_used_when_the_tension_varies_much() {
     let mut s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();

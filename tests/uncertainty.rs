@@ -198,6 +198,9 @@ rtol = 1e-8"
         }
     }
     assert!(worst > 0.0, "the tolerances must differ in effect");
+    // The default follows a looser study tolerance (any valid one loads).
+    let loose = parse(&study_text("[0, 20000]", SECTION).replace("rtol = 1e-8 ", "rtol = 5e-3 "));
+    assert_eq!(loose.uncertainty.unwrap().rtol, 5e-3);
     assert!(worst < 2e-5, "largest relative change {worst:e}");
 }
 
@@ -247,7 +250,7 @@ fn bad_uncertainty_input_is_named() {
     rejected("samples = 4", &["uncertainty", "at least one uncertain parameter"]);
     rejected(
         "rtol = 0\ncatenary_length_m = { distribution = \"uniform\", min = 43, max = 44 }",
-        &["uncertainty.rtol", "1e-13 to 1e-3"],
+        &["uncertainty.rtol", "1e-13 to 1e-2"],
     );
     rejected(
         "samples = 100000\nload_step_kg = 2\ncatenary_length_m = { distribution = \"uniform\", min = 43, max = 44 }",

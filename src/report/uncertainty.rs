@@ -138,7 +138,7 @@ pub fn markdown(
     let spec = &b.spec;
     let _ = writeln!(
         o,
-        "\n### Uncertainty bands\n\n{} Latin-hypercube samples (seed {}, docs/model.md eqs. (55)–(57)) of the uncertain parameters below, each sample a load sweep of the criterion (each order alone and all together, {}{}) at A = {} mm per order on {} loads every {} kg over the operating range; plus each parameter alone at its bounds ({} cases, {:.1} s). Integrated at rtol {:e} (`uncertainty.rtol`; the verdicts at {:e}): the bands' integration error is far below their sampling error. A resonance peak narrower than {} kg can fall between the band's loads.\n\n| parameter | study value | distribution |\n|---|---:|---|",
+        "\n### Uncertainty bands\n\n{} Latin-hypercube samples (seed {}, docs/model.md eqs. (55)–(57)) of the uncertain parameters below, each sample a load sweep of the criterion (each order alone and all together, {}{}) at A = {} mm per order on {} loads every {} kg over the operating range; plus each parameter alone at its bounds ({} cases, {:.1} s). Integrated at rtol {:e} (`uncertainty.rtol`; the verdicts at {:e}){}. A resonance peak narrower than {} kg can fall between the band's loads.\n\n| parameter | study value | distribution |\n|---|---:|---|",
         spec.samples,
         spec.seed,
         super::super::analysis::friction::phases_text(study),
@@ -150,6 +150,11 @@ pub fn markdown(
         wall_s,
         spec.rtol,
         study.solver.rtol,
+        if spec.rtol <= crate::study::uncertainty::BAND_RTOL {
+            ": on the bundled studies 1e-6 moved band values by under 10⁻⁵ of themselves against 1e-8 (docs/validation.md §9), far below the bands' sampling error"
+        } else {
+            ""
+        },
         num(spec.load_step)
     );
     for u in &spec.parameters {

@@ -13,15 +13,16 @@
 //!   d/dt [y; o] = [[S(c²), B_m], [0, W_m]] [y; o],   W_m = [[0, mΩ], [−mΩ, 0]],
 //!
 //! whose top blocks Φ(c²) = e^{SΔ} and G_m(c²) (the forced response to a
-//! unit wobble over Δ) are entire functions of c²; no particular solution
+//! unit wobble over Δ) are analytic in c² (entire without damping); no particular solution
 //! is needed, so a natural frequency crossing the excitation is no special
 //! case. Φ and G_m are expanded in a Chebyshev series in c² over the
 //! stage's range, from the exponentials at 6 Chebyshev nodes (12 if the
 //! series has not converged at 6), truncated where its coefficients fall
 //! below 1e-11 of each row's scale; so the stage costs a few exponentials
 //! and one combination of three or four matrices per interval. The
-//! midpoint rule's own error is about 2e-8 of the maximum on the P16
-//! catenary with a 1 % drift (`tests/lti.rs`).
+//! midpoint rule's own error grows with the drift rate: 2.2e-8 of the
+//! maximum on the P16 catenary with a 0.5 % drift over the stage, 4.8e-7
+//! with a 9 % drift (`tests/lti.rs`).
 
 use super::lti::expm;
 use crate::model::catenary::{Catenary, OperatingPoint};

@@ -36,7 +36,7 @@ pub struct ConstantStage {
     /// Dimension of one block.
     dim: usize,
     kind: Kind,
-    /// Start of the stage or block [s].
+    /// Start of the stage [s].
     pub t0: f64,
     /// Sample interval Δ [s].
     pub dt: f64,
@@ -173,7 +173,7 @@ impl ConstantStage {
 
     /// The stage `(t0, t1)` at constant V, A_x = 0 and sheave rate `omega`
     /// [rad/s] with a tension that drifts (eq. (33c)): `op` carries V and
-    /// A_x, `c2_mid(t)` is c² at time t [m²/s²], sampled at the midpoint
+    /// A_x, `c2_at(t)` is c² at time t [m²/s²], sampled at the midpoint
     /// of each interval (at most `dt_max` long). One block per excitation
     /// of `excs`. None when the propagators cannot be interpolated.
     pub fn drifting(
@@ -209,7 +209,7 @@ impl ConstantStage {
         }
     }
 
-    /// Advance `y` from `self.t0` over the stage or block; `theta(t)` is the
+    /// Advance `y` from `self.t0` over the stage; `theta(t)` is the
     /// sheave angle and `each(t_prev, y_prev, t, y)` sees every interval.
     pub fn propagate(&self, y: &mut [f64], theta: impl Fn(f64) -> f64, mut each: impl FnMut(f64, &[f64], f64, &[f64])) {
         let d = self.dim;

@@ -513,8 +513,8 @@ pub(super) fn validate(study: &Study, raw: &UncertaintySection) -> Result<Uncert
         );
     }
     let rtol = raw.rtol.unwrap_or(study.solver.rtol.max(BAND_RTOL));
-    if !(rtol.is_finite() && (1e-13..=1e-3).contains(&rtol)) {
-        return invalid(path, "uncertainty.rtol", rtol, "must be a number from 1e-13 to 1e-3");
+    if !(rtol.is_finite() && (1e-13..=1e-2).contains(&rtol)) {
+        return invalid(path, "uncertainty.rtol", rtol, "must be a number from 1e-13 to 1e-2");
     }
     let entries = [
         &raw.rope_linear_density_kg_per_m,

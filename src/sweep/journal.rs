@@ -22,6 +22,12 @@ struct Line {
     rows: Vec<LoadRow>,
 }
 
+/// Bumped whenever the numbers a task gives change (the solution methods,
+/// not only the package version), so that a journal of older results is
+/// not resumed into newer ones. 2: the drifting-tension constant-speed
+/// stage (docs/model.md eq. (33c)).
+const NUMERICS: &str = "numerics 2";
+
 /// The journal of one sweep.
 pub struct Journal {
     path: PathBuf,
@@ -35,7 +41,7 @@ impl Journal {
     /// are `study_bytes`. Unreadable or truncated lines (a run killed while
     /// writing) are dropped.
     pub fn open(path: &Path, study_bytes: &[u8]) -> Result<Journal> {
-        let key = sha256_hex(&[study_bytes, env!("CARGO_PKG_VERSION").as_bytes()].concat());
+        let key = sha256_hex(&[study_bytes, env!("CARGO_PKG_VERSION").as_bytes(), NUMERICS.as_bytes()].concat());
         let mut done = HashMap::new();
         let mut kept = String::new();
         if let Ok(text) = std::fs::read_to_string(path) {
