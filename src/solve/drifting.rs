@@ -26,7 +26,7 @@
 
 use super::lti::expm;
 use crate::model::catenary::{Catenary, OperatingPoint};
-use crate::model::excitation::{EndMotion, Excitation};
+use crate::model::excitation::Excitation;
 use nalgebra::DMatrix;
 
 /// Chebyshev nodes tried: the series must have converged within them.
@@ -312,25 +312,9 @@ impl Exponentials {
         let mut b2 = vec![0.0; dim];
         for (k, &m) in ms.iter().enumerate() {
             let w = f64::from(m) * omega;
-            // e = o₁, ė = mΩ o₂, ë = −(mΩ)² o₁ (θ̈ = 0).
-            cat.end_forcing(
-                op,
-                EndMotion {
-                    e: 1.0,
-                    ed: 0.0,
-                    edd: -w * w,
-                },
-                &mut b1,
-            );
-            cat.end_forcing(
-                op,
-                EndMotion {
-                    e: 0.0,
-                    ed: w,
-                    edd: 0.0,
-                },
-                &mut b2,
-            );
+            // e = o₁, ė = mΩ o₂, ë = −(mΩ)² o₁ (θ̈ = 0): the unit wobble's
+            // sin and cos parts are the forcing of o₁ and o₂.
+            super::lti::harmonic_forcing(cat, op, 1.0, w, &mut b1, &mut b2);
             let c = dim + 2 * k;
             for i in 0..dim {
                 a[(i, c)] = b1[i] * dt;

@@ -56,6 +56,44 @@ enum Kind {
     Drifting(Drifting),
 }
 
+/// The sample intervals of a stage [t0, t1]: as few as keep each at most
+/// `dt_max` long (at least one), and their length Δ [s].
+fn sampling(t0: f64, t1: f64, dt_max: f64) -> (usize, f64) {
+    let intervals = ((t1 - t0) / dt_max).ceil().max(1.0) as usize;
+    (intervals, (t1 - t0) / intervals as f64)
+}
+
+/// The sheave-end forcing of e = A sin φ at φ̇ = w (φ̈ = 0), split into its
+/// sin φ part (e = A, ë = −A w², into `sin_part`) and its cos φ part
+/// (ė = A w, into `cos_part`): b = sin φ · sin_part + cos φ · cos_part.
+pub(super) fn harmonic_forcing(
+    cat: &Catenary,
+    op: &OperatingPoint,
+    amp: f64,
+    w: f64,
+    sin_part: &mut [f64],
+    cos_part: &mut [f64],
+) {
+    cat.end_forcing(
+        op,
+        EndMotion {
+            e: amp,
+            ed: 0.0,
+            edd: -amp * w * w,
+        },
+        sin_part,
+    );
+    cat.end_forcing(
+        op,
+        EndMotion {
+            e: 0.0,
+            ed: amp * w,
+            edd: 0.0,
+        },
+        cos_part,
+    );
+}
+
 /// exp(A) for a small dense matrix (scaling and squaring, Taylor degree 18).
 pub fn expm(a: &DMatrix<f64>) -> DMatrix<f64> {
     let norm = a
@@ -113,8 +151,7 @@ impl ConstantStage {
     ) -> Option<Self> {
         let dim = cat.dim();
         let s = DMatrix::from_row_slice(dim, dim, &cat.state_matrix(op));
-        let intervals = ((t1 - t0) / dt_max).ceil().max(1.0) as usize;
-        let dt = (t1 - t0) / intervals as f64;
+        let (intervals, dt) = sampling(t0, t1, dt_max);
         let phi_m = expm(&(&s * dt));
         // Column-major, so Φ z is a sequence of vectorisable axpy passes.
         let phi: Vec<f64> = phi_m.as_slice().to_vec();
@@ -129,24 +166,7 @@ impl ConstantStage {
                 let w = m * omega;
                 let amp = o.amplitude;
                 // e = A sin φ: the sin φ and cos φ parts of the forcing.
-                cat.end_forcing(
-                    op,
-                    EndMotion {
-                        e: amp,
-                        ed: 0.0,
-                        edd: -amp * w * w,
-                    },
-                    &mut a,
-                );
-                cat.end_forcing(
-                    op,
-                    EndMotion {
-                        e: 0.0,
-                        ed: amp * w,
-                        edd: 0.0,
-                    },
-                    &mut b,
-                );
+                harmonic_forcing(cat, op, amp, w, &mut a, &mut b);
                 let rhs = DVector::from_iterator(dim, a.iter().zip(&b).map(|(&x, &y)| Complex::new(x, y)));
                 let lhs = DMatrix::<Complex<f64>>::identity(dim, dim) * Complex::new(0.0, w) - &sc;
                 let y = lhs.lu().solve(&rhs)?;
@@ -185,8 +205,7 @@ impl ConstantStage {
         (t0, t1): (f64, f64),
         dt_max: f64,
     ) -> Option<Self> {
-        let intervals = ((t1 - t0) / dt_max).ceil().max(1.0) as usize;
-        let dt = (t1 - t0) / intervals as f64;
+        let (intervals, dt) = sampling(t0, t1, dt_max);
         let c2: Vec<f64> = (0..intervals).map(|k| c2_at(t0 + (k as f64 + 0.5) * dt)).collect();
         Some(ConstantStage {
             dim: cat.dim(),
