@@ -65,14 +65,15 @@ fn exact_stage_with_damping_and_paper_phase() {
 /// the ends of its uncertainty range (7.55 and 7.86 kg/m against the
 /// balanced 7.7025, ±2 %) it drifts by 0.37–0.55 % (by hand: ΔT_c/T_c =
 /// (n_t ρ_t − n_h ρ)·553 m / (M_c + M_l + W) over the stage's travel). The
-/// stage is then solved interval by interval at the midpoint tension of
-/// each (docs/model.md eq. (33c)). At tight tolerances (rtol 1e-11, so
-/// that the time-stepped stages contribute about 1e-9) it agrees with time
-/// stepping of the whole cycle to 5e-8 of the maximum (2.2e-8 seen; the
-/// same at rtol 1e-12, so this is the midpoint rule's own error), with and
-/// without damping, one order and all orders. The frozen-tension blocks
-/// this replaced were 2.5e-5 off at 3000 kg, all orders at their worst
-/// phases.
+/// stage is then solved interval by interval by the Magnus exponential at
+/// the midpoint of each (docs/model.md eq. (33c)). At tight tolerances
+/// (rtol 1e-11, so that the time-stepped stages contribute about 1e-9) it
+/// agrees with time stepping of the whole cycle to 1e-7 of the maximum
+/// (5.8e-8 seen: the septic interpolation (33d) at the step limit; at half
+/// of it 3.9e-9), with and without damping, one order and all orders. The
+/// frozen-tension blocks used before were 2.5e-5 off at 3000 kg, all
+/// orders at their worst phases, and the exponential midpoint rule after
+/// them 2.2e-8.
 #[test]
 fn drifting_tension_matches_time_stepping() {
     let base = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
@@ -94,7 +95,7 @@ fn drifting_tension_matches_time_stepping() {
         let (a, b, intervals) = both(&s, payload, orders.clone());
         assert!(intervals > 0, "ρ = {rho}: the stage must be propagated");
         assert!(
-            (a - b).abs() < 5e-8 * b,
+            (a - b).abs() < 1e-7 * b,
             "ρ = {rho}, ζ = {zeta}, {payload} kg, {} orders: propagated {a} vs stepped {b}",
             orders.len()
         );
@@ -102,12 +103,13 @@ fn drifting_tension_matches_time_stepping() {
 }
 
 /// Near the 10 % limit: tail ropes of 7.0 kg/m (against the balanced
-/// 10.27) make T_c fall by about 8.9 % over the stage at 0 kg. The midpoint
-/// rule's error grows with the drift rate: against time stepping at rtol
-/// 1e-11 it is within 1e-6 of the maximum (4.8e-7 seen at 3000 kg, order 3;
-/// the time-stepped stages at the default rtol 1e-8 are about as far).
+/// 10.27) make T_c fall by about 8.9 % over the stage at 0 kg. With the
+/// Magnus correction of eq. (33c) the error no longer grows with the drift
+/// rate: against time stepping at rtol 1e-11 it is within 1e-7 of the
+/// maximum (2.4e-8 seen; the exponential midpoint rule was 4.8e-7 off at
+/// 3000 kg, order 3).
 #[test]
-fn a_drift_near_the_limit_stays_within_1e_6() {
+fn a_drift_near_the_limit_stays_within_1e_7() {
     let mut s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
     s.ropes.rho_tail = 7.0;
     s.solver.rtol = 1e-11;
@@ -120,7 +122,7 @@ fn a_drift_near_the_limit_stays_within_1e_6() {
     ] {
         let (a, b, intervals) = both(&s, payload, orders);
         assert!(intervals > 0, "{payload} kg: the stage must be propagated");
-        assert!((a - b).abs() < 1e-6 * b, "{payload} kg: propagated {a} vs stepped {b}");
+        assert!((a - b).abs() < 1e-7 * b, "{payload} kg: propagated {a} vs stepped {b}");
     }
 }
 
@@ -134,4 +136,104 @@ fn not_used_when_the_tension_varies_much() {
     let (a, b, intervals) = both(&s, 0.0, vec![Order::new(2, 1e-3)]);
     assert_eq!(intervals, 0);
     assert!((a - b).abs() < 1e-12 * b);
+}
+
+/// The drifting stage's propagation alone (eq. (33c)): the state at the
+/// end of a 20 s stage whose c² falls by 10 %, against DOP853 at rtol 1e-12
+/// of the same non-autonomous ODE, for intervals of 0.02 and 0.01 s (four
+/// modes, so that ω_N Δ ≤ 0.84 and the expansions are in their asymptotic
+/// range). With the Magnus term the error falls at least 2^3.5-fold (8.4e-9
+/// → 5.4e-10 seen: fourth order); without it (the exponential midpoint rule,
+/// `c2_rate` = 0) 2^1.5–2^2.5-fold (2.3e-6 → 5.6e-7: second order), and is
+/// more than 100 times larger.
+#[test]
+fn the_drifting_stage_is_fourth_order_in_the_interval() {
+    use hoist::model::catenary::{Catenary, OperatingPoint};
+    use hoist::model::excitation::{Excitation, PhaseLaw};
+    use hoist::model::motion::Kinematics;
+    use hoist::solve::dop853::NoObserver;
+    use hoist::solve::lti::ConstantStage;
+    use hoist::solve::{Dop853, Stats, Tolerances};
+    let cat = Catenary::new(4, 43.88, 0.003);
+    let n = cat.dim();
+    let (speed, radius) = (9.31, 2.25);
+    let (t0, t1) = (13.3, 33.3);
+    let (c2_start, c2_rate) = (2.2e4, -0.1 * 2.2e4 / 20.0);
+    let c2_at = |t: f64| c2_start + c2_rate * (t - t0);
+    let exc = Excitation {
+        orders: vec![
+            Order {
+                m: 2,
+                amplitude: 1e-3,
+                phase: 0.3,
+            },
+            Order::new(3, 1e-3),
+        ],
+        radius,
+        law: PhaseLaw::RopeTravel,
+    };
+    let kin = |t: f64| Kinematics {
+        s: speed * t,
+        v: speed,
+        a: 0.0,
+    };
+    let op = |t: f64| OperatingPoint {
+        c2: c2_at(t),
+        v: -speed,
+        ax: 0.0,
+        end: exc.at(t, &kin(t)),
+    };
+    // A nonzero start: the state after some free motion.
+    let y0: Vec<f64> = (0..n).map(|i| 1e-4 * ((i as f64 * 0.61 + 0.3).sin())).collect();
+    let mut reference = y0.clone();
+    let tol = Tolerances {
+        rtol: 1e-12,
+        atol: vec![1e-16; n],
+    };
+    Dop853::new(n)
+        .integrate(
+            |t, y, dy| cat.derivative(&op(t), y, dy),
+            t0,
+            t1,
+            &mut reference,
+            None,
+            0.01,
+            &tol,
+            &mut Stats::default(),
+            &mut NoObserver,
+        )
+        .unwrap();
+    let scale = reference.iter().map(|x| x * x).sum::<f64>().sqrt();
+    // `rate` = 0 drops the commutator: the exponential midpoint rule.
+    let error = |dt: f64, rate: f64| {
+        let stage = ConstantStage::drifting(
+            &cat,
+            &op(0.5 * (t0 + t1)),
+            c2_at,
+            rate,
+            std::slice::from_ref(&exc),
+            speed / radius,
+            (t0, t1),
+            dt,
+        )
+        .expect("the series converges");
+        let mut y = y0.clone();
+        stage.propagate(&mut y, |t| kin(t).s / radius, |_, _, _, _| {});
+        y.iter()
+            .zip(&reference)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt()
+            / scale
+    };
+    let (coarse, fine) = (error(0.02, c2_rate), error(0.01, c2_rate));
+    let (mid_coarse, mid_fine) = (error(0.02, 0.0), error(0.01, 0.0));
+    let detail = format!("Magnus {coarse:.3e} → {fine:.3e}, midpoint {mid_coarse:.3e} → {mid_fine:.3e}");
+    assert!(coarse / fine > 2f64.powf(3.5), "not fourth order: {detail}");
+    let mid_order = (mid_coarse / mid_fine).log2();
+    assert!(
+        (1.5..2.5).contains(&mid_order),
+        "the midpoint rule is second order: {detail}"
+    );
+    assert!(fine < 0.01 * mid_fine, "{detail}");
 }

@@ -46,21 +46,31 @@ pub struct Catenary {
     ramp: Vec<f64>,
     constant: Vec<f64>,
     midspan: Vec<f64>,
+    /// The midspan functional s_m = sin(mπ/2) through the coupling:
+    /// (G s)_n = Σ_m G_nm s_m, for [`Catenary::midspan_jerk`].
+    coupled_midspan: Vec<f64>,
 }
 
 impl Catenary {
     /// Build the model; `modes` ≥ 1 and `length` > 0 are checked by the
     /// study validation.
     pub fn new(modes: usize, length: f64, damping_ratio: f64) -> Self {
+        let g = modal::gyroscopic_matrix(modes, length);
+        let midspan: Vec<f64> = (1..=modes).map(modal::midspan_value).collect();
+        let coupled_midspan = g
+            .chunks_exact(modes)
+            .map(|row| row.iter().zip(&midspan).map(|(a, b)| a * b).sum())
+            .collect();
         Catenary {
             modes,
             length,
             damping_ratio,
-            g: Parity::new(&modal::gyroscopic_matrix(modes, length), modes),
+            g: Parity::new(&g, modes),
             kappa: (1..=modes).map(|m| (m as f64 * PI / length).powi(2)).collect(),
             ramp: (1..=modes).map(modal::ramp_projection).collect(),
             constant: (1..=modes).map(modal::constant_projection).collect(),
-            midspan: (1..=modes).map(modal::midspan_value).collect(),
+            midspan,
+            coupled_midspan,
         }
     }
 
@@ -78,6 +88,53 @@ impl Catenary {
     /// for wider registers compiles it so too).
     #[inline(always)]
     pub(crate) fn derivative_inline(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
+        // The bundled studies' mode counts get a fixed-size copy the
+        // compiler unrolls (the same operations in the same order).
+        match self.modes {
+            10 => self.derivative_fixed::<10>(op, y, dy),
+            8 => self.derivative_fixed::<8>(op, y, dy),
+            12 => self.derivative_fixed::<12>(op, y, dy),
+            20 => self.derivative_fixed::<20>(op, y, dy),
+            _ => self.derivative_general(op, y, dy),
+        }
+    }
+
+    /// [`Catenary::derivative_inline`] for N = `N` modes.
+    #[inline(always)]
+    fn derivative_fixed<const N: usize>(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
+        let (q, qd) = y.split_at(N);
+        let (q, qd): (&[f64; N], &[f64; N]) = (q.try_into().expect("N modes"), qd.try_into().expect("N modes"));
+        let (dq, dqd) = dy.split_at_mut(N);
+        let (dq, dqd): (&mut [f64; N], &mut [f64; N]) =
+            (dq.try_into().expect("N modes"), dqd.try_into().expect("N modes"));
+        let kappa: &[f64; N] = self.kappa[..].try_into().expect("N modes");
+        let ramp: &[f64; N] = self.ramp[..].try_into().expect("N modes");
+        let constant: &[f64; N] = self.constant[..].try_into().expect("N modes");
+        for i in 0..N {
+            dq[i] = 2.0 * op.v * qd[i] + op.ax * q[i];
+        }
+        let e = &op.end;
+        let f_const = (2.0 * op.v * e.ed + op.ax * e.e) / self.length;
+        let stiff = op.c2 - op.v * op.v;
+        let damp = if self.damping_ratio > 0.0 {
+            2.0 * self.damping_ratio * PI * stiff / (op.c2.sqrt() * self.length)
+        } else {
+            0.0
+        };
+        for m in 0..N {
+            dqd[m] = -stiff * kappa[m] * q[m] - ramp[m] * e.edd - constant[m] * f_const;
+        }
+        if damp != 0.0 {
+            for m in 0..N {
+                dqd[m] -= damp * (m + 1) as f64 * qd[m];
+            }
+        }
+        add_coupling(&self.g, dq, dqd);
+        dq.copy_from_slice(qd);
+    }
+
+    #[inline(always)]
+    fn derivative_general(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
         let n = self.modes;
         let (q, qd) = y.split_at(n);
         let (dq, dqd) = dy.split_at_mut(n);
@@ -119,6 +176,48 @@ impl Catenary {
     pub fn midspan_rate(&self, y: &[f64], ed: f64) -> f64 {
         let qd = &y[self.modes..];
         qd.iter().zip(&self.midspan).map(|(a, b)| a * b).sum::<f64>() + 0.5 * ed
+    }
+
+    /// Third time derivative of the midspan displacement, y⃛(L_c/2) [m/s³],
+    /// where V and A_x are constant and c² changes at the rate `c2_rate`
+    /// [m²/s³] (the constant-speed stage; docs/model.md eq. (33d)): the
+    /// midspan functional of the time derivative of eq. (16),
+    ///
+    ///   q⃛_m = −ċ² κ_m q_m − (c² − V²) κ_m q̇_m − c_m e⃛ − d_m (2V ë + A_x ė)/L_c
+    ///          − 2ζ(ω̇_m q̇_m + ω_m q̈_m) + Σ_n G_nm (2V q̈_n + A_x q̇_n),
+    ///
+    /// from the state y, its derivative f = ẏ (so q̈ = f's velocity half),
+    /// the end motion at `op` and its third derivative `eddd` [m/s³].
+    #[inline(always)]
+    pub fn midspan_jerk(&self, op: &OperatingPoint, c2_rate: f64, y: &[f64], f: &[f64], eddd: f64) -> f64 {
+        let n = self.modes;
+        let (q, qd) = y.split_at(n);
+        let qdd = &f[n..];
+        let e = &op.end;
+        let stiff = op.c2 - op.v * op.v;
+        let mut sum = 0.0;
+        for m in 0..n {
+            let s = self.midspan[m];
+            if s != 0.0 {
+                sum += s
+                    * (-c2_rate * self.kappa[m] * q[m]
+                        - stiff * self.kappa[m] * qd[m]
+                        - self.ramp[m] * eddd
+                        - self.constant[m] * (2.0 * op.v * e.edd + op.ax * e.ed) / self.length);
+            }
+            sum += self.coupled_midspan[m] * (2.0 * op.v * qdd[m] + op.ax * qd[m]);
+        }
+        if self.damping_ratio > 0.0 {
+            // 2ζω_m = 2ζ mπ (c² − V²)/(c L_c); its rate has d/dc² [(c² − V²)/c] = (c² + V²)/(2c³).
+            let c = op.c2.sqrt();
+            let k = 2.0 * self.damping_ratio * PI / self.length;
+            let (damp, damp_rate) = (k * stiff / c, k * c2_rate * (op.c2 + op.v * op.v) / (2.0 * c * op.c2));
+            for m in 0..n {
+                let s = self.midspan[m] * (m + 1) as f64;
+                sum -= s * (damp_rate * qd[m] + damp * qdd[m]);
+            }
+        }
+        sum + 0.5 * eddd
     }
 
     /// Displacement y(x) at any point of the span [m].
@@ -274,6 +373,68 @@ pub fn moving_string_frequency(n: u32, c2: f64, v: f64, length: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The midspan jerk is the time derivative of the midspan acceleration
+    /// s·q̈ + ë/2 along a solution: with ẏ = S(c²) y + b(e, ė, ë), the
+    /// derivative is Ṡ y + S ẏ + b(ė, ë, e⃛), built here from
+    /// [`Catenary::derivative`] alone (Ṡ by a central difference in c²),
+    /// with and without damping, at V ≠ 0 and A_x ≠ 0.
+    #[test]
+    fn midspan_jerk_is_the_rate_of_the_midspan_acceleration() {
+        for (modes, zeta) in [(7, 0.0), (10, 0.0), (10, 0.02)] {
+            let cat = Catenary::new(modes, 43.88, zeta);
+            let n = cat.dim();
+            let y: Vec<f64> = (0..n).map(|i| 1e-3 * ((i as f64 * 0.73 + 0.2).sin())).collect();
+            let end = EndMotion {
+                e: 4e-4,
+                ed: -3e-3,
+                edd: 2e-2,
+            };
+            let eddd = -0.11;
+            let op = OperatingPoint {
+                c2: 2.2e4,
+                v: -9.31,
+                ax: 0.3,
+                end,
+            };
+            let c2_rate = -1.7;
+            let mut f = vec![0.0; n];
+            cat.derivative(&op, &y, &mut f);
+            // S ẏ, b(ė, ë, e⃛) and Ṡ y, each by the right-hand side.
+            let free = |c2: f64, z: &[f64]| {
+                let mut out = vec![0.0; n];
+                let op = OperatingPoint {
+                    c2,
+                    end: EndMotion::default(),
+                    ..op
+                };
+                cat.derivative(&op, z, &mut out);
+                out
+            };
+            let s_f = free(op.c2, &f);
+            let mut b_rate = vec![0.0; n];
+            cat.end_forcing(
+                &op,
+                EndMotion {
+                    e: end.ed,
+                    ed: end.edd,
+                    edd: eddd,
+                },
+                &mut b_rate,
+            );
+            let dc2 = 1e-2;
+            let (up, down) = (free(op.c2 + dc2, &y), free(op.c2 - dc2, &y));
+            let rate: Vec<f64> = (0..n)
+                .map(|i| s_f[i] + b_rate[i] + c2_rate * (up[i] - down[i]) / (2.0 * dc2))
+                .collect();
+            let want = cat.midspan_rate(&rate, eddd);
+            let got = cat.midspan_jerk(&op, c2_rate, &y, &f, eddd);
+            assert!(
+                (got - want).abs() < 1e-9 * want.abs(),
+                "N = {modes}, ζ = {zeta}: {got} vs {want}"
+            );
+        }
+    }
 
     /// The velocity-jump correction keeps the interior ẏ continuous: the
     /// sine series of the ramp x/L converges to it, so the residual at an

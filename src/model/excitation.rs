@@ -156,9 +156,20 @@ impl Excitation {
 
     /// e, ė, ë at time t (exact derivatives within a stage).
     pub fn at(&self, t: f64, k: &Kinematics) -> EndMotion {
+        self.motion(t, k, false).0
+    }
+
+    /// e, ė, ë and the third derivative e⃛ [m/s³] at time t (θ⃛ = 0 within
+    /// a stage under both phase laws, so e⃛ = Σ A_m (−3m²θ̇θ̈ sin − m³θ̇³ cos)(mθ + φ_m)).
+    pub fn at_with_jerk(&self, t: f64, k: &Kinematics) -> (EndMotion, f64) {
+        self.motion(t, k, true)
+    }
+
+    fn motion(&self, t: f64, k: &Kinematics, with_jerk: bool) -> (EndMotion, f64) {
         let (th, thd, thdd) = self.angle(t, k);
         let (s1, c1) = th.sin_cos();
         let mut out = EndMotion::default();
+        let mut jerk = 0.0;
         // sin(mθ), cos(mθ) by the Chebyshev recurrence: one sin_cos per call.
         let (mut s_prev, mut c_prev) = (0.0, 1.0); // m = 0
         let (mut s_m, mut c_m) = (s1, c1); // m = 1
@@ -173,6 +184,9 @@ impl Excitation {
                 out.e += o.amplitude * s;
                 out.ed += o.amplitude * mf * thd * c;
                 out.edd += o.amplitude * (mf * thdd * c - mf * mf * thd * thd * s);
+                if with_jerk {
+                    jerk -= o.amplitude * mf * mf * thd * (3.0 * thdd * s + mf * thd * thd * c);
+                }
             }
             let s_next = 2.0 * c1 * s_m - s_prev;
             let c_next = 2.0 * c1 * c_m - c_prev;
@@ -182,7 +196,7 @@ impl Excitation {
             c_m = c_next;
             m += 1;
         }
-        out
+        (out, jerk)
     }
 
     /// Instantaneous angular frequency of order m [rad/s]: m θ'(t).
@@ -254,6 +268,39 @@ mod tests {
             "{} vs {edd}",
             at(t).edd
         );
+    }
+
+    /// e⃛ against a central difference of ë, in the accelerating stage
+    /// (θ̈ ≠ 0) and the constant-speed stage, under both phase laws; its
+    /// e, ė, ë are those of [`Excitation::at`].
+    #[test]
+    fn third_derivative_of_the_end_motion() {
+        let p = p16_profile();
+        for law in [PhaseLaw::RopeTravel, PhaseLaw::Paper] {
+            let ex = Excitation {
+                orders: vec![
+                    Order {
+                        m: 1,
+                        amplitude: 1e-3,
+                        phase: 0.4,
+                    },
+                    Order::new(3, 2e-3),
+                ],
+                radius: 2.25,
+                law,
+            };
+            for (k, t) in [(0, 7.0), (1, 30.0)] {
+                let h = 1e-5;
+                let at = |t: f64| ex.at_with_jerk(t, &p.in_stage(k, t));
+                let (now, jerk) = at(t);
+                assert_eq!(now, ex.at(t, &p.in_stage(k, t)));
+                let fd = (at(t + h).0.edd - at(t - h).0.edd) / (2.0 * h);
+                assert!(
+                    (jerk - fd).abs() < 1e-6 * fd.abs().max(1e-3),
+                    "{law:?} stage {k}: {jerk} vs {fd}"
+                );
+            }
+        }
     }
 
     fn p16_profile() -> Profile {

@@ -73,17 +73,31 @@ pub struct Drive<'a> {
     excitation: Excitation,
     /// Sign of the rope speed along x (pulley → sheave): −1 lifting, +1 lowering.
     v_sign: f64,
+    /// dc²/dt over the constant-speed stage [m²/s³] (c² is linear in the
+    /// travel there; 0 without the stage).
+    c2_rate: f64,
 }
 
 impl<'a> Drive<'a> {
     /// The drive of one case.
     pub fn new(study: &'a Study, case: &Case) -> Self {
-        Drive {
+        let mut drive = Drive {
             study,
             payload: case.payload,
             excitation: study.excitation(case.orders.clone()),
             v_sign: -study.ropes.direction.sign(),
+            c2_rate: 0.0,
+        };
+        let b = study.profile.boundaries();
+        if b[2] > b[1] {
+            drive.c2_rate = (drive.op_without_end(1, b[2]).0.c2 - drive.op_without_end(1, b[1]).0.c2) / (b[2] - b[1]);
         }
+        drive
+    }
+
+    /// dc²/dt in the constant-speed stage [m²/s³].
+    pub fn constant_stage_c2_rate(&self) -> f64 {
+        self.c2_rate
     }
 
     /// The kinematics at (k, t).
@@ -173,7 +187,16 @@ impl<'a> Drive<'a> {
         if drift <= 1e-12 {
             ConstantStage::blocks(cat, &mid, excs, omega, t1, t2, dt_max)
         } else {
-            ConstantStage::drifting(cat, &mid, |t| self.op(1, t).c2, excs, omega, (t1, t2), dt_max)
+            ConstantStage::drifting(
+                cat,
+                &mid,
+                |t| self.op(1, t).c2,
+                self.c2_rate,
+                excs,
+                omega,
+                (t1, t2),
+                dt_max,
+            )
         }
     }
 
@@ -222,6 +245,18 @@ impl CycleModel for CatenaryCycle<'_> {
 
     fn sheave_angle(&self, k: usize, t: f64) -> f64 {
         self.drive.excitation.angle(t, &self.drive.kinematics(k, t)).0
+    }
+
+    fn exact_jerk_signals(&self) -> usize {
+        1
+    }
+
+    fn exact_derivative(&self, t: f64, y: &[f64], dy: &mut [f64], jerks: &mut [f64]) {
+        let (mut op, kin) = self.drive.op_without_end(1, t);
+        let (end, eddd) = self.drive.excitation.at_with_jerk(t, &kin);
+        op.end = end;
+        self.cat.derivative(&op, y, dy);
+        jerks[0] = self.cat.midspan_jerk(&op, self.drive.c2_rate, y, dy, eddd);
     }
 }
 

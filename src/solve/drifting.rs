@@ -4,25 +4,27 @@
 //! Under a tension law that counts the rope's weight, T_c changes with the
 //! travel when the tail ropes do not balance the head ropes, so c² = T_c/ρ
 //! drifts through the constant-speed stage while V, A_x = 0 and θ̇ = Ω stay
-//! constant. Each sample interval [t_k, t_k + Δ] is solved with the
-//! catenary frozen at the tension of its midpoint (the exponential midpoint
-//! rule, second order in Δ): the sheave motion of order m is carried by the
-//! oscillator o = (sin(mθ + φ), cos(mθ + φ)), ȯ = mΩ (o₂, −o₁), so the
-//! interval is the exact exponential of the augmented system
+//! constant, and c² is linear in t (rate ċ²). Each sample interval
+//! [t_k, t_k + Δ] is solved by the fourth-order Magnus exponential at its
+//! midpoint: the sheave motion of order m is carried by the oscillator
+//! o = (sin(mθ + φ), cos(mθ + φ)), ȯ = mΩ (o₂, −o₁), so with
 //!
-//!   d/dt [y; o] = [[S(c²), B_m], [0, W_m]] [y; o],   W_m = [[0, mΩ], [−mΩ, 0]],
+//!   d/dt [y; o] = A(c²) [y; o],   A = [[S(c²), B_m], [0, W_m]],   W_m = [[0, mΩ], [−mΩ, 0]],
 //!
-//! whose top blocks Φ(c²) = e^{SΔ} and G_m(c²) (the forced response to a
+//! the interval's propagator is exp(Δ A + (Δ³/12)[Ȧ, A]) at the midpoint
+//! tension, Ȧ = ċ² ∂A/∂c² (without the commutator: the exponential
+//! midpoint rule, second order in Δ).
+//! The top blocks Φ(c²) and G_m(c²) (the forced response to a
 //! unit wobble over Δ) are analytic in c² (entire without damping); no particular solution
 //! is needed, so a natural frequency crossing the excitation is no special
 //! case. Φ and G_m are expanded in a Chebyshev series in c² over the
 //! stage's range, from the exponentials at 6 Chebyshev nodes (12 if the
 //! series has not converged at 6), truncated where its coefficients fall
 //! below 1e-11 of each row's scale; so the stage costs a few exponentials
-//! and one combination of three or four matrices per interval. The
-//! midpoint rule's own error grows with the drift rate: 2.2e-8 of the
-//! maximum on the P16 catenary with a 0.5 % drift over the stage, 4.8e-7
-//! with a 9 % drift (`tests/lti.rs`).
+//! and one combination of three or four matrices per interval. Against
+//! time stepping the cycle maximum agrees to 5.8e-8 with a 0.5 % drift and
+//! 2.4e-8 with a 9 % drift (`tests/lti.rs`; the midpoint rule alone was
+//! 2.2e-8 and 4.8e-7 off at half the interval).
 
 use super::lti::expm;
 use crate::model::catenary::{Catenary, OperatingPoint};
@@ -42,9 +44,10 @@ const TOL: f64 = 1e-11;
 /// order m, amplitude [m] and phase φ [rad].
 struct Term {
     order: usize,
-    m: f64,
+    m: u32,
     amplitude: f64,
-    phase: f64,
+    /// sin φ and cos φ.
+    phase: (f64, f64),
 }
 
 /// Interpolated propagators of one drifting stage.
@@ -80,6 +83,7 @@ impl Drifting {
         cat: &Catenary,
         op: &OperatingPoint,
         c2_mid: &[f64],
+        c2_rate: f64,
         excs: &[Excitation],
         omega: f64,
         dt: f64,
@@ -99,9 +103,9 @@ impl Drifting {
                         });
                         Term {
                             order,
-                            m: f64::from(o.m),
+                            m: o.m,
                             amplitude: o.amplitude,
-                            phase: o.phase,
+                            phase: o.phase.sin_cos(),
                         }
                     })
                     .collect()
@@ -127,6 +131,7 @@ impl Drifting {
                         &ms,
                         omega,
                         dt,
+                        c2_rate,
                     )
                 })
                 .collect();
@@ -216,9 +221,10 @@ impl Drifting {
             combine(coefficients, w, f);
         }
         super::lti::apply_blocks(&s.phi, d, y, out);
+        let unit = theta.sin_cos();
         for (ob, terms) in out.chunks_exact_mut(d).zip(&self.blocks) {
             for t in terms {
-                let (o1, o2) = (t.m * theta + t.phase).sin_cos();
+                let (o1, o2) = super::lti::shifted_multiple(unit, t.m, t.phase);
                 let (g1, g2) = s.forced[t.order].split_at(d);
                 for ((o, &a), &b) in ob.iter_mut().zip(g1).zip(g2) {
                     *o += t.amplitude * (a * o1 + b * o2);
@@ -297,8 +303,10 @@ struct Exponentials {
 
 impl Exponentials {
     /// The exponential over Δ of the augmented system of all orders `ms`
-    /// at the operating point `op`: one matrix, dim + 2·orders square.
-    fn at(cat: &Catenary, op: &OperatingPoint, ms: &[u32], omega: f64, dt: f64) -> Self {
+    /// at the operating point `op` (the interval's midpoint), with the
+    /// fourth-order Magnus correction of a c² that changes at the rate
+    /// `c2_rate` [m²/s³]: one matrix, dim + 2·orders square.
+    fn at(cat: &Catenary, op: &OperatingPoint, ms: &[u32], omega: f64, dt: f64, c2_rate: f64) -> Self {
         let dim = cat.dim();
         let s = cat.state_matrix(op);
         let size = dim + 2 * ms.len();
@@ -322,6 +330,26 @@ impl Exponentials {
             }
             a[(c, c + 1)] = w * dt;
             a[(c + 1, c)] = -w * dt;
+        }
+        if c2_rate != 0.0 {
+            // Ω = Δ A(t_mid) + (Δ³/12) [Ȧ, A(t_mid)] (eq. (33c)): Ȧ = ċ² ∂A/∂c²,
+            // nonzero in the catenary block only (the forcing B_m does not
+            // depend on the tension). ∂S/∂c² by a central difference (S is
+            // affine in c² but for the damping's √c²).
+            let dc2 = 1e-3 * op.c2;
+            let (sp, sm) = (
+                cat.state_matrix(&OperatingPoint { c2: op.c2 + dc2, ..*op }),
+                cat.state_matrix(&OperatingPoint { c2: op.c2 - dc2, ..*op }),
+            );
+            let mut rate = DMatrix::<f64>::zeros(size, size);
+            for i in 0..dim {
+                for j in 0..dim {
+                    rate[(i, j)] = c2_rate * (sp[i * dim + j] - sm[i * dim + j]) / (2.0 * dc2);
+                }
+            }
+            // (Δ³/12)(Ȧ A − A Ȧ) = (Δ²/12)(Ȧ a − a Ȧ) with a = Δ A.
+            let commutator = &rate * &a - &a * &rate;
+            a += commutator * (dt * dt / 12.0);
         }
         let e = expm(&a);
         let block = |c0: usize, cols: usize| -> Vec<f64> {

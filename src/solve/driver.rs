@@ -10,7 +10,7 @@
 //! accepted step (eq. (33b)), and the history is sampled from it.
 
 use super::dop853::{Dop853, Stats, StepObserver, Tolerances};
-use super::hermite::midspan_quintic;
+use super::hermite::midspan_interpolant;
 use super::lti::ConstantStage;
 use crate::error::{Error, Result};
 use crate::model::excitation::{EndMotion, PhaseLaw};
@@ -32,6 +32,19 @@ pub trait CycleModel {
     fn exact_stage(&self, _t1: f64, _t2: f64, _dt_max: f64) -> Option<ConstantStage> {
         None
     }
+    /// The number of midpoint signals whose jerks
+    /// [`CycleModel::exact_derivative`] gives in the exact constant-speed
+    /// stage (0: none; the stage is then sampled twice as finely and
+    /// interpolated by quintics).
+    fn exact_jerk_signals(&self) -> usize {
+        0
+    }
+    /// dy/dt at t of the exact constant-speed stage (stage 1), and the
+    /// jerks y⃛(½) [m/s³] of the midpoint signals (one per block) into
+    /// `jerks` (eq. (33d)).
+    fn exact_derivative(&self, t: f64, y: &[f64], dy: &mut [f64], _jerks: &mut [f64]) {
+        self.derivative(1, t, y, dy);
+    }
     /// The sheave angle θ at (k, t) (for the exact stage) [rad].
     fn sheave_angle(&self, _k: usize, _t: f64) -> f64 {
         0.0
@@ -43,7 +56,8 @@ pub trait CycleModel {
 }
 
 /// One accepted step (or exact interval): the states y and their
-/// derivatives f = dy/dt at both ends.
+/// derivatives f = dy/dt at both ends, and in an exact interval the jerks
+/// of the model's midpoint signals at both ends (for septic interpolants).
 #[derive(Debug, Clone, Copy)]
 pub struct Step<'a> {
     pub t0: f64,
@@ -52,6 +66,7 @@ pub struct Step<'a> {
     pub t1: f64,
     pub y1: &'a [f64],
     pub f1: &'a [f64],
+    pub jerks: Option<(&'a [f64], &'a [f64])>,
 }
 
 /// Follows the state of a model through a cycle.
@@ -125,13 +140,14 @@ impl<M: Midpoint> Observer<M> for Tracker<M::Sample> {
         };
         let e1 = m.end(self.stage, t1);
         self.last_end = Some((t1, e1));
-        let p = midspan_quintic(
+        let p = midspan_interpolant(
             t0,
             (y0, step.f0),
             &e0,
             t1,
             (y1, step.f1),
             &e1,
+            step.jerks.map(|(a, b)| (a[0], b[0])),
             |y, e| m.midspan(y, e),
             |y, ed| m.midspan_rate(y, ed),
         );
@@ -204,7 +220,15 @@ struct Steps<'a, M: CycleModel, O: Observer<M>> {
 
 impl<M: CycleModel, O: Observer<M>> StepObserver for Steps<'_, M, O> {
     fn accepted(&mut self, t0: f64, y0: &[f64], f0: &[f64], t1: f64, y1: &[f64], f1: &[f64]) {
-        let step = Step { t0, y0, f0, t1, y1, f1 };
+        let step = Step {
+            t0,
+            y0,
+            f0,
+            t1,
+            y1,
+            f1,
+            jerks: None,
+        };
         self.observer.accepted(self.model, &step);
     }
 }
@@ -234,13 +258,20 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
             model.stage_jump(k, b[k], &mut y);
         }
         observer.stage(k);
+        // With the jerks of the midpoint signals the exact stage is sampled
+        // at the step limit and interpolated by septics (eq. (33d)), else at
+        // half of it by quintics.
+        let signals = model.exact_jerk_signals();
+        let dt_exact = if signals > 0 { hmax } else { hmax / 2.0 };
         if k == 1
             && study.solver.exact_constant_speed
-            && let Some(exact) = model.exact_stage(b[1], b[2], hmax / 2.0)
+            && let Some(exact) = model.exact_stage(b[1], b[2], dt_exact)
         {
-            // The derivatives at the interval ends, for the observer's
-            // interpolants (the end of one interval is the start of the next).
+            // The derivatives (and jerks) at the interval ends, for the
+            // observer's interpolants (the end of one interval is the start
+            // of the next).
             let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
+            let (mut j0, mut j1) = (vec![0.0; signals], vec![0.0; signals]);
             let mut f0_at = None;
             let mut calls = 0u64;
             exact.propagate(
@@ -248,10 +279,10 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
                 |t| model.sheave_angle(1, t),
                 |t0, y0, t1, y1| {
                     if f0_at != Some(t0) {
-                        model.derivative(1, t0, y0, &mut f0);
+                        model.exact_derivative(t0, y0, &mut f0, &mut j0);
                         calls += 1;
                     }
-                    model.derivative(1, t1, y1, &mut f1);
+                    model.exact_derivative(t1, y1, &mut f1, &mut j1);
                     calls += 1;
                     let step = Step {
                         t0,
@@ -260,9 +291,11 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
                         t1,
                         y1,
                         f1: &f1,
+                        jerks: (signals > 0).then_some((&j0[..], &j1[..])),
                     };
                     observer.accepted(model, &step);
                     std::mem::swap(&mut f0, &mut f1);
+                    std::mem::swap(&mut j0, &mut j1);
                     f0_at = Some(t1);
                 },
             );

@@ -14,7 +14,7 @@
 //! stage, one exact propagator), so they share one time grid.
 //!
 //! **Sampling.** Each response is a quintic Hermite interpolant over a step
-//! (eq. (33b)); the envelope (not a polynomial) is evaluated at [`POINTS`] + 1 points per step
+//! (eq. (33b); a septic over an interval of the exact stage, eq. (33d)); the envelope (not a polynomial) is evaluated at [`POINTS`] + 1 points per step
 //! and refined by golden-section search around the best of them, to 1e-3 of
 //! the step. The envelope holds frequencies up to about twice the fastest
 //! response ω, so the search leaves the maximum at most 2·10⁻⁶(ωh)² low
@@ -25,7 +25,7 @@
 use super::cycle::{Case, Drive};
 use super::dop853::Stats;
 use super::driver::{self, CycleModel, Observer, Step};
-use super::hermite::Quintic;
+use super::hermite::Hermite;
 use super::lti::ConstantStage;
 use crate::error::{Error, Result};
 use crate::model::catenary::Catenary;
@@ -95,8 +95,9 @@ impl Columns<'_> {
     }
 
     /// The end motions of every column at (k, t), into `out` (2M values):
-    /// sin(mθ) and cos(mθ) by the Chebyshev recurrence from one sin_cos.
-    fn ends_into(&self, k: usize, t: f64, out: &mut [EndMotion]) {
+    /// sin(mθ) and cos(mθ) by the Chebyshev recurrence from one sin_cos;
+    /// with `jerks`, their third derivatives too (θ⃛ = 0 within a stage).
+    fn ends_into(&self, k: usize, t: f64, out: &mut [EndMotion], mut jerks: Option<&mut [f64]>) {
         let kin = self.drive.kinematics(k, t);
         let (th, thd, thdd) = self.drive.excitation().angle(t, &kin);
         let (s1, c1) = th.sin_cos();
@@ -120,12 +121,18 @@ impl Columns<'_> {
                 ed: -UNIT * w * s_m,
                 edd: -UNIT * (mf * thdd * s_m + w2 * c_m),
             };
+            if let Some(jerks) = jerks.as_deref_mut() {
+                // d/dt of ë: −3m²θ̇θ̈ (sin, cos) − m³θ̇³ (cos, −sin).
+                let (a, b) = (3.0 * mf * w * thdd, w2 * w);
+                jerks[2 * j] = -UNIT * (a * s_m + b * c_m);
+                jerks[2 * j + 1] = UNIT * (b * s_m - a * c_m);
+            }
         }
     }
 
     fn ends(&self, k: usize, t: f64) -> Vec<EndMotion> {
         let mut out = vec![EndMotion::default(); self.columns.len()];
-        self.ends_into(k, t, &mut out);
+        self.ends_into(k, t, &mut out, None);
         out
     }
 }
@@ -140,9 +147,9 @@ impl CycleModel for Columns<'_> {
         if crate::model::matvec::simd_available() {
             // SAFETY: the processor has AVX2 and FMA (checked on the line
             // above; the detection is cached).
-            return unsafe { self.derivative_avx2(k, t, y, dy) };
+            return unsafe { self.derivative_avx2(k, t, y, dy, None) };
         }
-        self.derivative_body(k, t, y, dy)
+        self.derivative_body(k, t, y, dy, None)
     }
 
     fn stage_jump(&self, k: usize, t: f64, y: &mut [f64]) {
@@ -160,6 +167,20 @@ impl CycleModel for Columns<'_> {
     fn sheave_angle(&self, k: usize, t: f64) -> f64 {
         self.drive.excitation().angle(t, &self.drive.kinematics(k, t)).0
     }
+
+    fn exact_jerk_signals(&self) -> usize {
+        self.columns.len()
+    }
+
+    fn exact_derivative(&self, t: f64, y: &[f64], dy: &mut [f64], jerks: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::model::matvec::simd_available() {
+            // SAFETY: the processor has AVX2 and FMA (checked on the line
+            // above; the detection is cached).
+            return unsafe { self.derivative_avx2(1, t, y, dy, Some(jerks)) };
+        }
+        self.derivative_body(1, t, y, dy, Some(jerks))
+    }
 }
 
 impl Columns<'_> {
@@ -171,12 +192,14 @@ impl Columns<'_> {
     /// The processor must have AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn derivative_avx2(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
-        self.derivative_body(k, t, y, dy)
+    unsafe fn derivative_avx2(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64], jerks: Option<&mut [f64]>) {
+        self.derivative_body(k, t, y, dy, jerks)
     }
 
+    /// dy/dt at (k, t), and with `jerks` each column's midspan jerk
+    /// (constant V and A_x: the exact stage).
     #[inline(always)]
-    fn derivative_body(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64]) {
+    fn derivative_body(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64], jerks: Option<&mut [f64]>) {
         let n = self.block();
         let (mut op, _) = self.drive.op_without_end(k, t);
         // A small stack buffer for the usual few orders (zeroing a large one
@@ -189,10 +212,30 @@ impl Columns<'_> {
             heap.resize(self.columns.len(), EndMotion::default());
             &mut heap
         };
-        self.ends_into(k, t, ends);
-        for ((end, yb), dyb) in ends.iter().zip(y.chunks_exact(n)).zip(dy.chunks_exact_mut(n)) {
-            op.end = *end;
-            self.cat.derivative_inline(&op, yb, dyb);
+        match jerks {
+            None => {
+                self.ends_into(k, t, ends, None);
+                for ((end, yb), dyb) in ends.iter().zip(y.chunks_exact(n)).zip(dy.chunks_exact_mut(n)) {
+                    op.end = *end;
+                    self.cat.derivative_inline(&op, yb, dyb);
+                }
+            }
+            Some(jerks) => {
+                // The ends' third derivatives go into `jerks` first, then
+                // each is replaced by its column's midspan jerk.
+                self.ends_into(k, t, ends, Some(&mut *jerks));
+                let rate = self.drive.constant_stage_c2_rate();
+                for (((end, yb), dyb), j) in ends
+                    .iter()
+                    .zip(y.chunks_exact(n))
+                    .zip(dy.chunks_exact_mut(n))
+                    .zip(jerks)
+                {
+                    op.end = *end;
+                    self.cat.derivative_inline(&op, yb, dyb);
+                    *j = self.cat.midspan_jerk(&op, rate, yb, dyb, *j);
+                }
+            }
         }
     }
 }
@@ -210,7 +253,12 @@ struct Follow {
     scale: Vec<f64>,
     phases: Vec<f64>,
     stage: usize,
-    last_ends: Option<(f64, Vec<EndMotion>)>,
+    /// The end motions at the previous step's end (and when), and a
+    /// buffer for the next: reused from step to step.
+    last_ends: Option<f64>,
+    ends: [Vec<EndMotion>; 2],
+    /// The per-column interpolants of the current step (reused buffer).
+    interps: Vec<Hermite>,
     worst: Best,
     worst_phases: Vec<f64>,
     worst_unit: Vec<f64>,
@@ -227,7 +275,7 @@ struct Follow {
 
 impl Follow {
     /// Σ_m s_m √(S_m² + C_m²) at t from the per-column interps.
-    fn envelope(&self, interps: &[Quintic], t: f64) -> f64 {
+    fn envelope(&self, interps: &[Hermite], t: f64) -> f64 {
         interps
             .chunks_exact(2)
             .zip(&self.scale)
@@ -242,8 +290,8 @@ impl Follow {
     /// the refinement could not overtake.
     fn step_max(t0: f64, t1: f64, best: f64, f: impl Fn(f64) -> f64) -> (f64, f64) {
         let h = t1 - t0;
-        let ts: Vec<f64> = (0..=POINTS).map(|i| t0 + h * i as f64 / POINTS as f64).collect();
-        let vs: Vec<f64> = ts.iter().map(|&t| f(t)).collect();
+        let ts: [f64; POINTS + 1] = std::array::from_fn(|i| t0 + h * i as f64 / POINTS as f64);
+        let vs: [f64; POINTS + 1] = ts.map(&f);
         let (i, _) = vs
             .iter()
             .enumerate()
@@ -267,29 +315,50 @@ impl Observer<Columns<'_>> for Follow {
     }
 
     fn accepted(&mut self, m: &Columns, step: &Step) {
-        let Step { t0, y0, f0, t1, y1, f1 } = *step;
+        let Step {
+            t0,
+            y0,
+            f0,
+            t1,
+            y1,
+            f1,
+            jerks,
+        } = *step;
         let n = m.block();
-        let e0 = match self.last_ends.take() {
-            Some((t, e)) if t == t0 => e,
-            _ => m.ends(self.stage, t0),
-        };
-        let e1 = m.ends(self.stage, t1);
-        let interps: Vec<Quintic> = (0..m.columns.len())
-            .map(|c| {
-                let block = c * n..(c + 1) * n;
-                super::hermite::midspan_quintic(
-                    t0,
-                    (&y0[block.clone()], &f0[block.clone()]),
-                    &e0[c],
-                    t1,
-                    (&y1[block.clone()], &f1[block]),
-                    &e1[c],
-                    |y, e| m.cat.midspan(y, e),
-                    |y, ed| m.cat.midspan_rate(y, ed),
-                )
-            })
-            .collect();
-        self.last_ends = Some((t1, e1));
+        let [mut e0, mut e1] = std::mem::take(&mut self.ends);
+        e0.resize(m.columns.len(), EndMotion::default());
+        e1.resize(m.columns.len(), EndMotion::default());
+        if self.last_ends != Some(t0) {
+            m.ends_into(self.stage, t0, &mut e0, None);
+        }
+        m.ends_into(self.stage, t1, &mut e1, None);
+        let mut interps = std::mem::take(&mut self.interps);
+        interps.clear();
+        interps.extend((0..m.columns.len()).map(|c| {
+            let block = c * n..(c + 1) * n;
+            super::hermite::midspan_interpolant(
+                t0,
+                (&y0[block.clone()], &f0[block.clone()]),
+                &e0[c],
+                t1,
+                (&y1[block.clone()], &f1[block]),
+                &e1[c],
+                jerks.map(|(a, b)| (a[c], b[c])),
+                |y, e| m.cat.midspan(y, e),
+                |y, ed| m.cat.midspan_rate(y, ed),
+            )
+        }));
+        // The end of this step is the start of the next.
+        self.last_ends = Some(t1);
+        self.ends = [e1, e0];
+        self.judge(&interps, t0, t1);
+        self.interps = interps;
+    }
+}
+
+impl Follow {
+    /// Update the maxima with the interpolants of one step [t0, t1].
+    fn judge(&mut self, interps: &[Hermite], t0: f64, t1: f64) {
         // Bounds of each order's Z_m over the step from the interpolants'
         // coefficients (Z_m ≤ √(b_S² + b_C²)): most steps lie well below
         // the maxima so far and need no sampling (the maxima are the same;
@@ -303,7 +372,7 @@ impl Observer<Columns<'_>> for Follow {
         let (v, t) = if z_bound.iter().sum::<f64>() <= self.worst.max {
             (0.0, t0)
         } else {
-            Self::step_max(t0, t1, self.worst.max, |t| self.envelope(&interps, t))
+            Self::step_max(t0, t1, self.worst.max, |t| self.envelope(interps, t))
         };
         if v > self.worst.max {
             self.worst = Best { max: v, time: t };
@@ -332,7 +401,7 @@ impl Observer<Columns<'_>> for Follow {
             }
         }
         // 3. the study's phases: linear combinations of the interpolants, exact maxima
-        let mut all = Quintic::zero(t0, t1);
+        let mut all = Hermite::zero(t0, t1);
         for (j, sc) in interps.chunks_exact(2).enumerate() {
             let (s, c) = self.phases[j].sin_cos();
             let one = sc[0].scaled(self.scale[j] * c).plus(&sc[1].scaled(self.scale[j] * s));
@@ -346,7 +415,7 @@ impl Observer<Columns<'_>> for Follow {
         }
         // 4. extra phase sets
         for (set, best) in self.sets.iter().zip(self.sets_best.iter_mut()) {
-            let mut p = Quintic::zero(t0, t1);
+            let mut p = Hermite::zero(t0, t1);
             for (j, sc) in interps.chunks_exact(2).enumerate() {
                 let (s, c) = set[j].sin_cos();
                 p = p
@@ -455,6 +524,8 @@ fn envelope_of(study: &Study, case: &Case, sets: &[Vec<f64>], worst_only: bool) 
         phases: orders.iter().map(|o| o.phase).collect(),
         stage: 0,
         last_ends: None,
+        ends: [Vec::new(), Vec::new()],
+        interps: Vec::new(),
         worst: zero,
         worst_phases: vec![0.0; orders.len()],
         worst_unit: vec![0.0; orders.len()],

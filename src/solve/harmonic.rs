@@ -4,7 +4,7 @@
 //! amplitude–frequency curve (P16 Fig. 19b) and the tests.
 
 use super::dop853::{Dop853, Stats, StepObserver, Tolerances};
-use super::hermite::midspan_quintic;
+use super::hermite::midspan_interpolant;
 use crate::error::Result;
 use crate::model::catenary::{Catenary, OperatingPoint};
 use crate::model::excitation::EndMotion;
@@ -54,13 +54,14 @@ struct MaxObserver<'a> {
 impl StepObserver for MaxObserver<'_> {
     fn accepted(&mut self, t0: f64, y0: &[f64], f0: &[f64], t1: f64, y1: &[f64], f1: &[f64]) {
         let cat = self.cat;
-        let p = midspan_quintic(
+        let p = midspan_interpolant(
             t0,
             (y0, f0),
             &self.h.end(t0),
             t1,
             (y1, f1),
             &self.h.end(t1),
+            None,
             |y, e| cat.midspan(y, e),
             |y, ed| cat.midspan_rate(y, ed),
         );

@@ -1,17 +1,22 @@
-//! Quintic Hermite interpolation of a scalar signal over one step, from its
-//! values, rates and accelerations at both ends (docs/model.md eq. (33b);
-//! dense output of order 5, error ≈ (ωh)⁶/46 080 of the amplitude for
-//! content at ω).
+//! Hermite interpolation of a scalar signal over one step (docs/model.md
+//! eq. (33b)): quintic from its values, rates and accelerations at both
+//! ends (dense output of order 5, error ≈ (ωh)⁶/46 080 of the amplitude
+//! for content at ω), septic where the jerks are known too (the exact
+//! constant-speed stage, eq. (33d); error ≈ (ωh)⁸/10 321 920).
 //!
 //! The accelerations come free: the integrator has the state derivative at
 //! both ends of every step, and the second derivative of a linear
 //! functional of the positions is the same functional of the derivative's
 //! velocity half.
 
-/// p(s) = Σ c_k s^k, k = 0 … 5, on s ∈ [0, 1], t = t0 + s h.
+/// The largest coefficient count (degree 7).
+const COEFFS: usize = 8;
+
+/// p(s) = Σ c_k s^k, k = 0 … 7, on s ∈ [0, 1], t = t0 + s h (the
+/// coefficients above the interpolant's degree are zero).
 #[derive(Debug, Clone, Copy)]
-pub struct Quintic {
-    c: [f64; 6],
+pub struct Hermite {
+    c: [f64; COEFFS],
     t0: f64,
     h: f64,
 }
@@ -24,8 +29,8 @@ pub struct Jet {
     pub acc: f64,
 }
 
-impl Quintic {
-    /// From the jets of the signal at t0 and t1.
+impl Hermite {
+    /// The quintic from the jets of the signal at t0 and t1.
     pub fn new(t0: f64, a: Jet, t1: f64, b: Jet) -> Self {
         let h = t1 - t0;
         let (c0, c1, c2) = (a.value, a.rate * h, 0.5 * a.acc * h * h);
@@ -33,7 +38,7 @@ impl Quintic {
         let d = b.value - (c0 + c1 + c2);
         let e = b.rate * h - (c1 + 2.0 * c2);
         let f = b.acc * h * h - 2.0 * c2;
-        Quintic {
+        Hermite {
             c: [
                 c0,
                 c1,
@@ -41,6 +46,36 @@ impl Quintic {
                 10.0 * d - 4.0 * e + 0.5 * f,
                 -15.0 * d + 7.0 * e - f,
                 6.0 * d - 3.0 * e + 0.5 * f,
+                0.0,
+                0.0,
+            ],
+            t0,
+            h,
+        }
+    }
+
+    /// The septic from the jets and the jerks `ja`, `jb` (third time
+    /// derivatives) of the signal at t0 and t1.
+    pub fn septic(t0: f64, a: Jet, ja: f64, t1: f64, b: Jet, jb: f64) -> Self {
+        let h = t1 - t0;
+        let (c0, c1, c2, c3) = (a.value, a.rate * h, 0.5 * a.acc * h * h, ja * h * h * h / 6.0);
+        // p(1), p'(1), p''(1), p'''(1) less the part of c0 + … + c3 s³.
+        let d0 = b.value - (c0 + c1 + c2 + c3);
+        let d1 = b.rate * h - (c1 + 2.0 * c2 + 3.0 * c3);
+        let d2 = b.acc * h * h - (2.0 * c2 + 6.0 * c3);
+        let d3 = jb * h * h * h - 6.0 * c3;
+        // The inverse of [[1, 1, 1, 1], [4, 5, 6, 7], [12, 20, 30, 42],
+        // [24, 60, 120, 210]] (the conditions on c4 … c7).
+        Hermite {
+            c: [
+                c0,
+                c1,
+                c2,
+                c3,
+                35.0 * d0 - 15.0 * d1 + 2.5 * d2 - d3 / 6.0,
+                -84.0 * d0 + 39.0 * d1 - 7.0 * d2 + 0.5 * d3,
+                70.0 * d0 - 34.0 * d1 + 6.5 * d2 - 0.5 * d3,
+                -20.0 * d0 + 10.0 * d1 - 2.0 * d2 + d3 / 6.0,
             ],
             t0,
             h,
@@ -49,8 +84,8 @@ impl Quintic {
 
     /// p ≡ 0 over [t0, t1].
     pub fn zero(t0: f64, t1: f64) -> Self {
-        Quintic {
-            c: [0.0; 6],
+        Hermite {
+            c: [0.0; COEFFS],
             t0,
             h: t1 - t0,
         }
@@ -58,15 +93,15 @@ impl Quintic {
 
     /// k·p.
     pub fn scaled(&self, k: f64) -> Self {
-        Quintic {
+        Hermite {
             c: self.c.map(|c| k * c),
             ..*self
         }
     }
 
     /// p + q of two interpolants over the same step.
-    pub fn plus(&self, q: &Quintic) -> Self {
-        Quintic {
+    pub fn plus(&self, q: &Hermite) -> Self {
+        Hermite {
             c: std::array::from_fn(|i| self.c[i] + q.c[i]),
             ..*self
         }
@@ -82,8 +117,8 @@ impl Quintic {
         self.c.iter().map(|c| c.abs()).sum()
     }
 
-    /// [`Quintic::max_abs`] if it exceeds `best`; most steps lie well below
-    /// the maximum so far, and [`Quintic::bound`] says so without the roots.
+    /// [`Hermite::max_abs`] if it exceeds `best`; most steps lie well below
+    /// the maximum so far, and [`Hermite::bound`] says so without the roots.
     pub fn max_abs_above(&self, best: f64) -> Option<(f64, f64)> {
         if self.bound() <= best {
             return None;
@@ -103,8 +138,8 @@ impl Quintic {
             }
         };
         consider(1.0);
-        let d: [f64; 5] = std::array::from_fn(|k| (k + 1) as f64 * self.c[k + 1]);
-        let mut roots = [0.0; 5];
+        let d: [f64; COEFFS - 1] = std::array::from_fn(|k| (k + 1) as f64 * self.c[k + 1]);
+        let mut roots = [0.0; COEFFS - 1];
         let count = unit_roots(&d, &mut roots);
         for &s in &roots[..count] {
             consider(s);
@@ -118,7 +153,7 @@ fn horner(c: &[f64], s: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &ck| acc * s + ck)
 }
 
-/// The real roots in (0, 1) of the polynomial Σ c_k s^k (degree ≤ 5) into
+/// The real roots in (0, 1) of the polynomial Σ c_k s^k (degree ≤ 6) into
 /// `out`, returning their count. The roots of the derivative split [0, 1]
 /// into pieces on which the polynomial is monotone; a piece whose ends
 /// differ in sign holds one root, found by bisection to 1e-12.
@@ -130,11 +165,11 @@ fn unit_roots(c: &[f64], out: &mut [f64]) -> usize {
     if deg == 0 {
         return 0;
     }
-    let mut ends = [0.0; 6];
+    let mut ends = [0.0; COEFFS];
     let mut n_ends = 1;
     if deg > 1 {
-        let d: [f64; 5] = std::array::from_fn(|k| if k < deg { (k + 1) as f64 * c[k + 1] } else { 0.0 });
-        let mut crit = [0.0; 5];
+        let d: [f64; COEFFS - 1] = std::array::from_fn(|k| if k < deg { (k + 1) as f64 * c[k + 1] } else { 0.0 });
+        let mut crit = [0.0; COEFFS - 1];
         let m = unit_roots(&d[..deg], &mut crit);
         ends[1..=m].copy_from_slice(&crit[..m]);
         n_ends += m;
@@ -171,27 +206,33 @@ fn unit_roots(c: &[f64], out: &mut [f64]) -> usize {
 
 use crate::model::excitation::EndMotion;
 
-/// The quintic Hermite interpolant of a midpoint signal over one step, from
-/// the states y, their derivatives f and the end motions at both ends;
+/// The Hermite interpolant of a midpoint signal over one step, from the
+/// states y, their derivatives f and the end motions at both ends;
 /// `value(y, e)` gives the midpoint of a state and `rate(y, ė)` its rate
-/// (from the velocity half of y), so `rate(f, ë)` is its acceleration.
+/// (from the velocity half of y), so `rate(f, ë)` is its acceleration. A
+/// quintic, or the septic when the signal's jerks at both ends are given.
 #[allow(clippy::too_many_arguments)]
-pub fn midspan_quintic(
+pub fn midspan_interpolant(
     t0: f64,
     (y0, f0): (&[f64], &[f64]),
     e0: &EndMotion,
     t1: f64,
     (y1, f1): (&[f64], &[f64]),
     e1: &EndMotion,
+    jerks: Option<(f64, f64)>,
     value: impl Fn(&[f64], f64) -> f64,
     rate: impl Fn(&[f64], f64) -> f64,
-) -> Quintic {
+) -> Hermite {
     let jet = |y: &[f64], f: &[f64], e: &EndMotion| Jet {
         value: value(y, e.e),
         rate: rate(y, e.ed),
         acc: rate(f, e.edd),
     };
-    Quintic::new(t0, jet(y0, f0, e0), t1, jet(y1, f1, e1))
+    let (a, b) = (jet(y0, f0, e0), jet(y1, f1, e1));
+    match jerks {
+        Some((ja, jb)) => Hermite::septic(t0, a, ja, t1, b, jb),
+        None => Hermite::new(t0, a, t1, b),
+    }
 }
 
 #[cfg(test)]
@@ -225,7 +266,7 @@ mod tests {
         // Not symmetric about t = 1 (m is odd about it), so the largest |m|
         // is at one extremum only.
         let (t0, t1) = (-0.3, 2.9);
-        let p = Quintic::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
+        let p = Hermite::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
         for t in [-0.3, 0.0, 0.7, 1.3, 2.9] {
             assert!((p.at(t) - m(t)).abs() < 1e-11, "{} vs {}", p.at(t), m(t));
         }
@@ -270,7 +311,7 @@ mod tests {
         let m = |t: f64| (w * t).sin();
         let r = |t: f64| w * (w * t).cos();
         let a = |t: f64| -w * w * (w * t).sin();
-        let p = Quintic::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
+        let p = Hermite::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
         let (v, t) = p.max_abs();
         assert!(p.bound() >= v && p.max_abs_above(v).is_none() && p.max_abs_above(0.9 * v) == Some((v, t)));
         // The documented error bound (ωh)⁶/46 080 of the amplitude.
@@ -286,7 +327,7 @@ mod tests {
         let r = |t: f64| w * (w * t).cos();
         let a = |t: f64| -w * w * (w * t).sin();
         let err = |h: f64| {
-            let p = Quintic::new(0.2, jet(m, r, a, 0.2), 0.2 + h, jet(m, r, a, 0.2 + h));
+            let p = Hermite::new(0.2, jet(m, r, a, 0.2), 0.2 + h, jet(m, r, a, 0.2 + h));
             (0..=100)
                 .map(|i| 0.2 + h * i as f64 / 100.0)
                 .map(|t| (p.at(t) - m(t)).abs())
@@ -294,5 +335,68 @@ mod tests {
         };
         let order = (err(0.4) / err(0.2)).log2();
         assert!((5.6..6.4).contains(&order), "observed order {order}");
+    }
+
+    /// The septic from value, rate, acceleration and jerk at both ends
+    /// reproduces any polynomial of degree 7, and finds its extrema.
+    #[test]
+    fn septic_reproduces_a_septic() {
+        let c = [0.3, -1.2, 0.7, 2.0, -0.4, 1.1, -0.8, 0.25];
+        let d = |k: usize, t: f64| -> f64 {
+            // the k-th derivative of Σ c_i t^i
+            (k..8)
+                .map(|i| c[i] * ((i - k + 1)..=i).map(|x| x as f64).product::<f64>() * t.powi((i - k) as i32))
+                .sum()
+        };
+        let at = |t: f64| Jet {
+            value: d(0, t),
+            rate: d(1, t),
+            acc: d(2, t),
+        };
+        let (t0, t1) = (-1.1, 1.9);
+        let p = Hermite::septic(t0, at(t0), d(3, t0), t1, at(t1), d(3, t1));
+        for i in 0..=20 {
+            let t = t0 + (t1 - t0) * i as f64 / 20.0;
+            assert!(
+                (p.at(t) - d(0, t)).abs() < 1e-11 * (1.0 + d(0, t).abs()),
+                "{t}: {} vs {}",
+                p.at(t),
+                d(0, t)
+            );
+        }
+        let fine = (0..=300_000)
+            .map(|i| t0 + (t1 - t0) * i as f64 / 300_000.0)
+            .map(|t| (d(0, t).abs(), t))
+            .fold((0.0, 0.0), |b, x| if x.0 > b.0 { x } else { b });
+        let (v, t) = p.max_abs();
+        assert!(
+            (v - fine.0).abs() < 1e-9 * fine.0 && (t - fine.1).abs() < 1e-4,
+            "{v} at {t}, grid {fine:?}"
+        );
+    }
+
+    /// The septic's error for a sinusoid falls as the eighth power of the
+    /// step and is within its bound (ωh)⁸/10 321 920.
+    #[test]
+    fn septic_error_falls_as_the_eighth_power_of_the_step() {
+        let w = 3.0;
+        let m = |t: f64| (w * t).sin();
+        let r = |t: f64| w * (w * t).cos();
+        let a = |t: f64| -w * w * (w * t).sin();
+        let j = |t: f64| -w * w * w * (w * t).cos();
+        let err = |h: f64| {
+            let (t0, t1) = (0.2, 0.2 + h);
+            let p = Hermite::septic(t0, jet(m, r, a, t0), j(t0), t1, jet(m, r, a, t1), j(t1));
+            (0..=200)
+                .map(|i| t0 + h * i as f64 / 200.0)
+                .map(|t| (p.at(t) - m(t)).abs())
+                .fold(0.0, f64::max)
+        };
+        let order = (err(0.6) / err(0.3)).log2();
+        assert!((7.6..8.4).contains(&order), "observed order {order}");
+        for h in [0.1, 0.3, 0.6] {
+            let bound = (w * h).powi(8) / 10_321_920.0;
+            assert!(err(h) <= bound, "h = {h}: error {} above the bound {bound}", err(h));
+        }
     }
 }

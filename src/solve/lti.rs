@@ -5,11 +5,12 @@
 //! ẏ = S y + Σ_k Im[F_k e^{iφ_k(t)}], φ_k = m_k θ(t), ω_k = m_k Ω.
 //! Its solution is y = y_p + z with the particular solution
 //! y_p = Σ_k Im[Y_k e^{iφ_k}], (iω_k I − S) Y_k = F_k, and the free part
-//! z(t + Δ) = Φ z(t), Φ = exp(SΔ) (scaling and squaring with a Taylor
-//! series). Sampling every Δ gives the state exactly (to round-off) at
-//! each sample, so the maximum over the stage comes from the same quintic
-//! Hermite interpolant as the time-stepped stages (docs/model.md eq. (33b);
-//! the cycle driver evaluates the derivative at the samples). This is the speed-up
+//! z(t + Δ) = Φ z(t), Φ = exp(SΔ) (balanced, then scaling and squaring
+//! with a Taylor polynomial). Sampling every Δ gives the state exactly (to
+//! round-off) at each sample; the maximum over the stage comes from septic
+//! Hermite interpolants (docs/model.md eq. (33d): the cycle driver
+//! evaluates the derivative and the midpoint's jerk at the samples, so Δ
+//! can be the full step limit). This is the speed-up
 //! the sweeps issue allows for the constant-speed stage; `tests/lti.rs`
 //! checks it against full time stepping.
 
@@ -21,9 +22,9 @@ use nalgebra::{Complex, DMatrix, DVector};
 /// One harmonic of the forcing with its particular solution.
 struct Harmonic {
     /// Order m_k.
-    m: f64,
-    /// Phase φ_k [rad].
-    phase: f64,
+    m: u32,
+    /// sin φ_k and cos φ_k of its phase φ_k.
+    phase: (f64, f64),
     /// Re Y_k (coefficient of sin φ_k) and Im Y_k (of cos φ_k).
     sin_part: Vec<f64>,
     cos_part: Vec<f64>,
@@ -54,6 +55,18 @@ enum Kind {
     },
     /// Drifting T_c: each interval frozen at its midpoint tension (eq. (33c)).
     Drifting(Drifting),
+}
+
+/// sin(mθ + φ) and cos(mθ + φ) from (sin θ, cos θ) and (sin φ, cos φ): the
+/// Chebyshev recurrence to mθ, then the angle sum (no further sin_cos).
+#[inline]
+pub(super) fn shifted_multiple((s1, c1): (f64, f64), m: u32, (sp, cp): (f64, f64)) -> (f64, f64) {
+    let (mut s_prev, mut c_prev, mut s_m, mut c_m) = (0.0, 1.0, s1, c1);
+    for _ in 1..m {
+        let (s_next, c_next) = (2.0 * c1 * s_m - s_prev, 2.0 * c1 * c_m - c_prev);
+        (s_prev, c_prev, s_m, c_m) = (s_m, c_m, s_next, c_next);
+    }
+    (s_m * cp + c_m * sp, c_m * cp - s_m * sp)
 }
 
 /// The sample intervals of a stage [t0, t1]: as few as keep each at most
@@ -94,8 +107,63 @@ pub(super) fn harmonic_forcing(
     );
 }
 
-/// exp(A) for a small dense matrix (scaling and squaring, Taylor degree 18).
+/// exp(A) for a small dense matrix: balanced by a diagonal similarity of
+/// powers of two, B = D⁻¹AD (exact; the catenary's displacement and
+/// velocity rows differ in scale by the modal frequencies, so ‖B‖ is far
+/// below ‖A‖ and needs fewer squarings), then exp(A) = D exp(B) D⁻¹.
 pub fn expm(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut b = a.clone();
+    let d = balance(&mut b);
+    let mut e = expm_unbalanced(&b);
+    let n = a.nrows();
+    for j in 0..n {
+        for i in 0..n {
+            e[(i, j)] *= d[i] / d[j];
+        }
+    }
+    e
+}
+
+/// Balance `a` in place to D⁻¹AD by powers of two (the Parlett–Reinsch
+/// iteration without permutations) and return the diagonal of D.
+fn balance(a: &mut DMatrix<f64>) -> Vec<f64> {
+    let n = a.nrows();
+    let mut d = vec![1.0; n];
+    for _sweep in 0..20 {
+        let mut changed = false;
+        for i in 0..n {
+            let c: f64 = (0..n).filter(|&j| j != i).map(|j| a[(j, i)].abs()).sum();
+            let r: f64 = (0..n).filter(|&j| j != i).map(|j| a[(i, j)].abs()).sum();
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let (mut cc, mut rr, mut f) = (c, r, 1.0);
+            while cc < 0.5 * rr {
+                (cc, rr, f) = (2.0 * cc, 0.5 * rr, 2.0 * f);
+            }
+            while cc >= 2.0 * rr {
+                (cc, rr, f) = (0.5 * cc, 2.0 * rr, 0.5 * f);
+            }
+            if cc + rr < 0.95 * (c + r) {
+                changed = true;
+                d[i] *= f;
+                for j in 0..n {
+                    a[(j, i)] *= f;
+                    a[(i, j)] /= f;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    d
+}
+
+/// exp(A) by scaling and squaring with the Taylor polynomial of degree 12
+/// at ‖X‖∞ ≤ 1/4 (remainder below 2.4e-18 of the result), evaluated by the
+/// Paterson–Stockmeyer scheme in X³ (six products instead of twelve).
+fn expm_unbalanced(a: &DMatrix<f64>) -> DMatrix<f64> {
     let norm = a
         .row_iter()
         .map(|r| r.iter().map(|x| x.abs()).sum::<f64>())
@@ -108,11 +176,19 @@ pub fn expm(a: &DMatrix<f64>) -> DMatrix<f64> {
     }
     let x = a * scale;
     let n = a.nrows();
-    let mut result = DMatrix::<f64>::identity(n, n);
-    let mut term = DMatrix::<f64>::identity(n, n);
-    for k in 1..=18 {
-        term = &term * &x / k as f64;
-        result += &term;
+    let identity = DMatrix::<f64>::identity(n, n);
+    let x2 = &x * &x;
+    let x3 = &x2 * &x;
+    // 1/k! for k = 0 … 12.
+    let mut inv_fact = [1.0; 13];
+    for k in 1..13 {
+        inv_fact[k] = inv_fact[k - 1] / k as f64;
+    }
+    // B_j = Σ_{i<3} X^i/(3j + i)!, T = B_0 + X³(B_1 + X³(B_2 + X³(B_3 + X³ B_4))), B_4 = I/12!.
+    let block = |j: usize| &identity * inv_fact[3 * j] + &x * inv_fact[3 * j + 1] + &x2 * inv_fact[3 * j + 2];
+    let mut result = &identity * inv_fact[12];
+    for j in (0..4).rev() {
+        result = &x3 * &result + block(j);
     }
     for _ in 0..squarings {
         result = &result * &result;
@@ -174,8 +250,8 @@ impl ConstantStage {
                     return None;
                 }
                 harmonics.push(Harmonic {
-                    m,
-                    phase: o.phase,
+                    m: o.m,
+                    phase: o.phase.sin_cos(),
                     sin_part: y.iter().map(|z| z.re).collect(),
                     cos_part: y.iter().map(|z| z.im).collect(),
                 });
@@ -193,13 +269,16 @@ impl ConstantStage {
 
     /// The stage `(t0, t1)` at constant V, A_x = 0 and sheave rate `omega`
     /// [rad/s] with a tension that drifts (eq. (33c)): `op` carries V and
-    /// A_x, `c2_at(t)` is c² at time t [m²/s²], sampled at the midpoint
+    /// A_x, `c2_at(t)` is c² at time t [m²/s²] (changing at the rate
+    /// `c2_rate` [m²/s³]), sampled at the midpoint
     /// of each interval (at most `dt_max` long). One block per excitation
     /// of `excs`. None when the propagators cannot be interpolated.
+    #[allow(clippy::too_many_arguments)]
     pub fn drifting(
         cat: &Catenary,
         op: &OperatingPoint,
         c2_at: impl Fn(f64) -> f64,
+        c2_rate: f64,
         excs: &[Excitation],
         omega: f64,
         (t0, t1): (f64, f64),
@@ -209,7 +288,7 @@ impl ConstantStage {
         let c2: Vec<f64> = (0..intervals).map(|k| c2_at(t0 + (k as f64 + 0.5) * dt)).collect();
         Some(ConstantStage {
             dim: cat.dim(),
-            kind: Kind::Drifting(Drifting::new(cat, op, &c2, excs, omega, dt)?),
+            kind: Kind::Drifting(Drifting::new(cat, op, &c2, c2_rate, excs, omega, dt)?),
             t0,
             dt,
             intervals,
@@ -218,9 +297,10 @@ impl ConstantStage {
 
     /// The particular solution at sheave angle θ, added into `out`.
     fn add_particular(dim: usize, harmonics: &[Vec<Harmonic>], theta: f64, sign: f64, out: &mut [f64]) {
+        let unit = theta.sin_cos();
         for (block, harmonics) in out.chunks_exact_mut(dim).zip(harmonics) {
             for h in harmonics {
-                let (s, c) = (h.m * theta + h.phase).sin_cos();
+                let (s, c) = shifted_multiple(unit, h.m, h.phase);
                 for ((o, &ps), &pc) in block.iter_mut().zip(&h.sin_part).zip(&h.cos_part) {
                     *o += sign * (ps * s + pc * c);
                 }
@@ -304,6 +384,39 @@ fn apply_blocks_body(phi: &[f64], d: usize, z: &[f64], out: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// exp([[a, w], [−w, a]]) = e^a × rotation by w, at norms that need
+    /// no, one and several squarings.
+    #[test]
+    fn expm_of_a_damped_rotation() {
+        for (a, w) in [(-0.01, 0.1), (-0.3, 2.0), (0.2, 40.0)] {
+            let m = DMatrix::from_row_slice(2, 2, &[a, w, -w, a]);
+            let e = expm(&m);
+            let (s, c) = w.sin_cos();
+            let g = a.exp();
+            for (got, want) in e.iter().zip([g * c, -g * s, g * s, g * c]) {
+                assert!((got - want).abs() < 1e-13 * g, "a = {a}, w = {w}: {got} vs {want}");
+            }
+        }
+    }
+
+    /// An oscillator in displacement and velocity, ẍ = −ω²x: the state
+    /// matrix [[0, 1], [−ω², 0]] is far from balanced at ω = 300.
+    #[test]
+    fn expm_of_an_unbalanced_oscillator() {
+        let (w, t) = (300.0, 0.05);
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, t, -w * w * t, 0.0]);
+        let e = expm(&a);
+        let (s, c) = (w * t).sin_cos();
+        for (got, want, scale) in [
+            (e[(0, 0)], c, 1.0),
+            (e[(0, 1)], s / w, 1.0 / w),
+            (e[(1, 0)], -w * s, w),
+            (e[(1, 1)], c, 1.0),
+        ] {
+            assert!((got - want).abs() < 1e-13 * scale, "{got} vs {want}");
+        }
+    }
 
     #[test]
     fn expm_of_a_rotation() {
