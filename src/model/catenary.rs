@@ -99,43 +99,29 @@ impl Catenary {
         }
     }
 
-    /// [`Catenary::derivative_inline`] for N = `N` modes.
+    /// [`Catenary::derivative_inline`] for N = `N` modes: the same body on
+    /// slices whose length the compiler knows.
     #[inline(always)]
     fn derivative_fixed<const N: usize>(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
-        let (q, qd) = y.split_at(N);
-        let (q, qd): (&[f64; N], &[f64; N]) = (q.try_into().expect("N modes"), qd.try_into().expect("N modes"));
-        let (dq, dqd) = dy.split_at_mut(N);
-        let (dq, dqd): (&mut [f64; N], &mut [f64; N]) =
-            (dq.try_into().expect("N modes"), dqd.try_into().expect("N modes"));
-        let kappa: &[f64; N] = self.kappa[..].try_into().expect("N modes");
-        let ramp: &[f64; N] = self.ramp[..].try_into().expect("N modes");
-        let constant: &[f64; N] = self.constant[..].try_into().expect("N modes");
-        for i in 0..N {
-            dq[i] = 2.0 * op.v * qd[i] + op.ax * q[i];
-        }
-        let e = &op.end;
-        let f_const = (2.0 * op.v * e.ed + op.ax * e.e) / self.length;
-        let stiff = op.c2 - op.v * op.v;
-        let damp = if self.damping_ratio > 0.0 {
-            2.0 * self.damping_ratio * PI * stiff / (op.c2.sqrt() * self.length)
-        } else {
-            0.0
-        };
-        for m in 0..N {
-            dqd[m] = -stiff * kappa[m] * q[m] - ramp[m] * e.edd - constant[m] * f_const;
-        }
-        if damp != 0.0 {
-            for m in 0..N {
-                dqd[m] -= damp * (m + 1) as f64 * qd[m];
-            }
-        }
-        add_coupling(&self.g, dq, dqd);
-        dq.copy_from_slice(qd);
+        let integrals = (&self.kappa[..N], &self.ramp[..N], &self.constant[..N]);
+        self.derivative_body(op, integrals, &y[..2 * N], &mut dy[..2 * N])
     }
 
     #[inline(always)]
     fn derivative_general(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
-        let n = self.modes;
+        self.derivative_body(op, (&self.kappa, &self.ramp, &self.constant), y, dy)
+    }
+
+    /// Eqs. (16)–(18) with the mode integrals κ_m, c_m and d_m given.
+    #[inline(always)]
+    fn derivative_body(
+        &self,
+        op: &OperatingPoint,
+        (kappa, ramp, constant): (&[f64], &[f64], &[f64]),
+        y: &[f64],
+        dy: &mut [f64],
+    ) {
+        let n = kappa.len();
         let (q, qd) = y.split_at(n);
         let (dq, dqd) = dy.split_at_mut(n);
         // 1. coupling argument w = 2V q̇ + A_x q, kept in dq until the end
@@ -153,7 +139,7 @@ impl Catenary {
         };
         // 3. modal accelerations q̈_m: diagonal terms and forcing …
         for m in 0..n {
-            dqd[m] = -stiff * self.kappa[m] * q[m] - self.ramp[m] * e.edd - self.constant[m] * f_const;
+            dqd[m] = -stiff * kappa[m] * q[m] - ramp[m] * e.edd - constant[m] * f_const;
         }
         if damp != 0.0 {
             for (m, (a, &v)) in dqd.iter_mut().zip(qd.iter()).enumerate() {

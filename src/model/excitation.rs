@@ -235,22 +235,7 @@ mod tests {
     #[test]
     fn phases_shift_each_order() {
         let p = p16_profile();
-        let ex = Excitation {
-            orders: vec![
-                Order {
-                    m: 1,
-                    amplitude: 1e-3,
-                    phase: 0.4,
-                },
-                Order {
-                    m: 3,
-                    amplitude: 2e-3,
-                    phase: -1.1,
-                },
-            ],
-            radius: 2.25,
-            law: PhaseLaw::RopeTravel,
-        };
+        let ex = phased(PhaseLaw::RopeTravel);
         let (t, h) = (30.0, 1e-5);
         let at = |t: f64| ex.at(t, &p.in_stage(1, t));
         let th = p.in_stage(1, t).s / 2.25;
@@ -277,18 +262,7 @@ mod tests {
     fn third_derivative_of_the_end_motion() {
         let p = p16_profile();
         for law in [PhaseLaw::RopeTravel, PhaseLaw::Paper] {
-            let ex = Excitation {
-                orders: vec![
-                    Order {
-                        m: 1,
-                        amplitude: 1e-3,
-                        phase: 0.4,
-                    },
-                    Order::new(3, 2e-3),
-                ],
-                radius: 2.25,
-                law,
-            };
+            let ex = phased(law);
             for (k, t) in [(0, 7.0), (1, 30.0)] {
                 let h = 1e-5;
                 let at = |t: f64| ex.at_with_jerk(t, &p.in_stage(k, t));
@@ -300,6 +274,26 @@ mod tests {
                     "{law:?} stage {k}: {jerk} vs {fd}"
                 );
             }
+        }
+    }
+
+    /// 1 mm of order 1 at 0.4 rad and 2 mm of order 3 at −1.1 rad.
+    fn phased(law: PhaseLaw) -> Excitation {
+        Excitation {
+            orders: vec![
+                Order {
+                    m: 1,
+                    amplitude: 1e-3,
+                    phase: 0.4,
+                },
+                Order {
+                    m: 3,
+                    amplitude: 2e-3,
+                    phase: -1.1,
+                },
+            ],
+            radius: 2.25,
+            law,
         }
     }
 

@@ -24,7 +24,7 @@
 //! and one combination of three or four matrices per interval. Against
 //! time stepping the cycle maximum agrees to 5.8e-8 with a 0.5 % drift and
 //! 2.4e-8 with a 9 % drift (`tests/lti.rs`; the midpoint rule alone was
-//! 2.2e-8 and 4.8e-7 off at half the interval).
+//! 2.2e-8 and 4.8e-7 off, at half the step limit).
 
 use super::lti::expm;
 use crate::model::catenary::{Catenary, OperatingPoint};

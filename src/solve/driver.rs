@@ -7,7 +7,9 @@
 //! velocity is kept continuous across the jump of ė (eq. (22)); a stage the
 //! model can solve exactly (eq. (33)) is propagated instead of stepped. The
 //! maximum |w(½, t)| is taken over the quintic Hermite interpolant of every
-//! accepted step (eq. (33b)), and the history is sampled from it.
+//! accepted step (eq. (33b)) — the septic of every exact interval when the
+//! model gives the midpoint's jerks (eq. (33d)) — and the history is
+//! sampled from it.
 
 use super::dop853::{Dop853, Stats, StepObserver, Tolerances};
 use super::hermite::midspan_interpolant;
@@ -147,7 +149,10 @@ impl<M: Midpoint> Observer<M> for Tracker<M::Sample> {
             t1,
             (y1, step.f1),
             &e1,
-            step.jerks.map(|(a, b)| (a[0], b[0])),
+            step.jerks.map(|(a, b)| {
+                debug_assert!(a.len() == 1, "a Midpoint model has one midpoint signal");
+                (a[0], b[0])
+            }),
             |y, e| m.midspan(y, e),
             |y, ed| m.midspan_rate(y, ed),
         );
