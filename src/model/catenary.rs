@@ -181,6 +181,8 @@ impl Catenary {
         let qdd = &f[n..];
         let e = &op.end;
         let stiff = op.c2 - op.v * op.v;
+        // The rate of the forcing argument 2V ė + A_x e (V, A_x constant).
+        let forcing_rate = 2.0 * op.v * e.edd + op.ax * e.ed;
         let mut sum = 0.0;
         for m in 0..n {
             let s = self.midspan[m];
@@ -189,7 +191,7 @@ impl Catenary {
                     * (-c2_rate * self.kappa[m] * q[m]
                         - stiff * self.kappa[m] * qd[m]
                         - self.ramp[m] * eddd
-                        - self.constant[m] * (2.0 * op.v * e.edd + op.ax * e.ed) / self.length);
+                        - self.constant[m] * forcing_rate / self.length);
             }
             sum += self.coupled_midspan[m] * (2.0 * op.v * qdd[m] + op.ax * qd[m]);
         }
