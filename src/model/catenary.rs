@@ -88,35 +88,113 @@ impl Catenary {
     /// for wider registers compiles it so too).
     #[inline(always)]
     pub(crate) fn derivative_inline(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
+        let n = 2 * self.modes;
+        self.derivative_columns(
+            op,
+            std::slice::from_ref(&op.end),
+            &y[..n],
+            &mut dy[..n],
+            |_, _, _, _| {},
+        )
+    }
+
+    /// Eqs. (16)–(18) for several forcing columns at one operating point
+    /// `op` (its end motion ignored): column j has the end motion `ends[j]`
+    /// and the state block `y[2Nj..2N(j+1)]`. The factors of the operating
+    /// point are formed once; each column gets the same operations as
+    /// [`Catenary::derivative`]. `after(j, op_j, y_j, dy_j)` runs once each
+    /// column's derivative is in place. No allocation.
+    #[inline(always)]
+    pub(crate) fn derivative_columns(
+        &self,
+        op: &OperatingPoint,
+        ends: &[EndMotion],
+        y: &[f64],
+        dy: &mut [f64],
+        after: impl FnMut(usize, &OperatingPoint, &[f64], &[f64]),
+    ) {
         // The bundled studies' mode counts get a fixed-size copy the
         // compiler unrolls (the same operations in the same order).
         match self.modes {
-            10 => self.derivative_fixed::<10>(op, y, dy),
-            8 => self.derivative_fixed::<8>(op, y, dy),
-            12 => self.derivative_fixed::<12>(op, y, dy),
-            20 => self.derivative_fixed::<20>(op, y, dy),
-            _ => self.derivative_general(op, y, dy),
+            10 => self.columns_fixed::<10>(op, ends, y, dy, after),
+            8 => self.columns_fixed::<8>(op, ends, y, dy, after),
+            12 => self.columns_fixed::<12>(op, ends, y, dy, after),
+            20 => self.columns_fixed::<20>(op, ends, y, dy, after),
+            _ => self.columns_general(op, ends, y, dy, after),
         }
     }
 
-    /// [`Catenary::derivative_inline`] for N = `N` modes: the same body on
+    /// [`Catenary::derivative_columns`] for N = `N` modes: the same body on
     /// slices whose length the compiler knows.
     #[inline(always)]
-    fn derivative_fixed<const N: usize>(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
+    fn columns_fixed<const N: usize>(
+        &self,
+        op: &OperatingPoint,
+        ends: &[EndMotion],
+        y: &[f64],
+        dy: &mut [f64],
+        mut after: impl FnMut(usize, &OperatingPoint, &[f64], &[f64]),
+    ) {
         let integrals = (&self.kappa[..N], &self.ramp[..N], &self.constant[..N]);
-        self.derivative_body(op, integrals, &y[..2 * N], &mut dy[..2 * N])
+        let factors = self.factors(op);
+        for (j, ((end, yb), dyb)) in ends
+            .iter()
+            .zip(y.chunks_exact(2 * N))
+            .zip(dy.chunks_exact_mut(2 * N))
+            .enumerate()
+        {
+            let op = OperatingPoint { end: *end, ..*op };
+            let (yb, dyb) = (&yb[..2 * N], &mut dyb[..2 * N]);
+            self.derivative_body(&op, factors, integrals, yb, dyb);
+            after(j, &op, yb, dyb);
+        }
     }
 
     #[inline(always)]
-    fn derivative_general(&self, op: &OperatingPoint, y: &[f64], dy: &mut [f64]) {
-        self.derivative_body(op, (&self.kappa, &self.ramp, &self.constant), y, dy)
+    fn columns_general(
+        &self,
+        op: &OperatingPoint,
+        ends: &[EndMotion],
+        y: &[f64],
+        dy: &mut [f64],
+        mut after: impl FnMut(usize, &OperatingPoint, &[f64], &[f64]),
+    ) {
+        let n = 2 * self.modes;
+        let integrals = (&self.kappa[..], &self.ramp[..], &self.constant[..]);
+        let factors = self.factors(op);
+        for (j, ((end, yb), dyb)) in ends
+            .iter()
+            .zip(y.chunks_exact(n))
+            .zip(dy.chunks_exact_mut(n))
+            .enumerate()
+        {
+            let op = OperatingPoint { end: *end, ..*op };
+            self.derivative_body(&op, factors, integrals, yb, dyb);
+            after(j, &op, yb, dyb);
+        }
     }
 
-    /// Eqs. (16)–(18) with the mode integrals κ_m, c_m and d_m given.
+    /// The factors of eq. (16) set by the operating point alone: the
+    /// moving-string stiffness c² − V² [m²/s²] and the damping factor
+    /// 2ζπ(c² − V²)/(c L_c) [1/s] (times m for mode m).
+    #[inline(always)]
+    fn factors(&self, op: &OperatingPoint) -> Factors {
+        let stiff = op.c2 - op.v * op.v;
+        let damp = if self.damping_ratio > 0.0 {
+            2.0 * self.damping_ratio * PI * stiff / (op.c2.sqrt() * self.length)
+        } else {
+            0.0
+        };
+        Factors { stiff, damp }
+    }
+
+    /// Eqs. (16)–(18) with the operating point's factors and the mode
+    /// integrals κ_m, c_m and d_m given.
     #[inline(always)]
     fn derivative_body(
         &self,
         op: &OperatingPoint,
+        Factors { stiff, damp }: Factors,
         (kappa, ramp, constant): (&[f64], &[f64], &[f64]),
         y: &[f64],
         dy: &mut [f64],
@@ -128,15 +206,9 @@ impl Catenary {
         for ((w, &qi), &qdi) in dq.iter_mut().zip(q).zip(qd) {
             *w = 2.0 * op.v * qdi + op.ax * qi;
         }
-        // 2. forcing by the sheave-end motion and the moving-string stiffness
+        // 2. forcing by the sheave-end motion
         let e = &op.end;
         let f_const = (2.0 * op.v * e.ed + op.ax * e.e) / self.length;
-        let stiff = op.c2 - op.v * op.v;
-        let damp = if self.damping_ratio > 0.0 {
-            2.0 * self.damping_ratio * PI * stiff / (op.c2.sqrt() * self.length)
-        } else {
-            0.0
-        };
         // 3. modal accelerations q̈_m: diagonal terms and forcing …
         for m in 0..n {
             dqd[m] = -stiff * kappa[m] * q[m] - ramp[m] * e.edd - constant[m] * f_const;
@@ -254,6 +326,13 @@ impl Catenary {
         let zero = vec![0.0; self.dim()];
         self.derivative(&OperatingPoint { end, ..*op }, &zero, out);
     }
+}
+
+/// The factors of eq. (16) shared by every forcing column at one instant.
+#[derive(Debug, Clone, Copy)]
+struct Factors {
+    stiff: f64,
+    damp: f64,
 }
 
 /// The gyroscopic matrix by parity: G_nm ≠ 0 only for n + m odd (eq. (17)),

@@ -200,8 +200,7 @@ impl Columns<'_> {
     /// (constant V and A_x: the exact stage).
     #[inline(always)]
     fn derivative_body(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64], jerks: Option<&mut [f64]>) {
-        let n = self.block();
-        let (mut op, _) = self.drive.op_without_end(k, t);
+        let (op, _) = self.drive.op_without_end(k, t);
         // A small stack buffer for the usual few orders (zeroing a large one
         // at every call costs more than the forcing itself).
         let mut stack = [EndMotion::default(); 16];
@@ -215,26 +214,16 @@ impl Columns<'_> {
         match jerks {
             None => {
                 self.ends_into(k, t, ends, None);
-                for ((end, yb), dyb) in ends.iter().zip(y.chunks_exact(n)).zip(dy.chunks_exact_mut(n)) {
-                    op.end = *end;
-                    self.cat.derivative_inline(&op, yb, dyb);
-                }
+                self.cat.derivative_columns(&op, ends, y, dy, |_, _, _, _| {});
             }
             Some(jerks) => {
                 // The ends' third derivatives go into `jerks` first, then
                 // each is replaced by its column's midspan jerk.
                 self.ends_into(k, t, ends, Some(&mut *jerks));
                 let rate = self.drive.constant_stage_c2_rate();
-                for (((end, yb), dyb), j) in ends
-                    .iter()
-                    .zip(y.chunks_exact(n))
-                    .zip(dy.chunks_exact_mut(n))
-                    .zip(jerks)
-                {
-                    op.end = *end;
-                    self.cat.derivative_inline(&op, yb, dyb);
-                    *j = self.cat.midspan_jerk(&op, rate, yb, dyb, *j);
-                }
+                self.cat.derivative_columns(&op, ends, y, dy, |j, op, yb, dyb| {
+                    jerks[j] = self.cat.midspan_jerk(op, rate, yb, dyb, jerks[j]);
+                });
             }
         }
     }
