@@ -403,7 +403,9 @@ fn rope_tension_deviation_out_of_range() {
     }
     // Under the physical study's top_of_vertical_rope law the tail rope
     // balances the head ropes, so eq. (54) holds within 0.47 kg; with an
-    // unbalanced tail it misses by more than half the load step: refused.
+    // unbalanced tail it misses by 231 kg, more than half the load step, and
+    // the factors are cut into cells (eq. (54d)); beyond 15 cells (a 10 kg
+    // step needs 47): refused.
     let physical = variant("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 10\n");
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("balanced.toml");
@@ -411,11 +413,21 @@ fn rope_tension_deviation_out_of_range() {
     assert!(hoist::study::load(&path).is_ok(), "a balanced tail takes the deviation");
     let line = "tail_linear_density_kg_per_m = 10.27";
     assert!(physical.contains(line));
+    let unbalanced = physical.replacen(line, "tail_linear_density_kg_per_m = 8.0", 1);
+    std::fs::write(&path, &unbalanced).unwrap();
+    assert!(
+        hoist::study::load(&path).is_ok(),
+        "an unbalanced tail takes the deviation in cells"
+    );
+    let step = "load_step_kg = 50\n";
+    assert!(unbalanced.contains(step));
     expect(
-        &physical.replacen(line, "tail_linear_density_kg_per_m = 8.0", 1),
+        &unbalanced.replacen(step, "load_step_kg = 10\n", 1),
         &[
             "hoist.rope_tension_deviation_percent = 10",
             "eq. (54b)",
+            "47 tension-factor cells",
+            "at most 15",
             "load step",
             "balance the tail ropes",
         ],

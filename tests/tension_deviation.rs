@@ -232,3 +232,121 @@ fn physical_worst_rope_rows_match_runs_with_scaled_tension() {
         );
     }
 }
+
+/// The physical study with its tail ropes `tail_kg_per_m` each (10.27 is
+/// balanced) and a deviation of `percent`.
+fn unbalanced(percent: u32, tail_kg_per_m: f64) -> Study {
+    let text = common::study_text("p16-friction-hoist.toml")
+        .replacen(
+            "[hoist]\n",
+            &format!("[hoist]\nrope_tension_deviation_percent = {percent}\n"),
+            1,
+        )
+        .replacen(
+            "tail_linear_density_kg_per_m = 10.27",
+            &format!("tail_linear_density_kg_per_m = {tail_kg_per_m}"),
+            1,
+        );
+    from_text(&text)
+}
+
+/// A tail rope far from balance (3 × 12 kg/m against 4 × 7.706 kg/m): the
+/// equivalent payloads of eq. (54) alone would miss a rope's tension by
+/// 175 kg at ±10 % (eq. (54b)), more than half the 250 kg load step, so the
+/// factors are cut into 3 cells (eq. (54d)). Near the order-3 resonance each
+/// worst-rope row agrees with a run of the model with the rope's tension
+/// scaled directly (eq. (53)) at its reported factor, within what the
+/// cell's remaining mass (175/3 kg) can move the response (twice what a
+/// uniform shift of that mass does); a factor scan
+/// five times finer than the grid does not beat it by more than the grid
+/// allows; and the rows of the cells other than the mean rope's are not
+/// reported.
+#[test]
+fn unbalanced_tail_worst_rope_rows_match_runs_with_scaled_tension() {
+    let (s, rows) = sweep_near(unbalanced(10, 12.0), 27_000.0, 30_000.0, 3);
+    let miss = deviation::mismatch_mass(&s);
+    let by_hand = 0.1 * (3.0 * 12.0 - 4.0 * s.ropes.rho).abs() * 0.5 * s.profile.travel();
+    assert!((miss - by_hand).abs() < 1e-9 && miss > 125.0, "{miss} kg");
+    let cells = deviation::cells(&s);
+    assert_eq!(cells.len(), 3);
+    assert_eq!(cells[1].factor, 1.0);
+    assert!((cells[0].lo - 0.9).abs() < 1e-12 && (cells[2].hi - 1.1).abs() < 1e-12);
+    // The cells tile the range and each stands for its ropes within half a step.
+    for w in cells.windows(2) {
+        assert!((w[0].hi - w[1].lo).abs() < 1e-12);
+    }
+    for c in &cells {
+        let reach = (c.hi - c.factor).max(c.factor - c.lo);
+        assert!(reach * miss / 0.1 <= 125.0, "{c:?}");
+    }
+    assert_eq!(
+        rows.len(),
+        2 * s.sweep.loads.len(),
+        "one nominal and one worst-rope row per load"
+    );
+    assert!(
+        rows.iter()
+            .filter(|r| !deviation::is_rope(r))
+            .all(|r| r.tension_factor.is_none()),
+        "a cell's own rows are model inputs"
+    );
+    let cell_miss = miss / 3.0;
+    let carried = deviation::carried_mass(&s);
+    for &l in &[27_000.0, 28_500.0, 30_000.0] {
+        let nominal = rows
+            .iter()
+            .find(|r| r.load_kg == l && r.order == "3")
+            .and_then(|r| r.max_abs_midspan_mm)
+            .unwrap();
+        let rope = rows.iter().find(|r| r.load_kg == l && r.order == "3/rope").unwrap();
+        let (v, f) = (rope.max_abs_midspan_mm.unwrap(), rope.tension_factor.unwrap());
+        assert!(v >= nominal, "{l} kg: rope {v} below nominal {nominal}");
+        assert!((0.9 - 1e-12..=1.1 + 1e-12).contains(&f), "{l} kg: factor {f}");
+        let direct = with_factor_of_order(&s, l, f, 3);
+        // The cell's mass shifts the rope's tension by at most ±cell_miss
+        // along the travel: bounded by twice what a uniform shift of that
+        // mass either way does to the direct run, plus the solver's 1e-6.
+        let (below, above) = (
+            with_factor_of_order(&s, l - cell_miss, f, 3),
+            with_factor_of_order(&s, l + cell_miss, f, 3),
+        );
+        let allowed = 2.0 * (below - direct).abs().max((above - direct).abs()) + 1e-6 * v;
+        assert!(
+            (direct - v).abs() <= allowed,
+            "{l} kg: run at f = {f}: {direct} vs row {v} (allowed {allowed})"
+        );
+        let step = 250.0 / 5.0 / (carried + l);
+        let n = (0.2 / step).floor() as usize;
+        let finest = (0..=n)
+            .map(|k| with_factor_of_order(&s, l, 0.9 + k as f64 * step, 3))
+            .fold(0.0, f64::max);
+        assert!(
+            finest <= v * 1.02,
+            "{l} kg: a finer factor scan reaches {finest} against {v}"
+        );
+        println!(
+            "{l} kg: nominal {nominal:.3} mm, worst rope {v:.3} mm at f = {f:.4} (direct {direct:.4}, allowed ±{allowed:.4}), 5x finer factor scan {finest:.3} mm; cell mass {cell_miss:.1} kg"
+        );
+    }
+}
+
+/// More cells than allowed (a 10 kg step for the 175 kg of eq. (54b)) is
+/// refused, naming the field, the cells needed and what would do.
+#[test]
+fn too_many_cells_are_refused() {
+    let text = common::study_text("p16-friction-hoist.toml")
+        .replacen("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 10\n", 1)
+        .replacen(
+            "tail_linear_density_kg_per_m = 10.27",
+            "tail_linear_density_kg_per_m = 12.0",
+            1,
+        )
+        .replacen("load_step_kg = 50\n", "load_step_kg = 10\n", 1);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cells.toml");
+    std::fs::write(&path, text).unwrap();
+    let e = hoist::study::load(&path).unwrap_err().to_string();
+    assert!(e.contains("hoist.rope_tension_deviation_percent"), "{e}");
+    // 2 × 175.2 kg / 10 kg = 35.04: 36, made odd.
+    assert!(e.contains("37 tension-factor cells") && e.contains("at most 15"), "{e}");
+}

@@ -15,7 +15,8 @@
 //! load), add the violated ones, repeat. Under the study's phases the gains
 //! are the single-order maxima at those phases, and the plan holds for those
 //! phases only. With a rope tension deviation the loads include the
-//! equivalent payloads of eq. (54), so the plans hold for the worst rope.
+//! equivalent payloads of eq. (54) (of every cell of eq. (54d), each with
+//! its tension factor), so the plans hold for the worst rope.
 
 use crate::error::{Error, Result};
 use crate::model::excitation::Order;
@@ -25,6 +26,7 @@ use crate::solve::envelope::simulate_envelope;
 use crate::solve::{Case, simulate_cycle};
 use crate::study::PhaseCriterion;
 use crate::study::Study;
+use crate::sweep::deviation::rope_study;
 
 /// One order's tolerance.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -93,10 +95,16 @@ struct LoadWorst {
     phases_deg: Vec<f64>,
 }
 
-/// Each load's worst case over all phases with `orders` at `b_mm` [mm].
-fn worst_at(s: &Study, loads: &[f64], orders: &[u32], b_mm: &[f64], progress: &dyn Progress) -> Result<Vec<LoadWorst>> {
-    progress.start(loads.len() as u64, "exact tolerance check");
-    let out = crate::sweep::map_cases(loads, true, progress, |&load| {
+/// Each point's worst case over all phases with `orders` at `b_mm` [mm].
+fn worst_at(
+    s: &Study,
+    points: &[Point],
+    orders: &[u32],
+    b_mm: &[f64],
+    progress: &dyn Progress,
+) -> Result<Vec<LoadWorst>> {
+    progress.start(points.len() as u64, "exact tolerance check");
+    let out = crate::sweep::map_cases(points, true, progress, |&(load, factor)| {
         let case = Case {
             payload: load,
             orders: orders
@@ -105,7 +113,7 @@ fn worst_at(s: &Study, loads: &[f64], orders: &[u32], b_mm: &[f64], progress: &d
                 .map(|(&m, &b)| Order::new(m, b * 1e-3))
                 .collect(),
         };
-        simulate_envelope(s, &case, &[]).map(|e| LoadWorst {
+        simulate_envelope(&rope_study(s, factor), &case, &[]).map(|e| LoadWorst {
             max_mm: e.worst.max * 1e3,
             cut: e.worst_unit.iter().map(|z| z * 1e3).collect(),
             phases_deg: e.worst.phases.iter().map(|p| p.to_degrees()).collect(),
@@ -115,10 +123,14 @@ fn worst_at(s: &Study, loads: &[f64], orders: &[u32], b_mm: &[f64], progress: &d
     out.into_iter().collect()
 }
 
+/// A load of the plans: (payload [kg], the simulated rope's tension factor;
+/// 1 for the mean rope, another for a cell of eq. (54d)).
+type Point = (f64, f64);
+
 /// The exact plan at `thr` [mm], starting from `first_cuts` (mm per mm).
 fn envelope_plan(
     s: &Study,
-    loads: &[f64],
+    loads: &[Point],
     orders: &[u32],
     first_cuts: &[Vec<f64>],
     thr: f64,
@@ -168,7 +180,7 @@ fn envelope_plan(
                 rounds: round,
                 cuts: cuts.len(),
                 worst_mm: worst * scale,
-                worst_load_kg: loads[k],
+                worst_load_kg: loads[k].0,
                 worst_phases_deg: at[k].phases_deg.clone(),
             });
         }
@@ -188,6 +200,9 @@ impl ThresholdPlan {
 pub struct ToleranceSpec {
     /// The payload grid of the gains [kg].
     pub loads_kg: Vec<f64>,
+    /// The simulated rope's tension factor at each of `loads_kg` (1: the
+    /// mean rope; with a tail far from balance, the cells of eq. (54d)).
+    pub tension_factors: Vec<f64>,
     pub orders: Vec<u32>,
     /// g_m(load) [mm per mm], loads × orders.
     pub gains: Vec<Vec<f64>>,
@@ -211,10 +226,13 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
     let worst = s.phase_criterion == PhaseCriterion::Worst;
     // Under the worst criterion every simulated payload (with a deviation,
     // the equivalent ones of eq. (54) too) is a load of the plans.
-    let loads = if worst {
-        crate::sweep::deviation::simulated_loads(&g)
+    let loads: Vec<Point> = if worst {
+        crate::sweep::deviation::simulated(&g)
+            .into_iter()
+            .flat_map(|(cell, loads)| loads.into_iter().map(move |l| (l, cell.factor)))
+            .collect()
     } else {
-        g.sweep.loads.clone()
+        g.sweep.loads.iter().map(|&l| (l, 1.0)).collect()
     };
     let mut gains = vec![vec![f64::NAN; orders.len()]; loads.len()];
     let mut study_gains = gains.clone();
@@ -223,13 +241,13 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
     if worst {
         progress.start(loads.len() as u64, "tolerance gains");
         let unit: Vec<Order> = orders.iter().map(|&m| Order::new(m, 1e-3)).collect();
-        let runs = crate::sweep::map_cases(&loads, true, progress, |&payload| {
+        let runs = crate::sweep::map_cases(&loads, true, progress, |&(payload, factor)| {
             crate::study::check_load(s, payload).and_then(|()| {
                 let case = Case {
                     payload,
                     orders: unit.clone(),
                 };
-                simulate_envelope(s, &case, &[])
+                simulate_envelope(&rope_study(s, factor), &case, &[])
             })
         });
         progress.finish();
@@ -240,7 +258,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
                     study_gains[k] = e.study_per_order.iter().map(|p| p.max * 1e3).collect();
                     first_cuts.push(e.worst_unit.iter().map(|z| z * 1e3).collect());
                 }
-                Err(e) => failed.push(format!("{} kg: {e}", loads[k])),
+                Err(e) => failed.push(format!("{} kg: {e}", loads[k].0)),
             }
         }
     } else {
@@ -253,7 +271,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
         };
         for r in &rows {
             let (Some(k), Some(j)) = (
-                loads.iter().position(|l| (l - r.load_kg).abs() < 1e-9),
+                loads.iter().position(|l| (l.0 - r.load_kg).abs() < 1e-9),
                 orders.iter().position(|m| format!("{m}{suffix}") == r.order),
             ) else {
                 continue;
@@ -278,8 +296,10 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
         let mut confirmation = Vec::new();
         if plan.status == Status::Solved {
             for &k in plan.binding_loads.iter().take(CONFIRMED_LOADS) {
+                let (payload, factor) = loads[k];
+                let t = rope_study(s, factor);
                 let case = Case {
-                    payload: loads[k],
+                    payload,
                     orders: orders
                         .iter()
                         .zip(&plan.tolerances)
@@ -289,11 +309,11 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
                 // Under the worst-phase criterion the confirmation is the
                 // worst over all phases (docs/model.md eq. (52)).
                 let max = match s.phase_criterion {
-                    PhaseCriterion::Worst => simulate_envelope(s, &case, &[])?.worst.max,
-                    PhaseCriterion::Study => simulate_cycle(s, &case, false)?.max_abs_midspan,
+                    PhaseCriterion::Worst => simulate_envelope(&t, &case, &[])?.worst.max,
+                    PhaseCriterion::Study => simulate_cycle(&t, &case, false)?.max_abs_midspan,
                 };
                 confirmation.push(Confirmation {
-                    load_kg: loads[k],
+                    load_kg: payload,
                     combined_max_mm: max * 1e3,
                     within_threshold: max * 1e3 <= thr * (1.0 + 1e-6),
                 });
@@ -309,7 +329,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
                     tolerance_mm: b,
                 })
                 .collect(),
-            binding_loads_kg: plan.binding_loads.iter().map(|&k| loads[k]).collect(),
+            binding_loads_kg: plan.binding_loads.iter().map(|&k| loads[k].0).collect(),
             at_upper_bound: plan
                 .tolerances
                 .iter()
@@ -334,7 +354,8 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
         });
     }
     Ok(ToleranceSpec {
-        loads_kg: loads,
+        loads_kg: loads.iter().map(|p| p.0).collect(),
+        tension_factors: loads.iter().map(|p| p.1).collect(),
         orders,
         gains,
         bounds_mm,

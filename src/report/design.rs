@@ -176,11 +176,19 @@ pub fn write_run_json(dir: &Path, study: &StudyInfo, tension: &TensionSection, s
 pub fn write_optimize(dir: &Path, study: &Study, r: &OptimizeRun) -> Result<()> {
     let t = &r.tolerance;
     let mut cols = vec!["load_kg".to_string()];
+    // With the cells of docs/model.md eq. (54d), each row's rope factor.
+    let cells = t.tension_factors.iter().any(|&f| f != 1.0);
+    if cells {
+        cols.push("tension_factor".into());
+    }
     cols.extend(t.orders.iter().map(|m| format!("gain_order{m}_mm_per_mm")));
     let refs: Vec<&str> = cols.iter().map(String::as_str).collect();
     let mut csv = Csv::new(&refs);
-    for (l, g) in t.loads_kg.iter().zip(&t.gains) {
+    for ((l, f), g) in t.loads_kg.iter().zip(&t.tension_factors).zip(&t.gains) {
         let mut row = vec![l.to_string()];
+        if cells {
+            row.push(format!("{f:.6}"));
+        }
         row.extend(g.iter().map(|v| format!("{v:.6}")));
         csv.row(&row);
     }
@@ -192,7 +200,10 @@ pub fn write_optimize(dir: &Path, study: &Study, r: &OptimizeRun) -> Result<()> 
         "study_file": r.study.file,
         "problem": "tolerance specification: maximise Σ_m log B_m s.t. Σ_m g_m(load)·B_m ≤ threshold at every load of the operating range (clarabel, exponential cone; docs/model.md eq. (48))",
         "bounds_mm": [t.bounds_mm.0, t.bounds_mm.1],
-        "loads_kg": [t.loads_kg.first(), t.loads_kg.last()],
+        "loads_kg": [
+            t.loads_kg.iter().copied().reduce(f64::min),
+            t.loads_kg.iter().copied().reduce(f64::max)
+        ],
         "load_count": t.loads_kg.len(),
         "orders": t.orders,
         "tension": r.tension,

@@ -24,7 +24,7 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             }
         })
         .collect();
-    vec![
+    let mut rows: Vec<(String, String)> = vec![
         ("study".into(), format!("{} ({})", s.name, s.source.display())),
         (
             "hoist kind".into(),
@@ -64,6 +64,26 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
                 None => format!("not given (other side: {})", other_side_text(s)),
             },
         ),
+    ];
+    if s.rope_tension_deviation > 0.0 {
+        let cells = crate::sweep::deviation::cell_count(s);
+        rows.push((
+            "rope tension deviation".into(),
+            format!(
+                "±{} % of the mean per head rope (eq. (53)){}",
+                num(s.rope_tension_deviation * 100.0),
+                if cells > 1 {
+                    format!(
+                        "; {cells} tension-factor cells (eq. (54d): the equivalent payloads miss by up to {} kg, eq. (54b))",
+                        num((crate::sweep::deviation::mismatch_mass(s) * 10.0).round() / 10.0)
+                    )
+                } else {
+                    String::new()
+                }
+            ),
+        ));
+    }
+    rows.extend([
         ("conveyance self-mass M_c".into(), format!("{} kg", r.conveyance_mass)),
         ("full payload".into(), format!("{} kg", num(s.full_payload))),
         (
@@ -207,7 +227,8 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
                 ),
             },
         ),
-    ]
+    ]);
+    rows
 }
 
 /// The other side of the pulley in words.

@@ -341,15 +341,29 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
             && study.tension_law != crate::model::tension::TensionLaw::ConveyanceAndPayload
         {
             let dev = crate::sweep::deviation::carried_mass(study) - study.ropes.conveyance_mass;
+            let miss = crate::sweep::deviation::mismatch_mass(study);
+            let cells = crate::sweep::deviation::cell_count(study);
+            let step = crate::grid::step(&study.sweep.loads).map_or("(one load)".into(), num);
+            let how = if cells == 1 {
+                format!(
+                    "each worst-rope value is the mean rope at the equivalent payload of eq. (54), counting the hanging rope mass at mid-travel W_m = {} kg, which carries the rope's tension exactly at mid-travel and within {} kg of conveyance mass elsewhere (eq. (54b), from the imbalance of the tail and head ropes), against the sweep's load step of {step} kg.",
+                    num(dev.round()),
+                    num((miss * 100.0).round() / 100.0),
+                )
+            } else {
+                format!(
+                    "the imbalance of the tail and head ropes makes the equivalent payload of eq. (54) miss a rope's tension by up to {} kg of conveyance mass (eq. (54b)), more than half the sweep's load step of {step} kg, so the tension factors are cut into {cells} cells (eq. (54d)): each cell's ropes are simulated with the tension scaled by the cell's middle factor at their equivalent payloads (counting the hanging rope mass at mid-travel W_m = {} kg), within {} kg, and each worst-rope value is the largest over every cell.",
+                    num((miss * 100.0).round() / 100.0),
+                    num(dev.round()),
+                    num((miss / cells as f64 * 100.0).round() / 100.0),
+                )
+            };
             let _ = writeln!(
                 o,
                 "
-Under `catenary.tension_law = \"{}\"` ({}), the rope's own weight scales with its tension factor too: each worst-rope value is the mean rope at the equivalent payload of eq. (54), counting the hanging rope mass at mid-travel W_m = {} kg, which carries the rope's tension exactly at mid-travel and within {} kg of conveyance mass elsewhere (eq. (54b), from the imbalance of the tail and head ropes), against the sweep's load step of {} kg.",
+Under `catenary.tension_law = \"{}\"` ({}), the rope's own weight scales with its tension factor too: {how}",
                 study.tension_law.name(),
                 study.tension_law.label(),
-                num(dev.round()),
-                num((crate::sweep::deviation::mismatch_mass(study) * 100.0).round() / 100.0),
-                crate::grid::step(&study.sweep.loads).map_or("(one load)".into(), num)
             );
         }
     }

@@ -533,30 +533,31 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
 
 /// With a rope tension deviation under a law that counts the rope's weight,
 /// the equivalent payloads of eq. (54) miss the worst rope's tension by up
-/// to the mass of eq. (54b); it must stay within half the sweep's load step,
-/// the resolution the verdicts are read at.
+/// to the mass of eq. (54b); beyond half the sweep's load step (the
+/// resolution the verdicts are read at) the factor range is cut into cells
+/// (eq. (54d)), each a sweep of its own, at most
+/// [`crate::sweep::deviation::MAX_CELLS`] of them.
 pub(super) fn check_deviation_resolution(s: &Study) -> Result<()> {
     let Some(step) = crate::grid::step(&s.sweep.loads).map(f64::abs) else {
         return Ok(());
     };
-    if s.rope_tension_deviation == 0.0 {
+    let cells = crate::sweep::deviation::cell_count(s);
+    if cells <= crate::sweep::deviation::MAX_CELLS {
         return Ok(());
     }
     let miss = crate::sweep::deviation::mismatch_mass(s);
-    if miss <= 0.5 * step {
-        return Ok(());
-    }
     let c = &Checker { path: &s.source };
     c.fail(
         "hoist.rope_tension_deviation_percent",
         s.rope_tension_deviation * 100.0,
         format!(
-            "with this rope imbalance (n_t ρ_t − n_h ρ = {:.3} kg/m over {:.0} m of travel) the worst rope is matched by an equivalent payload only within {:.1} kg (docs/model.md eq. (54b)), more than half the sweep's {} kg load step; a scan of the tension factor of its own is not built: balance the tail ropes, use a sweep.load_step_kg of at least {:.0} kg, or leave the key out",
+            "with this rope imbalance (n_t ρ_t − n_h ρ = {:.3} kg/m over {:.0} m of travel) the worst rope is matched by an equivalent payload only within {:.1} kg (docs/model.md eq. (54b)); at the sweep's {} kg load step that needs {cells} tension-factor cells (eq. (54d)), each a sweep of its own, and at most {} are allowed: balance the tail ropes, use a sweep.load_step_kg of at least {:.0} kg, or a smaller deviation",
             f64::from(s.ropes.head_ropes) * (s.ropes.tail_density_per_head_rope() - s.ropes.rho),
             s.profile.travel(),
             miss,
             crate::output::num(step),
-            (2.0 * miss).ceil()
+            crate::sweep::deviation::MAX_CELLS,
+            (2.0 * miss / crate::sweep::deviation::MAX_CELLS as f64).ceil()
         ),
     )
 }

@@ -20,10 +20,23 @@
 //! extended on the same step to cover the windows of its first and last
 //! loads, and takes a sliding maximum. The answer is exact on the load grid
 //! up to that mass (a peak narrower than the load step can be missed, as by
-//! the nominal sweep itself); the study validation refuses a deviation whose
-//! bound exceeds half the load step. Equivalent payloads below zero are
-//! model inputs, not loads of the hoist: they are simulated but not reported
-//! as rows of their own.
+//! the nominal sweep itself).
+//!
+//! When that mass exceeds half the load step (a tail rope far from balance),
+//! the factor range is cut into K cells (eq. (54d)): the ropes of cell k,
+//! f ∈ [f_k⁻, f_k⁺], are simulated with their tension scaled by the cell's
+//! middle f_k (eq. (53)) at the equivalent payloads
+//!
+//!   M_l' = (f/f_k)(M_c + M_l + W_m) − M_c − W_m,
+//!
+//! which miss the rope's tension by at most |f − f_k|·|W(s) − W_m|, the
+//! mass of eq. (54b) over K. K is the smallest odd count that brings it
+//! within half the load step (odd, so that the middle cell is the mean rope,
+//! f_k = 1, whose own loads give the nominal rows); each cell has its own
+//! extended grid and the worst rope is the largest over every cell's window.
+//! Equivalent payloads below zero, and every payload of a cell other than
+//! the middle one, are model inputs, not loads of the hoist: they are
+//! simulated but not reported as rows of their own.
 
 use super::load::LoadRow;
 use crate::model::tension::TensionLaw;
@@ -66,40 +79,155 @@ pub fn mismatch_mass(study: &Study) -> f64 {
     }
 }
 
+/// The most cells of eq. (54d) a study may need (each costs a sweep).
+pub const MAX_CELLS: usize = 15;
+
+/// One cell of the tension factors (eq. (54d)): the ropes with a factor in
+/// [`lo`, `hi`] are simulated with the tension scaled by `factor`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    /// The cell's middle f_k, the simulated rope's tension factor.
+    pub factor: f64,
+    /// The factors f_k⁻ ≤ f ≤ f_k⁺ of the ropes it stands for.
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// The number of cells K of eq. (54d): 1 when the mass of eq. (54b) is
+/// within half the load step (or the grid has no step), else the smallest
+/// odd K with mass/K ≤ step/2.
+pub fn cell_count(study: &Study) -> usize {
+    let Some(step) = crate::grid::step(&study.sweep.loads).map(f64::abs) else {
+        return 1;
+    };
+    let miss = mismatch_mass(study);
+    if study.rope_tension_deviation == 0.0 || miss <= 0.5 * step {
+        return 1;
+    }
+    let k = (2.0 * miss / step).ceil() as usize;
+    k + 1 - k % 2
+}
+
+/// The cells of the factor range [1 − d, 1 + d], in ascending factor;
+/// one cell, the mean rope's, without a deviation.
+pub fn cells(study: &Study) -> Vec<Cell> {
+    let d = study.rope_tension_deviation;
+    let k = cell_count(study);
+    if k == 1 {
+        return vec![Cell {
+            factor: 1.0,
+            lo: 1.0 - d,
+            hi: 1.0 + d,
+        }];
+    }
+    let width = 2.0 * d / k as f64;
+    (0..k)
+        .map(|i| {
+            let lo = 1.0 - d + i as f64 * width;
+            // The middle cell is the mean rope exactly.
+            let factor = if 2 * i + 1 == k { 1.0 } else { lo + 0.5 * width };
+            Cell {
+                factor,
+                lo,
+                hi: if i + 1 == k { 1.0 + d } else { lo + width },
+            }
+        })
+        .collect()
+}
+
+/// The cell whose simulated factor is `factor` (by its bits).
+pub fn cell_with(study: &Study, factor: f64) -> Option<Cell> {
+    cells(study)
+        .into_iter()
+        .find(|c| c.factor.to_bits() == factor.to_bits())
+}
+
+/// The study of a cell's simulations: the rope's tension scaled by its
+/// factor (eq. (53)); the study itself for the mean rope.
+pub fn rope_study(study: &Study, factor: f64) -> std::borrow::Cow<'_, Study> {
+    if factor == 1.0 {
+        return std::borrow::Cow::Borrowed(study);
+    }
+    let mut s = study.clone();
+    s.ropes.tension_factor = factor;
+    std::borrow::Cow::Owned(s)
+}
+
 /// Eq. (54): the payload [kg] at which the mean rope carries what a rope
 /// with tension factor `f` carries at payload `load` [kg].
 pub fn equivalent_load(study: &Study, load: f64, f: f64) -> f64 {
+    cell_equivalent_load(study, 1.0, load, f)
+}
+
+/// Eq. (54d): the payload [kg] at which the rope of factor `cell_factor`
+/// carries (at mid-travel) what a rope of factor `f` carries at `load` [kg].
+pub fn cell_equivalent_load(study: &Study, cell_factor: f64, load: f64, f: f64) -> f64 {
     let mc = carried_mass(study);
-    f * (mc + load) - mc
+    // f/1 is f exactly: the mean rope's cell is eq. (54) to the bit.
+    (f / cell_factor) * (mc + load) - mc
 }
 
 /// The tension factor of a rope at payload `load` whose equivalent
 /// payload is `equivalent` [kg] (eq. (54) solved for f).
 pub fn factor_of(study: &Study, load: f64, equivalent: f64) -> f64 {
+    cell_factor_of(study, 1.0, load, equivalent)
+}
+
+/// The same in the cell of factor `cell_factor` (eq. (54d) solved for f).
+pub fn cell_factor_of(study: &Study, cell_factor: f64, load: f64, equivalent: f64) -> f64 {
     let mc = carried_mass(study);
-    (mc + equivalent) / (mc + load)
+    let f = (mc + equivalent) / (mc + load);
+    if cell_factor == 1.0 { f } else { cell_factor * f }
 }
 
 /// The window of equivalent payloads [kg] of the ropes at payload `load`.
 pub fn window(study: &Study, load: f64) -> (f64, f64) {
     let d = study.rope_tension_deviation;
-    (
-        equivalent_load(study, load, 1.0 - d),
-        equivalent_load(study, load, 1.0 + d),
+    cell_window(
+        study,
+        &Cell {
+            factor: 1.0,
+            lo: 1.0 - d,
+            hi: 1.0 + d,
+        },
+        load,
     )
 }
 
-/// The payloads [kg] the sweep simulates: its own grid and, with a
-/// deviation, the same grid continued below and above until it covers the
-/// windows of the first and last loads.
+/// The window [kg] of the ropes of `cell` at payload `load`.
+pub fn cell_window(study: &Study, cell: &Cell, load: f64) -> (f64, f64) {
+    (
+        cell_equivalent_load(study, cell.factor, load, cell.lo),
+        cell_equivalent_load(study, cell.factor, load, cell.hi),
+    )
+}
+
+/// The payloads [kg] the sweep simulates for the mean rope: its own grid
+/// and, with a deviation, the same grid continued below and above until it
+/// covers the windows of the first and last loads (of the middle cell when
+/// there are several).
 pub fn simulated_loads(study: &Study) -> Vec<f64> {
+    let middle = cells(study)[cell_count(study) / 2];
+    cell_loads(study, &middle)
+}
+
+/// Every cell with the payloads [kg] it simulates, in ascending factor.
+pub fn simulated(study: &Study) -> Vec<(Cell, Vec<f64>)> {
+    cells(study).into_iter().map(|c| (c, cell_loads(study, &c))).collect()
+}
+
+/// The payloads [kg] simulated for `cell`: the sweep's grid continued on
+/// its step until it covers the cell's windows of the first and last loads
+/// (the grid alone without a deviation). Every cell's windows span the
+/// sweep's own loads (f_k⁻ < f_k < f_k⁺), so these are always among them.
+pub fn cell_loads(study: &Study, cell: &Cell) -> Vec<f64> {
     let loads = &study.sweep.loads;
     if study.rope_tension_deviation == 0.0 || loads.is_empty() {
         return loads.clone();
     }
     let (first, last) = (loads[0], loads[loads.len() - 1]);
-    let (lo, _) = window(study, first);
-    let (_, hi) = window(study, last);
+    let (lo, _) = cell_window(study, cell, first);
+    let (_, hi) = cell_window(study, cell, last);
     let step = match loads.len() {
         1 => (hi - lo) / 20.0,
         _ => loads[1] - loads[0],
@@ -123,25 +251,34 @@ pub fn is_rope(row: &LoadRow) -> bool {
     row.order.ends_with(ROPE)
 }
 
+/// The cell factor of a simulated (not worst-rope) row: its
+/// `tension_factor`, 1 for the mean rope's rows.
+pub fn cell_of(row: &LoadRow) -> f64 {
+    row.tension_factor.unwrap_or(1.0)
+}
+
 /// The rows of the sweep's own loads with, after each load's rows, its
 /// worst-rope rows: for every label (random-phase samples aside) and
 /// amplitude, the largest amplitude among the rows of that label and
-/// amplitude whose payload lies in the load's window, with the tension
-/// factor that reaches it. A failed case inside the window fails the
-/// worst-rope row. Without a deviation the rows are returned as they are.
+/// amplitude whose payload lies in the load's window of their cell, over
+/// every cell, with the tension factor that reaches it. A failed case inside
+/// a window fails the worst-rope row. Without a deviation the rows are
+/// returned as they are.
 pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
     if study.rope_tension_deviation == 0.0 {
         return rows;
     }
+    let cells = cells(study);
     let own = &study.sweep.loads;
     let tiny = 1e-9 * (1.0 + own.iter().fold(0.0f64, |a, l| a.max(l.abs())));
     let is_own = |l: f64| own.iter().any(|&x| (x - l).abs() <= tiny);
-    // Rows of each (label, amplitude) in load order (the grid order), so a
-    // window is a binary search rather than a scan of every row.
-    let mut series: std::collections::HashMap<(&str, u64), Vec<&LoadRow>> = Default::default();
+    // Rows of each (label, amplitude, cell) in load order (the grid order),
+    // so a window is a binary search rather than a scan of every row.
+    type Key<'a> = (&'a str, u64, u64);
+    let mut series: std::collections::HashMap<Key, Vec<&LoadRow>> = Default::default();
     for r in &rows {
         series
-            .entry((r.order.as_str(), r.amplitude_mm.to_bits()))
+            .entry((r.order.as_str(), r.amplitude_mm.to_bits(), cell_of(r).to_bits()))
             .or_default()
             .push(r);
     }
@@ -150,14 +287,20 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
     while i < rows.len() {
         let load = rows[i].load_kg;
         let j = i + rows[i..].iter().take_while(|r| r.load_kg == load).count();
-        if is_own(load) {
-            out.extend_from_slice(&rows[i..j]);
-            let (lo, hi) = window(study, load);
-            for r in rows[i..j].iter().filter(|r| !r.order.contains('#')) {
-                let same = &series[&(r.order.as_str(), r.amplitude_mm.to_bits())];
-                let from = same.partition_point(|q| q.load_kg < lo - tiny);
-                let to = same.partition_point(|q| q.load_kg <= hi + tiny);
-                out.push(worst_of(study, r, same[from..to].iter().copied(), load));
+        let mean: Vec<&LoadRow> = rows[i..j].iter().filter(|r| cell_of(r) == 1.0).collect();
+        if is_own(load) && !mean.is_empty() {
+            out.extend(mean.iter().map(|&r| r.clone()));
+            for &r in mean.iter().filter(|r| !r.order.contains('#')) {
+                let inside = cells.iter().flat_map(|c| {
+                    let (lo, hi) = cell_window(study, c, load);
+                    let same = series
+                        .get(&(r.order.as_str(), r.amplitude_mm.to_bits(), c.factor.to_bits()))
+                        .map_or(&[][..], |v| &v[..]);
+                    let from = same.partition_point(|q| q.load_kg < lo - tiny);
+                    let to = same.partition_point(|q| q.load_kg <= hi + tiny);
+                    same[from..to].iter().map(move |&q| (c.factor, q))
+                });
+                out.push(worst_of(study, r, inside, load));
             }
         }
         i = j;
@@ -165,37 +308,43 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
     out
 }
 
-/// The worst-rope row of `nominal` over the rows of its window.
-fn worst_of<'a>(study: &Study, nominal: &LoadRow, inside: impl Iterator<Item = &'a LoadRow>, load: f64) -> LoadRow {
-    let mut best: Option<&LoadRow> = None;
-    let mut failed: Option<&LoadRow> = None;
-    for q in inside {
+/// The worst-rope row of `nominal` over the rows of its windows, each with
+/// its cell's factor.
+fn worst_of<'a>(
+    study: &Study,
+    nominal: &LoadRow,
+    inside: impl Iterator<Item = (f64, &'a LoadRow)>,
+    load: f64,
+) -> LoadRow {
+    let mut best: Option<(f64, &LoadRow)> = None;
+    let mut failed: Option<(f64, &LoadRow)> = None;
+    for (c, q) in inside {
         match q.max_abs_midspan_mm {
-            Some(v) if best.is_none_or(|b| v > b.max_abs_midspan_mm.unwrap_or(f64::MIN)) => best = Some(q),
+            Some(v) if best.is_none_or(|(_, b)| v > b.max_abs_midspan_mm.unwrap_or(f64::MIN)) => best = Some((c, q)),
             Some(_) => {}
-            None => failed = failed.or(Some(q)),
+            None => failed = failed.or(Some((c, q))),
         }
     }
     let mut r = nominal.clone();
     r.order = format!("{}{ROPE}", nominal.order);
     match (failed, best) {
-        (Some(q), _) => {
+        (Some((c, q)), _) => {
+            let f = cell_factor_of(study, c, load, q.load_kg);
             r.max_abs_midspan_mm = None;
             r.time_of_max_s = None;
             r.status = format!(
-                "failed at the equivalent payload {} kg (tension factor {:.4}): {}",
+                "failed at the equivalent payload {} kg (tension factor {f:.4}): {}",
                 crate::output::num(q.load_kg),
-                factor_of(study, load, q.load_kg),
                 q.status
             );
-            r.tension_factor = Some(factor_of(study, load, q.load_kg));
+            r.tension_factor = Some(f);
         }
-        (None, Some(q)) => {
+        (None, Some((c, q))) => {
             r = LoadRow {
                 load_kg: load,
                 order: r.order,
                 amplitude_mm: nominal.amplitude_mm,
-                tension_factor: Some(factor_of(study, load, q.load_kg)),
+                tension_factor: Some(cell_factor_of(study, c, load, q.load_kg)),
                 ..q.clone()
             };
         }
@@ -281,6 +430,103 @@ mod tests {
             } else {
                 assert!(rope.max_abs_midspan_mm.unwrap() < 100.0, "{l} kg");
             }
+        }
+    }
+
+    /// The physical P16 study with a tail rope far from balance (3 × 12
+    /// kg/m against 4 × 7.706 kg/m), ±10 %, on a 250 kg grid.
+    fn unbalanced() -> Study {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-friction-hoist.toml");
+        let mut s = crate::study::load(&path).unwrap();
+        s.rope_tension_deviation = 0.1;
+        s.ropes.rho_tail = 12.0;
+        s.sweep.loads = crate::grid::uniform(0.0, 5000.0, 250.0);
+        s
+    }
+
+    /// Eq. (54d): an odd number of cells tiles [1 − d, 1 + d], the middle
+    /// one is the mean rope exactly, and every rope of a cell is within half
+    /// a load step of its cell's simulations; one cell when balanced.
+    #[test]
+    fn cells_tile_the_range_with_the_mean_rope_in_the_middle() {
+        let mut s = unbalanced();
+        let miss = mismatch_mass(&s);
+        assert!(miss > 125.0, "{miss}");
+        let cells = cells(&s);
+        assert_eq!(cells.len(), (2.0 * miss / 250.0).ceil() as usize | 1);
+        assert_eq!(cells[cells.len() / 2].factor, 1.0);
+        assert_eq!((cells[0].lo, cells[cells.len() - 1].hi), (0.9, 1.1));
+        for w in cells.windows(2) {
+            assert_eq!(w[0].hi, w[1].lo);
+        }
+        for c in &cells {
+            assert!(c.lo < c.factor && c.factor < c.hi, "{c:?}");
+            let reach = (c.hi - c.factor).max(c.factor - c.lo);
+            assert!(reach / 0.1 * miss <= 125.0 + 1e-9, "{c:?}");
+            // A rope of the cell's factor carries its tension at its own
+            // payload, and the window ends carry the cell's ends.
+            assert!((cell_equivalent_load(&s, c.factor, 3000.0, c.factor) - 3000.0).abs() < 1e-9);
+            let (lo, hi) = cell_window(&s, c, 3000.0);
+            assert!((cell_factor_of(&s, c.factor, 3000.0, lo) - c.lo).abs() < 1e-12);
+            assert!((cell_factor_of(&s, c.factor, 3000.0, hi) - c.hi).abs() < 1e-12);
+            // The cell's payloads cover both end windows on the grid's step.
+            let loads = cell_loads(&s, c);
+            assert!(loads[0] <= cell_window(&s, c, 0.0).0 + 250.0);
+            assert!(*loads.last().unwrap() >= cell_window(&s, c, 5000.0).1 - 250.0);
+        }
+        s.ropes.rho_tail = 10.27;
+        assert_eq!(cells_of(&s), 1);
+        s.ropes.rho_tail = 12.0;
+        s.rope_tension_deviation = 0.0;
+        assert_eq!(cells_of(&s), 1);
+    }
+
+    fn cells_of(s: &Study) -> usize {
+        cells(s).len()
+    }
+
+    /// A peak placed in the lowest cell: the worst-rope row of every load
+    /// whose lowest-cell window holds it reports it, with the factor
+    /// f_k (M_c + W_m + M')/(M_c + W_m + L); the cells' own rows are not
+    /// reported.
+    #[test]
+    fn fold_takes_the_largest_over_every_cell() {
+        let s = unbalanced();
+        let cells = cells(&s);
+        let low = cells[0];
+        let peak = 2000.0;
+        let mut rows = Vec::new();
+        for c in &cells {
+            for l in cell_loads(&s, c) {
+                let v = if c.factor == low.factor && l == peak {
+                    100.0
+                } else {
+                    1.0 + l.abs() * 1e-4
+                };
+                let mut r = row(l, "worst", Some(v));
+                r.tension_factor = (c.factor != 1.0).then_some(c.factor);
+                rows.push(r);
+            }
+        }
+        // The tasks' order: cell by cell, then by load within each.
+        rows.sort_by(|a, b| a.load_kg.total_cmp(&b.load_kg));
+        let out = fold(&s, rows);
+        assert_eq!(out.len(), 2 * s.sweep.loads.len());
+        let carried = carried_mass(&s);
+        for &l in &s.sweep.loads {
+            let rope = out.iter().find(|r| r.load_kg == l && r.order == "worst/rope").unwrap();
+            let (lo, hi) = cell_window(&s, &low, l);
+            if (lo..=hi).contains(&peak) {
+                assert_eq!(rope.max_abs_midspan_mm, Some(100.0), "{l} kg");
+                let f = rope.tension_factor.unwrap();
+                assert!((f - low.factor * (carried + peak) / (carried + l)).abs() < 1e-12);
+                assert!((low.lo..=low.hi).contains(&f));
+            } else {
+                assert!(rope.max_abs_midspan_mm.unwrap() < 100.0, "{l} kg");
+            }
+            let own: Vec<_> = out.iter().filter(|r| r.load_kg == l && r.order == "worst").collect();
+            assert_eq!(own.len(), 1);
+            assert_eq!(own[0].tension_factor, None);
         }
     }
 

@@ -86,8 +86,14 @@ impl Journal {
         } else {
             format!("{scope}|")
         };
+        // The mean rope keeps the id it had before the cells of eq. (54d).
+        let cell = if task.factor == 1.0 {
+            String::new()
+        } else {
+            format!("|cell {:016x}", task.factor.to_bits())
+        };
         let text = format!(
-            "{}|{scope}{:016x}|{}|{}",
+            "{}|{scope}{:016x}|{}|{}{cell}",
             self.key,
             task.load.to_bits(),
             task.label(),

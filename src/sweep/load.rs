@@ -99,6 +99,9 @@ pub struct Task {
     pub choice: OrderChoice,
     /// Random-phase sample of the combined case (0: the study's phases).
     pub sample: u32,
+    /// The simulated rope's tension factor f_k (1: the mean rope; another
+    /// cell of the deviation, docs/model.md eq. (54d)).
+    pub factor: f64,
 }
 
 impl Task {
@@ -117,14 +120,25 @@ impl Task {
 /// of docs/model.md eq. (51) gives each order alone, all together at the
 /// study's and at the worst phases, and the random samples).
 pub fn tasks(study: &Study) -> Vec<Task> {
+    // Each cell of the deviation (one without, or for a balanced tail) on
+    // its own payloads, the cells in ascending factor (eq. (54d)).
+    super::deviation::simulated(study)
+        .into_iter()
+        .flat_map(|(cell, loads)| cell_tasks(study, cell.factor, loads))
+        .collect()
+}
+
+/// The tasks of one cell's payloads, in grid order.
+fn cell_tasks(study: &Study, factor: f64, loads: Vec<f64>) -> Vec<Task> {
     let spec = &study.sweep;
     if study.phase_criterion == crate::study::PhaseCriterion::Worst {
-        return super::deviation::simulated_loads(study)
+        return loads
             .into_iter()
             .map(|load| Task {
                 load,
                 choice: OrderChoice::Worst,
                 sample: 0,
+                factor,
             })
             .collect();
     }
@@ -137,7 +151,7 @@ pub fn tasks(study: &Study) -> Vec<Task> {
     } else {
         0
     };
-    super::deviation::simulated_loads(study)
+    loads
         .into_iter()
         .flat_map(|load| {
             choices
@@ -146,14 +160,27 @@ pub fn tasks(study: &Study) -> Vec<Task> {
                     load,
                     choice,
                     sample: 0,
+                    factor,
                 })
                 .chain((1..=samples).map(move |sample| Task {
                     load,
                     choice: OrderChoice::All,
                     sample,
+                    factor,
                 }))
         })
         .collect()
+}
+
+/// The rows of a cell other than the mean rope's carry its factor in
+/// `tension_factor` (docs/model.md eq. (54d)).
+fn in_cell(mut rows: Vec<LoadRow>, factor: f64) -> Vec<LoadRow> {
+    if factor != 1.0 {
+        for r in &mut rows {
+            r.tension_factor = Some(factor);
+        }
+    }
+    rows
 }
 
 /// The orders of a task: the study's phases, or those of its random-phase sample.
@@ -265,12 +292,18 @@ fn run_envelope_task(study: &Study, task: &Task) -> Vec<LoadRow> {
 /// [`run_task`]. The largest of these is the largest of the task's rows
 /// (the uncertainty bands need nothing else).
 pub(crate) fn run_bounding_task(study: &Study, task: &Task) -> Vec<LoadRow> {
+    let study = &*super::deviation::rope_study(study, task.factor);
+    in_cell(bounding_rows(study, task), task.factor)
+}
+
+/// [`run_bounding_task`] with the cell's study given.
+fn bounding_rows(study: &Study, task: &Task) -> Vec<LoadRow> {
     let spec = &study.sweep;
     // Without the combined case the sweep reports each order alone, and
     // the all-orders envelope would stand above every row it has.
     let bounded = spec.orders.len() == 1 || spec.combined;
     if task.choice != OrderChoice::Worst || !bounded {
-        return run_task(study, task);
+        return run_task_of(study, task);
     }
     let (amps, a0) = (&spec.amplitudes, spec.amplitudes[0]);
     let orders = orders_of(study, task, a0);
@@ -303,6 +336,12 @@ pub(crate) fn run_bounding_task(study: &Study, task: &Task) -> Vec<LoadRow> {
 
 /// Rows of one task: one per amplitude.
 pub(crate) fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
+    let study = &*super::deviation::rope_study(study, task.factor);
+    in_cell(run_task_of(study, task), task.factor)
+}
+
+/// [`run_task`] with the cell's study given.
+fn run_task_of(study: &Study, task: &Task) -> Vec<LoadRow> {
     if task.choice == OrderChoice::Worst {
         return run_envelope_task(study, task);
     }
@@ -389,6 +428,7 @@ mod tests {
             load: 3000.0,
             choice: OrderChoice::Worst,
             sample: 0,
+            factor: 1.0,
         };
         let mut s = study();
         s.sweep.combined = true;

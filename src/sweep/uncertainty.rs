@@ -99,16 +99,20 @@ fn case_tasks(study: &Study, spec: &UncertaintySpec) -> Vec<Task> {
             continue;
         };
         for t in load::tasks(&s) {
-            let seen = all
-                .iter()
-                .any(|a| a.load.to_bits() == t.load.to_bits() && a.choice == t.choice && a.sample == t.sample);
+            let seen = all.iter().any(|a| {
+                a.load.to_bits() == t.load.to_bits()
+                    && a.choice == t.choice
+                    && a.sample == t.sample
+                    && a.factor.to_bits() == t.factor.to_bits()
+            });
             if !seen {
                 all.push(t);
             }
         }
     }
-    // Stable: the tasks of one load keep the order the sweep gives them.
-    all.sort_by(|a, b| a.load.total_cmp(&b.load));
+    // Stable: the tasks of one load keep the order the sweep gives them
+    // (the cells in ascending factor).
+    all.sort_by(|a, b| a.factor.total_cmp(&b.factor).then(a.load.total_cmp(&b.load)));
     all
 }
 
@@ -346,39 +350,48 @@ fn mean_rope_at(s: &Study, at: &[Task], load: f64) -> Option<f64> {
 }
 
 /// Refine the peak of a case between the band's loads: the largest
-/// mean-rope row over the simulated loads (with a rope tension deviation
-/// these cover every window of the operating range, so their maximum is the
-/// worst rope's peak, eq. (54)), then a golden-section search of the load
-/// within one step on either side of it (a local maximum: a resonance peak
-/// narrower than the step is found if the grid point nearest it is the
-/// best). Returns (peak [mm], its load [kg]); None if the case failed.
+/// simulated row over every cell's simulated loads (with a rope tension
+/// deviation these cover every window of the operating range, so their
+/// maximum is the worst rope's peak, eqs. (54), (54d)), then a golden-section
+/// search of the load within one step on either side of it, in its cell (a
+/// local maximum: a resonance peak narrower than the step is found if the
+/// grid point nearest it is the best). Returns (peak [mm], its load [kg]);
+/// None if the case failed.
 pub fn refine(s: &Study, rows: &[LoadRow]) -> Option<(f64, f64)> {
-    let simulated = super::deviation::simulated_loads(s);
-    // The tasks cover the widest case's windows; this case's own reach
-    // ends at its simulated loads.
-    let (first, last) = (simulated.first()?, simulated.last()?);
-    let best = rows
-        .iter()
-        .filter(|r| !super::deviation::is_rope(r))
-        .filter(|r| r.load_kg >= *first && r.load_kg <= *last)
-        .try_fold(None::<(f64, f64)>, |b, r| {
+    let cells = super::deviation::simulated(s);
+    let mut best: Option<(f64, f64, usize)> = None;
+    for (k, (cell, simulated)) in cells.iter().enumerate() {
+        // The tasks cover the widest case's windows; this case's own reach
+        // ends at its simulated loads.
+        let (first, last) = (simulated.first()?, simulated.last()?);
+        let inside = rows
+            .iter()
+            .filter(|r| !super::deviation::is_rope(r))
+            .filter(|r| super::deviation::cell_of(r) == cell.factor)
+            .filter(|r| r.load_kg >= *first && r.load_kg <= *last);
+        for r in inside {
             let v = r.max_abs_midspan_mm?;
-            Some(match b {
-                Some(b) if b.0 >= v => Some(b),
-                _ => Some((v, r.load_kg)),
-            })
-        })??;
-    let i = simulated.iter().position(|&l| l == best.1)?;
+            if best.is_none_or(|b| v > b.0) {
+                best = Some((v, r.load_kg, k));
+            }
+        }
+    }
+    let (value, at_load, k) = best?;
+    let (cell, simulated) = &cells[k];
+    let i = simulated.iter().position(|&l| l == at_load)?;
     let lo = simulated[i.saturating_sub(1)];
     let hi = simulated[(i + 1).min(simulated.len() - 1)];
     if hi <= lo {
-        return Some(best);
+        return Some((value, at_load));
     }
-    let at: Vec<Task> = load::tasks(s).into_iter().filter(|t| t.load == best.1).collect();
+    let at: Vec<Task> = load::tasks(s)
+        .into_iter()
+        .filter(|t| t.load == at_load && t.factor == cell.factor)
+        .collect();
     let (load, v) = crate::golden::maximise(lo, hi, REFINE_WIDTH * (hi - lo), |l| {
         mean_rope_at(s, &at, l).unwrap_or(f64::MIN)
     });
-    Some(if v > best.0 { (v, load) } else { best })
+    Some(if v > value { (v, load) } else { (value, at_load) })
 }
 
 /// The bands from every case's rows (in the order of [`cases`]), each
