@@ -405,7 +405,7 @@ fn rope_tension_deviation_out_of_range() {
     // balances the head ropes, so eq. (54) holds within 0.47 kg; with an
     // unbalanced tail it misses by 231 kg, more than half the load step, and
     // the factors are cut into cells (eq. (54d)); beyond 15 cells (a 10 kg
-    // step needs 47): refused.
+    // step needs (46.2 − 0.1)/0.9 → 52, odd 53): refused.
     let physical = variant("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 10\n");
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("balanced.toml");
@@ -426,7 +426,7 @@ fn rope_tension_deviation_out_of_range() {
         &[
             "hoist.rope_tension_deviation_percent = 10",
             "eq. (54b)",
-            "47 tension-factor cells",
+            "53 tension-factor cells",
             "at most 15",
             "load step",
             "balance the tail ropes",

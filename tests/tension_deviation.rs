@@ -276,8 +276,9 @@ fn unbalanced_tail_worst_rope_rows_match_runs_with_scaled_tension() {
         assert!((w[0].hi - w[1].lo).abs() < 1e-12);
     }
     for c in &cells {
+        // The miss of the cell's own payload, ΔM (f − f_k)/(d f_k).
         let reach = (c.hi - c.factor).max(c.factor - c.lo);
-        assert!(reach * miss / 0.1 <= 125.0, "{c:?}");
+        assert!(reach * miss / 0.1 / c.factor <= 125.0, "{c:?}");
     }
     assert_eq!(
         rows.len(),
@@ -304,11 +305,12 @@ fn unbalanced_tail_worst_rope_rows_match_runs_with_scaled_tension() {
         assert!((0.9 - 1e-12..=1.1 + 1e-12).contains(&f), "{l} kg: factor {f}");
         let direct = with_factor_of_order(&s, l, f, 3);
         // The cell's mass shifts the rope's tension by at most ±cell_miss
-        // along the travel: bounded by twice what a uniform shift of that
-        // mass either way does to the direct run, plus the solver's 1e-6.
+        // along the travel (±cell_miss/f of the rope's payload): bounded by
+        // twice what a uniform shift of that either way does to the direct
+        // run, plus the solver's 1e-6.
         let (below, above) = (
-            with_factor_of_order(&s, l - cell_miss, f, 3),
-            with_factor_of_order(&s, l + cell_miss, f, 3),
+            with_factor_of_order(&s, l - cell_miss / f, f, 3),
+            with_factor_of_order(&s, l + cell_miss / f, f, 3),
         );
         let allowed = 2.0 * (below - direct).abs().max((above - direct).abs()) + 1e-6 * v;
         assert!(
@@ -347,6 +349,6 @@ fn too_many_cells_are_refused() {
     std::fs::write(&path, text).unwrap();
     let e = hoist::study::load(&path).unwrap_err().to_string();
     assert!(e.contains("hoist.rope_tension_deviation_percent"), "{e}");
-    // 2 × 175.2 kg / 10 kg = 35.04: 36, made odd.
-    assert!(e.contains("37 tension-factor cells") && e.contains("at most 15"), "{e}");
+    // (2 × 175.2 kg / 10 kg − 0.1)/0.9 = 38.8: 39, odd.
+    assert!(e.contains("39 tension-factor cells") && e.contains("at most 15"), "{e}");
 }

@@ -39,6 +39,10 @@ pub struct OrderTolerance {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Confirmation {
     pub load_kg: f64,
+    /// The simulated rope's tension factor at `load_kg` (a cell of
+    /// docs/model.md eq. (54d); left out for the mean rope).
+    #[serde(skip_serializing_if = "is_one")]
+    pub tension_factor: f64,
     pub combined_max_mm: f64,
     pub within_threshold: bool,
 }
@@ -50,6 +54,10 @@ pub struct ThresholdPlan {
     pub status: Status,
     pub tolerances_mm: Vec<OrderTolerance>,
     pub binding_loads_kg: Vec<f64>,
+    /// The simulated rope's tension factor at each binding load (cells of
+    /// eq. (54d); left out when all are the mean rope's).
+    #[serde(skip_serializing_if = "all_one")]
+    pub binding_tension_factors: Vec<f64>,
     /// Each tolerance at its upper bound (a manufacturing limit binds, not the rope).
     pub at_upper_bound: Vec<bool>,
     pub worst_bound_mm: f64,
@@ -79,7 +87,19 @@ pub struct EnvelopePlan {
     /// runs [mm] (≤ the threshold), where, and at which phases.
     pub worst_mm: f64,
     pub worst_load_kg: f64,
+    /// The simulated rope's tension factor there (eq. (54d); left out for
+    /// the mean rope).
+    #[serde(skip_serializing_if = "is_one")]
+    pub worst_tension_factor: f64,
     pub worst_phases_deg: Vec<f64>,
+}
+
+fn is_one(f: &f64) -> bool {
+    *f == 1.0
+}
+
+fn all_one(v: &[f64]) -> bool {
+    v.iter().all(is_one)
 }
 
 /// Solve–check rounds of the exact plan before it stops.
@@ -158,6 +178,7 @@ fn envelope_plan(
                 cuts: cuts.len(),
                 worst_mm: f64::NAN,
                 worst_load_kg: f64::NAN,
+                worst_tension_factor: 1.0,
                 worst_phases_deg: Vec::new(),
             });
         }
@@ -181,6 +202,7 @@ fn envelope_plan(
                 cuts: cuts.len(),
                 worst_mm: worst * scale,
                 worst_load_kg: loads[k].0,
+                worst_tension_factor: loads[k].1,
                 worst_phases_deg: at[k].phases_deg.clone(),
             });
         }
@@ -242,12 +264,13 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
         progress.start(loads.len() as u64, "tolerance gains");
         let unit: Vec<Order> = orders.iter().map(|&m| Order::new(m, 1e-3)).collect();
         let runs = crate::sweep::map_cases(&loads, true, progress, |&(payload, factor)| {
-            crate::study::check_load(s, payload).and_then(|()| {
+            let t = rope_study(s, factor);
+            crate::study::check_load(&t, payload).and_then(|()| {
                 let case = Case {
                     payload,
                     orders: unit.clone(),
                 };
-                simulate_envelope(&rope_study(s, factor), &case, &[])
+                simulate_envelope(&t, &case, &[])
             })
         });
         progress.finish();
@@ -314,6 +337,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
                 };
                 confirmation.push(Confirmation {
                     load_kg: payload,
+                    tension_factor: factor,
                     combined_max_mm: max * 1e3,
                     within_threshold: max * 1e3 <= thr * (1.0 + 1e-6),
                 });
@@ -330,6 +354,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
                 })
                 .collect(),
             binding_loads_kg: plan.binding_loads.iter().map(|&k| loads[k].0).collect(),
+            binding_tension_factors: plan.binding_loads.iter().map(|&k| loads[k].1).collect(),
             at_upper_bound: plan
                 .tolerances
                 .iter()

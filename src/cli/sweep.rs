@@ -149,7 +149,14 @@ pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
     let mut missing: Vec<String> = load::tasks(&study)
         .iter()
         .filter(|t| journal.finished(&journal.id(t, amps)).is_none())
-        .map(|t| format!("{} ({} kg, order {})", journal.id(t, amps), t.load, t.choice))
+        .map(|t| {
+            let cell = if t.factor == 1.0 {
+                String::new()
+            } else {
+                format!(", tension factor {:.4}", t.factor)
+            };
+            format!("{} ({} kg, order {}{cell})", journal.id(t, amps), t.load, t.choice)
+        })
         .collect();
     let mut total = load::tasks(&study).len();
     if let Some(spec) = &study.uncertainty {

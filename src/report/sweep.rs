@@ -352,7 +352,7 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
                 )
             } else {
                 format!(
-                    "the imbalance of the tail and head ropes makes the equivalent payload of eq. (54) miss a rope's tension by up to {} kg of conveyance mass (eq. (54b)), more than half the sweep's load step of {step} kg, so the tension factors are cut into {cells} cells (eq. (54d)): each cell's ropes are simulated with the tension scaled by the cell's middle factor at their equivalent payloads (counting the hanging rope mass at mid-travel W_m = {} kg), within {} kg, and each worst-rope value is the largest over every cell.",
+                    "the imbalance of the tail and head ropes makes the equivalent payload of eq. (54) miss a rope's tension by up to {} kg of conveyance mass (eq. (54b)), more than half the sweep's load step of {step} kg, so the tension factors are cut into {cells} cells (eq. (54d)): each cell's ropes are simulated with the tension scaled by the cell's middle factor at their equivalent payloads (counting the hanging rope mass at mid-travel W_m = {} kg), within {} kg of conveyance mass, and each worst-rope value is the largest over every cell.",
                     num((miss * 100.0).round() / 100.0),
                     num(dev.round()),
                     num((miss / cells as f64 * 100.0).round() / 100.0),

@@ -51,17 +51,23 @@ pub fn write(dir: &Path, study: &Study, b: &Bands, charts: bool) -> Result<()> {
     bands.write(&dir.join("uncertainty_bands.csv"))?;
     let mut columns = vec!["case"];
     columns.extend(b.spec.parameters.iter().map(|u| u.parameter.key()));
-    columns.extend(["peak_mm", "peak_load_kg", "grid_peak_mm", "status"]);
+    columns.extend(["peak_mm", "peak_load_kg"]);
+    // With the cells of docs/model.md eq. (54d), the peak's rope factor.
+    let all = || std::iter::once(&b.nominal).chain(&b.bounds).chain(&b.samples);
+    let cells = all().any(|c| c.peak_tension_factor.is_some());
+    if cells {
+        columns.push("peak_tension_factor");
+    }
+    columns.extend(["grid_peak_mm", "status"]);
     let mut cases = Csv::new(&columns);
-    for c in std::iter::once(&b.nominal).chain(&b.bounds).chain(&b.samples) {
+    for c in all() {
         let mut row = vec![c.label.clone()];
         row.extend(c.values.iter().map(|&v| format!("{v:e}")));
-        row.extend([
-            opt(c.peak_mm, 6),
-            c.peak_load_kg.map(num).unwrap_or_default(),
-            opt(c.grid_peak_mm, 6),
-            status(c),
-        ]);
+        row.extend([opt(c.peak_mm, 6), c.peak_load_kg.map(num).unwrap_or_default()]);
+        if cells {
+            row.push(opt(Some(c.peak_tension_factor.unwrap_or(1.0)), 6));
+        }
+        row.extend([opt(c.grid_peak_mm, 6), status(c)]);
         cases.row(&row);
     }
     cases.write(&dir.join("uncertainty_cases.csv"))?;

@@ -322,7 +322,8 @@ pub fn ranges(study: &Study, drive: &Drive) -> Ranges {
         }
     }
     Ranges {
-        max_rope_tension: study.ropes.max_top_tension(&study.profile, drive.payload),
+        // The simulated rope's share (1 for the mean rope, exactly).
+        max_rope_tension: study.ropes.tension_factor * study.ropes.max_top_tension(&study.profile, drive.payload),
         catenary_tension_range: tc_range,
         f1_constant_speed: (drive.f1(1, b[1]), drive.f1(1, b[2])),
         f1_range,

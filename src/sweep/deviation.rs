@@ -1,4 +1,4 @@
-//! Rope-to-rope tension deviation (docs/model.md eqs. (53)–(54b)).
+//! Rope-to-rope tension deviation (docs/model.md eqs. (53)–(54d)).
 //!
 //! The head ropes of a multirope friction hoist never share the load
 //! exactly: rope i carries f_i × the mean tension with f_i ∈ [1 − d, 1 + d].
@@ -30,8 +30,9 @@
 //!   M_l' = (f/f_k)(M_c + M_l + W_m) − M_c − W_m,
 //!
 //! which miss the rope's tension by at most |f − f_k|·|W(s) − W_m|, the
-//! mass of eq. (54b) over K. K is the smallest odd count that brings it
-//! within half the load step (odd, so that the middle cell is the mean rope,
+//! mass of eq. (54b) over K, or that over f_k of the cell's payload. K is the
+//! smallest odd count that brings the lowest cell's within half the load
+//! step (odd, so that the middle cell is the mean rope,
 //! f_k = 1, whose own loads give the nominal rows); each cell has its own
 //! extended grid and the worst rope is the largest over every cell's window.
 //! Equivalent payloads below zero, and every payload of a cell other than
@@ -93,18 +94,20 @@ pub struct Cell {
     pub hi: f64,
 }
 
-/// The number of cells K of eq. (54d): 1 when the mass of eq. (54b) is
-/// within half the load step (or the grid has no step), else the smallest
-/// odd K with mass/K ≤ step/2.
+/// The number of cells K of eq. (54d): 1 when the mass ΔM of eq. (54b) is
+/// within half the load step h (or the grid has no step), else the smallest
+/// odd K whose lowest cell (factor f₀ = 1 − d + d/K) misses by at most h/2
+/// of its own payload, ΔM/(K f₀) ≤ h/2, i.e. K ≥ (2ΔM/h − d)/(1 − d).
 pub fn cell_count(study: &Study) -> usize {
     let Some(step) = crate::grid::step(&study.sweep.loads).map(f64::abs) else {
         return 1;
     };
     let miss = mismatch_mass(study);
-    if study.rope_tension_deviation == 0.0 || miss <= 0.5 * step {
+    let d = study.rope_tension_deviation;
+    if d == 0.0 || miss <= 0.5 * step {
         return 1;
     }
-    let k = (2.0 * miss / step).ceil() as usize;
+    let k = ((2.0 * miss / step - d) / (1.0 - d)).ceil().max(1.0) as usize;
     k + 1 - k % 2
 }
 
@@ -121,25 +124,24 @@ pub fn cells(study: &Study) -> Vec<Cell> {
         }];
     }
     let width = 2.0 * d / k as f64;
+    // The same expression for a cell's upper and the next one's lower edge,
+    // so the cells tile the range to the bit.
+    let edge = |i: usize| if i == k { 1.0 + d } else { 1.0 - d + i as f64 * width };
     (0..k)
         .map(|i| {
-            let lo = 1.0 - d + i as f64 * width;
             // The middle cell is the mean rope exactly.
-            let factor = if 2 * i + 1 == k { 1.0 } else { lo + 0.5 * width };
+            let factor = if 2 * i + 1 == k {
+                1.0
+            } else {
+                1.0 - d + (i as f64 + 0.5) * width
+            };
             Cell {
                 factor,
-                lo,
-                hi: if i + 1 == k { 1.0 + d } else { lo + width },
+                lo: edge(i),
+                hi: edge(i + 1),
             }
         })
         .collect()
-}
-
-/// The cell whose simulated factor is `factor` (by its bits).
-pub fn cell_with(study: &Study, factor: f64) -> Option<Cell> {
-    cells(study)
-        .into_iter()
-        .find(|c| c.factor.to_bits() == factor.to_bits())
 }
 
 /// The study of a cell's simulations: the rope's tension scaled by its
@@ -452,17 +454,29 @@ mod tests {
         let mut s = unbalanced();
         let miss = mismatch_mass(&s);
         assert!(miss > 125.0, "{miss}");
-        let cells = cells(&s);
-        assert_eq!(cells.len(), (2.0 * miss / 250.0).ceil() as usize | 1);
-        assert_eq!(cells[cells.len() / 2].factor, 1.0);
-        assert_eq!((cells[0].lo, cells[cells.len() - 1].hi), (0.9, 1.1));
-        for w in cells.windows(2) {
-            assert_eq!(w[0].hi, w[1].lo);
+        // Three cells at 250 kg, five at 100 kg: each tiles to the bit.
+        let mut fine = s.clone();
+        fine.sweep.loads = crate::grid::uniform(0.0, 5000.0, 100.0);
+        for (t, k, half) in [(&s, 3, 125.0), (&fine, 5, 50.0)] {
+            let cells = cells(t);
+            assert_eq!(cells.len(), k);
+            assert_eq!(cells[k / 2].factor, 1.0);
+            assert_eq!((cells[0].lo, cells[k - 1].hi), (1.0 - 0.1, 1.0 + 0.1));
+            for w in cells.windows(2) {
+                assert_eq!(w[0].hi, w[1].lo);
+            }
+            // The lowest cell's payload miss ΔM/(K f₀) is within half the
+            // step, and would not be with two cells fewer.
+            let f0 = cells[0].factor;
+            assert!(
+                miss / (k as f64 * f0) <= half && miss / ((k - 2) as f64 * (1.0 - 0.1 + 0.1 / (k - 2) as f64)) > half
+            );
         }
+        let cells = cells(&s);
         for c in &cells {
             assert!(c.lo < c.factor && c.factor < c.hi, "{c:?}");
             let reach = (c.hi - c.factor).max(c.factor - c.lo);
-            assert!(reach / 0.1 * miss <= 125.0 + 1e-9, "{c:?}");
+            assert!(reach / 0.1 * miss / c.factor <= 125.0 + 1e-9, "{c:?}");
             // A rope of the cell's factor carries its tension at its own
             // payload, and the window ends carry the cell's ends.
             assert!((cell_equivalent_load(&s, c.factor, 3000.0, c.factor) - 3000.0).abs() < 1e-9);

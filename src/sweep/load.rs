@@ -46,7 +46,9 @@ pub struct LoadRow {
     #[serde(default)]
     pub phases_deg: String,
     /// The tension factor f of the rope that reaches a worst-rope row
-    /// (`…/rope`, docs/model.md eq. (54)); empty for the mean rope.
+    /// (`…/rope`, docs/model.md eq. (54)); on a simulated row of a cell of
+    /// eq. (54d) other than the mean rope's (never reported, but kept in the
+    /// journal), the cell's factor f_k; empty for the mean rope.
     #[serde(default)]
     pub tension_factor: Option<f64>,
 }

@@ -204,8 +204,12 @@ pub struct CaseResult {
     /// within one load step of it (see [`refine`]).
     pub peak_mm: Option<f64>,
     /// The load of the peak [kg] (with a rope tension deviation, the
-    /// equivalent payload of the rope that reaches it).
+    /// equivalent payload of the rope that reaches it, in its cell of
+    /// docs/model.md eq. (54d)).
     pub peak_load_kg: Option<f64>,
+    /// The simulated rope's tension factor at `peak_load_kg`: None for the
+    /// mean rope, the cell's factor f_k for another cell of eq. (54d).
+    pub peak_tension_factor: Option<f64>,
     /// The largest of `worst_mm` on the band's grid [mm].
     pub grid_peak_mm: Option<f64>,
 }
@@ -247,6 +251,7 @@ impl CaseResult {
             status,
             peak_mm: peak.map(|p| p.0),
             peak_load_kg: peak.map(|p| p.1),
+            peak_tension_factor: None,
             grid_peak_mm: peak.map(|p| p.0),
         }
     }
@@ -355,9 +360,9 @@ fn mean_rope_at(s: &Study, at: &[Task], load: f64) -> Option<f64> {
 /// maximum is the worst rope's peak, eqs. (54), (54d)), then a golden-section
 /// search of the load within one step on either side of it, in its cell (a
 /// local maximum: a resonance peak narrower than the step is found if the
-/// grid point nearest it is the best). Returns (peak [mm], its load [kg]);
-/// None if the case failed.
-pub fn refine(s: &Study, rows: &[LoadRow]) -> Option<(f64, f64)> {
+/// grid point nearest it is the best). Returns (peak [mm], its load [kg],
+/// the simulated rope's tension factor there); None if the case failed.
+pub fn refine(s: &Study, rows: &[LoadRow]) -> Option<(f64, f64, f64)> {
     let cells = super::deviation::simulated(s);
     let mut best: Option<(f64, f64, usize)> = None;
     for (k, (cell, simulated)) in cells.iter().enumerate() {
@@ -382,7 +387,7 @@ pub fn refine(s: &Study, rows: &[LoadRow]) -> Option<(f64, f64)> {
     let lo = simulated[i.saturating_sub(1)];
     let hi = simulated[(i + 1).min(simulated.len() - 1)];
     if hi <= lo {
-        return Some((value, at_load));
+        return Some((value, at_load, cell.factor));
     }
     let at: Vec<Task> = load::tasks(s)
         .into_iter()
@@ -391,7 +396,11 @@ pub fn refine(s: &Study, rows: &[LoadRow]) -> Option<(f64, f64)> {
     let (load, v) = crate::golden::maximise(lo, hi, REFINE_WIDTH * (hi - lo), |l| {
         mean_rope_at(s, &at, l).unwrap_or(f64::MIN)
     });
-    Some(if v > value { (v, load) } else { (value, at_load) })
+    Some(if v > value {
+        (v, load, cell.factor)
+    } else {
+        (value, at_load, cell.factor)
+    })
 }
 
 /// The bands from every case's rows (in the order of [`cases`]), each
@@ -418,10 +427,11 @@ pub fn summarise(
         };
         let mut r = CaseResult::of(c, spec, &super::deviation::fold(s, rows.clone()));
         if r.peak_mm.is_some()
-            && let Some((v, load)) = refine(s, rows)
+            && let Some((v, load, factor)) = refine(s, rows)
         {
             r.peak_mm = Some(v.max(r.peak_mm.unwrap_or(v)));
             r.peak_load_kg = Some(load);
+            r.peak_tension_factor = (factor != 1.0).then_some(factor);
         }
         r
     });
