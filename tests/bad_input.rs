@@ -439,6 +439,41 @@ fn rope_tension_deviation_out_of_range() {
     );
 }
 
+/// `hoist.rope_tension_factors` (docs/model.md eq. (54e)): one per head
+/// rope, 0 < f < 2, averaging 1; not with a deviation band; friction hoists.
+#[test]
+fn rope_tension_factors_out_of_range() {
+    let field = "hoist.rope_tension_factors";
+    let with = |f: &str| variant("[hoist]\n", &format!("[hoist]\nrope_tension_factors = {f}\n"));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("measured.toml");
+    std::fs::write(&path, with("[1.04, 0.97, 1.01, 0.98]")).unwrap();
+    assert!(hoist::study::load(&path).is_ok(), "four factors averaging 1 are taken");
+    expect(
+        &with("[1.04, 0.96]"),
+        &[field, "one factor per head rope", "hoist.head_ropes = 4, 2 given"],
+    );
+    expect(&with("[2.5, 0.5, 0.5, 0.5]"), &[field, "0 < f < 2 (2.5 is not)"]);
+    expect(&with("[1.0, 1.0, -0.1, 2.1]"), &[field, "0 < f < 2 (-0.1 is not)"]);
+    expect(
+        &with("[1.10, 1.05, 1.02, 1.03]"),
+        &[
+            field,
+            "average 1",
+            "these average 1.0500",
+            "divided by their mean they are",
+        ],
+    );
+    expect(
+        &with("[1.04, 0.97, 1.01, 0.98]").replacen("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 10\n", 1),
+        &[field, "not both"],
+    );
+    expect(
+        &winder_variant("[hoist]\n", "[hoist]\nrope_tension_factors = [1.0]\n"),
+        &[field, "drum winder"],
+    );
+}
+
 /// A missing study file is named once with its OS error, not once more as
 /// a "caused by" line.
 #[test]

@@ -352,3 +352,48 @@ fn too_many_cells_are_refused() {
     // (2 × 175.2 kg / 10 kg − 0.1)/0.9 = 38.8: 39, odd.
     assert!(e.contains("39 tension-factor cells") && e.contains("at most 15"), "{e}");
 }
+
+/// Measured factors (docs/model.md eq. (54e)) on the reproduction study near
+/// the order-2 peak (2000–4000 kg, 250 kg grid): each worst-rope row is the
+/// largest of the mean rope and runs of the model with the tension scaled
+/// directly by each measured factor at the load itself (rel. 1e-9: the same
+/// simulations, the payload through M_c + L − M_c), with the factor that
+/// reaches it; the per-rope tension criteria read the heaviest factor.
+#[test]
+fn measured_factors_judge_each_rope_at_its_own_tension() {
+    let factors = [1.06, 0.97, 0.99, 0.98];
+    let text = common::study_text("p16-reproduction.toml").replacen(
+        "[hoist]\n",
+        "[hoist]\nrope_tension_factors = [1.06, 0.97, 0.99, 0.98]\n",
+        1,
+    );
+    let s = from_text(&text);
+    assert_eq!(deviation::cells(&s).len(), 5, "four measured factors and the mean rope");
+    let (s, rows) = sweep_near(s, 2000.0, 4000.0, 2);
+    assert_eq!(rows.len(), 2 * s.sweep.loads.len());
+    for &l in &[2000.0, 2750.0, 3000.0, 4000.0] {
+        let nominal = rows
+            .iter()
+            .find(|r| r.load_kg == l && r.order == "2")
+            .and_then(|r| r.max_abs_midspan_mm)
+            .unwrap();
+        let rope = rows.iter().find(|r| r.load_kg == l && r.order == "2/rope").unwrap();
+        let (v, f) = (rope.max_abs_midspan_mm.unwrap(), rope.tension_factor.unwrap());
+        let (best_f, best) = factors
+            .iter()
+            .map(|&f| (f, with_factor(&s, l, f)))
+            .chain([(1.0, nominal)])
+            .fold((0.0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
+        assert!(
+            (v / best - 1.0).abs() < 1e-9,
+            "{l} kg: row {v} against the ropes' {best}"
+        );
+        assert_eq!(f, best_f, "{l} kg");
+        println!("{l} kg: nominal {nominal:.3} mm, worst rope {v:.3} mm at its measured factor {f}");
+    }
+    let equal = hoist::limits::check(&study(0), 0.0);
+    let measured = hoist::limits::check(&s, 0.0);
+    let r = measured.max_static_rope_tension_n / equal.max_static_rope_tension_n;
+    assert!((r - 1.06).abs() < 1e-12, "{r}");
+    assert_eq!(measured.side_static_total_n, equal.side_static_total_n);
+}

@@ -237,8 +237,13 @@ pub fn phases_text(study: &Study) -> &'static str {
 /// mean rope; "" without a deviation.
 pub fn rope_text(study: &Study, rope: bool) -> String {
     let d = study.rope_tension_deviation;
-    match (d > 0.0, rope) {
+    let measured = &study.rope_tension_factors;
+    match (crate::sweep::deviation::judges_ropes(study), rope) {
         (false, _) => String::new(),
+        (true, true) if !measured.is_empty() => format!(
+            ", each of the {} ropes at its measured tension factor (and the mean rope)",
+            measured.len()
+        ),
         (true, true) => format!(
             ", any rope within ±{} % of the mean tension",
             crate::output::num(d * 100.0)

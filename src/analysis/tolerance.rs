@@ -287,7 +287,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
     } else {
         let rows = crate::sweep::load::run(&g, true, progress);
         // With a deviation, each order's worst rope (docs/model.md eq. (54)).
-        let suffix = if s.rope_tension_deviation > 0.0 {
+        let suffix = if crate::sweep::deviation::judges_ropes(s) {
             crate::sweep::deviation::ROPE
         } else {
             ""

@@ -85,13 +85,13 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
             });
         }
         // The worst rope within the tension deviation (docs/model.md eq. (54)).
-        if study.rope_tension_deviation > 0.0 {
+        if crate::sweep::deviation::judges_ropes(study) {
             let rope = format!("{order}{}", crate::sweep::deviation::ROPE);
             series.push(Series {
                 label: format!(
-                    "A = {} mm, worst rope within ±{} % tension",
+                    "A = {} mm, worst rope {}",
                     crate::output::num(a * 1e3),
-                    crate::output::num(study.rope_tension_deviation * 100.0)
+                    crate::sweep::deviation::ropes_phrase(study)
                 ),
                 points: rows
                     .iter()

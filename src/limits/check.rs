@@ -199,14 +199,20 @@ pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
     let (lo, hi) = study.payload_range;
     let (dyn_a, stat_a) = side_maxima(&ropes, study, hi);
     let (dyn_b, stat_b) = side_maxima(&other, study, if counterweight { 0.0 } else { hi });
-    // Per rope: the heaviest rope carries (1 + d) × the mean (docs/model.md
-    // eq. (53)); the side totals are the mean times n_h.
-    let heaviest = 1.0 + study.rope_tension_deviation;
+    // Per rope: the heaviest rope carries (1 + d) × the mean, or its
+    // measured factor (docs/model.md eqs. (53), (54e)); the side totals are
+    // the mean times n_h.
+    let heaviest = crate::sweep::deviation::heaviest_factor(study);
     let mean_static = stat_a.max(stat_b);
     let max_dynamic = heaviest * dyn_a.max(dyn_b);
     let max_static = heaviest * mean_static;
     let n = f64::from(ropes.head_ropes);
-    let heaviest_text = if study.rope_tension_deviation > 0.0 {
+    let heaviest_text = if !study.rope_tension_factors.is_empty() {
+        format!(
+            " (the heaviest rope: its measured factor {} × the mean)",
+            crate::output::num(heaviest)
+        )
+    } else if study.rope_tension_deviation > 0.0 {
         format!(
             " (the heaviest rope: (1 + d) × the mean, d = {} %)",
             crate::output::num(study.rope_tension_deviation * 100.0)

@@ -65,6 +65,19 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             },
         ),
     ];
+    if !s.rope_tension_factors.is_empty() {
+        rows.push((
+            "rope tension factors (measured)".into(),
+            format!(
+                "{} × the mean, one per head rope (eq. (54e))",
+                s.rope_tension_factors
+                    .iter()
+                    .map(|&f| num(f))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ));
+    }
     if s.rope_tension_deviation > 0.0 {
         let cells = crate::sweep::deviation::cell_count(s);
         rows.push((

@@ -229,19 +229,24 @@ pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
     } else {
         ""
     };
-    if study.rope_tension_deviation > 0.0
+    if crate::sweep::deviation::judges_ropes(study)
         && !rope_label.is_empty()
         && let Some(r) = find(&format!("{rope_label}{}", crate::sweep::deviation::ROPE))
     {
         lines.push((
             format!(
-                "all orders at {}, worst rope within ±{} % tension (eq. (54))",
+                "all orders at {}, worst rope {} (eq. ({}))",
                 if worst_criterion {
                     "their worst phases"
                 } else {
                     "the study's phases"
                 },
-                num(study.rope_tension_deviation * 100.0)
+                crate::sweep::deviation::ropes_phrase(study),
+                if study.rope_tension_factors.is_empty() {
+                    "54"
+                } else {
+                    "54e"
+                }
             ),
             r,
         ));
@@ -255,7 +260,9 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
 
 | case | max amplitude [mm] | t [s] | phases [°] | rope tension factor |
 |---|---:|---:|---|---:|",
-        if study.rope_tension_deviation > 0.0 {
+        if !study.rope_tension_factors.is_empty() {
+            " and the ropes' tensions (here measured: `hoist.rope_tension_factors`)."
+        } else if study.rope_tension_deviation > 0.0 {
             " and the rope-to-rope tension deviation."
         } else {
             " (and, not set in this study, the rope-to-rope tension deviation: `hoist.rope_tension_deviation_percent`)."
@@ -331,7 +338,7 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
             } else {
                 "the study's phases only (`criteria.phases = \"study\"`)"
             },
-            if study.rope_tension_deviation > 0.0 {
+            if crate::sweep::deviation::judges_ropes(study) {
                 " and, in the load sweep, the worst rope"
             } else {
                 ""
@@ -364,6 +371,20 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
 Under `catenary.tension_law = \"{}\"` ({}), the rope's own weight scales with its tension factor too: {how}",
                 study.tension_law.name(),
                 study.tension_law.label(),
+            );
+        }
+        if !study.rope_tension_factors.is_empty() {
+            let _ = writeln!(
+                o,
+                "
+The rope tension factors are measured (`hoist.rope_tension_factors`: {}): each worst-rope value is the largest over those ropes and the mean rope, each simulated with its tension scaled by its factor at the load itself (eq. (54e): exact, no equivalent payload); the per-rope tension criteria use the heaviest, {} × the mean.",
+                study
+                    .rope_tension_factors
+                    .iter()
+                    .map(|&f| num(f))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                num(crate::sweep::deviation::heaviest_factor(study))
             );
         }
     }
@@ -405,7 +426,7 @@ pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
     );
     let charted = charted_orders(study);
     let mut tabled = charted.clone();
-    if study.rope_tension_deviation > 0.0 {
+    if crate::sweep::deviation::judges_ropes(study) {
         tabled.extend(charted.iter().map(|o| format!("{o}{}", crate::sweep::deviation::ROPE)));
     }
     for ord in &tabled {

@@ -93,6 +93,7 @@ pub struct HoistSection {
     pub other_side: Option<crate::limits::OtherSide>,
     pub counterweight_mass_kg: Option<f64>,
     pub rope_tension_deviation_percent: Option<f64>,
+    pub rope_tension_factors: Option<Vec<f64>>,
     pub drum_rope_width_m: Option<f64>,
 }
 

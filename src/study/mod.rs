@@ -283,6 +283,10 @@ pub struct Study {
     /// a fraction: each head rope carries a factor f ∈ [1 − d, 1 + d] of the
     /// mean tension (docs/model.md eqs. (53)–(54)). 0 for a drum winder.
     pub rope_tension_deviation: f64,
+    /// Measured tension factors f_i of the head ropes, one per rope, relative
+    /// to the mean (`hoist.rope_tension_factors`, docs/model.md eq. (54e));
+    /// empty when not measured. Exclusive with the deviation d.
+    pub rope_tension_factors: Vec<f64>,
     /// The uncertainty bands (`[uncertainty]`), if the study asks for them.
     pub uncertainty: Option<uncertainty::UncertaintySpec>,
     /// Drum winder: width of the drum face the rope is wound across W [m]

@@ -207,6 +207,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     let catenary_length = c.positive("catenary.length_m", raw.catenary.length_m)?;
     let tension_law = raw.catenary.tension_law.unwrap_or(TensionLaw::TopOfVerticalRope);
     let rope_tension_deviation = tension_deviation(&c, &raw)?;
+    let rope_tension_factors = measured_factors(&c, &raw, head_ropes)?;
     let sheave_radius = 0.5 * c.positive("sheave.diameter_m", raw.sheave.diameter_m)?;
     let angle_deg = raw.catenary.angle_deg.unwrap_or(0.0);
     if !(angle_deg.is_finite() && (0.0..90.0).contains(&angle_deg)) {
@@ -505,6 +506,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             (super::HoistKind::DrumWinder, _) => super::PhaseCriterion::Study,
         },
         rope_tension_deviation,
+        rope_tension_factors,
         uncertainty: None,
         drum_rope_width,
         max_fleet_angle,
@@ -542,7 +544,8 @@ pub(super) fn check_deviation_resolution(s: &Study) -> Result<()> {
         return Ok(());
     };
     let cells = crate::sweep::deviation::cell_count(s);
-    if cells <= crate::sweep::deviation::MAX_CELLS {
+    // Measured factors take a cell per distinct factor, as given.
+    if cells <= crate::sweep::deviation::MAX_CELLS || !s.rope_tension_factors.is_empty() {
         return Ok(());
     }
     let miss = crate::sweep::deviation::mismatch_mass(s);
@@ -869,6 +872,67 @@ fn tension_deviation(c: &Checker, raw: &StudyFile) -> Result<f64> {
         );
     }
     Ok(d / 100.0)
+}
+
+/// How far the mean of the measured factors may be from 1 (they are
+/// relative to the mean; rounding of four measurements to 0.01 moves it by
+/// up to 0.005).
+const FACTOR_MEAN_TOLERANCE: f64 = 0.005;
+
+/// `hoist.rope_tension_factors` (docs/model.md eq. (54e)): one factor per
+/// head rope, each 0 < f_i < 2, averaging 1 within
+/// [`FACTOR_MEAN_TOLERANCE`]; friction hoists only, and not with a
+/// deviation band.
+fn measured_factors(c: &Checker, raw: &StudyFile, head_ropes: u32) -> Result<Vec<f64>> {
+    const FIELD: &str = "hoist.rope_tension_factors";
+    let Some(f) = &raw.hoist.rope_tension_factors else {
+        return Ok(Vec::new());
+    };
+    let shown = list(f);
+    if raw.hoist.kind == super::HoistKind::DrumWinder {
+        return c.fail(
+            FIELD,
+            shown,
+            "not applicable to a drum winder: it is modelled as one equivalent rope; leave the key out",
+        );
+    }
+    if raw.hoist.rope_tension_deviation_percent.is_some_and(|d| d > 0.0) {
+        return c.fail(
+            FIELD,
+            shown,
+            "either measured factors or hoist.rope_tension_deviation_percent (a band), not both",
+        );
+    }
+    if f.len() != head_ropes as usize {
+        return c.fail(
+            FIELD,
+            shown,
+            format!(
+                "one factor per head rope: hoist.head_ropes = {head_ropes}, {} given",
+                f.len()
+            ),
+        );
+    }
+    if let Some(bad) = f.iter().find(|x| !(x.is_finite() && **x > 0.0 && **x < 2.0)) {
+        return c.fail(
+            FIELD,
+            shown,
+            format!("each factor is a rope's tension over the mean, 0 < f < 2 ({bad} is not)"),
+        );
+    }
+    let mean = f.iter().sum::<f64>() / f.len() as f64;
+    if (mean - 1.0).abs() > FACTOR_MEAN_TOLERANCE {
+        let normalised: Vec<f64> = f.iter().map(|x| (x / mean * 1e4).round() / 1e4).collect();
+        return c.fail(
+            FIELD,
+            shown,
+            format!(
+                "the factors are relative to the mean tension, so they average 1 (within {FACTOR_MEAN_TOLERANCE}); these average {mean:.4}: divided by their mean they are {}",
+                list(&normalised)
+            ),
+        );
+    }
+    Ok(f.clone())
 }
 
 /// The friction drive of `[hoist]` and the slip factors of `[criteria]`

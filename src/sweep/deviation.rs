@@ -35,6 +35,14 @@
 //! step (odd, so that the middle cell is the mean rope,
 //! f_k = 1, whose own loads give the nominal rows); each cell has its own
 //! extended grid and the worst rope is the largest over every cell's window.
+//!
+//! Measured factors instead of a band (`hoist.rope_tension_factors`, eq.
+//! (54e)): each distinct factor f_i is a cell of its own that holds that
+//! factor alone, simulated with the tension scaled by f_i at the sweep's own
+//! loads (its window is the load itself: no equivalent payload, no miss);
+//! the mean rope's cell is kept too, for the nominal rows, so the worst rope
+//! is the largest over the measured ropes and the mean rope.
+//!
 //! Equivalent payloads below zero, and every payload of a cell other than
 //! the middle one, are model inputs, not loads of the hoist: they are
 //! simulated but not reported as rows of their own.
@@ -99,6 +107,9 @@ pub struct Cell {
 /// odd K whose lowest cell (factor f₀ = 1 − d + d/K) misses by at most h/2
 /// of its own payload, ΔM/(K f₀) ≤ h/2, i.e. K ≥ (2ΔM/h − d)/(1 − d).
 pub fn cell_count(study: &Study) -> usize {
+    if !study.rope_tension_factors.is_empty() {
+        return measured_cells(study).len();
+    }
     let Some(step) = crate::grid::step(&study.sweep.loads).map(f64::abs) else {
         return 1;
     };
@@ -114,6 +125,9 @@ pub fn cell_count(study: &Study) -> usize {
 /// The cells of the factor range [1 − d, 1 + d], in ascending factor;
 /// one cell, the mean rope's, without a deviation.
 pub fn cells(study: &Study) -> Vec<Cell> {
+    if !study.rope_tension_factors.is_empty() {
+        return measured_cells(study);
+    }
     let d = study.rope_tension_deviation;
     let k = cell_count(study);
     if k == 1 {
@@ -142,6 +156,61 @@ pub fn cells(study: &Study) -> Vec<Cell> {
             }
         })
         .collect()
+}
+
+/// Eq. (54e): one cell per distinct measured factor, holding that factor
+/// alone, and the mean rope's, in ascending factor.
+fn measured_cells(study: &Study) -> Vec<Cell> {
+    let mut f: Vec<f64> = study.rope_tension_factors.clone();
+    f.push(1.0);
+    f.sort_by(f64::total_cmp);
+    f.dedup();
+    f.into_iter()
+        .map(|factor| Cell {
+            factor,
+            lo: factor,
+            hi: factor,
+        })
+        .collect()
+}
+
+/// Does the load sweep judge a worst rope (a deviation band, eq. (53), or
+/// measured factors, eq. (54e))?
+pub fn judges_ropes(study: &Study) -> bool {
+    study.rope_tension_deviation > 0.0 || !study.rope_tension_factors.is_empty()
+}
+
+/// The heaviest rope's share of the mean tension: 1 + d, the largest
+/// measured factor, or 1 when the ropes share the load equally.
+pub fn heaviest_factor(study: &Study) -> f64 {
+    study
+        .rope_tension_factors
+        .iter()
+        .copied()
+        .fold(1.0 + study.rope_tension_deviation, f64::max)
+}
+
+/// Which ropes the worst rope is taken over, for labels: "within ±10 %
+/// tension" or "of 4 measured (factors 0.97–1.04)" (empty without either).
+pub fn ropes_phrase(study: &Study) -> String {
+    let f = &study.rope_tension_factors;
+    if !f.is_empty() {
+        let lo = f.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        return format!(
+            "of {} measured (factors {}–{})",
+            f.len(),
+            crate::output::num(lo),
+            crate::output::num(hi)
+        );
+    }
+    if study.rope_tension_deviation > 0.0 {
+        return format!(
+            "within ±{} % tension",
+            crate::output::num(study.rope_tension_deviation * 100.0)
+        );
+    }
+    String::new()
 }
 
 /// The study of a cell's simulations: the rope's tension scaled by its
@@ -209,8 +278,9 @@ pub fn cell_window(study: &Study, cell: &Cell, load: f64) -> (f64, f64) {
 /// covers the windows of the first and last loads (of the middle cell when
 /// there are several).
 pub fn simulated_loads(study: &Study) -> Vec<f64> {
-    let middle = cells(study)[cell_count(study) / 2];
-    cell_loads(study, &middle)
+    let cells = cells(study);
+    let mean = cells.iter().find(|c| c.factor == 1.0).unwrap_or(&cells[0]);
+    cell_loads(study, mean)
 }
 
 /// Every cell with the payloads [kg] it simulates, in ascending factor.
@@ -225,6 +295,7 @@ pub fn simulated(study: &Study) -> Vec<(Cell, Vec<f64>)> {
 pub fn cell_loads(study: &Study, cell: &Cell) -> Vec<f64> {
     let loads = &study.sweep.loads;
     if study.rope_tension_deviation == 0.0 || loads.is_empty() {
+        // Measured factors: each cell at the sweep's own loads.
         return loads.clone();
     }
     let (first, last) = (loads[0], loads[loads.len() - 1]);
@@ -267,7 +338,7 @@ pub fn cell_of(row: &LoadRow) -> f64 {
 /// a window fails the worst-rope row. Without a deviation the rows are
 /// returned as they are.
 pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
-    if study.rope_tension_deviation == 0.0 {
+    if !judges_ropes(study) {
         return rows;
     }
     let cells = cells(study);
@@ -300,7 +371,7 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
                         .map_or(&[][..], |v| &v[..]);
                     let from = same.partition_point(|q| q.load_kg < lo - tiny);
                     let to = same.partition_point(|q| q.load_kg <= hi + tiny);
-                    same[from..to].iter().map(move |&q| (c.factor, q))
+                    same[from..to].iter().map(move |&q| (c, q))
                 });
                 out.push(worst_of(study, r, inside, load));
             }
@@ -311,15 +382,23 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
 }
 
 /// The worst-rope row of `nominal` over the rows of its windows, each with
-/// its cell's factor.
+/// its cell.
 fn worst_of<'a>(
     study: &Study,
     nominal: &LoadRow,
-    inside: impl Iterator<Item = (f64, &'a LoadRow)>,
+    inside: impl Iterator<Item = (&'a Cell, &'a LoadRow)>,
     load: f64,
 ) -> LoadRow {
-    let mut best: Option<(f64, &LoadRow)> = None;
-    let mut failed: Option<(f64, &LoadRow)> = None;
+    let mut best: Option<(&Cell, &LoadRow)> = None;
+    let mut failed: Option<(&Cell, &LoadRow)> = None;
+    // A measured factor's cell holds that factor alone (eq. (54e)).
+    let factor = |c: &Cell, q: &LoadRow| {
+        if c.lo == c.hi {
+            c.factor
+        } else {
+            cell_factor_of(study, c.factor, load, q.load_kg)
+        }
+    };
     for (c, q) in inside {
         match q.max_abs_midspan_mm {
             Some(v) if best.is_none_or(|(_, b)| v > b.max_abs_midspan_mm.unwrap_or(f64::MIN)) => best = Some((c, q)),
@@ -331,7 +410,7 @@ fn worst_of<'a>(
     r.order = format!("{}{ROPE}", nominal.order);
     match (failed, best) {
         (Some((c, q)), _) => {
-            let f = cell_factor_of(study, c, load, q.load_kg);
+            let f = factor(c, q);
             r.max_abs_midspan_mm = None;
             r.time_of_max_s = None;
             r.status = format!(
@@ -346,7 +425,7 @@ fn worst_of<'a>(
                 load_kg: load,
                 order: r.order,
                 amplitude_mm: nominal.amplitude_mm,
-                tension_factor: Some(cell_factor_of(study, c, load, q.load_kg)),
+                tension_factor: Some(factor(c, q)),
                 ..q.clone()
             };
         }
