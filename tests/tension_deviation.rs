@@ -357,7 +357,7 @@ fn too_many_cells_are_refused() {
 /// the order-2 peak (2000–4000 kg, 250 kg grid): each worst-rope row is the
 /// largest of the mean rope and runs of the model with the tension scaled
 /// directly by each measured factor at the load itself (rel. 1e-9: the same
-/// simulations, the payload through M_c + L − M_c), with the factor that
+/// simulations), with the factor that
 /// reaches it; the per-rope tension criteria read the heaviest factor.
 #[test]
 fn measured_factors_judge_each_rope_at_its_own_tension() {

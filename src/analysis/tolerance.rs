@@ -319,8 +319,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
         let mut confirmation = Vec::new();
         if plan.status == Status::Solved {
             for &k in plan.binding_loads.iter().take(CONFIRMED_LOADS) {
-                let (payload, factor) = loads[k];
-                let t = rope_study(s, factor);
+                let (payload, point_factor) = loads[k];
                 let case = Case {
                     payload,
                     orders: orders
@@ -329,12 +328,27 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
                         .map(|(&m, b)| Order::new(m, b * 1e-3))
                         .collect(),
                 };
-                // Under the worst-phase criterion the confirmation is the
-                // worst over all phases (docs/model.md eq. (52)).
-                let max = match s.phase_criterion {
-                    PhaseCriterion::Worst => simulate_envelope(&t, &case, &[])?.worst.max,
-                    PhaseCriterion::Study => simulate_cycle(&t, &case, false)?.max_abs_midspan,
+                // The study criterion's gains are the worst rope's at the
+                // load: with measured factors every rope is confirmed there
+                // (docs/model.md eq. (54e)), the largest kept.
+                let factors: Vec<f64> = if !worst && !s.rope_tension_factors.is_empty() {
+                    crate::sweep::deviation::cells(s).iter().map(|c| c.factor).collect()
+                } else {
+                    vec![point_factor]
                 };
+                let (mut max, mut factor) = (f64::MIN, point_factor);
+                for f in factors {
+                    let t = rope_study(s, f);
+                    // Under the worst-phase criterion the confirmation is the
+                    // worst over all phases (docs/model.md eq. (52)).
+                    let v = match s.phase_criterion {
+                        PhaseCriterion::Worst => simulate_envelope(&t, &case, &[])?.worst.max,
+                        PhaseCriterion::Study => simulate_cycle(&t, &case, false)?.max_abs_midspan,
+                    };
+                    if v > max {
+                        (max, factor) = (v, f);
+                    }
+                }
                 confirmation.push(Confirmation {
                     load_kg: payload,
                     tension_factor: factor,

@@ -89,9 +89,9 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
             let rope = format!("{order}{}", crate::sweep::deviation::ROPE);
             series.push(Series {
                 label: format!(
-                    "A = {} mm, worst rope {}",
+                    "A = {} mm, {}",
                     crate::output::num(a * 1e3),
-                    crate::sweep::deviation::ropes_phrase(study)
+                    crate::sweep::deviation::worst_rope_label(study)
                 ),
                 points: rows
                     .iter()

@@ -207,7 +207,10 @@ pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
     let max_dynamic = heaviest * dyn_a.max(dyn_b);
     let max_static = heaviest * mean_static;
     let n = f64::from(ropes.head_ropes);
-    let heaviest_text = if !study.rope_tension_factors.is_empty() {
+    let measured_max = study.rope_tension_factors.iter().copied().fold(f64::MIN, f64::max);
+    let heaviest_text = if !study.rope_tension_factors.is_empty() && measured_max < 1.0 {
+        " (every measured factor is below 1: the mean rope's tension)".to_string()
+    } else if !study.rope_tension_factors.is_empty() {
         format!(
             " (the heaviest rope: its measured factor {} × the mean)",
             crate::output::num(heaviest)

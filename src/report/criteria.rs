@@ -68,8 +68,13 @@ pub fn tension_section(study: &Study, t: &TensionSection) -> String {
         "\n## Rope tensions and rule provenance\n\nAt the head sheave, per head rope unless stated, heaviest operating payload, both directions (docs/model.md eqs. (6)–(7)){}.\n\n| quantity | value |\n|---|---|\n| max quasistatic rope tension (accelerating) | {:.2} kN |\n| max static rope tension | {:.2} kN |\n| total static tension of one side ({}) | {:.2} kN |\n| static tension difference (loaded against empty) | {:.2} kN |\n| maximum suspended length H | {:.1} m |",
         if c.heaviest_rope_factor > 1.0 {
             format!(
-                "; per rope means the heaviest rope, {:.3} × the mean (rope tension deviation, eq. (53)); the side totals are of the mean",
-                c.heaviest_rope_factor
+                "; per rope means the heaviest rope, {:.3} × the mean ({}); the side totals are of the mean",
+                c.heaviest_rope_factor,
+                if study.rope_tension_factors.is_empty() {
+                    "rope tension deviation, eq. (53)"
+                } else {
+                    "its measured factor, eq. (54e)"
+                }
             )
         } else {
             String::new()

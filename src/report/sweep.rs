@@ -235,13 +235,13 @@ pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
     {
         lines.push((
             format!(
-                "all orders at {}, worst rope {} (eq. ({}))",
+                "all orders at {}, {} (eq. ({}))",
                 if worst_criterion {
                     "their worst phases"
                 } else {
                     "the study's phases"
                 },
-                crate::sweep::deviation::ropes_phrase(study),
+                crate::sweep::deviation::worst_rope_label(study),
                 if study.rope_tension_factors.is_empty() {
                     "54"
                 } else {
@@ -321,7 +321,12 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
                 };
                 let _ = write!(
                     text,
-                    " The rope tension deviation adds {:+.2} mm at this load; its effect is to bring neighbouring loads into resonance: above {} mm, {} for the mean rope against {} for the worst rope.",
+                    " The {} adds {:+.2} mm at this load; its effect is to bring neighbouring loads into resonance: above {} mm, {} for the mean rope against {} for the worst rope.",
+                    if study.rope_tension_factors.is_empty() {
+                        "rope tension deviation"
+                    } else {
+                        "spread of the measured rope tensions"
+                    },
                     r - w,
                     num(thr),
                     above(rope_label),
@@ -373,20 +378,20 @@ Under `catenary.tension_law = \"{}\"` ({}), the rope's own weight scales with it
                 study.tension_law.label(),
             );
         }
-        if !study.rope_tension_factors.is_empty() {
-            let _ = writeln!(
-                o,
-                "
-The rope tension factors are measured (`hoist.rope_tension_factors`: {}): each worst-rope value is the largest over those ropes and the mean rope, each simulated with its tension scaled by its factor at the load itself (eq. (54e): exact, no equivalent payload); the per-rope tension criteria use the heaviest, {} × the mean.",
-                study
-                    .rope_tension_factors
-                    .iter()
-                    .map(|&f| num(f))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                num(crate::sweep::deviation::heaviest_factor(study))
-            );
-        }
+    }
+    if !study.rope_tension_factors.is_empty() {
+        let _ = writeln!(
+            o,
+            "
+The rope tension factors are measured (`hoist.rope_tension_factors`: {}): each worst-rope value (`…/rope`) is the largest over those ropes and the mean rope, each simulated with its tension scaled by its factor at the load itself (eq. (54e): exact, no equivalent payload); the per-rope tension criteria use the heaviest, {} × the mean.",
+            study
+                .rope_tension_factors
+                .iter()
+                .map(|&f| num(f))
+                .collect::<Vec<_>>()
+                .join(", "),
+            num(crate::sweep::deviation::heaviest_factor(study))
+        );
     }
     if let Some(b) = &sw.uncertainty {
         o.push_str(&super::uncertainty::markdown(

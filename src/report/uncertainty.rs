@@ -241,7 +241,10 @@ pub fn markdown(
         ));
     }
     if let Some(v) = rope_swing_mm {
-        unknowns.push(("the rope tension deviation (at the governing load)".into(), v.abs()));
+        // Measured rope tensions are known, not an unknown.
+        if study.rope_tension_factors.is_empty() {
+            unknowns.push(("the rope tension deviation (at the governing load)".into(), v.abs()));
+        }
     }
     if let Some(t) = b.tornado.first()
         && let Some(v) = t.swing_mm

@@ -190,23 +190,24 @@ pub fn heaviest_factor(study: &Study) -> f64 {
         .fold(1.0 + study.rope_tension_deviation, f64::max)
 }
 
-/// Which ropes the worst rope is taken over, for labels: "within ±10 %
-/// tension" or "of 4 measured (factors 0.97–1.04)" (empty without either).
-pub fn ropes_phrase(study: &Study) -> String {
+/// The worst rope, for labels: "worst rope within ±10 % tension" or
+/// "worst of 4 measured ropes (factors 0.97–1.04) and the mean rope"
+/// (empty without either).
+pub fn worst_rope_label(study: &Study) -> String {
     let f = &study.rope_tension_factors;
     if !f.is_empty() {
         let lo = f.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        return format!(
-            "of {} measured (factors {}–{})",
-            f.len(),
-            crate::output::num(lo),
-            crate::output::num(hi)
-        );
+        let range = if lo == hi {
+            format!("factor {}", crate::output::num(lo))
+        } else {
+            format!("factors {}–{}", crate::output::num(lo), crate::output::num(hi))
+        };
+        return format!("worst of {} measured ropes ({range}) and the mean rope", f.len());
     }
     if study.rope_tension_deviation > 0.0 {
         return format!(
-            "within ±{} % tension",
+            "worst rope within ±{} % tension",
             crate::output::num(study.rope_tension_deviation * 100.0)
         );
     }
@@ -294,7 +295,7 @@ pub fn simulated(study: &Study) -> Vec<(Cell, Vec<f64>)> {
 /// sweep's own loads (f_k⁻ < f_k < f_k⁺), so these are always among them.
 pub fn cell_loads(study: &Study, cell: &Cell) -> Vec<f64> {
     let loads = &study.sweep.loads;
-    if study.rope_tension_deviation == 0.0 || loads.is_empty() {
+    if study.rope_tension_deviation == 0.0 || !study.rope_tension_factors.is_empty() || loads.is_empty() {
         // Measured factors: each cell at the sweep's own loads.
         return loads.clone();
     }
@@ -413,11 +414,15 @@ fn worst_of<'a>(
             let f = factor(c, q);
             r.max_abs_midspan_mm = None;
             r.time_of_max_s = None;
-            r.status = format!(
-                "failed at the equivalent payload {} kg (tension factor {f:.4}): {}",
-                crate::output::num(q.load_kg),
-                q.status
-            );
+            r.status = if c.lo == c.hi {
+                format!("failed for the rope of measured tension factor {f}: {}", q.status)
+            } else {
+                format!(
+                    "failed at the equivalent payload {} kg (tension factor {f:.4}): {}",
+                    crate::output::num(q.load_kg),
+                    q.status
+                )
+            };
             r.tension_factor = Some(f);
         }
         (None, Some((c, q))) => {
