@@ -64,6 +64,17 @@ fn with_factor_of_order(s: &Study, load: f64, f: f64, m: u32) -> f64 {
     simulate_envelope(&t, &case, &[]).unwrap().worst_per_order[0].max * 1e3
 }
 
+/// The largest response of order `m` at `load` over the factors
+/// [0.9, 1.1] scanned five times finer than a 250 kg grid (the factor step
+/// of 50 kg of the carried mass `carried` + `load`) [mm].
+fn finer_factor_scan(s: &Study, load: f64, carried: f64, m: u32) -> f64 {
+    let step = 250.0 / 5.0 / (carried + load);
+    let n = (0.2 / step).floor() as usize;
+    (0..=n)
+        .map(|k| with_factor_of_order(s, load, 0.9 + k as f64 * step, m))
+        .fold(0.0, f64::max)
+}
+
 /// Near the order-2 resonance (2000–4000 kg, 250 kg grid, ±10 %): each
 /// worst-rope row equals a run at its reported factor, is never below the
 /// mean rope, and no factor of a scan at the grid's own resolution nor at
@@ -92,11 +103,7 @@ fn worst_rope_rows_match_runs_with_scaled_tension() {
             "{l} kg: run at f = {f}: {direct} vs row {v}"
         );
         // A scan of the factors five times finer than the load grid.
-        let step = 250.0 / 5.0 / (mc + l);
-        let n = (0.2 / step).floor() as usize;
-        let finest = (0..=n)
-            .map(|k| with_factor(&s, l, 0.9 + k as f64 * step))
-            .fold(0.0, f64::max);
+        let finest = finer_factor_scan(&s, l, mc, 2);
         assert!(
             finest <= v * 1.02,
             "{l} kg: a finer factor scan reaches {finest} against {v}"
@@ -218,11 +225,7 @@ fn physical_worst_rope_rows_match_runs_with_scaled_tension() {
             (direct - v).abs() <= allowed,
             "{l} kg: run at f = {f}: {direct} vs row {v} (allowed {allowed})"
         );
-        let step = 250.0 / 5.0 / (carried + l);
-        let n = (0.2 / step).floor() as usize;
-        let finest = (0..=n)
-            .map(|k| with_factor_of_order(&s, l, 0.9 + k as f64 * step, 3))
-            .fold(0.0, f64::max);
+        let finest = finer_factor_scan(&s, l, carried, 3);
         assert!(
             finest <= v * 1.02,
             "{l} kg: a finer factor scan reaches {finest} against {v}"
@@ -317,11 +320,7 @@ fn unbalanced_tail_worst_rope_rows_match_runs_with_scaled_tension() {
             (direct - v).abs() <= allowed,
             "{l} kg: run at f = {f}: {direct} vs row {v} (allowed {allowed})"
         );
-        let step = 250.0 / 5.0 / (carried + l);
-        let n = (0.2 / step).floor() as usize;
-        let finest = (0..=n)
-            .map(|k| with_factor_of_order(&s, l, 0.9 + k as f64 * step, 3))
-            .fold(0.0, f64::max);
+        let finest = finer_factor_scan(&s, l, carried, 3);
         assert!(
             finest <= v * 1.02,
             "{l} kg: a finer factor scan reaches {finest} against {v}"

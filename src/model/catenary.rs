@@ -133,21 +133,10 @@ impl Catenary {
         ends: &[EndMotion],
         y: &[f64],
         dy: &mut [f64],
-        mut after: impl FnMut(usize, &OperatingPoint, &[f64], &[f64]),
+        after: impl FnMut(usize, &OperatingPoint, &[f64], &[f64]),
     ) {
         let integrals = (&self.kappa[..N], &self.ramp[..N], &self.constant[..N]);
-        let factors = self.factors(op);
-        for (j, ((end, yb), dyb)) in ends
-            .iter()
-            .zip(y.chunks_exact(2 * N))
-            .zip(dy.chunks_exact_mut(2 * N))
-            .enumerate()
-        {
-            let op = OperatingPoint { end: *end, ..*op };
-            let (yb, dyb) = (&yb[..2 * N], &mut dyb[..2 * N]);
-            self.derivative_body(&op, factors, integrals, yb, dyb);
-            after(j, &op, yb, dyb);
-        }
+        self.columns_with(integrals, op, ends, y, dy, after)
     }
 
     #[inline(always)]
@@ -157,10 +146,24 @@ impl Catenary {
         ends: &[EndMotion],
         y: &[f64],
         dy: &mut [f64],
+        after: impl FnMut(usize, &OperatingPoint, &[f64], &[f64]),
+    ) {
+        let integrals = (&self.kappa[..], &self.ramp[..], &self.constant[..]);
+        self.columns_with(integrals, op, ends, y, dy, after)
+    }
+
+    /// The columns' loop with the mode integrals given (their length N).
+    #[inline(always)]
+    fn columns_with(
+        &self,
+        integrals: (&[f64], &[f64], &[f64]),
+        op: &OperatingPoint,
+        ends: &[EndMotion],
+        y: &[f64],
+        dy: &mut [f64],
         mut after: impl FnMut(usize, &OperatingPoint, &[f64], &[f64]),
     ) {
-        let n = 2 * self.modes;
-        let integrals = (&self.kappa[..], &self.ramp[..], &self.constant[..]);
+        let n = 2 * integrals.0.len();
         let factors = self.factors(op);
         for (j, ((end, yb), dyb)) in ends
             .iter()
@@ -169,6 +172,7 @@ impl Catenary {
             .enumerate()
         {
             let op = OperatingPoint { end: *end, ..*op };
+            let (yb, dyb) = (&yb[..n], &mut dyb[..n]);
             self.derivative_body(&op, factors, integrals, yb, dyb);
             after(j, &op, yb, dyb);
         }
