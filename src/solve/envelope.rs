@@ -25,7 +25,7 @@
 use super::cycle::{Case, Drive};
 use super::dop853::Stats;
 use super::driver::{self, CycleModel, Observer, Step};
-use super::hermite::Hermite;
+use super::hermite::{Hermite, Jet};
 use super::lti::ConstantStage;
 use crate::error::{Error, Result};
 use crate::model::catenary::Catenary;
@@ -248,6 +248,8 @@ struct Follow {
     ends: [Vec<EndMotion>; 2],
     /// The per-column interpolants of the current step (reused buffer).
     interps: Vec<Hermite>,
+    /// The midspan jets of every column at the previous step's end.
+    jets: Vec<Jet>,
     worst: Best,
     worst_phases: Vec<f64>,
     worst_unit: Vec<f64>,
@@ -317,26 +319,35 @@ impl Observer<Columns<'_>> for Follow {
         let [mut e0, mut e1] = std::mem::take(&mut self.ends);
         e0.resize(m.columns.len(), EndMotion::default());
         e1.resize(m.columns.len(), EndMotion::default());
-        if self.last_ends != Some(t0) {
+        // The end of the previous step is this one's start: its end motions
+        // and midspan jets are reused (the same state and derivative).
+        let reuse = self.last_ends == Some(t0);
+        if !reuse {
             m.ends_into(self.stage, t0, &mut e0, None);
         }
         m.ends_into(self.stage, t1, &mut e1, None);
+        let jet = |y: &[f64], f: &[f64], e: &EndMotion| Jet {
+            value: m.cat.midspan(y, e.e),
+            rate: m.cat.midspan_rate(y, e.ed),
+            acc: m.cat.midspan_rate(f, e.edd),
+        };
         let mut interps = std::mem::take(&mut self.interps);
         interps.clear();
-        interps.extend((0..m.columns.len()).map(|c| {
+        self.jets.resize(m.columns.len(), Jet::default());
+        for (c, last) in self.jets.iter_mut().enumerate() {
             let block = c * n..(c + 1) * n;
-            super::hermite::midspan_interpolant(
-                t0,
-                (&y0[block.clone()], &f0[block.clone()]),
-                &e0[c],
-                t1,
-                (&y1[block.clone()], &f1[block]),
-                &e1[c],
-                jerks.map(|(a, b)| (a[c], b[c])),
-                |y, e| m.cat.midspan(y, e),
-                |y, ed| m.cat.midspan_rate(y, ed),
-            )
-        }));
+            let a = if reuse {
+                *last
+            } else {
+                jet(&y0[block.clone()], &f0[block.clone()], &e0[c])
+            };
+            let b = jet(&y1[block.clone()], &f1[block], &e1[c]);
+            *last = b;
+            interps.push(match jerks {
+                Some((ja, jb)) => Hermite::septic(t0, a, ja[c], t1, b, jb[c]),
+                None => Hermite::new(t0, a, t1, b),
+            });
+        }
         // The end of this step is the start of the next.
         self.last_ends = Some(t1);
         self.ends = [e1, e0];
@@ -515,6 +526,7 @@ fn envelope_of(study: &Study, case: &Case, sets: &[Vec<f64>], worst_only: bool) 
         last_ends: None,
         ends: [Vec::new(), Vec::new()],
         interps: Vec::new(),
+        jets: Vec::new(),
         worst: zero,
         worst_phases: vec![0.0; orders.len()],
         worst_unit: vec![0.0; orders.len()],

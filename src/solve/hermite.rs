@@ -22,7 +22,7 @@ pub struct Hermite {
 }
 
 /// The value, rate and acceleration of a signal at one instant.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub struct Jet {
     pub value: f64,
     pub rate: f64,
