@@ -606,8 +606,7 @@ mod tests {
                 rows.push(r);
             }
         }
-        // The tasks' order: cell by cell, then by load within each.
-        rows.sort_by(|a, b| a.load_kg.total_cmp(&b.load_kg));
+        // Left in the tasks' order: cell by cell, then by load within each.
         let out = fold(&s, rows);
         assert_eq!(out.len(), 2 * s.sweep.loads.len());
         let carried = carried_mass(&s);
