@@ -70,21 +70,24 @@ fn p16_cycle_all_orders(bencher: divan::Bencher) {
     });
 }
 
-/// One case of the uncertainty band: the physical study's worst phase over
-/// its three orders (six forcing columns) at 3000 kg, rtol 1e-6 and a light
-/// modal damping (ζ = 0.002), as the band integrates it.
-#[divan::bench(sample_count = 30)]
-fn band_case_worst_phase(bencher: divan::Bencher) {
-    let mut s = p16("p16-friction-hoist.toml");
+/// One case of the uncertainty band: the worst phase over the study's three
+/// orders (six forcing columns) at 3000 kg, rtol 1e-6 and a light modal
+/// damping (ζ = 0.002), the accelerating and decelerating stages
+/// time-stepped (DOP853) or propagated by the Magnus exponential
+/// (docs/model.md eq. (33e)), as the uncertainty bands integrate them.
+#[divan::bench(args = ["p16-friction-hoist", "p16-reproduction"], consts = [false, true], sample_count = 60)]
+fn band_case_worst_phase<const MAGNUS: bool>(bencher: divan::Bencher, name: &str) {
+    let mut s = p16(&format!("{name}.toml"));
     s.solver.rtol = 1e-6;
     s.damping_ratio = 0.002;
+    s.solver.magnus_accelerating_stages = MAGNUS;
     let case = Case {
         payload: 3000.0,
         orders: s.active_orders(),
     };
     bencher.bench_local(|| {
         let e = hoist::solve::envelope::simulate_worst(&s, &case).expect("cycle runs");
-        assert!(e.worst.max > 1e-3 && e.worst.max < 0.05, "{}", e.worst.max);
+        assert!(e.worst.max > 1e-3 && e.worst.max < 0.5, "{}", e.worst.max);
         e
     });
 }

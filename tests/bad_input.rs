@@ -165,6 +165,21 @@ fn unknown_tension_law() {
 }
 
 #[test]
+fn unknown_accelerating_stage_method() {
+    expect(
+        &variant("rtol = 1e-8 ", "accelerating_stages = \"rk4\"\nrtol = 1e-8 "),
+        &["line 73", "rk4", "time_stepping", "magnus"],
+    );
+    // The study as bundled, with its [uncertainty] section.
+    let bundled = std::fs::read_to_string(common::study_path("p16-friction-hoist.toml")).unwrap();
+    assert!(bundled.contains("\nseed = 2026"));
+    expect(
+        &bundled.replacen("\nseed = 2026", "\nseed = 2026\naccelerating_stages = \"fast\"", 1),
+        &["fast", "time_stepping", "magnus"],
+    );
+}
+
+#[test]
 fn two_stage_durations() {
     expect(
         &variant(

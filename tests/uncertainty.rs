@@ -32,7 +32,9 @@ fn parse(text: &str) -> Study {
 fn worst_mm(study: &Study, load: f64, zeta: f64) -> f64 {
     let mut s = study.clone();
     s.damping_ratio = zeta;
-    s.solver.rtol = study.uncertainty.as_ref().unwrap().rtol;
+    let spec = study.uncertainty.as_ref().unwrap();
+    s.solver.rtol = spec.rtol;
+    s.solver.magnus_accelerating_stages = spec.magnus_accelerating_stages;
     let orders = s
         .orders_for(hoist::model::excitation::OrderChoice::Worst, None)
         .unwrap();
@@ -162,15 +164,18 @@ fn bands_are_identical_sequential_parallel_sharded_and_resumed() {
 }
 
 /// The bands integrate at `uncertainty.rtol` (default the larger of the
-/// study's rtol and 1e-6): every band value, sample and tornado bound is
-/// within 2e-5 (relative; 7.1e-6 seen, 0.0002 mm) of the same bands at the
-/// study's rtol 1e-8, far below the percentiles' sampling error.
+/// study's rtol and 1e-6), the accelerating and decelerating stages by the
+/// Magnus exponential of docs/model.md eq. (33e) (default at rtol ≥ 1e-6):
+/// every band value, sample and tornado bound is within 2e-5 (relative) of
+/// the same bands at the study's rtol 1e-8 with every stage time-stepped
+/// as the study asks, far below the percentiles' sampling error.
 #[test]
 fn the_band_tolerance_moves_the_bands_by_less_than_2e_5() {
     let study = parse(&study_text("[0, 20000]", SECTION));
     let spec = study.uncertainty.clone().unwrap();
     assert_eq!(study.solver.rtol, 1e-8);
     assert_eq!(spec.rtol, 1e-6);
+    assert!(spec.magnus_accelerating_stages);
     let tight = parse(&study_text(
         "[0, 20000]",
         &format!(
@@ -180,6 +185,10 @@ rtol = 1e-8"
     ));
     let tight_spec = tight.uncertainty.clone().unwrap();
     assert_eq!(tight_spec.rtol, 1e-8);
+    assert!(
+        !tight_spec.magnus_accelerating_stages,
+        "below 1e-6 the bands follow the study"
+    );
     let a = uncertainty::run(&study, &spec, true, &Silent, None).unwrap();
     let b = uncertainty::run(&tight, &tight_spec, true, &Silent, None).unwrap();
     let mut worst: f64 = 0.0;
@@ -201,6 +210,7 @@ rtol = 1e-8"
     // The default follows a looser study tolerance (any valid one loads).
     let loose = parse(&study_text("[0, 20000]", SECTION).replace("rtol = 1e-8 ", "rtol = 5e-3 "));
     assert_eq!(loose.uncertainty.unwrap().rtol, 5e-3);
+    println!("largest relative change of the bands: {worst:e}");
     assert!(worst < 2e-5, "largest relative change {worst:e}");
 }
 

@@ -1,6 +1,7 @@
 //! Numerical convergence, one rule for both hoist kinds (docs/model.md
 //! eq. (47)): the governing case run again with twice the modes and with a
-//! tenth of the integrator tolerance; each change at most the study's limit
+//! tenth of the integrator tolerance (the accelerating stages time-stepped,
+//! docs/model.md eq. (33e)); each change at most the study's limit
 //! (`criteria.convergence_limit_percent`, default 1 %). The drum winder's
 //! vertical rope is also run over a mode ladder, whose trend must have
 //! settled at the study's N.
@@ -185,6 +186,9 @@ pub fn catenary(
     more.modes *= 2;
     let mut tighter = study.clone();
     tighter.solver.rtol = tight(study.solver.rtol);
+    // The Magnus stages' error is set by their interval, not by rtol: the
+    // tightened run time-steps them, so the check measures it too.
+    tighter.solver.magnus_accelerating_stages = false;
     progress.start(3, "convergence runs");
     let runs: Vec<Result<f64>> = [study, &more, &tighter]
         .par_iter()

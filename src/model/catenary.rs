@@ -241,12 +241,12 @@ impl Catenary {
     }
 
     /// Third time derivative of the midspan displacement, y⃛(L_c/2) [m/s³],
-    /// where V and A_x are constant and c² changes at the rate `c2_rate`
-    /// [m²/s³] (the constant-speed stage; docs/model.md eq. (33d)): the
-    /// midspan functional of the time derivative of eq. (16),
+    /// where A_x is constant (so V̇ = A_x) and c² changes at the rate
+    /// `c2_rate` [m²/s³] (within any stage; docs/model.md eqs. (33d), (33e)):
+    /// the midspan functional of the time derivative of eq. (16),
     ///
-    ///   q⃛_m = −ċ² κ_m q_m − (c² − V²) κ_m q̇_m − c_m e⃛ − d_m (2V ë + A_x ė)/L_c
-    ///          − 2ζ(ω̇_m q̇_m + ω_m q̈_m) + Σ_n G_nm (2V q̈_n + A_x q̇_n),
+    ///   q⃛_m = −(ċ² − 2V A_x) κ_m q_m − (c² − V²) κ_m q̇_m − c_m e⃛ − d_m (2V ë + 3A_x ė)/L_c
+    ///          − 2ζ(ω̇_m q̇_m + ω_m q̈_m) + Σ_n G_nm (2V q̈_n + 3A_x q̇_n),
     ///
     /// from the state y, its derivative f = ẏ (so q̈ = f's velocity half),
     /// the end motion at `op` and its third derivative `eddd` [m/s³].
@@ -257,25 +257,45 @@ impl Catenary {
         let qdd = &f[n..];
         let e = &op.end;
         let stiff = op.c2 - op.v * op.v;
-        // The rate of the forcing argument 2V ė + A_x e (V, A_x constant).
-        let forcing_rate = 2.0 * op.v * e.edd + op.ax * e.ed;
+        // The rates of the moving-string stiffness c² − V², of the forcing
+        // argument 2V ė + A_x e and of the coupling argument 2V q̇ + A_x q
+        // (the constant-speed stage's A_x = 0 keeps its own arithmetic).
+        let accelerating = op.ax != 0.0;
+        let stiff_rate = if accelerating {
+            c2_rate - 2.0 * op.v * op.ax
+        } else {
+            c2_rate
+        };
+        let forcing_rate = if accelerating {
+            2.0 * op.v * e.edd + 3.0 * op.ax * e.ed
+        } else {
+            2.0 * op.v * e.edd + op.ax * e.ed
+        };
+        let coupling_ax = if accelerating { 3.0 * op.ax } else { op.ax };
         let mut sum = 0.0;
         for m in 0..n {
             let s = self.midspan[m];
             if s != 0.0 {
                 sum += s
-                    * (-c2_rate * self.kappa[m] * q[m]
+                    * (-stiff_rate * self.kappa[m] * q[m]
                         - stiff * self.kappa[m] * qd[m]
                         - self.ramp[m] * eddd
                         - self.constant[m] * forcing_rate / self.length);
             }
-            sum += self.coupled_midspan[m] * (2.0 * op.v * qdd[m] + op.ax * qd[m]);
+            sum += self.coupled_midspan[m] * (2.0 * op.v * qdd[m] + coupling_ax * qd[m]);
         }
         if self.damping_ratio > 0.0 {
-            // 2ζω_m = 2ζ mπ (c² − V²)/(c L_c); its rate has d/dc² [(c² − V²)/c] = (c² + V²)/(2c³).
+            // 2ζω_m = 2ζ mπ (c² − V²)/(c L_c); its rate is 2ζ mπ/L_c times
+            // (ċ² − 2V A_x)/c − (c² − V²) ċ²/(2c³), which is
+            // ċ² (c² + V²)/(2c³) where A_x = 0.
             let c = op.c2.sqrt();
             let k = 2.0 * self.damping_ratio * PI / self.length;
-            let (damp, damp_rate) = (k * stiff / c, k * c2_rate * (op.c2 + op.v * op.v) / (2.0 * c * op.c2));
+            let damp = k * stiff / c;
+            let damp_rate = if accelerating {
+                k * (stiff_rate / c - stiff * c2_rate / (2.0 * c * op.c2))
+            } else {
+                k * c2_rate * (op.c2 + op.v * op.v) / (2.0 * c * op.c2)
+            };
             for m in 0..n {
                 let s = self.midspan[m] * (m + 1) as f64;
                 sum -= s * (damp_rate * qd[m] + damp * qdd[m]);
@@ -448,11 +468,18 @@ mod tests {
     /// The midspan jerk is the time derivative of the midspan acceleration
     /// s·q̈ + ë/2 along a solution: with ẏ = S(c²) y + b(e, ė, ë), the
     /// derivative is Ṡ y + S ẏ + b(ė, ë, e⃛), built here from
-    /// [`Catenary::derivative`] alone (Ṡ by a central difference in c²),
-    /// with and without damping, at V ≠ 0 and A_x ≠ 0.
+    /// [`Catenary::derivative`] alone (the rate at fixed state by a central
+    /// difference in time), with and without damping, at V ≠ 0, with
+    /// A_x = 0 (the constant-speed stage) and A_x ≠ 0 (V̇ = A_x).
     #[test]
     fn midspan_jerk_is_the_rate_of_the_midspan_acceleration() {
-        for (modes, zeta) in [(7, 0.0), (10, 0.0), (10, 0.02)] {
+        for (modes, zeta, ax) in [
+            (7, 0.0, 0.0),
+            (10, 0.0, 0.0),
+            (10, 0.02, 0.0),
+            (7, 0.0, 0.3),
+            (10, 0.02, -0.7),
+        ] {
             let cat = Catenary::new(modes, 43.88, zeta);
             let n = cat.dim();
             let y: Vec<f64> = (0..n).map(|i| 1e-3 * ((i as f64 * 0.73 + 0.2).sin())).collect();
@@ -465,44 +492,47 @@ mod tests {
             let op = OperatingPoint {
                 c2: 2.2e4,
                 v: -9.31,
-                ax: 0.3,
+                ax,
                 end,
             };
             let c2_rate = -1.7;
             let mut f = vec![0.0; n];
             cat.derivative(&op, &y, &mut f);
-            // S ẏ, b(ė, ë, e⃛) and Ṡ y, each by the right-hand side.
-            let free = |c2: f64, z: &[f64]| {
-                let mut out = vec![0.0; n];
-                let op = OperatingPoint {
-                    c2,
+            // S ẏ by the right-hand side at zero end motion; the rest of
+            // the rate, at fixed y, by a central difference in time of the
+            // right-hand side with c², V (V̇ = A_x) and the end motion moving.
+            let mut s_f = vec![0.0; n];
+            cat.derivative(
+                &OperatingPoint {
                     end: EndMotion::default(),
                     ..op
+                },
+                &f,
+                &mut s_f,
+            );
+            let moved = |d: f64| {
+                let mut out = vec![0.0; n];
+                let op = OperatingPoint {
+                    c2: op.c2 + c2_rate * d,
+                    v: op.v + ax * d,
+                    ax,
+                    end: EndMotion {
+                        e: end.e + end.ed * d,
+                        ed: end.ed + end.edd * d,
+                        edd: end.edd + eddd * d,
+                    },
                 };
-                cat.derivative(&op, z, &mut out);
+                cat.derivative(&op, &y, &mut out);
                 out
             };
-            let s_f = free(op.c2, &f);
-            let mut b_rate = vec![0.0; n];
-            cat.end_forcing(
-                &op,
-                EndMotion {
-                    e: end.ed,
-                    ed: end.edd,
-                    edd: eddd,
-                },
-                &mut b_rate,
-            );
-            let dc2 = 1e-2;
-            let (up, down) = (free(op.c2 + dc2, &y), free(op.c2 - dc2, &y));
-            let rate: Vec<f64> = (0..n)
-                .map(|i| s_f[i] + b_rate[i] + c2_rate * (up[i] - down[i]) / (2.0 * dc2))
-                .collect();
+            let dt = 1e-3;
+            let (up, down) = (moved(dt), moved(-dt));
+            let rate: Vec<f64> = (0..n).map(|i| s_f[i] + (up[i] - down[i]) / (2.0 * dt)).collect();
             let want = cat.midspan_rate(&rate, eddd);
             let got = cat.midspan_jerk(&op, c2_rate, &y, &f, eddd);
             assert!(
                 (got - want).abs() < 1e-9 * want.abs(),
-                "N = {modes}, ζ = {zeta}: {got} vs {want}"
+                "N = {modes}, ζ = {zeta}, A_x = {ax}: {got} vs {want}"
             );
         }
     }

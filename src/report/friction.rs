@@ -269,6 +269,7 @@ pub fn write(dir: &Path, study: &Study, run: &FrictionRun, started_unix_s: f64) 
         steps: &run.steps,
         extra: serde_json::json!({
             "constant_speed_stage": if study.solver.exact_constant_speed { "exact" } else { "time_stepping" },
+            "accelerating_stages": if study.solver.magnus_accelerating_stages { "magnus" } else { "time_stepping" },
         }),
     };
     super::write_documents(dir, study, docs, started_unix_s)

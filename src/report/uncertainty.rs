@@ -144,7 +144,7 @@ pub fn markdown(
     let spec = &b.spec;
     let _ = writeln!(
         o,
-        "\n### Uncertainty bands\n\n{} Latin-hypercube samples (seed {}, docs/model.md eqs. (55)–(57)) of the uncertain parameters below, each sample a load sweep of the criterion (each order alone and all together, {}{}) at A = {} mm per order on {} loads every {} kg over the operating range; plus each parameter alone at its bounds ({} cases, {:.1} s). Integrated at rtol {:e} (`uncertainty.rtol`; the verdicts at {:e}){}. A resonance peak narrower than {} kg can fall between the band's loads.\n\n| parameter | study value | distribution |\n|---|---:|---|",
+        "\n### Uncertainty bands\n\n{} Latin-hypercube samples (seed {}, docs/model.md eqs. (55)–(57)) of the uncertain parameters below, each sample a load sweep of the criterion (each order alone and all together, {}{}) at A = {} mm per order on {} loads every {} kg over the operating range; plus each parameter alone at its bounds ({} cases, {:.1} s). Integrated at rtol {:e} (`uncertainty.rtol`; the verdicts at {:e}){}{}. A resonance peak narrower than {} kg can fall between the band's loads.\n\n| parameter | study value | distribution |\n|---|---:|---|",
         spec.samples,
         spec.seed,
         super::super::analysis::friction::phases_text(study),
@@ -158,6 +158,11 @@ pub fn markdown(
         study.solver.rtol,
         if spec.rtol <= crate::study::uncertainty::BAND_RTOL {
             ": on the bundled studies 1e-6 moved band values by under 10⁻⁵ of themselves against 1e-8 (docs/validation.md §9), far below the bands' sampling error"
+        } else {
+            ""
+        },
+        if spec.magnus_accelerating_stages {
+            "; the accelerating and decelerating stages are propagated interval by interval by the fourth-order Magnus exponential (docs/model.md eq. (33e), `uncertainty.accelerating_stages`), within 2·10⁻⁶ of tight time stepping on the bundled studies (docs/validation.md §9)"
         } else {
             ""
         },

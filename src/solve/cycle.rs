@@ -95,11 +95,6 @@ impl<'a> Drive<'a> {
         drive
     }
 
-    /// dc²/dt in the constant-speed stage [m²/s³].
-    pub fn constant_stage_c2_rate(&self) -> f64 {
-        self.c2_rate
-    }
-
     /// The kinematics at (k, t).
     pub fn kinematics(&self, k: usize, t: f64) -> Kinematics {
         self.study.profile.in_stage(k, t)
@@ -200,6 +195,41 @@ impl<'a> Drive<'a> {
         }
     }
 
+    /// The propagator of the accelerating or decelerating stage `k` over
+    /// [t1, t2] (eq. (33e)) for one block per excitation of `excs`; None
+    /// when its propagators cannot be interpolated.
+    pub fn varying_stage_of(
+        &self,
+        cat: &Catenary,
+        excs: &[Excitation],
+        k: usize,
+        (t1, t2): (f64, f64),
+        dt_max: f64,
+    ) -> Option<ConstantStage> {
+        ConstantStage::varying(
+            cat,
+            excs,
+            (t1, t2),
+            dt_max,
+            |t| self.op_without_end(k, t).0,
+            |t| {
+                let (_, thd, thdd) = self.excitation.angle(t, &self.kinematics(k, t));
+                (thd, thdd)
+            },
+        )
+    }
+
+    /// dc²/dt at (k, t) [m²/s³]: the constant-speed stage's rate in stage
+    /// 1, else by a central difference over ±10 ms (c² is quadratic in t
+    /// within a stage, so the difference is exact but for rounding).
+    pub fn c2_rate_at(&self, k: usize, t: f64) -> f64 {
+        if k == 1 {
+            return self.c2_rate;
+        }
+        let d = 1e-2;
+        (self.op_without_end(k, t + d).0.c2 - self.op_without_end(k, t - d).0.c2) / (2.0 * d)
+    }
+
     /// Catenary f₁ (moving-string formula) at (k, t) [Hz].
     pub fn f1(&self, k: usize, t: f64) -> f64 {
         let op = self.op(k, t);
@@ -247,16 +277,26 @@ impl CycleModel for CatenaryCycle<'_> {
         self.drive.excitation.angle(t, &self.drive.kinematics(k, t)).0
     }
 
+    fn varying_stage(&self, k: usize, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
+        self.drive.varying_stage_of(
+            &self.cat,
+            std::slice::from_ref(&self.drive.excitation),
+            k,
+            (t1, t2),
+            dt_max,
+        )
+    }
+
     fn exact_jerk_signals(&self) -> usize {
         1
     }
 
-    fn exact_derivative(&self, t: f64, y: &[f64], dy: &mut [f64], jerks: &mut [f64]) {
-        let (mut op, kin) = self.drive.op_without_end(1, t);
+    fn exact_derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64], jerks: &mut [f64]) {
+        let (mut op, kin) = self.drive.op_without_end(k, t);
         let (end, eddd) = self.drive.excitation.at_with_jerk(t, &kin);
         op.end = end;
         self.cat.derivative(&op, y, dy);
-        jerks[0] = self.cat.midspan_jerk(&op, self.drive.c2_rate, y, dy, eddd);
+        jerks[0] = self.cat.midspan_jerk(&op, self.drive.c2_rate_at(k, t), y, dy, eddd);
     }
 }
 

@@ -28,11 +28,15 @@
 
 use super::lti::expm;
 use crate::model::catenary::{Catenary, OperatingPoint};
-use crate::model::excitation::Excitation;
+use crate::model::excitation::{EndMotion, Excitation};
 use nalgebra::DMatrix;
 
 /// Chebyshev nodes tried: the series must have converged within them.
 const NODES: [usize; 2] = [6, 12];
+
+/// Chebyshev nodes tried for an accelerating or decelerating stage, whose
+/// propagators follow the speed, the tension and the sheave rate.
+const VARYING_NODES: [usize; 3] = [12, 24, 48];
 
 /// Chebyshev coefficients smaller than this fraction of each row's largest
 /// entry are dropped; the last two of the series must be below it. The
@@ -61,7 +65,8 @@ pub(super) struct Drifting {
     forced: Vec<Vec<Vec<f64>>>,
     /// The forcing terms of each block.
     blocks: Vec<Vec<Term>>,
-    /// T_k(u) at each interval's midpoint tension (intervals × terms).
+    /// T_k(u) at each interval's parameter (intervals × terms, the most
+    /// any series keeps; a series of fewer terms uses the first of them).
     weights: Vec<f64>,
     terms: usize,
 }
@@ -88,7 +93,71 @@ impl Drifting {
         omega: f64,
         dt: f64,
     ) -> Option<Self> {
-        let dim = cat.dim();
+        let lo = c2_mid.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = c2_mid.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+            return None;
+        }
+        let (mid, half) = (0.5 * (hi + lo), 0.5 * (hi - lo));
+        let at: Vec<f64> = c2_mid.iter().map(|&c2| ((c2 - mid) / half).clamp(-1.0, 1.0)).collect();
+        Self::interpolated(cat.dim(), excs, &at, &NODES, |x, ms| {
+            Exponentials::at(
+                cat,
+                &OperatingPoint {
+                    c2: mid + half * x,
+                    ..*op
+                },
+                ms,
+                omega,
+                dt,
+                c2_rate,
+            )
+        })
+    }
+
+    /// The propagators of an accelerating or decelerating stage
+    /// (docs/model.md eq. (33e)): every interval of length `dt` [s] frozen
+    /// at its midpoint `t_mid` [s] with the fourth-order Magnus correction
+    /// of the augmented matrix's rate, expanded in a Chebyshev series in
+    /// time over the stage. `op_at(t)` is the operating point at t (its end
+    /// motion ignored) and `rates_at(t)` the sheave angle's rate and
+    /// acceleration (θ̇ [rad/s], θ̈ [rad/s²]). None when the series has not
+    /// converged within the nodes of [`VARYING_NODES`].
+    pub(super) fn varying(
+        cat: &Catenary,
+        excs: &[Excitation],
+        t_mid: &[f64],
+        dt: f64,
+        op_at: impl Fn(f64) -> OperatingPoint,
+        rates_at: impl Fn(f64) -> (f64, f64),
+    ) -> Option<Self> {
+        let (first, last) = (*t_mid.first()?, *t_mid.last()?);
+        if last.partial_cmp(&first) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        let (mid, half) = (0.5 * (last + first), 0.5 * (last - first));
+        let at: Vec<f64> = t_mid.iter().map(|&t| ((t - mid) / half).clamp(-1.0, 1.0)).collect();
+        Self::interpolated(cat.dim(), excs, &at, &VARYING_NODES, |x, ms| {
+            let t = mid + half * x;
+            let matrix = |t: f64| {
+                let (thd, thdd) = rates_at(t);
+                augmented(cat, &op_at(t), ms, thd, thdd)
+            };
+            Exponentials::magnus(cat.dim(), ms.len(), &matrix, t, dt)
+        })
+    }
+
+    /// The Chebyshev series of the interval propagators: `node(x, ms)`
+    /// gives Φ and every order's G_m at the parameter x ∈ [−1, 1] (the
+    /// orders `ms`), `at` is each interval's parameter; the first node
+    /// count of `nodes` at which the series has converged is used.
+    fn interpolated(
+        dim: usize,
+        excs: &[Excitation],
+        at: &[f64],
+        nodes: &[usize],
+        node: impl Fn(f64, &[u32]) -> Exponentials,
+    ) -> Option<Self> {
         let mut ms: Vec<u32> = Vec::new();
         let blocks: Vec<Vec<Term>> = excs
             .iter()
@@ -111,36 +180,15 @@ impl Drifting {
                     .collect()
             })
             .collect();
-        let lo = c2_mid.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = c2_mid.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
-            return None;
-        }
-        let (mid, half) = (0.5 * (hi + lo), 0.5 * (hi - lo));
-        for n in NODES {
+        for &n in nodes {
             let u = chebyshev_nodes(n);
-            let values: Vec<Exponentials> = u
-                .iter()
-                .map(|&x| {
-                    Exponentials::at(
-                        cat,
-                        &OperatingPoint {
-                            c2: mid + half * x,
-                            ..*op
-                        },
-                        &ms,
-                        omega,
-                        dt,
-                        c2_rate,
-                    )
-                })
-                .collect();
+            let values: Vec<Exponentials> = u.iter().map(|&x| node(x, &ms)).collect();
             let phi = chebyshev_coefficients(&u, &values.iter().map(|v| v.phi.as_slice()).collect::<Vec<_>>());
             let forced: Vec<Vec<Vec<f64>>> = (0..ms.len())
                 .map(|k| chebyshev_coefficients(&u, &values.iter().map(|v| v.forced[k].as_slice()).collect::<Vec<_>>()))
                 .collect();
             // Converged: the last two coefficients are negligible; keep the
-            // terms up to the last that is not.
+            // terms up to the last that is not (each series its own).
             let needed = |c: &[Vec<f64>], cols: usize| {
                 let scale = row_scale(&c[0], dim, cols);
                 let small = |k: usize| small_against(&c[k], &scale, dim, cols);
@@ -149,29 +197,21 @@ impl Drifting {
                 }
                 Some((0..n).rev().find(|&k| !small(k)).unwrap_or(0) + 1)
             };
-            let Some(mut terms) = needed(&phi, dim) else {
+            let Some(phi_terms) = needed(&phi, dim) else {
                 continue;
             };
-            let mut converged = true;
-            for f in &forced {
-                match needed(f, 2) {
-                    Some(t) => terms = terms.max(t),
-                    None => converged = false,
-                }
-            }
-            if !converged {
+            let Some(forced_terms) = forced.iter().map(|f| needed(f, 2)).collect::<Option<Vec<usize>>>() else {
                 continue;
-            }
-            let weights = c2_mid
-                .iter()
-                .flat_map(|&c2| chebyshev_t(((c2 - mid) / half).clamp(-1.0, 1.0), terms))
-                .collect();
+            };
+            let terms = forced_terms.iter().copied().fold(phi_terms, usize::max);
+            let weights = at.iter().flat_map(|&x| chebyshev_t(x, terms)).collect();
             return Some(Drifting {
                 dim,
-                phi: phi.into_iter().take(terms).collect(),
+                phi: phi.into_iter().take(phi_terms).collect(),
                 forced: forced
                     .into_iter()
-                    .map(|f| f.into_iter().take(terms).collect())
+                    .zip(forced_terms)
+                    .map(|(f, t)| f.into_iter().take(t).collect())
                     .collect(),
                 blocks,
                 weights,
@@ -234,16 +274,32 @@ impl Drifting {
     }
 }
 
-/// out = Σ_k w_k c_k.
+/// out = Σ_k w_k c_k, element by element in chunks of [`CHUNK`] kept in
+/// registers (the terms in order, each sum from 0: the rounding of adding
+/// one term at a time to the whole output).
 #[inline(always)]
 fn combine(c: &[Vec<f64>], w: &[f64], out: &mut [f64]) {
-    out.fill(0.0);
-    for (v, &wk) in c.iter().zip(w) {
-        for (o, &x) in out.iter_mut().zip(v) {
-            *o += wk * x;
+    let len = out.len();
+    let whole = len - len % CHUNK;
+    for (i, o) in out[..whole].chunks_exact_mut(CHUNK).enumerate() {
+        let mut acc = [0.0; CHUNK];
+        for (v, &wk) in c.iter().zip(w) {
+            for (a, &x) in acc.iter_mut().zip(&v[i * CHUNK..(i + 1) * CHUNK]) {
+                *a += wk * x;
+            }
+        }
+        o.copy_from_slice(&acc);
+    }
+    for (e, o) in out.iter_mut().enumerate().skip(whole) {
+        *o = 0.0;
+        for (v, &wk) in c.iter().zip(w) {
+            *o += wk * v[e];
         }
     }
 }
+
+/// The entries [`combine`] sums together.
+const CHUNK: usize = 16;
 
 /// The n Chebyshev points of the first kind on [−1, 1].
 fn chebyshev_nodes(n: usize) -> Vec<f64> {
@@ -351,7 +407,25 @@ impl Exponentials {
             let commutator = &rate * &a - &a * &rate;
             a += commutator * (dt * dt / 12.0);
         }
-        let e = expm(&a);
+        Self::of(&expm(&a), dim, ms.len())
+    }
+
+    /// The exponential over Δ = `dt` of the augmented system `matrix(t)`
+    /// (catenary block `dim`, `orders` oscillators) on the interval of
+    /// midpoint `t` by the fourth-order Magnus method at the two Gauss
+    /// points t ∓ (√3/6)Δ (eq. (33e)):
+    /// Ω = (Δ/2)(A₁ + A₂) + (√3/12) Δ² [A₂, A₁].
+    fn magnus(dim: usize, orders: usize, matrix: &impl Fn(f64) -> DMatrix<f64>, t: f64, dt: f64) -> Self {
+        let c = 3f64.sqrt() / 6.0 * dt;
+        let (a1, a2) = (matrix(t - c), matrix(t + c));
+        let commutator = &a2 * &a1 - &a1 * &a2;
+        let omega = (a1 + a2) * (0.5 * dt) + commutator * (3f64.sqrt() / 12.0 * dt * dt);
+        Self::of(&expm(&omega), dim, orders)
+    }
+
+    /// Φ (the top-left dim × dim block) and each order's G_m (its two
+    /// columns of the top-right block) of an augmented exponential.
+    fn of(e: &DMatrix<f64>, dim: usize, orders: usize) -> Self {
         let block = |c0: usize, cols: usize| -> Vec<f64> {
             (c0..c0 + cols)
                 .flat_map(|j| (0..dim).map(move |i| (i, j)))
@@ -360,9 +434,53 @@ impl Exponentials {
         };
         Exponentials {
             phi: block(0, dim),
-            forced: (0..ms.len()).map(|k| block(dim + 2 * k, 2)).collect(),
+            forced: (0..orders).map(|k| block(dim + 2 * k, 2)).collect(),
         }
     }
+}
+
+/// The augmented matrix A (not scaled by Δ) of the catenary and one unit
+/// oscillator o = (sin(mθ + φ), cos(mθ + φ)) per order of `ms` at the
+/// operating point `op`, sheave rate θ̇ = `thd` [rad/s] and acceleration
+/// θ̈ = `thdd` [rad/s²] (eq. (33e)): ȯ = mθ̇ (o₂, −o₁), and the wobble
+/// e = o₁ has ė = mθ̇ o₂ and ë = mθ̈ o₂ − (mθ̇)² o₁.
+fn augmented(cat: &Catenary, op: &OperatingPoint, ms: &[u32], thd: f64, thdd: f64) -> DMatrix<f64> {
+    let dim = cat.dim();
+    let s = cat.state_matrix(op);
+    let size = dim + 2 * ms.len();
+    let mut a = DMatrix::<f64>::zeros(size, size);
+    for i in 0..dim {
+        for j in 0..dim {
+            a[(i, j)] = s[i * dim + j];
+        }
+    }
+    let mut b = vec![0.0; dim];
+    for (k, &m) in ms.iter().enumerate() {
+        let mf = f64::from(m);
+        let w = mf * thd;
+        let c = dim + 2 * k;
+        let parts = [
+            EndMotion {
+                e: 1.0,
+                ed: 0.0,
+                edd: -w * w,
+            },
+            EndMotion {
+                e: 0.0,
+                ed: w,
+                edd: mf * thdd,
+            },
+        ];
+        for (col, end) in parts.into_iter().enumerate() {
+            cat.end_forcing(op, end, &mut b);
+            for (i, &bi) in b.iter().enumerate() {
+                a[(i, c + col)] = bi;
+            }
+        }
+        a[(c, c + 1)] = w;
+        a[(c + 1, c)] = -w;
+    }
+    a
 }
 
 #[cfg(test)]

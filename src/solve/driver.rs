@@ -34,18 +34,23 @@ pub trait CycleModel {
     fn exact_stage(&self, _t1: f64, _t2: f64, _dt_max: f64) -> Option<ConstantStage> {
         None
     }
+    /// The propagator of the accelerating or decelerating stage `k` over
+    /// [t1, t2] sampled at most `dt_max` apart, interval by interval
+    /// (eq. (33e)), if the model has one.
+    fn varying_stage(&self, _k: usize, _t1: f64, _t2: f64, _dt_max: f64) -> Option<ConstantStage> {
+        None
+    }
     /// The number of midpoint signals whose jerks
-    /// [`CycleModel::exact_derivative`] gives in the exact constant-speed
-    /// stage (0: none; the stage is then sampled twice as finely and
-    /// interpolated by quintics).
+    /// [`CycleModel::exact_derivative`] gives in a propagated stage (0:
+    /// none; the stage is then sampled twice as finely and interpolated by
+    /// quintics).
     fn exact_jerk_signals(&self) -> usize {
         0
     }
-    /// dy/dt at t of the exact constant-speed stage (stage 1), and the
-    /// jerks y⃛(½) [m/s³] of the midpoint signals (one per block) into
-    /// `jerks` (eq. (33d)).
-    fn exact_derivative(&self, t: f64, y: &[f64], dy: &mut [f64], _jerks: &mut [f64]) {
-        self.derivative(1, t, y, dy);
+    /// dy/dt at (k, t) of a propagated stage, and the jerks y⃛(½) [m/s³] of
+    /// the midpoint signals (one per block) into `jerks` (eq. (33d)).
+    fn exact_derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64], _jerks: &mut [f64]) {
+        self.derivative(k, t, y, dy);
     }
     /// The sheave angle θ at (k, t) (for the exact stage) [rad].
     fn sheave_angle(&self, _k: usize, _t: f64) -> f64 {
@@ -238,6 +243,57 @@ impl<M: CycleModel, O: Observer<M>> StepObserver for Steps<'_, M, O> {
     }
 }
 
+/// The stages' names, for messages.
+const STAGE_NAMES: [&str; 3] = ["accelerating", "constant-speed", "decelerating"];
+
+/// Advance `y` over stage `k` by the propagator `exact` (eqs. (33)–(33e)),
+/// showing `observer` every interval with the derivatives (and, for
+/// `signals` > 0, the midpoint jerks) at its ends.
+fn propagate<M: CycleModel, O: Observer<M>>(
+    model: &M,
+    k: usize,
+    exact: &ConstantStage,
+    signals: usize,
+    y: &mut [f64],
+    observer: &mut O,
+    stats: &mut Stats,
+) {
+    let n = model.dim();
+    // The derivatives (and jerks) at the interval ends, for the observer's
+    // interpolants (the end of one interval is the start of the next).
+    let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
+    let (mut j0, mut j1) = (vec![0.0; signals], vec![0.0; signals]);
+    let mut f0_at = None;
+    let mut calls = 0u64;
+    exact.propagate(
+        y,
+        |t| model.sheave_angle(k, t),
+        |t0, y0, t1, y1| {
+            if f0_at != Some(t0) {
+                model.exact_derivative(k, t0, y0, &mut f0, &mut j0);
+                calls += 1;
+            }
+            model.exact_derivative(k, t1, y1, &mut f1, &mut j1);
+            calls += 1;
+            let step = Step {
+                t0,
+                y0,
+                f0: &f0,
+                t1,
+                y1,
+                f1: &f1,
+                jerks: (signals > 0).then_some((&j0[..], &j1[..])),
+            };
+            observer.accepted(model, &step);
+            std::mem::swap(&mut f0, &mut f1);
+            std::mem::swap(&mut j0, &mut j1);
+            f0_at = Some(t1);
+        },
+    );
+    stats.exact_intervals += exact.intervals as u64;
+    stats.rhs_calls += calls;
+}
+
 /// Run one cycle of `model` from rest with the study's stages, phase law
 /// and exact-stage option; `observer` sees every step. Returns the
 /// integrator statistics.
@@ -263,53 +319,30 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
             model.stage_jump(k, b[k], &mut y);
         }
         observer.stage(k);
-        // With the jerks of the midpoint signals the exact stage is sampled
-        // at the step limit and interpolated by septics (eq. (33d)), else at
-        // half of it by quintics.
+        // With the jerks of the midpoint signals a propagated stage is
+        // sampled at the step limit and interpolated by septics (eq. (33d)),
+        // else at half of it by quintics.
         let signals = model.exact_jerk_signals();
         let dt_exact = if signals > 0 { hmax } else { hmax / 2.0 };
-        if k == 1
-            && study.solver.exact_constant_speed
-            && let Some(exact) = model.exact_stage(b[1], b[2], dt_exact)
-        {
-            // The derivatives (and jerks) at the interval ends, for the
-            // observer's interpolants (the end of one interval is the start
-            // of the next).
-            let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
-            let (mut j0, mut j1) = (vec![0.0; signals], vec![0.0; signals]);
-            let mut f0_at = None;
-            let mut calls = 0u64;
-            exact.propagate(
-                &mut y,
-                |t| model.sheave_angle(1, t),
-                |t0, y0, t1, y1| {
-                    if f0_at != Some(t0) {
-                        model.exact_derivative(t0, y0, &mut f0, &mut j0);
-                        calls += 1;
-                    }
-                    model.exact_derivative(t1, y1, &mut f1, &mut j1);
-                    calls += 1;
-                    let step = Step {
-                        t0,
-                        y0,
-                        f0: &f0,
-                        t1,
-                        y1,
-                        f1: &f1,
-                        jerks: (signals > 0).then_some((&j0[..], &j1[..])),
-                    };
-                    observer.accepted(model, &step);
-                    std::mem::swap(&mut f0, &mut f1);
-                    std::mem::swap(&mut j0, &mut j1);
-                    f0_at = Some(t1);
-                },
-            );
-            stats.exact_intervals += exact.intervals as u64;
-            stats.rhs_calls += calls;
+        let propagated = if k == 1 {
+            study
+                .solver
+                .exact_constant_speed
+                .then(|| model.exact_stage(b[1], b[2], dt_exact))
+                .flatten()
+        } else {
+            study
+                .solver
+                .magnus_accelerating_stages
+                .then(|| model.varying_stage(k, b[k], b[k + 1], dt_exact))
+                .flatten()
+        };
+        if let Some(exact) = propagated {
+            propagate(model, k, &exact, signals, &mut y, observer, &mut stats);
             if !y.iter().all(|v| v.is_finite()) {
                 return Err(Error::Simulation {
-                    time_s: Some(b[2]),
-                    reason: "non-finite state in the constant-speed stage".into(),
+                    time_s: Some(b[k + 1]),
+                    reason: format!("non-finite state in the {} stage", STAGE_NAMES[k]),
                 });
             }
             continue;

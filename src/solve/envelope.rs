@@ -168,18 +168,23 @@ impl CycleModel for Columns<'_> {
         self.drive.excitation().angle(t, &self.drive.kinematics(k, t)).0
     }
 
+    fn varying_stage(&self, k: usize, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
+        self.drive
+            .varying_stage_of(&self.cat, &self.columns, k, (t1, t2), dt_max)
+    }
+
     fn exact_jerk_signals(&self) -> usize {
         self.columns.len()
     }
 
-    fn exact_derivative(&self, t: f64, y: &[f64], dy: &mut [f64], jerks: &mut [f64]) {
+    fn exact_derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64], jerks: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if crate::model::matvec::simd_available() {
             // SAFETY: the processor has AVX2 and FMA (checked on the line
             // above; the detection is cached).
-            return unsafe { self.derivative_avx2(1, t, y, dy, Some(jerks)) };
+            return unsafe { self.derivative_avx2(k, t, y, dy, Some(jerks)) };
         }
-        self.derivative_body(1, t, y, dy, Some(jerks))
+        self.derivative_body(k, t, y, dy, Some(jerks))
     }
 }
 
@@ -220,7 +225,7 @@ impl Columns<'_> {
                 // The ends' third derivatives go into `jerks` first, then
                 // each is replaced by its column's midspan jerk.
                 self.ends_into(k, t, ends, Some(&mut *jerks));
-                let rate = self.drive.constant_stage_c2_rate();
+                let rate = self.drive.c2_rate_at(k, t);
                 self.cat.derivative_columns(&op, ends, y, dy, |j, op, yb, dyb| {
                     jerks[j] = self.cat.midspan_jerk(op, rate, yb, dyb, jerks[j]);
                 });

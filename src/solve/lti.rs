@@ -295,6 +295,34 @@ impl ConstantStage {
         })
     }
 
+    /// An accelerating or decelerating stage `(t0, t1)` interval by
+    /// interval (docs/model.md eq. (33e)): `op_at(t)` is the operating point
+    /// at t (its end motion ignored), `rates_at(t)` the sheave angle's rate
+    /// θ̇ [rad/s] and acceleration θ̈ [rad/s²]; intervals at most `dt_max`
+    /// long. One block per excitation of `excs`. None when the propagators
+    /// cannot be interpolated (the caller then time-steps).
+    pub fn varying(
+        cat: &Catenary,
+        excs: &[Excitation],
+        (t0, t1): (f64, f64),
+        dt_max: f64,
+        op_at: impl Fn(f64) -> OperatingPoint,
+        rates_at: impl Fn(f64) -> (f64, f64),
+    ) -> Option<Self> {
+        let (intervals, dt) = sampling(t0, t1, dt_max);
+        if intervals < 2 {
+            return None;
+        }
+        let t_mid: Vec<f64> = (0..intervals).map(|k| t0 + (k as f64 + 0.5) * dt).collect();
+        Some(ConstantStage {
+            dim: cat.dim(),
+            kind: Kind::Drifting(Drifting::varying(cat, excs, &t_mid, dt, op_at, rates_at)?),
+            t0,
+            dt,
+            intervals,
+        })
+    }
+
     /// The particular solution at sheave angle θ, added into `out`.
     fn add_particular(dim: usize, harmonics: &[Vec<Harmonic>], theta: f64, sign: f64, out: &mut [f64]) {
         let unit = theta.sin_cos();
@@ -371,6 +399,34 @@ unsafe fn apply_blocks_avx2(phi: &[f64], d: usize, z: &[f64], out: &mut [f64]) {
 
 #[inline(always)]
 fn apply_blocks_body(phi: &[f64], d: usize, z: &[f64], out: &mut [f64]) {
+    // The bundled studies' block sizes get a copy whose accumulators the
+    // compiler keeps in registers (the same operations in the same order).
+    match d {
+        20 => apply_blocks_fixed::<20>(phi, z, out),
+        16 => apply_blocks_fixed::<16>(phi, z, out),
+        24 => apply_blocks_fixed::<24>(phi, z, out),
+        40 => apply_blocks_fixed::<40>(phi, z, out),
+        _ => apply_blocks_general(phi, d, z, out),
+    }
+}
+
+/// [`apply_blocks_body`] for blocks of `D` entries: each block's result is
+/// accumulated in a local array, Φ's columns in order.
+#[inline(always)]
+fn apply_blocks_fixed<const D: usize>(phi: &[f64], z: &[f64], out: &mut [f64]) {
+    for (zb, ob) in z.chunks_exact(D).zip(out.chunks_exact_mut(D)) {
+        let mut acc = [0.0; D];
+        for (col, &zj) in phi.chunks_exact(D).zip(zb) {
+            for (o, &p) in acc.iter_mut().zip(col) {
+                *o += p * zj;
+            }
+        }
+        ob.copy_from_slice(&acc);
+    }
+}
+
+#[inline(always)]
+fn apply_blocks_general(phi: &[f64], d: usize, z: &[f64], out: &mut [f64]) {
     out.fill(0.0);
     for (zb, ob) in z.chunks_exact(d).zip(out.chunks_exact_mut(d)) {
         for (col, &zj) in phi.chunks_exact(d).zip(zb) {

@@ -173,6 +173,17 @@ pub struct SolverSection {
     pub atol_mm: Option<f64>,
     pub output_interval_s: Option<f64>,
     pub constant_speed_stage: Option<ConstantSpeedStage>,
+    pub accelerating_stages: Option<AcceleratingStages>,
+}
+
+/// How the accelerating and decelerating stages are solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AcceleratingStages {
+    /// DOP853 with adaptive steps.
+    TimeStepping,
+    /// Interval by interval by the fourth-order Magnus exponential.
+    Magnus,
 }
 
 /// How the constant-speed stage is solved.

@@ -31,6 +31,11 @@ pub struct SolverOptions {
     /// time-invariant (`constant_speed_stage = "exact"`, default), or
     /// time-step it like the other stages (`"time_stepping"`).
     pub exact_constant_speed: bool,
+    /// Propagate the accelerating and decelerating stages interval by
+    /// interval with the fourth-order Magnus exponential
+    /// (`accelerating_stages = "magnus"`, docs/model.md eq. (33e)) where
+    /// the model allows it, or time-step them (`"time_stepping"`, default).
+    pub magnus_accelerating_stages: bool,
 }
 
 /// What `hoist sweep` covers (the `[sweep]` section, defaults applied).

@@ -19,6 +19,7 @@ pub struct UncertaintySection {
     pub seed: Option<i64>,
     pub load_step_kg: Option<f64>,
     pub rtol: Option<f64>,
+    pub accelerating_stages: Option<super::file::AcceleratingStages>,
     pub rope_linear_density_kg_per_m: Option<DistributionEntry>,
     pub axial_stiffness_n: Option<DistributionEntry>,
     pub catenary_length_m: Option<DistributionEntry>,
@@ -317,6 +318,11 @@ pub struct UncertaintySpec {
     /// Relative tolerance of the bands' integrations: `uncertainty.rtol`,
     /// default the larger of the study's `solver.rtol` and [`BAND_RTOL`].
     pub rtol: f64,
+    /// Propagate the accelerating and decelerating stages by the Magnus
+    /// exponential (docs/model.md eq. (33e)): `uncertainty.accelerating_stages`,
+    /// default `"magnus"` where `rtol` ≥ [`BAND_RTOL`], else the study's
+    /// `solver.accelerating_stages`.
+    pub magnus_accelerating_stages: bool,
     /// The wobble amplitude of every order [m]: the largest sweep amplitude
     /// the sweep verdict judges.
     pub amplitude: f64,
@@ -516,6 +522,10 @@ pub(super) fn validate(study: &Study, raw: &UncertaintySection) -> Result<Uncert
     if !(rtol.is_finite() && (1e-13..=1e-2).contains(&rtol)) {
         return invalid(path, "uncertainty.rtol", rtol, "must be a number from 1e-13 to 1e-2");
     }
+    let magnus_accelerating_stages = match raw.accelerating_stages {
+        Some(m) => m == super::file::AcceleratingStages::Magnus,
+        None => rtol >= BAND_RTOL || study.solver.magnus_accelerating_stages,
+    };
     let entries = [
         &raw.rope_linear_density_kg_per_m,
         &raw.axial_stiffness_n,
@@ -599,6 +609,7 @@ pub(super) fn validate(study: &Study, raw: &UncertaintySection) -> Result<Uncert
         loads,
         load_step: step,
         rtol,
+        magnus_accelerating_stages,
         amplitude,
         parameters,
     })

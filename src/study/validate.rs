@@ -465,6 +465,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             output_interval,
             exact_constant_speed: raw.solver.constant_speed_stage
                 != Some(super::file::ConstantSpeedStage::TimeStepping),
+            magnus_accelerating_stages: raw.solver.accelerating_stages == Some(super::file::AcceleratingStages::Magnus),
         },
         rope_spacing,
         amplitude_threshold,

@@ -76,6 +76,7 @@ pub fn case_study(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Resu
     s.sweep.amplitudes = vec![spec.amplitude];
     s.sweep.phase_samples = 0;
     s.solver.rtol = spec.rtol;
+    s.solver.magnus_accelerating_stages = spec.magnus_accelerating_stages;
     s.uncertainty = None;
     crate::study::revalidate(s).map_err(|e| e.to_string())
 }
@@ -130,10 +131,11 @@ pub fn id(journal: &Journal, c: &Case, t: &CaseTask, spec: &UncertaintySpec) -> 
     let values: Vec<String> = c.values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
     journal.id_scoped(
         &format!(
-            "uncertainty|{}|{}|rtol {:016x}",
+            "uncertainty|{}|{}|rtol {:016x}{}",
             c.label,
             values.join(","),
-            spec.rtol.to_bits()
+            spec.rtol.to_bits(),
+            if spec.magnus_accelerating_stages { "|magnus" } else { "" }
         ),
         &t.task,
         &[spec.amplitude],

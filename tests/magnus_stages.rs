@@ -1,0 +1,163 @@
+//! The accelerating and decelerating stages propagated interval by interval
+//! by the fourth-order Magnus exponential (docs/model.md eq. (33e),
+//! `solver.accelerating_stages = "magnus"`) agree with DOP853 time stepping
+//! at a tight tolerance, and their error falls at fourth order in the
+//! interval.
+
+mod common;
+
+use hoist::model::catenary::{Catenary, OperatingPoint};
+use hoist::model::excitation::{Excitation, Order, PhaseLaw};
+use hoist::model::motion::Kinematics;
+use hoist::solve::dop853::NoObserver;
+use hoist::solve::envelope::simulate_worst;
+use hoist::solve::lti::ConstantStage;
+use hoist::solve::{Case, Dop853, Stats, Tolerances, simulate_cycle};
+use hoist::study::{self, Study};
+
+/// An accelerating stage of a four-mode damped catenary from a nonzero
+/// state: V from 0 to 9.31 m/s in 13.3 s, c² quadratic in time (as under a
+/// tension law that counts the rope's weight), orders 2 and 3 on the
+/// sheave angle θ = s/R, which accelerates with the rope. The end state
+/// against DOP853 at rtol 1e-12, with intervals of 40 and 20 ms: the
+/// error falls at least 2^3.5-fold (1.1e-6 → 6.6e-8 seen: fourth order).
+#[test]
+fn the_accelerating_stage_is_fourth_order_in_the_interval() {
+    let cat = Catenary::new(4, 43.88, 0.003);
+    let n = cat.dim();
+    let (accel, radius, (t0, t1)) = (0.7, 2.25, (0.0, 13.3));
+    let c2_at = |t: f64| 2.2e4 * (1.0 + 0.004 * t - 0.0002 * t * t);
+    let exc = Excitation {
+        orders: vec![
+            Order {
+                m: 2,
+                amplitude: 1e-3,
+                phase: 0.3,
+            },
+            Order::new(3, 1e-3),
+        ],
+        radius,
+        law: PhaseLaw::RopeTravel,
+    };
+    let kin = |t: f64| Kinematics {
+        s: 0.5 * accel * t * t,
+        v: accel * t,
+        a: accel,
+    };
+    // Lifting: the rope runs from the sheave to the pulley (V < 0).
+    let op = |t: f64| OperatingPoint {
+        c2: c2_at(t),
+        v: -kin(t).v,
+        ax: -accel,
+        end: exc.at(t, &kin(t)),
+    };
+    let y0: Vec<f64> = (0..n).map(|i| 1e-4 * ((i as f64 * 0.61 + 0.3).sin())).collect();
+    let mut reference = y0.clone();
+    let tol = Tolerances {
+        rtol: 1e-12,
+        atol: vec![1e-16; n],
+    };
+    Dop853::new(n)
+        .integrate(
+            |t, y, dy| cat.derivative(&op(t), y, dy),
+            t0,
+            t1,
+            &mut reference,
+            None,
+            0.01,
+            &tol,
+            &mut Stats::default(),
+            &mut NoObserver,
+        )
+        .unwrap();
+    let scale = reference.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let error = |dt: f64| {
+        let stage = ConstantStage::varying(
+            &cat,
+            std::slice::from_ref(&exc),
+            (t0, t1),
+            dt,
+            |t| OperatingPoint {
+                end: Default::default(),
+                ..op(t)
+            },
+            |t| {
+                let (_, thd, thdd) = exc.angle(t, &kin(t));
+                (thd, thdd)
+            },
+        )
+        .expect("the series converges");
+        let mut y = y0.clone();
+        stage.propagate(&mut y, |t| exc.angle(t, &kin(t)).0, |_, _, _, _| {});
+        y.iter()
+            .zip(&reference)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt()
+            / scale
+    };
+    let (coarse, fine) = (error(0.04), error(0.02));
+    println!("Magnus: {coarse:.2e} (Δ = 40 ms) → {fine:.2e} (Δ = 20 ms)");
+    assert!(coarse < 3e-6, "Δ = 40 ms: {coarse:e}");
+    assert!(
+        coarse / fine > 2f64.powf(3.5),
+        "{coarse:e} → {fine:e}: not fourth order"
+    );
+}
+
+fn bundled(name: &str) -> Study {
+    study::load(&common::study_path(name)).unwrap()
+}
+
+/// The bundled friction studies' worst-phase maxima (all three orders, six
+/// forcing columns) and one order alone with the accelerating and
+/// decelerating stages propagated by eq. (33e) at the step limit, against
+/// DOP853 at rtol 1e-11, at loads from empty to full: within 5e-6 of the
+/// maximum (up to 1.5e-6 seen), no step of the stages time-stepped.
+#[test]
+fn magnus_stages_match_time_stepping() {
+    for name in ["p16-friction-hoist.toml", "p16-reproduction.toml"] {
+        let mut magnus = bundled(name);
+        magnus.solver.rtol = 1e-6;
+        magnus.solver.magnus_accelerating_stages = true;
+        let mut stepped = bundled(name);
+        stepped.solver.rtol = 1e-11;
+        for payload in [0.0, 3000.0, 20_000.0] {
+            let case = Case {
+                payload,
+                orders: magnus.active_orders(),
+            };
+            let a = simulate_worst(&magnus, &case).unwrap();
+            let b = simulate_worst(&stepped, &case).unwrap();
+            assert_eq!(a.stats.steps, 0, "{name} {payload} kg: every stage propagated");
+            let rel = (a.worst.max - b.worst.max).abs() / b.worst.max;
+            println!(
+                "{name} {payload} kg worst phase: {} vs {} mm ({rel:.1e})",
+                a.worst.max * 1e3,
+                b.worst.max * 1e3
+            );
+            assert!(
+                rel < 5e-6,
+                "{name} {payload} kg: {} vs {} ({rel:e})",
+                a.worst.max,
+                b.worst.max
+            );
+            let one = Case {
+                payload,
+                orders: vec![Order::new(2, 1e-3)],
+            };
+            let (a, b) = (
+                simulate_cycle(&magnus, &one, false).unwrap(),
+                simulate_cycle(&stepped, &one, false).unwrap(),
+            );
+            assert_eq!(a.stats.steps, 0);
+            let rel = (a.max_abs_midspan - b.max_abs_midspan).abs() / b.max_abs_midspan;
+            assert!(
+                rel < 5e-6,
+                "{name} {payload} kg order 2: {} vs {} ({rel:e})",
+                a.max_abs_midspan,
+                b.max_abs_midspan
+            );
+        }
+    }
+}
