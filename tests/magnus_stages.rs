@@ -161,3 +161,59 @@ fn magnus_stages_match_time_stepping() {
         }
     }
 }
+
+/// One series in time and payload for every load of a range (docs/model.md
+/// eq. (33f), as the uncertainty bands use it): the worst-phase maxima of
+/// both bundled friction studies at loads inside the range (two of them
+/// between its nodes) agree with each load's own Magnus stages and with
+/// DOP853 at rtol 1e-11 within 5e-6; a load outside the range and a study
+/// that is not the family's (another rope density) build their own.
+#[test]
+fn a_payload_family_matches_each_loads_own_stages() {
+    use hoist::solve::family::FamilyCache;
+    use std::sync::Arc;
+    for name in ["p16-friction-hoist.toml", "p16-reproduction.toml"] {
+        let mut own = bundled(name);
+        own.solver.rtol = 1e-6;
+        own.solver.magnus_accelerating_stages = true;
+        let mut shared = own.clone();
+        let cache = Arc::new(FamilyCache::new(0.0, 20_000.0));
+        shared.solver.stage_families = Some(cache.clone());
+        let mut stepped = bundled(name);
+        stepped.solver.rtol = 1e-11;
+        for payload in [0.0, 3000.0, 7345.0, 16_020.0, 20_000.0] {
+            let case = Case {
+                payload,
+                orders: own.active_orders(),
+            };
+            let a = simulate_worst(&shared, &case).unwrap().worst.max;
+            let b = simulate_worst(&own, &case).unwrap().worst.max;
+            let c = simulate_worst(&stepped, &case).unwrap().worst.max;
+            let (ab, ac) = ((a - b).abs() / b, (a - c).abs() / c);
+            println!("{name} {payload} kg: family {a:.9e} own {b:.9e} stepped {c:.9e} ({ab:.1e}, {ac:.1e})");
+            assert!(ab < 5e-6 && ac < 5e-6, "{name} {payload} kg: {a} vs {b} vs {c}");
+        }
+        assert_eq!(cache.built(), [true, true], "{name}: both stages from the family");
+        // Outside the range, or another study with the same cache: its own
+        // stages, the same numbers as without the cache.
+        let outside = Case {
+            payload: 20_500.0,
+            orders: own.active_orders(),
+        };
+        assert_eq!(
+            simulate_worst(&shared, &outside).unwrap().worst.max,
+            simulate_worst(&own, &outside).unwrap().worst.max
+        );
+        let (mut other, mut other_own) = (shared.clone(), own.clone());
+        other.ropes.rho *= 1.01;
+        other_own.ropes.rho *= 1.01;
+        let case = Case {
+            payload: 3000.0,
+            orders: own.active_orders(),
+        };
+        assert_eq!(
+            simulate_worst(&other, &case).unwrap().worst.max,
+            simulate_worst(&other_own, &case).unwrap().worst.max
+        );
+    }
+}

@@ -206,17 +206,28 @@ impl<'a> Drive<'a> {
         (t1, t2): (f64, f64),
         dt_max: f64,
     ) -> Option<ConstantStage> {
+        if let Some(stage) = super::family::stage(self, cat, excs, k, (t1, t2), dt_max) {
+            return Some(stage);
+        }
         ConstantStage::varying(
             cat,
             excs,
             (t1, t2),
             dt_max,
             |t| self.op_without_end(k, t).0,
-            |t| {
-                let (_, thd, thdd) = self.excitation.angle(t, &self.kinematics(k, t));
-                (thd, thdd)
-            },
+            |t| self.sheave_rates(k, t),
         )
+    }
+
+    /// The sheave angle's rate θ̇ [rad/s] and acceleration θ̈ [rad/s²] at (k, t).
+    pub fn sheave_rates(&self, k: usize, t: f64) -> (f64, f64) {
+        let (_, thd, thdd) = self.excitation.angle(t, &self.kinematics(k, t));
+        (thd, thdd)
+    }
+
+    /// The study of the drive.
+    pub fn study(&self) -> &Study {
+        self.study
     }
 
     /// dc²/dt at (k, t) [m²/s³]: the constant-speed stage's rate in stage

@@ -42,7 +42,7 @@ const VARYING_NODES: [usize; 3] = [12, 24, 48];
 /// entry are dropped; the last two of the series must be below it. The
 /// exponentials' own rounding puts the coefficients' floor near 5e-13 of
 /// the row (seen on the P16 catenary at 10 modes).
-const TOL: f64 = 1e-11;
+pub(super) const TOL: f64 = 1e-11;
 
 /// One forcing term of a block: order index into the unit responses, its
 /// order m, amplitude [m] and phase φ [rad].
@@ -159,27 +159,7 @@ impl Drifting {
         node: impl Fn(f64, &[u32]) -> Exponentials,
     ) -> Option<Self> {
         let mut ms: Vec<u32> = Vec::new();
-        let blocks: Vec<Vec<Term>> = excs
-            .iter()
-            .map(|exc| {
-                exc.orders
-                    .iter()
-                    .filter(|o| o.amplitude != 0.0)
-                    .map(|o| {
-                        let order = ms.iter().position(|&m| m == o.m).unwrap_or_else(|| {
-                            ms.push(o.m);
-                            ms.len() - 1
-                        });
-                        Term {
-                            order,
-                            m: o.m,
-                            amplitude: o.amplitude,
-                            phase: o.phase.sin_cos(),
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
+        let blocks = terms_of(excs, &mut ms);
         for &n in nodes {
             let u = chebyshev_nodes(n);
             let values: Vec<Exponentials> = u.iter().map(|&x| node(x, &ms)).collect();
@@ -219,6 +199,34 @@ impl Drifting {
             });
         }
         None
+    }
+
+    /// The propagators of a stage from the Chebyshev coefficients of Φ
+    /// (`phi`) and of each order's G_m (`forced`, the orders `ms`), the
+    /// blocks' wobble `excs` and each interval's parameter `at` ∈ [−1, 1].
+    /// None when a block has an order that is not in `ms`.
+    pub(super) fn from_series(
+        dim: usize,
+        ms: &[u32],
+        phi: Vec<Vec<f64>>,
+        forced: Vec<Vec<Vec<f64>>>,
+        excs: &[Excitation],
+        at: &[f64],
+    ) -> Option<Self> {
+        let mut all = ms.to_vec();
+        let blocks = terms_of(excs, &mut all);
+        if all.len() != ms.len() {
+            return None;
+        }
+        let terms = forced.iter().map(Vec::len).fold(phi.len(), usize::max);
+        Some(Drifting {
+            dim,
+            phi,
+            forced,
+            blocks,
+            weights: at.iter().flat_map(|&x| chebyshev_t(x, terms)).collect(),
+            terms,
+        })
     }
 
     /// Scratch buffers for [`Drifting::advance`].
@@ -274,6 +282,31 @@ impl Drifting {
     }
 }
 
+/// The forcing terms of each block of `excs`, their orders indexed into
+/// `ms` (orders not yet in it are appended).
+fn terms_of(excs: &[Excitation], ms: &mut Vec<u32>) -> Vec<Vec<Term>> {
+    excs.iter()
+        .map(|exc| {
+            exc.orders
+                .iter()
+                .filter(|o| o.amplitude != 0.0)
+                .map(|o| {
+                    let order = ms.iter().position(|&m| m == o.m).unwrap_or_else(|| {
+                        ms.push(o.m);
+                        ms.len() - 1
+                    });
+                    Term {
+                        order,
+                        m: o.m,
+                        amplitude: o.amplitude,
+                        phase: o.phase.sin_cos(),
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// out = Σ_k w_k c_k, element by element in chunks of [`CHUNK`] kept in
 /// registers (the terms in order, each sum from 0: the rounding of adding
 /// one term at a time to the whole output).
@@ -302,14 +335,14 @@ fn combine(c: &[Vec<f64>], w: &[f64], out: &mut [f64]) {
 const CHUNK: usize = 16;
 
 /// The n Chebyshev points of the first kind on [−1, 1].
-fn chebyshev_nodes(n: usize) -> Vec<f64> {
+pub(super) fn chebyshev_nodes(n: usize) -> Vec<f64> {
     (0..n)
         .map(|i| (std::f64::consts::PI * (2 * i + 1) as f64 / (2 * n) as f64).cos())
         .collect()
 }
 
 /// T_0(x) … T_{n−1}(x).
-fn chebyshev_t(x: f64, n: usize) -> Vec<f64> {
+pub(super) fn chebyshev_t(x: f64, n: usize) -> Vec<f64> {
     let mut t = Vec::with_capacity(n);
     for k in 0..n {
         t.push(match k {
@@ -323,7 +356,7 @@ fn chebyshev_t(x: f64, n: usize) -> Vec<f64> {
 
 /// The coefficients c_k of Σ_k c_k T_k(u) interpolating `values` (one
 /// matrix per node of `u`, the first-kind Chebyshev points).
-fn chebyshev_coefficients(u: &[f64], values: &[&[f64]]) -> Vec<Vec<f64>> {
+pub(super) fn chebyshev_coefficients(u: &[f64], values: &[&[f64]]) -> Vec<Vec<f64>> {
     let n = u.len();
     let len = values[0].len();
     let t: Vec<Vec<f64>> = u.iter().map(|&x| chebyshev_t(x, n)).collect();
@@ -338,23 +371,23 @@ fn chebyshev_coefficients(u: &[f64], values: &[&[f64]]) -> Vec<Vec<f64>> {
 }
 
 /// The largest |entry| of each row of a column-major dim × cols matrix.
-fn row_scale(a: &[f64], dim: usize, cols: usize) -> Vec<f64> {
+pub(super) fn row_scale(a: &[f64], dim: usize, cols: usize) -> Vec<f64> {
     (0..dim)
         .map(|i| (0..cols).map(|j| a[j * dim + i].abs()).fold(0.0, f64::max))
         .collect()
 }
 
 /// Whether every entry of `c` is below [`TOL`] of its row's scale.
-fn small_against(c: &[f64], scale: &[f64], dim: usize, cols: usize) -> bool {
+pub(super) fn small_against(c: &[f64], scale: &[f64], dim: usize, cols: usize) -> bool {
     (0..dim).all(|i| (0..cols).all(|j| c[j * dim + i].abs() <= TOL * scale[i].max(f64::MIN_POSITIVE)))
 }
 
 /// Φ and every order's G_m at one tension.
-struct Exponentials {
+pub(super) struct Exponentials {
     /// Column-major dim × dim.
-    phi: Vec<f64>,
+    pub(super) phi: Vec<f64>,
     /// Per order, column-major dim × 2.
-    forced: Vec<Vec<f64>>,
+    pub(super) forced: Vec<Vec<f64>>,
 }
 
 impl Exponentials {
@@ -415,7 +448,7 @@ impl Exponentials {
     /// midpoint `t` by the fourth-order Magnus method at the two Gauss
     /// points t ∓ (√3/6)Δ (eq. (33e)):
     /// Ω = (Δ/2)(A₁ + A₂) + (√3/12) Δ² [A₂, A₁].
-    fn magnus(dim: usize, orders: usize, matrix: &impl Fn(f64) -> DMatrix<f64>, t: f64, dt: f64) -> Self {
+    pub(super) fn magnus(dim: usize, orders: usize, matrix: &impl Fn(f64) -> DMatrix<f64>, t: f64, dt: f64) -> Self {
         let c = 3f64.sqrt() / 6.0 * dt;
         let (a1, a2) = (matrix(t - c), matrix(t + c));
         let commutator = &a2 * &a1 - &a1 * &a2;
@@ -444,7 +477,7 @@ impl Exponentials {
 /// operating point `op`, sheave rate θ̇ = `thd` [rad/s] and acceleration
 /// θ̈ = `thdd` [rad/s²] (eq. (33e)): ȯ = mθ̇ (o₂, −o₁), and the wobble
 /// e = o₁ has ė = mθ̇ o₂ and ë = mθ̈ o₂ − (mθ̇)² o₁.
-fn augmented(cat: &Catenary, op: &OperatingPoint, ms: &[u32], thd: f64, thdd: f64) -> DMatrix<f64> {
+pub(super) fn augmented(cat: &Catenary, op: &OperatingPoint, ms: &[u32], thd: f64, thdd: f64) -> DMatrix<f64> {
     let dim = cat.dim();
     let s = cat.state_matrix(op);
     let size = dim + 2 * ms.len();

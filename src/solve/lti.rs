@@ -323,6 +323,18 @@ impl ConstantStage {
         })
     }
 
+    /// A stage of `intervals` intervals of length `dt` from `t0` propagated
+    /// by the interpolated propagators `drift` (blocks of `dim`).
+    pub(super) fn from_drifting(dim: usize, drift: Drifting, t0: f64, dt: f64, intervals: usize) -> Self {
+        ConstantStage {
+            dim,
+            kind: Kind::Drifting(drift),
+            t0,
+            dt,
+            intervals,
+        }
+    }
+
     /// The particular solution at sheave angle θ, added into `out`.
     fn add_particular(dim: usize, harmonics: &[Vec<Harmonic>], theta: f64, sign: f64, out: &mut [f64]) {
         let unit = theta.sin_cos();

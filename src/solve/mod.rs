@@ -6,6 +6,7 @@ pub mod dop853;
 mod drifting;
 pub mod driver;
 pub mod envelope;
+pub mod family;
 pub mod harmonic;
 pub mod hermite;
 pub mod lti;

@@ -36,6 +36,11 @@ pub struct SolverOptions {
     /// (`accelerating_stages = "magnus"`, docs/model.md eq. (33e)) where
     /// the model allows it, or time-step them (`"time_stepping"`, default).
     pub magnus_accelerating_stages: bool,
+    /// The Magnus propagators of the accelerating and decelerating stages
+    /// shared by every load of one uncertainty-band case (docs/model.md
+    /// eq. (33f)); None outside the bands.
+    #[serde(skip)]
+    pub stage_families: Option<std::sync::Arc<crate::solve::family::FamilyCache>>,
 }
 
 /// What `hoist sweep` covers (the `[sweep]` section, defaults applied).

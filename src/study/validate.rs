@@ -466,6 +466,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             exact_constant_speed: raw.solver.constant_speed_stage
                 != Some(super::file::ConstantSpeedStage::TimeStepping),
             magnus_accelerating_stages: raw.solver.accelerating_stages == Some(super::file::AcceleratingStages::Magnus),
+            stage_families: None,
         },
         rope_spacing,
         amplitude_threshold,

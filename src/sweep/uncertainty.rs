@@ -78,7 +78,14 @@ pub fn case_study(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Resu
     s.solver.rtol = spec.rtol;
     s.solver.magnus_accelerating_stages = spec.magnus_accelerating_stages;
     s.uncertainty = None;
-    crate::study::revalidate(s).map_err(|e| e.to_string())
+    let mut s = crate::study::revalidate(s).map_err(|e| e.to_string())?;
+    if spec.magnus_accelerating_stages {
+        // Every load of the case shares its Magnus stages (eq. (33f)).
+        let lo = spec.loads.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = spec.loads.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        s.solver.stage_families = Some(std::sync::Arc::new(crate::solve::family::FamilyCache::new(lo, hi)));
+    }
+    Ok(s)
 }
 
 /// One simulation of the bands: a load-sweep task of one case.

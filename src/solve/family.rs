@@ -1,0 +1,307 @@
+//! The Magnus propagators of an accelerating or decelerating stage for
+//! every payload of a range at once (docs/model.md eq. (33f)).
+//!
+//! The loads of one uncertainty-band case differ only in the payload. The
+//! interval propagators of eq. (33e) are analytic in the interval's
+//! midpoint time and in the payload, so one Chebyshev series in both (a
+//! tensor product, from exponentials at n_t × n_p nodes) serves every load
+//! of the range: a load then costs one contraction over the payload terms
+//! instead of its own exponentials. The series is a function of the case
+//! alone (its study and payload range, whichever task builds it first), so
+//! the results stay the same sequential or parallel, sharded or resumed.
+
+use super::cycle::Drive;
+use super::drifting::{self, Drifting, Exponentials};
+use super::lti::ConstantStage;
+use crate::model::catenary::{Catenary, OperatingPoint};
+use crate::model::excitation::Excitation;
+use crate::study::Study;
+use std::sync::OnceLock;
+
+/// Node counts tried (time, payload), cheapest first.
+const NODES: [(usize, usize); 4] = [(12, 16), (24, 16), (12, 32), (24, 32)];
+
+/// Chebyshev coefficients of one matrix-valued function, each a flat
+/// column-major matrix.
+type Series = Vec<Vec<f64>>;
+
+/// The families of one case's accelerating (0) and decelerating (2)
+/// stages, built on first use.
+pub struct FamilyCache {
+    /// Payload range covered [kg].
+    payloads: (f64, f64),
+    stages: [OnceLock<Option<Family>>; 2],
+}
+
+impl std::fmt::Debug for FamilyCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "FamilyCache {{ payloads: {:?} }}", self.payloads)
+    }
+}
+
+/// Two caches are alike when they cover the same payloads (their series
+/// are then the same function of the study).
+impl PartialEq for FamilyCache {
+    fn eq(&self, other: &Self) -> bool {
+        self.payloads == other.payloads
+    }
+}
+
+impl FamilyCache {
+    /// An empty cache for payloads `lo`…`hi` [kg].
+    pub fn new(lo: f64, hi: f64) -> Self {
+        FamilyCache {
+            payloads: (lo, hi),
+            stages: [OnceLock::new(), OnceLock::new()],
+        }
+    }
+
+    /// Whether the accelerating and the decelerating stage's families have
+    /// been built (and converged).
+    pub fn built(&self) -> [bool; 2] {
+        self.stages.each_ref().map(|s| matches!(s.get(), Some(Some(_))))
+    }
+}
+
+/// The two-dimensional series of one stage.
+struct Family {
+    dim: usize,
+    /// The catenary it was built for: modes, length, damping ratio.
+    catenary: (usize, f64, f64),
+    /// The study's orders, in the order of `forced`.
+    ms: Vec<u32>,
+    /// The stage [s], its intervals and their length Δ [s].
+    stage: (f64, f64),
+    intervals: usize,
+    dt: f64,
+    /// The payload map to [−1, 1]: centre and half-width [kg].
+    payload: (f64, f64),
+    /// Coefficients of Φ: `phi[k][l]` of T_k(time) T_l(payload).
+    phi: Vec<Vec<Vec<f64>>>,
+    /// Coefficients of each order's G_m, likewise.
+    forced: Vec<Vec<Vec<Vec<f64>>>>,
+    /// The operating point and sheave rates at a few (payload, time)
+    /// points: a study that gives other values there is not this family's.
+    probes: Vec<(f64, f64, OperatingPoint, (f64, f64))>,
+}
+
+/// The stage `k` (0 or 2) of `drive`'s case from the cache of its study,
+/// when the cache covers the payload, the intervals are at most `dt_max`
+/// and the study is the one the family was built for. None: build the
+/// stage for this load alone.
+pub(super) fn stage(
+    drive: &Drive,
+    cat: &Catenary,
+    excs: &[Excitation],
+    k: usize,
+    (t1, t2): (f64, f64),
+    dt_max: f64,
+) -> Option<ConstantStage> {
+    let study = drive.study();
+    let cache = study.solver.stage_families.as_ref()?;
+    let slot = match k {
+        0 => &cache.stages[0],
+        2 => &cache.stages[1],
+        _ => return None,
+    };
+    let family = slot
+        .get_or_init(|| build(study, cat, k, (t1, t2), cache.payloads))
+        .as_ref()?;
+    let p = drive.payload;
+    let (lo, hi) = cache.payloads;
+    let fits = (lo..=hi).contains(&p)
+        && family.stage == (t1, t2)
+        && family.dt <= dt_max
+        && family.catenary == (cat.modes, cat.length, cat.damping_ratio)
+        && family.probes.iter().all(|&(pp, t, op, rates)| {
+            let d = Drive::new(
+                study,
+                &super::cycle::Case {
+                    payload: pp,
+                    orders: Vec::new(),
+                },
+            );
+            d.op_without_end(k, t).0 == op && drive.sheave_rates(k, t) == rates
+        });
+    if !fits {
+        return None;
+    }
+    let w = ((p - family.payload.0) / family.payload.1).clamp(-1.0, 1.0);
+    let terms = family
+        .forced
+        .iter()
+        .map(|f| f[0].len())
+        .fold(family.phi[0].len(), usize::max);
+    let tw = drifting::chebyshev_t(w, terms);
+    let contract = |c: &[Vec<Vec<f64>>]| -> Vec<Vec<f64>> {
+        c.iter()
+            .map(|by_load| {
+                let mut out = vec![0.0; by_load[0].len()];
+                for (v, &wl) in by_load.iter().zip(&tw) {
+                    for (o, &x) in out.iter_mut().zip(v) {
+                        *o += wl * x;
+                    }
+                }
+                out
+            })
+            .collect()
+    };
+    let phi = contract(&family.phi);
+    let forced: Vec<Vec<Vec<f64>>> = family.forced.iter().map(|f| contract(f)).collect();
+    let at = time_parameters(family.stage, family.intervals, family.dt);
+    let d = Drifting::from_series(family.dim, &family.ms, phi, forced, excs, &at)?;
+    Some(ConstantStage::from_drifting(
+        family.dim,
+        d,
+        t1,
+        family.dt,
+        family.intervals,
+    ))
+}
+
+/// Each interval's midpoint mapped to [−1, 1] over the midpoints.
+fn time_parameters((t1, _t2): (f64, f64), intervals: usize, dt: f64) -> Vec<f64> {
+    let (first, last) = (t1 + 0.5 * dt, t1 + (intervals as f64 - 0.5) * dt);
+    let (mid, half) = (0.5 * (first + last), 0.5 * (last - first));
+    (0..intervals)
+        .map(|k| ((t1 + (k as f64 + 0.5) * dt - mid) / half).clamp(-1.0, 1.0))
+        .collect()
+}
+
+/// The family of stage `k` over `payloads`, or None when its series does
+/// not converge within [`NODES`] (each load then builds its own).
+fn build(study: &Study, cat: &Catenary, k: usize, (t1, t2): (f64, f64), payloads: (f64, f64)) -> Option<Family> {
+    let (lo, hi) = payloads;
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+        return None;
+    }
+    let mut ms: Vec<u32> = study.sweep.orders.clone();
+    ms.sort_unstable();
+    ms.dedup();
+    let orders = study.active_orders();
+    let drive_at = |p: f64| {
+        Drive::new(
+            study,
+            &super::cycle::Case {
+                payload: p,
+                orders: orders.clone(),
+            },
+        )
+    };
+    // One interval length for every payload: the shortest step limit of
+    // the range (f₁ grows with the tension, so at one of its ends).
+    let hmax = [lo, hi]
+        .iter()
+        .map(|&p| 0.1 / drive_at(p).reference_frequency())
+        .fold(f64::INFINITY, f64::min);
+    let intervals = ((t2 - t1) / hmax).ceil().max(1.0) as usize;
+    if intervals < 2 {
+        return None;
+    }
+    let dt = (t2 - t1) / intervals as f64;
+    let (first, last) = (t1 + 0.5 * dt, t1 + (intervals as f64 - 0.5) * dt);
+    let (t_mid, t_half) = (0.5 * (first + last), 0.5 * (last - first));
+    let (p_mid, p_half) = (0.5 * (hi + lo), 0.5 * (hi - lo));
+    let dim = cat.dim();
+    let rates = |d: &Drive, t: f64| d.sheave_rates(k, t);
+    for (nt, np) in NODES {
+        let (ut, up) = (drifting::chebyshev_nodes(nt), drifting::chebyshev_nodes(np));
+        // Coefficients in the payload at each time node …
+        let by_time: Vec<(Series, Vec<Series>)> = ut
+            .iter()
+            .map(|&x| {
+                let t = t_mid + t_half * x;
+                let values: Vec<Exponentials> = up
+                    .iter()
+                    .map(|&y| {
+                        let d = drive_at(p_mid + p_half * y);
+                        let matrix = |t: f64| {
+                            let (thd, thdd) = rates(&d, t);
+                            drifting::augmented(cat, &d.op_without_end(k, t).0, &ms, thd, thdd)
+                        };
+                        Exponentials::magnus(dim, ms.len(), &matrix, t, dt)
+                    })
+                    .collect();
+                let phi =
+                    drifting::chebyshev_coefficients(&up, &values.iter().map(|v| v.phi.as_slice()).collect::<Vec<_>>());
+                let forced = (0..ms.len())
+                    .map(|o| {
+                        drifting::chebyshev_coefficients(
+                            &up,
+                            &values.iter().map(|v| v.forced[o].as_slice()).collect::<Vec<_>>(),
+                        )
+                    })
+                    .collect();
+                (phi, forced)
+            })
+            .collect();
+        // … then in time: c[k][l].
+        let in_time = |pick: &dyn Fn(usize) -> Vec<Vec<f64>>| -> Vec<Vec<Vec<f64>>> {
+            let per_node: Vec<Vec<Vec<f64>>> = (0..nt).map(pick).collect();
+            let by_load: Vec<Vec<Vec<f64>>> = (0..np)
+                .map(|l| {
+                    drifting::chebyshev_coefficients(&ut, &per_node.iter().map(|v| v[l].as_slice()).collect::<Vec<_>>())
+                })
+                .collect();
+            (0..nt)
+                .map(|kt| (0..np).map(|l| by_load[l][kt].clone()).collect())
+                .collect()
+        };
+        let phi = in_time(&|i| by_time[i].0.clone());
+        let forced: Vec<Vec<Vec<Vec<f64>>>> = (0..ms.len()).map(|o| in_time(&|i| by_time[i].1[o].clone())).collect();
+        let Some(phi) = truncate(phi, dim, dim) else {
+            continue;
+        };
+        let Some(forced) = forced
+            .into_iter()
+            .map(|f| truncate(f, dim, 2))
+            .collect::<Option<Vec<_>>>()
+        else {
+            continue;
+        };
+        let probes = [lo, p_mid, hi]
+            .iter()
+            .flat_map(|&p| [t1, t2].map(|t| (p, t)))
+            .map(|(p, t)| {
+                let d = drive_at(p);
+                (p, t, d.op_without_end(k, t).0, rates(&d, t))
+            })
+            .collect();
+        return Some(Family {
+            dim,
+            catenary: (cat.modes, cat.length, cat.damping_ratio),
+            ms,
+            stage: (t1, t2),
+            intervals,
+            dt,
+            payload: (p_mid, p_half),
+            phi,
+            forced,
+            probes,
+        });
+    }
+    None
+}
+
+/// The coefficients c[k][l] (rows of dim × cols matrices) cut to the terms
+/// that are not negligible against c[0][0] (below [`drifting::TOL`] of each
+/// row), in each direction; None unless the last two terms in each
+/// direction are negligible (the series has converged).
+fn truncate(c: Vec<Vec<Vec<f64>>>, dim: usize, cols: usize) -> Option<Vec<Vec<Vec<f64>>>> {
+    let (nt, np) = (c.len(), c[0].len());
+    let scale = drifting::row_scale(&c[0][0], dim, cols);
+    let small = |k: usize, l: usize| drifting::small_against(&c[k][l], &scale, dim, cols);
+    let converged =
+        (0..np).all(|l| small(nt - 1, l) && small(nt - 2, l)) && (0..nt).all(|k| small(k, np - 1) && small(k, np - 2));
+    if !converged {
+        return None;
+    }
+    let kt = (0..nt).rev().find(|&k| (0..np).any(|l| !small(k, l))).unwrap_or(0) + 1;
+    let kp = (0..np).rev().find(|&l| (0..nt).any(|k| !small(k, l))).unwrap_or(0) + 1;
+    Some(
+        c.into_iter()
+            .take(kt)
+            .map(|row| row.into_iter().take(kp).collect())
+            .collect(),
+    )
+}
