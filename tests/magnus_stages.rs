@@ -167,7 +167,8 @@ fn magnus_stages_match_time_stepping() {
 /// both bundled friction studies at loads inside the range (two of them
 /// between its nodes) agree with each load's own Magnus stages and with
 /// DOP853 at rtol 1e-11 within 5e-6; a load outside the range and a study
-/// that is not the family's (another rope density) build their own.
+/// that is not the cache's (another rope density), even when it comes
+/// first, build their own.
 #[test]
 fn a_payload_family_matches_each_loads_own_stages() {
     use hoist::solve::family::FamilyCache;
@@ -177,8 +178,27 @@ fn a_payload_family_matches_each_loads_own_stages() {
         own.solver.rtol = 1e-6;
         own.solver.magnus_accelerating_stages = true;
         let mut shared = own.clone();
-        let cache = Arc::new(FamilyCache::new(0.0, 20_000.0));
+        let cache = Arc::new(FamilyCache::new(&own, 0.0, 20_000.0));
         shared.solver.stage_families = Some(cache.clone());
+        // A study of another rope density that reaches the cache first
+        // neither uses nor builds it.
+        let mut other = shared.clone();
+        other.ropes.rho *= 1.01;
+        let mut other_own = own.clone();
+        other_own.ropes.rho *= 1.01;
+        let at_3000 = Case {
+            payload: 3000.0,
+            orders: own.active_orders(),
+        };
+        assert_eq!(
+            simulate_worst(&other, &at_3000).unwrap().worst.max,
+            simulate_worst(&other_own, &at_3000).unwrap().worst.max
+        );
+        assert_eq!(
+            (cache.built(), cache.uses()),
+            ([false, false], 0),
+            "{name}: a foreign study left the cache"
+        );
         let mut stepped = bundled(name);
         stepped.solver.rtol = 1e-11;
         for payload in [0.0, 3000.0, 7345.0, 16_020.0, 20_000.0] {
@@ -194,8 +214,9 @@ fn a_payload_family_matches_each_loads_own_stages() {
             assert!(ab < 5e-6 && ac < 5e-6, "{name} {payload} kg: {a} vs {b} vs {c}");
         }
         assert_eq!(cache.built(), [true, true], "{name}: both stages from the family");
-        // Outside the range, or another study with the same cache: its own
-        // stages, the same numbers as without the cache.
+        assert_eq!(cache.uses(), 10, "{name}: five loads, two stages each");
+        // Outside the range: its own stages, the same numbers as without
+        // the cache.
         let outside = Case {
             payload: 20_500.0,
             orders: own.active_orders(),
@@ -204,16 +225,6 @@ fn a_payload_family_matches_each_loads_own_stages() {
             simulate_worst(&shared, &outside).unwrap().worst.max,
             simulate_worst(&own, &outside).unwrap().worst.max
         );
-        let (mut other, mut other_own) = (shared.clone(), own.clone());
-        other.ropes.rho *= 1.01;
-        other_own.ropes.rho *= 1.01;
-        let case = Case {
-            payload: 3000.0,
-            orders: own.active_orders(),
-        };
-        assert_eq!(
-            simulate_worst(&other, &case).unwrap().worst.max,
-            simulate_worst(&other_own, &case).unwrap().worst.max
-        );
+        assert_eq!(cache.uses(), 10);
     }
 }

@@ -116,10 +116,21 @@ catenary_length_m = { distribution = \"uniform\", min = 43.5, max = 44.3 }\n\
 rope_linear_density_kg_per_m = { distribution = \"normal\", mean = 7.706, std_dev = 0.08, min = 7.55, max = 7.86 }";
 
 /// Sequential, parallel, three shards merged through a journal, and a
-/// re-run from a complete journal give the same bands, bit for bit.
+/// re-run from a complete journal give the same bands, bit for bit; also
+/// with measured rope tension factors, whose ropes' cells must not take
+/// the case's shared Magnus series (docs/model.md eq. (33f)) whichever
+/// runs first.
 #[test]
 fn bands_are_identical_sequential_parallel_sharded_and_resumed() {
-    let study = parse(&study_text("[0, 20000]", SECTION));
+    for factors in ["", "rope_tension_factors = [1.04, 0.97, 1.0, 0.99]\n"] {
+        identical_bands(factors);
+    }
+}
+
+fn identical_bands(factors: &str) {
+    let text = study_text("[0, 20000]", SECTION);
+    assert!(text.contains("tail_ropes = 3"));
+    let study = parse(&text.replacen("tail_ropes = 3", &format!("{factors}tail_ropes = 3"), 1));
     let spec = study.uncertainty.clone().unwrap();
     assert_eq!(spec.loads, vec![0.0, 10000.0, 20000.0]);
     let par = uncertainty::run(&study, &spec, true, &Silent, None).unwrap();

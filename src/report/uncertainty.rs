@@ -162,7 +162,7 @@ pub fn markdown(
             ""
         },
         if spec.magnus_accelerating_stages {
-            "; the accelerating and decelerating stages are propagated interval by interval by the fourth-order Magnus exponential (docs/model.md eq. (33e), `uncertainty.accelerating_stages`), within 2·10⁻⁶ of tight time stepping on the bundled studies (docs/validation.md §9)"
+            "; the accelerating and decelerating stages are propagated interval by interval by the fourth-order Magnus exponential (docs/model.md eq. (33e), `uncertainty.accelerating_stages`), within 1.5·10⁻⁶ of tight time stepping on the bundled studies (docs/validation.md §5.8), all loads of a case sharing one series in time and payload (eq. (33f))"
         } else {
             ""
         },

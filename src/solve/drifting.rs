@@ -100,7 +100,7 @@ impl Drifting {
         }
         let (mid, half) = (0.5 * (hi + lo), 0.5 * (hi - lo));
         let at: Vec<f64> = c2_mid.iter().map(|&c2| ((c2 - mid) / half).clamp(-1.0, 1.0)).collect();
-        Self::interpolated(cat.dim(), excs, &at, &NODES, |x, ms| {
+        Self::interpolated(cat.dim(), excs, &at, &NODES, false, |x, ms| {
             Exponentials::at(
                 cat,
                 &OperatingPoint {
@@ -137,7 +137,7 @@ impl Drifting {
         }
         let (mid, half) = (0.5 * (last + first), 0.5 * (last - first));
         let at: Vec<f64> = t_mid.iter().map(|&t| ((t - mid) / half).clamp(-1.0, 1.0)).collect();
-        Self::interpolated(cat.dim(), excs, &at, &VARYING_NODES, |x, ms| {
+        Self::interpolated(cat.dim(), excs, &at, &VARYING_NODES, true, |x, ms| {
             let t = mid + half * x;
             let matrix = |t: f64| {
                 let (thd, thdd) = rates_at(t);
@@ -150,12 +150,15 @@ impl Drifting {
     /// The Chebyshev series of the interval propagators: `node(x, ms)`
     /// gives Φ and every order's G_m at the parameter x ∈ [−1, 1] (the
     /// orders `ms`), `at` is each interval's parameter; the first node
-    /// count of `nodes` at which the series has converged is used.
+    /// count of `nodes` at which the series has converged is used. With
+    /// `each_its_own` every series keeps its own terms, else all keep the
+    /// most any needs (the drifting stage's arithmetic as it was).
     fn interpolated(
         dim: usize,
         excs: &[Excitation],
         at: &[f64],
         nodes: &[usize],
+        each_its_own: bool,
         node: impl Fn(f64, &[u32]) -> Exponentials,
     ) -> Option<Self> {
         let mut ms: Vec<u32> = Vec::new();
@@ -184,6 +187,11 @@ impl Drifting {
                 continue;
             };
             let terms = forced_terms.iter().copied().fold(phi_terms, usize::max);
+            let (phi_terms, forced_terms) = if each_its_own {
+                (phi_terms, forced_terms)
+            } else {
+                (terms, vec![terms; forced_terms.len()])
+            };
             let weights = at.iter().flat_map(|&x| chebyshev_t(x, terms)).collect();
             return Some(Drifting {
                 dim,

@@ -10,6 +10,7 @@
 //! alone (its study and payload range, whichever task builds it first), so
 //! the results stay the same sequential or parallel, sharded or resumed.
 
+use super::cycle::Case;
 use super::cycle::Drive;
 use super::drifting::{self, Drifting, Exponentials};
 use super::lti::ConstantStage;
@@ -17,6 +18,7 @@ use crate::model::catenary::{Catenary, OperatingPoint};
 use crate::model::excitation::Excitation;
 use crate::study::Study;
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Node counts tried (time, payload), cheapest first.
 const NODES: [(usize, usize); 4] = [(12, 16), (24, 16), (12, 32), (24, 32)];
@@ -26,12 +28,31 @@ const NODES: [(usize, usize); 4] = [(12, 16), (24, 16), (12, 32), (24, 32)];
 type Series = Vec<Vec<f64>>;
 
 /// The families of one case's accelerating (0) and decelerating (2)
-/// stages, built on first use.
+/// stages, built on first use by a study that is the cache's owner.
 pub struct FamilyCache {
     /// Payload range covered [kg].
     payloads: (f64, f64),
+    /// What the owner study gives: only a study alike at these points uses
+    /// (and so builds) the families, whatever task comes first.
+    owner: Owner,
     stages: [OnceLock<Option<Family>>; 2],
+    /// Loads served from a family (for tests).
+    uses: AtomicUsize,
 }
+
+/// The owner's catenary (modes, length, damping ratio), orders, interval
+/// limit [s] and, per stage, its operating points and sheave rates at the
+/// range's ends and middle at the stage's ends.
+#[derive(PartialEq)]
+struct Owner {
+    catenary: (usize, f64, f64),
+    ms: Vec<u32>,
+    hmax: f64,
+    probes: [Vec<Probe>; 2],
+}
+
+/// (payload [kg], time [s], operating point, (θ̇, θ̈)).
+type Probe = (f64, f64, OperatingPoint, (f64, f64));
 
 impl std::fmt::Debug for FamilyCache {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -39,20 +60,47 @@ impl std::fmt::Debug for FamilyCache {
     }
 }
 
-/// Two caches are alike when they cover the same payloads (their series
-/// are then the same function of the study).
+/// Two caches are alike when they cover the same payloads for the same
+/// owner (their series are then the same).
 impl PartialEq for FamilyCache {
     fn eq(&self, other: &Self) -> bool {
-        self.payloads == other.payloads
+        self.payloads == other.payloads && self.owner == other.owner
     }
 }
 
 impl FamilyCache {
-    /// An empty cache for payloads `lo`…`hi` [kg].
-    pub fn new(lo: f64, hi: f64) -> Self {
+    /// An empty cache for payloads `lo`…`hi` [kg] of the case `study`.
+    pub fn new(study: &Study, lo: f64, hi: f64) -> Self {
+        let b = study.profile.boundaries();
+        let orders = study.active_orders();
+        // One interval length for every payload: the shortest step limit
+        // of the range (f₁ grows with the tension, so at one of its ends).
+        let hmax = [lo, hi]
+            .iter()
+            .map(|&p| {
+                let d = Drive::new(
+                    study,
+                    &Case {
+                        payload: p,
+                        orders: orders.clone(),
+                    },
+                );
+                0.1 / d.reference_frequency()
+            })
+            .fold(f64::INFINITY, f64::min);
+        let mut ms: Vec<u32> = study.sweep.orders.clone();
+        ms.sort_unstable();
+        ms.dedup();
         FamilyCache {
             payloads: (lo, hi),
+            owner: Owner {
+                catenary: (study.modes, study.catenary_length, study.damping_ratio),
+                ms,
+                hmax,
+                probes: [0, 2].map(|k| probes(study, k, (b[k], b[k + 1]), (lo, hi))),
+            },
             stages: [OnceLock::new(), OnceLock::new()],
+            uses: AtomicUsize::new(0),
         }
     }
 
@@ -61,14 +109,36 @@ impl FamilyCache {
     pub fn built(&self) -> [bool; 2] {
         self.stages.each_ref().map(|s| matches!(s.get(), Some(Some(_))))
     }
+
+    /// How many stages of single loads were served from a family.
+    pub fn uses(&self) -> usize {
+        self.uses.load(Ordering::Relaxed)
+    }
+}
+
+/// A study's operating points and sheave rates in stage `k` at the
+/// payloads `lo`, the middle and `hi` at the stage's ends `t1`, `t2`.
+fn probes(study: &Study, k: usize, (t1, t2): (f64, f64), (lo, hi): (f64, f64)) -> Vec<Probe> {
+    [lo, 0.5 * (lo + hi), hi]
+        .iter()
+        .flat_map(|&p| [t1, t2].map(|t| (p, t)))
+        .map(|(p, t)| {
+            let d = Drive::new(
+                study,
+                &Case {
+                    payload: p,
+                    orders: Vec::new(),
+                },
+            );
+            (p, t, d.op_without_end(k, t).0, d.sheave_rates(k, t))
+        })
+        .collect()
 }
 
 /// The two-dimensional series of one stage.
 struct Family {
     dim: usize,
-    /// The catenary it was built for: modes, length, damping ratio.
-    catenary: (usize, f64, f64),
-    /// The study's orders, in the order of `forced`.
+    /// The owner's orders, in the order of `forced`.
     ms: Vec<u32>,
     /// The stage [s], its intervals and their length Δ [s].
     stage: (f64, f64),
@@ -80,9 +150,6 @@ struct Family {
     phi: Vec<Vec<Vec<f64>>>,
     /// Coefficients of each order's G_m, likewise.
     forced: Vec<Vec<Vec<Vec<f64>>>>,
-    /// The operating point and sheave rates at a few (payload, time)
-    /// points: a study that gives other values there is not this family's.
-    probes: Vec<(f64, f64, OperatingPoint, (f64, f64))>,
 }
 
 /// The stage `k` (0 or 2) of `drive`'s case from the cache of its study,
@@ -99,31 +166,27 @@ pub(super) fn stage(
 ) -> Option<ConstantStage> {
     let study = drive.study();
     let cache = study.solver.stage_families.as_ref()?;
-    let slot = match k {
-        0 => &cache.stages[0],
-        2 => &cache.stages[1],
+    let i = match k {
+        0 => 0,
+        2 => 1,
         _ => return None,
     };
-    let family = slot
-        .get_or_init(|| build(study, cat, k, (t1, t2), cache.payloads))
-        .as_ref()?;
-    let p = drive.payload;
+    let owner = &cache.owner;
     let (lo, hi) = cache.payloads;
-    let fits = (lo..=hi).contains(&p)
-        && family.stage == (t1, t2)
-        && family.dt <= dt_max
-        && family.catenary == (cat.modes, cat.length, cat.damping_ratio)
-        && family.probes.iter().all(|&(pp, t, op, rates)| {
-            let d = Drive::new(
-                study,
-                &super::cycle::Case {
-                    payload: pp,
-                    orders: Vec::new(),
-                },
-            );
-            d.op_without_end(k, t).0 == op && drive.sheave_rates(k, t) == rates
-        });
-    if !fits {
+    let p = drive.payload;
+    // Another study (a rope's cell, another catenary) builds its own, and
+    // never the cache's: the families are the owner's whoever comes first.
+    if owner.catenary != (cat.modes, cat.length, cat.damping_ratio)
+        || probes(study, k, (t1, t2), (lo, hi)) != owner.probes[i]
+    {
+        return None;
+    }
+    // No task of rayon's runs inside the build (it would block on this
+    // cell): the other threads of the case wait for it.
+    let family = cache.stages[i]
+        .get_or_init(|| build(study, cat, k, (t1, t2), cache))
+        .as_ref()?;
+    if !((lo..=hi).contains(&p) && family.dt <= dt_max) {
         return None;
     }
     let w = ((p - family.payload.0) / family.payload.1).clamp(-1.0, 1.0);
@@ -150,6 +213,7 @@ pub(super) fn stage(
     let forced: Vec<Vec<Vec<f64>>> = family.forced.iter().map(|f| contract(f)).collect();
     let at = time_parameters(family.stage, family.intervals, family.dt);
     let d = Drifting::from_series(family.dim, &family.ms, phi, forced, excs, &at)?;
+    cache.uses.fetch_add(1, Ordering::Relaxed);
     Some(ConstantStage::from_drifting(
         family.dim,
         d,
@@ -170,30 +234,22 @@ fn time_parameters((t1, _t2): (f64, f64), intervals: usize, dt: f64) -> Vec<f64>
 
 /// The family of stage `k` over `payloads`, or None when its series does
 /// not converge within [`NODES`] (each load then builds its own).
-fn build(study: &Study, cat: &Catenary, k: usize, (t1, t2): (f64, f64), payloads: (f64, f64)) -> Option<Family> {
-    let (lo, hi) = payloads;
+fn build(study: &Study, cat: &Catenary, k: usize, (t1, t2): (f64, f64), cache: &FamilyCache) -> Option<Family> {
+    let (lo, hi) = cache.payloads;
     if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
-    let mut ms: Vec<u32> = study.sweep.orders.clone();
-    ms.sort_unstable();
-    ms.dedup();
-    let orders = study.active_orders();
+    let ms = cache.owner.ms.clone();
     let drive_at = |p: f64| {
         Drive::new(
             study,
-            &super::cycle::Case {
+            &Case {
                 payload: p,
-                orders: orders.clone(),
+                orders: Vec::new(),
             },
         )
     };
-    // One interval length for every payload: the shortest step limit of
-    // the range (f₁ grows with the tension, so at one of its ends).
-    let hmax = [lo, hi]
-        .iter()
-        .map(|&p| 0.1 / drive_at(p).reference_frequency())
-        .fold(f64::INFINITY, f64::min);
+    let hmax = cache.owner.hmax;
     let intervals = ((t2 - t1) / hmax).ceil().max(1.0) as usize;
     if intervals < 2 {
         return None;
@@ -259,17 +315,8 @@ fn build(study: &Study, cat: &Catenary, k: usize, (t1, t2): (f64, f64), payloads
         else {
             continue;
         };
-        let probes = [lo, p_mid, hi]
-            .iter()
-            .flat_map(|&p| [t1, t2].map(|t| (p, t)))
-            .map(|(p, t)| {
-                let d = drive_at(p);
-                (p, t, d.op_without_end(k, t).0, rates(&d, t))
-            })
-            .collect();
         return Some(Family {
             dim,
-            catenary: (cat.modes, cat.length, cat.damping_ratio),
             ms,
             stage: (t1, t2),
             intervals,
@@ -277,7 +324,6 @@ fn build(study: &Study, cat: &Catenary, k: usize, (t1, t2): (f64, f64), payloads
             payload: (p_mid, p_half),
             phi,
             forced,
-            probes,
         });
     }
     None

@@ -83,7 +83,7 @@ pub fn case_study(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Resu
         // Every load of the case shares its Magnus stages (eq. (33f)).
         let lo = spec.loads.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = spec.loads.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        s.solver.stage_families = Some(std::sync::Arc::new(crate::solve::family::FamilyCache::new(lo, hi)));
+        s.solver.stage_families = Some(std::sync::Arc::new(crate::solve::family::FamilyCache::new(&s, lo, hi)));
     }
     Ok(s)
 }
