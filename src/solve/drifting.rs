@@ -405,29 +405,10 @@ impl Exponentials {
     /// `c2_rate` [m²/s³]: one matrix, dim + 2·orders square.
     fn at(cat: &Catenary, op: &OperatingPoint, ms: &[u32], omega: f64, dt: f64, c2_rate: f64) -> Self {
         let dim = cat.dim();
-        let s = cat.state_matrix(op);
         let size = dim + 2 * ms.len();
-        let mut a = DMatrix::<f64>::zeros(size, size);
-        for i in 0..dim {
-            for j in 0..dim {
-                a[(i, j)] = s[i * dim + j] * dt;
-            }
-        }
-        let mut b1 = vec![0.0; dim];
-        let mut b2 = vec![0.0; dim];
-        for (k, &m) in ms.iter().enumerate() {
-            let w = f64::from(m) * omega;
-            // e = o₁, ė = mΩ o₂, ë = −(mΩ)² o₁ (θ̈ = 0): the unit wobble's
-            // sin and cos parts are the forcing of o₁ and o₂.
-            super::lti::harmonic_forcing(cat, op, 1.0, w, &mut b1, &mut b2);
-            let c = dim + 2 * k;
-            for i in 0..dim {
-                a[(i, c)] = b1[i] * dt;
-                a[(i, c + 1)] = b2[i] * dt;
-            }
-            a[(c, c + 1)] = w * dt;
-            a[(c + 1, c)] = -w * dt;
-        }
+        // θ̈ = 0: e = o₁, ė = mΩ o₂, ë = −(mΩ)² o₁, the unit wobble's sin
+        // and cos parts the forcing of o₁ and o₂.
+        let mut a = augmented(cat, op, ms, omega, 0.0) * dt;
         if c2_rate != 0.0 {
             // Ω = Δ A(t_mid) + (Δ³/12) [Ȧ, A(t_mid)] (eq. (33c)): Ȧ = ċ² ∂A/∂c²,
             // nonzero in the catenary block only (the forcing B_m does not
