@@ -167,8 +167,8 @@ fn magnus_stages_match_time_stepping() {
 /// both bundled friction studies at loads inside the range (two of them
 /// between its nodes) agree with each load's own Magnus stages and with
 /// DOP853 at rtol 1e-11 within 5e-6; a load outside the range and a study
-/// that is not the cache's (another rope density), even when it comes
-/// first, build their own.
+/// that is not the cache's (another rope density, a rope's tension cell),
+/// even when it comes first, build their own.
 #[test]
 fn a_payload_family_matches_each_loads_own_stages() {
     use hoist::solve::family::FamilyCache;
@@ -193,6 +193,16 @@ fn a_payload_family_matches_each_loads_own_stages() {
         assert_eq!(
             simulate_worst(&other, &at_3000).unwrap().worst.max,
             simulate_worst(&other_own, &at_3000).unwrap().worst.max
+        );
+        // Nor does a rope's cell of eq. (54d) cloned from the case study
+        // (its tension scaled), the one such caller of the bands.
+        let mut cell = shared.clone();
+        cell.ropes.tension_factor = 0.97;
+        let mut cell_own = own.clone();
+        cell_own.ropes.tension_factor = 0.97;
+        assert_eq!(
+            simulate_worst(&cell, &at_3000).unwrap().worst.max,
+            simulate_worst(&cell_own, &at_3000).unwrap().worst.max
         );
         assert_eq!(
             (cache.built(), cache.uses()),

@@ -14,7 +14,7 @@ use super::cycle::Case;
 use super::cycle::Drive;
 use super::drifting::{self, Drifting, Exponentials};
 use super::lti::ConstantStage;
-use crate::model::catenary::{Catenary, OperatingPoint};
+use crate::model::catenary::Catenary;
 use crate::model::excitation::Excitation;
 use crate::study::Study;
 use std::sync::OnceLock;
@@ -28,31 +28,25 @@ const NODES: [(usize, usize); 4] = [(12, 16), (24, 16), (12, 32), (24, 32)];
 type Series = Vec<Vec<f64>>;
 
 /// The families of one case's accelerating (0) and decelerating (2)
-/// stages, built on first use by a study that is the cache's owner.
+/// stages, built on first use from the cache's owner study.
 pub struct FamilyCache {
     /// Payload range covered [kg].
     payloads: (f64, f64),
-    /// What the owner study gives: only a study alike at these points uses
-    /// (and so builds) the families, whatever task comes first.
+    /// The case study the families are built from: only a study with the
+    /// same catenary, ropes, tension law, profile and sheave uses them, so
+    /// they are the owner's whatever task comes first.
     owner: Owner,
     stages: [OnceLock<Option<Family>>; 2],
     /// Loads served from a family (for tests).
     uses: AtomicUsize,
 }
 
-/// The owner's catenary (modes, length, damping ratio), orders, interval
-/// limit [s] and, per stage, its operating points and sheave rates at the
-/// range's ends and middle at the stage's ends.
-#[derive(PartialEq)]
+/// The owner (without its cache), its orders and the interval limit [s].
 struct Owner {
-    catenary: (usize, f64, f64),
+    study: Box<Study>,
     ms: Vec<u32>,
     hmax: f64,
-    probes: [Vec<Probe>; 2],
 }
-
-/// (payload [kg], time [s], operating point, (θ̇, θ̈)).
-type Probe = (f64, f64, OperatingPoint, (f64, f64));
 
 impl std::fmt::Debug for FamilyCache {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -64,22 +58,24 @@ impl std::fmt::Debug for FamilyCache {
 /// owner (their series are then the same).
 impl PartialEq for FamilyCache {
     fn eq(&self, other: &Self) -> bool {
-        self.payloads == other.payloads && self.owner == other.owner
+        let (a, b) = (&self.owner, &other.owner);
+        self.payloads == other.payloads && same_physics(&a.study, &b.study) && a.ms == b.ms && a.hmax == b.hmax
     }
 }
 
 impl FamilyCache {
     /// An empty cache for payloads `lo`…`hi` [kg] of the case `study`.
     pub fn new(study: &Study, lo: f64, hi: f64) -> Self {
-        let b = study.profile.boundaries();
-        let orders = study.active_orders();
+        let mut owner = study.clone();
+        owner.solver.stage_families = None;
+        let orders = owner.active_orders();
         // One interval length for every payload: the shortest step limit
         // of the range (f₁ grows with the tension, so at one of its ends).
         let hmax = [lo, hi]
             .iter()
             .map(|&p| {
                 let d = Drive::new(
-                    study,
+                    &owner,
                     &Case {
                         payload: p,
                         orders: orders.clone(),
@@ -88,16 +84,15 @@ impl FamilyCache {
                 0.1 / d.reference_frequency()
             })
             .fold(f64::INFINITY, f64::min);
-        let mut ms: Vec<u32> = study.sweep.orders.clone();
+        let mut ms: Vec<u32> = owner.sweep.orders.clone();
         ms.sort_unstable();
         ms.dedup();
         FamilyCache {
             payloads: (lo, hi),
             owner: Owner {
-                catenary: (study.modes, study.catenary_length, study.damping_ratio),
+                study: Box::new(owner),
                 ms,
                 hmax,
-                probes: [0, 2].map(|k| probes(study, k, (b[k], b[k + 1]), (lo, hi))),
             },
             stages: [OnceLock::new(), OnceLock::new()],
             uses: AtomicUsize::new(0),
@@ -116,23 +111,17 @@ impl FamilyCache {
     }
 }
 
-/// A study's operating points and sheave rates in stage `k` at the
-/// payloads `lo`, the middle and `hi` at the stage's ends `t1`, `t2`.
-fn probes(study: &Study, k: usize, (t1, t2): (f64, f64), (lo, hi): (f64, f64)) -> Vec<Probe> {
-    [lo, 0.5 * (lo + hi), hi]
-        .iter()
-        .flat_map(|&p| [t1, t2].map(|t| (p, t)))
-        .map(|(p, t)| {
-            let d = Drive::new(
-                study,
-                &Case {
-                    payload: p,
-                    orders: Vec::new(),
-                },
-            );
-            (p, t, d.op_without_end(k, t).0, d.sheave_rates(k, t))
-        })
-        .collect()
+/// Whether `a` and `b` give the same catenary operating points, sheave
+/// angles and catenary: every input [`Drive`] and [`Catenary::new`] read.
+fn same_physics(a: &Study, b: &Study) -> bool {
+    a.ropes == b.ropes
+        && a.tension_law == b.tension_law
+        && a.profile == b.profile
+        && a.sheave_radius == b.sheave_radius
+        && a.phase_law == b.phase_law
+        && a.modes == b.modes
+        && a.catenary_length == b.catenary_length
+        && a.damping_ratio == b.damping_ratio
 }
 
 /// The two-dimensional series of one stage.
@@ -153,9 +142,9 @@ struct Family {
 }
 
 /// The stage `k` (0 or 2) of `drive`'s case from the cache of its study,
-/// when the cache covers the payload, the intervals are at most `dt_max`
-/// and the study is the one the family was built for. None: build the
-/// stage for this load alone.
+/// when the study is the cache's owner in every input of the stage, the
+/// cache covers the payload and the intervals are at most `dt_max`. None:
+/// build the stage for this load alone.
 pub(super) fn stage(
     drive: &Drive,
     cat: &Catenary,
@@ -171,21 +160,21 @@ pub(super) fn stage(
         2 => 1,
         _ => return None,
     };
-    let owner = &cache.owner;
+    let owner = &cache.owner.study;
     let (lo, hi) = cache.payloads;
     let p = drive.payload;
+    let b = owner.profile.boundaries();
     // Another study (a rope's cell, another catenary) builds its own, and
     // never the cache's: the families are the owner's whoever comes first.
-    if owner.catenary != (cat.modes, cat.length, cat.damping_ratio)
-        || probes(study, k, (t1, t2), (lo, hi)) != owner.probes[i]
+    if !same_physics(study, owner)
+        || (t1, t2) != (b[k], b[k + 1])
+        || (cat.modes, cat.length, cat.damping_ratio) != (owner.modes, owner.catenary_length, owner.damping_ratio)
     {
         return None;
     }
     // No task of rayon's runs inside the build (it would block on this
     // cell): the other threads of the case wait for it.
-    let family = cache.stages[i]
-        .get_or_init(|| build(study, cat, k, (t1, t2), cache))
-        .as_ref()?;
+    let family = cache.stages[i].get_or_init(|| build(cat, k, cache)).as_ref()?;
     if !((lo..=hi).contains(&p) && family.dt <= dt_max) {
         return None;
     }
@@ -232,9 +221,13 @@ fn time_parameters((t1, _t2): (f64, f64), intervals: usize, dt: f64) -> Vec<f64>
         .collect()
 }
 
-/// The family of stage `k` over `payloads`, or None when its series does
-/// not converge within [`NODES`] (each load then builds its own).
-fn build(study: &Study, cat: &Catenary, k: usize, (t1, t2): (f64, f64), cache: &FamilyCache) -> Option<Family> {
+/// The family of stage `k` of the cache's owner over its payloads, or None
+/// when its series does not converge within [`NODES`] (each load then
+/// builds its own).
+fn build(cat: &Catenary, k: usize, cache: &FamilyCache) -> Option<Family> {
+    let study: &Study = &cache.owner.study;
+    let b = study.profile.boundaries();
+    let (t1, t2) = (b[k], b[k + 1]);
     let (lo, hi) = cache.payloads;
     if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return None;

@@ -25,8 +25,9 @@ struct Line {
 /// Bumped whenever the numbers a task gives change (the solution methods,
 /// not only the package version), so that a journal of older results is
 /// not resumed into newer ones. 2: the drifting-tension constant-speed
-/// stage (docs/model.md eq. (33c)).
-const NUMERICS: &str = "numerics 2";
+/// stage (docs/model.md eq. (33c)); 3: the uncertainty bands' Magnus
+/// stages (eqs. (33e), (33f)).
+const NUMERICS: &str = "numerics 3";
 
 /// The journal of one sweep.
 pub struct Journal {
