@@ -149,29 +149,14 @@ fn not_used_when_the_tension_varies_much() {
 #[test]
 fn the_drifting_stage_is_fourth_order_in_the_interval() {
     use hoist::model::catenary::{Catenary, OperatingPoint};
-    use hoist::model::excitation::{Excitation, PhaseLaw};
     use hoist::model::motion::Kinematics;
-    use hoist::solve::dop853::NoObserver;
     use hoist::solve::lti::ConstantStage;
-    use hoist::solve::{Dop853, Stats, Tolerances};
     let cat = Catenary::new(4, 43.88, 0.003);
-    let n = cat.dim();
     let (speed, radius) = (9.31, 2.25);
     let (t0, t1) = (13.3, 33.3);
     let (c2_start, c2_rate) = (2.2e4, -0.1 * 2.2e4 / 20.0);
     let c2_at = |t: f64| c2_start + c2_rate * (t - t0);
-    let exc = Excitation {
-        orders: vec![
-            Order {
-                m: 2,
-                amplitude: 1e-3,
-                phase: 0.3,
-            },
-            Order::new(3, 1e-3),
-        ],
-        radius,
-        law: PhaseLaw::RopeTravel,
-    };
+    let exc = common::two_order_wobble(radius);
     let kin = |t: f64| Kinematics {
         s: speed * t,
         v: speed,
@@ -183,27 +168,7 @@ fn the_drifting_stage_is_fourth_order_in_the_interval() {
         ax: 0.0,
         end: exc.at(t, &kin(t)),
     };
-    // A nonzero start: the state after some free motion.
-    let y0: Vec<f64> = (0..n).map(|i| 1e-4 * ((i as f64 * 0.61 + 0.3).sin())).collect();
-    let mut reference = y0.clone();
-    let tol = Tolerances {
-        rtol: 1e-12,
-        atol: vec![1e-16; n],
-    };
-    Dop853::new(n)
-        .integrate(
-            |t, y, dy| cat.derivative(&op(t), y, dy),
-            t0,
-            t1,
-            &mut reference,
-            None,
-            0.01,
-            &tol,
-            &mut Stats::default(),
-            &mut NoObserver,
-        )
-        .unwrap();
-    let scale = reference.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let (y0, reference) = common::stage_reference(&cat, op, (t0, t1));
     // `rate` = 0 drops the commutator: the exponential midpoint rule.
     let error = |dt: f64, rate: f64| {
         let stage = ConstantStage::drifting(
@@ -219,12 +184,7 @@ fn the_drifting_stage_is_fourth_order_in_the_interval() {
         .expect("the series converges");
         let mut y = y0.clone();
         stage.propagate(&mut y, |t| kin(t).s / radius, |_, _, _, _| {});
-        y.iter()
-            .zip(&reference)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt()
-            / scale
+        common::relative_error(&y, &reference)
     };
     let (coarse, fine) = (error(0.02, c2_rate), error(0.01, c2_rate));
     let (mid_coarse, mid_fine) = (error(0.02, 0.0), error(0.01, 0.0));

@@ -7,12 +7,11 @@
 mod common;
 
 use hoist::model::catenary::{Catenary, OperatingPoint};
-use hoist::model::excitation::{Excitation, Order, PhaseLaw};
+use hoist::model::excitation::Order;
 use hoist::model::motion::Kinematics;
-use hoist::solve::dop853::NoObserver;
 use hoist::solve::envelope::simulate_worst;
 use hoist::solve::lti::ConstantStage;
-use hoist::solve::{Case, Dop853, Stats, Tolerances, simulate_cycle};
+use hoist::solve::{Case, simulate_cycle};
 use hoist::study::{self, Study};
 
 /// An accelerating stage of a four-mode damped catenary from a nonzero
@@ -24,21 +23,9 @@ use hoist::study::{self, Study};
 #[test]
 fn the_accelerating_stage_is_fourth_order_in_the_interval() {
     let cat = Catenary::new(4, 43.88, 0.003);
-    let n = cat.dim();
     let (accel, radius, (t0, t1)) = (0.7, 2.25, (0.0, 13.3));
     let c2_at = |t: f64| 2.2e4 * (1.0 + 0.004 * t - 0.0002 * t * t);
-    let exc = Excitation {
-        orders: vec![
-            Order {
-                m: 2,
-                amplitude: 1e-3,
-                phase: 0.3,
-            },
-            Order::new(3, 1e-3),
-        ],
-        radius,
-        law: PhaseLaw::RopeTravel,
-    };
+    let exc = common::two_order_wobble(radius);
     let kin = |t: f64| Kinematics {
         s: 0.5 * accel * t * t,
         v: accel * t,
@@ -51,26 +38,7 @@ fn the_accelerating_stage_is_fourth_order_in_the_interval() {
         ax: -accel,
         end: exc.at(t, &kin(t)),
     };
-    let y0: Vec<f64> = (0..n).map(|i| 1e-4 * ((i as f64 * 0.61 + 0.3).sin())).collect();
-    let mut reference = y0.clone();
-    let tol = Tolerances {
-        rtol: 1e-12,
-        atol: vec![1e-16; n],
-    };
-    Dop853::new(n)
-        .integrate(
-            |t, y, dy| cat.derivative(&op(t), y, dy),
-            t0,
-            t1,
-            &mut reference,
-            None,
-            0.01,
-            &tol,
-            &mut Stats::default(),
-            &mut NoObserver,
-        )
-        .unwrap();
-    let scale = reference.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let (y0, reference) = common::stage_reference(&cat, op, (t0, t1));
     let error = |dt: f64| {
         let stage = ConstantStage::varying(
             &cat,
@@ -89,12 +57,7 @@ fn the_accelerating_stage_is_fourth_order_in_the_interval() {
         .expect("the series converges");
         let mut y = y0.clone();
         stage.propagate(&mut y, |t| exc.angle(t, &kin(t)).0, |_, _, _, _| {});
-        y.iter()
-            .zip(&reference)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt()
-            / scale
+        common::relative_error(&y, &reference)
     };
     let (coarse, fine) = (error(0.04), error(0.02));
     println!("Magnus: {coarse:.2e} (Δ = 40 ms) → {fine:.2e} (Δ = 20 ms)");

@@ -1,9 +1,11 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use hoist::model::catenary::Catenary;
-use hoist::solve::Stats;
+use hoist::model::catenary::{Catenary, OperatingPoint};
+use hoist::model::excitation::{Excitation, Order, PhaseLaw};
+use hoist::solve::dop853::NoObserver;
 use hoist::solve::harmonic::{Harmonic, max_midspan};
+use hoist::solve::{Dop853, Stats, Tolerances};
 use std::path::{Path, PathBuf};
 
 /// Path of a bundled study.
@@ -117,4 +119,58 @@ pub fn without_section(text: &str, name: &str) -> String {
     let rest = &text[k + 1..];
     let end = rest[1..].find("\n[").map_or(rest.len(), |e| e + 2);
     format!("{}{}", &text[..k + 1], &rest[end..])
+}
+
+/// A nonzero start state of `cat` (as after some free motion) and the
+/// state at t1 reached from it at t0 under the operating point `op(t)`, by
+/// DOP853 at rtol 1e-12: the reference of the stage-propagator tests.
+pub fn stage_reference(
+    cat: &Catenary,
+    op: impl Fn(f64) -> OperatingPoint,
+    (t0, t1): (f64, f64),
+) -> (Vec<f64>, Vec<f64>) {
+    let n = cat.dim();
+    let y0: Vec<f64> = (0..n).map(|i| 1e-4 * ((i as f64 * 0.61 + 0.3).sin())).collect();
+    let mut reference = y0.clone();
+    let tol = Tolerances {
+        rtol: 1e-12,
+        atol: vec![1e-16; n],
+    };
+    Dop853::new(n)
+        .integrate(
+            |t, y, dy| cat.derivative(&op(t), y, dy),
+            t0,
+            t1,
+            &mut reference,
+            None,
+            0.01,
+            &tol,
+            &mut Stats::default(),
+            &mut NoObserver,
+        )
+        .unwrap();
+    (y0, reference)
+}
+
+/// |a − b| / |b| in the Euclidean norm.
+pub fn relative_error(a: &[f64], b: &[f64]) -> f64 {
+    let norm = |v: &mut dyn Iterator<Item = f64>| v.map(|x| x * x).sum::<f64>().sqrt();
+    norm(&mut a.iter().zip(b).map(|(x, y)| x - y)) / norm(&mut b.iter().copied())
+}
+
+/// The wobble of the stage-propagator tests: orders 2 (at φ = 0.3 rad) and
+/// 3, 1 mm each, on a sheave of radius `radius` [m] turning with the rope.
+pub fn two_order_wobble(radius: f64) -> Excitation {
+    Excitation {
+        orders: vec![
+            Order {
+                m: 2,
+                amplitude: 1e-3,
+                phase: 0.3,
+            },
+            Order::new(3, 1e-3),
+        ],
+        radius,
+        law: PhaseLaw::RopeTravel,
+    }
 }
