@@ -166,17 +166,18 @@ fn unknown_tension_law() {
 
 #[test]
 fn unknown_accelerating_stage_method() {
-    expect(
-        &variant("rtol = 1e-8 ", "accelerating_stages = \"rk4\"\nrtol = 1e-8 "),
-        &["line 73", "rk4", "time_stepping", "magnus"],
-    );
+    // The message names the line of the bad value.
+    let line_of = |text: &str| {
+        let n = text.lines().position(|l| l.starts_with("accelerating_stages")).unwrap() + 1;
+        format!("line {n}")
+    };
+    let text = variant("rtol = 1e-8 ", "accelerating_stages = \"rk4\"\nrtol = 1e-8 ");
+    expect(&text, &[&line_of(&text), "rk4", "time_stepping", "magnus"]);
     // The study as bundled, with its [uncertainty] section.
     let bundled = std::fs::read_to_string(common::study_path("p16-friction-hoist.toml")).unwrap();
     assert!(bundled.contains("\nseed = 2026"));
-    expect(
-        &bundled.replacen("\nseed = 2026", "\nseed = 2026\naccelerating_stages = \"fast\"", 1),
-        &["fast", "time_stepping", "magnus"],
-    );
+    let text = bundled.replacen("\nseed = 2026", "\nseed = 2026\naccelerating_stages = \"fast\"", 1);
+    expect(&text, &[&line_of(&text), "fast", "time_stepping", "magnus"]);
 }
 
 #[test]

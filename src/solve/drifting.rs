@@ -116,8 +116,8 @@ impl Drifting {
     }
 
     /// The propagators of an accelerating or decelerating stage
-    /// (docs/model.md eq. (33e)): every interval of length `dt` [s] frozen
-    /// at its midpoint `t_mid` [s] with the fourth-order Magnus correction
+    /// (docs/model.md eq. (33e)) from `t0` [s]: each of its `intervals` of
+    /// length `dt` [s] by the fourth-order Magnus method at its midpoint
     /// of the augmented matrix's rate, expanded in a Chebyshev series in
     /// time over the stage. `op_at(t)` is the operating point at t (its end
     /// motion ignored) and `rates_at(t)` the sheave angle's rate and
@@ -126,17 +126,12 @@ impl Drifting {
     pub(super) fn varying(
         cat: &Catenary,
         excs: &[Excitation],
-        t_mid: &[f64],
+        (t0, intervals): (f64, usize),
         dt: f64,
         op_at: impl Fn(f64) -> OperatingPoint,
         rates_at: impl Fn(f64) -> (f64, f64),
     ) -> Option<Self> {
-        let (first, last) = (*t_mid.first()?, *t_mid.last()?);
-        if last.partial_cmp(&first) != Some(std::cmp::Ordering::Greater) {
-            return None;
-        }
-        let (mid, half) = (0.5 * (last + first), 0.5 * (last - first));
-        let at: Vec<f64> = t_mid.iter().map(|&t| ((t - mid) / half).clamp(-1.0, 1.0)).collect();
+        let (at, mid, half) = midpoint_map(t0, intervals, dt)?;
         Self::interpolated(cat.dim(), excs, &at, &VARYING_NODES, true, |x, ms| {
             let t = mid + half * x;
             let matrix = |t: f64| {
@@ -288,6 +283,20 @@ impl Drifting {
             }
         }
     }
+}
+
+/// The midpoints t0 + (k + ½)Δ of `intervals` intervals of length `dt`,
+/// mapped to [−1, 1] over their range, and the map's centre and
+/// half-width [s]; None for fewer than two intervals.
+pub(super) fn midpoint_map(t0: f64, intervals: usize, dt: f64) -> Option<(Vec<f64>, f64, f64)> {
+    let t_mid: Vec<f64> = (0..intervals).map(|k| t0 + (k as f64 + 0.5) * dt).collect();
+    let (first, last) = (*t_mid.first()?, *t_mid.last()?);
+    if last.partial_cmp(&first) != Some(std::cmp::Ordering::Greater) {
+        return None;
+    }
+    let (mid, half) = (0.5 * (last + first), 0.5 * (last - first));
+    let at = t_mid.iter().map(|&t| ((t - mid) / half).clamp(-1.0, 1.0)).collect();
+    Some((at, mid, half))
 }
 
 /// The forcing terms of each block of `excs`, their orders indexed into

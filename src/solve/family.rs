@@ -200,7 +200,7 @@ pub(super) fn stage(
     };
     let phi = contract(&family.phi);
     let forced: Vec<Vec<Vec<f64>>> = family.forced.iter().map(|f| contract(f)).collect();
-    let at = time_parameters(family.stage, family.intervals, family.dt);
+    let (at, _, _) = drifting::midpoint_map(family.stage.0, family.intervals, family.dt)?;
     let d = Drifting::from_series(family.dim, &family.ms, phi, forced, excs, &at)?;
     cache.uses.fetch_add(1, Ordering::Relaxed);
     Some(ConstantStage::from_drifting(
@@ -210,15 +210,6 @@ pub(super) fn stage(
         family.dt,
         family.intervals,
     ))
-}
-
-/// Each interval's midpoint mapped to [−1, 1] over the midpoints.
-fn time_parameters((t1, _t2): (f64, f64), intervals: usize, dt: f64) -> Vec<f64> {
-    let (first, last) = (t1 + 0.5 * dt, t1 + (intervals as f64 - 0.5) * dt);
-    let (mid, half) = (0.5 * (first + last), 0.5 * (last - first));
-    (0..intervals)
-        .map(|k| ((t1 + (k as f64 + 0.5) * dt - mid) / half).clamp(-1.0, 1.0))
-        .collect()
 }
 
 /// The family of stage `k` of the cache's owner over its payloads, or None
@@ -243,13 +234,8 @@ fn build(cat: &Catenary, k: usize, cache: &FamilyCache) -> Option<Family> {
         )
     };
     let hmax = cache.owner.hmax;
-    let intervals = ((t2 - t1) / hmax).ceil().max(1.0) as usize;
-    if intervals < 2 {
-        return None;
-    }
-    let dt = (t2 - t1) / intervals as f64;
-    let (first, last) = (t1 + 0.5 * dt, t1 + (intervals as f64 - 0.5) * dt);
-    let (t_mid, t_half) = (0.5 * (first + last), 0.5 * (last - first));
+    let (intervals, dt) = super::lti::sampling(t1, t2, hmax);
+    let (_, t_mid, t_half) = drifting::midpoint_map(t1, intervals, dt)?;
     let (p_mid, p_half) = (0.5 * (hi + lo), 0.5 * (hi - lo));
     let dim = cat.dim();
     let rates = |d: &Drive, t: f64| d.sheave_rates(k, t);

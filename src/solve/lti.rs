@@ -71,7 +71,7 @@ pub(super) fn shifted_multiple((s1, c1): (f64, f64), m: u32, (sp, cp): (f64, f64
 
 /// The sample intervals of a stage [t0, t1]: as few as keep each at most
 /// `dt_max` long (at least one), and their length Δ [s].
-fn sampling(t0: f64, t1: f64, dt_max: f64) -> (usize, f64) {
+pub(super) fn sampling(t0: f64, t1: f64, dt_max: f64) -> (usize, f64) {
     let intervals = ((t1 - t0) / dt_max).ceil().max(1.0) as usize;
     (intervals, (t1 - t0) / intervals as f64)
 }
@@ -313,10 +313,9 @@ impl ConstantStage {
         if intervals < 2 {
             return None;
         }
-        let t_mid: Vec<f64> = (0..intervals).map(|k| t0 + (k as f64 + 0.5) * dt).collect();
         Some(ConstantStage {
             dim: cat.dim(),
-            kind: Kind::Drifting(Drifting::varying(cat, excs, &t_mid, dt, op_at, rates_at)?),
+            kind: Kind::Drifting(Drifting::varying(cat, excs, (t0, intervals), dt, op_at, rates_at)?),
             t0,
             dt,
             intervals,
