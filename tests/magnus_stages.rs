@@ -134,38 +134,33 @@ fn magnus_stages_match_time_stepping() {
 /// even when it comes first, build their own.
 #[test]
 fn a_payload_family_matches_each_loads_own_stages() {
+    use hoist::solve::envelope::simulate_worst_shared;
     use hoist::solve::family::FamilyCache;
-    use std::sync::Arc;
     for name in ["p16-friction-hoist.toml", "p16-reproduction.toml"] {
         let mut own = bundled(name);
         own.solver.rtol = 1e-6;
         own.solver.magnus_accelerating_stages = true;
-        let mut shared = own.clone();
-        let cache = Arc::new(FamilyCache::new(&own, 0.0, 20_000.0));
-        shared.solver.stage_families = Some(cache.clone());
+        let cache = FamilyCache::new(&own, 0.0, 20_000.0);
+        let shared = Some(&cache);
         // A study of another rope density that reaches the cache first
         // neither uses nor builds it.
-        let mut other = shared.clone();
+        let mut other = own.clone();
         other.ropes.rho *= 1.01;
-        let mut other_own = own.clone();
-        other_own.ropes.rho *= 1.01;
         let at_3000 = Case {
             payload: 3000.0,
             orders: own.active_orders(),
         };
         assert_eq!(
-            simulate_worst(&other, &at_3000).unwrap().worst.max,
-            simulate_worst(&other_own, &at_3000).unwrap().worst.max
+            simulate_worst_shared(&other, &at_3000, shared).unwrap().worst.max,
+            simulate_worst(&other, &at_3000).unwrap().worst.max
         );
         // Nor does a rope's cell of eq. (54d) cloned from the case study
         // (its tension scaled), the one such caller of the bands.
-        let mut cell = shared.clone();
+        let mut cell = own.clone();
         cell.ropes.tension_factor = 0.97;
-        let mut cell_own = own.clone();
-        cell_own.ropes.tension_factor = 0.97;
         assert_eq!(
-            simulate_worst(&cell, &at_3000).unwrap().worst.max,
-            simulate_worst(&cell_own, &at_3000).unwrap().worst.max
+            simulate_worst_shared(&cell, &at_3000, shared).unwrap().worst.max,
+            simulate_worst(&cell, &at_3000).unwrap().worst.max
         );
         assert_eq!(
             (cache.built(), cache.uses()),
@@ -179,7 +174,7 @@ fn a_payload_family_matches_each_loads_own_stages() {
                 payload,
                 orders: own.active_orders(),
             };
-            let a = simulate_worst(&shared, &case).unwrap().worst.max;
+            let a = simulate_worst_shared(&own, &case, shared).unwrap().worst.max;
             let b = simulate_worst(&own, &case).unwrap().worst.max;
             let c = simulate_worst(&stepped, &case).unwrap().worst.max;
             let (ab, ac) = ((a - b).abs() / b, (a - c).abs() / c);
@@ -195,7 +190,7 @@ fn a_payload_family_matches_each_loads_own_stages() {
             orders: own.active_orders(),
         };
         assert_eq!(
-            simulate_worst(&shared, &outside).unwrap().worst.max,
+            simulate_worst_shared(&own, &outside, shared).unwrap().worst.max,
             simulate_worst(&own, &outside).unwrap().worst.max
         );
         assert_eq!(cache.uses(), 10);

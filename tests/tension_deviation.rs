@@ -9,8 +9,8 @@ mod common;
 use hoist::model::excitation::Order;
 use hoist::solve::Case;
 use hoist::solve::envelope::simulate_envelope;
-use hoist::study::Study;
-use hoist::sweep::{Silent, deviation, load};
+use hoist::study::{Study, deviation};
+use hoist::sweep::{Silent, load};
 
 fn study(percent: u32) -> Study {
     let text = common::study_text("p16-reproduction.toml").replace(
@@ -290,7 +290,7 @@ fn unbalanced_tail_worst_rope_rows_match_runs_with_scaled_tension() {
     );
     assert!(
         rows.iter()
-            .filter(|r| !deviation::is_rope(r))
+            .filter(|r| !hoist::sweep::deviation::is_rope(r))
             .all(|r| r.tension_factor.is_none()),
         "a cell's own rows are model inputs"
     );

@@ -351,7 +351,7 @@ fn band_tasks_cover_every_cases_deviation_window() {
     let mut reach = Vec::new();
     for c in uncertainty::cases(&s, &spec) {
         let cs = uncertainty::case_study(&s, &spec, &c.values).unwrap();
-        let loads = hoist::sweep::deviation::simulated_loads(&cs);
+        let loads = hoist::study::deviation::simulated_loads(&cs);
         let (first, last) = (loads[0], *loads.last().unwrap());
         assert!(
             first >= lo && last <= hi,

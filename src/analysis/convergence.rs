@@ -229,7 +229,7 @@ pub fn winder(
     let rtol = study.solver.rtol;
     let tol = tight(rtol);
     let mut jobs: Vec<(SpanKind, Direction, usize, f64)> = Vec::new();
-    for d in [Direction::Lifting, Direction::Lowering] {
+    for d in Direction::ALL {
         for n in [4, 10, 20, 30, nv, 2 * nv] {
             if !jobs.contains(&(SpanKind::Vertical, d, n, rtol)) {
                 jobs.push((SpanKind::Vertical, d, n, rtol));
@@ -273,8 +273,8 @@ pub fn winder(
     progress.finish();
     let runs = runs?;
     let mut checks = Vec::new();
-    for span in [SpanKind::Catenary, SpanKind::Vertical] {
-        for d in [Direction::Lifting, Direction::Lowering] {
+    for span in SpanKind::ALL {
+        for d in Direction::ALL {
             let n = if span == SpanKind::Vertical { nv } else { nc };
             let mine: Vec<Rung> = jobs
                 .iter()

@@ -6,6 +6,7 @@
 
 use super::convergence::{self, Check};
 use super::design::{self, DesignSearches};
+use super::labels;
 use super::simulate::Summary;
 use super::sweep::{self, SweepAnalysis};
 use super::verdict::{self, Judged, Verdict};
@@ -224,34 +225,6 @@ pub fn cases(study: &Study) -> Result<Vec<(Case, OrderChoice)>> {
     Ok(out)
 }
 
-/// The phases an amplitude verdict holds for, in words.
-pub fn phases_text(study: &Study) -> &'static str {
-    match study.phase_criterion {
-        PhaseCriterion::Worst => "any wobble phases",
-        PhaseCriterion::Study => "the study's wobble phases",
-    }
-}
-
-/// Which rope an amplitude criterion judges: with a rope tension deviation
-/// the sweep judges the worst rope (`rope = true`), the analysis cases the
-/// mean rope; "" without a deviation.
-pub fn rope_text(study: &Study, rope: bool) -> String {
-    let d = study.rope_tension_deviation;
-    let measured = &study.rope_tension_factors;
-    match (crate::sweep::deviation::judges_ropes(study), rope) {
-        (false, _) => String::new(),
-        (true, true) if !measured.is_empty() => format!(
-            ", each of the {} ropes at its measured tension factor (and the mean rope)",
-            measured.len()
-        ),
-        (true, true) => format!(
-            ", any rope within ±{} % of the mean tension",
-            crate::output::num(d * 100.0)
-        ),
-        (true, false) => ", the mean rope tension".into(),
-    }
-}
-
 /// Run everything the study asks for.
 pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<FrictionRun> {
     let mut laps = Laps::start();
@@ -314,8 +287,8 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         format!(
             "catenary midspan amplitude ≤ {} mm ({}{})",
             crate::output::num(study.amplitude_threshold * 1e3),
-            phases_text(study),
-            rope_text(study, false)
+            labels::phases_text(study),
+            labels::rope_text(study, false)
         ),
         study.amplitude_threshold,
         &judged,

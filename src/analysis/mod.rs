@@ -23,6 +23,7 @@
 pub mod convergence;
 pub mod design;
 pub mod friction;
+pub mod labels;
 pub mod optimize;
 pub mod simulate;
 pub mod sweep;

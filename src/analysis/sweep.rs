@@ -87,8 +87,8 @@ pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
         format!(
             "load sweep over the operating range ≤ {} mm ({}{})",
             crate::output::num(study.amplitude_threshold * 1e3),
-            super::friction::phases_text(study),
-            super::friction::rope_text(study, true)
+            super::labels::phases_text(study),
+            super::labels::rope_text(study, true)
         ),
         study.amplitude_threshold,
         &cases,

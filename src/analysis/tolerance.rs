@@ -26,7 +26,7 @@ use crate::solve::envelope::simulate_envelope;
 use crate::solve::{Case, simulate_cycle};
 use crate::study::PhaseCriterion;
 use crate::study::Study;
-use crate::sweep::deviation::rope_study;
+use crate::study::deviation::rope_study;
 
 /// One order's tolerance.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -249,7 +249,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
     // Under the worst criterion every simulated payload (with a deviation,
     // the equivalent ones of eq. (54) too) is a load of the plans.
     let loads: Vec<Point> = if worst {
-        crate::sweep::deviation::simulated(&g)
+        crate::study::deviation::simulated(&g)
             .into_iter()
             .flat_map(|(cell, loads)| loads.into_iter().map(move |l| (l, cell.factor)))
             .collect()
@@ -287,7 +287,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
     } else {
         let rows = crate::sweep::load::run(&g, true, progress);
         // With a deviation, each order's worst rope (docs/model.md eq. (54)).
-        let suffix = if crate::sweep::deviation::judges_ropes(s) {
+        let suffix = if crate::study::deviation::judges_ropes(s) {
             crate::sweep::deviation::ROPE
         } else {
             ""
@@ -332,7 +332,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
                 // load: with measured factors every rope is confirmed there
                 // (docs/model.md eq. (54e)), the largest kept.
                 let factors: Vec<f64> = if !worst && !s.rope_tension_factors.is_empty() {
-                    crate::sweep::deviation::cells(s).iter().map(|c| c.factor).collect()
+                    crate::study::deviation::cells(s).iter().map(|c| c.factor).collect()
                 } else {
                     vec![point_factor]
                 };

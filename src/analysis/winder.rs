@@ -19,11 +19,6 @@ use crate::solve::span_cycle::SpanKind;
 use crate::study::Study;
 use crate::sweep::orders::{OrderSet, run_order_sets};
 
-/// The spans of a drum winder, in report order.
-pub const SPANS: [SpanKind; 2] = [SpanKind::Catenary, SpanKind::Vertical];
-/// Both directions, in report order.
-pub const DIRECTIONS: [Direction; 2] = [Direction::Lifting, Direction::Lowering];
-
 /// The other phase law (for the comparison table).
 pub fn other_law(law: PhaseLaw) -> PhaseLaw {
     match law {
@@ -60,7 +55,7 @@ pub const TOLERANCE_BOUNDS_MM: (f64, f64) = (0.01, 10.0);
 /// eq. (48)), B_m within [`TOLERANCE_BOUNDS_MM`].
 pub fn any_phase_plans(sets: &[OrderSet], limit: f64) -> Vec<AnyPhase> {
     let mut out = Vec::new();
-    for span in SPANS {
+    for span in SpanKind::ALL {
         let of: Vec<&OrderSet> = sets.iter().filter(|s| s.span == span).collect();
         let Some(first) = of.first() else { continue };
         let gains: Vec<Vec<f64>> = of
@@ -120,9 +115,9 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     other.phase_law = other_law(study.phase_law);
     let orders = study.active_orders();
     let pairs = |s| {
-        SPANS
+        SpanKind::ALL
             .iter()
-            .flat_map(move |&span| DIRECTIONS.map(|d| (s, span, d)))
+            .flat_map(move |&span| Direction::ALL.map(|d| (s, span, d)))
             .collect::<Vec<(&Study, SpanKind, Direction)>>()
     };
     let both: Vec<(&Study, SpanKind, Direction)> = pairs(study).into_iter().chain(pairs(&other)).collect();
@@ -132,7 +127,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     );
     let mut sets = run_order_sets(&both, payload, &orders, None, progress)?;
     progress.finish();
-    let other_sets = sets.split_off(SPANS.len() * DIRECTIONS.len());
+    let other_sets = sets.split_off(SpanKind::ALL.len() * Direction::ALL.len());
     laps.lap("per-order runs (both phase laws)");
 
     // 2. convergence: modes and tolerance, combined excitation
@@ -151,7 +146,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let thr = study.amplitude_threshold;
     let d = study.rope_spacing;
     let mut verdicts = Vec::new();
-    for span in SPANS {
+    for span in SpanKind::ALL {
         let of: Vec<&OrderSet> = sets.iter().filter(|s| s.span == span).collect();
         let judged: Vec<Judged> = of
             .iter()

@@ -32,8 +32,6 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-use super::winder::{DIRECTIONS, SPANS};
-
 /// One span run: what its maximum depends on among what a design changes.
 /// A [`Criterion`] serves the designs of one study, so what no design
 /// changes (payload, masses, phases, travel, accelerations) is left out.
@@ -128,8 +126,8 @@ impl Criterion {
             let Ok(memo) = self.memo.lock() else { return };
             let mut queued = std::collections::HashSet::new();
             for s in studies {
-                for span in SPANS {
-                    for d in DIRECTIONS {
+                for span in SpanKind::ALL {
+                    for d in Direction::ALL {
                         let k = key(s, span, d);
                         if !memo.contains_key(&k) && queued.insert(k.clone()) {
                             todo.push((k, s, span, d));
@@ -160,8 +158,8 @@ impl Criterion {
             reason: "the run memo was poisoned by a panic".into(),
         })?;
         let mut spans = Vec::new();
-        for span in SPANS {
-            for d in DIRECTIONS {
+        for span in SpanKind::ALL {
+            for d in Direction::ALL {
                 let per_mm = memo
                     .get(&key(s, span, d))
                     .cloned()
@@ -307,7 +305,7 @@ pub fn acts_on(v: Variable, span: SpanKind) -> bool {
 
 /// "the vertical rope exceeds …: only the speed or the tolerance can act on it".
 fn levers_text(space: &Space, e: &Evaluation, threshold_mm: f64) -> String {
-    let over: Vec<SpanKind> = SPANS
+    let over: Vec<SpanKind> = SpanKind::ALL
         .into_iter()
         .filter(|&span| e.spans.iter().any(|m| m.span == span && m.max_mm > threshold_mm))
         .collect();

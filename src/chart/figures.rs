@@ -85,13 +85,13 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
             });
         }
         // The worst rope within the tension deviation (docs/model.md eq. (54)).
-        if crate::sweep::deviation::judges_ropes(study) {
+        if crate::study::deviation::judges_ropes(study) {
             let rope = format!("{order}{}", crate::sweep::deviation::ROPE);
             series.push(Series {
                 label: format!(
                     "A = {} mm, {}",
                     crate::output::num(a * 1e3),
-                    crate::sweep::deviation::worst_rope_label(study)
+                    crate::study::deviation::worst_rope_label(study)
                 ),
                 points: rows
                     .iter()
@@ -155,13 +155,12 @@ pub fn amplitude_frequency(study: &Study, load: f64, amplitude: f64, points: &[F
             .map(|p| p.1)
             .fold(0.0, f64::max)
             .max(study.amplitude_threshold * 1e3);
-    let w = study.profile.max_speed / study.sheave_radius;
     let vlines = study
         .sweep
         .orders
         .iter()
         .map(|&m| RefLine {
-            at: f64::from(m) * w,
+            at: crate::model::excitation::order_angular_frequency(m, study.profile.max_speed, study.sheave_radius),
             label: format!("order {m}"),
         })
         .collect();

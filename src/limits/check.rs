@@ -202,7 +202,7 @@ pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
     // Per rope: the heaviest rope carries (1 + d) × the mean, or its
     // measured factor (docs/model.md eqs. (53), (54e)); the side totals are
     // the mean times n_h.
-    let heaviest = crate::sweep::deviation::heaviest_factor(study);
+    let heaviest = crate::study::deviation::heaviest_factor(study);
     let mean_static = stat_a.max(stat_b);
     let max_dynamic = heaviest * dyn_a.max(dyn_b);
     let max_static = heaviest * mean_static;

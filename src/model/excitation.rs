@@ -43,6 +43,12 @@ pub fn order_frequency_hz(m: u32, v: f64, radius: f64) -> f64 {
     f64::from(m) * v / (2.0 * std::f64::consts::PI * radius)
 }
 
+/// Angular excitation frequency of wobble order m at rope speed v [m/s] on
+/// a sheave of radius R [m]: ω_m = m·(v/R), docs/model.md eq. (12) [rad/s].
+pub fn order_angular_frequency(m: u32, v: f64, radius: f64) -> f64 {
+    f64::from(m) * (v / radius)
+}
+
 /// Which wobble orders a case applies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OrderChoice {

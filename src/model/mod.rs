@@ -23,6 +23,7 @@
 //! | θ | `catenary_angle` | rad | catenary slope to the horizontal (P19) |
 
 pub mod catenary;
+pub mod drive;
 pub mod excitation;
 pub mod headframe;
 pub(crate) mod matvec;

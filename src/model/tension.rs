@@ -24,6 +24,9 @@ pub enum Direction {
 }
 
 impl Direction {
+    /// Both directions, in report order.
+    pub const ALL: [Direction; 2] = [Direction::Lifting, Direction::Lowering];
+
     /// The name used in study files and reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -181,6 +184,19 @@ impl RopeSystem {
             TensionLaw::Static => self.g,
             _ => self.g + self.conveyance_acceleration(k),
         }
+    }
+
+    /// The vertical rope's tension P(ψ) = T₀ + T₁ψ along ψ = x/l from the
+    /// head sheave (docs/model.md eq. (5)): T₀ = [m(t) + ρl] g' at the
+    /// sheave and T₁ = −ρ l g', with g' of [`Self::vertical_gravity`]; both
+    /// scaled by the rope's tension factor, as the catenary tension is
+    /// (eq. (53)). Returns (T₀, T₁) [N].
+    pub fn vertical_tension(&self, law: TensionLaw, payload: f64, k: &Kinematics) -> (f64, f64) {
+        let g_eff = self.vertical_gravity(law, k);
+        let lv = self.vertical_length(k.s);
+        let m_end = self.end_mass(payload, k.s);
+        let f = self.tension_factor;
+        (f * ((m_end + self.rho * lv) * g_eff), f * (-self.rho * lv * g_eff))
     }
 
     /// Vertical length and travel mirrored for the other direction: the

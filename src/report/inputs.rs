@@ -79,7 +79,7 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
         ));
     }
     if s.rope_tension_deviation > 0.0 {
-        let cells = crate::sweep::deviation::cell_count(s);
+        let cells = crate::study::deviation::cell_count(s);
         rows.push((
             "rope tension deviation".into(),
             format!(
@@ -88,7 +88,7 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
                 if cells > 1 {
                     format!(
                         "; {cells} tension-factor cells (eq. (54d): the equivalent payloads miss by up to {} kg, eq. (54b))",
-                        num((crate::sweep::deviation::mismatch_mass(s) * 10.0).round() / 10.0)
+                        num((crate::study::deviation::mismatch_mass(s) * 10.0).round() / 10.0)
                     )
                 } else {
                     String::new()

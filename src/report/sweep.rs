@@ -229,7 +229,7 @@ pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
     } else {
         ""
     };
-    if crate::sweep::deviation::judges_ropes(study)
+    if crate::study::deviation::judges_ropes(study)
         && !rope_label.is_empty()
         && let Some(r) = find(&format!("{rope_label}{}", crate::sweep::deviation::ROPE))
     {
@@ -241,7 +241,7 @@ pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
                 } else {
                     "the study's phases"
                 },
-                crate::sweep::deviation::worst_rope_label(study),
+                crate::study::deviation::worst_rope_label(study),
                 if study.rope_tension_factors.is_empty() {
                     "54"
                 } else {
@@ -343,7 +343,7 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
             } else {
                 "the study's phases only (`criteria.phases = \"study\"`)"
             },
-            if crate::sweep::deviation::judges_ropes(study) {
+            if crate::study::deviation::judges_ropes(study) {
                 " and, in the load sweep, the worst rope"
             } else {
                 ""
@@ -352,9 +352,9 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
         if study.rope_tension_deviation > 0.0
             && study.tension_law != crate::model::tension::TensionLaw::ConveyanceAndPayload
         {
-            let dev = crate::sweep::deviation::carried_mass(study) - study.ropes.conveyance_mass;
-            let miss = crate::sweep::deviation::mismatch_mass(study);
-            let cells = crate::sweep::deviation::cell_count(study);
+            let dev = crate::study::deviation::carried_mass(study) - study.ropes.conveyance_mass;
+            let miss = crate::study::deviation::mismatch_mass(study);
+            let cells = crate::study::deviation::cell_count(study);
             let step = crate::grid::step(&study.sweep.loads).map_or("(one load)".into(), num);
             let how = if cells == 1 {
                 format!(
@@ -390,7 +390,7 @@ The rope tension factors are measured (`hoist.rope_tension_factors`: {}): each w
                 .map(|&f| num(f))
                 .collect::<Vec<_>>()
                 .join(", "),
-            num(crate::sweep::deviation::heaviest_factor(study))
+            num(crate::study::deviation::heaviest_factor(study))
         );
     }
     if let Some(b) = &sw.uncertainty {
@@ -431,7 +431,7 @@ pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
     );
     let charted = charted_orders(study);
     let mut tabled = charted.clone();
-    if crate::sweep::deviation::judges_ropes(study) {
+    if crate::study::deviation::judges_ropes(study) {
         tabled.extend(charted.iter().map(|o| format!("{o}{}", crate::sweep::deviation::ROPE)));
     }
     for ord in &tabled {

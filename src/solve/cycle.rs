@@ -4,27 +4,16 @@
 
 use super::dop853::{Stats, Tolerances};
 use super::driver::{self, CycleModel, Midpoint};
+use super::family::FamilyCache;
 use super::lti::ConstantStage;
+use super::stages;
 use crate::error::Result;
-use crate::model::catenary::{Catenary, OperatingPoint, moving_string_frequency};
-use crate::model::excitation::{EndMotion, Excitation, Order};
-use crate::model::motion::Kinematics;
+use crate::model::catenary::Catenary;
+pub use crate::model::drive::Case;
+use crate::model::drive::Drive;
+use crate::model::excitation::EndMotion;
 use crate::study::Study;
 use std::f64::consts::PI;
-
-/// Largest relative change of T_c over the constant-speed stage that is
-/// solved interval by interval at frozen tensions (see
-/// `Drive::constant_stage`); beyond it the stage is time-stepped.
-pub const MAX_DRIFT: f64 = 0.1;
-
-/// One simulated case: a payload and the wobble orders applied together.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Case {
-    /// Payload M_l [kg].
-    pub payload: f64,
-    /// Orders applied simultaneously, e(t) = Σ A_m sin(mθ).
-    pub orders: Vec<Order>,
-}
 
 /// One row of the time history.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -65,206 +54,11 @@ pub struct CycleResult {
     pub history: Vec<Sample>,
 }
 
-/// The hoist as seen by the catenary at time t of stage k.
-pub struct Drive<'a> {
-    study: &'a Study,
-    /// Payload M_l of the case [kg].
-    pub payload: f64,
-    excitation: Excitation,
-    /// Sign of the rope speed along x (pulley → sheave): −1 lifting, +1 lowering.
-    v_sign: f64,
-    /// dc²/dt over the constant-speed stage [m²/s³] (c² is linear in the
-    /// travel there; 0 without the stage).
-    c2_rate: f64,
-}
-
-impl<'a> Drive<'a> {
-    /// The drive of one case.
-    pub fn new(study: &'a Study, case: &Case) -> Self {
-        let mut drive = Drive {
-            study,
-            payload: case.payload,
-            excitation: study.excitation(case.orders.clone()),
-            v_sign: -study.ropes.direction.sign(),
-            c2_rate: 0.0,
-        };
-        let b = study.profile.boundaries();
-        if b[2] > b[1] {
-            drive.c2_rate = (drive.op_without_end(1, b[2]).0.c2 - drive.op_without_end(1, b[1]).0.c2) / (b[2] - b[1]);
-        }
-        drive
-    }
-
-    /// The kinematics at (k, t).
-    pub fn kinematics(&self, k: usize, t: f64) -> Kinematics {
-        self.study.profile.in_stage(k, t)
-    }
-
-    /// Catenary tension T_c [N] at (k, t).
-    pub fn catenary_tension(&self, k: usize, t: f64) -> f64 {
-        self.study
-            .ropes
-            .catenary_tension(self.study.tension_law, self.payload, &self.kinematics(k, t))
-    }
-
-    /// Sheave-end motion at (k, t).
-    pub fn end(&self, k: usize, t: f64) -> EndMotion {
-        self.excitation.at(t, &self.kinematics(k, t))
-    }
-
-    /// Operating point of the catenary ODE at (k, t).
-    pub fn op(&self, k: usize, t: f64) -> OperatingPoint {
-        let (mut op, kin) = self.op_without_end(k, t);
-        // 3. sheave-end forcing
-        op.end = self.excitation.at(t, &kin);
-        op
-    }
-
-    /// The operating point at (k, t) without the sheave-end motion, and the
-    /// kinematics it came from.
-    pub fn op_without_end(&self, k: usize, t: f64) -> (OperatingPoint, Kinematics) {
-        // 1. kinematics at t
-        let kin = self.kinematics(k, t);
-        // 2. tension (docs/model.md eqs. (8a)–(8c))
-        let tc = self
-            .study
-            .ropes
-            .catenary_tension(self.study.tension_law, self.payload, &kin);
-        let op = OperatingPoint {
-            c2: tc / self.study.ropes.rho,
-            v: self.v_sign * kin.v,
-            ax: self.v_sign * kin.a,
-            end: EndMotion::default(),
-        };
-        (op, kin)
-    }
-
-    /// The sheave wobble of the case.
-    pub fn excitation(&self) -> &Excitation {
-        &self.excitation
-    }
-
-    /// The exact propagator of the constant-speed stage [t1, t2], when V,
-    /// the sheave angle rate and A_x = 0 are constant: with a constant
-    /// catenary tension the stage is linear time-invariant (eq. (33)); a
-    /// tension that drifts with the travel (a tail off balance, by a
-    /// relative `r` ≤ [`MAX_DRIFT`] over the stage) is solved interval by
-    /// interval at each interval's midpoint tension (eq. (33c)). None:
-    /// time-step the stage.
-    pub fn constant_stage(&self, cat: &Catenary, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
-        self.constant_stage_of(cat, std::slice::from_ref(&self.excitation), t1, t2, dt_max)
-    }
-
-    /// [`Drive::constant_stage`] for one block per excitation of `excs`
-    /// (the forcing columns of the worst-phase envelope).
-    pub fn constant_stage_of(
-        &self,
-        cat: &Catenary,
-        excs: &[Excitation],
-        t1: f64,
-        t2: f64,
-        dt_max: f64,
-    ) -> Option<ConstantStage> {
-        let (a, b) = (self.op(1, t1), self.op(1, t2));
-        if a.ax != 0.0 || (a.v - b.v).abs() > 1e-12 * a.v.abs().max(1.0) {
-            return None;
-        }
-        let omega = self.excitation.angle(t1, &self.kinematics(1, t1)).1;
-        let omega2 = self.excitation.angle(t2, &self.kinematics(1, t2)).1;
-        if (omega - omega2).abs() > 1e-12 * omega.abs().max(1.0) {
-            return None;
-        }
-        let drift = (a.c2 - b.c2).abs() / a.c2;
-        if drift > MAX_DRIFT {
-            return None;
-        }
-        let mid = self.op(1, 0.5 * (t1 + t2));
-        if drift <= 1e-12 {
-            ConstantStage::blocks(cat, &mid, excs, omega, t1, t2, dt_max)
-        } else {
-            ConstantStage::drifting(
-                cat,
-                &mid,
-                |t| self.op(1, t).c2,
-                self.c2_rate,
-                excs,
-                omega,
-                (t1, t2),
-                dt_max,
-            )
-        }
-    }
-
-    /// The propagator of the accelerating or decelerating stage `k` over
-    /// [t1, t2] (eq. (33e)) for one block per excitation of `excs`; None
-    /// when its propagators cannot be interpolated.
-    pub fn varying_stage_of(
-        &self,
-        cat: &Catenary,
-        excs: &[Excitation],
-        k: usize,
-        (t1, t2): (f64, f64),
-        dt_max: f64,
-    ) -> Option<ConstantStage> {
-        if let Some(stage) = super::family::stage(self, cat, excs, k, (t1, t2), dt_max) {
-            return Some(stage);
-        }
-        ConstantStage::varying(
-            cat,
-            excs,
-            (t1, t2),
-            dt_max,
-            |t| self.op_without_end(k, t).0,
-            |t| self.sheave_rates(k, t),
-        )
-    }
-
-    /// The sheave angle's rate θ̇ [rad/s] and acceleration θ̈ [rad/s²] at (k, t).
-    pub fn sheave_rates(&self, k: usize, t: f64) -> (f64, f64) {
-        let (_, thd, thdd) = self.excitation.angle(t, &self.kinematics(k, t));
-        (thd, thdd)
-    }
-
-    /// The study of the drive.
-    pub fn study(&self) -> &Study {
-        self.study
-    }
-
-    /// dc²/dt at (k, t) [m²/s³]: the constant-speed stage's rate in stage
-    /// 1, else by a central difference over ±10 ms (c² is quadratic in t
-    /// within a stage, so the difference is exact but for rounding).
-    pub fn c2_rate_at(&self, k: usize, t: f64) -> f64 {
-        if k == 1 {
-            return self.c2_rate;
-        }
-        let d = 1e-2;
-        (self.op_without_end(k, t + d).0.c2 - self.op_without_end(k, t - d).0.c2) / (2.0 * d)
-    }
-
-    /// Catenary f₁ (moving-string formula) at (k, t) [Hz].
-    pub fn f1(&self, k: usize, t: f64) -> f64 {
-        let op = self.op(k, t);
-        moving_string_frequency(1, op.c2, op.v, self.study.catenary_length)
-    }
-
-    /// The highest frequency the solution must resolve [Hz]: the catenary
-    /// f₁ or the fastest excitation over the cycle.
-    pub fn reference_frequency(&self) -> f64 {
-        let b = self.study.profile.boundaries();
-        let mut f = self.excitation.fastest_frequency_hz(&self.study.profile);
-        for k in 0..3 {
-            for t in [b[k], 0.5 * (b[k] + b[k + 1]), b[k + 1]] {
-                f = f.max(self.f1(k, t));
-            }
-        }
-        f
-    }
-}
-
 /// The catenary of one case as a [`CycleModel`].
 struct CatenaryCycle<'a> {
     cat: Catenary,
     drive: Drive<'a>,
+    families: Option<&'a FamilyCache>,
 }
 
 impl CycleModel for CatenaryCycle<'_> {
@@ -281,17 +75,26 @@ impl CycleModel for CatenaryCycle<'_> {
     }
 
     fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
-        self.drive.constant_stage(&self.cat, t1, t2, dt_max)
+        stages::constant_stage_of(
+            &self.drive,
+            &self.cat,
+            std::slice::from_ref(self.drive.excitation()),
+            t1,
+            t2,
+            dt_max,
+        )
     }
 
     fn sheave_angle(&self, k: usize, t: f64) -> f64 {
-        self.drive.excitation.angle(t, &self.drive.kinematics(k, t)).0
+        self.drive.excitation().angle(t, &self.drive.kinematics(k, t)).0
     }
 
     fn varying_stage(&self, k: usize, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
-        self.drive.varying_stage_of(
+        stages::varying_stage_of(
+            &self.drive,
+            self.families,
             &self.cat,
-            std::slice::from_ref(&self.drive.excitation),
+            std::slice::from_ref(self.drive.excitation()),
             k,
             (t1, t2),
             dt_max,
@@ -304,7 +107,7 @@ impl CycleModel for CatenaryCycle<'_> {
 
     fn exact_derivative(&self, k: usize, t: f64, y: &[f64], dy: &mut [f64], jerks: &mut [f64]) {
         let (mut op, kin) = self.drive.op_without_end(k, t);
-        let (end, eddd) = self.drive.excitation.at_with_jerk(t, &kin);
+        let (end, eddd) = self.drive.excitation().at_with_jerk(t, &kin);
         op.end = end;
         self.cat.derivative(&op, y, dy);
         jerks[0] = self.cat.midspan_jerk(&op, self.drive.c2_rate_at(k, t), y, dy, eddd);
@@ -338,7 +141,7 @@ impl Midpoint for CatenaryCycle<'_> {
             midspan,
             excitation: d.end(k, t).e,
             speed: kin.v,
-            rope_tension: d.study.ropes.top_tension(d.payload, &kin),
+            rope_tension: d.inputs().ropes.top_tension(d.payload, &kin),
             catenary_tension: d.catenary_tension(k, t),
         }
     }
@@ -400,15 +203,28 @@ pub(crate) fn tolerances(study: &Study, drive: &Drive, n: usize, amp: f64, block
 
 /// Run one hoisting cycle of `case` from rest.
 pub fn simulate_cycle(study: &Study, case: &Case, record_history: bool) -> Result<CycleResult> {
-    let drive = Drive::new(study, case);
-    let cat = Catenary::new(study.modes, study.catenary_length, study.damping_ratio);
+    simulate_cycle_shared(study, case, record_history, None)
+}
+
+/// [`simulate_cycle`] with the Magnus stages `families` shares among the
+/// loads of an uncertainty-band case (docs/model.md eq. (33f)), where it
+/// serves this case.
+pub fn simulate_cycle_shared(
+    study: &Study,
+    case: &Case,
+    record_history: bool,
+    families: Option<&FamilyCache>,
+) -> Result<CycleResult> {
+    let inputs = study.catenary_inputs();
+    let drive = Drive::new(inputs, case);
+    let cat = inputs.catenary();
     let n = cat.dim();
 
-    let amp = drive.excitation.total_amplitude().max(1e-6);
+    let amp = drive.excitation().total_amplitude().max(1e-6);
     let tol = tolerances(study, &drive, n, amp, 1);
-    let hmax = 0.1 / drive.reference_frequency();
+    let hmax = super::step_limit(drive.reference_frequency());
 
-    let model = CatenaryCycle { cat, drive };
+    let model = CatenaryCycle { cat, drive, families };
     let run = driver::track(&model, study, &tol, hmax, record_history)?;
     let r = ranges(study, &model.drive);
     Ok(CycleResult {

@@ -26,7 +26,7 @@
 //! 2.4e-8 with a 9 % drift (`tests/lti.rs`; the midpoint rule alone was
 //! 2.2e-8 and 4.8e-7 off, at half the step limit).
 
-use super::lti::expm;
+use super::kernels::{apply_blocks, expm, shifted_multiple};
 use crate::model::catenary::{Catenary, OperatingPoint};
 use crate::model::excitation::{EndMotion, Excitation};
 use nalgebra::DMatrix;
@@ -271,11 +271,11 @@ impl Drifting {
         for (f, coefficients) in s.forced.iter_mut().zip(&self.forced) {
             combine(coefficients, w, f);
         }
-        super::lti::apply_blocks(&s.phi, d, y, out);
+        apply_blocks(&s.phi, d, y, out);
         let unit = theta.sin_cos();
         for (ob, terms) in out.chunks_exact_mut(d).zip(&self.blocks) {
             for t in terms {
-                let (o1, o2) = super::lti::shifted_multiple(unit, t.m, t.phase);
+                let (o1, o2) = shifted_multiple(unit, t.m, t.phase);
                 let (g1, g2) = s.forced[t.order].split_at(d);
                 for ((o, &a), &b) in ob.iter_mut().zip(g1).zip(g2) {
                     *o += t.amplitude * (a * o1 + b * o2);

@@ -22,13 +22,15 @@
 //! period 2π/ω: above the interpolation error (≈ (ωh)⁶/46 080) on most
 //! steps, below the integration tolerances used.
 
-use super::cycle::{Case, Drive};
 use super::dop853::Stats;
 use super::driver::{self, CycleModel, Observer, Step};
+use super::family::FamilyCache;
 use super::hermite::{Hermite, Jet};
 use super::lti::ConstantStage;
+use super::stages;
 use crate::error::{Error, Result};
 use crate::model::catenary::Catenary;
+use crate::model::drive::{Case, Drive};
 use crate::model::excitation::{EndMotion, Excitation, Order};
 use crate::study::Study;
 use std::f64::consts::FRAC_PI_2;
@@ -80,6 +82,8 @@ pub struct Envelope {
 struct Columns<'a> {
     cat: Catenary,
     drive: Drive<'a>,
+    /// The Magnus stages shared by the loads of a band case, if any.
+    families: Option<&'a FamilyCache>,
     /// Column 2j: sin(m_j θ), column 2j + 1: cos(m_j θ), 1 mm each.
     columns: Vec<Excitation>,
     /// The orders m_j.
@@ -161,7 +165,7 @@ impl CycleModel for Columns<'_> {
     }
 
     fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
-        self.drive.constant_stage_of(&self.cat, &self.columns, t1, t2, dt_max)
+        stages::constant_stage_of(&self.drive, &self.cat, &self.columns, t1, t2, dt_max)
     }
 
     fn sheave_angle(&self, k: usize, t: f64) -> f64 {
@@ -169,8 +173,15 @@ impl CycleModel for Columns<'_> {
     }
 
     fn varying_stage(&self, k: usize, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
-        self.drive
-            .varying_stage_of(&self.cat, &self.columns, k, (t1, t2), dt_max)
+        stages::varying_stage_of(
+            &self.drive,
+            self.families,
+            &self.cat,
+            &self.columns,
+            k,
+            (t1, t2),
+            dt_max,
+        )
     }
 
     fn exact_jerk_signals(&self) -> usize {
@@ -443,7 +454,19 @@ fn norm(a: f64, b: f64) -> f64 {
 /// study phases φ_m) and return the worst-phase and study-phase maxima, and
 /// the maxima at each phase set of `sets` (one phase per order of the case).
 pub fn simulate_envelope(study: &Study, case: &Case, sets: &[Vec<f64>]) -> Result<Envelope> {
-    envelope_of(study, case, sets, false)
+    simulate_envelope_shared(study, case, sets, None)
+}
+
+/// [`simulate_envelope`] with the Magnus stages `families` shares among the
+/// loads of an uncertainty-band case (docs/model.md eq. (33f)), where it
+/// serves this case.
+pub fn simulate_envelope_shared(
+    study: &Study,
+    case: &Case,
+    sets: &[Vec<f64>],
+    families: Option<&FamilyCache>,
+) -> Result<Envelope> {
+    envelope_of(study, case, sets, false, families)
 }
 
 /// The all-orders worst case of `case` alone (its `worst`, `worst_unit`,
@@ -452,10 +475,23 @@ pub fn simulate_envelope(study: &Study, case: &Case, sets: &[Vec<f64>]) -> Resul
 /// order alone at its worst phase is below it at every instant, and so is
 /// any fixed set of phases — for about a fifth less work.
 pub fn simulate_worst(study: &Study, case: &Case) -> Result<Envelope> {
-    envelope_of(study, case, &[], true)
+    simulate_worst_shared(study, case, None)
 }
 
-fn envelope_of(study: &Study, case: &Case, sets: &[Vec<f64>], worst_only: bool) -> Result<Envelope> {
+/// [`simulate_worst`] with the Magnus stages `families` shares among the
+/// loads of an uncertainty-band case (docs/model.md eq. (33f)), where it
+/// serves this case.
+pub fn simulate_worst_shared(study: &Study, case: &Case, families: Option<&FamilyCache>) -> Result<Envelope> {
+    envelope_of(study, case, &[], true, families)
+}
+
+fn envelope_of(
+    study: &Study,
+    case: &Case,
+    sets: &[Vec<f64>],
+    worst_only: bool,
+    families: Option<&FamilyCache>,
+) -> Result<Envelope> {
     let given: Vec<Order> = case.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect();
     // The columns run in ascending order (the recurrence of the forcing);
     // results come back in the order given.
@@ -487,14 +523,15 @@ fn envelope_of(study: &Study, case: &Case, sets: &[Vec<f64>], worst_only: bool) 
     }
     // The drive carries the case's orders for its frequency scales (step
     // limit), the columns carry the forcing.
-    let drive = Drive::new(study, case);
-    let cat = Catenary::new(study.modes, study.catenary_length, study.damping_ratio);
+    let inputs = study.catenary_inputs();
+    let drive = Drive::new(inputs, case);
+    let cat = inputs.catenary();
     let n = cat.dim();
     let columns: Vec<Excitation> = orders
         .iter()
         .flat_map(|o| {
             [0.0, FRAC_PI_2].map(|phase| {
-                study.excitation(vec![Order {
+                inputs.excitation(vec![Order {
                     m: o.m,
                     amplitude: UNIT,
                     phase,
@@ -503,7 +540,7 @@ fn envelope_of(study: &Study, case: &Case, sets: &[Vec<f64>], worst_only: bool) 
         })
         .collect();
     let tol = super::cycle::tolerances(study, &drive, n, UNIT, columns.len());
-    let hmax = 0.1 / drive.reference_frequency();
+    let hmax = super::step_limit(drive.reference_frequency());
     if orders.len() > MAX_ORDERS {
         return Err(Error::Simulation {
             time_s: None,
@@ -520,6 +557,7 @@ fn envelope_of(study: &Study, case: &Case, sets: &[Vec<f64>], worst_only: bool) 
     let model = Columns {
         cat,
         drive,
+        families,
         orders: ms,
         columns,
     };

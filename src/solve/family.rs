@@ -9,12 +9,17 @@
 //! instead of its own exponentials. The series is a function of the case
 //! alone (its study and payload range, whichever task builds it first), so
 //! the results stay the same sequential or parallel, sharded or resumed.
+//!
+//! The cache is runtime state: the bands make one per case and pass it to
+//! the simulations of that case (it is never part of a [`Study`]). It is
+//! keyed on the [`CatenaryInputs`] of its owner, everything a [`Drive`] and
+//! its catenary read, and built from those inputs alone, so a drive with
+//! other inputs (another rope density, a rope's tension cell) neither uses
+//! nor builds it.
 
-use super::cycle::Case;
-use super::cycle::Drive;
 use super::drifting::{self, Drifting, Exponentials};
 use super::lti::ConstantStage;
-use crate::model::catenary::Catenary;
+use crate::model::drive::{Case, CatenaryInputs, Drive};
 use crate::model::excitation::Excitation;
 use crate::study::Study;
 use std::sync::OnceLock;
@@ -32,16 +37,16 @@ type Series = Vec<Vec<f64>>;
 pub struct FamilyCache {
     /// Payload range covered [kg].
     payloads: (f64, f64),
-    /// The case study the families are built from: only a study with the
-    /// same catenary, ropes, tension law, profile and sheave uses them, so
-    /// they are the owner's whatever task comes first.
+    /// The case study the families are built from: only a drive with the
+    /// same [`CatenaryInputs`] uses them, so they are the owner's whatever
+    /// task comes first.
     owner: Owner,
     stages: [OnceLock<Option<Family>>; 2],
     /// Loads served from a family (for tests).
     uses: AtomicUsize,
 }
 
-/// The owner (without its cache), its orders and the interval limit [s].
+/// The owner, its orders and the interval limit [s].
 struct Owner {
     study: Box<Study>,
     ms: Vec<u32>,
@@ -54,20 +59,10 @@ impl std::fmt::Debug for FamilyCache {
     }
 }
 
-/// Two caches are alike when they cover the same payloads for the same
-/// owner (their series are then the same).
-impl PartialEq for FamilyCache {
-    fn eq(&self, other: &Self) -> bool {
-        let (a, b) = (&self.owner, &other.owner);
-        self.payloads == other.payloads && same_physics(&a.study, &b.study) && a.ms == b.ms && a.hmax == b.hmax
-    }
-}
-
 impl FamilyCache {
     /// An empty cache for payloads `lo`…`hi` [kg] of the case `study`.
     pub fn new(study: &Study, lo: f64, hi: f64) -> Self {
-        let mut owner = study.clone();
-        owner.solver.stage_families = None;
+        let owner = study.clone();
         let orders = owner.active_orders();
         // One interval length for every payload: the shortest step limit
         // of the range (f₁ grows with the tension, so at one of its ends).
@@ -75,13 +70,13 @@ impl FamilyCache {
             .iter()
             .map(|&p| {
                 let d = Drive::new(
-                    &owner,
+                    owner.catenary_inputs(),
                     &Case {
                         payload: p,
                         orders: orders.clone(),
                     },
                 );
-                0.1 / d.reference_frequency()
+                super::step_limit(d.reference_frequency())
             })
             .fold(f64::INFINITY, f64::min);
         let mut ms: Vec<u32> = owner.sweep.orders.clone();
@@ -111,19 +106,6 @@ impl FamilyCache {
     }
 }
 
-/// Whether `a` and `b` give the same catenary operating points, sheave
-/// angles and catenary: every input [`Drive`] and [`Catenary::new`] read.
-fn same_physics(a: &Study, b: &Study) -> bool {
-    a.ropes == b.ropes
-        && a.tension_law == b.tension_law
-        && a.profile == b.profile
-        && a.sheave_radius == b.sheave_radius
-        && a.phase_law == b.phase_law
-        && a.modes == b.modes
-        && a.catenary_length == b.catenary_length
-        && a.damping_ratio == b.damping_ratio
-}
-
 /// The two-dimensional series of one stage.
 struct Family {
     dim: usize,
@@ -141,40 +123,36 @@ struct Family {
     forced: Vec<Vec<Vec<Vec<f64>>>>,
 }
 
-/// The stage `k` (0 or 2) of `drive`'s case from the cache of its study,
-/// when the study is the cache's owner in every input of the stage, the
-/// cache covers the payload and the intervals are at most `dt_max`. None:
-/// build the stage for this load alone.
+/// The stage `k` (0 or 2) of `drive`'s case from `cache`, when the drive
+/// has the inputs of the cache's owner, the cache covers the payload and
+/// the intervals are at most `dt_max`. None: build the stage for this load
+/// alone.
 pub(super) fn stage(
+    cache: &FamilyCache,
     drive: &Drive,
-    cat: &Catenary,
     excs: &[Excitation],
     k: usize,
     (t1, t2): (f64, f64),
     dt_max: f64,
 ) -> Option<ConstantStage> {
-    let study = drive.study();
-    let cache = study.solver.stage_families.as_ref()?;
     let i = match k {
         0 => 0,
         2 => 1,
         _ => return None,
     };
-    let owner = &cache.owner.study;
+    let owner = cache.owner.study.catenary_inputs();
     let (lo, hi) = cache.payloads;
     let p = drive.payload;
     let b = owner.profile.boundaries();
-    // Another study (a rope's cell, another catenary) builds its own, and
-    // never the cache's: the families are the owner's whoever comes first.
-    if !same_physics(study, owner)
-        || (t1, t2) != (b[k], b[k + 1])
-        || (cat.modes, cat.length, cat.damping_ratio) != (owner.modes, owner.catenary_length, owner.damping_ratio)
-    {
+    // A drive of other inputs (a rope's cell, another catenary) builds its
+    // own, and never the cache's: the families are the owner's whoever
+    // comes first.
+    if *drive.inputs() != owner || (t1, t2) != (b[k], b[k + 1]) {
         return None;
     }
     // No task of rayon's runs inside the build (it would block on this
     // cell): the other threads of the case wait for it.
-    let family = cache.stages[i].get_or_init(|| build(cat, k, cache)).as_ref()?;
+    let family = cache.stages[i].get_or_init(|| build(owner, k, cache)).as_ref()?;
     if !((lo..=hi).contains(&p) && family.dt <= dt_max) {
         return None;
     }
@@ -215,9 +193,9 @@ pub(super) fn stage(
 /// The family of stage `k` of the cache's owner over its payloads, or None
 /// when its series does not converge within [`NODES`] (each load then
 /// builds its own).
-fn build(cat: &Catenary, k: usize, cache: &FamilyCache) -> Option<Family> {
-    let study: &Study = &cache.owner.study;
-    let b = study.profile.boundaries();
+fn build(inputs: CatenaryInputs, k: usize, cache: &FamilyCache) -> Option<Family> {
+    let cat = &inputs.catenary();
+    let b = inputs.profile.boundaries();
     let (t1, t2) = (b[k], b[k + 1]);
     let (lo, hi) = cache.payloads;
     if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
@@ -226,7 +204,7 @@ fn build(cat: &Catenary, k: usize, cache: &FamilyCache) -> Option<Family> {
     let ms = cache.owner.ms.clone();
     let drive_at = |p: f64| {
         Drive::new(
-            study,
+            inputs,
             &Case {
                 payload: p,
                 orders: Vec::new(),

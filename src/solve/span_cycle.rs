@@ -37,6 +37,9 @@ pub enum SpanKind {
 }
 
 impl SpanKind {
+    /// Both spans, in report order.
+    pub const ALL: [SpanKind; 2] = [SpanKind::Catenary, SpanKind::Vertical];
+
     /// 0 for the catenary, 1 for the vertical rope.
     fn index(self) -> usize {
         usize::from(self == SpanKind::Vertical)
@@ -246,8 +249,8 @@ impl<'a> SpanDrive<'a> {
         // 2. geometry and tension of the span
         let mut op = match kind {
             SpanKind::Vertical => {
-                let g_eff = r.vertical_gravity(s.tension_law, &kin);
                 let m_end = r.end_mass(self.payload, kin.s);
+                let (t0, t1) = r.vertical_tension(s.tension_law, self.payload, &kin);
                 SpanOp {
                     length: lv,
                     length_rate: -sign * kin.v,
@@ -255,8 +258,8 @@ impl<'a> SpanDrive<'a> {
                     v: -sign * kin.v,
                     v_rate: -sign * kin.a,
                     rho: r.rho,
-                    t0: (m_end + r.rho * lv) * g_eff,
-                    t1: -r.rho * lv * g_eff,
+                    t0,
+                    t1,
                     end_mass: guides.map_or(0.0, |_| r.suspended_mass_per_rope(self.payload)),
                     guide_stiffness: guides.map_or(0.0, |_| s.vertical.guide_stiffness / heads),
                     guide_damping: guides.map_or(0.0, |_| s.vertical.guide_damping / heads),
@@ -422,7 +425,7 @@ impl ErrorScales {
     fn new(study: &Study, drive: &SpanDrive, model: &Model) -> Self {
         let b = study.profile.boundaries();
         let blocks = blocks(model, drive.kind);
-        let lowest_f1 = [SpanKind::Catenary, SpanKind::Vertical].map(|kind| {
+        let lowest_f1 = SpanKind::ALL.map(|kind| {
             let present = blocks.iter().any(|b| matches!(b, Block::Lateral(k, _) if *k == kind));
             if !present {
                 return 1.0;
@@ -553,7 +556,7 @@ pub fn simulate_span(
     let amp = drive.excitation.total_amplitude().max(1e-6);
     let scales = ErrorScales::new(study, &drive, &span);
     let tol = scales.tolerances(study, &span, amp);
-    let hmax = 0.1 / drive.excitation.fastest_frequency_hz(&study.profile).max(f1_range.0);
+    let hmax = super::step_limit(drive.excitation.fastest_frequency_hz(&study.profile).max(f1_range.0));
 
     let cycle = SpanCycle {
         model: span,

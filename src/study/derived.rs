@@ -3,7 +3,7 @@
 //! excitation frequencies at maximum speed, rope tensions.
 
 use super::Study;
-use crate::solve::cycle::{Case, Drive};
+use crate::model::drive::{Case, Drive};
 
 /// Values of one quantity at the start and end of a stage.
 pub type Range = (f64, f64);
@@ -73,7 +73,7 @@ pub fn derive(study: &Study) -> Derived {
     let mut statics = Vec::new();
     for payload in reference_loads(study) {
         let drive = Drive::new(
-            study,
+            study.catenary_inputs(),
             &Case {
                 payload,
                 orders: vec![],
@@ -104,14 +104,17 @@ pub fn derive(study: &Study) -> Derived {
             max_rope_tension_kn: study.ropes.max_top_tension(&study.profile, payload) / 1e3,
         });
     }
-    let w = study.profile.max_speed / study.sheave_radius;
     let orders = study
         .orders
         .iter()
         .map(|o| OrderRow {
             order: o.m,
             amplitude_mm: o.amplitude * 1e3,
-            frequency_rad_per_s: f64::from(o.m) * w,
+            frequency_rad_per_s: crate::model::excitation::order_angular_frequency(
+                o.m,
+                study.profile.max_speed,
+                study.sheave_radius,
+            ),
             frequency_hz: crate::model::excitation::order_frequency_hz(
                 o.m,
                 study.profile.max_speed,

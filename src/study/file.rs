@@ -40,7 +40,7 @@ pub struct StudyFile {
     #[serde(default)]
     pub vertical: VerticalSection,
     pub design: Option<DesignSection>,
-    pub uncertainty: Option<super::uncertainty::UncertaintySection>,
+    pub uncertainty: Option<UncertaintySection>,
     #[serde(default)]
     pub reference: ReferenceSection,
 }
@@ -90,7 +90,7 @@ pub struct HoistSection {
     pub gravity_m_per_s2: Option<f64>,
     pub pulley_friction_coefficient: Option<f64>,
     pub wrap_angle_deg: Option<f64>,
-    pub other_side: Option<crate::limits::OtherSide>,
+    pub other_side: Option<super::limits::OtherSide>,
     pub counterweight_mass_kg: Option<f64>,
     pub rope_tension_deviation_percent: Option<f64>,
     pub rope_tension_factors: Option<Vec<f64>>,
@@ -205,7 +205,7 @@ pub struct CriteriaSection {
     pub safety_factor_rule: Option<String>,
     pub required_safety_factor: Option<f64>,
     pub permitted_static_tension_n: Option<f64>,
-    pub static_tension_reading: Option<crate::limits::StaticReading>,
+    pub static_tension_reading: Option<super::limits::StaticReading>,
     pub permitted_static_tension_difference_n: Option<f64>,
     pub required_static_slip_factor: Option<f64>,
     pub required_dynamic_slip_factor: Option<f64>,
@@ -317,4 +317,33 @@ pub struct SweepSection {
     pub speed_to_m_per_s: Option<f64>,
     pub phase_samples: Option<i64>,
     pub phase_seed: Option<i64>,
+}
+
+/// `[uncertainty]` as written.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UncertaintySection {
+    pub samples: Option<i64>,
+    pub seed: Option<i64>,
+    pub load_step_kg: Option<f64>,
+    pub rtol: Option<f64>,
+    pub accelerating_stages: Option<AcceleratingStages>,
+    pub rope_linear_density_kg_per_m: Option<DistributionEntry>,
+    pub axial_stiffness_n: Option<DistributionEntry>,
+    pub catenary_length_m: Option<DistributionEntry>,
+    pub sheave_diameter_m: Option<DistributionEntry>,
+    pub max_speed_m_per_s: Option<DistributionEntry>,
+    pub modal_damping_ratio: Option<DistributionEntry>,
+}
+
+/// One uncertain parameter as written, e.g.
+/// `catenary_length_m = { distribution = "uniform", min = 43.5, max = 44.3 }`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DistributionEntry {
+    pub distribution: String,
+    pub min: f64,
+    pub max: f64,
+    pub mean: Option<f64>,
+    pub std_dev: Option<f64>,
 }

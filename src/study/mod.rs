@@ -5,7 +5,10 @@
 //! numerical trouble can fail a simulation.
 
 pub mod derived;
+pub mod deviation;
 pub mod file;
+pub mod limits;
+pub mod safety_rules;
 pub mod toml_error;
 pub mod uncertainty;
 mod validate;
@@ -36,11 +39,6 @@ pub struct SolverOptions {
     /// (`accelerating_stages = "magnus"`, docs/model.md eq. (33e)) where
     /// the model allows it, or time-step them (`"time_stepping"`, default).
     pub magnus_accelerating_stages: bool,
-    /// The Magnus propagators of the accelerating and decelerating stages
-    /// shared by every load of one uncertainty-band case (docs/model.md
-    /// eq. (33f)); None outside the bands.
-    #[serde(skip)]
-    pub stage_families: Option<std::sync::Arc<crate::solve::family::FamilyCache>>,
 }
 
 /// What `hoist sweep` covers (the `[sweep]` section, defaults applied).
@@ -269,7 +267,7 @@ pub struct Study {
     /// The vertical rope model.
     pub vertical: VerticalSpec,
     /// Rope-tension criteria (safety factor, static tension, difference).
-    pub limits: crate::limits::TensionLimits,
+    pub limits: limits::TensionLimits,
     /// Design variables and optimiser settings.
     pub design: DesignSpec,
     /// The study file has a `[design]` section.
@@ -307,13 +305,24 @@ pub struct Study {
 }
 
 impl Study {
-    /// The excitation with the given orders.
-    pub fn excitation(&self, orders: Vec<Order>) -> Excitation {
-        Excitation {
-            orders,
-            radius: self.sheave_radius,
-            law: self.phase_law,
+    /// The inputs of the friction-hoist catenary's cycle: everything a
+    /// [`crate::model::drive::Drive`] and its catenary read.
+    pub fn catenary_inputs(&self) -> crate::model::drive::CatenaryInputs<'_> {
+        crate::model::drive::CatenaryInputs {
+            ropes: &self.ropes,
+            tension_law: self.tension_law,
+            profile: &self.profile,
+            sheave_radius: self.sheave_radius,
+            phase_law: self.phase_law,
+            modes: self.modes,
+            catenary_length: self.catenary_length,
+            damping_ratio: self.damping_ratio,
         }
+    }
+
+    /// The sheave wobble of `orders` at the study's head sheave.
+    pub fn excitation(&self, orders: Vec<Order>) -> Excitation {
+        self.catenary_inputs().excitation(orders)
     }
 
     /// The orders of a case: the study's amplitudes, or `amplitude` [m]

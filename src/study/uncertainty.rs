@@ -8,37 +8,8 @@
 //! (ln x uniform, for the damping ratio).
 
 use super::Study;
+use super::file::{DistributionEntry, UncertaintySection};
 use crate::error::{Error, Result};
-use serde::Deserialize;
-
-/// `[uncertainty]` as written.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct UncertaintySection {
-    pub samples: Option<i64>,
-    pub seed: Option<i64>,
-    pub load_step_kg: Option<f64>,
-    pub rtol: Option<f64>,
-    pub accelerating_stages: Option<super::file::AcceleratingStages>,
-    pub rope_linear_density_kg_per_m: Option<DistributionEntry>,
-    pub axial_stiffness_n: Option<DistributionEntry>,
-    pub catenary_length_m: Option<DistributionEntry>,
-    pub sheave_diameter_m: Option<DistributionEntry>,
-    pub max_speed_m_per_s: Option<DistributionEntry>,
-    pub modal_damping_ratio: Option<DistributionEntry>,
-}
-
-/// One uncertain parameter as written, e.g.
-/// `catenary_length_m = { distribution = "uniform", min = 43.5, max = 44.3 }`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DistributionEntry {
-    pub distribution: String,
-    pub min: f64,
-    pub max: f64,
-    pub mean: Option<f64>,
-    pub std_dev: Option<f64>,
-}
 
 /// A model parameter the bands may vary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

@@ -466,7 +466,6 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             exact_constant_speed: raw.solver.constant_speed_stage
                 != Some(super::file::ConstantSpeedStage::TimeStepping),
             magnus_accelerating_stages: raw.solver.accelerating_stages == Some(super::file::AcceleratingStages::Magnus),
-            stage_families: None,
         },
         rope_spacing,
         amplitude_threshold,
@@ -540,17 +539,17 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
 /// to the mass of eq. (54b); beyond half the sweep's load step (the
 /// resolution the verdicts are read at) the factor range is cut into cells
 /// (eq. (54d)), each a sweep of its own, at most
-/// [`crate::sweep::deviation::MAX_CELLS`] of them.
+/// [`super::deviation::MAX_CELLS`] of them.
 pub(super) fn check_deviation_resolution(s: &Study) -> Result<()> {
     let Some(step) = crate::grid::step(&s.sweep.loads).map(f64::abs) else {
         return Ok(());
     };
-    let cells = crate::sweep::deviation::cell_count(s);
+    let cells = super::deviation::cell_count(s);
     // Measured factors take a cell per distinct factor, as given.
-    if cells <= crate::sweep::deviation::MAX_CELLS || !s.rope_tension_factors.is_empty() {
+    if cells <= super::deviation::MAX_CELLS || !s.rope_tension_factors.is_empty() {
         return Ok(());
     }
-    let miss = crate::sweep::deviation::mismatch_mass(s);
+    let miss = super::deviation::mismatch_mass(s);
     let c = &Checker { path: &s.source };
     c.fail(
         "hoist.rope_tension_deviation_percent",
@@ -561,8 +560,8 @@ pub(super) fn check_deviation_resolution(s: &Study) -> Result<()> {
             s.profile.travel(),
             miss,
             crate::output::num(step),
-            crate::sweep::deviation::MAX_CELLS,
-            (2.0 * miss / crate::sweep::deviation::MAX_CELLS as f64).ceil()
+            super::deviation::MAX_CELLS,
+            (2.0 * miss / super::deviation::MAX_CELLS as f64).ceil()
         ),
     )
 }
@@ -702,13 +701,13 @@ fn sweep_spec(
     )?;
     // Default frequency axis: a quarter of the order-1 frequency at maximum
     // speed up to one order beyond the highest order.
-    let w1 = max_speed / sheave_radius;
-    let top_order = orders.iter().map(|o| o.m).max().unwrap_or(3) as f64;
+    let w = |m: u32| crate::model::excitation::order_angular_frequency(m, max_speed, sheave_radius);
+    let top_order = orders.iter().map(|o| o.m).max().unwrap_or(3);
     let (w_lo, w_hi) = c.axis(
         "sweep.frequency_from_rad_per_s",
-        raw.frequency_from_rad_per_s.unwrap_or(0.25 * w1),
+        raw.frequency_from_rad_per_s.unwrap_or(0.25 * w(1)),
         "sweep.frequency_to_rad_per_s",
-        raw.frequency_to_rad_per_s.unwrap_or((top_order + 1.0) * w1),
+        raw.frequency_to_rad_per_s.unwrap_or(w(top_order + 1)),
     )?;
     let points = c.in_range(
         "sweep.frequency_points",
@@ -753,8 +752,9 @@ fn tension_limits(
     hoist: &super::file::HoistSection,
     raw: &super::file::CriteriaSection,
     kind: super::HoistKind,
-) -> Result<crate::limits::TensionLimits> {
-    use crate::limits::{SafetySource, StaticReading, TensionLimits, rules};
+) -> Result<super::limits::TensionLimits> {
+    use super::limits::{SafetySource, StaticReading, TensionLimits};
+    use super::safety_rules as rules;
     let fb = raw
         .rope_minimum_breaking_force_n
         .map(|v| c.positive("criteria.rope_minimum_breaking_force_n", v))
@@ -945,8 +945,8 @@ fn slip_spec(
     hoist: &super::file::HoistSection,
     raw: &super::file::CriteriaSection,
     kind: super::HoistKind,
-) -> Result<(Option<crate::limits::SlipSpec>, crate::limits::OtherSide, f64)> {
-    use crate::limits::{OtherSide, SlipSpec};
+) -> Result<(Option<super::limits::SlipSpec>, super::limits::OtherSide, f64)> {
+    use super::limits::{OtherSide, SlipSpec};
     let drive = [
         (
             "hoist.pulley_friction_coefficient",

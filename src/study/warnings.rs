@@ -3,8 +3,8 @@
 //! the engine cannot judge for it. `hoist check` prints both (`--strict`
 //! makes a warning an error) and every report lists them under its inputs.
 
+use super::limits::SafetySource;
 use super::{HoistKind, PhaseCriterion, Study};
-use crate::limits::SafetySource;
 use crate::output::num;
 
 /// The warnings of `study`, each one sentence with the fix.

@@ -6,8 +6,8 @@
 
 use super::{Progress, map_cases};
 use crate::model::catenary::Catenary;
+use crate::model::drive::{Case, Drive};
 use crate::solve::Stats;
-use crate::solve::cycle::{Case, Drive};
 use crate::solve::harmonic::{Harmonic, max_midspan};
 use crate::study::Study;
 
@@ -35,7 +35,7 @@ pub struct Window {
 /// The constant-speed operating point of a payload: c² and the signed V.
 pub fn operating_point(study: &Study, load: f64) -> (f64, f64) {
     let drive = Drive::new(
-        study,
+        study.catenary_inputs(),
         &Case {
             payload: load,
             orders: vec![],

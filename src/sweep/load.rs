@@ -9,90 +9,12 @@
 
 use super::{Progress, map_cases};
 use crate::model::excitation::{Order, OrderChoice};
-use crate::solve::{Case, simulate_cycle};
+use crate::solve::Case;
+use crate::solve::cycle::simulate_cycle_shared;
+use crate::solve::family::FamilyCache;
 use crate::study::{self, Study};
 
-/// The columns of `load_sweep.csv` (and of `cases.csv` in `hoist run`).
-pub const COLUMNS: [&str; 11] = [
-    "load_kg",
-    "order",
-    "amplitude_mm",
-    "max_abs_midspan_mm",
-    "time_of_max_s",
-    "f1_min_hz",
-    "f1_max_hz",
-    "max_tension_kn",
-    "status",
-    "phases_deg",
-    "tension_factor",
-];
-
-/// One row of `load_sweep.csv`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct LoadRow {
-    pub load_kg: f64,
-    /// "1", "2", … or "all"; "all#k" for random-phase sample k of the combined case.
-    pub order: String,
-    pub amplitude_mm: f64,
-    pub max_abs_midspan_mm: Option<f64>,
-    pub time_of_max_s: Option<f64>,
-    pub f1_min_hz: Option<f64>,
-    pub f1_max_hz: Option<f64>,
-    pub max_tension_kn: Option<f64>,
-    /// "ok", or why the case has no result.
-    pub status: String,
-    /// Phases φ_m [deg], ";"-separated, of a random-phase sample or of a
-    /// worst-phase row (the phases that reach it); empty: the study's phases.
-    #[serde(default)]
-    pub phases_deg: String,
-    /// The tension factor f of the rope that reaches a worst-rope row
-    /// (`…/rope`, docs/model.md eq. (54)); on a simulated row of a cell of
-    /// eq. (54d) other than the mean rope's (never reported, but kept in the
-    /// journal), the cell's factor f_k; empty for the mean rope.
-    #[serde(default)]
-    pub tension_factor: Option<f64>,
-}
-
-impl LoadRow {
-    /// A row of `order` at `load_kg` and `amplitude_mm` with no result yet.
-    pub(crate) fn pending(load_kg: f64, order: String, amplitude_mm: f64, phases_deg: String) -> Self {
-        LoadRow {
-            load_kg,
-            order,
-            amplitude_mm,
-            max_abs_midspan_mm: None,
-            time_of_max_s: None,
-            f1_min_hz: None,
-            f1_max_hz: None,
-            max_tension_kn: None,
-            status: String::new(),
-            phases_deg,
-            tension_factor: None,
-        }
-    }
-
-    /// The row with its result: the maximum `max_m` [m] at `time_s` [s], the
-    /// f₁ range [Hz] and the largest rope tension [N] of the case.
-    fn with_result(self, max_m: f64, time_s: f64, f1_hz: (f64, f64), max_tension_n: f64) -> Self {
-        LoadRow {
-            max_abs_midspan_mm: Some(max_m * 1e3),
-            time_of_max_s: Some(time_s),
-            f1_min_hz: Some(f1_hz.0),
-            f1_max_hz: Some(f1_hz.1),
-            max_tension_kn: Some(max_tension_n / 1e3),
-            status: "ok".into(),
-            ..self
-        }
-    }
-
-    /// The row of a case that could not run, with why (CSV-safe).
-    pub(crate) fn failed(self, why: &str) -> Self {
-        LoadRow {
-            status: why.replace(['\n', ','], " "),
-            ..self
-        }
-    }
-}
+pub use super::row::{COLUMNS, LoadRow};
 
 /// One simulated (load, order) pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -124,7 +46,7 @@ impl Task {
 pub fn tasks(study: &Study) -> Vec<Task> {
     // Each cell of the deviation (one without, or for a balanced tail) on
     // its own payloads, the cells in ascending factor (eq. (54d)).
-    super::deviation::simulated(study)
+    crate::study::deviation::simulated(study)
         .into_iter()
         .flat_map(|(cell, loads)| cell_tasks(study, cell.factor, loads))
         .collect()
@@ -222,7 +144,7 @@ fn degrees(phases: &[f64]) -> String {
 /// phase, then (combined) all orders at the study's phases (`all`), at their
 /// worst phases (`worst`) and at each random sample (`all#k`); each at every
 /// sweep amplitude (linear scaling).
-fn run_envelope_task(study: &Study, task: &Task) -> Vec<LoadRow> {
+fn run_envelope_task(study: &Study, families: Option<&FamilyCache>, task: &Task) -> Vec<LoadRow> {
     let spec = &study.sweep;
     let amps = &spec.amplitudes;
     let a0 = amps[0];
@@ -253,7 +175,8 @@ fn run_envelope_task(study: &Study, task: &Task) -> Vec<LoadRow> {
                 payload: task.load,
                 orders: orders.clone(),
             };
-            crate::solve::envelope::simulate_envelope(study, &case, &samples).map_err(|e| format!("failed: {e}"))
+            crate::solve::envelope::simulate_envelope_shared(study, &case, &samples, families)
+                .map_err(|e| format!("failed: {e}"))
         });
     let mut rows = Vec::new();
     for (i, (label, sample_phases)) in labels.iter().enumerate() {
@@ -293,19 +216,20 @@ fn run_envelope_task(study: &Study, task: &Task) -> Vec<LoadRow> {
 /// [`crate::solve::envelope::simulate_worst`]; otherwise every row of
 /// [`run_task`]. The largest of these is the largest of the task's rows
 /// (the uncertainty bands need nothing else).
-pub(crate) fn run_bounding_task(study: &Study, task: &Task) -> Vec<LoadRow> {
-    let study = &*super::deviation::rope_study(study, task.factor);
-    in_cell(bounding_rows(study, task), task.factor)
+/// `families`: the Magnus stages shared by the loads of a band case.
+pub(crate) fn run_bounding_task(study: &Study, families: Option<&FamilyCache>, task: &Task) -> Vec<LoadRow> {
+    let study = &*crate::study::deviation::rope_study(study, task.factor);
+    in_cell(bounding_rows(study, families, task), task.factor)
 }
 
 /// [`run_bounding_task`] with the cell's study given.
-fn bounding_rows(study: &Study, task: &Task) -> Vec<LoadRow> {
+fn bounding_rows(study: &Study, families: Option<&FamilyCache>, task: &Task) -> Vec<LoadRow> {
     let spec = &study.sweep;
     // Without the combined case the sweep reports each order alone, and
     // the all-orders envelope would stand above every row it has.
     let bounded = spec.orders.len() == 1 || spec.combined;
     if task.choice != OrderChoice::Worst || !bounded {
-        return run_task_of(study, task);
+        return run_task_of(study, families, task);
     }
     let (amps, a0) = (&spec.amplitudes, spec.amplitudes[0]);
     let orders = orders_of(study, task, a0);
@@ -321,7 +245,7 @@ fn bounding_rows(study: &Study, task: &Task) -> Vec<LoadRow> {
                 payload: task.load,
                 orders,
             };
-            crate::solve::envelope::simulate_worst(study, &case).map_err(|e| format!("failed: {e}"))
+            crate::solve::envelope::simulate_worst_shared(study, &case, families).map_err(|e| format!("failed: {e}"))
         });
     amps.iter()
         .map(|&a| match &outcome {
@@ -338,14 +262,14 @@ fn bounding_rows(study: &Study, task: &Task) -> Vec<LoadRow> {
 
 /// Rows of one task: one per amplitude.
 pub(crate) fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
-    let study = &*super::deviation::rope_study(study, task.factor);
-    in_cell(run_task_of(study, task), task.factor)
+    let study = &*crate::study::deviation::rope_study(study, task.factor);
+    in_cell(run_task_of(study, None, task), task.factor)
 }
 
 /// [`run_task`] with the cell's study given.
-fn run_task_of(study: &Study, task: &Task) -> Vec<LoadRow> {
+fn run_task_of(study: &Study, families: Option<&FamilyCache>, task: &Task) -> Vec<LoadRow> {
     if task.choice == OrderChoice::Worst {
-        return run_envelope_task(study, task);
+        return run_envelope_task(study, families, task);
     }
     let amps = &study.sweep.amplitudes;
     let a0 = amps[0];
@@ -362,7 +286,7 @@ fn run_task_of(study: &Study, task: &Task) -> Vec<LoadRow> {
                 payload: task.load,
                 orders: orders.clone(),
             };
-            simulate_cycle(study, &case, false).map_err(|e| format!("failed: {e}"))
+            simulate_cycle_shared(study, &case, false, families).map_err(|e| format!("failed: {e}"))
         });
     amps.iter()
         .map(|&a| {
@@ -434,11 +358,11 @@ mod tests {
         };
         let mut s = study();
         s.sweep.combined = true;
-        let (bound, all) = (run_bounding_task(&s, &task), run_task(&s, &task));
+        let (bound, all) = (run_bounding_task(&s, None, &task), run_task(&s, &task));
         assert_eq!(bound.iter().map(|r| r.order.as_str()).collect::<Vec<_>>(), ["worst"]);
         assert!(largest(&bound) >= largest(&all) * (1.0 - 1e-6), "{bound:?} vs {all:?}");
         s.sweep.combined = false;
-        let (bound, all) = (run_bounding_task(&s, &task), run_task(&s, &task));
+        let (bound, all) = (run_bounding_task(&s, None, &task), run_task(&s, &task));
         assert_eq!(bound, all);
         assert_eq!(bound.iter().map(|r| r.order.as_str()).collect::<Vec<_>>(), ["2", "3"]);
     }

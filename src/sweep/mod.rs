@@ -13,6 +13,7 @@ pub mod load;
 pub mod orders;
 pub mod phases;
 pub mod resonance;
+pub mod row;
 pub mod uncertainty;
 
 pub use crate::progress::{Progress, Silent};

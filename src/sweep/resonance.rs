@@ -5,8 +5,8 @@
 //! integration: instant.
 
 use crate::model::catenary::moving_string_frequency;
+use crate::model::drive::{Case, Drive};
 use crate::model::excitation::order_frequency_hz;
-use crate::solve::cycle::{Case, Drive};
 use crate::study::Study;
 use std::f64::consts::PI;
 
@@ -61,14 +61,7 @@ pub const MODES: u32 = 3;
 
 /// Constant-speed c² [m²/s²] of a payload (start of stage 2).
 fn constant_speed_c2(study: &Study, load: f64) -> f64 {
-    let drive = Drive::new(
-        study,
-        &Case {
-            payload: load,
-            orders: vec![],
-        },
-    );
-    drive.catenary_tension(1, study.profile.boundaries()[1]) / study.ropes.rho
+    super::frequency::operating_point(study, load).0
 }
 
 /// Zeros of g on a sampled axis by linear interpolation.
@@ -119,7 +112,7 @@ pub fn map(study: &Study) -> ResonanceMap {
         for &load in &loads {
             cs.push(moving_string_frequency(n, constant_speed_c2(study, load), v, l));
             let drive = Drive::new(
-                study,
+                study.catenary_inputs(),
                 &Case {
                     payload: load,
                     orders: vec![],

@@ -16,6 +16,7 @@
 use super::journal::Journal;
 use super::load::{self, LoadRow, Task};
 use super::{Progress, map_cases};
+use crate::solve::family::FamilyCache;
 use crate::study::Study;
 use crate::study::uncertainty::{Parameter, UncertaintySpec};
 
@@ -78,14 +79,27 @@ pub fn case_study(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Resu
     s.solver.rtol = spec.rtol;
     s.solver.magnus_accelerating_stages = spec.magnus_accelerating_stages;
     s.uncertainty = None;
-    let mut s = crate::study::revalidate(s).map_err(|e| e.to_string())?;
-    if spec.magnus_accelerating_stages {
-        // Every load of the case shares its Magnus stages (eq. (33f)).
+    crate::study::revalidate(s).map_err(|e| e.to_string())
+}
+
+/// A case ready to run: its study and, with Magnus stages, the cache of
+/// the stages every load of the case shares (eq. (33f)); runtime state
+/// kept beside the study, not in it.
+pub struct BuiltCase {
+    pub study: Study,
+    pub families: Option<FamilyCache>,
+}
+
+/// The [`case_study`] of `values` with its empty [`FamilyCache`] over the
+/// band's loads.
+pub fn build_case(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Result<BuiltCase, String> {
+    let s = case_study(study, spec, values)?;
+    let families = spec.magnus_accelerating_stages.then(|| {
         let lo = spec.loads.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = spec.loads.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        s.solver.stage_families = Some(std::sync::Arc::new(crate::solve::family::FamilyCache::new(&s, lo, hi)));
-    }
-    Ok(s)
+        FamilyCache::new(&s, lo, hi)
+    });
+    Ok(BuiltCase { study: s, families })
 }
 
 /// One simulation of the bands: a load-sweep task of one case.
@@ -150,9 +164,9 @@ pub fn id(journal: &Journal, c: &Case, t: &CaseTask, spec: &UncertaintySpec) -> 
 }
 
 /// The rows of one task (failed rows when its case has no valid study).
-fn run_one(built: &Result<Study, String>, t: &CaseTask, spec: &UncertaintySpec) -> Vec<LoadRow> {
+fn run_one(built: &Result<BuiltCase, String>, t: &CaseTask, spec: &UncertaintySpec) -> Vec<LoadRow> {
     match built {
-        Ok(s) => load::run_bounding_task(s, &t.task),
+        Ok(c) => load::run_bounding_task(&c.study, c.families.as_ref(), &t.task),
         Err(why) => {
             vec![LoadRow::pending(t.task.load, t.task.label(), spec.amplitude * 1e3, String::new()).failed(why)]
         }
@@ -170,7 +184,7 @@ pub fn run_tasks(
     journal: Option<&Journal>,
 ) -> crate::Result<Vec<Vec<LoadRow>>> {
     let cases = cases(study, spec);
-    let built: Vec<Result<Study, String>> = cases.iter().map(|c| case_study(study, spec, &c.values)).collect();
+    let built: Vec<Result<BuiltCase, String>> = cases.iter().map(|c| build_case(study, spec, &c.values)).collect();
     progress.start(tasks.len() as u64, "uncertainty bands");
     let rows = map_cases(tasks, parallel, progress, |t| match journal {
         Some(j) => {
@@ -356,9 +370,9 @@ const REFINE_WIDTH: f64 = 1.5e-3;
 /// The worst-case amplitude [mm] of a case at payload `load` [kg] for the
 /// mean rope: the largest row of the tasks `at` moved to `load` (None if
 /// the load cannot run).
-fn mean_rope_at(s: &Study, at: &[Task], load: f64) -> Option<f64> {
+fn mean_rope_at(c: &BuiltCase, at: &[Task], load: f64) -> Option<f64> {
     at.iter()
-        .flat_map(|t| load::run_bounding_task(s, &Task { load, ..*t }))
+        .flat_map(|t| load::run_bounding_task(&c.study, c.families.as_ref(), &Task { load, ..*t }))
         .map(|r| r.max_abs_midspan_mm)
         .try_fold(f64::MIN, |m, v| v.map(|v| m.max(v)))
 }
@@ -371,8 +385,9 @@ fn mean_rope_at(s: &Study, at: &[Task], load: f64) -> Option<f64> {
 /// local maximum: a resonance peak narrower than the step is found if the
 /// grid point nearest it is the best). Returns (peak [mm], its load [kg],
 /// the simulated rope's tension factor there); None if the case failed.
-pub fn refine(s: &Study, rows: &[LoadRow]) -> Option<(f64, f64, f64)> {
-    let cells = super::deviation::simulated(s);
+pub fn refine(c: &BuiltCase, rows: &[LoadRow]) -> Option<(f64, f64, f64)> {
+    let s = &c.study;
+    let cells = crate::study::deviation::simulated(s);
     let mut best: Option<(f64, f64, usize)> = None;
     for (k, (cell, simulated)) in cells.iter().enumerate() {
         // The tasks cover the widest case's windows; this case's own reach
@@ -403,7 +418,7 @@ pub fn refine(s: &Study, rows: &[LoadRow]) -> Option<(f64, f64, f64)> {
         .filter(|t| t.load == at_load && t.factor == cell.factor)
         .collect();
     let (load, v) = crate::golden::maximise(lo, hi, REFINE_WIDTH * (hi - lo), |l| {
-        mean_rope_at(s, &at, l).unwrap_or(f64::MIN)
+        mean_rope_at(c, &at, l).unwrap_or(f64::MIN)
     });
     Some(if v > value {
         (v, load, cell.factor)
@@ -427,16 +442,16 @@ pub fn summarise(
     let mut it = rows.into_iter();
     for c in &cases {
         let rows: Vec<LoadRow> = it.by_ref().take(per_case.max(1)).flatten().collect();
-        grouped.push((c, case_study(study, spec, &c.values), rows));
+        grouped.push((c, build_case(study, spec, &c.values), rows));
     }
     progress.start(grouped.len() as u64, "uncertainty peaks");
     let mut results = map_cases(&grouped, parallel, progress, |(c, built, rows)| {
-        let Ok(s) = built else {
+        let Ok(b) = built else {
             return CaseResult::of(c, spec, rows);
         };
-        let mut r = CaseResult::of(c, spec, &super::deviation::fold(s, rows.clone()));
+        let mut r = CaseResult::of(c, spec, &super::deviation::fold(&b.study, rows.clone()));
         if r.peak_mm.is_some()
-            && let Some((v, load, factor)) = refine(s, rows)
+            && let Some((v, load, factor)) = refine(b, rows)
         {
             r.peak_mm = Some(v.max(r.peak_mm.unwrap_or(v)));
             r.peak_load_kg = Some(load);

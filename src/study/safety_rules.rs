@@ -65,7 +65,7 @@ pub fn table() -> Result<&'static [SafetyRule]> {
         .get_or_init(|| toml::from_str::<Table>(TEXT).map(|t| t.rule).map_err(|e| e.to_string()))
         .as_deref()
         .map_err(|e| Error::Parse {
-            path: "src/limits/safety_rules.toml".into(),
+            path: "src/study/safety_rules.toml".into(),
             message: e.clone(),
         })
 }
