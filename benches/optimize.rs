@@ -75,7 +75,7 @@ fn design_evaluation_p16_101_loads(bencher: divan::Bencher) {
     });
 }
 
-/// The robust preload search of issue 13: all orders at their worst phases,
+/// The robust preload search: all orders at their worst phases,
 /// ±10 % rope tension deviation, thresholds 175 and 50 mm, preload 0–20 000
 /// kg (1000 kg coarse step, 10 kg resolution), on the operating range at
 /// the sweep's load step; the scan reads one continued sweep (docs/model.md

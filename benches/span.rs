@@ -1,9 +1,9 @@
 //! Benchmarks of the span model (vertical rope, drum-winder catenary): the
 //! right-hand side at 60 modes with a guided conveyance, in its integrated
-//! form (docs/model.md eq. (27b)) beside the nine moments as defined (the
-//! form before it, kept as `Span::derivative_full`), one P19 vertical-rope
-//! cycle (120 s, 60 modes, rtol 1e-7, all orders), the case of one
-//! P19 lifting cycle of order 2 at rtol 1e-9, one P19 catenary cycle and one
+//! form (docs/model.md eq. (27b)) beside the nine moments as defined
+//! (`Span::derivative_full`), one P19 vertical-rope cycle (120 s, 60 modes,
+//! rtol 1e-7, all orders), one P19 lifting cycle of order 2 at rtol 1e-9,
+//! one P19 catenary cycle and one
 //! P16 coupled vertical-rope cycle (48 + 4 + 1 modes). Each bench checks its
 //! result so a fast wrong answer cannot pass unnoticed.
 //!
@@ -74,9 +74,8 @@ fn p19_vertical_lifting_order2_rtol_1e9(bencher: divan::Bencher) {
     assert_eq!(case.orders.len(), 1);
     bencher.bench_local(|| {
         let r = simulate_span(&s, &case, SpanKind::Vertical, None, false).expect("cycle runs");
-        // The converged maximum (rtol 1e-12: 38.5959599 mm) to 1e-8 m; the
-        // baseline (commit 885c090) gave 38.5947 mm, 3.2e-5 low, from its
-        // cubic interpolant between steps (docs/model.md §9).
+        // The converged maximum (rtol 1e-12: 38.5959599 mm) to 1e-8 m, with
+        // the maxima between steps of docs/model.md eq. (33b).
         assert!((r.max_abs_midspan - 0.0385959599).abs() < 1e-8, "{}", r.max_abs_midspan);
         r
     });

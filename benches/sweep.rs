@@ -1,4 +1,4 @@
-//! Benchmark of the full P16 load sweep (issue: 0–30 000 kg at 50 kg,
+//! Benchmark of the full P16 load sweep (0–30 000 kg at 50 kg,
 //! orders 1–3 one at a time, 1 mm, 10 modes: 1803 cycles), on 1 and 2
 //! threads, with the result checked.
 //!
@@ -70,7 +70,7 @@ fn bundled(name: &str) -> study::Study {
     study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("studies/{name}.toml"))).expect("bundled study")
 }
 
-/// The robust load sweep of issue 13: 601 loads (0–30 000 kg at 50 kg),
+/// The robust load sweep: 601 loads (0–30 000 kg at 50 kg),
 /// orders 1–3 at 1 mm, worst phases, ±10 % rope tension deviation (the
 /// load grid extended to cover the windows of eq. (54), wider for the
 /// physical law, whose window counts the rope's weight). Target: ≤ 10 s on

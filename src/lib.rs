@@ -13,20 +13,30 @@
 //! ```text
 //! studies/<name>.toml
 //!   │ study::load        raw serde structs (deny_unknown_fields)  -> StudyFile
-//!   │ study::validate    SI units, ranges, cross-field checks      -> Study
+//!   │ study::validate    SI units, ranges, cross-field checks      -> Study (data only)
 //!   │ model::*           kinematics, tension, excitation, catenary, span, vertical rope
 //!   │ solve::*           ODE integration of one case               -> CycleResult
 //!   │ sweep::*, limits, optimize::*   sweeps, tension checks, design search
-//!   └ cli::*             check / simulate / sweep / optimize / evaluate / run -> reports/<name>/
+//!   │ analysis::*        every analysis a command runs, with its verdicts
+//!   └ report::*          Markdown/HTML report, charts, manifest    -> reports/<name>/
 //! ```
 //!
-//! Module map: [`study`] (input), [`model`] (physics), [`solve`]
-//! (integration), [`sweep`] (load sweeps, resonance map, random phases),
-//! [`limits`] (rope-tension criteria and the safety-factor rule table),
-//! [`optimize`] (tolerances, preload search, multi-variable design, external
-//! drivers), [`chart`] and [`report`] (figures, Markdown/HTML, manifest),
-//! [`output`] (atomic file writing, CSV), [`cli`] (commands), [`error`] (the
-//! one error type).
+//! **Entry point: [`analysis`].** A study loaded with [`study::load`] is
+//! run by [`analysis::run`] (what `hoist run` does: the cases, the sweep,
+//! the convergence check, the design searches and the verdict per
+//! criterion) or by the narrower [`analysis::simulate`],
+//! [`analysis::sweep`] and [`analysis::optimize`]; [`report`] writes what
+//! they return. The binary `hoist` (its command line in `src/cli/`, not
+//! part of the library) only parses arguments, calls these and prints.
+//!
+//! Module map: [`study`] (input, and the data a validated study holds),
+//! [`model`] (physics), [`solve`] (integration of one case), [`sweep`]
+//! (load sweeps, resonance map, random phases, uncertainty bands),
+//! [`limits`] (rope-tension checks), [`optimize`] (tolerances, preload
+//! search, multi-variable design, external drivers), [`analysis`] (the
+//! analyses and their verdicts), [`report`] and [`chart`] (Markdown/HTML,
+//! figures, manifest), [`output`] (atomic file writing, CSV),
+//! [`progress`] (progress reporting), [`error`] (the one error type).
 //!
 //! Physics and equation numbers follow `docs/model.md` (its §14 gives the
 //! full references of the two source papers, [P16] and [P19]); the checks
@@ -34,7 +44,6 @@
 
 pub mod analysis;
 pub mod chart;
-pub mod cli;
 pub mod error;
 pub mod golden;
 pub mod grid;

@@ -1,12 +1,14 @@
 //! The `hoist` command: parse the command line, run, map the outcome to an
 //! exit code (0 pass, 1 a criterion fails, 2 invalid input or error).
 
+mod cli;
+
 use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let cli = hoist::cli::Cli::parse();
-    match hoist::cli::run(cli) {
+    let cli = cli::Cli::parse();
+    match cli::run(cli) {
         Ok(outcome) => ExitCode::from(outcome.exit_code()),
         Err(e) => {
             let message = e.to_string();

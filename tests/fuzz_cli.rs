@@ -1,4 +1,4 @@
-//! Property test of command-line values (issue 7, item 1): random values
+//! Property test of command-line values: random values
 //! for the numeric and enumerated options of `simulate`, `optimize` and
 //! `evaluate` never panic. Every run exits 0, 1 or 2; a usage error (2)
 //! names the option or the file and says what is allowed. The number of
@@ -70,6 +70,38 @@ fn small_study(dir: &std::path::Path) -> std::path::PathBuf {
     path
 }
 
+/// Whether the `error:` line of `err` names one of `names` (an option or a
+/// file) and says what is allowed, in a format the binary prints: the
+/// engine's `OPTION = VALUE: ALLOWED` and `FILE: FIELD = VALUE: ALLOWED`
+/// (`hoist::Error::Usage`, `Invalid`; the option may stand in the field or
+/// the value), `FILE: MESSAGE` (`Parse`: the JSON or TOML parser's message),
+/// or clap's `invalid value 'VALUE' for 'OPTION <…>'` with the parser's
+/// reason after `: ` or a `[possible values: …]` list, and `a value is
+/// required for 'OPTION <…>'`.
+fn names_and_explains(err: &str, names: &[&str]) -> bool {
+    let Some(line) = err.lines().find_map(|l| l.strip_prefix("error: ")) else {
+        return false;
+    };
+    let required = line.starts_with("a value is required for '");
+    let clap = required || line.starts_with("invalid value '");
+    names.iter().any(|&name| {
+        let Some(at) = line.find(name) else {
+            return false;
+        };
+        let after = &line[at + name.len()..];
+        if clap {
+            let reason = after.split_once("': ").is_some_and(|(_, why)| !why.trim().is_empty());
+            line.contains(&format!("'{name} <")) && (reason || required || err.contains("[possible values: "))
+        } else if name.ends_with(".toml") || name.ends_with(".json") {
+            after.split_once(": ").is_some_and(|(_, why)| !why.trim().is_empty())
+        } else {
+            line.split_once(" = ")
+                .and_then(|(_, rest)| rest.split_once(": "))
+                .is_some_and(|(_, allowed)| !allowed.trim().is_empty())
+        }
+    })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: std::env::var("HOIST_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(40), failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/regressions/fuzz_cli.txt"))), .. ProptestConfig::default() })]
 
@@ -114,11 +146,11 @@ proptest! {
         prop_assert!(matches!(code, Some(0..=2)), "{c:?}: exit {code:?}: {err}");
         prop_assert!(!err.contains("panicked"), "{c:?}: {err}");
         if code == Some(2) {
+            let mut names: Vec<&str> = named.iter().map(String::as_str).collect();
+            names.push("small.toml");
             prop_assert!(
-                named.iter().any(|n| err.contains(n.as_str()))
-                    || err.contains("small.toml")
-                    || err.contains("error:"),
-                "{c:?}: the error must name the option or file: {err}"
+                names_and_explains(&err, &names),
+                "{c:?}: the error must name the option or file and say what is allowed: {err}"
             );
         }
     }

@@ -1,6 +1,7 @@
-//! The exact constant-speed stage agrees with full time stepping
-//! (the sweeps issue allows it if they agree to 0.5 %; they agree far
-//! better), and is used only where the stage is linear time-invariant.
+//! The exact constant-speed stage agrees with full time stepping (within
+//! 1e-4 of the maximum at the study's rtol; 1e-7 at rtol 1e-11 when the
+//! tension drifts over the stage), and is used only where the stage is
+//! linear time-invariant or its tension drifts by at most 10 %.
 
 mod common;
 
@@ -70,10 +71,7 @@ fn exact_stage_with_damping_and_paper_phase() {
 /// (rtol 1e-11, so that the time-stepped stages contribute about 1e-9) it
 /// agrees with time stepping of the whole cycle to 1e-7 of the maximum
 /// (5.8e-8 seen: the septic interpolation (33d) at the step limit; at half
-/// of it 3.9e-9), with and without damping, one order and all orders. The
-/// frozen-tension blocks used before were 2.5e-5 off at 3000 kg, all
-/// orders at their worst phases, and the exponential midpoint rule after
-/// them 2.2e-8.
+/// of it 3.9e-9), with and without damping, one order and all orders.
 #[test]
 fn drifting_tension_matches_time_stepping() {
     let base = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
@@ -104,10 +102,9 @@ fn drifting_tension_matches_time_stepping() {
 
 /// Near the 10 % limit: tail ropes of 7.0 kg/m (against the balanced
 /// 10.27) make T_c fall by about 8.9 % over the stage at 0 kg. With the
-/// Magnus correction of eq. (33c) the error no longer grows with the drift
+/// Magnus correction of eq. (33c) the error does not grow with the drift
 /// rate: against time stepping at rtol 1e-11 it is within 1e-7 of the
-/// maximum (2.4e-8 seen; the exponential midpoint rule was 4.8e-7 off at
-/// 3000 kg, order 3).
+/// maximum (2.4e-8 seen).
 #[test]
 fn a_drift_near_the_limit_stays_within_1e_7() {
     let mut s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
@@ -127,15 +124,28 @@ fn a_drift_near_the_limit_stays_within_1e_7() {
 }
 
 /// A tail far off balance (6 kg/m: T_c falls by about 11.7 % over the
-/// stage) is beyond the 10 % limit: it is time-stepped.
+/// stage) is beyond the 10 % limit: it is time-stepped (no propagated
+/// interval), and accurately: within 1e-6 of the maximum (4.4e-8 seen) of an independent
+/// reference, time stepping at rtol 1e-11 (a thousand times tighter than
+/// the study's).
 #[test]
 fn not_used_when_the_tension_varies_much() {
     let mut s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
     s.ropes.rho_tail = 6.0;
     let s = study::revalidate(s).unwrap();
-    let (a, b, intervals) = both(&s, 0.0, vec![Order::new(2, 1e-3)]);
+    let orders = vec![Order::new(2, 1e-3)];
+    let (a, _, intervals) = both(&s, 0.0, orders.clone());
     assert_eq!(intervals, 0);
-    assert!((a - b).abs() < 1e-12 * b);
+    let mut tight = s.clone();
+    tight.solver.exact_constant_speed = false;
+    tight.solver.rtol = 1e-11;
+    let reference = simulate_cycle(&tight, &Case { payload: 0.0, orders }, false)
+        .unwrap()
+        .max_abs_midspan;
+    assert!(
+        (a - reference).abs() < 1e-6 * reference,
+        "time-stepped {a} vs rtol 1e-11 {reference}"
+    );
 }
 
 /// The drifting stage's propagation alone (eq. (33c)): the state at the

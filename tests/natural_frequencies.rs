@@ -61,8 +61,11 @@ fn moving_string_exact_values() {
 fn moving_string_galerkin_converges() {
     let c2 = T / RHO;
     let exact: Vec<f64> = (1..=3).map(|n| moving_string_frequency(n, c2, V, L)).collect();
-    // An independent Galerkin re-implementation: N = 4 → 1.58272 / 3.16602 / 4.74999,
-    // N = 10 → 1.58269 / 3.16542 / 4.74817.
+    // Regression pin (docs/validation.md 3.3): the N-mode Galerkin values
+    // recorded to 5 decimals, N = 4 → 1.58272 / 3.16602 / 4.74999, N = 10 →
+    // 1.58269 / 3.16542 / 4.74817; their source is not in the repository.
+    // The independent reference is eq. (21) (`moving_string_frequency`),
+    // checked below with the error falling as modes are added.
     let f4 = galerkin_frequencies(4, c2, V, 3);
     let f10 = galerkin_frequencies(10, c2, V, 3);
     for (got, want) in f4.iter().zip([1.58272, 3.16602, 4.74999]) {

@@ -29,9 +29,9 @@ const PINS: [(&str, &[(&str, &str)]); 3] = [
         "p16-reproduction",
         &[
             ("amplitude", "pass"),
-            // Flipped to fail with the worst-phase criterion (issue 13): all
-            // orders at their worst phases reach 183.14 mm at 3000 kg, against
-            // 172.55 mm at zero phase.
+            // FAIL under the worst-phase criterion (`criteria.phases =
+            // "worst"`, the default): all orders at their worst phases reach
+            // 183.14 mm at 3000 kg (172.55 mm at zero phase).
             ("sweep_amplitude", "fail"),
             ("convergence", "pass"),
             ("rope_safety_factor", "not_checked"),

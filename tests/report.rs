@@ -39,8 +39,8 @@ fn html_is_self_contained_and_carries_the_json_numbers() {
     let study = quick_study(dir.path());
     let out = kept_out("quick");
     let run = common::hoist_run(&study, &out);
-    let code = run.status.code().unwrap();
-    assert!(code == 0 || code == 1, "{}", String::from_utf8_lossy(&run.stderr));
+    // the exit code follows the verdicts written in summary.json
+    common::assert_run_exit(&run, &out);
 
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
@@ -85,8 +85,13 @@ fn html_is_self_contained_and_carries_the_json_numbers() {
     assert!(manifest["steps"].as_array().unwrap().len() >= 4);
     assert!(manifest["finished_utc"].as_str().unwrap() >= manifest["started_utc"].as_str().unwrap());
 
-    // and a real browser renders it: no errors, every chart visible
-    browser::check_report(&out, charts);
+    // and a real browser renders it: no errors, every chart visible (skipped,
+    // with a message, only when no Chromium is found and HOIST_REQUIRE_BROWSER
+    // is not 1)
+    match browser::check_report(&out, charts) {
+        Ok(browser::Checked::Rendered | browser::Checked::Skipped) => {}
+        Err(e) => panic!("browser check of {}: {e}", out.display()),
+    }
 }
 
 #[test]
@@ -253,5 +258,8 @@ fn drum_winder_report_end_to_end() {
             "{header}"
         );
     }
-    browser::check_report(&out, charts);
+    match browser::check_report(&out, charts) {
+        Ok(browser::Checked::Rendered | browser::Checked::Skipped) => {}
+        Err(e) => panic!("browser check of {}: {e}", out.display()),
+    }
 }

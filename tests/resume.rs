@@ -27,7 +27,7 @@ fn killed_sweep_resumes_to_identical_results() {
         .replace("frequency_points = 300", "frequency_points = 4");
     std::fs::write(&study, text).unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    let journal = a.join(hoist::cli::sweep::JOURNAL);
+    let journal = a.join(hoist::sweep::journal::JOURNAL);
 
     // 1. start, wait for ≥ 100 finished tasks, kill
     let mut child = sweep(&study, &a)
@@ -58,9 +58,12 @@ fn killed_sweep_resumes_to_identical_results() {
         "a killed sweep must not leave final files"
     );
 
-    // 2. resume to completion; 3. an uninterrupted run
-    assert!(sweep(&study, &a).status().unwrap().code().unwrap() <= 1);
-    assert!(sweep(&study, &b).status().unwrap().code().unwrap() <= 1);
+    // 2. resume to completion; 3. an uninterrupted run; each exits as the
+    // verdict of its sweep_summary.json says
+    for out in [&a, &b] {
+        let run = sweep(&study, out).output().unwrap();
+        common::assert_sweep_exit(&run, out);
+    }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(a.join("sweep_summary.json")).unwrap()).unwrap();
     assert!(

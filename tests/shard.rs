@@ -86,13 +86,14 @@ fn three_shards_merge_to_the_unsharded_sweep() {
             &d.join("m"),
         ],
     );
-    assert!(
-        merged.status.code().unwrap() <= 1,
-        "{}",
-        String::from_utf8_lossy(&merged.stderr)
-    );
+    common::assert_sweep_exit(&merged, &d.join("m"));
     let whole = hoist(&["sweep", "--no-charts"], &[&study, Path::new("--out"), &d.join("u")]);
-    assert!(whole.status.code().unwrap() <= 1);
+    common::assert_sweep_exit(&whole, &d.join("u"));
+    assert_eq!(
+        merged.status.code(),
+        whole.status.code(),
+        "merged and unsharded verdicts"
+    );
     for f in [
         "load_sweep.csv",
         "load_sweep.json",

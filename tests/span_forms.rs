@@ -1,12 +1,12 @@
 //! The integrated form of the span model's field terms (docs/model.md
 //! eq. (27b)) against the nine moments as defined, on the P19 cases: the
 //! committed P19 summary (which `tests/committed_reports.rs` holds equal to a
-//! fresh run) agrees within 1e-4 relative with the same numbers computed
-//! before the change (`tests/fixtures/p19_before_integrated_form.json`, the
-//! revision before it with today's maxima between steps, eq. (33b), but its
-//! fixed rate tolerances: the difference, at most 2.3e-5, holds the change
-//! to rate tolerances that follow f₁(t) as well, docs/model.md §9), for
-//! both spans, both directions and both phase laws. The right-hand sides
+//! fresh run) agrees within 1e-4 relative with the same numbers from the
+//! nine moments as defined (`tests/fixtures/p19_before_integrated_form.json`:
+//! that form with the maxima between steps of eq. (33b) and fixed rate
+//! tolerances; the difference, at most 2.3e-5, also holds the rate
+//! tolerances that follow f₁(t), docs/model.md §9), for both spans, both
+//! directions and both phase laws. The right-hand sides
 //! themselves agree to rounding (`model::span` unit tests).
 
 use serde_json::Value;

@@ -208,8 +208,8 @@ fn hoist_sweep_writes_csv_json_and_charts() {
         .arg(&out)
         .output()
         .unwrap();
-    let code = status.status.code().unwrap();
-    assert!(code == 0 || code == 1, "{}", String::from_utf8_lossy(&status.stderr));
+    // the exit code follows the verdict written in sweep_summary.json
+    common::assert_sweep_exit(&status, &out);
     let csv = std::fs::read_to_string(out.join("load_sweep.csv")).unwrap();
     let mut lines = csv.lines();
     assert_eq!(

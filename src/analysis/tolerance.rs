@@ -65,8 +65,7 @@ pub struct ThresholdPlan {
     /// Under the worst-phase criterion: the exact plan on the phase envelope.
     pub exact: Option<EnvelopePlan>,
     /// Under the worst-phase criterion, for comparison: the plan from each
-    /// order's maximum at the study's phases (what the engine specified
-    /// before the worst-phase criterion; not a bound for every phase).
+    /// order's maximum at the study's phases (not a bound for every phase).
     pub study_phase_mm: Option<Vec<OrderTolerance>>,
 }
 

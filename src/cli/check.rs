@@ -2,8 +2,8 @@
 //! warnings (`study::warnings`); `--strict` makes a warning an error.
 
 use super::Outcome;
-use crate::error::{Error, Result};
-use crate::study::{self, derived};
+use hoist::error::{Error, Result};
+use hoist::study::{self, derived};
 use std::path::Path;
 
 pub fn run(path: &Path, json: bool, strict: bool) -> Result<Outcome> {
@@ -17,7 +17,7 @@ pub fn run(path: &Path, json: bool, strict: bool) -> Result<Outcome> {
         }
         println!("{}", serde_json::to_string_pretty(&v).expect("json"));
     } else {
-        print!("{}", crate::report::inputs::render(&study, &d));
+        print!("{}", hoist::report::inputs::render(&study, &d));
     }
     if strict && !warnings.is_empty() {
         return Err(Error::Invalid {

@@ -10,10 +10,10 @@
 //! results file says `FAIL`, Dakota's failure capturing), 2 invalid input.
 
 use super::Outcome;
-use crate::error::{Error, Result};
-use crate::optimize::design::Space;
-use crate::optimize::external::{self, Format};
-use crate::output::write_atomic;
+use hoist::error::{Error, Result};
+use hoist::optimize::design::Space;
+use hoist::optimize::external::{self, Format};
+use hoist::output::write_atomic;
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -52,10 +52,10 @@ fn required(v: &Option<PathBuf>, name: &str) -> Result<PathBuf> {
 pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     let params_path = required(&args.params.clone().or(args.params_pos.clone()), "--params")?;
     let results_path = required(&args.results.clone().or(args.results_pos.clone()), "--results")?;
-    let study = crate::study::load(&args.study)?;
-    let winder = study.kind == crate::study::HoistKind::DrumWinder;
+    let study = hoist::study::load(&args.study)?;
+    let winder = study.kind == hoist::study::HoistKind::DrumWinder;
     if winder {
-        crate::analysis::winder_design::check_linear(&study)?;
+        hoist::analysis::winder_design::check_linear(&study)?;
     }
     let format = args.format.unwrap_or(
         if params_path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
@@ -78,13 +78,13 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
                 allowed: "must be a finite number > 0".into(),
             });
         }
-        None => crate::output::mm_of(study.design.thresholds[0]),
+        None => hoist::output::mm_of(study.design.thresholds[0]),
     };
     let design = external::design_of(&params, Space::from_study(&study).baseline, &params_path)?;
     let e = if winder {
-        crate::analysis::winder_design::evaluate_design(&study, threshold, design)
+        hoist::analysis::winder_design::evaluate_design(&study, threshold, design)
     } else {
-        crate::analysis::design::evaluate_design(&study, threshold, design)
+        hoist::analysis::design::evaluate_design(&study, threshold, design)
     };
     let selected = match external::responses(&e, threshold) {
         Some(all) => Some(external::select(&params, &all, &params_path)?),
@@ -96,13 +96,13 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         eprintln!(
             "design: {}; cost J = {:.3}; {}",
             if winder {
-                crate::analysis::winder_design::design_text(&e.design)
+                hoist::analysis::winder_design::design_text(&e.design)
             } else {
                 format!(
                     "preload +{} kg, L_c = {} m, v = {} m/s",
-                    crate::output::num(e.design.added_preload_kg),
-                    crate::output::num(e.design.catenary_length_m),
-                    crate::output::num(e.design.max_speed_m_per_s)
+                    hoist::output::num(e.design.added_preload_kg),
+                    hoist::output::num(e.design.catenary_length_m),
+                    hoist::output::num(e.design.max_speed_m_per_s)
                 )
             },
             e.cost,
@@ -120,9 +120,9 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         // The verdicts of the design; the exit code says only whether it
         // could be evaluated (Dakota's convention), so no overall line.
         super::print_verdict_lines(&if winder {
-            crate::analysis::winder_design::evaluation_verdicts(&study, threshold, &e)
+            hoist::analysis::winder_design::evaluation_verdicts(&study, threshold, &e)
         } else {
-            crate::analysis::design::evaluation_verdicts(&study, threshold, &e)
+            hoist::analysis::design::evaluation_verdicts(&study, threshold, &e)
         });
         eprintln!("results written to {}", results_path.display());
     }

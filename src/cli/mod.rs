@@ -13,11 +13,11 @@ mod run;
 mod simulate;
 pub mod sweep;
 
-pub use crate::analysis::Outcome;
-use crate::analysis::{Status, Verdict};
-use crate::error::Result;
-pub use crate::model::excitation::OrderChoice;
 use clap::{Parser, Subcommand};
+pub use hoist::analysis::Outcome;
+use hoist::analysis::{Status, Verdict};
+use hoist::error::Result;
+pub use hoist::model::excitation::OrderChoice;
 use std::path::PathBuf;
 
 /// The study `hoist run` uses when none is given.
@@ -126,7 +126,7 @@ pub fn print_verdicts(verdicts: &[Verdict], quiet: bool) {
 
 /// The folder of `hoist run`'s report: the one given, else
 /// `reports/<study name>` (the committed reports of the bundled studies).
-pub fn report_dir(out: &Option<PathBuf>, study: &crate::study::Study) -> PathBuf {
+pub fn report_dir(out: &Option<PathBuf>, study: &hoist::study::Study) -> PathBuf {
     out.clone()
         .unwrap_or_else(|| std::path::Path::new("reports").join(&study.name))
 }
@@ -134,7 +134,7 @@ pub fn report_dir(out: &Option<PathBuf>, study: &crate::study::Study) -> PathBuf
 /// The output folder of `simulate`, `sweep`, `merge` and `optimize`: the
 /// one given, else `hoist-out/<study name>`, so that everyday use does not
 /// add files to a report folder (`hoist-out/` is ignored by git here).
-pub fn out_dir(out: &Option<PathBuf>, study: &crate::study::Study) -> PathBuf {
+pub fn out_dir(out: &Option<PathBuf>, study: &hoist::study::Study) -> PathBuf {
     out.clone()
         .unwrap_or_else(|| std::path::Path::new(DEFAULT_OUT).join(&study.name))
 }
@@ -143,4 +143,4 @@ pub fn out_dir(out: &Option<PathBuf>, study: &crate::study::Study) -> PathBuf {
 pub const DEFAULT_OUT: &str = "hoist-out";
 
 /// Parse a non-negative finite number given on the command line.
-pub use crate::error::non_negative_option as non_negative_arg;
+pub use hoist::error::non_negative_option as non_negative_arg;

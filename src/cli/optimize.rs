@@ -8,9 +8,9 @@
 //! contour charts; exit 1 when a verdict fails.
 
 use super::Outcome;
-use crate::analysis::optimize::{self, Overrides, Settings};
-use crate::error::Result;
-use crate::study;
+use hoist::analysis::optimize::{self, Overrides, Settings};
+use hoist::error::Result;
+use hoist::study;
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -71,12 +71,12 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     };
     let dir = super::out_dir(&args.out, &base);
     let bar = super::progress::Bar::new(quiet);
-    if base.kind == crate::study::HoistKind::DrumWinder {
+    if base.kind == hoist::study::HoistKind::DrumWinder {
         return run_winder(args, &base, &overrides, &dir, &bar, quiet);
     }
     let settings = Settings::resolve(&base, &overrides)?;
     let result = optimize::run(&base, &settings, &bar)?;
-    crate::report::design::write_optimize(&dir, &base, &result)?;
+    hoist::report::design::write_optimize(&dir, &base, &result)?;
     super::print_verdicts(&result.verdicts, quiet);
     if !quiet {
         eprintln!("written {}", dir.join("optimization.json").display());
@@ -105,14 +105,14 @@ fn run_winder(
         ("--no-design", o.no_design),
     ];
     if let Some((option, _)) = given.iter().find(|g| g.1) {
-        return Err(crate::error::Error::Usage {
+        return Err(hoist::error::Error::Usage {
             option: (*option).into(),
             value: args.study.display().to_string(),
             allowed: "a friction-hoist option: a drum winder's design is set in the study's [design] section (design.sheave_height_m, design.sheave_distance_m, design.max_speed_m_per_s, design.tolerance_mm or design.wobble_amplitudes_mm) against criteria threshold".into(),
         });
     }
     let result = optimize::run_winder(base, bar)?;
-    crate::report::design::write_winder_optimize(dir, base, &result)?;
+    hoist::report::design::write_winder_optimize(dir, base, &result)?;
     super::print_verdicts(&result.verdicts, quiet);
     if !quiet {
         if let Some(b) = result.design.admissible_tolerance_mm {

@@ -2,7 +2,7 @@
 //! stderr is not a terminal. Worker threads only advance it; notes go to
 //! stderr unless `-q`.
 
-use crate::progress::Progress;
+use hoist::progress::Progress;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 

@@ -4,19 +4,19 @@
 
 use super::Outcome;
 use super::progress::Bar;
-use crate::analysis::{self, Analysis};
-use crate::error::Result;
-use crate::study;
-use crate::sweep::journal::Journal;
+use hoist::analysis::{self, Analysis};
+use hoist::error::Result;
+use hoist::study;
+use hoist::sweep::journal::Journal;
 use std::path::{Path, PathBuf};
 
 pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
-    let started = crate::report::manifest::unix_now();
+    let started = hoist::report::manifest::unix_now();
     let study = study::load(path)?;
     let dir = super::report_dir(&out, &study);
     let bar = Bar::new(quiet);
     let journal = if study.sweep_requested && study.kind == study::HoistKind::Friction {
-        Some(Journal::for_study(&dir.join(super::sweep::JOURNAL), &study)?)
+        Some(Journal::for_study(&dir.join(hoist::sweep::journal::JOURNAL), &study)?)
     } else {
         None
     };
@@ -26,8 +26,8 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
     };
     let result = analysis::run(&study, options, &bar)?;
     match &result {
-        Analysis::Friction(r) => crate::report::friction::write(&dir, &study, r, started)?,
-        Analysis::DrumWinder(r) => crate::report::winder::write(&dir, &study, r, started)?,
+        Analysis::Friction(r) => hoist::report::friction::write(&dir, &study, r, started)?,
+        Analysis::DrumWinder(r) => hoist::report::winder::write(&dir, &study, r, started)?,
     }
     if let Some(j) = journal {
         j.finish()?;
@@ -36,10 +36,10 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
     if let (Analysis::Friction(r), false) = (&result, quiet)
         && let Some(d) = &r.design
     {
-        for rec in crate::report::criteria::recommendations(d) {
+        for rec in hoist::report::criteria::recommendations(d) {
             eprintln!(
                 "recommended design change at {} mm: {} ({}; criterion: {})",
-                crate::output::num(rec.threshold_mm),
+                hoist::output::num(rec.threshold_mm),
                 rec.change,
                 rec.status,
                 rec.criterion

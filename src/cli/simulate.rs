@@ -2,13 +2,13 @@
 //! its history written as CSV and its summary printed.
 
 use super::{OrderChoice, Outcome, non_negative_arg};
-use crate::analysis::simulate::{Simulated, Summary, case_verdict, revalidated_for_load, simulate};
-use crate::error::{Error, Result};
-use crate::model::tension::Direction;
-use crate::report::history;
-use crate::solve::Case;
-use crate::solve::span_cycle::SpanKind;
-use crate::study;
+use hoist::analysis::simulate::{Simulated, Summary, case_verdict, revalidated_for_load, simulate};
+use hoist::error::{Error, Result};
+use hoist::model::tension::Direction;
+use hoist::report::history;
+use hoist::solve::Case;
+use hoist::solve::span_cycle::SpanKind;
+use hoist::study;
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -71,8 +71,8 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
             "simulating one {} cycle of the {} span at {} kg, {}…",
             study.ropes.direction.name(),
             args.span.name(),
-            crate::output::num(payload),
-            crate::model::excitation::order_words(&order)
+            hoist::output::num(payload),
+            hoist::model::excitation::order_words(&order)
         );
     }
     let bar = super::progress::Bar::new(quiet);
@@ -147,8 +147,8 @@ fn print_summary(s: &Summary, quiet: bool) {
         s.study,
         s.span,
         s.direction,
-        crate::output::num(s.load_kg),
-        crate::model::excitation::order_words(&s.order),
+        hoist::output::num(s.load_kg),
+        hoist::model::excitation::order_words(&s.order),
         s.tension_law.replace('_', " "),
         s.phase_law.replace('_', " "),
         s.modes

@@ -3,11 +3,12 @@
 
 use super::Outcome;
 use super::progress::Bar;
-use crate::error::Result;
-use crate::output::write_atomic;
-use crate::study::{self, Study};
-use crate::sweep::journal::Journal;
-use crate::sweep::{load, uncertainty};
+use hoist::error::Result;
+use hoist::output::write_atomic;
+use hoist::study::{self, Study};
+use hoist::sweep::journal::JOURNAL;
+use hoist::sweep::journal::Journal;
+use hoist::sweep::{load, uncertainty};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
@@ -57,13 +58,10 @@ pub fn shard_file(shard: usize, of: usize) -> String {
     format!("load_sweep.shard-{shard}-of-{of}.jsonl")
 }
 
-/// The journal of an unfinished sweep, in the output folder.
-pub const JOURNAL: &str = "load_sweep.journal.jsonl";
-
 /// The load sweep covers the catenary of a friction hoist only.
-fn friction_only(study: &crate::study::Study) -> Result<()> {
-    if study.kind == crate::study::HoistKind::DrumWinder {
-        return Err(crate::Error::Usage {
+fn friction_only(study: &hoist::study::Study) -> Result<()> {
+    if study.kind == hoist::study::HoistKind::DrumWinder {
+        return Err(hoist::Error::Usage {
             option: "STUDY".into(),
             value: study.source.display().to_string(),
             allowed: "a friction-hoist study: the load sweep and resonance map cover the friction-hoist catenary; for a drum winder use `hoist run` (per-order histories, totals, tolerance curves) or `hoist simulate --span …`".into(),
@@ -79,7 +77,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()
-        .map_err(|e| crate::Error::Usage {
+        .map_err(|e| hoist::Error::Usage {
             option: "--threads".into(),
             value: args.threads.map_or("(default)".into(), |t| t.to_string()),
             allowed: e.to_string(),
@@ -88,7 +86,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
     let parallel = !args.sequential;
     if let (Some(shard), Some(of)) = (args.shard, args.of) {
         if of == 0 || shard >= of {
-            return Err(crate::Error::Usage {
+            return Err(hoist::Error::Usage {
                 option: "--shard".into(),
                 value: format!("{shard} --of {of}"),
                 allowed: "needs 0 ≤ shard < of".into(),
@@ -97,7 +95,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         let path = dir.join(shard_file(shard, of));
         let journal = Journal::for_study(&path, &study)?;
         let tasks = load::shard_tasks(&study, shard, of);
-        pool.install(|| crate::sweep::journal::run_tasks_resumable(&study, &tasks, parallel, &bar, &journal))?;
+        pool.install(|| hoist::sweep::journal::run_tasks_resumable(&study, &tasks, parallel, &bar, &journal))?;
         // The bands' tasks continue the numbering of the sweep's.
         let mut count = tasks.len();
         if let Some(spec) = &study.uncertainty {
@@ -127,7 +125,7 @@ pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
     let dir = super::out_dir(&args.out, &study);
     let mut text = String::new();
     for d in &args.shards {
-        let entries = std::fs::read_dir(d).map_err(|e| crate::Error::io(d, e))?;
+        let entries = std::fs::read_dir(d).map_err(|e| hoist::Error::io(d, e))?;
         let mut names: Vec<PathBuf> = entries
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| {
@@ -137,7 +135,7 @@ pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
             .collect();
         names.sort();
         for p in names {
-            text.push_str(&std::fs::read_to_string(&p).map_err(|e| crate::Error::io(&p, e))?);
+            text.push_str(&std::fs::read_to_string(&p).map_err(|e| hoist::Error::io(&p, e))?);
             if !text.ends_with('\n') {
                 text.push('\n');
             }
@@ -175,7 +173,7 @@ pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
     if !missing.is_empty() {
         let _ = std::fs::remove_file(dir.join(JOURNAL));
         let shown: Vec<&str> = missing.iter().take(20).map(String::as_str).collect();
-        return Err(crate::Error::Usage {
+        return Err(hoist::Error::Usage {
             option: "hoist merge".into(),
             value: format!("{} shard folder(s)", args.shards.len()),
             allowed: format!(
@@ -199,10 +197,10 @@ pub fn merge(args: &MergeArgs, quiet: bool) -> Result<Outcome> {
 /// (the journal is removed once the rows are), and its verdict printed.
 pub fn write_all(study: &Study, dir: &Path, parallel: bool, charts: bool, bar: &Bar, quiet: bool) -> Result<Outcome> {
     let journal = Journal::for_study(&dir.join(JOURNAL), study)?;
-    let s = crate::analysis::sweep::run(study, Some(&journal), parallel, charts, bar)?;
-    crate::report::sweep::write_rows(dir, &s)?;
+    let s = hoist::analysis::sweep::run(study, Some(&journal), parallel, charts, bar)?;
+    hoist::report::sweep::write_rows(dir, &s)?;
     journal.finish()?;
-    crate::report::sweep::write_rest(dir, study, &s, charts)?;
+    hoist::report::sweep::write_rest(dir, study, &s, charts)?;
     super::print_verdicts(std::slice::from_ref(&s.verdict), quiet);
-    Ok(crate::analysis::Outcome::of(std::slice::from_ref(&s.verdict)))
+    Ok(hoist::analysis::Outcome::of(std::slice::from_ref(&s.verdict)))
 }

@@ -59,8 +59,22 @@ impl RowMajor {
     }
 }
 
-/// Whether this processor runs the AVX2/FMA kernel.
+/// The environment variable that forces the portable path of every kernel
+/// (set to anything but empty or `0`), read once per process: the AVX2
+/// copies are then never run, as on a processor without AVX2 and FMA.
+pub const PORTABLE_ENV: &str = "HOIST_PORTABLE";
+
+/// Whether the AVX2/FMA kernels run: the processor has AVX2 and FMA and
+/// [`PORTABLE_ENV`] does not force the portable path (decided once).
 pub(crate) fn simd_available() -> bool {
+    static SIMD: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *SIMD.get_or_init(|| {
+        let forced = std::env::var_os(PORTABLE_ENV).is_some_and(|v| !v.is_empty() && v != "0");
+        !forced && processor_has_avx2_fma()
+    })
+}
+
+fn processor_has_avx2_fma() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")

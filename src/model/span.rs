@@ -219,7 +219,7 @@ impl Moments {
     /// √2 sin(iπψ), i = 1 … `sines` (their rows take the closed forms of
     /// [`SineRows`]).
     pub fn new(n: usize, sines: usize, points: usize, basis: impl Fn(usize, f64) -> (f64, f64, f64)) -> Self {
-        let mut mats = vec![vec![0.0; n * n]; 9];
+        let mut mats: [Vec<f64>; 9] = std::array::from_fn(|_| vec![0.0; n * n]);
         let mut vecs = vec![vec![0.0; n]; 5];
         let mut vals = vec![(0.0, 0.0, 0.0); n];
         for (psi, w) in gauss_legendre(points) {
@@ -234,22 +234,22 @@ impl Moments {
                 vecs[2][j] += w * psi * fj;
                 vecs[3][j] += w * dj;
                 vecs[4][j] += w * psi * dj;
-                for i in 0..n {
-                    let (fi, di, ddi) = vals[i];
-                    let k = j * n + i;
-                    mats[0][k] += w * fi * fj;
-                    mats[1][k] += w * di * fj;
-                    mats[2][k] += w * psi * di * fj;
-                    mats[3][k] += w * ddi * fj;
-                    mats[4][k] += w * psi * ddi * fj;
-                    mats[5][k] += w * p2 * ddi * fj;
-                    mats[6][k] += w * di * dj;
-                    mats[7][k] += w * psi * di * dj;
-                    mats[8][k] += w * p2 * di * dj;
+                // Column j of every moment matrix, each as long as `vals`.
+                let [c0, c1, c2, c3, c4, c5, c6, c7, c8] = mats.each_mut().map(|m| &mut m[j * n..(j + 1) * n]);
+                for (i, &(fi, di, ddi)) in vals.iter().enumerate() {
+                    c0[i] += w * fi * fj;
+                    c1[i] += w * di * fj;
+                    c2[i] += w * psi * di * fj;
+                    c3[i] += w * ddi * fj;
+                    c4[i] += w * psi * ddi * fj;
+                    c5[i] += w * p2 * ddi * fj;
+                    c6[i] += w * di * dj;
+                    c7[i] += w * psi * di * dj;
+                    c8[i] += w * p2 * di * dj;
                 }
             }
         }
-        let [m0, b0, b1, d0, d1, d2, s0, s1, s2]: [Vec<f64>; 9] = mats.try_into().unwrap_or_else(|_| unreachable!());
+        let [m0, b0, b1, d0, d1, d2, s0, s1, s2] = mats;
         assert!(sines <= n);
         // The fast rows apply S₀ on their diagonal alone: the extra trial
         // functions must have ∫Φ_c'φ_p' = 0 against every sine (a constant

@@ -1,4 +1,4 @@
-//! Multi-variable design (issue 5, item 4): added preload, catenary length
+//! Multi-variable design: added preload, catenary length
 //! and maximum hoisting speed, chosen to minimise a documented cost subject
 //! to the amplitude criterion and the rope-tension limits.
 //!

@@ -1,4 +1,4 @@
-//! External-driver mode (issue 7, item 4): design values in, objective and
+//! External-driver mode: design values in, objective and
 //! constraint values out, so Dakota, OpenMDAO or pymoo can drive the engine.
 //!
 //! **Parameters**, either

@@ -1,4 +1,4 @@
-//! Preload search (issue 5, item 3): the smallest added conveyance preload
+//! Preload search: the smallest added conveyance preload
 //! p that brings the worst-case catenary amplitude over the operating load
 //! range under the threshold.
 //!

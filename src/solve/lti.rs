@@ -10,9 +10,9 @@
 //! round-off) at each sample; the maximum over the stage comes from septic
 //! Hermite interpolants (docs/model.md eq. (33d): the cycle driver
 //! evaluates the derivative and the midpoint's jerk at the samples, so Δ
-//! can be the full step limit). This is the speed-up
-//! the sweeps issue allows for the constant-speed stage; `tests/lti.rs`
-//! checks it against full time stepping.
+//! can be the full step limit). It stands in for time stepping over the
+//! constant-speed stage; `tests/lti.rs` checks it against full time
+//! stepping.
 
 use super::drifting::Drifting;
 use super::kernels::{apply_blocks, expm, shifted_multiple};

@@ -16,6 +16,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+/// The file name of the journal of an unfinished sweep, in its output folder.
+pub const JOURNAL: &str = "load_sweep.journal.jsonl";
+
 #[derive(serde::Serialize, serde::Deserialize)]
 struct Line {
     id: String,
@@ -81,13 +84,13 @@ impl Journal {
     /// uncertainty bands); the empty scope is the load sweep's own.
     pub fn id_scoped(&self, scope: &str, task: &Task, amplitudes: &[f64]) -> String {
         let amps: Vec<String> = amplitudes.iter().map(|a| format!("{:016x}", a.to_bits())).collect();
-        // Sample 0 keeps the id it had before phase samples existed.
+        // An empty scope (sample 0) adds nothing: the id of a sweep without phase samples.
         let scope = if scope.is_empty() {
             String::new()
         } else {
             format!("{scope}|")
         };
-        // The mean rope keeps the id it had before the cells of eq. (54d).
+        // The mean rope (factor 1) adds no cell: the id of a sweep without the cells of eq. (54d).
         let cell = if task.factor == 1.0 {
             String::new()
         } else {

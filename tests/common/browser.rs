@@ -6,7 +6,10 @@
 //! Chromium is found at `$HOIST_CHROMIUM`, else `chromium` or
 //! `chromium-browser` on the PATH. Without it the check is skipped with a
 //! message — unless `HOIST_REQUIRE_BROWSER=1` (set by `.ci/run`, which
-//! installs the browser), when a missing browser fails the test.
+//! installs the browser), when a missing browser fails the check. A browser
+//! that is found must render the report: one that does not start or render
+//! fails the check whether or not it is required. The caller asserts on the
+//! result of [`check_report`].
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -75,21 +78,41 @@ fn file_url(p: &Path) -> String {
     format!("file://{}", p.canonicalize().unwrap().display())
 }
 
-/// Check `dir/report.html` in the browser; returns false when skipped.
-/// Writes `dir/browser_screenshot.png` and `dir/browser_print.pdf`.
-pub fn check_report(dir: &Path, expected_charts: usize) -> bool {
+/// What [`check_report`] did, when nothing failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Checked {
+    /// Chromium rendered the report: no errors, every chart inside the
+    /// page, the screenshot and the PDF written.
+    Rendered,
+    /// No Chromium was found and `HOIST_REQUIRE_BROWSER` is not 1: nothing
+    /// was checked (a message on stderr says so).
+    Skipped,
+}
+
+/// Check `dir/report.html` in the browser, writing
+/// `dir/browser_screenshot.png` and `dir/browser_print.pdf`. `Err` says what
+/// failed: no browser under `HOIST_REQUIRE_BROWSER=1`, a browser found that
+/// does not render the report, an error in the page, a chart missing or
+/// outside the page, no screenshot or no PDF.
+pub fn check_report(dir: &Path, expected_charts: usize) -> Result<Checked, String> {
     let Some(exe) = chromium() else {
-        assert!(
-            !required(),
-            "HOIST_REQUIRE_BROWSER=1 but no chromium (install the Debian package `chromium` or set HOIST_CHROMIUM)"
+        if required() {
+            return Err(
+                "HOIST_REQUIRE_BROWSER=1 but no chromium (install the Debian package `chromium` or set HOIST_CHROMIUM)"
+                    .into(),
+            );
+        }
+        eprintln!(
+            "browser check of {} SKIPPED: no chromium on the PATH (apt-get install -y chromium, or set HOIST_CHROMIUM; HOIST_REQUIRE_BROWSER=1 makes a missing browser a failure)",
+            dir.join("report.html").display()
         );
-        eprintln!("browser check skipped: no chromium on the PATH (apt-get install -y chromium)");
-        return false;
+        return Ok(Checked::Skipped);
     };
-    let profile = tempfile::tempdir().unwrap();
-    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let profile = tempfile::tempdir().map_err(|e| format!("browser profile folder: {e}"))?;
+    let html = std::fs::read_to_string(dir.join("report.html")).map_err(|e| format!("report.html: {e}"))?;
     let probe_path = profile.path().join("probe.html");
-    std::fs::write(&probe_path, html.replacen("<head>", &format!("<head>\n{PROBE}"), 1)).unwrap();
+    std::fs::write(&probe_path, html.replacen("<head>", &format!("<head>\n{PROBE}"), 1))
+        .map_err(|e| format!("{}: {e}", probe_path.display()))?;
 
     let out = browser(&exe, profile.path())
         .args(["--window-size=1280,1600", "--dump-dom"])
@@ -104,36 +127,48 @@ pub fn check_report(dir: &Path, expected_charts: usize) -> bool {
             Ok(o) => String::from_utf8_lossy(&o.stderr).into_owned(),
             Err(e) => e.to_string(),
         };
-        assert!(!required(), "{} did not render the report: {why}", exe.display());
-        eprintln!(
-            "browser check skipped: {} did not start or render ({why})",
-            exe.display()
-        );
-        return false;
+        return Err(format!("{} did not render the report: {why}", exe.display()));
     };
     let rest = &dom[start + "<pre id=\"hoist-browser-check\">".len()..];
-    let json = &rest[..rest.find("</pre>").unwrap()];
+    let json = &rest[..rest.find("</pre>").ok_or("the probe's <pre> is not closed")?];
     let json = json
         .replace("&quot;", "\"")
         .replace("&lt;", "<")
         .replace("&gt;", ">")
         .replace("&amp;", "&");
-    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&json).map_err(|e| format!("the probe's JSON ({e}): {json}"))?;
 
-    let errors = v["errors"].as_array().unwrap();
-    assert!(errors.is_empty(), "errors in the browser: {errors:?}");
-    let page_w = v["page"][0].as_f64().unwrap();
-    let page_h = v["page"][1].as_f64().unwrap();
-    let charts = v["charts"].as_array().unwrap();
-    assert_eq!(charts.len(), expected_charts, "charts rendered");
+    let errors = v["errors"].as_array().ok_or("the probe wrote no error list")?;
+    if !errors.is_empty() {
+        return Err(format!("errors in the browser: {errors:?}"));
+    }
+    let (Some(page_w), Some(page_h)) = (v["page"][0].as_f64(), v["page"][1].as_f64()) else {
+        return Err(format!("the probe wrote no page size: {v}"));
+    };
+    let charts = v["charts"].as_array().ok_or("the probe wrote no chart list")?;
+    if charts.len() != expected_charts {
+        return Err(format!("{} charts rendered, {expected_charts} expected", charts.len()));
+    }
     for (i, c) in charts.iter().enumerate() {
-        let b: Vec<f64> = c.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
-        let (x, y, w, h) = (b[0], b[1], b[2], b[3]);
-        assert!(w > 100.0 && h > 100.0, "chart {i} has a box of {w} × {h} px");
-        assert!(
-            x >= 0.0 && y >= 0.0 && x + w <= page_w + 0.5 && y + h <= page_h + 0.5,
-            "chart {i} at ({x}, {y}) size {w} × {h} lies outside the page {page_w} × {page_h}"
-        );
+        let b: Vec<f64> = c
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(serde_json::Value::as_f64)
+            .collect();
+        let &[x, y, w, h] = b.as_slice() else {
+            return Err(format!("chart {i}: box {c}"));
+        };
+        let large = w > 100.0 && h > 100.0;
+        if !large {
+            return Err(format!("chart {i} has a box of {w} × {h} px"));
+        }
+        let inside = x >= 0.0 && y >= 0.0 && x + w <= page_w + 0.5 && y + h <= page_h + 0.5;
+        if !inside {
+            return Err(format!(
+                "chart {i} at ({x}, {y}) size {w} × {h} lies outside the page {page_w} × {page_h}"
+            ));
+        }
     }
 
     let shot = dir.join("browser_screenshot.png");
@@ -146,19 +181,20 @@ pub fn check_report(dir: &Path, expected_charts: usize) -> bool {
         .arg(format!("--screenshot={}", shot.display()))
         .arg(&report)
         .output()
-        .unwrap();
-    assert!(shot.is_file(), "no screenshot: {}", String::from_utf8_lossy(&s.stderr));
+        .map_err(|e| format!("{} (screenshot): {e}", exe.display()))?;
+    if !shot.is_file() {
+        return Err(format!("no screenshot: {}", String::from_utf8_lossy(&s.stderr)));
+    }
     let p = browser(&exe, profile.path())
         .arg("--no-pdf-header-footer")
         .arg(format!("--print-to-pdf={}", pdf.display()))
         .arg(&report)
         .output()
-        .unwrap();
-    let bytes = std::fs::read(&pdf).unwrap_or_else(|_| panic!("no PDF: {}", String::from_utf8_lossy(&p.stderr)));
-    assert!(
-        bytes.starts_with(b"%PDF") && bytes.len() > 10_000,
-        "PDF of {} bytes",
-        bytes.len()
-    );
-    true
+        .map_err(|e| format!("{} (print to PDF): {e}", exe.display()))?;
+    let bytes = std::fs::read(&pdf).map_err(|e| format!("no PDF ({e}): {}", String::from_utf8_lossy(&p.stderr)))?;
+    let is_pdf = bytes.starts_with(b"%PDF") && bytes.len() > 10_000;
+    if !is_pdf {
+        return Err(format!("PDF of {} bytes", bytes.len()));
+    }
+    Ok(Checked::Rendered)
 }

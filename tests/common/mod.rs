@@ -174,3 +174,57 @@ pub fn two_order_wobble(radius: f64) -> Excitation {
         law: PhaseLaw::RopeTravel,
     }
 }
+
+/// Assert that `hoist run` exited as the report it wrote in `dir` says
+/// (src/main.rs: 0 pass, 1 a criterion fails): 1 exactly when a verdict of
+/// `summary.json` is FAIL (NOT CHECKED does not count), else 0; and the
+/// summary's `outcome` agrees with its verdicts.
+pub fn assert_run_exit(run: &std::process::Output, dir: &Path) {
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}; exit {:?}: {stderr}", path.display(), run.status.code()));
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let verdicts = summary["verdicts"]
+        .as_array()
+        .unwrap_or_else(|| panic!("{}: no verdicts", path.display()));
+    assert!(!verdicts.is_empty(), "{}: no verdicts", path.display());
+    let fails = verdicts.iter().any(|v| v["status"] == "fail");
+    assert_eq!(
+        summary["outcome"],
+        if fails { "criterion_fails" } else { "pass" },
+        "{}: the outcome against the verdicts",
+        path.display()
+    );
+    assert_eq!(
+        run.status.code(),
+        Some(i32::from(fails)),
+        "exit code against the verdicts of {}: {stderr}",
+        path.display()
+    );
+}
+
+/// Assert that `hoist sweep` or `hoist merge` exited as the sweep it wrote
+/// in `dir` says: 1 exactly when the verdict of `sweep_summary.json` is
+/// FAIL, else 0.
+pub fn assert_sweep_exit(run: &std::process::Output, dir: &Path) {
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    let path = dir.join("sweep_summary.json");
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}; exit {:?}: {stderr}", path.display(), run.status.code()));
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let status = summary["verdict"]["status"]
+        .as_str()
+        .unwrap_or_else(|| panic!("{}: no verdict status", path.display()));
+    assert!(
+        matches!(status, "pass" | "fail" | "not_checked"),
+        "{}: verdict status {status}",
+        path.display()
+    );
+    assert_eq!(
+        run.status.code(),
+        Some(i32::from(status == "fail")),
+        "exit code against the verdict {status} of {}: {stderr}",
+        path.display()
+    );
+}
