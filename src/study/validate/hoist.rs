@@ -1,0 +1,323 @@
+//! `[hoist]`, `[rope]`, `[conveyance]`, `[cycle]`, `[catenary]` and
+//! `[sheave]`: the ropes, the cycle and the geometry.
+
+use super::{Checker, list};
+use crate::error::Result;
+use crate::model::motion::Profile;
+use crate::model::span::FarEnd;
+use crate::model::tension::{Direction, RopeSystem, TensionLaw};
+use crate::study::file::StudyFile;
+
+/// The ropes, the conveyance and payload, and the hoisting cycle
+/// (`[hoist]`, `[rope]`, `[conveyance]`, `[cycle]`).
+pub(super) struct HoistAndCycle {
+    /// Axial stiffness EA of a head rope [N].
+    pub ea: f64,
+    /// Full payload [kg].
+    pub full_payload: f64,
+    /// Operating payload range [kg].
+    pub payload_range: (f64, f64),
+    pub profile: Profile,
+    pub ropes: RopeSystem,
+    /// Shortest vertical rope length allowed l_min [m].
+    pub minimum_vertical_length: f64,
+}
+
+pub(super) fn hoist_and_cycle(c: &Checker, raw: &StudyFile) -> Result<HoistAndCycle> {
+    // Hoist and ropes.
+    let head_ropes = c.in_range("hoist.head_ropes", raw.hoist.head_ropes, 1, 64)? as u32;
+    let tail_ropes = c.in_range("hoist.tail_ropes", raw.hoist.tail_ropes, 0, 64)? as u32;
+    let g = c.positive("hoist.gravity_m_per_s2", raw.hoist.gravity_m_per_s2.unwrap_or(9.81))?;
+    let rho = c.positive("rope.linear_density_kg_per_m", raw.rope.linear_density_kg_per_m)?;
+    let ea = c.positive("rope.axial_stiffness_n", raw.rope.axial_stiffness_n)?;
+    let rho_tail = match (tail_ropes, raw.rope.tail_linear_density_kg_per_m) {
+        (0, None) => 0.0,
+        (0, Some(v)) => c.non_negative("rope.tail_linear_density_kg_per_m", v)?,
+        (_, Some(v)) => c.positive("rope.tail_linear_density_kg_per_m", v)?,
+        (_, None) => {
+            return c.fail(
+                "rope.tail_linear_density_kg_per_m",
+                "(missing)",
+                "required when hoist.tail_ropes > 0",
+            );
+        }
+    };
+
+    // Conveyance and payload.
+    let conveyance_mass = c.positive("conveyance.self_mass_kg", raw.conveyance.self_mass_kg)?;
+    let full_payload = c.non_negative("conveyance.full_payload_kg", raw.conveyance.full_payload_kg)?;
+    let payload_range = match raw.conveyance.payload_range_kg.as_deref() {
+        None => (0.0, full_payload),
+        Some([lo, hi]) => {
+            let lo = c.non_negative("conveyance.payload_range_kg[0]", *lo)?;
+            let hi = c.non_negative("conveyance.payload_range_kg[1]", *hi)?;
+            if hi < lo {
+                return c.fail(
+                    "conveyance.payload_range_kg",
+                    list(&[lo, hi]),
+                    "must be [min, max] with max ≥ min",
+                );
+            }
+            (lo, hi)
+        }
+        Some(other) => {
+            return c.fail(
+                "conveyance.payload_range_kg",
+                list(other),
+                "must have two values: [min_kg, max_kg]",
+            );
+        }
+    };
+
+    // Hoisting cycle.
+    let max_speed = c.positive("cycle.max_speed_m_per_s", raw.cycle.max_speed_m_per_s)?;
+    let d = &raw.cycle.stage_durations_s;
+    if d.len() != 3 {
+        return c.fail(
+            "cycle.stage_durations_s",
+            list(d),
+            "must have three values: acceleration, constant speed, deceleration [s]",
+        );
+    }
+    let durations = [
+        c.positive("cycle.stage_durations_s[0]", d[0])?,
+        c.non_negative("cycle.stage_durations_s[1]", d[1])?,
+        c.positive("cycle.stage_durations_s[2]", d[2])?,
+    ];
+    let profile = Profile { max_speed, durations };
+    if let Some(a) = raw.cycle.acceleration_m_per_s2 {
+        let a = c.positive("cycle.acceleration_m_per_s2", a)?;
+        let implied = max_speed / durations[0];
+        if (a - implied).abs() > 0.005 * implied {
+            return c.fail(
+                "cycle.acceleration_m_per_s2",
+                a,
+                format!("must agree within 0.5 % with max_speed_m_per_s / stage_durations_s[0] = {implied:.4} m/s²"),
+            );
+        }
+    }
+    let direction = raw.cycle.direction.unwrap_or(Direction::Lifting);
+    let lv0 = c.positive(
+        "cycle.initial_vertical_rope_length_m",
+        raw.cycle.initial_vertical_rope_length_m,
+    )?;
+    let lt0 = c.non_negative("cycle.initial_tail_rope_length_m", raw.cycle.initial_tail_rope_length_m)?;
+    let travel = profile.travel();
+    let ropes = RopeSystem {
+        head_ropes,
+        tail_ropes,
+        rho,
+        rho_tail,
+        g,
+        conveyance_mass,
+        vertical_length0: lv0,
+        tail_length0: lt0,
+        direction,
+        tension_factor: 1.0,
+    };
+    if ropes.vertical_length(travel) <= 0.0 {
+        return c.fail(
+            "cycle.initial_vertical_rope_length_m",
+            lv0,
+            format!("the cycle travels {travel:.3} m while lifting, so the vertical rope must start longer than that"),
+        );
+    }
+    let minimum_vertical_length = c.positive(
+        "cycle.minimum_vertical_rope_length_m",
+        raw.cycle.minimum_vertical_rope_length_m.unwrap_or(10.0),
+    )?;
+    let shortest = ropes.vertical_length(0.0).min(ropes.vertical_length(travel));
+    if shortest < minimum_vertical_length * (1.0 - 1e-6) {
+        return c.fail(
+            "cycle.initial_vertical_rope_length_m",
+            lv0,
+            format!(
+                "the vertical rope would shorten to {shortest:.3} m during the cycle (travel {travel:.3} m, {}), below cycle.minimum_vertical_rope_length_m = {minimum_vertical_length} m (docs/model.md §3: the 1/l terms blow up as l → 0)",
+                direction.name()
+            ),
+        );
+    }
+    if tail_ropes > 0 && ropes.tail_length(travel) < 0.0 {
+        return c.fail(
+            "cycle.initial_tail_rope_length_m",
+            lt0,
+            format!("the cycle travels {travel:.3} m while lowering, so the tail rope must start at least that long"),
+        );
+    }
+
+    Ok(HoistAndCycle {
+        ea,
+        full_payload,
+        payload_range,
+        profile,
+        ropes,
+        minimum_vertical_length,
+    })
+}
+
+/// The catenary, the sheave, the rope tension factors and the conveyance's
+/// roller guides (`[catenary]`, `[sheave]`, `[conveyance]` guides,
+/// `[vertical]` end).
+pub(super) struct Geometry {
+    /// Catenary length L_c [m].
+    pub catenary_length: f64,
+    pub tension_law: TensionLaw,
+    /// Rope tension deviation d (a fraction).
+    pub rope_tension_deviation: f64,
+    pub rope_tension_factors: Vec<f64>,
+    /// Head-sheave radius R [m].
+    pub sheave_radius: f64,
+    /// Catenary slope θ [deg].
+    pub angle_deg: f64,
+    /// Sheave inertia J_s [kg·m²].
+    pub sheave_inertia: Option<f64>,
+    /// Roller-guide stiffness k [N/m].
+    pub guide_stiffness: Option<f64>,
+    /// Roller-guide damping c [N·s/m].
+    pub guide_damping: f64,
+    pub vertical_end: FarEnd,
+}
+
+pub(super) fn geometry(c: &Checker, raw: &StudyFile, head_ropes: u32) -> Result<Geometry> {
+    // Catenary and sheave.
+    let catenary_length = c.positive("catenary.length_m", raw.catenary.length_m)?;
+    let tension_law = raw.catenary.tension_law.unwrap_or(TensionLaw::TopOfVerticalRope);
+    let rope_tension_deviation = tension_deviation(c, raw)?;
+    let rope_tension_factors = measured_factors(c, raw, head_ropes)?;
+    let sheave_radius = 0.5 * c.positive("sheave.diameter_m", raw.sheave.diameter_m)?;
+    let angle_deg = raw.catenary.angle_deg.unwrap_or(0.0);
+    if !(angle_deg.is_finite() && (0.0..90.0).contains(&angle_deg)) {
+        return c.fail(
+            "catenary.angle_deg",
+            angle_deg,
+            "must be ≥ 0 and < 90 (the catenary's slope to the horizontal, degrees)",
+        );
+    }
+    let sheave_inertia = match raw.sheave.inertia_kg_m2 {
+        Some(j) => Some(c.positive("sheave.inertia_kg_m2", j)?),
+        None => None,
+    };
+    let guide_stiffness = match raw.conveyance.guide_stiffness_n_per_m {
+        Some(k) => Some(c.non_negative("conveyance.guide_stiffness_n_per_m", k)?),
+        None => None,
+    };
+    let guide_damping = c.non_negative(
+        "conveyance.guide_damping_n_s_per_m",
+        raw.conveyance.guide_damping_n_s_per_m.unwrap_or(0.0),
+    )?;
+    let vertical_end = raw.vertical.conveyance_end.unwrap_or(if guide_stiffness.is_some() {
+        FarEnd::Guided
+    } else {
+        FarEnd::Clamped
+    });
+    if vertical_end == FarEnd::Guided && guide_stiffness.is_none() {
+        return c.fail(
+            "conveyance.guide_stiffness_n_per_m",
+            "(missing)",
+            "required when vertical.conveyance_end = \"guided\" (the roller-guide spring, N/m; 0 for a free conveyance)",
+        );
+    }
+
+    Ok(Geometry {
+        catenary_length,
+        tension_law,
+        rope_tension_deviation,
+        rope_tension_factors,
+        sheave_radius,
+        angle_deg,
+        sheave_inertia,
+        guide_stiffness,
+        guide_damping,
+        vertical_end,
+    })
+}
+
+/// `hoist.rope_tension_deviation_percent` as a fraction (docs/model.md
+/// eqs. (53)–(54)): friction hoists only, 0 ≤ d < 100 %, and only under the
+/// `conveyance_and_payload` tension law, where a rope's tension factor is an
+/// exact shift of the load.
+fn tension_deviation(c: &Checker, raw: &StudyFile) -> Result<f64> {
+    const FIELD: &str = "hoist.rope_tension_deviation_percent";
+    let Some(d) = raw.hoist.rope_tension_deviation_percent else {
+        return Ok(0.0);
+    };
+    if !(d.is_finite() && (0.0..100.0).contains(&d)) {
+        return c.fail(
+            FIELD,
+            d,
+            "a percentage 0 ≤ d < 100: each head rope's tension lies within ±d % of the mean",
+        );
+    }
+    if d == 0.0 {
+        return Ok(0.0);
+    }
+    if raw.hoist.kind == crate::study::HoistKind::DrumWinder {
+        return c.fail(
+            FIELD,
+            d,
+            "not applicable to a drum winder: it is modelled as one equivalent rope; leave the key out",
+        );
+    }
+    Ok(d / 100.0)
+}
+
+/// How far the mean of the measured factors may be from 1 (they are
+/// relative to the mean; rounding of four measurements to 0.01 moves it by
+/// up to 0.005).
+const FACTOR_MEAN_TOLERANCE: f64 = 0.005;
+
+/// `hoist.rope_tension_factors` (docs/model.md eq. (54e)): one factor per
+/// head rope, each 0 < f_i < 2, averaging 1 within
+/// [`FACTOR_MEAN_TOLERANCE`]; friction hoists only, and not with a
+/// deviation band.
+fn measured_factors(c: &Checker, raw: &StudyFile, head_ropes: u32) -> Result<Vec<f64>> {
+    const FIELD: &str = "hoist.rope_tension_factors";
+    let Some(f) = &raw.hoist.rope_tension_factors else {
+        return Ok(Vec::new());
+    };
+    let shown = list(f);
+    if raw.hoist.kind == crate::study::HoistKind::DrumWinder {
+        return c.fail(
+            FIELD,
+            shown,
+            "not applicable to a drum winder: it is modelled as one equivalent rope; leave the key out",
+        );
+    }
+    if raw.hoist.rope_tension_deviation_percent.is_some_and(|d| d > 0.0) {
+        return c.fail(
+            FIELD,
+            shown,
+            "either measured factors or hoist.rope_tension_deviation_percent (a band), not both",
+        );
+    }
+    if f.len() != head_ropes as usize {
+        return c.fail(
+            FIELD,
+            shown,
+            format!(
+                "one factor per head rope: hoist.head_ropes = {head_ropes}, {} given",
+                f.len()
+            ),
+        );
+    }
+    if let Some(bad) = f.iter().find(|x| !(x.is_finite() && **x > 0.0 && **x < 2.0)) {
+        return c.fail(
+            FIELD,
+            shown,
+            format!("each factor is a rope's tension over the mean, 0 < f < 2 ({bad} is not)"),
+        );
+    }
+    let mean = f.iter().sum::<f64>() / f.len() as f64;
+    if (mean - 1.0).abs() > FACTOR_MEAN_TOLERANCE {
+        let normalised: Vec<f64> = f.iter().map(|x| (x / mean * 1e4).round() / 1e4).collect();
+        return c.fail(
+            FIELD,
+            shown,
+            format!(
+                "the factors are relative to the mean tension, so they average 1 (within {FACTOR_MEAN_TOLERANCE}); these average {mean:.4}: divided by their mean they are {}",
+                list(&normalised)
+            ),
+        );
+    }
+    Ok(f.clone())
+}

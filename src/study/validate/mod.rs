@@ -1,0 +1,339 @@
+//! Checks every field of a study file and converts it to SI units: one
+//! function per section of the file (its own module), then the
+//! cross-field checks of the whole study.
+
+mod criteria;
+mod design;
+mod hoist;
+mod model;
+mod reference;
+mod sweep;
+
+use super::Study;
+use super::file::StudyFile;
+use crate::error::{Error, Result};
+use std::path::Path;
+
+struct Checker<'a> {
+    path: &'a Path,
+}
+
+impl Checker<'_> {
+    fn fail<T>(&self, field: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> Result<T> {
+        Err(Error::Invalid {
+            path: self.path.to_path_buf(),
+            field: field.to_string(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        })
+    }
+
+    fn positive(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            self.fail(field, v, "must be a finite number > 0")
+        }
+    }
+
+    fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            self.fail(field, v, "must be a finite number ≥ 0")
+        }
+    }
+
+    /// Two positive bounds of an axis, the upper above the lower.
+    fn axis(&self, lo_field: &str, lo: f64, hi_field: &str, hi: f64) -> Result<(f64, f64)> {
+        let lo = self.positive(lo_field, lo)?;
+        let hi = self.positive(hi_field, hi)?;
+        if hi <= lo {
+            return self.fail(hi_field, hi, format!("must be > {lo_field} = {lo}"));
+        }
+        Ok((lo, hi))
+    }
+
+    fn in_range(&self, field: &str, v: i64, lo: i64, hi: i64) -> Result<i64> {
+        if (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            self.fail(field, v, format!("must be an integer from {lo} to {hi}"))
+        }
+    }
+}
+
+fn list(v: &[f64]) -> String {
+    let short = |x: f64| {
+        if x != 0.0 && x.is_finite() && !(1e-4..1e15).contains(&x.abs()) {
+            format!("{x:e}")
+        } else {
+            x.to_string()
+        }
+    };
+    let items: Vec<String> = v.iter().map(|&x| short(x)).collect();
+    format!("[{}]", items.join(", "))
+}
+
+pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
+    let c = &Checker { path };
+
+    // Study identity.
+    let name = raw.study.name.trim().to_string();
+    if name.is_empty() || !name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch)) {
+        return c.fail(
+            "study.name",
+            format!("{:?}", raw.study.name),
+            "must be non-empty and use only letters, digits, '-', '_' or '.' (it names the report folder)",
+        );
+    }
+    let hoist::HoistAndCycle {
+        ea,
+        full_payload,
+        payload_range,
+        profile,
+        ropes,
+        minimum_vertical_length,
+    } = hoist::hoist_and_cycle(c, &raw)?;
+    let hoist::Geometry {
+        catenary_length,
+        tension_law,
+        rope_tension_deviation,
+        rope_tension_factors,
+        sheave_radius,
+        angle_deg,
+        sheave_inertia,
+        guide_stiffness,
+        guide_damping,
+        vertical_end,
+    } = hoist::geometry(c, &raw, ropes.head_ropes)?;
+    let (orders, phase_law) = model::excitation(c, &raw)?;
+    let model::ModelAndSolver {
+        modes,
+        vertical_modes,
+        damping_ratio,
+        solver,
+    } = model::model_and_solver(c, &raw, &profile)?;
+    let criteria::Criteria {
+        rope_spacing,
+        distance_proportion,
+        amplitude_threshold,
+        convergence_limit,
+        tolerance_curves,
+    } = criteria::criteria(c, &raw)?;
+    let limits = criteria::tension_limits(c, &raw.hoist, &raw.criteria, raw.hoist.kind)?;
+    let analysis_loads = sweep::analysis_loads(c, &raw, payload_range)?;
+
+    let sweep_requested = raw.sweep.is_some();
+    let raw_sweep = raw.sweep.unwrap_or_default();
+    let sweep = sweep::sweep_spec(
+        c,
+        &raw_sweep,
+        payload_range,
+        full_payload,
+        &orders,
+        profile.max_speed,
+        sheave_radius,
+    )?;
+
+    let raw_uncertainty = raw.uncertainty.clone();
+    let design_requested = raw.design.is_some();
+    let raw_design = raw.design.unwrap_or_default();
+    design::design_keys_for_kind(c, &raw_design, raw.hoist.kind)?;
+    let mut design = design::design_spec(c, &raw_design, amplitude_threshold, &orders, payload_range)?;
+    if raw.hoist.kind == super::HoistKind::DrumWinder {
+        design::winder_design(c, &raw_design, &orders, &mut design)?;
+        if design_requested && raw.vertical.longitudinal_modes.unwrap_or(0) > 0 {
+            return c.fail(
+                "vertical.longitudinal_modes",
+                raw.vertical.longitudinal_modes.unwrap_or(0),
+                "must be 0 with a [design] section: the drum-winder design scales the response with the wobble amplitude, which holds for the transverse-only (linear) model only",
+            );
+        }
+    }
+    let (drum_rope_width, max_fleet_angle) = criteria::fleet_angle_inputs(c, &raw.hoist, &raw.criteria)?;
+
+    // The fields the literal below checked in this order.
+    let longitudinal_modes = c.in_range(
+        "vertical.longitudinal_modes",
+        raw.vertical.longitudinal_modes.unwrap_or(0),
+        0,
+        50,
+    )? as usize;
+    let reference = reference::reference(c, &raw.reference, raw.hoist.kind)?;
+    let phase_criterion = criteria::phase_criterion(c, raw.hoist.kind, raw.criteria.phases)?;
+    let study = Study {
+        source: path.to_path_buf(),
+        name,
+        description: raw.study.description.unwrap_or_default(),
+        kind: raw.hoist.kind,
+        ropes,
+        axial_stiffness: ea,
+        full_payload,
+        payload_range,
+        profile,
+        catenary_length,
+        tension_law,
+        sheave_radius,
+        orders,
+        phase_law,
+        modes,
+        damping_ratio,
+        solver,
+        rope_spacing,
+        amplitude_threshold,
+        analysis_loads,
+        sweep,
+        sweep_requested,
+        catenary_angle: angle_deg.to_radians(),
+        sheave_inertia,
+        vertical: super::VerticalSpec {
+            modes: vertical_modes,
+            conveyance_end: vertical_end,
+            guide_stiffness: guide_stiffness.unwrap_or(0.0),
+            guide_damping,
+            minimum_length: minimum_vertical_length,
+            longitudinal_modes,
+        },
+        limits,
+        design,
+        design_requested,
+        sha256: String::new(),
+        convergence_limit: convergence_limit / 100.0,
+        distance_proportion,
+        tolerance_curves,
+        reference,
+        phase_criterion,
+        rope_tension_deviation,
+        rope_tension_factors,
+        uncertainty: None,
+        drum_rope_width,
+        max_fleet_angle,
+    };
+    if study.kind == super::HoistKind::DrumWinder
+        && study.vertical.longitudinal_modes > 0
+        && study.sheave_inertia.is_none()
+    {
+        return c.fail(
+            "sheave.inertia_kg_m2",
+            "(missing)",
+            "required for a drum winder with vertical.longitudinal_modes > 0 (the sheave's rim inertia J_s/R² couples the catenary and the vertical rope longitudinally)",
+        );
+    }
+    check_tension_over_cycle(&study)?;
+    check_deviation_resolution(&study)?;
+    let mut study = study;
+    if study.vertical.modes == 0 {
+        study.vertical.modes = super::recommended_vertical_modes(&study);
+    }
+    if let Some(u) = &raw_uncertainty {
+        study.uncertainty = Some(super::uncertainty::validate(&study, u)?);
+    }
+    Ok(study)
+}
+
+/// With a rope tension deviation under a law that counts the rope's weight,
+/// the equivalent payloads of eq. (54) miss the worst rope's tension by up
+/// to the mass of eq. (54b); beyond half the sweep's load step (the
+/// resolution the verdicts are read at) the factor range is cut into cells
+/// (eq. (54d)), each a sweep of its own, at most
+/// [`super::deviation::MAX_CELLS`] of them.
+pub(super) fn check_deviation_resolution(s: &Study) -> Result<()> {
+    let Some(step) = crate::grid::step(&s.sweep.loads).map(f64::abs) else {
+        return Ok(());
+    };
+    let cells = super::deviation::cell_count(s);
+    // Measured factors take a cell per distinct factor, as given.
+    if cells <= super::deviation::MAX_CELLS || !s.rope_tension_factors.is_empty() {
+        return Ok(());
+    }
+    let miss = super::deviation::mismatch_mass(s);
+    let c = &Checker { path: &s.source };
+    c.fail(
+        "hoist.rope_tension_deviation_percent",
+        s.rope_tension_deviation * 100.0,
+        format!(
+            "with this rope imbalance (n_t ρ_t − n_h ρ = {:.3} kg/m over {:.0} m of travel) the worst rope is matched by an equivalent payload only within {:.1} kg (docs/model.md eq. (54b)); at the sweep's {} kg load step that needs {cells} tension-factor cells (eq. (54d)), each a sweep of its own, and at most {} are allowed: balance the tail ropes, use a sweep.load_step_kg of at least {:.0} kg, or a smaller deviation",
+            f64::from(s.ropes.head_ropes) * (s.ropes.tail_density_per_head_rope() - s.ropes.rho),
+            s.profile.travel(),
+            miss,
+            crate::output::num(step),
+            super::deviation::MAX_CELLS,
+            (2.0 * miss / super::deviation::MAX_CELLS as f64).ceil()
+        ),
+    )
+}
+
+/// Longest hoisting cycle a study may have [s] (a slow 2 m/s hoist over
+/// 2000 m takes about 1000 s).
+const MAX_CYCLE_S: f64 = 3600.0;
+
+/// The cycle is at most [`MAX_CYCLE_S`] long, the rope stays taut and the
+/// catenary speed below its transverse wave speed over the whole cycle and
+/// every analysed payload.
+pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
+    let t = s.profile.duration();
+    if t > MAX_CYCLE_S {
+        let c = &Checker { path: &s.source };
+        return c.fail(
+            "cycle.stage_durations_s",
+            list(&s.profile.durations),
+            format!(
+                "the cycle lasts {t:.0} s at v_max = {} m/s; at most {MAX_CYCLE_S} s (every case integrates the whole cycle)",
+                s.profile.max_speed
+            ),
+        );
+    }
+    let mut loads: Vec<f64> = vec![s.payload_range.0, s.payload_range.1, s.full_payload];
+    loads.extend(&s.analysis_loads);
+    check_loads(s, &loads)
+}
+
+/// The checks of [`check_tension_over_cycle`] for the given payloads; the
+/// lightest is the critical one (tension grows with the payload).
+pub(super) fn check_loads(s: &Study, loads: &[f64]) -> Result<()> {
+    let c = &Checker { path: &s.source };
+    let lightest = loads.iter().copied().fold(f64::INFINITY, f64::min);
+    let b = s.profile.boundaries();
+    let samples = 200;
+    let mut worst_ratio: f64 = 0.0;
+    let mut worst_c = f64::INFINITY;
+    for k in 0..3 {
+        for j in 0..=samples {
+            let t = b[k] + (b[k + 1] - b[k]) * j as f64 / samples as f64;
+            let kin = s.profile.in_stage(k, t);
+            for law in [s.tension_law, crate::model::tension::TensionLaw::TopOfVerticalRope] {
+                let tc = s.ropes.catenary_tension(law, lightest, &kin);
+                if tc <= 0.0 {
+                    return c.fail(
+                        "cycle.stage_durations_s",
+                        list(&s.profile.durations),
+                        format!(
+                            "the rope goes slack (tension {:.1} kN ≤ 0 at t = {t:.2} s, payload {lightest} kg): the conveyance acceleration must stay below g = {} m/s²",
+                            tc / 1e3,
+                            s.ropes.g
+                        ),
+                    );
+                }
+                if law == s.tension_law {
+                    let c2 = tc / s.ropes.rho;
+                    let ratio = kin.v * kin.v / c2;
+                    if ratio > worst_ratio {
+                        worst_ratio = ratio;
+                        worst_c = c2.sqrt();
+                    }
+                }
+            }
+        }
+    }
+    if worst_ratio >= 1.0 {
+        return c.fail(
+            "cycle.max_speed_m_per_s",
+            s.profile.max_speed,
+            format!(
+                "must stay below the catenary transverse wave speed c = √(T_c/ρ) = {worst_c:.2} m/s (lightest payload {lightest} kg); at or above it the moving string is divergence-unstable"
+            ),
+        );
+    }
+    Ok(())
+}
