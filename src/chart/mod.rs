@@ -12,6 +12,7 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
 
+pub mod design;
 pub mod figures;
 pub mod uncertainty;
 
@@ -256,11 +257,9 @@ where
     Ok(())
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> DrawResult<()>
-where
-    DB::ErrorType: 'static,
-{
-    let (x0, x1) = range_of(
+/// The x range of everything the panel draws.
+fn x_range(p: &Panel) -> (f64, f64) {
+    range_of(
         p.series
             .iter()
             .flat_map(|s| s.points.iter().map(|q| q.0))
@@ -269,36 +268,65 @@ where
             .chain(p.areas.iter().flat_map(|a| a.lower.iter().chain(&a.upper).map(|q| q.0)))
             .chain(p.bars.iter().flat_map(|b| [b.x.0, b.x.1]))
             .chain(p.notes.iter().map(|n| n.0)),
-    );
-    let data_y = || {
-        p.series
-            .iter()
-            .flat_map(|s| s.points.iter().map(|q| q.1))
-            .chain(p.cells.iter().flat_map(|c| [c.y.0, c.y.1]))
-            .chain(p.areas.iter().flat_map(|a| a.lower.iter().chain(&a.upper).map(|q| q.1)))
-            .chain(p.bars.iter().flat_map(|b| [b.y.0, b.y.1]))
-            .chain(p.notes.iter().map(|n| n.1))
-            .filter(|v| v.is_finite())
-    };
-    // A reference line far above or below the data (e.g. a 175 mm threshold
-    // over a 4 mm response) would squash the data into one pixel row: it
-    // stays off the axis and its legend entry says so.
-    let (dlo, dhi) = data_y().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-    // Within twice the data's own axis span (as padded for flat data).
-    let reach = if dlo.is_finite() {
-        let (plo, phi) = range_of([dlo, dhi].into_iter());
-        2.0 * (phi - plo)
-    } else {
-        f64::INFINITY
-    };
-    let shown = |at: f64| p.y_range.is_some() || !dlo.is_finite() || (at <= dhi + reach && at >= dlo - reach);
-    let (y0, y1) = p
-        .y_range
-        .unwrap_or_else(|| range_of(data_y().chain(p.hlines.iter().map(|l| l.at).filter(|&a| shown(a)))));
+    )
+}
 
-    // The legend, in drawing order.
+/// The finite y values of the panel's data (reference lines aside).
+fn data_y(p: &Panel) -> impl Iterator<Item = f64> + '_ {
+    p.series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|q| q.1))
+        .chain(p.cells.iter().flat_map(|c| [c.y.0, c.y.1]))
+        .chain(p.areas.iter().flat_map(|a| a.lower.iter().chain(&a.upper).map(|q| q.1)))
+        .chain(p.bars.iter().flat_map(|b| [b.y.0, b.y.1]))
+        .chain(p.notes.iter().map(|n| n.1))
+        .filter(|v| v.is_finite())
+}
+
+/// Which reference lines the y axis reaches. A reference line far above or
+/// below the data (e.g. a 175 mm threshold over a 4 mm response) would
+/// squash the data into one pixel row: it stays off the axis and its legend
+/// entry says so.
+struct YReach {
+    /// The panel fixes its y range (every line is shown).
+    fixed: bool,
+    /// The data's lowest and highest y.
+    lo: f64,
+    hi: f64,
+    /// How far beyond the data a shown line may lie: twice the data's own
+    /// axis span (as padded for flat data).
+    reach: f64,
+}
+
+impl YReach {
+    fn of(p: &Panel) -> Self {
+        let (lo, hi) = data_y(p).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        let reach = if lo.is_finite() {
+            let (plo, phi) = range_of([lo, hi].into_iter());
+            2.0 * (phi - plo)
+        } else {
+            f64::INFINITY
+        };
+        YReach {
+            fixed: p.y_range.is_some(),
+            lo,
+            hi,
+            reach,
+        }
+    }
+
+    /// Whether a reference line at `at` is on the axis.
+    fn shows(&self, at: f64) -> bool {
+        self.fixed || !self.lo.is_finite() || (at <= self.hi + self.reach && at >= self.lo - self.reach)
+    }
+}
+
+/// The legend entries in drawing order, and the style of each reference
+/// line (each labelled line gets the next style; an unlabelled one, e.g.
+/// the −threshold mirror of +threshold, shares the style of the labelled
+/// line before it).
+fn legend_entries(p: &Panel, reach: &YReach, band_style: RGBAColor) -> (Vec<(String, Sample)>, Vec<usize>) {
     let mut entries: Vec<(String, Sample)> = Vec::new();
-    let band_style = RGBColor(255, 200, 0).mix(0.18);
     if let Some((_, _, label)) = &p.x_band
         && !label.is_empty()
     {
@@ -313,9 +341,6 @@ where
     for (shade, label) in &p.cell_legend {
         entries.push((label.clone(), Sample::Fill(cell_color(*shade).to_rgba())));
     }
-    // Each labelled reference line gets the next style; an unlabelled one
-    // (e.g. the −threshold mirror of +threshold) shares the style of the
-    // labelled line before it.
     let hline_style: Vec<usize> = p
         .hlines
         .iter()
@@ -331,9 +356,9 @@ where
         .collect();
     for (i, l) in p.hlines.iter().enumerate().filter(|(_, l)| !l.label.is_empty()) {
         let (c, dash) = REF_STYLES[hline_style[i]];
-        let label = if shown(l.at) {
+        let label = if reach.shows(l.at) {
             l.label.clone()
-        } else if l.at > dhi {
+        } else if l.at > reach.hi {
             format!("{} (above the plotted range)", l.label)
         } else {
             format!("{} (below the plotted range)", l.label)
@@ -344,6 +369,21 @@ where
         let c = color(s.color).to_rgba();
         entries.push((s.label.clone(), Sample::Line(c, 2, s.dashed.then_some((7, 4)))));
     }
+    (entries, hline_style)
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> DrawResult<()>
+where
+    DB::ErrorType: 'static,
+{
+    let (x0, x1) = x_range(p);
+    let reach = YReach::of(p);
+    let shown = |at: f64| reach.shows(at);
+    let (y0, y1) = p
+        .y_range
+        .unwrap_or_else(|| range_of(data_y(p).chain(p.hlines.iter().map(|l| l.at).filter(|&a| shown(a)))));
+    let band_style = RGBColor(255, 200, 0).mix(0.18);
+    let (mut entries, hline_style) = legend_entries(p, &reach, band_style);
     // The legend takes at most 40 % of the panel; what does not fit is
     // counted in a last entry.
     let max_rows = ((area.dim_in_pixel().1 as f64 * 0.4) as u32).saturating_sub(8) / LEGEND_ROW;

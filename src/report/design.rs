@@ -6,7 +6,7 @@ use crate::analysis::design::{DesignResult, DesignSearches, PreloadResult};
 use crate::analysis::optimize::{OptimizeRun, WinderOptimizeRun};
 use crate::analysis::winder_design::{WinderDesign, WinderSearch};
 use crate::analysis::{StudyInfo, TensionSection};
-use crate::chart::{self, RefLine, figures};
+use crate::chart::{self, RefLine};
 use crate::error::Result;
 use crate::limits::{SafetySource, StaticReading, TensionCheck};
 use crate::output::{Csv, num, write_atomic};
@@ -75,7 +75,7 @@ fn write_preload(dir: &Path, study: &Study, p: &PreloadResult) -> Result<()> {
             .collect()
     };
     chart::write(
-        &figures::preload_curve(
+        &chart::design::preload_curve(
             &p.curve,
             &kn(|c| c.max_rope_tension_n),
             &kn(|c| c.max_static_rope_tension_n),
@@ -124,7 +124,7 @@ fn write_design(dir: &Path, d: &DesignResult) -> Result<()> {
         let g = &d.contour_grid;
         let chosen = d.best.as_ref().map(|e| (ax.get(&e.design), ay.get(&e.design)));
         chart::write(
-            &figures::design_contour(
+            &chart::design::design_contour(
                 &format!("worst-case amplitude over the operating loads (threshold {tag} mm)"),
                 (ax.label(), ay.label()),
                 &g.x,
@@ -312,7 +312,7 @@ pub fn write_winder_searches(dir: &Path, w: &WinderDesign) -> Result<()> {
                 .wobble_amplitude_mm
                 .map_or(String::new(), |b| format!(", B = {} mm per order", num(b)));
             chart::write(
-                &figures::design_contour(
+                &chart::design::design_contour(
                     &format!(
                         "worst of both spans and directions (threshold {} mm{at})",
                         num(w.threshold_mm)

@@ -7,23 +7,15 @@ use std::fmt::Write;
 
 /// The resolved inputs (SI, defaults applied) as text.
 pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
+    let mut rows = hoist_rows(s);
+    rows.extend(cycle_and_wobble_rows(s));
+    rows.extend(model_and_criteria_rows(s));
+    rows
+}
+
+/// The hoist, its ropes and their tension factors.
+fn hoist_rows(s: &Study) -> Vec<(String, String)> {
     let r = &s.ropes;
-    let orders: Vec<String> = s
-        .orders
-        .iter()
-        .map(|o| {
-            if s.orders.iter().any(|q| q.phase != 0.0) {
-                format!(
-                    "{}: {} mm at φ = {}°",
-                    o.m,
-                    num(o.amplitude * 1e3),
-                    num(o.phase.to_degrees())
-                )
-            } else {
-                format!("{}: {} mm", o.m, num(o.amplitude * 1e3))
-            }
-        })
-        .collect();
     let mut rows: Vec<(String, String)> = vec![
         ("study".into(), format!("{} ({})", s.name, s.source.display())),
         (
@@ -96,7 +88,29 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
             ),
         ));
     }
-    rows.extend([
+    rows
+}
+
+/// The conveyance, the cycle, the catenary, the sheave and its wobble.
+fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
+    let r = &s.ropes;
+    let orders: Vec<String> = s
+        .orders
+        .iter()
+        .map(|o| {
+            if s.orders.iter().any(|q| q.phase != 0.0) {
+                format!(
+                    "{}: {} mm at φ = {}°",
+                    o.m,
+                    num(o.amplitude * 1e3),
+                    num(o.phase.to_degrees())
+                )
+            } else {
+                format!("{}: {} mm", o.m, num(o.amplitude * 1e3))
+            }
+        })
+        .collect();
+    vec![
         ("conveyance self-mass M_c".into(), format!("{} kg", r.conveyance_mass)),
         ("full payload".into(), format!("{} kg", num(s.full_payload))),
         (
@@ -171,6 +185,13 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
                 format!("{} per load, seed {}", s.sweep.phase_samples, s.sweep.phase_seed)
             },
         ),
+    ]
+}
+
+/// The models, the integrator, the criteria, the analysis loads and the
+/// uncertainty bands.
+fn model_and_criteria_rows(s: &Study) -> Vec<(String, String)> {
+    vec![
         ("Galerkin modes N".into(), s.modes.to_string()),
         (
             "vertical rope modes N_v".into(),
@@ -240,8 +261,7 @@ pub fn inputs_table(s: &Study) -> Vec<(String, String)> {
                 ),
             },
         ),
-    ]);
-    rows
+    ]
 }
 
 /// The other side of the pulley in words.

@@ -492,35 +492,13 @@ fn envelope_of(
     worst_only: bool,
     families: Option<&FamilyCache>,
 ) -> Result<Envelope> {
-    let given: Vec<Order> = case.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect();
-    // The columns run in ascending order (the recurrence of the forcing);
-    // results come back in the order given.
-    let mut perm: Vec<usize> = (0..given.len()).collect();
-    perm.sort_by_key(|&i| given[i].m);
-    let orders: Vec<Order> = perm.iter().map(|&i| given[i]).collect();
-    let sets: Vec<Vec<f64>> = sets
-        .iter()
-        .map(|p| {
-            if p.len() == given.len() {
-                perm.iter().map(|&i| p[i]).collect()
-            } else {
-                p.clone()
-            }
-        })
-        .collect();
+    let Sorted {
+        given,
+        perm,
+        orders,
+        sets,
+    } = sorted(case, sets)?;
     let sets = &sets[..];
-    if sets.iter().any(|p| p.len() != orders.len()) {
-        return Err(Error::Simulation {
-            time_s: None,
-            reason: "a phase set needs one phase per order".into(),
-        });
-    }
-    if orders.is_empty() {
-        return Err(Error::Simulation {
-            time_s: None,
-            reason: "the worst-phase envelope needs at least one order with an amplitude".into(),
-        });
-    }
     // The drive carries the case's orders for its frequency scales (step
     // limit), the columns carry the forcing.
     let inputs = study.catenary_inputs();
@@ -561,25 +539,7 @@ fn envelope_of(
         orders: ms,
         columns,
     };
-    let zero = Best { max: 0.0, time: 0.0 };
-    let mut follow = Follow {
-        scale: orders.iter().map(|o| o.amplitude / UNIT).collect(),
-        phases: orders.iter().map(|o| o.phase).collect(),
-        stage: 0,
-        last_ends: None,
-        ends: [Vec::new(), Vec::new()],
-        interps: Vec::new(),
-        jets: Vec::new(),
-        worst: zero,
-        worst_phases: vec![0.0; orders.len()],
-        worst_unit: vec![0.0; orders.len()],
-        worst_m: vec![(zero, 0.0); orders.len()],
-        study: zero,
-        study_m: vec![zero; orders.len()],
-        sets: sets.to_vec(),
-        sets_best: vec![zero; sets.len()],
-        worst_only,
-    };
+    let mut follow = Follow::new(&orders, sets, worst_only);
     let stats = driver::drive(&model, study, &tol, hmax, &mut follow)?;
     if !follow.worst.max.is_finite() {
         return Err(Error::Simulation {
@@ -587,83 +547,173 @@ fn envelope_of(
             reason: "non-finite midspan displacement".into(),
         });
     }
-    let study_phases: Vec<f64> = orders.iter().map(|o| o.phase).collect();
-    // position of given order i in the sorted columns
-    let mut at = vec![0; perm.len()];
-    for (sorted, &i) in perm.iter().enumerate() {
-        at[i] = sorted;
+    let ranges = super::cycle::ranges(study, &model.drive);
+    Ok(follow.into_envelope(orders, given, &perm, sets, ranges, stats))
+}
+
+/// The case's orders with an amplitude (`given`) and in ascending order
+/// (`orders`, `given[perm[i]]`: the recurrence of the forcing runs up the
+/// orders), and the phase sets in that order.
+struct Sorted {
+    given: Vec<Order>,
+    perm: Vec<usize>,
+    orders: Vec<Order>,
+    sets: Vec<Vec<f64>>,
+}
+
+fn sorted(case: &Case, sets: &[Vec<f64>]) -> Result<Sorted> {
+    let given: Vec<Order> = case.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect();
+    // The columns run in ascending order (the recurrence of the forcing);
+    // results come back in the order given.
+    let mut perm: Vec<usize> = (0..given.len()).collect();
+    perm.sort_by_key(|&i| given[i].m);
+    let orders: Vec<Order> = perm.iter().map(|&i| given[i]).collect();
+    let sets: Vec<Vec<f64>> = sets
+        .iter()
+        .map(|p| {
+            if p.len() == given.len() {
+                perm.iter().map(|&i| p[i]).collect()
+            } else {
+                p.clone()
+            }
+        })
+        .collect();
+    if sets.iter().any(|p| p.len() != orders.len()) {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: "a phase set needs one phase per order".into(),
+        });
     }
-    let back = |v: &[f64]| -> Vec<f64> { at.iter().map(|&j| v[j]).collect() };
-    let env = Envelope {
-        worst: Peak {
-            max: follow.worst.max,
-            time: follow.worst.time,
-            phases: follow
-                .worst_phases
-                .iter()
-                .map(|p| p.rem_euclid(std::f64::consts::TAU))
-                .collect(),
-        },
-        worst_unit: follow.worst_unit.clone(),
-        worst_per_order: follow
-            .worst_m
-            .iter()
-            .map(|(b, p)| Peak {
-                max: b.max,
-                time: b.time,
-                phases: vec![p.rem_euclid(std::f64::consts::TAU)],
-            })
-            .collect(),
-        study: Peak {
-            max: follow.study.max,
-            time: follow.study.time,
-            phases: study_phases.clone(),
-        },
-        study_per_order: follow
-            .study_m
-            .iter()
-            .zip(&study_phases)
-            .map(|(b, &p)| Peak {
-                max: b.max,
-                time: b.time,
-                phases: vec![p],
-            })
-            .collect(),
-        samples: follow
-            .sets_best
-            .iter()
-            .zip(sets)
-            .map(|(b, p)| Peak {
-                max: b.max,
-                time: b.time,
-                phases: p.clone(),
-            })
-            .collect(),
-        ranges: super::cycle::ranges(study, &model.drive),
+    if orders.is_empty() {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: "the worst-phase envelope needs at least one order with an amplitude".into(),
+        });
+    }
+    Ok(Sorted {
+        given,
+        perm,
         orders,
-        stats,
-    };
-    Ok(Envelope {
-        worst: Peak {
-            phases: back(&env.worst.phases),
-            ..env.worst
-        },
-        worst_unit: back(&env.worst_unit),
-        worst_per_order: at.iter().map(|&j| env.worst_per_order[j].clone()).collect(),
-        study: Peak {
-            phases: back(&env.study.phases),
-            ..env.study
-        },
-        study_per_order: at.iter().map(|&j| env.study_per_order[j].clone()).collect(),
-        samples: env
-            .samples
-            .iter()
-            .map(|p| Peak {
-                phases: back(&p.phases),
-                ..p.clone()
-            })
-            .collect(),
-        orders: given,
-        ..env
+        sets,
     })
+}
+
+impl Follow {
+    /// The observer of `orders` (ascending) with the extra phase `sets`,
+    /// every maximum at zero.
+    fn new(orders: &[Order], sets: &[Vec<f64>], worst_only: bool) -> Self {
+        let zero = Best { max: 0.0, time: 0.0 };
+        Follow {
+            scale: orders.iter().map(|o| o.amplitude / UNIT).collect(),
+            phases: orders.iter().map(|o| o.phase).collect(),
+            stage: 0,
+            last_ends: None,
+            ends: [Vec::new(), Vec::new()],
+            interps: Vec::new(),
+            jets: Vec::new(),
+            worst: zero,
+            worst_phases: vec![0.0; orders.len()],
+            worst_unit: vec![0.0; orders.len()],
+            worst_m: vec![(zero, 0.0); orders.len()],
+            study: zero,
+            study_m: vec![zero; orders.len()],
+            sets: sets.to_vec(),
+            sets_best: vec![zero; sets.len()],
+            worst_only,
+        }
+    }
+}
+
+impl Follow {
+    /// The envelope of the followed maxima, orders and phases back in the
+    /// order the case gave them (`given`, `orders[i] = given[perm[i]]`).
+    fn into_envelope(
+        self,
+        orders: Vec<Order>,
+        given: Vec<Order>,
+        perm: &[usize],
+        sets: &[Vec<f64>],
+        ranges: super::cycle::Ranges,
+        stats: Stats,
+    ) -> Envelope {
+        let study_phases: Vec<f64> = orders.iter().map(|o| o.phase).collect();
+        // position of given order i in the sorted columns
+        let mut at = vec![0; perm.len()];
+        for (sorted, &i) in perm.iter().enumerate() {
+            at[i] = sorted;
+        }
+        let back = |v: &[f64]| -> Vec<f64> { at.iter().map(|&j| v[j]).collect() };
+        let env = Envelope {
+            worst: Peak {
+                max: self.worst.max,
+                time: self.worst.time,
+                phases: self
+                    .worst_phases
+                    .iter()
+                    .map(|p| p.rem_euclid(std::f64::consts::TAU))
+                    .collect(),
+            },
+            worst_unit: self.worst_unit.clone(),
+            worst_per_order: self
+                .worst_m
+                .iter()
+                .map(|(b, p)| Peak {
+                    max: b.max,
+                    time: b.time,
+                    phases: vec![p.rem_euclid(std::f64::consts::TAU)],
+                })
+                .collect(),
+            study: Peak {
+                max: self.study.max,
+                time: self.study.time,
+                phases: study_phases.clone(),
+            },
+            study_per_order: self
+                .study_m
+                .iter()
+                .zip(&study_phases)
+                .map(|(b, &p)| Peak {
+                    max: b.max,
+                    time: b.time,
+                    phases: vec![p],
+                })
+                .collect(),
+            samples: self
+                .sets_best
+                .iter()
+                .zip(sets)
+                .map(|(b, p)| Peak {
+                    max: b.max,
+                    time: b.time,
+                    phases: p.clone(),
+                })
+                .collect(),
+            ranges,
+            orders,
+            stats,
+        };
+        Envelope {
+            worst: Peak {
+                phases: back(&env.worst.phases),
+                ..env.worst
+            },
+            worst_unit: back(&env.worst_unit),
+            worst_per_order: at.iter().map(|&j| env.worst_per_order[j].clone()).collect(),
+            study: Peak {
+                phases: back(&env.study.phases),
+                ..env.study
+            },
+            study_per_order: at.iter().map(|&j| env.study_per_order[j].clone()).collect(),
+            samples: env
+                .samples
+                .iter()
+                .map(|p| Peak {
+                    phases: back(&p.phases),
+                    ..p.clone()
+                })
+                .collect(),
+            orders: given,
+            ..env
+        }
+    }
 }
