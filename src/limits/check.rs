@@ -193,10 +193,9 @@ fn ge(name: &'static str, description: String, value: f64, limit: f64, improves_
 pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
     let mut ropes = study.ropes.clone();
     ropes.conveyance_mass += added_preload;
-    let travel = study.profile.travel();
     let other = other_side(&ropes, study);
     let counterweight = study.limits.other_side == OtherSide::Counterweight;
-    let (lo, hi) = study.payload_range;
+    let hi = study.payload_range.1;
     let (dyn_a, stat_a) = side_maxima(&ropes, study, hi);
     let (dyn_b, stat_b) = side_maxima(&other, study, if counterweight { 0.0 } else { hi });
     // Per rope: the heaviest rope carries (1 + d) × the mean, or its
@@ -207,35 +206,8 @@ pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
     let max_dynamic = heaviest * dyn_a.max(dyn_b);
     let max_static = heaviest * mean_static;
     let n = f64::from(ropes.head_ropes);
-    let measured_max = study.rope_tension_factors.iter().copied().fold(f64::MIN, f64::max);
-    let heaviest_text = if !study.rope_tension_factors.is_empty() && measured_max < 1.0 {
-        " (every measured factor is below 1: the mean rope's tension)".to_string()
-    } else if !study.rope_tension_factors.is_empty() {
-        format!(
-            " (the heaviest rope: its measured factor {} × the mean)",
-            crate::output::num(heaviest)
-        )
-    } else if study.rope_tension_deviation > 0.0 {
-        format!(
-            " (the heaviest rope: (1 + d) × the mean, d = {} %)",
-            crate::output::num(study.rope_tension_deviation * 100.0)
-        )
-    } else {
-        String::new()
-    };
-    let mut difference: f64 = 0.0;
-    for s in [0.0, travel] {
-        if counterweight {
-            for (p, _) in payload_pairs(study) {
-                difference =
-                    difference.max(n * (ropes.static_top_tension(p, s) - other.static_top_tension(0.0, s)).abs());
-            }
-        } else {
-            let a = ropes.static_top_tension(hi, s) - other.static_top_tension(lo, s);
-            let b = other.static_top_tension(hi, s) - ropes.static_top_tension(lo, s);
-            difference = difference.max(n * a.abs()).max(n * b.abs());
-        }
-    }
+    let heaviest_text = heaviest_text(study, heaviest);
+    let difference = static_difference(study, &ropes, &other, n);
     let h = study.longest_vertical_length();
     let limits = &study.limits;
     let mut constraints = Vec::new();
@@ -342,6 +314,49 @@ pub fn check(study: &Study, added_preload: f64) -> TensionCheck {
         slip_factor_dynamic: slip.as_ref().map(|(_, (_, d))| *d),
         constraints,
     }
+}
+
+/// Which rope the per-rope figures are of, for the descriptions ("" when
+/// the ropes share the load equally).
+fn heaviest_text(study: &Study, heaviest: f64) -> String {
+    let measured_max = study.rope_tension_factors.iter().copied().fold(f64::MIN, f64::max);
+    if !study.rope_tension_factors.is_empty() && measured_max < 1.0 {
+        " (every measured factor is below 1: the mean rope's tension)".to_string()
+    } else if !study.rope_tension_factors.is_empty() {
+        format!(
+            " (the heaviest rope: its measured factor {} × the mean)",
+            crate::output::num(heaviest)
+        )
+    } else if study.rope_tension_deviation > 0.0 {
+        format!(
+            " (the heaviest rope: (1 + d) × the mean, d = {} %)",
+            crate::output::num(study.rope_tension_deviation * 100.0)
+        )
+    } else {
+        String::new()
+    }
+}
+
+/// The largest static tension difference between the two sides [N] (all
+/// `n` head ropes), loaded against empty, at both ends of the travel.
+fn static_difference(study: &Study, ropes: &RopeSystem, other: &RopeSystem, n: f64) -> f64 {
+    let counterweight = study.limits.other_side == OtherSide::Counterweight;
+    let (lo, hi) = study.payload_range;
+    let travel = study.profile.travel();
+    let mut difference: f64 = 0.0;
+    for s in [0.0, travel] {
+        if counterweight {
+            for (p, _) in payload_pairs(study) {
+                difference =
+                    difference.max(n * (ropes.static_top_tension(p, s) - other.static_top_tension(0.0, s)).abs());
+            }
+        } else {
+            let a = ropes.static_top_tension(hi, s) - other.static_top_tension(lo, s);
+            let b = other.static_top_tension(hi, s) - ropes.static_top_tension(lo, s);
+            difference = difference.max(n * a.abs()).max(n * b.abs());
+        }
+    }
+    difference
 }
 
 /// One reading of the permitted static tension (docs/model.md eq. (44)).
