@@ -95,7 +95,7 @@ fn midspans(cat: &Catenary, b: [f64; 4], op: impl Fn(usize, f64) -> OperatingPoi
 /// wobble backwards (the same sheave turning back), the lowering catenary —
 /// on the operating points of the lowering study, which `simulate_cycle`
 /// integrates — passes the lift's midspan values in reverse order and ends
-/// at rest, both to 1e-9 (about 4e-12 and 1e-10 seen).
+/// at rest, both to 1e-9 (4e-12 and 8e-11 seen).
 #[test]
 fn lowering_is_lifting_reversed_in_time() {
     let (lift, lower) = both_ways();

@@ -5,9 +5,11 @@
 //! sets of the resulting graph (Tarjan) must all be single files. The same
 //! holds between the top-level modules (folders).
 //!
-//! The parse is textual (comments removed, string contents not), which is
-//! enough for this code base: a false edge can only add a circle, so a pass
-//! is a pass.
+//! The parse is textual (comments removed, string contents not). It does
+//! not see paths inside nested `use` groups (`a::{b::{c, d}}`), paths that
+//! name the crate root itself (`crate::Result`), or imports written without
+//! `crate::`/`super::`/`self::`; the library writes its imports in the
+//! forms it sees, and the second test shows a circle of those forms found.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;

@@ -117,7 +117,18 @@ fn catenary_kernels_round_alike_on_both_paths() {
     ] {
         let mut a: Vec<&str> = args.to_vec();
         a.extend(["--out", out]);
-        assert_eq!(simulate(&a, false), simulate(&a, true), "{args:?}");
+        let fast = simulate(&a, false);
+        // The propagated stages ran (the block propagator, and for the
+        // drifting study the drifting stage's advance).
+        let json: Value = serde_json::from_str(&fast.1).unwrap();
+        assert!(
+            json["exact_intervals"].as_u64().unwrap() > 0,
+            "{args:?}: no propagated interval"
+        );
+        assert_eq!(fast, simulate(&a, true), "{args:?}");
+    }
+    if !has_avx2_fma() {
+        println!("no AVX2 and FMA here: both runs took the portable path");
     }
 }
 

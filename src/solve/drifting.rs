@@ -23,8 +23,7 @@
 //! below 1e-11 of each row's scale; so the stage costs a few exponentials
 //! and one combination of three or four matrices per interval. Against
 //! time stepping the cycle maximum agrees to 5.8e-8 with a 0.5 % drift and
-//! 2.4e-8 with a 9 % drift (`tests/lti.rs`; the midpoint rule alone was
-//! 2.2e-8 and 4.8e-7 off, at half the step limit).
+//! 2.4e-8 with a 9 % drift (`tests/lti.rs`).
 
 use super::kernels::{apply_blocks, expm, shifted_multiple};
 use crate::model::catenary::{Catenary, OperatingPoint};

@@ -13,12 +13,15 @@
 //! The cache is runtime state: the bands make one per case and pass it to
 //! the simulations of that case (it is never part of a [`Study`]). It is
 //! keyed on the [`CatenaryInputs`] of its owner, everything a [`Drive`] and
-//! its catenary read, and built from those inputs alone, so a drive with
-//! other inputs (another rope density, a rope's tension cell) neither uses
-//! nor builds it.
+//! its catenary read, and built from those inputs with the owner's sweep
+//! orders and interval length (fixed when the cache is made), so a drive
+//! with other inputs (another rope density, a rope's tension cell) or with
+//! another catenary neither uses nor builds it; a drive with an order
+//! outside the owner's, or a shorter step limit, builds its own.
 
 use super::drifting::{self, Drifting, Exponentials};
 use super::lti::ConstantStage;
+use crate::model::catenary::Catenary;
 use crate::model::drive::{Case, CatenaryInputs, Drive};
 use crate::model::excitation::Excitation;
 use crate::study::Study;
@@ -130,6 +133,7 @@ struct Family {
 pub(super) fn stage(
     cache: &FamilyCache,
     drive: &Drive,
+    cat: &Catenary,
     excs: &[Excitation],
     k: usize,
     (t1, t2): (f64, f64),
@@ -146,8 +150,12 @@ pub(super) fn stage(
     let b = owner.profile.boundaries();
     // A drive of other inputs (a rope's cell, another catenary) builds its
     // own, and never the cache's: the families are the owner's whoever
-    // comes first.
-    if *drive.inputs() != owner || (t1, t2) != (b[k], b[k + 1]) {
+    // comes first. So does a catenary other than the inputs' (the stage's
+    // blocks are the caller's).
+    if *drive.inputs() != owner
+        || (t1, t2) != (b[k], b[k + 1])
+        || (cat.modes, cat.length, cat.damping_ratio) != (owner.modes, owner.catenary_length, owner.damping_ratio)
+    {
         return None;
     }
     // No task of rayon's runs inside the build (it would block on this

@@ -9,7 +9,7 @@ use crate::model::drive::Drive;
 use crate::model::excitation::Excitation;
 
 /// Largest relative change of T_c over the constant-speed stage that is
-/// solved interval by interval at frozen tensions (see [`constant_stage_of`]);
+/// propagated interval by interval (eq. (33c), see [`constant_stage_of`]);
 /// beyond it the stage is time-stepped.
 pub const MAX_DRIFT: f64 = 0.1;
 
@@ -74,7 +74,7 @@ pub fn varying_stage_of(
     (t1, t2): (f64, f64),
     dt_max: f64,
 ) -> Option<ConstantStage> {
-    if let Some(stage) = families.and_then(|f| family::stage(f, drive, excs, k, (t1, t2), dt_max)) {
+    if let Some(stage) = families.and_then(|f| family::stage(f, drive, cat, excs, k, (t1, t2), dt_max)) {
         return Some(stage);
     }
     ConstantStage::varying(

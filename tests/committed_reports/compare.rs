@@ -8,13 +8,13 @@ use std::path::Path;
 /// The bundled studies, each with its committed report under `reports/`.
 pub(super) const STUDIES: [&str; 3] = ["p16-friction-hoist", "p16-reproduction", "p19-winding-hoist"];
 
-/// Relative tolerance of every compared number. This is the last-digit noise
-/// of an f64 result from a different instruction mix. The README says that
-/// on a processor without FMA the numbers "agree to the integration
-/// tolerance, not to the last digit". The verdicts are integrated at rtol
-/// 1e-8 (P16) and 1e-7 (P19), and the bands at 1e-6. A model change moves
-/// results by far more than this, and the report prints 2 to 4 significant
-/// figures.
+/// Relative tolerance of every compared number. On the kind of processor
+/// the reports are made on (AVX2 and FMA) a fresh run reproduces every
+/// compared value to the bit, so this only lets a change below 1e-6 of a
+/// value pass unseen (the bands are integrated at rtol 1e-6, the P19
+/// verdicts at 1e-7). On a processor without FMA the span model's values
+/// differ by up to 3e-4 (docs/model.md §9) and this check fails there: the
+/// reports must then be regenerated on that machine.
 pub(super) const RTOL: f64 = 1e-6;
 
 /// Absolute tolerance [px] of SVG geometry (plotters rounds coordinates to
