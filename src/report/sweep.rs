@@ -349,36 +349,58 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
                 ""
             }
         );
-        if study.rope_tension_deviation > 0.0
-            && study.tension_law != crate::model::tension::TensionLaw::ConveyanceAndPayload
-        {
-            let dev = crate::study::deviation::carried_mass(study) - study.ropes.conveyance_mass;
-            let miss = crate::study::deviation::mismatch_mass(study);
-            let cells = crate::study::deviation::cell_count(study);
-            let step = crate::grid::step(&study.sweep.loads).map_or("(one load)".into(), num);
-            let how = if cells == 1 {
-                format!(
-                    "each worst-rope value is the mean rope at the equivalent payload of eq. (54), counting the hanging rope mass at mid-travel W_m = {} kg, which carries the rope's tension exactly at mid-travel and within {} kg of conveyance mass elsewhere (eq. (54b), from the imbalance of the tail and head ropes), against the sweep's load step of {step} kg.",
-                    num(dev.round()),
-                    num((miss * 100.0).round() / 100.0),
-                )
-            } else {
-                format!(
-                    "the imbalance of the tail and head ropes makes the equivalent payload of eq. (54) miss a rope's tension by up to {} kg of conveyance mass (eq. (54b)), more than half the sweep's load step of {step} kg, so the tension factors are cut into {cells} cells (eq. (54d)): each cell's ropes are simulated with the tension scaled by the cell's middle factor at their equivalent payloads (counting the hanging rope mass at mid-travel W_m = {} kg), within {} kg of conveyance mass, and each worst-rope value is the largest over every cell.",
-                    num((miss * 100.0).round() / 100.0),
-                    num(dev.round()),
-                    num((miss / cells as f64 * 100.0).round() / 100.0),
-                )
-            };
-            let _ = writeln!(
-                o,
-                "
-Under `catenary.tension_law = \"{}\"` ({}), the rope's own weight scales with its tension factor too: {how}",
-                study.tension_law.name(),
-                study.tension_law.label(),
-            );
-        }
+        deviation_paragraph(&mut o, study);
     }
+    measured_factors_paragraph(&mut o, study);
+    if let Some(b) = &sw.uncertainty {
+        o.push_str(&super::uncertainty::markdown(
+            study,
+            b,
+            sw.uncertainty_wall_s,
+            swings.0,
+            swings.1,
+        ));
+    }
+    o
+}
+
+/// Under a law that counts the rope's weight, how a rope tension deviation
+/// reaches the worst rope (eqs. (54), (54b), (54d)).
+fn deviation_paragraph(o: &mut String, study: &Study) {
+    if study.rope_tension_deviation > 0.0
+        && study.tension_law != crate::model::tension::TensionLaw::ConveyanceAndPayload
+    {
+        let dev = crate::study::deviation::carried_mass(study) - study.ropes.conveyance_mass;
+        let miss = crate::study::deviation::mismatch_mass(study);
+        let cells = crate::study::deviation::cell_count(study);
+        let step = crate::grid::step(&study.sweep.loads).map_or("(one load)".into(), num);
+        let how = if cells == 1 {
+            format!(
+                "each worst-rope value is the mean rope at the equivalent payload of eq. (54), counting the hanging rope mass at mid-travel W_m = {} kg, which carries the rope's tension exactly at mid-travel and within {} kg of conveyance mass elsewhere (eq. (54b), from the imbalance of the tail and head ropes), against the sweep's load step of {step} kg.",
+                num(dev.round()),
+                num((miss * 100.0).round() / 100.0),
+            )
+        } else {
+            format!(
+                "the imbalance of the tail and head ropes makes the equivalent payload of eq. (54) miss a rope's tension by up to {} kg of conveyance mass (eq. (54b)), more than half the sweep's load step of {step} kg, so the tension factors are cut into {cells} cells (eq. (54d)): each cell's ropes are simulated with the tension scaled by the cell's middle factor at their equivalent payloads (counting the hanging rope mass at mid-travel W_m = {} kg), within {} kg of conveyance mass, and each worst-rope value is the largest over every cell.",
+                num((miss * 100.0).round() / 100.0),
+                num(dev.round()),
+                num((miss / cells as f64 * 100.0).round() / 100.0),
+            )
+        };
+        let _ = writeln!(
+            o,
+            "
+Under `catenary.tension_law = \"{}\"` ({}), the rope's own weight scales with its tension factor too: {how}",
+            study.tension_law.name(),
+            study.tension_law.label(),
+        );
+    }
+}
+
+/// The measured rope tension factors and how the worst rope is taken from
+/// them (eq. (54e)).
+fn measured_factors_paragraph(o: &mut String, study: &Study) {
     if !study.rope_tension_factors.is_empty() {
         let _ = writeln!(
             o,
@@ -393,16 +415,6 @@ The rope tension factors are measured (`hoist.rope_tension_factors`: {}): each w
             num(crate::study::deviation::heaviest_factor(study))
         );
     }
-    if let Some(b) = &sw.uncertainty {
-        o.push_str(&super::uncertainty::markdown(
-            study,
-            b,
-            sw.uncertainty_wall_s,
-            swings.0,
-            swings.1,
-        ));
-    }
-    o
 }
 
 /// The load-sweep and resonance-map sections of the report.

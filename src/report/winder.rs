@@ -347,7 +347,20 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
         ));
     }
 
-    // Convergence
+    o.push_str(&convergence_section(study, run));
+
+    if let Some(w) = &run.design {
+        o.push_str(&design_section(study, w));
+    }
+
+    o.push_str(&model_section(study, run));
+    o.push_str(&super::sources(study));
+    o
+}
+
+/// The convergence ladder of both spans and directions.
+fn convergence_section(study: &Study, run: &WinderRun) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "\n## Convergence\n\nMaximum midpoint amplitude under the combined excitation against the number of sine modes N and the integrator tolerance (docs/model.md eq. (47), limit {} %). A long vertical rope has a low f₁, so the excitation meets modes far up the series (§7); the change between rungs, not the maxima, must settle.\n\n| span | direction | N | rtol | max [mm] | change from the previous rung |\n|---|---|---:|---|---:|---:|",
@@ -381,12 +394,12 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
             100.0 * c.rtol_change
         );
     }
+    o
+}
 
-    if let Some(w) = &run.design {
-        o.push_str(&design_section(study, w));
-    }
-
-    // Model
+/// The model and its limitations.
+fn model_section(study: &Study, run: &WinderRun) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         "\n## Model and limitations\n\n- Both spans: transverse Galerkin model of a rope span with a linearly varying tension, x from the head sheave, excited by the wobble at the sheave end (docs/model.md §7, eqs. (23)–(27)). Catenary: l_c = {} m, θ = {}°, tension falling by ρ g l_c sin θ towards the drum (eq. (9)); {} sine modes. Vertical rope: length l_v(t) between {} m and {} m, {} sine modes, conveyance end `{}`{}.\n- Tension law `{}` (eq. ({})); phase law `{}`; modal damping ζ = {} (undamped: resonant peaks grow with the dwell time).\n- {}\n- Integrator: DOP853, rtol = {:e}; maxima over the quintic Hermite interpolant of every step (§9, eq. (33b)).",
@@ -421,7 +434,6 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
         },
         study.solver.rtol
     );
-    o.push_str(&super::sources(study));
     o
 }
 
