@@ -378,10 +378,9 @@ where
 {
     let (x0, x1) = x_range(p);
     let reach = YReach::of(p);
-    let shown = |at: f64| reach.shows(at);
     let (y0, y1) = p
         .y_range
-        .unwrap_or_else(|| range_of(data_y(p).chain(p.hlines.iter().map(|l| l.at).filter(|&a| shown(a)))));
+        .unwrap_or_else(|| range_of(data_y(p).chain(p.hlines.iter().map(|l| l.at).filter(|&a| reach.shows(a)))));
     let band_style = RGBColor(255, 200, 0).mix(0.18);
     let (mut entries, hline_style) = legend_entries(p, &reach, band_style);
     // The legend takes at most 40 % of the panel; what does not fit is
@@ -475,7 +474,7 @@ where
             ("sans-serif", 14).into_font().color(&RGBColor(40, 40, 40)),
         )))?;
     }
-    for (i, l) in p.hlines.iter().enumerate().filter(|(_, l)| shown(l.at)) {
+    for (i, l) in p.hlines.iter().enumerate().filter(|(_, l)| reach.shows(l.at)) {
         let (c, (dash, gap)) = REF_STYLES[hline_style[i]];
         let style = ShapeStyle {
             color: c.to_rgba(),

@@ -190,11 +190,11 @@ impl RopeSystem {
     /// head sheave (docs/model.md eq. (5)): T₀ = [m(t) + ρl] g' at the
     /// sheave and T₁ = −ρ l g', with g' of [`Self::vertical_gravity`]; both
     /// scaled by the rope's tension factor, as the catenary tension is
-    /// (eq. (53)). Returns (T₀, T₁) [N].
-    pub fn vertical_tension(&self, law: TensionLaw, payload: f64, k: &Kinematics) -> (f64, f64) {
+    /// (eq. (53)). `m_end` is [`Self::end_mass`] and `lv` the
+    /// [`Self::vertical_length`] at the travel of `k` (the caller holds
+    /// both). Returns (T₀, T₁) [N].
+    pub fn vertical_tension(&self, law: TensionLaw, m_end: f64, lv: f64, k: &Kinematics) -> (f64, f64) {
         let g_eff = self.vertical_gravity(law, k);
-        let lv = self.vertical_length(k.s);
-        let m_end = self.end_mass(payload, k.s);
         let f = self.tension_factor;
         (f * ((m_end + self.rho * lv) * g_eff), f * (-self.rho * lv * g_eff))
     }

@@ -250,7 +250,7 @@ impl<'a> SpanDrive<'a> {
         let mut op = match kind {
             SpanKind::Vertical => {
                 let m_end = r.end_mass(self.payload, kin.s);
-                let (t0, t1) = r.vertical_tension(s.tension_law, self.payload, &kin);
+                let (t0, t1) = r.vertical_tension(s.tension_law, m_end, lv, &kin);
                 SpanOp {
                     length: lv,
                     length_rate: -sign * kin.v,

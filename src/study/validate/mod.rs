@@ -153,7 +153,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     }
     let (drum_rope_width, max_fleet_angle) = criteria::fleet_angle_inputs(c, &raw.hoist, &raw.criteria)?;
 
-    // The fields the literal below checked in this order.
+    // Checked in this order before the study is built.
     let longitudinal_modes = c.in_range(
         "vertical.longitudinal_modes",
         raw.vertical.longitudinal_modes.unwrap_or(0),
