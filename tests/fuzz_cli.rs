@@ -7,7 +7,6 @@
 mod common;
 
 use proptest::prelude::*;
-use proptest::test_runner::FileFailurePersistence;
 use std::process::Command;
 
 /// Values a person or a script might pass by mistake.
@@ -103,7 +102,7 @@ fn names_and_explains(err: &str, names: &[&str]) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: std::env::var("HOIST_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(40), failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/regressions/fuzz_cli.txt"))), .. ProptestConfig::default() })]
+    #![proptest_config(common::fuzz_config(40, "tests/regressions/fuzz_cli.txt"))]
 
     #[test]
     fn command_line_values_never_panic(c in call()) {

@@ -5,7 +5,6 @@
 mod common;
 
 use proptest::prelude::*;
-use proptest::test_runner::FileFailurePersistence;
 use toml::Value;
 
 /// Paths (section, key) of every scalar in the bundled study.
@@ -115,7 +114,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: std::env::var("HOIST_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(300), failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/regressions/fuzz_study.txt"))), .. ProptestConfig::default() })]
+    #![proptest_config(common::fuzz_config(300, "tests/regressions/fuzz_study.txt"))]
 
     #[test]
     fn mutated_studies_never_panic(muts in prop::collection::vec(mutation(), 1..4)) {
@@ -159,7 +158,20 @@ proptest! {
                 prop_assert!(study.modes >= 1 && study.catenary_length > 0.0);
                 let c = hoist::limits::check(&study, 0.0);
                 prop_assert!(c.max_rope_tension_n.is_finite() && c.max_rope_tension_n > 0.0, "{c:?}");
-                prop_assert!(c.constraints.iter().all(|k| k.value.is_finite() && k.limit.is_finite()), "{c:?}");
+                // Every limit is a number; every value is one too, except a
+                // slip factor, which is +∞ (and passes) when the two sides'
+                // tensions balance — at rest exactly when the static
+                // difference is zero (a 1e300 kg conveyance rounds the
+                // payload away: tests/regressions/fuzz_study.txt).
+                prop_assert!(c.constraints.iter().all(|k| k.limit.is_finite()), "{c:?}");
+                prop_assert!(
+                    c.constraints.iter().all(|k| k.value.is_finite()
+                        || (k.name.starts_with("slip_factor") && k.value == f64::INFINITY && k.passes)),
+                    "{c:?}"
+                );
+                if let Some(s) = c.slip_factor_static {
+                    prop_assert_eq!(s.is_infinite(), c.static_difference_n == 0.0, "{:?}", c);
+                }
                 let map = hoist::sweep::resonance::map(&study);
                 prop_assert!(map.modes.iter().all(|m| m.constant_speed_hz.iter().all(|f| f.is_finite() && *f > 0.0)));
             }

@@ -228,3 +228,26 @@ pub fn assert_sweep_exit(run: &std::process::Output, dir: &Path) {
         path.display()
     );
 }
+
+/// The property tests' configuration: `HOIST_FUZZ_CASES` cases (default
+/// `default_cases`), failures persisted to `tests/regressions/<file>` and
+/// replayed first, and a fixed random seed so that CI judges the same
+/// cases on every run. Set `PROPTEST_RNG_SEED=<u64>` to explore others.
+pub fn fuzz_config(default_cases: u32, file: &'static str) -> proptest::test_runner::Config {
+    use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
+    let mut config = Config {
+        cases: std::env::var("HOIST_FUZZ_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(default_cases),
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(file))),
+        ..Config::default()
+    };
+    if matches!(config.rng_seed, RngSeed::Random) {
+        config.rng_seed = RngSeed::Fixed(FUZZ_SEED);
+    }
+    config
+}
+
+/// The fixed seed of [`fuzz_config`].
+pub const FUZZ_SEED: u64 = 0x486f_6973_7430;
