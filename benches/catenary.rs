@@ -7,7 +7,7 @@
 use hoist::model::catenary::{Catenary, OperatingPoint};
 use hoist::model::excitation::{EndMotion, Order};
 use hoist::solve::{Case, simulate_cycle};
-use hoist::study;
+use hoist::study::{self, Revision};
 use std::path::Path;
 
 fn main() {
@@ -77,10 +77,13 @@ fn p16_cycle_all_orders(bencher: divan::Bencher) {
 /// (docs/model.md eq. (33e)), as the uncertainty bands integrate them.
 #[divan::bench(args = ["p16-friction-hoist", "p16-reproduction"], consts = [false, true], sample_count = 60)]
 fn band_case_worst_phase<const MAGNUS: bool>(bencher: divan::Bencher, name: &str) {
-    let mut s = p16(&format!("{name}.toml"));
-    s.solver.rtol = 1e-6;
-    s.damping_ratio = 0.002;
-    s.solver.magnus_accelerating_stages = MAGNUS;
+    let s = p16(&format!("{name}.toml"))
+        .revised([
+            Revision::Rtol(1e-6),
+            Revision::DampingRatio(0.002),
+            Revision::MagnusAcceleratingStages(MAGNUS),
+        ])
+        .expect("valid settings");
     let case = Case {
         payload: 3000.0,
         orders: s.active_orders(),

@@ -11,20 +11,35 @@
 
 use hoist::optimize::preload::worst_case;
 use hoist::optimize::tolerance::{Status, admissible_tolerances};
+use hoist::study::Revision;
 use std::path::Path;
 
 fn main() {
     divan::main();
 }
 
+/// The reproduction study's order 2 alone at 1 mm on `loads` [kg].
+fn order2_study(loads: Vec<f64>) -> hoist::study::Study {
+    hoist::study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml"))
+        .and_then(|s| {
+            s.revised([
+                Revision::SweepLoadsKg(loads),
+                Revision::SweepOrders(vec![2]),
+                Revision::SweepAmplitudesM(vec![1e-3]),
+                Revision::SweepCombined(false),
+            ])
+        })
+        .expect("bundled study loads")
+}
+
+/// A study file's text with a ±10 % rope tension deviation.
+fn with_deviation_10_percent(text: &str) -> String {
+    text.replacen("[hoist]\n", "[hoist]\nrope_tension_deviation_percent = 10\n", 1)
+}
+
 #[divan::bench(sample_count = 5)]
 fn preload_evaluation_p16_order2(bencher: divan::Bencher) {
-    let mut s = hoist::study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml"))
-        .expect("bundled study loads");
-    s.sweep.loads = (0..=400).map(|i| i as f64 * 50.0).collect();
-    s.sweep.orders = vec![2];
-    s.sweep.amplitudes = vec![1e-3];
-    s.sweep.combined = false;
+    let s = order2_study((0..=400).map(|i| i as f64 * 50.0).collect());
     bencher.bench_local(|| {
         let w = worst_case(&s, 0.0).expect("sweep runs");
         // The order-2 band peaks near 3000 kg at about 164 mm.
@@ -55,12 +70,7 @@ fn tolerance_lp_401_loads(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 10)]
 fn design_evaluation_p16_101_loads(bencher: divan::Bencher) {
     use hoist::optimize::design::{Design, Space, evaluate};
-    let mut s = hoist::study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml"))
-        .expect("bundled study loads");
-    s.sweep.loads = (0..=100).map(|i| i as f64 * 200.0).collect();
-    s.sweep.orders = vec![2];
-    s.sweep.amplitudes = vec![1e-3];
-    s.sweep.combined = false;
+    let s = order2_study((0..=100).map(|i| i as f64 * 200.0).collect());
     let space = Space::from_study(&s);
     let d = Design {
         added_preload_kg: 700.0,
@@ -83,11 +93,12 @@ fn design_evaluation_p16_101_loads(bencher: divan::Bencher) {
 #[divan::bench(args = ["p16-reproduction", "p16-friction-hoist"], sample_count = 1, sample_size = 1)]
 fn robust_preload_search(bencher: divan::Bencher, name: &str) {
     use hoist::analysis::design::{PreloadSettings, operating_study, searches};
-    let mut s = hoist::study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("studies/{name}.toml")))
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("studies/{name}.toml"));
+    let text = std::fs::read_to_string(&path).expect("bundled study");
+    let s = hoist::study::parse(&with_deviation_10_percent(&text), &path)
+        .and_then(|s| s.revised([Revision::PhaseCriterion(hoist::study::PhaseCriterion::Worst)]))
         .expect("bundled study loads");
-    s.rope_tension_deviation = 0.10;
-    s.phase_criterion = hoist::study::PhaseCriterion::Worst;
-    let fine = operating_study(&s);
+    let fine = operating_study(&s).expect("operating range");
     let settings = PreloadSettings {
         range: (0.0, 20_000.0),
         step: 1000.0,

@@ -65,8 +65,9 @@ fn rhs_60_modes_guided(bencher: divan::Bencher, form: &str) {
 /// rtol 1e-9, down to the study's 20 m minimum length.
 #[divan::bench(sample_count = 3)]
 fn p19_vertical_lifting_order2_rtol_1e9(bencher: divan::Bencher) {
-    let mut s = load("p19-winding-hoist.toml");
-    s.solver.rtol = 1e-9;
+    let s = load("p19-winding-hoist.toml")
+        .revised([hoist::study::Revision::Rtol(1e-9)])
+        .expect("valid rtol");
     let case = Case {
         payload: 0.0,
         orders: s.active_orders().into_iter().filter(|o| o.m == 2).collect(),

@@ -4,7 +4,7 @@
 //!
 //! Run: `cargo bench --bench sweep`.
 
-use hoist::study;
+use hoist::study::{self, Revision};
 use hoist::sweep::{Silent, load};
 use std::path::Path;
 
@@ -13,13 +13,16 @@ fn main() {
 }
 
 fn p16_sweep_study() -> study::Study {
-    let mut s = study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml"))
-        .expect("bundled study");
-    s.sweep.loads = (0..=600).map(|i| 50.0 * i as f64).collect();
-    s.sweep.orders = vec![1, 2, 3];
-    s.sweep.amplitudes = vec![1e-3];
-    s.sweep.combined = false;
-    s
+    study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml"))
+        .and_then(|s| {
+            s.revised([
+                Revision::SweepLoadsKg((0..=600).map(|i| 50.0 * i as f64).collect()),
+                Revision::SweepOrders(vec![1, 2, 3]),
+                Revision::SweepAmplitudesM(vec![1e-3]),
+                Revision::SweepCombined(false),
+            ])
+        })
+        .expect("bundled study")
 }
 
 fn check(rows: &[load::LoadRow]) {
@@ -47,8 +50,7 @@ fn p16_load_sweep_1803_cycles_rtol_1e6(bencher: divan::Bencher, threads: usize) 
 }
 
 fn sweep_bench(bencher: divan::Bencher, threads: usize, rtol: f64) {
-    let mut s = p16_sweep_study();
-    s.solver.rtol = rtol;
+    let s = p16_sweep_study().revised([Revision::Rtol(rtol)]).expect("valid rtol");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     bencher.bench_local(|| {
         let rows = pool.install(|| load::run(&s, true, &Silent));
@@ -61,8 +63,9 @@ fn sweep_bench(bencher: divan::Bencher, threads: usize, rtol: f64) {
 /// across the load range.
 #[divan::bench(sample_count = 3, sample_size = 1)]
 fn p16_order2_601_cycles_sequential(bencher: divan::Bencher) {
-    let mut s = p16_sweep_study();
-    s.sweep.orders = vec![2];
+    let s = p16_sweep_study()
+        .revised([Revision::SweepOrders(vec![2])])
+        .expect("order 2");
     bencher.bench_local(|| load::run(&s, false, &Silent));
 }
 
@@ -77,11 +80,22 @@ fn bundled(name: &str) -> study::Study {
 /// 2 cores.
 #[divan::bench(args = ["p16-reproduction", "p16-friction-hoist"], sample_count = 1, sample_size = 1)]
 fn robust_sweep_601_loads(bencher: divan::Bencher, name: &str) {
-    let mut s = bundled(name);
-    s.sweep.loads = (0..=600).map(|i| 50.0 * i as f64).collect();
-    s.sweep.amplitudes = vec![1e-3];
-    s.sweep.phase_samples = 0;
-    s.rope_tension_deviation = 0.10;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("studies/{name}.toml"));
+    let text = std::fs::read_to_string(&path).expect("bundled study").replacen(
+        "[hoist]\n",
+        "[hoist]\nrope_tension_deviation_percent = 10\n",
+        1,
+    );
+    let s = study::parse(&text, &path)
+        .and_then(|s| {
+            s.revised([
+                Revision::SweepLoadsKg((0..=600).map(|i| 50.0 * i as f64).collect()),
+                Revision::SweepAmplitudesM(vec![1e-3]),
+                Revision::SweepPhaseSamples(0),
+            ])
+        })
+        .expect("bundled study with a deviation");
+    assert_eq!(s.rope_tension_deviation, 0.10);
     bencher.bench_local(|| {
         let rows = load::run(&s, true, &Silent);
         assert!(rows.iter().all(|r| r.status == "ok"));

@@ -9,23 +9,31 @@
 //! load sweep and design searches (a quick check, about a second).
 
 use hoist::analysis::{self, Status};
+use hoist::study::Revision;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let arg = std::env::args().nth(1);
     let path = arg.as_deref().unwrap_or("studies/p16-friction-hoist.toml");
-    let mut study = match hoist::study::load(path.as_ref()) {
+    let study = match hoist::study::load(path.as_ref()) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };
-    if arg.is_none() {
-        // The quick default: the analysis cases and their verdicts only.
-        study.sweep_requested = false;
-        study.design_requested = false;
-    }
+    // The quick default: the analysis cases and their verdicts only.
+    let quick = [Revision::RunSweep(false), Revision::RunDesignSearches(false)];
+    let study = match arg {
+        Some(_) => study,
+        None => match study.revised(quick) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        },
+    };
     let run = match analysis::run(&study, analysis::friction::Options::default(), &hoist::progress::Silent) {
         Ok(r) => r,
         Err(e) => {

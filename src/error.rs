@@ -13,7 +13,9 @@ pub enum Error {
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
+        /// The file concerned.
         path: PathBuf,
+        /// The underlying I/O error.
         #[source]
         source: std::io::Error,
     },
@@ -22,31 +24,53 @@ pub enum Error {
     /// (unknown key, wrong type, missing field). The TOML message carries
     /// the line, column and key.
     #[error("{path}: {message}")]
-    Parse { path: PathBuf, message: String },
+    Parse {
+        /// The file that could not be parsed.
+        path: PathBuf,
+        /// The parser's message (for TOML with the line, column and key).
+        message: String,
+    },
 
     /// A field has a value outside what the model allows.
     #[error("{path}: {field} = {value}: {allowed}")]
     Invalid {
+        /// The file holding the value (usually the study file).
         path: PathBuf,
+        /// The field concerned, usually its dotted key (e.g. `design.tolerance_mm`).
         field: String,
+        /// The value given, as text.
         value: String,
+        /// What the model allows, in words.
         allowed: String,
     },
 
     /// The simulation of one case failed numerically (at `time_s` when
     /// known), or a search could not evaluate a case.
     #[error("{}", simulation_message(*time_s, reason))]
-    Simulation { time_s: Option<f64>, reason: String },
+    Simulation {
+        /// Simulation time t of the failure [s]; None when not known or not tied to an instant.
+        time_s: Option<f64>,
+        /// What failed, in words, with the case it concerns where known.
+        reason: String,
+    },
 
     /// A chart could not be drawn or encoded.
     #[error("chart {name}: {reason}")]
-    Chart { name: String, reason: String },
+    Chart {
+        /// The step that failed (`drawing` or `PNG encoding`), after the chart's file stem when known.
+        name: String,
+        /// The drawing backend's or the PNG encoder's message.
+        reason: String,
+    },
 
     /// A command-line value is outside what is allowed.
     #[error("{option} = {value}: {allowed}")]
     Usage {
+        /// The command-line option or argument, e.g. `--threads`.
         option: String,
+        /// The value given, as text.
         value: String,
+        /// What is allowed, in words.
         allowed: String,
     },
 }

@@ -42,6 +42,8 @@
 //! full references of the two source papers, [P16] and [P19]); the checks
 //! are listed in `docs/validation.md`.
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod chart;
 pub mod error;

@@ -13,11 +13,22 @@ use hoist::study::{self, Study};
 /// The reproduction study lifting, and lowering from where the lift ends.
 fn both_ways() -> (Study, Study) {
     let lift = study::load(&common::study_path("p16-reproduction.toml")).unwrap();
-    let mut lower = lift.clone();
-    lower.ropes.direction = Direction::Lowering;
-    lower.ropes.vertical_length0 = lift.ropes.vertical_length(lift.profile.travel());
-    lower.ropes.tail_length0 = lift.ropes.tail_length(lift.profile.travel());
-    let lower = study::revalidate(lower).unwrap();
+    let travel = lift.profile.travel();
+    let lower = common::study_with(
+        "p16-reproduction.toml",
+        &[
+            ("cycle.direction", Some("lowering".into())),
+            (
+                "cycle.initial_vertical_rope_length_m",
+                Some(lift.ropes.vertical_length(travel).into()),
+            ),
+            (
+                "cycle.initial_tail_rope_length_m",
+                Some(lift.ropes.tail_length(travel).into()),
+            ),
+        ],
+    );
+    assert_eq!(lower.ropes.direction, Direction::Lowering);
     (lift, lower)
 }
 

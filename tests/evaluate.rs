@@ -6,6 +6,7 @@
 
 mod common;
 
+use hoist::study::Revision;
 use std::process::Command;
 
 fn study(dir: &std::path::Path) -> std::path::PathBuf {
@@ -80,11 +81,14 @@ fn dakota_files_carry_the_library_evaluation() {
         ..space.baseline
     };
     let applied = hoist::optimize::design::apply(&st, &d).unwrap();
-    let mut crit = applied.clone();
-    crit.sweep.orders = vec![2];
-    crit.sweep.amplitudes = vec![1e-3];
-    crit.sweep.combined = false;
-    crit.sweep.loads = (0..=10).map(|i| f64::from(i) * 2000.0).collect();
+    let crit = applied
+        .revised([
+            Revision::SweepOrders(vec![2]),
+            Revision::SweepAmplitudesM(vec![1e-3]),
+            Revision::SweepCombined(false),
+            Revision::SweepLoadsKg((0..=10).map(|i| f64::from(i) * 2000.0).collect()),
+        ])
+        .unwrap();
     let worst = hoist::optimize::preload::worst_case(&crit, 0.0).unwrap();
     let check = hoist::limits::check(&applied, 0.0);
     // J = 4.2 t × 1 + 2.88 m × 1

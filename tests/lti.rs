@@ -7,14 +7,12 @@ mod common;
 
 use hoist::model::excitation::{Order, PhaseLaw};
 use hoist::solve::{Case, simulate_cycle};
-use hoist::study::{self, Study};
+use hoist::study::{self, Revision, Study};
 
 fn both(s: &Study, payload: f64, orders: Vec<Order>) -> (f64, f64, u64) {
     let case = Case { payload, orders };
-    let mut exact = s.clone();
-    exact.solver.exact_constant_speed = true;
-    let mut stepped = s.clone();
-    stepped.solver.exact_constant_speed = false;
+    let exact = s.revised([Revision::ExactConstantSpeed(true)]).unwrap();
+    let stepped = s.revised([Revision::ExactConstantSpeed(false)]).unwrap();
     let a = simulate_cycle(&exact, &case, false).unwrap();
     let b = simulate_cycle(&stepped, &case, false).unwrap();
     (a.max_abs_midspan, b.max_abs_midspan, a.stats.exact_intervals)
@@ -52,9 +50,10 @@ fn exact_stage_matches_time_stepping() {
 
 #[test]
 fn exact_stage_with_damping_and_paper_phase() {
-    let mut s = study::load(&common::study_path("p16-reproduction.toml")).unwrap();
-    s.damping_ratio = 0.01;
-    s.phase_law = PhaseLaw::Paper;
+    let s = study::load(&common::study_path("p16-reproduction.toml"))
+        .unwrap()
+        .revised([Revision::DampingRatio(0.01), Revision::PhaseLaw(PhaseLaw::Paper)])
+        .unwrap();
     for payload in [0.0, 3000.0] {
         let (a, b, _) = both(&s, payload, vec![Order::new(2, 1e-3)]);
         assert!((a - b).abs() < 1e-4 * b, "{payload} kg: {a} vs {b}");
@@ -85,11 +84,13 @@ fn drifting_tension_matches_time_stepping() {
         (7.55, 0.0, 29_800.0, vec![Order::new(3, 1e-3)]),
     ];
     for (rho, zeta, payload, orders) in cases {
-        let mut s = base.clone();
-        s.ropes.rho = rho;
-        s.damping_ratio = zeta;
-        s.solver.rtol = 1e-11;
-        let s = study::revalidate(s).unwrap();
+        let s = base
+            .revised([
+                Revision::RopeDensityKgPerM(rho),
+                Revision::DampingRatio(zeta),
+                Revision::Rtol(1e-11),
+            ])
+            .unwrap();
         let (a, b, intervals) = both(&s, payload, orders.clone());
         assert!(intervals > 0, "ρ = {rho}: the stage must be propagated");
         assert!(
@@ -107,10 +108,10 @@ fn drifting_tension_matches_time_stepping() {
 /// maximum (2.4e-8 seen).
 #[test]
 fn a_drift_near_the_limit_stays_within_1e_7() {
-    let mut s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
-    s.ropes.rho_tail = 7.0;
-    s.solver.rtol = 1e-11;
-    let s = study::revalidate(s).unwrap();
+    let s = study::load(&common::study_path("p16-friction-hoist.toml"))
+        .unwrap()
+        .revised([Revision::TailRopeDensityKgPerM(7.0), Revision::Rtol(1e-11)])
+        .unwrap();
     let all: Vec<Order> = (1..=3).map(|m| Order::new(m, 1e-3)).collect();
     for (payload, orders) in [
         (0.0, all.clone()),
@@ -130,15 +131,16 @@ fn a_drift_near_the_limit_stays_within_1e_7() {
 /// the study's).
 #[test]
 fn not_used_when_the_tension_varies_much() {
-    let mut s = study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
-    s.ropes.rho_tail = 6.0;
-    let s = study::revalidate(s).unwrap();
+    let s = study::load(&common::study_path("p16-friction-hoist.toml"))
+        .unwrap()
+        .revised([Revision::TailRopeDensityKgPerM(6.0)])
+        .unwrap();
     let orders = vec![Order::new(2, 1e-3)];
     let (a, _, intervals) = both(&s, 0.0, orders.clone());
     assert_eq!(intervals, 0);
-    let mut tight = s.clone();
-    tight.solver.exact_constant_speed = false;
-    tight.solver.rtol = 1e-11;
+    let tight = s
+        .revised([Revision::ExactConstantSpeed(false), Revision::Rtol(1e-11)])
+        .unwrap();
     let reference = simulate_cycle(&tight, &Case { payload: 0.0, orders }, false)
         .unwrap()
         .max_abs_midspan;

@@ -12,7 +12,7 @@ use hoist::model::motion::Kinematics;
 use hoist::solve::envelope::simulate_worst;
 use hoist::solve::lti::ConstantStage;
 use hoist::solve::{Case, simulate_cycle};
-use hoist::study::{self, Study};
+use hoist::study::{self, Revision, Study};
 
 /// An accelerating stage of a four-mode damped catenary from a nonzero
 /// state: V from 0 to 9.31 m/s in 13.3 s, c² quadratic in time (as under a
@@ -80,11 +80,10 @@ fn bundled(name: &str) -> Study {
 #[test]
 fn magnus_stages_match_time_stepping() {
     for name in ["p16-friction-hoist.toml", "p16-reproduction.toml"] {
-        let mut magnus = bundled(name);
-        magnus.solver.rtol = 1e-6;
-        magnus.solver.magnus_accelerating_stages = true;
-        let mut stepped = bundled(name);
-        stepped.solver.rtol = 1e-11;
+        let magnus = bundled(name)
+            .revised([Revision::Rtol(1e-6), Revision::MagnusAcceleratingStages(true)])
+            .unwrap();
+        let stepped = bundled(name).revised([Revision::Rtol(1e-11)]).unwrap();
         for payload in [0.0, 3000.0, 20_000.0] {
             let case = Case {
                 payload,
@@ -137,15 +136,16 @@ fn a_payload_family_matches_each_loads_own_stages() {
     use hoist::solve::envelope::simulate_worst_shared;
     use hoist::solve::family::FamilyCache;
     for name in ["p16-friction-hoist.toml", "p16-reproduction.toml"] {
-        let mut own = bundled(name);
-        own.solver.rtol = 1e-6;
-        own.solver.magnus_accelerating_stages = true;
+        let own = bundled(name)
+            .revised([Revision::Rtol(1e-6), Revision::MagnusAcceleratingStages(true)])
+            .unwrap();
         let cache = FamilyCache::new(&own, 0.0, 20_000.0);
         let shared = Some(&cache);
         // A study of another rope density that reaches the cache first
         // neither uses nor builds it.
-        let mut other = own.clone();
-        other.ropes.rho *= 1.01;
+        let other = own
+            .revised([Revision::RopeDensityKgPerM(own.ropes.rho * 1.01)])
+            .unwrap();
         let at_3000 = Case {
             payload: 3000.0,
             orders: own.active_orders(),
@@ -156,8 +156,7 @@ fn a_payload_family_matches_each_loads_own_stages() {
         );
         // Nor does a rope's cell of eq. (54d) cloned from the case study
         // (its tension scaled), the one such caller of the bands.
-        let mut cell = own.clone();
-        cell.ropes.tension_factor = 0.97;
+        let cell = own.revised([Revision::RopeTensionFactor(0.97)]).unwrap();
         assert_eq!(
             simulate_worst_shared(&cell, &at_3000, shared).unwrap().worst.max,
             simulate_worst(&cell, &at_3000).unwrap().worst.max
@@ -167,8 +166,7 @@ fn a_payload_family_matches_each_loads_own_stages() {
             ([false, false], 0),
             "{name}: a foreign study left the cache"
         );
-        let mut stepped = bundled(name);
-        stepped.solver.rtol = 1e-11;
+        let stepped = bundled(name).revised([Revision::Rtol(1e-11)]).unwrap();
         for payload in [0.0, 3000.0, 7345.0, 16_020.0, 20_000.0] {
             let case = Case {
                 payload,

@@ -6,6 +6,7 @@
 
 mod common;
 
+use hoist::study::Revision;
 use std::process::Command;
 
 fn quick(dir: &std::path::Path) -> std::path::PathBuf {
@@ -253,19 +254,26 @@ fn multi_variable_design_end_to_end() {
 fn a_preload_is_a_shift_of_the_load() {
     use hoist::optimize::preload::{ShiftedSweep, worst_case};
     let reproduction = hoist::study::load(&common::study_path("p16-reproduction.toml")).unwrap();
-    let mut physical = hoist::study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
-    physical.rope_tension_deviation = 0.10;
-    for mut s in [reproduction, physical] {
-        s.sweep.loads = hoist::grid::uniform(0.0, 2000.0, 500.0);
-        s.sweep.orders = vec![2, 3];
-        s.sweep.amplitudes = vec![1e-3];
-        s.sweep.combined = true;
+    let physical = common::study_with(
+        "p16-friction-hoist.toml",
+        &[("hoist.rope_tension_deviation_percent", Some(10.0.into()))],
+    );
+    for s in [reproduction, physical] {
+        let grid = |samples| {
+            s.revised([
+                Revision::SweepLoadsKg(hoist::grid::uniform(0.0, 2000.0, 500.0)),
+                Revision::SweepOrders(vec![2, 3]),
+                Revision::SweepAmplitudesM(vec![1e-3]),
+                Revision::SweepCombined(true),
+                Revision::SweepPhaseSamples(samples),
+            ])
+            .unwrap()
+        };
         // Random-phase samples are drawn per load value: a shifted sweep
         // would draw other ones, so it is refused with them (the preload
         // search drops them under the worst criterion, which bounds them).
-        s.sweep.phase_samples = 4;
-        assert!(ShiftedSweep::run(&s, 5000.0).is_none(), "{}: samples", s.name);
-        s.sweep.phase_samples = 0;
+        assert!(ShiftedSweep::run(&grid(4), 5000.0).is_none(), "{}: samples", s.name);
+        let s = grid(0);
         let shifted = ShiftedSweep::run(&s, 5000.0).expect("a uniform grid");
         assert_eq!(shifted.step_kg, 500.0);
         let mut seen = Vec::new();

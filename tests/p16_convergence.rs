@@ -6,7 +6,7 @@ mod common;
 
 use hoist::model::excitation::{Order, PhaseLaw};
 use hoist::solve::{Case, simulate_cycle};
-use hoist::study::{self, Study};
+use hoist::study::{self, Revision, Study};
 
 fn load(name: &str) -> Study {
     study::load(&common::study_path(name)).unwrap()
@@ -22,11 +22,9 @@ fn max_mm(s: &Study, payload: f64, m: u32) -> f64 {
 
 fn assert_converged(base: &Study, payload: f64, m: u32) {
     let a = max_mm(base, payload, m);
-    let mut more_modes = base.clone();
-    more_modes.modes *= 2;
+    let more_modes = base.revised([Revision::Modes(base.modes * 2)]).unwrap();
     let b = max_mm(&more_modes, payload, m);
-    let mut tighter = base.clone();
-    tighter.solver.rtol /= 10.0;
+    let tighter = base.revised([Revision::Rtol(base.solver.rtol / 10.0)]).unwrap();
     let c = max_mm(&tighter, payload, m);
     let label = format!("{} {} law, {payload} kg, order {m}", base.name, base.phase_law.name());
     assert!(
@@ -61,8 +59,9 @@ fn physical_law_full_and_no_load() {
 
 #[test]
 fn paper_phase_law() {
-    let mut s = load("p16-reproduction.toml");
-    s.phase_law = PhaseLaw::Paper;
+    let s = load("p16-reproduction.toml")
+        .revised([Revision::PhaseLaw(PhaseLaw::Paper)])
+        .unwrap();
     assert_converged(&s, 0.0, 2);
 }
 

@@ -6,16 +6,19 @@ mod common;
 
 use hoist::model::excitation::Order;
 use hoist::solve::{Case, simulate_cycle};
-use hoist::study::{self, Study};
+use hoist::study::{self, Revision, Study};
 use hoist::sweep::frequency::{self, Window};
 use hoist::sweep::{Silent, load, resonance};
 use std::process::Command;
 
 fn small(name: &str) -> Study {
-    let mut s = study::load(&common::study_path(name)).unwrap();
-    s.sweep.loads = (0..=10).map(|i| 3000.0 * i as f64).collect();
-    s.sweep.amplitudes = vec![1e-3, 4e-3];
-    s
+    study::load(&common::study_path(name))
+        .unwrap()
+        .revised([
+            Revision::SweepLoadsKg((0..=10).map(|i| 3000.0 * i as f64).collect()),
+            Revision::SweepAmplitudesM(vec![1e-3, 4e-3]),
+        ])
+        .unwrap()
 }
 
 #[test]
@@ -99,9 +102,13 @@ fn infeasible_case_is_recorded_and_the_sweep_completes() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("fast.toml");
     std::fs::write(&path, text).unwrap();
-    let mut s = study::load(&path).unwrap();
-    s.sweep.loads = vec![0.0, 20_000.0];
-    s.sweep.amplitudes = vec![1e-3];
+    let s = study::load(&path)
+        .unwrap()
+        .revised([
+            Revision::SweepLoadsKg(vec![0.0, 20_000.0]),
+            Revision::SweepAmplitudesM(vec![1e-3]),
+        ])
+        .unwrap();
     let rows = load::run(&s, true, &Silent);
     assert_eq!(rows.len(), 2 * 5);
     for r in &rows {
@@ -123,15 +130,22 @@ fn infeasible_case_is_recorded_and_the_sweep_completes() {
 /// peak of the order-2 sweep sits at the map's order-2/mode-1 crossing.
 #[test]
 fn crossing_agrees_with_time_domain_peak() {
-    let mut s = study::load(&common::study_path("p16-reproduction.toml")).unwrap();
-    s.profile.durations = [13.3, 200.0, 13.3];
-    s.ropes.vertical_length0 = 2500.0;
-    let s = study::revalidate(s).unwrap();
-    let mut s = s;
-    s.sweep.loads = (0..=100).map(|i| 1500.0 + 30.0 * i as f64).collect();
-    s.sweep.orders = vec![2];
-    s.sweep.amplitudes = vec![1e-3];
-    s.sweep.combined = false;
+    let s = common::study_with(
+        "p16-reproduction.toml",
+        &[
+            ("cycle.stage_durations_s", Some(vec![13.3, 200.0, 13.3].into())),
+            ("cycle.acceleration_m_per_s2", None),
+            ("cycle.initial_vertical_rope_length_m", Some(2500.0.into())),
+        ],
+    )
+    .revised([
+        Revision::SweepLoadsKg((0..=100).map(|i| 1500.0 + 30.0 * i as f64).collect()),
+        Revision::SweepOrders(vec![2]),
+        Revision::SweepAmplitudesM(vec![1e-3]),
+        Revision::SweepCombined(false),
+    ])
+    .unwrap();
+    assert_eq!(s.profile.durations, [13.3, 200.0, 13.3]);
     let map = resonance::map(&s);
     let crossing = map
         .crossings
@@ -255,13 +269,16 @@ fn hoist_sweep_writes_csv_json_and_charts() {
 /// agree within 1e-4 relative over the load range, orders 1–3.
 #[test]
 fn loose_tolerance_sweep_agrees_with_the_default() {
-    let mut s = study::load(&common::study_path("p16-reproduction.toml")).unwrap();
-    s.sweep.loads = (0..=12).map(|i| 2500.0 * i as f64).collect();
-    s.sweep.amplitudes = vec![1e-3];
-    s.sweep.combined = false;
+    let s = study::load(&common::study_path("p16-reproduction.toml"))
+        .unwrap()
+        .revised([
+            Revision::SweepLoadsKg((0..=12).map(|i| 2500.0 * i as f64).collect()),
+            Revision::SweepAmplitudesM(vec![1e-3]),
+            Revision::SweepCombined(false),
+        ])
+        .unwrap();
     let tight = load::run(&s, true, &Silent);
-    s.solver.rtol = 1e-6;
-    let loose = load::run(&s, true, &Silent);
+    let loose = load::run(&s.revised([Revision::Rtol(1e-6)]).unwrap(), true, &Silent);
     for (a, b) in tight.iter().zip(&loose) {
         let (x, y) = (a.max_abs_midspan_mm.unwrap(), b.max_abs_midspan_mm.unwrap());
         assert!(

@@ -9,7 +9,7 @@ mod common;
 use hoist::model::excitation::Order;
 use hoist::solve::Case;
 use hoist::solve::envelope::simulate_envelope;
-use hoist::study::{Study, deviation};
+use hoist::study::{Revision, Study, deviation};
 use hoist::sweep::{Silent, load};
 
 fn study(percent: u32) -> Study {
@@ -39,10 +39,14 @@ fn from_text(text: &str) -> Study {
 }
 
 /// The load sweep of order `m` alone at 1 mm on `from`–`to` every 250 kg.
-fn sweep_near(mut s: Study, from: f64, to: f64, m: u32) -> (Study, Vec<hoist::sweep::load::LoadRow>) {
-    s.sweep.loads = hoist::grid::uniform(from, to, 250.0);
-    s.sweep.orders = vec![m];
-    s.sweep.amplitudes = vec![1e-3];
+fn sweep_near(s: Study, from: f64, to: f64, m: u32) -> (Study, Vec<hoist::sweep::load::LoadRow>) {
+    let s = s
+        .revised([
+            Revision::SweepLoadsKg(hoist::grid::uniform(from, to, 250.0)),
+            Revision::SweepOrders(vec![m]),
+            Revision::SweepAmplitudesM(vec![1e-3]),
+        ])
+        .unwrap();
     let rows = load::run(&s, true, &Silent);
     (s, rows)
 }
@@ -55,8 +59,7 @@ fn with_factor(s: &Study, load: f64, f: f64) -> f64 {
 
 /// The same for order `m`.
 fn with_factor_of_order(s: &Study, load: f64, f: f64, m: u32) -> f64 {
-    let mut t = s.clone();
-    t.ropes.tension_factor = f;
+    let t = s.revised([Revision::RopeTensionFactor(f)]).unwrap();
     let case = Case {
         payload: load,
         orders: vec![Order::new(m, 1e-3)],

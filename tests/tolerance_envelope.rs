@@ -11,8 +11,12 @@ use hoist::solve::{Case, simulate_cycle};
 
 #[test]
 fn exact_plan_holds_for_any_phase_and_is_not_tighter_than_the_bound() {
-    let mut s = hoist::study::load(&common::study_path("p16-reproduction.toml")).unwrap();
-    s.sweep.loads = hoist::grid::uniform(0.0, 6000.0, 500.0);
+    let s = hoist::study::load(&common::study_path("p16-reproduction.toml"))
+        .unwrap()
+        .revised([hoist::study::Revision::SweepLoadsKg(hoist::grid::uniform(
+            0.0, 6000.0, 500.0,
+        ))])
+        .unwrap();
     let spec = hoist::analysis::tolerance::specify(&s, &[175.0, 50.0], (0.01, 10.0), &hoist::sweep::Silent).unwrap();
     for p in &spec.plans {
         let thr = p.threshold_mm;

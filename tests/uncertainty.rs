@@ -7,7 +7,7 @@ mod common;
 use hoist::progress::Silent;
 use hoist::solve::Case;
 use hoist::solve::envelope::simulate_envelope;
-use hoist::study::Study;
+use hoist::study::{Revision, Study};
 use hoist::sweep::journal::Journal;
 use hoist::sweep::uncertainty;
 
@@ -30,11 +30,14 @@ fn parse(text: &str) -> Study {
 /// `load` with damping ratio `zeta`, from a direct envelope run at the
 /// bands' tolerance.
 fn worst_mm(study: &Study, load: f64, zeta: f64) -> f64 {
-    let mut s = study.clone();
-    s.damping_ratio = zeta;
     let spec = study.uncertainty.as_ref().unwrap();
-    s.solver.rtol = spec.rtol;
-    s.solver.magnus_accelerating_stages = spec.magnus_accelerating_stages;
+    let s = study
+        .revised([
+            Revision::DampingRatio(zeta),
+            Revision::Rtol(spec.rtol),
+            Revision::MagnusAcceleratingStages(spec.magnus_accelerating_stages),
+        ])
+        .unwrap();
     let orders = s
         .orders_for(hoist::model::excitation::OrderChoice::Worst, None)
         .unwrap();
@@ -58,14 +61,16 @@ fn percentiles_and_exceedance_follow_a_known_distribution() {
             "samples = {n}\nseed = 5\nmodal_damping_ratio = {{ distribution = \"log_uniform\", min = 0.001, max = 0.01 }}"
         ),
     );
-    let mut study = parse(&text);
+    let study = parse(&text);
     let spec = study.uncertainty.clone().unwrap();
     assert_eq!(spec.loads, vec![3000.0]);
     let dist = spec.parameters[0].distribution;
     let zeta_30 = dist.quantile(0.3);
     // log-uniform: the 30 % point is 0.001 × 10^0.3
     assert!((zeta_30 - 0.001 * 10f64.powf(0.3)).abs() < 1e-15);
-    study.amplitude_threshold = worst_mm(&study, 3000.0, zeta_30) * 1e-3;
+    let study = study
+        .revised([Revision::AmplitudeThresholdM(worst_mm(&study, 3000.0, zeta_30) * 1e-3)])
+        .unwrap();
     let b = uncertainty::run(&study, &spec, true, &Silent, None).unwrap();
 
     // monotone in the damping ratio (the premise of the test)
@@ -220,7 +225,7 @@ rtol = 1e-8"
     assert!(worst > 0.0, "the tolerances must differ in effect");
     // The default follows a looser study tolerance (any valid one loads).
     let loose = parse(&study_text("[0, 20000]", SECTION).replace("rtol = 1e-8 ", "rtol = 5e-3 "));
-    assert_eq!(loose.uncertainty.unwrap().rtol, 5e-3);
+    assert_eq!(loose.uncertainty.as_ref().unwrap().rtol, 5e-3);
     println!("largest relative change of the bands: {worst:e}");
     assert!(worst < 2e-5, "largest relative change {worst:e}");
 }
@@ -336,14 +341,18 @@ fn a_density_change_is_a_load_shift_under_the_reproduction_law() {
 /// goes beyond the nominal one's.
 #[test]
 fn band_tasks_cover_every_cases_deviation_window() {
-    let mut s = hoist::study::load(&common::study_path("p16-friction-hoist.toml")).unwrap();
-    s.rope_tension_deviation = 0.10;
+    let path = common::study_path("p16-friction-hoist.toml");
+    let text = common::edited(
+        &std::fs::read_to_string(&path).unwrap(),
+        &[("hoist.rope_tension_deviation_percent", Some(10.0.into()))],
+    );
+    let s = hoist::study::parse(&text, &path).unwrap();
     let mut spec = s.uncertainty.clone().expect("the bundled study has [uncertainty]");
     // A 50 kg grid: the densest rope (+2 %) widens the top window by about
     // 22 kg, enough to reach one more grid load (not on the bundled 250 kg).
     spec.load_step = 50.0;
     spec.loads = hoist::grid::covering(s.payload_range.0, s.payload_range.1, 50.0);
-    s.sweep.loads = spec.loads.clone();
+    let s = s.revised([Revision::SweepLoadsKg(spec.loads.clone())]).unwrap();
     let tasks = uncertainty::tasks(&s, &spec);
     let (lo, hi) = tasks.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
         (a.min(t.task.load), b.max(t.task.load))

@@ -427,13 +427,13 @@ fn p19_maximum_converges_with_the_tolerance() {
     use hoist::solve::Case;
     use hoist::solve::span_cycle::{SpanKind, simulate_span};
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p19-winding-hoist.toml");
-    let mut s = hoist::study::load(&path).unwrap();
+    let s = hoist::study::load(&path).unwrap();
     let case = Case {
         payload: 0.0,
         orders: s.active_orders().into_iter().filter(|o| o.m == 2).collect(),
     };
-    let mut at = |rtol: f64| {
-        s.solver.rtol = rtol;
+    let at = |rtol: f64| {
+        let s = s.revised([hoist::study::Revision::Rtol(rtol)]).unwrap();
         simulate_span(&s, &case, SpanKind::Vertical, None, false)
             .unwrap()
             .max_abs_midspan

@@ -106,9 +106,16 @@ fn roller_guides_matter_and_stiff_guides_clamp() {
         orders: vec![Order::new(1, 3e-3)],
     };
     let run = |end: FarEnd, k: f64| {
-        let mut s = base.clone();
-        s.vertical.conveyance_end = end;
-        s.vertical.guide_stiffness = k;
+        let s = common::study_with(
+            "p19-winding-hoist.toml",
+            &[
+                ("vertical.conveyance_end", Some(end.name().into())),
+                ("conveyance.guide_stiffness_n_per_m", Some(k.into())),
+            ],
+        )
+        .in_direction(Direction::Lowering);
+        assert_eq!((s.vertical.conveyance_end, s.vertical.guide_stiffness), (end, k));
+        assert_eq!(s.vertical.guide_damping, base.vertical.guide_damping);
         simulate_span(&s, &case, SpanKind::Vertical, Some(12), true).unwrap()
     };
     let clamped = run(FarEnd::Clamped, 0.0);
@@ -252,8 +259,12 @@ fn longitudinal_chain_matches_closed_form() {
 #[test]
 fn winder_chain_coupling_vanishes_at_small_amplitude() {
     let base = p19();
-    let mut coupled = base.clone();
-    coupled.vertical.longitudinal_modes = 2;
+    // The drum-winder design is for the transverse-only model: the coupled
+    // study has no [design] section.
+    let coupled = common::study_with(
+        "p19-winding-hoist.toml",
+        &[("vertical.longitudinal_modes", Some(2.into())), ("design", None)],
+    );
     let case = Case {
         payload: 0.0,
         orders: vec![Order::new(2, 3e-5)],

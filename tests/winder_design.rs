@@ -10,7 +10,7 @@ use hoist::analysis::winder_design;
 use hoist::model::tension::Direction;
 use hoist::optimize::design::DesignStatus;
 use hoist::solve::span_cycle::SpanKind;
-use hoist::study::Study;
+use hoist::study::{Revision, Study};
 use hoist::sweep::orders::run_orders;
 
 /// The P19 winder on a 300 m shaft at 5 m/s, few modes, with `design`
@@ -72,8 +72,7 @@ fn the_tolerance_escape_follows_from_the_linearity() {
     let y0 = worst_from_order_sets(&s);
     // A threshold at 70 % of the study's worst case: B* = 0.7 × 3 mm.
     let thr = 0.7 * y0;
-    let mut st = s.clone();
-    st.amplitude_threshold = thr * 1e-3;
+    let st = s.revised([Revision::AmplitudeThresholdM(thr * 1e-3)]).unwrap();
     let w = winder_design::searches(&st, &hoist::progress::Silent).unwrap();
     assert_eq!(w.searches.len(), 1);
     let r = &w.searches[0].result;
@@ -98,8 +97,7 @@ fn a_tolerance_that_passes_does_not_end_the_search() {
         &[],
     ));
     let y0 = worst_from_order_sets(&s);
-    let mut st = s.clone();
-    st.amplitude_threshold = 0.7 * y0 * 1e-3;
+    let st = s.revised([Revision::AmplitudeThresholdM(0.7 * y0 * 1e-3)]).unwrap();
     let w = winder_design::searches(&st, &hoist::progress::Silent).unwrap();
     let r = &w.searches[0].result;
     assert_ne!(r.status, DesignStatus::AlreadyFeasible);

@@ -11,7 +11,7 @@ use crate::error::Result;
 use crate::model::tension::Direction;
 use crate::solve::Case;
 use crate::solve::span_cycle::{SpanKind, simulate_span};
-use crate::study::Study;
+use crate::study::{Revision, Study};
 use rayon::prelude::*;
 
 /// One run of the ladder.
@@ -53,6 +53,7 @@ pub struct Check {
     pub trend_settled: Option<bool>,
     /// The limit ε as a fraction.
     pub limit: f64,
+    /// Both changes are at most `limit` and the ladder's trend, if any, has settled (eq. (47)).
     pub passes: bool,
 }
 
@@ -182,13 +183,13 @@ pub fn catenary(
     measure: &(dyn Fn(&Study) -> Result<f64> + Sync),
     progress: &dyn crate::progress::Progress,
 ) -> Result<Check> {
-    let mut more = study.clone();
-    more.modes *= 2;
-    let mut tighter = study.clone();
-    tighter.solver.rtol = tight(study.solver.rtol);
+    let more = study.revised([Revision::Modes(study.modes * 2)])?;
     // The Magnus stages' error is set by their interval, not by rtol: the
     // tightened run time-steps them, so the check measures it too.
-    tighter.solver.magnus_accelerating_stages = false;
+    let tighter = study.revised([
+        Revision::Rtol(tight(study.solver.rtol)),
+        Revision::MagnusAcceleratingStages(false),
+    ])?;
     progress.start(3, "convergence runs");
     let runs: Vec<Result<f64>> = [study, &more, &tighter]
         .par_iter()
@@ -259,13 +260,15 @@ pub fn winder(
                     max_mm,
                 });
             }
-            let mut s = study.in_direction(d);
-            s.solver.rtol = r;
-            let rung = simulate_span(&s, case, span, Some(n), false).map(|res| Rung {
-                modes: n,
-                rtol: r,
-                max_mm: res.max_abs_midspan * 1e3,
-            });
+            let rung = study
+                .in_direction(d)
+                .revised([Revision::Rtol(r)])
+                .and_then(|s| simulate_span(&s, case, span, Some(n), false))
+                .map(|res| Rung {
+                    modes: n,
+                    rtol: r,
+                    max_mm: res.max_abs_midspan * 1e3,
+                });
             progress.advance();
             rung
         })

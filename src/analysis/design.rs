@@ -12,7 +12,7 @@ use crate::limits::TensionCheck;
 use crate::optimize::design::{self as dz, Design, DesignOutcome, DesignStatus, Evaluation, Space, Variable};
 use crate::optimize::preload::{self, PreloadStatus};
 use crate::progress::Progress;
-use crate::study::{CostWeights, Study};
+use crate::study::{CostWeights, Revision, Study};
 use std::collections::HashMap;
 use std::sync::Mutex;
 
@@ -22,31 +22,27 @@ pub const MAX_PRELOAD_POINTS: usize = 1000;
 /// The study whose load sweep is the amplitude criterion of the searches:
 /// the given orders (empty: every order alone and all together) at the
 /// study's largest wobble amplitude.
-pub fn criterion_study(s: &Study, orders: &[u32]) -> Study {
+pub fn criterion_study(s: &Study, orders: &[u32]) -> Result<Study> {
     let all: Vec<u32> = s.active_orders().iter().map(|o| o.m).collect();
     let amplitude = s.active_orders().iter().map(|o| o.amplitude).fold(0.0, f64::max);
-    let mut t = s.clone();
-    t.sweep.orders = if orders.is_empty() {
-        all.clone()
-    } else {
-        orders.to_vec()
-    };
-    t.sweep.amplitudes = vec![amplitude];
-    t.sweep.combined = orders.is_empty() && all.len() > 1;
-    t
+    let combined = orders.is_empty() && all.len() > 1;
+    let orders = if orders.is_empty() { all } else { orders.to_vec() };
+    s.revised([
+        Revision::SweepOrders(orders),
+        Revision::SweepAmplitudesM(vec![amplitude]),
+        Revision::SweepCombined(combined),
+    ])
 }
 
 /// The study on its operating payload range at the sweep's load step.
-pub fn operating_study(base: &Study) -> Study {
-    let mut s = base.clone();
+pub fn operating_study(base: &Study) -> Result<Study> {
     let (lo, hi) = base.payload_range;
     let step = base
         .sweep
         .loads
         .get(1)
         .map_or((hi - lo) / 100.0, |l| l - base.sweep.loads[0]);
-    s.sweep.loads = crate::grid::uniform(lo, hi, step);
-    s
+    base.revised([Revision::SweepLoadsKg(crate::grid::uniform(lo, hi, step))])
 }
 
 /// The coarse preload scan [kg].
@@ -90,17 +86,24 @@ impl PreloadSettings {
 /// One evaluated preload.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PreloadPoint {
+    /// Added preload on both conveyances Δp [kg].
     pub added_preload_kg: f64,
+    /// Worst-case catenary amplitude over the criterion's load sweep at that preload [mm].
     pub worst_case_mm: f64,
 }
 
 /// The preload search at one threshold.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PreloadResult {
+    /// Amplitude threshold Y_thr of this search [mm].
     pub threshold_mm: f64,
+    /// Wobble orders of the amplitude criterion, each alone.
     pub orders: Vec<u32>,
+    /// The criterion also runs all orders together.
     pub combined: bool,
+    /// Wobble amplitude of every criterion order [mm] (the study's largest).
     pub amplitude_mm: f64,
+    /// Bounds of the added preload searched [kg].
     pub bounds_kg: [f64; 2],
     /// The outcome over every criterion.
     pub status: PreloadStatus,
@@ -109,13 +112,23 @@ pub struct PreloadResult {
     pub amplitude_status: Option<PreloadStatus>,
     /// The constraint that decides an infeasible outcome.
     pub binding_constraint: Option<String>,
+    /// Smallest added preload Δp at which the slip and amplitude criteria hold [kg] (None if
+    /// none within the bounds does); `status` says whether the other tension criteria hold there.
     pub added_preload_kg: Option<f64>,
+    /// Worst-case amplitude at `added_preload_kg` [mm].
     pub worst_case_mm: Option<f64>,
+    /// Threshold − worst case at `added_preload_kg` [mm].
     pub amplitude_margin_mm: Option<f64>,
+    /// Maximum quasistatic tension of the heaviest head rope without added preload [kN]
+    /// (docs/model.md eq. (6)).
     pub max_rope_tension_kn_before: f64,
+    /// The same at `added_preload_kg` [kN].
     pub max_rope_tension_kn_after: Option<f64>,
+    /// The rope-tension check without added preload.
     pub tension_before: TensionCheck,
+    /// The rope-tension check at `added_preload_kg`.
     pub tension_after: Option<TensionCheck>,
+    /// Preloads evaluated (the points of `curve`).
     pub evaluations: usize,
     /// The step of the scan [kg]: the load step when every scan point is
     /// the load sweep shifted by the preload (`load_shift`), else the
@@ -123,6 +136,7 @@ pub struct PreloadResult {
     pub scan_step_kg: f64,
     /// Whether the scan points come from one continued sweep (eq. (54c)).
     pub load_shift: bool,
+    /// Wall time of the search [s].
     pub wall_s: f64,
     /// (preload [kg], worst case [mm]) sorted by preload.
     pub curve: Vec<(f64, f64)>,
@@ -138,10 +152,13 @@ pub struct PreloadResult {
 /// The contour grid of the multi-variable design.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ContourGrid {
+    /// Grid points per axis (`design.contour_points`).
     pub points_per_axis: usize,
     /// The two variables on the axes (None with fewer than two variables).
     pub axes: Option<[Variable; 2]>,
+    /// Values of the first axis variable, in its unit (`Variable::label`).
     pub x: Vec<f64>,
+    /// Values of the second axis variable, in its unit.
     pub y: Vec<f64>,
     /// Worst case [mm] at (x[i], y[j]) (NaN: the design could not run).
     pub worst_mm: Vec<Vec<f64>>,
@@ -150,36 +167,55 @@ pub struct ContourGrid {
 /// The chosen design checked on the sweep's finer load grid.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Confirmation {
+    /// Load step of the sweep's load grid [kg] (None with a single load).
     pub load_step_kg: Option<f64>,
+    /// Worst case of the chosen design on that grid [mm] (None if it could not run).
     pub worst_case_mm: Option<f64>,
+    /// Why the chosen design could not run on that grid.
     pub error: Option<String>,
+    /// The worst case on that grid is at most the threshold.
     pub within_threshold: bool,
 }
 
 /// The multi-variable design at one threshold.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DesignResult {
+    /// Amplitude threshold Y_thr of this search [mm].
     pub threshold_mm: f64,
+    /// What the optimiser concluded.
     pub status: DesignStatus,
+    /// The cheapest design evaluated feasible (None if none is).
     pub best: Option<Evaluation>,
+    /// The constraint that binds at the least-violating design when none is feasible.
     pub binding_constraint: Option<String>,
+    /// Nelder–Mead iterations.
     pub iterations: u64,
+    /// Designs evaluated, the contour grid included.
     pub evaluations: usize,
+    /// The grid of the first two variables: the search's start and the contour chart.
     pub contour_grid: ContourGrid,
     /// Every evaluation in order (the grid first).
     pub history: Vec<Evaluation>,
     /// The optimiser's evaluations after the grid, on the contour axes.
     pub path: Vec<(f64, f64)>,
+    /// The chosen design on the sweep's finer load grid (None without a chosen design, and for a
+    /// drum winder).
     pub confirmation: Option<Confirmation>,
+    /// Wall time of the search [s].
     pub wall_s: f64,
 }
 
 /// What the design searches of a study produced.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DesignSearches {
+    /// The preload search at each threshold (empty without a preload range).
     pub preload: Vec<PreloadResult>,
+    /// The free design variables with their bounds, and the baseline design.
     pub design_space: Space,
+    /// Cost weights of the multi-variable design (docs/model.md eq. (49)).
     pub design_cost: CostWeights,
+    /// The multi-variable design at each threshold (empty without a catenary-length or speed range,
+    /// or when it is skipped).
     pub design: Vec<DesignResult>,
 }
 
@@ -441,11 +477,11 @@ pub fn searches(
     let spec = &base.design;
     let mut preload_results = Vec::new();
     if let Some(settings) = preload {
-        let mut eval_study = criterion_study(fine, crit_orders);
+        let mut eval_study = criterion_study(fine, crit_orders)?;
         if eval_study.phase_criterion == crate::study::PhaseCriterion::Worst {
             // The worst-phase row bounds every random-phase sample; the
             // samples would only keep the scan off the continued sweep.
-            eval_study.sweep.phase_samples = 0;
+            eval_study = eval_study.revised([Revision::SweepPhaseSamples(0)])?;
         }
         let search = PreloadRun {
             study: &eval_study,
@@ -463,9 +499,12 @@ pub fn searches(
     let mut design_results = Vec::new();
     let multi = space.variables.iter().any(|v| v.0 != Variable::AddedPreload);
     if multi && run_design {
-        let mut ds = criterion_study(base, crit_orders);
         let (lo, hi) = base.payload_range;
-        ds.sweep.loads = crate::grid::covering(lo, hi, spec.load_step);
+        let ds = criterion_study(base, crit_orders)?.revised([Revision::SweepLoadsKg(crate::grid::covering(
+            lo,
+            hi,
+            spec.load_step,
+        ))])?;
         type Memo = Mutex<HashMap<[u64; 3], std::result::Result<f64, String>>>;
         let memo: Memo = Default::default();
         let worst = |st: &Study| -> Result<f64> {
@@ -483,7 +522,7 @@ pub fn searches(
             }
             r
         };
-        let fine = criterion_study(fine, crit_orders);
+        let fine = criterion_study(fine, crit_orders)?;
         let n = spec.contour_points;
         progress.start(
             (thresholds.len() * spec.max_evaluations + n * n) as u64,
@@ -524,8 +563,11 @@ pub fn searches(
 /// largest wobble amplitude) against `threshold_mm`, with the tension
 /// criteria as constraints and the cost of docs/model.md eq. (49).
 pub fn evaluate_design(study: &Study, threshold_mm: f64, design: Design) -> Evaluation {
-    let fine = criterion_study(&operating_study(study), &study.design.orders);
     let baseline = Space::from_study(study).baseline;
+    let fine = match operating_study(study).and_then(|s| criterion_study(&s, &study.design.orders)) {
+        Ok(fine) => fine,
+        Err(e) => return dz::Evaluation::not_evaluated(&study.design.cost, &baseline, design, e.to_string()),
+    };
     let worst = |s: &Study| preload::worst_case(s, 0.0);
     dz::evaluate(&fine, &study.design.cost, &baseline, threshold_mm, &worst, design)
 }
@@ -583,7 +625,7 @@ pub fn evaluation_verdicts(study: &Study, threshold_mm: f64, e: &Evaluation) -> 
 /// its design thresholds and orders.
 pub fn from_study(study: &Study, progress: &dyn Progress) -> Result<DesignSearches> {
     let d = &study.design;
-    let fine = operating_study(study);
+    let fine = operating_study(study)?;
     let thresholds: Vec<f64> = d.thresholds.iter().map(|&t| crate::output::mm_of(t)).collect();
     let preload = d.preload_range.map(|range| PreloadSettings {
         range,

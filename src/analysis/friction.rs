@@ -24,6 +24,7 @@ use crate::sweep::journal::Journal;
 /// One analysis case.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct CaseRow {
+    /// Payload M_l of the case [kg].
     pub load_kg: f64,
     /// "1", "2", … or "all".
     pub order: String,
@@ -175,20 +176,32 @@ fn analysis_cases(study: &Study, progress: &dyn Progress) -> Result<(Vec<CaseRow
 pub struct Governing {
     /// Index into `cases`.
     pub index: usize,
+    /// Midspan time history of the governing case at its phases (for a worst-phase case, the
+    /// phases that reach it).
     pub history: Vec<Sample>,
 }
 
 /// Everything `hoist run` computes for a friction hoist.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FrictionRun {
+    /// The study that was run.
     pub study: StudyInfo,
+    /// The derived values `hoist check` prints (sheave radius, travel, cycle time, stages, orders).
     pub derived: Derived,
+    /// The analysis cases, by load: each order alone, then all together (under the worst-phase
+    /// criterion each order at its worst phases, and all together at the study's and at the worst phases).
     pub cases: Vec<CaseRow>,
+    /// The case with the largest amplitude (None if no case ran).
     pub governing: Option<Governing>,
+    /// Convergence check of the governing case (docs/model.md eq. (47); None if no case ran).
     pub convergence: Option<Check>,
+    /// The load sweep (None without a `[sweep]` section).
     pub sweep: Option<SweepAnalysis>,
+    /// The design searches (None without a `[design]` section).
     pub design: Option<DesignSearches>,
+    /// The rope tensions of the baseline design.
     pub tension: TensionSection,
+    /// The verdicts: amplitude, load sweep, convergence, then the rope-tension criteria.
     pub verdicts: Vec<Verdict>,
     /// Wall time per step [s].
     pub steps: Vec<(String, f64)>,

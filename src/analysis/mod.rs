@@ -42,12 +42,17 @@ use crate::study::{HoistKind, Study};
 /// What produced a result: the engine and the study.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StudyInfo {
+    /// Version of the engine that produced the result (the crate version).
     pub engine_version: String,
+    /// The study's short name (used for the report folder).
     pub name: String,
+    /// Path of the study file as loaded.
     pub file: String,
     /// SHA-256 of the study file's bytes.
     pub sha256: String,
+    /// The study's free-text description.
     pub description: String,
+    /// Hoist kind: friction hoist or drum winder.
     pub kind: HoistKind,
 }
 
@@ -69,9 +74,14 @@ impl StudyInfo {
 /// tension, both of its readings (docs/model.md eq. (44)).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TensionSection {
+    /// The rope-tension check of the baseline design (no added preload).
     pub baseline: TensionCheck,
+    /// The study's rope-tension criteria (docs/model.md eqs. (43)–(46)).
     pub limits: TensionLimits,
+    /// The permitted static tension read as the side total and per rope (None without
+    /// `criteria.permitted_static_tension_n`).
     pub permitted_static_tension_readings: Option<[Reading; 2]>,
+    /// The reading the study checks (`criteria.static_tension_reading`).
     pub permitted_static_tension_checked_as: Option<StaticReading>,
 }
 
@@ -266,7 +276,9 @@ impl Laps {
 #[serde(tag = "hoist_kind", rename_all = "snake_case")]
 #[allow(clippy::large_enum_variant)]
 pub enum Analysis {
+    /// `hoist run` of a friction hoist.
     Friction(friction::FrictionRun),
+    /// `hoist run` of a drum winder.
     DrumWinder(winder::WinderRun),
 }
 

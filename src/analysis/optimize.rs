@@ -15,11 +15,15 @@ use crate::study::{HoistKind, Study};
 pub struct Overrides {
     /// Thresholds [mm] (empty: `design.thresholds_mm`).
     pub thresholds_mm: Vec<f64>,
+    /// Smallest tolerance per order [mm] (None: the study's lower bound, `design.tolerance_mm[0]`).
     pub min_tolerance_mm: Option<f64>,
+    /// Largest tolerance per order [mm] (None: the study's upper bound, `design.tolerance_mm[1]`).
     pub max_tolerance_mm: Option<f64>,
     /// Upper bound of the added preload [kg] (the scan starts at 0).
     pub preload_to_kg: Option<f64>,
+    /// Coarse step of the preload scan [kg] (None: `design.preload_step_kg`).
     pub preload_step_kg: Option<f64>,
+    /// Resolution of the refined preload [kg] (None: `design.preload_tolerance_kg`).
     pub preload_tol_kg: Option<f64>,
     /// Criterion orders (empty: `design.orders`).
     pub orders: Vec<u32>,
@@ -30,10 +34,16 @@ pub struct Overrides {
 /// The settings of one optimisation, resolved and checked.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Settings {
+    /// Amplitude thresholds Y_thr to design for [mm].
     pub thresholds_mm: Vec<f64>,
+    /// Bounds (min, max) of every per-order tolerance B_m [mm].
     pub tolerance_bounds_mm: (f64, f64),
+    /// Orders of the amplitude criterion of the preload and design searches (empty: every order
+    /// alone and all together).
     pub criterion_orders: Vec<u32>,
+    /// The preload scan (None: no preload search).
     pub preload: Option<PreloadSettings>,
+    /// Run the multi-variable design (it runs only with a catenary-length or speed range).
     pub run_design: bool,
 }
 
@@ -122,11 +132,17 @@ impl Settings {
 /// What `hoist optimize` produced.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct OptimizeRun {
+    /// The study that was run.
     pub study: StudyInfo,
+    /// The settings it ran with.
     pub settings: Settings,
+    /// The rope tensions of the baseline design.
     pub tension: TensionSection,
+    /// The wobble-tolerance specification (docs/model.md eq. (48)).
     pub tolerance: ToleranceSpec,
+    /// The preload search and the multi-variable design.
     pub searches: DesignSearches,
+    /// The verdicts: the rope-tension criteria, the tolerance plans, then the searches.
     pub verdicts: Vec<Verdict>,
 }
 
@@ -140,7 +156,7 @@ impl OptimizeRun {
 /// Run the optimisation of a friction-hoist study.
 pub fn run(study: &Study, settings: &Settings, progress: &dyn Progress) -> Result<OptimizeRun> {
     let tension = TensionSection::of(study);
-    let fine = design::operating_study(study);
+    let fine = design::operating_study(study)?;
     let spec = tolerance::specify(&fine, &settings.thresholds_mm, settings.tolerance_bounds_mm, progress)?;
     let searches = design::searches(
         study,
@@ -233,9 +249,13 @@ pub fn run(study: &Study, settings: &Settings, progress: &dyn Progress) -> Resul
 /// What `hoist optimize` produced for a drum winder.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct WinderOptimizeRun {
+    /// The study that was run.
     pub study: StudyInfo,
+    /// The rope tensions of the baseline design.
     pub tension: TensionSection,
+    /// The drum-winder design searches (docs/model.md eqs. (58)–(60)).
     pub design: super::winder_design::WinderDesign,
+    /// The verdicts: the rope-tension criteria, then one per design search.
     pub verdicts: Vec<Verdict>,
 }
 

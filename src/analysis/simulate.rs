@@ -6,32 +6,44 @@ use crate::model::excitation::OrderChoice;
 use crate::solve::envelope::{Envelope, Peak};
 use crate::solve::span_cycle::{SpanKind, SpanResult, SpanSample, simulate_span};
 use crate::solve::{Case, CycleResult, simulate_cycle};
-use crate::study::{self, HoistKind, Study};
+use crate::study::{HoistKind, Revision, Study};
 use crate::sweep::orders::{OrderSet, run_orders};
 
 /// The summary of one simulated cycle (one JSON object of `hoist simulate
 /// --json`, one entry of a report's `cases`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Summary {
+    /// The study's short name.
     pub study: String,
     /// The simulated span: catenary or vertical.
     pub span: &'static str,
+    /// Payload M_l [kg].
     pub load_kg: f64,
+    /// The order choice: `1`, `2`, …, `all` or `worst`.
     pub order: String,
+    /// (order, amplitude [mm]) applied together.
     pub amplitudes_mm: Vec<(u32, f64)>,
+    /// The catenary tension law (`catenary.tension_law`, docs/model.md eqs. (8a)–(8c)).
     pub tension_law: &'static str,
+    /// The wobble phase law (`excitation.phase_law`, docs/model.md eqs. (11a), (11b)).
     pub phase_law: &'static str,
+    /// The hoisting direction: `lifting` or `lowering`.
     pub direction: &'static str,
+    /// Sine modes N of the simulated span.
     pub modes: usize,
+    /// Modal damping ratio ζ (`model.modal_damping_ratio`).
     pub modal_damping_ratio: f64,
+    /// Relative tolerance of the integrator.
     pub rtol: f64,
     /// max_t |w(l/2, t)| of the span [mm].
     pub max_abs_midspan_mm: f64,
+    /// Time of that maximum in the cycle [s].
     pub time_of_max_s: f64,
     /// Catenary f₁ (for the vertical span: its f₁ at the longest length).
     pub catenary_f1_hz_constant_speed: f64,
     /// Lowest and highest f₁ of the simulated span over the cycle [Hz].
     pub catenary_f1_hz_min: f64,
+    /// Highest f₁ of the simulated span over the cycle [Hz].
     pub catenary_f1_hz_max: f64,
     /// Maximum quasistatic rope tension at the head sheave, docs/model.md eq. (6) [kN].
     pub max_tension_kn: f64,
@@ -54,10 +66,15 @@ pub struct Summary {
     /// Span runs: max vibratory axial force |EA ε(0)| at the sheave [kN].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_vibratory_axial_force_kn: Option<f64>,
+    /// Amplitude threshold Y_thr [mm].
     pub amplitude_threshold_mm: f64,
+    /// The maximum exceeds the threshold.
     pub exceeds_threshold: bool,
+    /// Accepted integrator steps.
     pub steps: u64,
+    /// Rejected integrator steps.
     pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
     pub rhs_calls: u64,
     /// Sample intervals of the exact constant-speed stage (0: time-stepped).
     pub exact_intervals: u64,
@@ -259,11 +276,12 @@ pub enum Simulated {
 
 /// A payload given on the command line must pass the same tension and
 /// wave-speed checks as the study's own loads.
-pub fn revalidated_for_load(mut study: Study, payload: f64) -> Result<Study> {
+pub fn revalidated_for_load(study: Study, payload: f64) -> Result<Study> {
     if !study.analysis_loads.iter().any(|&l| (l - payload).abs() < 1e-9) {
-        study.analysis_loads.push(payload);
-        let text = crate::output::list(&study.analysis_loads, "kg");
-        study = study::revalidate(study).map_err(|e| match e {
+        let mut loads = study.analysis_loads.clone();
+        loads.push(payload);
+        let text = crate::output::list(&loads, "kg");
+        return study.revised([Revision::AnalysisLoadKg(payload)]).map_err(|e| match e {
             Error::Invalid {
                 path,
                 field,
@@ -276,7 +294,7 @@ pub fn revalidated_for_load(mut study: Study, payload: f64) -> Result<Study> {
                 allowed,
             },
             other => other,
-        })?;
+        });
     }
     Ok(study)
 }

@@ -21,6 +21,7 @@ pub struct Histories {
     pub stem: String,
     /// "full load" or "no load".
     pub what: String,
+    /// Payload of the histories [kg]: the full payload, or the lower end of the operating range.
     pub payload_kg: f64,
     /// (label, history) per order.
     pub cases: Vec<(String, Vec<Sample>)>,
@@ -31,10 +32,14 @@ pub struct Histories {
 pub struct SweepAnalysis {
     /// Rows in grid order (load, then order, then amplitude).
     pub rows: Vec<LoadRow>,
+    /// The resonance map: catenary natural frequencies against load and speed with the order lines
+    /// (docs/model.md eq. (21)).
     pub map: ResonanceMap,
     /// The amplitude–frequency curve at `frequency_load_kg`, amplitude `frequency_amplitude_mm`.
     pub frequency: Vec<FrequencyPoint>,
+    /// Payload of the amplitude–frequency curve [kg] (`sweep.frequency_load_kg`).
     pub frequency_load_kg: f64,
+    /// Wobble amplitude of the amplitude–frequency curve [mm] (the sweep's first amplitude).
     pub frequency_amplitude_mm: f64,
     /// Midspan histories for the charts (empty unless asked for).
     pub histories: Vec<Histories>,
@@ -42,7 +47,9 @@ pub struct SweepAnalysis {
     pub wall_s: f64,
     /// Tasks taken from the journal of an earlier, interrupted run.
     pub resumed: usize,
+    /// Worker threads of the pool the sweep ran on.
     pub threads: usize,
+    /// The cases ran in parallel.
     pub parallel: bool,
     /// The verdict over the rows inside the operating range at amplitudes
     /// up to the study's own.

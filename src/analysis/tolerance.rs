@@ -25,34 +25,45 @@ use crate::progress::Progress;
 use crate::solve::envelope::simulate_envelope;
 use crate::solve::{Case, simulate_cycle};
 use crate::study::PhaseCriterion;
-use crate::study::Study;
 use crate::study::deviation::rope_study;
+use crate::study::{Revision, Study};
 
 /// One order's tolerance.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct OrderTolerance {
+    /// Wobble order m.
     pub order: u32,
+    /// Admissible wobble amplitude B_m of the order [mm].
     pub tolerance_mm: f64,
 }
 
 /// The combined-excitation run at one binding load.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Confirmation {
+    /// The binding payload [kg].
     pub load_kg: f64,
     /// The simulated rope's tension factor at `load_kg` (a cell of
     /// docs/model.md eq. (54d); left out for the mean rope).
     #[serde(skip_serializing_if = "is_one")]
     pub tension_factor: f64,
+    /// Largest midspan amplitude with every order at its tolerance [mm]: over all phases under
+    /// the worst-phase criterion, else at the study's phases.
     pub combined_max_mm: f64,
+    /// `combined_max_mm` is at most the threshold.
     pub within_threshold: bool,
 }
 
 /// The plan at one threshold.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ThresholdPlan {
+    /// Amplitude threshold Y_thr [mm].
     pub threshold_mm: f64,
+    /// What the solver concluded.
     pub status: Status,
+    /// The admissible tolerance of each order (eq. (48)); under the worst-phase criterion, the
+    /// any-phase bound.
     pub tolerances_mm: Vec<OrderTolerance>,
+    /// The payloads whose constraint is active at the answer [kg].
     pub binding_loads_kg: Vec<f64>,
     /// The simulated rope's tension factor at each binding load (cells of
     /// eq. (54d); left out when all are the mean rope's).
@@ -60,7 +71,9 @@ pub struct ThresholdPlan {
     pub binding_tension_factors: Vec<f64>,
     /// Each tolerance at its upper bound (a manufacturing limit binds, not the rope).
     pub at_upper_bound: Vec<bool>,
+    /// Largest Σ_m g_m B_m over the loads [mm] (≤ the threshold when solved).
     pub worst_bound_mm: f64,
+    /// The combined-excitation runs at the first binding loads (at most five).
     pub confirmation: Vec<Confirmation>,
     /// Under the worst-phase criterion: the exact plan on the phase envelope.
     pub exact: Option<EnvelopePlan>,
@@ -81,15 +94,18 @@ pub struct EnvelopePlan {
     pub tolerances_mm: Vec<OrderTolerance>,
     /// Solve–check rounds and the cutting planes (load, instant) added.
     pub rounds: usize,
+    /// Cutting planes of the last solve, each load's first one included.
     pub cuts: usize,
     /// The worst case over all phases and loads at the answer, from envelope
     /// runs [mm] (≤ the threshold), where, and at which phases.
     pub worst_mm: f64,
+    /// The payload where it is reached [kg].
     pub worst_load_kg: f64,
     /// The simulated rope's tension factor there (eq. (54d); left out for
     /// the mean rope).
     #[serde(skip_serializing_if = "is_one")]
     pub worst_tension_factor: f64,
+    /// The phases that reach it [deg].
     pub worst_phases_deg: Vec<f64>,
 }
 
@@ -132,11 +148,13 @@ fn worst_at(
                 .map(|(&m, &b)| Order::new(m, b * 1e-3))
                 .collect(),
         };
-        simulate_envelope(&rope_study(s, factor), &case, &[]).map(|e| LoadWorst {
-            max_mm: e.worst.max * 1e3,
-            cut: e.worst_unit.iter().map(|z| z * 1e3).collect(),
-            phases_deg: e.worst.phases.iter().map(|p| p.to_degrees()).collect(),
-        })
+        rope_study(s, factor)
+            .and_then(|t| simulate_envelope(&t, &case, &[]))
+            .map(|e| LoadWorst {
+                max_mm: e.worst.max * 1e3,
+                cut: e.worst_unit.iter().map(|z| z * 1e3).collect(),
+                phases_deg: e.worst.phases.iter().map(|p| p.to_degrees()).collect(),
+            })
     });
     progress.finish();
     out.into_iter().collect()
@@ -224,11 +242,13 @@ pub struct ToleranceSpec {
     /// The simulated rope's tension factor at each of `loads_kg` (1: the
     /// mean rope; with a tail far from balance, the cells of eq. (54d)).
     pub tension_factors: Vec<f64>,
+    /// The study's active wobble orders (the columns of `gains`).
     pub orders: Vec<u32>,
     /// g_m(load) [mm per mm], loads × orders.
     pub gains: Vec<Vec<f64>>,
     /// Bounds of every B_m [mm].
     pub bounds_mm: (f64, f64),
+    /// The plan at each threshold.
     pub plans: Vec<ThresholdPlan>,
 }
 
@@ -239,11 +259,12 @@ const CONFIRMED_LOADS: usize = 5;
 /// operating study), then a plan per threshold [mm] within `bounds_mm`.
 pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &dyn Progress) -> Result<ToleranceSpec> {
     let orders: Vec<u32> = s.active_orders().iter().map(|o| o.m).collect();
-    let mut g = s.clone();
-    g.sweep.orders = orders.clone();
-    g.sweep.amplitudes = vec![1e-3];
-    g.sweep.combined = false;
-    g.sweep.phase_samples = 0;
+    let g = s.revised([
+        Revision::SweepOrders(orders.clone()),
+        Revision::SweepAmplitudesM(vec![1e-3]),
+        Revision::SweepCombined(false),
+        Revision::SweepPhaseSamples(0),
+    ])?;
     let worst = s.phase_criterion == PhaseCriterion::Worst;
     // Under the worst criterion every simulated payload (with a deviation,
     // the equivalent ones of eq. (54) too) is a load of the plans.
@@ -255,55 +276,16 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
     } else {
         g.sweep.loads.iter().map(|&l| (l, 1.0)).collect()
     };
-    let mut gains = vec![vec![f64::NAN; orders.len()]; loads.len()];
-    let mut study_gains = gains.clone();
-    let mut first_cuts = Vec::new();
-    let mut failed = Vec::new();
-    if worst {
-        progress.start(loads.len() as u64, "tolerance gains");
-        let unit: Vec<Order> = orders.iter().map(|&m| Order::new(m, 1e-3)).collect();
-        let runs = crate::sweep::map_cases(&loads, true, progress, |&(payload, factor)| {
-            let t = rope_study(s, factor);
-            crate::study::check_load(&t, payload).and_then(|()| {
-                let case = Case {
-                    payload,
-                    orders: unit.clone(),
-                };
-                simulate_envelope(&t, &case, &[])
-            })
-        });
-        progress.finish();
-        for (k, run) in runs.into_iter().enumerate() {
-            match run {
-                Ok(e) => {
-                    gains[k] = e.worst_per_order.iter().map(|p| p.max * 1e3).collect();
-                    study_gains[k] = e.study_per_order.iter().map(|p| p.max * 1e3).collect();
-                    first_cuts.push(e.worst_unit.iter().map(|z| z * 1e3).collect());
-                }
-                Err(e) => failed.push(format!("{} kg: {e}", loads[k].0)),
-            }
-        }
+    let Gains {
+        gains,
+        study_gains,
+        first_cuts,
+        failed,
+    } = if worst {
+        envelope_gains(s, &loads, &orders, progress)
     } else {
-        let rows = crate::sweep::load::run(&g, true, progress);
-        // With a deviation, each order's worst rope (docs/model.md eq. (54)).
-        let suffix = if crate::study::deviation::judges_ropes(s) {
-            crate::sweep::deviation::ROPE
-        } else {
-            ""
-        };
-        for r in &rows {
-            let (Some(k), Some(j)) = (
-                loads.iter().position(|l| (l.0 - r.load_kg).abs() < 1e-9),
-                orders.iter().position(|m| format!("{m}{suffix}") == r.order),
-            ) else {
-                continue;
-            };
-            match r.max_abs_midspan_mm {
-                Some(v) => gains[k][j] = v / r.amplitude_mm,
-                None => failed.push(format!("{} kg order {}: {}", r.load_kg, r.order, r.status)),
-            }
-        }
-    }
+        sweep_gains(s, &g, &loads, &orders, progress)
+    };
     if !failed.is_empty() {
         return Err(Error::Simulation {
             time_s: None,
@@ -315,47 +297,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
     let mut plans = Vec::new();
     for &thr in thresholds {
         let plan: TolerancePlan = admissible_tolerances(&gains, thr, &weights, &bounds);
-        let mut confirmation = Vec::new();
-        if plan.status == Status::Solved {
-            for &k in plan.binding_loads.iter().take(CONFIRMED_LOADS) {
-                let (payload, point_factor) = loads[k];
-                let case = Case {
-                    payload,
-                    orders: orders
-                        .iter()
-                        .zip(&plan.tolerances)
-                        .map(|(&m, b)| Order::new(m, b * 1e-3))
-                        .collect(),
-                };
-                // The study criterion's gains are the worst rope's at the
-                // load: with measured factors every rope is confirmed there
-                // (docs/model.md eq. (54e)), the largest kept.
-                let factors: Vec<f64> = if !worst && !s.rope_tension_factors.is_empty() {
-                    crate::study::deviation::cells(s).iter().map(|c| c.factor).collect()
-                } else {
-                    vec![point_factor]
-                };
-                let (mut max, mut factor) = (f64::MIN, point_factor);
-                for f in factors {
-                    let t = rope_study(s, f);
-                    // Under the worst-phase criterion the confirmation is the
-                    // worst over all phases (docs/model.md eq. (52)).
-                    let v = match s.phase_criterion {
-                        PhaseCriterion::Worst => simulate_envelope(&t, &case, &[])?.worst.max,
-                        PhaseCriterion::Study => simulate_cycle(&t, &case, false)?.max_abs_midspan,
-                    };
-                    if v > max {
-                        (max, factor) = (v, f);
-                    }
-                }
-                confirmation.push(Confirmation {
-                    load_kg: payload,
-                    tension_factor: factor,
-                    combined_max_mm: max * 1e3,
-                    within_threshold: max * 1e3 <= thr * (1.0 + 1e-6),
-                });
-            }
-        }
+        let confirmation = confirm(s, &loads, &orders, &plan, thr)?;
         plans.push(ThresholdPlan {
             threshold_mm: thr,
             tolerances_mm: orders
@@ -399,4 +341,141 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
         bounds_mm,
         plans,
     })
+}
+
+/// The gains of the plans at each load, loads × orders [mm per mm] (NaN
+/// where a case failed), and the cases that failed.
+struct Gains {
+    /// g_m(load): under the worst-phase criterion each order's worst-phase
+    /// maximum (eq. (52)), else its maximum at the study's phases.
+    gains: Vec<Vec<f64>>,
+    /// Under the worst-phase criterion, each order's maximum at the study's
+    /// phases (NaN otherwise).
+    study_gains: Vec<Vec<f64>>,
+    /// Under the worst-phase criterion, each load's worst cut Z_m(t*) at
+    /// 1 mm per order: the first cuts of the exact plan (empty otherwise).
+    first_cuts: Vec<Vec<f64>>,
+    /// Each failed case, in words.
+    failed: Vec<String>,
+}
+
+/// Under the worst-phase criterion: the gains from one envelope run per
+/// load (`loads`, each on its rope) with every order at 1 mm.
+fn envelope_gains(s: &Study, loads: &[Point], orders: &[u32], progress: &dyn Progress) -> Gains {
+    let mut gains = vec![vec![f64::NAN; orders.len()]; loads.len()];
+    let mut study_gains = gains.clone();
+    let mut first_cuts = Vec::new();
+    let mut failed = Vec::new();
+    progress.start(loads.len() as u64, "tolerance gains");
+    let unit: Vec<Order> = orders.iter().map(|&m| Order::new(m, 1e-3)).collect();
+    let runs = crate::sweep::map_cases(loads, true, progress, |&(payload, factor)| {
+        rope_study(s, factor).and_then(|t| {
+            crate::study::check_load(&t, payload)?;
+            let case = Case {
+                payload,
+                orders: unit.clone(),
+            };
+            simulate_envelope(&t, &case, &[])
+        })
+    });
+    progress.finish();
+    for (k, run) in runs.into_iter().enumerate() {
+        match run {
+            Ok(e) => {
+                gains[k] = e.worst_per_order.iter().map(|p| p.max * 1e3).collect();
+                study_gains[k] = e.study_per_order.iter().map(|p| p.max * 1e3).collect();
+                first_cuts.push(e.worst_unit.iter().map(|z| z * 1e3).collect());
+            }
+            Err(e) => failed.push(format!("{} kg: {e}", loads[k].0)),
+        }
+    }
+    Gains {
+        gains,
+        study_gains,
+        first_cuts,
+        failed,
+    }
+}
+
+/// Under the study's phases: the gains from the load sweep of `g` (each
+/// order alone at 1 mm; with a deviation, each order's worst rope).
+fn sweep_gains(s: &Study, g: &Study, loads: &[Point], orders: &[u32], progress: &dyn Progress) -> Gains {
+    let mut gains = vec![vec![f64::NAN; orders.len()]; loads.len()];
+    let study_gains = gains.clone();
+    let mut failed = Vec::new();
+    let rows = crate::sweep::load::run(g, true, progress);
+    // With a deviation, each order's worst rope (docs/model.md eq. (54)).
+    let suffix = if crate::study::deviation::judges_ropes(s) {
+        crate::sweep::deviation::ROPE
+    } else {
+        ""
+    };
+    for r in &rows {
+        let (Some(k), Some(j)) = (
+            loads.iter().position(|l| (l.0 - r.load_kg).abs() < 1e-9),
+            orders.iter().position(|m| format!("{m}{suffix}") == r.order),
+        ) else {
+            continue;
+        };
+        match r.max_abs_midspan_mm {
+            Some(v) => gains[k][j] = v / r.amplitude_mm,
+            None => failed.push(format!("{} kg order {}: {}", r.load_kg, r.order, r.status)),
+        }
+    }
+    Gains {
+        gains,
+        study_gains,
+        first_cuts: Vec::new(),
+        failed,
+    }
+}
+
+/// The combined-excitation runs of a solved `plan` at its first binding
+/// loads (at most [`CONFIRMED_LOADS`]): under the worst-phase criterion the
+/// worst over all phases, else at the study's phases; with measured rope
+/// factors under the study criterion, the largest over every rope.
+fn confirm(s: &Study, loads: &[Point], orders: &[u32], plan: &TolerancePlan, thr: f64) -> Result<Vec<Confirmation>> {
+    let worst = s.phase_criterion == PhaseCriterion::Worst;
+    let mut confirmation = Vec::new();
+    if plan.status == Status::Solved {
+        for &k in plan.binding_loads.iter().take(CONFIRMED_LOADS) {
+            let (payload, point_factor) = loads[k];
+            let case = Case {
+                payload,
+                orders: orders
+                    .iter()
+                    .zip(&plan.tolerances)
+                    .map(|(&m, b)| Order::new(m, b * 1e-3))
+                    .collect(),
+            };
+            // The study criterion's gains are the worst rope's at the
+            // load: with measured factors every rope is confirmed there
+            // (docs/model.md eq. (54e)), the largest kept.
+            let factors: Vec<f64> = if !worst && !s.rope_tension_factors.is_empty() {
+                crate::study::deviation::cells(s).iter().map(|c| c.factor).collect()
+            } else {
+                vec![point_factor]
+            };
+            let (mut max, mut factor) = (f64::MIN, point_factor);
+            for f in factors {
+                let t = rope_study(s, f)?;
+                // Under the worst-phase criterion the confirmation is the
+                // worst over all phases (docs/model.md eq. (52)).
+                let v = match s.phase_criterion {
+                    PhaseCriterion::Worst => simulate_envelope(&t, &case, &[])?.worst.max,
+                    PhaseCriterion::Study => simulate_cycle(&t, &case, false)?.max_abs_midspan,
+                };
+                if v > max {
+                    (max, factor) = (v, f);
+                }
+            }
+            confirmation.push(Confirmation {
+                load_kg: payload,
+                tension_factor: factor,
+                combined_max_mm: max * 1e3,
+                within_threshold: max * 1e3 <= thr * (1.0 + 1e-6),
+            });
+        }
+    }
+    Ok(confirmation)
 }

@@ -57,6 +57,7 @@ pub struct Verdict {
     pub criterion: String,
     /// What is required, in words with the limit, e.g. "catenary midspan amplitude ≤ 175 mm".
     pub title: String,
+    /// PASS, FAIL or NOT CHECKED.
     pub status: Status,
     /// The governing value and what it was compared with, in words.
     pub detail: String,
@@ -66,8 +67,10 @@ pub struct Verdict {
     /// The governing value and the limit, in `unit` (None: no single value).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub value: Option<f64>,
+    /// The limit `value` is compared with, in `unit`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub limit: Option<f64>,
+    /// Unit of `value` and `limit` (e.g. `mm`, `kN`, `kg`; empty for a ratio or a cost).
     pub unit: String,
 }
 

@@ -16,7 +16,7 @@ use crate::optimize::tolerance::{TolerancePlan, admissible_tolerances};
 use crate::progress::Progress;
 use crate::solve::Case;
 use crate::solve::span_cycle::SpanKind;
-use crate::study::Study;
+use crate::study::{Revision, Study};
 use crate::sweep::orders::{OrderSet, run_order_sets};
 
 /// The other phase law (for the comparison table).
@@ -36,12 +36,18 @@ pub fn admissible_amplitude(set: &OrderSet, limit: f64) -> f64 {
 /// Per-order tolerances of one span for any phase between the orders.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct AnyPhase {
+    /// The span the tolerances hold for.
     pub span: SpanKind,
+    /// Amplitude limit of the span Y_thr [mm].
     pub limit_mm: f64,
+    /// The wobble orders (the columns of the gains).
     pub orders: Vec<u32>,
     /// g_m per direction [mm per mm].
     pub gains_mm_per_mm_by_direction: Vec<Vec<f64>>,
+    /// The admissible tolerances B_m [mm] (docs/model.md eq. (48)); its binding rows index the
+    /// directions.
     pub plan: TolerancePlan,
+    /// The directions whose constraint is active at the answer.
     pub binding_directions: Vec<Direction>,
 }
 
@@ -84,23 +90,31 @@ pub fn any_phase_plans(sets: &[OrderSet], limit: f64) -> Vec<AnyPhase> {
 /// Everything `hoist run` computes for a drum winder.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct WinderRun {
+    /// The study that was run.
     pub study: StudyInfo,
     /// The analysed payload [kg] (the lower end of the operating range).
     pub payload_kg: f64,
+    /// The study's phase law.
     pub phase_law: PhaseLaw,
+    /// The other phase law, for the comparison table.
     pub other_law: PhaseLaw,
     /// Span × direction under the study's phase law, in report order.
     pub sets: Vec<OrderSet>,
     /// The same under the other phase law.
     pub other_sets: Vec<OrderSet>,
+    /// Convergence checks of both spans in both directions (docs/model.md eq. (47)).
     pub convergence: Vec<Check>,
     /// Equal wobble amplitudes of the tolerance curves [m].
     pub tolerance_amplitudes: Vec<f64>,
+    /// Per-order tolerances of each span for any phase between the orders.
     pub any_phase: Vec<AnyPhase>,
+    /// The rope tensions of the baseline design.
     pub tension: TensionSection,
+    /// The verdicts: each span's amplitude, convergence, then the rope-tension criteria.
     pub verdicts: Vec<Verdict>,
     /// The design searches of a study with a `[design]` section.
     pub design: Option<super::winder_design::WinderDesign>,
+    /// Wall time per step [s].
     pub steps: Vec<(String, f64)>,
 }
 
@@ -111,8 +125,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     // 1. per-order runs, both spans and directions, under the study's
     //    phase law and (for the comparison table) the other one, in one
     //    parallel pool
-    let mut other = study.clone();
-    other.phase_law = other_law(study.phase_law);
+    let other = study.revised([Revision::PhaseLaw(other_law(study.phase_law))])?;
     let orders = study.active_orders();
     let pairs = |s| {
         SpanKind::ALL

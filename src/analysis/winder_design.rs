@@ -27,7 +27,7 @@ use crate::optimize::design::{self as dz, Design, Evaluation, Space, SpanMaximum
 use crate::progress::Progress;
 use crate::solve::Case;
 use crate::solve::span_cycle::{SpanKind, simulate_span};
-use crate::study::{CostWeights, Study};
+use crate::study::{CostWeights, Revision, Study};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -85,11 +85,8 @@ fn key(s: &Study, span: SpanKind, direction: Direction) -> Key {
 /// Maximum |w(l/2)| [mm] per mm of the largest amplitude: one cycle of
 /// `span` in `direction`, all orders together at the study's phases.
 fn run_one(s: &Study, span: SpanKind, direction: Direction) -> Result<f64> {
-    let mut unit = s.in_direction(direction);
-    let top = top_amplitude(&unit);
-    for o in unit.orders.iter_mut() {
-        o.amplitude *= 1e-3 / top;
-    }
+    let own = s.in_direction(direction);
+    let unit = own.revised([Revision::ScaleAmplitudes(1e-3 / top_amplitude(&own))])?;
     let case = Case {
         payload: unit.payload_range.0,
         orders: unit.active_orders(),
@@ -106,6 +103,7 @@ fn run_one(s: &Study, span: SpanKind, direction: Direction) -> Result<f64> {
 }
 
 impl Criterion {
+    /// A criterion with an empty memo.
     pub fn new() -> Self {
         Criterion {
             memo: Mutex::new(HashMap::new()),
@@ -212,6 +210,7 @@ pub struct WinderSearch {
     /// Which spans exceed the threshold at the baseline, and which
     /// variables can act on them.
     pub levers: String,
+    /// The search: the contour grid, then Nelder–Mead from its best point.
     pub result: DesignResult,
     /// The chosen design checked again at its neighbours.
     pub neighbourhood: Option<Neighbourhood>,
@@ -268,8 +267,11 @@ fn neighbours(d: &Design, p: f64, delta: f64) -> Vec<Design> {
 /// What the drum-winder design produced.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct WinderDesign {
+    /// Amplitude threshold Y_thr [mm] (the study's criterion).
     pub threshold_mm: f64,
+    /// The free design variables with their bounds, and the baseline design.
     pub space: Space,
+    /// Cost weights (docs/model.md eq. (60)).
     pub cost: CostWeights,
     /// Each span and direction at the current design, per mm of wobble on
     /// the largest order [mm/mm].
@@ -277,9 +279,12 @@ pub struct WinderDesign {
     /// The largest equal tolerance that keeps both spans under the
     /// threshold at the current design [mm] (Y_thr / the worst per mm).
     pub admissible_tolerance_mm: Option<f64>,
+    /// One search per `design.wobble_amplitudes_mm`, or one with the tolerance a variable or at
+    /// the study's amplitudes.
     pub searches: Vec<WinderSearch>,
     /// Span runs made.
     pub span_runs: usize,
+    /// Wall time of the design searches [s].
     pub wall_s: f64,
 }
 
@@ -358,12 +363,8 @@ fn levers_text(space: &Space, e: &Evaluation, threshold_mm: f64) -> String {
 }
 
 /// The study with every order's amplitude set to `b` [m].
-fn at_equal_amplitude(s: &Study, b: f64) -> Study {
-    let mut out = s.clone();
-    for o in out.orders.iter_mut().filter(|o| o.amplitude > 0.0) {
-        o.amplitude = b;
-    }
-    out
+fn at_equal_amplitude(s: &Study, b: f64) -> Result<Study> {
+    s.revised([Revision::EqualAmplitudesM(b)])
 }
 
 /// Evaluate a design against `threshold_mm`; with the tolerance a variable
@@ -436,7 +437,7 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
     let mut out = Vec::new();
     for b in amplitudes {
         let s = match b {
-            Some(b) => at_equal_amplitude(study, b),
+            Some(b) => at_equal_amplitude(study, b)?,
             None => study.clone(),
         };
         let search_started = std::time::Instant::now();

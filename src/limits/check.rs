@@ -69,6 +69,8 @@ pub struct TensionCheck {
     /// acceleration and deceleration (eq. (46)); None without `[hoist]`
     /// friction-drive keys.
     pub slip_factor_static: Option<f64>,
+    /// Smallest slip safety factor σ while accelerating or decelerating, the loaded conveyance
+    /// rising and descending (eq. (46)); None without the friction-drive keys.
     pub slip_factor_dynamic: Option<f64>,
     /// Every criterion the study sets, in a fixed order.
     pub constraints: Vec<Constraint>,
@@ -366,9 +368,13 @@ pub struct Reading {
     pub reading: &'static str,
     /// What is compared, in words.
     pub description: &'static str,
+    /// The static tension compared: the side total or one rope [kN].
     pub value_kn: f64,
+    /// The permitted static tension T_perm [kN].
     pub limit_kn: f64,
+    /// limit − value [kN] (negative: exceeded).
     pub margin_kn: f64,
+    /// value ≤ limit.
     pub passes: bool,
 }
 

@@ -22,7 +22,7 @@ use crate::error::Result;
 use crate::limits::{Constraint, TensionCheck};
 use crate::model::tension::Direction;
 use crate::solve::span_cycle::SpanKind;
-use crate::study::{CostWeights, Study};
+use crate::study::{CostWeights, Revision, Study};
 use argmin::core::{CostFunction, Executor, State, TerminationReason, TerminationStatus};
 use argmin::solver::neldermead::NelderMead;
 use std::sync::Mutex;
@@ -90,8 +90,11 @@ impl Design {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Variable {
+    /// Friction hoist: added conveyance preload Δp on both conveyances [kg].
     AddedPreload,
+    /// Friction hoist: catenary length L_c [m].
     CatenaryLength,
+    /// Maximum hoisting speed v_max [m/s].
     MaxSpeed,
     /// Drum winder: head-sheave height H.
     SheaveHeight,
@@ -154,7 +157,9 @@ impl Variable {
 /// The free variables with their bounds, and the baseline design.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Space {
+    /// The free variables with their bounds (lower, upper), in the unit of [`Variable::label`].
     pub variables: Vec<(Variable, (f64, f64))>,
+    /// The design the cost is measured from; the variables not listed keep its values.
     pub baseline: Design,
 }
 
@@ -250,74 +255,74 @@ pub fn cost(w: &CostWeights, base: &Design, d: &Design) -> f64 {
 /// lengthened by the rise of the sheave ΔH, and the tolerance B as the
 /// largest order amplitude, the others in proportion), checked again.
 pub fn apply(study: &Study, d: &Design) -> Result<Study> {
-    let mut s = study.clone();
-    s.ropes.conveyance_mass += d.added_preload_kg;
-    s.catenary_length = d.catenary_length_m;
+    let invalid = |field: &str, value: String, allowed: String| crate::Error::Invalid {
+        path: study.source.clone(),
+        field: field.into(),
+        value,
+        allowed,
+    };
+    let mut changes = vec![
+        Revision::AddedMassKg(d.added_preload_kg),
+        Revision::CatenaryLengthM(d.catenary_length_m),
+    ];
     if let Some(th) = d.catenary_angle_deg {
         if !(th.is_finite() && (0.0..90.0).contains(&th)) {
-            return Err(crate::Error::Invalid {
-                path: study.source.clone(),
-                field: "design".into(),
-                value: format!("catenary slope {th}°"),
-                allowed: "a head sheave above the drum axis and away from it (H > 0, D > 0: 0° ≤ θ < 90°)".into(),
-            });
+            return Err(invalid(
+                "design",
+                format!("catenary slope {th}°"),
+                "a head sheave above the drum axis and away from it (H > 0, D > 0: 0° ≤ θ < 90°)".into(),
+            ));
         }
-        s.catenary_angle = th.to_radians();
+        changes.push(Revision::CatenaryAngleRad(th.to_radians()));
     }
     // Raising the head sheave by ΔH lengthens the vertical rope by ΔH at
     // every point of the cycle (the shaft's stations stay where they are).
     if let Some(h) = d.sheave_height_m {
         let h0 = study.catenary_length * study.catenary_angle.sin();
-        let dh = h - h0;
-        s.ropes.vertical_length0 += dh;
-        s.vertical.minimum_length += dh;
+        changes.push(Revision::SheaveRaiseM(h - h0));
     }
     if let Some(b) = d.tolerance_mm {
         if !(b.is_finite() && b > 0.0) {
-            return Err(crate::Error::Invalid {
-                path: study.source.clone(),
-                field: "design.tolerance_mm".into(),
-                value: b.to_string(),
-                allowed: "a tolerance > 0 mm".into(),
-            });
+            return Err(invalid(
+                "design.tolerance_mm",
+                b.to_string(),
+                "a tolerance > 0 mm".into(),
+            ));
         }
         // B is the largest amplitude; the others keep their ratios to it
         // (equal amplitudes when the tolerance is a variable).
         let top = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max);
         if top > 0.0 {
-            for o in s.orders.iter_mut() {
-                o.amplitude *= b * 1e-3 / top;
-            }
+            changes.push(Revision::ScaleAmplitudes(b * 1e-3 / top));
         }
     }
-    if !(s.catenary_length.is_finite() && s.catenary_length > 0.0) {
-        return Err(crate::Error::Invalid {
-            path: study.source.clone(),
-            field: "design".into(),
-            value: format!("catenary length {} m", s.catenary_length),
-            allowed: "a catenary longer than 0 m (a head sheave away from the drum axis)".into(),
-        });
+    if !(d.catenary_length_m.is_finite() && d.catenary_length_m > 0.0) {
+        return Err(invalid(
+            "design",
+            format!("catenary length {} m", d.catenary_length_m),
+            "a catenary longer than 0 m (a head sheave away from the drum axis)".into(),
+        ));
     }
     if d.max_speed_m_per_s != study.profile.max_speed {
-        s.profile = study
-            .profile
-            .with_max_speed(d.max_speed_m_per_s)
-            .ok_or_else(|| crate::Error::Invalid {
-                path: study.source.clone(),
-                field: "design.max_speed_m_per_s".into(),
-                value: d.max_speed_m_per_s.to_string(),
-                allowed: format!(
+        if study.profile.with_max_speed(d.max_speed_m_per_s).is_none() {
+            return Err(invalid(
+                "design.max_speed_m_per_s",
+                d.max_speed_m_per_s.to_string(),
+                format!(
                     "the travel {:.1} m at the study's accelerations is too short to reach this speed",
                     study.profile.travel()
                 ),
-            })?;
+            ));
+        }
+        changes.push(Revision::MaxSpeedMPerS(d.max_speed_m_per_s));
     }
-    crate::study::revalidate(s)
+    study.revised(changes)
 }
 
 /// One evaluated design.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Evaluation {
+    /// The design evaluated.
     pub design: Design,
     /// Worst-case amplitude over the operating loads and orders [mm].
     pub worst_mm: Option<f64>,
@@ -327,6 +332,7 @@ pub struct Evaluation {
     pub cost: f64,
     /// Normalised constraint violation V (0: feasible).
     pub violation: f64,
+    /// V = 0: the amplitude criterion and every tension (and fleet-angle) constraint hold.
     pub feasible: bool,
     /// The violated (or, if none, the tightest) constraint.
     pub binding: Option<String>,
@@ -341,11 +347,33 @@ pub struct Evaluation {
     pub spans: Vec<SpanMaximum>,
 }
 
+impl Evaluation {
+    /// A design that could not be evaluated, and why: infeasible, with the
+    /// violation V = 1000 that ranks it behind every evaluated design.
+    pub fn not_evaluated(weights: &CostWeights, base: &Design, d: Design, error: String) -> Evaluation {
+        Evaluation {
+            design: d,
+            worst_mm: None,
+            tension: None,
+            cost: cost(weights, base, &d),
+            violation: 1e3,
+            feasible: false,
+            binding: Some("design could not be evaluated".into()),
+            error: Some(error),
+            fleet_angle: None,
+            spans: Vec::new(),
+        }
+    }
+}
+
 /// The maximum midpoint amplitude of one span in one direction.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SpanMaximum {
+    /// The span: catenary or vertical rope.
     pub span: SpanKind,
+    /// The direction of the conveyance: lifting or lowering.
     pub direction: Direction,
+    /// max_t |w(½, t)| of the span over the cycle [mm].
     pub max_mm: f64,
 }
 
@@ -400,18 +428,7 @@ pub fn evaluate_parts(
     d: Design,
 ) -> Evaluation {
     let j = cost(weights, base, &d);
-    let fail = |e: String| Evaluation {
-        design: d,
-        worst_mm: None,
-        tension: None,
-        cost: j,
-        violation: 1e3,
-        feasible: false,
-        binding: Some("design could not be evaluated".into()),
-        error: Some(e),
-        fleet_angle: None,
-        spans: Vec::new(),
-    };
+    let fail = |e: String| Evaluation::not_evaluated(weights, base, d, e);
     let s = match apply(study, &d) {
         Ok(s) => s,
         Err(e) => return fail(e.to_string()),
@@ -462,6 +479,7 @@ pub enum DesignStatus {
 /// The result of [`minimise`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DesignOutcome {
+    /// What the optimiser concluded.
     pub status: DesignStatus,
     /// The cheapest feasible evaluated design.
     pub best: Option<Evaluation>,

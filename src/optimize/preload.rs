@@ -15,6 +15,7 @@
 //! already feasible, or infeasible within the bounds.
 
 use crate::error::{Error, Result};
+use crate::study::Revision;
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::brent::BrentRoot;
 use std::sync::Mutex;
@@ -34,6 +35,7 @@ pub enum PreloadStatus {
 /// The search result.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PreloadOutcome {
+    /// What the search concluded.
     pub status: PreloadStatus,
     /// Smallest passing added preload [kg] (None when infeasible).
     pub preload_kg: Option<f64>,
@@ -141,8 +143,7 @@ pub fn search(
 /// `added_preload` [kg] on the conveyance: one parallel load sweep. A case
 /// that cannot run is an error naming it.
 pub fn worst_case(study: &crate::study::Study, added_preload: f64) -> Result<f64> {
-    let mut t = study.clone();
-    t.ropes.conveyance_mass += added_preload;
+    let t = study.revised([Revision::AddedMassKg(added_preload)])?;
     let rows = crate::sweep::load::run(&t, true, &crate::sweep::Silent);
     let mut w: f64 = 0.0;
     for r in &rows {
@@ -199,8 +200,13 @@ impl ShiftedSweep {
             return None;
         }
         let extra = (max_preload.max(0.0) / step - 1e-9).ceil().max(0.0) as usize;
-        let mut t = study.clone();
-        t.sweep.loads = (0..own + extra).map(|j| first + j as f64 * step).collect();
+        // The continued loads are ≥ 0 (the first is the study's own), so
+        // the revision cannot fail; None would only fall back to direct sweeps.
+        let t = study
+            .revised([Revision::SweepLoadsKg(
+                (0..own + extra).map(|j| first + j as f64 * step).collect(),
+            )])
+            .ok()?;
         let rows = crate::sweep::load::run(&t, true, &crate::sweep::Silent);
         let mut largest: Vec<std::result::Result<f64, String>> = vec![Ok(f64::MIN); t.sweep.loads.len()];
         for r in &rows {

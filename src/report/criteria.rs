@@ -297,6 +297,7 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
 
 /// One threshold's recommended design change.
 pub struct Recommendation {
+    /// The amplitude threshold Y_thr the change is for [mm].
     pub threshold_mm: f64,
     /// The change in words ("add 4108 kg preload to each conveyance").
     pub change: String,

@@ -25,10 +25,15 @@ use std::fmt::Write;
 /// self-contained `report.html` and `manifest.json` (with the command's own
 /// `extra` fields).
 pub struct Documents<'a> {
+    /// The contents of `summary.json`.
     pub summary: serde_json::Value,
+    /// The report as Markdown: `report.md`, and the source of `report.html`.
     pub markdown: String,
+    /// The title of `report.html`.
     pub title: String,
+    /// Wall time of each step of the run: (step, wall time [s]), in order, for `manifest.json`.
     pub steps: &'a [(String, f64)],
+    /// The command's own fields, merged into `manifest.json`.
     pub extra: serde_json::Value,
 }
 

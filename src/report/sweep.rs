@@ -164,11 +164,8 @@ pub fn write_rest(dir: &Path, study: &Study, s: &SweepAnalysis, charts: bool) ->
 /// the answer most.
 pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
     let mut o = String::new();
-    let thr = study.amplitude_threshold * 1e3;
     let design_mm = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max) * 1e3;
-    let at_design = |r: &&LoadRow| {
-        crate::analysis::sweep::judged(study, r) && (r.amplitude_mm - design_mm).abs() < 1e-9 * design_mm.max(1.0)
-    };
+    let at_design = |r: &&LoadRow| judged_at_design(study, design_mm, r);
     let Some(governing) = sw
         .rows
         .iter()
@@ -186,8 +183,52 @@ pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
     };
     let load = governing.load_kg;
     let here: Vec<&LoadRow> = sw.rows.iter().filter(at_design).filter(|r| r.load_kg == load).collect();
-    let find = |label: &str| here.iter().find(|r| r.order == label).copied();
     let combined = study.sweep.combined && study.sweep.orders.len() > 1;
+    let worst_criterion = study.phase_criterion == crate::study::PhaseCriterion::Worst;
+    let rope_label = if combined && worst_criterion {
+        "worst"
+    } else if combined {
+        "all"
+    } else {
+        ""
+    };
+    let lines = robustness_cases(study, &here, combined, rope_label);
+    robustness_table(&mut o, study, load, design_mm, &lines);
+    let mut swings = (None, None);
+    if combined {
+        swings = phases_paragraph(&mut o, study, &sw.rows, &here, design_mm, rope_label);
+        deviation_paragraph(&mut o, study);
+    }
+    measured_factors_paragraph(&mut o, study);
+    if let Some(b) = &sw.uncertainty {
+        o.push_str(&super::uncertainty::markdown(
+            study,
+            b,
+            sw.uncertainty_wall_s,
+            swings.0,
+            swings.1,
+        ));
+    }
+    o
+}
+
+/// Whether a row is judged and at the study's design amplitude `design_mm`
+/// [mm].
+fn judged_at_design(study: &Study, design_mm: f64, r: &LoadRow) -> bool {
+    crate::analysis::sweep::judged(study, r) && (r.amplitude_mm - design_mm).abs() < 1e-9 * design_mm.max(1.0)
+}
+
+/// The cases of the robustness table, each with its row at the governing
+/// load (`here`): all orders at the study's phases, at their worst phases
+/// and the worst random phase set (when `combined`), each order alone, and
+/// the worst rope (`rope_label` names its row).
+fn robustness_cases<'a>(
+    study: &Study,
+    here: &[&'a LoadRow],
+    combined: bool,
+    rope_label: &str,
+) -> Vec<(String, &'a LoadRow)> {
+    let find = |label: &str| here.iter().find(|r| r.order == label).copied();
     let worst_criterion = study.phase_criterion == crate::study::PhaseCriterion::Worst;
     let mut lines: Vec<(String, &LoadRow)> = Vec::new();
     if combined {
@@ -222,13 +263,6 @@ pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
             lines.push((format!("order {m} alone, {what}"), r));
         }
     }
-    let rope_label = if combined && worst_criterion {
-        "worst"
-    } else if combined {
-        "all"
-    } else {
-        ""
-    };
     if crate::study::deviation::judges_ropes(study)
         && !rope_label.is_empty()
         && let Some(r) = find(&format!("{rope_label}{}", crate::sweep::deviation::ROPE))
@@ -251,6 +285,12 @@ pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
             r,
         ));
     }
+    lines
+}
+
+/// The heading of the section, what is unknown, and the table of the cases
+/// at the governing load `load` [kg] and amplitude `design_mm` [mm].
+fn robustness_table(o: &mut String, study: &Study, load: f64, design_mm: f64, lines: &[(String, &LoadRow)]) {
     let _ = writeln!(
         o,
         "
@@ -270,7 +310,7 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
         num(load),
         num(design_mm)
     );
-    for (what, r) in &lines {
+    for (what, r) in lines {
         let phases = if r.phases_deg.is_empty() {
             "the study's".to_string()
         } else {
@@ -289,79 +329,85 @@ The unknowns at design time are the relative phases of the wobble orders{} At th
             r.tension_factor.map_or("1".into(), |f| format!("{f:.4}"))
         );
     }
-    let value = |label: &str| find(label).and_then(|r| r.max_abs_midspan_mm);
+}
+
+/// With the orders combined: how far the wobble phases and the worst rope
+/// move the answer at the governing load (`here`), how many loads the worst
+/// rope brings above the threshold, and what the verdicts judge; returns the
+/// two swings [mm] (phases, rope) for the comparison of the unknowns.
+fn phases_paragraph(
+    o: &mut String,
+    study: &Study,
+    rows: &[LoadRow],
+    here: &[&LoadRow],
+    design_mm: f64,
+    rope_label: &str,
+) -> (Option<f64>, Option<f64>) {
+    let thr = study.amplitude_threshold * 1e3;
+    let worst_criterion = study.phase_criterion == crate::study::PhaseCriterion::Worst;
+    let value = |label: &str| {
+        here.iter()
+            .find(|r| r.order == label)
+            .and_then(|r| r.max_abs_midspan_mm)
+    };
     let mut swings = (None, None);
-    if combined {
-        let nominal = value("all");
-        let phase = value("worst");
-        let rope = value(&format!("{rope_label}{}", crate::sweep::deviation::ROPE));
-        let mut text = String::new();
-        if let (Some(n), Some(w)) = (nominal, phase) {
-            swings = (Some(w - n), rope.map(|r| r - w));
+    let nominal = value("all");
+    let phase = value("worst");
+    let rope = value(&format!("{rope_label}{}", crate::sweep::deviation::ROPE));
+    let mut text = String::new();
+    if let (Some(n), Some(w)) = (nominal, phase) {
+        swings = (Some(w - n), rope.map(|r| r - w));
+        let _ = write!(
+            text,
+            "The wobble phases move the answer by {:+.2} mm ({:+.1} %) from the study's phases to the worst.",
+            w - n,
+            (w / n - 1.0) * 100.0
+        );
+        if let Some(r) = rope {
+            let rope_full = format!("{rope_label}{}", crate::sweep::deviation::ROPE);
+            let above = |label: &str| {
+                let loads: Vec<f64> = rows
+                    .iter()
+                    .filter(|q| judged_at_design(study, design_mm, q))
+                    .filter(|q| q.order == label && q.max_abs_midspan_mm.is_some_and(|v| v > thr))
+                    .map(|q| q.load_kg)
+                    .collect();
+                match (loads.first(), loads.last()) {
+                    (Some(a), Some(b)) => format!("{} loads ({} – {} kg)", loads.len(), num(*a), num(*b)),
+                    _ => "no load".into(),
+                }
+            };
             let _ = write!(
                 text,
-                "The wobble phases move the answer by {:+.2} mm ({:+.1} %) from the study's phases to the worst.",
-                w - n,
-                (w / n - 1.0) * 100.0
+                " The {} adds {:+.2} mm at this load; its effect is to bring neighbouring loads into resonance: above {} mm, {} for the mean rope against {} for the worst rope.",
+                if study.rope_tension_factors.is_empty() {
+                    "rope tension deviation"
+                } else {
+                    "spread of the measured rope tensions"
+                },
+                r - w,
+                num(thr),
+                above(rope_label),
+                above(&rope_full)
             );
-            if let Some(r) = rope {
-                let rope_full = format!("{rope_label}{}", crate::sweep::deviation::ROPE);
-                let above = |label: &str| {
-                    let loads: Vec<f64> = sw
-                        .rows
-                        .iter()
-                        .filter(at_design)
-                        .filter(|q| q.order == label && q.max_abs_midspan_mm.is_some_and(|v| v > thr))
-                        .map(|q| q.load_kg)
-                        .collect();
-                    match (loads.first(), loads.last()) {
-                        (Some(a), Some(b)) => format!("{} loads ({} – {} kg)", loads.len(), num(*a), num(*b)),
-                        _ => "no load".into(),
-                    }
-                };
-                let _ = write!(
-                    text,
-                    " The {} adds {:+.2} mm at this load; its effect is to bring neighbouring loads into resonance: above {} mm, {} for the mean rope against {} for the worst rope.",
-                    if study.rope_tension_factors.is_empty() {
-                        "rope tension deviation"
-                    } else {
-                        "spread of the measured rope tensions"
-                    },
-                    r - w,
-                    num(thr),
-                    above(rope_label),
-                    above(&rope_full)
-                );
-            }
         }
-        let _ = writeln!(
-            o,
-            "
+    }
+    let _ = writeln!(
+        o,
+        "
 {text} The summary's amplitude verdicts judge {}{}.",
-            if worst_criterion {
-                "the worst phases (`criteria.phases = \"worst\"`), so they hold for any phases"
-            } else {
-                "the study's phases only (`criteria.phases = \"study\"`)"
-            },
-            if crate::study::deviation::judges_ropes(study) {
-                " and, in the load sweep, the worst rope"
-            } else {
-                ""
-            }
-        );
-        deviation_paragraph(&mut o, study);
-    }
-    measured_factors_paragraph(&mut o, study);
-    if let Some(b) = &sw.uncertainty {
-        o.push_str(&super::uncertainty::markdown(
-            study,
-            b,
-            sw.uncertainty_wall_s,
-            swings.0,
-            swings.1,
-        ));
-    }
-    o
+        if worst_criterion {
+            "the worst phases (`criteria.phases = \"worst\"`), so they hold for any phases"
+        } else {
+            "the study's phases only (`criteria.phases = \"study\"`)"
+        },
+        if crate::study::deviation::judges_ropes(study) {
+            " and, in the load sweep, the worst rope"
+        } else {
+            ""
+        }
+    );
+    swings
 }
 
 /// Under a law that counts the rope's weight, how a rope tension deviation

@@ -141,6 +141,21 @@ pub fn markdown(
     rope_swing_mm: Option<f64>,
 ) -> String {
     let mut o = String::new();
+    parameters_table(&mut o, study, b, wall_s);
+    peak_paragraph(&mut o, b);
+    tornado_table(&mut o, study, b);
+    unknowns_paragraph(&mut o, study, b, phase_swing_mm, rope_swing_mm);
+    let _ = writeln!(
+        o,
+        "\nFiles: `uncertainty_bands.csv` (per load), `uncertainty_cases.csv` (per case), `uncertainty_tornado.csv`, `uncertainty.json`. The bands describe the spread of the answer; the PASS/FAIL verdicts above are for the study's values."
+    );
+    o
+}
+
+/// The heading, how the bands were sampled and integrated (in `wall_s`
+/// [s]), and the table of the uncertain parameters with their study values
+/// and distributions.
+fn parameters_table(o: &mut String, study: &Study, b: &Bands, wall_s: f64) {
     let spec = &b.spec;
     let _ = writeln!(
         o,
@@ -183,6 +198,12 @@ pub fn markdown(
             describe(u.distribution, p.unit())
         );
     }
+}
+
+/// The peak over the operating range at the study's values and over the
+/// samples, how many samples exceed the threshold, and the load where
+/// exceeding it is most likely.
+fn peak_paragraph(o: &mut String, b: &Bands) {
     let thr = b.threshold_mm;
     if let (Some(n), Some(s)) = (b.nominal.peak_mm, &b.peak) {
         let above = (s.exceedance * s.count as f64).round() as usize;
@@ -219,6 +240,11 @@ pub fn markdown(
             100.0 * p
         );
     }
+}
+
+/// The exceedance and tornado charts with their captions, and the table of
+/// each parameter alone at its bounds.
+fn tornado_table(o: &mut String, study: &Study, b: &Bands) {
     let _ = writeln!(
         o,
         "\n![probability of exceeding the threshold](uncertainty_exceedance.svg)\n\n*The share of the samples whose worst-case amplitude exceeds the threshold, at each load of the band. The shaded band on the load-sweep chart `load_sweep_order{}` is the 5–95 % range of the samples, the dashed line their median.*\n\n![tornado](uncertainty_tornado.svg)\n\n*The peak worst-case amplitude over the operating range with each uncertain parameter alone at its lower bound (blue) and its upper bound (red), drawn from the study's values; the threshold and the study's value are the dashed lines; the longest bar is the unknown that matters most.*\n\n| parameter | at min [mm] | at max [mm] | largest change [mm] |\n|---|---:|---:|---:|",
@@ -237,7 +263,18 @@ pub fn markdown(
             opt(t.swing_mm, 2)
         );
     }
-    // Which unknown moves the answer most.
+}
+
+/// Which unknown moves the answer most: the wobble phases and the rope
+/// deviation (their swings at the governing load), the parameter with the
+/// longest tornado bar and the parameters together, largest first.
+fn unknowns_paragraph(
+    o: &mut String,
+    study: &Study,
+    b: &Bands,
+    phase_swing_mm: Option<f64>,
+    rope_swing_mm: Option<f64>,
+) {
     let mut unknowns: Vec<(String, f64)> = Vec::new();
     if let Some(v) = phase_swing_mm {
         unknowns.push((
@@ -278,9 +315,4 @@ pub fn markdown(
             }
         );
     }
-    let _ = writeln!(
-        o,
-        "\nFiles: `uncertainty_bands.csv` (per load), `uncertainty_cases.csv` (per case), `uncertainty_tornado.csv`, `uncertainty.json`. The bands describe the spread of the answer; the PASS/FAIL verdicts above are for the study's values."
-    );
-    o
 }

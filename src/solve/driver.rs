@@ -67,12 +67,20 @@ pub trait CycleModel {
 /// of the model's midpoint signals at both ends (for septic interpolants).
 #[derive(Debug, Clone, Copy)]
 pub struct Step<'a> {
+    /// Start time t₀ [s].
     pub t0: f64,
+    /// State y at t₀.
     pub y0: &'a [f64],
+    /// Derivative f = dy/dt at t₀.
     pub f0: &'a [f64],
+    /// End time t₁ [s].
     pub t1: f64,
+    /// State y at t₁.
     pub y1: &'a [f64],
+    /// Derivative f = dy/dt at t₁.
     pub f1: &'a [f64],
+    /// The jerks y⃛(½) [m/s³] of the midpoint signals at t₀ and t₁ (one per signal), in an exact
+    /// interval of a model that gives them (eq. (33d)); None for an integrator step.
     pub jerks: Option<(&'a [f64], &'a [f64])>,
 }
 
@@ -107,6 +115,7 @@ pub trait Midpoint: CycleModel {
 pub struct Driven<S> {
     /// max_t |w(½, t)| [m] and its time [s].
     pub max_abs_midspan: f64,
+    /// The time t of that maximum [s].
     pub time_of_max: f64,
     /// Integrator statistics summed over the stages.
     pub stats: Stats,

@@ -24,8 +24,11 @@ pub struct Hermite {
 /// The value, rate and acceleration of a signal at one instant.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Jet {
+    /// The value p of the signal.
     pub value: f64,
+    /// Its rate dp/dt [signal unit/s].
     pub rate: f64,
+    /// Its acceleration d²p/dt² [signal unit/s²].
     pub acc: f64,
 }
 

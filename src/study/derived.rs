@@ -11,28 +11,43 @@ pub type Range = (f64, f64);
 /// One stage of the cycle at one payload.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StageRow {
+    /// Payload M_l [kg] (one of [`reference_loads`]).
     pub payload_kg: f64,
     /// "acceleration", "constant speed" or "deceleration".
     pub stage: &'static str,
+    /// Time t at the stage's start and end [s].
     pub time_s: Range,
+    /// Catenary tension T_c per head rope under the study's tension law at the stage's start and
+    /// end [kN] (docs/model.md eqs. (8a)–(8c)).
     pub catenary_tension_kn: Range,
+    /// Transverse wave speed c = √(T_c/ρ) of the catenary at the stage's start and end [m/s]
+    /// (docs/model.md eq. (16)).
     pub wave_speed_m_per_s: Range,
+    /// Catenary fundamental f₁ of the moving string at the stage's start and end [Hz]
+    /// (docs/model.md eq. (21)).
     pub catenary_f1_hz: Range,
+    /// Quasistatic tension T of one head rope at the head sheave at the stage's start and end
+    /// [kN] (docs/model.md eq. (6)).
     pub rope_tension_kn: Range,
 }
 
 /// One wobble order at maximum speed.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct OrderRow {
+    /// Wobble order m.
     pub order: u32,
+    /// Wobble amplitude A_m [mm].
     pub amplitude_mm: f64,
+    /// Angular excitation frequency ω_m = m v_max/R [rad/s] (docs/model.md eq. (12)).
     pub frequency_rad_per_s: f64,
+    /// Excitation frequency f_m = m v_max/(2πR) [Hz] (docs/model.md eq. (12)).
     pub frequency_hz: f64,
 }
 
 /// Static tensions at one payload at the start of the cycle.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct StaticRow {
+    /// Payload M_l [kg] (one of [`reference_loads`]).
     pub payload_kg: f64,
     /// Static tension of one head rope at the head sheave [kN].
     pub static_tension_per_rope_kn: f64,
@@ -45,13 +60,21 @@ pub struct StaticRow {
 /// Everything `hoist check` prints after the inputs.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Derived {
+    /// Head-sheave radius R [m].
     pub sheave_radius_m: f64,
+    /// Total travel of the cycle s(t₃) [m] (docs/model.md eq. (2)).
     pub travel_m: f64,
+    /// Total cycle time [s].
     pub cycle_time_s: f64,
+    /// Vertical rope length l at the end of the travel [m] (docs/model.md eq. (3)).
     pub final_vertical_rope_length_m: f64,
+    /// Tail rope length l_t at the end of the travel [m] (docs/model.md eq. (3)).
     pub final_tail_rope_length_m: f64,
+    /// One row per stage of nonzero duration at each reference payload.
     pub stages: Vec<StageRow>,
+    /// One row per wobble order of the study.
     pub orders: Vec<OrderRow>,
+    /// One row per reference payload.
     pub static_tensions: Vec<StaticRow>,
 }
 

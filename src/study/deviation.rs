@@ -48,6 +48,7 @@
 //! simulated but not reported as rows of their own.
 
 use super::Study;
+use crate::error::Result;
 use crate::model::tension::TensionLaw;
 
 /// The mass [kg] that scales with a rope's tension factor besides the
@@ -95,6 +96,7 @@ pub struct Cell {
     pub factor: f64,
     /// The factors f_k⁻ ≤ f ≤ f_k⁺ of the ropes it stands for.
     pub lo: f64,
+    /// The upper factor f_k⁺ of that range.
     pub hi: f64,
 }
 
@@ -211,14 +213,15 @@ pub fn worst_rope_label(study: &Study) -> String {
 }
 
 /// The study of a cell's simulations: the rope's tension scaled by its
-/// factor (eq. (53)); the study itself for the mean rope.
-pub fn rope_study(study: &Study, factor: f64) -> std::borrow::Cow<'_, Study> {
+/// factor (eq. (53)); the study itself for the mean rope. An error if the
+/// scaled rope fails the study's checks (e.g. goes slack).
+pub fn rope_study(study: &Study, factor: f64) -> Result<std::borrow::Cow<'_, Study>> {
     if factor == 1.0 {
-        return std::borrow::Cow::Borrowed(study);
+        return Ok(std::borrow::Cow::Borrowed(study));
     }
-    let mut s = study.clone();
-    s.ropes.tension_factor = factor;
-    std::borrow::Cow::Owned(s)
+    study
+        .revised([super::Revision::RopeTensionFactor(factor)])
+        .map(std::borrow::Cow::Owned)
 }
 
 /// Eq. (54): the payload [kg] at which the mean rope carries what a rope

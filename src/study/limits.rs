@@ -40,6 +40,8 @@ pub struct SlipSpec {
     pub wrap_angle: f64,
     /// Required static and dynamic slip safety factors (None: computed, not checked).
     pub required_static: Option<f64>,
+    /// Required slip safety factor while accelerating and decelerating
+    /// (`criteria.required_dynamic_slip_factor`); None: computed, not checked.
     pub required_dynamic: Option<f64>,
 }
 
@@ -50,7 +52,10 @@ pub enum SafetySource {
     /// A rule of the table, evaluated at the suspended length.
     Rule(SafetyRule),
     /// A value written in the study file.
-    Given { factor: f64 },
+    Given {
+        /// The required safety factor n (`criteria.required_safety_factor`, ≥ 1).
+        factor: f64,
+    },
 }
 
 /// The rope-tension criteria of a study (all optional; a missing one is

@@ -8,6 +8,7 @@ pub mod derived;
 pub mod deviation;
 pub mod file;
 pub mod limits;
+mod revision;
 pub mod safety_rules;
 pub mod toml_error;
 pub mod uncertainty;
@@ -19,6 +20,7 @@ use crate::model::excitation::{Excitation, Order, OrderChoice, PhaseLaw};
 use crate::model::motion::Profile;
 use crate::model::tension::{RopeSystem, TensionLaw};
 pub use file::{HoistKind, PhaseCriterion, ProportionOf};
+pub use revision::{MAX_REVISED_MODES, Revision};
 use std::path::{Path, PathBuf};
 
 /// Integrator settings.
@@ -167,6 +169,7 @@ pub struct Source {
     pub label: String,
     /// Authors, title, journal, year, article.
     pub citation: String,
+    /// The DOI, if any; the report links it as `https://doi.org/<doi>`.
     pub doi: Option<String>,
 }
 
@@ -209,13 +212,16 @@ impl Published {
 /// The `[reference]` section: sources and published values.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct Reference {
+    /// The publications (`[[reference.sources]]`), each with its own label.
     pub sources: Vec<Source>,
+    /// The published values (`[[reference.published]]`), each naming a listed source.
     pub published: Vec<Published>,
 }
 
-/// A validated study in SI units.
+/// A validated study in SI units: the values of a [`Study`], read through
+/// it (`study.modes`); a `Study` is changed only by [`Study::revised`].
 #[derive(Debug, Clone)]
-pub struct Study {
+pub struct StudyData {
     /// The file it came from (for messages).
     pub source: PathBuf,
     /// Short name (used for the report folder).
@@ -304,6 +310,33 @@ pub struct Study {
     pub max_fleet_angle: f64,
 }
 
+/// A validated study. Its values are read as fields through
+/// [`StudyData`] (`study.catenary_length`); none can be assigned. A study
+/// is made by [`load`] or [`parse`] from a study file, or by
+/// [`Study::revised`] from another study, which re-validates what it
+/// changes: no code path turns a valid study into an invalid one.
+#[derive(Debug, Clone)]
+pub struct Study {
+    data: StudyData,
+}
+
+impl std::ops::Deref for Study {
+    type Target = StudyData;
+    fn deref(&self) -> &StudyData {
+        &self.data
+    }
+}
+
+#[cfg(test)]
+impl Study {
+    /// The unit tests' door to a study's values (they set up cases the
+    /// study files do not hold); the library itself changes a study only
+    /// through [`Study::revised`].
+    pub(crate) fn data_mut(&mut self) -> &mut StudyData {
+        &mut self.data
+    }
+}
+
 impl Study {
     /// The inputs of the friction-hoist catenary's cycle: everything a
     /// [`crate::model::drive::Drive`] and its catenary read.
@@ -374,8 +407,10 @@ impl Study {
     /// lowering l_v = l_min + s).
     pub fn reversed(&self) -> Study {
         Study {
-            ropes: self.ropes.reversed(self.profile.travel()),
-            ..self.clone()
+            data: StudyData {
+                ropes: self.ropes.reversed(self.profile.travel()),
+                ..self.data.clone()
+            },
         }
     }
 
@@ -441,7 +476,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Study> {
         message: toml_error::describe(&e, text),
     })?;
     let mut study = validate::validate(raw, path)?;
-    study.sha256 = crate::output::sha256_hex(text.as_bytes());
+    study.data.sha256 = crate::output::sha256_hex(text.as_bytes());
     Ok(study)
 }
 
@@ -450,14 +485,6 @@ pub fn parse(text: &str, path: &Path) -> Result<Study> {
 /// that would have to change.
 pub fn check_load(study: &Study, payload: f64) -> Result<()> {
     validate::check_loads(study, &[payload])
-}
-
-/// Re-run the cross-field checks after a study was changed in code (e.g.
-/// a payload given on the command line added to `analysis_loads`).
-pub fn revalidate(study: Study) -> Result<Study> {
-    validate::check_tension_over_cycle(&study)?;
-    validate::check_deviation_resolution(&study)?;
-    Ok(study)
 }
 
 /// Read, parse and validate a study file.

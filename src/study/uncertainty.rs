@@ -7,8 +7,8 @@
 //! standard deviation σ) truncated at [min, max]; log-uniform on [min, max]
 //! (ln x uniform, for the damping ratio).
 
-use super::Study;
 use super::file::{DistributionEntry, UncertaintySection};
+use super::{Revision, Study};
 use crate::error::{Error, Result};
 
 /// A model parameter the bands may vary.
@@ -87,25 +87,17 @@ impl Parameter {
         }
     }
 
-    /// Set the parameter to `v` in `study`; why not, if the value leaves no
-    /// valid cycle (the speed cannot be reached in the travel).
-    pub fn apply(self, study: &mut Study, v: f64) -> std::result::Result<(), String> {
+    /// The change of a study that sets the parameter to `v` (in the unit
+    /// of [`Parameter::unit`]), for [`Study::revised`].
+    pub fn revision(self, v: f64) -> Revision {
         match self {
-            Parameter::RopeDensity => study.ropes.rho = v,
-            Parameter::AxialStiffness => study.axial_stiffness = v,
-            Parameter::CatenaryLength => study.catenary_length = v,
-            Parameter::SheaveDiameter => study.sheave_radius = 0.5 * v,
-            Parameter::DampingRatio => study.damping_ratio = v,
-            Parameter::MaxSpeed => {
-                study.profile = study.profile.with_max_speed(v).ok_or_else(|| {
-                    format!(
-                        "the travel {:.1} m at the study's accelerations is too short to reach {v} m/s",
-                        study.profile.travel()
-                    )
-                })?;
-            }
+            Parameter::RopeDensity => Revision::RopeDensityKgPerM(v),
+            Parameter::AxialStiffness => Revision::AxialStiffnessN(v),
+            Parameter::CatenaryLength => Revision::CatenaryLengthM(v),
+            Parameter::SheaveDiameter => Revision::SheaveRadiusM(0.5 * v),
+            Parameter::DampingRatio => Revision::DampingRatio(v),
+            Parameter::MaxSpeed => Revision::MaxSpeedMPerS(v),
         }
-        Ok(())
     }
 
     /// Does the parameter enter the friction-hoist catenary model? (EA
@@ -120,16 +112,30 @@ impl Parameter {
 #[serde(tag = "distribution", rename_all = "snake_case")]
 pub enum Distribution {
     /// Uniform on [min, max].
-    Uniform { min: f64, max: f64 },
+    Uniform {
+        /// Lower bound a, in the unit of [`Parameter::unit`].
+        min: f64,
+        /// Upper bound b (> min).
+        max: f64,
+    },
     /// Normal N(mean, std_dev²) truncated at [min, max].
     Normal {
+        /// Mean μ of the untruncated normal, in the unit of [`Parameter::unit`] (within [min, max]).
         mean: f64,
+        /// Standard deviation σ of the untruncated normal, in the same unit.
         std_dev: f64,
+        /// Lower truncation bound a.
         min: f64,
+        /// Upper truncation bound b (> min).
         max: f64,
     },
     /// ln x uniform on [ln min, ln max].
-    LogUniform { min: f64, max: f64 },
+    LogUniform {
+        /// Lower bound a > 0, in the unit of [`Parameter::unit`].
+        min: f64,
+        /// Upper bound b (> min).
+        max: f64,
+    },
 }
 
 impl Distribution {
@@ -271,7 +277,9 @@ pub fn normal_quantile(p: f64) -> f64 {
 /// One uncertain parameter with its distribution.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Uncertain {
+    /// The uncertain model parameter.
     pub parameter: Parameter,
+    /// Its distribution (docs/model.md eq. (56)).
     pub distribution: Distribution,
 }
 
@@ -511,11 +519,7 @@ pub(super) fn validate(study: &Study, raw: &UncertaintySection) -> Result<Uncert
         let d = distribution(path, p, e)?;
         // Both bounds must leave a study that runs.
         for (k, v) in [("min", d.bounds().0), ("max", d.bounds().1)] {
-            let mut s = study.clone();
-            let checked = p
-                .apply(&mut s, v)
-                .and_then(|()| super::revalidate(s).map(|_| ()).map_err(|e| e.to_string()));
-            if let Err(why) = checked {
+            if let Err(why) = study.revised([p.revision(v)]) {
                 return invalid(
                     path,
                     &format!("uncertainty.{}.{k}", p.key()),

@@ -137,8 +137,8 @@ mod tests {
     fn study(d: f64) -> Study {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml");
         let mut s = crate::study::load(&path).unwrap();
-        s.rope_tension_deviation = d;
-        s.sweep.loads = crate::grid::uniform(0.0, 10_000.0, 1000.0);
+        s.data_mut().rope_tension_deviation = d;
+        s.data_mut().sweep.loads = crate::grid::uniform(0.0, 10_000.0, 1000.0);
         s
     }
 
@@ -215,9 +215,9 @@ mod tests {
     fn unbalanced() -> Study {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-friction-hoist.toml");
         let mut s = crate::study::load(&path).unwrap();
-        s.rope_tension_deviation = 0.1;
-        s.ropes.rho_tail = 12.0;
-        s.sweep.loads = crate::grid::uniform(0.0, 5000.0, 250.0);
+        s.data_mut().rope_tension_deviation = 0.1;
+        s.data_mut().ropes.rho_tail = 12.0;
+        s.data_mut().sweep.loads = crate::grid::uniform(0.0, 5000.0, 250.0);
         s
     }
 
@@ -231,7 +231,7 @@ mod tests {
         assert!(miss > 125.0, "{miss}");
         // Three cells at 250 kg, five at 100 kg: each tiles to the bit.
         let mut fine = s.clone();
-        fine.sweep.loads = crate::grid::uniform(0.0, 5000.0, 100.0);
+        fine.data_mut().sweep.loads = crate::grid::uniform(0.0, 5000.0, 100.0);
         for (t, k, half) in [(&s, 3, 125.0), (&fine, 5, 50.0)] {
             let cells = cells(t);
             assert_eq!(cells.len(), k);
@@ -263,10 +263,10 @@ mod tests {
             assert!(loads[0] <= cell_window(&s, c, 0.0).0 + 250.0);
             assert!(*loads.last().unwrap() >= cell_window(&s, c, 5000.0).1 - 250.0);
         }
-        s.ropes.rho_tail = 10.27;
+        s.data_mut().ropes.rho_tail = 10.27;
         assert_eq!(cells_of(&s), 1);
-        s.ropes.rho_tail = 12.0;
-        s.rope_tension_deviation = 0.0;
+        s.data_mut().ropes.rho_tail = 12.0;
+        s.data_mut().rope_tension_deviation = 0.0;
         assert_eq!(cells_of(&s), 1);
     }
 

@@ -14,6 +14,7 @@ use crate::study::Study;
 /// One point of the curve.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FrequencyPoint {
+    /// Excitation angular frequency ω [rad/s], held over the window.
     pub frequency_rad_per_s: f64,
     /// max |y(L/2)| over the window, time domain [mm]; None if it failed.
     pub time_domain_mm: Option<f64>,

@@ -19,7 +19,9 @@ pub use super::row::{COLUMNS, LoadRow};
 /// One simulated (load, order) pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Task {
+    /// Payload M_l simulated [kg].
     pub load: f64,
+    /// The wobble orders applied: one order, all at the study's phases, or all at their worst phases.
     pub choice: OrderChoice,
     /// Random-phase sample of the combined case (0: the study's phases).
     pub sample: u32,
@@ -218,8 +220,17 @@ fn run_envelope_task(study: &Study, families: Option<&FamilyCache>, task: &Task)
 /// (the uncertainty bands need nothing else).
 /// `families`: the Magnus stages shared by the loads of a band case.
 pub(crate) fn run_bounding_task(study: &Study, families: Option<&FamilyCache>, task: &Task) -> Vec<LoadRow> {
-    let study = &*crate::study::deviation::rope_study(study, task.factor);
-    in_cell(bounding_rows(study, families, task), task.factor)
+    match crate::study::deviation::rope_study(study, task.factor) {
+        Ok(cell) => in_cell(bounding_rows(&cell, families, task), task.factor),
+        Err(e) => in_cell(infeasible_cell(study, task, &e), task.factor),
+    }
+}
+
+/// The rows of a task whose cell's rope fails the study's checks.
+fn infeasible_cell(study: &Study, task: &Task, e: &crate::Error) -> Vec<LoadRow> {
+    let why = format!("infeasible: {e}");
+    let row = |&a: &f64| LoadRow::pending(task.load, task.label(), a * 1e3, String::new()).failed(&why);
+    study.sweep.amplitudes.iter().map(row).collect()
 }
 
 /// [`run_bounding_task`] with the cell's study given.
@@ -262,8 +273,10 @@ fn bounding_rows(study: &Study, families: Option<&FamilyCache>, task: &Task) -> 
 
 /// Rows of one task: one per amplitude.
 pub(crate) fn run_task(study: &Study, task: &Task) -> Vec<LoadRow> {
-    let study = &*crate::study::deviation::rope_study(study, task.factor);
-    in_cell(run_task_of(study, None, task), task.factor)
+    match crate::study::deviation::rope_study(study, task.factor) {
+        Ok(cell) => in_cell(run_task_of(&cell, None, task), task.factor),
+        Err(e) => in_cell(infeasible_cell(study, task, &e), task.factor),
+    }
 }
 
 /// [`run_task`] with the cell's study given.
@@ -331,10 +344,10 @@ mod tests {
     fn study() -> Study {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml");
         let mut s = crate::study::load(&path).unwrap();
-        s.sweep.orders = vec![2, 3];
-        s.sweep.amplitudes = vec![1e-3];
-        s.sweep.phase_samples = 0;
-        s.phase_criterion = crate::study::PhaseCriterion::Worst;
+        s.data_mut().sweep.orders = vec![2, 3];
+        s.data_mut().sweep.amplitudes = vec![1e-3];
+        s.data_mut().sweep.phase_samples = 0;
+        s.data_mut().phase_criterion = crate::study::PhaseCriterion::Worst;
         s
     }
 
@@ -357,11 +370,11 @@ mod tests {
             factor: 1.0,
         };
         let mut s = study();
-        s.sweep.combined = true;
+        s.data_mut().sweep.combined = true;
         let (bound, all) = (run_bounding_task(&s, None, &task), run_task(&s, &task));
         assert_eq!(bound.iter().map(|r| r.order.as_str()).collect::<Vec<_>>(), ["worst"]);
         assert!(largest(&bound) >= largest(&all) * (1.0 - 1e-6), "{bound:?} vs {all:?}");
-        s.sweep.combined = false;
+        s.data_mut().sweep.combined = false;
         let (bound, all) = (run_bounding_task(&s, None, &task), run_task(&s, &task));
         assert_eq!(bound, all);
         assert_eq!(bound.iter().map(|r| r.order.as_str()).collect::<Vec<_>>(), ["2", "3"]);

@@ -19,6 +19,7 @@ pub struct ModeCurve {
     pub constant_speed_hz: Vec<f64>,
     /// Lowest and highest f_n over the whole cycle [Hz], one per load.
     pub cycle_min_hz: Vec<f64>,
+    /// Highest f_n over the whole cycle [Hz], one per load.
     pub cycle_max_hz: Vec<f64>,
 }
 
@@ -44,15 +45,21 @@ pub struct Crossing {
 /// The whole map.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ResonanceMap {
+    /// The sweep's payload grid [kg], ascending: the x values of `modes`.
     pub loads_kg: Vec<f64>,
+    /// f_n against load for the modes n = 1 … [`MODES`].
     pub modes: Vec<ModeCurve>,
     /// Order lines at maximum speed: (m, f [Hz]).
     pub orders_hz: Vec<(u32, f64)>,
+    /// Maximum-speed grid of the speed map [m/s]: 401 points over the sweep's speed range.
     pub speeds_m_per_s: Vec<f64>,
     /// f_n against maximum speed at the amplitude–frequency load, per mode.
     pub modes_vs_speed_hz: Vec<Vec<f64>>,
+    /// Payload of the speed map [kg]: the amplitude–frequency load.
     pub speed_map_load_kg: f64,
+    /// Resonance margin band, as a fraction (0.05 = ±5 %).
     pub margin: f64,
+    /// Every crossing of an order line with a mode: against load, then against speed.
     pub crossings: Vec<Crossing>,
 }
 

@@ -19,14 +19,21 @@ pub const COLUMNS: [&str; 11] = [
 /// One row of `load_sweep.csv`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LoadRow {
+    /// Payload M_l of the case [kg].
     pub load_kg: f64,
     /// "1", "2", … or "all"; "all#k" for random-phase sample k of the combined case.
     pub order: String,
+    /// Wobble amplitude of every order of the case [mm].
     pub amplitude_mm: f64,
+    /// max_t |y(L_c/2, t)| over the cycle [mm]; None without a result (see `status`).
     pub max_abs_midspan_mm: Option<f64>,
+    /// Time t of that maximum in the cycle [s].
     pub time_of_max_s: Option<f64>,
+    /// Lowest catenary f₁ over the cycle [Hz].
     pub f1_min_hz: Option<f64>,
+    /// Highest catenary f₁ over the cycle [Hz].
     pub f1_max_hz: Option<f64>,
+    /// Maximum quasistatic tension of the simulated rope at the head sheave (docs/model.md eq. (6)) [kN].
     pub max_tension_kn: Option<f64>,
     /// "ok", or why the case has no result.
     pub status: String,

@@ -17,8 +17,8 @@ use super::journal::Journal;
 use super::load::{self, LoadRow, Task};
 use super::{Progress, map_cases};
 use crate::solve::family::FamilyCache;
-use crate::study::Study;
 use crate::study::uncertainty::{Parameter, UncertaintySpec};
+use crate::study::{Revision, Study};
 
 /// One parameter set of the bands.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -65,28 +65,32 @@ pub fn cases(study: &Study, spec: &UncertaintySpec) -> Vec<Case> {
 /// The study of one case: the parameters set, the sweep on the band's load
 /// grid at the band's amplitude and tolerance, no random-phase samples.
 pub fn case_study(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Result<Study, String> {
-    let mut s = study.clone();
-    for (u, &v) in spec.parameters.iter().zip(values) {
-        // The study's own value is left as it is (re-deriving the speed
-        // profile would move its stage durations by rounding).
-        if v.to_bits() != u.parameter.nominal(study).to_bits() {
-            u.parameter.apply(&mut s, v)?;
-        }
-    }
-    s.sweep.loads = spec.loads.clone();
-    s.sweep.amplitudes = vec![spec.amplitude];
-    s.sweep.phase_samples = 0;
-    s.solver.rtol = spec.rtol;
-    s.solver.magnus_accelerating_stages = spec.magnus_accelerating_stages;
-    s.uncertainty = None;
-    crate::study::revalidate(s).map_err(|e| e.to_string())
+    // The study's own value is left as it is (re-deriving the speed
+    // profile would move its stage durations by rounding).
+    let changed = spec
+        .parameters
+        .iter()
+        .zip(values)
+        .filter(|(u, v)| v.to_bits() != u.parameter.nominal(study).to_bits())
+        .map(|(u, &v)| u.parameter.revision(v));
+    let settings = [
+        Revision::SweepLoadsKg(spec.loads.clone()),
+        Revision::SweepAmplitudesM(vec![spec.amplitude]),
+        Revision::SweepPhaseSamples(0),
+        Revision::Rtol(spec.rtol),
+        Revision::MagnusAcceleratingStages(spec.magnus_accelerating_stages),
+        Revision::WithoutUncertainty,
+    ];
+    study.revised(changed.chain(settings)).map_err(|e| e.to_string())
 }
 
 /// A case ready to run: its study and, with Magnus stages, the cache of
 /// the stages every load of the case shares (eq. (33f)); runtime state
 /// kept beside the study, not in it.
 pub struct BuiltCase {
+    /// The case's study (see [`case_study`]).
     pub study: Study,
+    /// With Magnus stages, the cache of the stages its loads share (eq. (33f)); None otherwise.
     pub families: Option<FamilyCache>,
 }
 
@@ -105,7 +109,9 @@ pub fn build_case(study: &Study, spec: &UncertaintySpec, values: &[f64]) -> Resu
 /// One simulation of the bands: a load-sweep task of one case.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CaseTask {
+    /// Index of the case in [`cases`] (0: nominal).
     pub case: usize,
+    /// The load-sweep task run for that case.
     pub task: Task,
 }
 
@@ -216,7 +222,9 @@ pub fn shard_tasks(study: &Study, spec: &UncertaintySpec, offset: usize, shard: 
 /// The worst-case amplitude of one case at each band load.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct CaseResult {
+    /// The case's label (as [`Case::label`]).
     pub label: String,
+    /// The value of each uncertain parameter, in the order of the spec.
     pub values: Vec<f64>,
     /// Worst-case amplitude [mm] at each load of the band (None: failed).
     pub worst_mm: Vec<Option<f64>>,
@@ -293,8 +301,11 @@ pub fn percentile(sorted: &[f64], q: f64) -> f64 {
 /// Percentiles and the exceedance probability of a set of values.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Spread {
+    /// 5th percentile [mm] (docs/model.md eq. (57)).
     pub p5_mm: f64,
+    /// Median (50th percentile) [mm] (docs/model.md eq. (57)).
     pub p50_mm: f64,
+    /// 95th percentile [mm] (docs/model.md eq. (57)).
     pub p95_mm: f64,
     /// Fraction of the samples above the threshold.
     pub exceedance: f64,
@@ -323,7 +334,9 @@ impl Spread {
 /// The band at one load.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Band {
+    /// The band's payload [kg].
     pub load_kg: f64,
+    /// The spread of the samples' worst-case amplitudes at this load (None: no sample has one).
     pub spread: Option<Spread>,
     /// Samples whose case failed at this load.
     pub failed: usize,
@@ -333,10 +346,15 @@ pub struct Band {
 /// parameter at each bound, the others nominal.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TornadoBar {
+    /// The parameter varied.
     pub parameter: Parameter,
+    /// Its lower bound, in the unit of [`Parameter::unit`].
     pub min_value: f64,
+    /// Its upper bound, in the same unit.
     pub max_value: f64,
+    /// The peak with the parameter at its lower bound [mm] (None: the case failed).
     pub min_peak_mm: Option<f64>,
+    /// The peak with the parameter at its upper bound [mm] (None: the case failed).
     pub max_peak_mm: Option<f64>,
     /// The larger |change| of the peak from the nominal peak [mm].
     pub swing_mm: Option<f64>,
@@ -345,11 +363,15 @@ pub struct TornadoBar {
 /// Everything the bands produced.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Bands {
+    /// The `[uncertainty]` section the bands ran with.
     pub spec: UncertaintySpec,
+    /// The amplitude threshold Y_thr the exceedance counts against [mm].
     pub threshold_mm: f64,
+    /// The case of the study's own parameter values (case 0).
     pub nominal: CaseResult,
     /// The tornado's cases: each parameter at its min, then at its max.
     pub bounds: Vec<CaseResult>,
+    /// The Latin-hypercube samples, in order (docs/model.md eq. (55)).
     pub samples: Vec<CaseResult>,
     /// The band at each load.
     pub bands: Vec<Band>,

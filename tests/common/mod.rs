@@ -251,3 +251,39 @@ pub fn fuzz_config(default_cases: u32, file: &'static str) -> proptest::test_run
 
 /// The fixed seed of [`fuzz_config`].
 pub const FUZZ_SEED: u64 = 0x486f_6973_7430;
+
+/// `text` (a study file) with keys ("section.key") set to a value or, with
+/// `None`, removed; a key without a dot names a whole section.
+pub fn edited(text: &str, keys: &[(&str, Option<toml::Value>)]) -> String {
+    let mut table: toml::Table = toml::from_str(text).unwrap();
+    for (key, value) in keys {
+        let Some((section, field)) = key.split_once('.') else {
+            match value {
+                Some(v) => table.insert(key.to_string(), v.clone()),
+                None => table.remove(*key),
+            };
+            continue;
+        };
+        let section = table
+            .entry(section)
+            .or_insert_with(|| toml::Value::Table(Default::default()))
+            .as_table_mut()
+            .unwrap();
+        match value {
+            Some(v) => {
+                section.insert(field.to_string(), v.clone());
+            }
+            None => {
+                section.remove(field);
+            }
+        }
+    }
+    toml::to_string(&table).unwrap()
+}
+
+/// A bundled study as [`study_text`] gives it, [`edited`]: loaded and
+/// validated as a user's edited file would be. Panics (a test's setup) on
+/// an invalid one.
+pub fn study_with(name: &str, keys: &[(&str, Option<toml::Value>)]) -> hoist::study::Study {
+    hoist::study::parse(&edited(&study_text(name), keys), &study_path(name)).unwrap()
+}

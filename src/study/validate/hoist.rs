@@ -32,8 +32,7 @@ pub(super) fn hoist_and_cycle(c: &Checker, raw: &StudyFile) -> Result<HoistAndCy
     let ea = c.positive("rope.axial_stiffness_n", raw.rope.axial_stiffness_n)?;
     let rho_tail = match (tail_ropes, raw.rope.tail_linear_density_kg_per_m) {
         (0, None) => 0.0,
-        (0, Some(v)) => c.non_negative("rope.tail_linear_density_kg_per_m", v)?,
-        (_, Some(v)) => c.positive("rope.tail_linear_density_kg_per_m", v)?,
+        (n, Some(v)) => c.tail_density(n, v)?,
         (_, None) => {
             return c.fail(
                 "rope.tail_linear_density_kg_per_m",

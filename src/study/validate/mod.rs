@@ -9,17 +9,19 @@ mod model;
 mod reference;
 mod sweep;
 
-use super::Study;
 use super::file::StudyFile;
+use super::{Study, StudyData};
 use crate::error::{Error, Result};
 use std::path::Path;
 
-struct Checker<'a> {
-    path: &'a Path,
+/// Checks of single values; a failure names the study file, the field,
+/// the value and what is allowed.
+pub(super) struct Checker<'a> {
+    pub(super) path: &'a Path,
 }
 
 impl Checker<'_> {
-    fn fail<T>(&self, field: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> Result<T> {
+    pub(super) fn fail<T>(&self, field: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> Result<T> {
         Err(Error::Invalid {
             path: self.path.to_path_buf(),
             field: field.to_string(),
@@ -28,7 +30,7 @@ impl Checker<'_> {
         })
     }
 
-    fn positive(&self, field: &str, v: f64) -> Result<f64> {
+    pub(super) fn positive(&self, field: &str, v: f64) -> Result<f64> {
         if v.is_finite() && v > 0.0 {
             Ok(v)
         } else {
@@ -36,7 +38,7 @@ impl Checker<'_> {
         }
     }
 
-    fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
+    pub(super) fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
         if v.is_finite() && v >= 0.0 {
             Ok(v)
         } else {
@@ -45,7 +47,7 @@ impl Checker<'_> {
     }
 
     /// Two positive bounds of an axis, the upper above the lower.
-    fn axis(&self, lo_field: &str, lo: f64, hi_field: &str, hi: f64) -> Result<(f64, f64)> {
+    pub(super) fn axis(&self, lo_field: &str, lo: f64, hi_field: &str, hi: f64) -> Result<(f64, f64)> {
         let lo = self.positive(lo_field, lo)?;
         let hi = self.positive(hi_field, hi)?;
         if hi <= lo {
@@ -54,7 +56,40 @@ impl Checker<'_> {
         Ok((lo, hi))
     }
 
-    fn in_range(&self, field: &str, v: i64, lo: i64, hi: i64) -> Result<i64> {
+    /// A tail rope's linear density ρ_t [kg/m]: > 0 with tail ropes, ≥ 0
+    /// without (`rope.tail_linear_density_kg_per_m`).
+    pub(super) fn tail_density(&self, tail_ropes: u32, v: f64) -> Result<f64> {
+        const FIELD: &str = "rope.tail_linear_density_kg_per_m";
+        if tail_ropes == 0 {
+            self.non_negative(FIELD, v)
+        } else {
+            self.positive(FIELD, v)
+        }
+    }
+
+    /// The modal damping ratio ζ: 0 ≤ ζ < 1 (`model.modal_damping_ratio`).
+    pub(super) fn damping_ratio(&self, z: f64) -> Result<f64> {
+        if z.is_finite() && (0.0..1.0).contains(&z) {
+            Ok(z)
+        } else {
+            self.fail(
+                "model.modal_damping_ratio",
+                z,
+                "must be ≥ 0 and < 1 (a fraction of critical damping, e.g. 0.01)",
+            )
+        }
+    }
+
+    /// The integrator's relative tolerance: 1e-13 to 1e-2 (`solver.rtol`).
+    pub(super) fn rtol(&self, r: f64) -> Result<f64> {
+        if r.is_finite() && (1e-13..=1e-2).contains(&r) {
+            Ok(r)
+        } else {
+            self.fail("solver.rtol", r, "must be from 1e-13 to 1e-2")
+        }
+    }
+
+    pub(super) fn in_range(&self, field: &str, v: i64, lo: i64, hi: i64) -> Result<i64> {
         if (lo..=hi).contains(&v) {
             Ok(v)
         } else {
@@ -78,15 +113,7 @@ fn list(v: &[f64]) -> String {
 pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     let c = &Checker { path };
 
-    // Study identity.
-    let name = raw.study.name.trim().to_string();
-    if name.is_empty() || !name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch)) {
-        return c.fail(
-            "study.name",
-            format!("{:?}", raw.study.name),
-            "must be non-empty and use only letters, digits, '-', '_' or '.' (it names the report folder)",
-        );
-    }
+    let name = study_name(c, &raw)?;
     let hoist::HoistAndCycle {
         ea,
         full_payload,
@@ -140,17 +167,15 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     let design_requested = raw.design.is_some();
     let raw_design = raw.design.unwrap_or_default();
     design::design_keys_for_kind(c, &raw_design, raw.hoist.kind)?;
-    let mut design = design::design_spec(c, &raw_design, amplitude_threshold, &orders, payload_range)?;
-    if raw.hoist.kind == super::HoistKind::DrumWinder {
-        design::winder_design(c, &raw_design, &orders, &mut design)?;
-        if design_requested && raw.vertical.longitudinal_modes.unwrap_or(0) > 0 {
-            return c.fail(
-                "vertical.longitudinal_modes",
-                raw.vertical.longitudinal_modes.unwrap_or(0),
-                "must be 0 with a [design] section: the drum-winder design scales the response with the wobble amplitude, which holds for the transverse-only (linear) model only",
-            );
-        }
-    }
+    let design = design_of(
+        c,
+        (raw.hoist.kind, raw.vertical.longitudinal_modes),
+        &raw_design,
+        design_requested,
+        amplitude_threshold,
+        &orders,
+        payload_range,
+    )?;
     let (drum_rope_width, max_fleet_angle) = criteria::fleet_angle_inputs(c, &raw.hoist, &raw.criteria)?;
 
     // Checked in this order before the study is built.
@@ -162,7 +187,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     )? as usize;
     let reference = reference::reference(c, &raw.reference, raw.hoist.kind)?;
     let phase_criterion = criteria::phase_criterion(c, raw.hoist.kind, raw.criteria.phases)?;
-    let study = Study {
+    let study = StudyData {
         source: path.to_path_buf(),
         name,
         description: raw.study.description.unwrap_or_default(),
@@ -210,6 +235,51 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         drum_rope_width,
         max_fleet_angle,
     };
+    finish(c, study, raw_uncertainty.as_ref())
+}
+
+/// `study.name`: non-empty, letters, digits, `-`, `_` and `.` only.
+fn study_name(c: &Checker, raw: &StudyFile) -> Result<String> {
+    let name = raw.study.name.trim().to_string();
+    if name.is_empty() || !name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch)) {
+        return c.fail(
+            "study.name",
+            format!("{:?}", raw.study.name),
+            "must be non-empty and use only letters, digits, '-', '_' or '.' (it names the report folder)",
+        );
+    }
+    Ok(name)
+}
+
+/// The `[design]` section of either hoist kind (`kind`); a drum winder's
+/// design needs the transverse-only model (no `vertical.longitudinal_modes`).
+fn design_of(
+    c: &Checker,
+    (kind, longitudinal_modes): (super::HoistKind, Option<i64>),
+    raw_design: &super::file::DesignSection,
+    design_requested: bool,
+    amplitude_threshold: f64,
+    orders: &[crate::model::excitation::Order],
+    payload_range: (f64, f64),
+) -> Result<super::DesignSpec> {
+    let mut design = design::design_spec(c, raw_design, amplitude_threshold, orders, payload_range)?;
+    if kind == super::HoistKind::DrumWinder {
+        design::winder_design(c, raw_design, orders, &mut design)?;
+        if design_requested && longitudinal_modes.unwrap_or(0) > 0 {
+            return c.fail(
+                "vertical.longitudinal_modes",
+                longitudinal_modes.unwrap_or(0),
+                "must be 0 with a [design] section: the drum-winder design scales the response with the wobble amplitude, which holds for the transverse-only (linear) model only",
+            );
+        }
+    }
+    Ok(design)
+}
+
+/// The checks of the whole study (the drum winder's coupling inputs, the
+/// tension over the cycle, the deviation's resolution), then what follows
+/// from it: the vertical rope's mode count and the uncertainty bands.
+fn finish(c: &Checker, study: StudyData, raw_uncertainty: Option<&super::file::UncertaintySection>) -> Result<Study> {
     if study.kind == super::HoistKind::DrumWinder
         && study.vertical.longitudinal_modes > 0
         && study.sheave_inertia.is_none()
@@ -220,14 +290,14 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             "required for a drum winder with vertical.longitudinal_modes > 0 (the sheave's rim inertia J_s/R² couples the catenary and the vertical rope longitudinally)",
         );
     }
+    let mut study = Study { data: study };
     check_tension_over_cycle(&study)?;
     check_deviation_resolution(&study)?;
-    let mut study = study;
     if study.vertical.modes == 0 {
-        study.vertical.modes = super::recommended_vertical_modes(&study);
+        study.data.vertical.modes = super::recommended_vertical_modes(&study);
     }
-    if let Some(u) = &raw_uncertainty {
-        study.uncertainty = Some(super::uncertainty::validate(&study, u)?);
+    if let Some(u) = raw_uncertainty {
+        study.data.uncertainty = Some(super::uncertainty::validate(&study, u)?);
     }
     Ok(study)
 }

@@ -87,18 +87,8 @@ pub(super) fn model_and_solver(c: &Checker, raw: &StudyFile, profile: &Profile) 
         Some(n) => c.in_range("vertical.modes", n, 1, 200)? as usize,
         None => 0, // resolved below by the mode-count rule of docs/model.md §7
     };
-    let damping_ratio = raw.model.modal_damping_ratio.unwrap_or(0.0);
-    if !(damping_ratio.is_finite() && (0.0..1.0).contains(&damping_ratio)) {
-        return c.fail(
-            "model.modal_damping_ratio",
-            damping_ratio,
-            "must be ≥ 0 and < 1 (a fraction of critical damping, e.g. 0.01)",
-        );
-    }
-    let rtol = raw.solver.rtol.unwrap_or(1e-8);
-    if !(rtol.is_finite() && (1e-13..=1e-2).contains(&rtol)) {
-        return c.fail("solver.rtol", rtol, "must be from 1e-13 to 1e-2");
-    }
+    let damping_ratio = c.damping_ratio(raw.model.modal_damping_ratio.unwrap_or(0.0))?;
+    let rtol = c.rtol(raw.solver.rtol.unwrap_or(1e-8))?;
     let atol = match raw.solver.atol_mm {
         Some(v) => Some(c.positive("solver.atol_mm", v)? / 1e3),
         None => None,
