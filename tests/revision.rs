@@ -75,6 +75,12 @@ fn bad_values_name_their_field() {
         (Revision::SweepOrders(vec![0]), "sweep.orders"),
         (Revision::RopeTensionFactor(0.0), "hoist.rope_tension_factors"),
         (Revision::EqualAmplitudesM(-1e-3), "excitation.amplitudes_mm"),
+        // The vertical rope (699 m less the travel at the end of the lift)
+        // would end shorter than 0 m.
+        (
+            Revision::SheaveRaiseM(-30.0),
+            "cycle.initial_vertical_rope_length_m (with the sheave's rise)",
+        ),
     ] {
         let (got, allowed) = invalid_field(s.revised([change.clone()]));
         assert_eq!(got, field, "{change:?}");

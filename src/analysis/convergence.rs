@@ -183,10 +183,10 @@ pub fn catenary(
     measure: &(dyn Fn(&Study) -> Result<f64> + Sync),
     progress: &dyn crate::progress::Progress,
 ) -> Result<Check> {
-    let more = study.revised([Revision::Modes(study.modes * 2)])?;
+    let more = study.derived([Revision::Modes(study.modes * 2)])?;
     // The Magnus stages' error is set by their interval, not by rtol: the
     // tightened run time-steps them, so the check measures it too.
-    let tighter = study.revised([
+    let tighter = study.derived([
         Revision::Rtol(tight(study.solver.rtol)),
         Revision::MagnusAcceleratingStages(false),
     ])?;
@@ -262,7 +262,7 @@ pub fn winder(
             }
             let rung = study
                 .in_direction(d)
-                .revised([Revision::Rtol(r)])
+                .derived([Revision::Rtol(r)])
                 .and_then(|s| simulate_span(&s, case, span, Some(n), false))
                 .map(|res| Rung {
                     modes: n,

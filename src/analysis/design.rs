@@ -27,7 +27,7 @@ pub fn criterion_study(s: &Study, orders: &[u32]) -> Result<Study> {
     let amplitude = s.active_orders().iter().map(|o| o.amplitude).fold(0.0, f64::max);
     let combined = orders.is_empty() && all.len() > 1;
     let orders = if orders.is_empty() { all } else { orders.to_vec() };
-    s.revised([
+    s.derived([
         Revision::SweepOrders(orders),
         Revision::SweepAmplitudesM(vec![amplitude]),
         Revision::SweepCombined(combined),
@@ -42,7 +42,7 @@ pub fn operating_study(base: &Study) -> Result<Study> {
         .loads
         .get(1)
         .map_or((hi - lo) / 100.0, |l| l - base.sweep.loads[0]);
-    base.revised([Revision::SweepLoadsKg(crate::grid::uniform(lo, hi, step))])
+    base.derived([Revision::SweepLoadsKg(crate::grid::uniform(lo, hi, step))])
 }
 
 /// The coarse preload scan [kg].
@@ -481,7 +481,7 @@ pub fn searches(
         if eval_study.phase_criterion == crate::study::PhaseCriterion::Worst {
             // The worst-phase row bounds every random-phase sample; the
             // samples would only keep the scan off the continued sweep.
-            eval_study = eval_study.revised([Revision::SweepPhaseSamples(0)])?;
+            eval_study = eval_study.derived([Revision::SweepPhaseSamples(0)])?;
         }
         let search = PreloadRun {
             study: &eval_study,
@@ -500,7 +500,7 @@ pub fn searches(
     let multi = space.variables.iter().any(|v| v.0 != Variable::AddedPreload);
     if multi && run_design {
         let (lo, hi) = base.payload_range;
-        let ds = criterion_study(base, crit_orders)?.revised([Revision::SweepLoadsKg(crate::grid::covering(
+        let ds = criterion_study(base, crit_orders)?.derived([Revision::SweepLoadsKg(crate::grid::covering(
             lo,
             hi,
             spec.load_step,

@@ -195,9 +195,11 @@ pub struct FrictionRun {
     pub governing: Option<Governing>,
     /// Convergence check of the governing case (docs/model.md eq. (47); None if no case ran).
     pub convergence: Option<Check>,
-    /// The load sweep (None without a `[sweep]` section).
+    /// The load sweep (None when the study does not ask for it: no `[sweep]`
+    /// section, or [`crate::study::Revision::RunSweep`] off).
     pub sweep: Option<SweepAnalysis>,
-    /// The design searches (None without a `[design]` section).
+    /// The design searches (None when the study does not ask for them: no
+    /// `[design]` section, or [`crate::study::Revision::RunDesignSearches`] off).
     pub design: Option<DesignSearches>,
     /// The rope tensions of the baseline design.
     pub tension: TensionSection,

@@ -41,7 +41,7 @@ pub struct Summary {
     pub time_of_max_s: f64,
     /// Catenary f₁ (for the vertical span: its f₁ at the longest length).
     pub catenary_f1_hz_constant_speed: f64,
-    /// Lowest and highest f₁ of the simulated span over the cycle [Hz].
+    /// Lowest f₁ of the simulated span over the cycle [Hz].
     pub catenary_f1_hz_min: f64,
     /// Highest f₁ of the simulated span over the cycle [Hz].
     pub catenary_f1_hz_max: f64,

@@ -259,7 +259,7 @@ const CONFIRMED_LOADS: usize = 5;
 /// operating study), then a plan per threshold [mm] within `bounds_mm`.
 pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &dyn Progress) -> Result<ToleranceSpec> {
     let orders: Vec<u32> = s.active_orders().iter().map(|o| o.m).collect();
-    let g = s.revised([
+    let g = s.derived([
         Revision::SweepOrders(orders.clone()),
         Revision::SweepAmplitudesM(vec![1e-3]),
         Revision::SweepCombined(false),

@@ -125,7 +125,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     // 1. per-order runs, both spans and directions, under the study's
     //    phase law and (for the comparison table) the other one, in one
     //    parallel pool
-    let other = study.revised([Revision::PhaseLaw(other_law(study.phase_law))])?;
+    let other = study.derived([Revision::PhaseLaw(other_law(study.phase_law))])?;
     let orders = study.active_orders();
     let pairs = |s| {
         SpanKind::ALL

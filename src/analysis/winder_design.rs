@@ -86,7 +86,7 @@ fn key(s: &Study, span: SpanKind, direction: Direction) -> Key {
 /// `span` in `direction`, all orders together at the study's phases.
 fn run_one(s: &Study, span: SpanKind, direction: Direction) -> Result<f64> {
     let own = s.in_direction(direction);
-    let unit = own.revised([Revision::ScaleAmplitudes(1e-3 / top_amplitude(&own))])?;
+    let unit = own.derived([Revision::ScaleAmplitudes(1e-3 / top_amplitude(&own))])?;
     let case = Case {
         payload: unit.payload_range.0,
         orders: unit.active_orders(),
@@ -364,7 +364,7 @@ fn levers_text(space: &Space, e: &Evaluation, threshold_mm: f64) -> String {
 
 /// The study with every order's amplitude set to `b` [m].
 fn at_equal_amplitude(s: &Study, b: f64) -> Result<Study> {
-    s.revised([Revision::EqualAmplitudesM(b)])
+    s.derived([Revision::EqualAmplitudesM(b)])
 }
 
 /// Evaluate a design against `threshold_mm`; with the tolerance a variable

@@ -1,5 +1,5 @@
-//! One panel of a figure: its axes, legend, fills, reference lines, data
-//! series and category names, drawn in that order onto a plotters area.
+//! One panel of a figure, drawn onto a plotters area: its axes, fills,
+//! reference lines, data series and category names, then its legend.
 
 use super::{DrawResult, Panel, color, range_of};
 use plotters::coord::Shift;

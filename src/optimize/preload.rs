@@ -143,7 +143,7 @@ pub fn search(
 /// `added_preload` [kg] on the conveyance: one parallel load sweep. A case
 /// that cannot run is an error naming it.
 pub fn worst_case(study: &crate::study::Study, added_preload: f64) -> Result<f64> {
-    let t = study.revised([Revision::AddedMassKg(added_preload)])?;
+    let t = study.derived([Revision::AddedMassKg(added_preload)])?;
     let rows = crate::sweep::load::run(&t, true, &crate::sweep::Silent);
     let mut w: f64 = 0.0;
     for r in &rows {
@@ -203,7 +203,7 @@ impl ShiftedSweep {
         // The continued loads are ≥ 0 (the first is the study's own), so
         // the revision cannot fail; None would only fall back to direct sweeps.
         let t = study
-            .revised([Revision::SweepLoadsKg(
+            .derived([Revision::SweepLoadsKg(
                 (0..own + extra).map(|j| first + j as f64 * step).collect(),
             )])
             .ok()?;

@@ -220,7 +220,7 @@ pub fn rope_study(study: &Study, factor: f64) -> Result<std::borrow::Cow<'_, Stu
         return Ok(std::borrow::Cow::Borrowed(study));
     }
     study
-        .revised([super::Revision::RopeTensionFactor(factor)])
+        .derived([super::Revision::RopeTensionFactor(factor)])
         .map(std::borrow::Cow::Owned)
 }
 

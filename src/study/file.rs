@@ -124,7 +124,8 @@ pub struct HoistSection {
     pub kind: HoistKind,
     /// Number of head (hoisting) ropes n_h, 1–64; a drum winder's parallel ropes are written as one equivalent rope.
     pub head_ropes: i64,
-    /// Number of tail (balance) ropes n_t, 0–64 (0 for a drum winder); > 0 needs `rope.tail_linear_density_kg_per_m`.
+    /// Number of tail (balance) ropes n_t, 0–64 (a drum winder has none); > 0 needs
+    /// `rope.tail_linear_density_kg_per_m`.
     pub tail_ropes: i64,
     /// Gravitational acceleration g [m/s²] used in every tension; > 0, default 9.81.
     pub gravity_m_per_s2: Option<f64>,
@@ -275,7 +276,8 @@ pub struct ModelSection {
 pub struct SolverSection {
     /// Relative tolerance of the adaptive DOP853 integrator, 1e-13 to 1e-2; default 1e-8.
     pub rtol: Option<f64>,
-    /// Absolute tolerance on the modal displacements [mm], > 0; default rtol × Σ|A_m| of the case.
+    /// Absolute tolerance on the modal displacements [mm], > 0; default rtol × max(Σ|A_m|, 1e-6 m) of the case
+    /// (a unit amplitude for the worst-phase envelope runs).
     pub atol_mm: Option<f64>,
     /// Interval of the written time history [s], > 0 and at most the cycle time; default 0.01.
     pub output_interval_s: Option<f64>,
@@ -342,8 +344,8 @@ pub struct CriteriaSection {
     pub distance_proportion_percent: Option<f64>,
     /// Reference length of `distance_proportion_percent`; default `"half_spacing"`; only with that key.
     pub distance_proportion_of: Option<ProportionOf>,
-    /// Equal wobble amplitudes [mm] of the drum-winder tolerance curves, each > 0, at most 20; the study's own
-    /// largest amplitude is always added.
+    /// Equal wobble amplitudes [mm] of the drum-winder tolerance curves, each > 0, at most 20 values; the study's
+    /// own largest amplitude is always added.
     pub tolerance_curve_amplitudes_mm: Option<Vec<f64>>,
     /// Which wobble phases the amplitude criteria judge; default `"worst"` for a friction hoist and `"study"` for a
     /// drum winder, which takes `"study"` only.

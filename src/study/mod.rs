@@ -312,9 +312,10 @@ pub struct StudyData {
 
 /// A validated study. Its values are read as fields through
 /// [`StudyData`] (`study.catenary_length`); none can be assigned. A study
-/// is made by [`load`] or [`parse`] from a study file, or by
-/// [`Study::revised`] from another study, which re-validates what it
-/// changes: no code path turns a valid study into an invalid one.
+/// is made by [`load`] or [`parse`] from a study file, or from another
+/// study by [`Study::revised`], which checks each changed value and the
+/// whole study again (or by [`Study::reversed`], the same hoist run the
+/// other way).
 #[derive(Debug, Clone)]
 pub struct Study {
     data: StudyData,
@@ -331,7 +332,7 @@ impl std::ops::Deref for Study {
 impl Study {
     /// The unit tests' door to a study's values (they set up cases the
     /// study files do not hold); the library itself changes a study only
-    /// through [`Study::revised`].
+    /// through [`Study::revised`] and its crate-private `derived`.
     pub(crate) fn data_mut(&mut self) -> &mut StudyData {
         &mut self.data
     }

@@ -1,6 +1,10 @@
 //! Changing a validated study: one function, [`Study::revised`], applies
-//! a list of [`Revision`]s and checks the result again, so a study made
-//! from a valid one is valid too.
+//! a list of [`Revision`]s and checks the result again: each changed value
+//! as its study-file field, and the whole study as a loaded one is checked.
+//! The engine's own derived studies (its sub-sweeps, a rope cell, the
+//! convergence check's runs) take the same value checks without the
+//! whole-study ones (`Study::derived`, crate-private), because their runs
+//! check each payload themselves.
 //!
 //! Why a function and not private fields with accessors: a study is read
 //! in some 600 places of the library, always as plain fields, and changed in about
@@ -8,9 +12,10 @@
 //! tension deviation, the convergence check, the sub-sweeps of the tolerance
 //! plan). [`Study`] dereferences to its [`super::StudyData`] for reading
 //! and offers no way to assign; the few changes are named here, each with
-//! the check of the study-file field it stands for, and every revised study
-//! passes the same cross-field checks as a loaded one (the tension over the
-//! cycle and the resolution of a tension deviation).
+//! the check of the study-file field it stands for (the ranges are the
+//! engine's where it goes beyond a file's, e.g. [`MAX_REVISED_MODES`]).
+//! Besides these, only [`Study::reversed`] makes a study from another: the
+//! same hoist run in the other direction.
 
 use super::validate::{self, Checker};
 use super::{PhaseCriterion, Study};
@@ -34,7 +39,8 @@ pub enum Revision {
     /// The catenary slope to the horizontal θ [rad] (0 ≤ θ < π/2).
     CatenaryAngleRad(f64),
     /// Raise the head sheave by ΔH [m]: the vertical rope is ΔH longer at
-    /// every point of the cycle (its initial and minimum lengths).
+    /// every point of the cycle (its initial and minimum lengths); it must
+    /// stay longer than 0 m.
     SheaveRaiseM(f64),
     /// Multiply every order's wobble amplitude B_m by a factor (> 0).
     ScaleAmplitudes(f64),
@@ -92,19 +98,32 @@ pub enum Revision {
 
 impl Study {
     /// The study with `changes` applied in order, checked again: each
-    /// change as the study-file field it stands for, then the whole study
-    /// by the cross-field checks of a loaded study. The error names the
-    /// field (as in the study file), the value and what is allowed.
+    /// change's value as the study-file field it stands for, then the whole
+    /// study by the cross-field checks of a loaded study (the cycle at the
+    /// study's payloads, the resolution of a tension deviation on its load
+    /// grid). The error names the field (as in the study file), the value
+    /// and what is allowed.
     pub fn revised(&self, changes: impl IntoIterator<Item = Revision>) -> Result<Study> {
+        let study = self.derived(changes)?;
+        validate::check_tension_over_cycle(&study)?;
+        validate::check_deviation_resolution(&study)?;
+        Ok(study)
+    }
+
+    /// A study the engine derives for its own runs: each change's value
+    /// checked as in [`Study::revised`], without the whole-study checks.
+    /// What those judge, these changes leave as it was (solver settings,
+    /// the phase law, amplitudes, the orders run), or the runs check at
+    /// each payload before it runs (`check_load`: a rope cell of a tension
+    /// deviation, a search's or a continued sweep's load grid), where a
+    /// case that cannot run is a failed row and the sweep goes on.
+    pub(crate) fn derived(&self, changes: impl IntoIterator<Item = Revision>) -> Result<Study> {
         let mut s = self.data.clone();
         let c = &Checker { path: &self.source };
         for change in changes {
             apply(c, &mut s, change)?;
         }
-        let study = Study { data: s };
-        validate::check_tension_over_cycle(&study)?;
-        validate::check_deviation_resolution(&study)?;
-        Ok(study)
+        Ok(Study { data: s })
     }
 }
 
@@ -125,11 +144,16 @@ fn apply(c: &Checker, s: &mut super::StudyData, change: Revision) -> Result<()> 
         }
         Revision::SheaveRaiseM(dh) => {
             let l0 = s.ropes.vertical_length0 + dh;
-            let lmin = s.vertical.minimum_length + dh;
-            c.positive("cycle.initial_vertical_rope_length_m (with the sheave's rise)", l0)?;
-            c.non_negative("cycle.minimum_vertical_rope_length_m (with the sheave's rise)", lmin)?;
+            let end = l0 - s.ropes.direction.sign() * s.profile.travel();
+            if !(l0.is_finite() && l0 > 0.0 && end > 0.0) {
+                return c.fail(
+                    "cycle.initial_vertical_rope_length_m (with the sheave's rise)",
+                    l0,
+                    format!("the vertical rope must stay longer than 0 m over the cycle ({end} m at its end)"),
+                );
+            }
             s.ropes.vertical_length0 = l0;
-            s.vertical.minimum_length = lmin;
+            s.vertical.minimum_length += dh;
         }
         Revision::ScaleAmplitudes(k) => {
             c.positive("excitation.amplitudes_mm (scale factor)", k)?;

@@ -17,7 +17,7 @@ pub struct ModeCurve {
     pub mode: u32,
     /// f_n at maximum speed in the constant-speed stage [Hz], one per load.
     pub constant_speed_hz: Vec<f64>,
-    /// Lowest and highest f_n over the whole cycle [Hz], one per load.
+    /// Lowest f_n over the whole cycle [Hz], one per load.
     pub cycle_min_hz: Vec<f64>,
     /// Highest f_n over the whole cycle [Hz], one per load.
     pub cycle_max_hz: Vec<f64>,
