@@ -51,6 +51,14 @@ fn sweep_near(s: Study, from: f64, to: f64, m: u32) -> (Study, Vec<hoist::sweep:
     (s, rows)
 }
 
+/// The tension factor `f` of a worst-rope row at `load` [kg] is within the
+/// ±10 % band rounded outward to the 250 kg grid: at most one load step of
+/// the carried mass beyond 1 ± d (docs/model.md eq. (54d)).
+fn in_band(s: &Study, load: f64, f: f64) -> bool {
+    let step = 1.1 * 250.0 / (deviation::carried_mass(s) + load);
+    (0.9 - step - 1e-12..=1.1 + step + 1e-12).contains(&f)
+}
+
 /// The worst order-2 amplitude of a rope whose tension is f × the mean at
 /// `load` [kg], from the model with the tension scaled (eq. (53)) [mm].
 fn with_factor(s: &Study, load: f64, f: f64) -> f64 {
@@ -99,7 +107,7 @@ fn worst_rope_rows_match_runs_with_scaled_tension() {
             v >= nominal.max_abs_midspan_mm.unwrap(),
             "{l} kg: rope {v} below nominal"
         );
-        assert!((0.9 - 1e-12..=1.1 + 1e-12).contains(&f), "{l} kg: factor {f}");
+        assert!(in_band(&s, l, f), "{l} kg: factor {f}");
         let direct = with_factor(&s, l, f);
         assert!(
             (direct / v - 1.0).abs() < 1e-6,
@@ -212,7 +220,7 @@ fn physical_worst_rope_rows_match_runs_with_scaled_tension() {
         let rope = rows.iter().find(|r| r.load_kg == l && r.order == "3/rope").unwrap();
         let (v, f) = (rope.max_abs_midspan_mm.unwrap(), rope.tension_factor.unwrap());
         assert!(v >= nominal, "{l} kg: rope {v} below nominal {nominal}");
-        assert!((0.9 - 1e-12..=1.1 + 1e-12).contains(&f), "{l} kg: factor {f}");
+        assert!(in_band(&s, l, f), "{l} kg: factor {f}");
         let direct = with_factor_of_order(&s, l, f, 3);
         // The equivalent payload's own neighbours on the extended grid give
         // the response's slope per kg; the mismatch moves it by at most
@@ -308,7 +316,7 @@ fn unbalanced_tail_worst_rope_rows_match_runs_with_scaled_tension() {
         let rope = rows.iter().find(|r| r.load_kg == l && r.order == "3/rope").unwrap();
         let (v, f) = (rope.max_abs_midspan_mm.unwrap(), rope.tension_factor.unwrap());
         assert!(v >= nominal, "{l} kg: rope {v} below nominal {nominal}");
-        assert!((0.9 - 1e-12..=1.1 + 1e-12).contains(&f), "{l} kg: factor {f}");
+        assert!(in_band(&s, l, f), "{l} kg: factor {f}");
         let direct = with_factor_of_order(&s, l, f, 3);
         // The cell's mass shifts the rope's tension by at most ±cell_miss
         // along the travel (±cell_miss/f of the rope's payload): bounded by
@@ -398,4 +406,34 @@ fn measured_factors_judge_each_rope_at_its_own_tension() {
     let r = measured.max_static_rope_tension_n / equal.max_static_rope_tension_n;
     assert!((r - 1.06).abs() < 1e-12, "{r}");
     assert_eq!(measured.side_static_total_n, equal.side_static_total_n);
+}
+
+/// The band's edge is judged: where the response rises steeply towards the
+/// heaviest rope (order 3 of the physical study at 20 000 kg, ±10 %), the
+/// worst-rope row is at least the run at the edge factor 1.1 itself. The
+/// window is rounded outward to the next grid load, so the row may judge a
+/// rope slightly beyond ±d (by at most one load step of the carried mass),
+/// never one inside the band less than the edge.
+#[test]
+fn the_band_edge_is_judged() {
+    let (s, rows) = sweep_near(physical(10), 19_000.0, 20_000.0, 3);
+    let step = 250.0 / (deviation::carried_mass(&s) + 20_000.0);
+    let rope = rows
+        .iter()
+        .find(|r| r.load_kg == 20_000.0 && r.order == "3/rope")
+        .unwrap();
+    let (v, f) = (rope.max_abs_midspan_mm.unwrap(), rope.tension_factor.unwrap());
+    let edge = with_factor_of_order(&s, 20_000.0, 1.1, 3);
+    println!("20000 kg order 3: worst rope {v:.4} mm at f = {f:.5}; run at the edge f = 1.1: {edge:.4} mm");
+    assert!(
+        v >= edge * (1.0 - 1e-6),
+        "worst rope {v} mm at f = {f} below the edge's {edge} mm"
+    );
+    assert!(
+        in_band(&s, 20_000.0, f),
+        "factor {f} beyond one load step ({step}) outside the band"
+    );
+    // The row is the run at its own factor (the rope it names).
+    let direct = with_factor_of_order(&s, 20_000.0, f, 3);
+    assert!((direct / v - 1.0).abs() < 5e-3, "run at f = {f}: {direct} vs row {v}");
 }

@@ -273,6 +273,33 @@ pub fn cell_window(study: &Study, cell: &Cell, load: f64) -> (f64, f64) {
     )
 }
 
+/// The range of `rows` (sorted by their `load` [kg]) that judges the window
+/// `(lo, hi)` [kg] of a cell: every row inside it and, at an edge that is
+/// an edge of the whole band (`outer`: the lowest cell's lower, the highest
+/// cell's upper) where no row lies on it (within `tiny`), the nearest row
+/// beyond. The band is rounded outward to the grid, so its edges are
+/// always bracketed: the worst rope is judged at least up to the factors
+/// 1 ± d, and may name a rope up to one load step beyond them
+/// (conservative; docs/model.md eq. (54d)). Between two cells the
+/// neighbour's rows take over, on the grid's resolution.
+pub fn window_rows<T>(
+    rows: &[T],
+    load: impl Fn(&T) -> f64,
+    (lo, hi): (f64, f64),
+    outer: (bool, bool),
+    tiny: f64,
+) -> std::ops::Range<usize> {
+    let mut from = rows.partition_point(|r| load(r) < lo - tiny);
+    if outer.0 && from > 0 && rows.get(from).is_none_or(|r| load(r) > lo + tiny) {
+        from -= 1;
+    }
+    let mut to = rows.partition_point(|r| load(r) <= hi + tiny);
+    if outer.1 && to < rows.len() && (to == 0 || load(&rows[to - 1]) < hi - tiny) {
+        to += 1;
+    }
+    from..to
+}
+
 /// The payloads [kg] the sweep simulates for the mean rope: its own grid
 /// and, with a deviation, the same grid continued below and above until it
 /// covers the windows of the first and last loads (of the middle cell when
@@ -289,9 +316,11 @@ pub fn simulated(study: &Study) -> Vec<(Cell, Vec<f64>)> {
 }
 
 /// The payloads [kg] simulated for `cell`: the sweep's grid continued on
-/// its step until it covers the cell's windows of the first and last loads
-/// (the grid alone without a deviation). Every cell's windows span the
-/// sweep's own loads (f_k⁻ < f_k < f_k⁺), so these are always among them.
+/// its step until it covers the cell's windows of the first and last loads,
+/// up to the first grid load at or beyond each window's edge (the grid
+/// alone without a deviation; see [`window_rows`]). Every cell's windows
+/// span the sweep's own loads (f_k⁻ < f_k < f_k⁺), so these are always
+/// among them.
 pub fn cell_loads(study: &Study, cell: &Cell) -> Vec<f64> {
     let loads = &study.sweep.loads;
     if study.rope_tension_deviation == 0.0 || !study.rope_tension_factors.is_empty() || loads.is_empty() {
@@ -306,11 +335,15 @@ pub fn cell_loads(study: &Study, cell: &Cell) -> Vec<f64> {
         _ => loads[1] - loads[0],
     };
     let tiny = 1e-9 * step;
+    // Each continues while the load before it is still inside the window:
+    // the last one taken is at or beyond the window's edge.
     let below = (1..)
+        .take_while(|&k| first - (k - 1) as f64 * step > lo + tiny)
         .map(|k| first - k as f64 * step)
-        .take_while(|&l| l >= lo - tiny)
         .collect::<Vec<_>>();
-    let above = (1..).map(|k| last + k as f64 * step).take_while(|&l| l <= hi + tiny);
+    let above = (1..)
+        .take_while(|&k| last + (k - 1) as f64 * step < hi - tiny)
+        .map(|k| last + k as f64 * step);
     below
         .into_iter()
         .rev()

@@ -5,7 +5,7 @@
 
 use super::row::LoadRow;
 use crate::study::Study;
-use crate::study::deviation::{Cell, cell_factor_of, cell_window, cells, judges_ropes};
+use crate::study::deviation::{Cell, cell_factor_of, cell_window, cells, judges_ropes, window_rows};
 
 /// Suffix of the worst-rope rows' `order` label, e.g. `worst/rope`.
 pub const ROPE: &str = "/rope";
@@ -55,14 +55,18 @@ pub fn fold(study: &Study, rows: Vec<LoadRow>) -> Vec<LoadRow> {
         if is_own(load) && !mean.is_empty() {
             out.extend(mean.iter().map(|&r| r.clone()));
             for &r in mean.iter().filter(|r| !r.order.contains('#')) {
-                let inside = cells.iter().flat_map(|c| {
+                let last = cells.len() - 1;
+                let inside = cells.iter().enumerate().flat_map(|(k, c)| {
+                    // A measured factor's cell is one rope at its own load.
+                    let band = c.lo < c.hi;
+                    let outer = (band && k == 0, band && k == last);
                     let (lo, hi) = cell_window(study, c, load);
                     let same = series
                         .get(&(r.order.as_str(), r.amplitude_mm.to_bits(), c.factor.to_bits()))
                         .map_or(&[][..], |v| &v[..]);
-                    let from = same.partition_point(|q| q.load_kg < lo - tiny);
-                    let to = same.partition_point(|q| q.load_kg <= hi + tiny);
-                    same[from..to].iter().map(move |&q| (c, q))
+                    same[window_rows(same, |q| q.load_kg, (lo, hi), outer, tiny)]
+                        .iter()
+                        .map(move |&q| (c, q))
                 });
                 out.push(worst_of(study, r, inside, load));
             }
@@ -151,16 +155,17 @@ mod tests {
         assert!(((mc + l) / (mc + 3000.0) - 1.07).abs() < 1e-12);
     }
 
-    /// The extension continues the grid on its step and covers both windows.
+    /// The extension continues the grid on its step and covers both windows,
+    /// up to the first grid load at or beyond each edge.
     #[test]
     fn simulated_loads_cover_the_windows_on_the_grid() {
         let s = study(0.1);
         let loads = simulated_loads(&s);
         let (lo, _) = window(&s, 0.0);
         let (_, hi) = window(&s, 10_000.0);
-        assert!(loads[0] >= lo && loads[0] - 1000.0 < lo, "{} vs {lo}", loads[0]);
+        assert!(loads[0] <= lo && loads[0] + 1000.0 > lo, "{} vs {lo}", loads[0]);
         let top = *loads.last().unwrap();
-        assert!(top <= hi && top + 1000.0 > hi, "{top} vs {hi}");
+        assert!(top >= hi && top - 1000.0 < hi, "{top} vs {hi}");
         for w in loads.windows(2) {
             assert!((w[1] - w[0] - 1000.0).abs() < 1e-9);
         }
@@ -184,8 +189,9 @@ mod tests {
     }
 
     /// A peak placed by construction at 6000 kg: the worst-rope row of every
-    /// load whose window holds 6000 kg reports it, with the factor
-    /// (M_c + 6000)/(M_c + L); the others report their window's largest.
+    /// load whose window, rounded outward to the 1000 kg grid, holds
+    /// 6000 kg reports it, with the factor (M_c + 6000)/(M_c + L); the
+    /// others report their window's largest.
     #[test]
     fn fold_takes_the_window_maximum() {
         let s = study(0.1);
@@ -198,7 +204,7 @@ mod tests {
         assert_eq!(out.len(), 2 * s.sweep.loads.len());
         for &l in &s.sweep.loads {
             let rope = out.iter().find(|r| r.load_kg == l && r.order == "2/rope").unwrap();
-            let (lo, hi) = window(&s, l);
+            let (lo, hi) = outward(window(&s, l), 1000.0);
             if (lo..=hi).contains(&6000.0) {
                 assert_eq!(rope.max_abs_midspan_mm, Some(100.0), "{l} kg");
                 let f = rope.tension_factor.unwrap();
@@ -274,10 +280,17 @@ mod tests {
         cells(s).len()
     }
 
+    /// The window `(lo, hi)` [kg] rounded outward to a grid of `step` [kg]
+    /// through 0.
+    fn outward((lo, hi): (f64, f64), step: f64) -> (f64, f64) {
+        ((lo / step + 1e-9).floor() * step, (hi / step - 1e-9).ceil() * step)
+    }
+
     /// A peak placed in the lowest cell: the worst-rope row of every load
-    /// whose lowest-cell window holds it reports it, with the factor
-    /// f_k (M_c + W_m + M')/(M_c + W_m + L); the cells' own rows are not
-    /// reported.
+    /// whose lowest-cell window (its lower edge, the band's, rounded outward
+    /// to the 250 kg grid) holds it reports it, with the factor
+    /// f_k (M_c + W_m + M')/(M_c + W_m + L) (at most one load step below the
+    /// band); the cells' own rows are not reported.
     #[test]
     fn fold_takes_the_largest_over_every_cell() {
         let s = unbalanced();
@@ -303,12 +316,15 @@ mod tests {
         let carried = carried_mass(&s);
         for &l in &s.sweep.loads {
             let rope = out.iter().find(|r| r.load_kg == l && r.order == "worst/rope").unwrap();
+            // The lowest cell's lower edge is the band's: rounded outward.
             let (lo, hi) = cell_window(&s, &low, l);
+            let (lo, _) = outward((lo, hi), 250.0);
             if (lo..=hi).contains(&peak) {
                 assert_eq!(rope.max_abs_midspan_mm, Some(100.0), "{l} kg");
                 let f = rope.tension_factor.unwrap();
                 assert!((f - low.factor * (carried + peak) / (carried + l)).abs() < 1e-12);
-                assert!((low.lo..=low.hi).contains(&f));
+                let step = low.factor * 250.0 / (carried + l);
+                assert!((low.lo - step..=low.hi + step).contains(&f), "{l} kg: {f}");
             } else {
                 assert!(rope.max_abs_midspan_mm.unwrap() < 100.0, "{l} kg");
             }
