@@ -197,6 +197,15 @@ fn inconsistent_acceleration() {
         &variant("acceleration_m_per_s2 = 0.7", "acceleration_m_per_s2 = 0.8"),
         &["cycle.acceleration_m_per_s2 = 0.8", "0.7000"],
     );
+    // A mistyped speed is named beside the acceleration it contradicts.
+    expect(
+        &variant("max_speed_m_per_s = 9.31", "max_speed_m_per_s = 200"),
+        &[
+            "cycle.acceleration_m_per_s2 = 0.7",
+            "cycle.max_speed_m_per_s / cycle.stage_durations_s[0] = 200 m/s / 13.3 s",
+            "correct the one that is wrong",
+        ],
+    );
 }
 
 #[test]

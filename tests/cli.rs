@@ -11,6 +11,36 @@ fn hoist() -> Command {
     c
 }
 
+/// A payload outside the study's range runs, with a warning that names
+/// the range and its key; one inside gives none.
+#[test]
+fn simulate_warns_for_a_payload_outside_the_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |load: &str| {
+        let out = hoist()
+            .args([
+                "simulate",
+                "studies/p16-reproduction.toml",
+                "-q",
+                "--json",
+                "--order",
+                "2",
+            ])
+            .args(["--load-kg", load, "--out"])
+            .arg(dir.path())
+            .output()
+            .unwrap();
+        assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
+        String::from_utf8_lossy(&out.stderr).to_string()
+    };
+    let outside = run("50000");
+    assert!(
+        outside.contains("warning: --load-kg: the payload 50000 kg is outside the study's payload range 0–20000 kg (conveyance.payload_range_kg"),
+        "{outside}"
+    );
+    assert!(!run("20000").contains("warning"));
+}
+
 #[test]
 fn simulate_json_summary() {
     let dir = tempfile::tempdir().unwrap();
@@ -264,6 +294,28 @@ fn check_warns_and_strict_refuses() {
         Some(0),
         "{}",
         String::from_utf8_lossy(&clean.stdout)
+    );
+}
+
+/// A sweep order the study's wobble does not excite is named by a warning
+/// (the sweep would run it at its own amplitudes); the study is valid.
+#[test]
+fn a_sweep_order_without_an_amplitude_is_named() {
+    let s = common::study_with(
+        "p16-friction-hoist.toml",
+        &[("sweep.orders", Some(vec![1, 2, 4].into()))],
+    );
+    let w = hoist::study::warnings::warnings(&s);
+    assert!(
+        w.iter()
+            .any(|w| w.starts_with("sweep.orders lists 4 without an amplitude in excitation.amplitudes_mm")),
+        "{w:?}"
+    );
+    let all = common::study_with("p16-friction-hoist.toml", &[]);
+    assert!(
+        !hoist::study::warnings::warnings(&all)
+            .iter()
+            .any(|w| w.starts_with("sweep.orders"))
     );
 }
 

@@ -300,3 +300,37 @@ fn a_preload_is_a_shift_of_the_load() {
         assert!(shifted.worst(5500.0).is_none(), "beyond the continued sweep");
     }
 }
+
+/// `--order` takes the names the study uses: `all` (and, under the
+/// worst-phase criterion, `worst`) is every order alone and all together;
+/// mixed with single orders it is refused, naming the option.
+#[test]
+fn order_all_and_worst_are_every_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("quick.toml");
+    std::fs::write(&path, common::reproduction_with(2000, "")).unwrap();
+    let quick = ["--threshold-mm", "500", "--no-design", "--preload-to-kg", "0"];
+    for name in ["all", "worst"] {
+        let out = dir.path().join(name);
+        let mut args = quick.to_vec();
+        args.extend(["--order", name]);
+        let j = optimize_ok(&path, &args, &out);
+        assert_eq!(j["criterion_orders"], serde_json::json!([]), "{name}");
+    }
+    let j = optimize_ok(
+        &path,
+        &[&quick[..], &["--order", "2"]].concat(),
+        &dir.path().join("two"),
+    );
+    assert_eq!(j["criterion_orders"], serde_json::json!([2]));
+    let mixed = Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .args(["-q", "optimize"])
+        .arg(&path)
+        .args(["--order", "2", "--order", "all", "--out"])
+        .arg(dir.path().join("mixed"))
+        .output()
+        .unwrap();
+    assert_eq!(mixed.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&mixed.stderr);
+    assert!(err.contains("--order") && err.contains("alone"), "{err}");
+}

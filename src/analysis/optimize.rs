@@ -25,8 +25,9 @@ pub struct Overrides {
     pub preload_step_kg: Option<f64>,
     /// Resolution of the refined preload [kg] (None: `design.preload_tolerance_kg`).
     pub preload_tol_kg: Option<f64>,
-    /// Criterion orders (empty: `design.orders`).
-    pub orders: Vec<u32>,
+    /// Criterion orders (None: `design.orders`; empty: every order of the
+    /// study alone and all together).
+    pub orders: Option<Vec<u32>>,
     /// Skip the multi-variable design.
     pub no_design: bool,
 }
@@ -90,11 +91,7 @@ impl Settings {
                 allowed: "0 < --min-tolerance-mm ≤ --max-tolerance-mm".into(),
             });
         }
-        let criterion_orders = if o.orders.is_empty() {
-            design.orders.clone()
-        } else {
-            o.orders.clone()
-        };
+        let criterion_orders = o.orders.clone().unwrap_or_else(|| design.orders.clone());
         let all: Vec<u32> = study.active_orders().iter().map(|x| x.m).collect();
         if let Some(m) = criterion_orders.iter().find(|m| !all.contains(m)) {
             return Err(Error::Usage {

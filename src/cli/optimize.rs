@@ -7,7 +7,7 @@
 //! `tolerance_gains.csv`, the preload curves and the design history and
 //! contour charts; exit 1 when a verdict fails.
 
-use super::Outcome;
+use super::{OrderChoice, Outcome};
 use hoist::analysis::optimize::{self, Overrides, Settings};
 use hoist::error::Result;
 use hoist::study;
@@ -47,14 +47,47 @@ pub struct Args {
     #[arg(long)]
     pub preload_tol_kg: Option<f64>,
     /// Orders the amplitude criterion of the preload and design searches
-    /// covers (repeatable); default: `design.orders`, else every order of
-    /// the study alone and all together.
+    /// covers: an order (repeatable), or `all` (every order of the study
+    /// alone and all together; `worst` says the same when the study judges
+    /// the worst phases); default: `design.orders`, else `all`.
     #[arg(long = "order")]
-    pub orders: Vec<u32>,
+    pub orders: Vec<OrderChoice>,
     /// Skip the multi-variable design even if `[design]` gives a catenary
     /// length or speed range.
     #[arg(long)]
     pub no_design: bool,
+}
+
+/// The `--order` values as criterion orders: None when none is given,
+/// the orders given, or (for `all`/`worst`, alone) every order.
+fn criterion_orders(given: &[OrderChoice], study: &study::Study) -> Result<Option<Vec<u32>>> {
+    let usage = |value: String, allowed: &str| hoist::error::Error::Usage {
+        option: "--order".into(),
+        value,
+        allowed: allowed.into(),
+    };
+    let whole = given.iter().find(|c| !matches!(c, OrderChoice::One(_)));
+    match whole {
+        None if given.is_empty() => Ok(None),
+        None => Ok(Some(
+            given
+                .iter()
+                .filter_map(|c| match c {
+                    OrderChoice::One(m) => Some(*m),
+                    _ => None,
+                })
+                .collect(),
+        )),
+        Some(c) if given.len() > 1 => Err(usage(
+            c.to_string(),
+            "`all` (or `worst`) alone: it already covers every order; or single orders, repeated",
+        )),
+        Some(OrderChoice::Worst) if study.phase_criterion != study::PhaseCriterion::Worst => Err(usage(
+            "worst".into(),
+            "`all`: this study judges its own wobble phases (criteria.phases = \"study\"), not the worst",
+        )),
+        Some(_) => Ok(Some(Vec::new())),
+    }
 }
 
 pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
@@ -66,7 +99,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         preload_to_kg: args.preload_to_kg,
         preload_step_kg: args.preload_step_kg,
         preload_tol_kg: args.preload_tol_kg,
-        orders: args.orders.clone(),
+        orders: criterion_orders(&args.orders, &base)?,
         no_design: args.no_design,
     };
     let dir = super::out_dir(&args.out, &base);
@@ -101,7 +134,7 @@ fn run_winder(
         ("--preload-to-kg", o.preload_to_kg.is_some()),
         ("--preload-step-kg", o.preload_step_kg.is_some()),
         ("--preload-tol-kg", o.preload_tol_kg.is_some()),
-        ("--order", !o.orders.is_empty()),
+        ("--order", o.orders.is_some()),
         ("--no-design", o.no_design),
     ];
     if let Some((option, _)) = given.iter().find(|g| g.1) {

@@ -59,6 +59,9 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         });
     }
     let case = Case { payload, orders };
+    if let Some(w) = study::warnings::payload_outside_range(&study, payload) {
+        eprintln!("warning: --load-kg: {w}");
+    }
     let study = revalidated_for_load(study, payload)?;
     let study = match args.direction {
         Some(d) => study.in_direction(d),

@@ -206,6 +206,7 @@ pub fn write_optimize(dir: &Path, study: &Study, r: &OptimizeRun) -> Result<()> 
         ],
         "load_count": t.loads_kg.len(),
         "orders": t.orders,
+        "criterion_orders": r.settings.criterion_orders,
         "tension": r.tension,
         "results": t.plans,
         "preload": r.searches.preload,

@@ -97,6 +97,21 @@ fn key_at(text: &str, at: usize) -> Option<String> {
     })
 }
 
+/// The 1-based line where the key of the line at byte `at` is first given
+/// in the same section (for a duplicate key).
+fn first_line_of(text: &str, at: usize) -> Option<usize> {
+    let (line, _, source) = locate(text, at);
+    let key = source.split('=').next()?.trim();
+    let lines: Vec<&str> = text.lines().collect();
+    let start = lines[..line - 1]
+        .iter()
+        .rposition(|l| l.trim().starts_with('['))
+        .map_or(0, |i| i + 1);
+    (start..line - 1)
+        .find(|&i| lines[i].split('=').next().is_some_and(|k| k.trim() == key) && lines[i].contains('='))
+        .map(|i| i + 1)
+}
+
 /// The message for a study file that is not valid TOML or does not match
 /// the schema.
 pub fn describe(error: &toml::de::Error, text: &str) -> String {
@@ -152,6 +167,13 @@ pub fn describe(error: &toml::de::Error, text: &str) -> String {
             Some(s) => format!("[{s}] lacks the required key `{field}`"),
             None => format!("the required key `{field}` is missing"),
         }
+    } else if message.starts_with("duplicate key")
+        && let Some(k) = key_at(text, span.start)
+    {
+        match first_line_of(text, span.start) {
+            Some(first) => format!("`{k}` is given twice, on line {first} and here: keep one"),
+            None => format!("`{k}` is given twice: keep one"),
+        }
     } else {
         message.to_string()
     };
@@ -193,6 +215,18 @@ mod tests {
                 assert!(m.contains(&format!("`{k}`")), "{k}: {m}");
             }
         }
+    }
+
+    /// A key given twice is named, with the line it was first given on.
+    #[test]
+    fn a_duplicate_key_is_named() {
+        let text = MINIMAL.replace("length_m = 43.88\n", "length_m = 43.88\n# again\nlength_m = 44\n");
+        let m = error_of(&text);
+        let first = text.lines().position(|l| l == "length_m = 43.88").unwrap() + 1;
+        assert!(
+            m.contains(&format!("`catenary.length_m` is given twice, on line {first} and here")),
+            "{m}"
+        );
     }
 
     #[test]

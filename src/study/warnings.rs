@@ -44,12 +44,46 @@ pub fn warnings(study: &Study) -> Vec<String> {
             r.id, r.source
         ));
     }
+    let active: Vec<u32> = study.active_orders().iter().map(|o| o.m).collect();
+    let unexcited: Vec<String> = study
+        .sweep
+        .orders
+        .iter()
+        .filter(|m| !active.contains(m))
+        .map(|m| m.to_string())
+        .collect();
+    if study.sweep_requested && study.kind == HoistKind::Friction && !unexcited.is_empty() {
+        w.push(format!(
+            "sweep.orders lists {} without an amplitude in excitation.amplitudes_mm: the sweep runs {} at sweep.amplitudes_mm (alone and, combined, with the others at phase 0) although the study's wobble has none: give {} an amplitude, or leave {} out of sweep.orders",
+            unexcited.join(", "),
+            if unexcited.len() == 1 { "it" } else { "them" },
+            if unexcited.len() == 1 { "it" } else { "them" },
+            if unexcited.len() == 1 { "it" } else { "them" }
+        ));
+    }
     if study.phase_criterion == PhaseCriterion::Study && study.kind == HoistKind::Friction {
         w.push(
             "criteria.phases = \"study\": the amplitudes hold for the study's wobble phases only, not for every phase (leave the key out for the worst phase)".to_string(),
         );
     }
     w
+}
+
+/// A payload [kg] asked for outside the study's operating range: the
+/// warning to show beside its result (None inside the range).
+pub fn payload_outside_range(study: &Study, payload: f64) -> Option<String> {
+    let (lo, hi) = study.payload_range;
+    let tiny = 1e-9 * hi.abs().max(1.0);
+    if (lo - tiny..=hi + tiny).contains(&payload) {
+        return None;
+    }
+    Some(format!(
+        "the payload {} kg is outside the study's payload range {}–{} kg (conveyance.payload_range_kg; full payload {} kg): the case runs, but the hoist is not operated there",
+        num(payload),
+        num(lo),
+        num(hi),
+        num(study.full_payload)
+    ))
 }
 
 /// Notes about a study: limits of what the engine can judge for it that

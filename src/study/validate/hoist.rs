@@ -91,7 +91,11 @@ pub(super) fn hoist_and_cycle(c: &Checker, raw: &StudyFile) -> Result<HoistAndCy
             return c.fail(
                 "cycle.acceleration_m_per_s2",
                 a,
-                format!("must agree within 0.5 % with max_speed_m_per_s / stage_durations_s[0] = {implied:.4} m/s²"),
+                format!(
+                    "disagrees with cycle.max_speed_m_per_s / cycle.stage_durations_s[0] = {} m/s / {} s = {implied:.4} m/s² (the three must agree within 0.5 %): correct the one that is wrong, or leave acceleration_m_per_s2 out",
+                    crate::output::num(max_speed),
+                    crate::output::num(durations[0])
+                ),
             );
         }
     }
