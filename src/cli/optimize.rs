@@ -69,15 +69,17 @@ fn criterion_orders(given: &[OrderChoice], study: &study::Study) -> Result<Optio
     let whole = given.iter().find(|c| !matches!(c, OrderChoice::One(_)));
     match whole {
         None if given.is_empty() => Ok(None),
-        None => Ok(Some(
-            given
-                .iter()
-                .filter_map(|c| match c {
-                    OrderChoice::One(m) => Some(*m),
-                    _ => None,
-                })
-                .collect(),
-        )),
+        None => {
+            let mut orders: Vec<u32> = Vec::new();
+            for c in given {
+                if let OrderChoice::One(m) = c
+                    && !orders.contains(m)
+                {
+                    orders.push(*m);
+                }
+            }
+            Ok(Some(orders))
+        }
         Some(c) if given.len() > 1 => Err(usage(
             c.to_string(),
             "`all` (or `worst`) alone: it already covers every order; or single orders, repeated",
@@ -99,7 +101,12 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         preload_to_kg: args.preload_to_kg,
         preload_step_kg: args.preload_step_kg,
         preload_tol_kg: args.preload_tol_kg,
-        orders: criterion_orders(&args.orders, &base)?,
+        // A drum winder refuses every friction-hoist option, `--order` included.
+        orders: if base.kind == hoist::study::HoistKind::DrumWinder {
+            (!args.orders.is_empty()).then(Vec::new)
+        } else {
+            criterion_orders(&args.orders, &base)?
+        },
         no_design: args.no_design,
     };
     let dir = super::out_dir(&args.out, &base);

@@ -59,10 +59,15 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         });
     }
     let case = Case { payload, orders };
-    if let Some(w) = study::warnings::payload_outside_range(&study, payload) {
-        eprintln!("warning: --load-kg: {w}");
-    }
     let study = revalidated_for_load(study, payload)?;
+    if let Some(w) = study::warnings::payload_outside_range(&study, payload) {
+        let source = if args.load_kg.is_some() {
+            "--load-kg"
+        } else {
+            "the full payload"
+        };
+        eprintln!("warning: {source}: {w}");
+    }
     let study = match args.direction {
         Some(d) => study.in_direction(d),
         None => study,

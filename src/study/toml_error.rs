@@ -167,12 +167,22 @@ pub fn describe(error: &toml::de::Error, text: &str) -> String {
             Some(s) => format!("[{s}] lacks the required key `{field}`"),
             None => format!("the required key `{field}` is missing"),
         }
+    } else if message.starts_with("duplicate key") && source.trim_start().starts_with('[') {
+        format!("the section [{}] is given twice: keep one", header_name(source))
     } else if message.starts_with("duplicate key")
         && let Some(k) = key_at(text, span.start)
     {
-        match first_line_of(text, span.start) {
-            Some(first) => format!("`{k}` is given twice, on line {first} and here: keep one"),
-            None => format!("`{k}` is given twice: keep one"),
+        // The span is the repeated key itself: inside an inline table it is
+        // not the key the line starts with.
+        let repeated = text.get(span.clone()).unwrap_or("").trim().trim_matches('"');
+        let line_key = k.rsplit('.').next().unwrap_or(&k);
+        if !repeated.is_empty() && repeated != line_key {
+            format!("`{repeated}` is given twice in `{k}`: keep one")
+        } else {
+            match first_line_of(text, span.start) {
+                Some(first) => format!("`{k}` is given twice, on line {first} and here: keep one"),
+                None => format!("`{k}` is given twice: keep one"),
+            }
         }
     } else {
         message.to_string()
@@ -217,9 +227,18 @@ mod tests {
         }
     }
 
-    /// A key given twice is named, with the line it was first given on.
+    /// A key given twice is named, with the line it was first given on; in
+    /// an inline table, with the table's key; a section given twice, by name.
     #[test]
     fn a_duplicate_key_is_named() {
+        let inline = format!("{MINIMAL}[uncertainty]\ncatenary_length_m = {{ min = 1, min = 2 }}\n");
+        let m = error_of(&inline);
+        assert!(
+            m.contains("`min` is given twice in `uncertainty.catenary_length_m`"),
+            "{m}"
+        );
+        let m = error_of(&format!("{MINIMAL}[sheave]\ndiameter_m = 5\n"));
+        assert!(m.contains("the section [sheave] is given twice"), "{m}");
         let text = MINIMAL.replace("length_m = 43.88\n", "length_m = 43.88\n# again\nlength_m = 44\n");
         let m = error_of(&text);
         let first = text.lines().position(|l| l == "length_m = 43.88").unwrap() + 1;

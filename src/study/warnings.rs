@@ -54,7 +54,7 @@ pub fn warnings(study: &Study) -> Vec<String> {
         .collect();
     if study.sweep_requested && study.kind == HoistKind::Friction && !unexcited.is_empty() {
         w.push(format!(
-            "sweep.orders lists {} without an amplitude in excitation.amplitudes_mm: the sweep runs {} at sweep.amplitudes_mm (alone and, combined, with the others at phase 0) although the study's wobble has none: give {} an amplitude, or leave {} out of sweep.orders",
+            "sweep.orders lists {} without an amplitude in excitation.amplitudes_mm: the sweep runs {} at sweep.amplitudes_mm (alone and, combined, with the others) although the study's wobble has none: give {} an amplitude, or leave {} out of sweep.orders",
             unexcited.join(", "),
             if unexcited.len() == 1 { "it" } else { "them" },
             if unexcited.len() == 1 { "it" } else { "them" },
