@@ -109,7 +109,7 @@ fn robust_preload_search(bencher: divan::Bencher, name: &str) {
             &s,
             &fine,
             &[175.0, 50.0],
-            &[],
+            None,
             Some(settings),
             false,
             &hoist::sweep::Silent,

@@ -29,6 +29,17 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     })
 }
 
+/// An admissible value printed with `digits` decimals rounded down, so a
+/// printed tolerance does not exceed the one computed (by more than the
+/// relative 1e-12 that keeps 3.3 from printing as 3.29).
+pub fn floor_text(v: f64, digits: usize) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let f = 10f64.powi(digits as i32);
+    format!("{:.digits$}", (v * f * (1.0 + 1e-12)).floor() / f)
+}
+
 /// A number for people: at most 9 significant digits, trailing zeros
 /// dropped (350.00000000000006 → "350", 0.0394 → "0.0394").
 pub fn num(v: f64) -> String {
@@ -103,6 +114,15 @@ pub fn mm_of(metres: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn admissible_values_round_down() {
+        assert_eq!(floor_text(3.3, 2), "3.30");
+        assert_eq!(floor_text(4.369, 2), "4.36");
+        assert_eq!(floor_text(0.5179, 3), "0.517");
+        assert_eq!(floor_text(10.0, 3), "10.000");
+        assert_eq!(floor_text(5.51999, 3), "5.519");
+    }
 
     #[test]
     fn millimetres_come_back_as_written() {

@@ -374,8 +374,33 @@ fn design_bounds_reversed() {
 
 #[test]
 fn design_order_without_amplitude() {
-    let t = variant("orders = [2]\n", "orders = [4]\n");
+    let t = variant("[design]\n", "[design]\norders = [4]\n");
     expect(&t, &["design.orders[0]", "4", "non-zero excitation amplitude"]);
+}
+
+#[test]
+fn remedy_order_without_amplitude() {
+    let t = variant("orders = [2]\n", "orders = [4]\n");
+    expect(
+        &t,
+        &["reference.remedy[0].orders[0]", "4", "non-zero excitation amplitude"],
+    );
+}
+
+#[test]
+fn remedy_of_an_unknown_source() {
+    let t = variant(
+        "source = \"P16\"\ndescription = \"P16 §3.2",
+        "source = \"P99\"\ndescription = \"P16 §3.2",
+    );
+    expect(
+        &t,
+        &[
+            "reference.remedy[0].source",
+            "P99",
+            "label of a [[reference.sources]] entry",
+        ],
+    );
 }
 
 #[test]

@@ -21,6 +21,8 @@
 //!   the `generated` date, the source revision, the `--out` of the command,
 //!   the wall times of the sweep, the uncertainty bands and the drum-winder
 //!   search) and then compared as text with its numbers to [`RTOL`].
+//! - **`recommended.toml`** (the recommended design as a study file): like
+//!   `report.md`, line by line with its numbers to [`RTOL`].
 //! - **`report.html`**: in both folders it must be, byte for byte, the
 //!   engine's rendering (`hoist::report::html::render`) of that folder's
 //!   `report.md` with that folder's SVG charts inline. `report.md` and the

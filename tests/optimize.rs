@@ -16,7 +16,9 @@ fn quick(dir: &std::path::Path) -> std::path::PathBuf {
     path
 }
 
-/// `hoist -q optimize STUDY ARGS --out OUT`: must exit 0; returns optimization.json.
+/// `hoist -q optimize STUDY ARGS --out OUT`: must exit 0, or 1 when the
+/// only failing verdict is the study's design on the governing criterion
+/// (the reproduction study fails it at 3000 kg); returns optimization.json.
 fn optimize_ok(study: &std::path::Path, args: &[&str], out: &std::path::Path) -> serde_json::Value {
     let run = Command::new(env!("CARGO_BIN_EXE_hoist"))
         .args(["-q", "optimize"])
@@ -26,8 +28,55 @@ fn optimize_ok(study: &std::path::Path, args: &[&str], out: &std::path::Path) ->
         .arg(out)
         .output()
         .unwrap();
-    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
-    serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap()
+    let code = run.status.code();
+    assert!(
+        code == Some(0) || code == Some(1),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap();
+    let failing: Vec<&serde_json::Value> = j["verdicts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|v| v["status"] == "fail")
+        .collect();
+    assert_eq!(code == Some(1), !failing.is_empty(), "exit code vs verdicts");
+    for v in failing {
+        assert!(is_baseline(v), "{v}");
+    }
+    j
+}
+
+/// The verdict of the study's design on the governing criterion.
+fn is_baseline(v: &serde_json::Value) -> bool {
+    v["title"]
+        .as_str()
+        .is_some_and(|t| t.starts_with("governing criterion at the study's design"))
+}
+
+/// `hoist optimize` answers the question `hoist run` answers: its first
+/// verdict is the study's design on the governing criterion, and its worst
+/// case is the load sweep's (run here through the library on the same
+/// study).
+#[test]
+fn the_baseline_is_judged_on_the_governing_criterion() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = quick(dir.path());
+    let out = dir.path().join("out");
+    let j = optimize_ok(&study, &["--no-design", "--threshold-mm", "175"], &out);
+    let v = &j["verdicts"][0];
+    assert!(is_baseline(v), "{v}");
+    let s = hoist::study::load(&study).unwrap();
+    let rows = hoist::sweep::load::run(&s, true, &hoist::sweep::Silent);
+    let sweep = hoist::analysis::sweep::verdict(&s, &rows);
+    let (got, want) = (v["value"].as_f64().unwrap(), sweep.value.unwrap());
+    assert!(
+        (got - want).abs() <= 1e-9 * want,
+        "optimize {got} mm vs sweep {want} mm"
+    );
+    assert_eq!(v["status"], if want > 175.0 { "fail" } else { "pass" });
 }
 
 #[test]
@@ -164,6 +213,15 @@ fn designed(dir: &std::path::Path, criteria: &str, design: &str) -> std::path::P
     path
 }
 
+/// The search of `list` (preload or design results) at `threshold_mm`.
+fn at_threshold(list: &serde_json::Value, threshold_mm: f64) -> &serde_json::Value {
+    list.as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["threshold_mm"].as_f64() == Some(threshold_mm))
+        .unwrap_or_else(|| panic!("no search at {threshold_mm} mm: {list}"))
+}
+
 /// A design that needs more preload than the rope's safety factor allows is
 /// infeasible, with the safety-factor constraint named, and exits 1: the
 /// 50 mm order-2 criterion needs about +4100 kg, where F_b/T_s = 1.5 MN /
@@ -187,7 +245,8 @@ fn a_preload_that_breaks_the_safety_factor_is_infeasible_and_named() {
     assert_eq!(run.status.code(), Some(1), "{}", String::from_utf8_lossy(&run.stderr));
     let j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap();
-    let p = &j["preload"][0];
+    // The study's own 175 mm comes first; the 50 mm search is the second.
+    let p = at_threshold(&j["preload"], 50.0);
     assert_eq!(p["status"], "infeasible_within_bounds", "{p}");
     assert_eq!(p["amplitude_status"], "converged");
     assert!(
@@ -216,7 +275,7 @@ fn multi_variable_design_end_to_end() {
     );
     let out = dir.path().join("out");
     let j = optimize_ok(&path, &[], &out);
-    let d = &j["design"][0];
+    let d = at_threshold(&j["design"], 50.0);
     assert!(
         ["converged", "iteration_limit", "already_feasible"].contains(&d["status"].as_str().unwrap()),
         "{d}"

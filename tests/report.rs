@@ -181,18 +181,30 @@ fn drum_winder_report_end_to_end() {
     }
     assert_eq!(summary["converged"], true);
     // The design answer: one search per wobble amplitude, and the admissible
-    // tolerance at the current design equal to the smallest admissible B of
-    // the order sets (from the summed single-order histories: another path).
+    // tolerance at the current design on the governing criterion (the worst
+    // phase): equal to the smallest admissible B of the analysis's span
+    // envelopes (the design's own runs are at 1 mm on the largest order),
+    // and below the study-phase value of the order sets (the summed
+    // single-order histories), which is not a bound for every phase.
     let opt: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("optimization.json")).unwrap()).unwrap();
     let w = &opt["drum_winder_design"];
     assert_eq!(w["searches"].as_array().unwrap().len(), 3);
+    assert_eq!(summary["phases"], "worst");
+    let threshold = summary["amplitude_threshold_mm"].as_f64().unwrap();
+    let from_envelopes = summary["worst_phase"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| threshold / r["equal_gain"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
     let from_sets = results[..4]
         .iter()
         .map(|r| r["admissible_b_mm_threshold"].as_f64().unwrap())
         .fold(f64::INFINITY, f64::min);
     let adm = w["admissible_tolerance_mm"].as_f64().unwrap();
-    assert!((adm / from_sets - 1.0).abs() < 5e-3, "{adm} vs {from_sets}");
+    assert!((adm / from_envelopes - 1.0).abs() < 1e-6, "{adm} vs {from_envelopes}");
+    assert!(adm < from_sets, "{adm} vs the study-phase {from_sets}");
     assert!(md.contains("| recommended design change |") && md.contains("\n## Design\n"));
     for tag in ["_B3mm", "_B4mm", "_B6mm"] {
         assert!(out.join(format!("design_history{tag}.csv")).is_file(), "{tag}");
@@ -223,14 +235,16 @@ fn drum_winder_report_end_to_end() {
             tightest = tightest.max(total);
         }
         assert!(tightest > limit * (1.0 - 1e-4), "a direction binds: {a}");
-        // mm to 0.01; a tolerance at the search's 10 mm bound is marked.
+        // mm to 0.01 rounded down; a tolerance at the search's 10 mm bound is marked.
         let row = b
             .iter()
             .map(|&x| {
+                // Admissible values are printed rounded down.
+                let t = hoist::output::floor_text(x, 2);
                 if x >= 10.0 * (1.0 - 1e-4) {
-                    format!("{x:.2} (upper bound)")
+                    format!("{t} (upper bound)")
                 } else {
-                    format!("{x:.2}")
+                    t
                 }
             })
             .collect::<Vec<_>>()

@@ -36,7 +36,38 @@ fn small_winder(design: &str, extra: &[(&str, &str)]) -> String {
         assert!(t.contains(from), "the P19 study lacks {from:?}");
         t = t.replacen(from, to, 1);
     }
+    // The design machinery is checked against order sets at the study's
+    // phases; `the_worst_phase_design_judges_the_span_envelopes` checks the
+    // default (worst-phase) criterion.
+    if !t.contains("\nphases = ") {
+        t = t.replacen("[criteria]\n", "[criteria]\nphases = \"study\"\n", 1);
+    }
     format!("{t}\n[design]\n{design}\n")
+}
+
+/// Under the default worst-phase criterion the design judges the span
+/// envelopes: each per-span maximum of the current design equals a span
+/// envelope run at the study's amplitudes (all orders at their worst
+/// phases), independently of the design's memo at 1 mm.
+#[test]
+fn the_worst_phase_design_judges_the_span_envelopes() {
+    let text = small_winder("sheave_distance_m = [40, 80]", &[]).replacen("phases = \"study\"\n", "", 1);
+    let (_dir, s) = load(&text);
+    assert_eq!(s.phase_criterion, hoist::study::PhaseCriterion::Worst);
+    let base = hoist::optimize::design::Space::from_study(&s).baseline;
+    let e = winder_design::evaluate_design(&s, 125.0, base);
+    let case = hoist::solve::Case {
+        payload: s.payload_range.0,
+        orders: s.active_orders(),
+    };
+    assert_eq!(e.spans.len(), 4);
+    for m in &e.spans {
+        let env =
+            hoist::solve::span_envelope::simulate_span_envelope(&s.in_direction(m.direction), &case, m.span, None)
+                .unwrap();
+        let want = env.worst.max * 1e3;
+        assert!((m.max_mm / want - 1.0).abs() < 1e-6, "{m:?} vs {want}");
+    }
 }
 
 fn load(text: &str) -> (tempfile::TempDir, Study) {

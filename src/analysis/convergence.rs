@@ -214,9 +214,10 @@ pub fn catenary(
     ))
 }
 
-/// Both spans of a drum winder in both directions under `case`: the
-/// vertical rope over the ladder 4, 10, 20, 30, N, 2N, the catenary at N
-/// and 2N, each also at rtol/10, all in parallel. `known` holds maxima
+/// Both spans of a drum winder in both directions under `case` (all orders
+/// at their worst phases under the worst-phase criterion, else at the
+/// study's): the vertical rope over the ladder 4, 10, 20, 30, N, 2N, the
+/// catenary at N and 2N, each also at rtol/10, all in parallel. `known` holds maxima
 /// [mm] of `case` already simulated at the study's N and rtol (span,
 /// direction, max): those runs are not repeated.
 pub fn winder(
@@ -263,11 +264,20 @@ pub fn winder(
             let rung = study
                 .in_direction(d)
                 .derived([Revision::Rtol(r)])
-                .and_then(|s| simulate_span(&s, case, span, Some(n), false))
-                .map(|res| Rung {
+                .and_then(|s| match s.phase_criterion {
+                    // The criterion's maximum: all orders at their worst phases.
+                    crate::study::PhaseCriterion::Worst => {
+                        crate::solve::span_envelope::simulate_span_envelope(&s, case, span, Some(n))
+                            .map(|e| e.worst.max)
+                    }
+                    crate::study::PhaseCriterion::Study => {
+                        simulate_span(&s, case, span, Some(n), false).map(|r| r.max_abs_midspan)
+                    }
+                })
+                .map(|max| Rung {
                     modes: n,
                     rtol: r,
-                    max_mm: res.max_abs_midspan * 1e3,
+                    max_mm: max * 1e3,
                 });
             progress.advance();
             rung

@@ -20,29 +20,63 @@ use std::sync::Mutex;
 pub const MAX_PRELOAD_POINTS: usize = 1000;
 
 /// The study whose load sweep is the amplitude criterion of the searches:
-/// the given orders (empty: every order alone and all together) at the
-/// study's largest wobble amplitude.
+/// with `orders` empty, the governing criterion's cases (the sweep's
+/// orders, alone and, as the sweep runs them, all together, at the
+/// amplitude the sweep verdict judges: docs/model.md eq. (41a)); with
+/// `orders`, those orders each alone at that amplitude (a narrowing). Under
+/// the worst-phase criterion without random-phase samples, which the
+/// worst-phase row bounds.
 pub fn criterion_study(s: &Study, orders: &[u32]) -> Result<Study> {
-    let all: Vec<u32> = s.active_orders().iter().map(|o| o.m).collect();
-    let amplitude = s.active_orders().iter().map(|o| o.amplitude).fold(0.0, f64::max);
-    let combined = orders.is_empty() && all.len() > 1;
-    let orders = if orders.is_empty() { all } else { orders.to_vec() };
-    s.derived([
+    let amplitude = super::criterion::judged_amplitude(s);
+    let (orders, combined) = if orders.is_empty() {
+        (s.sweep.orders.clone(), s.sweep.combined)
+    } else {
+        (orders.to_vec(), false)
+    };
+    without_bounded_samples(s.derived([
         Revision::SweepOrders(orders),
         Revision::SweepAmplitudesM(vec![amplitude]),
         Revision::SweepCombined(combined),
-    ])
+    ])?)
 }
 
-/// The study on its operating payload range at the sweep's load step.
+/// The study whose load sweep is the governing criterion on `s`'s load
+/// grid (docs/model.md eq. (41a)).
+pub fn governing_study(s: &Study) -> Result<Study> {
+    criterion_study(s, &[])
+}
+
+/// Under the worst-phase criterion the worst-phase row bounds every
+/// random-phase sample; the samples would only cost runs (and keep a
+/// preload scan off the continued sweep), so they are dropped.
+fn without_bounded_samples(s: Study) -> Result<Study> {
+    if s.phase_criterion == crate::study::PhaseCriterion::Worst && s.sweep.phase_samples > 0 {
+        s.derived([Revision::SweepPhaseSamples(0)])
+    } else {
+        Ok(s)
+    }
+}
+
+/// The study on its operating payload range: the load sweep's own loads
+/// inside the range (what the sweep verdict judges), or without a sweep
+/// (or with fewer than two of its loads inside) the range every 1/100 of
+/// its width.
 pub fn operating_study(base: &Study) -> Result<Study> {
     let (lo, hi) = base.payload_range;
-    let step = base
+    let tiny = 1e-9 * hi.abs().max(1.0);
+    let inside: Vec<f64> = base
         .sweep
         .loads
-        .get(1)
-        .map_or((hi - lo) / 100.0, |l| l - base.sweep.loads[0]);
-    base.derived([Revision::SweepLoadsKg(crate::grid::uniform(lo, hi, step))])
+        .iter()
+        .copied()
+        .filter(|&l| l >= lo - tiny && l <= hi + tiny)
+        .collect();
+    let loads = if base.sweep_requested && inside.len() >= 2 {
+        inside
+    } else {
+        crate::grid::uniform(lo, hi, (hi - lo) / 100.0)
+    };
+    base.derived([Revision::SweepLoadsKg(loads)])
 }
 
 /// The coarse preload scan [kg].
@@ -208,6 +242,11 @@ pub struct DesignResult {
 /// What the design searches of a study produced.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DesignSearches {
+    /// The study's governing criterion (docs/model.md §11).
+    pub criterion: super::criterion::Criterion,
+    /// The searches judge fewer orders than the governing criterion (`design.orders`): a stated
+    /// exception (None: they judge the governing criterion's orders).
+    pub narrowed: Option<super::criterion::Narrowed>,
     /// The preload search at each threshold (empty without a preload range).
     pub preload: Vec<PreloadResult>,
     /// The free design variables with their bounds, and the baseline design.
@@ -464,25 +503,23 @@ pub(crate) fn design_run(
 /// The design searches for each threshold [mm]: the preload search on
 /// `fine` (the operating load grid at the sweep step) and, with
 /// `run_design` and a catenary-length or speed range, the multi-variable
-/// design on the `[design]` load step, confirmed on `fine`.
+/// design on the `[design]` load step, confirmed on `fine`. They judge the
+/// governing criterion's orders unless `narrowed` lists others (each
+/// alone: [`super::criterion::Narrowed::of`]).
 pub fn searches(
     base: &Study,
     fine: &Study,
     thresholds: &[f64],
-    crit_orders: &[u32],
+    narrowed: Option<super::criterion::Narrowed>,
     preload: Option<PreloadSettings>,
     run_design: bool,
     progress: &dyn Progress,
 ) -> Result<DesignSearches> {
     let spec = &base.design;
+    let crit_orders: &[u32] = narrowed.as_ref().map_or(&[], |n| &n.orders);
     let mut preload_results = Vec::new();
     if let Some(settings) = preload {
-        let mut eval_study = criterion_study(fine, crit_orders)?;
-        if eval_study.phase_criterion == crate::study::PhaseCriterion::Worst {
-            // The worst-phase row bounds every random-phase sample; the
-            // samples would only keep the scan off the continued sweep.
-            eval_study = eval_study.derived([Revision::SweepPhaseSamples(0)])?;
-        }
+        let eval_study = criterion_study(fine, crit_orders)?;
         let search = PreloadRun {
             study: &eval_study,
             settings,
@@ -550,6 +587,8 @@ pub fn searches(
         progress.finish();
     }
     Ok(DesignSearches {
+        criterion: super::criterion::Criterion::of(base),
+        narrowed,
         preload: preload_results,
         design_space: space,
         design_cost: spec.cost.clone(),
@@ -575,22 +614,34 @@ pub fn evaluate_design(study: &Study, threshold_mm: f64, design: Design) -> Eval
 /// The amplitude verdict of one evaluated design against `threshold_mm`:
 /// "worst W mm{at} (margin M mm)", or the reason it could not be evaluated.
 pub fn evaluated_amplitude(title: String, threshold_mm: f64, e: &Evaluation, at: &str) -> super::Verdict {
-    use super::verdict::{Judged, amplitude};
-    let max = match (e.worst_mm, &e.error) {
-        (Some(w), _) => Ok((w * 1e-3, f64::NAN)),
+    let worst = match (e.worst_mm, &e.error) {
+        (Some(w), _) => Ok(w),
         (None, Some(err)) => Err(err.clone()),
         (None, None) => Err("no worst case".into()),
     };
+    worst_case_verdict(title, threshold_mm, worst, at)
+}
+
+/// The amplitude verdict of one worst case [mm] (or why there is none)
+/// against `threshold_mm`: "worst W mm{at} (margin M mm)".
+pub fn worst_case_verdict(
+    title: String,
+    threshold_mm: f64,
+    worst_mm: std::result::Result<f64, String>,
+    at: &str,
+) -> super::Verdict {
+    use super::verdict::{Judged, amplitude};
+    let w = worst_mm.as_ref().ok().copied();
     let mut v = amplitude(
         "amplitude",
         title,
         threshold_mm * 1e-3,
         &[Judged {
             case: "the design".into(),
-            max,
+            max: worst_mm.map(|w| (w * 1e-3, f64::NAN)),
         }],
     );
-    if let Some(w) = e.worst_mm {
+    if let Some(w) = w {
         v.detail = format!("worst {w:.2} mm{at} (margin {:+.2} mm)", threshold_mm - w);
     }
     v
@@ -621,16 +672,24 @@ pub fn evaluation_verdicts(study: &Study, threshold_mm: f64, e: &Evaluation) -> 
     out
 }
 
-/// The searches `hoist run` makes for a study with a `[design]` section, at
-/// its design thresholds and orders.
+/// The searches `hoist run` makes for a study with a `[design]` section:
+/// at the study's amplitude threshold and the other `design.thresholds_mm`,
+/// on the governing criterion unless `design.orders` narrows it.
 pub fn from_study(study: &Study, progress: &dyn Progress) -> Result<DesignSearches> {
     let d = &study.design;
     let fine = operating_study(study)?;
-    let thresholds: Vec<f64> = d.thresholds.iter().map(|&t| crate::output::mm_of(t)).collect();
+    // The study's own threshold always, then the others the study lists.
+    let mut thresholds = vec![crate::output::mm_of(study.amplitude_threshold)];
+    for t in d.thresholds.iter().map(|&t| crate::output::mm_of(t)) {
+        if !thresholds.contains(&t) {
+            thresholds.push(t);
+        }
+    }
     let preload = d.preload_range.map(|range| PreloadSettings {
         range,
         step: d.preload_step,
         tol: d.preload_tolerance,
     });
-    searches(study, &fine, &thresholds, &d.orders, preload, true, progress)
+    let narrowed = super::criterion::Narrowed::of(study, &d.orders, "design.orders");
+    searches(study, &fine, &thresholds, narrowed, preload, true, progress)
 }

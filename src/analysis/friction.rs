@@ -5,6 +5,7 @@
 //! the verdicts.
 
 use super::convergence::{self, Check};
+use super::criterion::Criterion;
 use super::design::{self, DesignSearches};
 use super::labels;
 use super::simulate::Summary;
@@ -71,6 +72,21 @@ enum Measure {
     Direct(Case),
     /// One maximum of the worst-phase envelope of the case.
     Envelope(Case, Pick),
+}
+
+/// The case the convergence check runs again: the one with the smallest
+/// margin on the governing criterion (docs/model.md §11).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ConvergenceCase {
+    /// The case in words, e.g. "load 3000 kg, all orders at their worst phases, A = 1 mm".
+    pub case: String,
+    /// Where it comes from: `sweep` (the governing row of the load sweep) or `analysis_cases`.
+    pub source: String,
+    /// Its maximum where it was found [mm].
+    pub max_mm: f64,
+    /// Why it is not the sweep's governing row, when there is a sweep.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 /// Which maximum of an envelope.
@@ -171,6 +187,68 @@ fn analysis_cases(study: &Study, progress: &dyn Progress) -> Result<(Vec<CaseRow
     Ok((rows, measures))
 }
 
+/// The governing row `r` of the load sweep as a case to run again: the
+/// study (with the rope's tension factor for a worst-rope row) and how to
+/// measure the row, or why it cannot be run again.
+fn sweep_measure(study: &Study, r: &crate::sweep::load::LoadRow) -> std::result::Result<(Study, Measure), String> {
+    let rope = crate::sweep::deviation::is_rope(r);
+    let label = r.order.trim_end_matches(crate::sweep::deviation::ROPE);
+    let st = match (rope, r.tension_factor) {
+        (true, Some(f)) => study
+            .derived([crate::study::Revision::RopeTensionFactor(f)])
+            .map_err(|e| e.to_string())?,
+        _ => study.clone(),
+    };
+    let amplitude = r.amplitude_mm * 1e-3;
+    let phase_of = |m: u32| study.orders.iter().find(|o| o.m == m).map_or(0.0, |o| o.phase);
+    let ms = &study.sweep.orders;
+    let at = |phases: &[f64]| -> Vec<Order> {
+        ms.iter()
+            .zip(phases)
+            .map(|(&m, &phase)| Order { m, amplitude, phase })
+            .collect()
+    };
+    let study_phases: Vec<f64> = ms.iter().map(|&m| phase_of(m)).collect();
+    let case = |orders| Case {
+        payload: r.load_kg,
+        orders,
+    };
+    let unknown = || format!("the sweep row's order `{}` names no case to run", r.order);
+    let measure = if let Some((_, k)) = label.split_once('#') {
+        // A random-phase sample: its phases follow from (seed, load, k);
+        // a worst-rope row was reached at another (equivalent) load, so its
+        // phases are read from the row.
+        let phases: Vec<f64> = if rope {
+            r.phases_deg
+                .split(';')
+                .map(|p| p.trim().parse::<f64>().map(f64::to_radians))
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|_| unknown())?
+        } else {
+            let k: u32 = k.parse().map_err(|_| unknown())?;
+            crate::sweep::phases::sample(study.sweep.phase_seed, r.load_kg, k, ms.len())
+        };
+        Measure::Direct(case(at(&phases)))
+    } else if study.phase_criterion == PhaseCriterion::Worst {
+        let pick = match label {
+            "worst" => Pick::Worst,
+            "all" => Pick::Study,
+            m => Pick::Order(ms.iter().position(|&x| x.to_string() == m).ok_or_else(unknown)?),
+        };
+        Measure::Envelope(case(at(&study_phases)), pick)
+    } else if label == "all" {
+        Measure::Direct(case(at(&study_phases)))
+    } else {
+        let m: u32 = label.parse().map_err(|_| unknown())?;
+        Measure::Direct(case(vec![Order {
+            m,
+            amplitude,
+            phase: phase_of(m),
+        }]))
+    };
+    Ok((st, measure))
+}
+
 /// The governing case: the largest amplitude, with its history.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Governing {
@@ -191,13 +269,27 @@ pub struct FrictionRun {
     /// The analysis cases, by load: each order alone, then all together (under the worst-phase
     /// criterion each order at its worst phases, and all together at the study's and at the worst phases).
     pub cases: Vec<CaseRow>,
+    /// The governing criterion every verdict, search and chart of the run judges.
+    pub criterion: Criterion,
     /// The case with the largest amplitude (None if no case ran).
     pub governing: Option<Governing>,
     /// Convergence check of the governing case (docs/model.md eq. (47); None if no case ran).
     pub convergence: Option<Check>,
+    /// The case the convergence check ran: the smallest margin on the governing criterion.
+    pub convergence_case: Option<ConvergenceCase>,
     /// The load sweep (None when the study does not ask for it: no `[sweep]`
     /// section, or [`crate::study::Revision::RunSweep`] off).
     pub sweep: Option<SweepAnalysis>,
+    /// The wobble-tolerance specification on the governing criterion (None without a sweep, or
+    /// when it could not be solved: `specification_error`).
+    pub specification: Option<super::specification::Specification>,
+    /// Why the tolerance specification could not be made.
+    pub specification_error: Option<String>,
+    /// The sources' remedies (`[[reference.remedy]]`) reproduced on their criterion and the governing one.
+    pub remedies: Vec<super::remedy::RemedyResult>,
+    /// The recommended change per searched threshold, the study's threshold on the governing
+    /// criterion first (empty without design searches).
+    pub recommendations: Vec<super::recommend::Recommendation>,
     /// The design searches (None when the study does not ask for them: no
     /// `[design]` section, or [`crate::study::Revision::RunDesignSearches`] off).
     pub design: Option<DesignSearches>,
@@ -254,17 +346,14 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         .filter_map(|(i, r)| r.summary.as_ref().map(|s| (i, s.max_abs_midspan_mm)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| i);
-    let mut conv = None;
     let mut gov = None;
     if let Some(i) = governing {
-        progress.note(&format!("governing case {}: history and convergence", rows[i].label()));
+        progress.note(&format!("governing analysis case {}: history", rows[i].label()));
         // The history at the case's phases (for a worst-phase case, the
         // phases that reach it).
         let history = simulate_cycle(study, &rows[i].direct_case(), true)?.history;
         gov = Some(Governing { index: i, history });
         laps.lap("governing history");
-        conv = Some(convergence::catenary(study, &|s: &Study| measures[i].max(s), progress)?);
-        laps.lap("convergence check");
     }
 
     // 3. the load sweep
@@ -276,7 +365,70 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         None
     };
 
-    // 4. the design searches
+    // 4. the convergence check at the governing criterion's case: the
+    //    sweep's governing row, else the governing analysis case.
+    let from_sweep = sweep.as_ref().map(|s| match sweep::governing_row(study, &s.rows) {
+        Some(r) => sweep_measure(study, r).map(|(st, m)| {
+            (
+                ConvergenceCase {
+                    case: format!("load sweep: {}", sweep::row_case(r)),
+                    source: "sweep".into(),
+                    max_mm: r.max_abs_midspan_mm.unwrap_or(f64::NAN),
+                    note: None,
+                },
+                st,
+                m,
+            )
+        }),
+        None => Err("no judged row of the load sweep has a result".into()),
+    });
+    let target = match from_sweep {
+        Some(Ok(t)) => Some(t),
+        // Without a sweep, or when its governing row cannot be run again:
+        // the largest analysis case, saying why.
+        other => governing.map(|i| {
+            (
+                ConvergenceCase {
+                    case: rows[i].label(),
+                    source: "analysis_cases".into(),
+                    max_mm: rows[i].summary.as_ref().map_or(f64::NAN, |s| s.max_abs_midspan_mm),
+                    note: other
+                        .and_then(|r| r.err())
+                        .map(|why| format!("the largest analysis case, not the sweep's governing row: {why}")),
+                },
+                study.clone(),
+                measures.into_iter().nth(i).unwrap_or_else(|| unreachable!()),
+            )
+        }),
+    };
+    let (mut conv, mut conv_case) = (None, None);
+    if let Some((case, st, measure)) = target {
+        progress.note(&format!("convergence check at the governing case {}", case.case));
+        conv = Some(convergence::catenary(&st, &|s: &Study| measure.max(s), progress)?);
+        conv_case = Some(case);
+        laps.lap("convergence check");
+    }
+
+    // The wobble tolerance on the governing criterion (a failed solve is
+    // reported, not fatal).
+    let (specification, specification_error) = match &sweep {
+        Some(s) => match super::specification::specify(study, s, progress) {
+            Ok(t) => (Some(t), None),
+            Err(e) => (None, Some(e.to_string())),
+        },
+        None => (None, None),
+    };
+    if sweep.is_some() {
+        laps.lap("tolerance specification");
+    }
+
+    // The sources' own remedies, reproduced beside the recommendation.
+    let remedies = super::remedy::reproduce(study, sweep.as_ref().and_then(|s| s.verdict.value))?;
+    if !remedies.is_empty() {
+        laps.lap("sources' remedies");
+    }
+
+    // 5. the design searches
     let design = if study.design_requested {
         let d = design::from_study(study, progress)?;
         laps.lap("design searches");
@@ -285,7 +437,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         None
     };
 
-    // 5. verdicts
+    // 6. verdicts
     let tension = TensionSection::of(study);
     let judged: Vec<Judged> = rows
         .iter()
@@ -297,30 +449,51 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
             },
         })
         .collect();
-    let mut verdicts = vec![verdict::amplitude(
-        "amplitude",
+    let criterion = Criterion::of(study);
+    let title = if sweep.is_some() {
+        // The sweep judges the whole operating range: this row is a
+        // sample of it, labelled so it is not read as the study's answer.
         format!(
-            "catenary midspan amplitude ≤ {} mm ({}{})",
-            crate::output::num(study.amplitude_threshold * 1e3),
+            "analysis loads only (the load sweep is the governing criterion): catenary midspan amplitude ≤ {} mm ({}{})",
+            crate::output::num(criterion.threshold_mm),
             labels::phases_text(study),
             labels::rope_text(study, false)
-        ),
+        )
+    } else {
+        format!("governing criterion: {}", criterion.title())
+    };
+    let mut verdicts = vec![verdict::amplitude(
+        "amplitude",
+        title,
         study.amplitude_threshold,
         &judged,
     )];
     if let Some(s) = &sweep {
         verdicts.push(s.verdict.clone());
     }
-    verdicts.push(convergence::verdict(conv.as_slice(), study.convergence_limit));
+    let mut converged = convergence::verdict(conv.as_slice(), study.convergence_limit);
+    if let Some(c) = &conv_case {
+        converged.detail = format!("{} (at the governing case, {})", converged.detail, c.case);
+    }
+    verdicts.push(converged);
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
     laps.lap("verdicts");
     Ok(FrictionRun {
         study: StudyInfo::of(study),
         derived: derived::derive(study),
         cases: rows,
+        criterion,
         governing: gov,
         convergence: conv,
+        convergence_case: conv_case,
         sweep,
+        specification,
+        specification_error,
+        remedies,
+        recommendations: design
+            .as_ref()
+            .map(super::recommend::recommendations)
+            .unwrap_or_default(),
         design,
         tension,
         verdicts,

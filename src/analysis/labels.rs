@@ -4,7 +4,12 @@ use crate::study::{PhaseCriterion, Study};
 
 /// The phases an amplitude verdict holds for, in words.
 pub fn phases_text(study: &Study) -> &'static str {
-    match study.phase_criterion {
+    phase_criterion_text(study.phase_criterion)
+}
+
+/// A phase criterion in words.
+pub fn phase_criterion_text(phases: PhaseCriterion) -> &'static str {
+    match phases {
         PhaseCriterion::Worst => "any wobble phases",
         PhaseCriterion::Study => "the study's wobble phases",
     }

@@ -21,16 +21,21 @@
 //! * [`verdict`]: PASS / FAIL / NOT CHECKED, decided in one place.
 
 pub mod convergence;
+pub mod criterion;
 pub mod design;
 pub mod friction;
 pub mod labels;
 pub mod optimize;
+pub mod recommend;
+pub mod remedy;
 pub mod simulate;
+pub mod specification;
 pub mod sweep;
 pub mod tolerance;
 pub mod verdict;
 pub mod winder;
 pub mod winder_design;
+pub mod winder_worst;
 
 pub use verdict::{Outcome, Status, Verdict};
 

@@ -13,7 +13,7 @@ use crate::study::{HoistKind, Study};
 /// Values a caller may set instead of the study's `[design]` section.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Overrides {
-    /// Thresholds [mm] (empty: `design.thresholds_mm`).
+    /// Thresholds [mm] (empty: the study's amplitude threshold, then `design.thresholds_mm`).
     pub thresholds_mm: Vec<f64>,
     /// Smallest tolerance per order [mm] (None: the study's lower bound, `design.tolerance_mm[0]`).
     pub min_tolerance_mm: Option<f64>,
@@ -46,6 +46,8 @@ pub struct Settings {
     pub preload: Option<PreloadSettings>,
     /// Run the multi-variable design (it runs only with a catenary-length or speed range).
     pub run_design: bool,
+    /// `criterion_orders` come from `--order`, not from `design.orders`.
+    pub orders_from_option: bool,
 }
 
 use crate::error::non_negative_option as non_negative;
@@ -67,7 +69,13 @@ impl Settings {
             thresholds.push(non_negative("--threshold-mm", t)?);
         }
         if thresholds.is_empty() {
-            thresholds.extend(design.thresholds.iter().map(|&t| crate::output::mm_of(t)));
+            // The study's own threshold first, as `hoist run` searches it.
+            thresholds.push(crate::output::mm_of(study.amplitude_threshold));
+            for t in design.thresholds.iter().map(|&t| crate::output::mm_of(t)) {
+                if !thresholds.contains(&t) {
+                    thresholds.push(t);
+                }
+            }
         }
         if thresholds.contains(&0.0) {
             return Err(Error::Usage {
@@ -122,6 +130,7 @@ impl Settings {
             criterion_orders,
             preload,
             run_design: !o.no_design,
+            orders_from_option: o.orders.is_some(),
         })
     }
 }
@@ -139,7 +148,8 @@ pub struct OptimizeRun {
     pub tolerance: ToleranceSpec,
     /// The preload search and the multi-variable design.
     pub searches: DesignSearches,
-    /// The verdicts: the rope-tension criteria, the tolerance plans, then the searches.
+    /// The verdicts: the study's design on the governing criterion, the rope-tension criteria, the
+    /// tolerance plans, then the searches.
     pub verdicts: Vec<Verdict>,
 }
 
@@ -159,12 +169,21 @@ pub fn run(study: &Study, settings: &Settings, progress: &dyn Progress) -> Resul
         study,
         &fine,
         &settings.thresholds_mm,
-        &settings.criterion_orders,
+        super::criterion::Narrowed::of(
+            study,
+            &settings.criterion_orders,
+            if settings.orders_from_option {
+                "--order"
+            } else {
+                "design.orders"
+            },
+        ),
         settings.preload,
         settings.run_design,
         progress,
     )?;
-    let mut verdicts = super::tension_verdicts(study, &tension.baseline);
+    let mut verdicts = vec![baseline_verdict(study, &fine, &searches)];
+    verdicts.extend(super::tension_verdicts(study, &tension.baseline));
     let list = |b: &[super::tolerance::OrderTolerance]| {
         b.iter()
             .map(|b| format!("B{} = {:.3} mm", b.order, b.tolerance_mm))
@@ -241,6 +260,29 @@ pub fn run(study: &Study, settings: &Settings, progress: &dyn Progress) -> Resul
         searches,
         verdicts,
     })
+}
+
+/// The governing criterion at the study's own design, so `hoist optimize`
+/// answers the question `hoist run` answers: read from the preload search
+/// when it judged the governing criterion from zero preload, else one load
+/// sweep of the governing criterion on `fine` (the operating range).
+fn baseline_verdict(study: &Study, fine: &Study, searches: &DesignSearches) -> Verdict {
+    let criterion = super::criterion::Criterion::of(study);
+    let from_search = searches
+        .preload
+        .iter()
+        .filter(|_| searches.narrowed.is_none())
+        .find_map(|p| p.curve.first().filter(|c| c.0 == 0.0).map(|c| c.1));
+    let worst = match from_search {
+        Some(w) => Ok(w),
+        None => design::governing_study(fine).and_then(|s| crate::optimize::preload::worst_case(&s, 0.0)),
+    };
+    design::worst_case_verdict(
+        format!("governing criterion at the study's design: {}", criterion.title()),
+        criterion.threshold_mm,
+        worst.map_err(|e| e.to_string()),
+        "",
+    )
 }
 
 /// What `hoist optimize` produced for a drum winder.

@@ -250,7 +250,7 @@ pub fn case_verdict(
     threshold: f64,
     max: std::result::Result<(f64, f64), String>,
 ) -> super::Verdict {
-    super::verdict::amplitude(
+    let mut v = super::verdict::amplitude(
         "amplitude",
         format!("{span} midpoint amplitude ≤ {} mm", crate::output::num(threshold * 1e3)),
         threshold,
@@ -262,7 +262,11 @@ pub fn case_verdict(
             ),
             max,
         }],
-    )
+    );
+    if let (Some(value), Some(limit)) = (v.value, v.limit) {
+        v.detail = format!("{}; margin {:+.2} mm", v.detail, limit - value);
+    }
+    v
 }
 
 /// What one `hoist simulate` produced.
@@ -309,16 +313,52 @@ pub fn simulate(
     span: SpanKind,
     progress: &dyn crate::progress::Progress,
 ) -> Result<(Summary, Simulated)> {
-    if span == SpanKind::Vertical || study.kind == HoistKind::DrumWinder {
-        if choice == OrderChoice::Worst {
-            return Err(Error::Usage {
-                option: "--order".into(),
-                value: "worst".into(),
-                allowed:
-                    "the worst-phase envelope covers the friction-hoist catenary: give an order or `all` for a span"
-                        .into(),
-            });
+    let on_span = span == SpanKind::Vertical || study.kind == HoistKind::DrumWinder;
+    // `worst`, and one order under the worst-phase criterion: the envelope
+    // finds the phases (docs/model.md eq. (51)), a direct run at them gives
+    // the history (and reproduces the maximum).
+    // (A friction hoist's vertical rope is not judged by its criterion: one
+    // order there stays at its study phase.)
+    let criterion_span = !on_span || study.kind == HoistKind::DrumWinder;
+    let worst = choice == OrderChoice::Worst
+        || (matches!(choice, OrderChoice::One(_))
+            && criterion_span
+            && study.phase_criterion == crate::study::PhaseCriterion::Worst);
+    let direct = if worst {
+        let env = if on_span {
+            if study.vertical.longitudinal_modes > 0 {
+                return Err(Error::Usage {
+                    option: "--order".into(),
+                    value: choice.to_string(),
+                    allowed: format!(
+                        "an order at the study's phase or `all`: the worst-phase envelope needs a span linear in the wobble, and vertical.longitudinal_modes = {} couples the longitudinal field",
+                        study.vertical.longitudinal_modes
+                    ),
+                });
+            }
+            crate::solve::span_envelope::simulate_span_envelope(study, case, span, None)?
+        } else {
+            crate::solve::envelope::simulate_envelope(study, case, &[])?
+        };
+        let phases = if choice == OrderChoice::Worst {
+            env.worst.phases
+        } else {
+            env.worst_per_order[0].phases.clone()
+        };
+        Case {
+            payload: case.payload,
+            orders: case
+                .orders
+                .iter()
+                .zip(phases)
+                .map(|(o, phase)| crate::model::excitation::Order { phase, ..*o })
+                .collect(),
         }
+    } else {
+        case.clone()
+    };
+    let case = &direct;
+    if on_span {
         // With several orders, each alone and all together in parallel (the
         // combined run of the set is the case's own run).
         let several = choice == OrderChoice::All && case.orders.len() > 1;
@@ -346,34 +386,13 @@ pub fn simulate(
             summary.orders_summed_max_mm = Some(s.summed_max().0 * 1e3);
             summary.per_order_max_mm = Some(s.orders.iter().map(|(o, r)| (o.m, r.max_abs_midspan * 1e3)).collect());
         }
+        if worst {
+            summary.phases = "worst";
+        }
         Ok((summary, Simulated::Span(result, set)))
     } else {
-        // `worst`, and one order under the worst-phase criterion: the
-        // envelope finds the phases (docs/model.md eq. (51)), a direct run
-        // at them gives the history (and reproduces the maximum).
-        let worst = choice == OrderChoice::Worst
-            || (matches!(choice, OrderChoice::One(_)) && study.phase_criterion == crate::study::PhaseCriterion::Worst);
-        let direct = if worst {
-            let env = crate::solve::envelope::simulate_envelope(study, case, &[])?;
-            let phases = if choice == OrderChoice::Worst {
-                env.worst.phases
-            } else {
-                env.worst_per_order[0].phases.clone()
-            };
-            Case {
-                payload: case.payload,
-                orders: case
-                    .orders
-                    .iter()
-                    .zip(phases)
-                    .map(|(o, phase)| crate::model::excitation::Order { phase, ..*o })
-                    .collect(),
-            }
-        } else {
-            case.clone()
-        };
-        let result = simulate_cycle(study, &direct, true)?;
-        let mut summary = Summary::new(study, &direct, choice, &result);
+        let result = simulate_cycle(study, case, true)?;
+        let mut summary = Summary::new(study, case, choice, &result);
         if worst {
             summary.phases = "worst";
         }

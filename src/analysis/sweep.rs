@@ -69,20 +69,40 @@ pub fn judged(study: &Study, r: &LoadRow) -> bool {
     r.load_kg >= lo - 1e-9 && r.load_kg <= hi + 1e-9 && r.amplitude_mm <= design_mm * (1.0 + 1e-9)
 }
 
+/// A judged sweep row in words: "3000 kg, all orders at their worst
+/// phases, A = 1 mm".
+pub fn row_case(r: &LoadRow) -> String {
+    format!(
+        "{} kg, {}{}, A = {} mm",
+        crate::output::num(r.load_kg),
+        crate::model::excitation::order_words(&r.order),
+        r.tension_factor
+            .map_or(String::new(), |f| format!(" (rope tension factor {f:.4})")),
+        crate::output::num(r.amplitude_mm)
+    )
+}
+
+/// The governing row of a sweep: the judged row with the largest maximum,
+/// i.e. the smallest margin on the governing criterion (the last of equal
+/// ones, as the verdict names it). None when no judged row has a result.
+pub fn governing_row<'a>(study: &Study, rows: &'a [LoadRow]) -> Option<&'a LoadRow> {
+    rows.iter()
+        .filter(|r| judged(study, r))
+        .filter(|r| r.max_abs_midspan_mm.is_some())
+        .max_by(|a, b| {
+            a.max_abs_midspan_mm
+                .unwrap_or(0.0)
+                .total_cmp(&b.max_abs_midspan_mm.unwrap_or(0.0))
+        })
+}
+
 /// The verdict of a sweep's rows.
 pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
     let cases: Vec<Judged> = rows
         .iter()
         .filter(|r| judged(study, r))
         .map(|r| Judged {
-            case: format!(
-                "{} kg, {}{}, A = {} mm",
-                crate::output::num(r.load_kg),
-                crate::model::excitation::order_words(&r.order),
-                r.tension_factor
-                    .map_or(String::new(), |f| format!(" (rope tension factor {f:.4})")),
-                crate::output::num(r.amplitude_mm)
-            ),
+            case: row_case(r),
             max: match (r.max_abs_midspan_mm, r.time_of_max_s) {
                 (Some(m), Some(t)) => Ok((m * 1e-3, t)),
                 _ => Err(r.status.clone()),
@@ -92,10 +112,8 @@ pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
     verdict::amplitude(
         "sweep_amplitude",
         format!(
-            "load sweep over the operating range ≤ {} mm ({}{})",
-            crate::output::num(study.amplitude_threshold * 1e3),
-            super::labels::phases_text(study),
-            super::labels::rope_text(study, true)
+            "governing criterion: {}",
+            super::criterion::Criterion::of(study).title()
         ),
         study.amplitude_threshold,
         &cases,

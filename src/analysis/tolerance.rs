@@ -120,14 +120,90 @@ fn all_one(v: &[f64]) -> bool {
 /// Solve–check rounds of the exact plan before it stops.
 const MAX_ROUNDS: usize = 25;
 
-/// One load's worst case over all phases at a tolerance plan.
-struct LoadWorst {
+/// One point's worst case over all phases at a tolerance plan (a load of a
+/// friction hoist, a span and direction of a drum winder).
+#[derive(Debug, Clone)]
+pub(crate) struct PointWorst {
     /// max_t Σ_m B_m Z_m(t) [mm].
-    max_mm: f64,
+    pub(crate) max_mm: f64,
     /// The cut Z_m(t*) [mm per mm].
-    cut: Vec<f64>,
+    pub(crate) cut: Vec<f64>,
     /// The phases that reach it [deg].
-    phases_deg: Vec<f64>,
+    pub(crate) phases_deg: Vec<f64>,
+}
+
+/// What constraint generation found ([`generate_plan`]).
+pub(crate) struct Generated {
+    /// `converged`, `iteration_limit`, or why the solver found none.
+    pub(crate) status: String,
+    /// The admissible tolerances [mm] (empty when none was found).
+    pub(crate) tolerances_mm: Vec<f64>,
+    /// Solve–check rounds.
+    pub(crate) rounds: usize,
+    /// Cuts of the last solve.
+    pub(crate) cuts: usize,
+    /// The worst case at the answer [mm].
+    pub(crate) worst_mm: f64,
+    /// The point that reaches it.
+    pub(crate) worst_point: usize,
+    /// The phases that reach it [deg].
+    pub(crate) worst_phases_deg: Vec<f64>,
+}
+
+/// The exact plan by constraint generation (docs/model.md eq. (48b)): solve
+/// with the cuts found so far, run every point's worst case at the answer
+/// (`check`), add the violated cuts, repeat until the worst is within 0.1 %
+/// of `thr` [mm] or [`MAX_ROUNDS`] rounds; then scale by min(1, thr/worst)
+/// (the response is linear in B), so the worst case holds exactly. The
+/// tolerances are ordered as the cuts' columns.
+pub(crate) fn generate_plan(
+    first_cuts: &[Vec<f64>],
+    thr: f64,
+    weights: &[f64],
+    bounds: &[(f64, f64)],
+    check: &dyn Fn(&[f64]) -> Result<Vec<PointWorst>>,
+) -> Result<Generated> {
+    let mut cuts: Vec<Vec<f64>> = first_cuts.to_vec();
+    let mut round = 0;
+    loop {
+        round += 1;
+        let plan = admissible_tolerances(&cuts, thr, weights, bounds);
+        if plan.status != Status::Solved {
+            return Ok(Generated {
+                status: super::tolerance_status_text(&plan.status),
+                tolerances_mm: Vec::new(),
+                rounds: round,
+                cuts: cuts.len(),
+                worst_mm: f64::NAN,
+                worst_point: 0,
+                worst_phases_deg: Vec::new(),
+            });
+        }
+        let b = plan.tolerances;
+        let at = check(&b)?;
+        let (k, worst) = at
+            .iter()
+            .enumerate()
+            .map(|(k, a)| (k, a.max_mm))
+            .max_by(|x, y| x.1.total_cmp(&y.1))
+            .unwrap_or((0, 0.0));
+        let converged = worst <= thr * (1.0 + 1e-3);
+        if converged || round == MAX_ROUNDS {
+            // The response is linear in B: scaling by thr/worst makes the
+            // worst case over all phases and points exactly the threshold.
+            let scale = (thr / worst).min(1.0);
+            return Ok(Generated {
+                status: if converged { "converged" } else { "iteration_limit" }.into(),
+                tolerances_mm: b.iter().map(|x| x * scale).collect(),
+                rounds: round,
+                cuts: cuts.len(),
+                worst_mm: worst * scale,
+                worst_point: k,
+                worst_phases_deg: at.get(k).map(|a| a.phases_deg.clone()).unwrap_or_default(),
+            });
+        }
+        cuts.extend(at.into_iter().filter(|a| a.max_mm > thr * (1.0 + 1e-9)).map(|a| a.cut));
+    }
 }
 
 /// Each point's worst case over all phases with `orders` at `b_mm` [mm].
@@ -137,7 +213,7 @@ fn worst_at(
     orders: &[u32],
     b_mm: &[f64],
     progress: &dyn Progress,
-) -> Result<Vec<LoadWorst>> {
+) -> Result<Vec<PointWorst>> {
     progress.start(points.len() as u64, "exact tolerance check");
     let out = crate::sweep::map_cases(points, true, progress, |&(load, factor)| {
         let case = Case {
@@ -150,7 +226,7 @@ fn worst_at(
         };
         rope_study(s, factor)
             .and_then(|t| simulate_envelope(&t, &case, &[]))
-            .map(|e| LoadWorst {
+            .map(|e| PointWorst {
                 max_mm: e.worst.max * 1e3,
                 cut: e.worst_unit.iter().map(|z| z * 1e3).collect(),
                 phases_deg: e.worst.phases.iter().map(|p| p.to_degrees()).collect(),
@@ -174,8 +250,10 @@ fn envelope_plan(
     bounds: &[(f64, f64)],
     progress: &dyn Progress,
 ) -> Result<EnvelopePlan> {
-    let weights = vec![1.0; orders.len()];
-    let mut cuts: Vec<Vec<f64>> = first_cuts.to_vec();
+    let weights = weights_of(s, orders.len());
+    let g = generate_plan(first_cuts, thr, &weights, bounds, &|b| {
+        worst_at(s, loads, orders, b, progress)
+    })?;
     let named = |b: &[f64]| -> Vec<OrderTolerance> {
         orders
             .iter()
@@ -183,48 +261,17 @@ fn envelope_plan(
             .map(|(&order, &tolerance_mm)| OrderTolerance { order, tolerance_mm })
             .collect()
     };
-    let mut round = 0;
-    loop {
-        round += 1;
-        let plan = admissible_tolerances(&cuts, thr, &weights, bounds);
-        if plan.status != Status::Solved {
-            return Ok(EnvelopePlan {
-                status: super::tolerance_status_text(&plan.status),
-                tolerances_mm: Vec::new(),
-                rounds: round,
-                cuts: cuts.len(),
-                worst_mm: f64::NAN,
-                worst_load_kg: f64::NAN,
-                worst_tension_factor: 1.0,
-                worst_phases_deg: Vec::new(),
-            });
-        }
-        let b = plan.tolerances;
-        let at = worst_at(s, loads, orders, &b, progress)?;
-        let (k, worst) = at
-            .iter()
-            .enumerate()
-            .map(|(k, a)| (k, a.max_mm))
-            .max_by(|x, y| x.1.total_cmp(&y.1))
-            .unwrap_or((0, 0.0));
-        let converged = worst <= thr * (1.0 + 1e-3);
-        if converged || round == MAX_ROUNDS {
-            // The response is linear in B: scaling by thr/worst makes the
-            // worst case over all phases and loads exactly the threshold.
-            let scale = (thr / worst).min(1.0);
-            return Ok(EnvelopePlan {
-                status: if converged { "converged" } else { "iteration_limit" }.into(),
-                tolerances_mm: named(&b.iter().map(|x| x * scale).collect::<Vec<_>>()),
-                rounds: round,
-                cuts: cuts.len(),
-                worst_mm: worst * scale,
-                worst_load_kg: loads[k].0,
-                worst_tension_factor: loads[k].1,
-                worst_phases_deg: at[k].phases_deg.clone(),
-            });
-        }
-        cuts.extend(at.into_iter().filter(|a| a.max_mm > thr * (1.0 + 1e-9)).map(|a| a.cut));
-    }
+    let solved = !g.tolerances_mm.is_empty();
+    Ok(EnvelopePlan {
+        status: g.status,
+        tolerances_mm: named(&g.tolerances_mm),
+        rounds: g.rounds,
+        cuts: g.cuts,
+        worst_mm: g.worst_mm,
+        worst_load_kg: if solved { loads[g.worst_point].0 } else { f64::NAN },
+        worst_tension_factor: if solved { loads[g.worst_point].1 } else { 1.0 },
+        worst_phases_deg: g.worst_phases_deg,
+    })
 }
 
 impl ThresholdPlan {
@@ -252,11 +299,22 @@ pub struct ToleranceSpec {
     pub plans: Vec<ThresholdPlan>,
 }
 
+/// The weights w_m of the plan's objective Σ_m w_m log B_m: the study's
+/// (one per excited order), or equal when they do not match `n` orders.
+fn weights_of(s: &Study, n: usize) -> Vec<f64> {
+    if s.tolerance_weights.len() == n {
+        s.tolerance_weights.clone()
+    } else {
+        vec![1.0; n]
+    }
+}
+
 /// At most this many binding loads are confirmed in the time domain.
 const CONFIRMED_LOADS: usize = 5;
 
 /// Gains of each order alone at 1 mm over the operating loads of `s` (the
-/// operating study), then a plan per threshold [mm] within `bounds_mm`.
+/// operating study), then a plan per threshold [mm] within `bounds_mm`,
+/// maximising Σ_m w_m log B_m with the study's `criteria.tolerance_weights`.
 pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &dyn Progress) -> Result<ToleranceSpec> {
     let orders: Vec<u32> = s.active_orders().iter().map(|o| o.m).collect();
     let g = s.derived([
@@ -292,7 +350,7 @@ pub fn specify(s: &Study, thresholds: &[f64], bounds_mm: (f64, f64), progress: &
             reason: format!("gain sweep cases failed: {}", failed.join("; ")),
         });
     }
-    let weights = vec![1.0; orders.len()];
+    let weights = weights_of(s, orders.len());
     let bounds = vec![bounds_mm; orders.len()];
     let mut plans = Vec::new();
     for &thr in thresholds {

@@ -108,6 +108,14 @@ pub struct WinderRun {
     pub tolerance_amplitudes: Vec<f64>,
     /// Per-order tolerances of each span for any phase between the orders.
     pub any_phase: Vec<AnyPhase>,
+    /// The wobble phases the verdicts judge (`criteria.phases`).
+    pub phases: crate::study::PhaseCriterion,
+    /// Under the worst-phase criterion: each span in each direction at the worst phases (empty
+    /// otherwise).
+    pub worst_phase: Vec<super::winder_worst::WorstSpan>,
+    /// Under the worst-phase criterion: the exact per-order tolerance plan of each span on the
+    /// envelope (docs/model.md eq. (48b); empty otherwise).
+    pub exact_plans: Vec<super::winder_worst::ExactSpanPlan>,
     /// The rope tensions of the baseline design.
     pub tension: TensionSection,
     /// The verdicts: each span's amplitude, convergence, then the rope-tension criteria.
@@ -116,6 +124,64 @@ pub struct WinderRun {
     pub design: Option<super::winder_design::WinderDesign>,
     /// Wall time per step [s].
     pub steps: Vec<(String, f64)>,
+}
+
+/// The amplitude verdict of one span over both directions: all orders
+/// together at the worst phases (`worst`, under the worst-phase criterion)
+/// or at the study's (`sets`), with the distance proportion and the
+/// admissible equal wobble amplitude (rounded down) in the detail.
+fn span_verdict(study: &Study, span: SpanKind, sets: &[OrderSet], worst: &[super::winder_worst::WorstSpan]) -> Verdict {
+    let thr = study.amplitude_threshold;
+    let (judged, b, phases): (Vec<Judged>, f64, &str) = if worst.is_empty() {
+        let of: Vec<&OrderSet> = sets.iter().filter(|s| s.span == span).collect();
+        (
+            of.iter()
+                .map(|s| Judged {
+                    case: s.direction.name().into(),
+                    max: Ok((s.combined.max_abs_midspan, s.combined.time_of_max)),
+                })
+                .collect(),
+            of.iter()
+                .map(|s| admissible_amplitude(s, thr))
+                .fold(f64::INFINITY, f64::min),
+            "the study's wobble phases",
+        )
+    } else {
+        let of: Vec<&super::winder_worst::WorstSpan> = worst.iter().filter(|w| w.span == span).collect();
+        (
+            of.iter()
+                .map(|w| Judged {
+                    case: format!("{}, all orders at their worst phases", w.direction.name()),
+                    max: Ok((w.worst_mm * 1e-3, w.time_s)),
+                })
+                .collect(),
+            of.iter()
+                .map(|w| w.admissible_equal_mm(thr * 1e3) * 1e-3)
+                .fold(f64::INFINITY, f64::min),
+            "any wobble phases",
+        )
+    };
+    let mut v = verdict::amplitude(
+        &format!("{}_amplitude", span.name()),
+        format!(
+            "{} midpoint amplitude ≤ {} (all orders together, {phases})",
+            span.name(),
+            study.threshold_text()
+        ),
+        thr,
+        &judged,
+    );
+    let top = v.value.unwrap_or(0.0) * 1e-3;
+    let of = study
+        .distance_proportion
+        .map_or(crate::study::ProportionOf::HalfSpacing, |p| p.1);
+    v.detail.push_str(&format!(
+        "; {:.2} % of {}; equal wobble amplitudes up to B = {} mm keep it under the limit ({phases})",
+        100.0 * top / of.reference(study.rope_spacing),
+        of.symbol(),
+        crate::output::floor_text(b * 1e3, 2)
+    ));
+    v
 }
 
 /// Run the drum-winder analysis of `study`.
@@ -143,61 +209,46 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let other_sets = sets.split_off(SpanKind::ALL.len() * Direction::ALL.len());
     laps.lap("per-order runs (both phase laws)");
 
-    // 2. convergence: modes and tolerance, combined excitation
+    // 2. under the worst-phase criterion: every span and direction at the
+    //    worst phases, and the exact per-order plans on the envelope
+    let worst_criterion = study.phase_criterion == crate::study::PhaseCriterion::Worst;
+    let thr = study.amplitude_threshold;
+    let (worst_phase, exact_plans) = if worst_criterion {
+        let w = super::winder_worst::worst_spans(study, payload, progress)?;
+        laps.lap("worst-phase envelopes");
+        // A plan that cannot be solved is reported, not fatal.
+        let plans = super::winder_worst::exact_plans(study, payload, &w, thr * 1e3, TOLERANCE_BOUNDS_MM)
+            .unwrap_or_else(|e| super::winder_worst::failed_plans(&w, thr * 1e3, &e.to_string()));
+        laps.lap("exact tolerance plans");
+        (w, plans)
+    } else {
+        (Vec::new(), Vec::new())
+    };
+
+    // 3. convergence: modes and tolerance, the criterion's maximum
     let case = Case {
         payload,
         orders: study.active_orders(),
     };
-    let known: Vec<(SpanKind, Direction, f64)> = sets
-        .iter()
-        .map(|s| (s.span, s.direction, s.combined.max_abs_midspan * 1e3))
-        .collect();
+    let known: Vec<(SpanKind, Direction, f64)> = if worst_criterion {
+        worst_phase.iter().map(|w| (w.span, w.direction, w.worst_mm)).collect()
+    } else {
+        sets.iter()
+            .map(|s| (s.span, s.direction, s.combined.max_abs_midspan * 1e3))
+            .collect()
+    };
     let conv = convergence::winder(study, &case, &known, progress)?;
     laps.lap("convergence");
 
-    // 3. verdicts
-    let thr = study.amplitude_threshold;
-    let d = study.rope_spacing;
-    let mut verdicts = Vec::new();
-    for span in SpanKind::ALL {
-        let of: Vec<&OrderSet> = sets.iter().filter(|s| s.span == span).collect();
-        let judged: Vec<Judged> = of
-            .iter()
-            .map(|s| Judged {
-                case: s.direction.name().into(),
-                max: Ok((s.combined.max_abs_midspan, s.combined.time_of_max)),
-            })
-            .collect();
-        let mut v = verdict::amplitude(
-            &format!("{}_amplitude", span.name()),
-            format!(
-                "{} midpoint amplitude ≤ {} (all orders together, the study's wobble phases)",
-                span.name(),
-                study.threshold_text()
-            ),
-            thr,
-            &judged,
-        );
-        let worst = of.iter().map(|s| s.combined.max_abs_midspan).fold(0.0, f64::max);
-        let b = of
-            .iter()
-            .map(|s| admissible_amplitude(s, thr))
-            .fold(f64::INFINITY, f64::min);
-        let of = study
-            .distance_proportion
-            .map_or(crate::study::ProportionOf::HalfSpacing, |p| p.1);
-        v.detail.push_str(&format!(
-            "; {:.2} % of {}; equal wobble amplitudes up to B = {:.2} mm keep it under the limit",
-            100.0 * worst / of.reference(d),
-            of.symbol(),
-            b * 1e3
-        ));
-        verdicts.push(v);
-    }
+    // 4. verdicts
+    let mut verdicts: Vec<Verdict> = SpanKind::ALL
+        .iter()
+        .map(|&span| span_verdict(study, span, &sets, &worst_phase))
+        .collect();
     verdicts.push(convergence::verdict(&conv, study.convergence_limit));
     let tension = TensionSection::of(study);
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
-    // 4. the design searches (their answers are the report's recommended
+    // 5. the design searches (their answers are the report's recommended
     //    change, not verdicts of the current design; `hoist optimize` judges them)
     let design = if study.design_requested {
         let d = super::winder_design::searches(study, progress)?;
@@ -213,6 +264,9 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
         phase_law: study.phase_law,
         other_law: other.phase_law,
         any_phase: any_phase_plans(&sets, thr),
+        phases: study.phase_criterion,
+        worst_phase,
+        exact_plans,
         tolerance_amplitudes: study.tolerance_curve_amplitudes(),
         sets,
         other_sets,

@@ -1,8 +1,9 @@
 //! The drum-winder design (docs/model.md §12, eqs. (58)–(60)): the cheapest
 //! change of head-sheave position, maximum speed and wobble tolerance that
 //! keeps both spans, in both directions, under the threshold with all
-//! orders together at the study's phases, the rope-tension criteria and
-//! the fleet angle as constraints.
+//! orders together at the phases of `criteria.phases` (the worst, by the
+//! span envelope, or the study's), the rope-tension criteria and the fleet
+//! angle as constraints.
 //!
 //! **Structure used.** The spans are transverse-only (the study must have
 //! `vertical.longitudinal_modes = 0`), so a response is linear in the wobble:
@@ -83,7 +84,9 @@ fn key(s: &Study, span: SpanKind, direction: Direction) -> Key {
 }
 
 /// Maximum |w(l/2)| [mm] per mm of the largest amplitude: one cycle of
-/// `span` in `direction`, all orders together at the study's phases.
+/// `span` in `direction`, all orders together at their worst phases under
+/// the worst-phase criterion (one integration of the 2M forcing columns),
+/// else at the study's phases.
 fn run_one(s: &Study, span: SpanKind, direction: Direction) -> Result<f64> {
     let own = s.in_direction(direction);
     let unit = own.derived([Revision::ScaleAmplitudes(1e-3 / top_amplitude(&own))])?;
@@ -91,15 +94,21 @@ fn run_one(s: &Study, span: SpanKind, direction: Direction) -> Result<f64> {
         payload: unit.payload_range.0,
         orders: unit.active_orders(),
     };
-    simulate_span(&unit, &case, span, None, false)
-        .map(|r| r.max_abs_midspan * 1e3)
-        .map_err(|e| match e {
-            Error::Simulation { time_s, reason } => Error::Simulation {
-                time_s,
-                reason: format!("{} {}: {reason}", span.name(), direction.name()),
-            },
-            other => other,
-        })
+    let max = match unit.phase_criterion {
+        crate::study::PhaseCriterion::Worst => {
+            crate::solve::span_envelope::simulate_span_envelope(&unit, &case, span, None).map(|e| e.worst.max)
+        }
+        crate::study::PhaseCriterion::Study => {
+            simulate_span(&unit, &case, span, None, false).map(|r| r.max_abs_midspan)
+        }
+    };
+    max.map(|m| m * 1e3).map_err(|e| match e {
+        Error::Simulation { time_s, reason } => Error::Simulation {
+            time_s,
+            reason: format!("{} {}: {reason}", span.name(), direction.name()),
+        },
+        other => other,
+    })
 }
 
 impl Criterion {
@@ -552,7 +561,7 @@ pub fn design_text(d: &Design) -> String {
     }
     parts.push(format!("v_max = {:.2} m/s", d.max_speed_m_per_s));
     if let Some(b) = d.tolerance_mm {
-        parts.push(format!("B = {b:.2} mm per order"));
+        parts.push(format!("B = {} mm per order", crate::output::floor_text(b, 2)));
     }
     parts.join(", ")
 }
@@ -677,8 +686,9 @@ pub fn evaluation_verdicts(study: &Study, threshold_mm: f64, e: &Evaluation) -> 
         .map_or(String::new(), |m| format!(", {} {}", m.span.name(), m.direction.name()));
     let v = super::design::evaluated_amplitude(
         format!(
-            "worst of both spans and directions ≤ {} mm (all orders together, the study's phases)",
-            crate::output::num(threshold_mm)
+            "worst of both spans and directions ≤ {} mm (all orders together, {})",
+            crate::output::num(threshold_mm),
+            super::labels::phases_text(study)
         ),
         threshold_mm,
         e,

@@ -14,6 +14,7 @@ pub fn preload_curve(
     limits_kn: &[RefLine],
     threshold: f64,
     chosen: Option<f64>,
+    criterion: &str,
 ) -> Figure {
     let vlines: Vec<RefLine> = chosen
         .map(|p| RefLine {
@@ -24,11 +25,11 @@ pub fn preload_curve(
         .collect();
     stacked(vec![
         Panel {
-            title: "worst case over the operating loads against added preload".into(),
+            title: format!("worst case over the operating loads against added preload ({criterion})"),
             x_label: "added preload [kg]".into(),
-            y_label: "max midspan [mm]".into(),
+            y_label: "worst case on the criterion [mm]".into(),
             series: vec![Series {
-                label: "worst case".into(),
+                label: format!("worst case: {criterion}"),
                 points: worst.to_vec(),
                 color: 0,
                 dashed: false,

@@ -47,18 +47,35 @@ fn xy(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
 /// Max |midspan| against load for one order, one curve per amplitude,
 /// with the threshold and the operating load range (P16 Figs. 10–12).
 pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
+    let criterion = crate::analysis::criterion::Criterion::of(study);
+    let judged = crate::analysis::criterion::judged_amplitude(study);
+    let is_judged = |a: f64| (a - judged).abs() <= 1e-9 * judged;
+    // The other amplitudes first (dashed), the governing criterion's last,
+    // solid, on top.
+    let mut amplitudes: Vec<(usize, f64)> = study.sweep.amplitudes.iter().copied().enumerate().collect();
+    amplitudes.sort_by_key(|&(_, a)| is_judged(a));
     let mut series = Vec::new();
-    for (i, &a) in study.sweep.amplitudes.iter().enumerate() {
+    let mut top: f64 = 0.0;
+    for (i, a) in amplitudes {
+        let mine = is_judged(a);
+        let start = series.len();
         let points: Vec<(f64, f64)> = rows
             .iter()
             .filter(|r| r.order == order && (r.amplitude_mm - a * 1e3).abs() < 1e-9)
             .filter_map(|r| r.max_abs_midspan_mm.map(|m| (r.load_kg, m)))
             .collect();
         series.push(Series {
-            label: format!("A = {} mm", crate::output::num(a * 1e3)),
+            label: if mine {
+                format!(
+                    "A = {} mm: the governing criterion's amplitude",
+                    crate::output::num(a * 1e3)
+                )
+            } else {
+                format!("A = {} mm", crate::output::num(a * 1e3))
+            },
             points,
             color: i,
-            dashed: false,
+            dashed: !mine,
         });
         // The worst over the random-phase samples of the combined case.
         if order == "all" && study.sweep.phase_samples > 0 {
@@ -103,6 +120,12 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
                 dashed: true,
             });
         }
+        if mine {
+            top = series[start..]
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.1))
+                .fold(top, f64::max);
+        }
     }
     let worst = study.phase_criterion == crate::study::PhaseCriterion::Worst;
     let what = match order {
@@ -115,9 +138,10 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
     Figure {
         panels: vec![Panel {
             title: format!(
-                "{}: max catenary midspan amplitude, {what} ({})",
+                "{}: max catenary midspan amplitude, {what} ({}; {})",
                 study.name,
-                study.tension_law.label()
+                study.tension_law.label(),
+                criterion.short()
             ),
             x_label: "hoisting load [kg]".into(),
             y_label: "max |y(Lc/2)| [mm]".into(),
@@ -132,7 +156,9 @@ pub fn load_sweep(study: &Study, rows: &[LoadRow], order: &str) -> Figure {
                 study.payload_range.1,
                 "operating load range".into(),
             )),
-            y_range: None,
+            // Scaled to the governing amplitude's curve and the threshold;
+            // larger amplitudes (tolerance curves) run off the top.
+            y_range: (top > 0.0).then(|| (0.0, 1.15 * top.max(study.amplitude_threshold * 1e3))),
             ..Default::default()
         }],
         width: W,
@@ -264,6 +290,15 @@ pub fn resonance_map(study: &Study, map: &ResonanceMap) -> Figure {
                 y_label: "frequency [Hz]".into(),
                 series: by_load,
                 hlines: hl,
+                // The crossings the report tabulates, marked where they are.
+                vlines: crossings(map, "load", |c| {
+                    format!(
+                        "order {} × f{}: {} kg",
+                        c.order,
+                        c.mode,
+                        crate::output::num(c.value.round())
+                    )
+                }),
                 x_band: Some((
                     study.payload_range.0,
                     study.payload_range.1,
@@ -279,16 +314,37 @@ pub fn resonance_map(study: &Study, map: &ResonanceMap) -> Figure {
                 x_label: "maximum hoisting speed [m/s]".into(),
                 y_label: "frequency [Hz]".into(),
                 series: by_speed,
-                vlines: vec![RefLine {
+                vlines: std::iter::once(RefLine {
                     at: study.profile.max_speed,
                     label: "design speed".into(),
-                }],
+                })
+                .chain(crossings(map, "speed", |c| {
+                    format!("order {} × f{}: {:.2} m/s", c.order, c.mode, c.value)
+                }))
+                .collect(),
                 ..Panel::default()
             },
         ],
         width: W,
         height: 1000,
     }
+}
+
+/// The crossings of the map on `axis` ("load" or "speed") as vertical
+/// lines labelled by `label`.
+fn crossings(
+    map: &ResonanceMap,
+    axis: &str,
+    label: impl Fn(&crate::sweep::resonance::Crossing) -> String,
+) -> Vec<RefLine> {
+    map.crossings
+        .iter()
+        .filter(|c| c.axis == axis)
+        .map(|c| RefLine {
+            at: c.value,
+            label: label(c),
+        })
+        .collect()
 }
 
 /// Midspan displacement against time (P16 Figs. 17–18), one panel per case.

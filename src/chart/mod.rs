@@ -14,6 +14,7 @@ use std::sync::Once;
 
 pub mod design;
 pub mod figures;
+pub mod tolerance;
 pub mod uncertainty;
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");

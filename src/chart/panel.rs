@@ -409,7 +409,14 @@ where
         };
         chart.draw_series(DashedLineSeries::new(vec![(x0, l.at), (x1, l.at)], dash, gap, style))?;
     }
-    for l in &p.vlines {
+    // Labels left to right, each in the highest row where it does not run
+    // into the label before it (their width estimated at 7.5 px a character).
+    let px = chart.plotting_area().dim_in_pixel().0.max(1) as f64;
+    let per_char = 7.5 * (x1 - x0) / px;
+    let mut rows: Vec<f64> = Vec::new();
+    let mut sorted: Vec<&super::RefLine> = p.vlines.iter().collect();
+    sorted.sort_by(|a, b| a.at.total_cmp(&b.at));
+    for l in sorted {
         let c = RGBColor(120, 120, 120);
         let style = ShapeStyle {
             color: c.to_rgba(),
@@ -423,9 +430,21 @@ where
             let right = l.at > x0 + 0.8 * (x1 - x0);
             let anchor = Pos::new(if right { HPos::Right } else { HPos::Left }, VPos::Top);
             let dx = 0.006 * (x1 - x0) * if right { -1.0 } else { 1.0 };
+            let width = l.label.chars().count() as f64 * per_char;
+            let (start, end) = if right {
+                (l.at + dx - width, l.at)
+            } else {
+                (l.at, l.at + dx + width)
+            };
+            let row = rows.iter().position(|&edge| edge < start).unwrap_or(rows.len());
+            if row == rows.len() {
+                rows.push(end);
+            } else {
+                rows[row] = end;
+            }
             chart.draw_series(std::iter::once(Text::new(
                 l.label.clone(),
-                (l.at + dx, y1 - 0.03 * (y1 - y0)),
+                (l.at + dx, y1 - (0.03 + 0.06 * row as f64) * (y1 - y0)),
                 ("sans-serif", 14).into_font().color(&RGBColor(60, 60, 60)).pos(anchor),
             )))?;
         }

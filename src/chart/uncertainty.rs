@@ -52,23 +52,31 @@ pub fn add_bands(panel: &mut Panel, b: &Bands) {
         upper: pts(|s| s.p95_mm),
         color: 7,
     });
-    panel.series.push(Series {
-        label: "study's values, largest row per band load".into(),
-        points: b
-            .bands
-            .iter()
-            .zip(&b.nominal.worst_mm)
-            .filter_map(|(x, w)| w.map(|w| (x.load_kg, w)))
-            .collect(),
-        color: 5,
-        dashed: false,
-    });
-    panel.series.push(Series {
-        label: "median of the samples".into(),
-        points: pts(|s| s.p50_mm),
-        color: 7,
-        dashed: true,
-    });
+    // Under the sweep's own lines: the governing criterion's curve is
+    // drawn last, on top (`figures::load_sweep`).
+    panel.series.insert(
+        0,
+        Series {
+            label: "study's values, largest row per band load".into(),
+            points: b
+                .bands
+                .iter()
+                .zip(&b.nominal.worst_mm)
+                .filter_map(|(x, w)| w.map(|w| (x.load_kg, w)))
+                .collect(),
+            color: 5,
+            dashed: false,
+        },
+    );
+    panel.series.insert(
+        1,
+        Series {
+            label: "median of the samples".into(),
+            points: pts(|s| s.p50_mm),
+            color: 7,
+            dashed: true,
+        },
+    );
 }
 
 /// The probability that the worst-case amplitude exceeds the threshold,

@@ -33,10 +33,8 @@ pub fn run(path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<Outcome> {
         j.finish()?;
     }
     super::print_verdicts(result.verdicts(), quiet);
-    if let (Analysis::Friction(r), false) = (&result, quiet)
-        && let Some(d) = &r.design
-    {
-        for rec in hoist::report::criteria::recommendations(d) {
+    if let (Analysis::Friction(r), false) = (&result, quiet) {
+        for rec in &r.recommendations {
             eprintln!(
                 "recommended design change at {} mm: {} ({}; criterion: {})",
                 hoist::output::num(rec.threshold_mm),

@@ -18,9 +18,11 @@ pub struct Args {
     /// Payload [kg]; default: the study's full payload.
     #[arg(long, allow_hyphen_values = true)]
     pub load_kg: Option<f64>,
-    /// Wobble order to apply (1, 2, 3, …) or `all` for the combined excitation Σ A_m sin(mθ).
-    #[arg(long, default_value = "all")]
-    pub order: OrderChoice,
+    /// Wobble order to apply (1, 2, 3, …), `all` for the combined excitation Σ A_m sin(mθ) at the
+    /// study's phases, or `worst` for all orders at their worst phases; default: the study's
+    /// criterion (`worst` under `criteria.phases = "worst"`, else `all`).
+    #[arg(long)]
+    pub order: Option<OrderChoice>,
     /// Amplitude [mm] of the chosen order (with `all`: of every order); default: the study's.
     #[arg(long, allow_hyphen_values = true)]
     pub amplitude_mm: Option<f64>,
@@ -50,7 +52,17 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         .map(|a| non_negative_arg("--amplitude-mm", a))
         .transpose()?
         .map(|a| a * 1e-3);
-    let orders = study.orders_for(args.order, amplitude)?;
+    let choice = args.order.unwrap_or(match study.phase_criterion {
+        // The friction hoist's vertical rope is coupled to its longitudinal
+        // field and judged at the study's phases only.
+        hoist::study::PhaseCriterion::Worst
+            if study.kind == hoist::study::HoistKind::DrumWinder || args.span == SpanKind::Catenary =>
+        {
+            OrderChoice::Worst
+        }
+        _ => OrderChoice::All,
+    });
+    let orders = study.orders_for(choice, amplitude)?;
     if orders.is_empty() {
         return Err(Error::Usage {
             option: "--amplitude-mm".into(),
@@ -73,7 +85,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         None => study,
     };
     let dir = super::out_dir(&args.out, &study);
-    let order = args.order.to_string();
+    let order = choice.to_string();
     if !quiet {
         eprintln!(
             "simulating one {} cycle of the {} span at {} kg, {}…",
@@ -84,7 +96,7 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         );
     }
     let bar = super::progress::Bar::new(quiet);
-    let (mut summary, result) = match simulate(&study, &case, args.order, args.span, &bar) {
+    let (mut summary, result) = match simulate(&study, &case, choice, args.span, &bar) {
         Ok(r) => r,
         // A diverging run is a FAIL of the amplitude criterion (exit 1), as
         // a case that cannot be simulated is in `hoist run`.

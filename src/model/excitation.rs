@@ -88,11 +88,26 @@ impl std::fmt::Display for OrderChoice {
     }
 }
 
+/// Orders in words: "order 2 alone", "orders 1, 3 each alone" or, with
+/// `combined`, "orders 1, 2, 3 each alone and all together".
+pub fn orders_text(orders: &[u32], combined: bool) -> String {
+    let list: Vec<String> = orders.iter().map(u32::to_string).collect();
+    match (orders.len(), combined) {
+        (1, _) => format!("order {} alone", list[0]),
+        (_, true) => format!("orders {} each alone and all together", list.join(", ")),
+        _ => format!("orders {} each alone", list.join(", ")),
+    }
+}
+
 /// An order label of the result files (`2`, `all`, `worst`, `all#3`) in
 /// words for reports and the terminal: "order 2", "all orders at their
 /// worst phases", "all orders at the study's phases", "all orders, random
 /// phase set 3".
 pub fn order_words(label: &str) -> String {
+    // A worst-rope row of a tension deviation (`…/rope`).
+    if let Some(base) = label.strip_suffix("/rope") {
+        return format!("{}, worst rope", order_words(base));
+    }
     match label {
         "worst" => "all orders at their worst phases".into(),
         "all" => "all orders at the study's phases".into(),

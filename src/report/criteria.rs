@@ -2,11 +2,9 @@
 //! verdicts, the rope-tension section with the rule provenance, and the
 //! design-search section.
 
-use crate::analysis::design::{DesignResult, DesignSearches};
+use crate::analysis::design::DesignSearches;
 use crate::analysis::{Outcome, Status, TensionSection, Verdict, status_text};
 use crate::limits::SafetySource;
-use crate::optimize::design::DesignStatus;
-use crate::optimize::preload::PreloadStatus;
 use crate::output::num;
 use crate::study::Study;
 use std::fmt::Write as _;
@@ -195,9 +193,20 @@ fn orders_text(orders: &[u32], combined: bool) -> String {
 
 /// The summary row with the recommended design change, and the "Design
 /// optimisation" section.
-pub fn design_section(s: &DesignSearches) -> (String, String) {
-    let mut o = String::from(
-        "\n## Design optimisation\n\nThe amplitude criterion of the searches is the worst case over the operating load range of the criterion orders (each alone, and all together when no orders are chosen), at the study's wobble amplitude; the tension criteria are those of the summary, evaluated again for each design (docs/model.md §12). Statuses are values: already feasible, converged, iteration limit, infeasible within bounds.\n",
+pub fn design_section(s: &DesignSearches, rec: &[crate::analysis::recommend::Recommendation]) -> (String, String) {
+    let judged = match &s.narrowed {
+        None => format!(
+            "the study's governing criterion ({}) at each threshold searched",
+            s.criterion.what()
+        ),
+        Some(n) => format!(
+            "narrowed to {}, a stated exception: the governing criterion judges {}, so these changes do not address it",
+            n.text(),
+            s.criterion.what()
+        ),
+    };
+    let mut o = format!(
+        "\n## Design optimisation\n\nThe amplitude criterion of the searches is the worst case over the operating load range of {judged}; the tension criteria are those of the summary, evaluated again for each design (docs/model.md §12). Statuses are values: already feasible, converged, iteration limit, infeasible within bounds.\n",
     );
     if !s.preload.is_empty() {
         let _ = writeln!(
@@ -261,31 +270,20 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
         }
         o.push_str(&charts);
     }
-    let rec = recommendations(s);
-    let row = if rec.is_empty() {
-        String::new()
-    } else {
-        let text: Vec<String> = rec
-            .iter()
-            .map(|r| format!("{} mm: {} ({})", num(r.threshold_mm), r.change, r.status))
-            .collect();
-        format!(
-            "| recommended design change | – | {}; criterion of the searches: {} (details under *Design optimisation*) |\n",
-            text.join("; "),
-            rec[0].criterion
-        )
-    };
+    let row = recommendation_row(s, rec);
     if !rec.is_empty() {
         let mut table = String::from(
-            "\n### Recommended design change\n\nOne change per threshold: the cheapest passing answer of the searches below by the study's cost weights (a preload alone costs w_p·Δp/1000 kg), with the status of the search that found it. The other answers are alternatives.\n\n| threshold [mm] | recommended change | status | criterion of the searches |\n|---:|---|---|---|\n",
+            "\n### Recommended design change\n\nOne change per threshold: the cheapest passing answer of the searches below by the study's cost weights (a preload alone costs w_p·Δp/1000 kg), with the status of the search that found it and the margin it keeps on the searches' criterion. The first row answers the study's question (its own threshold on the governing criterion); the other rows answer other questions and say which. The other answers of the searches are alternatives.\n\n| threshold [mm] | recommended change | status | worst [mm] | margin [mm] | criterion of the searches |\n|---:|---|---|---:|---:|---|\n",
         );
-        for r in &rec {
+        for r in rec {
             let _ = writeln!(
                 table,
-                "| {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} |",
                 num(r.threshold_mm),
                 r.change,
                 r.status,
+                opt(r.worst_mm, 2),
+                r.margin_mm.map_or("–".into(), |m| format!("{m:+.2}")),
                 r.criterion
             );
         }
@@ -295,131 +293,57 @@ pub fn design_section(s: &DesignSearches) -> (String, String) {
     (row, o)
 }
 
-/// One threshold's recommended design change.
-pub struct Recommendation {
-    /// The amplitude threshold Y_thr the change is for [mm].
-    pub threshold_mm: f64,
-    /// The change in words ("add 4108 kg preload to each conveyance").
-    pub change: String,
-    /// How the search that found it ended, in words.
-    pub status: String,
-    /// The amplitude criterion of the searches, in words.
-    pub criterion: String,
-}
-
-/// The orders a search judged, in words.
-fn criterion_words(orders: &[u32], combined: bool) -> String {
-    let list: Vec<String> = orders.iter().map(u32::to_string).collect();
-    match (orders.len(), combined) {
-        (1, _) => format!("order {} alone (`design.orders`)", list[0]),
-        (_, true) => format!("orders {} each alone and all together", list.join(", ")),
-        _ => format!("orders {} each alone (`design.orders`)", list.join(", ")),
+/// The summary row of the recommended design change: the answer at the
+/// study's threshold on the governing criterion, with its margin and its
+/// study file, then the other thresholds' answers, each named as such.
+fn recommendation_row(s: &DesignSearches, rec: &[crate::analysis::recommend::Recommendation]) -> String {
+    use crate::analysis::recommend::Outcome;
+    if rec.is_empty() {
+        return String::new();
     }
-}
-
-/// Per threshold: no change when the baseline passes; else the cheaper of
-/// the smallest passing preload and the multi-variable design (feasible
-/// and confirmed), by the study's cost weights.
-pub fn recommendations(s: &DesignSearches) -> Vec<Recommendation> {
-    let mut thresholds: Vec<f64> = s
-        .preload
-        .iter()
-        .map(|p| p.threshold_mm)
-        .chain(s.design.iter().map(|d| d.threshold_mm))
-        .collect();
-    thresholds.sort_by(f64::total_cmp);
-    thresholds.dedup();
-    let criterion = s
-        .preload
-        .first()
-        .map(|p| criterion_words(&p.orders, p.combined))
-        .unwrap_or_else(|| "the searches' orders (see below)".into());
-    thresholds
-        .into_iter()
-        .map(|t| {
-            let rec = |change: String, status: String| Recommendation {
-                threshold_mm: t,
-                change,
-                status,
-                criterion: criterion.clone(),
-            };
-            let none_needed = || {
-                rec(
-                    "none: the study's design already passes".into(),
-                    "already feasible".into(),
-                )
-            };
-            let confirmed = |d: &DesignResult| d.confirmation.as_ref().is_none_or(|c| c.within_threshold);
-            let preload = s.preload.iter().find(|p| p.threshold_mm == t);
-            let design = s.design.iter().find(|d| d.threshold_mm == t);
-            let mut options: Vec<(f64, String, String)> = Vec::new();
-            if let Some(p) = preload {
-                match (p.status, p.added_preload_kg) {
-                    (PreloadStatus::AlreadyFeasible, Some(_)) => return none_needed(),
-                    (PreloadStatus::Converged, Some(kg)) => options.push((
-                        s.design_cost.per_tonne_preload * kg / 1000.0,
-                        format!("add {kg:.0} kg preload to each conveyance"),
-                        "preload search converged".into(),
-                    )),
-                    _ => {}
-                }
-            }
-            if preload.is_none()
-                && let Some(d) = design
-                && d.status == DesignStatus::AlreadyFeasible
-                && confirmed(d)
-            {
-                return none_needed();
-            }
-            if let Some(d) = design
-                && let Some(b) = &d.best
-                && d.status != DesignStatus::InfeasibleWithinBounds
-                && confirmed(d)
-            {
-                let status = match d.status {
-                    DesignStatus::IterationLimit => {
-                        "design search stopped at its iteration limit: a cheaper design may exist".to_string()
-                    }
-                    other => format!("design search {}", status_text(&other)),
-                };
-                options.push((
-                    b.cost,
-                    format!(
-                        "preload +{:.0} kg, L_c = {:.2} m, v = {:.2} m/s (cost J = {:.3})",
-                        b.design.added_preload_kg, b.design.catenary_length_m, b.design.max_speed_m_per_s, b.cost
-                    ),
-                    status,
-                ));
-            }
-            if let Some((_, change, status)) = options.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)) {
-                return rec(change, status);
-            }
-            // Why none: the design's failed confirmation, else a binding constraint.
-            let unconfirmed = design.and_then(|d| {
-                d.confirmation
-                    .as_ref()
-                    .filter(|c| !c.within_threshold)
-                    .map(|c| match (c.worst_case_mm, &c.error) {
-                        (Some(w), _) => format!(
-                            "the design search's answer reaches {w:.2} mm > {} mm on the sweep's finer load grid",
-                            num(t)
-                        ),
-                        (None, Some(e)) => format!("the design search's answer could not be confirmed: {e}"),
-                        (None, None) => "the design search's answer could not be confirmed".into(),
-                    })
-            });
-            let status = if unconfirmed.is_some() {
-                "design not confirmed"
+    let margin = |r: &crate::analysis::recommend::Recommendation| match (r.worst_mm, r.margin_mm) {
+        (Some(w), Some(m)) => format!("; worst {w:.2} mm, margin {m:+.2} mm"),
+        _ => String::new(),
+    };
+    let head = match crate::analysis::recommend::governing(rec) {
+        Some(r) => format!(
+            "{} ({}{}){}",
+            r.change,
+            r.status,
+            margin(r),
+            if r.outcome == Outcome::Change {
+                "; the study with it applied: [`recommended.toml`](recommended.toml)"
             } else {
-                "infeasible within bounds"
-            };
-            let why = unconfirmed
-                .or_else(|| preload.and_then(|p| p.binding_constraint.clone()))
-                .or_else(|| design.and_then(|d| d.binding_constraint.clone()))
-                .unwrap_or_else(|| "see the searches below".into());
-            rec(format!("none found within the bounds ({why})"), status.into())
-        })
-        .collect()
+                ""
+            }
+        ),
+        None => match &s.narrowed {
+            Some(n) => format!(
+                "none for the governing criterion: the searches judge {} only, so their changes do not address it",
+                n.text()
+            ),
+            None => format!(
+                "none for the governing criterion: no search at the study's threshold {} mm",
+                num(s.criterion.threshold_mm)
+            ),
+        },
+    };
+    let others: Vec<String> = rec
+        .iter()
+        .filter(|r| !r.governing)
+        .map(|r| format!("{} mm: {} ({})", num(r.threshold_mm), r.change, r.status))
+        .collect();
+    format!(
+        "| recommended design change | – | {head}{} (details under *Design optimisation*) |\n",
+        if others.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ". Not the study's question (other thresholds or orders, see the table): {}",
+                others.join("; ")
+            )
+        }
+    )
 }
 
 /// How the preload scans ran, in words.

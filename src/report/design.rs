@@ -46,7 +46,7 @@ fn tension_lines(study: &Study, baseline: &TensionCheck) -> Vec<RefLine> {
 }
 
 /// The curve CSV and chart of one preload search.
-fn write_preload(dir: &Path, study: &Study, p: &PreloadResult) -> Result<()> {
+fn write_preload(dir: &Path, study: &Study, p: &PreloadResult, criterion: &str) -> Result<()> {
     let mut csv = Csv::new(&[
         "added_preload_kg",
         "worst_case_mm",
@@ -82,6 +82,7 @@ fn write_preload(dir: &Path, study: &Study, p: &PreloadResult) -> Result<()> {
             &tension_lines(study, &p.tension_before),
             p.threshold_mm,
             p.added_preload_kg,
+            criterion,
         ),
         dir,
         &stem,
@@ -143,8 +144,14 @@ fn write_design(dir: &Path, d: &DesignResult) -> Result<()> {
 
 /// The curve, history and chart files of the design searches.
 pub fn write_searches(dir: &Path, study: &Study, s: &DesignSearches) -> Result<()> {
+    // What the curve's worst case judges: the governing criterion, or the
+    // orders a `design.orders` narrowing leaves.
+    let criterion = match &s.narrowed {
+        None => s.criterion.short(),
+        Some(n) => format!("{} (not the governing criterion)", n.text()),
+    };
     for p in &s.preload {
-        write_preload(dir, study, p)?;
+        write_preload(dir, study, p, &criterion)?;
     }
     for d in &s.design {
         write_design(dir, d)?;
@@ -152,8 +159,69 @@ pub fn write_searches(dir: &Path, study: &Study, s: &DesignSearches) -> Result<(
     Ok(())
 }
 
+/// `recommended.toml`: the study with the recommended change applied, when
+/// the searches found one for the governing criterion (an older file is
+/// removed otherwise, so a folder never shows another run's answer).
+pub fn write_recommended(
+    dir: &Path,
+    study: &Study,
+    s: &DesignSearches,
+    recs: &[crate::analysis::recommend::Recommendation],
+) -> Result<()> {
+    let path = dir.join(RECOMMENDED);
+    let rec = crate::analysis::recommend::governing(recs);
+    let Some((r, d)) = rec.and_then(|r| r.design.as_ref().map(|d| (r, d))) else {
+        if path.exists() {
+            std::fs::remove_file(&path).map_err(|e| crate::Error::Io {
+                path: path.clone(),
+                source: e,
+            })?;
+        }
+        return Ok(());
+    };
+    let text = std::fs::read_to_string(&study.source).map_err(|e| crate::Error::Io {
+        path: study.source.clone(),
+        source: e,
+    })?;
+    let header = vec![
+        format!(
+            "The recommended design of study {} ({}), written by hoist {} (`hoist run`).",
+            study.name,
+            study.source.display(),
+            env!("CARGO_PKG_VERSION")
+        ),
+        format!("Change: {} ({}).", r.change, r.status),
+        format!("It answers {}.", s.criterion.title()),
+        match (r.worst_mm, r.margin_mm) {
+            (Some(w), Some(m)) => format!(
+                "Worst case of the searches at this design: {w:.2} mm, margin {m:+.2} mm to {} mm.",
+                num(r.threshold_mm)
+            ),
+            _ => "The searches give no worst case at this design.".into(),
+        },
+        "Check it the way the report does: hoist run on this file judges the same criterion; changed lines say what they replace."
+            .into(),
+    ];
+    let change = crate::study::edit::Change {
+        added_preload_kg: d.added_preload_kg,
+        catenary_length_m: d.catenary_length_m,
+        max_speed_m_per_s: d.max_speed_m_per_s,
+    };
+    let out = crate::study::edit::with_design(&text, study, &change, &header)?;
+    write_atomic(&path, out.as_bytes())
+}
+
+/// The file name of the recommended design's study file.
+pub const RECOMMENDED: &str = "recommended.toml";
+
 /// `optimization.json` of `hoist run`: the tensions and the searches.
-pub fn write_run_json(dir: &Path, study: &StudyInfo, tension: &TensionSection, s: &DesignSearches) -> Result<()> {
+pub fn write_run_json(
+    dir: &Path,
+    study: &StudyInfo,
+    tension: &TensionSection,
+    s: &DesignSearches,
+    recs: &[crate::analysis::recommend::Recommendation],
+) -> Result<()> {
     let json = serde_json::json!({
         "engine_version": study.engine_version,
         "study": study.name,
@@ -165,6 +233,9 @@ pub fn write_run_json(dir: &Path, study: &StudyInfo, tension: &TensionSection, s
             "weights": s.design_cost,
         },
         "design": s.design,
+        "criterion": s.criterion,
+        "narrowed": s.narrowed,
+        "recommendations": recs,
     });
     write_atomic(
         &dir.join("optimization.json"),

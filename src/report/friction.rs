@@ -96,10 +96,56 @@ pub fn summary_json(study: &Study, run: &FrictionRun) -> serde_json::Value {
         "failed_cases": run.cases.iter().filter(|r| r.summary.is_none()).count(),
         "cases_above_threshold": run.cases.iter().filter(|r| r.summary.as_ref().is_some_and(|s| s.exceeds_threshold)).count(),
         "convergence": run.convergence,
+        "convergence_case": run.convergence_case,
+        "criterion": run.criterion,
+        "remedies": run.remedies,
+        "tolerance_specification": run.specification,
+        "tolerance_specification_error": run.specification_error,
+        "recommendation": crate::analysis::recommend::governing(&run.recommendations),
         "published": super::published_json(study, |q| engine_value(run, q)),
         "verdicts": run.verdicts,
         "outcome": crate::analysis::Outcome::of(&run.verdicts),
     })
+}
+
+/// The *Sources' remedies* section: each `[[reference.remedy]]` on the
+/// source's criterion and on the governing one (a reproduction, not the
+/// recommendation).
+fn remedies_md(rs: &[crate::analysis::remedy::RemedyResult]) -> String {
+    let mut o = String::new();
+    if rs.is_empty() {
+        return o;
+    }
+    let mm = |v: Option<f64>| v.map_or("–".into(), |v| format!("{v:.2}"));
+    let _ = writeln!(
+        o,
+        "\n## Reproduction of the sources' remedies\n\nA source's own design change, judged on the source's criterion and on this study's governing criterion, each the worst case over the operating range. A reproduction, not the recommendation: the recommended change is the one the searches find on the governing criterion (*Design optimisation*).\n\n| source | remedy | source's criterion | before → after [mm] | governing criterion before → after [mm] | governing verdict |\n|---|---|---|---:|---:|---|"
+    );
+    for r in rs {
+        let trend = match r.governing_mm {
+            [Some(a), Some(b)] if b > a => format!(" (worse by {:.2} mm)", b - a),
+            [Some(a), Some(b)] if b < a => format!(" (better by {:.2} mm)", a - b),
+            _ => String::new(),
+        };
+        let verdict = match (&r.error, r.passes_governing()) {
+            (Some(e), _) => format!("could not run: {e}"),
+            (None, true) => format!("✔ within {} mm{trend}", num(r.threshold_mm)),
+            (None, false) => format!("✘ above {} mm{trend}", num(r.threshold_mm)),
+        };
+        let _ = writeln!(
+            o,
+            "| {} | +{} kg preload on both conveyances: {} | {} | {} → {} | {} → {} | {verdict} |",
+            r.remedy.source,
+            num(r.remedy.added_preload_kg),
+            r.remedy.description,
+            r.source_criterion,
+            mm(r.source_mm[0]),
+            mm(r.source_mm[1]),
+            mm(r.governing_mm[0]),
+            mm(r.governing_mm[1]),
+        );
+    }
+    o
 }
 
 /// The Markdown report.
@@ -113,9 +159,14 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     let (design_row, design_md) = run
         .design
         .as_ref()
-        .map(super::criteria::design_section)
+        .map(|d| super::criteria::design_section(d, &run.recommendations))
         .unwrap_or_default();
-    o.push_str(&super::criteria::summary(&run.verdicts, &design_row));
+    let tolerance_row =
+        super::specification::summary_row(run.specification.as_ref(), run.specification_error.as_deref());
+    o.push_str(&super::criteria::summary(
+        &run.verdicts,
+        &format!("{tolerance_row}{design_row}"),
+    ));
     o.push_str(&super::inputs_section(study));
     o.push_str(&super::criteria::tension_section(study, &run.tension));
     o.push_str(&super::published_section(study, |q| engine_value(run, q)));
@@ -194,15 +245,17 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
         let r = &run.cases[g.index];
         let _ = writeln!(
             o,
-            "\nThe time history of the governing case is in `{}`; all cases are in `cases.csv` and `summary.json`.",
+            "\nThe time history of the largest analysis case is in `{}`; all cases are in `cases.csv` and `summary.json`.",
             governing_name(r)
         );
     }
-    if let (Some(c), Some(g)) = (&run.convergence, &run.governing) {
+    if let (Some(c), Some(g)) = (&run.convergence, &run.convergence_case) {
         let _ = writeln!(
             o,
-            "\n## Convergence\n\nThe governing case ({}) run again with twice the modes and a tenth of the tolerance (docs/model.md eq. (47), limit {} %):\n\n| setting | max midspan [mm] | change |\n|---|---|---|\n| N = {}, rtol = {:e} | {:.4} | – |\n| N = {} | {:.4} | {:.3} % |\n| rtol = {:e} | {:.4} | {:.3} % |",
-            run.cases[g.index].label(),
+            "\n## Convergence\n\nThe case with the smallest margin on the governing criterion ({}; {:.2} mm there{}) run again with twice the modes and a tenth of the tolerance (docs/model.md eq. (47), limit {} %):\n\n| setting | max midspan [mm] | change |\n|---|---|---|\n| N = {}, rtol = {:e} | {:.4} | – |\n| N = {} | {:.4} | {:.3} % |\n| rtol = {:e} | {:.4} | {:.3} % |",
+            g.case,
+            g.max_mm,
+            g.note.as_ref().map_or(String::new(), |n| format!("; {n}")),
             num(c.limit * 100.0),
             c.base.modes,
             c.base.rtol,
@@ -235,6 +288,12 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
         o.push_str(&super::sweep::robustness(study, s));
         o.push_str(&super::sweep::markdown(study, s));
     }
+    o.push_str(&super::specification::section(
+        &study.name,
+        run.specification.as_ref(),
+        run.specification_error.as_deref(),
+    ));
+    o.push_str(&remedies_md(&run.remedies));
     o.push_str(&design_md);
     o.push_str(&super::sources(study));
     o
@@ -258,9 +317,17 @@ pub fn write(dir: &Path, study: &Study, run: &FrictionRun, started_unix_s: f64) 
     if let Some(s) = &run.sweep {
         super::sweep::write_rest(dir, study, s, true)?;
     }
+    if let Some(t) = &run.specification {
+        crate::chart::write(
+            &crate::chart::tolerance::equal_tolerance(&study.name, t),
+            dir,
+            super::specification::CHART,
+        )?;
+    }
     if let Some(d) = &run.design {
         super::design::write_searches(dir, study, d)?;
-        super::design::write_run_json(dir, &run.study, &run.tension, d)?;
+        super::design::write_recommended(dir, study, d, &run.recommendations)?;
+        super::design::write_run_json(dir, &run.study, &run.tension, d, &run.recommendations)?;
     }
     let docs = super::Documents {
         summary: summary_json(study, run),

@@ -173,7 +173,15 @@ pub fn summary_json(study: &Study, run: &WinderRun) -> serde_json::Value {
         "study_sha256": run.study.sha256,
         "amplitude_threshold_mm": thr * 1e3,
         "rope_spacing_mm": d * 1e3,
-        "spans_above_threshold": run.sets.iter().filter(|s| s.combined.max_abs_midspan > thr).count(),
+        // The governing maxima: at the worst phases under that criterion.
+        "phases": run.phases,
+        "spans_above_threshold": if run.worst_phase.is_empty() {
+            run.sets.iter().filter(|s| s.combined.max_abs_midspan > thr).count()
+        } else {
+            run.worst_phase.iter().filter(|w| w.worst_mm > thr * 1e3).count()
+        },
+        "worst_phase": run.worst_phase,
+        "exact_plans": run.exact_plans,
         "converged": run.convergence.iter().all(|c| c.passes),
         "results": results,
         "any_phase_tolerances": run.any_phase.iter().map(any_phase_json).collect::<Vec<_>>(),
@@ -198,10 +206,11 @@ fn any_phase_section(run: &WinderRun) -> String {
                 .tolerances
                 .iter()
                 .map(|&b| {
+                    let t = crate::output::floor_text(b, 2);
                     if b >= TOLERANCE_BOUNDS_MM.1 * (1.0 - 1e-4) {
-                        format!("{b:.2} (upper bound)")
+                        format!("{t} (upper bound)")
                     } else {
-                        format!("{b:.2}")
+                        t
                     }
                 })
                 .collect::<Vec<_>>()
@@ -217,6 +226,99 @@ fn any_phase_section(run: &WinderRun) -> String {
             a.span.name(),
             orders.join(" / "),
             binding.join(", ")
+        );
+    }
+    o
+}
+
+/// *At the worst wobble phase*: the governing criterion of a drum winder
+/// under `criteria.phases = "worst"` — each span and direction at the
+/// phases that maximise it, the admissible equal tolerance and the exact
+/// per-order plan, admissible values rounded down.
+fn worst_phase_section(study: &Study, run: &WinderRun) -> String {
+    let mut o = String::new();
+    if run.worst_phase.is_empty() {
+        return o;
+    }
+    let thr_mm = study.amplitude_threshold * 1e3;
+    let d = study.rope_spacing;
+    let _ = writeln!(
+        o,
+        "\n## At the worst wobble phase (the governing criterion)\n\nThe relative phases of the wobble orders are not known at design time. Both spans are linear in the wobble, so each span in each direction is one integration of its 2M forcing columns (sin and cos of every order at 1 mm), and Σ_m A_m √(S_m² + C_m²) bounds the midpoint for any phases at every instant and is reached at the phases listed (docs/model.md eqs. (51)–(52)). The verdicts, the convergence check and the design search judge these maxima. The admissible equal tolerance B keeps the span under {} for any phases (printed rounded down); the totals, tolerance curves and per-order charts further on are at the study's phases.\n\n| span | direction | all orders, worst phases [mm] | at t [s] | phases [°] | each order alone, worst phase [mm] | all orders, study's phases [mm] | P (d/2) [%] | admissible equal B [mm] |\n|---|---|---:|---:|---|---|---:|---:|---:|",
+        study.threshold_text()
+    );
+    for w in &run.worst_phase {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.2} | {:.2} | {} | {} | {:.2} | {:.2} | {} |",
+            w.span.name(),
+            w.direction.name(),
+            w.worst_mm,
+            w.time_s,
+            w.phases_deg
+                .iter()
+                .map(|p| format!("{p:.0}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            w.per_order_mm
+                .iter()
+                .map(|v| format!("{v:.2}"))
+                .collect::<Vec<_>>()
+                .join(" / "),
+            w.study_mm,
+            distance_proportion(w.worst_mm * 1e-3, d, true),
+            crate::output::floor_text(w.admissible_equal_mm(thr_mm), 2)
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nPer-order tolerances for any phases, exactly (docs/model.md eq. (48b)): Clarabel maximises Σ log B_m subject to Σ_m Z_m(t) B_m ≤ {} mm at the instants found so far in both directions, {} ≤ B_m ≤ {} mm; each round runs both directions' envelopes at the answer and adds the instants that exceed the threshold, until the worst case is within 0.1 %; the answer is then scaled so that the worst case over all phases is the threshold. Equal weights apportion the budget by Σ log B_m (each order's tolerance as large as the others allow); values rounded down; \"(upper bound)\" marks a value the search range, not the rope, limits.\n\n| span | B_m [mm] (orders {}) | worst over all phases [mm] | direction | status |\n|---|---|---:|---|---|",
+        num(thr_mm),
+        num(TOLERANCE_BOUNDS_MM.0),
+        num(TOLERANCE_BOUNDS_MM.1),
+        run.exact_plans.first().map_or(String::new(), |p| p
+            .orders
+            .iter()
+            .map(u32::to_string)
+            .collect::<Vec<_>>()
+            .join(" / "))
+    );
+    for p in &run.exact_plans {
+        let b = if p.tolerances_mm.is_empty() {
+            "–".to_string()
+        } else {
+            p.tolerances_mm
+                .iter()
+                .zip(&p.at_upper_bound)
+                .map(|(&b, &up)| {
+                    let t = crate::output::floor_text(b, 2);
+                    if up { format!("{t} (upper bound)") } else { t }
+                })
+                .collect::<Vec<_>>()
+                .join(" / ")
+        };
+        let solved = !p.tolerances_mm.is_empty();
+        let _ = writeln!(
+            o,
+            "| {} | {b} | {} | {} | {}{} |",
+            p.span.name(),
+            if solved {
+                format!("{:.2}", p.worst_mm)
+            } else {
+                "–".into()
+            },
+            if solved { p.worst_direction.name() } else { "–" },
+            p.status.replace('_', " "),
+            if solved {
+                format!(
+                    " ({} round{}, {} cuts)",
+                    p.rounds,
+                    if p.rounds == 1 { "" } else { "s" },
+                    p.cuts
+                )
+            } else {
+                String::new()
+            }
         );
     }
     o
@@ -242,18 +344,19 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
                 .collect::<Vec<_>>()
                 .join("; "),
             w.admissible_tolerance_mm
-                .map_or("–".into(), |b| format!("{b:.2} mm")),
+                .map_or("–".into(), |b| format!("{} mm", crate::output::floor_text(b, 2))),
             num(w.threshold_mm)
         )
     });
     o.push_str(&super::criteria::summary(&run.verdicts, &design_row));
     o.push_str(&super::inputs_section(study));
     o.push_str(&super::criteria::tension_section(study, &run.tension));
+    o.push_str(&worst_phase_section(study, run));
 
     // Totals
     let _ = writeln!(
         o,
-        "\n## Totals at the study amplitudes\n\nMaximum over the cycle of the midpoint displacement: each order alone, the sum of the single-order histories, and one run with all orders together (phase law {}, docs/model.md eq. ({})). For this linear model the last two agree up to the 0.01 s sampling of the sum. Distance proportion (eq. (42)) against half the spacing d/2 = {} m and against d.\n\n| span | direction | per order [mm] | Σ orders [mm] | combined [mm] | at t [s] | P (d/2) [%] | P (d) [%] |\n|---|---|---:|---:|---:|---:|---:|---:|",
+        "\n## Totals at the study's phases and amplitudes\n\nMaximum over the cycle of the midpoint displacement: each order alone, the sum of the single-order histories, and one run with all orders together (phase law {}, docs/model.md eq. ({})). For this linear model the last two agree up to the 0.01 s sampling of the sum. Distance proportion (eq. (42)) against half the spacing d/2 = {} m and against d.\n\n| span | direction | per order [mm] | Σ orders [mm] | combined [mm] | at t [s] | P (d/2) [%] | P (d) [%] |\n|---|---|---:|---:|---:|---:|---:|---:|",
         run.phase_law.label(),
         super::phase_law_equation(run.phase_law),
         num(0.5 * d)
@@ -314,9 +417,14 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     let list: Vec<String> = amps.iter().map(|b| num(b * 1e3)).collect();
     let _ = writeln!(
         o,
-        "\n## Wobble tolerance\n\nTotals for equal wobble amplitudes B = {} mm on every order (linear scaling of the single-order runs). The largest admissible B keeps the total under the {} threshold over the whole cycle:\n\n| span | direction | total at B = {} mm [mm] | admissible B [mm] |\n|---|---|---|---:|",
+        "\n## Wobble tolerance at the study's phases\n\nTotals for equal wobble amplitudes B = {} mm on every order at the study's phases (linear scaling of the single-order runs). The largest admissible B keeps the total under the {} threshold over the whole cycle at those phases{}:\n\n| span | direction | total at B = {} mm [mm] | admissible B [mm] |\n|---|---|---|---:|",
         list.join(", "),
         study.threshold_text(),
+        if run.worst_phase.is_empty() {
+            ""
+        } else {
+            " (not a bound for other phases: the governing values are under *At the worst wobble phase*)"
+        },
         list.join(" / ")
     );
     for set in &run.sets {
@@ -326,11 +434,11 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
             .collect();
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {:.2} |",
+            "| {} | {} | {} | {} |",
             set.span.name(),
             set.direction.name(),
             totals.join(" / "),
-            admissible_amplitude(set, thr) * 1e3
+            crate::output::floor_text(admissible_amplitude(set, thr) * 1e3, 2)
         );
     }
     o.push_str(&any_phase_section(run));
@@ -363,7 +471,12 @@ fn convergence_section(study: &Study, run: &WinderRun) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "\n## Convergence\n\nMaximum midpoint amplitude under the combined excitation against the number of sine modes N and the integrator tolerance (docs/model.md eq. (47), limit {} %). A long vertical rope has a low f₁, so the excitation meets modes far up the series (§7); the change between rungs, not the maxima, must settle.\n\n| span | direction | N | rtol | max [mm] | change from the previous rung |\n|---|---|---:|---|---:|---:|",
+        "\n## Convergence\n\nMaximum midpoint amplitude {} against the number of sine modes N and the integrator tolerance (docs/model.md eq. (47), limit {} %). A long vertical rope has a low f₁, so the excitation meets modes far up the series (§7); the change between rungs, not the maxima, must settle.\n\n| span | direction | N | rtol | max [mm] | change from the previous rung |\n|---|---|---:|---|---:|---:|",
+        if study.phase_criterion == crate::study::PhaseCriterion::Worst {
+            "with all orders at their worst phases (the span envelope)"
+        } else {
+            "under the combined excitation at the study's phases"
+        },
         num(study.convergence_limit * 100.0)
     );
     for c in &run.convergence {
@@ -451,7 +564,8 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
     let base = &w.space.baseline;
     let _ = writeln!(
         o,
-        "\n## Design\n\nThe cheapest change that keeps both spans, lifting and lowering, under {thr} mm with all orders together at the study's phases (docs/model.md §12, eqs. (58)–(60)), with the rope-tension criteria{} as constraints. Variables: {}. The current design: {}. Cost J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B) with w_H = {} per m, w_D = {} per m, w_v = {} per m/s, w_B = {} per mm.\n\nThe search: a {n}×{n} grid of the first two variables (the contour chart), then Nelder–Mead (argmin) on the penalised cost (eq. (50)) from the grid's best point, at most {} evaluations; the answer is the cheapest design evaluated feasible, and *infeasible within bounds* means that none of the evaluated designs passed (a grid and a local simplex, not an exhaustive search). The spans are linear in the wobble, so each span is run once per geometry and speed at 1 mm and scaled; the vertical rope sees the sheave height (its length changes by ΔH) and the speed, not the sheave's distance from the drum, so a move away from the drum re-runs only the catenary ({} span runs in {:.0} s). Each chosen design is checked again at v_max × (1 ± {} %) and with the sheave moved by ± {} m in H and in D: an undamped span's maximum can jump across a resonance band within a small change, and a design that passes only at its own point is not one to build.",
+        "\n## Design\n\nThe cheapest change that keeps both spans, lifting and lowering, under {thr} mm with all orders together, {} (docs/model.md §12, eqs. (58)–(60)), with the rope-tension criteria{} as constraints. Variables: {}. The current design: {}. Cost J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B) with w_H = {} per m, w_D = {} per m, w_v = {} per m/s, w_B = {} per mm.\n\nThe search: a {n}×{n} grid of the first two variables (the contour chart), then Nelder–Mead (argmin) on the penalised cost (eq. (50)) from the grid's best point, at most {} evaluations; the answer is the cheapest design evaluated feasible, and *infeasible within bounds* means that none of the evaluated designs passed (a grid and a local simplex, not an exhaustive search). The spans are linear in the wobble, so each span is run once per geometry and speed at 1 mm and scaled; the vertical rope sees the sheave height (its length changes by ΔH) and the speed, not the sheave's distance from the drum, so a move away from the drum re-runs only the catenary ({} span runs in {:.0} s). Each chosen design is checked again at v_max × (1 ± {} %) and with the sheave moved by ± {} m in H and in D: an undamped span's maximum can jump across a resonance band within a small change, and a design that passes only at its own point is not one to build.",
+        crate::analysis::labels::phases_text(study),
         if study.drum_rope_width.is_some() {
             format!(
                 " and the fleet angle atan(W/(2 l_c)) ≤ {}° (eq. (59))",
@@ -479,11 +593,17 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
     );
     let _ = writeln!(
         o,
-        "\n**At the current design**, per mm of wobble on the largest order (the others in the study's proportion), and the largest tolerance that keeps both spans under {thr} mm (Y_thr ÷ the worst per mm): **B = {}**. These come from one combined run per span and direction, its maximum over the dense output; the summary's admissible amplitudes come from the sum of the single-order histories sampled every output interval and can differ in the last digit.\n\n| span | direction | max per mm [mm/mm] | admissible B [mm] | variables that act on it |\n|---|---|---:|---:|---|",
+        "\n**At the current design**, per mm of wobble on the largest order (the others in the study's proportion), and the largest tolerance that keeps both spans under {thr} mm (Y_thr ÷ the worst per mm): **B = {}**. These come from one run per span and direction, its maximum over the dense output ({}).\n\n| span | direction | max per mm [mm/mm] | admissible B [mm] | variables that act on it |\n|---|---|---:|---:|---|",
         w.admissible_tolerance_mm
             .map_or("– (the current design could not run)".into(), |b| format!(
-                "{b:.2} mm"
-            ))
+                "{} mm",
+                crate::output::floor_text(b, 2)
+            )),
+        if study.phase_criterion == crate::study::PhaseCriterion::Worst {
+            "all orders at their worst phases, from the span envelope, as the summary's verdicts"
+        } else {
+            "all orders together at the study's phases; the summary's admissible amplitudes come from the sum of the single-order histories sampled every output interval and can differ in the last digit"
+        }
     );
     for m in &w.current_per_mm {
         let acting: Vec<&str> = [
@@ -503,7 +623,7 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
             m.direction.name(),
             m.max_mm,
             if m.max_mm > 0.0 {
-                format!("{:.2}", w.threshold_mm / m.max_mm)
+                crate::output::floor_text(w.threshold_mm / m.max_mm, 2)
             } else {
                 "–".into()
             },

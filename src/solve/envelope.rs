@@ -39,7 +39,7 @@ use std::f64::consts::FRAC_PI_2;
 pub const POINTS: usize = 8;
 
 /// The unit amplitude of each forcing column [m].
-const UNIT: f64 = 1e-3;
+pub(super) const UNIT: f64 = 1e-3;
 
 /// One maximum over the cycle.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -78,6 +78,25 @@ pub struct Envelope {
     pub stats: Stats,
 }
 
+/// A model whose state is 2M columns of one linear span, column 2j the
+/// response to sin(m_j θ) and column 2j + 1 to cos(m_j θ), 1 mm each: what
+/// the envelope observer ([`Follow`]) follows. The friction-hoist catenary
+/// ([`Columns`]) and the transverse span model (`span_envelope`) are such
+/// models.
+pub(super) trait ColumnModel: CycleModel {
+    /// The number of columns 2M.
+    fn column_count(&self) -> usize;
+    /// The state length of one column.
+    fn block(&self) -> usize;
+    /// The end motion of every column at (k, t), into `out`.
+    fn column_ends(&self, k: usize, t: f64, out: &mut [EndMotion]);
+    /// The midpoint displacement of one column's state `y` with end displacement `e` [m].
+    fn column_midspan(&self, y: &[f64], e: f64) -> f64;
+    /// Its rate, from the velocity half of `y` and the end velocity `ed` [m/s]
+    /// (of a derivative and the end acceleration: the midpoint's acceleration).
+    fn column_midspan_rate(&self, y: &[f64], ed: f64) -> f64;
+}
+
 /// The 2M forcing columns of one case as one model.
 struct Columns<'a> {
     cat: Catenary,
@@ -93,11 +112,29 @@ struct Columns<'a> {
 /// The largest order count the stack buffers take (validation allows 50).
 const MAX_ORDERS: usize = 64;
 
-impl Columns<'_> {
+impl ColumnModel for Columns<'_> {
+    fn column_count(&self) -> usize {
+        self.columns.len()
+    }
+
     fn block(&self) -> usize {
         self.cat.dim()
     }
 
+    fn column_ends(&self, k: usize, t: f64, out: &mut [EndMotion]) {
+        self.ends_into(k, t, out, None);
+    }
+
+    fn column_midspan(&self, y: &[f64], e: f64) -> f64 {
+        self.cat.midspan(y, e)
+    }
+
+    fn column_midspan_rate(&self, y: &[f64], ed: f64) -> f64 {
+        self.cat.midspan_rate(y, ed)
+    }
+}
+
+impl Columns<'_> {
     /// The end motions of every column at (k, t), into `out` (2M values):
     /// sin(mθ) and cos(mθ) by the Chebyshev recurrence from one sin_cos;
     /// with `jerks`, their third derivatives too (θ⃛ = 0 within a stage).
@@ -253,7 +290,7 @@ struct Best {
 }
 
 /// Follows the envelopes and the study-phase responses through every step.
-struct Follow {
+pub(super) struct Follow {
     /// A_m / 1 mm, and the study phases.
     scale: Vec<f64>,
     phases: Vec<f64>,
@@ -313,15 +350,15 @@ impl Follow {
     }
 }
 
-impl Observer<Columns<'_>> for Follow {
-    fn begin(&mut self, _model: &Columns, _y0: &[f64]) {}
+impl<M: ColumnModel> Observer<M> for Follow {
+    fn begin(&mut self, _model: &M, _y0: &[f64]) {}
 
     fn stage(&mut self, k: usize) {
         self.stage = k;
         self.last_ends = None;
     }
 
-    fn accepted(&mut self, m: &Columns, step: &Step) {
+    fn accepted(&mut self, m: &M, step: &Step) {
         let Step {
             t0,
             y0,
@@ -333,23 +370,23 @@ impl Observer<Columns<'_>> for Follow {
         } = *step;
         let n = m.block();
         let [mut e0, mut e1] = std::mem::take(&mut self.ends);
-        e0.resize(m.columns.len(), EndMotion::default());
-        e1.resize(m.columns.len(), EndMotion::default());
+        e0.resize(m.column_count(), EndMotion::default());
+        e1.resize(m.column_count(), EndMotion::default());
         // The end of the previous step is this one's start: its end motions
         // and midspan jets are reused (the same state and derivative).
         let reuse = self.last_ends == Some(t0);
         if !reuse {
-            m.ends_into(self.stage, t0, &mut e0, None);
+            m.column_ends(self.stage, t0, &mut e0);
         }
-        m.ends_into(self.stage, t1, &mut e1, None);
+        m.column_ends(self.stage, t1, &mut e1);
         let jet = |y: &[f64], f: &[f64], e: &EndMotion| Jet {
-            value: m.cat.midspan(y, e.e),
-            rate: m.cat.midspan_rate(y, e.ed),
-            acc: m.cat.midspan_rate(f, e.edd),
+            value: m.column_midspan(y, e.e),
+            rate: m.column_midspan_rate(y, e.ed),
+            acc: m.column_midspan_rate(f, e.edd),
         };
         let mut interps = std::mem::take(&mut self.interps);
         interps.clear();
-        self.jets.resize(m.columns.len(), Jet::default());
+        self.jets.resize(m.column_count(), Jet::default());
         for (c, last) in self.jets.iter_mut().enumerate() {
             let block = c * n..(c + 1) * n;
             let a = if reuse {
@@ -492,76 +529,89 @@ fn envelope_of(
     worst_only: bool,
     families: Option<&FamilyCache>,
 ) -> Result<Envelope> {
-    let Sorted {
-        given,
-        perm,
-        orders,
-        sets,
-    } = sorted(case, sets)?;
-    let sets = &sets[..];
+    let sorted = sorted(case, sets)?;
     // The drive carries the case's orders for its frequency scales (step
     // limit), the columns carry the forcing.
     let inputs = study.catenary_inputs();
     let drive = Drive::new(inputs, case);
     let cat = inputs.catenary();
     let n = cat.dim();
-    let columns: Vec<Excitation> = orders
+    let columns = unit_columns(&sorted.orders, |o| inputs.excitation(o));
+    let tol = super::cycle::tolerances(study, &drive, n, UNIT, columns.len());
+    let hmax = super::step_limit(drive.reference_frequency());
+    let model = Columns {
+        cat,
+        drive,
+        families,
+        orders: sorted.orders.iter().map(|o| o.m).collect(),
+        columns,
+    };
+    envelope_with(&model, study, &tol, hmax, sorted, worst_only, |m| {
+        super::cycle::ranges(study, &m.drive)
+    })
+}
+
+/// The forcing columns of `orders`: sin(m θ) and cos(m θ) at 1 mm each, in
+/// that order, as `excitation` makes them.
+pub(super) fn unit_columns(orders: &[Order], excitation: impl Fn(Vec<Order>) -> Excitation) -> Vec<Excitation> {
+    orders
         .iter()
         .flat_map(|o| {
             [0.0, FRAC_PI_2].map(|phase| {
-                inputs.excitation(vec![Order {
+                excitation(vec![Order {
                     m: o.m,
                     amplitude: UNIT,
                     phase,
                 }])
             })
         })
-        .collect();
-    let tol = super::cycle::tolerances(study, &drive, n, UNIT, columns.len());
-    let hmax = super::step_limit(drive.reference_frequency());
-    if orders.len() > MAX_ORDERS {
-        return Err(Error::Simulation {
-            time_s: None,
-            reason: format!("at most {MAX_ORDERS} orders in the worst-phase envelope"),
-        });
-    }
-    let ms: Vec<u32> = orders.iter().map(|o| o.m).collect();
-    if ms.windows(2).any(|w| w[0] == w[1]) {
-        return Err(Error::Simulation {
-            time_s: None,
-            reason: "the worst-phase envelope needs distinct orders".into(),
-        });
-    }
-    let model = Columns {
-        cat,
-        drive,
-        families,
-        orders: ms,
-        columns,
-    };
-    let mut follow = Follow::new(&orders, sets, worst_only);
-    let stats = driver::drive(&model, study, &tol, hmax, &mut follow)?;
+        .collect()
+}
+
+/// Run the columns of `model` through the cycle and follow their
+/// envelopes: the maxima of `sorted`'s orders (their amplitudes and study
+/// phases) and phase sets, with the case's `ranges`.
+pub(super) fn envelope_with<M: ColumnModel>(
+    model: &M,
+    study: &Study,
+    tol: &super::dop853::Tolerances,
+    hmax: f64,
+    sorted: Sorted,
+    worst_only: bool,
+    ranges: impl FnOnce(&M) -> super::cycle::Ranges,
+) -> Result<Envelope> {
+    let Sorted {
+        given,
+        perm,
+        orders,
+        sets,
+    } = sorted;
+    let mut follow = Follow::new(&orders, &sets, worst_only);
+    let stats = driver::drive(model, study, tol, hmax, &mut follow)?;
     if !follow.worst.max.is_finite() {
         return Err(Error::Simulation {
             time_s: Some(follow.worst.time),
             reason: "non-finite midspan displacement".into(),
         });
     }
-    let ranges = super::cycle::ranges(study, &model.drive);
-    Ok(follow.into_envelope(orders, given, &perm, sets, ranges, stats))
+    Ok(follow.into_envelope(orders, given, &perm, &sets, ranges(model), stats))
 }
 
 /// The case's orders with an amplitude (`given`) and in ascending order
 /// (`orders`, `given[perm[i]]`: the recurrence of the forcing runs up the
 /// orders), and the phase sets in that order.
-struct Sorted {
-    given: Vec<Order>,
-    perm: Vec<usize>,
-    orders: Vec<Order>,
-    sets: Vec<Vec<f64>>,
+pub(super) struct Sorted {
+    /// The case's orders with an amplitude, as given.
+    pub(super) given: Vec<Order>,
+    /// `orders[i] = given[perm[i]]`.
+    pub(super) perm: Vec<usize>,
+    /// The orders ascending.
+    pub(super) orders: Vec<Order>,
+    /// The phase sets, in the ascending order.
+    pub(super) sets: Vec<Vec<f64>>,
 }
 
-fn sorted(case: &Case, sets: &[Vec<f64>]) -> Result<Sorted> {
+pub(super) fn sorted(case: &Case, sets: &[Vec<f64>]) -> Result<Sorted> {
     let given: Vec<Order> = case.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect();
     // The columns run in ascending order (the recurrence of the forcing);
     // results come back in the order given.
@@ -590,6 +640,18 @@ fn sorted(case: &Case, sets: &[Vec<f64>]) -> Result<Sorted> {
             reason: "the worst-phase envelope needs at least one order with an amplitude".into(),
         });
     }
+    if orders.len() > MAX_ORDERS {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: format!("at most {MAX_ORDERS} orders in the worst-phase envelope"),
+        });
+    }
+    if orders.windows(2).any(|w| w[0].m == w[1].m) {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: "the worst-phase envelope needs distinct orders".into(),
+        });
+    }
     Ok(Sorted {
         given,
         perm,
@@ -601,7 +663,7 @@ fn sorted(case: &Case, sets: &[Vec<f64>]) -> Result<Sorted> {
 impl Follow {
     /// The observer of `orders` (ascending) with the extra phase `sets`,
     /// every maximum at zero.
-    fn new(orders: &[Order], sets: &[Vec<f64>], worst_only: bool) -> Self {
+    pub(super) fn new(orders: &[Order], sets: &[Vec<f64>], worst_only: bool) -> Self {
         let zero = Best { max: 0.0, time: 0.0 };
         Follow {
             scale: orders.iter().map(|o| o.amplitude / UNIT).collect(),
@@ -627,7 +689,7 @@ impl Follow {
 impl Follow {
     /// The envelope of the followed maxima, orders and phases back in the
     /// order the case gave them (`given`, `orders[i] = given[perm[i]]`).
-    fn into_envelope(
+    pub(super) fn into_envelope(
         self,
         orders: Vec<Order>,
         given: Vec<Order>,

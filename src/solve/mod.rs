@@ -12,6 +12,7 @@ pub mod hermite;
 mod kernels;
 pub mod lti;
 pub mod span_cycle;
+pub mod span_envelope;
 pub mod stages;
 
 pub use cycle::{Case, CycleResult, Sample, simulate_cycle};

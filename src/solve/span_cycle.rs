@@ -222,7 +222,8 @@ impl<'a> SpanDrive<'a> {
         }
     }
 
-    fn kinematics(&self, k: usize, t: f64) -> Kinematics {
+    /// The motion of the cycle at (k, t).
+    pub(super) fn kinematics(&self, k: usize, t: f64) -> Kinematics {
         self.study.profile.in_stage(k, t)
     }
 
@@ -410,7 +411,7 @@ fn blocks(model: &Model, kind: SpanKind) -> Vec<Block> {
 
 /// The scales of the error norm of a span cycle (docs/model.md §9).
 #[derive(Debug, Clone)]
-struct ErrorScales {
+pub(super) struct ErrorScales {
     /// The blocks of the state.
     blocks: Vec<Block>,
     /// Lowest f₁ over the cycle of the catenary and of the vertical rope
@@ -422,7 +423,7 @@ struct ErrorScales {
 }
 
 impl ErrorScales {
-    fn new(study: &Study, drive: &SpanDrive, model: &Model) -> Self {
+    pub(super) fn new(study: &Study, drive: &SpanDrive, model: &Model) -> Self {
         let b = study.profile.boundaries();
         let blocks = blocks(model, drive.kind);
         let lowest_f1 = SpanKind::ALL.map(|kind| {
@@ -447,7 +448,7 @@ impl ErrorScales {
     /// rtol·(Σ|A|)²/l_max, and their rates at the longitudinal frequencies
     /// (2i + 1)πc_l/(2 l_max). [`ErrorScales::weights`] raises the rates'
     /// tolerances to the frequencies at each instant.
-    fn tolerances(&self, study: &Study, model: &Model, amp: f64) -> Tolerances {
+    pub(super) fn tolerances(&self, study: &Study, model: &Model, amp: f64) -> Tolerances {
         let atol_q = study.solver.atol.unwrap_or(study.solver.rtol * amp);
         let u_scale = study.solver.rtol * amp * amp / self.longest;
         let c_l = (study.axial_stiffness / study.ropes.rho).sqrt();
@@ -489,7 +490,7 @@ impl ErrorScales {
     /// chain, 1 for the drum winder's chain (it spans the catenary, of fixed
     /// length, and the vertical rope), so that the modes' rates are measured
     /// at their frequencies at t.
-    fn weights(&self, drive: &SpanDrive, k: usize, t: f64, w: &mut [f64]) {
+    pub(super) fn weights(&self, drive: &SpanDrive, k: usize, t: f64, w: &mut [f64]) {
         let half = w.len() / 2;
         for block in &self.blocks {
             let (factor, range) = match block {
@@ -503,6 +504,23 @@ impl ErrorScales {
             w[half + range.start..half + range.end].fill(factor.max(1.0));
         }
     }
+}
+
+/// The span's f₁ range [Hz] and sheave-end tension range [N] over the
+/// cycle, at each stage's ends and middle.
+pub(super) fn ranges_of(study: &Study, drive: &SpanDrive) -> ((f64, f64), (f64, f64)) {
+    let b = study.profile.boundaries();
+    let mut f1_range = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut tension_range = (f64::INFINITY, f64::NEG_INFINITY);
+    for k in 0..3 {
+        for t in [b[k], 0.5 * (b[k] + b[k + 1]), b[k + 1]] {
+            let f1 = drive.f1(k, t);
+            f1_range = (f1_range.0.min(f1), f1_range.1.max(f1));
+            let t0 = drive.op(k, t).t0;
+            tension_range = (tension_range.0.min(t0), tension_range.1.max(t0));
+        }
+    }
+    (f1_range, tension_range)
 }
 
 /// Run one hoisting cycle of `case` on `kind` from rest with `modes` sine
@@ -541,18 +559,7 @@ pub fn simulate_span(
         SpanKind::Vertical => Model::Plain(vertical()),
         SpanKind::Catenary => Model::Plain(catenary()),
     };
-    let b = study.profile.boundaries();
-
-    let mut f1_range = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut tension_range = (f64::INFINITY, f64::NEG_INFINITY);
-    for k in 0..3 {
-        for t in [b[k], 0.5 * (b[k] + b[k + 1]), b[k + 1]] {
-            let f1 = drive.f1(k, t);
-            f1_range = (f1_range.0.min(f1), f1_range.1.max(f1));
-            let t0 = drive.op(k, t).t0;
-            tension_range = (tension_range.0.min(t0), tension_range.1.max(t0));
-        }
-    }
+    let (f1_range, tension_range) = ranges_of(study, &drive);
     let amp = drive.excitation.total_amplitude().max(1e-6);
     let scales = ErrorScales::new(study, &drive, &span);
     let tol = scales.tolerances(study, &span, amp);

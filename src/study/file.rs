@@ -73,6 +73,27 @@ pub struct ReferenceSection {
     /// `[[reference.published]]`: one entry per published value; default none.
     #[serde(default)]
     pub published: Vec<PublishedEntry>,
+    /// `[[reference.remedy]]`: a source's own design change, reproduced on its criterion beside the
+    /// governing one (friction hoists); default none.
+    #[serde(default)]
+    pub remedy: Vec<RemedyEntry>,
+}
+
+/// One `[[reference.remedy]]` entry: a preload a source adds to escape a
+/// resonance, judged on the source's narrower criterion (some orders alone,
+/// at the study's phases) and on the study's governing criterion.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RemedyEntry {
+    /// The `label` of the `[[reference.sources]]` entry the remedy comes from.
+    pub source: String,
+    /// What the source does and why, in words (section, case).
+    pub description: String,
+    /// The preload the source adds to both conveyances [kg]; finite, > 0.
+    pub added_preload_kg: f64,
+    /// The orders the source judges, each alone at the study's phases; each 1–50 with a non-zero excitation
+    /// amplitude.
+    pub orders: Vec<i64>,
 }
 
 /// One `[[reference.sources]]` entry: a publication the study reproduces.
@@ -347,9 +368,17 @@ pub struct CriteriaSection {
     /// Equal wobble amplitudes [mm] of the drum-winder tolerance curves, each > 0, at most 20 values; the study's
     /// own largest amplitude is always added.
     pub tolerance_curve_amplitudes_mm: Option<Vec<f64>>,
-    /// Which wobble phases the amplitude criteria judge; default `"worst"` for a friction hoist and `"study"` for a
-    /// drum winder, which takes `"study"` only.
+    /// Which wobble phases the amplitude criteria judge; default `"worst"` (`"study"` for a drum winder with
+    /// `vertical.longitudinal_modes` > 0, which takes `"study"` only).
     pub phases: Option<PhaseCriterion>,
+    /// Required margin of a wobble-tolerance specification below the amplitude threshold [%], 0 ≤ margin < 100
+    /// (friction hoist): the specified tolerances keep the governing criterion at most (1 − margin/100)·Y_thr;
+    /// default 10.
+    pub tolerance_margin_percent: Option<f64>,
+    /// Weights w_m of the per-order tolerance plan, one per excited order in order, each > 0 (friction hoist):
+    /// the plan maximises Σ_m w_m log B_m, so a larger weight gives that order a larger share of the budget;
+    /// default all 1.
+    pub tolerance_weights: Option<Vec<f64>>,
     /// Largest fleet angle the drum-winder design accepts [°] (docs/model.md eq. (59)), 0 < α_max < 10; default 1.5;
     /// only with `hoist.drum_rope_width_m`.
     pub max_fleet_angle_deg: Option<f64>,

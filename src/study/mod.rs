@@ -6,6 +6,7 @@
 
 pub mod derived;
 pub mod deviation;
+pub mod edit;
 pub mod file;
 pub mod limits;
 mod revision;
@@ -216,6 +217,23 @@ pub struct Reference {
     pub sources: Vec<Source>,
     /// The published values (`[[reference.published]]`), each naming a listed source.
     pub published: Vec<Published>,
+    /// The sources' own design changes (`[[reference.remedy]]`), each naming a listed source.
+    pub remedies: Vec<Remedy>,
+}
+
+/// A source's own design change, reproduced beside the recommendation: a
+/// preload added to both conveyances, judged on the source's criterion
+/// (`orders` each alone at the study's phases) and on the governing one.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Remedy {
+    /// Label of the source.
+    pub source: String,
+    /// What the source does, in words.
+    pub description: String,
+    /// The preload added to both conveyances Δp [kg].
+    pub added_preload_kg: f64,
+    /// The orders the source judges, each alone.
+    pub orders: Vec<u32>,
 }
 
 /// A validated study in SI units: the values of a [`Study`], read through
@@ -289,6 +307,11 @@ pub struct StudyData {
     /// Equal wobble amplitudes of the drum-winder tolerance curves [m]
     /// (`criteria.tolerance_curve_amplitudes_mm`).
     pub tolerance_curves: Vec<f64>,
+    /// Required margin of a friction-hoist tolerance specification below the threshold, a
+    /// fraction (`criteria.tolerance_margin_percent`).
+    pub tolerance_margin: f64,
+    /// Weights w_m of the per-order tolerance plan, one per excited order (`criteria.tolerance_weights`).
+    pub tolerance_weights: Vec<f64>,
     /// Sources and published values (`[reference]`).
     pub reference: Reference,
     /// Which phases the amplitude criteria judge (`criteria.phases`).
@@ -399,6 +422,15 @@ impl Study {
     /// The orders of the study with a non-zero amplitude.
     pub fn active_orders(&self) -> Vec<Order> {
         self.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect()
+    }
+
+    /// Design-search `orders` narrow the governing criterion (docs/model.md
+    /// eq. (41a)): a non-empty list judges its orders each alone, never all
+    /// together, so it narrows even when it lists every order, unless the
+    /// study excites that one order only.
+    pub fn narrows_to(&self, orders: &[u32]) -> bool {
+        let all: Vec<u32> = self.active_orders().iter().map(|o| o.m).collect();
+        !(orders.is_empty() || orders == all.as_slice() && all.len() == 1)
     }
 }
 

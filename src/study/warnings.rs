@@ -61,7 +61,41 @@ pub fn warnings(study: &Study) -> Vec<String> {
             if unexcited.len() == 1 { "it" } else { "them" }
         ));
     }
-    if study.phase_criterion == PhaseCriterion::Study && study.kind == HoistKind::Friction {
+    let missing: Vec<String> = active
+        .iter()
+        .filter(|m| !study.sweep.orders.contains(m))
+        .map(|m| m.to_string())
+        .collect();
+    if study.sweep_requested && study.kind == HoistKind::Friction && !missing.is_empty() {
+        w.push(format!(
+            "sweep.orders leaves out the excited order{} {}: the load sweep, which is the governing criterion, does not judge {}: add {} to sweep.orders (or leave the key out for every excited order)",
+            if missing.len() == 1 { "" } else { "s" },
+            missing.join(", "),
+            if missing.len() == 1 { "it" } else { "them" },
+            if missing.len() == 1 { "it" } else { "them" }
+        ));
+    }
+    if study.design_requested && study.kind == HoistKind::Friction && study.narrows_to(&study.design.orders) {
+        use crate::model::excitation::orders_text;
+        w.push(format!(
+            "design.orders narrows the design searches to {}: the governing criterion judges {}, so the recommended change does not address it (the report says so): leave design.orders out to search on the governing criterion",
+            orders_text(&study.design.orders, false),
+            orders_text(&active, active.len() > 1)
+        ));
+    }
+    if study.design_requested && !study.sweep_requested && study.kind == HoistKind::Friction {
+        w.push(
+            "[design] without [sweep]: the design searches judge the whole operating range, the amplitude verdict only analysis.loads_kg: add a [sweep] section so that the verdict judges what the searches do".to_string(),
+        );
+    }
+    if study.sweep_requested && study.kind == HoistKind::Friction && !study.sweep.combined && active.len() > 1 {
+        w.push(
+            "sweep.combined = false: the load sweep, which is the governing criterion, judges each order alone but never all orders together: leave the key out (default true)".to_string(),
+        );
+    }
+    // A coupled drum winder can only be judged at the study's phases (a note, below).
+    let could_be_worst = study.kind == HoistKind::Friction || study.vertical.longitudinal_modes == 0;
+    if study.phase_criterion == PhaseCriterion::Study && could_be_worst {
         w.push(
             "criteria.phases = \"study\": the amplitudes hold for the study's wobble phases only, not for every phase (leave the key out for the worst phase)".to_string(),
         );
@@ -90,8 +124,11 @@ pub fn payload_outside_range(study: &Study, payload: f64) -> Option<String> {
 /// no key of the study can change (not errors under `hoist check --strict`).
 pub fn notes(study: &Study) -> Vec<String> {
     let mut n = Vec::new();
-    if study.kind == HoistKind::DrumWinder {
-        n.push("a drum winder's spans are judged at the study's wobble phases (the worst-phase envelope covers the friction-hoist catenary only): the amplitudes are not a bound for every phase".to_string());
+    if study.kind == HoistKind::DrumWinder && study.vertical.longitudinal_modes > 0 {
+        n.push(format!(
+            "vertical.longitudinal_modes = {} couples the longitudinal chain, which is not linear in the wobble: the spans are judged at the study's wobble phases, and the amplitudes are not a bound for every phase",
+            study.vertical.longitudinal_modes
+        ));
     }
     n
 }

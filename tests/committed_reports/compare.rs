@@ -615,7 +615,8 @@ pub(super) fn compare_file(name: &str, committed: &Path, fresh: &Path, out: &str
             compare_csv(&a, &b, &mut d);
             compare_final_newline(&a, &b, &mut d);
         }
-        "md" => {
+        // report.md, and the recommended design's study file.
+        "md" | "toml" => {
             compare_lines(&a, &b, out, &mut d);
             compare_final_newline(&a, &b, &mut d);
         }

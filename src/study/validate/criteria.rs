@@ -15,6 +15,10 @@ pub(super) struct Criteria {
     pub convergence_limit: f64,
     /// Wobble amplitudes of the tolerance curves [m].
     pub tolerance_curves: Vec<f64>,
+    /// Required margin of a tolerance specification, a fraction.
+    pub tolerance_margin: f64,
+    /// Weights of the per-order tolerance plan, one per excited order.
+    pub tolerance_weights: Vec<f64>,
 }
 
 pub(super) fn criteria(c: &Checker, raw: &StudyFile) -> Result<Criteria> {
@@ -82,12 +86,44 @@ pub(super) fn criteria(c: &Checker, raw: &StudyFile) -> Result<Criteria> {
         );
     }
 
+    let margin = c.non_negative(
+        "criteria.tolerance_margin_percent",
+        raw.criteria.tolerance_margin_percent.unwrap_or(10.0),
+    )?;
+    if margin >= 100.0 {
+        return c.fail(
+            "criteria.tolerance_margin_percent",
+            margin,
+            "must be below 100 (a percentage of the amplitude threshold kept free)",
+        );
+    }
+    let excited = raw.excitation.amplitudes_mm.iter().filter(|&&a| a > 0.0).count();
+    let tolerance_weights = match &raw.criteria.tolerance_weights {
+        None => vec![1.0; excited],
+        Some(w) => {
+            if w.len() != excited {
+                return c.fail(
+                    "criteria.tolerance_weights",
+                    super::list(w),
+                    format!("must give one weight per excited order ({excited})"),
+                );
+            }
+            let mut out = Vec::new();
+            for (i, &x) in w.iter().enumerate() {
+                out.push(c.positive(&format!("criteria.tolerance_weights[{i}]"), x)?);
+            }
+            out
+        }
+    };
+
     Ok(Criteria {
         rope_spacing,
         distance_proportion,
         amplitude_threshold,
         convergence_limit,
         tolerance_curves,
+        tolerance_margin: margin / 100.0,
+        tolerance_weights,
     })
 }
 
@@ -96,17 +132,26 @@ pub(super) fn phase_criterion(
     c: &Checker,
     kind: crate::study::HoistKind,
     phases: Option<crate::study::PhaseCriterion>,
+    longitudinal_modes: usize,
 ) -> Result<crate::study::PhaseCriterion> {
-    Ok(match (kind, phases) {
-        (crate::study::HoistKind::Friction, p) => p.unwrap_or(crate::study::PhaseCriterion::Worst),
-        (crate::study::HoistKind::DrumWinder, Some(crate::study::PhaseCriterion::Worst)) => {
+    use crate::study::{HoistKind, PhaseCriterion};
+    // A drum winder's transverse spans are linear in the wobble like the
+    // friction catenary (docs/model.md eq. (51)); coupled to the
+    // longitudinal chain they are not, and only the study's phases hold.
+    let coupled = kind == HoistKind::DrumWinder && longitudinal_modes > 0;
+    Ok(match phases {
+        Some(PhaseCriterion::Worst) if coupled => {
             return c.fail(
                 "criteria.phases",
                 "\"worst\"",
-                "the exact worst-phase envelope covers the friction-hoist catenary; a drum winder's spans are judged at the study's phases: give \"study\" or leave the key out",
+                format!(
+                    "the exact worst-phase envelope needs spans linear in the wobble; vertical.longitudinal_modes = {longitudinal_modes} couples the longitudinal chain, whose strain is quadratic in the lateral slope: give \"study\", or set vertical.longitudinal_modes = 0"
+                ),
             );
         }
-        (crate::study::HoistKind::DrumWinder, _) => crate::study::PhaseCriterion::Study,
+        Some(p) => p,
+        None if coupled => PhaseCriterion::Study,
+        None => PhaseCriterion::Worst,
     })
 }
 

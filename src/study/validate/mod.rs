@@ -147,6 +147,8 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         amplitude_threshold,
         convergence_limit,
         tolerance_curves,
+        tolerance_margin,
+        tolerance_weights,
     } = criteria::criteria(c, &raw)?;
     let limits = criteria::tension_limits(c, &raw.hoist, &raw.criteria, raw.hoist.kind)?;
     let analysis_loads = sweep::analysis_loads(c, &raw, payload_range)?;
@@ -185,8 +187,9 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         0,
         50,
     )? as usize;
-    let reference = reference::reference(c, &raw.reference, raw.hoist.kind)?;
-    let phase_criterion = criteria::phase_criterion(c, raw.hoist.kind, raw.criteria.phases)?;
+    let excited: Vec<u32> = orders.iter().filter(|o| o.amplitude > 0.0).map(|o| o.m).collect();
+    let reference = reference::reference(c, &raw.reference, raw.hoist.kind, &excited)?;
+    let phase_criterion = criteria::phase_criterion(c, raw.hoist.kind, raw.criteria.phases, longitudinal_modes)?;
     let study = StudyData {
         source: path.to_path_buf(),
         name,
@@ -227,6 +230,8 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         convergence_limit: convergence_limit / 100.0,
         distance_proportion,
         tolerance_curves,
+        tolerance_margin,
+        tolerance_weights,
         reference,
         phase_criterion,
         rope_tension_deviation,

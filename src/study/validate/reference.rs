@@ -1,4 +1,5 @@
-//! `[reference]`: the sources and the published values a report shows.
+//! `[reference]`: the sources, the published values and the sources'
+//! remedies a report shows.
 
 use super::Checker;
 use crate::error::Result;
@@ -9,6 +10,7 @@ pub(super) fn reference(
     c: &Checker,
     raw: &crate::study::file::ReferenceSection,
     kind: crate::study::HoistKind,
+    excited: &[u32],
 ) -> Result<crate::study::Reference> {
     let mut sources = Vec::new();
     for (i, r) in raw.sources.iter().enumerate() {
@@ -71,5 +73,54 @@ pub(super) fn reference(
             note: p.note.clone(),
         });
     }
-    Ok(crate::study::Reference { sources, published })
+    let mut remedies = Vec::new();
+    for (i, r) in raw.remedy.iter().enumerate() {
+        let field = |k: &str| format!("reference.remedy[{i}].{k}");
+        if kind != crate::study::HoistKind::Friction {
+            return c.fail(
+                &field("source"),
+                format!("{:?}", r.source),
+                "a friction-hoist entry: a remedy is a preload judged on the load sweep",
+            );
+        }
+        if !sources.iter().any(|s| s.label == r.source.trim()) {
+            let labels: Vec<&str> = sources.iter().map(|s| s.label.as_str()).collect();
+            return c.fail(
+                &field("source"),
+                format!("{:?}", r.source),
+                format!(
+                    "must be the label of a [[reference.sources]] entry: {}",
+                    labels.join(", ")
+                ),
+            );
+        }
+        let kg = c.positive(&field("added_preload_kg"), r.added_preload_kg)?;
+        if r.orders.is_empty() {
+            return c.fail(&field("orders"), "[]", "must list at least one order");
+        }
+        let mut orders = Vec::new();
+        for (j, &m) in r.orders.iter().enumerate() {
+            let f = format!("{}[{j}]", field("orders"));
+            let m = c.in_range(&f, m, 1, 50)? as u32;
+            if !excited.contains(&m) {
+                return c.fail(
+                    &f,
+                    m,
+                    format!("must be an order with a non-zero excitation amplitude: {excited:?}"),
+                );
+            }
+            orders.push(m);
+        }
+        remedies.push(crate::study::Remedy {
+            source: r.source.trim().into(),
+            description: r.description.clone(),
+            added_preload_kg: kg,
+            orders,
+        });
+    }
+    Ok(crate::study::Reference {
+        sources,
+        published,
+        remedies,
+    })
 }
