@@ -99,11 +99,27 @@ pub fn exceedance(study: &Study, b: &Bands) -> Figure {
             x_label: "hoisting load [kg]".into(),
             y_label: "P(amplitude > threshold) [%]".into(),
             series: vec![Series {
-                label: String::new(),
+                label: "at each band load".into(),
                 points,
                 color: 1,
                 dashed: false,
             }],
+            // The headline: the probability of exceeding anywhere in the
+            // range (each sample's peak over it), above every per-load value.
+            hlines: b
+                .peak
+                .as_ref()
+                .map(|p| RefLine {
+                    at: 100.0 * p.exceedance,
+                    label: format!(
+                        "anywhere in the operating range: {:.0} % ({} of {} samples)",
+                        100.0 * p.exceedance,
+                        (p.exceedance * p.count as f64).round() as usize,
+                        p.count
+                    ),
+                })
+                .into_iter()
+                .collect(),
             y_range: Some((-2.0, 102.0)),
             ..Default::default()
         }],
