@@ -72,8 +72,13 @@ impl CycleModel for SpanColumns<'_> {
     }
 
     fn error_weights(&self, k: usize, t: f64, w: &mut [f64]) {
-        for wb in w.chunks_exact_mut(self.span.dim()) {
-            self.scales.weights(&self.drive, k, t, wb);
+        // Every column has the same weights: compute the first block's
+        // (f₁ at (k, t)) once and copy it.
+        let n = self.span.dim();
+        let (first, rest) = w.split_at_mut(n);
+        self.scales.weights(&self.drive, k, t, first);
+        for wb in rest.chunks_exact_mut(n) {
+            wb.copy_from_slice(first);
         }
     }
 
