@@ -111,6 +111,15 @@ pub fn mm_of(metres: f64) -> f64 {
     (metres * 1e12).round() / 1e9
 }
 
+/// A unit after a value: " kg/m", or nothing for a dimensionless one.
+pub fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

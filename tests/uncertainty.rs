@@ -109,11 +109,27 @@ fn percentiles_and_exceedance_follow_a_known_distribution() {
     );
     assert_eq!(s.exceedance, 0.3, "{by_zeta:?}");
 
+    // The summary's probability of exceeding anywhere in the range: the
+    // samples whose peak over the range exceeds the threshold.
+    let thr_mm = study.amplitude_threshold * 1e3;
+    let above = b.samples.iter().filter(|c| c.peak_mm.unwrap() > thr_mm).count();
+    let json = hoist::report::uncertainty::summary_json(&b);
+    assert_eq!(json["samples_exceeding_anywhere"], above);
+    assert_eq!(json["exceedance_anywhere_probability"], above as f64 / n as f64);
+    let row = hoist::report::uncertainty::summary_row(&b);
+    assert!(row.contains(&format!("({above} of {n} samples of ζ;")), "{row}");
+
     // the tornado: the bounds are direct runs at min and max
     let t = &b.tornado[0];
     assert!((t.min_peak_mm.unwrap() - worst_mm(&study, 3000.0, 0.001)).abs() < 1e-9);
     assert!((t.max_peak_mm.unwrap() - worst_mm(&study, 3000.0, 0.01)).abs() < 1e-9);
     assert!((b.nominal.peak_mm.unwrap() - worst_mm(&study, 3000.0, 0.0)).abs() < 1e-9);
+    // The study's ζ = 0 lies below the sampled 0.001–0.01: a one-sided bar,
+    // both bounds below the study's peak.
+    assert_eq!(t.study_value, 0.0);
+    assert!(t.study_value_outside);
+    assert!(t.max_peak_mm.unwrap() < t.min_peak_mm.unwrap());
+    assert!(t.min_peak_mm.unwrap() < b.nominal.peak_mm.unwrap());
 }
 
 const SECTION: &str = "samples = 5\nseed = 3\nload_step_kg = 10000\n\
@@ -332,6 +348,8 @@ fn a_density_change_is_a_load_shift_under_the_reproduction_law() {
         // the band's own grid misses the shifted peak
         assert!(case.grid_peak_mm.unwrap() < peak);
     }
+    // The study's 7.706 kg/m lies inside 7.55–7.86: a two-sided bar.
+    assert!(!b.tornado[0].study_value_outside);
 }
 
 /// Under the physical law the deviation window of eq. (54) grows with the

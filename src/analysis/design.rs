@@ -196,6 +196,11 @@ pub struct ContourGrid {
     pub y: Vec<f64>,
     /// Worst case [mm] at (x[i], y[j]) (NaN: the design could not run).
     pub worst_mm: Vec<Vec<f64>>,
+    /// The study's design on the two axes.
+    pub baseline: Option<[f64; 2]>,
+    /// The other variables of the search, held at the study's values on
+    /// the grid (the map is a slice through them).
+    pub others_at_baseline: Vec<(Variable, f64)>,
 }
 
 /// The chosen design checked on the sweep's finer load grid.
@@ -491,6 +496,8 @@ pub(crate) fn design_run(
                 .collect(),
             x: xs,
             y: ys,
+            baseline: axes.map(|(ax, ay)| [ax.get(&space.baseline), ay.get(&space.baseline)]),
+            others_at_baseline: vars.iter().skip(2).map(|(v, _)| (*v, v.get(&space.baseline))).collect(),
         },
         best: out.best,
         history: out.history,

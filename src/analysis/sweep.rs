@@ -96,6 +96,42 @@ pub fn governing_row<'a>(study: &Study, rows: &'a [LoadRow]) -> Option<&'a LoadR
         })
 }
 
+/// What the wobble phases move over the operating range: the peak of the
+/// sweep's combined case at the study's phases (row `all`) and at the
+/// worst phases (row `worst`, eq. (52)), each over the judged loads at the
+/// criterion's amplitude, mean rope.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PhaseSwing {
+    /// Peak at the study's phases [mm].
+    pub study_phases_mm: f64,
+    /// Its load [kg].
+    pub study_phases_load_kg: f64,
+    /// Peak at the worst phases [mm].
+    pub worst_phases_mm: f64,
+    /// Its load [kg].
+    pub worst_phases_load_kg: f64,
+}
+
+/// The phases' swing of a sweep (None without both combined rows, e.g.
+/// orders run alone only or the study's phases criterion without `worst`).
+pub fn phase_swing(study: &Study, rows: &[LoadRow]) -> Option<PhaseSwing> {
+    let amplitude_mm = super::criterion::Criterion::of(study).amplitude_mm;
+    let peak = |order: &str| {
+        rows.iter()
+            .filter(|r| judged(study, r) && r.order == order)
+            .filter(|r| (r.amplitude_mm - amplitude_mm).abs() <= 1e-9 * amplitude_mm.max(1.0))
+            .filter_map(|r| r.max_abs_midspan_mm.map(|m| (m, r.load_kg)))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    };
+    let ((s, sl), (w, wl)) = (peak("all")?, peak("worst")?);
+    Some(PhaseSwing {
+        study_phases_mm: s,
+        study_phases_load_kg: sl,
+        worst_phases_mm: w,
+        worst_phases_load_kg: wl,
+    })
+}
+
 /// The verdict of a sweep's rows.
 pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
     let cases: Vec<Judged> = rows
@@ -211,4 +247,59 @@ pub fn run(
         uncertainty,
         uncertainty_wall_s,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A row of `order` at `load` [kg] and amplitude `a` [mm] with maximum `m` [mm].
+    fn row(load: f64, order: &str, a: f64, m: f64) -> LoadRow {
+        LoadRow {
+            load_kg: load,
+            order: order.into(),
+            amplitude_mm: a,
+            max_abs_midspan_mm: Some(m),
+            time_of_max_s: Some(1.0),
+            f1_min_hz: None,
+            f1_max_hz: None,
+            max_tension_kn: None,
+            status: "ok".into(),
+            phases_deg: String::new(),
+            tension_factor: None,
+        }
+    }
+
+    /// The phases' swing takes each combined row's peak over the judged
+    /// loads (0–20 000 kg) at the criterion's amplitude (1 mm): not a load
+    /// outside the range, a larger tolerance-curve amplitude, an order alone
+    /// or the worst rope.
+    #[test]
+    fn the_phase_swing_is_the_peak_of_each_combined_row_over_the_judged_rows() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let study = crate::study::load(&root.join("studies/p16-friction-hoist.toml")).unwrap();
+        let rows = vec![
+            row(0.0, "all", 1.0, 10.0),
+            row(0.0, "worst", 1.0, 12.0),
+            row(5000.0, "all", 1.0, 11.0),
+            row(5000.0, "worst", 1.0, 13.0),
+            row(5000.0, "worst", 2.0, 26.0),
+            row(5000.0, "3", 1.0, 50.0),
+            row(5000.0, &format!("worst{}", crate::sweep::deviation::ROPE), 1.0, 40.0),
+            row(25000.0, "all", 1.0, 90.0),
+            row(25000.0, "worst", 1.0, 95.0),
+        ];
+        let p = phase_swing(&study, &rows).unwrap();
+        assert_eq!(
+            (
+                p.study_phases_mm,
+                p.study_phases_load_kg,
+                p.worst_phases_mm,
+                p.worst_phases_load_kg
+            ),
+            (11.0, 5000.0, 13.0, 5000.0)
+        );
+        // Without the worst-phase rows there is no swing.
+        assert!(phase_swing(&study, &rows[..1]).is_none());
+    }
 }

@@ -2,7 +2,7 @@
 //! and the contour chart of the multi-variable design.
 
 use super::figures::{W, stacked};
-use super::{Figure, Panel, RefLine, Series};
+use super::{Figure, Marker, MarkerShape, Panel, RefLine, Series};
 
 /// Worst-case amplitude and maximum rope tension against added preload
 /// (the preload search of `hoist optimize`), with the threshold and the
@@ -109,20 +109,52 @@ pub fn contour_segments(xs: &[f64], ys: &[f64], z: &[Vec<f64>], level: f64) -> V
     out
 }
 
-/// Worst-case amplitude over two design variables as a shaded map with the
-/// threshold contour (AME 2017 parameter-map style), the optimiser's path
-/// and the chosen design.
-#[allow(clippy::too_many_arguments)]
-pub fn design_contour(
-    title: &str,
-    labels: (&str, &str),
-    xs: &[f64],
-    ys: &[f64],
-    worst_mm: &[Vec<f64>],
-    threshold: f64,
-    path: &[(f64, f64)],
-    chosen: Option<(f64, f64)>,
-) -> Figure {
+/// What a design contour chart shows: the worst case on a grid of two
+/// design variables, the threshold, the optimiser's evaluations and the
+/// study's and the chosen design.
+pub struct ContourInput<'a> {
+    /// The chart's title (naming the criterion).
+    pub title: &'a str,
+    /// The axis names (x, y), with units.
+    pub labels: (&'a str, &'a str),
+    /// The grid's x values.
+    pub xs: &'a [f64],
+    /// The grid's y values.
+    pub ys: &'a [f64],
+    /// Worst case [mm] at (xs[i], ys[j]) (NaN: could not run).
+    pub worst_mm: &'a [Vec<f64>],
+    /// The threshold Y_thr [mm].
+    pub threshold_mm: f64,
+    /// The optimiser's evaluations after the grid, on the axes.
+    pub path: &'a [(f64, f64)],
+    /// The study's design on the axes.
+    pub baseline: Option<(f64, f64)>,
+    /// The chosen design on the axes and its legend entry.
+    pub chosen: Option<((f64, f64), String)>,
+}
+
+/// The top of a contour chart's colour scale [mm]: the largest grid value,
+/// at most three times the threshold (a resonance peak would wash out the
+/// rest), never below 1.05 × the threshold (so the threshold is on the bar).
+fn scale_top(worst_mm: &[Vec<f64>], threshold: f64) -> f64 {
+    let top = worst_mm
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    top.min(3.0 * threshold).max(1.05 * threshold)
+}
+
+/// The caption of a design contour chart: how to read it.
+pub const CAPTION: &str = "Worst-case amplitude over two design variables, each grid design a cell on a continuous colour scale: blue passes, white is the threshold, red fails (the colour bar on the right gives the values). The colours step off white at the threshold, so every failing cell is clearly red. The black line is the threshold contour, interpolated between the grid designs; grey dots are the optimiser's evaluations after the grid, the circle the study's design and the triangle the chosen design. The other variables are held at the study's values (the title names them), so a chosen design off that slice is named in the legend.";
+
+/// Worst-case amplitude over two design variables as a map of the grid's
+/// cells on a continuous colour scale diverging at the threshold (blue
+/// passes, red fails), with the threshold contour drawn
+/// and labelled, the optimiser's evaluations as dots and the study's and
+/// the chosen design as markers.
+pub fn design_contour(c: &ContourInput) -> Figure {
     let edges = |a: &[f64]| -> Vec<(f64, f64)> {
         (0..a.len())
             .map(|i| {
@@ -136,91 +168,156 @@ pub fn design_contour(
             })
             .collect()
     };
-    let (ex, ey) = (edges(xs), edges(ys));
-    let top = worst_mm
-        .iter()
-        .flatten()
-        .copied()
-        .filter(|v| v.is_finite())
-        .fold(threshold, f64::max);
+    let (ex, ey) = (edges(c.xs), edges(c.ys));
+    let thr = c.threshold_mm;
+    let top = scale_top(c.worst_mm, thr);
     let mut cells = Vec::new();
-    for (i, col) in worst_mm.iter().enumerate() {
+    for (i, col) in c.worst_mm.iter().enumerate() {
         for (j, &w) in col.iter().enumerate() {
             cells.push(super::Cell {
                 x: ex[i],
                 y: ey[j],
-                // Light below the threshold, saturating at the top value.
-                shade: if w.is_finite() { 0.85 * w / top } else { 1.0 },
+                value: w,
             });
         }
     }
-    let mut series = Vec::new();
-    for (k, (level, color, name)) in [(threshold, 3, "threshold"), (0.5 * threshold, 2, "half the threshold")]
-        .into_iter()
-        .enumerate()
-    {
-        for (n, seg) in contour_segments(xs, ys, worst_mm, level).into_iter().enumerate() {
-            series.push(Series {
-                label: if n == 0 {
-                    format!("{name} {} mm", crate::output::num(level))
-                } else {
-                    String::new()
-                },
-                points: seg.to_vec(),
-                color,
-                dashed: k > 0,
-            });
-        }
-    }
-    if path.len() > 1 {
-        series.push(Series {
-            label: "optimiser evaluations".into(),
-            points: path.to_vec(),
-            color: 0,
-            dashed: true,
-        });
-    }
-    let mut vlines = Vec::new();
-    let mut hlines = Vec::new();
-    if let Some((x, y)) = chosen {
-        vlines.push(RefLine {
-            at: x,
-            label: "chosen".into(),
-        });
-        hlines.push(RefLine {
-            at: y,
-            label: "chosen design (where this line meets the vertical one)".into(),
-        });
-    }
-    // The colour key: four shades with the amplitude they stand for.
-    let sig2 = |x: f64| {
-        let d = (1 - x.abs().max(1e-12).log10().floor() as i32).max(0) as usize;
-        format!("{x:.d$}")
-    };
-    let mut cell_legend: Vec<(f64, String)> = [0.25, 0.5, 0.75, 1.0]
+    let mm = |v: f64| format!("{v:.1} mm");
+    let finite: Vec<f64> = c.worst_mm.iter().flatten().copied().filter(|v| v.is_finite()).collect();
+    let (lowest, highest) = finite
         .iter()
-        .map(|f| (0.85 * f, format!("{} mm", sig2(f * top))))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let segments = contour_segments(c.xs, c.ys, c.worst_mm, thr);
+    let t = crate::output::num(thr);
+    let threshold_label = if finite.is_empty() {
+        format!("threshold {t} mm: no grid design could run")
+    } else if lowest > thr {
+        format!("threshold {t} mm: no grid design reaches it (lowest {})", mm(lowest))
+    } else if highest <= thr {
+        format!(
+            "threshold {t} mm: every grid design that ran passes (highest {})",
+            mm(highest)
+        )
+    } else if segments.is_empty() {
+        format!("threshold {t} mm: passing and failing grid designs meet only beside designs that could not run")
+    } else {
+        format!("threshold {t} mm: the contour (passes on the blue side)")
+    };
+    let mut series = vec![Series {
+        label: threshold_label,
+        points: Vec::new(),
+        color: super::INK,
+        dashed: false,
+    }];
+    series.extend(segments.iter().map(|seg| Series {
+        label: String::new(),
+        points: seg.to_vec(),
+        color: super::INK,
+        dashed: false,
+    }));
+    // The contour's value written at the middle of its longest segment.
+    let notes = segments
+        .iter()
+        .max_by(|a, b| seg_len(a).total_cmp(&seg_len(b)))
+        .map(|s| {
+            // Its top-left corner a little above the line: the text sits on it.
+            let span = c.ys.last().unwrap_or(&1.0) - c.ys.first().unwrap_or(&0.0);
+            (
+                0.5 * (s[0].0 + s[1].0),
+                0.5 * (s[0].1 + s[1].1) + 0.04 * span,
+                format!("{} mm", crate::output::num(thr)),
+            )
+        })
+        .into_iter()
         .collect();
-    if worst_mm.iter().flatten().any(|v| !v.is_finite()) {
-        cell_legend.push((1.0, "could not run".into()));
+    let mut markers: Vec<Marker> = c
+        .path
+        .iter()
+        .enumerate()
+        .map(|(k, &at)| Marker {
+            at,
+            shape: MarkerShape::Dot,
+            label: if k == 0 {
+                format!("optimiser evaluations after the grid ({})", c.path.len())
+            } else {
+                String::new()
+            },
+        })
+        .collect();
+    if let Some(at) = c.baseline {
+        markers.push(Marker {
+            at,
+            shape: MarkerShape::Circle,
+            label: "the study's design".into(),
+        });
+    }
+    if let Some((at, label)) = &c.chosen {
+        markers.push(Marker {
+            at: *at,
+            shape: MarkerShape::Triangle,
+            label: label.clone(),
+        });
     }
     Figure {
         panels: vec![Panel {
-            title: title.into(),
-            x_label: labels.0.into(),
-            y_label: labels.1.into(),
+            title: c.title.into(),
+            x_label: c.labels.0.into(),
+            y_label: c.labels.1.into(),
             series,
-            hlines,
-            vlines,
             cells,
-            cell_legend,
-            x_band: None,
-            y_range: Some((ey[0].0, ey[ey.len() - 1].1)),
+            color_scale: Some(super::ColorScale {
+                label: format!(
+                    "worst case [mm] (white: the threshold{})",
+                    if top < highest {
+                        format!("; ≥ {} mm full red", crate::output::num(top.round()))
+                    } else {
+                        String::new()
+                    }
+                ),
+                range: (0.0, top),
+                pivot: thr,
+                missing_label: Some("could not run".into()),
+            }),
+            markers,
+            notes,
+            // A little room beyond the grid: a design on its edge (e.g. the
+            // study's speed at the top of its range) keeps its whole marker.
+            y_range: Some(padded(
+                ey[0].0,
+                ey[ey.len() - 1].1,
+                c.markers_y().chain([ey[0].0, ey[ey.len() - 1].1]),
+            )),
             ..Default::default()
         }],
         width: W,
-        height: 700,
+        height: 720,
     }
+}
+
+impl ContourInput<'_> {
+    /// The y values of the designs it marks.
+    fn markers_y(&self) -> impl Iterator<Item = f64> + '_ {
+        self.path
+            .iter()
+            .map(|p| p.1)
+            .chain(self.baseline.map(|b| b.1))
+            .chain(self.chosen.as_ref().map(|c| c.0.1))
+    }
+}
+
+/// The y range of a map from `lo` to `hi`, widened to every value of `ys`
+/// and by 2 % of its span on each side.
+fn padded(lo: f64, hi: f64, ys: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (a, b) = ys
+        .filter(|v| v.is_finite())
+        .fold((lo, hi), |(a, b), v| (a.min(v), b.max(v)));
+    let pad = 0.02 * (b - a).max(1e-9);
+    (a - pad, b + pad)
+}
+
+/// The length of a segment (in data units of mixed axes: only to pick the
+/// longest for a label).
+fn seg_len(s: &[(f64, f64); 2]) -> f64 {
+    (s[1].0 - s[0].0).hypot(s[1].1 - s[0].1)
 }
 
 #[cfg(test)]
@@ -244,5 +341,89 @@ mod contour_tests {
         }
         assert!((length - 0.9 * 2f64.sqrt()).abs() < 1e-9, "{length}");
         assert!(contour_segments(&a, &a, &z, 5.0).is_empty());
+    }
+
+    /// The contour chart of a plane z = x + y crossing the threshold: the
+    /// threshold contour is drawn in ink on the level, the colour scale
+    /// runs from 0 through the threshold (white) to the largest value, and
+    /// the study's and the chosen design are distinct, labelled markers.
+    #[test]
+    fn the_contour_chart_shows_the_threshold_and_both_designs() {
+        use super::{ContourInput, MarkerShape, design_contour};
+        let a: Vec<f64> = (0..5).map(|i| i as f64 * 50.0).collect();
+        let z: Vec<Vec<f64>> = a.iter().map(|x| a.iter().map(|y| x + y).collect()).collect();
+        let fig = design_contour(&ContourInput {
+            title: "t",
+            labels: ("x", "y"),
+            xs: &a,
+            ys: &a,
+            worst_mm: &z,
+            threshold_mm: 175.0,
+            path: &[(10.0, 10.0)],
+            baseline: Some((0.0, 0.0)),
+            chosen: Some(((50.0, 100.0), "chosen".into())),
+        });
+        let p = &fig.panels[0];
+        let contour: Vec<_> = p.series.iter().filter(|s| s.color == crate::chart::INK).collect();
+        assert!(
+            contour[0].label.contains("threshold 175 mm: the contour"),
+            "{}",
+            contour[0].label
+        );
+        let points: Vec<(f64, f64)> = contour.iter().flat_map(|s| s.points.clone()).collect();
+        assert!(!points.is_empty());
+        assert!(points.iter().all(|q| (q.0 + q.1 - 175.0).abs() < 1e-9));
+        let scale = p.color_scale.as_ref().unwrap();
+        assert_eq!(scale.range, (0.0, 400.0));
+        assert_eq!(scale.color(175.0), plotters::style::RGBColor(255, 255, 255));
+        assert_eq!(scale.color(400.0), plotters::style::RGBColor(178, 24, 43));
+        assert_eq!(scale.color(0.0), plotters::style::RGBColor(33, 102, 172));
+        // Just past the threshold: the 30 % step, 255 − 0.3 (255 − c).
+        assert_eq!(scale.color(175.0 + 1e-9), plotters::style::RGBColor(232, 186, 191));
+        let shapes: Vec<MarkerShape> = p.markers.iter().map(|m| m.shape).collect();
+        assert_eq!(shapes, [MarkerShape::Dot, MarkerShape::Circle, MarkerShape::Triangle]);
+        assert!(p.markers.iter().all(|m| !m.label.is_empty()));
+        // A threshold below every grid value: no contour, and the legend
+        // says so with the lowest value; the bar still reaches the threshold.
+        let z: Vec<Vec<f64>> = z.iter().map(|c| c.iter().map(|v| v + 10.0).collect()).collect();
+        let fig = design_contour(&ContourInput {
+            title: "t",
+            labels: ("x", "y"),
+            xs: &a,
+            ys: &a,
+            worst_mm: &z,
+            threshold_mm: 5.0,
+            path: &[],
+            baseline: None,
+            chosen: None,
+        });
+        let p = &fig.panels[0];
+        assert!(
+            p.series[0].label.contains("no grid design reaches it (lowest 10.0 mm)"),
+            "{}",
+            p.series[0].label
+        );
+        let scale = p.color_scale.as_ref().unwrap();
+        assert!(scale.range.0 <= scale.pivot && scale.pivot <= scale.range.1);
+        // Every design passes: said with the highest value.
+        let fig = design_contour(&ContourInput {
+            title: "t",
+            labels: ("x", "y"),
+            xs: &a,
+            ys: &a,
+            worst_mm: &z,
+            threshold_mm: 500.0,
+            path: &[],
+            baseline: None,
+            chosen: None,
+        });
+        assert!(
+            fig.panels[0].series[0]
+                .label
+                .contains("every grid design that ran passes (highest 410.0 mm)"),
+            "{}",
+            fig.panels[0].series[0].label
+        );
+        assert_eq!(p.series.len(), 1);
     }
 }

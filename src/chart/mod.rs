@@ -51,15 +51,86 @@ pub struct RefLine {
     pub label: String,
 }
 
-/// A shaded rectangle of a map (e.g. one grid cell of a contour chart).
+/// A rectangle of a map (e.g. one grid cell of a contour chart), coloured
+/// by its value on the panel's [`ColorScale`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cell {
     /// Its x extent (from, to) in data coordinates.
     pub x: (f64, f64),
     /// Its y extent (from, to) in data coordinates.
     pub y: (f64, f64),
-    /// 0 (white) … 1 (full colour).
-    pub shade: f64,
+    /// Its value on the colour scale (NaN: no value, drawn grey).
+    pub value: f64,
+}
+
+/// The colour scale of a map's cells, drawn as a colour bar right of the
+/// plot: diverging at a pivot (e.g. a threshold), blue below it, white at
+/// it, red above, with a step to 30 % colour just off the pivot and then
+/// linear to full colour at the range's ends; values beyond the range take
+/// its end colours.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColorScale {
+    /// The bar's axis name, e.g. "worst case [mm]".
+    pub label: String,
+    /// The values of full blue and full red (lo ≤ pivot ≤ hi).
+    pub range: (f64, f64),
+    /// The white value, marked by a black line across the bar.
+    pub pivot: f64,
+    /// Legend entry of the grey cells without a value (None: no entry).
+    pub missing_label: Option<String>,
+}
+
+/// The share of full colour a value just beyond a colour scale's pivot
+/// takes (the step at the pivot).
+const STEP: f64 = 0.3;
+
+impl ColorScale {
+    /// The colour of `value`.
+    pub fn color(&self, value: f64) -> RGBColor {
+        if !value.is_finite() {
+            return RGBColor(170, 170, 170);
+        }
+        let (lo, hi) = self.range;
+        let (f, full) = if value >= self.pivot {
+            (
+                (value - self.pivot) / (hi - self.pivot).max(1e-300),
+                (178.0, 24.0, 43.0),
+            )
+        } else {
+            (
+                (self.pivot - value) / (self.pivot - lo).max(1e-300),
+                (33.0, 102.0, 172.0),
+            )
+        };
+        // A step off white at the pivot: a cell just past the threshold is
+        // already clearly blue or red, so the pass/fail boundary shows.
+        let f = f.clamp(0.0, 1.0);
+        let f = if f > 0.0 { STEP + (1.0 - STEP) * f } else { 0.0 };
+        let mix = |c: f64| (255.0 - (255.0 - c) * f).round() as u8;
+        RGBColor(mix(full.0), mix(full.1), mix(full.2))
+    }
+}
+
+/// The shape of a point marker.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MarkerShape {
+    /// A hollow black circle.
+    Circle,
+    /// A filled black triangle.
+    Triangle,
+    /// A small grey dot.
+    Dot,
+}
+
+/// A point marked on a panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// Where, in data coordinates.
+    pub at: (f64, f64),
+    /// Its shape.
+    pub shape: MarkerShape,
+    /// Legend entry; empty: not in the legend.
+    pub label: String,
 }
 
 /// A shaded area between two curves on the same x values (e.g. a 5–95 %
@@ -107,10 +178,12 @@ pub struct Panel {
     pub x_band: Option<(f64, f64, String)>,
     /// Fixed y range; None: from the data.
     pub y_range: Option<(f64, f64)>,
-    /// Shaded map cells drawn under everything else.
+    /// Map cells drawn under everything else, coloured by `color_scale`.
     pub cells: Vec<Cell>,
-    /// The colour key of the cells: (shade, label) swatches in the legend.
-    pub cell_legend: Vec<(f64, String)>,
+    /// The colour scale of the cells and its colour bar (None: no cells).
+    pub color_scale: Option<ColorScale>,
+    /// Point markers, drawn over the lines.
+    pub markers: Vec<Marker>,
     /// Shaded areas between two curves, drawn under the lines.
     pub areas: Vec<Area>,
     /// Filled bars, drawn under the lines.
@@ -148,8 +221,16 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(23, 190, 207),
 ];
 
+/// The series colour of near-black ink (e.g. a threshold contour), beside
+/// the palette's indices.
+pub const INK: usize = usize::MAX;
+
 fn color(i: usize) -> RGBColor {
-    PALETTE[i % PALETTE.len()]
+    if i == INK {
+        RGBColor(25, 25, 25)
+    } else {
+        PALETTE[i % PALETTE.len()]
+    }
 }
 
 fn range_of(values: impl Iterator<Item = f64>) -> (f64, f64) {

@@ -1,7 +1,7 @@
 //! One panel of a figure, drawn onto a plotters area: its axes, fills,
 //! reference lines, data series and category names, then its legend.
 
-use super::{DrawResult, Panel, color, range_of};
+use super::{DrawResult, MarkerShape, Panel, color, range_of};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -12,6 +12,8 @@ enum Sample {
     Line(RGBAColor, u32, Option<(u32, u32)>),
     /// A filled swatch.
     Fill(RGBAColor),
+    /// A point marker.
+    Marker(MarkerShape),
 }
 
 /// The reference line styles, one per horizontal line of a panel: colour
@@ -24,12 +26,12 @@ const REF_STYLES: [(RGBColor, (u32, u32)); 5] = [
     (RGBColor(120, 40, 120), (8, 3)),
 ];
 
-/// The colour of a map cell: white (0) to full red (1).
-fn cell_color(shade: f64) -> RGBColor {
-    let f = shade.clamp(0.0, 1.0);
-    let mix = |full: u8| (255.0 - (255.0 - f64::from(full)) * f).round() as u8;
-    RGBColor(mix(214), mix(39), mix(40))
-}
+/// The colour of the black markers.
+const INK: RGBColor = RGBColor(20, 20, 20);
+/// The colour of the dot markers.
+const DOT: RGBColor = RGBColor(90, 90, 90);
+/// Width of a colour bar's strip right of the plot, its numbers included [px].
+const COLOR_BAR: u32 = 130;
 
 /// Row height of the legend strip [px].
 const LEGEND_ROW: u32 = 20;
@@ -102,6 +104,14 @@ where
             }
             Sample::Fill(color) => {
                 area.draw(&Rectangle::new([(x, y - 6), (x + 24, y + 6)], color.filled()))?;
+            }
+            Sample::Marker(shape) => {
+                let at = (x + 12, y);
+                match shape {
+                    MarkerShape::Circle => area.draw(&Circle::new(at, 7, INK.stroke_width(2)))?,
+                    MarkerShape::Triangle => area.draw(&TriangleMarker::new(at, 9, INK.filled()))?,
+                    MarkerShape::Dot => area.draw(&Circle::new(at, 2, DOT.filled()))?,
+                }
             }
         }
         area.draw(&Text::new(
@@ -197,8 +207,12 @@ fn legend_entries(p: &Panel, reach: &YReach, band_style: RGBAColor) -> (Vec<(Str
     for (c, label) in &p.bar_legend {
         entries.push((label.clone(), Sample::Fill(color(*c).mix(0.8))));
     }
-    for (shade, label) in &p.cell_legend {
-        entries.push((label.clone(), Sample::Fill(cell_color(*shade).to_rgba())));
+    if let Some(label) = p.color_scale.as_ref().and_then(|c| {
+        c.missing_label
+            .as_ref()
+            .filter(|_| p.cells.iter().any(|x| !x.value.is_finite()))
+    }) {
+        entries.push((label.clone(), Sample::Fill(RGBColor(170, 170, 170).to_rgba())));
     }
     let hline_style: Vec<usize> = p
         .hlines
@@ -228,6 +242,9 @@ fn legend_entries(p: &Panel, reach: &YReach, band_style: RGBAColor) -> (Vec<(Str
         let c = color(s.color).to_rgba();
         entries.push((s.label.clone(), Sample::Line(c, 2, s.dashed.then_some((7, 4)))));
     }
+    for m in p.markers.iter().filter(|m| !m.label.is_empty()) {
+        entries.push((m.label.clone(), Sample::Marker(m.shape)));
+    }
     (entries, hline_style)
 }
 
@@ -250,9 +267,20 @@ where
     let (h_total, _) = (area.dim_in_pixel().1, 0);
     let (plot_area, legend_area) = area.split_vertically(h_total.saturating_sub(legend_h));
 
+    let (plot_area, bar_area) = match &p.color_scale {
+        Some(scale) => {
+            let w = plot_area.dim_in_pixel().0;
+            let (a, b) = plot_area.split_horizontally(w.saturating_sub(COLOR_BAR));
+            (a, Some((b, scale)))
+        }
+        None => (plot_area, None),
+    };
     let category_font: TextStyle = ("sans-serif", 14).into();
     let y_area = y_label_width(&plot_area, p, &category_font);
     let title_size = title_font_size(&plot_area, &p.title);
+    if let Some((area, scale)) = &bar_area {
+        draw_color_bar(area, scale, title_size)?;
+    }
     let mut chart = ChartBuilder::on(&plot_area)
         .caption(&p.title, ("sans-serif", title_size))
         .margin(12)
@@ -263,6 +291,7 @@ where
     draw_fills(&mut chart, p, band_style, (y0, y1))?;
     draw_reference_lines(&mut chart, p, &reach, &hline_style, (x0, x1), (y0, y1))?;
     draw_lines(&mut chart, p)?;
+    draw_markers(&mut chart, p)?;
     draw_categories(&chart, &plot_area, p, &category_font, x0)?;
     draw_legend(&legend_area, &entries, columns)?;
     Ok(())
@@ -356,11 +385,13 @@ fn draw_fills<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    chart.draw_series(
-        p.cells
-            .iter()
-            .map(|c| Rectangle::new([(c.x.0, c.y.0), (c.x.1, c.y.1)], cell_color(c.shade).filled())),
-    )?;
+    if let Some(scale) = &p.color_scale {
+        chart.draw_series(
+            p.cells
+                .iter()
+                .map(|c| Rectangle::new([(c.x.0, c.y.0), (c.x.1, c.y.1)], scale.color(c.value).filled())),
+        )?;
+    }
     if let Some((a, b, _)) = &p.x_band {
         chart.draw_series(std::iter::once(Rectangle::new(
             [(*a, y0), (*b, y1)],
@@ -474,6 +505,68 @@ where
             chart.draw_series(LineSeries::new(pts, c.stroke_width(width)))?;
         }
     }
+    Ok(())
+}
+
+/// The point markers, over the lines.
+fn draw_markers<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, p: &Panel) -> DrawResult<()>
+where
+    DB::ErrorType: 'static,
+{
+    // Dots first: the labelled markers stay on top of them.
+    let mut order: Vec<&super::Marker> = p.markers.iter().collect();
+    order.sort_by_key(|m| m.shape != MarkerShape::Dot);
+    for m in order {
+        match m.shape {
+            MarkerShape::Circle => chart.draw_series(std::iter::once(Circle::new(m.at, 7, INK.stroke_width(2))))?,
+            MarkerShape::Triangle => chart.draw_series(std::iter::once(TriangleMarker::new(m.at, 9, INK.filled())))?,
+            MarkerShape::Dot => chart.draw_series(std::iter::once(Circle::new(m.at, 2, DOT.filled())))?,
+        };
+    }
+    Ok(())
+}
+
+/// The colour bar of a map's `scale` in `area` (right of the plot), its
+/// top aligned under a caption of `title_size`: the scale in 120 strips,
+/// numbered, with the pivot's black line across it.
+fn draw_color_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    scale: &super::ColorScale,
+    title_size: f64,
+) -> DrawResult<()>
+where
+    DB::ErrorType: 'static,
+{
+    let (lo, hi) = scale.range;
+    let hi = if hi > lo { hi } else { lo + 1.0 };
+    let mut bar = ChartBuilder::on(area)
+        .margin_top(12 + (1.5 * title_size) as u32)
+        .margin_bottom(12)
+        .margin_left(6)
+        .margin_right(4)
+        .x_label_area_size(42)
+        .set_label_area_size(LabelAreaPosition::Right, 90)
+        .build_cartesian_2d(0.0..1.0, lo..hi)?;
+    let ticks = |v: &f64| tick_label(*v, hi - lo);
+    bar.configure_mesh()
+        .disable_x_mesh()
+        .disable_y_mesh()
+        .x_labels(0)
+        .y_desc(&scale.label)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .y_label_formatter(&ticks)
+        .draw()?;
+    const STRIPS: usize = 120;
+    let step = (hi - lo) / STRIPS as f64;
+    bar.draw_series((0..STRIPS).map(|k| {
+        let a = lo + k as f64 * step;
+        Rectangle::new([(0.0, a), (1.0, a + step)], scale.color(a + 0.5 * step).filled())
+    }))?;
+    bar.draw_series(std::iter::once(PathElement::new(
+        vec![(0.0, scale.pivot), (1.0, scale.pivot)],
+        INK.stroke_width(3),
+    )))?;
     Ok(())
 }
 

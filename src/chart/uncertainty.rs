@@ -3,6 +3,7 @@
 //! against load, and the tornado of one-at-a-time parameter bounds.
 
 use super::{Area, Bar, Figure, Panel, RefLine, Series};
+use crate::analysis::sweep::PhaseSwing;
 use crate::output::num;
 use crate::study::Study;
 use crate::sweep::uncertainty::Bands;
@@ -22,7 +23,7 @@ pub fn band_chart(study: &Study) -> String {
 }
 
 /// The uncertain parameters in words, e.g. "ρ, Lc, ζ".
-fn parameters(b: &Bands) -> String {
+pub fn parameters(b: &Bands) -> String {
     b.spec
         .parameters
         .iter()
@@ -114,7 +115,7 @@ pub fn exceedance(study: &Study, b: &Bands) -> Figure {
                     label: format!(
                         "anywhere in the operating range: {:.0} % ({} of {} samples)",
                         100.0 * p.exceedance,
-                        (p.exceedance * p.count as f64).round() as usize,
+                        p.exceeding(),
                         p.count
                     ),
                 })
@@ -130,57 +131,117 @@ pub fn exceedance(study: &Study, b: &Bands) -> Figure {
 
 /// One bar pair per parameter: the peak over the operating range with the
 /// parameter at its min (upper half) and at its max (lower half), drawn
-/// from the nominal peak; largest swing on top.
-pub fn tornado(study: &Study, b: &Bands) -> Figure {
+/// from the nominal peak. A parameter whose study value lies outside its
+/// sampled range gets one full-height bar to the farther of the two, in
+/// its own colour (a one-sided shift, not a spread), below the others; the
+/// wobble phases (`phases`, from the load sweep) get a bar from the nominal
+/// peak by the swing between the study's phases and the worst. Largest
+/// swing on top.
+pub fn tornado(study: &Study, b: &Bands, phases: Option<&PhaseSwing>) -> Figure {
     let nominal = b.nominal.peak_mm.unwrap_or(0.0);
-    let n = b.tornado.len();
-    let mut bars = Vec::new();
-    let mut notes = Vec::new();
-    let (mut lo, mut hi) = (nominal, nominal);
+    // (ranked, swing, bars as (value, half, colour), name): half +1 upper,
+    // −1 lower, 0 full; the unranked (one-sided) rows go below the rest.
+    type Row = (bool, f64, Vec<(f64, i8, usize)>, String);
+    let mut rows: Vec<Row> = Vec::new();
     for bar in &b.tornado {
-        for v in [bar.min_peak_mm, bar.max_peak_mm].into_iter().flatten() {
-            lo = lo.min(v);
-            hi = hi.max(v);
+        let p = bar.parameter;
+        let range = format!(
+            "{} {}–{}{}",
+            p.label(),
+            num(bar.min_value),
+            num(bar.max_value),
+            crate::output::unit_suffix(p.unit())
+        );
+        let swing = bar.swing_mm.unwrap_or(0.0);
+        let name = if bar.study_value_outside {
+            format!("{range} (study's {} outside)", num(bar.study_value))
+        } else {
+            range
+        };
+        if bar.study_value_outside && bar.same_side(nominal) == Some(true) {
+            let far = [bar.min_peak_mm, bar.max_peak_mm]
+                .into_iter()
+                .flatten()
+                .max_by(|a, c| (a - nominal).abs().total_cmp(&(c - nominal).abs()));
+            rows.push((false, swing, far.map(|v| (v, 0, 2)).into_iter().collect(), name));
+        } else {
+            let mut halves = Vec::new();
+            if let Some(v) = bar.min_peak_mm {
+                halves.push((v, 1, 0));
+            }
+            if let Some(v) = bar.max_peak_mm {
+                halves.push((v, -1, 1));
+            }
+            rows.push((!bar.study_value_outside, swing, halves, name));
         }
     }
-    let pad = 0.05 * (hi - lo).max(1.0);
-    for (k, bar) in b.tornado.iter().enumerate() {
-        let y = (n - 1 - k) as f64;
-        if let Some(v) = bar.min_peak_mm {
-            bars.push(Bar {
-                x: (nominal.min(v), nominal.max(v)),
-                y: (y, y + 0.3),
-                color: 0,
-            });
-        }
-        if let Some(v) = bar.max_peak_mm {
-            bars.push(Bar {
-                x: (nominal.min(v), nominal.max(v)),
-                y: (y - 0.3, y),
-                color: 1,
-            });
-        }
-        let p = bar.parameter;
-        let unit = if p.unit().is_empty() {
-            String::new()
+    let worst_criterion = study.phase_criterion == crate::study::PhaseCriterion::Worst;
+    if let Some(ph) = phases {
+        let delta = if worst_criterion {
+            ph.study_phases_mm - ph.worst_phases_mm
         } else {
-            format!(" {}", p.unit())
+            ph.worst_phases_mm - ph.study_phases_mm
         };
-        notes.push((
-            y,
-            format!("{} {}–{}{unit}", p.label(), num(bar.min_value), num(bar.max_value)),
+        rows.push((
+            true,
+            delta.abs(),
+            vec![(nominal + delta, 0, 3)],
+            "wobble phases: the study's – the worst".into(),
         ));
     }
+    rows.sort_by(|a, c| c.0.cmp(&a.0).then(c.1.total_cmp(&a.1)));
+    let n = rows.len();
+    let (mut lo, mut hi) = (nominal, nominal);
+    for v in rows.iter().flat_map(|r| r.2.iter().map(|x| x.0)) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    let pad = 0.05 * (hi - lo).max(1.0);
+    let mut bars = Vec::new();
+    let mut notes = Vec::new();
+    let mut used = [false; 4];
+    for (k, (_, _, halves, name)) in rows.into_iter().enumerate() {
+        let y = (n - 1 - k) as f64;
+        for (v, half, color) in halves {
+            used[color] = true;
+            let ys = match half {
+                1 => (y, y + 0.3),
+                -1 => (y - 0.3, y),
+                _ => (y - 0.3, y + 0.3),
+            };
+            bars.push(Bar {
+                x: (nominal.min(v), nominal.max(v)),
+                y: ys,
+                color,
+            });
+        }
+        notes.push((y, name));
+    }
+    let legend = [
+        "parameter at its min",
+        "parameter at its max",
+        "study's value outside the sampled range: the farther bound, one-sided",
+        if worst_criterion {
+            "wobble phases: at the study's phases (the criterion: the worst)"
+        } else {
+            "wobble phases: at the worst phases (the criterion: the study's)"
+        },
+    ];
     Figure {
         panels: vec![Panel {
             title: format!(
-                "{}: peak amplitude over the operating range, one parameter at a time at its bounds",
+                "{}: peak amplitude over the operating range, one unknown at a time",
                 study.name
             ),
             x_label: "peak worst-case amplitude over the operating range [mm]".into(),
             y_label: String::new(),
             bars,
-            bar_legend: vec![(0, "parameter at its min".into()), (1, "parameter at its max".into())],
+            bar_legend: legend
+                .iter()
+                .enumerate()
+                .filter(|(c, _)| used[*c])
+                .map(|(c, l)| (c, (*l).to_string()))
+                .collect(),
             y_categories: notes,
             vlines: std::iter::once(RefLine {
                 at: nominal,
@@ -191,7 +252,7 @@ pub fn tornado(study: &Study, b: &Bands) -> Figure {
                 label: format!("threshold {} mm", num(b.threshold_mm)),
             }))
             .collect(),
-            y_range: Some((-0.6, n as f64 - 0.1 + 0.5)),
+            y_range: Some((-0.6, n as f64 - 0.4)),
             hide_y_ticks: true,
             ..Default::default()
         }],

@@ -264,7 +264,7 @@ pub fn design_section(s: &DesignSearches, rec: &[crate::analysis::recommend::Rec
                 charts.push_str(&super::figure(
                     &format!("design map at {t} mm"),
                     &format!("design_contour_{t}mm"),
-                    "Worst-case amplitude over two design variables (darker is larger; the key under the map gives the shades). The threshold contour (solid) and half the threshold (dashed) appear where the map crosses those levels, the optimiser's evaluations off the grid as a blue dashed path; the grey lines cross at the chosen design.",
+                    crate::chart::design::CAPTION,
                 ));
             }
         }

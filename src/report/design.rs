@@ -89,8 +89,10 @@ fn write_preload(dir: &Path, study: &Study, p: &PreloadResult, criterion: &str) 
     )
 }
 
-/// The history CSV and the contour chart of one multi-variable design.
-fn write_design(dir: &Path, d: &DesignResult) -> Result<()> {
+/// The history CSV and the contour chart of one multi-variable design;
+/// `criterion` names what its worst case judges, `study_threshold_mm` the
+/// study's own threshold [mm].
+fn write_design(dir: &Path, d: &DesignResult, criterion: &str, study_threshold_mm: f64) -> Result<()> {
     let tag = num(d.threshold_mm);
     let mut csv = Csv::new(&[
         "evaluation",
@@ -121,25 +123,80 @@ fn write_design(dir: &Path, d: &DesignResult) -> Result<()> {
         ]);
     }
     csv.write(&dir.join(format!("design_history_{tag}mm.csv")))?;
-    if let Some([ax, ay]) = d.contour_grid.axes {
-        let g = &d.contour_grid;
-        let chosen = d.best.as_ref().map(|e| (ax.get(&e.design), ay.get(&e.design)));
-        chart::write(
-            &chart::design::design_contour(
-                &format!("worst-case amplitude over the operating loads (threshold {tag} mm)"),
-                (ax.label(), ay.label()),
-                &g.x,
-                &g.y,
-                &g.worst_mm,
-                d.threshold_mm,
-                &d.path,
-                chosen,
-            ),
-            dir,
-            &format!("design_contour_{tag}mm"),
-        )?;
+    let title = format!(
+        "worst case over the operating range, {criterion}{}",
+        if (d.threshold_mm - study_threshold_mm).abs() > 1e-9 {
+            format!("; this search's threshold {tag} mm")
+        } else {
+            String::new()
+        }
+    );
+    if let Some(fig) = contour_figure(title, d) {
+        chart::write(&fig, dir, &format!("design_contour_{tag}mm"))?;
     }
     Ok(())
+}
+
+/// A design variable's value in words, to 2 decimals: "head-sheave height
+/// above the drum axis 56.57 m".
+fn value_text(v: crate::optimize::design::Variable, x: f64) -> String {
+    let label = v.label();
+    match label.rsplit_once(" [") {
+        Some((name, unit)) => format!("{name} {x:.2} {}", unit.trim_end_matches(']')),
+        None => format!("{label} {x:.2}"),
+    }
+}
+
+/// The contour chart of a multi-variable search (None with fewer than two
+/// variables): `title` with the slice the grid is taken at, the study's and
+/// the chosen design marked.
+fn contour_figure(title: String, d: &DesignResult) -> Option<chart::Figure> {
+    let [ax, ay] = d.contour_grid.axes?;
+    let g = &d.contour_grid;
+    let slice = if g.others_at_baseline.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " (at the study's {})",
+            g.others_at_baseline
+                .iter()
+                .map(|(v, x)| value_text(*v, *x))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let chosen = d.best.as_ref().map(|e| {
+        // The chosen design off the grid's slice: its other values named.
+        let off: Vec<String> = g
+            .others_at_baseline
+            .iter()
+            .filter(|(v, x)| (v.get(&e.design) - x).abs() > 1e-9 * x.abs().max(1.0))
+            .map(|(v, _)| value_text(*v, v.get(&e.design)))
+            .collect();
+        (
+            (ax.get(&e.design), ay.get(&e.design)),
+            format!(
+                "chosen design: worst {}{}",
+                e.worst_mm.map_or("–".into(), |w| format!("{w:.2} mm")),
+                if off.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (off this slice: {})", off.join(", "))
+                }
+            ),
+        )
+    });
+    Some(chart::design::design_contour(&chart::design::ContourInput {
+        title: &format!("{title}{slice}"),
+        labels: (ax.label(), ay.label()),
+        xs: &g.x,
+        ys: &g.y,
+        worst_mm: &g.worst_mm,
+        threshold_mm: d.threshold_mm,
+        path: &d.path,
+        baseline: g.baseline.map(|[x, y]| (x, y)),
+        chosen,
+    }))
 }
 
 /// The curve, history and chart files of the design searches.
@@ -154,7 +211,7 @@ pub fn write_searches(dir: &Path, study: &Study, s: &DesignSearches) -> Result<(
         write_preload(dir, study, p, &criterion)?;
     }
     for d in &s.design {
-        write_design(dir, d)?;
+        write_design(dir, d, &criterion, crate::output::mm_of(study.amplitude_threshold))?;
     }
     Ok(())
 }
@@ -312,7 +369,7 @@ pub fn tolerance_free(w: &WinderDesign) -> bool {
 }
 
 /// The history CSV and the contour chart of each drum-winder search.
-pub fn write_winder_searches(dir: &Path, w: &WinderDesign) -> Result<()> {
+pub fn write_winder_searches(dir: &Path, w: &WinderDesign, phases: &str) -> Result<()> {
     use crate::model::tension::Direction;
     use crate::solve::span_cycle::SpanKind;
     let cases = [
@@ -377,29 +434,17 @@ pub fn write_winder_searches(dir: &Path, w: &WinderDesign) -> Result<()> {
         csv.write(&dir.join(format!("design_history{tag}.csv")))?;
         // With the tolerance a variable every grid point is chosen to sit at
         // the threshold: the map would be flat.
-        if let (Some([ax, ay]), false) = (d.contour_grid.axes, tolerance_free(w)) {
-            let g = &d.contour_grid;
-            let chosen = d.best.as_ref().map(|e| (ax.get(&e.design), ay.get(&e.design)));
+        if !tolerance_free(w) {
             let at = s
                 .wobble_amplitude_mm
                 .map_or(String::new(), |b| format!(", B = {} mm per order", num(b)));
-            chart::write(
-                &chart::design::design_contour(
-                    &format!(
-                        "worst of both spans and directions (threshold {} mm{at})",
-                        num(w.threshold_mm)
-                    ),
-                    (ax.label(), ay.label()),
-                    &g.x,
-                    &g.y,
-                    &g.worst_mm,
-                    w.threshold_mm,
-                    &d.path,
-                    chosen,
-                ),
-                dir,
-                &format!("design_contour{tag}"),
-            )?;
+            let title = format!(
+                "worst of both spans and directions, {phases} (threshold {} mm{at})",
+                num(w.threshold_mm)
+            );
+            if let Some(fig) = contour_figure(title, d) {
+                chart::write(&fig, dir, &format!("design_contour{tag}"))?;
+            }
         }
     }
     Ok(())
@@ -428,8 +473,8 @@ pub fn winder_json(w: &WinderDesign) -> serde_json::Value {
 }
 
 /// Every file of `hoist optimize` for a drum winder.
-pub fn write_winder_optimize(dir: &Path, _study: &Study, r: &WinderOptimizeRun) -> Result<()> {
-    write_winder_searches(dir, &r.design)?;
+pub fn write_winder_optimize(dir: &Path, study: &Study, r: &WinderOptimizeRun) -> Result<()> {
+    write_winder_searches(dir, &r.design, crate::analysis::labels::phases_text(study))?;
     let json = serde_json::json!({
         "engine_version": r.study.engine_version,
         "study": r.study.name,

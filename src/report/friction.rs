@@ -102,6 +102,7 @@ pub fn summary_json(study: &Study, run: &FrictionRun) -> serde_json::Value {
         "tolerance_specification": run.specification,
         "tolerance_specification_error": run.specification_error,
         "recommendation": crate::analysis::recommend::governing(&run.recommendations),
+        "uncertainty": run.sweep.as_ref().and_then(|s| s.uncertainty.as_ref()).map(super::uncertainty::summary_json),
         "published": super::published_json(study, |q| engine_value(run, q)),
         "verdicts": run.verdicts,
         "outcome": crate::analysis::Outcome::of(&run.verdicts),
@@ -163,13 +164,19 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
         .unwrap_or_default();
     let tolerance_row =
         super::specification::summary_row(run.specification.as_ref(), run.specification_error.as_deref());
+    let uncertainty_row = run
+        .sweep
+        .as_ref()
+        .and_then(|s| s.uncertainty.as_ref())
+        .map(super::uncertainty::summary_row)
+        .unwrap_or_default();
     o.push_str(&super::criteria::summary(
         &run.verdicts,
-        &format!("{tolerance_row}{design_row}"),
+        &format!("{tolerance_row}{uncertainty_row}{design_row}"),
     ));
     o.push_str(&super::inputs_section(study));
     o.push_str(&super::criteria::tension_section(study, &run.tension));
-    o.push_str(&super::published_section(study, |q| engine_value(run, q)));
+    o.push_str(&super::published_section(study, "", |q| engine_value(run, q)));
     let d = &run.derived;
     let _ = writeln!(
         o,

@@ -145,14 +145,20 @@ pub fn sources(study: &Study) -> String {
 
 /// The "Published values" section: each value the study lists beside the
 /// engine's own (`engine` gives the engine value of a quantity id), with
-/// the study's note on the difference.
-pub fn published_section(study: &Study, engine: impl Fn(&str) -> Option<f64>) -> String {
+/// the study's note on the difference; `engine_basis` says what the engine
+/// values assume where that differs from the verdicts (empty: nothing).
+pub fn published_section(study: &Study, engine_basis: &str, engine: impl Fn(&str) -> Option<f64>) -> String {
     let p = &study.reference.published;
     if p.is_empty() {
         return String::new();
     }
-    let mut o = String::from(
-        "\n## Published values\n\nValues the study's sources publish for this hoist, beside the engine's; the notes come from the study file.\n\n| source | quantity | published | engine | difference | note |\n|---|---|---:|---:|---:|---|\n",
+    let mut o = format!(
+        "\n## Published values\n\nValues the study's sources publish for this hoist, beside the engine's; the notes come from the study file.{}\n\n| source | quantity | published | engine | difference | note |\n|---|---|---:|---:|---:|---|\n",
+        if engine_basis.is_empty() {
+            String::new()
+        } else {
+            format!(" {engine_basis}")
+        }
     );
     for v in p {
         let unit = match v.quantity.rsplit('_').next() {

@@ -99,7 +99,8 @@ pub fn write_rest(dir: &Path, study: &Study, s: &SweepAnalysis, charts: bool) ->
     }
     af.write(&dir.join("amplitude_frequency.csv"))?;
     if let Some(b) = &s.uncertainty {
-        super::uncertainty::write(dir, study, b, charts)?;
+        let phases = crate::analysis::sweep::phase_swing(study, &s.rows);
+        super::uncertainty::write(dir, study, b, charts, phases.as_ref())?;
     }
     if charts {
         let banded = chart::uncertainty::band_chart(study);
@@ -207,6 +208,7 @@ pub fn robustness(study: &Study, sw: &SweepAnalysis) -> String {
             sw.uncertainty_wall_s,
             swings.0,
             swings.1,
+            crate::analysis::sweep::phase_swing(study, &sw.rows).as_ref(),
         ));
     }
     o

@@ -400,7 +400,14 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
             set.combined.max_abs_midspan * 1e3
         );
     }
-    o.push_str(&super::published_section(study, |q| engine_value(run, thr, q)));
+    // The sources computed their totals at their own phases: so are the
+    // engine's values beside them, whatever the verdicts judge.
+    let basis = if study.phase_criterion == crate::study::PhaseCriterion::Worst {
+        "The engine's values are at the study's wobble phases, as the sources computed theirs (the study-phase result set above), not at the worst phases the verdicts and the tolerance plans judge."
+    } else {
+        ""
+    };
+    o.push_str(&super::published_section(study, basis, |q| engine_value(run, thr, q)));
     for set in &run.sets {
         o.push_str(&super::figure(
             &format!("{} {}: per-order histories", set.span.name(), set.direction.name()),
@@ -674,7 +681,8 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
             &format!("design contour{at}"),
             &format!("design_contour{tag}"),
             &format!(
-                "The worst of both spans and directions over the first two design variables{at}, the others at the current design; the solid line is the {thr} mm threshold (absent when no grid point passes), the dashed blue path the optimiser's evaluations, the crossing lines the chosen design. History: `design_history{tag}.csv`."
+                "The worst of both spans and directions over the first two design variables{at}. {} History: `design_history{tag}.csv`.",
+                crate::chart::design::CAPTION
             ),
         ));
     }
@@ -703,7 +711,7 @@ pub fn write(dir: &Path, study: &Study, run: &WinderRun, started_unix_s: f64) ->
     }
     cases_csv(study, run).write(&dir.join("cases.csv"))?;
     if let Some(w) = &run.design {
-        super::design::write_winder_searches(dir, w)?;
+        super::design::write_winder_searches(dir, w, crate::analysis::labels::phases_text(study))?;
         super::design::write_winder_run_json(dir, &run.study, &run.tension, w)?;
     }
     let docs = super::Documents {

@@ -314,6 +314,11 @@ pub struct Spread {
 }
 
 impl Spread {
+    /// How many samples exceed the threshold.
+    pub fn exceeding(&self) -> usize {
+        (self.exceedance * self.count as f64).round() as usize
+    }
+
     /// The spread of `values` [mm] against `threshold_mm` (None: no values).
     pub fn of(values: impl Iterator<Item = f64>, threshold_mm: f64) -> Option<Spread> {
         let mut v: Vec<f64> = values.collect();
@@ -358,6 +363,21 @@ pub struct TornadoBar {
     pub max_peak_mm: Option<f64>,
     /// The larger |change| of the peak from the nominal peak [mm].
     pub swing_mm: Option<f64>,
+    /// The study's own value, in the same unit.
+    pub study_value: f64,
+    /// The study's value lies outside [min, max] (e.g. ζ = 0 against a
+    /// log-uniform range): both bounds move the peak the same way, so the
+    /// bar is a one-sided shift from the study's value, not a spread around it.
+    pub study_value_outside: bool,
+}
+
+impl TornadoBar {
+    /// Whether both bounds move the peak to the same side of `nominal_mm`
+    /// (None: a bound failed).
+    pub fn same_side(&self, nominal_mm: f64) -> Option<bool> {
+        let (a, b) = (self.min_peak_mm?, self.max_peak_mm?);
+        Some((a - nominal_mm).signum() == (b - nominal_mm).signum())
+    }
 }
 
 /// Everything the bands produced.
@@ -507,13 +527,21 @@ pub fn summarise(
                 (Some(n), Some(a), Some(b)) => Some((a - n).abs().max((b - n).abs())),
                 _ => None,
             };
+            let (min_value, max_value) = u.distribution.bounds();
+            let study_value = u.parameter.nominal(study);
             TornadoBar {
                 parameter: u.parameter,
-                min_value: u.distribution.bounds().0,
-                max_value: u.distribution.bounds().1,
+                min_value,
+                max_value,
                 min_peak_mm: lo.peak_mm,
                 max_peak_mm: hi.peak_mm,
                 swing_mm: swing,
+                study_value,
+                // A bound typed equal to the study's value is not outside.
+                study_value_outside: {
+                    let tol = 1e-12 * study_value.abs().max(max_value.abs()).max(f64::MIN_POSITIVE);
+                    study_value < min_value - tol || study_value > max_value + tol
+                },
             }
         })
         .collect();
