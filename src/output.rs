@@ -120,6 +120,15 @@ pub fn unit_suffix(unit: &str) -> String {
     }
 }
 
+/// A count with its noun, singular for one: "1 load", "601 loads".
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -613,3 +613,78 @@ fn drum_width_on_a_friction_hoist() {
         &["hoist.drum_rope_width_m", "drum winders only"],
     );
 }
+
+/// A study name that would leave or hide the output folder is refused.
+#[test]
+fn a_name_that_leaves_the_output_folder() {
+    for bad in ["..", ".", ".hidden", "../up", "a/b", ""] {
+        expect(
+            &variant("name = \"p16-friction-hoist\"", &format!("name = {bad:?}")),
+            &["study.name", "must start with a letter or digit", "\"..\""],
+        );
+    }
+}
+
+/// `[cycle]` as travel, top speed and accelerations gives the same
+/// trapezoid as the stage durations it implies: t₁ = v/a, t₃ = v/d and
+/// t₂ = (s − v(t₁ + t₃)/2)/v (P16: 676.837 m at 9.31 m/s and 0.7 m/s² is
+/// 13.3 / 59.4 / 13.3 s).
+#[test]
+fn a_cycle_from_travel_and_accelerations() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("travel.toml");
+    let text = variant(
+        "stage_durations_s = [13.3, 59.4, 13.3] # V: acceleration, constant speed, deceleration",
+        "travel_m = 676.837",
+    );
+    std::fs::write(&path, &text).unwrap();
+    let s = hoist::study::load(&path).unwrap();
+    for (k, t) in [13.3, 59.4, 13.3].into_iter().enumerate() {
+        assert!(
+            (s.profile.durations[k] - t).abs() < 1e-9 * t,
+            "{:?}",
+            s.profile.durations
+        );
+    }
+    // a different deceleration sets the last stage
+    let s2 = text.replace(
+        "travel_m = 676.837",
+        "travel_m = 676.837\ndeceleration_m_per_s2 = 0.931",
+    );
+    std::fs::write(&path, &s2).unwrap();
+    let s2 = hoist::study::load(&path).unwrap();
+    assert!(
+        (s2.profile.durations[2] - 10.0).abs() < 1e-12,
+        "{:?}",
+        s2.profile.durations
+    );
+    assert!((s2.profile.travel() - 676.837).abs() < 1e-9);
+    // a travel too short to reach the speed names the speed it can reach:
+    // √(2 · 100 · 0.7 · 0.7 / 1.4) = 8.367 m/s
+    expect(
+        &text.replace("travel_m = 676.837", "travel_m = 100"),
+        &[
+            "cycle.travel_m = 100",
+            "is shorter than the 123.8 m",
+            "at most 8.367 m/s",
+        ],
+    );
+    expect(
+        &text.replace("acceleration_m_per_s2 = 0.7 ", "# no acceleration "),
+        &["cycle.acceleration_m_per_s2", "is required with cycle.travel_m"],
+    );
+    expect(
+        &variant(
+            "stage_durations_s = [13.3",
+            "travel_m = 676.837\nstage_durations_s = [13.3",
+        ),
+        &["cycle.travel_m = 676.837", "not both"],
+    );
+    expect(
+        &variant(
+            "stage_durations_s = [13.3",
+            "deceleration_m_per_s2 = 0.9\nstage_durations_s = [13.3",
+        ),
+        &["cycle.deceleration_m_per_s2 = 0.9", "disagrees with"],
+    );
+}

@@ -346,3 +346,46 @@ fn simulate_defaults_to_hoist_out_and_prints_its_verdict() {
     );
     assert!(stderr.contains("overall: PASS"), "{stderr}");
 }
+
+/// Keys with no effect for the study's hoist kind are named by a warning
+/// with the reason (an error under `--strict`): the catenary slope and the
+/// tolerance-curve amplitudes on a friction hoist, `[sweep]` on a drum
+/// winder.
+#[test]
+fn keys_with_no_effect_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let check = |text: &str, strict: bool| {
+        let path = dir.path().join("inert.toml");
+        std::fs::write(&path, text).unwrap();
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"));
+        c.arg("check");
+        if strict {
+            c.arg("--strict");
+        }
+        c.arg(&path).output().unwrap()
+    };
+    let friction = common::study_text("p16-friction-hoist.toml")
+        .replacen("[catenary]\n", "[catenary]\nangle_deg = 10\n", 1)
+        .replacen("[criteria]\n", "[criteria]\ntolerance_curve_amplitudes_mm = [2]\n", 1);
+    let out = check(&friction, false);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("catenary.angle_deg has no effect on a friction hoist"),
+        "{text}"
+    );
+    assert!(
+        text.contains("criteria.tolerance_curve_amplitudes_mm has no effect on a friction hoist"),
+        "{text}"
+    );
+    let out = check(&friction, true);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("catenary.angle_deg"));
+    let winder = format!(
+        "{}\n[sweep]\nload_step_kg = 1000\n",
+        common::study_text("p19-winding-hoist.toml")
+    );
+    let out = check(&winder, false);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("[sweep] has no effect on a drum winder"), "{text}");
+}

@@ -277,3 +277,121 @@ fn drum_winder_report_end_to_end() {
         Err(e) => panic!("browser check of {}: {e}", out.display()),
     }
 }
+
+/// Study text is data: a description, a published note, a remedy and a
+/// reference carrying scripts, event handlers, `javascript:` links, an
+/// image of a file outside the report and Markdown markup reach report.md
+/// escaped and report.html as plain text; the HTML runs nothing and links
+/// nowhere but http(s) and its own files, under a Content-Security-Policy.
+#[test]
+fn hostile_study_text_is_inert() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = quick_study(dir.path());
+    let hostile = "# Heading\n| a | b |\n**bold** <script>alert(1)</script><img src=x onerror=alert(2)> [click](javascript:alert(3)) ![x](../../etc/passwd) 1. item &amp; `code`";
+    let text = std::fs::read_to_string(&path).unwrap();
+    let start = text.find("description = \"\"\"").unwrap();
+    let end = start + text[start..].find("\"\"\"\n").unwrap() + 4;
+    let end = end + text[end..].find("\"\"\"").unwrap() + 3;
+    let mut text = format!("{}description = {hostile:?}{}", &text[..start], &text[end..]);
+    for (from, to) in [
+        (
+            "note = \"ρ and ρ_t",
+            "note = \"</td><script>alert(5)</script> | [x](javascript:alert(6)) ρ and ρ_t",
+        ),
+        ("citation = \"J. Yao", "citation = \"<svg onload=alert(7)> J. Yao"),
+        (
+            "doi = \"10.1155/2016/8598749\"",
+            "doi = \"10.1155/x)(javascript:alert(8)\"",
+        ),
+    ] {
+        assert!(text.contains(from), "{from}");
+        text = text.replacen(from, to, 1);
+    }
+    std::fs::write(&path, &text).unwrap();
+    let out = kept_out("hostile");
+    let run = common::hoist_run(&path, &out);
+    common::assert_run_exit(&run, &out);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    // report.md: the description is one escaped paragraph
+    assert!(
+        md.contains("\\# Heading \\| a \\| b \\| \\*\\*bold\\*\\* \\<script\\>"),
+        "{md}"
+    );
+    let doc = scraper::Html::parse_document(&html);
+    let sel = |s: &str| scraper::Selector::parse(s).unwrap();
+    assert_eq!(doc.select(&sel("script, img, iframe, object, embed, link")).count(), 0);
+    assert_eq!(doc.select(&sel("h1")).count(), 1, "only the report's title");
+    for el in doc.root_element().descendants().filter_map(scraper::ElementRef::wrap) {
+        for (name, value) in el.value().attrs() {
+            assert!(
+                !name.starts_with("on"),
+                "event handler {name}={value:?} on <{}>",
+                el.value().name()
+            );
+        }
+        if let Some(href) = el.value().attr("href") {
+            assert!(
+                href.starts_with("https://") || out.join(href).is_file(),
+                "link {href:?}"
+            );
+        }
+    }
+    let csp = doc
+        .select(&sel("meta[http-equiv=\"Content-Security-Policy\"]"))
+        .next()
+        .and_then(|m| m.value().attr("content"))
+        .unwrap();
+    assert!(csp.contains("default-src 'none'"), "{csp}");
+    // the hostile text is shown as written
+    let shown: String = doc.root_element().text().collect();
+    for s in [
+        "<script>alert(1)</script><img src=x onerror=alert(2)>",
+        "[click](javascript:alert(3))",
+        "</td><script>alert(5)</script> | [x](javascript:alert(6))",
+        "<svg onload=alert(7)> J. Yao",
+    ] {
+        assert!(shown.contains(s), "{s} not shown as text");
+    }
+    assert!(
+        html.contains("https://doi.org/10.1155/x%29%28javascript%3Aalert%288"),
+        "the DOI link is encoded"
+    );
+}
+
+/// A criterion the study asks for that ends NOT CHECKED (a load sweep none
+/// of whose amplitudes is the study's 1 mm) makes the overall verdict NOT
+/// CHECKED, never PASS: exit code 3, the row says why and what to add.
+#[test]
+fn a_criterion_asked_for_and_not_checked_is_not_a_pass() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = quick_study(dir.path());
+    let text = std::fs::read_to_string(&path).unwrap();
+    let from = "amplitudes_mm = [1, 2, 3, 4, 5]";
+    assert!(text.contains(from));
+    // (The bands, which need a judged amplitude, are not in the quick study.)
+    assert!(!text.contains("[uncertainty]"));
+    std::fs::write(&path, text.replacen(from, "amplitudes_mm = [2, 3]", 1)).unwrap();
+    let out = kept_out("not-checked");
+    let run = common::hoist_run(&path, &out);
+    assert_eq!(run.status.code(), Some(3), "{}", String::from_utf8_lossy(&run.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"], "unchecked");
+    let sweep = summary["verdicts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|v| v["criterion"] == "sweep_amplitude")
+        .unwrap();
+    assert_eq!(sweep["status"], "unchecked");
+    let reason = sweep["reason"].as_str().unwrap();
+    assert!(reason.contains("add 1 to `sweep.amplitudes_mm`"), "{reason}");
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("**Overall: ⚠ NOT CHECKED**: 1 criterion the study asks for"),
+        "{md}"
+    );
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("class=\"overall verdict-warn\""));
+}

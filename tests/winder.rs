@@ -303,7 +303,9 @@ fn sweep_refuses_a_drum_winder() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("friction-hoist study") && err.contains("hoist run"),
+        err.contains("p19-winding-hoist is a drum-winder study")
+            && err.contains("friction-hoist studies only")
+            && err.contains("hoist run"),
         "{err}"
     );
 }

@@ -16,26 +16,7 @@ use hoist::sweep::orders::run_orders;
 /// The P19 winder on a 300 m shaft at 5 m/s, few modes, with `design`
 /// as its `[design]` section and `extra` replacements.
 fn small_winder(design: &str, extra: &[(&str, &str)]) -> String {
-    let mut t = common::without_section(&common::study_text("p19-winding-hoist.toml"), "design");
-    let mut reps = vec![
-        ("max_speed_m_per_s = 15.05559", "max_speed_m_per_s = 5"),
-        (
-            "stage_durations_s = [15.05559, 89.88882, 15.05559]",
-            "stage_durations_s = [5, 55, 5]",
-        ),
-        (
-            "initial_vertical_rope_length_m = 1600",
-            "initial_vertical_rope_length_m = 320",
-        ),
-        ("modes = 60 ", "modes = 12 "),
-        ("modes = 10 ", "modes = 6 "),
-        ("rtol = 1e-7", "rtol = 1e-6"),
-    ];
-    reps.extend_from_slice(extra);
-    for (from, to) in reps {
-        assert!(t.contains(from), "the P19 study lacks {from:?}");
-        t = t.replacen(from, to, 1);
-    }
+    let mut t = common::small_winder_text(extra);
     // The design machinery is checked against order sets at the study's
     // phases; `the_worst_phase_design_judges_the_span_envelopes` checks the
     // default (worst-phase) criterion.

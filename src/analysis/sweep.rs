@@ -145,7 +145,7 @@ pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
             },
         })
         .collect();
-    verdict::amplitude(
+    let mut v = verdict::amplitude(
         "sweep_amplitude",
         format!(
             "governing criterion: {}",
@@ -153,7 +153,40 @@ pub fn verdict(study: &Study, rows: &[LoadRow]) -> Verdict {
         ),
         study.amplitude_threshold,
         &cases,
-    )
+    );
+    if v.status == verdict::Status::Unchecked {
+        v.reason = Some(nothing_judged(study, rows));
+    }
+    v
+}
+
+/// Why a sweep has no row to judge, and what to add to the study.
+fn nothing_judged(study: &Study, rows: &[LoadRow]) -> String {
+    let mm = |m: f64| crate::output::num(crate::output::mm_of(m));
+    let design = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max);
+    let (lo, hi) = study.payload_range;
+    if !study.sweep.amplitudes.iter().any(|&a| a <= design * (1.0 + 1e-9)) {
+        format!(
+            "no case to judge: every sweep amplitude (`sweep.amplitudes_mm` = [{}]) is above the study's wobble amplitude {} mm, and larger amplitudes are tolerance curves, not judged; add {} to `sweep.amplitudes_mm` (or leave the key out: it defaults to the study's amplitude)",
+            study
+                .sweep
+                .amplitudes
+                .iter()
+                .map(|&a| mm(a))
+                .collect::<Vec<_>>()
+                .join(", "),
+            mm(design),
+            mm(design)
+        )
+    } else if !rows.iter().any(|r| r.load_kg >= lo - 1e-9 && r.load_kg <= hi + 1e-9) {
+        format!(
+            "no case to judge: no sweep load lies in the operating range {}–{} kg; set `sweep.load_from_kg` and `sweep.load_to_kg` to cover it",
+            crate::output::num(lo),
+            crate::output::num(hi)
+        )
+    } else {
+        "no case to judge: the sweep has no row at the study's amplitude in the operating range".into()
+    }
 }
 
 /// Run the sweep of `study` (resumable through `journal`), the map, the

@@ -9,6 +9,10 @@
 //!   established; the failed cases are named), and PASS otherwise;
 //! * a criterion whose study keys are absent is NOT CHECKED (the reason names
 //!   the keys) and does not change the exit code;
+//! * a criterion the study asks for that has nothing to judge (e.g. a load
+//!   sweep none of whose amplitudes is the study's) is NOT CHECKED as
+//!   [`Status::Unchecked`] (the reason says why and what to add): the overall
+//!   verdict is then NOT CHECKED, never PASS (exit code 3);
 //! * convergence FAILs like any other criterion (docs/model.md eq. (47)).
 
 use crate::limits::{Constraint, TensionCheck};
@@ -21,8 +25,11 @@ pub enum Status {
     Pass,
     /// Checked and violated, or could not be established.
     Fail,
-    /// Not asked for by the study (or nothing to judge).
+    /// Not asked for by the study.
     NotChecked,
+    /// Asked for by the study, but nothing could be judged (the reason says
+    /// why and what to add): the overall verdict cannot be PASS.
+    Unchecked,
 }
 
 impl Status {
@@ -31,18 +38,25 @@ impl Status {
         match self {
             Status::Pass => "PASS",
             Status::Fail => "FAIL",
-            Status::NotChecked => "NOT CHECKED",
+            Status::NotChecked | Status::Unchecked => "NOT CHECKED",
         }
     }
 
     /// The symbol printed beside the word in reports, so a verdict does
-    /// not rest on colour alone: ✔ PASS, ✘ FAIL, ○ NOT CHECKED.
+    /// not rest on colour alone: ✔ PASS, ✘ FAIL, ○ NOT CHECKED (not asked
+    /// for), ⚠ NOT CHECKED (asked for, nothing judged).
     pub fn symbol(self) -> &'static str {
         match self {
             Status::Pass => "✔",
             Status::Fail => "✘",
             Status::NotChecked => "○",
+            Status::Unchecked => "⚠",
         }
+    }
+
+    /// Whether the criterion was judged (PASS or FAIL).
+    pub fn checked(self) -> bool {
+        matches!(self, Status::Pass | Status::Fail)
     }
 
     fn of(pass: bool) -> Status {
@@ -94,27 +108,36 @@ impl Verdict {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
-    /// Ran; every checked criterion passes (or none was checked).
+    /// Ran; every checked criterion passes and every criterion the study
+    /// asks for was checked.
     Pass,
     /// Ran; at least one criterion fails.
     CriterionFails,
+    /// Ran; none fails, but a criterion the study asks for could not be
+    /// checked ([`Status::Unchecked`]; serialised `unchecked` like it).
+    Unchecked,
 }
 
 impl Outcome {
-    /// FAIL if any verdict fails.
+    /// FAIL if any verdict fails, else NOT CHECKED if a criterion the study
+    /// asks for was not checked, else PASS.
     pub fn of(verdicts: &[Verdict]) -> Outcome {
         if verdicts.iter().any(|v| v.status == Status::Fail) {
             Outcome::CriterionFails
+        } else if verdicts.iter().any(|v| v.status == Status::Unchecked) {
+            Outcome::Unchecked
         } else {
             Outcome::Pass
         }
     }
 
-    /// The process exit code: 0 pass, 1 a criterion fails (2 is for errors).
+    /// The process exit code: 0 pass, 1 a criterion fails, 3 a criterion the
+    /// study asks for was not checked (2 is for errors).
     pub fn exit_code(self) -> u8 {
         match self {
             Outcome::Pass => 0,
             Outcome::CriterionFails => 1,
+            Outcome::Unchecked => 3,
         }
     }
 }
@@ -172,7 +195,7 @@ pub fn amplitude(criterion: &str, title: String, threshold: f64, cases: &[Judged
     }
     v.status = if cases.is_empty() {
         v.reason = Some("no case to judge".into());
-        Status::NotChecked
+        Status::Unchecked
     } else {
         Status::of(above == 0 && failed.is_empty())
     };
@@ -264,8 +287,9 @@ mod tests {
         assert_eq!(all_failed.status, Status::Fail);
         assert!(all_failed.value.is_none());
         let none = amplitude("amplitude", "x".into(), 0.175, &[]);
-        assert_eq!(none.status, Status::NotChecked);
-        assert_eq!(Outcome::of(&[none]), Outcome::Pass);
+        assert_eq!(none.status, Status::Unchecked);
+        assert_eq!(Outcome::of(std::slice::from_ref(&none)), Outcome::Unchecked);
+        assert_eq!(Outcome::Unchecked.exit_code(), 3);
         let pass = amplitude("amplitude", "x".into(), 0.175, &[case("a", Some(0.175))]);
         assert_eq!(pass.status, Status::Pass);
     }

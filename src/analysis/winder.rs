@@ -87,20 +87,52 @@ pub fn any_phase_plans(sets: &[OrderSet], limit: f64) -> Vec<AnyPhase> {
     out
 }
 
+/// One span in one direction at one analysis load: what the amplitude
+/// verdict judges there.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LoadMaximum {
+    /// The payload [kg].
+    pub load_kg: f64,
+    /// The span.
+    pub span: SpanKind,
+    /// The direction of the analysed conveyance.
+    pub direction: Direction,
+    /// All orders together on the criterion (their worst phases, or the
+    /// study's under `criteria.phases = "study"`) [mm].
+    pub max_mm: f64,
+    /// When [s].
+    pub time_s: f64,
+    /// The largest equal wobble amplitude on every order that keeps it
+    /// under the threshold [mm] (for the study's phases: from the sum of
+    /// the single-order histories, [P19] eq. (22)).
+    pub admissible_equal_mm: f64,
+}
+
+/// The largest of the maxima (None if empty).
+fn governing(maxima: &[LoadMaximum]) -> Option<&LoadMaximum> {
+    maxima.iter().max_by(|a, b| a.max_mm.total_cmp(&b.max_mm))
+}
+
 /// Everything `hoist run` computes for a drum winder.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct WinderRun {
     /// The study that was run.
     pub study: StudyInfo,
-    /// The analysed payload [kg] (the lower end of the operating range).
+    /// The governing analysis load [kg]: the one with the largest maximum
+    /// on the criterion; the result sets, tolerance plans and convergence
+    /// checks below are at it.
     pub payload_kg: f64,
+    /// Every analysis load (`analysis.loads_kg`), span and direction on the
+    /// amplitude criterion: what the verdicts judge.
+    pub loads: Vec<LoadMaximum>,
     /// The study's phase law.
     pub phase_law: PhaseLaw,
     /// The other phase law, for the comparison table.
     pub other_law: PhaseLaw,
     /// Span × direction under the study's phase law, in report order.
     pub sets: Vec<OrderSet>,
-    /// The same under the other phase law.
+    /// The same under the other phase law (empty unless the study asks for
+    /// the comparison: `reference.compare_phase_laws`).
     pub other_sets: Vec<OrderSet>,
     /// Convergence checks of both spans in both directions (docs/model.md eq. (47)).
     pub convergence: Vec<Check>,
@@ -126,41 +158,39 @@ pub struct WinderRun {
     pub steps: Vec<(String, f64)>,
 }
 
-/// The amplitude verdict of one span over both directions: all orders
-/// together at the worst phases (`worst`, under the worst-phase criterion)
-/// or at the study's (`sets`), with the distance proportion and the
-/// admissible equal wobble amplitude (rounded down) in the detail.
-fn span_verdict(study: &Study, span: SpanKind, sets: &[OrderSet], worst: &[super::winder_worst::WorstSpan]) -> Verdict {
+/// The amplitude verdict of one span over every analysis load and both
+/// directions (`maxima`): all orders together at the worst phases or at
+/// the study's, with the distance proportion and the admissible equal
+/// wobble amplitude (rounded down) in the detail.
+fn span_verdict(study: &Study, span: SpanKind, maxima: &[LoadMaximum]) -> Verdict {
     let thr = study.amplitude_threshold;
-    let (judged, b, phases): (Vec<Judged>, f64, &str) = if worst.is_empty() {
-        let of: Vec<&OrderSet> = sets.iter().filter(|s| s.span == span).collect();
-        (
-            of.iter()
-                .map(|s| Judged {
-                    case: s.direction.name().into(),
-                    max: Ok((s.combined.max_abs_midspan, s.combined.time_of_max)),
-                })
-                .collect(),
-            of.iter()
-                .map(|s| admissible_amplitude(s, thr))
-                .fold(f64::INFINITY, f64::min),
-            "the study's wobble phases",
-        )
+    let worst = study.phase_criterion == crate::study::PhaseCriterion::Worst;
+    let phases = if worst {
+        "any wobble phases"
     } else {
-        let of: Vec<&super::winder_worst::WorstSpan> = worst.iter().filter(|w| w.span == span).collect();
-        (
-            of.iter()
-                .map(|w| Judged {
-                    case: format!("{}, all orders at their worst phases", w.direction.name()),
-                    max: Ok((w.worst_mm * 1e-3, w.time_s)),
-                })
-                .collect(),
-            of.iter()
-                .map(|w| w.admissible_equal_mm(thr * 1e3) * 1e-3)
-                .fold(f64::INFINITY, f64::min),
-            "any wobble phases",
-        )
+        "the study's wobble phases"
     };
+    let of: Vec<&LoadMaximum> = maxima.iter().filter(|m| m.span == span).collect();
+    let judged: Vec<Judged> = of
+        .iter()
+        .map(|m| Judged {
+            case: format!(
+                "load {} kg, {}{}",
+                crate::output::num(m.load_kg),
+                m.direction.name(),
+                if worst {
+                    ", all orders at their worst phases"
+                } else {
+                    ""
+                }
+            ),
+            max: Ok((m.max_mm * 1e-3, m.time_s)),
+        })
+        .collect();
+    let b = of
+        .iter()
+        .map(|m| m.admissible_equal_mm * 1e-3)
+        .fold(f64::INFINITY, f64::min);
     let mut v = verdict::amplitude(
         &format!("{}_amplitude", span.name()),
         format!(
@@ -187,11 +217,10 @@ fn span_verdict(study: &Study, span: SpanKind, sets: &[OrderSet], worst: &[super
 /// Run the drum-winder analysis of `study`.
 pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let mut laps = Laps::start();
-    let payload = study.payload_range.0;
-    // 1. per-order runs, both spans and directions, under the study's
-    //    phase law and (for the comparison table) the other one, in one
-    //    parallel pool
-    let other = study.derived([Revision::PhaseLaw(other_law(study.phase_law))])?;
+    let worst_criterion = study.phase_criterion == crate::study::PhaseCriterion::Worst;
+    let thr = study.amplitude_threshold;
+    // 0. every analysis load on the criterion; the detailed sets, plans and
+    //    convergence follow at the governing one
     let orders = study.active_orders();
     let pairs = |s| {
         SpanKind::ALL
@@ -199,23 +228,85 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
             .flat_map(move |&span| Direction::ALL.map(|d| (s, span, d)))
             .collect::<Vec<(&Study, SpanKind, Direction)>>()
     };
-    let both: Vec<(&Study, SpanKind, Direction)> = pairs(study).into_iter().chain(pairs(&other)).collect();
-    progress.start(
-        (both.len() * (orders.len() + 1)) as u64,
-        "per-order runs (both phase laws)",
-    );
-    let mut sets = run_order_sets(&both, payload, &orders, None, progress)?;
+    let mut loads: Vec<f64> = study.analysis_loads.clone();
+    loads.sort_by(f64::total_cmp);
+    loads.dedup();
+    let mut worst_by_load = Vec::new();
+    let mut sets_by_load = Vec::new();
+    let mut maxima = Vec::new();
+    for &load in &loads {
+        if worst_criterion {
+            let w = super::winder_worst::worst_spans(study, load, progress)?;
+            maxima.extend(w.iter().map(|w| LoadMaximum {
+                load_kg: load,
+                span: w.span,
+                direction: w.direction,
+                max_mm: w.worst_mm,
+                time_s: w.time_s,
+                admissible_equal_mm: w.admissible_equal_mm(thr * 1e3),
+            }));
+            worst_by_load.push((load, w));
+        } else {
+            let own = pairs(study);
+            progress.start((own.len() * (orders.len() + 1)) as u64, "per-order runs");
+            let sets = run_order_sets(&own, load, &orders, None, progress)?;
+            progress.finish();
+            maxima.extend(sets.iter().map(|s| LoadMaximum {
+                load_kg: load,
+                span: s.span,
+                direction: s.direction,
+                max_mm: s.combined.max_abs_midspan * 1e3,
+                time_s: s.combined.time_of_max,
+                admissible_equal_mm: admissible_amplitude(s, thr) * 1e3,
+            }));
+            sets_by_load.push((load, sets));
+        }
+    }
+    laps.lap(if worst_criterion {
+        "worst-phase envelopes at every analysis load"
+    } else {
+        "per-order runs at every analysis load"
+    });
+    let payload = governing(&maxima).map_or(study.payload_range.0, |m| m.load_kg);
+    // 1. per-order runs, both spans and directions, under the study's
+    //    phase law and (for the comparison table) the other one, in one
+    //    parallel pool
+    //    (the study's law at the governing load is step 0's under the
+    //    study-phase criterion)
+    let other = study.derived([Revision::PhaseLaw(other_law(study.phase_law))])?;
+    let reused = sets_by_load.into_iter().find(|(l, _)| *l == payload).map(|(_, s)| s);
+    // The other law only when the study asks for the comparison.
+    let compare = study.reference.compare_phase_laws;
+    let both: Vec<(&Study, SpanKind, Direction)> = (if reused.is_some() { Vec::new() } else { pairs(study) })
+        .into_iter()
+        .chain(if compare { pairs(&other) } else { Vec::new() })
+        .collect();
+    let what = if compare {
+        "per-order runs (both phase laws)"
+    } else {
+        "per-order runs"
+    };
+    progress.start((both.len() * (orders.len() + 1)) as u64, what);
+    let mut ran = run_order_sets(&both, payload, &orders, None, progress)?;
     progress.finish();
-    let other_sets = sets.split_off(SpanKind::ALL.len() * Direction::ALL.len());
-    laps.lap("per-order runs (both phase laws)");
+    let (sets, other_sets) = match reused {
+        Some(own) => (own, ran),
+        None => {
+            let other_sets = ran.split_off(SpanKind::ALL.len() * Direction::ALL.len());
+            (ran, other_sets)
+        }
+    };
+    laps.lap(what);
 
     // 2. under the worst-phase criterion: every span and direction at the
-    //    worst phases, and the exact per-order plans on the envelope
-    let worst_criterion = study.phase_criterion == crate::study::PhaseCriterion::Worst;
-    let thr = study.amplitude_threshold;
+    //    worst phases (the governing load's, from step 0), and the exact
+    //    per-order plans on the envelope
     let (worst_phase, exact_plans) = if worst_criterion {
-        let w = super::winder_worst::worst_spans(study, payload, progress)?;
-        laps.lap("worst-phase envelopes");
+        let w = worst_by_load
+            .into_iter()
+            .find(|(l, _)| *l == payload)
+            .map(|(_, w)| w)
+            .unwrap_or_default();
         // A plan that cannot be solved is reported, not fatal.
         let plans = super::winder_worst::exact_plans(study, payload, &w, thr * 1e3, TOLERANCE_BOUNDS_MM)
             .unwrap_or_else(|e| super::winder_worst::failed_plans(&w, thr * 1e3, &e.to_string()));
@@ -243,7 +334,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     // 4. verdicts
     let mut verdicts: Vec<Verdict> = SpanKind::ALL
         .iter()
-        .map(|&span| span_verdict(study, span, &sets, &worst_phase))
+        .map(|&span| span_verdict(study, span, &maxima))
         .collect();
     verdicts.push(convergence::verdict(&conv, study.convergence_limit));
     let tension = TensionSection::of(study);
@@ -261,6 +352,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
         design,
         study: StudyInfo::of(study),
         payload_kg: payload,
+        loads: maxima,
         phase_law: study.phase_law,
         other_law: other.phase_law,
         any_phase: any_phase_plans(&sets, thr),

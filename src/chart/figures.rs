@@ -558,8 +558,9 @@ pub fn envelope(t: &[f64], w: &[f64], window: f64) -> Vec<(f64, f64)> {
 
 /// Envelopes (0.5 s windows) of the total |Σ_m w_m| and of the distance
 /// proportion against time for several wobble amplitudes B (P19 Figs.
-/// 11–12), with the threshold and the 5 % line. `spacing` is the rope
-/// spacing d [m]; the proportion is against d/2.
+/// 11–12), with the study's threshold on both (on the proportion panel as
+/// its share of d/2). `spacing` is the rope spacing d [m]; the proportion
+/// is against d/2.
 pub fn tolerance_curves(title: &str, set: &OrderSet, amplitudes: &[f64], spacing: f64, threshold: f64) -> Figure {
     let t = set.times();
     let mut total = Vec::new();
@@ -606,9 +607,14 @@ pub fn tolerance_curves(title: &str, set: &OrderSet, amplitudes: &[f64], spacing
             x_label: "time [s]".into(),
             y_label: "proportion [%]".into(),
             series: share,
+            // The study's own threshold as a proportion of d/2, not a rule.
             hlines: vec![RefLine {
-                at: 5.0,
-                label: "5 %".into(),
+                at: distance_proportion(threshold, spacing, true),
+                label: format!(
+                    "threshold {} mm = {:.2} % of d/2",
+                    crate::output::num(threshold * 1e3),
+                    distance_proportion(threshold, spacing, true)
+                ),
             }],
             ..Panel::default()
         },

@@ -29,7 +29,7 @@ pub const DEFAULT_STUDY: &str = "studies/p16-reproduction.toml";
     name = "hoist",
     version,
     about,
-    after_help = "Exit codes: 0 ran and every checked criterion passes; 1 ran but a criterion fails (amplitude or a case that could not be simulated, convergence, rope safety factor, static tension, tension difference, slip factors; for `optimize` also a tolerance or search that fails); 2 invalid input or an error (and `hoist check --strict` with a warning). NOT CHECKED criteria do not change the exit code. `hoist evaluate`: 0 evaluated (feasible or not), 1 the design could not be evaluated (FAIL written), 2 invalid input."
+    after_help = "Exit codes: 0 ran and every checked criterion passes; 1 ran but a criterion fails (amplitude or a case that could not be simulated, convergence, rope safety factor, static tension, tension difference, slip factors; for `optimize` also a tolerance or search that fails); 2 invalid input or an error (and `hoist check --strict` with a warning); 3 ran, none fails, but a criterion the study asks for could not be checked (⚠ NOT CHECKED: its row says what to add). A criterion the study does not ask for (○ NOT CHECKED) does not change the exit code. `hoist evaluate`: 0 evaluated (feasible or not), 1 the design could not be evaluated (FAIL written), 2 invalid input."
 )]
 pub struct Cli {
     /// No progress or summary on stderr.
@@ -95,7 +95,7 @@ pub fn run(cli: Cli) -> Result<Outcome> {
 pub fn print_verdict_lines(verdicts: &[Verdict]) {
     for v in verdicts {
         let detail = match (&v.reason, v.status) {
-            (Some(r), Status::NotChecked) => r.clone(),
+            (Some(r), Status::NotChecked | Status::Unchecked) if v.detail.is_empty() => r.clone(),
             (Some(r), _) if v.detail.is_empty() => r.clone(),
             (Some(r), _) => format!("{}; {r}", v.detail),
             (None, _) => v.detail.clone(),
@@ -112,7 +112,13 @@ pub fn print_verdicts(verdicts: &[Verdict], quiet: bool) {
     }
     print_verdict_lines(verdicts);
     let failed = verdicts.iter().filter(|v| v.status == Status::Fail).count();
-    if failed == 0 {
+    let unchecked = verdicts.iter().filter(|v| v.status == Status::Unchecked).count();
+    if failed == 0 && unchecked > 0 {
+        eprintln!(
+            "overall: NOT CHECKED ({} the study asks for could not be checked)",
+            hoist::output::count(unchecked, "criterion").replace("criterions", "criteria")
+        );
+    } else if failed == 0 {
         eprintln!("overall: PASS");
     } else {
         let what = if failed == 1 {

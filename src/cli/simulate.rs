@@ -207,8 +207,8 @@ fn print_summary(s: &Summary, quiet: bool) {
         s.span, s.catenary_f1_hz_constant_speed, s.catenary_f1_hz_min, s.catenary_f1_hz_max
     );
     println!(
-        "  max rope tension {:.2} kN, max catenary tension {:.2} kN",
-        s.max_tension_kn, s.max_catenary_tension_kn
+        "  max rope tension {:.2} kN, max {} tension {:.2} kN",
+        s.max_tension_kn, s.span, s.max_catenary_tension_kn
     );
     println!(
         "  {} steps ({} rejected), {} rhs calls",

@@ -64,7 +64,10 @@ fn friction_only(study: &hoist::study::Study) -> Result<()> {
         return Err(hoist::Error::Usage {
             option: "STUDY".into(),
             value: study.source.display().to_string(),
-            allowed: "a friction-hoist study: the load sweep and resonance map cover the friction-hoist catenary; for a drum winder use `hoist run` (per-order histories, totals, tolerance curves) or `hoist simulate --span …`".into(),
+            allowed: format!(
+                "{} is a drum-winder study (hoist.kind = \"drum_winder\"); `hoist sweep` takes friction-hoist studies only (its load sweep and resonance map are of the friction-hoist catenary): for a drum winder use `hoist run` (per-order histories, totals, tolerance curves) or `hoist simulate --span …`",
+                study.name
+            ),
         });
     }
     Ok(())

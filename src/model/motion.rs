@@ -119,12 +119,28 @@ impl Profile {
     /// would remain).
     pub fn with_max_speed(&self, v: f64) -> Option<Profile> {
         let (a1, a3) = (self.stage_acceleration(0), -self.stage_acceleration(2));
-        let (d1, d3) = (v / a1, v / a3);
-        let d2 = (self.travel() - 0.5 * v * (d1 + d3)) / v;
+        Profile::from_travel(self.travel(), v, a1, a3)
+    }
+
+    /// The trapezoid that covers `travel` s_end [m] at top speed `v` v_max
+    /// [m/s], accelerating at `a` [m/s²] and decelerating at `d` [m/s²]
+    /// (both > 0): t₁ = v/a, t₃ = v/d, t₂ = (s_end − v(t₁ + t₃)/2)/v
+    /// (docs/model.md eq. (3)). None if the travel is too short to reach v
+    /// ([`Profile::reachable_speed`]).
+    pub fn from_travel(travel: f64, v: f64, a: f64, d: f64) -> Option<Profile> {
+        let (d1, d3) = (v / a, v / d);
+        let d2 = (travel - 0.5 * v * (d1 + d3)) / v;
         (v > 0.0 && d2 >= 0.0 && d2.is_finite()).then_some(Profile {
             max_speed: v,
             durations: [d1, d2, d3],
         })
+    }
+
+    /// The highest top speed [m/s] a travel `travel` [m] reaches at the
+    /// accelerations `a` and `d` [m/s²] (a triangle, no constant-speed
+    /// stage): v = √(2 s a d / (a + d)).
+    pub fn reachable_speed(travel: f64, a: f64, d: f64) -> f64 {
+        (2.0 * travel * a * d / (a + d)).sqrt()
     }
 }
 

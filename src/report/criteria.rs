@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 pub fn status_cell(s: Status) -> String {
     match s {
         Status::NotChecked => format!("{} {}", s.symbol(), s.label()),
-        _ => format!("**{} {}**", s.symbol(), s.label()),
+        Status::Pass | Status::Fail | Status::Unchecked => format!("**{} {}**", s.symbol(), s.label()),
     }
 }
 
@@ -27,11 +27,16 @@ pub fn summary(verdicts: &[Verdict], extra: &str) -> String {
         .filter(|v| v.status == Status::Fail)
         .map(|v| v.title.as_str())
         .collect();
-    let checked = verdicts.iter().filter(|v| v.status != Status::NotChecked).count();
+    let checked = verdicts.iter().filter(|v| v.status.checked()).count();
+    let unchecked: Vec<&str> = verdicts
+        .iter()
+        .filter(|v| v.status == Status::Unchecked)
+        .map(|v| v.title.as_str())
+        .collect();
     let _ = match Outcome::of(verdicts) {
         Outcome::Pass => writeln!(
             o,
-            "**Overall: ✔ PASS**: all {checked} checked criteria pass ({} not checked).\n",
+            "**Overall: ✔ PASS**: all {checked} checked criteria pass ({} not checked: not asked for by the study).\n",
             verdicts.len() - checked
         ),
         Outcome::CriterionFails => writeln!(
@@ -40,7 +45,23 @@ pub fn summary(verdicts: &[Verdict], extra: &str) -> String {
             failed.len(),
             failed.join("; ")
         ),
+        Outcome::Unchecked => writeln!(
+            o,
+            "**Overall: ⚠ NOT CHECKED**: {} the study asks for could not be checked (the row says why and what to add): {}. {}.\n",
+            if unchecked.len() == 1 {
+                "1 criterion".to_string()
+            } else {
+                format!("{} criteria", unchecked.len())
+            },
+            unchecked.join("; "),
+            match checked {
+                0 => "No criterion was checked".to_string(),
+                1 => "The 1 checked criterion passes".to_string(),
+                n => format!("The {n} checked criteria pass"),
+            }
+        ),
     };
+    headline_amplitude(&mut o, verdicts);
     o.push_str("| criterion | verdict | detail |\n|---|---|---|\n");
     for v in verdicts {
         let mut detail = v.detail.clone();
@@ -54,6 +75,44 @@ pub fn summary(verdicts: &[Verdict], extra: &str) -> String {
     }
     o.push_str(extra);
     o
+}
+
+/// The largest amplitude the amplitude verdicts judged, when more than one
+/// judges it (the analysis loads and the load sweep of a friction hoist,
+/// the spans of a drum winder): the headline is the governing case over
+/// them together.
+fn headline_amplitude(o: &mut String, verdicts: &[Verdict]) {
+    let amplitude = |v: &&Verdict| {
+        v.unit == "mm" && (v.criterion == "amplitude" || v.criterion.ends_with("_amplitude")) && v.status.checked()
+    };
+    let judged: Vec<&Verdict> = verdicts.iter().filter(amplitude).collect();
+    let worst = judged
+        .iter()
+        .filter_map(|v| v.value.map(|x| (x, *v)))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    if let (true, Some((x, v))) = (judged.len() > 1, worst) {
+        let _ = writeln!(
+            o,
+            "Largest amplitude judged, over {} together: **{x:.2} mm**{}, from {}.\n",
+            judged
+                .iter()
+                .map(|v| where_judged(&v.criterion))
+                .collect::<Vec<_>>()
+                .join(" and "),
+            v.limit.map_or(String::new(), |l| format!(" against {} mm", num(l))),
+            where_judged(&v.criterion)
+        );
+    }
+}
+
+/// What an amplitude verdict judges, by its id.
+fn where_judged(criterion: &str) -> String {
+    match criterion {
+        "amplitude" => "the analysis loads".into(),
+        "sweep_amplitude" => "the load sweep".into(),
+        "vertical_amplitude" => "the vertical rope".into(),
+        other => format!("the {}", other.trim_end_matches("_amplitude").replace('_', " ")),
+    }
 }
 
 /// "Rope tensions and rule provenance": the tensions of the baseline, both

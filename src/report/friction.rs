@@ -136,9 +136,9 @@ fn remedies_md(rs: &[crate::analysis::remedy::RemedyResult]) -> String {
         let _ = writeln!(
             o,
             "| {} | +{} kg preload on both conveyances: {} | {} | {} → {} | {} → {} | {verdict} |",
-            r.remedy.source,
+            super::text(&r.remedy.source),
             num(r.remedy.added_preload_kg),
-            r.remedy.description,
+            super::text(&r.remedy.description),
             r.source_criterion,
             mm(r.source_mm[0]),
             mm(r.source_mm[1]),
@@ -155,7 +155,7 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     let _ = writeln!(o, "# Catenary vibration report: {}\n", study.name);
     o.push_str(&super::provenance(&run.study));
     if !study.description.is_empty() {
-        let _ = writeln!(o, "{}\n", study.description.trim());
+        let _ = writeln!(o, "{}\n", super::text(&study.description));
     }
     let (design_row, design_md) = run
         .design

@@ -10,12 +10,12 @@ const CSS: &str = "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max
 table{border-collapse:collapse;margin:1em 0;font-size:0.92em}th,td{border:1px solid #bbb;padding:0.3em 0.6em;text-align:left}\
 th{background:#f0f0f0}code{background:#f5f5f5;padding:0 0.2em}figure{margin:1.5em 0}svg{max-width:100%;height:auto}\
 h1{border-bottom:2px solid #444}h2{border-bottom:1px solid #ccc;margin-top:2em}td{font-variant-numeric:tabular-nums}\
-.verdict-pass{color:#1b6e2d}.verdict-fail{color:#b3261e}.verdict-nc{color:#666}\
+.verdict-pass{color:#1b6e2d}.verdict-fail{color:#b3261e}.verdict-nc{color:#666}.verdict-warn{color:#8a5a00}\
 .overall{padding:0.6em 1em;border-left:6px solid #666;background:#f4f4f4;font-size:1.1em}\
-.overall.verdict-pass{border-color:#1b6e2d;background:#e7f4ea;color:#222}.overall.verdict-fail{border-color:#b3261e;background:#fbe9e7;color:#222}\
+.overall.verdict-pass{border-color:#1b6e2d;background:#e7f4ea;color:#222}.overall.verdict-fail{border-color:#b3261e;background:#fbe9e7;color:#222}.overall.verdict-warn{border-color:#8a5a00;background:#fdf3e1;color:#222}\
 @media print{body{max-width:none;margin:0;font-size:10pt}h2{break-before:page}h2:first-of-type{break-before:auto}\
 figure,svg,tr{break-inside:avoid}h2,h3{break-after:avoid}a{color:inherit;text-decoration:none}\
-.overall,.verdict-pass,.verdict-fail{-webkit-print-color-adjust:exact;print-color-adjust:exact}}";
+.overall,.verdict-pass,.verdict-fail,.verdict-warn{-webkit-print-color-adjust:exact;print-color-adjust:exact}}";
 
 /// Colour the verdicts the Markdown marks with their symbols
 /// (`report::criteria::status_cell`): the word keeps its symbol, so the
@@ -41,6 +41,14 @@ fn mark_verdicts(body: &str) -> String {
         "<p><strong>Overall: ✘ FAIL</strong>",
         "<p class=\"overall verdict-fail\"><strong>Overall: ✘ FAIL</strong>",
     )
+    .replace(
+        "<strong>⚠ NOT CHECKED</strong>",
+        "<strong class=\"verdict-warn\">⚠ NOT CHECKED</strong>",
+    )
+    .replace(
+        "<p><strong>Overall: ⚠ NOT CHECKED</strong>",
+        "<p class=\"overall verdict-warn\"><strong>Overall: ⚠ NOT CHECKED</strong>",
+    )
 }
 
 fn escape(s: &str) -> String {
@@ -50,29 +58,85 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// The report's Content-Security-Policy: nothing is fetched or run (no
+/// scripts, no external files); the inline style sheet and the inline SVG
+/// charts' styles are all it needs.
+const CSP: &str = "default-src 'none'; style-src 'unsafe-inline'; img-src data:; base-uri 'none'; form-action 'none'";
+
+/// A link target the report may carry: `http(s)://…`, or a relative path
+/// (no scheme, not protocol-relative). Anything else (`javascript:`,
+/// `data:`, `file:`) is dropped and its text kept.
+fn allowed_link(dest: &str) -> bool {
+    let d = dest.trim();
+    let lower = d.to_ascii_lowercase();
+    if lower.starts_with("https://") || lower.starts_with("http://") {
+        return true;
+    }
+    let scheme = d
+        .find(':')
+        .is_some_and(|c| d.find(['/', '?', '#']).is_none_or(|s| c < s));
+    !scheme && !d.starts_with("//") && !d.contains('\\') && !d.chars().any(char::is_control)
+}
+
+/// A chart the report may inline: a plain `name.svg` in the report's own
+/// folder (no path, no `..`); it must exist (reading it is an error if not).
+fn inlined_chart(dest: &str, dir: &Path) -> Option<std::path::PathBuf> {
+    let plain = dest.ends_with(".svg")
+        && !dest.starts_with('.')
+        && dest.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
+    // A chart of the report that is missing stays an error when read.
+    plain.then(|| dir.join(dest))
+}
+
 /// Render `markdown` to HTML, inlining the SVG charts found in `dir`.
+///
+/// Study text reaches the Markdown escaped (`report::text`); here, as a
+/// second guard, raw HTML in the Markdown is rendered as text, links other
+/// than http(s) and relative ones lose their target, and an image that is
+/// not one of the report's own charts is its alt text.
 pub fn render(markdown: &str, title: &str, dir: &Path) -> Result<String> {
     let input: Vec<Event> = Parser::new_ext(markdown, Options::ENABLE_TABLES).collect();
     let mut events = Vec::new();
-    let mut in_image = false;
+    // Inside an image: `Some(true)` an inlined chart (its alt text dropped),
+    // `Some(false)` another image (its alt text kept as text).
+    let mut in_image: Option<bool> = None;
+    // Whether each open link was kept: a dropped link's end tag goes too.
+    let mut open_links: Vec<bool> = Vec::new();
     // A chart alone in its paragraph becomes a <figure> outside any <p>
     // (a <figure> may not sit inside a <p>).
     let mut drop_paragraph_end = false;
     for (i, ev) in input.iter().enumerate() {
         match ev {
-            Event::Start(Tag::Paragraph) if matches!(input.get(i + 1), Some(Event::Start(Tag::Image { .. }))) => {
+            Event::Start(Tag::Paragraph) if matches!(input.get(i + 1), Some(Event::Start(Tag::Image { dest_url, .. })) if inlined_chart(dest_url, dir).is_some()) =>
+            {
                 drop_paragraph_end = true;
             }
             Event::End(TagEnd::Paragraph) if drop_paragraph_end => drop_paragraph_end = false,
-            Event::Start(Tag::Image { dest_url, .. }) => {
-                let path = dir.join(dest_url.as_ref());
-                let svg = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-                let start = svg.find("<svg").unwrap_or(0);
-                events.push(Event::Html(format!("<figure>{}</figure>\n", &svg[start..]).into()));
-                in_image = true;
+            Event::Start(Tag::Image { dest_url, .. }) => match inlined_chart(dest_url, dir) {
+                Some(path) => {
+                    let svg = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+                    let start = svg.find("<svg").unwrap_or(0);
+                    events.push(Event::Html(format!("<figure>{}</figure>\n", &svg[start..]).into()));
+                    in_image = Some(true);
+                }
+                None => in_image = Some(false),
+            },
+            Event::End(TagEnd::Image) => in_image = None,
+            _ if in_image == Some(true) => {}
+            Event::Start(Tag::Link { dest_url, .. }) => {
+                let keep = allowed_link(dest_url);
+                open_links.push(keep);
+                if keep {
+                    events.push(ev.clone());
+                }
             }
-            Event::End(TagEnd::Image) => in_image = false,
-            _ if in_image => {}
+            Event::End(TagEnd::Link) => {
+                if open_links.pop().unwrap_or(true) {
+                    events.push(ev.clone());
+                }
+            }
+            // Raw HTML from the Markdown is shown, not run.
+            Event::Html(h) | Event::InlineHtml(h) => events.push(Event::Text(h.clone())),
             other => events.push(other.clone()),
         }
     }
@@ -80,7 +144,7 @@ pub fn render(markdown: &str, title: &str, dir: &Path) -> Result<String> {
     html::push_html(&mut body, events.into_iter());
     let body = mark_verdicts(&body);
     Ok(format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta http-equiv=\"Content-Security-Policy\" content=\"{CSP}\">\n<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
         escape(title)
     ))
 }
@@ -212,5 +276,49 @@ mod tests {
         // The alignment pass counts the escaped pipe as text: two columns.
         let aligned = align_numeric_columns(&md);
         assert!(aligned.contains("|---:|---|"), "{aligned}");
+    }
+
+    /// Raw HTML in the Markdown is text; links keep only http(s) and
+    /// relative targets; an image that is not a chart of the report's own
+    /// folder is its alt text.
+    #[test]
+    fn raw_html_links_and_images_are_guarded() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("chart.svg"), "<svg></svg>").unwrap();
+        let md = "<script>alert(1)</script>\n\nA <b onclick=x>b</b> [j](javascript:alert(2)) [J](JAVASCRIPT:x) [d](data:text/html,x) [p](//evil.example/x) [h](https://doi.org/10.1/x) [f](cases.csv)\n\n![outside](../secret.svg) ![own](chart.svg)\n";
+        // a chart of the report that is missing is an error, not alt text
+        assert!(render("![gone](missing.svg)", "t", dir.path()).is_err());
+        let html = render(md, "t", dir.path()).unwrap();
+        assert!(!html.contains("<script"), "{html}");
+        assert!(html.contains("&lt;script&gt;alert(1)&lt;/script&gt;"), "{html}");
+        assert!(!html.contains("<b onclick"), "{html}");
+        for dropped in ["javascript:", "JAVASCRIPT:", "data:", "//evil"] {
+            assert!(!html.contains(&format!("href=\"{dropped}")), "{dropped}: {html}");
+        }
+        assert!(html.contains("<a href=\"https://doi.org/10.1/x\">h</a>"), "{html}");
+        assert!(html.contains("<a href=\"cases.csv\">f</a>"), "{html}");
+        assert!(!html.contains("<img"), "{html}");
+        assert!(html.contains("outside"), "{html}");
+        assert_eq!(html.matches("<figure><svg></svg></figure>").count(), 1, "{html}");
+        assert!(html.contains("Content-Security-Policy"), "{html}");
+    }
+
+    /// Study text reaches the Markdown as text: markup characters and a
+    /// leading list marker escaped, lines joined.
+    #[test]
+    fn study_text_is_escaped_for_markdown() {
+        use super::super::text;
+        assert_eq!(text("# a\n| b |"), "\\# a \\| b \\|");
+        assert_eq!(text("- x"), "\\- x");
+        assert_eq!(text("> q"), "\\> q");
+        assert_eq!(text("12.5 mm - and 3. too"), "12.5 mm - and 3. too");
+        assert_eq!(text("12. x"), "12\\. x");
+        assert_eq!(text("B < 6 mm (Fig. 11)"), "B \\< 6 mm (Fig. 11)");
+        assert_eq!(
+            text("**b** [l](u) ![i](p) `c` &amp;"),
+            "\\*\\*b\\*\\* \\[l\\](u) \\!\\[i\\](p) \\`c\\` \\&amp;"
+        );
+        let html = render(&text("<b>x</b> **y**"), "t", std::path::Path::new(".")).unwrap();
+        assert!(html.contains("&lt;b&gt;x&lt;/b&gt; **y**"), "{html}");
     }
 }

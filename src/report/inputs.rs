@@ -131,12 +131,14 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
         ),
         ("direction".into(), r.direction.name().into()),
         ("maximum speed".into(), format!("{} m/s", s.profile.max_speed)),
+        ("stage durations".into(), {
+            // Derived durations (from the travel) to 0.1 ms.
+            let t = |k: usize| num((s.profile.durations[k] * 1e4).round() / 1e4);
+            format!("{} / {} / {} s", t(0), t(1), t(2))
+        }),
         (
-            "stage durations".into(),
-            format!(
-                "{} / {} / {} s",
-                s.profile.durations[0], s.profile.durations[1], s.profile.durations[2]
-            ),
+            "travel s_end".into(),
+            format!("{} m", num((s.profile.travel() * 1e3).round() / 1e3)),
         ),
         (
             "acceleration / deceleration".into(),
@@ -246,7 +248,7 @@ fn model_and_criteria_rows(s: &Study) -> Vec<(String, String)> {
             match &s.uncertainty {
                 None => "none (no `[uncertainty]` section)".into(),
                 Some(u) => format!(
-                    "{} Latin-hypercube samples (seed {}) of {}; {} loads every {} kg; {} (case, load) runs with the tornado's bounds, at rtol {:e}",
+                    "{} Latin-hypercube samples (seed {}) of {}; {} every {} kg; {} (case, load) runs with the tornado's bounds, at rtol {:e}",
                     u.samples,
                     u.seed,
                     u.parameters
@@ -254,7 +256,7 @@ fn model_and_criteria_rows(s: &Study) -> Vec<(String, String)> {
                         .map(|p| p.parameter.label())
                         .collect::<Vec<_>>()
                         .join(", "),
-                    u.loads.len(),
+                    crate::output::count(u.loads.len(), "load"),
                     num(u.load_step),
                     crate::sweep::uncertainty::tasks(s, u).len(),
                     u.rtol
@@ -296,13 +298,19 @@ pub fn render(s: &Study, d: &derived::Derived) -> String {
     }
     let _ = writeln!(
         o,
-        "\nCycle: {:.3} m travel in {:.2} s; vertical rope {:.3} → {:.3} m, tail rope {:.3} → {:.3} m.",
+        "\nCycle: {:.3} m travel in {:.2} s; vertical rope {:.3} → {:.3} m, {}.",
         d.travel_m,
         d.cycle_time_s,
         s.ropes.vertical_length0,
         d.final_vertical_rope_length_m,
-        s.ropes.tail_length0,
-        d.final_tail_rope_length_m
+        if s.ropes.tail_ropes == 0 {
+            "no tail rope".to_string()
+        } else {
+            format!(
+                "tail rope {:.3} → {:.3} m",
+                s.ropes.tail_length0, d.final_tail_rope_length_m
+            )
+        }
     );
     let _ = writeln!(o, "\nExcitation at maximum speed (R = {} m):", d.sheave_radius_m);
     for r in &d.orders {

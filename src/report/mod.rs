@@ -58,7 +58,7 @@ pub fn write_documents(
 /// that produced the report.
 pub fn provenance(s: &StudyInfo) -> String {
     let mut o = String::from("| report of | |\n|---|---|\n");
-    let _ = writeln!(o, "| study | {} (`{}`) |", cell(&s.name), cell(&s.file));
+    let _ = writeln!(o, "| study | {} ({}) |", text(&s.name), text(&s.file));
     let _ = writeln!(
         o,
         "| engine | hoist {}, source revision `{}` |",
@@ -77,13 +77,56 @@ pub fn figure(alt: &str, stem: &str, caption: &str) -> String {
     format!("\n![{alt}]({stem}.svg)\n\n*{caption}*\n")
 }
 
-/// Text from the study as one Markdown table cell: `|` escaped, line
-/// breaks joined (a `|` in a note would otherwise end the cell).
-pub fn cell(text: &str) -> String {
-    text.split_whitespace()
-        .collect::<Vec<_>>()
-        .join(" ")
-        .replace('|', "\\|")
+/// Text from the study (a description, a note, a citation) as Markdown
+/// text: one line, every character Markdown could read as markup
+/// backslash-escaped, and a leading list, heading or quote marker escaped,
+/// so it shows as written and cannot open a heading, a table cell, a link,
+/// an image, emphasis or raw HTML.
+pub fn text(s: &str) -> String {
+    let joined = s.split_whitespace().collect::<Vec<_>>().join(" ");
+    // A leading "- ", "+ ", "> ", "1. " or "1) " (or the marker alone)
+    // would open a list or a quote, and a line of "=" a heading underline.
+    let first_word = joined.split(' ').next().unwrap_or("");
+    let marker_at = if ["-", "+", ">", "*"].contains(&first_word)
+        || (!first_word.is_empty() && first_word.chars().all(|c| c == '='))
+    {
+        Some(0)
+    } else {
+        let digits = first_word.len() - first_word.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+        let rest = &first_word[digits..];
+        (digits > 0 && (rest == "." || rest == ")")).then_some(digits)
+    };
+    let mut o = String::with_capacity(joined.len() + 8);
+    for (i, ch) in joined.char_indices() {
+        let markup = "\\`*_[]<>|!#&~".contains(ch);
+        if markup || Some(i) == marker_at {
+            o.push('\\');
+        }
+        o.push(ch);
+    }
+    o
+}
+
+/// Engine text as one Markdown table cell: `|` escaped and line breaks
+/// joined (its own Markdown, code spans and emphasis, kept). Study text goes
+/// through [`text`] instead.
+pub fn cell(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ").replace('|', "\\|")
+}
+
+/// A DOI as the path of a `https://doi.org/` link: every character outside
+/// the unreserved set and `/` percent-encoded (parentheses included, which
+/// would end a Markdown link).
+fn doi_path(doi: &str) -> String {
+    let mut o = String::new();
+    for b in doi.trim().bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) {
+            o.push(b as char);
+        } else {
+            o.push_str(&format!("%{b:02X}"));
+        }
+    }
+    o
 }
 
 /// The inputs table of every report.
@@ -134,9 +177,9 @@ pub fn sources(study: &Study) -> String {
         "\n## References\n\nThe model, its equations and the errors found in the source papers are documented in `docs/model.md` of the engine; its checks in `docs/validation.md`.\n",
     );
     for r in &study.reference.sources {
-        let _ = write!(o, "\n- **[{}]** {}", r.label, r.citation);
+        let _ = write!(o, "\n- **\\[{}\\]** {}", text(&r.label), text(&r.citation));
         if let Some(doi) = &r.doi {
-            let _ = write!(o, ", doi:[{doi}](https://doi.org/{doi})");
+            let _ = write!(o, ", doi:[{}](https://doi.org/{})", text(doi), doi_path(doi));
         }
         o.push('\n');
     }
@@ -170,8 +213,8 @@ pub fn published_section(study: &Study, engine_basis: &str, engine: impl Fn(&str
         let _ = writeln!(
             o,
             "| {} | {} | {} {unit} | {} | {} | {} |",
-            cell(&v.source),
-            cell(&v.description),
+            text(&v.source),
+            text(&v.description),
             num(v.value),
             e.map_or("–".into(), |e| format!("{e:.2} {unit}")),
             e.map_or("–".into(), |e| {
@@ -182,7 +225,7 @@ pub fn published_section(study: &Study, engine_basis: &str, engine: impl Fn(&str
                     format!("{d:+.1} %")
                 }
             }),
-            cell(v.note.as_deref().unwrap_or(""))
+            text(v.note.as_deref().unwrap_or(""))
         );
     }
     o

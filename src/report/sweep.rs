@@ -474,8 +474,8 @@ pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
     let amplitudes: Vec<f64> = spec.amplitudes.iter().map(|a| a * 1e3).collect();
     let _ = writeln!(
         o,
-        "\n## Load sweep\n\n{} loads from {} to {} kg, orders {} one at a time{}, amplitudes {} ({} rows, {:.1} s). Files: `load_sweep.csv`, `load_sweep.json`.\n",
-        spec.loads.len(),
+        "\n## Load sweep\n\n{} from {} to {} kg, orders {} one at a time{}, amplitudes {} ({} rows, {:.1} s). Files: `load_sweep.csv`, `load_sweep.json`.\n",
+        crate::output::count(spec.loads.len(), "load"),
         num(spec.loads.first().copied().unwrap_or(0.0)),
         num(spec.loads.last().copied().unwrap_or(0.0)),
         orders.join(", "),

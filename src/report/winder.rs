@@ -32,6 +32,16 @@ fn engine_value(run: &WinderRun, threshold: f64, quantity: &str) -> Option<f64> 
     b.is_finite().then_some(b * 1e3)
 }
 
+/// The vertical rope lengths l_v the cycle runs between [m]: from l₀ by
+/// the travel, down when lifting, up when lowering.
+fn vertical_range(study: &Study) -> (f64, f64) {
+    let (l0, s) = (study.ropes.vertical_length0, study.profile.travel());
+    match study.ropes.direction {
+        crate::model::tension::Direction::Lifting => (l0 - s, l0),
+        crate::model::tension::Direction::Lowering => (l0, l0 + s),
+    }
+}
+
 fn orders_csv(set: &OrderSet) -> Csv {
     let mut cols: Vec<String> = vec!["time_s".into(), "length_m".into()];
     for (o, _) in &set.orders {
@@ -85,6 +95,7 @@ fn tolerance_csv(set: &OrderSet, amplitudes: &[f64], spacing: f64) -> Csv {
 
 fn cases_csv(study: &Study, run: &WinderRun) -> Csv {
     let mut csv = Csv::new(&[
+        "load_kg",
         "span",
         "direction",
         "phase_law",
@@ -114,6 +125,7 @@ fn cases_csv(study: &Study, run: &WinderRun) -> Csv {
             ));
             for (order, a, w, t) in rows {
                 csv.row(&[
+                    num(run.payload_kg),
                     set.span.name().into(),
                     set.direction.name().into(),
                     law.name().into(),
@@ -173,13 +185,12 @@ pub fn summary_json(study: &Study, run: &WinderRun) -> serde_json::Value {
         "study_sha256": run.study.sha256,
         "amplitude_threshold_mm": thr * 1e3,
         "rope_spacing_mm": d * 1e3,
-        // The governing maxima: at the worst phases under that criterion.
+        // The governing maxima: at the worst phases under that criterion,
+        // at every analysis load; the result sets at the governing load.
         "phases": run.phases,
-        "spans_above_threshold": if run.worst_phase.is_empty() {
-            run.sets.iter().filter(|s| s.combined.max_abs_midspan > thr).count()
-        } else {
-            run.worst_phase.iter().filter(|w| w.worst_mm > thr * 1e3).count()
-        },
+        "governing_load_kg": run.payload_kg,
+        "analysis_loads": run.loads,
+        "cases_above_threshold": run.loads.iter().filter(|m| m.max_mm > thr * 1e3).count(),
         "worst_phase": run.worst_phase,
         "exact_plans": run.exact_plans,
         "converged": run.convergence.iter().all(|c| c.passes),
@@ -244,7 +255,7 @@ fn worst_phase_section(study: &Study, run: &WinderRun) -> String {
     let d = study.rope_spacing;
     let _ = writeln!(
         o,
-        "\n## At the worst wobble phase (the governing criterion)\n\nThe relative phases of the wobble orders are not known at design time. Both spans are linear in the wobble, so each span in each direction is one integration of its 2M forcing columns (sin and cos of every order at 1 mm), and Σ_m A_m √(S_m² + C_m²) bounds the midpoint for any phases at every instant and is reached at the phases listed (docs/model.md eqs. (51)–(52)). The verdicts, the convergence check and the design search judge these maxima. The admissible equal tolerance B keeps the span under {} for any phases (printed rounded down); the totals, tolerance curves and per-order charts further on are at the study's phases.\n\n| span | direction | all orders, worst phases [mm] | at t [s] | phases [°] | each order alone, worst phase [mm] | all orders, study's phases [mm] | P (d/2) [%] | admissible equal B [mm] |\n|---|---|---:|---:|---|---|---:|---:|---:|",
+        "\n## At the worst wobble phase (the governing criterion)\n\nThe relative phases of the wobble orders are not known at design time. Both spans are linear in the wobble, so each span in each direction is one integration of its 2M forcing columns (sin and cos of every order at 1 mm), and Σ_m A_m √(S_m² + C_m²) bounds the midpoint for any phases at every instant and is reached at the phases listed (docs/model.md eqs. (51)–(52)). At the governing load these are the maxima the verdicts judge (they judge every analysis load: *Analysis loads*), the convergence check runs on them, and the design search judges the same envelopes at the lower end of the payload range. The admissible equal tolerance B keeps the span under {} for any phases (printed rounded down); the totals, tolerance curves and per-order charts further on are at the study's phases.\n\n| span | direction | all orders, worst phases [mm] | at t [s] | phases [°] | each order alone, worst phase [mm] | all orders, study's phases [mm] | P (d/2) [%] | admissible equal B [mm] |\n|---|---|---:|---:|---|---|---:|---:|---:|",
         study.threshold_text()
     );
     for w in &run.worst_phase {
@@ -324,6 +335,42 @@ fn worst_phase_section(study: &Study, run: &WinderRun) -> String {
     o
 }
 
+/// The *Analysis loads* section: every load, span and direction the
+/// amplitude verdicts judge, and which load the detailed sections are at.
+fn loads_section(study: &Study, run: &WinderRun) -> String {
+    let mut o = String::new();
+    let worst = run.phases == crate::study::PhaseCriterion::Worst;
+    let _ = writeln!(
+        o,
+        "\n## Analysis loads\n\nThe amplitude verdicts judge every analysis load (`analysis.loads_kg` = {} kg; by default the ends of the payload range), both spans and both directions, all orders together at {}, and their admissible equal B is the smallest over all of them. The sections below (worst-phase table, per-order plans, totals, tolerance curves, convergence) are at the governing load, **{} kg**, the one with the largest maximum: for a span whose own worst load is another, they are not its worst case.\n\n| load [kg] | span | direction | max [mm] | at t [s] | admissible equal B [mm] |\n|---:|---|---|---:|---:|---:|",
+        study
+            .analysis_loads
+            .iter()
+            .map(|&l| num(l))
+            .collect::<Vec<_>>()
+            .join(", "),
+        if worst {
+            "their worst phases"
+        } else {
+            "the study's phases"
+        },
+        num(run.payload_kg)
+    );
+    for m in &run.loads {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {:.2} | {:.2} | {} |",
+            num(m.load_kg),
+            m.span.name(),
+            m.direction.name(),
+            m.max_mm,
+            m.time_s,
+            crate::output::floor_text(m.admissible_equal_mm, 2)
+        );
+    }
+    o
+}
+
 /// The Markdown report.
 pub fn markdown(study: &Study, run: &WinderRun) -> String {
     let mut o = String::new();
@@ -333,7 +380,7 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     let _ = writeln!(o, "# Rope vibration report: {}\n", study.name);
     o.push_str(&super::provenance(&run.study));
     if !study.description.is_empty() {
-        let _ = writeln!(o, "{}\n", study.description.trim());
+        let _ = writeln!(o, "{}\n", super::text(&study.description));
     }
     let design_row = run.design.as_ref().map_or(String::new(), |w| {
         format!(
@@ -351,6 +398,7 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     o.push_str(&super::criteria::summary(&run.verdicts, &design_row));
     o.push_str(&super::inputs_section(study));
     o.push_str(&super::criteria::tension_section(study, &run.tension));
+    o.push_str(&loads_section(study, run));
     o.push_str(&worst_phase_section(study, run));
 
     // Totals
@@ -383,22 +431,26 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
             distance_proportion(m, d, false)
         );
     }
-    let _ = writeln!(
-        o,
-        "\nThe same under phase law {} (eq. ({}); §13.3 explains why the papers' law θ = v(t)·t/R doubles the frequency while accelerating and sweeps spurious frequencies while decelerating):\n\n| span | direction | per order [mm] | Σ orders [mm] | combined [mm] |\n|---|---|---:|---:|---:|",
-        run.other_law.label(),
-        super::phase_law_equation(run.other_law)
-    );
-    for set in &run.other_sets {
+    // The other phase law only when the study asks for it
+    // (`reference.compare_phase_laws`).
+    if !run.other_sets.is_empty() {
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {:.2} | {:.2} |",
-            set.span.name(),
-            set.direction.name(),
-            per(set),
-            set.summed_max().0 * 1e3,
-            set.combined.max_abs_midspan * 1e3
+            "\nThe same under phase law {} (eq. ({}); §13.3 explains why the papers' law θ = v(t)·t/R doubles the frequency while accelerating and sweeps spurious frequencies while decelerating):\n\n| span | direction | per order [mm] | Σ orders [mm] | combined [mm] |\n|---|---|---:|---:|---:|",
+            run.other_law.label(),
+            super::phase_law_equation(run.other_law)
         );
+        for set in &run.other_sets {
+            let _ = writeln!(
+                o,
+                "| {} | {} | {} | {:.2} | {:.2} |",
+                set.span.name(),
+                set.direction.name(),
+                per(set),
+                set.summed_max().0 * 1e3,
+                set.combined.max_abs_midspan * 1e3
+            );
+        }
     }
     // The sources computed their totals at their own phases: so are the
     // engine's values beside them, whatever the verdicts judge.
@@ -526,8 +578,10 @@ fn model_section(study: &Study, run: &WinderRun) -> String {
         num(study.catenary_length),
         num(study.catenary_angle.to_degrees()),
         study.modes,
-        num(study.vertical.minimum_length.min(study.ropes.vertical_length0)),
-        num(study.longest_vertical_length()),
+        // The lengths the cycle passes through (both directions cover the
+        // same range), not the minimum the study allows.
+        num(vertical_range(study).0),
+        num(vertical_range(study).1),
         study.vertical.modes,
         study.vertical.conveyance_end.name(),
         if study.vertical.conveyance_end == FarEnd::Guided {

@@ -101,15 +101,23 @@ pub fn with_design(text: &str, study: &Study, d: &Change, header: &[String]) -> 
             ),
         )
         .map_err(|why| invalid("cycle.max_speed_m_per_s", why))?;
-        let durations: toml_edit::Array = p.durations.iter().copied().collect();
-        set(
-            &mut doc,
-            "cycle",
-            "stage_durations_s",
-            Item::Value(Value::Array(durations)),
-            "the same travel and accelerations at the recommended speed",
-        )
-        .map_err(|why| invalid("cycle.stage_durations_s", why))?;
+        // A cycle written as travel and accelerations follows the speed by
+        // itself; one written as durations gets the new durations.
+        let from_travel = doc
+            .get("cycle")
+            .and_then(Item::as_table_like)
+            .is_some_and(|t| t.contains_key("travel_m"));
+        if !from_travel {
+            let durations: toml_edit::Array = p.durations.iter().copied().collect();
+            set(
+                &mut doc,
+                "cycle",
+                "stage_durations_s",
+                Item::Value(Value::Array(durations)),
+                "the same travel and accelerations at the recommended speed",
+            )
+            .map_err(|why| invalid("cycle.stage_durations_s", why))?;
+        }
         shift_distribution(&mut doc, "max_speed_m_per_s", dv);
     }
     let mut header = header.to_vec();

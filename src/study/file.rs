@@ -77,6 +77,10 @@ pub struct ReferenceSection {
     /// governing one (friction hoists); default none.
     #[serde(default)]
     pub remedy: Vec<RemedyEntry>,
+    /// Drum winders: also run every span under the other phase law and show
+    /// it beside the study's (the papers' law θ = v(t)·t/R against the rope
+    /// travel, docs/model.md §13.3), a reproduction aid; default false.
+    pub compare_phase_laws: Option<bool>,
 }
 
 /// One `[[reference.remedy]]` entry: a preload a source adds to escape a
@@ -212,10 +216,17 @@ pub struct CycleSection {
     /// Speed v_max of the constant-speed stage [m/s]; > 0 and below the catenary's transverse wave speed; required.
     pub max_speed_m_per_s: f64,
     /// Durations `[t₁, t₂, t₃]` of acceleration, constant speed and deceleration [s]: t₁ > 0, t₂ ≥ 0, t₃ > 0,
-    /// at most 3600 s in all, and the rope taut throughout; required.
-    pub stage_durations_s: Vec<f64>,
-    /// Optional cross-check of the acceleration [m/s²]: > 0 and within 0.5 % of v_max/t₁. Never changes the profile.
+    /// at most 3600 s in all, and the rope taut throughout; required unless `travel_m` is given.
+    pub stage_durations_s: Option<Vec<f64>>,
+    /// The conveyance's travel s_end over the cycle [m], > 0: with `acceleration_m_per_s2` (and optionally
+    /// `deceleration_m_per_s2`) instead of `stage_durations_s`, the durations follow (docs/model.md eq. (3)).
+    pub travel_m: Option<f64>,
+    /// Acceleration a₁ [m/s²], > 0: with `travel_m`, it sets t₁ = v_max/a₁; with `stage_durations_s`, an optional
+    /// cross-check within 0.5 % of v_max/t₁ that never changes the profile.
     pub acceleration_m_per_s2: Option<f64>,
+    /// Deceleration a₃ [m/s²], > 0: with `travel_m`, t₃ = v_max/a₃ (default: the acceleration); with
+    /// `stage_durations_s`, an optional cross-check within 0.5 % of v_max/t₃.
+    pub deceleration_m_per_s2: Option<f64>,
     /// Vertical rope length l₀ from the head sheave to the conveyance at t = 0 [m]; > 0, longer than the lifting
     /// travel, and never shorter than `minimum_vertical_rope_length_m` over the cycle; required.
     pub initial_vertical_rope_length_m: f64,

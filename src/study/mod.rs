@@ -219,6 +219,9 @@ pub struct Reference {
     pub published: Vec<Published>,
     /// The sources' own design changes (`[[reference.remedy]]`), each naming a listed source.
     pub remedies: Vec<Remedy>,
+    /// Drum winders: run the other phase law too and show it beside the
+    /// study's (`reference.compare_phase_laws`).
+    pub compare_phase_laws: bool,
 }
 
 /// A source's own design change, reproduced beside the recommendation: a
@@ -284,6 +287,9 @@ pub struct StudyData {
     pub sweep: SweepSpec,
     /// The study file has a `[sweep]` section: `hoist run` runs the sweep.
     pub sweep_requested: bool,
+    /// Warnings for keys the study gives that have no effect for its hoist
+    /// kind (each names the key and why).
+    pub inert_keys: Vec<String>,
     /// Catenary slope to the horizontal θ [rad] (0: uniform catenary tension).
     pub catenary_angle: f64,
     /// Head-sheave moment of inertia J_s [kg·m²], if given.

@@ -15,7 +15,6 @@ pub const REQUIRED_SECTIONS: [(&str, &[&str]); 8] = [
         "cycle",
         &[
             "max_speed_m_per_s",
-            "stage_durations_s",
             "initial_vertical_rope_length_m",
             "initial_tail_rope_length_m",
         ],

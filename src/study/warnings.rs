@@ -9,7 +9,7 @@ use crate::output::num;
 
 /// The warnings of `study`, each one sentence with the fix.
 pub fn warnings(study: &Study) -> Vec<String> {
-    let mut w = Vec::new();
+    let mut w = study.inert_keys.clone();
     let recommended = super::recommended_vertical_modes(study);
     let vertical_judged = study.kind == HoistKind::DrumWinder;
     if study.vertical.modes < recommended {
@@ -40,7 +40,7 @@ pub fn warnings(study: &Study) -> Vec<String> {
         && !r.verified
     {
         w.push(format!(
-            "criteria.safety_factor_rule = \"{}\" is marked UNVERIFIED (not checked against the regulation text: {}): confirm the required factor before relying on its verdict",
+            "criteria.safety_factor_rule = \"{}\" is marked UNVERIFIED (not checked against the regulation text: {}): confirm the required factor before relying on its verdict; to pass `--strict`, give the factor you have confirmed as criteria.required_safety_factor instead of the rule",
             r.id, r.source
         ));
     }

@@ -110,6 +110,32 @@ pub fn replace_tension_criteria(text: &str, criteria: &str) -> String {
     kept.replacen("[criteria]\n", &format!("[criteria]\n{criteria}\n"), 1)
 }
 
+/// The bundled drum winder made small: a 300 m shaft at 5 m/s, few modes,
+/// a looser tolerance, no `[design]`; then the `extra` replacements (each
+/// must occur).
+pub fn small_winder_text(extra: &[(&str, &str)]) -> String {
+    let mut t = without_section(&study_text("p19-winding-hoist.toml"), "design");
+    let reps = [
+        ("max_speed_m_per_s = 15.05559", "max_speed_m_per_s = 5"),
+        (
+            "stage_durations_s = [15.05559, 89.88882, 15.05559]",
+            "stage_durations_s = [5, 55, 5]",
+        ),
+        (
+            "initial_vertical_rope_length_m = 1600",
+            "initial_vertical_rope_length_m = 320",
+        ),
+        ("modes = 60 ", "modes = 12 "),
+        ("modes = 10 ", "modes = 6 "),
+        ("rtol = 1e-7", "rtol = 1e-6"),
+    ];
+    for (from, to) in reps.iter().chain(extra) {
+        assert!(t.contains(from), "the P19 study lacks {from:?}");
+        t = t.replacen(from, to, 1);
+    }
+    t
+}
+
 /// A study text without its `[name]` section (up to the next section header).
 pub fn without_section(text: &str, name: &str) -> String {
     let header = format!("\n[{name}]\n");
@@ -190,15 +216,21 @@ pub fn assert_run_exit(run: &std::process::Output, dir: &Path) {
         .unwrap_or_else(|| panic!("{}: no verdicts", path.display()));
     assert!(!verdicts.is_empty(), "{}: no verdicts", path.display());
     let fails = verdicts.iter().any(|v| v["status"] == "fail");
+    let unchecked = verdicts.iter().any(|v| v["status"] == "unchecked");
+    let (outcome, code) = match (fails, unchecked) {
+        (true, _) => ("criterion_fails", 1),
+        (false, true) => ("unchecked", 3),
+        (false, false) => ("pass", 0),
+    };
     assert_eq!(
         summary["outcome"],
-        if fails { "criterion_fails" } else { "pass" },
+        outcome,
         "{}: the outcome against the verdicts",
         path.display()
     );
     assert_eq!(
         run.status.code(),
-        Some(i32::from(fails)),
+        Some(code),
         "exit code against the verdicts of {}: {stderr}",
         path.display()
     );
@@ -217,13 +249,18 @@ pub fn assert_sweep_exit(run: &std::process::Output, dir: &Path) {
         .as_str()
         .unwrap_or_else(|| panic!("{}: no verdict status", path.display()));
     assert!(
-        matches!(status, "pass" | "fail" | "not_checked"),
+        matches!(status, "pass" | "fail" | "not_checked" | "unchecked"),
         "{}: verdict status {status}",
         path.display()
     );
+    let code = match status {
+        "fail" => 1,
+        "unchecked" => 3,
+        _ => 0,
+    };
     assert_eq!(
         run.status.code(),
-        Some(i32::from(status == "fail")),
+        Some(code),
         "exit code against the verdict {status} of {}: {stderr}",
         path.display()
     );

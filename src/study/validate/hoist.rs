@@ -70,35 +70,7 @@ pub(super) fn hoist_and_cycle(c: &Checker, raw: &StudyFile) -> Result<HoistAndCy
 
     // Hoisting cycle.
     let max_speed = c.positive("cycle.max_speed_m_per_s", raw.cycle.max_speed_m_per_s)?;
-    let d = &raw.cycle.stage_durations_s;
-    if d.len() != 3 {
-        return c.fail(
-            "cycle.stage_durations_s",
-            list(d),
-            "must have three values: acceleration, constant speed, deceleration [s]",
-        );
-    }
-    let durations = [
-        c.positive("cycle.stage_durations_s[0]", d[0])?,
-        c.non_negative("cycle.stage_durations_s[1]", d[1])?,
-        c.positive("cycle.stage_durations_s[2]", d[2])?,
-    ];
-    let profile = Profile { max_speed, durations };
-    if let Some(a) = raw.cycle.acceleration_m_per_s2 {
-        let a = c.positive("cycle.acceleration_m_per_s2", a)?;
-        let implied = max_speed / durations[0];
-        if (a - implied).abs() > 0.005 * implied {
-            return c.fail(
-                "cycle.acceleration_m_per_s2",
-                a,
-                format!(
-                    "disagrees with cycle.max_speed_m_per_s / cycle.stage_durations_s[0] = {} m/s / {} s = {implied:.4} m/s² (the three must agree within 0.5 %): correct the one that is wrong, or leave acceleration_m_per_s2 out",
-                    crate::output::num(max_speed),
-                    crate::output::num(durations[0])
-                ),
-            );
-        }
-    }
+    let profile = profile(c, &raw.cycle, max_speed)?;
     let direction = raw.cycle.direction.unwrap_or(Direction::Lifting);
     let lv0 = c.positive(
         "cycle.initial_vertical_rope_length_m",
@@ -323,4 +295,90 @@ fn measured_factors(c: &Checker, raw: &StudyFile, head_ropes: u32) -> Result<Vec
         );
     }
     Ok(f.clone())
+}
+
+/// The trapezoid of `[cycle]` at top speed `max_speed` [m/s]: from the
+/// stage durations (the accelerations, if given, checked against them), or
+/// from the travel and the accelerations (docs/model.md eq. (3)).
+fn profile(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64) -> Result<Profile> {
+    let num = crate::output::num;
+    match (&cycle.stage_durations_s, cycle.travel_m) {
+        (Some(_), Some(travel)) => c.fail(
+            "cycle.travel_m",
+            travel,
+            "give either cycle.stage_durations_s or cycle.travel_m (with cycle.acceleration_m_per_s2), not both",
+        ),
+        (None, None) => c.fail(
+            "cycle.stage_durations_s",
+            "(missing)",
+            "give the stage durations [t₁, t₂, t₃] in s, or cycle.travel_m with cycle.acceleration_m_per_s2 (and cycle.deceleration_m_per_s2 if it differs)",
+        ),
+        (Some(d), None) => {
+            if d.len() != 3 {
+                return c.fail(
+                    "cycle.stage_durations_s",
+                    list(d),
+                    "must have three values: acceleration, constant speed, deceleration [s]",
+                );
+            }
+            let durations = [
+                c.positive("cycle.stage_durations_s[0]", d[0])?,
+                c.non_negative("cycle.stage_durations_s[1]", d[1])?,
+                c.positive("cycle.stage_durations_s[2]", d[2])?,
+            ];
+            for (key, given, k) in [
+                ("cycle.acceleration_m_per_s2", cycle.acceleration_m_per_s2, 0),
+                ("cycle.deceleration_m_per_s2", cycle.deceleration_m_per_s2, 2),
+            ] {
+                let Some(a) = given else { continue };
+                let a = c.positive(key, a)?;
+                let implied = max_speed / durations[k];
+                if (a - implied).abs() > 0.005 * implied {
+                    return c.fail(
+                        key,
+                        a,
+                        format!(
+                            "disagrees with cycle.max_speed_m_per_s / cycle.stage_durations_s[{k}] = {} m/s / {} s = {implied:.4} m/s² (the three must agree within 0.5 %): correct the one that is wrong, or leave {} out",
+                            num(max_speed),
+                            num(durations[k]),
+                            key.trim_start_matches("cycle.")
+                        ),
+                    );
+                }
+            }
+            Ok(Profile { max_speed, durations })
+        }
+        (None, Some(travel)) => {
+            let travel = c.positive("cycle.travel_m", travel)?;
+            let Some(a) = cycle.acceleration_m_per_s2 else {
+                return c.fail(
+                    "cycle.acceleration_m_per_s2",
+                    "(missing)",
+                    "is required with cycle.travel_m: the acceleration sets t₁ = v_max/a",
+                );
+            };
+            let a = c.positive("cycle.acceleration_m_per_s2", a)?;
+            let d = c.positive(
+                "cycle.deceleration_m_per_s2",
+                cycle.deceleration_m_per_s2.unwrap_or(a),
+            )?;
+            Profile::from_travel(travel, max_speed, a, d).map_or_else(
+                || {
+                    c.fail(
+                        "cycle.travel_m",
+                        travel,
+                        format!(
+                            "is shorter than the {:.1} m needed to reach {} m/s and stop again at {} / {} m/s² (v²/2a + v²/2d): at these rates this travel reaches at most {:.3} m/s; lower cycle.max_speed_m_per_s or raise the rates",
+                            0.5 * max_speed * max_speed * (1.0 / a + 1.0 / d),
+                            num(max_speed),
+                            num(a),
+                            num(d),
+                            Profile::reachable_speed(travel, a, d)
+                        ),
+                    )
+                },
+                Ok,
+            )
+        }
+    }
 }

@@ -114,6 +114,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     let c = &Checker { path };
 
     let name = study_name(c, &raw)?;
+    let inert_keys = inert_keys(&raw);
     let hoist::HoistAndCycle {
         ea,
         full_payload,
@@ -213,6 +214,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         analysis_loads,
         sweep,
         sweep_requested,
+        inert_keys,
         catenary_angle: angle_deg.to_radians(),
         sheave_inertia,
         vertical: super::VerticalSpec {
@@ -243,14 +245,41 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     finish(c, study, raw_uncertainty.as_ref())
 }
 
-/// `study.name`: non-empty, letters, digits, `-`, `_` and `.` only.
+/// The keys the study gives that have no effect for its hoist kind, each
+/// a warning naming the key and why (`hoist check --strict` refuses them).
+fn inert_keys(raw: &StudyFile) -> Vec<String> {
+    use super::HoistKind::{DrumWinder, Friction};
+    let kind = raw.hoist.kind;
+    let mut w = Vec::new();
+    if kind == Friction && raw.catenary.angle_deg.is_some() {
+        w.push(
+            "catenary.angle_deg has no effect on a friction hoist: its catenary tension does not vary along the span (the slope enters the drum winder's tension only, docs/model.md eq. (9)): remove the key".to_string(),
+        );
+    }
+    if kind == Friction && raw.criteria.tolerance_curve_amplitudes_mm.is_some() {
+        w.push(
+            "criteria.tolerance_curve_amplitudes_mm has no effect on a friction hoist: its tolerance curves are the load sweep's amplitudes (`sweep.amplitudes_mm`); the key is for drum winders: remove it".to_string(),
+        );
+    }
+    if kind == DrumWinder && raw.sweep.is_some() {
+        w.push(
+            "[sweep] has no effect on a drum winder: the load sweep is of the friction-hoist catenary; a drum winder is judged at analysis.loads_kg: remove the section".to_string(),
+        );
+    }
+    w
+}
+
+/// `study.name`: letters, digits, `-`, `_` and `.` only, starting with a
+/// letter or digit (it names the output folder: `.`, `..` or a hidden
+/// folder would leave or hide it).
 fn study_name(c: &Checker, raw: &StudyFile) -> Result<String> {
     let name = raw.study.name.trim().to_string();
-    if name.is_empty() || !name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch)) {
+    let first_ok = name.starts_with(|ch: char| ch.is_ascii_alphanumeric());
+    if !first_ok || !name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch)) {
         return c.fail(
             "study.name",
             format!("{:?}", raw.study.name),
-            "must be non-empty and use only letters, digits, '-', '_' or '.' (it names the report folder)",
+            "must start with a letter or digit and use only letters, digits, '-', '_' or '.' (it names the report folder, so \".\", \"..\" and hidden names are refused)",
         );
     }
     Ok(name)

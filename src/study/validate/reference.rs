@@ -118,9 +118,18 @@ pub(super) fn reference(
             orders,
         });
     }
+    let compare_phase_laws = raw.compare_phase_laws.unwrap_or(false);
+    if compare_phase_laws && kind != crate::study::HoistKind::DrumWinder {
+        return c.fail(
+            "reference.compare_phase_laws",
+            "true",
+            "is for drum winders (their per-order span runs); a friction hoist's report has no phase-law comparison",
+        );
+    }
     Ok(crate::study::Reference {
         sources,
         published,
         remedies,
+        compare_phase_laws,
     })
 }

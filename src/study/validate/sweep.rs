@@ -78,7 +78,9 @@ pub(super) fn sweep_spec(
             }
             v
         }
-        None => vec![1e-3],
+        // Default: the study's own wobble amplitude (the largest of its
+        // orders), the amplitude the verdict judges.
+        None => vec![orders.iter().map(|o| o.amplitude).fold(0.0, f64::max)],
     };
     let margin = c.positive("sweep.margin_percent", raw.margin_percent.unwrap_or(5.0))? / 100.0;
     if margin >= 1.0 {
