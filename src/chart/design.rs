@@ -383,20 +383,24 @@ mod contour_tests {
         let shapes: Vec<MarkerShape> = p.markers.iter().map(|m| m.shape).collect();
         assert_eq!(shapes, [MarkerShape::Dot, MarkerShape::Circle, MarkerShape::Triangle]);
         assert!(p.markers.iter().all(|m| !m.label.is_empty()));
+        // The chart of `z` at threshold `t` with no designs marked.
+        let bare = |z: &[Vec<f64>], t: f64| {
+            design_contour(&ContourInput {
+                title: "t",
+                labels: ("x", "y"),
+                xs: &a,
+                ys: &a,
+                worst_mm: z,
+                threshold_mm: t,
+                path: &[],
+                baseline: None,
+                chosen: None,
+            })
+        };
         // A threshold below every grid value: no contour, and the legend
         // says so with the lowest value; the bar still reaches the threshold.
         let z: Vec<Vec<f64>> = z.iter().map(|c| c.iter().map(|v| v + 10.0).collect()).collect();
-        let fig = design_contour(&ContourInput {
-            title: "t",
-            labels: ("x", "y"),
-            xs: &a,
-            ys: &a,
-            worst_mm: &z,
-            threshold_mm: 5.0,
-            path: &[],
-            baseline: None,
-            chosen: None,
-        });
+        let fig = bare(&z, 5.0);
         let p = &fig.panels[0];
         assert!(
             p.series[0].label.contains("no grid design reaches it (lowest 10.0 mm)"),
@@ -406,17 +410,7 @@ mod contour_tests {
         let scale = p.color_scale.as_ref().unwrap();
         assert!(scale.range.0 <= scale.pivot && scale.pivot <= scale.range.1);
         // Every design passes: said with the highest value.
-        let fig = design_contour(&ContourInput {
-            title: "t",
-            labels: ("x", "y"),
-            xs: &a,
-            ys: &a,
-            worst_mm: &z,
-            threshold_mm: 500.0,
-            path: &[],
-            baseline: None,
-            chosen: None,
-        });
+        let fig = bare(&z, 500.0);
         assert!(
             fig.panels[0].series[0]
                 .label
