@@ -687,4 +687,15 @@ fn a_cycle_from_travel_and_accelerations() {
         ),
         &["cycle.deceleration_m_per_s2 = 0.9", "disagrees with"],
     );
+    // a cycle from travel that slackens the rope names the deceleration
+    // that does it, not stage durations the file does not have
+    expect(
+        &text.replace("travel_m = 676.837", "travel_m = 676.837\ndeceleration_m_per_s2 = 12"),
+        &["cycle.deceleration_m_per_s2 = 12", "the rope goes slack"],
+    );
+    // and one too long names the travel: 676.837 m at 0.15 m/s is 4512 s
+    expect(
+        &text.replacen("max_speed_m_per_s = 9.31 ", "max_speed_m_per_s = 0.15 ", 1),
+        &["cycle.travel_m = 676.837", "at most 3600 s"],
+    );
 }

@@ -13,13 +13,17 @@ use hoist::solve::span_envelope::simulate_span_envelope;
 /// A small version of the bundled drum winder carrying a 12 t payload on a
 /// 38 t conveyance (the same 50 t when full), without its design searches.
 fn loaded_winder() -> hoist::study::Study {
+    hoist::study::parse(&loaded_winder_text(), "loaded-winder.toml".as_ref()).unwrap()
+}
+
+/// The text of [`loaded_winder`].
+fn loaded_winder_text() -> String {
     let t = common::small_winder_text(&[
         ("self_mass_kg = 50000", "self_mass_kg = 38000"),
         ("full_payload_kg = 0 ", "full_payload_kg = 12000 "),
     ]);
     // its published values are for the bundled geometry
-    let t = t.split("\n[[reference.published]]").next().unwrap().to_string();
-    hoist::study::parse(&t, "loaded-winder.toml".as_ref()).unwrap()
+    t.split("\n[[reference.published]]").next().unwrap().to_string()
 }
 
 #[test]
@@ -114,4 +118,40 @@ fn every_analysis_load_is_judged() {
             w.study_mm
         );
     }
+    // the design search judges the same loads: the current design's worst
+    // case is the largest over every analysis load, span and direction; with
+    // the full payload as the only analysis load, the full payload's
+    // (the lower end of the payload range, 0 kg, is no longer judged)
+    let design_worst = |s: &hoist::study::Study| {
+        let base = hoist::optimize::design::Space::from_study(s).baseline;
+        let thr = s.amplitude_threshold * 1e3;
+        hoist::analysis::winder_design::evaluate_design(s, thr, base)
+            .worst_mm
+            .expect("the current design is evaluated")
+    };
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b;
+    assert!(
+        close(design_worst(&study), top.max_mm),
+        "{} vs {}",
+        design_worst(&study),
+        top.max_mm
+    );
+    let full_only = loaded_winder_text().replace("[criteria]", "[analysis]\nloads_kg = [12000]\n\n[criteria]");
+    let full_only = hoist::study::parse(&full_only, "full-only.toml".as_ref()).unwrap();
+    assert_eq!(full_only.analysis_loads, vec![12000.0]);
+    let at_full = run
+        .loads
+        .iter()
+        .filter(|m| m.load_kg == 12000.0)
+        .map(|m| m.max_mm)
+        .fold(0.0, f64::max);
+    assert!(
+        !close(at_full, top.max_mm),
+        "the loads must differ for this to test anything"
+    );
+    assert!(
+        close(design_worst(&full_only), at_full),
+        "{} vs {at_full}",
+        design_worst(&full_only)
+    );
 }

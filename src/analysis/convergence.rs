@@ -2,9 +2,9 @@
 //! eq. (47)): the governing case run again with twice the modes and with a
 //! tenth of the integrator tolerance (the accelerating stages time-stepped,
 //! docs/model.md eq. (33e)); each change at most the study's limit
-//! (`criteria.convergence_limit_percent`, default 1 %). The drum winder's
-//! vertical rope is also run over a mode ladder, whose trend must have
-//! settled at the study's N.
+//! (`criteria.convergence_limit_percent`, default 1 %). A judged vertical
+//! rope is also run over a mode ladder (N/8, N/4, N/2, N, 2N), whose trend
+//! must have settled at the study's N.
 
 use super::verdict::{Status, Verdict};
 use crate::error::Result;
@@ -214,15 +214,29 @@ pub fn catenary(
     ))
 }
 
-/// Both spans of a drum winder in both directions under `case` (all orders
-/// at their worst phases under the worst-phase criterion, else at the
-/// study's): the vertical rope over the ladder 4, 10, 20, 30, N, 2N, the
-/// catenary at N and 2N, each also at rtol/10, all in parallel. `known` holds maxima
-/// [mm] of `case` already simulated at the study's N and rtol (span,
-/// direction, max): those runs are not repeated.
-pub fn winder(
+/// The vertical rope's mode ladder: N/8, N/4, N/2, N and 2N (each rounded,
+/// at least 2 modes), so the trend is judged from the rung at N/2, a step
+/// as large as N → 2N (docs/model.md eq. (47)).
+pub fn vertical_ladder(n: usize) -> Vec<usize> {
+    let mut rungs: Vec<usize> = [n.div_ceil(8), n.div_ceil(4), n / 2, n, 2 * n]
+        .into_iter()
+        .map(|k| k.max(2))
+        .collect();
+    rungs.sort_unstable();
+    rungs.dedup();
+    rungs
+}
+
+/// The spans and directions `jobs` under `case` (all orders at their worst
+/// phases under the worst-phase criterion, else at the study's): the
+/// vertical rope over [`vertical_ladder`], the catenary at N and 2N, each
+/// also at rtol/10, all in parallel. `known` holds maxima [mm] of `case`
+/// already simulated at the study's N and rtol (span, direction, max):
+/// those runs are not repeated. The checks come in the order of `jobs`.
+pub fn spans(
     study: &Study,
     case: &Case,
+    spans: &[(SpanKind, Direction)],
     known: &[(SpanKind, Direction, f64)],
     progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<Check>> {
@@ -231,17 +245,15 @@ pub fn winder(
     let rtol = study.solver.rtol;
     let tol = tight(rtol);
     let mut jobs: Vec<(SpanKind, Direction, usize, f64)> = Vec::new();
-    for d in Direction::ALL {
-        for n in [4, 10, 20, 30, nv, 2 * nv] {
-            if !jobs.contains(&(SpanKind::Vertical, d, n, rtol)) {
-                jobs.push((SpanKind::Vertical, d, n, rtol));
-            }
+    for &(span, d) in spans {
+        let (n, rungs) = match span {
+            SpanKind::Vertical => (nv, vertical_ladder(nv)),
+            SpanKind::Catenary => (nc, vec![nc, 2 * nc]),
+        };
+        for k in rungs {
+            jobs.push((span, d, k, rtol));
         }
-        jobs.push((SpanKind::Vertical, d, nv, tol));
-        for n in [nc, 2 * nc] {
-            jobs.push((SpanKind::Catenary, d, n, rtol));
-        }
-        jobs.push((SpanKind::Catenary, d, nc, tol));
+        jobs.push((span, d, n, tol));
     }
     let study_n = |span: SpanKind| if span == SpanKind::Vertical { nv } else { nc };
     let known_max = |&(span, d, n, r): &(SpanKind, Direction, usize, f64)| {
@@ -286,32 +298,22 @@ pub fn winder(
     progress.finish();
     let runs = runs?;
     let mut checks = Vec::new();
-    for span in SpanKind::ALL {
-        for d in Direction::ALL {
-            let n = if span == SpanKind::Vertical { nv } else { nc };
-            let mine: Vec<Rung> = jobs
-                .iter()
-                .zip(&runs)
-                .filter(|(j, _)| j.0 == span && j.1 == d)
-                .map(|(_, r)| *r)
-                .collect();
-            let ladder: Vec<Rung> = mine.iter().copied().filter(|r| r.rtol == rtol).collect();
-            let (Some(base), Some(tight_rung)) = (
-                ladder.iter().copied().find(|r| r.modes == n),
-                mine.iter().copied().find(|r| r.rtol != rtol),
-            ) else {
-                continue;
-            };
-            let ladder = if span == SpanKind::Vertical {
-                ladder
-            } else {
-                ladder
-                    .into_iter()
-                    .filter(|r| r.modes == n || r.modes == 2 * n)
-                    .collect()
-            };
-            checks.push(judge(span, d, base, tight_rung, &ladder, study.convergence_limit));
-        }
+    for &(span, d) in spans {
+        let n = if span == SpanKind::Vertical { nv } else { nc };
+        let mine: Vec<Rung> = jobs
+            .iter()
+            .zip(&runs)
+            .filter(|(j, _)| j.0 == span && j.1 == d)
+            .map(|(_, r)| *r)
+            .collect();
+        let ladder: Vec<Rung> = mine.iter().copied().filter(|r| r.rtol == rtol).collect();
+        let (Some(base), Some(tight_rung)) = (
+            ladder.iter().copied().find(|r| r.modes == n),
+            mine.iter().copied().find(|r| r.rtol != rtol),
+        ) else {
+            continue;
+        };
+        checks.push(judge(span, d, base, tight_rung, &ladder, study.convergence_limit));
     }
     Ok(checks)
 }
@@ -354,6 +356,14 @@ mod tests {
     /// A ladder that settles (30 → 60: 7 %, 60 → 120: 0.3 %) passes; one
     /// whose change grows again at N fails even if N → 2N alone is small
     /// enough.
+    #[test]
+    fn the_vertical_ladder_halves_down_from_n() {
+        assert_eq!(vertical_ladder(60), vec![8, 15, 30, 60, 120]);
+        assert_eq!(vertical_ladder(48), vec![6, 12, 24, 48, 96]);
+        // Small N: rungs below 2 modes are raised to 2 and merged.
+        assert_eq!(vertical_ladder(4), vec![2, 4, 8]);
+    }
+
     #[test]
     fn the_ladder_trend_must_have_settled() {
         let settled = [r(4, 38.6), r(10, 56.6), r(30, 83.6), r(60, 77.8), r(120, 78.0)];

@@ -277,6 +277,8 @@ pub struct FrictionRun {
     pub convergence: Option<Check>,
     /// The case the convergence check ran: the smallest margin on the governing criterion.
     pub convergence_case: Option<ConvergenceCase>,
+    /// The vertical rope at every analysis load, judged on its own.
+    pub vertical: super::vertical::VerticalRope,
     /// The load sweep (None when the study does not ask for it: no `[sweep]`
     /// section, or [`crate::study::Revision::RunSweep`] off).
     pub sweep: Option<SweepAnalysis>,
@@ -355,6 +357,11 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         gov = Some(Governing { index: i, history });
         laps.lap("governing history");
     }
+
+    // 2b. the vertical rope, a criterion of its own
+    progress.note("vertical rope at every analysis load");
+    let vertical = super::vertical::judge(study, progress)?;
+    laps.lap("vertical rope");
 
     // 3. the load sweep
     let sweep = if study.sweep_requested {
@@ -471,10 +478,15 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
     if let Some(s) = &sweep {
         verdicts.push(s.verdict.clone());
     }
-    let mut converged = convergence::verdict(conv.as_slice(), study.convergence_limit);
-    if let Some(c) = &conv_case {
-        converged.detail = format!("{} (at the governing case, {})", converged.detail, c.case);
-    }
+    verdicts.push(super::vertical::verdict(study, &vertical));
+    let checks: Vec<Check> = conv.iter().chain([&vertical.convergence]).cloned().collect();
+    let mut converged = convergence::verdict(&checks, study.convergence_limit);
+    converged.detail = format!(
+        "{} (catenary at the governing case, {}; vertical rope at its governing analysis load, {} kg)",
+        converged.detail,
+        conv_case.as_ref().map_or("none", |c| c.case.as_str()),
+        crate::output::num(vertical.governing_load_kg)
+    );
     verdicts.push(converged);
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
     laps.lap("verdicts");
@@ -486,6 +498,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         governing: gov,
         convergence: conv,
         convergence_case: conv_case,
+        vertical,
         sweep,
         specification,
         specification_error,

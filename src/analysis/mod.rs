@@ -33,6 +33,7 @@ pub mod specification;
 pub mod sweep;
 pub mod tolerance;
 pub mod verdict;
+pub mod vertical;
 pub mod winder;
 pub mod winder_design;
 pub mod winder_worst;

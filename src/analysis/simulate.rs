@@ -317,9 +317,10 @@ pub fn simulate(
     // `worst`, and one order under the worst-phase criterion: the envelope
     // finds the phases (docs/model.md eq. (51)), a direct run at them gives
     // the history (and reproduces the maximum).
-    // (A friction hoist's vertical rope is not judged by its criterion: one
-    // order there stays at its study phase.)
-    let criterion_span = !on_span || study.kind == HoistKind::DrumWinder;
+    // (Every span is judged by the criterion, docs/model.md eq. (41b); a
+    // coupled friction-hoist vertical rope is not linear in the wobble, so
+    // one order there stays at its study phase.)
+    let criterion_span = !on_span || study.kind == HoistKind::DrumWinder || study.vertical.longitudinal_modes == 0;
     let worst = choice == OrderChoice::Worst
         || (matches!(choice, OrderChoice::One(_))
             && criterion_span

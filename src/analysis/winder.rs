@@ -162,7 +162,7 @@ pub struct WinderRun {
 /// directions (`maxima`): all orders together at the worst phases or at
 /// the study's, with the distance proportion and the admissible equal
 /// wobble amplitude (rounded down) in the detail.
-fn span_verdict(study: &Study, span: SpanKind, maxima: &[LoadMaximum]) -> Verdict {
+pub(super) fn span_verdict(study: &Study, span: SpanKind, maxima: &[LoadMaximum]) -> Verdict {
     let thr = study.amplitude_threshold;
     let worst = study.phase_criterion == crate::study::PhaseCriterion::Worst;
     let phases = if worst {
@@ -223,9 +223,9 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     //    convergence follow at the governing one
     let orders = study.active_orders();
     let pairs = |s| {
-        SpanKind::ALL
-            .iter()
-            .flat_map(move |&span| Direction::ALL.map(|d| (s, span, d)))
+        super::winder_worst::every_span()
+            .into_iter()
+            .map(|(span, d)| (s, span, d))
             .collect::<Vec<(&Study, SpanKind, Direction)>>()
     };
     let mut loads: Vec<f64> = study.analysis_loads.clone();
@@ -236,7 +236,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let mut maxima = Vec::new();
     for &load in &loads {
         if worst_criterion {
-            let w = super::winder_worst::worst_spans(study, load, progress)?;
+            let w = super::winder_worst::worst_spans(study, load, &super::winder_worst::every_span(), progress)?;
             maxima.extend(w.iter().map(|w| LoadMaximum {
                 load_kg: load,
                 span: w.span,
@@ -328,7 +328,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
             .map(|s| (s.span, s.direction, s.combined.max_abs_midspan * 1e3))
             .collect()
     };
-    let conv = convergence::winder(study, &case, &known, progress)?;
+    let conv = convergence::spans(study, &case, &super::winder_worst::every_span(), &known, progress)?;
     laps.lap("convergence");
 
     // 4. verdicts

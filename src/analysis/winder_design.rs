@@ -48,6 +48,8 @@ struct Key {
     catenary: [u64; 2],
     /// Order amplitudes relative to the largest.
     shape: Vec<u64>,
+    /// The analysis loads and the conveyance mass (bits).
+    loads: Vec<u64>,
 }
 
 /// The criterion of the drum-winder design with its memo of span runs.
@@ -80,28 +82,41 @@ fn key(s: &Study, span: SpanKind, direction: Direction) -> Key {
             SpanKind::Vertical => [0, 0],
         },
         shape: s.orders.iter().map(|o| (o.amplitude / top).to_bits()).collect(),
+        loads: s
+            .analysis_loads
+            .iter()
+            .chain([&s.ropes.conveyance_mass])
+            .map(|l| l.to_bits())
+            .collect(),
     }
 }
 
-/// Maximum |w(l/2)| [mm] per mm of the largest amplitude: one cycle of
-/// `span` in `direction`, all orders together at their worst phases under
+/// Maximum |w(l/2)| [mm] per mm of the largest amplitude over every
+/// analysis load (the loads the verdicts judge): one cycle of `span` in
+/// `direction` per load, all orders together at their worst phases under
 /// the worst-phase criterion (one integration of the 2M forcing columns),
 /// else at the study's phases.
 fn run_one(s: &Study, span: SpanKind, direction: Direction) -> Result<f64> {
     let own = s.in_direction(direction);
     let unit = own.derived([Revision::ScaleAmplitudes(1e-3 / top_amplitude(&own))])?;
-    let case = Case {
-        payload: unit.payload_range.0,
-        orders: unit.active_orders(),
-    };
-    let max = match unit.phase_criterion {
-        crate::study::PhaseCriterion::Worst => {
-            crate::solve::span_envelope::simulate_span_envelope(&unit, &case, span, None).map(|e| e.worst.max)
+    let at = |payload: f64| {
+        let case = Case {
+            payload,
+            orders: unit.active_orders(),
+        };
+        match unit.phase_criterion {
+            crate::study::PhaseCriterion::Worst => {
+                crate::solve::span_envelope::simulate_span_envelope(&unit, &case, span, None).map(|e| e.worst.max)
+            }
+            crate::study::PhaseCriterion::Study => {
+                simulate_span(&unit, &case, span, None, false).map(|r| r.max_abs_midspan)
+            }
         }
-        crate::study::PhaseCriterion::Study => {
-            simulate_span(&unit, &case, span, None, false).map(|r| r.max_abs_midspan)
-        }
     };
+    let mut loads = unit.analysis_loads.clone();
+    loads.sort_by(f64::total_cmp);
+    loads.dedup();
+    let max = loads.iter().try_fold(0.0_f64, |top, &l| at(l).map(|m| top.max(m)));
     max.map(|m| m * 1e3).map_err(|e| match e {
         Error::Simulation { time_s, reason } => Error::Simulation {
             time_s,

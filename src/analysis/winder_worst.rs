@@ -52,17 +52,26 @@ impl WorstSpan {
     }
 }
 
-/// Every span in both directions at `payload`, all runs in one parallel
+/// Every span in both directions: a drum winder's spans, in report order.
+pub fn every_span() -> Vec<(SpanKind, Direction)> {
+    SpanKind::ALL
+        .iter()
+        .flat_map(|&s| Direction::ALL.map(|d| (s, d)))
+        .collect()
+}
+
+/// The spans and directions `jobs` at `payload`, all runs in one parallel
 /// pool; with unequal study amplitudes a second envelope at 1 mm per order
 /// gives the equal-amplitude gain.
-pub fn worst_spans(study: &Study, payload: f64, progress: &dyn Progress) -> Result<Vec<WorstSpan>> {
+pub fn worst_spans(
+    study: &Study,
+    payload: f64,
+    jobs: &[(SpanKind, Direction)],
+    progress: &dyn Progress,
+) -> Result<Vec<WorstSpan>> {
     let orders = study.active_orders();
     let top = orders.iter().map(|o| o.amplitude).fold(0.0, f64::max);
     let equal = orders.iter().all(|o| (o.amplitude - top).abs() <= 1e-12 * top);
-    let jobs: Vec<(SpanKind, Direction)> = SpanKind::ALL
-        .iter()
-        .flat_map(|&s| Direction::ALL.map(|d| (s, d)))
-        .collect();
     progress.start(jobs.len() as u64, "worst-phase envelopes");
     let out: Result<Vec<WorstSpan>> = jobs
         .par_iter()

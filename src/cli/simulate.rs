@@ -53,10 +53,10 @@ pub fn run(args: &Args, quiet: bool) -> Result<Outcome> {
         .transpose()?
         .map(|a| a * 1e-3);
     let choice = args.order.unwrap_or(match study.phase_criterion {
-        // The friction hoist's vertical rope is coupled to its longitudinal
-        // field and judged at the study's phases only.
+        // A vertical rope coupled to its longitudinal field is not linear in
+        // the wobble: its default is the study's phases.
         hoist::study::PhaseCriterion::Worst
-            if study.kind == hoist::study::HoistKind::DrumWinder || args.span == SpanKind::Catenary =>
+            if args.span == SpanKind::Catenary || study.vertical.longitudinal_modes == 0 =>
         {
             OrderChoice::Worst
         }

@@ -97,6 +97,7 @@ pub fn summary_json(study: &Study, run: &FrictionRun) -> serde_json::Value {
         "cases_above_threshold": run.cases.iter().filter(|r| r.summary.as_ref().is_some_and(|s| s.exceeds_threshold)).count(),
         "convergence": run.convergence,
         "convergence_case": run.convergence_case,
+        "vertical_rope": run.vertical,
         "criterion": run.criterion,
         "remedies": run.remedies,
         "tolerance_specification": run.specification,
@@ -275,6 +276,7 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
             100.0 * c.rtol_change
         );
     }
+    o.push_str(&vertical_md(study, &run.vertical));
     let _ = writeln!(
         o,
         "\n## Model and limitations\n\n- Catenary: axially moving string of constant length, Galerkin with {} sine modes (docs/model.md §6, eqs. (13)–(19)), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Catenary tension: {} (eq. ({})); phase law {} (eq. ({})); modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the quintic Hermite interpolant of every step (§9, eq. (33b)).\n- Rope tensions are quasistatic (eq. (6)); the vibratory rope force is not added to them.",
@@ -303,6 +305,47 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     o.push_str(&remedies_md(&run.remedies));
     o.push_str(&design_md);
     o.push_str(&super::sources(study));
+    o
+}
+
+/// The *Vertical rope* section: every analysis load on the span model, the
+/// coupling note, and the convergence ladder at its governing load.
+fn vertical_md(study: &Study, v: &crate::analysis::vertical::VerticalRope) -> String {
+    let mut o = String::new();
+    let worst = v.phases == crate::study::PhaseCriterion::Worst;
+    let _ = writeln!(
+        o,
+        "\n## Vertical rope\n\nThe rope between the head sheave and the conveyance is a span of time-varying length l_v(t), {} → {} m over the cycle, driven by the same wobble at the sheave end (docs/model.md §6, the model `hoist simulate --span vertical` runs, {} sine modes). It is judged on its own against {} at every analysis load, {}, all orders together at {}; the load sweep and the design searches judge the catenary only.\n\n| load [kg] | span | direction | max [mm] | at t [s] | admissible equal B [mm] |\n|---:|---|---|---:|---:|---:|",
+        num(study.ropes.vertical_length(0.0)),
+        num(study.ropes.vertical_length(study.profile.travel())),
+        study.vertical.modes,
+        study.threshold_text(),
+        study.ropes.direction.name(),
+        if worst {
+            "their worst phases (the span envelope, eqs. (51)–(52))"
+        } else {
+            "the study's phases"
+        }
+    );
+    o.push_str(&super::winder::load_rows(&v.loads));
+    if let Some(c) = &v.coupling {
+        let _ = writeln!(
+            o,
+            "\nThe bound for any phases is taken on the transverse model: `vertical.longitudinal_modes` = {} couples a longitudinal field that is not linear in the wobble. At the study's phases at {} kg the coupled model gives {:.2} mm against {:.2} mm without it ({:+.2} %).",
+            c.longitudinal_modes,
+            num(v.governing_load_kg),
+            c.coupled_mm,
+            c.transverse_mm,
+            100.0 * (c.coupled_mm - c.transverse_mm) / c.transverse_mm.abs().max(1e-300)
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nConvergence at {} kg, the vertical rope's governing load (docs/model.md eq. (47), limit {} %; the ladder N/8, N/4, N/2, N, 2N):\n\n| span | direction | N | rtol | max [mm] | change from the previous rung |\n|---|---|---:|---|---:|---:|",
+        num(v.governing_load_kg),
+        num(study.convergence_limit * 100.0)
+    );
+    o.push_str(&super::winder::ladder_rows(std::slice::from_ref(&v.convergence)));
     o
 }
 

@@ -255,7 +255,7 @@ fn worst_phase_section(study: &Study, run: &WinderRun) -> String {
     let d = study.rope_spacing;
     let _ = writeln!(
         o,
-        "\n## At the worst wobble phase (the governing criterion)\n\nThe relative phases of the wobble orders are not known at design time. Both spans are linear in the wobble, so each span in each direction is one integration of its 2M forcing columns (sin and cos of every order at 1 mm), and Σ_m A_m √(S_m² + C_m²) bounds the midpoint for any phases at every instant and is reached at the phases listed (docs/model.md eqs. (51)–(52)). At the governing load these are the maxima the verdicts judge (they judge every analysis load: *Analysis loads*), the convergence check runs on them, and the design search judges the same envelopes at the lower end of the payload range. The admissible equal tolerance B keeps the span under {} for any phases (printed rounded down); the totals, tolerance curves and per-order charts further on are at the study's phases.\n\n| span | direction | all orders, worst phases [mm] | at t [s] | phases [°] | each order alone, worst phase [mm] | all orders, study's phases [mm] | P (d/2) [%] | admissible equal B [mm] |\n|---|---|---:|---:|---|---|---:|---:|---:|",
+        "\n## At the worst wobble phase (the governing criterion)\n\nThe relative phases of the wobble orders are not known at design time. Both spans are linear in the wobble, so each span in each direction is one integration of its 2M forcing columns (sin and cos of every order at 1 mm), and Σ_m A_m √(S_m² + C_m²) bounds the midpoint for any phases at every instant and is reached at the phases listed (docs/model.md eqs. (51)–(52)). At the governing load these are the maxima the verdicts judge (they judge every analysis load: *Analysis loads*), the convergence check runs on them, and the design search judges the same envelopes at every analysis load. The admissible equal tolerance B keeps the span under {} for any phases (printed rounded down); the totals, tolerance curves and per-order charts further on are at the study's phases.\n\n| span | direction | all orders, worst phases [mm] | at t [s] | phases [°] | each order alone, worst phase [mm] | all orders, study's phases [mm] | P (d/2) [%] | admissible equal B [mm] |\n|---|---|---:|---:|---|---|---:|---:|---:|",
         study.threshold_text()
     );
     for w in &run.worst_phase {
@@ -356,18 +356,7 @@ fn loads_section(study: &Study, run: &WinderRun) -> String {
         },
         num(run.payload_kg)
     );
-    for m in &run.loads {
-        let _ = writeln!(
-            o,
-            "| {} | {} | {} | {:.2} | {:.2} | {} |",
-            num(m.load_kg),
-            m.span.name(),
-            m.direction.name(),
-            m.max_mm,
-            m.time_s,
-            crate::output::floor_text(m.admissible_equal_mm, 2)
-        );
-    }
+    o.push_str(&load_rows(&run.loads));
     o
 }
 
@@ -538,7 +527,15 @@ fn convergence_section(study: &Study, run: &WinderRun) -> String {
         },
         num(study.convergence_limit * 100.0)
     );
-    for c in &run.convergence {
+    o.push_str(&ladder_rows(&run.convergence));
+    o
+}
+
+/// The rows of a convergence-ladder table (span, direction, N, rtol, max,
+/// change from the previous rung), every rung and then the tightened run.
+pub(super) fn ladder_rows(checks: &[crate::analysis::convergence::Check]) -> String {
+    let mut o = String::new();
+    for c in checks {
         let mut prev: Option<f64> = None;
         for r in &c.ladder {
             let ch = prev.map_or("–".into(), |p| {
@@ -564,6 +561,25 @@ fn convergence_section(study: &Study, run: &WinderRun) -> String {
             c.tight_rtol.rtol,
             c.tight_rtol.max_mm,
             100.0 * c.rtol_change
+        );
+    }
+    o
+}
+
+/// The rows of a table of analysis-load maxima (load, span, direction,
+/// max, t, admissible equal B).
+pub(super) fn load_rows(loads: &[crate::analysis::winder::LoadMaximum]) -> String {
+    let mut o = String::new();
+    for m in loads {
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {:.2} | {:.2} | {} |",
+            num(m.load_kg),
+            m.span.name(),
+            m.direction.name(),
+            m.max_mm,
+            m.time_s,
+            crate::output::floor_text(m.admissible_equal_mm, 2)
         );
     }
     o

@@ -230,9 +230,9 @@ pub struct CycleSection {
     /// Vertical rope length l₀ from the head sheave to the conveyance at t = 0 [m]; > 0, longer than the lifting
     /// travel, and never shorter than `minimum_vertical_rope_length_m` over the cycle; required.
     pub initial_vertical_rope_length_m: f64,
-    /// Tail rope length l_t0 at t = 0 [m]; ≥ 0, required (0 without a tail rope); with tail ropes at least the
-    /// travel when lowering.
-    pub initial_tail_rope_length_m: f64,
+    /// Tail rope length l_t0 at t = 0 [m]; ≥ 0; required with tail ropes (then at least the travel when
+    /// lowering); without tail ropes it may be left out (0).
+    pub initial_tail_rope_length_m: Option<f64>,
     /// Shortest vertical rope length l_min the cycle may reach [m]; > 0, default 10.
     pub minimum_vertical_rope_length_m: Option<f64>,
 }

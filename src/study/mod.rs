@@ -290,6 +290,9 @@ pub struct StudyData {
     /// Warnings for keys the study gives that have no effect for its hoist
     /// kind (each names the key and why).
     pub inert_keys: Vec<String>,
+    /// The cycle was given as travel and accelerations (`cycle.travel_m`),
+    /// not as stage durations: errors about it name those keys.
+    pub cycle_from_travel: bool,
     /// Catenary slope to the horizontal θ [rad] (0: uniform catenary tension).
     pub catenary_angle: f64,
     /// Head-sheave moment of inertia J_s [kg·m²], if given.

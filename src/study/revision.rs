@@ -70,6 +70,9 @@ pub enum Revision {
     PhaseCriterion(PhaseCriterion),
     /// Catenary Galerkin modes N (1 to [`MAX_REVISED_MODES`]).
     Modes(usize),
+    /// The vertical rope without its longitudinal field
+    /// (`vertical.longitudinal_modes` = 0: transverse only).
+    TransverseOnly,
     /// The integrator's relative tolerance (1e-13 to 1e-2).
     Rtol(f64),
     /// Magnus stages for the accelerating stages on or off.
@@ -197,6 +200,7 @@ fn apply(c: &Checker, s: &mut super::StudyData, change: Revision) -> Result<()> 
         }
         Revision::PhaseCriterion(p) => s.phase_criterion = p,
         Revision::Modes(n) => s.modes = c.in_range("model.modes", n as i64, 1, MAX_REVISED_MODES as i64)? as usize,
+        Revision::TransverseOnly => s.vertical.longitudinal_modes = 0,
         Revision::Rtol(r) => s.solver.rtol = c.rtol(r)?,
         Revision::MagnusAcceleratingStages(on) => s.solver.magnus_accelerating_stages = on,
         Revision::ExactConstantSpeed(on) => s.solver.exact_constant_speed = on,

@@ -11,14 +11,7 @@ pub const REQUIRED_SECTIONS: [(&str, &[&str]); 8] = [
     ("hoist", &["kind", "head_ropes", "tail_ropes"]),
     ("rope", &["linear_density_kg_per_m", "axial_stiffness_n"]),
     ("conveyance", &["self_mass_kg", "full_payload_kg"]),
-    (
-        "cycle",
-        &[
-            "max_speed_m_per_s",
-            "initial_vertical_rope_length_m",
-            "initial_tail_rope_length_m",
-        ],
-    ),
+    ("cycle", &["max_speed_m_per_s", "initial_vertical_rope_length_m"]),
     ("catenary", &["length_m"]),
     ("sheave", &["diameter_m"]),
     ("excitation", &["amplitudes_mm"]),

@@ -11,17 +11,10 @@ use crate::output::num;
 pub fn warnings(study: &Study) -> Vec<String> {
     let mut w = study.inert_keys.clone();
     let recommended = super::recommended_vertical_modes(study);
-    let vertical_judged = study.kind == HoistKind::DrumWinder;
     if study.vertical.modes < recommended {
         w.push(format!(
-            "vertical.modes = {} is below the {} the mode-count rule of docs/model.md §7 recommends{}: raise it, or check convergence",
-            study.vertical.modes,
-            recommended,
-            if vertical_judged {
-                " for the vertical rope this study judges"
-            } else {
-                " (used by `hoist simulate --span vertical`)"
-            }
+            "vertical.modes = {} is below the {} the mode-count rule of docs/model.md §7 recommends for the vertical rope this study judges: raise it, or check convergence",
+            study.vertical.modes, recommended,
         ));
     }
     let half = 0.5 * study.rope_spacing;

@@ -76,7 +76,17 @@ pub(super) fn hoist_and_cycle(c: &Checker, raw: &StudyFile) -> Result<HoistAndCy
         "cycle.initial_vertical_rope_length_m",
         raw.cycle.initial_vertical_rope_length_m,
     )?;
-    let lt0 = c.non_negative("cycle.initial_tail_rope_length_m", raw.cycle.initial_tail_rope_length_m)?;
+    let lt0 = match (tail_ropes, raw.cycle.initial_tail_rope_length_m) {
+        (_, Some(v)) => c.non_negative("cycle.initial_tail_rope_length_m", v)?,
+        (0, None) => 0.0,
+        (_, None) => {
+            return c.fail(
+                "cycle.initial_tail_rope_length_m",
+                "(missing)",
+                "required when hoist.tail_ropes > 0: the tail rope's length l_t0 at t = 0 [m]",
+            );
+        }
+    };
     let travel = profile.travel();
     let ropes = RopeSystem {
         head_ropes,

@@ -215,6 +215,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         sweep,
         sweep_requested,
         inert_keys,
+        cycle_from_travel: raw.cycle.travel_m.is_some(),
         catenary_angle: angle_deg.to_radians(),
         sheave_inertia,
         vertical: super::VerticalSpec {
@@ -260,6 +261,29 @@ fn inert_keys(raw: &StudyFile) -> Vec<String> {
         w.push(
             "criteria.tolerance_curve_amplitudes_mm has no effect on a friction hoist: its tolerance curves are the load sweep's amplitudes (`sweep.amplitudes_mm`); the key is for drum winders: remove it".to_string(),
         );
+    }
+    if raw.hoist.tail_ropes == 0
+        && let Some(l) = raw.cycle.initial_tail_rope_length_m.filter(|&l| l != 0.0)
+    {
+        w.push(format!(
+            "cycle.initial_tail_rope_length_m = {} has no effect with hoist.tail_ropes = 0 (there is no tail rope): remove the key",
+            crate::output::num(l)
+        ));
+    }
+    if raw.criteria.rope_spacing_mm.is_none() {
+        let uses = match (
+            raw.criteria.amplitude_threshold_mm,
+            raw.criteria.distance_proportion_percent,
+        ) {
+            (None, None) => "so the amplitude threshold is d/2 = 175 mm",
+            (None, Some(_)) => "so the threshold set by criteria.distance_proportion_percent is a proportion of it",
+            (Some(_), _) => {
+                "for the distance proportions the report states (P of d/2) and the check of the threshold against d/2"
+            }
+        };
+        w.push(format!(
+            "criteria.rope_spacing_mm is not given: the default d = 350 mm is used, {uses}: give the centre distance of this hoist's adjacent ropes (or, for a single rope, the clearance to the nearest rope or steelwork that sets its limit)"
+        ));
     }
     if kind == DrumWinder && raw.sweep.is_some() {
         w.push(
@@ -379,18 +403,35 @@ pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
     let t = s.profile.duration();
     if t > MAX_CYCLE_S {
         let c = &Checker { path: &s.source };
+        let (key, value) = cycle_key(s, 1);
         return c.fail(
-            "cycle.stage_durations_s",
-            list(&s.profile.durations),
+            key,
+            value,
             format!(
-                "the cycle lasts {t:.0} s at v_max = {} m/s; at most {MAX_CYCLE_S} s (every case integrates the whole cycle)",
-                s.profile.max_speed
+                "the cycle lasts {t:.0} s at v_max = {} m/s (stages {} s); at most {MAX_CYCLE_S} s (every case integrates the whole cycle)",
+                s.profile.max_speed,
+                list(&s.profile.durations)
             ),
         );
     }
     let mut loads: Vec<f64> = vec![s.payload_range.0, s.payload_range.1, s.full_payload];
     loads.extend(&s.analysis_loads);
     check_loads(s, &loads)
+}
+
+/// The study-file key that sets stage `k` (0, 1, 2) of the cycle, and its
+/// value: the stage durations, or with the travel form the acceleration,
+/// the travel or the deceleration.
+fn cycle_key(s: &Study, k: usize) -> (&'static str, String) {
+    if !s.cycle_from_travel {
+        return ("cycle.stage_durations_s", list(&s.profile.durations));
+    }
+    let a = s.profile.stage_acceleration(k.min(2)).abs();
+    match k {
+        0 => ("cycle.acceleration_m_per_s2", crate::output::num(a)),
+        1 => ("cycle.travel_m", crate::output::num(s.profile.travel())),
+        _ => ("cycle.deceleration_m_per_s2", crate::output::num(a)),
+    }
 }
 
 /// The checks of [`check_tension_over_cycle`] for the given payloads; the
@@ -409,9 +450,10 @@ pub(super) fn check_loads(s: &Study, loads: &[f64]) -> Result<()> {
             for law in [s.tension_law, crate::model::tension::TensionLaw::TopOfVerticalRope] {
                 let tc = s.ropes.catenary_tension(law, lightest, &kin);
                 if tc <= 0.0 {
+                    let (key, value) = cycle_key(s, k);
                     return c.fail(
-                        "cycle.stage_durations_s",
-                        list(&s.profile.durations),
+                        key,
+                        value,
                         format!(
                             "the rope goes slack (tension {:.1} kN ≤ 0 at t = {t:.2} s, payload {lightest} kg): the conveyance acceleration must stay below g = {} m/s²",
                             tc / 1e3,
