@@ -687,6 +687,11 @@ fn a_cycle_from_travel_and_accelerations() {
         ),
         &["cycle.deceleration_m_per_s2 = 0.9", "disagrees with"],
     );
+    // a tail rope needs its initial length (none without tail ropes)
+    expect(
+        &variant("initial_tail_rope_length_m = 14", "# no tail rope length"),
+        &["cycle.initial_tail_rope_length_m", "required when hoist.tail_ropes > 0"],
+    );
     // a cycle from travel that slackens the rope names the deceleration
     // that does it, not stage durations the file does not have
     expect(

@@ -349,8 +349,8 @@ fn simulate_defaults_to_hoist_out_and_prints_its_verdict() {
 
 /// Keys with no effect for the study's hoist kind are named by a warning
 /// with the reason (an error under `--strict`): the catenary slope and the
-/// tolerance-curve amplitudes on a friction hoist, `[sweep]` on a drum
-/// winder.
+/// tolerance-curve amplitudes on a friction hoist, the friction-hoist keys
+/// of `[sweep]` on a drum winder.
 #[test]
 fn keys_with_no_effect_are_named() {
     let dir = tempfile::tempdir().unwrap();
@@ -381,11 +381,35 @@ fn keys_with_no_effect_are_named() {
     let out = check(&friction, true);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("catenary.angle_deg"));
+    // a drum winder's sweep takes its loads; its friction-hoist keys are named
     let winder = format!(
-        "{}\n[sweep]\nload_step_kg = 1000\n",
+        "{}\n[sweep]\nload_step_kg = 1000\norders = [2]\nfrequency_points = 50\n",
         common::study_text("p19-winding-hoist.toml")
     );
     let out = check(&winder, false);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("[sweep] has no effect on a drum winder"), "{text}");
+    for key in ["sweep.orders", "sweep.frequency_points"] {
+        assert!(
+            text.contains(&format!("{key} has no effect on a drum winder")),
+            "{text}"
+        );
+    }
+    assert!(!text.contains("sweep.load_step_kg has no effect"), "{text}");
+    // a tail-rope length without tail ropes, and the rope spacing left to
+    // its default, are named with the value used
+    let winder = common::study_text("p19-winding-hoist.toml")
+        .replacen("initial_tail_rope_length_m = 0", "initial_tail_rope_length_m = 5", 1)
+        .replacen("rope_spacing_mm = 5000", "# no spacing", 1);
+    let out = check(&winder, false);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("cycle.initial_tail_rope_length_m = 5 has no effect with hoist.tail_ropes = 0"),
+        "{text}"
+    );
+    assert!(
+        text.contains("criteria.rope_spacing_mm is not given: the default d = 350 mm is used"),
+        "{text}"
+    );
+    assert_eq!(check(&winder, true).status.code(), Some(2));
 }

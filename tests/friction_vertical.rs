@@ -59,7 +59,8 @@ fn every_analysis_load_of_the_vertical_rope_is_judged() {
         );
     }
     let worst = v.loads.iter().max_by(|a, b| a.max_mm.total_cmp(&b.max_mm)).unwrap();
-    assert_eq!(v.governing_load_kg, worst.load_kg);
+    assert_eq!(v.governing_load_kg, Some(worst.load_kg));
+    assert!(v.failed.is_empty());
     let row = run
         .verdicts
         .iter()
@@ -68,8 +69,9 @@ fn every_analysis_load_of_the_vertical_rope_is_judged() {
     assert_eq!(row.status, Status::Pass, "{row:?}");
     assert!((row.value.unwrap() - worst.max_mm).abs() <= 1e-9 * worst.max_mm);
     // its convergence is part of the convergence verdict
-    assert_eq!(v.convergence.base.modes, study.vertical.modes);
-    assert_eq!(v.convergence.double_modes.modes, 2 * study.vertical.modes);
+    let check = v.convergence.as_ref().expect("the vertical rope's convergence ran");
+    assert_eq!(check.base.modes, study.vertical.modes);
+    assert_eq!(check.double_modes.modes, 2 * study.vertical.modes);
     let conv = run.verdicts.iter().find(|r| r.criterion == "convergence").unwrap();
     assert!(conv.detail.contains("vertical lifting: N = "), "{}", conv.detail);
 
@@ -104,7 +106,12 @@ fn a_coupled_vertical_rope_is_bounded_on_its_transverse_model() {
         let direct = envelope_mm(&transverse, m.load_kg);
         assert!((m.max_mm - direct).abs() <= 1e-9 * direct, "{} kg", m.load_kg);
     }
-    let c = v.coupling.as_ref().expect("the coupling is stated");
+    let c = v
+        .coupling
+        .as_ref()
+        .expect("the coupling is stated")
+        .as_ref()
+        .expect("the coupled run is made");
     assert_eq!(c.longitudinal_modes, study.vertical.longitudinal_modes);
     // the coupled and the transverse rope at the study's phases: close, not equal
     assert!(c.coupled_mm > 0.0 && c.transverse_mm > 0.0);

@@ -4,7 +4,7 @@
 //! acceleration, and a single-rope drum winder with a 12 t payload. Each
 //! runs end to end through `hoist run`; the verdicts are pinned, and so is
 //! what they must judge: the Koepe hoist's load sweep at the study's own
-//! 0.5 mm (not NOT CHECKED), the winder's full payload.
+//! 0.5 mm (not NOT CHECKED), the winder's full payload and its load sweep.
 
 mod common;
 
@@ -65,6 +65,10 @@ fn a_deep_six_rope_koepe_hoist() {
         "{}",
         s["convergence_case"]
     );
+    // its 1330 m vertical ropes are judged too, at every analysis load
+    let (status, vertical) = verdict(&s, "vertical_amplitude");
+    assert_eq!(status, "pass");
+    pinned("vertical rope [mm]", vertical, 21.274395);
     let (status, factor) = verdict(&s, "rope_safety_factor");
     assert_eq!(status, "pass");
     pinned("safety factor", factor, 8.576327);
@@ -95,4 +99,21 @@ fn a_single_drum_winder_with_a_payload() {
     };
     assert_eq!(full("catenary"), 12000.0);
     assert_eq!(full("vertical"), 12000.0);
+    // the load sweep is the governing criterion: every load of its grid,
+    // both spans, both directions; it finds the vertical rope's peak that
+    // the two analysis loads miss
+    let (status, sweep) = verdict(&s, "sweep_amplitude");
+    assert_eq!(status, "pass");
+    let maxima = s["load_sweep"]["maxima"].as_array().unwrap();
+    assert_eq!(maxima.len(), 13 * 4);
+    let top = maxima.iter().map(|m| m["max_mm"].as_f64().unwrap()).fold(0.0, f64::max);
+    assert!((sweep - top).abs() <= 1e-9 * top);
+    assert!(sweep >= catenary * (1.0 - 1e-9), "{sweep} vs {catenary}");
+    let vertical_sweep = maxima
+        .iter()
+        .filter(|m| m["span"] == "vertical")
+        .map(|m| m["max_mm"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    pinned("vertical rope over the sweep [mm]", vertical_sweep, 44.740351);
+    assert!(vertical_sweep > 1.1 * vertical, "{vertical_sweep} vs {vertical}");
 }

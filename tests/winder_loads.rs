@@ -155,3 +155,55 @@ fn every_analysis_load_is_judged() {
         design_worst(&full_only)
     );
 }
+
+/// With a `[sweep]` the load sweep is the governing criterion: its worst
+/// load inside the operating range governs even when it is not an analysis
+/// load, and the detailed worst-phase table and plans are made there.
+#[test]
+fn the_load_sweep_governs_a_drum_winder() {
+    let text = loaded_winder_text().replace("[criteria]", "[analysis]\nloads_kg = [0]\n\n[criteria]")
+        + "\n[sweep]\nload_step_kg = 6000\n";
+    let study = hoist::study::parse(&text, "swept-winder.toml".as_ref()).unwrap();
+    assert_eq!(study.analysis_loads, vec![0.0]);
+    assert_eq!(study.sweep.loads, vec![0.0, 6000.0, 12000.0]);
+    let run = hoist::analysis::winder::run(&study, &Silent).unwrap();
+    let sweep = run.sweep.as_ref().expect("the study asks for the sweep");
+    assert_eq!(sweep.maxima.len(), 3 * 4);
+    assert!(sweep.failed.is_empty());
+    // each sweep maximum is a direct envelope run at its load
+    let orders = study.active_orders();
+    for m in &sweep.maxima {
+        let case = Case {
+            payload: m.load_kg,
+            orders: orders.clone(),
+        };
+        let direct = simulate_span_envelope(&study.in_direction(m.direction), &case, m.span, None)
+            .unwrap()
+            .worst
+            .max
+            * 1e3;
+        assert!((m.max_mm - direct).abs() <= 1e-9 * direct, "{} kg", m.load_kg);
+    }
+    let top = sweep.governing(&study).unwrap();
+    assert_ne!(top.load_kg, 0.0, "the test needs a sweep peak off the analysis load");
+    assert_eq!(run.payload_kg, top.load_kg);
+    // the worst-phase table is at that load: its largest row is the sweep's worst
+    assert_eq!(run.worst_phase.len(), 4);
+    let table_top = run.worst_phase.iter().map(|w| w.worst_mm).fold(0.0, f64::max);
+    assert!((table_top - top.max_mm).abs() <= 1e-9 * top.max_mm);
+    assert_eq!(run.exact_plans.len(), 2, "one exact plan per span");
+    // the verdicts: the sweep is the governing row, the analysis load a sample
+    let v = run.verdicts.iter().find(|v| v.criterion == "sweep_amplitude").unwrap();
+    assert!(v.title.starts_with("governing criterion: both spans'"), "{}", v.title);
+    assert!((v.value.unwrap() - top.max_mm).abs() <= 1e-9 * top.max_mm);
+    let c = run
+        .verdicts
+        .iter()
+        .find(|v| v.criterion == "catenary_amplitude")
+        .unwrap();
+    assert!(c.title.starts_with("analysis loads only"), "{}", c.title);
+    // and the design criterion judges the sweep's loads
+    let base = hoist::optimize::design::Space::from_study(&study).baseline;
+    let e = hoist::analysis::winder_design::evaluate_design(&study, study.amplitude_threshold * 1e3, base);
+    assert!((e.worst_mm.unwrap() - top.max_mm).abs() <= 1e-6 * top.max_mm);
+}

@@ -214,13 +214,15 @@ pub fn catenary(
     ))
 }
 
-/// The vertical rope's mode ladder: N/8, N/4, N/2, N and 2N (each rounded,
-/// at least 2 modes), so the trend is judged from the rung at N/2, a step
-/// as large as N → 2N (docs/model.md eq. (47)).
+/// The vertical rope's mode ladder: ⌈N/8⌉, ⌈N/4⌉, ⌊N/2⌋ (each at least 2
+/// modes, and only those below N), N and 2N, so the trend is judged from the
+/// rung at N/2, a step as large as N → 2N (docs/model.md eq. (47)).
 pub fn vertical_ladder(n: usize) -> Vec<usize> {
-    let mut rungs: Vec<usize> = [n.div_ceil(8), n.div_ceil(4), n / 2, n, 2 * n]
+    let mut rungs: Vec<usize> = [n.div_ceil(8), n.div_ceil(4), n / 2]
         .into_iter()
         .map(|k| k.max(2))
+        .filter(|&k| k < n)
+        .chain([n, 2 * n])
         .collect();
     rungs.sort_unstable();
     rungs.dedup();
@@ -362,6 +364,9 @@ mod tests {
         assert_eq!(vertical_ladder(48), vec![6, 12, 24, 48, 96]);
         // Small N: rungs below 2 modes are raised to 2 and merged.
         assert_eq!(vertical_ladder(4), vec![2, 4, 8]);
+        // N and 2N are always on it
+        assert_eq!(vertical_ladder(2), vec![2, 4]);
+        assert_eq!(vertical_ladder(1), vec![1, 2]);
     }
 
     #[test]

@@ -479,14 +479,40 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         verdicts.push(s.verdict.clone());
     }
     verdicts.push(super::vertical::verdict(study, &vertical));
-    let checks: Vec<Check> = conv.iter().chain([&vertical.convergence]).cloned().collect();
+    // The catenary's check is the verdict's base: without it the verdict is
+    // not checked, whatever the vertical rope's says.
+    let checks: Vec<Check> = match &conv {
+        Some(c) => std::iter::once(c)
+            .chain(vertical.convergence.as_ref().ok())
+            .cloned()
+            .collect(),
+        None => Vec::new(),
+    };
     let mut converged = convergence::verdict(&checks, study.convergence_limit);
-    converged.detail = format!(
-        "{} (catenary at the governing case, {}; vertical rope at its governing analysis load, {} kg)",
-        converged.detail,
-        conv_case.as_ref().map_or("none", |c| c.case.as_str()),
-        crate::output::num(vertical.governing_load_kg)
-    );
+    if let Some(c) = &conv_case {
+        converged.detail = format!(
+            "{} (catenary at the governing case, {}; {})",
+            converged.detail,
+            c.case,
+            match (&vertical.convergence, vertical.governing_load_kg) {
+                (Ok(_), Some(load)) => format!(
+                    "vertical rope at its governing analysis load, {} kg",
+                    crate::output::num(load)
+                ),
+                (Err(why), _) => format!("the vertical rope's check could not be made: {why}"),
+                (Ok(_), None) => "the vertical rope has no governing load".into(),
+            }
+        );
+        if let Err(why) = &vertical.convergence {
+            // a check the study asks for that did not run is not a pass
+            if converged.status == super::verdict::Status::Pass {
+                converged.status = super::verdict::Status::Unchecked;
+                converged.reason = Some(format!(
+                    "the vertical rope's convergence check could not be made: {why}"
+                ));
+            }
+        }
+    }
     verdicts.push(converged);
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
     laps.lap("verdicts");

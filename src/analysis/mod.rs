@@ -29,6 +29,7 @@ pub mod optimize;
 pub mod recommend;
 pub mod remedy;
 pub mod simulate;
+pub mod span_loads;
 pub mod specification;
 pub mod sweep;
 pub mod tolerance;
@@ -36,6 +37,7 @@ pub mod verdict;
 pub mod vertical;
 pub mod winder;
 pub mod winder_design;
+pub mod winder_sweep;
 pub mod winder_worst;
 
 pub use verdict::{Outcome, Status, Verdict};
@@ -209,9 +211,9 @@ pub fn search_verdicts(s: &design::DesignSearches) -> Vec<Verdict> {
             status: if ok { Status::Pass } else { Status::Fail },
             detail: match &d.confirmation {
                 Some(c) if !confirmed => format!(
-                    "on its own load grid the search ends {} after {} evaluations, but the chosen design {} on the sweep's finer load grid{}",
+                    "on its own load grid the search ends {} after {}, but the chosen design {} on the sweep's finer load grid{}",
                     status_text(&d.status),
-                    d.evaluations,
+                    evaluations_text(d),
                     match (c.worst_case_mm, &c.error) {
                         (Some(w), _) => format!("reaches {w:.2} mm > {t} mm"),
                         (None, Some(e)) => format!("could not be confirmed ({e})"),
@@ -220,7 +222,7 @@ pub fn search_verdicts(s: &design::DesignSearches) -> Vec<Verdict> {
                     c.load_step_kg
                         .map_or(String::new(), |s| format!(" (every {} kg)", crate::output::num(s)))
                 ),
-                _ => format!("{}, {} evaluations", status_text(&d.status), d.evaluations),
+                _ => format!("{}, {}", status_text(&d.status), evaluations_text(d)),
             },
             reason: if !confirmed {
                 Some("the chosen design exceeds the threshold on the sweep's finer load grid".into())
@@ -243,6 +245,21 @@ pub fn status_text(status: &impl serde::Serialize) -> String {
         .ok()
         .and_then(|v| v.as_str().map(|s| s.replace('_', " ")))
         .unwrap_or_default()
+}
+
+/// A search's evaluations in words: "148 evaluations (81 on the 9 × 9
+/// grid, 67 by the search)".
+pub fn evaluations_text(d: &design::DesignResult) -> String {
+    let grid: usize = d.contour_grid.worst_mm.iter().map(Vec::len).sum();
+    if grid == 0 {
+        return format!("{} evaluations", d.evaluations);
+    }
+    let n = d.contour_grid.points_per_axis;
+    format!(
+        "{} evaluations ({grid} on the {n} × {n} grid, {} by the search)",
+        d.evaluations,
+        d.evaluations.saturating_sub(grid)
+    )
 }
 
 /// A tolerance-solver status in words.

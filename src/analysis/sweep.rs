@@ -65,8 +65,7 @@ pub struct SweepAnalysis {
 /// (larger sweep amplitudes are tolerance curves, shown but not judged).
 pub fn judged(study: &Study, r: &LoadRow) -> bool {
     let design_mm = study.orders.iter().map(|o| o.amplitude).fold(0.0, f64::max) * 1e3;
-    let (lo, hi) = study.payload_range;
-    r.load_kg >= lo - 1e-9 && r.load_kg <= hi + 1e-9 && r.amplitude_mm <= design_mm * (1.0 + 1e-9)
+    study.in_operating_range(r.load_kg) && r.amplitude_mm <= design_mm * (1.0 + 1e-9)
 }
 
 /// A judged sweep row in words: "3000 kg, all orders at their worst
@@ -178,7 +177,7 @@ fn nothing_judged(study: &Study, rows: &[LoadRow]) -> String {
             mm(design),
             mm(design)
         )
-    } else if !rows.iter().any(|r| r.load_kg >= lo - 1e-9 && r.load_kg <= hi + 1e-9) {
+    } else if !rows.iter().any(|r| study.in_operating_range(r.load_kg)) {
         format!(
             "no case to judge: no sweep load lies in the operating range {}–{} kg; set `sweep.load_from_kg` and `sweep.load_to_kg` to cover it",
             crate::output::num(lo),

@@ -10,15 +10,15 @@
 //! governing load says how much the longitudinal field moves it.
 
 use super::convergence::{self, Check};
+use super::span_loads::{LoadMaximum, governing, maxima_at};
 use super::verdict::Verdict;
-use super::winder::{LoadMaximum, admissible_amplitude, span_verdict};
-use super::winder_worst::worst_spans;
+use super::winder::span_verdict;
+use super::winder_sweep::FailedLoad;
 use crate::error::Result;
 use crate::progress::Progress;
 use crate::solve::Case;
 use crate::solve::span_cycle::{SpanKind, simulate_span};
 use crate::study::{PhaseCriterion, Study};
-use crate::sweep::orders::run_order_sets;
 
 /// The longitudinal field's effect on the transverse maximum, at the study's
 /// phases and the governing load.
@@ -35,17 +35,19 @@ pub struct Coupling {
 /// The vertical rope of a friction hoist on the amplitude criterion.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct VerticalRope {
-    /// Every analysis load in the study's direction.
+    /// Every analysis load in the study's direction that ran.
     pub loads: Vec<LoadMaximum>,
+    /// The analysis loads that could not be simulated.
+    pub failed: Vec<FailedLoad>,
     /// The phases judged (the study's criterion).
     pub phases: PhaseCriterion,
-    /// The load with the largest maximum [kg]: the convergence check's.
-    pub governing_load_kg: f64,
-    /// The convergence check at the governing load (docs/model.md eq. (47)).
-    pub convergence: Check,
+    /// The load with the largest maximum [kg]: the convergence check's (None if no load ran).
+    pub governing_load_kg: Option<f64>,
+    /// The convergence check at the governing load (docs/model.md eq. (47)), or why there is none.
+    pub convergence: std::result::Result<Check, String>,
     /// With `vertical.longitudinal_modes` > 0 under the worst-phase criterion:
-    /// what the bound leaves out.
-    pub coupling: Option<Coupling>,
+    /// what the bound leaves out, or why the coupled run failed.
+    pub coupling: Option<std::result::Result<Coupling, String>>,
 }
 
 /// The study the bound is taken on: under the worst-phase criterion the
@@ -58,76 +60,70 @@ fn judged_study(study: &Study) -> Result<Study> {
     }
 }
 
-/// Judge the vertical rope of the friction hoist `study` at every analysis load.
+/// Judge the vertical rope of the friction hoist `study` at every analysis
+/// load. A load, the convergence check or the coupled run that cannot be
+/// simulated is recorded, not fatal (the run's other criteria stand).
 pub fn judge(study: &Study, progress: &dyn Progress) -> Result<VerticalRope> {
     let s = judged_study(study)?;
-    let thr = s.amplitude_threshold;
     let direction = s.ropes.direction;
     let jobs = [(SpanKind::Vertical, direction)];
-    let orders = s.active_orders();
     let mut loads = Vec::new();
+    let mut failed = Vec::new();
     for &load in &s.analysis_loads {
-        if s.phase_criterion == PhaseCriterion::Worst {
-            let w = worst_spans(&s, load, &jobs, progress)?;
-            loads.extend(w.iter().map(|w| LoadMaximum {
+        match maxima_at(&s, load, &jobs, progress) {
+            Ok((m, _)) => loads.extend(m),
+            Err(e) => failed.push(FailedLoad {
                 load_kg: load,
-                span: w.span,
-                direction: w.direction,
-                max_mm: w.worst_mm,
-                time_s: w.time_s,
-                admissible_equal_mm: w.admissible_equal_mm(thr * 1e3),
-            }));
-        } else {
-            progress.start(orders.len() as u64 + 1, "vertical rope, per-order runs");
-            let sets = run_order_sets(&[(&s, SpanKind::Vertical, direction)], load, &orders, None, progress);
-            progress.finish();
-            loads.extend(sets?.iter().map(|set| LoadMaximum {
-                load_kg: load,
-                span: set.span,
-                direction: set.direction,
-                max_mm: set.combined.max_abs_midspan * 1e3,
-                time_s: set.combined.time_of_max,
-                admissible_equal_mm: admissible_amplitude(set, thr) * 1e3,
-            }));
+                reason: e.to_string(),
+            }),
         }
     }
-    let top = loads
-        .iter()
-        .max_by(|a, b| a.max_mm.total_cmp(&b.max_mm))
-        .map_or(s.payload_range.0, |m| m.load_kg);
+    let Some(top) = governing(&loads).map(|m| m.load_kg) else {
+        return Ok(VerticalRope {
+            loads,
+            failed,
+            phases: s.phase_criterion,
+            governing_load_kg: None,
+            convergence: Err("no analysis load of the vertical rope could be simulated".into()),
+            coupling: None,
+        });
+    };
     let case = Case {
         payload: top,
-        orders: orders.clone(),
+        orders: s.active_orders(),
     };
     let known: Vec<_> = loads
         .iter()
         .filter(|m| m.load_kg == top)
         .map(|m| (m.span, m.direction, m.max_mm))
         .collect();
-    let checks = convergence::spans(&s, &case, &jobs, &known, progress)?;
-    let convergence = checks
-        .into_iter()
-        .next()
-        .ok_or_else(|| crate::error::Error::Simulation {
-            time_s: None,
-            reason: "the vertical rope's convergence check has no run at the study's modes and tolerance".into(),
-        })?;
+    let convergence = convergence::spans(&s, &case, &jobs, &known, progress)
+        .map_err(|e| e.to_string())
+        .and_then(|c| {
+            c.into_iter()
+                .next()
+                .ok_or_else(|| "no run at the study's modes and tolerance".to_string())
+        });
     let coupling = if study.vertical.longitudinal_modes > 0 && study.phase_criterion == PhaseCriterion::Worst {
         progress.note("vertical rope: the coupled model at the study's phases");
-        let coupled = simulate_span(study, &case, SpanKind::Vertical, None, false)?;
-        let transverse = simulate_span(&s, &case, SpanKind::Vertical, None, false)?;
-        Some(Coupling {
-            longitudinal_modes: study.vertical.longitudinal_modes,
-            coupled_mm: coupled.max_abs_midspan * 1e3,
-            transverse_mm: transverse.max_abs_midspan * 1e3,
+        let run =
+            |st: &Study| simulate_span(st, &case, SpanKind::Vertical, None, false).map(|r| r.max_abs_midspan * 1e3);
+        Some(match (run(study), run(&s)) {
+            (Ok(coupled_mm), Ok(transverse_mm)) => Ok(Coupling {
+                longitudinal_modes: study.vertical.longitudinal_modes,
+                coupled_mm,
+                transverse_mm,
+            }),
+            (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
         })
     } else {
         None
     };
     Ok(VerticalRope {
         loads,
+        failed,
         phases: s.phase_criterion,
-        governing_load_kg: top,
+        governing_load_kg: Some(top),
         convergence,
         coupling,
     })
@@ -135,17 +131,23 @@ pub fn judge(study: &Study, progress: &dyn Progress) -> Result<VerticalRope> {
 
 /// The amplitude verdict of the vertical rope over the analysis loads.
 pub fn verdict(study: &Study, v: &VerticalRope) -> Verdict {
-    let mut out = span_verdict(study, SpanKind::Vertical, &v.loads);
+    let mut out = span_verdict(study, SpanKind::Vertical, &v.loads, &v.failed);
     out.title = format!(
         "vertical rope {} at every analysis load, {} (the catenary's criteria do not cover it)",
         out.title.trim_start_matches("vertical "),
         study.ropes.direction.name()
     );
-    if let Some(c) = &v.coupling {
+    if let Some(Err(why)) = &v.coupling {
+        out.detail.push_str(&format!(
+            "; on the transverse model (vertical.longitudinal_modes = {} is not linear in the wobble); the coupled run could not be made: {why}",
+            study.vertical.longitudinal_modes
+        ));
+    }
+    if let (Some(Ok(c)), Some(load)) = (&v.coupling, v.governing_load_kg) {
         out.detail.push_str(&format!(
             "; on the transverse model: vertical.longitudinal_modes = {} couples a longitudinal field that is not linear in the wobble, so the bound for any phases leaves it out; at the study's phases at {} kg the coupled model gives {:.2} mm against {:.2} mm without it",
             c.longitudinal_modes,
-            crate::output::num(v.governing_load_kg),
+            crate::output::num(load),
             c.coupled_mm,
             c.transverse_mm
         ));

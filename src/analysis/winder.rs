@@ -7,6 +7,7 @@
 //! (`analysis::winder_design`); and the verdicts.
 
 use super::convergence::{self, Check};
+use super::span_loads::{AtLoad, LoadMaximum, governing, maxima_at};
 use super::verdict::{self, Judged, Verdict};
 use super::{Laps, StudyInfo, TensionSection};
 use crate::error::Result;
@@ -25,12 +26,6 @@ pub fn other_law(law: PhaseLaw) -> PhaseLaw {
         PhaseLaw::RopeTravel => PhaseLaw::Paper,
         PhaseLaw::Paper => PhaseLaw::RopeTravel,
     }
-}
-
-/// The largest equal wobble amplitude B on every order [m] that keeps the
-/// sum of the single-order histories of `set` ([P19] eq. (22)) under `limit` [m] over the whole cycle.
-pub fn admissible_amplitude(set: &OrderSet, limit: f64) -> f64 {
-    limit / set.summed_max_at(1.0)
 }
 
 /// Per-order tolerances of one span for any phase between the orders.
@@ -87,41 +82,18 @@ pub fn any_phase_plans(sets: &[OrderSet], limit: f64) -> Vec<AnyPhase> {
     out
 }
 
-/// One span in one direction at one analysis load: what the amplitude
-/// verdict judges there.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct LoadMaximum {
-    /// The payload [kg].
-    pub load_kg: f64,
-    /// The span.
-    pub span: SpanKind,
-    /// The direction of the analysed conveyance.
-    pub direction: Direction,
-    /// All orders together on the criterion (their worst phases, or the
-    /// study's under `criteria.phases = "study"`) [mm].
-    pub max_mm: f64,
-    /// When [s].
-    pub time_s: f64,
-    /// The largest equal wobble amplitude on every order that keeps it
-    /// under the threshold [mm] (for the study's phases: from the sum of
-    /// the single-order histories, [P19] eq. (22)).
-    pub admissible_equal_mm: f64,
-}
-
-/// The largest of the maxima (None if empty).
-fn governing(maxima: &[LoadMaximum]) -> Option<&LoadMaximum> {
-    maxima.iter().max_by(|a, b| a.max_mm.total_cmp(&b.max_mm))
-}
-
 /// Everything `hoist run` computes for a drum winder.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct WinderRun {
     /// The study that was run.
     pub study: StudyInfo,
-    /// The governing analysis load [kg]: the one with the largest maximum
+    /// The governing load [kg]: with a load sweep its largest maximum inside
+    /// the operating range, else the analysis load with the largest maximum
     /// on the criterion; the result sets, tolerance plans and convergence
     /// checks below are at it.
     pub payload_kg: f64,
+    /// The load sweep of a study with a `[sweep]` section (docs/model.md eq. (41c)).
+    pub sweep: Option<super::winder_sweep::WinderSweep>,
     /// Every analysis load (`analysis.loads_kg`), span and direction on the
     /// amplitude criterion: what the verdicts judge.
     pub loads: Vec<LoadMaximum>,
@@ -162,7 +134,12 @@ pub struct WinderRun {
 /// directions (`maxima`): all orders together at the worst phases or at
 /// the study's, with the distance proportion and the admissible equal
 /// wobble amplitude (rounded down) in the detail.
-pub(super) fn span_verdict(study: &Study, span: SpanKind, maxima: &[LoadMaximum]) -> Verdict {
+pub(super) fn span_verdict(
+    study: &Study,
+    span: SpanKind,
+    maxima: &[LoadMaximum],
+    failed: &[super::winder_sweep::FailedLoad],
+) -> Verdict {
     let thr = study.amplitude_threshold;
     let worst = study.phase_criterion == crate::study::PhaseCriterion::Worst;
     let phases = if worst {
@@ -186,6 +163,10 @@ pub(super) fn span_verdict(study: &Study, span: SpanKind, maxima: &[LoadMaximum]
             ),
             max: Ok((m.max_mm * 1e-3, m.time_s)),
         })
+        .chain(failed.iter().map(|f| Judged {
+            case: format!("load {} kg", crate::output::num(f.load_kg)),
+            max: Err(f.reason.clone()),
+        }))
         .collect();
     let b = of
         .iter()
@@ -235,31 +216,11 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     let mut sets_by_load = Vec::new();
     let mut maxima = Vec::new();
     for &load in &loads {
-        if worst_criterion {
-            let w = super::winder_worst::worst_spans(study, load, &super::winder_worst::every_span(), progress)?;
-            maxima.extend(w.iter().map(|w| LoadMaximum {
-                load_kg: load,
-                span: w.span,
-                direction: w.direction,
-                max_mm: w.worst_mm,
-                time_s: w.time_s,
-                admissible_equal_mm: w.admissible_equal_mm(thr * 1e3),
-            }));
-            worst_by_load.push((load, w));
-        } else {
-            let own = pairs(study);
-            progress.start((own.len() * (orders.len() + 1)) as u64, "per-order runs");
-            let sets = run_order_sets(&own, load, &orders, None, progress)?;
-            progress.finish();
-            maxima.extend(sets.iter().map(|s| LoadMaximum {
-                load_kg: load,
-                span: s.span,
-                direction: s.direction,
-                max_mm: s.combined.max_abs_midspan * 1e3,
-                time_s: s.combined.time_of_max,
-                admissible_equal_mm: admissible_amplitude(s, thr) * 1e3,
-            }));
-            sets_by_load.push((load, sets));
+        let (m, at) = maxima_at(study, load, &super::winder_worst::every_span(), progress)?;
+        maxima.extend(m);
+        match at {
+            AtLoad::Worst(w) => worst_by_load.push((load, w)),
+            AtLoad::Sets(s) => sets_by_load.push((load, s)),
         }
     }
     laps.lap(if worst_criterion {
@@ -267,7 +228,25 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     } else {
         "per-order runs at every analysis load"
     });
-    let payload = governing(&maxima).map_or(study.payload_range.0, |m| m.load_kg);
+    // 0b. the load sweep (the governing criterion when the study has one)
+    let sweep = if study.sweep_requested {
+        let s = super::winder_sweep::run(study, progress);
+        laps.lap("load sweep");
+        Some(s)
+    } else {
+        None
+    };
+    let payload = match sweep.as_ref().and_then(|s| s.governing(study)) {
+        Some(m) => m.load_kg,
+        None => governing(&maxima).map_or(study.payload_range.0, |m| m.load_kg),
+    };
+    if !loads.contains(&payload) {
+        // the sweep's governing load: its detailed runs
+        match maxima_at(study, payload, &super::winder_worst::every_span(), progress)?.1 {
+            AtLoad::Worst(w) => worst_by_load.push((payload, w)),
+            AtLoad::Sets(s) => sets_by_load.push((payload, s)),
+        }
+    }
     // 1. per-order runs, both spans and directions, under the study's
     //    phase law and (for the comparison table) the other one, in one
     //    parallel pool
@@ -334,8 +313,21 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     // 4. verdicts
     let mut verdicts: Vec<Verdict> = SpanKind::ALL
         .iter()
-        .map(|&span| span_verdict(study, span, &maxima))
+        .map(|&span| {
+            let mut v = span_verdict(study, span, &maxima, &[]);
+            if sweep.is_some() {
+                // a sample of the range, labelled so it is not read as the answer
+                v.title = format!(
+                    "analysis loads only (the load sweep is the governing criterion): {}",
+                    v.title
+                );
+            }
+            v
+        })
         .collect();
+    if let Some(s) = &sweep {
+        verdicts.push(super::winder_sweep::verdict(study, s));
+    }
     verdicts.push(convergence::verdict(&conv, study.convergence_limit));
     let tension = TensionSection::of(study);
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
@@ -352,6 +344,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
         design,
         study: StudyInfo::of(study),
         payload_kg: payload,
+        sweep,
         loads: maxima,
         phase_law: study.phase_law,
         other_law: other.phase_law,

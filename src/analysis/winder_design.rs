@@ -48,7 +48,7 @@ struct Key {
     catenary: [u64; 2],
     /// Order amplitudes relative to the largest.
     shape: Vec<u64>,
-    /// The analysis loads and the conveyance mass (bits).
+    /// The loads the governing criterion judges and the conveyance mass (bits).
     loads: Vec<u64>,
 }
 
@@ -82,8 +82,7 @@ fn key(s: &Study, span: SpanKind, direction: Direction) -> Key {
             SpanKind::Vertical => [0, 0],
         },
         shape: s.orders.iter().map(|o| (o.amplitude / top).to_bits()).collect(),
-        loads: s
-            .analysis_loads
+        loads: super::span_loads::governing_loads(s)
             .iter()
             .chain([&s.ropes.conveyance_mass])
             .map(|l| l.to_bits())
@@ -91,8 +90,9 @@ fn key(s: &Study, span: SpanKind, direction: Direction) -> Key {
     }
 }
 
-/// Maximum |w(l/2)| [mm] per mm of the largest amplitude over every
-/// analysis load (the loads the verdicts judge): one cycle of `span` in
+/// Maximum |w(l/2)| [mm] per mm of the largest amplitude over the loads
+/// the governing criterion judges (the load sweep's inside the operating
+/// range, else the analysis loads): one cycle of `span` in
 /// `direction` per load, all orders together at their worst phases under
 /// the worst-phase criterion (one integration of the 2M forcing columns),
 /// else at the study's phases.
@@ -113,10 +113,9 @@ fn run_one(s: &Study, span: SpanKind, direction: Direction) -> Result<f64> {
             }
         }
     };
-    let mut loads = unit.analysis_loads.clone();
-    loads.sort_by(f64::total_cmp);
-    loads.dedup();
-    let max = loads.iter().try_fold(0.0_f64, |top, &l| at(l).map(|m| top.max(m)));
+    let max = super::span_loads::governing_loads(&unit)
+        .iter()
+        .try_fold(0.0_f64, |top, &l| at(l).map(|m| top.max(m)));
     max.map(|m| m * 1e3).map_err(|e| match e {
         Error::Simulation { time_s, reason } => Error::Simulation {
             time_s,
@@ -623,17 +622,17 @@ pub fn verdicts(w: &WinderDesign) -> Vec<super::Verdict> {
                         b.worst_mm.unwrap_or(f64::NAN)
                     ),
                     (Some(b), st) => format!(
-                        "{} (cost {:.2}, worst {:.2} mm; {}, {} evaluations)",
+                        "{} (cost {:.2}, worst {:.2} mm; {}, {})",
                         design_text(&b.design),
                         b.cost,
                         b.worst_mm.unwrap_or(f64::NAN),
                         super::status_text(&st),
-                        r.evaluations
+                        super::evaluations_text(r)
                     ),
                     (None, st) => format!(
-                        "{}, {} evaluations; {}",
+                        "{}, {}; {}",
                         super::status_text(&st),
-                        r.evaluations,
+                        super::evaluations_text(r),
                         s.levers
                     ),
                 } + &near,

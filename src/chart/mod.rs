@@ -16,6 +16,7 @@ pub mod design;
 pub mod figures;
 pub mod tolerance;
 pub mod uncertainty;
+pub mod winder_sweep;
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();

@@ -65,7 +65,7 @@ fn friction_only(study: &hoist::study::Study) -> Result<()> {
             option: "STUDY".into(),
             value: study.source.display().to_string(),
             allowed: format!(
-                "{} is a drum-winder study (hoist.kind = \"drum_winder\"); `hoist sweep` takes friction-hoist studies only (its load sweep and resonance map are of the friction-hoist catenary): for a drum winder use `hoist run` (per-order histories, totals, tolerance curves) or `hoist simulate --span …`",
+                "{} is a drum-winder study (hoist.kind = \"drum_winder\"); `hoist sweep` takes friction-hoist studies only (its load sweep and resonance map are of the friction-hoist catenary): a drum winder's load sweep runs in `hoist run` when the study has a [sweep] section (both spans at every load; docs/studies.md), and `hoist simulate --span …` runs one load",
                 study.name
             ),
         });

@@ -496,23 +496,34 @@ struct Penalised<'a> {
     mu: f64,
     eval: &'a (dyn Fn(Design) -> Evaluation + Sync),
     seen: &'a Mutex<Vec<Evaluation>>,
+    /// New evaluations the search may make (after the seeds).
+    budget: usize,
+    /// New evaluations made so far.
+    spent: &'a std::sync::atomic::AtomicUsize,
 }
 
 impl Penalised<'_> {
-    fn evaluate(&self, d: Design) -> Evaluation {
+    /// The evaluation of `d`: from the ones seen, else a new one (None once
+    /// the budget is spent).
+    fn try_evaluate(&self, d: Design) -> Option<Evaluation> {
         if let Some(e) = self
             .seen
             .lock()
             .ok()
             .and_then(|s| s.iter().find(|e| e.design == d).cloned())
         {
-            return e;
+            return Some(e);
+        }
+        use std::sync::atomic::Ordering;
+        if self.spent.fetch_add(1, Ordering::SeqCst) >= self.budget {
+            self.spent.fetch_sub(1, Ordering::SeqCst);
+            return None;
         }
         let e = (self.eval)(d);
         if let Ok(mut s) = self.seen.lock() {
             s.push(e.clone());
         }
-        e
+        Some(e)
     }
 }
 
@@ -523,13 +534,19 @@ impl CostFunction for Penalised<'_> {
         // Outside the box: the projected design plus the distance to the box,
         // so the simplex is pushed back inside.
         let outside: f64 = u.iter().map(|x| (x - x.clamp(0.0, 1.0)).abs()).sum();
-        let e = self.evaluate(self.space.design(u));
-        Ok(e.cost + self.mu * (e.violation + outside))
+        // Past the budget a new point is not evaluated: it ranks behind
+        // every evaluated one, so the simplex contracts onto what it has.
+        Ok(match self.try_evaluate(self.space.design(u)) {
+            Some(e) => e.cost + self.mu * (e.violation + outside),
+            None => self.mu * 1e6,
+        })
     }
 }
 
 /// Minimise the cost over `space` from the best of `seeds` (the baseline
-/// is always tried first), with at most about `max_evaluations` evaluations.
+/// is always tried first), with at most `max_evaluations` evaluations
+/// beyond the seeds (the search ends at its iteration limit when they are
+/// spent).
 pub fn minimise(
     space: &Space,
     weights: &CostWeights,
@@ -538,6 +555,7 @@ pub fn minimise(
     eval: &(dyn Fn(Design) -> Evaluation + Sync),
 ) -> DesignOutcome {
     let seen = Mutex::new(seeds.to_vec());
+    let spent = std::sync::atomic::AtomicUsize::new(0);
     let far = space.design(&vec![1.0; space.variables.len()]);
     let near = space.design(&vec![0.0; space.variables.len()]);
     let j_max = cost(weights, &space.baseline, &far).max(cost(weights, &space.baseline, &near));
@@ -546,8 +564,12 @@ pub fn minimise(
         mu: 100.0 * j_max.max(1.0),
         eval,
         seen: &seen,
+        budget: max_evaluations,
+        spent: &spent,
     };
-    let baseline = problem.evaluate(space.baseline);
+    let baseline = problem
+        .try_evaluate(space.baseline)
+        .unwrap_or_else(|| eval(space.baseline));
     let finish = |status: DesignStatus, iterations: u64, seen: Mutex<Vec<Evaluation>>| {
         let history = seen.into_inner().unwrap_or_default();
         let best = history
@@ -603,11 +625,14 @@ pub fn minimise(
     };
     let iters = (max_evaluations.saturating_sub(k + 1) / 2).max(1) as u64;
     let run = Executor::new(problem, solver).configure(|c| c.max_iters(iters)).run();
+    let spent_all = spent.load(std::sync::atomic::Ordering::SeqCst) >= max_evaluations;
     let (status, iterations) = match &run {
         Ok(r) => {
             let st = r.state();
             let status = match st.get_termination_status() {
                 TerminationStatus::Terminated(TerminationReason::MaxItersReached) => DesignStatus::IterationLimit,
+                TerminationStatus::Terminated(TerminationReason::SolverConverged) => DesignStatus::Converged,
+                _ if spent_all => DesignStatus::IterationLimit,
                 _ => DesignStatus::Converged,
             };
             (status, st.get_iter())
@@ -715,6 +740,26 @@ mod tests {
         assert!(best.cost < 3.2 && best.cost >= 3.0 - 1e-9, "{best:?}");
         assert!(best.design.added_preload_kg < 300.0);
         assert!(out.history.len() > seeds.len());
+    }
+
+    #[test]
+    fn the_search_never_evaluates_more_than_its_budget() {
+        let sp = space();
+        let calls = std::sync::atomic::AtomicUsize::new(0);
+        let counted = |d: Design| {
+            calls.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            synthetic(d)
+        };
+        let seeds = vec![synthetic(sp.design(&[0.0, 0.9]))];
+        for budget in [4, 7, 12] {
+            calls.store(0, std::sync::atomic::Ordering::SeqCst);
+            let out = minimise(&sp, &weights(), &seeds, budget, &counted);
+            let made = calls.load(std::sync::atomic::Ordering::SeqCst);
+            assert!(made <= budget, "budget {budget}: {made} evaluations");
+            assert_eq!(out.history.len(), seeds.len() + made);
+            // a budget this small ends the search, and says so
+            assert_eq!(out.status, DesignStatus::IterationLimit, "budget {budget}");
+        }
     }
 
     #[test]

@@ -171,9 +171,21 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
         .and_then(|s| s.uncertainty.as_ref())
         .map(super::uncertainty::summary_row)
         .unwrap_or_default();
+    // The searches and the specification judge the catenary: a failing
+    // vertical rope is not addressed by their answers.
+    let vertical_row = if run
+        .verdicts
+        .iter()
+        .any(|v| v.criterion == "vertical_amplitude" && v.status == crate::analysis::verdict::Status::Fail)
+        && (run.design.is_some() || run.specification.is_some())
+    {
+        "| vertical rope | – | **the recommended change and the tolerance specification do not address the vertical rope's FAIL**: they judge the catenary (the governing criterion); check the vertical rope of a changed design with `hoist run` on it (*Vertical rope*) |\n".to_string()
+    } else {
+        String::new()
+    };
     o.push_str(&super::criteria::summary(
         &run.verdicts,
-        &format!("{tolerance_row}{uncertainty_row}{design_row}"),
+        &format!("{tolerance_row}{uncertainty_row}{design_row}{vertical_row}"),
     ));
     o.push_str(&super::inputs_section(study));
     o.push_str(&super::criteria::tension_section(study, &run.tension));
@@ -328,24 +340,44 @@ fn vertical_md(study: &Study, v: &crate::analysis::vertical::VerticalRope) -> St
         }
     );
     o.push_str(&super::winder::load_rows(&v.loads));
-    if let Some(c) = &v.coupling {
+    for f in &v.failed {
+        let _ = writeln!(
+            o,
+            "\nLoad {} kg could not be simulated: {}",
+            num(f.load_kg),
+            super::cell(&f.reason)
+        );
+    }
+    if let (Some(Ok(c)), Some(load)) = (&v.coupling, v.governing_load_kg) {
         let _ = writeln!(
             o,
             "\nThe bound for any phases is taken on the transverse model: `vertical.longitudinal_modes` = {} couples a longitudinal field that is not linear in the wobble. At the study's phases at {} kg the coupled model gives {:.2} mm against {:.2} mm without it ({:+.2} %).",
             c.longitudinal_modes,
-            num(v.governing_load_kg),
+            num(load),
             c.coupled_mm,
             c.transverse_mm,
             100.0 * (c.coupled_mm - c.transverse_mm) / c.transverse_mm.abs().max(1e-300)
         );
     }
-    let _ = writeln!(
-        o,
-        "\nConvergence at {} kg, the vertical rope's governing load (docs/model.md eq. (47), limit {} %; the ladder N/8, N/4, N/2, N, 2N):\n\n| span | direction | N | rtol | max [mm] | change from the previous rung |\n|---|---|---:|---|---:|---:|",
-        num(v.governing_load_kg),
-        num(study.convergence_limit * 100.0)
-    );
-    o.push_str(&super::winder::ladder_rows(std::slice::from_ref(&v.convergence)));
+    match (&v.convergence, v.governing_load_kg) {
+        (Ok(c), Some(load)) => {
+            let _ = writeln!(
+                o,
+                "\nConvergence at {} kg, the vertical rope's governing load (docs/model.md eq. (47), limit {} %; the ladder ⌈N/8⌉, ⌈N/4⌉, ⌊N/2⌋, N, 2N):\n\n| span | direction | N | rtol | max [mm] | change from the previous rung |\n|---|---|---:|---|---:|---:|",
+                num(load),
+                num(study.convergence_limit * 100.0)
+            );
+            o.push_str(&super::winder::ladder_rows(std::slice::from_ref(c)));
+        }
+        (Err(why), _) => {
+            let _ = writeln!(
+                o,
+                "\nThe vertical rope's convergence check could not be made: {}",
+                super::cell(why)
+            );
+        }
+        (Ok(_), None) => {}
+    }
     o
 }
 

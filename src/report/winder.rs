@@ -1,7 +1,8 @@
 //! The report of a drum-winder run: `report.md` and `report.html`, the
 //! per-order and tolerance CSVs and charts, `cases.csv` and `summary.json`.
 
-use crate::analysis::winder::{AnyPhase, TOLERANCE_BOUNDS_MM, WinderRun, admissible_amplitude};
+use crate::analysis::span_loads::admissible_amplitude;
+use crate::analysis::winder::{AnyPhase, TOLERANCE_BOUNDS_MM, WinderRun};
 use crate::analysis::winder_design::WinderDesign;
 use crate::chart::{self, figures};
 use crate::error::Result;
@@ -190,6 +191,7 @@ pub fn summary_json(study: &Study, run: &WinderRun) -> serde_json::Value {
         "phases": run.phases,
         "governing_load_kg": run.payload_kg,
         "analysis_loads": run.loads,
+        "load_sweep": run.sweep,
         "cases_above_threshold": run.loads.iter().filter(|m| m.max_mm > thr * 1e3).count(),
         "worst_phase": run.worst_phase,
         "exact_plans": run.exact_plans,
@@ -255,7 +257,7 @@ fn worst_phase_section(study: &Study, run: &WinderRun) -> String {
     let d = study.rope_spacing;
     let _ = writeln!(
         o,
-        "\n## At the worst wobble phase (the governing criterion)\n\nThe relative phases of the wobble orders are not known at design time. Both spans are linear in the wobble, so each span in each direction is one integration of its 2M forcing columns (sin and cos of every order at 1 mm), and Σ_m A_m √(S_m² + C_m²) bounds the midpoint for any phases at every instant and is reached at the phases listed (docs/model.md eqs. (51)–(52)). At the governing load these are the maxima the verdicts judge (they judge every analysis load: *Analysis loads*), the convergence check runs on them, and the design search judges the same envelopes at every analysis load. The admissible equal tolerance B keeps the span under {} for any phases (printed rounded down); the totals, tolerance curves and per-order charts further on are at the study's phases.\n\n| span | direction | all orders, worst phases [mm] | at t [s] | phases [°] | each order alone, worst phase [mm] | all orders, study's phases [mm] | P (d/2) [%] | admissible equal B [mm] |\n|---|---|---:|---:|---|---|---:|---:|---:|",
+        "\n## At the worst wobble phase (the governing criterion)\n\nThe relative phases of the wobble orders are not known at design time. Both spans are linear in the wobble, so each span in each direction is one integration of its 2M forcing columns (sin and cos of every order at 1 mm), and Σ_m A_m √(S_m² + C_m²) bounds the midpoint for any phases at every instant and is reached at the phases listed (docs/model.md eqs. (51)–(52)). At the governing load these are the maxima the verdicts judge (they judge every analysis load: *Analysis loads*), the convergence check runs on them, and the design search judges the same envelopes at every load of the governing criterion (the load sweep's inside the operating range, else the analysis loads). The admissible equal tolerance B keeps the span under {} for any phases (printed rounded down); the totals, tolerance curves and per-order charts further on are at the study's phases.\n\n| span | direction | all orders, worst phases [mm] | at t [s] | phases [°] | each order alone, worst phase [mm] | all orders, study's phases [mm] | P (d/2) [%] | admissible equal B [mm] |\n|---|---|---:|---:|---|---|---:|---:|---:|",
         study.threshold_text()
     );
     for w in &run.worst_phase {
@@ -342,7 +344,7 @@ fn loads_section(study: &Study, run: &WinderRun) -> String {
     let worst = run.phases == crate::study::PhaseCriterion::Worst;
     let _ = writeln!(
         o,
-        "\n## Analysis loads\n\nThe amplitude verdicts judge every analysis load (`analysis.loads_kg` = {} kg; by default the ends of the payload range), both spans and both directions, all orders together at {}, and their admissible equal B is the smallest over all of them. The sections below (worst-phase table, per-order plans, totals, tolerance curves, convergence) are at the governing load, **{} kg**, the one with the largest maximum: for a span whose own worst load is another, they are not its worst case.\n\n| load [kg] | span | direction | max [mm] | at t [s] | admissible equal B [mm] |\n|---:|---|---|---:|---:|---:|",
+        "\n## Analysis loads\n\nThe amplitude verdicts judge every analysis load (`analysis.loads_kg` = {} kg; by default the ends of the payload range), both spans and both directions, all orders together at {}, and their admissible equal B is the smallest over all of them. The sections below (worst-phase table, per-order plans, totals, tolerance curves, convergence) are at the governing load, **{} kg**, {}: for a span whose own worst load is another, they are not its worst case.\n\n| load [kg] | span | direction | max [mm] | at t [s] | admissible equal B [mm] |\n|---:|---|---|---:|---:|---:|",
         study
             .analysis_loads
             .iter()
@@ -354,10 +356,121 @@ fn loads_section(study: &Study, run: &WinderRun) -> String {
         } else {
             "the study's phases"
         },
-        num(run.payload_kg)
+        num(run.payload_kg),
+        if run.sweep.is_some() {
+            "the load sweep's largest maximum inside the operating range"
+        } else {
+            "the one with the largest maximum"
+        }
     );
     o.push_str(&load_rows(&run.loads));
+    if let Some(sw) = &run.sweep {
+        o.push_str(&sweep_section(study, sw));
+    }
     o
+}
+
+/// The *Load sweep* section of a drum winder: the chart, the governing
+/// load, one row per load with the four spans and directions, the failed
+/// loads.
+fn sweep_section(study: &Study, sw: &crate::analysis::winder_sweep::WinderSweep) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "\n## Load sweep (the governing criterion)\n\nGoverning criterion: {}. Every load of the sweep ({} loads, {}–{} kg), both spans in both directions; the verdict judges the loads inside the operating range. All rows are in `load_sweep.csv`.\n\n![drum-winder load sweep](load_sweep_spans.svg)\n\n*Maximum midpoint amplitude of each span against the payload, lifting and lowering, with the threshold and the operating load range shaded.*\n",
+        crate::analysis::winder_sweep::title(study),
+        sw.loads_kg.len(),
+        num(sw.loads_kg.first().copied().unwrap_or(0.0)),
+        num(sw.loads_kg.last().copied().unwrap_or(0.0))
+    );
+    if let Some(g) = sw.governing(study) {
+        let _ = writeln!(
+            o,
+            "Governing: **{:.2} mm** at {} kg, {} {} (t = {:.2} s).\n",
+            g.max_mm,
+            num(g.load_kg),
+            g.span.name(),
+            g.direction.name(),
+            g.time_s
+        );
+    }
+    let spans = crate::analysis::winder_worst::every_span();
+    let _ = writeln!(
+        o,
+        "| load [kg] | {} | in the operating range |\n|---:|{}---|",
+        spans
+            .iter()
+            .map(|(s, d)| format!("{} {} [mm]", s.name(), d.name()))
+            .collect::<Vec<_>>()
+            .join(" | "),
+        "---:|".repeat(spans.len())
+    );
+    for &load in &sw.loads_kg {
+        let cells: Vec<String> = spans
+            .iter()
+            .map(|&(span, d)| {
+                sw.maxima
+                    .iter()
+                    .find(|m| m.load_kg == load && m.span == span && m.direction == d)
+                    .map_or("failed".into(), |m| format!("{:.2}", m.max_mm))
+            })
+            .collect();
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} |",
+            num(load),
+            cells.join(" | "),
+            if study.in_operating_range(load) { "yes" } else { "no" }
+        );
+    }
+    for f in &sw.failed {
+        let _ = writeln!(
+            o,
+            "\nLoad {} kg could not be simulated: {}",
+            num(f.load_kg),
+            super::cell(&f.reason)
+        );
+    }
+    o
+}
+
+/// `load_sweep.csv` of a drum winder: one row per load, span and direction.
+fn sweep_csv(study: &Study, sw: &crate::analysis::winder_sweep::WinderSweep) -> Csv {
+    let mut csv = Csv::new(&[
+        "load_kg",
+        "span",
+        "direction",
+        "max_abs_midspan_mm",
+        "time_of_max_s",
+        "admissible_equal_mm",
+        "in_operating_range",
+        "status",
+    ]);
+    for m in &sw.maxima {
+        csv.row(&[
+            num(m.load_kg),
+            m.span.name().into(),
+            m.direction.name().into(),
+            format!("{:.4}", m.max_mm),
+            format!("{:.3}", m.time_s),
+            format!("{:.4}", m.admissible_equal_mm),
+            study.in_operating_range(m.load_kg).to_string(),
+            "ok".into(),
+        ]);
+    }
+    for f in &sw.failed {
+        csv.row(&[
+            num(f.load_kg),
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+            study.in_operating_range(f.load_kg).to_string(),
+            format!("failed: {}", f.reason),
+        ]);
+    }
+    csv
 }
 
 /// The Markdown report.
@@ -568,7 +681,7 @@ pub(super) fn ladder_rows(checks: &[crate::analysis::convergence::Check]) -> Str
 
 /// The rows of a table of analysis-load maxima (load, span, direction,
 /// max, t, admissible equal B).
-pub(super) fn load_rows(loads: &[crate::analysis::winder::LoadMaximum]) -> String {
+pub(super) fn load_rows(loads: &[crate::analysis::span_loads::LoadMaximum]) -> String {
     let mut o = String::new();
     for m in loads {
         let _ = writeln!(
@@ -641,7 +754,7 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
     let base = &w.space.baseline;
     let _ = writeln!(
         o,
-        "\n## Design\n\nThe cheapest change that keeps both spans, lifting and lowering, under {thr} mm with all orders together, {} (docs/model.md §12, eqs. (58)–(60)), with the rope-tension criteria{} as constraints. Variables: {}. The current design: {}. Cost J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B) with w_H = {} per m, w_D = {} per m, w_v = {} per m/s, w_B = {} per mm.\n\nThe search: a {n}×{n} grid of the first two variables (the contour chart), then Nelder–Mead (argmin) on the penalised cost (eq. (50)) from the grid's best point, at most {} evaluations; the answer is the cheapest design evaluated feasible, and *infeasible within bounds* means that none of the evaluated designs passed (a grid and a local simplex, not an exhaustive search). The spans are linear in the wobble, so each span is run once per geometry and speed at 1 mm and scaled; the vertical rope sees the sheave height (its length changes by ΔH) and the speed, not the sheave's distance from the drum, so a move away from the drum re-runs only the catenary ({} span runs in {:.0} s). Each chosen design is checked again at v_max × (1 ± {} %) and with the sheave moved by ± {} m in H and in D: an undamped span's maximum can jump across a resonance band within a small change, and a design that passes only at its own point is not one to build.",
+        "\n## Design\n\nThe cheapest change that keeps both spans, lifting and lowering, under {thr} mm with all orders together, {} (docs/model.md §12, eqs. (58)–(60)), with the rope-tension criteria{} as constraints. Variables: {}. The current design: {}. Cost J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B) with w_H = {} per m, w_D = {} per m, w_v = {} per m/s, w_B = {} per mm.\n\nThe search: a {n}×{n} grid of the first two variables (the contour chart), then Nelder–Mead (argmin) on the penalised cost (eq. (50)) from the grid's best point, at most {} evaluations after the grid; the answer is the cheapest design evaluated feasible, and *infeasible within bounds* means that none of the evaluated designs passed (a grid and a local simplex, not an exhaustive search). The spans are linear in the wobble, so each span is run once per geometry and speed at 1 mm and scaled; the vertical rope sees the sheave height (its length changes by ΔH) and the speed, not the sheave's distance from the drum, so a move away from the drum re-runs only the catenary ({} span runs in {:.0} s). Each chosen design is checked again at v_max × (1 ± {} %) and with the sheave moved by ± {} m in H and in D: an undamped span's maximum can jump across a resonance band within a small change, and a design that passes only at its own point is not one to build.",
         crate::analysis::labels::phases_text(study),
         if study.drum_rope_width.is_some() {
             format!(
@@ -780,6 +893,14 @@ pub fn write(dir: &Path, study: &Study, run: &WinderRun, started_unix_s: f64) ->
         )?;
     }
     cases_csv(study, run).write(&dir.join("cases.csv"))?;
+    if let Some(sw) = &run.sweep {
+        sweep_csv(study, sw).write(&dir.join("load_sweep.csv"))?;
+        chart::write(
+            &crate::chart::winder_sweep::load_sweep(study, sw),
+            dir,
+            "load_sweep_spans",
+        )?;
+    }
     if let Some(w) = &run.design {
         super::design::write_winder_searches(dir, w, crate::analysis::labels::phases_text(study))?;
         super::design::write_winder_run_json(dir, &run.study, &run.tension, w)?;

@@ -465,6 +465,12 @@ impl Study {
         }
     }
 
+    /// `load` [kg] lies in the operating payload range (to 1e-9 kg).
+    pub fn in_operating_range(&self, load: f64) -> bool {
+        let (lo, hi) = self.payload_range;
+        load >= lo - 1e-9 && load <= hi + 1e-9
+    }
+
     /// The longest vertical rope length of the cycle [m].
     pub fn longest_vertical_length(&self) -> f64 {
         let r = &self.ropes;

@@ -458,7 +458,7 @@ pub(super) fn validate(study: &Study, raw: &UncertaintySection) -> Result<Uncert
             path,
             "uncertainty",
             "(section present)",
-            "the uncertainty bands are drawn on the friction-hoist load sweep; a drum winder has no load sweep yet: remove [uncertainty]",
+            "the uncertainty bands are drawn on the friction-hoist catenary's load sweep; a drum winder's load sweep takes no bands: remove [uncertainty]",
         );
     }
     if !study.sweep_requested {

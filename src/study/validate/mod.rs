@@ -285,10 +285,28 @@ fn inert_keys(raw: &StudyFile) -> Vec<String> {
             "criteria.rope_spacing_mm is not given: the default d = 350 mm is used, {uses}: give the centre distance of this hoist's adjacent ropes (or, for a single rope, the clearance to the nearest rope or steelwork that sets its limit)"
         ));
     }
-    if kind == DrumWinder && raw.sweep.is_some() {
-        w.push(
-            "[sweep] has no effect on a drum winder: the load sweep is of the friction-hoist catenary; a drum winder is judged at analysis.loads_kg: remove the section".to_string(),
-        );
+    if kind == DrumWinder
+        && let Some(sw) = &raw.sweep
+    {
+        let given = [
+            ("orders", sw.orders.is_some()),
+            ("amplitudes_mm", sw.amplitudes_mm.is_some()),
+            ("combined", sw.combined.is_some()),
+            ("margin_percent", sw.margin_percent.is_some()),
+            ("frequency_load_kg", sw.frequency_load_kg.is_some()),
+            ("frequency_from_rad_per_s", sw.frequency_from_rad_per_s.is_some()),
+            ("frequency_to_rad_per_s", sw.frequency_to_rad_per_s.is_some()),
+            ("frequency_points", sw.frequency_points.is_some()),
+            ("speed_from_m_per_s", sw.speed_from_m_per_s.is_some()),
+            ("speed_to_m_per_s", sw.speed_to_m_per_s.is_some()),
+            ("phase_samples", sw.phase_samples.is_some()),
+            ("phase_seed", sw.phase_seed.is_some()),
+        ];
+        for (key, _) in given.iter().filter(|(_, g)| *g) {
+            w.push(format!(
+                "sweep.{key} has no effect on a drum winder: its load sweep runs both spans with all orders together at the study's amplitudes on the criterion (docs/model.md eq. (41c)), and only sweep.load_from_kg, load_to_kg and load_step_kg apply: remove it"
+            ));
+        }
     }
     w
 }
