@@ -6,6 +6,7 @@
 //!
 //! The multi-variable design evaluates one design at the `[design]` load
 //! step (101 loads, order 2) with its tension check: `design_evaluation_*`.
+//! Whole design searches as `hoist run` makes them: `design_search_*`.
 //!
 //! Run: `cargo bench --bench optimize`.
 
@@ -121,5 +122,42 @@ fn robust_preload_search(bencher: divan::Bencher, name: &str) {
             "the scan reads the continued sweep"
         );
         out
+    });
+}
+
+/// The reproduction study's multi-variable design search as `hoist run`
+/// makes it at the study's 175 mm threshold: preload × catenary length, the
+/// 9 × 9 contour grid and then the search, each evaluation a load sweep of
+/// the governing criterion at the `[design]` load step, the chosen design
+/// confirmed on the sweep's step. The "before" of issue 33 (target ≤ 20 s).
+#[divan::bench(sample_count = 1, sample_size = 1)]
+fn design_search_p16_reproduction_175mm(bencher: divan::Bencher) {
+    use hoist::analysis::design::{operating_study, searches};
+    let s = hoist::study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-reproduction.toml"))
+        .expect("bundled study");
+    let fine = operating_study(&s).expect("operating range");
+    bencher.bench_local(|| {
+        let out = searches(&s, &fine, &[175.0], None, None, true, &hoist::sweep::Silent).expect("the search runs");
+        assert_eq!(out.design.len(), 1);
+        let best = out.design[0].best.as_ref().expect("a passing design");
+        assert!(best.worst_mm.is_some_and(|w| w <= 175.0), "{best:?}");
+        out
+    });
+}
+
+/// One drum-winder design search of the bundled P19 study: B = 3 mm per
+/// order, sheave distance × speed × sheave height, both spans and
+/// directions at the worst phases. The "before" of issue 33 (target ≤ 20 s).
+#[divan::bench(sample_count = 1, sample_size = 1)]
+fn design_search_p19_b3mm(bencher: divan::Bencher) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p19-winding-hoist.toml");
+    let text = std::fs::read_to_string(&path).expect("bundled study");
+    let one = text.replacen("wobble_amplitudes_mm = [3, 4, 6]", "wobble_amplitudes_mm = [3]", 1);
+    assert_ne!(one, text, "the P19 study lists its wobble amplitudes");
+    let s = hoist::study::parse(&one, &path).expect("bundled study loads");
+    bencher.bench_local(|| {
+        let w = hoist::analysis::winder_design::searches(&s, &hoist::sweep::Silent).expect("the search runs");
+        assert_eq!(w.searches.len(), 1);
+        w
     });
 }

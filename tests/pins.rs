@@ -16,6 +16,8 @@ const PINS: [(&str, &[(&str, &str)]); 3] = [
         &[
             ("amplitude", "pass"),
             ("sweep_amplitude", "pass"),
+            // the vertical rope, judged since issue 32 (docs/model.md eq. (41b)): 35.57 mm
+            ("vertical_amplitude", "pass"),
             ("convergence", "pass"),
             ("rope_safety_factor", "not_checked"),
             ("static_tension_side_total", "pass"),
@@ -33,6 +35,7 @@ const PINS: [(&str, &[(&str, &str)]); 3] = [
             // "worst"`, the default): all orders at their worst phases reach
             // 183.14 mm at 3000 kg (172.55 mm at zero phase).
             ("sweep_amplitude", "fail"),
+            ("vertical_amplitude", "pass"),
             ("convergence", "pass"),
             ("rope_safety_factor", "not_checked"),
             ("static_tension_side_total", "pass"),

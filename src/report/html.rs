@@ -314,6 +314,10 @@ mod tests {
         assert_eq!(text("12.5 mm - and 3. too"), "12.5 mm - and 3. too");
         assert_eq!(text("12. x"), "12\\. x");
         assert_eq!(text("B < 6 mm (Fig. 11)"), "B \\< 6 mm (Fig. 11)");
+        // GitHub-only constructs: maths, mentions, bare www autolinks
+        assert_eq!(text("$x$ @user www.a.org"), "\\$x\\$ \\@user www\\.a.org");
+        // (a multi-byte character before a dot is no `www`, and no panic)
+        assert_eq!(text("éé. ü."), "éé. ü.");
         assert_eq!(
             text("**b** [l](u) ![i](p) `c` &amp;"),
             "\\*\\*b\\*\\* \\[l\\](u) \\!\\[i\\](p) \\`c\\` \\&amp;"

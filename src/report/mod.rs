@@ -98,7 +98,10 @@ pub fn text(s: &str) -> String {
     };
     let mut o = String::with_capacity(joined.len() + 8);
     for (i, ch) in joined.char_indices() {
-        let markup = "\\`*_[]<>|!#&~".contains(ch);
+        // `$` (GitHub's maths), `@` (its mentions) and the dot of `www.`
+        // (its bare autolinks) as well: report.md is read on GitHub too.
+        let www = ch == '.' && i >= 3 && joined.get(i - 3..i).is_some_and(|w| w.eq_ignore_ascii_case("www"));
+        let markup = "\\`*_[]<>|!#&~$@".contains(ch) || www;
         if markup || Some(i) == marker_at {
             o.push('\\');
         }
