@@ -393,3 +393,63 @@ fn order_all_and_worst_are_every_order() {
     let err = String::from_utf8_lossy(&mixed.stderr);
     assert!(err.contains("--order") && err.contains("alone"), "{err}");
 }
+
+/// The exact preload of a design (docs/model.md eq. (54c)): at a catenary
+/// length other than the study's, the cheapest passing preload read off that
+/// design's continued sweep is a multiple of the load step whose direct
+/// sweep of the shifted design gives the same worst case, passes the
+/// threshold, and one step less fails; the evaluation carries it and its cost.
+#[test]
+fn the_exact_preload_of_a_design_is_a_direct_sweep_of_the_shifted_design() {
+    use hoist::analysis::design::exact_preload_evaluation;
+    use hoist::optimize::design::{Design, Space, apply};
+    use hoist::optimize::preload::worst_case;
+    let s = hoist::study::load(&common::study_path("p16-reproduction.toml"))
+        .unwrap()
+        .revised([
+            Revision::SweepLoadsKg(hoist::grid::uniform(0.0, 6000.0, 500.0)),
+            Revision::SweepOrders(vec![2]),
+            Revision::SweepAmplitudesM(vec![1e-3]),
+            Revision::SweepCombined(false),
+        ])
+        .unwrap();
+    let space = Space::from_study(&s);
+    let thr = 120.0;
+    let d = Design {
+        catenary_length_m: 43.0,
+        ..space.baseline
+    };
+    let (e, p) = exact_preload_evaluation(&s, &s.design.cost, &space.baseline, thr, (0.0, 10_000.0), d);
+    let p = p.expect("a preload within 10 t passes 120 mm");
+    assert!(p > 0.0, "the test needs a design that fails without preload");
+    assert!(
+        (p / 500.0 - (p / 500.0).round()).abs() < 1e-9,
+        "{p} is on the load grid"
+    );
+    assert_eq!(e.design.added_preload_kg, p);
+    assert_eq!(e.design.catenary_length_m, 43.0);
+    let at = |q: f64| {
+        worst_case(
+            &apply(
+                &s,
+                &Design {
+                    added_preload_kg: q,
+                    ..d
+                },
+            )
+            .unwrap(),
+            0.0,
+        )
+        .unwrap()
+    };
+    let direct = at(p);
+    let w = e.worst_mm.unwrap();
+    assert!((w / direct - 1.0).abs() < 1e-6, "shifted {w} vs direct {direct}");
+    assert!(direct <= thr);
+    assert!(at(p - 500.0) > thr, "one load step less must fail");
+    assert_eq!(
+        e.feasible,
+        e.tension.as_ref().unwrap().constraints.iter().all(|c| c.passes)
+    );
+    assert!(e.cost > 0.0);
+}

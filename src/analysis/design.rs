@@ -455,6 +455,87 @@ pub fn smallest_passing_preload(study: &Study, lo: f64, hi: f64, tol: f64) -> Op
     Some(b)
 }
 
+/// A design at the catenary length and speed of `d` (its preload replaced)
+/// with the cheapest added preload in `range` [kg] that keeps the criterion
+/// of `ds` under `threshold_mm`: a preload is a shift of the load
+/// (docs/model.md eq. (54c)), so one load sweep of that design continued by
+/// the preload range gives the worst case at every multiple of the load
+/// step, and the smallest passing one is exact on the load grid; the slip
+/// factors, which rise with the preload, bound it from below in closed
+/// form. The returned evaluation is at that preload (its tension criteria
+/// decide feasibility), or, when none in the range passes, at the
+/// least-violating multiple scanned. Also returns the preload found (None
+/// when none passes the amplitude). Needs a uniform load grid in `ds`.
+pub fn exact_preload_evaluation(
+    ds: &Study,
+    weights: &CostWeights,
+    base: &Design,
+    threshold_mm: f64,
+    range: (f64, f64),
+    d: Design,
+) -> (Evaluation, Option<f64>) {
+    let at = Design {
+        added_preload_kg: 0.0,
+        ..d
+    };
+    let fail = |e: String| (Evaluation::not_evaluated(weights, base, at, e), None);
+    let st = match dz::apply(ds, &at) {
+        Ok(s) => s,
+        Err(e) => return fail(e.to_string()),
+    };
+    let Some(shifted) = preload::ShiftedSweep::run(&st, range.1) else {
+        return fail("the design's load grid is not uniform: the preload cannot be read as a shift of the load".into());
+    };
+    let h = shifted.step_kg;
+    // The slip factors' bound, then every multiple of the step above it.
+    let from = smallest_passing_preload(&st, range.0, range.1, 0.5 * h).unwrap_or(range.1);
+    let first = (from / h - 1e-9).ceil().max(0.0) as usize;
+    let last = (range.1 / h + 1e-9).floor() as usize;
+    let mut least: Option<(f64, f64)> = None;
+    for k in first..=last.max(first) {
+        let p = k as f64 * h;
+        let w = match shifted.worst(p) {
+            Some(Ok(w)) => w,
+            Some(Err(e)) => return fail(e.to_string()),
+            None => break,
+        };
+        if w <= threshold_mm {
+            let e = dz::evaluate(
+                ds,
+                weights,
+                base,
+                threshold_mm,
+                &|_| Ok(w),
+                Design {
+                    added_preload_kg: p,
+                    ..d
+                },
+            );
+            return (e, Some(p));
+        }
+        if least.is_none_or(|(_, lw)| w < lw) {
+            least = Some((p, w));
+        }
+    }
+    match least {
+        Some((p, w)) => (
+            dz::evaluate(
+                ds,
+                weights,
+                base,
+                threshold_mm,
+                &|_| Ok(w),
+                Design {
+                    added_preload_kg: p,
+                    ..d
+                },
+            ),
+            None,
+        ),
+        None => fail(format!("no preload up to {} kg keeps the slip factors", range.1)),
+    }
+}
+
 /// The multi-variable design at one threshold [mm].
 pub(crate) fn design_run(
     space: &Space,

@@ -7,4 +7,5 @@
 pub mod design;
 pub mod external;
 pub mod preload;
+pub mod refine;
 pub mod tolerance;

@@ -1,0 +1,319 @@
+//! A search whose answer is final at a stated resolution: a grid over a box
+//! of one or two variables, then every cell refined (split at its middle)
+//! while it is wider than the resolution and either its corners disagree
+//! on feasibility or a lower bound of the cost inside it is below the best
+//! feasible cost found so far. When the refinement stops, no cell wider than
+//! the resolution can hold a cheaper feasible design than the answer, as far
+//! as the lower bound is a true bound; what it cannot see is a passing window
+//! narrower than the resolution between two failing points (docs/model.md
+//! §12, the design search).
+//!
+//! With no feasible point at all, only the cells around the least-violating
+//! point are refined, so that the nearest design is found to the resolution
+//! without refining the whole box.
+
+/// One variable of the search: its bounds and the resolution it is refined to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound (≥ lo).
+    pub hi: f64,
+    /// Cells are refined until their width is at most this (> 0).
+    pub resolution: f64,
+}
+
+/// The value of one evaluated point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Value {
+    /// Its cost when feasible (None: infeasible).
+    pub cost: Option<f64>,
+    /// Its constraint violation (0 when feasible; ranks the infeasible).
+    pub violation: f64,
+}
+
+/// What the search found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refined {
+    /// Every evaluated point, in evaluation order (the grid first).
+    pub points: Vec<(Vec<f64>, Value)>,
+    /// Index into `points` of the cheapest feasible point (None: none is feasible).
+    pub best: Option<usize>,
+    /// Index of the least-violating point when none is feasible.
+    pub nearest: Option<usize>,
+    /// Refinement rounds after the grid.
+    pub rounds: usize,
+}
+
+use std::collections::HashMap;
+
+/// A cell: for each axis its (lo, hi) extent.
+type Cell = Vec<(f64, f64)>;
+
+/// A lower bound of the cost of every feasible point inside a cell.
+pub type LowerBound = dyn Fn(&[(f64, f64)]) -> f64 + Sync;
+
+/// A point's bits, the key of the evaluated points.
+fn key(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+/// Evaluate, in one parallel batch, every point of `xs` not yet in `known`.
+fn evaluate_all(
+    xs: Vec<Vec<f64>>,
+    points: &mut Vec<(Vec<f64>, Value)>,
+    known: &mut HashMap<Vec<u64>, usize>,
+    eval: &(dyn Fn(&[f64]) -> Value + Sync),
+) {
+    use rayon::prelude::*;
+    let mut todo: Vec<Vec<f64>> = Vec::new();
+    for x in xs {
+        let k = key(&x);
+        if !known.contains_key(&k) && !todo.iter().any(|t| key(t) == k) {
+            todo.push(x);
+        }
+    }
+    let values: Vec<Value> = todo.par_iter().map(|x| eval(x)).collect();
+    for (x, v) in todo.into_iter().zip(values) {
+        known.insert(key(&x), points.len());
+        points.push((x, v));
+    }
+}
+
+/// Search the box `axes` (one or two variables) from a grid of `initial`
+/// points per axis (at least 2). `lower_bound(cell)` must not exceed the
+/// cost of any feasible point inside the cell; `eval` is called in parallel
+/// batches, once per distinct point.
+pub fn search(
+    axes: &[Axis],
+    initial: usize,
+    lower_bound: &LowerBound,
+    eval: &(dyn Fn(&[f64]) -> Value + Sync),
+) -> Refined {
+    let n = initial.max(2);
+    let ticks: Vec<Vec<f64>> = axes
+        .iter()
+        .map(|a| {
+            if a.hi <= a.lo {
+                vec![a.lo]
+            } else {
+                crate::grid::linspace(a.lo, a.hi, n)
+            }
+        })
+        .collect();
+    // The grid's cells and points.
+    let mut cells: Vec<Cell> = vec![Vec::new()];
+    for t in &ticks {
+        let spans: Vec<(f64, f64)> = if t.len() == 1 {
+            vec![(t[0], t[0])]
+        } else {
+            t.windows(2).map(|w| (w[0], w[1])).collect()
+        };
+        cells = cells
+            .into_iter()
+            .flat_map(|c| {
+                spans.iter().map(move |&s| {
+                    let mut c = c.clone();
+                    c.push(s);
+                    c
+                })
+            })
+            .collect();
+    }
+    let mut points: Vec<(Vec<f64>, Value)> = Vec::new();
+    let mut known: HashMap<Vec<u64>, usize> = HashMap::new();
+    let corners = |c: &Cell| -> Vec<Vec<f64>> {
+        let mut out: Vec<Vec<f64>> = vec![Vec::new()];
+        for &(a, b) in c {
+            let ends: Vec<f64> = if a == b { vec![a] } else { vec![a, b] };
+            out = out
+                .into_iter()
+                .flat_map(|p| {
+                    ends.iter().map(move |&e| {
+                        let mut p = p.clone();
+                        p.push(e);
+                        p
+                    })
+                })
+                .collect();
+        }
+        out
+    };
+    evaluate_all(cells.iter().flat_map(corners).collect(), &mut points, &mut known, eval);
+    let wide = |c: &Cell| {
+        c.iter()
+            .zip(axes)
+            .any(|(&(a, b), ax)| b - a > ax.resolution * (1.0 + 1e-9))
+    };
+    let mut rounds = 0;
+    loop {
+        let best = points.iter().filter_map(|(_, v)| v.cost).fold(f64::INFINITY, f64::min);
+        let nearest = points
+            .iter()
+            .map(|(x, v)| (x, v.violation))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(x, _)| x.clone());
+        let value_at = |x: &Vec<f64>| known.get(&key(x)).map(|&i| points[i].1);
+        let (split, keep): (Vec<Cell>, Vec<Cell>) = cells.into_iter().partition(|c| {
+            if !wide(c) {
+                return false;
+            }
+            let vs: Vec<Value> = corners(c).iter().filter_map(value_at).collect();
+            let feasible = vs.iter().filter(|v| v.cost.is_some()).count();
+            if best.is_finite() {
+                (feasible > 0 && feasible < vs.len()) || lower_bound(c) < best
+            } else {
+                // none feasible yet: around the least-violating point only
+                nearest.as_ref().is_some_and(|p| {
+                    p.iter()
+                        .zip(c.iter())
+                        .all(|(&x, &(a, b))| x >= a - 1e-12 && x <= b + 1e-12)
+                })
+            }
+        });
+        if split.is_empty() {
+            break;
+        }
+        rounds += 1;
+        let halves: Vec<Cell> = split
+            .iter()
+            .flat_map(|c| {
+                let mut out: Vec<Cell> = vec![Vec::new()];
+                for (&(a, b), ax) in c.iter().zip(axes) {
+                    let parts: Vec<(f64, f64)> = if b - a > ax.resolution * (1.0 + 1e-9) {
+                        let m = 0.5 * (a + b);
+                        vec![(a, m), (m, b)]
+                    } else {
+                        vec![(a, b)]
+                    };
+                    out = out
+                        .into_iter()
+                        .flat_map(|p| {
+                            parts.iter().map(move |&s| {
+                                let mut p = p.clone();
+                                p.push(s);
+                                p
+                            })
+                        })
+                        .collect();
+                }
+                out
+            })
+            .collect();
+        evaluate_all(halves.iter().flat_map(corners).collect(), &mut points, &mut known, eval);
+        cells = keep.into_iter().chain(halves).collect();
+    }
+    let best = points
+        .iter()
+        .enumerate()
+        .filter_map(|(i, (_, v))| v.cost.map(|c| (i, c)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i);
+    let nearest = best.is_none().then(|| {
+        points
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.1.violation.total_cmp(&b.1.1.violation))
+            .map(|(i, _)| i)
+    });
+    Refined {
+        points,
+        best,
+        nearest: nearest.flatten(),
+        rounds,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A resonance band in x: infeasible where |x − 43.88| < 1.5 except in
+    /// a narrow passing window [44.0, 44.3]; cost |x − 43.88|. The cheapest
+    /// feasible point is at the window's near edge, 44.0 (cost 0.12), which
+    /// a 9-point grid over [35, 55] misses (its points are 2.5 apart).
+    fn band(x: &[f64]) -> Value {
+        let d = (x[0] - 43.88).abs();
+        let window = (44.0..=44.3).contains(&x[0]);
+        let feasible = d >= 1.5 || window;
+        Value {
+            cost: feasible.then_some(d),
+            violation: if feasible { 0.0 } else { 1.5 - d },
+        }
+    }
+
+    fn distance_bound(c: &[(f64, f64)]) -> f64 {
+        let (a, b) = c[0];
+        if (a..=b).contains(&43.88) {
+            0.0
+        } else {
+            (a - 43.88).abs().min((b - 43.88).abs())
+        }
+    }
+
+    #[test]
+    fn finds_the_cheapest_window_to_its_resolution() {
+        let axes = [Axis {
+            lo: 35.0,
+            hi: 55.0,
+            resolution: 0.05,
+        }];
+        let r = search(&axes, 9, &distance_bound, &band);
+        let (x, v) = &r.points[r.best.expect("a feasible point")];
+        // the window's near edge, to the resolution
+        assert!(x[0] >= 44.0 && x[0] <= 44.0 + 0.05, "{x:?}");
+        assert!((v.cost.unwrap() - 0.12).abs() <= 0.05 + 1e-9, "{v:?}");
+        // refinement where it matters: far fewer points than a 0.05 grid
+        // (401); 41 when written
+        assert!(r.points.len() < 80, "{} points", r.points.len());
+    }
+
+    #[test]
+    fn with_nothing_feasible_the_nearest_point_is_refined() {
+        let axes = [Axis {
+            lo: 40.0,
+            hi: 47.0,
+            resolution: 0.05,
+        }];
+        let never = |x: &[f64]| Value {
+            cost: None,
+            violation: (x[0] - 45.123).abs(),
+        };
+        let r = search(&axes, 8, &distance_bound, &never);
+        assert!(r.best.is_none());
+        let (x, _) = &r.points[r.nearest.unwrap()];
+        assert!((x[0] - 45.123).abs() <= 0.05, "{x:?}");
+        assert!(r.points.len() < 40, "{} points", r.points.len());
+    }
+
+    #[test]
+    fn two_variables_refine_the_feasibility_boundary() {
+        // feasible above the line y = 2 − x (x, y in [0, 2]); cost x + 2y;
+        // the cheapest feasible point is (2, 0) at cost 2 — on the corner —
+        // and every cell the boundary crosses is refined to 0.1
+        let axes = [
+            Axis {
+                lo: 0.0,
+                hi: 2.0,
+                resolution: 0.1,
+            },
+            Axis {
+                lo: 0.0,
+                hi: 2.0,
+                resolution: 0.1,
+            },
+        ];
+        let f = |x: &[f64]| {
+            let s = x[0] + x[1] - 2.0;
+            Value {
+                cost: (s >= -1e-12).then_some(x[0] + 2.0 * x[1]),
+                violation: (-s).max(0.0),
+            }
+        };
+        let lb = |c: &[(f64, f64)]| c[0].0 + 2.0 * c[1].0;
+        let r = search(&axes, 5, &lb, &f);
+        let (x, v) = &r.points[r.best.unwrap()];
+        assert!((v.cost.unwrap() - 2.0).abs() < 1e-9, "{x:?} {v:?}");
+        assert!(r.rounds >= 2);
+    }
+}
