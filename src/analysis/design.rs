@@ -491,6 +491,19 @@ pub fn exact_preload_evaluation(
     let from = smallest_passing_preload(&st, range.0, range.1, 0.5 * h).unwrap_or(range.1);
     let first = (from / h - 1e-9).ceil().max(0.0) as usize;
     let last = (range.1 / h + 1e-9).floor() as usize;
+    let at = |p: f64, w: f64| {
+        dz::evaluate(
+            ds,
+            weights,
+            base,
+            threshold_mm,
+            &|_| Ok(w),
+            Design {
+                added_preload_kg: p,
+                ..d
+            },
+        )
+    };
     let mut least: Option<(f64, f64)> = None;
     for k in first..=last.max(first) {
         let p = k as f64 * h;
@@ -500,38 +513,14 @@ pub fn exact_preload_evaluation(
             None => break,
         };
         if w <= threshold_mm {
-            let e = dz::evaluate(
-                ds,
-                weights,
-                base,
-                threshold_mm,
-                &|_| Ok(w),
-                Design {
-                    added_preload_kg: p,
-                    ..d
-                },
-            );
-            return (e, Some(p));
+            return (at(p, w), Some(p));
         }
         if least.is_none_or(|(_, lw)| w < lw) {
             least = Some((p, w));
         }
     }
     match least {
-        Some((p, w)) => (
-            dz::evaluate(
-                ds,
-                weights,
-                base,
-                threshold_mm,
-                &|_| Ok(w),
-                Design {
-                    added_preload_kg: p,
-                    ..d
-                },
-            ),
-            None,
-        ),
+        Some((p, w)) => (at(p, w), None),
         None => fail(format!("no preload up to {} kg keeps the slip factors", range.1)),
     }
 }
@@ -554,7 +543,7 @@ pub(crate) fn design_run(
         (vec![], vec![], vec![], None)
     };
     let seeds: Vec<Evaluation> = grid.iter().flatten().cloned().collect();
-    let out: DesignOutcome = dz::minimise(space, &spec.cost, &seeds, spec.max_evaluations, eval);
+    let out: DesignOutcome = crate::optimize::simplex::minimise(space, &spec.cost, &seeds, spec.max_evaluations, eval);
     let path: Vec<(f64, f64)> = match axes {
         Some((ax, ay)) => out.history[seeds.len().min(out.history.len())..]
             .iter()

@@ -53,6 +53,24 @@ type Cell = Vec<(f64, f64)>;
 /// A lower bound of the cost of every feasible point inside a cell.
 pub type LowerBound = dyn Fn(&[(f64, f64)]) -> f64 + Sync;
 
+/// Every combination of one choice per axis (the cartesian product).
+fn product<T: Copy>(choices: &[Vec<T>]) -> Vec<Vec<T>> {
+    let mut out: Vec<Vec<T>> = vec![Vec::new()];
+    for options in choices {
+        out = out
+            .into_iter()
+            .flat_map(|p| {
+                options.iter().map(move |&o| {
+                    let mut p = p.clone();
+                    p.push(o);
+                    p
+                })
+            })
+            .collect();
+    }
+    out
+}
+
 /// A point's bits, the key of the evaluated points.
 fn key(x: &[f64]) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
@@ -102,42 +120,25 @@ pub fn search(
         })
         .collect();
     // The grid's cells and points.
-    let mut cells: Vec<Cell> = vec![Vec::new()];
-    for t in &ticks {
-        let spans: Vec<(f64, f64)> = if t.len() == 1 {
-            vec![(t[0], t[0])]
-        } else {
-            t.windows(2).map(|w| (w[0], w[1])).collect()
-        };
-        cells = cells
-            .into_iter()
-            .flat_map(|c| {
-                spans.iter().map(move |&s| {
-                    let mut c = c.clone();
-                    c.push(s);
-                    c
-                })
-            })
-            .collect();
-    }
+    let spans: Vec<Vec<(f64, f64)>> = ticks
+        .iter()
+        .map(|t| {
+            if t.len() == 1 {
+                vec![(t[0], t[0])]
+            } else {
+                t.windows(2).map(|w| (w[0], w[1])).collect()
+            }
+        })
+        .collect();
+    let mut cells: Vec<Cell> = product(&spans);
     let mut points: Vec<(Vec<f64>, Value)> = Vec::new();
     let mut known: HashMap<Vec<u64>, usize> = HashMap::new();
     let corners = |c: &Cell| -> Vec<Vec<f64>> {
-        let mut out: Vec<Vec<f64>> = vec![Vec::new()];
-        for &(a, b) in c {
-            let ends: Vec<f64> = if a == b { vec![a] } else { vec![a, b] };
-            out = out
-                .into_iter()
-                .flat_map(|p| {
-                    ends.iter().map(move |&e| {
-                        let mut p = p.clone();
-                        p.push(e);
-                        p
-                    })
-                })
-                .collect();
-        }
-        out
+        let ends: Vec<Vec<f64>> = c
+            .iter()
+            .map(|&(a, b)| if a == b { vec![a] } else { vec![a, b] })
+            .collect();
+        product(&ends)
     };
     evaluate_all(cells.iter().flat_map(corners).collect(), &mut points, &mut known, eval);
     let wide = |c: &Cell| {
@@ -178,26 +179,19 @@ pub fn search(
         let halves: Vec<Cell> = split
             .iter()
             .flat_map(|c| {
-                let mut out: Vec<Cell> = vec![Vec::new()];
-                for (&(a, b), ax) in c.iter().zip(axes) {
-                    let parts: Vec<(f64, f64)> = if b - a > ax.resolution * (1.0 + 1e-9) {
-                        let m = 0.5 * (a + b);
-                        vec![(a, m), (m, b)]
-                    } else {
-                        vec![(a, b)]
-                    };
-                    out = out
-                        .into_iter()
-                        .flat_map(|p| {
-                            parts.iter().map(move |&s| {
-                                let mut p = p.clone();
-                                p.push(s);
-                                p
-                            })
-                        })
-                        .collect();
-                }
-                out
+                let parts: Vec<Vec<(f64, f64)>> = c
+                    .iter()
+                    .zip(axes)
+                    .map(|(&(a, b), ax)| {
+                        if b - a > ax.resolution * (1.0 + 1e-9) {
+                            let m = 0.5 * (a + b);
+                            vec![(a, m), (m, b)]
+                        } else {
+                            vec![(a, b)]
+                        }
+                    })
+                    .collect();
+                product(&parts)
             })
             .collect();
         evaluate_all(halves.iter().flat_map(corners).collect(), &mut points, &mut known, eval);

@@ -339,7 +339,7 @@ fn vertical_md(study: &Study, v: &crate::analysis::vertical::VerticalRope) -> St
             "the study's phases"
         }
     );
-    o.push_str(&super::winder::load_rows(&v.loads));
+    o.push_str(&super::span_tables::load_rows(&v.loads));
     for f in &v.failed {
         let _ = writeln!(
             o,
@@ -367,7 +367,7 @@ fn vertical_md(study: &Study, v: &crate::analysis::vertical::VerticalRope) -> St
                 num(load),
                 num(study.convergence_limit * 100.0)
             );
-            o.push_str(&super::winder::ladder_rows(std::slice::from_ref(c)));
+            o.push_str(&super::span_tables::ladder_rows(std::slice::from_ref(c)));
         }
         (Err(why), _) => {
             let _ = writeln!(

@@ -10,6 +10,7 @@ pub mod history;
 pub mod html;
 pub mod inputs;
 pub mod manifest;
+pub mod span_tables;
 pub mod specification;
 pub mod sweep;
 pub mod uncertainty;
