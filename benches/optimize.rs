@@ -126,10 +126,12 @@ fn robust_preload_search(bencher: divan::Bencher, name: &str) {
 }
 
 /// The reproduction study's multi-variable design search as `hoist run`
-/// makes it at the study's 175 mm threshold: preload × catenary length, the
-/// 9 × 9 contour grid and then the search, each evaluation a load sweep of
-/// the governing criterion at the `[design]` load step, the chosen design
-/// confirmed on the sweep's step. The "before" of issue 33 (target ≤ 20 s).
+/// makes it at the study's 175 mm threshold (without the preload search,
+/// which runs on its own): the study's design over the whole preload range
+/// first, then the catenary length on a grid refined to 0.05 m, the preload
+/// solved at each length from that design's continued sweep at the
+/// `[design]` load step, the chosen design's preload re-solved on the
+/// sweep's step. Issue 33's target: ≤ 20 s.
 #[divan::bench(sample_count = 1, sample_size = 1)]
 fn design_search_p16_reproduction_175mm(bencher: divan::Bencher) {
     use hoist::analysis::design::{operating_study, searches};
@@ -145,14 +147,15 @@ fn design_search_p16_reproduction_175mm(bencher: divan::Bencher) {
     });
 }
 
-/// One drum-winder design search of the bundled P19 study: B = 3 mm per
-/// order, sheave distance × speed × sheave height, both spans and
-/// directions at the worst phases. The "before" of issue 33 (target ≤ 20 s).
+/// One drum-winder design search of the bundled P19 study: B = 4 mm per
+/// order (B = 3 mm passes as it stands and is not searched), sheave
+/// distance × speed × sheave height, both spans and directions at the
+/// worst phases. Issue 33's target: ≤ 20 s.
 #[divan::bench(sample_count = 1, sample_size = 1)]
-fn design_search_p19_b3mm(bencher: divan::Bencher) {
+fn design_search_p19_b4mm(bencher: divan::Bencher) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p19-winding-hoist.toml");
     let text = std::fs::read_to_string(&path).expect("bundled study");
-    let one = text.replacen("wobble_amplitudes_mm = [3, 4, 6]", "wobble_amplitudes_mm = [3]", 1);
+    let one = text.replacen("wobble_amplitudes_mm = [3, 4, 6]", "wobble_amplitudes_mm = [4]", 1);
     assert_ne!(one, text, "the P19 study lists its wobble amplitudes");
     let s = hoist::study::parse(&one, &path).expect("bundled study loads");
     bencher.bench_local(|| {

@@ -704,3 +704,28 @@ fn a_cycle_from_travel_and_accelerations() {
         &["cycle.travel_m = 676.837", "at most 3600 s"],
     );
 }
+
+/// The design search's first grid must fit its evaluation budget: 9 × 9
+/// catenary lengths × speeds and the study's design are 82 evaluations.
+#[test]
+fn a_design_grid_larger_than_its_budget() {
+    expect(
+        &variant(
+            "[design]\n",
+            "[design]\ncatenary_length_m = [35, 55]\nmax_speed_m_per_s = [8, 9]\nmax_evaluations = 50\n",
+        ),
+        &["design.max_evaluations = 50", "must be at least 82"],
+    );
+}
+
+/// A resolution of zero is refused (the refinement would never end).
+#[test]
+fn a_zero_design_resolution() {
+    expect(
+        &variant(
+            "[design]\n",
+            "[design]\ncatenary_length_m = [35, 55]\nresolution_m = 0\n",
+        ),
+        &["design.resolution_m = 0", "> 0"],
+    );
+}

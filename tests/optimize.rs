@@ -260,10 +260,13 @@ fn a_preload_that_breaks_the_safety_factor_is_infeasible_and_named() {
     assert!(!p["history"].as_array().unwrap().is_empty());
 }
 
-/// Preload × catenary length through the binary: the chosen design is
-/// feasible by its own evaluation and its confirmation, costs no more than
-/// any feasible point of the contour grid, and the history, contour chart
-/// and both readings of the 900 kN limit are written.
+/// Preload × catenary length through the binary: the preload is solved at
+/// each catenary length and the length refined to `design.resolution_m`;
+/// the chosen design is feasible by its own evaluation and its
+/// confirmation, at the length of the cheapest evaluated design (its
+/// preload re-solved on the sweep's finer grid, never below the design
+/// grid's), and the history, search chart and both readings of the 900 kN
+/// limit are written.
 #[test]
 fn multi_variable_design_end_to_end() {
     let dir = tempfile::tempdir().unwrap();
@@ -271,13 +274,13 @@ fn multi_variable_design_end_to_end() {
         dir.path(),
         "permitted_static_tension_n = 900e3\nstatic_tension_reading = \"both\"",
         "added_preload_kg = [0, 20000]\ncatenary_length_m = [38, 50]\nthresholds_mm = [50]\norders = [2]\n\
-         load_step_kg = 2000\ncontour_points = 3\nmax_evaluations = 14\n",
+         load_step_kg = 2000\ncontour_points = 3\nmax_evaluations = 60\nresolution_m = 1\n",
     );
     let out = dir.path().join("out");
     let j = optimize_ok(&path, &[], &out);
     let d = at_threshold(&j["design"], 50.0);
     assert!(
-        ["converged", "iteration_limit", "already_feasible"].contains(&d["status"].as_str().unwrap()),
+        ["resolved", "already_feasible"].contains(&d["status"].as_str().unwrap()),
         "{d}"
     );
     let best = &d["best"];
@@ -286,15 +289,19 @@ fn multi_variable_design_end_to_end() {
     assert_eq!(d["confirmation"]["within_threshold"], true);
     let history = d["history"].as_array().unwrap();
     assert_eq!(history.len(), d["evaluations"].as_u64().unwrap() as usize);
-    let cheapest_grid = history[..9]
+    let cheapest = history
         .iter()
         .filter(|e| e["feasible"] == true)
-        .map(|e| e["cost"].as_f64().unwrap())
-        .fold(f64::INFINITY, f64::min);
-    assert!(best["cost"].as_f64().unwrap() <= cheapest_grid + 1e-12);
+        .min_by(|a, b| a["cost"].as_f64().unwrap().total_cmp(&b["cost"].as_f64().unwrap()))
+        .unwrap();
+    let length = |e: &serde_json::Value| e["design"]["catenary_length_m"].as_f64().unwrap();
+    assert_eq!(length(best), length(cheapest));
+    assert!(best["cost"].as_f64().unwrap() >= cheapest["cost"].as_f64().unwrap() - 1e-12);
+    // the search names its resolution, `design.resolution_m`
+    assert_eq!(d["resolution"][0][1].as_f64(), Some(1.0), "{}", d["resolution"]);
     for f in [
-        "design_contour_50mm.svg",
-        "design_contour_50mm.png",
+        "design_search_50mm.svg",
+        "design_search_50mm.png",
         "design_history_50mm.csv",
     ] {
         assert!(out.join(f).is_file(), "{f}");
@@ -452,4 +459,43 @@ fn the_exact_preload_of_a_design_is_a_direct_sweep_of_the_shifted_design() {
         e.tension.as_ref().unwrap().constraints.iter().all(|c| c.passes)
     );
     assert!(e.cost > 0.0);
+}
+
+/// The design evaluations' faster path (docs/model.md eq. (50a)): the
+/// accelerating stages by the Magnus path with every load sharing one
+/// series (eq. (33f)), following only the all-orders worst case, against
+/// the full time-stepped sweep of every row at rtol 1e-10, on the
+/// reproduction study's governing criterion at a catenary length the
+/// search visits: within the stated 1.5e-6.
+#[test]
+fn the_design_evaluations_fast_path_is_within_its_stated_accuracy() {
+    use hoist::optimize::design::{Design, Space, apply};
+    use hoist::optimize::preload::ShiftedSweep;
+    let s = hoist::study::load(&common::study_path("p16-reproduction.toml")).unwrap();
+    let c = hoist::analysis::design::criterion_study(&s, &[])
+        .unwrap()
+        .revised([Revision::SweepLoadsKg(hoist::grid::uniform(0.0, 20000.0, 2500.0))])
+        .unwrap();
+    let d = Design {
+        catenary_length_m: 42.2,
+        ..Space::from_study(&s).baseline
+    };
+    let at = apply(&c, &d).unwrap();
+    let fast = ShiftedSweep::run(&at.revised([Revision::MagnusAcceleratingStages(true)]).unwrap(), 0.0)
+        .unwrap()
+        .worst(0.0)
+        .unwrap()
+        .unwrap();
+    let tight = at
+        .revised([Revision::Rtol(1e-10), Revision::MagnusAcceleratingStages(false)])
+        .unwrap();
+    let rows = hoist::sweep::load::run(&tight, true, &hoist::sweep::Silent);
+    let slow = rows
+        .iter()
+        .map(|r| r.max_abs_midspan_mm.unwrap())
+        .fold(f64::MIN, f64::max);
+    assert!(
+        (fast / slow - 1.0).abs() <= 1.5e-6,
+        "fast {fast} mm vs time-stepped {slow} mm"
+    );
 }

@@ -88,7 +88,7 @@ fn the_tolerance_escape_follows_from_the_linearity() {
     let w = winder_design::searches(&st, &hoist::progress::Silent).unwrap();
     assert_eq!(w.searches.len(), 1);
     let r = &w.searches[0].result;
-    assert_eq!(r.status, DesignStatus::Converged, "{:?}", r.binding_constraint);
+    assert_eq!(r.status, DesignStatus::Resolved, "{:?}", r.binding_constraint);
     let best = r.best.as_ref().unwrap();
     // To the integrator's tolerance (the memo runs at 1 mm and scales).
     let b = best.design.tolerance_mm.unwrap();
@@ -113,7 +113,10 @@ fn a_tolerance_that_passes_does_not_end_the_search() {
     let w = winder_design::searches(&st, &hoist::progress::Silent).unwrap();
     let r = &w.searches[0].result;
     assert_ne!(r.status, DesignStatus::AlreadyFeasible);
-    assert!(r.iterations > 0 && r.evaluations > 2, "{} iterations", r.iterations);
+    assert!(r.evaluations > 2, "{} evaluations", r.evaluations);
+    // 12 evaluations cannot refine 40 m of sheave distance to 0.05 m
+    assert_eq!(r.status, DesignStatus::EvaluationLimit);
+    assert!(r.evaluations <= 12);
     let best = r.best.as_ref().unwrap();
     assert!(best.cost <= 50.0 * 0.9 + 1e-9, "cost {}", best.cost);
     assert!(best.worst_mm.unwrap() <= 0.7 * y0);
@@ -171,7 +174,7 @@ fn a_moved_sheave_is_run_afresh() {
 #[test]
 fn the_fleet_angle_escape_is_the_distance_that_meets_the_limit() {
     let text = small_winder(
-        "sheave_distance_m = [40, 120]\nmax_evaluations = 40\ncontour_points = 3",
+        "sheave_distance_m = [40, 120]\nmax_evaluations = 400\ncontour_points = 3\nresolution_m = 0.25",
         &[
             ("head_ropes = 1 ", "drum_rope_width_m = 5.0\nhead_ropes = 1 "),
             ("distance_proportion_percent = 5 ", "distance_proportion_percent = 100 "),
@@ -193,7 +196,9 @@ fn the_fleet_angle_escape_is_the_distance_that_meets_the_limit() {
     let best = r.best.as_ref().expect("a feasible design");
     let d = best.design.sheave_distance_m.unwrap();
     assert!(d >= d_star - 1e-9, "D = {d} below the limit {d_star}");
-    assert!(d - d_star < 0.02 * (d_star - h), "D = {d} m, expected {d_star:.3} m");
+    // to the search's resolution, 0.25 m
+    assert!(d - d_star <= 0.25, "D = {d} m, expected {d_star:.3} m");
+    assert_eq!(r.status, DesignStatus::Resolved);
     // Cost w_D |ΔD| with w_D = 1.
     assert!((best.cost - (d - h)).abs() < 1e-9);
     let fa = best.fleet_angle.as_ref().unwrap();
@@ -205,7 +210,7 @@ fn the_fleet_angle_escape_is_the_distance_that_meets_the_limit() {
 #[test]
 fn a_violated_tension_criterion_makes_every_design_infeasible() {
     let text = small_winder(
-        "sheave_distance_m = [40, 70]\nmax_speed_m_per_s = [4, 5]\ncontour_points = 2\nmax_evaluations = 8",
+        "sheave_distance_m = [40, 70]\nmax_speed_m_per_s = [4, 5]\ncontour_points = 2\nmax_evaluations = 100\nresolution_m = 1\nspeed_resolution_m_per_s = 0.25",
         &[(
             "distance_proportion_percent = 5 ",
             "rope_minimum_breaking_force_n = 1e6\nrequired_safety_factor = 7.5\ndistance_proportion_percent = 5 ",
@@ -270,10 +275,16 @@ fn hoist_optimize_runs_a_drum_winder() {
         .iter()
         .any(|v| v["status"] == "fail");
     assert_eq!(run.status.code(), Some(i32::from(fails)));
-    for tag in ["_B3mm", "_B6mm"] {
+    for (k, tag) in ["_B3mm", "_B6mm"].iter().enumerate() {
         let csv = std::fs::read_to_string(out.join(format!("design_history{tag}.csv"))).unwrap();
-        assert!(csv.lines().count() > 9, "{tag}: {csv}");
-        assert!(out.join(format!("design_contour{tag}.svg")).exists());
+        // a design that passes as it stands is not searched: its history is
+        // the study's design alone
+        if searches[k]["result"]["status"] == "already_feasible" {
+            assert_eq!(csv.lines().count(), 2, "{tag}: {csv}");
+        } else {
+            assert!(csv.lines().count() > 9, "{tag}: {csv}");
+            assert!(out.join(format!("design_contour{tag}.svg")).exists());
+        }
     }
     let refused = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
         .args(["-q", "optimize"])

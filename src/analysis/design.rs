@@ -3,21 +3,18 @@
 //! bisection, then a scan on the load grid from one continued sweep, eq.
 //! (54c), and Brent refinement) and, with a
 //! catenary-length or speed range, the
-//! multi-variable design (contour grid, Nelder–Mead from its cheapest
-//! feasible point), each confirmed on the sweep's load grid. Results are
-//! values; `report` renders them.
+//! multi-variable design (the preload solved exactly at each catenary
+//! length and speed, those searched on a grid refined to a stated
+//! resolution: `super::design_search`), each confirmed on the sweep's load
+//! grid. Results are values; `report` renders them.
 
-use crate::error::{Error, Result};
-use crate::limits::TensionCheck;
-use crate::optimize::design::{self as dz, Design, DesignOutcome, DesignStatus, Evaluation, Space, Variable};
+use crate::error::Result;
+use crate::optimize::design::{self as dz, Design, DesignStatus, Evaluation, Space, Variable};
 use crate::optimize::preload::{self, PreloadStatus};
 use crate::progress::Progress;
 use crate::study::{CostWeights, Revision, Study};
 use std::collections::HashMap;
 use std::sync::Mutex;
-
-/// Largest coarse preload grid (each point is a full load sweep).
-pub const MAX_PRELOAD_POINTS: usize = 1000;
 
 /// The study whose load sweep is the amplitude criterion of the searches:
 /// with `orders` empty, the governing criterion's cases (the sweep's
@@ -79,170 +76,11 @@ pub fn operating_study(base: &Study) -> Result<Study> {
     base.derived([Revision::SweepLoadsKg(loads)])
 }
 
-/// The coarse preload scan [kg].
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct PreloadSettings {
-    /// Bounds of the added preload.
-    pub range: (f64, f64),
-    /// Coarse step.
-    pub step: f64,
-    /// Resolution of the refinement.
-    pub tol: f64,
-}
-
-impl PreloadSettings {
-    /// Checked settings: step and resolution > 0, at most
-    /// [`MAX_PRELOAD_POINTS`] coarse points. `option` names the command-line
-    /// flag (or study key) in the error.
-    pub fn new(range: (f64, f64), step: f64, tol: f64, option: &str) -> Result<Self> {
-        if !(step > 0.0 && tol > 0.0) {
-            return Err(Error::Usage {
-                option: format!("{option} / the refinement resolution"),
-                value: format!("{step} / {tol}"),
-                allowed: "must be > 0".into(),
-            });
-        }
-        let points = (range.1 - range.0) / step;
-        if points > MAX_PRELOAD_POINTS as f64 {
-            return Err(Error::Usage {
-                option: option.into(),
-                value: format!("{step} (with a preload range of {} – {} kg)", range.0, range.1),
-                allowed: format!(
-                    "the coarse scan would need {:.0} load sweeps; at most {MAX_PRELOAD_POINTS}: give a larger step (the refinement resolves to the given resolution)",
-                    points.ceil() + 1.0
-                ),
-            });
-        }
-        Ok(PreloadSettings { range, step, tol })
-    }
-}
-
-/// One evaluated preload.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct PreloadPoint {
-    /// Added preload on both conveyances Δp [kg].
-    pub added_preload_kg: f64,
-    /// Worst-case catenary amplitude over the criterion's load sweep at that preload [mm].
-    pub worst_case_mm: f64,
-}
-
-/// The preload search at one threshold.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct PreloadResult {
-    /// Amplitude threshold Y_thr of this search [mm].
-    pub threshold_mm: f64,
-    /// Wobble orders of the amplitude criterion, each alone.
-    pub orders: Vec<u32>,
-    /// The criterion also runs all orders together.
-    pub combined: bool,
-    /// Wobble amplitude of every criterion order [mm] (the study's largest).
-    pub amplitude_mm: f64,
-    /// Bounds of the added preload searched [kg].
-    pub bounds_kg: [f64; 2],
-    /// The outcome over every criterion.
-    pub status: PreloadStatus,
-    /// The outcome of the amplitude criterion alone (None: not evaluated,
-    /// because no preload within the bounds passes the slip criteria).
-    pub amplitude_status: Option<PreloadStatus>,
-    /// The constraint that decides an infeasible outcome.
-    pub binding_constraint: Option<String>,
-    /// Smallest added preload Δp at which the slip and amplitude criteria hold [kg] (None if
-    /// none within the bounds does); `status` says whether the other tension criteria hold there.
-    pub added_preload_kg: Option<f64>,
-    /// Worst-case amplitude at `added_preload_kg` [mm].
-    pub worst_case_mm: Option<f64>,
-    /// Threshold − worst case at `added_preload_kg` [mm].
-    pub amplitude_margin_mm: Option<f64>,
-    /// Maximum quasistatic tension of the heaviest head rope without added preload [kN]
-    /// (docs/model.md eq. (6)).
-    pub max_rope_tension_kn_before: f64,
-    /// The same at `added_preload_kg` [kN].
-    pub max_rope_tension_kn_after: Option<f64>,
-    /// The rope-tension check without added preload.
-    pub tension_before: TensionCheck,
-    /// The rope-tension check at `added_preload_kg`.
-    pub tension_after: Option<TensionCheck>,
-    /// Preloads evaluated (the points of `curve`).
-    pub evaluations: usize,
-    /// The step of the scan [kg]: the load step when every scan point is
-    /// the load sweep shifted by the preload (`load_shift`), else the
-    /// coarse step with a sweep per point.
-    pub scan_step_kg: f64,
-    /// Whether the scan points come from one continued sweep (eq. (54c)).
-    pub load_shift: bool,
-    /// Wall time of the search [s].
-    pub wall_s: f64,
-    /// (preload [kg], worst case [mm]) sorted by preload.
-    pub curve: Vec<(f64, f64)>,
-    /// The tension check at each point of `curve` (in the curve's CSV, not
-    /// in the JSON: one full check per point of a load-step scan would
-    /// swell it to megabytes).
-    #[serde(skip)]
-    pub curve_tensions: Vec<TensionCheck>,
-    /// The evaluations in the order they were made.
-    pub history: Vec<PreloadPoint>,
-}
-
-/// The contour grid of the multi-variable design.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct ContourGrid {
-    /// Grid points per axis (`design.contour_points`).
-    pub points_per_axis: usize,
-    /// The two variables on the axes (None with fewer than two variables).
-    pub axes: Option<[Variable; 2]>,
-    /// Values of the first axis variable, in its unit (`Variable::label`).
-    pub x: Vec<f64>,
-    /// Values of the second axis variable, in its unit.
-    pub y: Vec<f64>,
-    /// Worst case [mm] at (x[i], y[j]) (NaN: the design could not run).
-    pub worst_mm: Vec<Vec<f64>>,
-    /// The study's design on the two axes.
-    pub baseline: Option<[f64; 2]>,
-    /// The other variables of the search, held at the study's values on
-    /// the grid (the map is a slice through them).
-    pub others_at_baseline: Vec<(Variable, f64)>,
-}
-
-/// The chosen design checked on the sweep's finer load grid.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Confirmation {
-    /// Load step of the sweep's load grid [kg] (None with a single load).
-    pub load_step_kg: Option<f64>,
-    /// Worst case of the chosen design on that grid [mm] (None if it could not run).
-    pub worst_case_mm: Option<f64>,
-    /// Why the chosen design could not run on that grid.
-    pub error: Option<String>,
-    /// The worst case on that grid is at most the threshold.
-    pub within_threshold: bool,
-}
-
-/// The multi-variable design at one threshold.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct DesignResult {
-    /// Amplitude threshold Y_thr of this search [mm].
-    pub threshold_mm: f64,
-    /// What the optimiser concluded.
-    pub status: DesignStatus,
-    /// The cheapest design evaluated feasible (None if none is).
-    pub best: Option<Evaluation>,
-    /// The constraint that binds at the least-violating design when none is feasible.
-    pub binding_constraint: Option<String>,
-    /// Nelder–Mead iterations.
-    pub iterations: u64,
-    /// Designs evaluated, the contour grid included.
-    pub evaluations: usize,
-    /// The grid of the first two variables: the search's start and the contour chart.
-    pub contour_grid: ContourGrid,
-    /// Every evaluation in order (the grid first).
-    pub history: Vec<Evaluation>,
-    /// The optimiser's evaluations after the grid, on the contour axes.
-    pub path: Vec<(f64, f64)>,
-    /// The chosen design on the sweep's finer load grid (None without a chosen design, and for a
-    /// drum winder).
-    pub confirmation: Option<Confirmation>,
-    /// Wall time of the search [s].
-    pub wall_s: f64,
-}
+pub use super::design_search::{Confirmation, ContourGrid, DesignResult};
+use super::preload_search::PreloadRun;
+pub use super::preload_search::{
+    MAX_PRELOAD_POINTS, PreloadPoint, PreloadResult, PreloadSettings, smallest_passing_preload,
+};
 
 /// What the design searches of a study produced.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -276,185 +114,6 @@ impl DesignSearches {
     }
 }
 
-/// The preload search of one criterion study; worst cases are shared
-/// between thresholds.
-struct PreloadRun<'a> {
-    study: &'a Study,
-    settings: PreloadSettings,
-    memo: Mutex<HashMap<u64, f64>>,
-    /// The worst case at every multiple of the load step, from one sweep
-    /// (docs/model.md eq. (54c)), run by the first search that needs it;
-    /// None when the load grid is not uniform.
-    shifted: std::sync::OnceLock<Option<preload::ShiftedSweep>>,
-}
-
-impl PreloadRun<'_> {
-    fn worst(&self, p: f64) -> Result<f64> {
-        if let Some(w) = self.shifted.get().and_then(Option::as_ref).and_then(|s| s.worst(p)) {
-            return w;
-        }
-        if let Some(w) = self.memo.lock().ok().and_then(|m| m.get(&p.to_bits()).copied()) {
-            return Ok(w);
-        }
-        let w = preload::worst_case(self.study, p)?;
-        if let Ok(mut m) = self.memo.lock() {
-            m.insert(p.to_bits(), w);
-        }
-        Ok(w)
-    }
-
-    /// Search at one threshold [mm].
-    fn run(&self, thr: f64, progress: &dyn Progress) -> Result<PreloadResult> {
-        let (lo, hi) = self.settings.range;
-        let check = |p: f64| crate::limits::check(self.study, p);
-        let started = std::time::Instant::now();
-        // 1. The slip factors rise with the preload: the smallest preload at
-        //    which they hold bounds the search from below (no simulation).
-        let Some(p0) = smallest_passing_preload(self.study, lo, hi, self.settings.tol) else {
-            let c = check(hi);
-            let v = c.constraints.iter().find(|k| k.improves_with_preload && !k.passes);
-            return Ok(self.infeasible(thr, v.map(|k| binding_text(k, hi)), started));
-        };
-        // 2. The amplitude from there on.
-        //    With the continued sweep every multiple of the load step is
-        //    free, so the scan runs on the load grid itself; otherwise on
-        //    the coarse step, a sweep per point.
-        self.shifted
-            .get_or_init(|| preload::ShiftedSweep::run(self.study, self.settings.range.1));
-        let (scan_step, load_shift) = self.scan_step();
-        let mut grid = vec![p0];
-        grid.extend(crate::grid::covering(lo, hi, scan_step).into_iter().filter(|&g| g > p0));
-        let mut out = preload::search(&grid, thr, self.settings.tol, &|p| self.worst(p), progress)?;
-        if p0 > lo && out.status == PreloadStatus::AlreadyFeasible {
-            out.status = PreloadStatus::Converged;
-        }
-        let wall = started.elapsed().as_secs_f64();
-        // 3. The other tension criteria get worse with the preload: if the
-        //    smallest passing preload breaks one, every larger one does too.
-        let at = out.preload_kg.map(check);
-        let violated = at.as_ref().and_then(|c| c.violated().cloned());
-        let status = match (&out.status, &violated) {
-            (_, Some(_)) => PreloadStatus::InfeasibleWithinBounds,
-            (s, None) => *s,
-        };
-        let binding = match (&violated, out.status) {
-            (Some(c), _) => Some(binding_text(c, out.preload_kg.unwrap_or(0.0))),
-            (None, PreloadStatus::InfeasibleWithinBounds) => Some(format!(
-                "amplitude: worst {:.2} mm > {thr} mm at every preload up to {hi} kg",
-                out.curve.iter().map(|c| c.1).fold(f64::INFINITY, f64::min)
-            )),
-            _ => None,
-        };
-        let before = check(0.0);
-        Ok(PreloadResult {
-            threshold_mm: thr,
-            orders: self.study.sweep.orders.clone(),
-            combined: self.study.sweep.combined,
-            amplitude_mm: self.study.sweep.amplitudes[0] * 1e3,
-            bounds_kg: [lo, hi],
-            status,
-            amplitude_status: Some(out.status),
-            binding_constraint: binding,
-            added_preload_kg: out.preload_kg,
-            worst_case_mm: out.worst_mm,
-            amplitude_margin_mm: out.margin_mm,
-            max_rope_tension_kn_before: before.max_rope_tension_n / 1e3,
-            max_rope_tension_kn_after: at.as_ref().map(|c| c.max_rope_tension_n / 1e3),
-            tension_before: before,
-            tension_after: at,
-            evaluations: out.curve.len(),
-            scan_step_kg: scan_step,
-            load_shift,
-            wall_s: wall,
-            curve_tensions: out.curve.iter().map(|&(p, _)| check(p)).collect(),
-            curve: out.curve,
-            history: out
-                .history
-                .iter()
-                .map(|&(p, w)| PreloadPoint {
-                    added_preload_kg: p,
-                    worst_case_mm: w,
-                })
-                .collect(),
-        })
-    }
-}
-
-impl PreloadRun<'_> {
-    /// The step [kg] of the preload scan: the load step when the continued
-    /// sweep gives every multiple of it, else the coarse step.
-    /// Whether it reads the continued sweep.
-    fn scan_step(&self) -> (f64, bool) {
-        match self.shifted.get().and_then(Option::as_ref) {
-            Some(s) if s.worst(self.settings.range.0).is_some() => (s.step_kg, true),
-            _ => (self.settings.step, false),
-        }
-    }
-
-    /// The result when no preload within the bounds passes a criterion that
-    /// improves with preload (no amplitude run needed).
-    fn infeasible(&self, thr: f64, binding: Option<String>, started: std::time::Instant) -> PreloadResult {
-        let before = crate::limits::check(self.study, 0.0);
-        PreloadResult {
-            threshold_mm: thr,
-            orders: self.study.sweep.orders.clone(),
-            combined: self.study.sweep.combined,
-            amplitude_mm: self.study.sweep.amplitudes[0] * 1e3,
-            bounds_kg: [self.settings.range.0, self.settings.range.1],
-            status: PreloadStatus::InfeasibleWithinBounds,
-            amplitude_status: None,
-            binding_constraint: binding,
-            added_preload_kg: None,
-            worst_case_mm: None,
-            amplitude_margin_mm: None,
-            max_rope_tension_kn_before: before.max_rope_tension_n / 1e3,
-            max_rope_tension_kn_after: None,
-            tension_before: before,
-            tension_after: None,
-            evaluations: 0,
-            scan_step_kg: self.settings.step,
-            load_shift: false,
-            wall_s: started.elapsed().as_secs_f64(),
-            curve: Vec::new(),
-            curve_tensions: Vec::new(),
-            history: Vec::new(),
-        }
-    }
-}
-
-/// "name: value vs limit limit unit at +p kg".
-fn binding_text(c: &crate::limits::Constraint, preload: f64) -> String {
-    format!(
-        "{}: {:.3} vs limit {:.3} {} at +{} kg",
-        c.name, c.value, c.limit, c.unit, preload
-    )
-}
-
-/// The smallest preload in [lo, hi] (to `tol` kg) at which every criterion
-/// that improves with preload holds (the slip factors); None if even `hi`
-/// fails. Bisection: those criteria are monotonic in the preload.
-pub fn smallest_passing_preload(study: &Study, lo: f64, hi: f64, tol: f64) -> Option<f64> {
-    let ok = |p: f64| {
-        crate::limits::check(study, p)
-            .constraints
-            .iter()
-            .filter(|c| c.improves_with_preload)
-            .all(|c| c.passes)
-    };
-    if ok(lo) {
-        return Some(lo);
-    }
-    if !ok(hi) {
-        return None;
-    }
-    let (mut a, mut b) = (lo, hi);
-    while b - a > tol {
-        let m = 0.5 * (a + b);
-        if ok(m) { b = m } else { a = m }
-    }
-    Some(b)
-}
-
 /// A design at the catenary length and speed of `d` (its preload replaced)
 /// with the cheapest added preload in `range` [kg] that keeps the criterion
 /// of `ds` under `threshold_mm`: a preload is a shift of the load
@@ -474,23 +133,54 @@ pub fn exact_preload_evaluation(
     range: (f64, f64),
     d: Design,
 ) -> (Evaluation, Option<f64>) {
-    let at = Design {
+    let run = |st: &Study, to: f64| {
+        preload::ShiftedSweep::run(st, to)
+            .map(std::sync::Arc::new)
+            .ok_or_else(|| {
+                "the design's load grid is not uniform: the preload cannot be read as a shift of the load".to_string()
+            })
+    };
+    let settings = PreloadSettings {
+        range,
+        step: ds.design.preload_step,
+        tol: ds.design.preload_tolerance,
+    };
+    exact_preload_with(ds, weights, base, threshold_mm, settings, None, d, &run)
+}
+
+/// The continued sweep of a design at zero added preload up to a preload
+/// [kg] (or why there is none).
+type ShiftedOf<'a> =
+    dyn Fn(&Study, f64) -> std::result::Result<std::sync::Arc<preload::ShiftedSweep>, String> + Sync + 'a;
+
+/// [`exact_preload_evaluation`] within `settings.range`, the continued
+/// sweep of each design from `shifted` (a memo shares it between
+/// thresholds); `cap` [kg], below the range's top, ends the scan early: a
+/// design that needs more is dearer than the study's own design with its
+/// cheapest preload, and is reported as not passing up to it. Without a
+/// continued sweep (a single load, random-phase samples) the preload search
+/// runs on the design's own sweeps (coarse step, then refined).
+#[allow(clippy::too_many_arguments)]
+fn exact_preload_with(
+    ds: &Study,
+    weights: &CostWeights,
+    base: &Design,
+    threshold_mm: f64,
+    settings: PreloadSettings,
+    cap: Option<f64>,
+    d: Design,
+    shifted: &ShiftedOf,
+) -> (Evaluation, Option<f64>) {
+    let range = (settings.range.0, cap.unwrap_or(settings.range.1).min(settings.range.1));
+    let at0 = Design {
         added_preload_kg: 0.0,
         ..d
     };
-    let fail = |e: String| (Evaluation::not_evaluated(weights, base, at, e), None);
-    let st = match dz::apply(ds, &at) {
+    let fail = |e: String| (Evaluation::not_evaluated(weights, base, at0, e), None);
+    let st = match dz::apply(ds, &at0) {
         Ok(s) => s,
         Err(e) => return fail(e.to_string()),
     };
-    let Some(shifted) = preload::ShiftedSweep::run(&st, range.1) else {
-        return fail("the design's load grid is not uniform: the preload cannot be read as a shift of the load".into());
-    };
-    let h = shifted.step_kg;
-    // The slip factors' bound, then every multiple of the step above it.
-    let from = smallest_passing_preload(&st, range.0, range.1, 0.5 * h).unwrap_or(range.1);
-    let first = (from / h - 1e-9).ceil().max(0.0) as usize;
-    let last = (range.1 / h + 1e-9).floor() as usize;
     let at = |p: f64, w: f64| {
         dz::evaluate(
             ds,
@@ -504,6 +194,25 @@ pub fn exact_preload_evaluation(
             },
         )
     };
+    let shifted = match shifted(&st, range.1) {
+        Ok(s) => s,
+        Err(_) => {
+            // No continued sweep: the preload search on the design's own sweeps.
+            let run = PreloadRun::new(&st, PreloadSettings { range, ..settings });
+            return match run.run(threshold_mm, &crate::progress::Silent) {
+                Ok(r) => match (r.added_preload_kg, r.worst_case_mm) {
+                    (Some(p), Some(w)) => (at(p, w), (w <= threshold_mm).then_some(p)),
+                    _ => fail(r.binding_constraint.unwrap_or_else(|| "no preload passes".into())),
+                },
+                Err(e) => fail(e.to_string()),
+            };
+        }
+    };
+    let h = shifted.step_kg;
+    // The slip factors' bound, then every multiple of the step above it.
+    let from = smallest_passing_preload(&st, range.0, range.1, 0.5 * h).unwrap_or(range.1);
+    let first = (from / h - 1e-9).ceil().max(0.0) as usize;
+    let last = (range.1 / h + 1e-9).floor() as usize;
     let mut least: Option<(f64, f64)> = None;
     for k in first..=last.max(first) {
         let p = k as f64 * h;
@@ -520,60 +229,90 @@ pub fn exact_preload_evaluation(
         }
     }
     match least {
-        Some((p, w)) => (at(p, w), None),
+        Some((p, w)) => {
+            let mut e = at(p, w);
+            e.binding = Some(format!(
+                "amplitude: worst > {} mm at every added preload up to {} kg (least {w:.2} mm at +{p} kg){}",
+                crate::output::num(threshold_mm),
+                crate::output::num(range.1),
+                if range.1 < settings.range.1 {
+                    "; a larger preload costs more than the study's design with its own cheapest preload"
+                } else {
+                    ""
+                }
+            ));
+            (e, None)
+        }
         None => fail(format!("no preload up to {} kg keeps the slip factors", range.1)),
     }
 }
 
-/// The multi-variable design at one threshold [mm].
-pub(crate) fn design_run(
-    space: &Space,
-    spec: &crate::study::DesignSpec,
-    thr: f64,
-    eval: &(dyn Fn(Design) -> Evaluation + Sync),
-) -> DesignResult {
-    let started = std::time::Instant::now();
-    let n = spec.contour_points;
-    let vars = &space.variables;
-    let (xs, ys, grid, axes) = if vars.len() >= 2 {
-        let axes = (vars[0].0, vars[1].0);
-        let (xs, ys, g) = dz::grid(space, axes, (vars[0].1, vars[1].1), n, eval);
-        (xs, ys, g, Some(axes))
-    } else {
-        (vec![], vec![], vec![], None)
+/// The memo of continued sweeps, one per catenary length and speed.
+type ShiftedMemo = Mutex<HashMap<[u64; 2], std::result::Result<std::sync::Arc<preload::ShiftedSweep>, String>>>;
+
+/// The chosen design checked on `fine`, the operating load grid at the
+/// sweep's step: with the preload solved (`preload` its settings), the preload
+/// re-solved there to `design.preload_tolerance_kg` at the design's
+/// catenary length and speed; else its worst case there.
+fn confirm(fine: &Study, thr: f64, settings: Option<PreloadSettings>, b: &Evaluation) -> Confirmation {
+    let load_step_kg = fine.sweep.loads.get(1).map(|l| l - fine.sweep.loads[0]);
+    let unconfirmed = |e: String| Confirmation {
+        load_step_kg,
+        worst_case_mm: None,
+        added_preload_kg: None,
+        error: Some(e),
+        within_threshold: false,
     };
-    let seeds: Vec<Evaluation> = grid.iter().flatten().cloned().collect();
-    let out: DesignOutcome = crate::optimize::simplex::minimise(space, &spec.cost, &seeds, spec.max_evaluations, eval);
-    let path: Vec<(f64, f64)> = match axes {
-        Some((ax, ay)) => out.history[seeds.len().min(out.history.len())..]
-            .iter()
-            .map(|e| (ax.get(&e.design), ay.get(&e.design)))
-            .collect(),
-        None => Vec::new(),
+    let Some(settings) = settings else {
+        let w = dz::apply(fine, &b.design).and_then(|st| preload::worst_case(&st, 0.0));
+        return Confirmation {
+            load_step_kg,
+            worst_case_mm: w.as_ref().ok().copied(),
+            added_preload_kg: None,
+            error: w.as_ref().err().map(|e| e.to_string()),
+            within_threshold: w.as_ref().is_ok_and(|w| *w <= thr),
+        };
     };
-    DesignResult {
-        threshold_mm: thr,
-        status: out.status,
-        binding_constraint: out.binding,
-        iterations: out.iterations,
-        evaluations: out.history.len(),
-        contour_grid: ContourGrid {
-            points_per_axis: n,
-            axes: axes.map(|(a, b)| [a, b]),
-            worst_mm: grid
-                .iter()
-                .map(|col| col.iter().map(|e| e.worst_mm.unwrap_or(f64::NAN)).collect())
-                .collect(),
-            x: xs,
-            y: ys,
-            baseline: axes.map(|(ax, ay)| [ax.get(&space.baseline), ay.get(&space.baseline)]),
-            others_at_baseline: vars.iter().skip(2).map(|(v, _)| (*v, v.get(&space.baseline))).collect(),
+    let at = Design {
+        added_preload_kg: 0.0,
+        ..b.design
+    };
+    let st = match dz::apply(fine, &at) {
+        Ok(s) => s,
+        Err(e) => return unconfirmed(e.to_string()),
+    };
+    // No preload needed on the design's grid: one sweep on the fine grid
+    // decides whether none is needed there either.
+    let range = settings.range;
+    if b.design.added_preload_kg <= range.0 {
+        let w = preload::worst_case(&st, range.0);
+        if let Ok(w) = w
+            && w <= thr
+        {
+            return Confirmation {
+                load_step_kg,
+                worst_case_mm: Some(w),
+                added_preload_kg: Some(range.0),
+                error: None,
+                within_threshold: true,
+            };
+        }
+    }
+    let run = PreloadRun::new(&st, settings);
+    match run.run(thr, &crate::progress::Silent) {
+        Ok(p) if p.status != PreloadStatus::InfeasibleWithinBounds => Confirmation {
+            load_step_kg,
+            worst_case_mm: p.worst_case_mm,
+            added_preload_kg: p.added_preload_kg,
+            error: None,
+            within_threshold: p.worst_case_mm.is_some_and(|w| w <= thr),
         },
-        best: out.best,
-        history: out.history,
-        path,
-        confirmation: None,
-        wall_s: started.elapsed().as_secs_f64(),
+        Ok(p) => unconfirmed(format!(
+            "no added preload up to {} kg passes on the sweep's load grid{}",
+            crate::output::num(range.1),
+            p.binding_constraint.map(|b| format!(" ({b})")).unwrap_or_default()
+        )),
+        Err(e) => unconfirmed(e.to_string()),
     }
 }
 
@@ -597,12 +336,7 @@ pub fn searches(
     let mut preload_results = Vec::new();
     if let Some(settings) = preload {
         let eval_study = criterion_study(fine, crit_orders)?;
-        let search = PreloadRun {
-            study: &eval_study,
-            settings,
-            memo: Default::default(),
-            shifted: Default::default(),
-        };
+        let search = PreloadRun::new(&eval_study, settings);
         for &thr in thresholds {
             progress.note(&format!("preload search at {} mm", crate::output::num(thr)));
             preload_results.push(search.run(thr, progress)?);
@@ -613,51 +347,101 @@ pub fn searches(
     let mut design_results = Vec::new();
     let multi = space.variables.iter().any(|v| v.0 != Variable::AddedPreload);
     if multi && run_design {
+        // The design's load grid: `design.load_step_kg`, shortened so that
+        // it divides the payload range (a uniform grid, which the preload
+        // as a shift of the load needs). The evaluations run the
+        // accelerating and decelerating stages by the Magnus path, every
+        // load of a design sharing one series (eqs. (33e)-(33f)); the
+        // chosen design is confirmed on the study's own solver.
         let (lo, hi) = base.payload_range;
-        let ds = criterion_study(base, crit_orders)?.derived([Revision::SweepLoadsKg(crate::grid::covering(
-            lo,
-            hi,
-            spec.load_step,
-        ))])?;
-        type Memo = Mutex<HashMap<[u64; 3], std::result::Result<f64, String>>>;
-        let memo: Memo = Default::default();
-        let worst = |st: &Study| -> Result<f64> {
-            let key = [
-                st.ropes.conveyance_mass.to_bits(),
-                st.catenary_length.to_bits(),
-                st.profile.max_speed.to_bits(),
-            ];
-            if let Some(r) = memo.lock().ok().and_then(|m| m.get(&key).cloned()) {
-                return r.map_err(|reason| Error::Simulation { time_s: None, reason });
+        let loads = if hi > lo {
+            crate::grid::linspace(lo, hi, ((hi - lo) / spec.load_step - 1e-9).ceil().max(1.0) as usize + 1)
+        } else {
+            vec![lo]
+        };
+        let ds = criterion_study(base, crit_orders)?
+            .derived([Revision::SweepLoadsKg(loads), Revision::MagnusAcceleratingStages(true)])?;
+        let fine = criterion_study(fine, crit_orders)?;
+        // The preload is solved exactly at each design, not searched.
+        let preload = space
+            .variables
+            .iter()
+            .find(|v| v.0 == Variable::AddedPreload)
+            .map(|v| PreloadSettings {
+                range: v.1,
+                step: spec.preload_step,
+                tol: spec.preload_tolerance,
+            });
+        let mut searched = space.clone();
+        searched.variables.retain(|v| v.0 != Variable::AddedPreload);
+        let memo: ShiftedMemo = Default::default();
+        let shifted = |st: &Study, to: f64| {
+            let key = [st.catenary_length.to_bits(), st.profile.max_speed.to_bits()];
+            if let Some(r) = memo.lock().ok().and_then(|m| m.get(&key).cloned())
+                && r.as_ref().map_or(true, |s| s.reach_kg() + 1e-9 >= to)
+            {
+                return r;
             }
-            let r = preload::worst_case(st, 0.0);
+            let r = preload::ShiftedSweep::run(st, to)
+                .map(std::sync::Arc::new)
+                .ok_or_else(|| "the design's load grid is not uniform".to_string());
             if let Ok(mut m) = memo.lock() {
-                m.insert(key, r.as_ref().map(|w| *w).map_err(|e| e.to_string()));
+                m.insert(key, r.clone());
             }
             r
         };
-        let fine = criterion_study(fine, crit_orders)?;
-        let n = spec.contour_points;
-        progress.start(
-            (thresholds.len() * spec.max_evaluations + n * n) as u64,
-            "design evaluations",
-        );
+        let worst = |st: &Study| -> Result<f64> {
+            match shifted(st, 0.0).ok().and_then(|s| s.worst(0.0)) {
+                Some(w) => w,
+                None => preload::worst_case(st, 0.0),
+            }
+        };
+        let is_baseline = |d: &Design| {
+            d.catenary_length_m == space.baseline.catenary_length_m
+                && d.max_speed_m_per_s == space.baseline.max_speed_m_per_s
+        };
+        let exact = |thr: f64, cap: Option<f64>, d: Design, p: PreloadSettings| {
+            exact_preload_with(&ds, &spec.cost, &space.baseline, thr, p, cap, d, &shifted)
+        };
+        // The study's own design over the whole preload range at every
+        // threshold: a design that needs more than the largest of its
+        // cheapest preloads costs more than it (eq. (49)), so that preload
+        // ends the other designs' scans.
+        let cap = preload.and_then(|p| {
+            let own: Vec<Option<f64>> = thresholds
+                .iter()
+                .map(|&thr| exact(thr, None, space.baseline, p).1)
+                .collect();
+            (spec.cost.per_tonne_preload > 0.0 && own.iter().all(Option::is_some))
+                .then(|| own.into_iter().flatten().fold(p.range.0, f64::max))
+        });
+        progress.start((thresholds.len() * spec.max_evaluations) as u64, "design evaluations");
         for &thr in thresholds {
             let eval = |d: Design| {
-                let e = dz::evaluate(&ds, &spec.cost, &space.baseline, thr, &worst, d);
+                let e = match preload {
+                    Some(p) => exact(thr, if is_baseline(&d) { None } else { cap }, d, p).0,
+                    None => dz::evaluate(&ds, &spec.cost, &space.baseline, thr, &worst, d),
+                };
                 progress.advance();
                 e
             };
-            let mut r = design_run(&space, spec, thr, &eval);
-            // Confirm the chosen design on the fine load grid of the study's sweep.
-            if let Some(best) = &r.best {
-                let confirmed = dz::apply(&fine, &best.design).and_then(|st| preload::worst_case(&st, 0.0));
-                r.confirmation = Some(Confirmation {
-                    load_step_kg: fine.sweep.loads.get(1).map(|l| l - fine.sweep.loads[0]),
-                    worst_case_mm: confirmed.as_ref().ok().copied(),
-                    error: confirmed.as_ref().err().map(|e| e.to_string()),
-                    within_threshold: confirmed.as_ref().is_ok_and(|w| *w <= thr),
-                });
+            let mut r = super::design_search::design_run(&searched, spec, thr, &eval);
+            r.confirmation = r.best.as_ref().map(|b| confirm(&fine, thr, preload, b));
+            // The preload re-solved on the sweep's grid is the answer.
+            if let (Some(b), Some(c)) = (&mut r.best, &r.confirmation)
+                && let (Some(p), Some(w)) = (c.added_preload_kg, c.worst_case_mm)
+            {
+                *b = dz::evaluate(
+                    &fine,
+                    &spec.cost,
+                    &space.baseline,
+                    thr,
+                    &|_| Ok(w),
+                    Design {
+                        added_preload_kg: p,
+                        ..b.design
+                    },
+                );
             }
             design_results.push(r);
         }

@@ -23,9 +23,11 @@
 pub mod convergence;
 pub mod criterion;
 pub mod design;
+pub mod design_search;
 pub mod friction;
 pub mod labels;
 pub mod optimize;
+pub mod preload_search;
 pub mod recommend;
 pub mod remedy;
 pub mod simulate;
@@ -247,18 +249,17 @@ pub fn status_text(status: &impl serde::Serialize) -> String {
         .unwrap_or_default()
 }
 
-/// A search's evaluations in words: "148 evaluations (81 on the 9 × 9
-/// grid, 67 by the search)".
+/// A search's evaluations in words: "107 evaluations (the study's design,
+/// a grid of 9 and 6 refinement rounds)".
 pub fn evaluations_text(d: &design::DesignResult) -> String {
-    let grid: usize = d.contour_grid.worst_mm.iter().map(Vec::len).sum();
-    if grid == 0 {
+    let n = d.contour_grid.points_per_axis;
+    let grid: usize = (0..d.resolution.len()).map(|i| if i < 2 { n } else { 3 }).product();
+    if d.resolution.is_empty() || d.evaluations <= 1 {
         return format!("{} evaluations", d.evaluations);
     }
-    let n = d.contour_grid.points_per_axis;
     format!(
-        "{} evaluations ({grid} on the {n} × {n} grid, {} by the search)",
-        d.evaluations,
-        d.evaluations.saturating_sub(grid)
+        "{} evaluations (the study's design, a grid of {grid} and {} refinement rounds)",
+        d.evaluations, d.rounds
     )
 }
 

@@ -176,9 +176,14 @@ fn at_threshold(s: &DesignSearches, t: f64) -> Recommendation {
         && confirmed(d)
     {
         let status = match d.status {
-            DesignStatus::IterationLimit => {
-                "design search stopped at its iteration limit: a cheaper design may exist".to_string()
+            DesignStatus::EvaluationLimit => {
+                "design search stopped at its evaluation budget (`design.max_evaluations`): a cheaper design may exist"
+                    .to_string()
             }
+            DesignStatus::Resolved => format!(
+                "cheapest design of the search refined to {}",
+                super::design_search::resolution_text(&d.resolution)
+            ),
             other => format!("design search {}", status_text(&other)),
         };
         options.push((
@@ -186,8 +191,15 @@ fn at_threshold(s: &DesignSearches, t: f64) -> Recommendation {
             b.design,
             d.confirmation.as_ref().and_then(|c| c.worst_case_mm).or(b.worst_mm),
             format!(
-                "preload +{:.0} kg, L_c = {:.2} m, v = {:.2} m/s (cost J = {:.3})",
-                b.design.added_preload_kg, b.design.catenary_length_m, b.design.max_speed_m_per_s, b.cost
+                "{}, L_c = {:.2} m, v = {:.2} m/s (cost J = {:.3})",
+                if b.design.added_preload_kg > 0.0 {
+                    format!("preload +{:.0} kg", b.design.added_preload_kg)
+                } else {
+                    "no added preload".to_string()
+                },
+                b.design.catenary_length_m,
+                b.design.max_speed_m_per_s,
+                b.cost
             ),
             status,
         ));

@@ -55,8 +55,6 @@ struct Key {
 /// The criterion of the drum-winder design with its memo of span runs.
 pub struct Criterion {
     memo: Mutex<HashMap<Key, std::result::Result<f64, String>>>,
-    /// Span runs made so far.
-    runs: Mutex<usize>,
 }
 
 impl Default for Criterion {
@@ -130,13 +128,13 @@ impl Criterion {
     pub fn new() -> Self {
         Criterion {
             memo: Mutex::new(HashMap::new()),
-            runs: Mutex::new(0),
         }
     }
 
-    /// Span runs made so far.
+    /// Distinct span runs made so far (two designs evaluated at once can
+    /// both make a run they share; it counts once).
     pub fn runs(&self) -> usize {
-        self.runs.lock().map(|r| *r).unwrap_or(0)
+        self.memo.lock().map(|m| m.len()).unwrap_or(0)
     }
 
     /// Make, in one parallel batch, every span run the studies need that
@@ -161,9 +159,6 @@ impl Criterion {
             .into_par_iter()
             .map(|(k, s, span, d)| (k, run_one(s, span, d).map_err(|e| e.to_string())))
             .collect();
-        if let Ok(mut r) = self.runs.lock() {
-            *r += done.len();
-        }
         if let Ok(mut memo) = self.memo.lock() {
             memo.extend(done);
         }
@@ -233,7 +228,7 @@ pub struct WinderSearch {
     /// Which spans exceed the threshold at the baseline, and which
     /// variables can act on them.
     pub levers: String,
-    /// The search: the contour grid, then Nelder–Mead from its best point.
+    /// The search: the grid refined to the stated resolution (`super::design_search`).
     pub result: DesignResult,
     /// The chosen design checked again at its neighbours.
     pub neighbourhood: Option<Neighbourhood>,
@@ -305,7 +300,7 @@ pub struct WinderDesign {
     /// One search per `design.wobble_amplitudes_mm`, or one with the tolerance a variable or at
     /// the study's amplitudes.
     pub searches: Vec<WinderSearch>,
-    /// Span runs made.
+    /// Distinct span runs made.
     pub span_runs: usize,
     /// Wall time of the design searches [s].
     pub wall_s: f64,
@@ -452,9 +447,8 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
     let tolerance_bounds = spec
         .tolerance_variable
         .then_some((spec.tolerance_range.0 * 1e3, spec.tolerance_range.1 * 1e3));
-    let n = spec.contour_points;
     progress.start(
-        (amplitudes.len() * (spec.max_evaluations + n * n)) as u64,
+        (amplitudes.len() * spec.max_evaluations) as u64,
         "drum-winder design evaluations",
     );
     let mut out = Vec::new();
@@ -465,40 +459,18 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
         };
         let search_started = std::time::Instant::now();
         let mut sp = Space::from_study(&s);
-        // The tolerance follows from the linearity, not from the simplex.
+        // The tolerance follows from the linearity, not from the search.
         sp.variables.retain(|(v, _)| *v != Variable::Tolerance);
         let eval = |d: Design| evaluate(&s, &criterion, &spec.cost, &sp.baseline, thr, tolerance_bounds, d);
         let baseline = eval(sp.baseline);
-        // The contour grid's runs in one batch (the grid then reads the memo).
-        if sp.variables.len() >= 2 {
-            let (xs, ys) = (
-                crate::grid::linspace(sp.variables[0].1.0, sp.variables[0].1.1, n),
-                crate::grid::linspace(sp.variables[1].1.0, sp.variables[1].1.1, n),
-            );
-            let cells: Vec<Study> = xs
-                .iter()
-                .flat_map(|&x| ys.iter().map(move |&y| (x, y)))
-                .filter_map(|(x, y)| {
-                    let mut d = sp.baseline;
-                    sp.variables[0].0.set(&mut d, x);
-                    sp.variables[1].0.set(&mut d, y);
-                    dz::apply(&s, &d).ok()
-                })
-                .collect();
-            criterion.prepare(&cells);
-        }
         let counted = |d: Design| {
             let e = eval(d);
             progress.advance();
             e
         };
-        let mut result = super::design::design_run(&sp, spec, thr, &counted);
-        // The grid's batch of runs belongs to this search's time.
+        let mut result = super::design_search::design_run(&sp, spec, thr, &counted);
+        // The baseline's runs belong to this search's time.
         result.wall_s = search_started.elapsed().as_secs_f64();
-        if result.status == dz::DesignStatus::AlreadyFeasible && result.best.as_ref().is_some_and(|e| e.cost > 0.0) {
-            // Feasible at the baseline position and speed, with a tighter tolerance.
-            result.status = dz::DesignStatus::Converged;
-        }
         let designs = result.best.as_ref().map_or(Vec::new(), |b| {
             neighbours(&b.design, spec.check_speed_fraction, spec.check_position)
         });
@@ -677,13 +649,26 @@ pub fn recommendation(s: &WinderSearch) -> String {
                 .and_then(|n| n.worst_mm)
                 .map_or("–".into(), |w| format!("{w:.2} mm"))
         ),
-        (None, _) => format!(
-            "{at}: none of the {} designs evaluated within the bounds passes (closest: {}); the search is not exhaustive",
+        (None, DesignStatus::EvaluationLimit) => format!(
+            "{at}: none of the {} designs evaluated passes, and the evaluation budget (`design.max_evaluations`) ran out before the closest ({}) was resolved",
             s.result.evaluations,
             s.result
                 .binding_constraint
                 .as_deref()
                 .unwrap_or("no design could be evaluated")
+        ),
+        (None, _) => format!(
+            "{at}: none of the {} designs evaluated within the bounds passes (closest: {}{}, refined to {}; a passing region narrower than the grid's spacing can be missed)",
+            s.result.evaluations,
+            s.result
+                .binding_constraint
+                .as_deref()
+                .unwrap_or("no design could be evaluated"),
+            s.result
+                .nearest()
+                .map(|e| format!(", at {}", design_text(&e.design)))
+                .unwrap_or_default(),
+            super::design_search::resolution_text(&s.result.resolution)
         ),
     }
 }

@@ -66,6 +66,142 @@ pub fn preload_curve(
     ])
 }
 
+/// One evaluated design of a one-variable search, for [`design_profile`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfilePoint {
+    /// The searched variable's value.
+    pub x: f64,
+    /// Worst case at the design's preload [mm] (NaN: it could not run).
+    pub worst_mm: f64,
+    /// The design's added preload [kg].
+    pub preload_kg: f64,
+    /// Its cost J.
+    pub cost: f64,
+    /// It passes every criterion of the search.
+    pub feasible: bool,
+}
+
+/// What a one-variable design search found, for [`design_profile`].
+pub struct ProfileInput<'a> {
+    /// Title of the top panel (the criterion).
+    pub title: &'a str,
+    /// The searched variable with its unit.
+    pub x_label: &'a str,
+    /// Every evaluated design (any order).
+    pub points: &'a [ProfilePoint],
+    /// The search's threshold [mm].
+    pub threshold_mm: f64,
+    /// The study's value of the variable.
+    pub baseline: f64,
+    /// The chosen design's value and cost.
+    pub chosen: Option<(f64, f64)>,
+    /// The preload is solved at each design (its panel is drawn).
+    pub preload_solved: bool,
+    /// The resolution in words.
+    pub resolution: &'a str,
+}
+
+/// The caption of [`design_profile`].
+pub const PROFILE_CAPTION: &str = "Every design the search evaluated along its one variable (dots): top, its worst case on the searches' criterion at its own added preload against the threshold; middle (when the preload is solved at each design), the cheapest added preload that passes there, on the design's load grid (a gap: none within the search's preload range cheaper than the study's own preload-only answer); bottom, the cost J of the passing designs, the chosen one marked by the triangle. The dashed vertical lines mark the study's design and the chosen one. The dots crowd where the search refined: where passing changes between neighbours or the cost can still fall below the best found.";
+
+/// A one-variable design search: the worst case of each evaluated design
+/// against the threshold, the cheapest added preload at each (when it is
+/// solved) and the cost J of the passing ones, with the study's design
+/// and the chosen one marked.
+pub fn design_profile(c: &ProfileInput) -> Figure {
+    let mut pts = c.points.to_vec();
+    pts.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let vlines: Vec<RefLine> = [(Some(c.baseline), "study"), (c.chosen.map(|k| k.0), "chosen")]
+        .into_iter()
+        .filter_map(|(x, l)| {
+            x.map(|x| RefLine {
+                at: x,
+                label: format!("{l} {x:.2}"),
+            })
+        })
+        .collect();
+    let dots = |f: &dyn Fn(&ProfilePoint) -> f64, only_feasible: bool| -> Vec<Marker> {
+        pts.iter()
+            .filter(|p| p.feasible || !only_feasible)
+            .map(|p| Marker {
+                at: (p.x, f(p)),
+                shape: MarkerShape::Dot,
+                label: String::new(),
+            })
+            .collect()
+    };
+    // The passing designs' curves break where a design does not pass, so
+    // no line bridges a region without a passing preload.
+    let runs = |f: &dyn Fn(&ProfilePoint) -> f64, label: &str, color: usize| -> Vec<Series> {
+        let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for p in &pts {
+            match (p.feasible, out.last_mut()) {
+                (true, Some(run)) => run.push((p.x, f(p))),
+                (false, Some(run)) if !run.is_empty() => out.push(Vec::new()),
+                _ => {}
+            }
+        }
+        out.into_iter()
+            .filter(|r| !r.is_empty())
+            .enumerate()
+            .map(|(k, points)| Series {
+                label: if k == 0 { label.to_string() } else { String::new() },
+                points,
+                color,
+                dashed: false,
+            })
+            .collect()
+    };
+    let mut panels = vec![Panel {
+        title: c.title.to_string(),
+        x_label: c.x_label.into(),
+        y_label: "worst case at its own preload [mm]".into(),
+        series: vec![Series {
+            label: "worst case of each evaluated design".into(),
+            points: pts.iter().map(|p| (p.x, p.worst_mm)).collect(),
+            color: 0,
+            dashed: false,
+        }],
+        hlines: vec![RefLine {
+            at: c.threshold_mm,
+            label: format!("threshold {} mm", crate::output::num(c.threshold_mm)),
+        }],
+        vlines: vlines.clone(),
+        markers: dots(&|p| p.worst_mm, false),
+        ..Panel::default()
+    }];
+    if c.preload_solved {
+        panels.push(Panel {
+            title: "cheapest added preload that passes at each design (gaps: none within the search's range)".into(),
+            x_label: c.x_label.into(),
+            y_label: "added preload [kg]".into(),
+            series: runs(&|p| p.preload_kg, "cheapest passing added preload", 1),
+            vlines: vlines.clone(),
+            markers: dots(&|p| p.preload_kg, true),
+            ..Panel::default()
+        });
+    }
+    let mut markers = dots(&|p| p.cost, true);
+    markers.extend(c.chosen.map(|(x, j)| Marker {
+        at: (x, j),
+        shape: MarkerShape::Triangle,
+        label: format!("chosen design: J = {j:.3}"),
+    }));
+    panels.push(Panel {
+        title: format!(
+            "cost J of the passing designs (eq. (49)); the cheapest is chosen ({})",
+            c.resolution
+        ),
+        x_label: c.x_label.into(),
+        y_label: "cost J".into(),
+        series: runs(&|p| p.cost, "cost J of the passing designs", 2),
+        vlines,
+        markers,
+        ..Panel::default()
+    });
+    stacked(panels)
+}
+
 /// Marching squares: the segments of the level-`level` contour of
 /// `z[i][j]` sampled at (xs[i], ys[j]), linear along cell edges. A saddle
 /// cell is split by its centre value. Non-finite corners skip the cell.
@@ -147,7 +283,7 @@ fn scale_top(worst_mm: &[Vec<f64>], threshold: f64) -> f64 {
 }
 
 /// The caption of a design contour chart: how to read it.
-pub const CAPTION: &str = "Worst-case amplitude over two design variables, each grid design a cell on a continuous colour scale: blue passes, white is the threshold, red fails (the colour bar on the right gives the values). The colours step off white at the threshold, so every failing cell is clearly red. The black line is the threshold contour, interpolated between the grid designs; grey dots are the optimiser's evaluations after the grid, the circle the study's design and the triangle the chosen design. The other variables are held at the study's values (the title names them), so a chosen design off that slice is named in the legend.";
+pub const CAPTION: &str = "Worst-case amplitude over two design variables, each grid design a cell on a continuous colour scale: blue passes, white is the threshold, red fails (the colour bar on the right gives the values). The colours step off white at the threshold, so every failing cell is clearly red. The black line is the threshold contour, interpolated between the grid designs; grey dots are the refinement's evaluations off the grid (at any value of the other variables), the circle the study's design and the triangle the chosen design. A third variable is held at its grid value nearest the study's (the title names it), so a chosen design off that slice is named in the legend.";
 
 /// Worst-case amplitude over two design variables as a map of the grid's
 /// cells on a continuous colour scale diverging at the threshold (blue
@@ -237,7 +373,10 @@ pub fn design_contour(c: &ContourInput) -> Figure {
             at,
             shape: MarkerShape::Dot,
             label: if k == 0 {
-                format!("optimiser evaluations after the grid ({})", c.path.len())
+                format!(
+                    "the refinement's evaluations, at any value of the other variables ({})",
+                    c.path.len()
+                )
             } else {
                 String::new()
             },

@@ -3,7 +3,8 @@
 //! baseline, the wobble-tolerance specification (Clarabel) confirmed in the
 //! time domain, the smallest added preload (argmin Brent) and, with a
 //! catenary-length or speed range in `[design]`, the multi-variable design
-//! (argmin Nelder–Mead) with its contour chart. Writes `optimization.json`,
+//! (the preload solved at each design, a grid refined to a stated
+//! resolution) with its chart. Writes `optimization.json`,
 //! `tolerance_gains.csv`, the preload curves and the design history and
 //! contour charts; exit 1 when a verdict fails.
 

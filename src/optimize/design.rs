@@ -6,17 +6,13 @@
 //! the baseline, J = w_p·Δp/1000 kg + w_L·|L_c − L_c0| + w_v·max(0, v₀ − v);
 //! a speed reduction costs throughput, a speed increase costs nothing.
 //!
-//! **Constraint treatment** (the search is in [`super::simplex`]): Nelder–Mead (argmin) on the variables scaled to
-//! [0, 1] inside their bounds (points outside are projected onto the box),
-//! minimising the exterior penalty Φ = J + μ·V with
-//! V = max(0, worst/threshold − 1) + Σ (violated tension margins ÷ limits)
-//! and μ = 100 × the cost of the farthest corner of the box, so that any
-//! violation costs more than every feasible change. The amplitude is not
-//! smooth in the variables (resonance bands), so the answer is the
-//! cheapest design **evaluated** feasible (V = 0), never an extrapolation;
-//! every evaluation is kept as the iteration history. The start is the
-//! cheapest feasible point of the caller's seed designs (e.g. the contour
-//! grid), else the least-violating one.
+//! **Constraints**: a design is feasible when its worst case is at most the
+//! threshold and every tension (and fleet-angle) constraint holds; the
+//! violation V = max(0, worst/threshold − 1) + Σ (violated tension margins
+//! ÷ limits) ranks the infeasible ones. The amplitude is not smooth in the
+//! variables (resonance bands), so the answer of a search is the cheapest
+//! design **evaluated** feasible, never an extrapolation (the search is
+//! `analysis::design_search`: a grid refined to a stated resolution).
 
 use crate::error::Result;
 use crate::limits::{Constraint, TensionCheck};
@@ -465,55 +461,12 @@ pub fn evaluate_parts(
 pub enum DesignStatus {
     /// The baseline is feasible: no change needed.
     AlreadyFeasible,
-    /// Nelder–Mead converged (simplex spread below tolerance).
-    Converged,
-    /// The evaluation budget ran out; the best feasible design so far is given.
-    IterationLimit,
+    /// The cheapest feasible design on the grid refined to the stated resolution.
+    Resolved,
+    /// The evaluation budget (`design.max_evaluations`) ran out before the
+    /// resolution was reached; the best feasible design so far is given (or,
+    /// with none, the least-violating one, not yet resolved).
+    EvaluationLimit,
     /// No evaluated design is feasible.
     InfeasibleWithinBounds,
-}
-
-/// The result of [`minimise`].
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct DesignOutcome {
-    /// What the optimiser concluded.
-    pub status: DesignStatus,
-    /// The cheapest feasible evaluated design.
-    pub best: Option<Evaluation>,
-    /// The constraint that binds at the least-violating design when none is feasible.
-    pub binding: Option<String>,
-    /// Nelder–Mead iterations.
-    pub iterations: u64,
-    /// Every evaluation in order (the iteration history).
-    pub history: Vec<Evaluation>,
-}
-
-/// Evaluate a grid of two variables (the others at baseline) in parallel:
-/// the contour chart data. Returns the axis values and `grid[i][j]` at
-/// (xs[i], ys[j]).
-pub fn grid(
-    space: &Space,
-    axes: (Variable, Variable),
-    bounds: ((f64, f64), (f64, f64)),
-    points: usize,
-    eval: &(dyn Fn(Design) -> Evaluation + Sync),
-) -> (Vec<f64>, Vec<f64>, Vec<Vec<Evaluation>>) {
-    use rayon::prelude::*;
-    let axis = |(lo, hi): (f64, f64)| crate::grid::linspace(lo, hi, points);
-    let (xs, ys) = (axis(bounds.0), axis(bounds.1));
-    let cells: Vec<(usize, usize)> = (0..xs.len()).flat_map(|i| (0..ys.len()).map(move |j| (i, j))).collect();
-    let evals: Vec<Evaluation> = cells
-        .par_iter()
-        .map(|&(i, j)| {
-            let mut d = space.baseline;
-            axes.0.set(&mut d, xs[i]);
-            axes.1.set(&mut d, ys[j]);
-            eval(d)
-        })
-        .collect();
-    let mut out = vec![Vec::with_capacity(ys.len()); xs.len()];
-    for (&(i, _), e) in cells.iter().zip(evals) {
-        out[i].push(e);
-    }
-    (xs, ys, out)
 }

@@ -8,5 +8,4 @@ pub mod design;
 pub mod external;
 pub mod preload;
 pub mod refine;
-pub mod simplex;
 pub mod tolerance;

@@ -144,7 +144,7 @@ pub fn search(
 /// that cannot run is an error naming it.
 pub fn worst_case(study: &crate::study::Study, added_preload: f64) -> Result<f64> {
     let t = study.derived([Revision::AddedMassKg(added_preload)])?;
-    let rows = crate::sweep::load::run(&t, true, &crate::sweep::Silent);
+    let rows = crate::sweep::load::run_bounding(&t, true, &crate::sweep::Silent, None);
     let mut w: f64 = 0.0;
     for r in &rows {
         match r.max_abs_midspan_mm {
@@ -207,7 +207,13 @@ impl ShiftedSweep {
                 (0..own + extra).map(|j| first + j as f64 * step).collect(),
             )])
             .ok()?;
-        let rows = crate::sweep::load::run(&t, true, &crate::sweep::Silent);
+        // With Magnus stages every load shares one series in time and
+        // payload (eq. (33f)).
+        let families = t.solver.magnus_accelerating_stages.then(|| {
+            let l = &t.sweep.loads;
+            crate::solve::family::FamilyCache::new(&t, l[0], l[l.len() - 1])
+        });
+        let rows = crate::sweep::load::run_bounding(&t, true, &crate::sweep::Silent, families.as_ref());
         let mut largest: Vec<std::result::Result<f64, String>> = vec![Ok(f64::MIN); t.sweep.loads.len()];
         for r in &rows {
             let j = ((r.load_kg - first) / step).round();
@@ -231,6 +237,11 @@ impl ShiftedSweep {
             own,
             largest,
         })
+    }
+
+    /// The largest preload it reads [kg]: the continuation beyond the own loads.
+    pub fn reach_kg(&self) -> f64 {
+        self.largest.len().saturating_sub(self.own) as f64 * self.step_kg
     }
 
     /// worst(p) [mm] when p is a multiple of the step within the range run

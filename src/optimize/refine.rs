@@ -1,16 +1,21 @@
 //! A search whose answer is final at a stated resolution: a grid over a box
-//! of one or two variables, then every cell refined (split at its middle)
-//! while it is wider than the resolution and either its corners disagree
-//! on feasibility or a lower bound of the cost inside it is below the best
-//! feasible cost found so far. When the refinement stops, no cell wider than
+//! of variables, then every cell refined (split at its middle) while it is
+//! wider than the resolution and a lower bound of the cost inside it is
+//! below the best feasible cost found so far (a cell whose corners disagree
+//! on feasibility is refined only then: it cannot otherwise hold a cheaper
+//! design). When the refinement stops, no cell wider than
 //! the resolution can hold a cheaper feasible design than the answer, as far
 //! as the lower bound is a true bound; what it cannot see is a passing window
 //! narrower than the resolution between two failing points (docs/model.md
 //! §12, the design search).
 //!
-//! With no feasible point at all, only the cells around the least-violating
-//! point are refined, so that the nearest design is found to the resolution
-//! without refining the whole box.
+//! With no feasible point at all, one cell per round is refined: of the
+//! cells around the least-violating point, the one whose corners violate
+//! least on average, until a cell at the resolution holds that point, so
+//! that the nearest design is found to the resolution without refining the
+//! whole box. "None passes" then holds for the
+//! evaluated designs: a passing region narrower than the grid's spacing can
+//! be missed.
 
 /// One variable of the search: its bounds and the resolution it is refined to.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +48,9 @@ pub struct Refined {
     pub nearest: Option<usize>,
     /// Refinement rounds after the grid.
     pub rounds: usize,
+    /// The refinement stopped because its next round would have passed the
+    /// evaluation budget: cells wider than the resolution were left.
+    pub exhausted: bool,
 }
 
 use std::collections::HashMap;
@@ -51,7 +59,7 @@ use std::collections::HashMap;
 type Cell = Vec<(f64, f64)>;
 
 /// A lower bound of the cost of every feasible point inside a cell.
-pub type LowerBound = dyn Fn(&[(f64, f64)]) -> f64 + Sync;
+pub type LowerBound<'a> = dyn Fn(&[(f64, f64)]) -> f64 + Sync + 'a;
 
 /// Every combination of one choice per axis (the cartesian product).
 fn product<T: Copy>(choices: &[Vec<T>]) -> Vec<Vec<T>> {
@@ -84,13 +92,7 @@ fn evaluate_all(
     eval: &(dyn Fn(&[f64]) -> Value + Sync),
 ) {
     use rayon::prelude::*;
-    let mut todo: Vec<Vec<f64>> = Vec::new();
-    for x in xs {
-        let k = key(&x);
-        if !known.contains_key(&k) && !todo.iter().any(|t| key(t) == k) {
-            todo.push(x);
-        }
-    }
+    let todo = new_points(xs, known);
     let values: Vec<Value> = todo.par_iter().map(|x| eval(x)).collect();
     for (x, v) in todo.into_iter().zip(values) {
         known.insert(key(&x), points.len());
@@ -98,20 +100,37 @@ fn evaluate_all(
     }
 }
 
-/// Search the box `axes` (one or two variables) from a grid of `initial`
-/// points per axis (at least 2). `lower_bound(cell)` must not exceed the
-/// cost of any feasible point inside the cell; `eval` is called in parallel
-/// batches, once per distinct point.
+/// The distinct points of `xs` not yet in `known`.
+fn new_points(xs: Vec<Vec<f64>>, known: &HashMap<Vec<u64>, usize>) -> Vec<Vec<f64>> {
+    let mut todo: Vec<Vec<f64>> = Vec::new();
+    for x in xs {
+        let k = key(&x);
+        if !known.contains_key(&k) && !todo.iter().any(|t| key(t) == k) {
+            todo.push(x);
+        }
+    }
+    todo
+}
+
+/// Search the box `axes` from a grid of `initial[i]` points on axis i (at
+/// least 2; the last count repeats for axes beyond the list). `lower_bound(cell)` must not exceed the cost of any feasible
+/// point inside the cell; `incumbent` is the cost of a feasible design known
+/// beforehand (it prunes like a feasible point); `eval` is called in
+/// parallel batches, once per distinct point. A round that would take the
+/// evaluated points past `budget` is not made (`exhausted`).
 pub fn search(
     axes: &[Axis],
-    initial: usize,
-    lower_bound: &LowerBound,
+    initial: &[usize],
+    incumbent: Option<f64>,
+    budget: usize,
+    lower_bound: &LowerBound<'_>,
     eval: &(dyn Fn(&[f64]) -> Value + Sync),
 ) -> Refined {
-    let n = initial.max(2);
     let ticks: Vec<Vec<f64>> = axes
         .iter()
-        .map(|a| {
+        .enumerate()
+        .map(|(i, a)| {
+            let n = initial.get(i).or(initial.last()).copied().unwrap_or(2).max(2);
             if a.hi <= a.lo {
                 vec![a.lo]
             } else {
@@ -147,30 +166,49 @@ pub fn search(
             .any(|(&(a, b), ax)| b - a > ax.resolution * (1.0 + 1e-9))
     };
     let mut rounds = 0;
+    let mut exhausted = false;
     loop {
-        let best = points.iter().filter_map(|(_, v)| v.cost).fold(f64::INFINITY, f64::min);
+        let best = points
+            .iter()
+            .filter_map(|(_, v)| v.cost)
+            .chain(incumbent)
+            .fold(f64::INFINITY, f64::min);
         let nearest = points
             .iter()
             .map(|(x, v)| (x, v.violation))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(x, _)| x.clone());
         let value_at = |x: &Vec<f64>| known.get(&key(x)).map(|&i| points[i].1);
+        // None feasible yet: of the cells around the least-violating point,
+        // the one whose corners violate least on average is refined.
+        let contains = |c: &Cell, p: &[f64]| {
+            p.iter()
+                .zip(c.iter())
+                .all(|(&x, &(a, b))| x >= a - 1e-12 && x <= b + 1e-12)
+        };
+        let mean_violation = |c: &Cell| {
+            let vs: Vec<f64> = corners(c).iter().filter_map(value_at).map(|v| v.violation).collect();
+            vs.iter().sum::<f64>() / vs.len().max(1) as f64
+        };
+        // It is resolved once a cell at the resolution holds it.
+        let around: Option<Cell> = match (&nearest, best.is_finite()) {
+            (Some(p), false) if cells.iter().all(|c| wide(c) || !contains(c, p)) => cells
+                .iter()
+                .filter(|c| contains(c, p))
+                .min_by(|a, b| mean_violation(a).total_cmp(&mean_violation(b)))
+                .cloned(),
+            _ => None,
+        };
         let (split, keep): (Vec<Cell>, Vec<Cell>) = cells.into_iter().partition(|c| {
             if !wide(c) {
                 return false;
             }
-            let vs: Vec<Value> = corners(c).iter().filter_map(value_at).collect();
-            let feasible = vs.iter().filter(|v| v.cost.is_some()).count();
-            if best.is_finite() {
-                (feasible > 0 && feasible < vs.len()) || lower_bound(c) < best
-            } else {
-                // none feasible yet: around the least-violating point only
-                nearest.as_ref().is_some_and(|p| {
-                    p.iter()
-                        .zip(c.iter())
-                        .all(|(&x, &(a, b))| x >= a - 1e-12 && x <= b + 1e-12)
-                })
+            if !best.is_finite() {
+                return around.as_ref() == Some(c);
             }
+            // A cell whose bound is not below the best cannot hold a
+            // cheaper design, whatever its corners say about passing.
+            lower_bound(c) < best
         });
         if split.is_empty() {
             break;
@@ -194,7 +232,16 @@ pub fn search(
                 product(&parts)
             })
             .collect();
-        evaluate_all(halves.iter().flat_map(corners).collect(), &mut points, &mut known, eval);
+        let todo = new_points(halves.iter().flat_map(corners).collect(), &known);
+        // Cells at the floating-point limit split into no new point.
+        if todo.is_empty() {
+            break;
+        }
+        if points.len() + todo.len() > budget {
+            exhausted = true;
+            break;
+        }
+        evaluate_all(todo, &mut points, &mut known, eval);
         cells = keep.into_iter().chain(halves).collect();
     }
     let best = points
@@ -215,6 +262,7 @@ pub fn search(
         best,
         nearest: nearest.flatten(),
         rounds,
+        exhausted,
     }
 }
 
@@ -252,7 +300,7 @@ mod tests {
             hi: 55.0,
             resolution: 0.05,
         }];
-        let r = search(&axes, 9, &distance_bound, &band);
+        let r = search(&axes, &[9], None, 1000, &distance_bound, &band);
         let (x, v) = &r.points[r.best.expect("a feasible point")];
         // the window's near edge, to the resolution
         assert!(x[0] >= 44.0 && x[0] <= 44.0 + 0.05, "{x:?}");
@@ -273,7 +321,7 @@ mod tests {
             cost: None,
             violation: (x[0] - 45.123).abs(),
         };
-        let r = search(&axes, 8, &distance_bound, &never);
+        let r = search(&axes, &[8], None, 1000, &distance_bound, &never);
         assert!(r.best.is_none());
         let (x, _) = &r.points[r.nearest.unwrap()];
         assert!((x[0] - 45.123).abs() <= 0.05, "{x:?}");
@@ -305,9 +353,34 @@ mod tests {
             }
         };
         let lb = |c: &[(f64, f64)]| c[0].0 + 2.0 * c[1].0;
-        let r = search(&axes, 5, &lb, &f);
+        let r = search(&axes, &[5], None, 1000, &lb, &f);
         let (x, v) = &r.points[r.best.unwrap()];
         assert!((v.cost.unwrap() - 2.0).abs() < 1e-9, "{x:?} {v:?}");
         assert!(r.rounds >= 2);
+    }
+
+    /// A design known to pass at cost 0.1 before the search prunes every
+    /// cell whose bound is above it: only the cells within 0.1 of 43.88
+    /// are refined. A budget smaller than the next round stops the search
+    /// with cells left wider than the resolution.
+    #[test]
+    fn an_incumbent_prunes_and_a_budget_stops() {
+        let axes = [Axis {
+            lo: 35.0,
+            hi: 55.0,
+            resolution: 0.05,
+        }];
+        let open = |x: &[f64]| Value {
+            cost: Some((x[0] - 43.88).abs() + 1.0),
+            violation: 0.0,
+        };
+        let r = search(&axes, &[9], Some(0.1), 1000, &distance_bound, &open);
+        // 9 grid points, no round: every grid cell's bound is ≥ 0.1 except
+        // the one holding 43.88, whose corners are both feasible at cost > 1
+        // — it is refined down to 0.05 m around 43.88 only
+        assert!(r.points.len() < 9 + 2 * 7 + 1, "{}", r.points.len());
+        assert!(!r.exhausted);
+        let r = search(&axes, &[9], None, 10, &distance_bound, &band);
+        assert!(r.exhausted && r.points.len() <= 10, "{}", r.points.len());
     }
 }

@@ -265,7 +265,7 @@ pub fn design_section(s: &DesignSearches, rec: &[crate::analysis::recommend::Rec
         ),
     };
     let mut o = format!(
-        "\n## Design optimisation\n\nThe amplitude criterion of the searches is the worst case over the operating load range of {judged}; the tension criteria are those of the summary, evaluated again for each design (docs/model.md §12). Statuses are values: already feasible, converged, iteration limit, infeasible within bounds.\n",
+        "\n## Design optimisation\n\nThe amplitude criterion of the searches is the worst case over the operating load range of {judged}; the tension criteria are those of the summary, evaluated again for each design (docs/model.md §12). Statuses are values: already feasible, converged (the preload search), resolved (the multi-variable search: the cheapest design on its grid refined to the stated resolution), evaluation limit, infeasible within bounds.\n",
     );
     if !s.preload.is_empty() {
         let _ = writeln!(
@@ -298,9 +298,19 @@ pub fn design_section(s: &DesignSearches, rec: &[crate::analysis::recommend::Rec
         o.push_str(&charts);
     }
     if !s.design.is_empty() {
+        let preload = if s
+            .design_space
+            .variables
+            .iter()
+            .any(|v| v.0 == crate::optimize::design::Variable::AddedPreload)
+        {
+            "The preload is not searched: at each catenary length and speed the cheapest added preload that passes is read off that design's load sweep continued by the preload range (a preload is a shift of the load, eq. (54c); exact on the design's load grid, `design.load_step_kg` shortened to divide the payload range), above the slip factors' bound; a design that needs more than the study's own design does at any threshold costs more than it and is reported as not passing up to that preload."
+        } else {
+            "The added preload stays at the study's (no `design.added_preload_kg` range)."
+        };
         let _ = writeln!(
             o,
-            "\n### Multi-variable design\n\nCost J = w_p·Δp/1000 kg + w_L·|ΔL_c| + w_v·max(0, v₀ − v) (docs/model.md eq. (49)), minimised by Nelder–Mead with an exterior penalty (eq. (50)) from the cheapest feasible point of the contour grid; the answer is the cheapest design evaluated feasible, confirmed on the sweep's load grid.\n\n| threshold [mm] | status | added preload [kg] | catenary length [m] | max speed [m/s] | worst case [mm] | confirmed worst [mm] | cost J | tension margins | evaluations |\n|---|---|---|---|---|---|---|---|---|---|"
+            "\n### Multi-variable design\n\nCost J = w_p·Δp/1000 kg + w_L·|ΔL_c| + w_v·max(0, v₀ − v) (docs/model.md eq. (49)). {preload} The catenary length and speed are searched on a grid (`design.contour_points` per variable) refined, each cell split at its middle, to the stated resolution wherever the cost can still fall below the best found (eq. (50a)). What the resolution guarantees: no cell wider than it can hold a cheaper passing design; what it does not: a passing window narrower than the resolution can be missed. The design evaluations run the accelerating stages by the Magnus path (eq. (33e), every load of a design sharing one series, eq. (33f)), within about 1.5·10⁻⁶ of the study's solver; a design within that of the threshold could be judged either way. The answer is the cheapest design evaluated feasible, its preload re-solved on the sweep's load grid to `design.preload_tolerance_kg` with the study's solver (the confirmed worst).\n\n| threshold [mm] | status | resolution | added preload [kg] | catenary length [m] | max speed [m/s] | worst case [mm] | confirmed worst [mm] | cost J | tension margins | evaluations |\n|---|---|---|---|---|---|---|---|---|---|---|"
         );
         let mut charts = String::new();
         for d in &s.design {
@@ -308,8 +318,9 @@ pub fn design_section(s: &DesignSearches, rec: &[crate::analysis::recommend::Rec
             let b = d.best.as_ref();
             let _ = writeln!(
                 o,
-                "| {t} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {t} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 status_text(&d.status),
+                crate::analysis::design_search::resolution_text(&d.resolution),
                 opt(b.map(|b| b.design.added_preload_kg), 0),
                 opt(b.map(|b| b.design.catenary_length_m), 2),
                 opt(b.map(|b| b.design.max_speed_m_per_s), 2),
@@ -324,6 +335,13 @@ pub fn design_section(s: &DesignSearches, rec: &[crate::analysis::recommend::Rec
                     &format!("design map at {t} mm"),
                     &format!("design_contour_{t}mm"),
                     crate::chart::design::CAPTION,
+                ));
+            }
+            if d.resolution.len() == 1 {
+                charts.push_str(&super::figure(
+                    &format!("design search at {t} mm"),
+                    &format!("design_search_{t}mm"),
+                    crate::chart::design::PROFILE_CAPTION,
                 ));
             }
         }

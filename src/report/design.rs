@@ -9,6 +9,7 @@ use crate::analysis::{StudyInfo, TensionSection};
 use crate::chart::{self, RefLine};
 use crate::error::Result;
 use crate::limits::{SafetySource, StaticReading, TensionCheck};
+use crate::optimize::design::Variable;
 use crate::output::{Csv, num, write_atomic};
 use crate::study::Study;
 use std::path::Path;
@@ -92,7 +93,13 @@ fn write_preload(dir: &Path, study: &Study, p: &PreloadResult, criterion: &str) 
 /// The history CSV and the contour chart of one multi-variable design;
 /// `criterion` names what its worst case judges, `study_threshold_mm` the
 /// study's own threshold [mm].
-fn write_design(dir: &Path, d: &DesignResult, criterion: &str, study_threshold_mm: f64) -> Result<()> {
+fn write_design(
+    dir: &Path,
+    d: &DesignResult,
+    criterion: &str,
+    study_threshold_mm: f64,
+    preload_solved: bool,
+) -> Result<()> {
     let tag = num(d.threshold_mm);
     let mut csv = Csv::new(&[
         "evaluation",
@@ -131,10 +138,45 @@ fn write_design(dir: &Path, d: &DesignResult, criterion: &str, study_threshold_m
             String::new()
         }
     );
-    if let Some(fig) = contour_figure(title, d) {
+    if let Some(fig) = contour_figure(title.clone(), d) {
         chart::write(&fig, dir, &format!("design_contour_{tag}mm"))?;
     }
+    if let Some(fig) = profile_figure(&title, d, preload_solved) {
+        chart::write(&fig, dir, &format!("design_search_{tag}mm"))?;
+    }
     Ok(())
+}
+
+/// The chart of a one-variable search (None with another number of variables).
+fn profile_figure(title: &str, d: &DesignResult, preload_solved: bool) -> Option<chart::Figure> {
+    let [(v, _)] = d.resolution.as_slice() else {
+        return None;
+    };
+    let points: Vec<chart::design::ProfilePoint> = d
+        .history
+        .iter()
+        .map(|e| chart::design::ProfilePoint {
+            x: v.get(&e.design),
+            worst_mm: e.worst_mm.unwrap_or(f64::NAN),
+            preload_kg: e.design.added_preload_kg,
+            cost: e.cost,
+            feasible: e.feasible,
+        })
+        .collect();
+    let resolution = format!(
+        "refined to {}",
+        crate::analysis::design_search::resolution_text(&d.resolution)
+    );
+    Some(chart::design::design_profile(&chart::design::ProfileInput {
+        title,
+        x_label: v.label(),
+        points: &points,
+        threshold_mm: d.threshold_mm,
+        baseline: d.history.first().map_or(f64::NAN, |e| v.get(&e.design)),
+        chosen: d.best.as_ref().map(|b| (v.get(&b.design), b.cost)),
+        preload_solved,
+        resolution: &resolution,
+    }))
 }
 
 /// A design variable's value in words, to 2 decimals: "head-sheave height
@@ -153,12 +195,12 @@ fn value_text(v: crate::optimize::design::Variable, x: f64) -> String {
 fn contour_figure(title: String, d: &DesignResult) -> Option<chart::Figure> {
     let [ax, ay] = d.contour_grid.axes?;
     let g = &d.contour_grid;
-    let slice = if g.others_at_baseline.is_empty() {
+    let slice = if g.others_at.is_empty() {
         String::new()
     } else {
         format!(
-            " (at the study's {})",
-            g.others_at_baseline
+            " (at the grid's {}, nearest the study's)",
+            g.others_at
                 .iter()
                 .map(|(v, x)| value_text(*v, *x))
                 .collect::<Vec<_>>()
@@ -168,7 +210,7 @@ fn contour_figure(title: String, d: &DesignResult) -> Option<chart::Figure> {
     let chosen = d.best.as_ref().map(|e| {
         // The chosen design off the grid's slice: its other values named.
         let off: Vec<String> = g
-            .others_at_baseline
+            .others_at
             .iter()
             .filter(|(v, x)| (v.get(&e.design) - x).abs() > 1e-9 * x.abs().max(1.0))
             .map(|(v, _)| value_text(*v, v.get(&e.design)))
@@ -211,7 +253,14 @@ pub fn write_searches(dir: &Path, study: &Study, s: &DesignSearches) -> Result<(
         write_preload(dir, study, p, &criterion)?;
     }
     for d in &s.design {
-        write_design(dir, d, &criterion, crate::output::mm_of(study.amplitude_threshold))?;
+        let solved = s.design_space.variables.iter().any(|v| v.0 == Variable::AddedPreload);
+        write_design(
+            dir,
+            d,
+            &criterion,
+            crate::output::mm_of(study.amplitude_threshold),
+            solved,
+        )?;
     }
     Ok(())
 }

@@ -597,7 +597,7 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
     let base = &w.space.baseline;
     let _ = writeln!(
         o,
-        "\n## Design\n\nThe cheapest change that keeps both spans, lifting and lowering, under {thr} mm with all orders together, {} (docs/model.md §12, eqs. (58)–(60)), with the rope-tension criteria{} as constraints. Variables: {}. The current design: {}. Cost J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B) with w_H = {} per m, w_D = {} per m, w_v = {} per m/s, w_B = {} per mm.\n\nThe search: a {n}×{n} grid of the first two variables (the contour chart), then Nelder–Mead (argmin) on the penalised cost (eq. (50)) from the grid's best point, at most {} evaluations after the grid; the answer is the cheapest design evaluated feasible, and *infeasible within bounds* means that none of the evaluated designs passed (a grid and a local simplex, not an exhaustive search). The spans are linear in the wobble, so each span is run once per geometry and speed at 1 mm and scaled; the vertical rope sees the sheave height (its length changes by ΔH) and the speed, not the sheave's distance from the drum, so a move away from the drum re-runs only the catenary ({} span runs in {:.0} s). Each chosen design is checked again at v_max × (1 ± {} %) and with the sheave moved by ± {} m in H and in D: an undamped span's maximum can jump across a resonance band within a small change, and a design that passes only at its own point is not one to build.",
+        "\n## Design\n\nThe cheapest change that keeps both spans, lifting and lowering, under {thr} mm with all orders together, {} (docs/model.md §12, eqs. (58)–(60)), with the rope-tension criteria{} as constraints. Variables: {}. The current design: {}. Cost J = w_H·|ΔH| + w_D·|ΔD| + w_v·max(0, v₀ − v) + w_B·max(0, B₀ − B) with w_H = {} per m, w_D = {} per m, w_v = {} per m/s, w_B = {} per mm.\n\nThe search: the current design first (a design that passes as it stands is not searched), then a grid of {n} points on each of the first two variables and 3 on the others, refined (each cell split at its middle) to {} (`design.resolution_m`, `design.speed_resolution_m_per_s`) wherever neighbouring designs disagree on passing or the cost can still fall below the best found; with no passing design, around the closest one until it is resolved; at most {} evaluations (`design.max_evaluations`). The answer is the cheapest design evaluated feasible: no cell wider than the resolution can hold a cheaper passing design, but a passing window narrower than the resolution can be missed, and *infeasible within bounds* means that none of the evaluated designs passed (a passing region narrower than the grid's spacing can be missed). The spans are linear in the wobble, so each span is run once per geometry and speed at 1 mm and scaled; the vertical rope sees the sheave height (its length changes by ΔH) and the speed, not the sheave's distance from the drum, so a move away from the drum re-runs only the catenary ({} span runs in {:.0} s). Each chosen design is checked again at v_max × (1 ± {} %) and with the sheave moved by ± {} m in H and in D: an undamped span's maximum can jump across a resonance band within a small change, and a design that passes only at its own point is not one to build.",
         crate::analysis::labels::phases_text(study),
         if study.drum_rope_width.is_some() {
             format!(
@@ -617,6 +617,9 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
         num(w.cost.per_m_sheave_distance),
         num(w.cost.per_m_per_s_speed_loss),
         num(w.cost.per_mm_tolerance),
+        w.searches.first().map_or("the stated resolution".into(), |s| {
+            crate::analysis::design_search::resolution_text(&s.result.resolution)
+        }),
         study.design.max_evaluations,
         w.span_runs,
         w.wall_s,
@@ -682,11 +685,17 @@ pub fn design_section(study: &Study, w: &WinderDesign) -> String {
             o,
             "| {b} | {} | {} | {} | {} | {near} | {} |",
             crate::analysis::status_text(&r.status),
-            r.best
-                .as_ref()
-                .map_or("none feasible".into(), |e| crate::analysis::winder_design::design_text(
-                    &e.design
-                )),
+            r.best.as_ref().map_or_else(
+                || match r.nearest() {
+                    Some(n) => format!(
+                        "none passes; closest: {} ({})",
+                        crate::analysis::winder_design::design_text(&n.design),
+                        n.binding.as_deref().unwrap_or("–")
+                    ),
+                    None => "none feasible".into(),
+                },
+                |e| crate::analysis::winder_design::design_text(&e.design)
+            ),
             r.best.as_ref().map_or("–".into(), |e| format!("{:.2}", e.cost)),
             r.best
                 .as_ref()

@@ -481,8 +481,14 @@ pub struct DesignSection {
     pub load_step_kg: Option<f64>,
     /// Contour-grid points per axis, 2–101; default 9.
     pub contour_points: Option<i64>,
-    /// Nelder–Mead evaluation budget, 4–10 000; default 80.
+    /// Evaluation budget of the multi-variable design search (the grid, its refinement and the baseline),
+    /// 4–10 000; default 400.
     pub max_evaluations: Option<i64>,
+    /// Resolution the multi-variable search refines catenary length and head-sheave position to [m], > 0;
+    /// default 0.05.
+    pub resolution_m: Option<f64>,
+    /// Resolution the multi-variable search refines the maximum speed to [m/s], > 0; default 0.05.
+    pub speed_resolution_m_per_s: Option<f64>,
     /// Drum winder: bounds `[lower, upper]` of the head-sheave height H above the drum axis [m]
     /// (docs/model.md eq. (58)), each > 0; default none (fixed at L_c sin θ).
     pub sheave_height_m: Option<Vec<f64>>,

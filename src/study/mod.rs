@@ -141,8 +141,13 @@ pub struct DesignSpec {
     pub load_step: f64,
     /// Grid points per axis of the contour chart.
     pub contour_points: usize,
-    /// Evaluation budget of the multi-variable optimiser.
+    /// Evaluation budget of the multi-variable design search.
     pub max_evaluations: usize,
+    /// Resolution the multi-variable search refines lengths to (catenary
+    /// length, head-sheave position) [m].
+    pub length_resolution: f64,
+    /// Resolution the multi-variable search refines the maximum speed to [m/s].
+    pub speed_resolution: f64,
     /// Drum winder: bounds of the head-sheave height above the drum axis H [m].
     pub sheave_height_range: Option<(f64, f64)>,
     /// Drum winder: bounds of the horizontal distance D from the drum axis

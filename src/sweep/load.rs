@@ -326,6 +326,25 @@ pub fn run(study: &Study, parallel: bool, progress: &dyn Progress) -> Vec<LoadRo
     super::deviation::fold(study, rows.into_iter().flatten().collect())
 }
 
+/// The rows of the sweep that bound all its others ([`run_bounding_task`]
+/// of every task): their largest is the largest row of [`run`], from the
+/// same integrations (under the worst-phase criterion only the all-orders
+/// worst case is followed). The Magnus stages every load shares
+/// (eq. (33f)) come from `families` (built over the sweep's loads from
+/// `study` itself).
+pub fn run_bounding(
+    study: &Study,
+    parallel: bool,
+    progress: &dyn Progress,
+    families: Option<&FamilyCache>,
+) -> Vec<LoadRow> {
+    let tasks = tasks(study);
+    progress.start(tasks.len() as u64, "load sweep");
+    let rows = map_cases(&tasks, parallel, progress, |t| run_bounding_task(study, families, t));
+    progress.finish();
+    super::deviation::fold(study, rows.into_iter().flatten().collect())
+}
+
 /// The tasks `index % of == shard` of the sweep (deterministic, so N
 /// shards on N machines cover the grid exactly once).
 pub fn shard_tasks(study: &Study, shard: usize, of: usize) -> Vec<Task> {

@@ -150,6 +150,40 @@ pub(super) fn winder_design(
     Ok(())
 }
 
+/// The multi-variable search's first grid (`design.contour_points` on each
+/// of the first two searched variables, 3 on the others) and the study's
+/// design fit in `design.max_evaluations`.
+pub(super) fn grid_fits_budget(
+    c: &Checker,
+    kind: crate::study::HoistKind,
+    spec: &crate::study::DesignSpec,
+) -> Result<()> {
+    let searched = if kind == crate::study::HoistKind::DrumWinder {
+        [spec.sheave_distance_range, spec.speed_range, spec.sheave_height_range]
+            .iter()
+            .filter(|r| r.is_some())
+            .count()
+    } else {
+        [spec.catenary_length_range, spec.speed_range]
+            .iter()
+            .filter(|r| r.is_some())
+            .count()
+    };
+    let n = spec.contour_points;
+    let grid: usize = (0..searched).map(|i| if i < 2 { n } else { 3 }).product();
+    if searched > 0 && grid + 1 > spec.max_evaluations {
+        return c.fail(
+            "design.max_evaluations",
+            spec.max_evaluations,
+            format!(
+                "must be at least {}: the study's design and the search's first grid of {grid} designs ({n} on each of the first two variables, 3 on a third; `design.contour_points`)",
+                grid + 1
+            ),
+        );
+    }
+    Ok(())
+}
+
 /// The `[design]` section with defaults.
 pub(super) fn design_spec(
     c: &Checker,
@@ -244,7 +278,12 @@ pub(super) fn design_spec(
             raw.load_step_kg.unwrap_or(if span > 0.0 { span / 100.0 } else { 1.0 }),
         )?,
         contour_points: c.in_range("design.contour_points", raw.contour_points.unwrap_or(9), 2, 101)? as usize,
-        max_evaluations: c.in_range("design.max_evaluations", raw.max_evaluations.unwrap_or(80), 4, 10_000)? as usize,
+        max_evaluations: c.in_range("design.max_evaluations", raw.max_evaluations.unwrap_or(400), 4, 10_000)? as usize,
+        length_resolution: c.positive("design.resolution_m", raw.resolution_m.unwrap_or(0.05))?,
+        speed_resolution: c.positive(
+            "design.speed_resolution_m_per_s",
+            raw.speed_resolution_m_per_s.unwrap_or(0.05),
+        )?,
         sheave_height_range: None,
         sheave_distance_range: None,
         tolerance_variable: false,

@@ -341,13 +341,14 @@ fn design_of(
     let mut design = design::design_spec(c, raw_design, amplitude_threshold, orders, payload_range)?;
     if kind == super::HoistKind::DrumWinder {
         design::winder_design(c, raw_design, orders, &mut design)?;
-        if design_requested && longitudinal_modes.unwrap_or(0) > 0 {
-            return c.fail(
-                "vertical.longitudinal_modes",
-                longitudinal_modes.unwrap_or(0),
-                "must be 0 with a [design] section: the drum-winder design scales the response with the wobble amplitude, which holds for the transverse-only (linear) model only",
-            );
-        }
+    }
+    design::grid_fits_budget(c, kind, &design)?;
+    if kind == super::HoistKind::DrumWinder && design_requested && longitudinal_modes.unwrap_or(0) > 0 {
+        return c.fail(
+            "vertical.longitudinal_modes",
+            longitudinal_modes.unwrap_or(0),
+            "must be 0 with a [design] section: the drum-winder design scales the response with the wobble amplitude, which holds for the transverse-only (linear) model only",
+        );
     }
     Ok(design)
 }
