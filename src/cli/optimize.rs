@@ -6,7 +6,7 @@
 //! (the preload solved at each design, a grid refined to a stated
 //! resolution) with its chart. Writes `optimization.json`,
 //! `tolerance_gains.csv`, the preload curves and the design history and
-//! contour charts; exit 1 when a verdict fails.
+//! search or contour charts; exit 1 when a verdict fails.
 
 use super::{OrderChoice, Outcome};
 use hoist::analysis::optimize::{self, Overrides, Settings};
