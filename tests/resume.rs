@@ -37,8 +37,10 @@ fn killed_sweep_resumes_to_identical_results() {
         .unwrap();
     let t0 = Instant::now();
     loop {
+        // Complete lines only: a line being written when the run is killed
+        // is dropped on resuming.
         let lines = std::fs::read_to_string(&journal)
-            .map(|t| t.lines().count())
+            .map(|t| t.matches('\n').count())
             .unwrap_or(0);
         if lines >= 100 {
             break;
