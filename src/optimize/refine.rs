@@ -306,7 +306,7 @@ mod tests {
         assert!(x[0] >= 44.0 && x[0] <= 44.0 + 0.05, "{x:?}");
         assert!((v.cost.unwrap() - 0.12).abs() <= 0.05 + 1e-9, "{v:?}");
         // refinement where it matters: far fewer points than a 0.05 grid
-        // (401); 41 when written
+        // (401); 32 when written
         assert!(r.points.len() < 80, "{} points", r.points.len());
     }
 
