@@ -109,12 +109,6 @@ pub fn resolution(spec: &DesignSpec, v: Variable) -> f64 {
     }
 }
 
-/// Grid points on each searched axis: `design.contour_points` on the first
-/// two (the contour chart), three (the bounds and the middle) on the others.
-fn initial_points(spec: &DesignSpec, axes: usize) -> Vec<usize> {
-    (0..axes).map(|i| if i < 2 { spec.contour_points } else { 3 }).collect()
-}
-
 /// The design at the searched values `x` (the others at the baseline's).
 fn design_at(space: &Space, x: &[f64]) -> Design {
     let mut d = space.baseline;
@@ -135,11 +129,9 @@ fn lower_bound(space: &Space, weights: &crate::study::CostWeights, cell: &[(f64,
     for ((v, _), &(a, b)) in space.variables.iter().zip(cell) {
         v.set(&mut d, v.get(base).clamp(a, b));
     }
-    d.catenary_length_m = if d.sheave_height_m.is_some() {
-        base.catenary_length_m
-    } else {
-        d.catenary_length_m
-    };
+    if d.sheave_height_m.is_some() {
+        d.catenary_length_m = base.catenary_length_m;
+    }
     d.added_preload_kg = base.added_preload_kg;
     d.tolerance_mm = base.tolerance_mm;
     dz::cost(weights, base, &d)
@@ -185,7 +177,7 @@ pub(crate) fn design_run(
         let lb = |c: &[(f64, f64)]| lower_bound(space, &spec.cost, c);
         let r = refine::search(
             &axes,
-            &initial_points(spec, axes.len()),
+            &spec.grid_points(axes.len()),
             baseline.feasible.then_some(baseline.cost),
             spec.max_evaluations.saturating_sub(1),
             &lb,

@@ -252,8 +252,9 @@ pub fn status_text(status: &impl serde::Serialize) -> String {
 /// A search's evaluations in words: "107 evaluations (the study's design,
 /// a grid of 9 and 6 refinement rounds)".
 pub fn evaluations_text(d: &design::DesignResult) -> String {
-    let n = d.contour_grid.points_per_axis;
-    let grid: usize = (0..d.resolution.len()).map(|i| if i < 2 { n } else { 3 }).product();
+    let grid: usize = crate::study::grid_points(d.contour_grid.points_per_axis, d.resolution.len())
+        .iter()
+        .product();
     if d.resolution.is_empty() || d.evaluations <= 1 {
         return format!("{} evaluations", d.evaluations);
     }

@@ -168,6 +168,21 @@ pub struct DesignSpec {
     pub check_position: f64,
 }
 
+impl DesignSpec {
+    /// Points of the multi-variable search's first grid on each of `axes`
+    /// searched variables: `contour_points` on the first two (the contour
+    /// chart), three (the bounds and the middle) on the others
+    /// (docs/model.md eq. (50a)).
+    pub fn grid_points(&self, axes: usize) -> Vec<usize> {
+        grid_points(self.contour_points, axes)
+    }
+}
+
+/// [`DesignSpec::grid_points`] with `contour_points` = `n`.
+pub fn grid_points(n: usize, axes: usize) -> Vec<usize> {
+    (0..axes).map(|i| if i < 2 { n } else { 3 }).collect()
+}
+
 /// A publication a study reproduces.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Source {

@@ -170,7 +170,7 @@ pub(super) fn grid_fits_budget(
             .count()
     };
     let n = spec.contour_points;
-    let grid: usize = (0..searched).map(|i| if i < 2 { n } else { 3 }).product();
+    let grid: usize = spec.grid_points(searched).iter().product();
     if searched > 0 && grid + 1 > spec.max_evaluations {
         return c.fail(
             "design.max_evaluations",
