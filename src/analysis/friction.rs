@@ -358,18 +358,24 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         laps.lap("governing history");
     }
 
-    // 2b. the vertical rope, a criterion of its own
-    progress.note("vertical rope at every analysis load");
-    let vertical = super::vertical::judge(study, progress)?;
-    laps.lap("vertical rope");
-
-    // 3. the load sweep
-    let sweep = if study.sweep_requested {
-        let s = sweep::run(study, options.journal, true, options.histories, progress)?;
-        laps.lap("sweep, map and curves");
-        Some(s)
+    // 2b. the vertical rope, a criterion of its own, and 3. the load sweep,
+    //     side by side: they share nothing, and the vertical rope's longest
+    //     run (the coupled model, one integration) would leave a core idle.
+    //     The sweep reports progress; the vertical rope runs silently.
+    let (vertical, sweep) = if study.sweep_requested {
+        progress.note("vertical rope at every analysis load, beside the load sweep");
+        let (vertical, sweep) = rayon::join(
+            || super::vertical::judge(study, &crate::progress::Silent),
+            || sweep::run(study, options.journal, true, options.histories, progress),
+        );
+        let both = (vertical?, Some(sweep?));
+        laps.lap("vertical rope beside the sweep, map and curves");
+        both
     } else {
-        None
+        progress.note("vertical rope at every analysis load");
+        let vertical = super::vertical::judge(study, progress)?;
+        laps.lap("vertical rope");
+        (vertical, None)
     };
 
     // 4. the convergence check at the governing criterion's case: the

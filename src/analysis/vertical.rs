@@ -97,28 +97,38 @@ pub fn judge(study: &Study, progress: &dyn Progress) -> Result<VerticalRope> {
         .filter(|m| m.load_kg == top)
         .map(|m| (m.span, m.direction, m.max_mm))
         .collect();
-    let convergence = convergence::spans(&s, &case, &jobs, &known, progress)
-        .map_err(|e| e.to_string())
-        .and_then(|c| {
-            c.into_iter()
-                .next()
-                .ok_or_else(|| "no run at the study's modes and tolerance".to_string())
-        });
-    let coupling = if study.vertical.longitudinal_modes > 0 && study.phase_criterion == PhaseCriterion::Worst {
-        progress.note("vertical rope: the coupled model at the study's phases");
-        let run =
-            |st: &Study| simulate_span(st, &case, SpanKind::Vertical, None, false).map(|r| r.max_abs_midspan * 1e3);
-        Some(match (run(study), run(&s)) {
-            (Ok(coupled_mm), Ok(transverse_mm)) => Ok(Coupling {
-                longitudinal_modes: study.vertical.longitudinal_modes,
-                coupled_mm,
-                transverse_mm,
-            }),
-            (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
-        })
-    } else {
-        None
-    };
+    // The convergence runs and the coupled model's pair side by side (the
+    // coupled model is one long integration).
+    let coupled = study.vertical.longitudinal_modes > 0 && study.phase_criterion == PhaseCriterion::Worst;
+    if coupled {
+        progress.note("vertical rope: the coupled model at the study's phases, beside the convergence runs");
+    }
+    let (convergence, coupling) = rayon::join(
+        || {
+            convergence::spans(&s, &case, &jobs, &known, progress)
+                .map_err(|e| e.to_string())
+                .and_then(|c| {
+                    c.into_iter()
+                        .next()
+                        .ok_or_else(|| "no run at the study's modes and tolerance".to_string())
+                })
+        },
+        || {
+            coupled.then(|| {
+                let run = |st: &Study| {
+                    simulate_span(st, &case, SpanKind::Vertical, None, false).map(|r| r.max_abs_midspan * 1e3)
+                };
+                match rayon::join(|| run(study), || run(&s)) {
+                    (Ok(coupled_mm), Ok(transverse_mm)) => Ok(Coupling {
+                        longitudinal_modes: study.vertical.longitudinal_modes,
+                        coupled_mm,
+                        transverse_mm,
+                    }),
+                    (Err(e), _) | (_, Err(e)) => Err(e.to_string()),
+                }
+            })
+        },
+    );
     Ok(VerticalRope {
         loads,
         failed,

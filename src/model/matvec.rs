@@ -139,8 +139,9 @@ mod avx2 {
         // fused multiply–adds in flight); every z chunk is loaded once per
         // four rows.
         while r + 4 <= rows {
-            // SAFETY (all loads): rows r..r+4 and columns c..c+8 lie inside
-            // `w` and `z` by the lengths checked by the caller.
+            // SAFETY (all loads, and the store): rows r..r+4 and columns
+            // c..c+8 lie inside `w` and `z`, and r..r+4 inside `out`, by the
+            // lengths checked by the caller.
             unsafe {
                 let p0 = w.as_ptr().add(r * cols);
                 let (p1, p2, p3) = (p0.add(cols), p0.add(2 * cols), p0.add(3 * cols));
@@ -159,9 +160,15 @@ mod avx2 {
                     a[7] = _mm256_fmadd_pd(_mm256_loadu_pd(p3.add(c + 4)), z1, a[7]);
                     c += 8;
                 }
-                for q in 0..4 {
-                    out[r + q] = sum(_mm256_add_pd(a[q], a[q + 4]));
-                }
+                // The four row sums at once, each (t₀ + t₁) + (t₂ + t₃) of
+                // its lanes as in `sum`: hadd pairs the lanes of two rows,
+                // the lane swap and one add finish all four.
+                let v = [0, 1, 2, 3].map(|q| _mm256_add_pd(a[q], a[q + 4]));
+                let h01 = _mm256_hadd_pd(v[0], v[1]);
+                let h23 = _mm256_hadd_pd(v[2], v[3]);
+                let lo = _mm256_permute2f128_pd::<0x20>(h01, h23);
+                let hi = _mm256_permute2f128_pd::<0x31>(h01, h23);
+                _mm256_storeu_pd(out.as_mut_ptr().add(r), _mm256_add_pd(lo, hi));
             }
             r += 4;
         }

@@ -413,13 +413,13 @@ impl Follow {
     /// Update the maxima with the interpolants of one step [t0, t1].
     fn judge(&mut self, interps: &[Hermite], t0: f64, t1: f64) {
         // Bounds of each order's Z_m over the step from the interpolants'
-        // coefficients (Z_m ≤ √(b_S² + b_C²)): most steps lie well below
-        // the maxima so far and need no sampling (the maxima are the same;
-        // the margin covers the rounding of the evaluation).
+        // Bernstein coefficients (Z_m ≤ √(b_S² + b_C²)): most steps lie
+        // well below the maxima so far and need no sampling (the maxima are
+        // the same; the bound's margin covers the rounding).
         let z_bound: Vec<f64> = interps
             .chunks_exact(2)
             .zip(&self.scale)
-            .map(|(sc, a)| a * norm(sc[0].bound(), sc[1].bound()) * (1.0 + 1e-12))
+            .map(|(sc, a)| a * norm(sc[0].bound(), sc[1].bound()))
             .collect();
         // 1. all orders at their worst phases: the envelope Σ_m A_m Z_m
         let (v, t) = if z_bound.iter().sum::<f64>() <= self.worst.max {

@@ -115,9 +115,24 @@ impl Hermite {
         horner(&self.c, (t - self.t0) / self.h)
     }
 
-    /// An upper bound of |p| over the step: Σ|c_k| (s ∈ [0, 1]).
+    /// An upper bound of |p| over the step (s ∈ [0, 1]): the largest
+    /// |β_k| of p in the Bernstein basis of its degree n (5 for a quintic,
+    /// else 7), β_k = Σ_{j≤k} C(k, j)/C(n, j) c_j. p is a convex
+    /// combination of the β_k on [0, 1], so the bound holds, and it is never
+    /// above Σ|c_k| (each weight is at most 1) — far below it when the
+    /// step's terms cancel. The factor 1 + 1e-12 covers the rounding of
+    /// the β_k.
     pub fn bound(&self) -> f64 {
-        self.c.iter().map(|c| c.abs()).sum()
+        let rows: &[[f64; COEFFS]] = if self.c[6] == 0.0 && self.c[7] == 0.0 {
+            &BERNSTEIN_5
+        } else {
+            &BERNSTEIN_7
+        };
+        let top = rows
+            .iter()
+            .map(|w| w.iter().zip(&self.c).map(|(w, c)| w * c).sum::<f64>().abs())
+            .fold(0.0, f64::max);
+        top * (1.0 + 1e-12)
     }
 
     /// [`Hermite::max_abs`] if it exceeds `best`; most steps lie well below
@@ -152,6 +167,38 @@ impl Hermite {
 }
 
 /// Σ c_k s^k.
+/// The monomial-to-Bernstein weights of degree `N` (`N` + 1 rows; row k
+/// holds C(k, j)/C(N, j) for j ≤ k, zeros elsewhere).
+const fn bernstein<const R: usize>() -> [[f64; COEFFS]; R] {
+    let n = R - 1;
+    let mut w = [[0.0; COEFFS]; R];
+    let mut k = 0;
+    while k <= n {
+        let mut j = 0;
+        while j <= k {
+            w[k][j] = binomial(k, j) / binomial(n, j);
+            j += 1;
+        }
+        k += 1;
+    }
+    w
+}
+
+/// C(n, k) as a float (exact for the small n used here).
+const fn binomial(n: usize, k: usize) -> f64 {
+    let mut r = 1.0;
+    let mut i = 0;
+    while i < k {
+        r = r * (n - i) as f64 / (i + 1) as f64;
+        i += 1;
+    }
+    r
+}
+
+/// [`bernstein`] of degrees 5 (quintics) and 7 (septics).
+const BERNSTEIN_5: [[f64; COEFFS]; 6] = bernstein::<6>();
+const BERNSTEIN_7: [[f64; COEFFS]; 8] = bernstein::<8>();
+
 fn horner(c: &[f64], s: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &ck| acc * s + ck)
 }
@@ -305,6 +352,38 @@ mod tests {
         for (got, want) in out[..n].iter().zip(rs) {
             assert!((got - want).abs() < 1e-10, "{got} vs {want}");
         }
+    }
+
+    /// The Bernstein bound holds over the whole step (dense samples), is
+    /// never above Σ|c_k|, and on a step of cos(ωt) around its peak with
+    /// ωh = 1 (terms that cancel) is within 3 % of the maximum, where Σ|c_k|
+    /// is over 80 % above it.
+    #[test]
+    fn the_bernstein_bound_holds_and_is_tight() {
+        for seed in 0..200u32 {
+            let c: [f64; COEFFS] = std::array::from_fn(|k| {
+                let x = ((seed * 37 + k as u32 * 101) % 97) as f64 / 48.5 - 1.0;
+                if seed % 2 == 0 && k >= 6 {
+                    0.0
+                } else {
+                    x * 10f64.powi(-(k as i32 % 3))
+                }
+            });
+            let p = Hermite { c, t0: 0.0, h: 1.0 };
+            let sampled = (0..=2000)
+                .map(|i| horner(&c, i as f64 / 2000.0).abs())
+                .fold(0.0, f64::max);
+            let sum: f64 = c.iter().map(|x| x.abs()).sum();
+            assert!(p.bound() >= sampled, "seed {seed}: {} < {sampled}", p.bound());
+            assert!(p.bound() <= sum * (1.0 + 1e-12), "seed {seed}");
+        }
+        let (w, t0, t1) = (1.0, -0.5, 0.5);
+        let m = |t: f64| (w * t).cos();
+        let r = |t: f64| -w * (w * t).sin();
+        let a = |t: f64| -w * w * (w * t).cos();
+        let p = Hermite::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
+        let sum: f64 = p.c.iter().map(|x| x.abs()).sum();
+        assert!(p.bound() < 1.03 && sum > 1.8, "bound {}, Σ|c| {sum}", p.bound());
     }
 
     #[test]
