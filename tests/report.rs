@@ -192,6 +192,13 @@ fn drum_winder_report_end_to_end() {
     let w = &opt["drum_winder_design"];
     assert_eq!(w["searches"].as_array().unwrap().len(), 3);
     assert_eq!(summary["phases"], "worst");
+    // The design states the criterion it searches on.
+    assert_eq!(w["phases"], "worst");
+    assert!(
+        w["problem"].as_str().unwrap().contains("any wobble phases"),
+        "{}",
+        w["problem"]
+    );
     let threshold = summary["amplitude_threshold_mm"].as_f64().unwrap();
     let from_envelopes = summary["worst_phase"]
         .as_array()

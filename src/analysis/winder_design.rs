@@ -300,6 +300,8 @@ pub struct WinderDesign {
     /// One search per `design.wobble_amplitudes_mm`, or one with the tolerance a variable or at
     /// the study's amplitudes.
     pub searches: Vec<WinderSearch>,
+    /// Which wobble phases the amplitude constraint judges (`criteria.phases`).
+    pub phases: crate::study::PhaseCriterion,
     /// Distinct span runs made.
     pub span_runs: usize,
     /// Wall time of the design searches [s].
@@ -520,6 +522,7 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
         current_per_mm: per_mm,
         admissible_tolerance_mm: admissible,
         searches: out,
+        phases: study.phase_criterion,
         span_runs: criterion.runs(),
         wall_s: started.elapsed().as_secs_f64(),
     })

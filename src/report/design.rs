@@ -502,7 +502,11 @@ pub fn write_winder_searches(dir: &Path, w: &WinderDesign, phases: &str) -> Resu
 /// The JSON of a drum-winder design (for `optimization.json`).
 pub fn winder_json(w: &WinderDesign) -> serde_json::Value {
     serde_json::json!({
-        "problem": "minimise J (docs/model.md eq. (60)) over the head-sheave position, the maximum speed and the wobble tolerance, subject to both spans in both directions ≤ the threshold (all orders together, the study's phases), the rope-tension criteria and the fleet angle",
+        "problem": format!(
+            "minimise J (docs/model.md eq. (60)) over the head-sheave position, the maximum speed and the wobble tolerance, subject to both spans in both directions ≤ the threshold (all orders together, {}), the rope-tension criteria and the fleet angle",
+            crate::analysis::labels::phase_criterion_text(w.phases)
+        ),
+        "phases": w.phases,
         "threshold_mm": w.threshold_mm,
         "design_space": w.space,
         "design_cost": {
