@@ -1,6 +1,8 @@
 //! Progress of long work, reported through a small trait (the CLI gives an
 //! indicatif bar with ETA, tests and library callers a no-op), the way
-//! argmin's observers work. Loops call it; worker threads only `advance`.
+//! argmin's observers work. One step at a time drives it (`start`, `note`,
+//! `finish`), from whichever thread runs that step; the step's worker threads
+//! only `advance`. Work run beside a reporting step reports to [`Silent`].
 
 /// Receives progress from long loops.
 pub trait Progress: Sync {
@@ -10,7 +12,7 @@ pub trait Progress: Sync {
     fn advance(&self) {}
     /// The step is done.
     fn finish(&self) {}
-    /// A one-line message between steps (from the calling thread only).
+    /// A one-line message between steps (from the thread driving the steps).
     fn note(&self, _message: &str) {}
 }
 

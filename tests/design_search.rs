@@ -133,8 +133,10 @@ fn a_design_that_breaks_a_tension_limit_is_never_recommended() {
         let t = e.tension.as_ref().unwrap();
         assert!(t.constraints.iter().any(|c| !c.passes));
     }
-    // The confirmation re-solves the preload on the sweep's finer grid: it
-    // too must keep the limit.
+    // The recommended preload is the confirmation's (re-solved on the
+    // sweep's load grid): the best design above is evaluated at it, so it
+    // is that preload that keeps the limit.
     let confirmed = r.confirmation.as_ref().unwrap();
     assert!(confirmed.within_threshold);
+    assert_eq!(confirmed.added_preload_kg, Some(best.design.added_preload_kg));
 }

@@ -1,6 +1,7 @@
 //! A progress bar with ETA on stderr (indicatif), hidden with `-q` or when
-//! stderr is not a terminal. Worker threads only advance it; notes go to
-//! stderr unless `-q`.
+//! stderr is not a terminal. One step at a time starts and finishes it
+//! (on whichever thread runs the step); worker threads only advance it;
+//! notes go to stderr unless `-q`.
 
 use hoist::progress::Progress;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};

@@ -195,6 +195,27 @@ mod avx2 {
 mod tests {
     use super::*;
 
+    /// The four-row block and the one-row tail of the AVX2 kernel add the
+    /// same products in the same order: a row gives the same bits in
+    /// either (rows 0 and 4 of a five-row matrix are equal).
+    #[test]
+    fn the_row_block_and_the_row_tail_agree_bit_for_bit() {
+        if !simd_available() {
+            return;
+        }
+        let cols = 72;
+        let mut w = RowMajor::zeros(5, cols);
+        for r in 0..5 {
+            for (c, v) in w.row_mut(r).iter_mut().enumerate() {
+                *v = (((r % 4) * 7 + c * 13) as f64 * 0.731).sin() * 10f64.powi((c % 5) as i32 - 2);
+            }
+        }
+        let z: Vec<f64> = (0..cols).map(|c| (c as f64 * 1.37).cos()).collect();
+        let mut out = vec![0.0; 5];
+        w.mul_vec(&z, &mut out);
+        assert_eq!(out[0].to_bits(), out[4].to_bits(), "{} vs {}", out[0], out[4]);
+    }
+
     /// Both kernels equal the plain sum, for row counts that are and are
     /// not multiples of four.
     #[test]

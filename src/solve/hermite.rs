@@ -118,10 +118,13 @@ impl Hermite {
     /// An upper bound of |p| over the step (s ∈ [0, 1]): the largest
     /// |β_k| of p in the Bernstein basis of its degree n (5 for a quintic,
     /// else 7), β_k = Σ_{j≤k} C(k, j)/C(n, j) c_j. p is a convex
-    /// combination of the β_k on [0, 1], so the bound holds, and it is never
-    /// above Σ|c_k| (each weight is at most 1) — far below it when the
-    /// step's terms cancel. The factor 1 + 1e-12 covers the rounding of
-    /// the β_k.
+    /// combination of the β_k on [0, 1], so the bound holds, and max|β_k| is
+    /// never above Σ|c_k| (each weight is at most 1) — far below it when the
+    /// step's terms cancel. The margin 1e-12·max|β_k| + 16ε·Σ|c_k| covers
+    /// the rounding of the β_k and of an evaluation of p (both of the order
+    /// of ε·Σ|c_k|, whatever the cancellation); a coefficient that is not a
+    /// number makes the bound NaN, and a NaN bound skips no step (no
+    /// comparison with it holds).
     pub fn bound(&self) -> f64 {
         let rows: &[[f64; COEFFS]] = if self.c[6] == 0.0 && self.c[7] == 0.0 {
             &BERNSTEIN_5
@@ -132,7 +135,8 @@ impl Hermite {
             .iter()
             .map(|w| w.iter().zip(&self.c).map(|(w, c)| w * c).sum::<f64>().abs())
             .fold(0.0, f64::max);
-        top * (1.0 + 1e-12)
+        let sum: f64 = self.c.iter().map(|c| c.abs()).sum();
+        top * (1.0 + 1e-12) + 16.0 * f64::EPSILON * sum
     }
 
     /// [`Hermite::max_abs`] if it exceeds `best`; most steps lie well below
@@ -166,7 +170,6 @@ impl Hermite {
     }
 }
 
-/// Σ c_k s^k.
 /// The monomial-to-Bernstein weights of degree `N` (`N` + 1 rows; row k
 /// holds C(k, j)/C(N, j) for j ≤ k, zeros elsewhere).
 const fn bernstein<const R: usize>() -> [[f64; COEFFS]; R] {
@@ -199,6 +202,7 @@ const fn binomial(n: usize, k: usize) -> f64 {
 const BERNSTEIN_5: [[f64; COEFFS]; 6] = bernstein::<6>();
 const BERNSTEIN_7: [[f64; COEFFS]; 8] = bernstein::<8>();
 
+/// Σ c_k s^k.
 fn horner(c: &[f64], s: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &ck| acc * s + ck)
 }
@@ -355,7 +359,7 @@ mod tests {
     }
 
     /// The Bernstein bound holds over the whole step (dense samples), is
-    /// never above Σ|c_k|, and on a step of cos(ωt) around its peak with
+    /// never above Σ|c_k| (but for its rounding margin), and on a step of cos(ωt) around its peak with
     /// ωh = 1 (terms that cancel) is within 3 % of the maximum, where Σ|c_k|
     /// is over 80 % above it.
     #[test]
@@ -375,7 +379,7 @@ mod tests {
                 .fold(0.0, f64::max);
             let sum: f64 = c.iter().map(|x| x.abs()).sum();
             assert!(p.bound() >= sampled, "seed {seed}: {} < {sampled}", p.bound());
-            assert!(p.bound() <= sum * (1.0 + 1e-12), "seed {seed}");
+            assert!(p.bound() <= sum * (1.0 + 2e-12), "seed {seed}");
         }
         let (w, t0, t1) = (1.0, -0.5, 0.5);
         let m = |t: f64| (w * t).cos();
@@ -384,6 +388,11 @@ mod tests {
         let p = Hermite::new(t0, jet(m, r, a, t0), t1, jet(m, r, a, t1));
         let sum: f64 = p.c.iter().map(|x| x.abs()).sum();
         assert!(p.bound() < 1.03 && sum > 1.8, "bound {}, Σ|c| {sum}", p.bound());
+        // A coefficient that is not a number skips no step.
+        let mut c = p.c;
+        c[3] = f64::NAN;
+        let bad = Hermite { c, ..p };
+        assert!(bad.bound().is_nan());
     }
 
     #[test]
