@@ -12,15 +12,7 @@ use hoist::study::Revision;
 /// The coarse reproduction study with a `[design]` section and, if given,
 /// its permitted static tension replaced, loaded from a file in `dir`.
 fn designed(dir: &std::path::Path, criteria: &str, design: &str) -> hoist::study::Study {
-    let text = common::reproduction_with(2000, design);
-    let text = if criteria.is_empty() {
-        text
-    } else {
-        common::replace_tension_criteria(&text, criteria)
-    };
-    let path = dir.join("designed.toml");
-    std::fs::write(&path, text).unwrap();
-    hoist::study::load(&path).unwrap()
+    hoist::study::load(&common::designed_reproduction(dir, criteria, design)).unwrap()
 }
 
 /// Order 2 alone at 50 mm with the catenary length the only variable:

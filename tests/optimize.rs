@@ -206,11 +206,7 @@ fn preload_search_brackets_and_refines() {
 /// The coarse P16 reproduction study with extra `[criteria]` lines and a
 /// `[design]` section.
 fn designed(dir: &std::path::Path, criteria: &str, design: &str) -> std::path::PathBuf {
-    let path = dir.join("designed.toml");
-    let text =
-        common::replace_tension_criteria(&common::reproduction_with(2000, ""), criteria) + "\n[design]\n" + design;
-    std::fs::write(&path, text).unwrap();
-    path
+    common::designed_reproduction(dir, criteria, design)
 }
 
 /// The search of `list` (preload or design results) at `threshold_mm`.

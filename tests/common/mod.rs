@@ -98,6 +98,21 @@ pub fn reproduction_with(load_step_kg: u32, design: &str) -> String {
     }
 }
 
+/// The coarse reproduction study (sweep step 2000 kg) with its rope-tension
+/// criteria replaced by `criteria` (kept when empty) and the `[design]`
+/// section `design`, written to `dir`/designed.toml; returns its path.
+pub fn designed_reproduction(dir: &Path, criteria: &str, design: &str) -> PathBuf {
+    let text = reproduction_with(2000, "");
+    let text = if criteria.is_empty() {
+        text
+    } else {
+        replace_tension_criteria(&text, criteria)
+    };
+    let path = dir.join("designed.toml");
+    std::fs::write(&path, text + "\n[design]\n" + design).unwrap();
+    path
+}
+
 /// A study text with its bundled rope-tension criteria replaced by `criteria`
 /// (lines for the `[criteria]` section).
 pub fn replace_tension_criteria(text: &str, criteria: &str) -> String {
