@@ -25,6 +25,7 @@
 pub mod catenary;
 pub mod drive;
 pub mod excitation;
+pub(crate) mod green_strain;
 pub mod headframe;
 pub(crate) mod matvec;
 pub mod modal;

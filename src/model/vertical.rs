@@ -23,9 +23,7 @@
 //! with ε = u_ψ/l + ½ w_ψ²/l². State layout: [X (lateral), U (longitudinal),
 //! Ẋ, U̇].
 
-// The quadrature loops index several arrays in step.
-#![allow(clippy::needless_range_loop)]
-
+use super::green_strain::GreenStrain;
 use super::quadrature::gauss_legendre;
 use super::span::{FarEnd, Span, SpanOp};
 
@@ -95,10 +93,8 @@ pub struct CoupledVertical {
     pub axial: Longitudinal,
     /// Axial stiffness EA [N].
     pub ea: f64,
-    quad: Vec<(f64, f64)>,
-    /// Φ_i'(ψ_g) row-major Q × n and ϕ_i'(ψ_g) row-major Q × n_u.
-    lat_slopes: Vec<f64>,
-    ax_slopes: Vec<f64>,
+    /// The Green-strain coupling at the quadrature nodes.
+    green: GreenStrain,
 }
 
 impl CoupledVertical {
@@ -109,21 +105,18 @@ impl CoupledVertical {
         // points integrate it to round-off (3N + 48 aliased and changed a P16
         // peak by 30 %; 8N + 64 gives the same result as 5N + 64).
         let quad = gauss_legendre(5 * lateral.modes.max(axial_modes) + 64);
-        let n = lateral.dofs();
-        let nu = axial.dofs();
-        let mut lat_slopes = vec![0.0; quad.len() * n];
-        let mut ax_slopes = vec![0.0; quad.len() * nu];
-        for (g, &(psi, _)) in quad.iter().enumerate() {
-            lateral.slopes(psi, &mut lat_slopes[g * n..(g + 1) * n]);
-            axial.field.slopes(psi, &mut ax_slopes[g * nu..(g + 1) * nu]);
-        }
+        let green = GreenStrain::new(
+            &quad,
+            lateral.dofs(),
+            |psi, out| lateral.slopes(psi, out),
+            axial.dofs(),
+            |psi, out| axial.field.slopes(psi, out),
+        );
         CoupledVertical {
             lateral,
             axial,
             ea,
-            quad,
-            lat_slopes,
-            ax_slopes,
+            green,
         }
     }
 
@@ -151,24 +144,7 @@ impl CoupledVertical {
         self.lateral.residual(op, x, xd, rx);
         self.axial.field.residual(&aop, u, ud, ru);
         // 2. Green-strain coupling at the quadrature points
-        let l = op.length;
-        let e = op.end.e;
-        let (c_lat, c_ax) = (self.ea / (l * l), self.ea / (2.0 * l * l * l));
-        for (g, &(_, wt)) in self.quad.iter().enumerate() {
-            let ls = &self.lat_slopes[g * n..(g + 1) * n];
-            let us = &self.ax_slopes[g * nu..(g + 1) * nu];
-            let w_psi: f64 = ls.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - e;
-            let u_psi: f64 = us.iter().zip(u).map(|(a, b)| a * b).sum();
-            let strain = u_psi / l + 0.5 * w_psi * w_psi / (l * l);
-            let a = wt * c_lat * strain * w_psi;
-            for (r, s) in rx.iter_mut().zip(ls) {
-                *r -= a * s;
-            }
-            let b = wt * c_ax * w_psi * w_psi;
-            for (r, s) in ru.iter_mut().zip(us) {
-                *r -= b * s;
-            }
-        }
+        self.green.subtract(x, op.end.e, u, op.length, self.ea, rx, ru);
         // 3. accelerations
         self.lateral.apply_inverse_mass(op, x, xd, rx);
         self.axial.field.apply_inverse_mass(&aop, u, ud, ru);

@@ -26,6 +26,7 @@
 // The assembly loops index several arrays in step.
 #![allow(clippy::needless_range_loop)]
 
+use super::green_strain::GreenStrain;
 use super::quadrature::gauss_legendre;
 use super::span::{Moments, Span, SpanOp};
 use std::f64::consts::{PI, SQRT_2};
@@ -40,11 +41,9 @@ struct ChainPart {
     mom: Moments,
     /// Global chain index of each local coordinate.
     map: Vec<usize>,
-    /// Quadrature nodes and weights, lateral slopes Φ_i'(ψ_g) (Q × n_lat)
-    /// and chain slopes B_i'(ψ_g) (Q × n_local).
-    quad: Vec<(f64, f64)>,
-    lat_slopes: Vec<f64>,
-    ax_slopes: Vec<f64>,
+    /// The Green-strain coupling of the span's lateral slopes Φ_i' and
+    /// chain slopes B_i' at the quadrature nodes.
+    green: GreenStrain,
     /// Chain slopes at the sheave B_i'(0).
     slope0: Vec<f64>,
 }
@@ -80,21 +79,21 @@ impl ChainPart {
         let mom = Moments::new(n, sines, 3 * sines + 48, b);
         // The cubic coupling holds wavenumbers up to ~4Nπ (see model::vertical).
         let quad = gauss_legendre(5 * lateral.modes.max(sines) + 64);
-        let nl = lateral.dofs();
-        let mut lat_slopes = vec![0.0; quad.len() * nl];
-        let mut ax_slopes = vec![0.0; quad.len() * n];
-        for (g, &(psi, _)) in quad.iter().enumerate() {
-            lateral.slopes(psi, &mut lat_slopes[g * nl..(g + 1) * nl]);
-            for i in 0..n {
-                ax_slopes[g * n + i] = b(i, psi).1;
-            }
-        }
+        let green = GreenStrain::new(
+            &quad,
+            lateral.dofs(),
+            |psi, out| lateral.slopes(psi, out),
+            n,
+            |psi, out| {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = b(i, psi).1;
+                }
+            },
+        );
         ChainPart {
             mom,
             map,
-            quad,
-            lat_slopes,
-            ax_slopes,
+            green,
             slope0: (0..n).map(|i| b(i, 0.0).1).collect(),
         }
     }
@@ -126,24 +125,7 @@ impl ChainPart {
         }
         self.mom.subtract_field_terms(op, ea, 0.0, u, ud, r);
         // Green strain at the quadrature points.
-        let nl = x.len();
-        let e = op.end.e;
-        let (c_lat, c_ax) = (ea / (l * l), ea / (2.0 * l * l * l));
-        for (g, &(_, wt)) in self.quad.iter().enumerate() {
-            let ls = &self.lat_slopes[g * nl..(g + 1) * nl];
-            let us = &self.ax_slopes[g * n..(g + 1) * n];
-            let w_psi: f64 = ls.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() - e;
-            let u_psi: f64 = us.iter().zip(u.iter()).map(|(a, b)| a * b).sum();
-            let strain = u_psi / l + 0.5 * w_psi * w_psi / (l * l);
-            let a = wt * c_lat * strain * w_psi;
-            for (ri, s) in rx.iter_mut().zip(ls) {
-                *ri -= a * s;
-            }
-            let b = wt * c_ax * w_psi * w_psi;
-            for (ri, s) in r.iter_mut().zip(us) {
-                *ri -= b * s;
-            }
-        }
+        self.green.subtract(x, op.end.e, u, l, ea, rx, r);
         for (j, &gj) in self.map.iter().enumerate() {
             rp[gj] += l * r[j];
             for (i, &gi) in self.map.iter().enumerate() {
