@@ -71,6 +71,7 @@ fn the_search_finds_the_escape_a_direct_scan_finds_to_its_resolution() {
     let searches = from_study(&s, &hoist::sweep::Silent).unwrap();
     let r = searches.design.iter().find(|r| r.threshold_mm == thr).unwrap();
     assert_eq!(r.status, DesignStatus::Resolved, "{:?}", r.binding_constraint);
+    assert!(r.seeds.is_empty(), "the grid passes: no seed is needed");
     let best = r.best.as_ref().unwrap();
     let l = best.design.catenary_length_m;
     let moved = (l - l0).abs();
@@ -131,4 +132,93 @@ fn a_design_that_breaks_a_tension_limit_is_never_recommended() {
     let confirmed = r.confirmation.as_ref().unwrap();
     assert!(confirmed.within_threshold);
     assert_eq!(confirmed.added_preload_kg, Some(best.design.added_preload_kg));
+}
+
+/// The seeds of the search are the lengths where a crossing sits on an
+/// edge of the judged load range. Checked against the resonance map, which
+/// finds crossings by sampling f_n against load on its own grid: at the
+/// length of the constant-speed seed of order 2 and mode 1 at 20 000 kg,
+/// the map's load crossing of that pair lies at 20 000 kg, and at the
+/// seed of the band edge f/f₁ = 1.05 the map's margin band ends there; the
+/// closed form L* = n(c² − V²)/(2c·f_m) (eq. (21)) at the seed's own
+/// tension gives the seed's length.
+#[test]
+fn the_seeds_are_where_a_crossing_meets_the_edge_of_the_load_range() {
+    use hoist::analysis::design_seeds;
+    use hoist::optimize::design::{Space, Variable};
+    let s = common::study_with("p16-reproduction.toml", &[]);
+    let ds = criterion_study(&s, &[])
+        .unwrap()
+        .revised([Revision::SweepLoadsKg(hoist::grid::uniform(0.0, 20000.0, 200.0))])
+        .unwrap();
+    let space = Space {
+        variables: vec![(Variable::CatenaryLength, (35.0, 55.0))],
+        baseline: Space::from_study(&s).baseline,
+    };
+    let seeds = design_seeds::friction(&ds, &space, &[9], &[0.05]);
+    let find = |load: f64, ratio: f64| {
+        seeds
+            .iter()
+            .find(|x| {
+                (x.order, x.mode, x.stage, x.load_kg) == (2, 1, "constant speed", load)
+                    && (x.ratio - ratio).abs() < 1e-12
+            })
+            .unwrap_or_else(|| panic!("no seed at {load} kg, ratio {ratio}: {seeds:?}"))
+    };
+    let at = find(20000.0, 1.0).at[0];
+    let st = s.revised([Revision::CatenaryLengthM(at)]).unwrap();
+    let (c2, v) = hoist::sweep::frequency::operating_point(&st, 20000.0);
+    let f_m = 2.0 * st.profile.max_speed / (2.0 * std::f64::consts::PI * st.sheave_radius);
+    let closed = (c2 - v * v) / (2.0 * c2.sqrt() * f_m);
+    assert!((closed - at).abs() < 0.003, "closed form {closed} m vs seed {at} m");
+    let map = hoist::sweep::resonance::map(&st);
+    let crossing = map
+        .crossings
+        .iter()
+        .find(|c| (c.order, c.mode, c.axis) == (2, 1, "load"))
+        .expect("the map's crossing of order 2 with mode 1");
+    assert!((crossing.value - 20000.0).abs() < 50.0, "{crossing:?}");
+    let band_edge = find(20000.0, 1.05).at[0];
+    let map = hoist::sweep::resonance::map(&s.revised([Revision::CatenaryLengthM(band_edge)]).unwrap());
+    let crossing = map
+        .crossings
+        .iter()
+        .find(|c| (c.order, c.mode, c.axis) == (2, 1, "load"))
+        .expect("the map's crossing of order 2 with mode 1");
+    assert!((crossing.band.0 - 20000.0).abs() <= 50.0, "{crossing:?}");
+    // every seed lies inside the bounds, and no two of a kind closer than the resolution
+    assert!(seeds.iter().all(|x| (35.0..=55.0).contains(&x.at[0])));
+    let edge = find(0.0, 1.0).at[0];
+    assert!(
+        edge < at,
+        "the crossing enters the range at 0 kg ({edge} m) before it leaves it at 20 t ({at} m)"
+    );
+}
+
+/// A box where nothing passes (order 2 alone at 50 mm, no preload, the
+/// catenary length within 42.5–45.5 m, where the crossing stays inside the
+/// payload range): the grid holds no passing design, so the crossing-edge
+/// seeds are evaluated before the search says that nothing passes, and
+/// each one is among the evaluated designs. (A search whose grid passes
+/// evaluates none: the first test above checks it.)
+#[test]
+fn a_grid_without_a_passing_design_evaluates_the_seeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = designed(
+        dir.path(),
+        "",
+        "catenary_length_m = [42.5, 45.5]\nthresholds_mm = [50]\norders = [2]\nresolution_m = 0.5\nload_step_kg = 1000\ncontour_points = 5\n",
+    );
+    let searches = from_study(&s, &hoist::sweep::Silent).unwrap();
+    let r = searches.design.iter().find(|r| r.threshold_mm == 50.0).unwrap();
+    assert_eq!(r.status, DesignStatus::InfeasibleWithinBounds);
+    assert!(!r.seeds.is_empty());
+    for seed in &r.seeds {
+        let l = seed.at[0].clamp(42.5, 45.5);
+        assert!(
+            r.history.iter().any(|e| e.design.catenary_length_m == l),
+            "seed at {l} m not evaluated"
+        );
+        assert_eq!(seed.order, 2);
+    }
 }

@@ -415,6 +415,18 @@ pub fn searches(
             (spec.cost.per_tonne_preload > 0.0 && own.iter().all(Option::is_some))
                 .then(|| own.into_iter().flatten().fold(p.range.0, f64::max))
         });
+        // The crossing edges are evaluated with the grid at every threshold.
+        let resolutions: Vec<f64> = searched
+            .variables
+            .iter()
+            .map(|v| super::design_search::resolution(spec, v.0))
+            .collect();
+        let seeds = super::design_seeds::friction(
+            &ds,
+            &searched,
+            &spec.grid_points(searched.variables.len()),
+            &resolutions,
+        );
         progress.start((thresholds.len() * spec.max_evaluations) as u64, "design evaluations");
         for &thr in thresholds {
             let eval = |d: Design| {
@@ -425,7 +437,7 @@ pub fn searches(
                 progress.advance();
                 e
             };
-            let mut r = super::design_search::design_run(&searched, spec, thr, &eval);
+            let mut r = super::design_search::design_run(&searched, spec, thr, &seeds, &eval);
             r.confirmation = r.best.as_ref().map(|b| confirm(&fine, thr, preload, b));
             // The preload re-solved on the sweep's grid is the answer.
             if let (Some(b), Some(c)) = (&mut r.best, &r.confirmation)

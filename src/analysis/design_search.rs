@@ -14,6 +14,7 @@
 //! does not: a passing window narrower than the resolution between two
 //! failing designs can be missed.
 
+use super::design_seeds::Seed;
 use crate::optimize::design::{self as dz, Design, DesignStatus, Evaluation, Space, Variable};
 use crate::optimize::refine::{self, Axis, Value};
 use crate::study::DesignSpec;
@@ -80,6 +81,10 @@ pub struct DesignResult {
     pub history: Vec<Evaluation>,
     /// The refinement's evaluations off the contour grid, on its axes.
     pub path: Vec<(f64, f64)>,
+    /// The designs on resonance-crossing edges evaluated because the grid
+    /// held no passing design ([`super::design_seeds`]; empty when it held
+    /// one, and for a drum winder).
+    pub seeds: Vec<Seed>,
     /// The chosen design on the sweep's finer load grid (None without a chosen design, and for a
     /// drum winder).
     pub confirmation: Option<Confirmation>,
@@ -110,7 +115,7 @@ pub fn resolution(spec: &DesignSpec, v: Variable) -> f64 {
 }
 
 /// The design at the searched values `x` (the others at the baseline's).
-fn design_at(space: &Space, x: &[f64]) -> Design {
+pub(crate) fn design_at(space: &Space, x: &[f64]) -> Design {
     let mut d = space.baseline;
     for ((v, _), &xi) in space.variables.iter().zip(x) {
         v.set(&mut d, xi);
@@ -147,11 +152,13 @@ fn value(e: &Evaluation) -> Value {
 
 /// The search at one threshold [mm] over `space.variables` (the caller
 /// leaves out what `eval` solves exactly): the baseline, then the refined
-/// grid, at most `design.max_evaluations` designs in all.
+/// grid (with the `seeds` when the grid holds no passing design), at most
+/// `design.max_evaluations` designs in all.
 pub(crate) fn design_run(
     space: &Space,
     spec: &DesignSpec,
     thr: f64,
+    seeds: &[Seed],
     eval: &(dyn Fn(Design) -> Evaluation + Sync),
 ) -> DesignResult {
     let started = std::time::Instant::now();
@@ -178,6 +185,7 @@ pub(crate) fn design_run(
         let r = refine::search(
             &axes,
             &spec.grid_points(axes.len()),
+            &seeds.iter().map(|s| s.at.clone()).collect::<Vec<_>>(),
             baseline.feasible.then_some(baseline.cost),
             spec.max_evaluations.saturating_sub(1),
             &lb,
@@ -192,12 +200,12 @@ pub(crate) fn design_run(
         (r, evals)
     });
     let mut history = vec![baseline.clone()];
-    let (rounds, exhausted) = match &refined {
+    let (rounds, exhausted, probed) = match &refined {
         Some((r, evals)) => {
             history.extend(evals.iter().cloned());
-            (r.rounds, r.exhausted)
+            (r.rounds, r.exhausted, r.probed)
         }
-        None => (0, false),
+        None => (0, false, false),
     };
     let best = history
         .iter()
@@ -237,6 +245,7 @@ pub(crate) fn design_run(
         contour_grid,
         history,
         path,
+        seeds: if probed { seeds.to_vec() } else { Vec::new() },
         confirmation: None,
         wall_s: started.elapsed().as_secs_f64(),
     }
@@ -375,7 +384,7 @@ mod tests {
             let dl = (d.catenary_length_m - 43.88).abs();
             evaluation(&s, d, (6000.0 - 2000.0 * dl).max(0.0), 0.0)
         };
-        let r = design_run(&space(), &s, 100.0, &eval);
+        let r = design_run(&space(), &s, 100.0, &[], &eval);
         assert_eq!(r.status, DesignStatus::Resolved);
         let b = r.best.as_ref().unwrap();
         assert!(b.cost >= 3.0 - 1e-9 && b.cost <= 3.05 + 1e-9, "J = {}", b.cost);
@@ -398,10 +407,10 @@ mod tests {
     fn statuses_are_values() {
         let s = spec();
         let passes = |d: Design| evaluation(&s, d, 0.0, 0.0);
-        let r = design_run(&space(), &s, 100.0, &passes);
+        let r = design_run(&space(), &s, 100.0, &[], &passes);
         assert_eq!((r.status, r.evaluations), (DesignStatus::AlreadyFeasible, 1));
         let never = |d: Design| evaluation(&s, d, 0.0, 0.1 + (d.catenary_length_m - 50.3).abs());
-        let r = design_run(&space(), &s, 100.0, &never);
+        let r = design_run(&space(), &s, 100.0, &[], &never);
         assert_eq!(r.status, DesignStatus::InfeasibleWithinBounds);
         let n = r.nearest().unwrap();
         assert!((n.design.catenary_length_m - 50.3).abs() <= 0.05, "{:?}", n.design);
@@ -412,7 +421,7 @@ mod tests {
             let dl = (d.catenary_length_m - 43.88).abs();
             evaluation(&small, d, (6000.0 - 2000.0 * dl).max(0.0), 0.0)
         };
-        let r = design_run(&space(), &small, 100.0, &eval);
+        let r = design_run(&space(), &small, 100.0, &[], &eval);
         assert_eq!(r.status, DesignStatus::EvaluationLimit);
         assert!(r.evaluations <= 10, "{}", r.evaluations);
     }

@@ -24,6 +24,7 @@ pub mod convergence;
 pub mod criterion;
 pub mod design;
 pub mod design_search;
+pub mod design_seeds;
 pub mod friction;
 pub mod labels;
 pub mod optimize;

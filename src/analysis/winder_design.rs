@@ -470,7 +470,7 @@ pub fn searches(study: &Study, progress: &dyn Progress) -> Result<WinderDesign> 
             progress.advance();
             e
         };
-        let mut result = super::design_search::design_run(&sp, spec, thr, &counted);
+        let mut result = super::design_search::design_run(&sp, spec, thr, &[], &counted);
         // The baseline's runs belong to this search's time.
         result.wall_s = search_started.elapsed().as_secs_f64();
         let designs = result.best.as_ref().map_or(Vec::new(), |b| {

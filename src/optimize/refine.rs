@@ -51,6 +51,8 @@ pub struct Refined {
     /// The refinement stopped because its next round would have passed the
     /// evaluation budget: cells wider than the resolution were left.
     pub exhausted: bool,
+    /// The seeds were evaluated (the grid held no feasible point).
+    pub probed: bool,
 }
 
 use std::collections::HashMap;
@@ -113,7 +115,12 @@ fn new_points(xs: Vec<Vec<f64>>, known: &HashMap<Vec<u64>, usize>) -> Vec<Vec<f6
 }
 
 /// Search the box `axes` from a grid of `initial[i]` points on axis i (at
-/// least 2; the last count repeats for axes beyond the list). `lower_bound(cell)` must not exceed the cost of any feasible
+/// least 2; the last count repeats for axes beyond the list). When neither
+/// the grid nor `incumbent` holds a feasible point, the `seeds` (points off
+/// the grid where the caller expects the value to change, clamped into the
+/// box) are evaluated before the refinement (`probed`): one of them can
+/// lie in a passing window narrower than the grid's spacing, which the
+/// refinement around the least-violating point would not reach. `lower_bound(cell)` must not exceed the cost of any feasible
 /// point inside the cell; `incumbent` is the cost of a feasible design known
 /// beforehand (it prunes like a feasible point); `eval` is called in
 /// parallel batches, once per distinct point. A round that would take the
@@ -121,6 +128,7 @@ fn new_points(xs: Vec<Vec<f64>>, known: &HashMap<Vec<u64>, usize>) -> Vec<Vec<f6
 pub fn search(
     axes: &[Axis],
     initial: &[usize],
+    seeds: &[Vec<f64>],
     incumbent: Option<f64>,
     budget: usize,
     lower_bound: &LowerBound<'_>,
@@ -160,6 +168,16 @@ pub fn search(
         product(&ends)
     };
     evaluate_all(cells.iter().flat_map(corners).collect(), &mut points, &mut known, eval);
+    let probed = incumbent.is_none() && !seeds.is_empty() && points.iter().all(|(_, v)| v.cost.is_none());
+    if probed {
+        let inside = seeds.iter().filter(|x| x.len() == axes.len()).map(|x| {
+            x.iter()
+                .zip(axes)
+                .map(|(&v, a)| v.clamp(a.lo, a.hi.max(a.lo)))
+                .collect::<Vec<f64>>()
+        });
+        evaluate_all(inside.collect(), &mut points, &mut known, eval);
+    }
     let wide = |c: &Cell| {
         c.iter()
             .zip(axes)
@@ -263,6 +281,7 @@ pub fn search(
         nearest: nearest.flatten(),
         rounds,
         exhausted,
+        probed,
     }
 }
 
@@ -300,7 +319,7 @@ mod tests {
             hi: 55.0,
             resolution: 0.05,
         }];
-        let r = search(&axes, &[9], None, 1000, &distance_bound, &band);
+        let r = search(&axes, &[9], &[], None, 1000, &distance_bound, &band);
         let (x, v) = &r.points[r.best.expect("a feasible point")];
         // the window's near edge, to the resolution
         assert!(x[0] >= 44.0 && x[0] <= 44.0 + 0.05, "{x:?}");
@@ -308,6 +327,43 @@ mod tests {
         // refinement where it matters: far fewer points than a 0.05 grid
         // (401); 32 when written
         assert!(r.points.len() < 80, "{} points", r.points.len());
+    }
+
+    /// Only the window [44.0, 44.3] passes, and the least violation is far
+    /// from it, at 50.3: the grid and the refinement around its
+    /// least-violating point miss the window. A seed inside it (where a
+    /// crossing leaves the load range, say) finds it, and the refinement
+    /// then closes in on its near edge to the resolution. A grid that
+    /// already holds a feasible point evaluates no seed.
+    #[test]
+    fn a_seed_finds_a_window_the_grid_misses() {
+        let axes = [Axis {
+            lo: 35.0,
+            hi: 55.0,
+            resolution: 0.05,
+        }];
+        let window = |x: &[f64]| {
+            let inside = (44.0..=44.3).contains(&x[0]);
+            Value {
+                cost: inside.then_some((x[0] - 43.88).abs()),
+                violation: if inside { 0.0 } else { 0.1 + (x[0] - 50.3).abs() },
+            }
+        };
+        let blind = search(&axes, &[9], &[], None, 1000, &distance_bound, &window);
+        assert!(blind.best.is_none() && !blind.probed);
+        let r = search(&axes, &[9], &[vec![44.15]], None, 1000, &distance_bound, &window);
+        let (x, _) = &r.points[r.best.expect("the seed passes")];
+        assert!(r.probed);
+        assert!(x[0] >= 44.0 && x[0] <= 44.0 + 0.05, "{x:?}");
+        // a seed outside the box is clamped onto it
+        let r = search(&axes, &[9], &[vec![70.0]], None, 1000, &distance_bound, &window);
+        assert!(r.points.iter().any(|(x, _)| x[0] == 55.0) && r.points.iter().all(|(x, _)| x[0] <= 55.0));
+        let open = |x: &[f64]| Value {
+            cost: Some((x[0] - 43.88).abs()),
+            violation: 0.0,
+        };
+        let r = search(&axes, &[9], &[vec![44.15]], None, 1000, &distance_bound, &open);
+        assert!(!r.probed && r.points.iter().all(|(x, _)| x[0] != 44.15));
     }
 
     #[test]
@@ -321,7 +377,7 @@ mod tests {
             cost: None,
             violation: (x[0] - 45.123).abs(),
         };
-        let r = search(&axes, &[8], None, 1000, &distance_bound, &never);
+        let r = search(&axes, &[8], &[], None, 1000, &distance_bound, &never);
         assert!(r.best.is_none());
         let (x, _) = &r.points[r.nearest.unwrap()];
         assert!((x[0] - 45.123).abs() <= 0.05, "{x:?}");
@@ -353,7 +409,7 @@ mod tests {
             }
         };
         let lb = |c: &[(f64, f64)]| c[0].0 + 2.0 * c[1].0;
-        let r = search(&axes, &[5], None, 1000, &lb, &f);
+        let r = search(&axes, &[5], &[], None, 1000, &lb, &f);
         let (x, v) = &r.points[r.best.unwrap()];
         assert!((v.cost.unwrap() - 2.0).abs() < 1e-9, "{x:?} {v:?}");
         assert!(r.rounds >= 2);
@@ -374,13 +430,13 @@ mod tests {
             cost: Some((x[0] - 43.88).abs() + 1.0),
             violation: 0.0,
         };
-        let r = search(&axes, &[9], Some(0.1), 1000, &distance_bound, &open);
+        let r = search(&axes, &[9], &[], Some(0.1), 1000, &distance_bound, &open);
         // 9 grid points, no round: every grid cell's bound is ≥ 0.1 except
         // the one holding 43.88, whose corners are both feasible at cost > 1
         // — it is refined down to 0.05 m around 43.88 only
         assert!(r.points.len() < 9 + 2 * 7 + 1, "{}", r.points.len());
         assert!(!r.exhausted);
-        let r = search(&axes, &[9], None, 10, &distance_bound, &band);
+        let r = search(&axes, &[9], &[], None, 10, &distance_bound, &band);
         assert!(r.exhausted && r.points.len() <= 10, "{}", r.points.len());
     }
 }

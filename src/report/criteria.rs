@@ -310,7 +310,7 @@ pub fn design_section(s: &DesignSearches, rec: &[crate::analysis::recommend::Rec
         };
         let _ = writeln!(
             o,
-            "\n### Multi-variable design\n\nCost J = w_p·Δp/1000 kg + w_L·|ΔL_c| + w_v·max(0, v₀ − v) (docs/model.md eq. (49)). {preload} The catenary length and speed are searched on a grid (`design.contour_points` per variable) refined, each cell split at its middle, to the stated resolution wherever the cost can still fall below the best found (eq. (50a)). What the resolution guarantees: no cell wider than it can hold a cheaper passing design; what it does not: a passing window narrower than the resolution can be missed. The design evaluations run the accelerating stages by the Magnus path (eq. (33e), every load of a design sharing one series, eq. (33f)), within about 1.5·10⁻⁶ of the study's solver; a design within that of the threshold could be judged either way. The answer is the cheapest design evaluated feasible, its preload re-solved on the sweep's load grid to `design.preload_tolerance_kg` with the study's solver (the confirmed worst).\n\n| threshold [mm] | status | resolution | added preload [kg] | catenary length [m] | max speed [m/s] | worst case [mm] | confirmed worst [mm] | cost J | tension margins | evaluations |\n|---|---|---|---|---|---|---|---|---|---|---|"
+            "\n### Multi-variable design\n\nCost J = w_p·Δp/1000 kg + w_L·|ΔL_c| + w_v·max(0, v₀ − v) (docs/model.md eq. (49)). {preload} The catenary length and speed are searched on a grid (`design.contour_points` per variable) refined, each cell split at its middle, to the stated resolution wherever the cost can still fall below the best found (eq. (50a)). What the resolution guarantees: no cell wider than it can hold a cheaper passing design; what it does not: a passing window narrower than the resolution can be missed. A grid without a passing design is followed by the designs where a resonance crossing meets an edge of the load range (the search's seeds, docs/model.md §12), so that a window between two crossings is probed before the search says that nothing passes. The design evaluations run the accelerating stages by the Magnus path (eq. (33e), every load of a design sharing one series, eq. (33f)), within about 1.5·10⁻⁶ of the study's solver; a design within that of the threshold could be judged either way. The answer is the cheapest design evaluated feasible, its preload re-solved on the sweep's load grid to `design.preload_tolerance_kg` with the study's solver (the confirmed worst).\n\n| threshold [mm] | status | resolution | added preload [kg] | catenary length [m] | max speed [m/s] | worst case [mm] | confirmed worst [mm] | cost J | tension margins | evaluations |\n|---|---|---|---|---|---|---|---|---|---|---|"
         );
         let mut charts = String::new();
         for d in &s.design {
@@ -344,6 +344,14 @@ pub fn design_section(s: &DesignSearches, rec: &[crate::analysis::recommend::Rec
                     crate::chart::design::PROFILE_CAPTION,
                 ));
             }
+        }
+        for d in s.design.iter().filter(|d| !d.seeds.is_empty()) {
+            let _ = writeln!(
+                o,
+                "\nAt {} mm the grid held no passing design: its {} crossing-edge designs were evaluated before the refinement (optimization.json lists them).",
+                num(d.threshold_mm),
+                d.seeds.len()
+            );
         }
         o.push_str(&charts);
     }
