@@ -186,8 +186,22 @@ fn the_seeds_are_where_a_crossing_meets_the_edge_of_the_load_range() {
         .find(|c| (c.order, c.mode, c.axis) == (2, 1, "load"))
         .expect("the map's crossing of order 2 with mode 1");
     assert!((crossing.band.0 - 20000.0).abs() <= 50.0, "{crossing:?}");
-    // every seed lies inside the bounds, and no two of a kind closer than the resolution
+    // every seed lies inside the bounds, no two closer than the resolution
     assert!(seeds.iter().all(|x| (35.0..=55.0).contains(&x.at[0])));
+    for (i, a) in seeds.iter().enumerate() {
+        for b in &seeds[i + 1..] {
+            assert!((a.at[0] - b.at[0]).abs() >= 0.05, "{a:?} and {b:?}");
+        }
+    }
+    // the governing criterion judges orders 1–3 (order 3 meets mode 1 or 2
+    // inside the bounds); narrowed to order 2, only order 2 seeds
+    assert!(seeds.iter().any(|x| x.order == 3), "{seeds:?}");
+    let narrowed = criterion_study(&s, &[2])
+        .unwrap()
+        .revised([Revision::SweepLoadsKg(hoist::grid::uniform(0.0, 20000.0, 200.0))])
+        .unwrap();
+    let only = design_seeds::friction(&narrowed, &space, &[9], &[0.05]);
+    assert!(!only.is_empty() && only.iter().all(|x| x.order == 2), "{only:?}");
     let edge = find(0.0, 1.0).at[0];
     assert!(
         edge < at,

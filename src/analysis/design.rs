@@ -415,7 +415,9 @@ pub fn searches(
             (spec.cost.per_tonne_preload > 0.0 && own.iter().all(Option::is_some))
                 .then(|| own.into_iter().flatten().fold(p.range.0, f64::max))
         });
-        // The crossing edges are evaluated with the grid at every threshold.
+        // The crossing edges, computed once (no time integration): each
+        // threshold's search evaluates them when its grid holds no passing
+        // design.
         let resolutions: Vec<f64> = searched
             .variables
             .iter()

@@ -81,9 +81,10 @@ pub struct DesignResult {
     pub history: Vec<Evaluation>,
     /// The refinement's evaluations off the contour grid, on its axes.
     pub path: Vec<(f64, f64)>,
-    /// The designs on resonance-crossing edges evaluated because the grid
-    /// held no passing design ([`super::design_seeds`]; empty when it held
-    /// one, and for a drum winder).
+    /// The designs on resonance-crossing edges evaluated because neither
+    /// the study's design nor the grid passed ([`super::design_seeds`],
+    /// each clamped into the bounds as evaluated; empty otherwise, and for
+    /// a drum winder).
     pub seeds: Vec<Seed>,
     /// The chosen design on the sweep's finer load grid (None without a chosen design, and for a
     /// drum winder).
@@ -245,7 +246,22 @@ pub(crate) fn design_run(
         contour_grid,
         history,
         path,
-        seeds: if probed { seeds.to_vec() } else { Vec::new() },
+        seeds: if probed {
+            seeds
+                .iter()
+                .map(|x| Seed {
+                    at: x
+                        .at
+                        .iter()
+                        .zip(vars)
+                        .map(|(&v, (_, (lo, hi)))| v.clamp(*lo, hi.max(*lo)))
+                        .collect(),
+                    ..x.clone()
+                })
+                .collect()
+        } else {
+            Vec::new()
+        },
         confirmation: None,
         wall_s: started.elapsed().as_secs_f64(),
     }

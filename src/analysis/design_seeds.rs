@@ -3,10 +3,11 @@
 //! f = m·v/(2πR) meets a catenary frequency f_n = n(c² − V²)/(2cL_c)
 //! (eq. (21)) at an edge of the judged load range — a crossing entering or
 //! leaving the operating range — at constant speed (the resonance map's
-//! steady-speed crossings) and at the ends of the accelerating and
-//! decelerating stages (where a crossing passed during the stage enters or
-//! leaves it), on the crossing itself and on the edges of its resonance
-//! margin band, f/f_n = 1 ± margin.
+//! steady-speed crossings), at the end of the accelerating stage and at the
+//! start of the decelerating one (at full speed, with those stages'
+//! tensions: where a crossing passed during the stage enters or leaves
+//! it), on the crossing itself and on the edges of its resonance margin
+//! band, f/f_n = 1 ± margin, all at zero added preload.
 //!
 //! The amplitude changes fastest near these designs, and a passing window
 //! between two crossings can be narrower than the grid's spacing. When the
@@ -80,10 +81,12 @@ fn base_ratio(ds: &Study, space: &Space, x: &[f64], load: f64, at: &Instant) -> 
 
 /// The seeds of the friction-hoist search over `space` (its variables
 /// without the preload) on the design study `ds`, whose load grid is the
-/// judged range: the roots in the catenary length (in the speed when the
+/// judged range and whose sweep orders are the judged orders, at zero
+/// added preload: the roots in the catenary length (in the speed when the
 /// length is not searched) at every grid value of the other variable and
-/// at the study's, bracketed on [`SAMPLES`] points and bisected; seeds
-/// closer than `resolution` on the root axis are merged.
+/// at the study's (when inside its bounds), bracketed on [`SAMPLES`]
+/// points and bisected; seeds closer than `resolution` on the root axis
+/// are merged.
 pub fn friction(ds: &Study, space: &Space, grid: &[usize], resolution: &[f64]) -> Vec<Seed> {
     let vars = &space.variables;
     let Some(axis) = vars
@@ -96,31 +99,28 @@ pub fn friction(ds: &Study, space: &Space, grid: &[usize], resolution: &[f64]) -
     let (Some(&lo_load), Some(&hi_load)) = (ds.sweep.loads.first(), ds.sweep.loads.last()) else {
         return Vec::new();
     };
-    let orders: Vec<u32> = ds.active_orders().iter().map(|o| o.m).collect();
+    // The orders the criterion judges (`design.orders` narrows them).
+    let orders: Vec<u32> = ds.sweep.orders.clone();
     let margin = ds.sweep.margin;
     // The other variables at their grid values and the study's.
-    let mut others: Vec<Vec<f64>> = vec![Vec::new()];
-    for (i, (v, (lo, hi))) in vars.iter().enumerate() {
-        if i == axis {
-            continue;
-        }
-        let mut values = if hi > lo {
-            crate::grid::linspace(*lo, *hi, grid.get(i).copied().unwrap_or(2).max(2))
-        } else {
-            vec![*lo]
-        };
-        values.push(v.get(&space.baseline));
-        others = others
-            .into_iter()
-            .flat_map(|o| {
-                values.iter().map(move |&x| {
-                    let mut o = o.clone();
-                    o.push(x);
-                    o
-                })
-            })
-            .collect();
-    }
+    let choices: Vec<Vec<f64>> = vars
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != axis)
+        .map(|(i, (v, (lo, hi)))| {
+            let mut values = if hi > lo {
+                crate::grid::linspace(*lo, *hi, grid.get(i).copied().unwrap_or(2).max(2))
+            } else {
+                vec![*lo]
+            };
+            let own = v.get(&space.baseline);
+            if (*lo..=*hi).contains(&own) {
+                values.push(own);
+            }
+            values
+        })
+        .collect();
+    let others = crate::optimize::refine::product(&choices);
     let (lo, hi) = vars[axis].1;
     let ticks = crate::grid::linspace(lo, hi, SAMPLES + 1);
     let point = |other: &[f64], x: f64| {
@@ -176,22 +176,26 @@ fn roots(ticks: &[f64], values: &[Option<f64>], g: &dyn Fn(f64) -> Option<f64>, 
             continue;
         }
         let (mut a, mut b, mut fa) = (ticks[i - 1], ticks[i], ga);
-        while b - a > 0.1 * tol {
+        let mut bracketed = true;
+        while bracketed && b - a > 0.1 * tol {
             let m = 0.5 * (a + b);
-            let Some(fm) = g(m) else { break };
-            if fm * fa <= 0.0 {
-                b = m;
-            } else {
-                (a, fa) = (m, fm);
+            match g(m) {
+                Some(fm) if fm * fa <= 0.0 => b = m,
+                Some(fm) => (a, fa) = (m, fm),
+                // A design that cannot be built inside the bracket: no root is claimed.
+                None => bracketed = false,
             }
         }
-        out.push(0.5 * (a + b));
+        if bracketed {
+            out.push(0.5 * (a + b));
+        }
     }
     out
 }
 
 /// The seeds with those closer than `tol` on the root axis to one kept
-/// before them (with the same other values) left out.
+/// before them (with the same other values) left out: one design per
+/// place, labelled by the first crossing found there.
 fn merge(seeds: Vec<Seed>, axis: usize, tol: f64) -> Vec<Seed> {
     let mut kept: Vec<Seed> = Vec::new();
     for s in seeds {

@@ -64,7 +64,7 @@ type Cell = Vec<(f64, f64)>;
 pub type LowerBound<'a> = dyn Fn(&[(f64, f64)]) -> f64 + Sync + 'a;
 
 /// Every combination of one choice per axis (the cartesian product).
-fn product<T: Copy>(choices: &[Vec<T>]) -> Vec<Vec<T>> {
+pub(crate) fn product<T: Copy>(choices: &[Vec<T>]) -> Vec<Vec<T>> {
     let mut out: Vec<Vec<T>> = vec![Vec::new()];
     for options in choices {
         out = out
@@ -169,14 +169,26 @@ pub fn search(
     };
     evaluate_all(cells.iter().flat_map(corners).collect(), &mut points, &mut known, eval);
     let probed = incumbent.is_none() && !seeds.is_empty() && points.iter().all(|(_, v)| v.cost.is_none());
+    let mut exhausted = false;
     if probed {
-        let inside = seeds.iter().filter(|x| x.len() == axes.len()).map(|x| {
-            x.iter()
-                .zip(axes)
-                .map(|(&v, a)| v.clamp(a.lo, a.hi.max(a.lo)))
-                .collect::<Vec<f64>>()
-        });
-        evaluate_all(inside.collect(), &mut points, &mut known, eval);
+        let inside: Vec<Vec<f64>> = seeds
+            .iter()
+            .filter(|x| x.len() == axes.len())
+            .map(|x| {
+                x.iter()
+                    .zip(axes)
+                    .map(|(&v, a)| v.clamp(a.lo, a.hi.max(a.lo)))
+                    .collect()
+            })
+            .collect();
+        let mut todo = new_points(inside, &known);
+        // The seeds count against the budget like any round.
+        let room = budget.saturating_sub(points.len());
+        if todo.len() > room {
+            todo.truncate(room);
+            exhausted = true;
+        }
+        evaluate_all(todo, &mut points, &mut known, eval);
     }
     let wide = |c: &Cell| {
         c.iter()
@@ -184,8 +196,10 @@ pub fn search(
             .any(|(&(a, b), ax)| b - a > ax.resolution * (1.0 + 1e-9))
     };
     let mut rounds = 0;
-    let mut exhausted = false;
     loop {
+        if exhausted {
+            break;
+        }
         let best = points
             .iter()
             .filter_map(|(_, v)| v.cost)
@@ -355,9 +369,14 @@ mod tests {
         let (x, _) = &r.points[r.best.expect("the seed passes")];
         assert!(r.probed);
         assert!(x[0] >= 44.0 && x[0] <= 44.0 + 0.05, "{x:?}");
-        // a seed outside the box is clamped onto it
+        // a seed outside the box is clamped onto it (here onto the grid's
+        // end, a point already evaluated: nothing is added)
         let r = search(&axes, &[9], &[vec![70.0]], None, 1000, &distance_bound, &window);
-        assert!(r.points.iter().any(|(x, _)| x[0] == 55.0) && r.points.iter().all(|(x, _)| x[0] <= 55.0));
+        assert!(r.probed && r.points.len() == blind.points.len());
+        // the seeds count against the budget
+        let many: Vec<Vec<f64>> = (0..40).map(|k| vec![36.0 + 0.1 * k as f64]).collect();
+        let r = search(&axes, &[9], &many, None, 20, &distance_bound, &window);
+        assert!(r.exhausted && r.points.len() <= 20, "{}", r.points.len());
         let open = |x: &[f64]| Value {
             cost: Some((x[0] - 43.88).abs()),
             violation: 0.0,
