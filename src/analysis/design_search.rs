@@ -115,15 +115,6 @@ pub fn resolution(spec: &DesignSpec, v: Variable) -> f64 {
     }
 }
 
-/// The design at the searched values `x` (the others at the baseline's).
-pub(crate) fn design_at(space: &Space, x: &[f64]) -> Design {
-    let mut d = space.baseline;
-    for ((v, _), &xi) in space.variables.iter().zip(x) {
-        v.set(&mut d, xi);
-    }
-    d
-}
-
 /// A lower bound of the cost J (eq. (49)/(60)) of every design in `cell`:
 /// the cost of its point nearest the baseline in each variable (the terms
 /// are separable and each grows away from the baseline), with the terms of
@@ -175,7 +166,7 @@ pub(crate) fn design_run(
             .collect();
         let found: Mutex<HashMap<Vec<u64>, Evaluation>> = Default::default();
         let point = |x: &[f64]| {
-            let e = eval(design_at(space, x));
+            let e = eval(space.design_at(x));
             let v = value(&e);
             if let Ok(mut m) = found.lock() {
                 m.insert(x.iter().map(|v| v.to_bits()).collect(), e);

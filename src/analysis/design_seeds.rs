@@ -64,7 +64,7 @@ const INSTANTS: [Instant; 3] = [
 /// (None when the design cannot be built): order m meets mode n where
 /// (m/n)·f₁,exc/f₁ = 1.
 fn base_ratio(ds: &Study, space: &Space, x: &[f64], load: f64, at: &Instant) -> Option<f64> {
-    let st = dz::apply(ds, &super::design_search::design_at(space, x)).ok()?;
+    let st = dz::apply(ds, &space.design_at(x)).ok()?;
     let drive = Drive::new(
         st.catenary_inputs(),
         &Case {

@@ -157,6 +157,16 @@ pub struct Space {
 }
 
 impl Space {
+    /// The design at the values `x` of the variables, in their order (the
+    /// others at the baseline's).
+    pub fn design_at(&self, x: &[f64]) -> Design {
+        let mut d = self.baseline;
+        for ((v, _), &xi) in self.variables.iter().zip(x) {
+            v.set(&mut d, xi);
+        }
+        d
+    }
+
     /// The variables the study's `[design]` section gives bounds for. A
     /// drum winder's baseline sheave position follows from the study's
     /// catenary (eq. (58)) and its baseline tolerance is the largest study
