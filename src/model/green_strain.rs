@@ -25,13 +25,14 @@ pub(crate) struct GreenStrain {
     ax_t: RowMajor,
 }
 
-/// A Q × n matrix and its n × Q transpose from `slope(g, i)`.
-fn both(q: usize, n: usize, slope: impl Fn(usize, usize) -> f64) -> (RowMajor, RowMajor) {
-    let (mut m, mut t) = (RowMajor::zeros(q, n), RowMajor::zeros(n, q));
-    for g in 0..q {
-        for i in 0..n {
-            let v = slope(g, i);
-            m.row_mut(g)[i] = v;
+/// The slopes at the nodes `quad` as a Q × n matrix and its n × Q
+/// transpose; `slope(ψ, out)` writes the n slopes at ψ.
+fn at_nodes(quad: &[(f64, f64)], n: usize, slope: impl Fn(f64, &mut [f64])) -> (RowMajor, RowMajor) {
+    let (mut m, mut t) = (RowMajor::zeros(quad.len(), n), RowMajor::zeros(n, quad.len()));
+    for (g, &(psi, _)) in quad.iter().enumerate() {
+        let row = &mut m.row_mut(g)[..n];
+        slope(psi, row);
+        for (i, &v) in row.iter().enumerate() {
             t.row_mut(i)[g] = v;
         }
     }
@@ -49,15 +50,8 @@ impl GreenStrain {
         n_ax: usize,
         ax_slope: impl Fn(f64, &mut [f64]),
     ) -> Self {
-        let at_nodes = |n: usize, slope: &dyn Fn(f64, &mut [f64])| {
-            let mut values = vec![0.0; quad.len() * n];
-            for (g, &(psi, _)) in quad.iter().enumerate() {
-                slope(psi, &mut values[g * n..(g + 1) * n]);
-            }
-            both(quad.len(), n, |g, i| values[g * n + i])
-        };
-        let (lat, lat_t) = at_nodes(n_lat, &lat_slope);
-        let (ax, ax_t) = at_nodes(n_ax, &ax_slope);
+        let (lat, lat_t) = at_nodes(quad, n_lat, lat_slope);
+        let (ax, ax_t) = at_nodes(quad, n_ax, ax_slope);
         GreenStrain {
             weights: quad.iter().map(|&(_, w)| w).collect(),
             lat,
