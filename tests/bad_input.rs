@@ -729,3 +729,19 @@ fn a_zero_design_resolution() {
         &["design.resolution_m = 0", "> 0"],
     );
 }
+
+#[test]
+fn sensitivity_orders_out_of_range() {
+    expect(
+        &variant("[excitation]\n", "[excitation]\nsensitivity_orders = 51\n"),
+        &["excitation.sensitivity_orders = 51", "from 0 to 50"],
+    );
+}
+
+#[test]
+fn sensitivity_orders_on_a_drum_winder() {
+    expect(
+        &winder_variant("[excitation]\n", "[excitation]\nsensitivity_orders = 12\n"),
+        &["excitation.sensitivity_orders = 12", "friction hoists only"],
+    );
+}

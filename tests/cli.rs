@@ -129,6 +129,44 @@ fn check_json_has_published_numbers() {
     }
 }
 
+/// `hoist check --orders-at` prints the order-sensitivity table (and puts
+/// it in the JSON); a negative payload and a drum winder are refused with
+/// the option named.
+#[test]
+fn check_prints_the_order_sensitivity_table() {
+    let out = hoist()
+        .args([
+            "check",
+            "studies/p16-friction-hoist.toml",
+            "--json",
+            "--orders-at",
+            "20000",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = j["order_sensitivity"]["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 24);
+    assert_eq!(j["order_sensitivity"]["load_kg"], 20000.0);
+    assert!(rows.iter().all(|r| r["gain_mm_per_mm"].as_f64().unwrap() > 0.0));
+    for (args, part) in [
+        (
+            ["studies/p16-friction-hoist.toml", "--orders-at=-5"],
+            "a payload ≥ 0 kg",
+        ),
+        (
+            ["studies/p19-winding-hoist.toml", "--orders-at=5"],
+            "friction hoists only",
+        ),
+    ] {
+        let out = hoist().arg("check").args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("hoist check --orders-at") && err.contains(part), "{err}");
+    }
+}
+
 #[test]
 fn run_default_study_writes_a_report() {
     let dir = tempfile::tempdir().unwrap();

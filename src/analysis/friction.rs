@@ -98,6 +98,13 @@ enum Pick {
 }
 
 impl Measure {
+    /// The case's payload M_l [kg].
+    fn payload(&self) -> f64 {
+        match self {
+            Measure::Direct(c) | Measure::Envelope(c, _) => c.payload,
+        }
+    }
+
     /// The case's maximum [m] under `study` (a variant of the study).
     fn max(&self, study: &Study) -> Result<f64> {
         match self {
@@ -277,6 +284,10 @@ pub struct FrictionRun {
     pub convergence: Option<Check>,
     /// The case the convergence check ran: the smallest margin on the governing criterion.
     pub convergence_case: Option<ConvergenceCase>,
+    /// The order-sensitivity table at the governing case's load
+    /// (`excitation.sensitivity_orders`; None when 0 or no case ran), or
+    /// why it could not be made.
+    pub order_sensitivity: Option<std::result::Result<super::order_sensitivity::OrderSensitivity, String>>,
     /// The vertical rope at every analysis load, judged on its own.
     pub vertical: super::vertical::VerticalRope,
     /// The load sweep (None when the study does not ask for it: no `[sweep]`
@@ -415,24 +426,45 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         }),
     };
     let (mut conv, mut conv_case) = (None, None);
+    let mut sensitivity_at = None;
     if let Some((case, st, measure)) = target {
         progress.note(&format!("convergence check at the governing case {}", case.case));
         conv = Some(convergence::catenary(&st, &|s: &Study| measure.max(s), progress)?);
         conv_case = Some(case);
         laps.lap("convergence check");
+        sensitivity_at = Some((st, measure.payload()));
     }
 
     // The wobble tolerance on the governing criterion (a failed solve is
-    // reported, not fatal).
-    let (specification, specification_error) = match &sweep {
+    // reported, not fatal), beside 4b. the order-sensitivity table at the
+    // convergence case's load and rope (one integration per mode count,
+    // which would leave a core idle; a failed table is reported too).
+    let specify = || match &sweep {
         Some(s) => match super::specification::specify(study, s, progress) {
             Ok(t) => (Some(t), None),
             Err(e) => (None, Some(e.to_string())),
         },
         None => (None, None),
     };
-    if sweep.is_some() {
-        laps.lap("tolerance specification");
+    let table = || {
+        sensitivity_at
+            .filter(|_| study.sensitivity_orders > 0)
+            .map(|(st, payload)| {
+                super::order_sensitivity::friction(&st, payload, study.sensitivity_orders).map_err(|e| e.to_string())
+            })
+    };
+    if study.sensitivity_orders > 0 {
+        progress.note(&format!(
+            "order sensitivity: orders 1…{}, beside the tolerance specification",
+            study.sensitivity_orders
+        ));
+    }
+    let ((specification, specification_error), sensitivity) = rayon::join(specify, table);
+    match (sweep.is_some(), sensitivity.is_some()) {
+        (true, true) => laps.lap("tolerance specification beside the order sensitivity"),
+        (true, false) => laps.lap("tolerance specification"),
+        (false, true) => laps.lap("order sensitivity"),
+        (false, false) => {}
     }
 
     // The sources' own remedies, reproduced beside the recommendation.
@@ -530,6 +562,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         governing: gov,
         convergence: conv,
         convergence_case: conv_case,
+        order_sensitivity: sensitivity,
         vertical,
         sweep,
         specification,

@@ -28,6 +28,7 @@ pub mod design_seeds;
 pub mod friction;
 pub mod labels;
 pub mod optimize;
+pub mod order_sensitivity;
 pub mod preload_search;
 pub mod recommend;
 pub mod remedy;

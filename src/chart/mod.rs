@@ -14,6 +14,8 @@ use std::sync::Once;
 
 pub mod design;
 pub mod figures;
+pub mod orders;
+pub mod runout;
 pub mod tolerance;
 pub mod uncertainty;
 pub mod winder_sweep;

@@ -54,6 +54,11 @@ pub enum Command {
         /// errors: exit 2.
         #[arg(long)]
         strict: bool,
+        /// Also print the order-sensitivity table at this payload [kg]
+        /// (friction hoists; orders 1…`excitation.sensitivity_orders`, or
+        /// 1…24 when that is 0): a few seconds of simulation.
+        #[arg(long, value_name = "KG")]
+        orders_at: Option<f64>,
     },
     /// Simulate one hoisting cycle of one case and write its time history.
     Simulate(simulate::Args),
@@ -78,7 +83,12 @@ pub enum Command {
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<Outcome> {
     match cli.command {
-        Command::Check { study, json, strict } => check::run(&study, json, strict),
+        Command::Check {
+            study,
+            json,
+            strict,
+            orders_at,
+        } => check::run(&study, json, strict, orders_at),
         Command::Simulate(args) => simulate::run(&args, cli.quiet),
         Command::Sweep(args) => sweep::run(&args, cli.quiet),
         Command::Merge(args) => sweep::merge(&args, cli.quiet),

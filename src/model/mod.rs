@@ -31,6 +31,7 @@ pub(crate) mod matvec;
 pub mod modal;
 pub mod motion;
 pub mod quadrature;
+pub mod runout;
 pub(crate) mod sine_field;
 pub mod span;
 pub mod tension;

@@ -288,6 +288,7 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
             100.0 * c.rtol_change
         );
     }
+    o.push_str(&super::orders::section(study, run.order_sensitivity.as_ref()));
     o.push_str(&vertical_md(study, &run.vertical));
     let _ = writeln!(
         o,
@@ -405,6 +406,9 @@ pub fn write(dir: &Path, study: &Study, run: &FrictionRun, started_unix_s: f64) 
             dir,
             super::specification::CHART,
         )?;
+    }
+    if let Some(Ok(t)) = &run.order_sensitivity {
+        super::orders::write(dir, &study.name, t, study.amplitude_threshold * 1e3)?;
     }
     if let Some(d) = &run.design {
         super::design::write_searches(dir, study, d)?;

@@ -98,7 +98,14 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
         .orders
         .iter()
         .map(|o| {
-            if s.orders.iter().any(|q| q.phase != 0.0) {
+            if s.runout.is_some() {
+                format!(
+                    "{}: {:.4} mm at φ = {:.2}°",
+                    o.m,
+                    o.amplitude * 1e3,
+                    o.phase.to_degrees()
+                )
+            } else if s.orders.iter().any(|q| q.phase != 0.0) {
                 format!(
                     "{}: {} mm at φ = {}°",
                     o.m,
@@ -170,7 +177,18 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
             ),
         ),
         ("head sheave radius R".into(), format!("{} m", s.sheave_radius)),
-        ("wobble amplitudes".into(), orders.join(", ")),
+        (
+            "wobble amplitudes".into(),
+            match &s.runout {
+                Some(f) => format!(
+                    "{} (fit of the measured runout trace {}, residual RMS {:.4} mm)",
+                    orders.join(", "),
+                    f.path.display(),
+                    f.residual_rms_m * 1e3
+                ),
+                None => orders.join(", "),
+            },
+        ),
         (
             "phase law".into(),
             law_text(

@@ -10,6 +10,8 @@ pub mod history;
 pub mod html;
 pub mod inputs;
 pub mod manifest;
+pub mod orders;
+pub mod runout;
 pub mod span_tables;
 pub mod specification;
 pub mod sweep;
@@ -50,6 +52,7 @@ pub fn write_documents(
         &dir.join("summary.json"),
         serde_json::to_string_pretty(&docs.summary).expect("json").as_bytes(),
     )?;
+    runout::write(dir, study)?;
     html::write_documents(dir, &docs.markdown, &docs.title)?;
     manifest::write(dir, study, started_unix_s, docs.steps, docs.extra)
 }
@@ -154,6 +157,7 @@ pub fn inputs_section(study: &Study) -> String {
             }
         }
     }
+    o.push_str(&runout::section(study));
     o
 }
 

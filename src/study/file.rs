@@ -79,7 +79,7 @@ pub struct ReferenceSection {
     pub remedy: Vec<RemedyEntry>,
     /// Drum winders: also run every span under the other phase law and show
     /// it beside the study's (the papers' law θ = v(t)·t/R against the rope
-    /// travel, docs/model.md §13.3), a reproduction aid; default false.
+    /// travel, docs/model.md §12c.3), a reproduction aid; default false.
     pub compare_phase_laws: Option<bool>,
 }
 
@@ -282,13 +282,23 @@ pub struct VerticalSection {
 #[serde(deny_unknown_fields)]
 pub struct ExcitationSection {
     /// Amplitudes A_m [mm] of orders m = 1, 2, 3, … in list order: 1–50 values, each ≥ 0, at least one > 0;
-    /// required.
-    pub amplitudes_mm: Vec<f64>,
+    /// required unless `runout_trace` is given.
+    pub amplitudes_mm: Option<Vec<f64>>,
     /// Phases φ_m [°] of the orders: at most one per amplitude, each from −360 to 360; missing entries are 0
     /// (default all 0).
     pub phases_deg: Option<Vec<f64>>,
     /// How the sheave angle θ follows the motion (docs/model.md eqs. (11a), (11b)); default `"rope_travel"`.
     pub phase_law: Option<PhaseLaw>,
+    /// Orders 1…M of the order-sensitivity table of `hoist run` (docs/model.md §12c), 0–50; default 24 for a
+    /// friction hoist (0: no table); drum winders: 0 only (not yet built for them).
+    pub sensitivity_orders: Option<i64>,
+    /// A measured axial runout trace of the head sheave (docs/model.md eq. (10b)): a CSV file, relative to
+    /// the study file, with the header `angle_deg` or `angle_rad`, then `runout_mm`, `runout_um` or
+    /// `runout_m`, and one revolution of rows; its harmonics 1…`runout_orders` by least squares are the
+    /// amplitudes and phases. Not with `amplitudes_mm` or `phases_deg`.
+    pub runout_trace: Option<String>,
+    /// Orders 1…M fitted to `runout_trace`, 1–50; default 3; only with `runout_trace`.
+    pub runout_orders: Option<i64>,
 }
 
 /// `[model]`: the catenary's Galerkin model and the modal damping.

@@ -291,6 +291,11 @@ pub struct StudyData {
     pub orders: Vec<Order>,
     /// Phase law of the excitation.
     pub phase_law: PhaseLaw,
+    /// The least-squares fit of `excitation.runout_trace`, whose harmonics
+    /// are `orders` (None: the amplitudes were given).
+    pub runout: Option<crate::model::runout::Fit>,
+    /// Orders 1…M of the order-sensitivity table (0: none; docs/model.md §12c).
+    pub sensitivity_orders: u32,
     /// Galerkin modes N of the catenary.
     pub modes: usize,
     /// Modal damping ratio ζ.

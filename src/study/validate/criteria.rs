@@ -21,7 +21,7 @@ pub(super) struct Criteria {
     pub tolerance_weights: Vec<f64>,
 }
 
-pub(super) fn criteria(c: &Checker, raw: &StudyFile) -> Result<Criteria> {
+pub(super) fn criteria(c: &Checker, raw: &StudyFile, excited: usize) -> Result<Criteria> {
     // Criteria.
     let rope_spacing = c.positive(
         "criteria.rope_spacing_mm",
@@ -97,7 +97,6 @@ pub(super) fn criteria(c: &Checker, raw: &StudyFile) -> Result<Criteria> {
             "must be below 100 (a percentage of the amplitude threshold kept free)",
         );
     }
-    let excited = raw.excitation.amplitudes_mm.iter().filter(|&&a| a > 0.0).count();
     let tolerance_weights = match &raw.criteria.tolerance_weights {
         None => vec![1.0; excited],
         Some(w) => {

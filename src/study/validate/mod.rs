@@ -135,7 +135,8 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         guide_damping,
         vertical_end,
     } = hoist::geometry(c, &raw, ropes.head_ropes)?;
-    let (orders, phase_law) = model::excitation(c, &raw)?;
+    let (orders, phase_law, runout) = model::excitation(c, &raw)?;
+    let sensitivity_orders = model::sensitivity_orders(c, &raw)?;
     let model::ModelAndSolver {
         modes,
         vertical_modes,
@@ -150,7 +151,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         tolerance_curves,
         tolerance_margin,
         tolerance_weights,
-    } = criteria::criteria(c, &raw)?;
+    } = criteria::criteria(c, &raw, orders.iter().filter(|o| o.amplitude > 0.0).count())?;
     let limits = criteria::tension_limits(c, &raw.hoist, &raw.criteria, raw.hoist.kind)?;
     let analysis_loads = sweep::analysis_loads(c, &raw, payload_range)?;
 
@@ -206,6 +207,8 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         sheave_radius,
         orders,
         phase_law,
+        runout,
+        sensitivity_orders,
         modes,
         damping_ratio,
         solver,

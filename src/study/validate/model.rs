@@ -4,13 +4,94 @@ use super::{Checker, list};
 use crate::error::Result;
 use crate::model::excitation::{Order, PhaseLaw};
 use crate::model::motion::Profile;
+use crate::model::runout::{self, Fit};
 use crate::study::SolverOptions;
 use crate::study::file::StudyFile;
 
-/// The wobble orders and the phase law (`[excitation]`).
-pub(super) fn excitation(c: &Checker, raw: &StudyFile) -> Result<(Vec<Order>, PhaseLaw)> {
-    // Excitation.
-    let amps = &raw.excitation.amplitudes_mm;
+/// The orders 1…M of the order-sensitivity table (`excitation.sensitivity_orders`): default 24 for a
+/// friction hoist, 0 (none) for a drum winder, whose table is not built yet.
+pub(super) fn sensitivity_orders(c: &Checker, raw: &StudyFile) -> Result<u32> {
+    let field = "excitation.sensitivity_orders";
+    match (raw.hoist.kind, raw.excitation.sensitivity_orders) {
+        (crate::study::HoistKind::Friction, v) => Ok(c.in_range(field, v.unwrap_or(24), 0, 50)? as u32),
+        (crate::study::HoistKind::DrumWinder, None | Some(0)) => Ok(0),
+        (crate::study::HoistKind::DrumWinder, Some(v)) => c.fail(
+            field,
+            v,
+            "0 or left out: the order-sensitivity table is built for friction hoists only in this version",
+        ),
+    }
+}
+
+/// The wobble orders, the phase law and the fit of a measured runout
+/// trace (`[excitation]`).
+pub(super) fn excitation(c: &Checker, raw: &StudyFile) -> Result<(Vec<Order>, PhaseLaw, Option<Fit>)> {
+    let phase_law = raw.excitation.phase_law.unwrap_or(PhaseLaw::RopeTravel);
+    let x = &raw.excitation;
+    match (&x.amplitudes_mm, &x.runout_trace) {
+        (Some(_), Some(t)) => c.fail(
+            "excitation.runout_trace",
+            format!("{t:?}"),
+            "give either excitation.amplitudes_mm (with phases_deg) or excitation.runout_trace, not both: the trace's harmonics are the amplitudes and phases",
+        ),
+        (None, None) => c.fail(
+            "excitation.amplitudes_mm",
+            "(missing)",
+            "required: the wobble amplitudes of orders 1, 2, 3, … in mm (or excitation.runout_trace, a measured trace)",
+        ),
+        (None, Some(t)) => {
+            if let Some(p) = &x.phases_deg {
+                return c.fail(
+                    "excitation.phases_deg",
+                    list(p),
+                    "not with excitation.runout_trace: the trace's fit sets the phases",
+                );
+            }
+            let m = c.in_range("excitation.runout_orders", x.runout_orders.unwrap_or(3), 1, 50)? as u32;
+            let path = c.path.parent().unwrap_or(std::path::Path::new("")).join(t);
+            let trace = read_trace(&path, "excitation.runout_trace")?;
+            let fit = runout::fit(&trace, m, "excitation.runout_trace")?;
+            let orders = fit
+                .harmonics
+                .iter()
+                .map(|h| Order {
+                    m: h.order,
+                    amplitude: h.amplitude_m,
+                    phase: h.phase_rad,
+                })
+                .collect();
+            Ok((orders, phase_law, Some(fit)))
+        }
+        (Some(amps), None) => {
+            if let Some(m) = x.runout_orders {
+                return c.fail("excitation.runout_orders", m, "only with excitation.runout_trace");
+            }
+            Ok((amplitudes(c, raw, amps)?, phase_law, None))
+        }
+    }
+}
+
+/// Read and check a trace file (`field` names the study key in errors).
+fn read_trace(path: &std::path::Path, field: &str) -> Result<runout::Trace> {
+    let bytes = std::fs::read(path).map_err(|e| crate::error::Error::Invalid {
+        path: path.to_path_buf(),
+        field: field.into(),
+        value: path.display().to_string(),
+        allowed: format!("a readable CSV file of the sheave's axial runout: {e}"),
+    })?;
+    let text = String::from_utf8(bytes.clone()).map_err(|_| crate::error::Error::Invalid {
+        path: path.to_path_buf(),
+        field: field.into(),
+        value: "(not UTF-8)".into(),
+        allowed: "a text CSV file".into(),
+    })?;
+    let mut t = runout::parse(&text, path)?;
+    t.sha256 = crate::output::sha256_hex(&bytes);
+    Ok(t)
+}
+
+/// The orders of `excitation.amplitudes_mm` and `phases_deg`.
+fn amplitudes(c: &Checker, raw: &StudyFile, amps: &[f64]) -> Result<Vec<Order>> {
     if amps.is_empty() {
         return c.fail(
             "excitation.amplitudes_mm",
@@ -63,9 +144,7 @@ pub(super) fn excitation(c: &Checker, raw: &StudyFile) -> Result<(Vec<Order>, Ph
             "at most 50 orders",
         );
     }
-    let phase_law = raw.excitation.phase_law.unwrap_or(PhaseLaw::RopeTravel);
-
-    Ok((orders, phase_law))
+    Ok(orders)
 }
 
 /// The Galerkin models and the integrator (`[model]`, `[vertical]` modes,

@@ -1,0 +1,200 @@
+//! The order-sensitivity table (docs/model.md §12c): the worst-phase gain of
+//! each wobble order 1…M alone at one load, in mm of midspan amplitude per
+//! mm of wobble, with the catenary modes it needs.
+//!
+//! One integration follows all orders (two unit columns each, the envelope
+//! of eq. (52)), so each mode count costs one run. The mode count starts
+//! at the study's and grows by half (at least 5 modes) until every order's
+//! gain changes by at most [`TOLERANCE`] from one count to the next, or
+//! [`MAX_MODES`] is reached; an order's "modes needed" is the first count
+//! from which it does not move by more than that.
+
+use crate::error::{Error, Result};
+use crate::model::excitation::Order;
+use crate::solve::Case;
+use crate::solve::envelope::{Envelope, simulate_envelope};
+use crate::study::{Revision, Study};
+
+/// Relative change of a gain between two successive mode counts below
+/// which it counts as converged in the modes (1 %).
+pub const TOLERANCE: f64 = 0.01;
+
+/// The loosest integration tolerance of the table: the gains are judged to
+/// 1 % in the modes, so the runs use rtol = max(the study's, 10⁻⁶) and
+/// propagate the accelerating and decelerating stages by the Magnus
+/// exponential (eq. (33e), within 5·10⁻⁶ of tight time stepping).
+pub const RTOL: f64 = 1e-6;
+
+/// The most catenary modes the table uses.
+pub const MAX_MODES: usize = 80;
+
+/// One order's row.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct OrderGain {
+    /// Wobble order m.
+    pub order: u32,
+    /// Its excitation frequency at top speed, m·v_max/(2πR) [Hz].
+    pub excitation_hz: f64,
+    /// That frequency over the catenary's f₁ through the constant-speed
+    /// stage (start, end): near an odd integer n the order meets mode n,
+    /// which moves the midspan.
+    pub ratio_to_f1: (f64, f64),
+    /// Worst-phase maximum midspan amplitude per mm of this order's wobble
+    /// at the largest mode count run [mm/mm].
+    pub gain_mm_per_mm: f64,
+    /// The gain at each mode count of [`OrderSensitivity::mode_counts`] [mm/mm].
+    pub gains_by_modes: Vec<f64>,
+    /// The fewest modes from which the gain changes by at most
+    /// [`TOLERANCE`] per step (None: not within [`MAX_MODES`]).
+    pub modes_needed: Option<usize>,
+    /// The largest wobble amplitude of this order alone that keeps the
+    /// midspan under the study's threshold, Y_thr / gain [mm].
+    pub amplitude_alone_mm: f64,
+}
+
+/// The table at one load.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct OrderSensitivity {
+    /// What each gain judges.
+    pub criterion: String,
+    /// The load of the table [kg].
+    pub load_kg: f64,
+    /// The mode counts run, ascending.
+    pub mode_counts: Vec<usize>,
+    /// The convergence tolerance of the gains in the modes (fraction).
+    pub tolerance: f64,
+    /// Every order's gain converged within [`MAX_MODES`].
+    pub converged: bool,
+    /// Orders 1…M.
+    pub rows: Vec<OrderGain>,
+    /// Wall time [s].
+    pub wall_s: f64,
+}
+
+impl OrderSensitivity {
+    /// The rows by gain, largest first.
+    pub fn ranked(&self) -> Vec<&OrderGain> {
+        let mut r: Vec<&OrderGain> = self.rows.iter().collect();
+        r.sort_by(|a, b| b.gain_mm_per_mm.total_cmp(&a.gain_mm_per_mm));
+        r
+    }
+}
+
+/// The next mode count after `n`: half as many again, at least 5 more.
+fn next_count(n: usize) -> usize {
+    (n + n.div_ceil(2)).max(n + 5)
+}
+
+/// The fewest of the mode `counts` from which every later step moves the
+/// `gains` (one per count) by at most [`TOLERANCE`] of the later one; None
+/// when even the last step moves it more (or only one count was run).
+pub fn modes_needed(counts: &[usize], gains: &[f64]) -> Option<usize> {
+    let close = |w: &[f64]| (w[0] - w[1]).abs() <= TOLERANCE * w[1].abs();
+    (0..gains.len().saturating_sub(1))
+        .find(|&i| gains[i..].windows(2).all(close))
+        .map(|i| counts[i])
+}
+
+/// The envelope of orders 1…`max_order` at 1 mm each at `payload` [kg] with
+/// `modes` catenary modes.
+fn run(study: &Study, payload: f64, max_order: u32, modes: usize) -> Result<Envelope> {
+    let s = study.revised([
+        Revision::Modes(modes),
+        Revision::Rtol(study.solver.rtol.max(RTOL)),
+        Revision::MagnusAcceleratingStages(true),
+    ])?;
+    let case = Case {
+        payload,
+        orders: (1..=max_order).map(|m| Order::new(m, 1e-3)).collect(),
+    };
+    simulate_envelope(&s, &case, &[])
+}
+
+/// The table of a friction hoist's catenary: orders 1…`max_order` at
+/// `payload` [kg].
+pub fn friction(study: &Study, payload: f64, max_order: u32) -> Result<OrderSensitivity> {
+    if !(1..=50).contains(&max_order) {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: format!("the order-sensitivity table takes orders 1…M with M from 1 to 50, not {max_order}"),
+        });
+    }
+    let started = std::time::Instant::now();
+    let mut counts = vec![study.modes.min(MAX_MODES)];
+    let mut gains: Vec<Vec<f64>> = Vec::new();
+    let mut first: Option<Envelope> = None;
+    loop {
+        let n = *counts.last().expect("one count");
+        let env = run(study, payload, max_order, n)?;
+        gains.push(env.worst_per_order.iter().map(|p| p.max / 1e-3).collect());
+        first.get_or_insert(env);
+        let settled = gains.len() >= 2 && {
+            let (a, b) = (&gains[gains.len() - 2], &gains[gains.len() - 1]);
+            a.iter().zip(b).all(|(x, y)| (x - y).abs() <= TOLERANCE * y.abs())
+        };
+        if settled || n >= MAX_MODES {
+            break;
+        }
+        counts.push(next_count(n).min(MAX_MODES));
+    }
+    let env = first.expect("one run");
+    let (f_start, f_end) = env.ranges.f1_constant_speed;
+    let theta_dot = study.profile.max_speed / study.sheave_radius;
+    let threshold_mm = study.amplitude_threshold * 1e3;
+    let rows = (1..=max_order)
+        .map(|m| {
+            let j = (m - 1) as usize;
+            let by_modes: Vec<f64> = gains.iter().map(|g| g[j]).collect();
+            let gain = *by_modes.last().expect("one count");
+            let needed = modes_needed(&counts, &by_modes);
+            let f = m as f64 * theta_dot / (2.0 * std::f64::consts::PI);
+            OrderGain {
+                order: m,
+                excitation_hz: f,
+                ratio_to_f1: (f / f_start, f / f_end),
+                gain_mm_per_mm: gain,
+                gains_by_modes: by_modes,
+                modes_needed: needed,
+                amplitude_alone_mm: threshold_mm / gain,
+            }
+        })
+        .collect::<Vec<_>>();
+    Ok(OrderSensitivity {
+        criterion: format!(
+            "each order alone at its worst phase, 1 mm of wobble: the largest catenary midspan amplitude over the cycle at {} kg, per mm",
+            crate::output::num(payload)
+        ),
+        load_kg: payload,
+        converged: rows.iter().all(|r| r.modes_needed.is_some()),
+        mode_counts: counts,
+        tolerance: TOLERANCE,
+        rows,
+        wall_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mode_counts_grow_by_half_at_least_five() {
+        assert_eq!(next_count(10), 15);
+        assert_eq!(next_count(15), 23);
+        assert_eq!(next_count(4), 9);
+        assert_eq!(next_count(1), 6);
+    }
+
+    #[test]
+    fn an_order_needs_the_first_count_from_which_it_stays_within_the_tolerance() {
+        let counts = [10, 15, 23, 35];
+        // settles from 15 on (0.5 %, 0.2 %)
+        assert_eq!(modes_needed(&counts, &[100.0, 130.0, 130.65, 130.4]), Some(15));
+        // a step within the tolerance followed by a jump does not count
+        assert_eq!(modes_needed(&counts, &[100.0, 100.5, 120.0, 120.1]), Some(23));
+        // still moving at the last step
+        assert_eq!(modes_needed(&counts, &[100.0, 100.2, 100.3, 110.0]), None);
+        assert_eq!(modes_needed(&[10], &[5.0]), None);
+        assert_eq!(modes_needed(&counts[..2], &[5.0, 5.01]), Some(10));
+    }
+}
