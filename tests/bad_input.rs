@@ -745,3 +745,11 @@ fn sensitivity_orders_on_a_drum_winder() {
         &["excitation.sensitivity_orders = 12", "friction hoists only"],
     );
 }
+
+#[test]
+fn no_amplitudes_and_no_trace() {
+    expect(
+        &variant("amplitudes_mm = [1.0, 1.0, 1.0]", ""),
+        &["excitation.amplitudes_mm = (missing)", "excitation.runout_trace"],
+    );
+}

@@ -150,20 +150,22 @@ fn check_prints_the_order_sensitivity_table() {
     assert_eq!(rows.len(), 24);
     assert_eq!(j["order_sensitivity"]["load_kg"], 20000.0);
     assert!(rows.iter().all(|r| r["gain_mm_per_mm"].as_f64().unwrap() > 0.0));
+    let tir = j["order_sensitivity"]["tir"].as_array().unwrap();
+    assert!(tir.iter().any(|r| r["orders"] == 24) && tir.iter().all(|r| r["tir_mm"].as_f64().is_some_and(|x| x > 0.0)));
     for (args, part) in [
         (
             ["studies/p16-friction-hoist.toml", "--orders-at=-5"],
-            "a payload ≥ 0 kg",
+            ["order-sensitivity", "a payload ≥ 0 kg"],
         ),
         (
             ["studies/p19-winding-hoist.toml", "--orders-at=5"],
-            "friction hoists only",
+            ["hoist.kind", "friction hoists only"],
         ),
     ] {
         let out = hoist().arg("check").args(args).output().unwrap();
         assert_eq!(out.status.code(), Some(2));
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains("hoist check --orders-at") && err.contains(part), "{err}");
+        assert!(part.iter().all(|p| err.contains(p)), "{err}");
     }
 }
 

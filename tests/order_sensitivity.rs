@@ -4,10 +4,12 @@
 
 mod common;
 
-use hoist::analysis::order_sensitivity::{self, TOLERANCE};
+use hoist::analysis::order_sensitivity;
 use hoist::model::excitation::Order;
 use hoist::solve::Case;
-use hoist::solve::envelope::simulate_worst;
+use hoist::solve::envelope::{simulate_runout_bound, simulate_worst};
+use hoist::solve::runout_bound::worst_shape;
+use hoist::solve::simulate_cycle;
 use hoist::study::{self, Revision};
 
 fn reproduction() -> study::Study {
@@ -25,7 +27,7 @@ fn reproduction() -> study::Study {
 #[test]
 fn the_orders_that_meet_an_odd_mode_are_the_ones_that_resonate() {
     let s = reproduction();
-    let t = order_sensitivity::friction(&s, 3000.0, 16).unwrap();
+    let t = order_sensitivity::friction(&s, 3000.0, 16, "test").unwrap();
     assert!(t.converged, "{:?}", t.mode_counts);
     assert_eq!(t.rows.len(), 16);
     let f_e = s.profile.max_speed / (2.0 * std::f64::consts::PI * s.sheave_radius);
@@ -40,10 +42,7 @@ fn the_orders_that_meet_an_odd_mode_are_the_ones_that_resonate() {
         if [1.0, 3.0, 5.0, 7.0].iter().any(|&k| near(x, k)) {
             resonant.push(r.order);
         }
-        let last = *r.gains_by_modes.last().unwrap();
-        assert_eq!(r.gain_mm_per_mm, last);
         assert!(r.modes_needed.is_some(), "order {}", r.order);
-        assert!((r.amplitude_alone_mm * r.gain_mm_per_mm - 175.0).abs() < 1e-9);
     }
     assert_eq!(resonant, vec![2, 6, 10, 14]);
     let gain = |m: u32| t.rows[m as usize - 1].gain_mm_per_mm;
@@ -56,12 +55,12 @@ fn the_orders_that_meet_an_odd_mode_are_the_ones_that_resonate() {
             r.gain_mm_per_mm
         );
     }
-    // The last step of the ladder moves no gain by more than the tolerance.
-    for r in &t.rows {
-        let g = &r.gains_by_modes;
-        let (a, b) = (g[g.len() - 2], g[g.len() - 1]);
-        assert!((a - b).abs() <= TOLERANCE * b, "order {}: {a} → {b}", r.order);
-    }
+    // The ladder starts at the study's 10 modes; orders 2 and 6 meet modes
+    // 1 and 3, well inside 10, and need no more than the study has.
+    assert_eq!(t.mode_counts[0], 10);
+    assert_eq!(t.rows[1].modes_needed, Some(10));
+    assert_eq!(t.rows[5].modes_needed, Some(10));
+    assert!(t.rows.iter().all(|r| r.gains_by_modes.len() == t.mode_counts.len()));
 }
 
 /// Each gain is that order's worst-phase maximum at 1 mm: orders 3 and 6
@@ -70,7 +69,7 @@ fn the_orders_that_meet_an_odd_mode_are_the_ones_that_resonate() {
 #[test]
 fn each_gain_is_the_order_run_alone() {
     let s = reproduction();
-    let t = order_sensitivity::friction(&s, 8000.0, 6).unwrap();
+    let t = order_sensitivity::friction(&s, 8000.0, 6, "test").unwrap();
     let n = *t.mode_counts.last().unwrap();
     let alone = s.revised([Revision::Modes(n)]).unwrap();
     for m in [3u32, 6] {
@@ -85,4 +84,121 @@ fn each_gain_is_the_order_run_alone() {
             "order {m}: alone {direct} vs table {table}"
         );
     }
+}
+
+/// A study with more modes than the ladder's cap still runs two counts
+/// (its own and one step above), so the table can say what converged; a
+/// drum winder and a negative payload are refused by the library with the
+/// field that decides.
+#[test]
+fn the_ladder_runs_two_counts_above_the_cap_and_bad_loads_are_refused() {
+    let s = reproduction().revised([Revision::Modes(90)]).unwrap();
+    let t = order_sensitivity::friction(&s, 8000.0, 2, "test").unwrap();
+    assert_eq!(t.mode_counts, vec![90, 135]);
+    assert!(t.rows.iter().all(|r| r.modes_needed == Some(90)), "{:?}", t.rows);
+    let e = order_sensitivity::at_load(&reproduction(), -5.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("order-sensitivity") && e.contains("≥ 0 kg"), "{e}");
+    let winder = study::load(&common::study_path("p19-winding-hoist.toml")).unwrap();
+    let e = order_sensitivity::at_load(&winder, 1000.0).unwrap_err().to_string();
+    assert!(e.contains("hoist.kind") && e.contains("friction hoists only"), "{e}");
+}
+
+/// A run of the orders (m, B_m [mm], φ_m [rad]) at 8000 kg: its maximum [m].
+fn shape_max(s: &study::Study, shape: &[(f64, f64)]) -> f64 {
+    let orders = shape
+        .iter()
+        .enumerate()
+        .map(|(j, &(a, b))| Order {
+            m: j as u32 + 1,
+            amplitude: a.hypot(b) * 1e-3,
+            phase: b.atan2(a),
+        })
+        .collect();
+    simulate_cycle(
+        s,
+        &Case {
+            payload: 8000.0,
+            orders,
+        },
+        false,
+    )
+    .unwrap()
+    .max_abs_midspan
+}
+
+/// Peak-to-peak of Σ a_m sin mθ + b_m cos mθ on 36 000 angles (the grid
+/// misses the extremes by about (M·Δθ)²/8 of the amplitude, 1e-7 here).
+fn peak_to_peak(shape: &[(f64, f64)]) -> f64 {
+    let n = 36_000;
+    let v: Vec<f64> = (0..n)
+        .map(|i| {
+            let th = std::f64::consts::TAU * i as f64 / n as f64;
+            shape
+                .iter()
+                .enumerate()
+                .map(|(j, &(a, b))| {
+                    let (sn, cs) = ((j + 1) as f64 * th).sin_cos();
+                    a * sn + b * cs
+                })
+                .sum::<f64>()
+        })
+        .collect();
+    v.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - v.iter().cloned().fold(f64::INFINITY, f64::min)
+}
+
+/// The TIR bound of eq. (62) on the reproduction study at 8000 kg, orders
+/// 1–3, its own 10 modes: the worst shape of eq. (63) (a square wave of
+/// 1 mm TIR, its orders 1–3), run as a wobble, reaches max F within 1e-6;
+/// 40 random shapes of 1 mm TIR (random harmonics, and square waves of
+/// random trigonometric polynomials) never exceed it; and it lies between
+/// half the largest gain of one order (a pure sine of 1 mm TIR) and 2/π of
+/// the all-orders worst case (the triangle inequality).
+#[test]
+fn the_tir_bound_is_reached_and_never_exceeded() {
+    let s = reproduction();
+    let case = Case {
+        payload: 8000.0,
+        orders: (1..=3).map(|m| Order::new(m, 1e-3)).collect(),
+    };
+    let (env, follow) = simulate_runout_bound(&s, &case, &[3]).unwrap();
+    let (f, _) = follow.best[0];
+    let (sc, cc) = &follow.columns[0];
+    assert_eq!(sc.len(), 3);
+    let worst = worst_shape(sc, cc);
+    let reached = shape_max(&s, &worst);
+    assert!((reached - f).abs() < 1e-6 * f, "worst shape {reached} vs bound {f}");
+    let largest_alone = env.worst_per_order.iter().map(|p| p.max).fold(0.0, f64::max);
+    assert!(f >= 0.5 * largest_alone * (1.0 - 1e-6), "{f} vs {largest_alone}");
+    assert!(f <= std::f64::consts::FRAC_2_PI * env.worst.max * (1.0 + 1e-6));
+    // Random shapes, scaled to 1 mm TIR.
+    let z = {
+        let mut x = 0x9E37_79B9_7F4A_7C15_u64;
+        move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    };
+    let mut z = z;
+    let mut largest = 0.0_f64;
+    for k in 0..40 {
+        let p: Vec<(f64, f64)> = (0..3).map(|_| (z(), z())).collect();
+        let shape = if k % 2 == 0 {
+            let pp = peak_to_peak(&p);
+            p.iter().map(|&(a, b)| (a / pp, b / pp)).collect::<Vec<_>>()
+        } else {
+            let (a, b): (Vec<f64>, Vec<f64>) = p.iter().cloned().unzip();
+            worst_shape(&a, &b)
+        };
+        let y = shape_max(&s, &shape);
+        assert!(y <= f * (1.0 + 1e-6), "shape {k}: {y} above the bound {f}");
+        largest = largest.max(y);
+    }
+    assert!(
+        largest > 0.5 * f,
+        "the random shapes should come near: {largest} vs {f}"
+    );
 }

@@ -430,9 +430,9 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
     if let Some((case, st, measure)) = target {
         progress.note(&format!("convergence check at the governing case {}", case.case));
         conv = Some(convergence::catenary(&st, &|s: &Study| measure.max(s), progress)?);
+        sensitivity_at = Some((st, measure.payload(), case.case.clone()));
         conv_case = Some(case);
         laps.lap("convergence check");
-        sensitivity_at = Some((st, measure.payload()));
     }
 
     // The wobble tolerance on the governing criterion (a failed solve is
@@ -446,19 +446,24 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         },
         None => (None, None),
     };
-    let table = || {
-        sensitivity_at
-            .filter(|_| study.sensitivity_orders > 0)
-            .map(|(st, payload)| {
-                super::order_sensitivity::friction(&st, payload, study.sensitivity_orders).map_err(|e| e.to_string())
-            })
-    };
-    if study.sensitivity_orders > 0 {
+    let sensitivity_at = sensitivity_at.filter(|_| study.sensitivity_orders > 0);
+    if sensitivity_at.is_some() {
         progress.note(&format!(
             "order sensitivity: orders 1…{}, beside the tolerance specification",
             study.sensitivity_orders
         ));
     }
+    let table = || {
+        sensitivity_at.map(|(st, payload, case)| {
+            super::order_sensitivity::friction(
+                &st,
+                payload,
+                study.sensitivity_orders,
+                &format!("the convergence case: {case}"),
+            )
+            .map_err(|e| e.to_string())
+        })
+    };
     let ((specification, specification_error), sensitivity) = rayon::join(specify, table);
     match (sweep.is_some(), sensitivity.is_some()) {
         (true, true) => laps.lap("tolerance specification beside the order sensitivity"),

@@ -6,8 +6,9 @@
 //! of eq. (52)), so each mode count costs one run. The mode count starts
 //! at the study's and grows by half (at least 5 modes) until every order's
 //! gain changes by at most [`TOLERANCE`] from one count to the next, or
-//! [`MAX_MODES`] is reached; an order's "modes needed" is the first count
-//! from which it does not move by more than that.
+//! [`MAX_MODES`] (or the study's count, if higher) is reached; at least two
+//! counts are run. An order's "modes needed" is the first count from which
+//! it does not move by more than that.
 
 use crate::error::{Error, Result};
 use crate::model::excitation::Order;
@@ -25,8 +26,13 @@ pub const TOLERANCE: f64 = 0.01;
 /// exponential (eq. (33e), within 5·10⁻⁶ of tight time stepping).
 pub const RTOL: f64 = 1e-6;
 
-/// The most catenary modes the table uses.
+/// The most catenary modes the table uses (unless the study has more: then
+/// the study's count and one step above it).
 pub const MAX_MODES: usize = 80;
+
+/// Gains below this [mm/mm] count as converged whatever their relative
+/// change (an order that does not move the midspan at all).
+const NEGLIGIBLE: f64 = 1e-9;
 
 /// One order's row.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -48,8 +54,30 @@ pub struct OrderGain {
     /// [`TOLERANCE`] per step (None: not within [`MAX_MODES`]).
     pub modes_needed: Option<usize>,
     /// The largest wobble amplitude of this order alone that keeps the
-    /// midspan under the study's threshold, Y_thr / gain [mm].
-    pub amplitude_alone_mm: f64,
+    /// midspan under the study's threshold, Y_thr / gain [mm] (None: the
+    /// order does not move the midspan).
+    pub amplitude_alone_mm: Option<f64>,
+}
+
+/// The admissible total indicated runout over orders 1…K at one mode count
+/// (eqs. (62)–(63)).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TirRow {
+    /// Orders K of the runout shapes (harmonics 1…K).
+    pub orders: usize,
+    /// Catenary modes N.
+    pub modes: usize,
+    /// max_t F_K(t): the largest midspan amplitude per mm of TIR [mm/mm].
+    pub gain_mm_per_mm: f64,
+    /// When [s].
+    pub time_s: f64,
+    /// The largest TIR that keeps every shape under the threshold,
+    /// X* = Y_thr / max_t F_K [mm] (None: the orders do not move the
+    /// midspan).
+    pub tir_mm: Option<f64>,
+    /// The harmonics (B_m [mm], φ_m [°]) of orders 1…K of the worst shape of
+    /// TIR X* (½X*·sign K_K at the worst instant).
+    pub worst_shape: Vec<(f64, f64)>,
 }
 
 /// The table at one load.
@@ -59,6 +87,9 @@ pub struct OrderSensitivity {
     pub criterion: String,
     /// The load of the table [kg].
     pub load_kg: f64,
+    /// Where the load comes from, e.g. "the load sweep's governing row
+    /// (order 2, 3000 kg)" or "given" (`hoist check --orders-at`).
+    pub case: String,
     /// The mode counts run, ascending.
     pub mode_counts: Vec<usize>,
     /// The convergence tolerance of the gains in the modes (fraction).
@@ -67,6 +98,10 @@ pub struct OrderSensitivity {
     pub converged: bool,
     /// Orders 1…M.
     pub rows: Vec<OrderGain>,
+    /// The admissible TIR by the number of orders K (3, 6, 12, 24 up to
+    /// M/2, and M) at the last mode count, and over all M orders at the one
+    /// before it.
+    pub tir: Vec<TirRow>,
     /// Wall time [s].
     pub wall_s: f64,
 }
@@ -89,10 +124,16 @@ fn next_count(n: usize) -> usize {
 /// `gains` (one per count) by at most [`TOLERANCE`] of the later one; None
 /// when even the last step moves it more (or only one count was run).
 pub fn modes_needed(counts: &[usize], gains: &[f64]) -> Option<usize> {
-    let close = |w: &[f64]| (w[0] - w[1]).abs() <= TOLERANCE * w[1].abs();
+    let close = |w: &[f64]| settled(w[0], w[1]);
     (0..gains.len().saturating_sub(1))
         .find(|&i| gains[i..].windows(2).all(close))
         .map(|i| counts[i])
+}
+
+/// Two successive gains [mm/mm] agree within [`TOLERANCE`] (or are both
+/// negligible).
+fn settled(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TOLERANCE * b.abs() || a.abs().max(b.abs()) < NEGLIGIBLE
 }
 
 /// The envelope of orders 1…`max_order` at 1 mm each at `payload` [kg] with
@@ -110,9 +151,82 @@ fn run(study: &Study, payload: f64, max_order: u32, modes: usize) -> Result<Enve
     simulate_envelope(&s, &case, &[])
 }
 
+/// The TIR rows: orders 3, 6, 12, 24 (those up to `m`/2) and `m` at the last
+/// of `counts`, and `m` at the one before.
+fn tir_rows(study: &Study, payload: f64, m: usize, counts: &[usize]) -> Result<Vec<TirRow>> {
+    let mut prefixes: Vec<usize> = [3, 6, 12, 24].into_iter().filter(|&k| 2 * k <= m).collect();
+    prefixes.push(m);
+    let threshold_mm = study.amplitude_threshold * 1e3;
+    let case = Case {
+        payload,
+        orders: (1..=m as u32).map(|k| Order::new(k, 1e-3)).collect(),
+    };
+    let mut out = Vec::new();
+    let last = counts.len() - 1;
+    for (i, &n) in counts.iter().enumerate().skip(last.saturating_sub(1)) {
+        let ks: &[usize] = if i == last { &prefixes } else { &[m] };
+        let s = study.revised([
+            Revision::Modes(n),
+            Revision::Rtol(study.solver.rtol.max(RTOL)),
+            Revision::MagnusAcceleratingStages(true),
+        ])?;
+        let (_, follow) = crate::solve::envelope::simulate_runout_bound(&s, &case, ks)?;
+        for ((&k, &(f, t)), (sc, cc)) in ks.iter().zip(&follow.best).zip(&follow.columns) {
+            let gain = f / 1e-3;
+            let tir_mm = (gain >= NEGLIGIBLE).then(|| threshold_mm / gain);
+            let shape = match tir_mm {
+                Some(x) => crate::solve::runout_bound::worst_shape(sc, cc)
+                    .into_iter()
+                    .map(|(a, b)| (a.hypot(b) * x, b.atan2(a).to_degrees()))
+                    .collect(),
+                None => Vec::new(),
+            };
+            out.push(TirRow {
+                orders: k,
+                modes: n,
+                gain_mm_per_mm: gain,
+                time_s: t,
+                tir_mm,
+                worst_shape: shape,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The table of a friction hoist at `payload` [kg] for a caller that gives
+/// the load (`hoist check --orders-at`): orders 1…`excitation.sensitivity_orders`
+/// (1…24 when that is 0). A drum winder, a negative payload or one the
+/// catenary cannot carry is refused with the field that decides it.
+pub fn at_load(study: &Study, payload: f64) -> Result<OrderSensitivity> {
+    if study.kind != crate::study::HoistKind::Friction {
+        return Err(Error::Invalid {
+            path: study.source.clone(),
+            field: "hoist.kind".into(),
+            value: "drum_winder".into(),
+            allowed: "friction: the order-sensitivity table is built for friction hoists only in this version".into(),
+        });
+    }
+    if !(payload.is_finite() && payload >= 0.0) {
+        return Err(Error::Invalid {
+            path: study.source.clone(),
+            field: "payload of the order-sensitivity table [kg]".into(),
+            value: crate::output::num(payload),
+            allowed: "a payload ≥ 0 kg".into(),
+        });
+    }
+    crate::study::check_load(study, payload)?;
+    let m = if study.sensitivity_orders > 0 {
+        study.sensitivity_orders
+    } else {
+        24
+    };
+    friction(study, payload, m, "given")
+}
+
 /// The table of a friction hoist's catenary: orders 1…`max_order` at
-/// `payload` [kg].
-pub fn friction(study: &Study, payload: f64, max_order: u32) -> Result<OrderSensitivity> {
+/// `payload` [kg]; `case` says where the load comes from.
+pub fn friction(study: &Study, payload: f64, max_order: u32, case: &str) -> Result<OrderSensitivity> {
     if !(1..=50).contains(&max_order) {
         return Err(Error::Simulation {
             time_s: None,
@@ -120,7 +234,12 @@ pub fn friction(study: &Study, payload: f64, max_order: u32) -> Result<OrderSens
         });
     }
     let started = std::time::Instant::now();
-    let mut counts = vec![study.modes.min(MAX_MODES)];
+    let cap = if study.modes >= MAX_MODES {
+        next_count(study.modes)
+    } else {
+        MAX_MODES
+    };
+    let mut counts = vec![study.modes];
     let mut gains: Vec<Vec<f64>> = Vec::new();
     let mut first: Option<Envelope> = None;
     loop {
@@ -128,14 +247,14 @@ pub fn friction(study: &Study, payload: f64, max_order: u32) -> Result<OrderSens
         let env = run(study, payload, max_order, n)?;
         gains.push(env.worst_per_order.iter().map(|p| p.max / 1e-3).collect());
         first.get_or_insert(env);
-        let settled = gains.len() >= 2 && {
+        let done = gains.len() >= 2 && {
             let (a, b) = (&gains[gains.len() - 2], &gains[gains.len() - 1]);
-            a.iter().zip(b).all(|(x, y)| (x - y).abs() <= TOLERANCE * y.abs())
+            a.iter().zip(b).all(|(x, y)| settled(*x, *y))
         };
-        if settled || n >= MAX_MODES {
+        if done || n >= cap {
             break;
         }
-        counts.push(next_count(n).min(MAX_MODES));
+        counts.push(next_count(n).min(cap));
     }
     let env = first.expect("one run");
     let (f_start, f_end) = env.ranges.f1_constant_speed;
@@ -155,20 +274,23 @@ pub fn friction(study: &Study, payload: f64, max_order: u32) -> Result<OrderSens
                 gain_mm_per_mm: gain,
                 gains_by_modes: by_modes,
                 modes_needed: needed,
-                amplitude_alone_mm: threshold_mm / gain,
+                amplitude_alone_mm: (gain >= NEGLIGIBLE).then(|| threshold_mm / gain),
             }
         })
         .collect::<Vec<_>>();
+    let tir = tir_rows(study, payload, max_order as usize, &counts)?;
     Ok(OrderSensitivity {
         criterion: format!(
             "each order alone at its worst phase, 1 mm of wobble: the largest catenary midspan amplitude over the cycle at {} kg, per mm",
             crate::output::num(payload)
         ),
         load_kg: payload,
+        case: case.into(),
         converged: rows.iter().all(|r| r.modes_needed.is_some()),
         mode_counts: counts,
         tolerance: TOLERANCE,
         rows,
+        tir,
         wall_s: started.elapsed().as_secs_f64(),
     })
 }

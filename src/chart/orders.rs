@@ -68,15 +68,17 @@ mod tests {
             gain_mm_per_mm: g,
             gains_by_modes: vec![g],
             modes_needed: needed,
-            amplitude_alone_mm: 175.0 / g,
+            amplitude_alone_mm: Some(175.0 / g),
         };
         let t = OrderSensitivity {
             criterion: String::new(),
             load_kg: 3050.0,
+            case: String::new(),
             mode_counts: vec![10, 15],
             tolerance: 0.01,
             converged: false,
             rows: vec![row(1, 0.7, Some(10)), row(2, 250.0, None)],
+            tir: Vec::new(),
             wall_s: 0.0,
         };
         let f = order_sensitivity("s", &t, 175.0);

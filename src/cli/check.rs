@@ -11,7 +11,7 @@ pub fn run(path: &Path, json: bool, strict: bool, orders_at: Option<f64>) -> Res
     let d = derived::derive(&study);
     let warnings = study::warnings::warnings(&study);
     let table = match orders_at {
-        Some(kg) => Some(sensitivity(&study, path, kg)?),
+        Some(kg) => Some(hoist::analysis::order_sensitivity::at_load(&study, kg)?),
         None => None,
     };
     if json {
@@ -28,6 +28,10 @@ pub fn run(path: &Path, json: bool, strict: bool, orders_at: Option<f64>) -> Res
         if let Some(t) = &table {
             println!("\nOrder sensitivity: {}\n", t.criterion);
             print!("{}", hoist::report::orders::table(t));
+            print!(
+                "{}",
+                hoist::report::orders::tir_section(t, study.amplitude_threshold * 1e3)
+            );
         }
     }
     if strict && !warnings.is_empty() {
@@ -43,33 +47,4 @@ pub fn run(path: &Path, json: bool, strict: bool, orders_at: Option<f64>) -> Res
         });
     }
     Ok(Outcome::Pass)
-}
-
-/// The order-sensitivity table at `kg` [kg] (`--orders-at`).
-fn sensitivity(
-    study: &study::Study,
-    path: &Path,
-    kg: f64,
-) -> Result<hoist::analysis::order_sensitivity::OrderSensitivity> {
-    let invalid = |allowed: String| Error::Invalid {
-        path: path.to_path_buf(),
-        field: "hoist check --orders-at".into(),
-        value: hoist::output::num(kg),
-        allowed,
-    };
-    if study.kind != study::HoistKind::Friction {
-        return Err(invalid(
-            "a friction hoist: the order-sensitivity table is built for friction hoists only in this version".into(),
-        ));
-    }
-    if !(kg.is_finite() && kg >= 0.0) {
-        return Err(invalid("a payload ≥ 0 kg".into()));
-    }
-    study::check_load(study, kg).map_err(|e| invalid(format!("a payload the study can carry: {e}")))?;
-    let m = if study.sensitivity_orders > 0 {
-        study.sensitivity_orders
-    } else {
-        24
-    };
-    hoist::analysis::order_sensitivity::friction(study, kg, m)
 }

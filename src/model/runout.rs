@@ -95,6 +95,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Trace> {
         value,
         allowed,
     };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -332,6 +333,9 @@ mod tests {
         .unwrap();
         assert!((t.angle_rad[1] - PI / 2.0).abs() < 1e-15);
         assert!((t.runout_m[0] - 1e-4).abs() < 1e-18);
+        // a byte-order mark (as spreadsheets write) is skipped
+        let bom = parse("\u{feff}angle_rad,runout_m\n0,1\n", Path::new("r.csv")).unwrap();
+        assert_eq!(bom.runout_m, vec![1.0]);
         let err = |text: &str| parse(text, Path::new("r.csv")).unwrap_err().to_string();
         let e = err("angle_deg,runout_in\n0,1\n");
         assert!(
@@ -353,10 +357,25 @@ mod tests {
         let short = trace(12, |a| a.sin());
         let e = fit(&short, 3, "excitation.runout_trace").unwrap_err().to_string();
         assert!(e.contains("12 points") && e.contains("13 points"), "{e}");
+        // 5° steps with 60°…130° left out: a gap of 80° after 55°
         let mut gappy = trace(72, |a| a.sin());
-        gappy.angle_rad.retain(|&a| !(1.0..2.2).contains(&a));
-        gappy.runout_m.truncate(gappy.angle_rad.len());
+        let keep: Vec<bool> = gappy
+            .angle_rad
+            .iter()
+            .map(|a| !(59.0..131.0).contains(&a.to_degrees()))
+            .collect();
+        let mut k = keep.iter();
+        gappy.runout_m.retain(|_| *k.next().unwrap());
+        let mut k = keep.iter();
+        gappy.angle_rad.retain(|_| *k.next().unwrap());
         let e = fit(&gappy, 3, "excitation.runout_trace").unwrap_err().to_string();
-        assert!(e.contains("gap of") && e.contains("60.00°"), "{e}");
+        assert!(e.contains("gap of 80.00° after 55.00°") && e.contains("60.00°"), "{e}");
+        // the gap across the end of the turn: 0…290° in 5° steps
+        let mut wrap = trace(72, |a| a.sin());
+        let n = wrap.angle_rad.iter().filter(|a| a.to_degrees() < 291.0).count();
+        wrap.angle_rad.truncate(n);
+        wrap.runout_m.truncate(n);
+        let e = fit(&wrap, 3, "excitation.runout_trace").unwrap_err().to_string();
+        assert!(e.contains("gap of 70.00° after 290.00°"), "{e}");
     }
 }

@@ -83,6 +83,7 @@ pub fn write(
         "study_name": study.name,
         "study_file": study.source.display().to_string(),
         "study_sha256": study.sha256,
+        "runout_trace": study.runout.as_ref().map(|f| serde_json::json!({"file": f.path.display().to_string(), "sha256": f.sha256})),
         "started_utc": iso_utc(started_unix_s),
         "finished_utc": iso_utc(finished),
         "wall_s": finished - started_unix_s,

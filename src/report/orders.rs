@@ -31,8 +31,9 @@ pub fn section(study: &Study, table: Option<&std::result::Result<OrderSensitivit
         .join(", ");
     let _ = writeln!(
         o,
-        "\n## Order sensitivity\n\nHow strongly each wobble order moves the catenary at the governing case's load, {} kg: {} (docs/model.md §12c). The study's own orders and amplitudes do not enter; an order of gain G reaches the threshold Y_thr = {} mm alone at a wobble amplitude of Y_thr / G. The gains are from {} catenary modes (the counts {} were run; an order's *modes needed* is the fewest from which its gain moves by at most {} % per step{}). Orders whose excitation frequency at top speed is near an odd multiple of f₁ meet a mode that moves the midspan. The string without bending stiffness has f_n = n·f₁, so if order m meets mode n at some load, every odd multiple k·m meets mode k·n at the same load, and nothing but the detuning (k times that of order m) and the modal damping (ζ = {}) bounds the high orders: this model leaves out the rope's bending stiffness and any damping that grows with frequency.\n",
+        "\n## Order sensitivity\n\nHow strongly each wobble order moves the catenary at one load, {} kg ({}): {} (docs/model.md §12c). The study's own orders and amplitudes do not enter; an order of gain G reaches the threshold Y_thr = {} mm alone at a wobble amplitude of Y_thr / G. The gains are from {} catenary modes (the counts {} were run; an order's *modes needed* is the fewest from which its gain moves by at most {} % per step{}). Orders whose excitation frequency at top speed is near an odd multiple of f₁ meet a mode that moves the midspan. The string without bending stiffness has f_n = n·f₁, so if order m meets mode n at some load, every odd multiple k·m meets mode k·n at the same load, and nothing but the detuning (k times that of order m) and the modal damping (ζ = {}) bounds the high orders: this model leaves out the rope's bending stiffness and any damping that grows with frequency.\n",
         num(t.load_kg),
+        t.case,
         t.criterion,
         num(threshold_mm),
         last,
@@ -48,6 +49,7 @@ pub fn section(study: &Study, table: Option<&std::result::Result<OrderSensitivit
         study.damping_ratio
     );
     o.push_str(&self::table(t));
+    o.push_str(&tir_section(t, threshold_mm));
     o.push_str(&super::figure(
         "order sensitivity",
         CHART,
@@ -55,6 +57,88 @@ pub fn section(study: &Study, table: Option<&std::result::Result<OrderSensitivit
             "{name}: the worst-phase gain of each order alone; a bar above the line reaches the threshold with 1 mm of that order."
         ),
     ));
+    o
+}
+
+/// Relative change of the admissible TIR between the largest two numbers of
+/// orders (or the last two mode counts), of the earlier value, below which
+/// it counts as settled.
+pub const TIR_SETTLED: f64 = 0.05;
+
+/// The admissible TIR (eqs. (62)–(63)) by orders and modes, and whether it
+/// settles.
+pub fn tir_section(t: &OrderSensitivity, threshold_mm: f64) -> String {
+    if t.tir.is_empty() {
+        return String::new();
+    }
+    let mut o = format!(
+        "\n### Admissible total indicated runout\n\nEvery runout shape whose peak-to-peak (the total indicated runout, TIR, ISO 1101 circular axial runout) is at most X, with its harmonics 1…K acting on the catenary, keeps the midspan within X·max_t F_K(t), F_K the mean over the sheave's turn of |Σ_(m≤K) S_m(t) sin mθ + C_m(t) cos mθ| (docs/model.md eq. (62)); the worst shape is a square wave, ½X·sign of that sum at the worst instant (eq. (63)). The admissible TIR is X* = Y_thr / max_t F_K with Y_thr = {} mm. For comparison, a TIR of X admits one pure harmonic of amplitude X/2, and up to 2X/π in a square wave, but not all orders at once.\n\n| orders K | modes N | max F_K [mm/mm] | at t [s] | admissible TIR X* [mm] | worst shape at X*: B_m [mm] (m = 1, 2, …; phases in `order_sensitivity.json`) |\n|---:|---:|---:|---:|---:|---|\n",
+        num(threshold_mm)
+    );
+    for r in &t.tir {
+        let shape: Vec<String> = r.worst_shape.iter().take(6).map(|(b, _)| format!("{b:.3}")).collect();
+        let more = if r.worst_shape.len() > 6 { ", …" } else { "" };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {:.2} | {:.2} | {} | {}{} |",
+            r.orders,
+            r.modes,
+            r.gain_mm_per_mm,
+            r.time_s,
+            r.tir_mm.map_or("–".into(), |x| format!("{x:.4}")),
+            shape.join(", "),
+            more
+        );
+    }
+    let last_n = t.tir.iter().map(|r| r.modes).max().unwrap_or(0);
+    let at_n: Vec<&crate::analysis::order_sensitivity::TirRow> = t.tir.iter().filter(|r| r.modes == last_n).collect();
+    let x = |r: &crate::analysis::order_sensitivity::TirRow| r.tir_mm.unwrap_or(f64::INFINITY);
+    let by_k = match at_n.as_slice() {
+        [.., a, b] => Some(((x(b) - x(a)) / x(a), a.orders, b.orders)),
+        _ => None,
+    };
+    let top = at_n.last().map(|r| (r.orders, x(r)));
+    let by_n = t
+        .tir
+        .iter()
+        .find(|r| r.modes != last_n)
+        .zip(top)
+        .map(|(p, (_, xt))| ((xt - x(p)) / x(p), p.modes));
+    // Not checked in the orders (M ≤ 5: one K) is not settled.
+    let settled_k = by_k.is_some_and(|(d, _, _)| d.abs() <= TIR_SETTLED);
+    let settled_n = by_n.is_none_or(|(d, _)| d.abs() <= TIR_SETTLED);
+    let _ = write!(
+        o,
+        "\n{}{}",
+        match by_k {
+            Some((d, a, b)) => format!("From K = {a} to K = {b} orders X* moves by {:+.1} %; ", d * 100.0),
+            None => "With one number of orders X* is not checked in the orders; ".into(),
+        },
+        match by_n {
+            Some((d, n)) => format!("from N = {n} to N = {last_n} modes by {:+.1} %. ", d * 100.0),
+            None => String::new(),
+        }
+    );
+    if settled_k && settled_n {
+        let _ = writeln!(
+            o,
+            "Both within {} %: the admissible TIR of this load is {:.3} mm for shapes with content up to order {}.",
+            num(TIR_SETTLED * 100.0),
+            top.map_or(f64::NAN, |x| x.1),
+            top.map_or(0, |x| x.0)
+        );
+    } else {
+        let _ = writeln!(
+            o,
+            "**X* has not settled** (more than {} % per step in {}): this model has no bending stiffness and no damping that grows with frequency, so nothing bounds the high orders but the detuning, and X* is a tolerance only for a runout with no content above order K, stated with its K and N — not a TIR specification for a real sheave.",
+            num(TIR_SETTLED * 100.0),
+            match (settled_k, settled_n) {
+                (false, false) => "the orders and the modes",
+                (false, true) => "the orders",
+                _ => "the modes",
+            }
+        );
+    }
     o
 }
 
@@ -71,13 +155,13 @@ pub fn table(t: &OrderSensitivity) -> String {
         };
         let _ = writeln!(
             o,
-            "| {} | {:.3} | {} | {:.2} | {} | {:.3} |",
+            "| {} | {:.3} | {} | {:.2} | {} | {} |",
             r.order,
             r.excitation_hz,
             ratio,
             r.gain_mm_per_mm,
             r.modes_needed.map_or("not converged".into(), |n| n.to_string()),
-            r.amplitude_alone_mm
+            r.amplitude_alone_mm.map_or("–".into(), |a| format!("{a:.3}"))
         );
     }
     o

@@ -22,24 +22,22 @@
 //! period 2π/ω: above the interpolation error (≈ (ωh)⁶/46 080) on most
 //! steps, below the integration tolerances used.
 
+pub(super) use super::columns::{Sorted, UNIT, sorted, unit_columns};
 use super::dop853::Stats;
 use super::driver::{self, CycleModel, Observer, Step};
 use super::family::FamilyCache;
 use super::hermite::{Hermite, Jet};
 use super::lti::ConstantStage;
+use super::runout_bound::RunoutFollow;
 use super::stages;
 use crate::error::{Error, Result};
 use crate::model::catenary::Catenary;
 use crate::model::drive::{Case, Drive};
 use crate::model::excitation::{EndMotion, Excitation, Order};
 use crate::study::Study;
-use std::f64::consts::FRAC_PI_2;
 
 /// Interior evaluation points of the envelope per step (before refinement).
 pub const POINTS: usize = 8;
-
-/// The unit amplitude of each forcing column [m].
-pub(super) const UNIT: f64 = 1e-3;
 
 /// One maximum over the cycle.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -108,9 +106,6 @@ struct Columns<'a> {
     /// The orders m_j.
     orders: Vec<u32>,
 }
-
-/// The largest order count the stack buffers take (validation allows 50).
-const MAX_ORDERS: usize = 64;
 
 impl ColumnModel for Columns<'_> {
     fn column_count(&self) -> usize {
@@ -315,6 +310,8 @@ pub(super) struct Follow {
     /// Follow the all-orders worst case alone (the bound of every other
     /// maximum of the case), skipping each order alone and the study's phases.
     worst_only: bool,
+    /// The worst runout shapes of a given TIR (eq. (62)), when asked for.
+    runout: Option<RunoutFollow>,
 }
 
 impl Follow {
@@ -438,6 +435,13 @@ impl Follow {
                 .map(|sc| norm(sc[0].at(t), sc[1].at(t)))
                 .collect();
         }
+        if let Some(r) = &mut self.runout {
+            let unit: Vec<f64> = interps
+                .chunks_exact(2)
+                .map(|sc| norm(sc[0].bound(), sc[1].bound()))
+                .collect();
+            r.record(interps, &unit, t0, t1);
+        }
         if self.worst_only {
             return;
         }
@@ -522,12 +526,54 @@ pub fn simulate_worst_shared(study: &Study, case: &Case, families: Option<&Famil
     envelope_of(study, case, &[], true, families)
 }
 
+/// [`simulate_worst`] of orders 1…M at 1 mm each (`case`'s orders), also
+/// following max_t F_K(t) of eq. (62) over the first K orders for each K
+/// of `prefixes` (each at most M).
+pub fn simulate_runout_bound(study: &Study, case: &Case, prefixes: &[usize]) -> Result<(Envelope, RunoutFollow)> {
+    let unit = case
+        .orders
+        .iter()
+        .enumerate()
+        .all(|(j, o)| o.m as usize == j + 1 && o.amplitude == UNIT);
+    if !unit || prefixes.iter().any(|&k| k == 0 || k > case.orders.len()) {
+        return Err(Error::Simulation {
+            time_s: None,
+            reason: "the runout bound takes orders 1…M at 1 mm and prefixes from 1 to M".into(),
+        });
+    }
+    let mut out = None;
+    let env = envelope_run(
+        study,
+        case,
+        &[],
+        true,
+        None,
+        Some(RunoutFollow::new(prefixes)),
+        &mut out,
+    )?;
+    Ok((env, out.unwrap_or_else(|| RunoutFollow::new(prefixes))))
+}
+
 fn envelope_of(
     study: &Study,
     case: &Case,
     sets: &[Vec<f64>],
     worst_only: bool,
     families: Option<&FamilyCache>,
+) -> Result<Envelope> {
+    envelope_run(study, case, sets, worst_only, families, None, &mut None)
+}
+
+/// [`envelope_of`], following the runout shapes `runout` too (its maxima
+/// into `out`).
+fn envelope_run(
+    study: &Study,
+    case: &Case,
+    sets: &[Vec<f64>],
+    worst_only: bool,
+    families: Option<&FamilyCache>,
+    runout: Option<RunoutFollow>,
+    out: &mut Option<RunoutFollow>,
 ) -> Result<Envelope> {
     let sorted = sorted(case, sets)?;
     // The drive carries the case's orders for its frequency scales (step
@@ -546,26 +592,11 @@ fn envelope_of(
         orders: sorted.orders.iter().map(|o| o.m).collect(),
         columns,
     };
-    envelope_with(&model, study, &tol, hmax, sorted, worst_only, |m| {
+    let mut follow = Follow::new(&sorted.orders, &sorted.sets, worst_only);
+    follow.runout = runout;
+    follow_with(&model, study, &tol, hmax, sorted, follow, out, |m| {
         super::cycle::ranges(study, &m.drive)
     })
-}
-
-/// The forcing columns of `orders`: sin(m θ) and cos(m θ) at 1 mm each, in
-/// that order, as `excitation` makes them.
-pub(super) fn unit_columns(orders: &[Order], excitation: impl Fn(Vec<Order>) -> Excitation) -> Vec<Excitation> {
-    orders
-        .iter()
-        .flat_map(|o| {
-            [0.0, FRAC_PI_2].map(|phase| {
-                excitation(vec![Order {
-                    m: o.m,
-                    amplitude: UNIT,
-                    phase,
-                }])
-            })
-        })
-        .collect()
 }
 
 /// Run the columns of `model` through the cycle and follow their
@@ -580,14 +611,34 @@ pub(super) fn envelope_with<M: ColumnModel>(
     worst_only: bool,
     ranges: impl FnOnce(&M) -> super::cycle::Ranges,
 ) -> Result<Envelope> {
+    let follow = Follow::new(&sorted.orders, &sorted.sets, worst_only);
+    follow_with(model, study, tol, hmax, sorted, follow, &mut None, ranges)
+}
+
+/// [`envelope_with`] with the observer given (its runout maxima, if any,
+/// into `runout`).
+#[allow(clippy::too_many_arguments)]
+fn follow_with<M: ColumnModel>(
+    model: &M,
+    study: &Study,
+    tol: &super::dop853::Tolerances,
+    hmax: f64,
+    sorted: Sorted,
+    mut follow: Follow,
+    runout: &mut Option<RunoutFollow>,
+    ranges: impl FnOnce(&M) -> super::cycle::Ranges,
+) -> Result<Envelope> {
     let Sorted {
         given,
         perm,
         orders,
         sets,
     } = sorted;
-    let mut follow = Follow::new(&orders, &sets, worst_only);
     let stats = driver::drive(model, study, tol, hmax, &mut follow)?;
+    *runout = follow.runout.take().map(|mut r| {
+        r.finish(|a, b, best, f| Follow::step_max(a, b, best, f));
+        r
+    });
     if !follow.worst.max.is_finite() {
         return Err(Error::Simulation {
             time_s: Some(follow.worst.time),
@@ -595,69 +646,6 @@ pub(super) fn envelope_with<M: ColumnModel>(
         });
     }
     Ok(follow.into_envelope(orders, given, &perm, &sets, ranges(model), stats))
-}
-
-/// The case's orders with an amplitude (`given`) and in ascending order
-/// (`orders`, `given[perm[i]]`: the recurrence of the forcing runs up the
-/// orders), and the phase sets in that order.
-pub(super) struct Sorted {
-    /// The case's orders with an amplitude, as given.
-    pub(super) given: Vec<Order>,
-    /// `orders[i] = given[perm[i]]`.
-    pub(super) perm: Vec<usize>,
-    /// The orders ascending.
-    pub(super) orders: Vec<Order>,
-    /// The phase sets, in the ascending order.
-    pub(super) sets: Vec<Vec<f64>>,
-}
-
-pub(super) fn sorted(case: &Case, sets: &[Vec<f64>]) -> Result<Sorted> {
-    let given: Vec<Order> = case.orders.iter().copied().filter(|o| o.amplitude > 0.0).collect();
-    // The columns run in ascending order (the recurrence of the forcing);
-    // results come back in the order given.
-    let mut perm: Vec<usize> = (0..given.len()).collect();
-    perm.sort_by_key(|&i| given[i].m);
-    let orders: Vec<Order> = perm.iter().map(|&i| given[i]).collect();
-    let sets: Vec<Vec<f64>> = sets
-        .iter()
-        .map(|p| {
-            if p.len() == given.len() {
-                perm.iter().map(|&i| p[i]).collect()
-            } else {
-                p.clone()
-            }
-        })
-        .collect();
-    if sets.iter().any(|p| p.len() != orders.len()) {
-        return Err(Error::Simulation {
-            time_s: None,
-            reason: "a phase set needs one phase per order".into(),
-        });
-    }
-    if orders.is_empty() {
-        return Err(Error::Simulation {
-            time_s: None,
-            reason: "the worst-phase envelope needs at least one order with an amplitude".into(),
-        });
-    }
-    if orders.len() > MAX_ORDERS {
-        return Err(Error::Simulation {
-            time_s: None,
-            reason: format!("at most {MAX_ORDERS} orders in the worst-phase envelope"),
-        });
-    }
-    if orders.windows(2).any(|w| w[0].m == w[1].m) {
-        return Err(Error::Simulation {
-            time_s: None,
-            reason: "the worst-phase envelope needs distinct orders".into(),
-        });
-    }
-    Ok(Sorted {
-        given,
-        perm,
-        orders,
-        sets,
-    })
 }
 
 impl Follow {
@@ -682,6 +670,7 @@ impl Follow {
             sets: sets.to_vec(),
             sets_best: vec![zero; sets.len()],
             worst_only,
+            runout: None,
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Time integration: the adaptive integrator and the driver that runs one
 //! hoisting cycle of one case.
 
+mod columns;
 pub mod cycle;
 pub mod dop853;
 mod drifting;
@@ -11,6 +12,7 @@ pub mod harmonic;
 pub mod hermite;
 mod kernels;
 pub mod lti;
+pub mod runout_bound;
 pub mod span_cycle;
 pub mod span_envelope;
 pub mod stages;

@@ -79,7 +79,7 @@ pub struct ReferenceSection {
     pub remedy: Vec<RemedyEntry>,
     /// Drum winders: also run every span under the other phase law and show
     /// it beside the study's (the papers' law θ = v(t)·t/R against the rope
-    /// travel, docs/model.md §12c.3), a reproduction aid; default false.
+    /// travel, docs/model.md §13.3), a reproduction aid; default false.
     pub compare_phase_laws: Option<bool>,
 }
 

@@ -213,7 +213,15 @@ mod tests {
             for k in keys {
                 assert!(m.contains(k), "{m}");
                 let line = MINIMAL.lines().find(|l| l.starts_with(&format!("{k} ="))).unwrap();
-                let m = error_of(&MINIMAL.replace(&format!("{line}\n"), ""));
+                let text = MINIMAL.replace(&format!("{line}\n"), "");
+                if *k == "amplitudes_mm" {
+                    // optional in the schema (a runout trace may stand in
+                    // for it): the validation names both
+                    // (`tests/bad_input.rs::no_amplitudes_and_no_trace`)
+                    toml::from_str::<crate::study::file::StudyFile>(&text).unwrap();
+                    continue;
+                }
+                let m = error_of(&text);
                 assert!(m.contains(&format!("`{k}`")), "{k}: {m}");
             }
         }

@@ -47,8 +47,9 @@ pub fn warnings(study: &Study) -> Vec<String> {
         .collect();
     if study.sweep_requested && study.kind == HoistKind::Friction && !unexcited.is_empty() {
         w.push(format!(
-            "sweep.orders lists {} without an amplitude in excitation.amplitudes_mm: the sweep runs {} at sweep.amplitudes_mm (alone and, combined, with the others) although the study's wobble has none: give {} an amplitude, or leave {} out of sweep.orders",
+            "sweep.orders lists {} without an amplitude in {}: the sweep runs {} at sweep.amplitudes_mm (alone and, combined, with the others) although the study's wobble has none: give {} an amplitude, or leave {} out of sweep.orders",
             unexcited.join(", "),
+            if study.runout.is_some() { "the fit of excitation.runout_trace (excitation.runout_orders)" } else { "excitation.amplitudes_mm" },
             if unexcited.len() == 1 { "it" } else { "them" },
             if unexcited.len() == 1 { "it" } else { "them" },
             if unexcited.len() == 1 { "it" } else { "them" }

@@ -69,9 +69,13 @@ impl Journal {
         })
     }
 
-    /// Open the journal at `path` for `study`, keyed by its study file.
+    /// Open the journal at `path` for `study`, keyed by its study file
+    /// and the runout trace it reads (if any).
     pub fn for_study(path: &Path, study: &crate::study::Study) -> Result<Journal> {
-        let bytes = std::fs::read(&study.source).map_err(|e| Error::io(&study.source, e))?;
+        let mut bytes = std::fs::read(&study.source).map_err(|e| Error::io(&study.source, e))?;
+        if let Some(f) = &study.runout {
+            bytes.extend_from_slice(f.sha256.as_bytes());
+        }
         Journal::open(path, &bytes)
     }
 

@@ -51,6 +51,15 @@ pub(super) fn excitation(c: &Checker, raw: &StudyFile) -> Result<(Vec<Order>, Ph
             let path = c.path.parent().unwrap_or(std::path::Path::new("")).join(t);
             let trace = read_trace(&path, "excitation.runout_trace")?;
             let fit = runout::fit(&trace, m, "excitation.runout_trace")?;
+            // a flat trace fits harmonics at round-off, not exactly zero
+            let flat = 1e-9 * fit.trace_tir_m.max(fit.mean_m.abs()).max(1e-12);
+            if fit.harmonics.iter().all(|h| h.amplitude_m <= flat) {
+                return c.fail(
+                    "excitation.runout_trace",
+                    format!("{t:?}"),
+                    format!("a trace with runout: orders 1…{m} fitted to it are all zero"),
+                );
+            }
             let orders = fit
                 .harmonics
                 .iter()
