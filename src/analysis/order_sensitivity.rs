@@ -136,14 +136,21 @@ fn settled(a: f64, b: f64) -> bool {
     (a - b).abs() <= TOLERANCE * b.abs() || a.abs().max(b.abs()) < NEGLIGIBLE
 }
 
-/// The envelope of orders 1…`max_order` at 1 mm each at `payload` [kg] with
-/// `modes` catenary modes.
-fn run(study: &Study, payload: f64, max_order: u32, modes: usize) -> Result<Envelope> {
-    let s = study.revised([
+/// The study as the table integrates it: `modes` catenary modes, rtol =
+/// max(the study's, [`RTOL`]), the accelerating and decelerating stages by
+/// the Magnus exponential.
+fn at_modes(study: &Study, modes: usize) -> Result<Study> {
+    study.revised([
         Revision::Modes(modes),
         Revision::Rtol(study.solver.rtol.max(RTOL)),
         Revision::MagnusAcceleratingStages(true),
-    ])?;
+    ])
+}
+
+/// The envelope of orders 1…`max_order` at 1 mm each at `payload` [kg] with
+/// `modes` catenary modes.
+fn run(study: &Study, payload: f64, max_order: u32, modes: usize) -> Result<Envelope> {
+    let s = at_modes(study, modes)?;
     let case = Case {
         payload,
         orders: (1..=max_order).map(|m| Order::new(m, 1e-3)).collect(),
@@ -165,11 +172,7 @@ fn tir_rows(study: &Study, payload: f64, m: usize, counts: &[usize]) -> Result<V
     let last = counts.len() - 1;
     for (i, &n) in counts.iter().enumerate().skip(last.saturating_sub(1)) {
         let ks: &[usize] = if i == last { &prefixes } else { &[m] };
-        let s = study.revised([
-            Revision::Modes(n),
-            Revision::Rtol(study.solver.rtol.max(RTOL)),
-            Revision::MagnusAcceleratingStages(true),
-        ])?;
+        let s = at_modes(study, n)?;
         let (_, follow) = crate::solve::envelope::simulate_runout_bound(&s, &case, ks)?;
         for ((&k, &(f, t)), (sc, cc)) in ks.iter().zip(&follow.best).zip(&follow.columns) {
             let gain = f / 1e-3;
