@@ -753,3 +753,42 @@ fn no_amplitudes_and_no_trace() {
         &["excitation.amplitudes_mm = (missing)", "excitation.runout_trace"],
     );
 }
+
+#[test]
+fn bending_stiffness_without_its_source() {
+    expect(
+        &variant(
+            "modal_damping_ratio = 0.0",
+            "modal_damping_ratio = 0.0\nbending_stiffness_n_m2 = 20000",
+        ),
+        &[
+            "model.bending_stiffness_source",
+            "is required with model.bending_stiffness_n_m2 > 0",
+        ],
+    );
+    expect(
+        &variant(
+            "modal_damping_ratio = 0.0",
+            "modal_damping_ratio = 0.0\nbending_stiffness_n_m2 = 20000\nbending_stiffness_source = \"  \"",
+        ),
+        &["model.bending_stiffness_source", "say where EI comes from"],
+    );
+}
+
+#[test]
+fn negative_bending_stiffness_or_stiffness_damping() {
+    expect(
+        &variant(
+            "modal_damping_ratio = 0.0",
+            "modal_damping_ratio = 0.0\nbending_stiffness_n_m2 = -5\nbending_stiffness_source = \"test\"",
+        ),
+        &["model.bending_stiffness_n_m2 = -5", "≥ 0"],
+    );
+    expect(
+        &variant(
+            "modal_damping_ratio = 0.0",
+            "modal_damping_ratio = 0.0\nstiffness_damping_s = -1e-4",
+        ),
+        &["model.stiffness_damping_s = -0.0001", "≥ 0"],
+    );
+}

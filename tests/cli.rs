@@ -435,6 +435,22 @@ fn keys_with_no_effect_are_named() {
         );
     }
     assert!(!text.contains("sweep.load_step_kg has no effect"), "{text}");
+    // the catenary's bending stiffness and stiffness-proportional damping
+    // are built for the friction hoist only
+    let winder = common::study_text("p19-winding-hoist.toml").replacen(
+        "[model]\n",
+        "[model]\nbending_stiffness_n_m2 = 2e4\nbending_stiffness_source = \"test\"\nstiffness_damping_s = 1e-4\n",
+        1,
+    );
+    let out = check(&winder, false);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    for key in ["model.bending_stiffness_n_m2", "model.stiffness_damping_s"] {
+        assert!(
+            text.contains(&format!("{key} has no effect on a drum winder")),
+            "{text}"
+        );
+    }
     // a tail-rope length without tail ropes, and the rope spacing left to
     // its default, are named with the value used
     let winder = common::study_text("p19-winding-hoist.toml")

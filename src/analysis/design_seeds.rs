@@ -1,7 +1,7 @@
 //! Where the friction-hoist design search looks first (docs/model.md §12,
 //! the design search's seeds): the designs at which a wobble order's line
 //! f = m·v/(2πR) meets a catenary frequency f_n = n(c² − V²)/(2cL_c)
-//! (eq. (21)) at an edge of the judged load range — a crossing entering or
+//! (eq. (21); eq. (66) with the bending stiffness) at an edge of the judged load range — a crossing entering or
 //! leaving the operating range — at constant speed (the resonance map's
 //! steady-speed crossings), at the end of the accelerating stage and at the
 //! start of the decelerating one (at full speed, with those stages'
@@ -19,7 +19,6 @@
 //! refined to the resolution anyway, and no evaluation is skipped because
 //! of them.
 
-use crate::model::catenary::moving_string_frequency;
 use crate::model::drive::{Case, Drive};
 use crate::model::excitation::order_frequency_hz;
 use crate::optimize::design::{self as dz, Space, Variable};
@@ -61,9 +60,11 @@ const INSTANTS: [Instant; 3] = [
 
 /// f₁,exc/f₁ at the design `x` [-], the wobble's first order over the
 /// catenary's first mode at `load` [kg] and the instant `at` of [`INSTANTS`]
-/// (None when the design cannot be built): order m meets mode n where
-/// (m/n)·f₁,exc/f₁ = 1.
-fn base_ratio(ds: &Study, space: &Space, x: &[f64], load: f64, at: &Instant) -> Option<f64> {
+/// (None when the design cannot be built), with each mode's stiffening
+/// s_n = f_n/(n f₁) for n = 1 … [`MODES`] (1 for the string; above 1 with
+/// the bending stiffness, eq. (66)): order m meets mode n where
+/// (m/n)·(f₁,exc/f₁)/s_n = 1.
+fn base_ratio(ds: &Study, space: &Space, x: &[f64], load: f64, at: &Instant) -> Option<(f64, Vec<f64>)> {
     let st = dz::apply(ds, &space.design_at(x)).ok()?;
     let drive = Drive::new(
         st.catenary_inputs(),
@@ -73,10 +74,19 @@ fn base_ratio(ds: &Study, space: &Space, x: &[f64], load: f64, at: &Instant) -> 
         },
     );
     let &(k, b, _) = at;
-    let op = drive.op(k, st.profile.boundaries()[b]);
-    let f_1 = moving_string_frequency(1, op.c2, op.v, st.catenary_length);
+    let t = st.profile.boundaries()[b];
+    let f_1 = drive.f1(k, t);
     let f = order_frequency_hz(1, st.profile.max_speed, st.sheave_radius);
-    (f_1 > 0.0 && f.is_finite()).then(|| f / f_1)
+    let stiffening = (1..=MODES)
+        .map(|n| {
+            if st.high_orders.bending_stiffness == 0.0 {
+                1.0
+            } else {
+                drive.f_n(n, k, t) / (f64::from(n) * f_1)
+            }
+        })
+        .collect();
+    (f_1 > 0.0 && f.is_finite()).then(|| (f / f_1, stiffening))
 }
 
 /// The seeds of the friction-hoist search over `space` (its variables
@@ -133,14 +143,15 @@ pub fn friction(ds: &Study, space: &Space, grid: &[usize], resolution: &[f64]) -
         for load in [lo_load, hi_load] {
             for instant in &INSTANTS {
                 let base = |x: f64| base_ratio(ds, space, &point(other, x), load, instant);
-                let sampled: Vec<Option<f64>> = ticks.iter().map(|&x| base(x)).collect();
+                let sampled: Vec<Option<(f64, Vec<f64>)>> = ticks.iter().map(|&x| base(x)).collect();
                 for &order in &orders {
                     for mode in 1..=MODES {
                         let scale = f64::from(order) / f64::from(mode);
+                        let n = mode as usize - 1;
                         for ratio in [1.0 - margin, 1.0, 1.0 + margin] {
-                            let g = |x: f64| base(x).map(|b| scale * b - ratio);
-                            let at_ticks: Vec<Option<f64>> =
-                                sampled.iter().map(|b| b.map(|b| scale * b - ratio)).collect();
+                            let gap = |b: &(f64, Vec<f64>)| scale * b.0 / b.1[n] - ratio;
+                            let g = |x: f64| base(x).map(|b| gap(&b));
+                            let at_ticks: Vec<Option<f64>> = sampled.iter().map(|b| b.as_ref().map(gap)).collect();
                             for x in roots(&ticks, &at_ticks, &g, resolution[axis]) {
                                 seeds.push(Seed {
                                     order,

@@ -43,7 +43,8 @@ pub struct OrderGain {
     pub excitation_hz: f64,
     /// That frequency over the catenary's f₁ through the constant-speed
     /// stage (start, end): near an odd integer n the order meets mode n,
-    /// which moves the midspan.
+    /// which moves the midspan (near f_n/f₁ of
+    /// [`OrderSensitivity::mode_positions`] with the bending stiffness).
     pub ratio_to_f1: (f64, f64),
     /// Worst-phase maximum midspan amplitude per mm of this order's wobble
     /// at the largest mode count run [mm/mm].
@@ -102,6 +103,11 @@ pub struct OrderSensitivity {
     /// M/2, and M) at the last mode count, and over all M orders at the one
     /// before it.
     pub tir: Vec<TirRow>,
+    /// Where the catenary's modes sit against f₁ with the bending stiffness
+    /// (docs/model.md eq. (66)): f_n/f₁ for n = 1, 2, … up to the highest
+    /// order's ratio, at the start of the constant-speed stage; empty for
+    /// the string, whose f_n/f₁ = n.
+    pub mode_positions: Vec<f64>,
     /// Wall time [s].
     pub wall_s: f64,
 }
@@ -282,6 +288,24 @@ pub fn friction(study: &Study, payload: f64, max_order: u32, case: &str) -> Resu
         })
         .collect::<Vec<_>>();
     let tir = tir_rows(study, payload, max_order as usize, &counts)?;
+    let mode_positions = if study.high_orders.bending_stiffness > 0.0 {
+        let top = rows
+            .iter()
+            .map(|r| r.ratio_to_f1.0.max(r.ratio_to_f1.1))
+            .fold(1.0, f64::max);
+        let drive = crate::model::drive::Drive::new(
+            study.catenary_inputs(),
+            &Case {
+                payload,
+                orders: vec![],
+            },
+        );
+        let t = study.profile.boundaries()[1];
+        let f1 = drive.f_n(1, 1, t);
+        (1..=top.ceil() as u32 + 1).map(|n| drive.f_n(n, 1, t) / f1).collect()
+    } else {
+        Vec::new()
+    };
     Ok(OrderSensitivity {
         criterion: format!(
             "each order alone at its worst phase, 1 mm of wobble: the largest catenary midspan amplitude over the cycle at {} kg, per mm",
@@ -294,6 +318,7 @@ pub fn friction(study: &Study, payload: f64, max_order: u32, case: &str) -> Resu
         tolerance: TOLERANCE,
         rows,
         tir,
+        mode_positions,
         wall_s: started.elapsed().as_secs_f64(),
     })
 }

@@ -208,7 +208,11 @@ pub fn amplitude_frequency(study: &Study, load: f64, amplitude: f64, points: &[F
                     dashed: false,
                 },
                 Series {
-                    label: "steady state, closed form (unbounded at an undamped resonance: cut at the top)".into(),
+                    label: if study.high_orders.bending_stiffness > 0.0 {
+                        "steady state of the string without EI, closed form (unbounded at an undamped resonance: cut at the top)".into()
+                    } else {
+                        "steady state, closed form (unbounded at an undamped resonance: cut at the top)".into()
+                    },
                     points: cf,
                     color: 1,
                     dashed: true,

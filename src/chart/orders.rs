@@ -79,6 +79,7 @@ mod tests {
             converged: false,
             rows: vec![row(1, 0.7, Some(10)), row(2, 250.0, None)],
             tir: Vec::new(),
+            mode_positions: Vec::new(),
             wall_s: 0.0,
         };
         let f = order_sensitivity("s", &t, 175.0);

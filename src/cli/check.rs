@@ -27,11 +27,9 @@ pub fn run(path: &Path, json: bool, strict: bool, orders_at: Option<f64>) -> Res
         print!("{}", hoist::report::inputs::render(&study, &d));
         if let Some(t) = &table {
             println!("\nOrder sensitivity: {}\n", t.criterion);
+            println!("{}\n", hoist::report::orders::high_orders(&study, t));
             print!("{}", hoist::report::orders::table(t));
-            print!(
-                "{}",
-                hoist::report::orders::tir_section(t, study.amplitude_threshold * 1e3)
-            );
+            print!("{}", hoist::report::orders::tir_section(&study, t));
         }
     }
     if strict && !warnings.is_empty() {

@@ -12,6 +12,9 @@
 //! with c² = T_c/ρ, c_m = 2(−1)^{m+1}/(mπ), d_m = 2(1 − (−1)^m)/(mπ), and an
 //! optional modal damping ratio ζ applied at the moving-string frequency
 //! ω_m = mπ(c² − V²)/(c L_c) (eq. (20); ζ = 0 reproduces the papers).
+//! Optionally ([`HighOrderTerms`], docs/model.md §12d) the rope's bending
+//! stiffness adds (EI/ρ)(mπ/L_c)⁴ q_m (eq. (64)) and a stiffness-proportional
+//! damping adds β K_m q̇_m (eq. (65)); both are off by default.
 //!
 //! State layout: y = [q_1 … q_N, q̇_1 … q̇_N] (q [m], q̇ [m/s]).
 
@@ -32,6 +35,18 @@ pub struct OperatingPoint {
     pub end: EndMotion,
 }
 
+/// What the string of eq. (16) leaves out and the high orders feel
+/// (docs/model.md §12d): the rope's bending stiffness and a damping that
+/// rises with frequency. Both zero (the default) is eq. (16) as it stands.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HighOrderTerms {
+    /// Bending stiffness per unit mass b = EI/ρ [m⁴/s²] (eq. (64)).
+    pub bending: f64,
+    /// Stiffness-proportional damping coefficient β [s] (eq. (65)): mode m
+    /// of the rope at rest gets the damping ratio β ω_m / 2.
+    pub rayleigh: f64,
+}
+
 /// Galerkin model of one catenary with precomputed mode integrals.
 #[derive(Debug, Clone)]
 pub struct Catenary {
@@ -41,6 +56,10 @@ pub struct Catenary {
     pub length: f64,
     /// Modal damping ratio ζ [-].
     pub damping_ratio: f64,
+    /// Bending stiffness and stiffness-proportional damping (zero: off).
+    pub high_orders: HighOrderTerms,
+    /// b κ_m² = (EI/ρ)(mπ/L_c)⁴ [1/s²] per mode (eq. (64)).
+    bending: Vec<f64>,
     g: Parity,
     kappa: Vec<f64>,
     ramp: Vec<f64>,
@@ -65,6 +84,8 @@ impl Catenary {
             modes,
             length,
             damping_ratio,
+            high_orders: HighOrderTerms::default(),
+            bending: vec![0.0; modes],
             g: Parity::new(&g, modes),
             kappa: (1..=modes).map(|m| (m as f64 * PI / length).powi(2)).collect(),
             ramp: (1..=modes).map(modal::ramp_projection).collect(),
@@ -72,6 +93,20 @@ impl Catenary {
             midspan,
             coupled_midspan,
         }
+    }
+
+    /// The same catenary with the bending stiffness and the
+    /// stiffness-proportional damping `terms` (docs/model.md eqs. (64), (65)).
+    pub fn with_high_orders(mut self, terms: HighOrderTerms) -> Self {
+        self.high_orders = terms;
+        self.bending = self.kappa.iter().map(|k| terms.bending * k * k).collect();
+        self
+    }
+
+    /// Everything that sets this catenary's equations: two catenaries with
+    /// equal keys have the same right-hand side.
+    pub fn key(&self) -> (usize, f64, f64, HighOrderTerms) {
+        (self.modes, self.length, self.damping_ratio, self.high_orders)
     }
 
     /// State dimension 2N.
@@ -222,6 +257,15 @@ impl Catenary {
                 *a -= damp * (m + 1) as f64 * v;
             }
         }
+        // … bending (eq. (64)) and the stiffness-proportional damping
+        // β K_m q̇_m, K_m = (c² − V²)κ_m + bκ_m² (eq. (65)), where asked …
+        let HighOrderTerms { bending, rayleigh } = self.high_orders;
+        if bending != 0.0 || rayleigh != 0.0 {
+            let bend = &self.bending[..n];
+            for m in 0..n {
+                dqd[m] -= bend[m] * q[m] + rayleigh * (stiff * kappa[m] + bend[m]) * qd[m];
+            }
+        }
         // … and the gyroscopic coupling −Σ_n G_mn w_n = Σ_n G_nm w_n (G is skew).
         add_coupling(&self.g, dq, dqd);
         // 4. dq/dt = q̇
@@ -284,6 +328,17 @@ impl Catenary {
             }
             sum += self.coupled_midspan[m] * (2.0 * op.v * qdd[m] + coupling_ax * qd[m]);
         }
+        let HighOrderTerms { bending, rayleigh } = self.high_orders;
+        if bending != 0.0 || rayleigh != 0.0 {
+            // d/dt of −b κ_m² q_m − β((c² − V²)κ_m + bκ_m²) q̇_m (eqs. (64), (65)).
+            for m in 0..n {
+                let s = self.midspan[m];
+                if s != 0.0 {
+                    let k = stiff * self.kappa[m] + self.bending[m];
+                    sum -= s * (self.bending[m] * qd[m] + rayleigh * (stiff_rate * self.kappa[m] * qd[m] + k * qdd[m]));
+                }
+            }
+        }
         if self.damping_ratio > 0.0 {
             // 2ζω_m = 2ζ mπ (c² − V²)/(c L_c); its rate is 2ζ mπ/L_c times
             // (ċ² − 2V A_x)/c − (c² − V²) ċ²/(2c³), which is
@@ -324,13 +379,15 @@ impl Catenary {
     }
 
     /// Wickert–Mote functional per unit ρ for constant V (docs/model.md eq. (38)):
-    /// H/ρ = (L/4)[Σ q̇_n² + (c² − V²) Σ (nπ/L)² q_n²] [m³/s²].
+    /// H/ρ = (L/4)[Σ q̇_n² + (c² − V²) Σ (nπ/L)² q_n²] [m³/s²], with the
+    /// bending energy (L/4) Σ b (nπ/L)⁴ q_n² added where b = EI/ρ > 0 (eq. (64)).
     pub fn wickert_mote(&self, y: &[f64], c2: f64, v: f64) -> f64 {
         let n = self.modes;
         let (q, qd) = y.split_at(n);
         let kin: f64 = qd.iter().map(|x| x * x).sum();
         let pot: f64 = q.iter().zip(&self.kappa).map(|(x, k)| k * x * x).sum();
-        0.25 * self.length * (kin + (c2 - v * v) * pot)
+        let bend: f64 = q.iter().zip(&self.bending).map(|(x, b)| b * x * x).sum();
+        0.25 * self.length * (kin + (c2 - v * v) * pot + bend)
     }
 
     /// The linear state matrix S (2N × 2N, row-major) of ẏ = S y + b(t) at
@@ -461,6 +518,51 @@ pub fn moving_string_frequency(n: u32, c2: f64, v: f64, length: f64) -> f64 {
     f64::from(n) * (c2 - v * v) / (2.0 * c2.sqrt() * length)
 }
 
+/// Natural frequencies of the moving rope with the bending stiffness
+/// b = EI/ρ [m⁴/s²] (docs/model.md eq. (66)) [Hz]: a mode of order n is a
+/// wave running with the rope and one running against it, of wavenumbers
+/// k₁ + k₂ = 2nπ/L, at one frequency
+/// ω = k₁(√(c² + b k₁²) − V) = k₂(√(c² + b k₂²) + V); f_n = ω/2π. Exact at
+/// rest (V = 0: ω = (nπ/L)√(c² + b(nπ/L)²), the pinned stiff string) and for
+/// b = 0 (eq. (21), the same arithmetic); otherwise it leaves out the short
+/// bending boundary layers at the ends (against the 80-mode Galerkin model
+/// within 5e-5 up to n = 20 at EI = 80 kN·m², `tests/high_orders.rs`).
+/// Below the critical speed (c² > V²) only; at or above it eq. (21).
+pub fn stiff_string_frequency(n: u32, c2: f64, v: f64, length: f64, bending: f64) -> f64 {
+    if bending == 0.0 || c2 <= v * v {
+        return moving_string_frequency(n, c2, v, length);
+    }
+    let sum = 2.0 * f64::from(n) * PI / length;
+    // ω(k) of the wave of wavenumber k running at the speed s·V relative to
+    // the frame, and its slope dω/dk.
+    let wave = |k: f64, s: f64| {
+        let ck = (c2 + bending * k * k).sqrt();
+        (k * (ck + s * v), ck + s * v + bending * k * k / ck)
+    };
+    // h(k₁) = ω₂(K − k₁) − ω₁(k₁) falls from K(c_K + V) > 0 at k₁ = 0 to
+    // −K(c_K − V) < 0 at k₁ = K: Newton from the string's root
+    // k₁ = K(c + V)/(2c), kept inside the bracket by bisection.
+    let (mut lo, mut hi) = (0.0, sum);
+    let mut k1 = sum * (1.0 + v / c2.sqrt()) / 2.0;
+    for _ in 0..100 {
+        let ((w1, d1), (w2, d2)) = (wave(k1, -1.0), wave(sum - k1, 1.0));
+        let h = w2 - w1;
+        if h > 0.0 {
+            lo = k1;
+        } else {
+            hi = k1;
+        }
+        let next = k1 + h / (d1 + d2);
+        let next = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
+        let done = (next - k1).abs() <= 1e-15 * sum;
+        k1 = next;
+        if done {
+            break;
+        }
+    }
+    wave(k1, -1.0).0 / (2.0 * PI)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -473,14 +575,30 @@ mod tests {
     /// A_x = 0 (the constant-speed stage) and A_x ≠ 0 (V̇ = A_x).
     #[test]
     fn midspan_jerk_is_the_rate_of_the_midspan_acceleration() {
-        for (modes, zeta, ax) in [
-            (7, 0.0, 0.0),
-            (10, 0.0, 0.0),
-            (10, 0.02, 0.0),
-            (7, 0.0, 0.3),
-            (10, 0.02, -0.7),
+        let none = HighOrderTerms::default();
+        let bent = HighOrderTerms {
+            bending: 900.0,
+            rayleigh: 0.0,
+        };
+        let both = HighOrderTerms {
+            bending: 900.0,
+            rayleigh: 4e-4,
+        };
+        let beta = HighOrderTerms {
+            bending: 0.0,
+            rayleigh: 4e-4,
+        };
+        for (modes, zeta, ax, terms) in [
+            (7, 0.0, 0.0, none),
+            (10, 0.0, 0.0, none),
+            (10, 0.02, 0.0, none),
+            (7, 0.0, 0.3, none),
+            (10, 0.02, -0.7, none),
+            (10, 0.0, 0.0, bent),
+            (9, 0.0, 0.3, beta),
+            (10, 0.02, -0.7, both),
         ] {
-            let cat = Catenary::new(modes, 43.88, zeta);
+            let cat = Catenary::new(modes, 43.88, zeta).with_high_orders(terms);
             let n = cat.dim();
             let y: Vec<f64> = (0..n).map(|i| 1e-3 * ((i as f64 * 0.73 + 0.2).sin())).collect();
             let end = EndMotion {
@@ -532,7 +650,7 @@ mod tests {
             let got = cat.midspan_jerk(&op, c2_rate, &y, &f, eddd);
             assert!(
                 (got - want).abs() < 1e-9 * want.abs(),
-                "N = {modes}, ζ = {zeta}, A_x = {ax}: {got} vs {want}"
+                "N = {modes}, ζ = {zeta}, A_x = {ax}, {terms:?}: {got} vs {want}"
             );
         }
     }

@@ -3,7 +3,7 @@
 //! wobble of one case at time t of stage k, and the operating point of the
 //! catenary ODE they make.
 
-use super::catenary::{Catenary, OperatingPoint, moving_string_frequency};
+use super::catenary::{Catenary, HighOrderTerms, OperatingPoint, stiff_string_frequency};
 use super::excitation::{EndMotion, Excitation, Order, PhaseLaw};
 use super::motion::{Kinematics, Profile};
 use super::tension::{RopeSystem, TensionLaw};
@@ -39,12 +39,14 @@ pub struct CatenaryInputs<'a> {
     pub catenary_length: f64,
     /// Modal damping ratio ζ [-].
     pub damping_ratio: f64,
+    /// Bending stiffness and stiffness-proportional damping (docs/model.md §12d).
+    pub high_orders: HighOrderTerms,
 }
 
 impl CatenaryInputs<'_> {
     /// The catenary of these inputs.
     pub fn catenary(&self) -> Catenary {
-        Catenary::new(self.modes, self.catenary_length, self.damping_ratio)
+        Catenary::new(self.modes, self.catenary_length, self.damping_ratio).with_high_orders(self.high_orders)
     }
 
     /// The sheave wobble of `orders` at the head sheave of these inputs.
@@ -158,10 +160,17 @@ impl<'a> Drive<'a> {
         (self.op_without_end(k, t + d).0.c2 - self.op_without_end(k, t - d).0.c2) / (2.0 * d)
     }
 
-    /// Catenary f₁ (moving-string formula) at (k, t) [Hz].
+    /// Catenary f₁ at (k, t) [Hz] (see [`Drive::f_n`]).
     pub fn f1(&self, k: usize, t: f64) -> f64 {
+        self.f_n(1, k, t)
+    }
+
+    /// Catenary natural frequency of mode n at (k, t) [Hz]: the moving
+    /// string's (eq. (21)), with the bending stiffness where given (eq. (66)).
+    pub fn f_n(&self, n: u32, k: usize, t: f64) -> f64 {
         let op = self.op(k, t);
-        moving_string_frequency(1, op.c2, op.v, self.inputs.catenary_length)
+        let b = self.inputs.high_orders.bending;
+        stiff_string_frequency(n, op.c2, op.v, self.inputs.catenary_length, b)
     }
 
     /// The highest frequency the solution must resolve [Hz]: the catenary

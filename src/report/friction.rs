@@ -292,17 +292,28 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     o.push_str(&vertical_md(study, &run.vertical));
     let _ = writeln!(
         o,
-        "\n## Model and limitations\n\n- Catenary: axially moving string of constant length, Galerkin with {} sine modes (docs/model.md §6, eqs. (13)–(19)), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Catenary tension: {} (eq. ({})); phase law {} (eq. ({})); modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the quintic Hermite interpolant of every step (§9, eq. (33b)).\n- Rope tensions are quasistatic (eq. (6)); the vibratory rope force is not added to them.",
+        "\n## Model and limitations\n\n- Catenary: axially moving {}, Galerkin with {} sine modes (docs/model.md §6, eqs. (13)–(19)), fixed at the friction pulley and driven by the head-sheave wobble at the sheave end.\n- Catenary tension: {} (eq. ({})); phase law {} (eq. ({})); modal damping ζ = {}.\n- {}\n- Integrator: DOP853 with rtol = {:e}; the maximum is taken over the quintic Hermite interpolant of every step (§9, eq. (33b)).\n- Rope tensions are quasistatic (eq. (6)); the vibratory rope force is not added to them.",
+        match study.high_orders.bending_stiffness {
+            0.0 => "string of constant length".to_string(),
+            ei => format!(
+                "rope of constant length with the bending stiffness EI = {} N·m² (eq. (64), pinned ends)",
+                num(ei)
+            ),
+        },
         study.modes,
         study.tension_law.label(),
         super::tension_law_equation(study.tension_law),
         study.phase_law.label(),
         super::phase_law_equation(study.phase_law),
         study.damping_ratio,
-        if study.damping_ratio == 0.0 {
-            "The model is undamped: at resonance the peak grows with the dwell time (≈ 2·A·f₁·t, eq. (37)), so peak values depend on the stage durations."
-        } else {
-            "Modal damping is applied at the moving-string frequency of each mode (eq. (20))."
+        match (study.damping_ratio, study.high_orders.stiffness_damping) {
+            (0.0, 0.0) => "The model is undamped: at resonance the peak grows with the dwell time (≈ 2·A·f₁·t, eq. (37)), so peak values depend on the stage durations.".to_string(),
+            (_, 0.0) => "Modal damping is applied at the moving-string frequency of each mode (eq. (20)).".to_string(),
+            (zeta, beta) => format!(
+                "{}Stiffness-proportional damping β = {:e} s (eq. (65)): the damping ratio of mode n rises as β·ω_n/2.",
+                if zeta > 0.0 { "Modal damping is applied at the moving-string frequency of each mode (eq. (20)). " } else { "" },
+                beta
+            ),
         },
         study.solver.rtol
     );

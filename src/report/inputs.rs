@@ -234,6 +234,26 @@ fn model_and_criteria_rows(s: &Study) -> Vec<(String, String)> {
         ),
         ("modal damping ratio ζ".into(), s.damping_ratio.to_string()),
         (
+            "catenary bending stiffness EI".into(),
+            match (&s.kind, &s.high_orders) {
+                (crate::study::HoistKind::DrumWinder, _) => "– (the drum winder's spans are strings)".into(),
+                (_, h) if h.bending_stiffness == 0.0 => "0: the catenary is a string (docs/model.md §12d)".into(),
+                (_, h) => format!(
+                    "{} N·m² ({}; eq. (64))",
+                    num(h.bending_stiffness),
+                    h.bending_source.as_deref().unwrap_or("source not given")
+                ),
+            },
+        ),
+        (
+            "stiffness-proportional damping β".into(),
+            match (&s.kind, s.high_orders.stiffness_damping) {
+                (crate::study::HoistKind::DrumWinder, _) => "–".into(),
+                (_, 0.0) => "0: none".into(),
+                (_, b) => format!("{b:e} s: mode n gets ζ_n = β·ω_n/2 more (eq. (65))"),
+            },
+        ),
+        (
             "integrator".into(),
             format!(
                 "DOP853, rtol {:e}, atol {}",

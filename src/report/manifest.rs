@@ -94,6 +94,9 @@ pub fn write(
         "tension_law": study.tension_law.name(),
         "phase_law": study.phase_law.name(),
         "modal_damping_ratio": study.damping_ratio,
+        "bending_stiffness_n_m2": study.high_orders.bending_stiffness,
+        "bending_stiffness_source": study.high_orders.bending_source,
+        "stiffness_damping_s": study.high_orders.stiffness_damping,
         "threads": rayon::current_num_threads(),
     });
     if let (Some(m), serde_json::Value::Object(e)) = (manifest.as_object_mut(), extra) {

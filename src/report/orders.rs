@@ -31,7 +31,7 @@ pub fn section(study: &Study, table: Option<&std::result::Result<OrderSensitivit
         .join(", ");
     let _ = writeln!(
         o,
-        "\n## Order sensitivity\n\nHow strongly each wobble order moves the catenary at one load, {} kg ({}): {} (docs/model.md §12c). The study's own orders and amplitudes do not enter; an order of gain G reaches the threshold Y_thr = {} mm alone at a wobble amplitude of Y_thr / G. The gains are from {} catenary modes (the counts {} were run; an order's *modes needed* is the fewest from which its gain moves by at most {} % per step{}). Orders whose excitation frequency at top speed is near an odd multiple of f₁ meet a mode that moves the midspan. The string without bending stiffness has f_n = n·f₁, so if order m meets mode n at some load, every odd multiple k·m meets mode k·n at the same load, and nothing but the detuning (k times that of order m) and the modal damping (ζ = {}) bounds the high orders: this model leaves out the rope's bending stiffness and any damping that grows with frequency.\n",
+        "\n## Order sensitivity\n\nHow strongly each wobble order moves the catenary at one load, {} kg ({}): {} (docs/model.md §12c). The study's own orders and amplitudes do not enter; an order of gain G reaches the threshold Y_thr = {} mm alone at a wobble amplitude of Y_thr / G. The gains are from {} catenary modes (the counts {} were run; an order's *modes needed* is the fewest from which its gain moves by at most {} % per step{}). Orders whose excitation frequency at top speed is near an odd multiple of f₁ meet a mode that moves the midspan. {}\n",
         num(t.load_kg),
         t.case,
         t.criterion,
@@ -46,10 +46,10 @@ pub fn section(study: &Study, table: Option<&std::result::Result<OrderSensitivit
                 "; **not every order converged within {last} modes**: a gain marked \"not converged\" is not a bound"
             )
         },
-        study.damping_ratio
+        high_orders(study, t)
     );
     o.push_str(&self::table(t));
-    o.push_str(&tir_section(t, threshold_mm));
+    o.push_str(&tir_section(study, t));
     o.push_str(&super::figure(
         "order sensitivity",
         CHART,
@@ -65,12 +65,53 @@ pub fn section(study: &Study, table: Option<&std::result::Result<OrderSensitivit
 /// it counts as settled.
 pub const TIR_SETTLED: f64 = 0.05;
 
+/// What bounds the high orders in this study's model (docs/model.md §12d;
+/// also what `hoist check --orders-at` prints above the table).
+pub fn high_orders(study: &Study, t: &OrderSensitivity) -> String {
+    let h = &study.high_orders;
+    let zeta = format!("the modal damping (ζ = {})", study.damping_ratio);
+    if h.bending_stiffness == 0.0 && h.stiffness_damping == 0.0 {
+        return format!(
+            "The string without bending stiffness has f_n = n·f₁, so if order m meets mode n at some load, every odd multiple k·m meets mode k·n at the same load, and nothing but the detuning (k times that of order m) and {zeta} bounds the high orders: this study gives no bending stiffness and no damping that grows with frequency (`model.bending_stiffness_n_m2`, `model.stiffness_damping_s`, docs/model.md §12d)."
+        );
+    }
+    let mut o = String::new();
+    if h.bending_stiffness > 0.0 {
+        let at: Vec<String> = t.mode_positions.iter().map(|r| format!("{r:.3}")).collect();
+        let _ = write!(
+            o,
+            "With the rope's bending stiffness EI = {} N·m² ({}) the modes stiffen, f_n rising faster than n·f₁ (eq. (66)), so the odd multiples of an order no longer meet the same multiples of its mode: mode n = 1, 2, … sits at f/f₁ = {} at the start of the constant-speed stage. ",
+            num(h.bending_stiffness),
+            h.bending_source.as_deref().unwrap_or("source not given"),
+            at.join(", ")
+        );
+    } else {
+        o.push_str("The string without bending stiffness has f_n = n·f₁, so every odd multiple k·m of an order meets mode k·n at the same load. ");
+    }
+    if h.stiffness_damping > 0.0 {
+        let _ = write!(
+            o,
+            "The stiffness-proportional damping β = {:e} s gives mode n the damping ratio β·ω_n/2 on top of {zeta} (eq. (65)).",
+            h.stiffness_damping
+        );
+    } else {
+        let _ = write!(
+            o,
+            "Beyond that only the detuning and {zeta} bound the high orders (no damping that grows with frequency is given)."
+        );
+    }
+    o
+}
+
 /// The admissible TIR (eqs. (62)–(63)) by orders and modes, and whether it
-/// settles.
-pub fn tir_section(t: &OrderSensitivity, threshold_mm: f64) -> String {
+/// settles, against the study's threshold.
+pub fn tir_section(study: &Study, t: &OrderSensitivity) -> String {
     if t.tir.is_empty() {
         return String::new();
     }
+    let threshold_mm = study.amplitude_threshold * 1e3;
+    let h = &study.high_orders;
+    let bounded = h.bending_stiffness > 0.0 || h.stiffness_damping > 0.0;
     let mut o = format!(
         "\n### Admissible total indicated runout\n\nEvery runout shape whose peak-to-peak (the total indicated runout, TIR, ISO 1101 circular axial runout) is at most X, with its harmonics 1…K acting on the catenary, keeps the midspan within X·max_t F_K(t), F_K the mean over the sheave's turn of |Σ_(m≤K) S_m(t) sin mθ + C_m(t) cos mθ| (docs/model.md eq. (62)); the worst shape is a square wave, ½X·sign of that sum at the worst instant (eq. (63)). The admissible TIR is X* = Y_thr / max_t F_K with Y_thr = {} mm. For comparison, a TIR of X admits one pure harmonic of amplitude X/2, and up to 2X/π in a square wave, but not all orders at once.\n\n| orders K | modes N | max F_K [mm/mm] | at t [s] | admissible TIR X* [mm] | worst shape at X*: B_m [mm] (m = 1, 2, …; phases in `order_sensitivity.json`) |\n|---:|---:|---:|---:|---:|---|\n",
         num(threshold_mm)
@@ -130,12 +171,17 @@ pub fn tir_section(t: &OrderSensitivity, threshold_mm: f64) -> String {
     } else {
         let _ = writeln!(
             o,
-            "**X* has not settled** (more than {} % per step in {}): this model has no bending stiffness and no damping that grows with frequency, so nothing bounds the high orders but the detuning, and X* is a tolerance only for a runout with no content above order K, stated with its K and N — not a TIR specification for a real sheave.",
+            "**X* has not settled** (more than {} % per step in {}): {}, and X* is a tolerance only for a runout with no content above order K, stated with its K and N — not a TIR specification for a real sheave.",
             num(TIR_SETTLED * 100.0),
             match (settled_k, settled_n) {
                 (false, false) => "the orders and the modes",
                 (false, true) => "the orders",
                 _ => "the modes",
+            },
+            if bounded {
+                "the bending stiffness and damping given do not bound the high orders enough at these K and N"
+            } else {
+                "this study's model has no bending stiffness and no damping that grows with frequency, so nothing bounds the high orders but the detuning"
             }
         );
     }

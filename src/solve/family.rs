@@ -154,7 +154,13 @@ pub(super) fn stage(
     // blocks are the caller's).
     if *drive.inputs() != owner
         || (t1, t2) != (b[k], b[k + 1])
-        || (cat.modes, cat.length, cat.damping_ratio) != (owner.modes, owner.catenary_length, owner.damping_ratio)
+        || cat.key()
+            != (
+                owner.modes,
+                owner.catenary_length,
+                owner.damping_ratio,
+                owner.high_orders,
+            )
     {
         return None;
     }

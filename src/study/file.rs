@@ -310,6 +310,16 @@ pub struct ModelSection {
     /// Modal damping ratio ζ on every transverse sine mode, a fraction of critical, 0 ≤ ζ < 1; default 0
     /// (undamped).
     pub modal_damping_ratio: Option<f64>,
+    /// Bending stiffness EI of one rope [N·m²], ≥ 0; default 0 (the string
+    /// of docs/model.md eq. (16)). Friction-hoist catenary only (eq. (64)).
+    pub bending_stiffness_n_m2: Option<f64>,
+    /// Where EI comes from (a datasheet, a test, a formula and its inputs);
+    /// required when `bending_stiffness_n_m2` > 0.
+    pub bending_stiffness_source: Option<String>,
+    /// Stiffness-proportional damping coefficient β [s], ≥ 0; default 0:
+    /// mode m of the rope at rest gets the damping ratio β ω_m/2 on top of
+    /// ζ (docs/model.md eq. (65)). Friction-hoist catenary only.
+    pub stiffness_damping_s: Option<f64>,
 }
 
 /// `[solver]`: the integrator settings (docs/model.md §9).

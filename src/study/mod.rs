@@ -259,6 +259,18 @@ pub struct Remedy {
     pub orders: Vec<u32>,
 }
 
+/// What bounds the high orders of the friction-hoist catenary
+/// (`[model]` keys, docs/model.md §12d): zero is the plain string.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HighOrders {
+    /// Bending stiffness EI of one rope [N·m²] (eq. (64)).
+    pub bending_stiffness: f64,
+    /// Where EI comes from (given whenever EI > 0).
+    pub bending_source: Option<String>,
+    /// Stiffness-proportional damping coefficient β [s] (eq. (65)).
+    pub stiffness_damping: f64,
+}
+
 /// A validated study in SI units: the values of a [`Study`], read through
 /// it (`study.modes`); a `Study` is changed only by [`Study::revised`].
 #[derive(Debug, Clone)]
@@ -300,6 +312,9 @@ pub struct StudyData {
     pub modes: usize,
     /// Modal damping ratio ζ.
     pub damping_ratio: f64,
+    /// The catenary's bending stiffness and stiffness-proportional damping
+    /// (docs/model.md §12d; both zero by default).
+    pub high_orders: HighOrders,
     /// Integrator settings.
     pub solver: SolverOptions,
     /// Centre distance of adjacent ropes [m].
@@ -408,6 +423,16 @@ impl Study {
             modes: self.modes,
             catenary_length: self.catenary_length,
             damping_ratio: self.damping_ratio,
+            high_orders: self.high_order_terms(),
+        }
+    }
+
+    /// The catenary's bending and stiffness-proportional damping terms in
+    /// the model's units: b = EI/ρ [m⁴/s²] with the head rope's ρ, and β [s].
+    pub fn high_order_terms(&self) -> crate::model::catenary::HighOrderTerms {
+        crate::model::catenary::HighOrderTerms {
+            bending: self.high_orders.bending_stiffness / self.ropes.rho,
+            rayleigh: self.high_orders.stiffness_damping,
         }
     }
 

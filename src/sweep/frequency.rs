@@ -1,8 +1,10 @@
 //! The amplitude–frequency curve (P16 Fig. 19b): maximum midspan amplitude
 //! against the excitation angular frequency at the constant-speed operating
 //! point of one load, from the time-domain model (excitation held at a
-//! fixed frequency for the constant-speed dwell, from rest) and from the
-//! steady-state closed form of docs/model.md eq. (36), on the same axes.
+//! fixed frequency for the constant-speed dwell, from rest, with the
+//! bending stiffness and the stiffness-proportional damping where given)
+//! and from the steady-state closed form of the string, docs/model.md
+//! eq. (36), on the same axes.
 
 use super::{Progress, map_cases};
 use crate::model::catenary::Catenary;
@@ -18,7 +20,8 @@ pub struct FrequencyPoint {
     pub frequency_rad_per_s: f64,
     /// max |y(L/2)| over the window, time domain [mm]; None if it failed.
     pub time_domain_mm: Option<f64>,
-    /// Undamped steady-state |Y(L/2)| of the continuous string [mm].
+    /// Undamped steady-state |Y(L/2)| of the continuous string, without the
+    /// bending stiffness (docs/model.md §12d) [mm].
     pub closed_form_mm: f64,
 }
 
@@ -68,7 +71,8 @@ pub fn curve(
     progress: &dyn Progress,
 ) -> Vec<FrequencyPoint> {
     let (c2, v) = operating_point(study, load);
-    let cat = Catenary::new(study.modes, study.catenary_length, window.damping_ratio);
+    let cat = Catenary::new(study.modes, study.catenary_length, window.damping_ratio)
+        .with_high_orders(study.high_order_terms());
     progress.start(omegas.len() as u64, "amplitude–frequency");
     let out = map_cases(omegas, parallel, progress, |&omega| {
         let h = Harmonic {

@@ -4,7 +4,7 @@
 //! f = m·v/(2πR), and every crossing with its ±margin band. No time
 //! integration: instant.
 
-use crate::model::catenary::moving_string_frequency;
+use crate::model::catenary::stiff_string_frequency;
 use crate::model::drive::{Case, Drive};
 use crate::model::excitation::order_frequency_hz;
 use crate::study::Study;
@@ -112,12 +112,15 @@ pub fn map(study: &Study) -> ResonanceMap {
     let v = study.profile.max_speed;
     let r = study.sheave_radius;
     let b = study.profile.boundaries();
+    // b = EI/ρ: the natural frequencies of eq. (66) (eq. (21) without it).
+    let bend = study.high_order_terms().bending;
+    let f_n = |n: u32, c2: f64, v: f64| stiff_string_frequency(n, c2, v, l, bend);
     let mut modes = Vec::new();
     for n in 1..=MODES {
         let mut cs = Vec::new();
         let (mut lo, mut hi) = (Vec::new(), Vec::new());
         for &load in &loads {
-            cs.push(moving_string_frequency(n, constant_speed_c2(study, load), v, l));
+            cs.push(f_n(n, constant_speed_c2(study, load), v));
             let drive = Drive::new(
                 study.catenary_inputs(),
                 &Case {
@@ -126,7 +129,7 @@ pub fn map(study: &Study) -> ResonanceMap {
                 },
             );
             let f: Vec<f64> = (0..3)
-                .flat_map(|k| [b[k], b[k + 1]].map(|t| f64::from(n) * drive.f1(k, t)))
+                .flat_map(|k| [b[k], b[k + 1]].map(|t| drive.f_n(n, k, t)))
                 .collect();
             lo.push(f.iter().copied().fold(f64::INFINITY, f64::min));
             hi.push(f.iter().copied().fold(f64::NEG_INFINITY, f64::max));
@@ -173,22 +176,26 @@ pub fn map(study: &Study) -> ResonanceMap {
     let (v0, v1) = spec.speed_range;
     let speeds = crate::grid::linspace(v0, v1, count + 1);
     let modes_vs_speed: Vec<Vec<f64>> = (1..=MODES)
-        .map(|n| speeds.iter().map(|&s| moving_string_frequency(n, c2, s, l)).collect())
+        .map(|n| speeds.iter().map(|&s| f_n(n, c2, s)).collect())
         .collect();
     for n in 1..=MODES {
         for &m in &spec.orders {
-            let (nf, mf) = (f64::from(n), f64::from(m));
-            let qa = nf * PI * r;
-            let qb = mf * c * l;
-            let v_star = (-qb + (qb * qb + 4.0 * qa * qa * c2).sqrt()) / (2.0 * qa);
+            let v_star = if bend == 0.0 {
+                let (nf, mf) = (f64::from(n), f64::from(m));
+                let qa = nf * PI * r;
+                let qb = mf * c * l;
+                (-qb + (qb * qb + 4.0 * qa * qa * c2).sqrt()) / (2.0 * qa)
+            } else {
+                // f_n falls and m v/(2πR) rises with v on [0, c): one root.
+                let gap = |s: f64| order_frequency_hz(m, s, r) - f_n(n, c2, s);
+                bisect(gap, 0.0, c)
+            };
             if v_star < v0 || v_star > v1 {
                 continue;
             }
             let inside: Vec<bool> = speeds
                 .iter()
-                .map(|&s| {
-                    (order_frequency_hz(m, s, r) / moving_string_frequency(n, c2, s, l) - 1.0).abs() <= spec.margin
-                })
+                .map(|&s| (order_frequency_hz(m, s, r) / f_n(n, c2, s) - 1.0).abs() <= spec.margin)
                 .collect();
             crossings.push(Crossing {
                 order: m,
@@ -211,6 +218,19 @@ pub fn map(study: &Study) -> ResonanceMap {
         margin: spec.margin,
         crossings,
     }
+}
+
+/// The root of `g` on [lo, hi], where g(lo) < 0 < g(hi), by bisection to
+/// the precision of the numbers.
+fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if g(mid) < 0.0 { lo = mid } else { hi = mid }
+    }
+    0.5 * (lo + hi)
 }
 
 #[cfg(test)]

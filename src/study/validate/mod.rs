@@ -141,6 +141,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         modes,
         vertical_modes,
         damping_ratio,
+        high_orders,
         solver,
     } = model::model_and_solver(c, &raw, &profile)?;
     let criteria::Criteria {
@@ -211,6 +212,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         sensitivity_orders,
         modes,
         damping_ratio,
+        high_orders,
         solver,
         rope_spacing,
         amplitude_threshold,
@@ -264,6 +266,22 @@ fn inert_keys(raw: &StudyFile) -> Vec<String> {
         w.push(
             "criteria.tolerance_curve_amplitudes_mm has no effect on a friction hoist: its tolerance curves are the load sweep's amplitudes (`sweep.amplitudes_mm`); the key is for drum winders: remove it".to_string(),
         );
+    }
+    for (key, given) in [
+        (
+            "model.bending_stiffness_n_m2",
+            raw.model.bending_stiffness_n_m2.is_some_and(|v| v != 0.0),
+        ),
+        (
+            "model.stiffness_damping_s",
+            raw.model.stiffness_damping_s.is_some_and(|v| v != 0.0),
+        ),
+    ] {
+        if kind == DrumWinder && given {
+            w.push(format!(
+                "{key} has no effect on a drum winder: its spans are modelled as strings (the bending stiffness and the stiffness-proportional damping of docs/model.md §12d are built for the friction-hoist catenary only): remove the key"
+            ));
+        }
     }
     if raw.hoist.tail_ropes == 0
         && let Some(l) = raw.cycle.initial_tail_rope_length_m.filter(|&l| l != 0.0)

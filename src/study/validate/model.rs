@@ -165,6 +165,8 @@ pub(super) struct ModelAndSolver {
     pub vertical_modes: usize,
     /// Modal damping ratio ζ.
     pub damping_ratio: f64,
+    /// Bending stiffness and stiffness-proportional damping.
+    pub high_orders: crate::study::HighOrders,
     pub solver: SolverOptions,
 }
 
@@ -176,6 +178,7 @@ pub(super) fn model_and_solver(c: &Checker, raw: &StudyFile, profile: &Profile) 
         None => 0, // resolved below by the mode-count rule of docs/model.md §7
     };
     let damping_ratio = c.damping_ratio(raw.model.modal_damping_ratio.unwrap_or(0.0))?;
+    let high_orders = high_orders(c, raw)?;
     let rtol = c.rtol(raw.solver.rtol.unwrap_or(1e-8))?;
     let atol = match raw.solver.atol_mm {
         Some(v) => Some(c.positive("solver.atol_mm", v)? / 1e3),
@@ -194,6 +197,7 @@ pub(super) fn model_and_solver(c: &Checker, raw: &StudyFile, profile: &Profile) 
         modes,
         vertical_modes,
         damping_ratio,
+        high_orders,
         solver: SolverOptions {
             rtol,
             atol,
@@ -203,5 +207,30 @@ pub(super) fn model_and_solver(c: &Checker, raw: &StudyFile, profile: &Profile) 
             magnus_accelerating_stages: raw.solver.accelerating_stages
                 == Some(crate::study::file::AcceleratingStages::Magnus),
         },
+    })
+}
+
+/// The catenary's bending stiffness EI with its source, and the
+/// stiffness-proportional damping β (`[model]`, docs/model.md §12d).
+fn high_orders(c: &Checker, raw: &StudyFile) -> Result<crate::study::HighOrders> {
+    let m = &raw.model;
+    let ei = c.non_negative("model.bending_stiffness_n_m2", m.bending_stiffness_n_m2.unwrap_or(0.0))?;
+    let source = m
+        .bending_stiffness_source
+        .as_deref()
+        .map(str::trim)
+        .filter(|s| !s.is_empty());
+    if ei > 0.0 && source.is_none() {
+        return c.fail(
+            "model.bending_stiffness_source",
+            "(not given)",
+            "is required with model.bending_stiffness_n_m2 > 0: say where EI comes from (e.g. \"rope maker's datasheet, EI at 20 % of the breaking load\")",
+        );
+    }
+    let beta = c.non_negative("model.stiffness_damping_s", m.stiffness_damping_s.unwrap_or(0.0))?;
+    Ok(crate::study::HighOrders {
+        bending_stiffness: ei,
+        bending_source: source.map(str::to_string),
+        stiffness_damping: beta,
     })
 }
