@@ -741,8 +741,8 @@ fn sensitivity_orders_out_of_range() {
 #[test]
 fn sensitivity_orders_on_a_drum_winder() {
     expect(
-        &winder_variant("[excitation]\n", "[excitation]\nsensitivity_orders = 12\n"),
-        &["excitation.sensitivity_orders = 12", "friction hoists only"],
+        &winder_variant("[excitation]\n", "[excitation]\nsensitivity_orders = 51\n"),
+        &["excitation.sensitivity_orders = 51", "from 0 to 50"],
     );
 }
 

@@ -439,7 +439,7 @@ fn keys_with_no_effect_are_named() {
     // are built for the friction hoist only
     let winder = common::study_text("p19-winding-hoist.toml").replacen(
         "[model]\n",
-        "[model]\nbending_stiffness_n_m2 = 2e4\nbending_stiffness_source = \"test\"\nstiffness_damping_s = 1e-4\n",
+        "[model]\nbending_stiffness_n_m2 = 2e4\nstiffness_damping_s = 1e-4\n",
         1,
     );
     let out = check(&winder, false);
@@ -451,6 +451,19 @@ fn keys_with_no_effect_are_named() {
             "{text}"
         );
     }
+    // a source without EI says nothing on a friction hoist
+    let friction = common::study_text("p16-friction-hoist.toml").replacen(
+        "[model]\n",
+        "[model]\nbending_stiffness_source = \"datasheet\"\n",
+        1,
+    );
+    let out = check(&friction, false);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("model.bending_stiffness_source has no effect without model.bending_stiffness_n_m2 > 0"),
+        "{text}"
+    );
     // a tail-rope length without tail ropes, and the rope spacing left to
     // its default, are named with the value used
     let winder = common::study_text("p19-winding-hoist.toml")

@@ -344,7 +344,9 @@ fn order_sensitivity_with_bending_and_damping() {
             ("model.stiffness_damping_s", Some(toml::Value::Float(3.2e-5))),
         ],
     );
-    let t = hoist::analysis::order_sensitivity::at_load(&s, 3000.0).unwrap();
+    let t = hoist::analysis::order_sensitivity::at_load(&s, 3000.0)
+        .unwrap()
+        .remove(0);
     let (c2, v) = hoist::sweep::frequency::operating_point(&s, 3000.0);
     let b = s.high_order_terms().bending;
     let f1 = stiff_string_frequency(1, c2, v, s.catenary_length, b);

@@ -100,9 +100,59 @@ fn the_ladder_runs_two_counts_above_the_cap_and_bad_loads_are_refused() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("order-sensitivity") && e.contains("≥ 0 kg"), "{e}");
-    let winder = study::load(&common::study_path("p19-winding-hoist.toml")).unwrap();
-    let e = order_sensitivity::at_load(&winder, 1000.0).unwrap_err().to_string();
-    assert!(e.contains("hoist.kind") && e.contains("friction hoists only"), "{e}");
+}
+
+/// A drum winder's tables (the small winder, orders 1…3 at 2000 kg): one
+/// per span; each order's gain is its own worst-phase run alone at 2 mm,
+/// halved (the span is linear in the wobble), at the table's last mode
+/// count, within 1e-4 (one step control for all columns against one
+/// order's, at rtol 1e-6: 2e-6 seen); the ladder starts at the span's modes.
+#[test]
+fn a_drum_winder_has_one_table_per_span() {
+    use hoist::solve::span_cycle::SpanKind;
+    use hoist::solve::span_envelope::simulate_span_envelope;
+    let text = common::small_winder_text(&[("[excitation]\n", "[excitation]\nsensitivity_orders = 3\n")]);
+    let s = study::parse(&text, &common::study_path("p19-winding-hoist.toml")).unwrap();
+    let tables = order_sensitivity::at_load(&s, 2000.0).unwrap();
+    assert_eq!(tables.len(), 2);
+    for (t, kind, start) in [
+        (&tables[0], SpanKind::Catenary, s.modes),
+        (&tables[1], SpanKind::Vertical, s.vertical.modes),
+    ] {
+        assert_eq!(
+            t.span,
+            if kind == SpanKind::Catenary {
+                "catenary"
+            } else {
+                "vertical rope"
+            }
+        );
+        assert_eq!(t.mode_counts[0], start);
+        assert!(t.tir.is_empty() && t.mode_positions.is_empty());
+        let n = *t.mode_counts.last().unwrap();
+        let loose = s
+            .revised([Revision::Rtol(s.solver.rtol.max(order_sensitivity::RTOL))])
+            .unwrap();
+        for r in &t.rows {
+            let alone = hoist::solve::Case {
+                payload: 2000.0,
+                orders: vec![Order {
+                    m: r.order,
+                    amplitude: 2e-3,
+                    phase: 0.0,
+                }],
+            };
+            let e = simulate_span_envelope(&loose, &alone, kind, Some(n)).unwrap();
+            let want = e.worst.max / 2e-3;
+            assert!(
+                (r.gain_mm_per_mm - want).abs() < 1e-4 * want.max(1.0),
+                "{} order {}: {} vs {want}",
+                t.span,
+                r.order,
+                r.gain_mm_per_mm
+            );
+        }
+    }
 }
 
 /// A run of the orders (m, B_m [mm], φ_m [rad]) at 8000 kg: its maximum [m].

@@ -1,6 +1,7 @@
 //! The order-sensitivity table (docs/model.md §12c): the worst-phase gain of
 //! each wobble order 1…M alone at one load, in mm of midspan amplitude per
-//! mm of wobble, with the catenary modes it needs.
+//! mm of wobble, with the modes it needs: of the friction hoist's catenary,
+//! and of each span of a drum winder.
 //!
 //! One integration follows all orders (two unit columns each, the envelope
 //! of eq. (52)), so each mode count costs one run. The mode count starts
@@ -14,6 +15,8 @@ use crate::error::{Error, Result};
 use crate::model::excitation::Order;
 use crate::solve::Case;
 use crate::solve::envelope::{Envelope, simulate_envelope};
+use crate::solve::span_cycle::SpanKind;
+use crate::solve::span_envelope::simulate_span_envelope;
 use crate::study::{Revision, Study};
 
 /// Relative change of a gain between two successive mode counts below
@@ -84,6 +87,9 @@ pub struct TirRow {
 /// The table at one load.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct OrderSensitivity {
+    /// The span whose midspan the gains are of: "catenary" or (drum
+    /// winders) "vertical rope".
+    pub span: String,
     /// What each gain judges.
     pub criterion: String,
     /// The load of the table [kg].
@@ -113,6 +119,15 @@ pub struct OrderSensitivity {
 }
 
 impl OrderSensitivity {
+    /// The mode counts run, as "10, 15, 23".
+    pub fn counts_text(&self) -> String {
+        self.mode_counts
+            .iter()
+            .map(|n| n.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
     /// The rows by gain, largest first.
     pub fn ranked(&self) -> Vec<&OrderGain> {
         let mut r: Vec<&OrderGain> = self.rows.iter().collect();
@@ -157,11 +172,7 @@ fn at_modes(study: &Study, modes: usize) -> Result<Study> {
 /// `modes` catenary modes.
 fn run(study: &Study, payload: f64, max_order: u32, modes: usize) -> Result<Envelope> {
     let s = at_modes(study, modes)?;
-    let case = Case {
-        payload,
-        orders: (1..=max_order).map(|m| Order::new(m, 1e-3)).collect(),
-    };
-    simulate_envelope(&s, &case, &[])
+    simulate_envelope(&s, &unit_case(payload, max_order), &[])
 }
 
 /// The TIR rows: orders 3, 6, 12, 24 (those up to `m`/2) and `m` at the last
@@ -203,19 +214,12 @@ fn tir_rows(study: &Study, payload: f64, m: usize, counts: &[usize]) -> Result<V
     Ok(out)
 }
 
-/// The table of a friction hoist at `payload` [kg] for a caller that gives
-/// the load (`hoist check --orders-at`): orders 1…`excitation.sensitivity_orders`
-/// (1…24 when that is 0). A drum winder, a negative payload or one the
-/// catenary cannot carry is refused with the field that decides it.
-pub fn at_load(study: &Study, payload: f64) -> Result<OrderSensitivity> {
-    if study.kind != crate::study::HoistKind::Friction {
-        return Err(Error::Invalid {
-            path: study.source.clone(),
-            field: "hoist.kind".into(),
-            value: "drum_winder".into(),
-            allowed: "friction: the order-sensitivity table is built for friction hoists only in this version".into(),
-        });
-    }
+/// The tables at `payload` [kg] for a caller that gives the load (`hoist
+/// check --orders-at`): orders 1…`excitation.sensitivity_orders` (1…24
+/// when that is 0); the catenary's of a friction hoist, and each span's of
+/// a drum winder (catenary, then vertical rope). A negative payload or one
+/// the ropes cannot carry is refused with the field that decides it.
+pub fn at_load(study: &Study, payload: f64) -> Result<Vec<OrderSensitivity>> {
     if !(payload.is_finite() && payload >= 0.0) {
         return Err(Error::Invalid {
             path: study.source.clone(),
@@ -230,30 +234,52 @@ pub fn at_load(study: &Study, payload: f64) -> Result<OrderSensitivity> {
     } else {
         24
     };
-    friction(study, payload, m, "given")
+    match study.kind {
+        crate::study::HoistKind::Friction => Ok(vec![friction(study, payload, m, "given")?]),
+        crate::study::HoistKind::DrumWinder => SpanKind::ALL
+            .iter()
+            .map(|&k| winder(study, payload, k, m, "given"))
+            .collect(),
+    }
 }
 
-/// The table of a friction hoist's catenary: orders 1…`max_order` at
-/// `payload` [kg]; `case` says where the load comes from.
-pub fn friction(study: &Study, payload: f64, max_order: u32, case: &str) -> Result<OrderSensitivity> {
-    if !(1..=50).contains(&max_order) {
-        return Err(Error::Simulation {
+/// Orders 1…M of a table: M from 1 to 50.
+fn check_orders(max_order: u32) -> Result<()> {
+    if (1..=50).contains(&max_order) {
+        Ok(())
+    } else {
+        Err(Error::Simulation {
             time_s: None,
             reason: format!("the order-sensitivity table takes orders 1…M with M from 1 to 50, not {max_order}"),
-        });
+        })
     }
-    let started = std::time::Instant::now();
-    let cap = if study.modes >= MAX_MODES {
-        next_count(study.modes)
+}
+
+/// Orders 1…`max_order` at 1 mm each at `payload` [kg].
+fn unit_case(payload: f64, max_order: u32) -> Case {
+    Case {
+        payload,
+        orders: (1..=max_order).map(|m| Order::new(m, 1e-3)).collect(),
+    }
+}
+
+/// The mode ladder from `start` modes: `run(n)` at N₀ = `start`, N_{k+1} =
+/// [`next_count`] until every order's gain settles from one count to the
+/// next or the cap ([`MAX_MODES`], or one step above `start` when that is
+/// higher) is reached: the counts run, each count's gains [mm/mm] and the
+/// first count's envelope.
+fn ladder(start: usize, run: impl Fn(usize) -> Result<Envelope>) -> Result<(Vec<usize>, Vec<Vec<f64>>, Envelope)> {
+    let cap = if start >= MAX_MODES {
+        next_count(start)
     } else {
         MAX_MODES
     };
-    let mut counts = vec![study.modes];
+    let mut counts = vec![start];
     let mut gains: Vec<Vec<f64>> = Vec::new();
     let mut first: Option<Envelope> = None;
     loop {
         let n = *counts.last().expect("one count");
-        let env = run(study, payload, max_order, n)?;
+        let env = run(n)?;
         gains.push(env.worst_per_order.iter().map(|p| p.max / 1e-3).collect());
         first.get_or_insert(env);
         let done = gains.len() >= 2 && {
@@ -265,16 +291,21 @@ pub fn friction(study: &Study, payload: f64, max_order: u32, case: &str) -> Resu
         }
         counts.push(next_count(n).min(cap));
     }
-    let env = first.expect("one run");
-    let (f_start, f_end) = env.ranges.f1_constant_speed;
+    Ok((counts, gains, first.expect("one run")))
+}
+
+/// The rows of orders 1…`max_order` from the ladder's `counts` and `gains`,
+/// with the span's f₁ at the ends of the constant-speed stage [Hz].
+fn rows(study: &Study, max_order: u32, counts: &[usize], gains: &[Vec<f64>], f1: (f64, f64)) -> Vec<OrderGain> {
+    let (f_start, f_end) = f1;
     let theta_dot = study.profile.max_speed / study.sheave_radius;
     let threshold_mm = study.amplitude_threshold * 1e3;
-    let rows = (1..=max_order)
+    (1..=max_order)
         .map(|m| {
             let j = (m - 1) as usize;
             let by_modes: Vec<f64> = gains.iter().map(|g| g[j]).collect();
             let gain = *by_modes.last().expect("one count");
-            let needed = modes_needed(&counts, &by_modes);
+            let needed = modes_needed(counts, &by_modes);
             let f = m as f64 * theta_dot / (2.0 * std::f64::consts::PI);
             OrderGain {
                 order: m,
@@ -286,7 +317,16 @@ pub fn friction(study: &Study, payload: f64, max_order: u32, case: &str) -> Resu
                 amplitude_alone_mm: (gain >= NEGLIGIBLE).then(|| threshold_mm / gain),
             }
         })
-        .collect::<Vec<_>>();
+        .collect()
+}
+
+/// The table of a friction hoist's catenary: orders 1…`max_order` at
+/// `payload` [kg]; `case` says where the load comes from.
+pub fn friction(study: &Study, payload: f64, max_order: u32, case: &str) -> Result<OrderSensitivity> {
+    check_orders(max_order)?;
+    let started = std::time::Instant::now();
+    let (counts, gains, env) = ladder(study.modes, |n| run(study, payload, max_order, n))?;
+    let rows = rows(study, max_order, &counts, &gains, env.ranges.f1_constant_speed);
     let tir = tir_rows(study, payload, max_order as usize, &counts)?;
     let mode_positions = if study.high_orders.bending_stiffness > 0.0 {
         let top = rows
@@ -306,20 +346,73 @@ pub fn friction(study: &Study, payload: f64, max_order: u32, case: &str) -> Resu
     } else {
         Vec::new()
     };
+    let criterion = format!(
+        "each order alone at its worst phase, 1 mm of wobble: the largest catenary midspan amplitude over the cycle at {} kg, per mm",
+        crate::output::num(payload)
+    );
     Ok(OrderSensitivity {
-        criterion: format!(
-            "each order alone at its worst phase, 1 mm of wobble: the largest catenary midspan amplitude over the cycle at {} kg, per mm",
-            crate::output::num(payload)
-        ),
+        span: "catenary".into(),
+        tir,
+        mode_positions,
+        ..table(criterion, payload, case, counts, rows, started)
+    })
+}
+
+/// A table of `rows` from the ladder's `counts` judging `criterion`, its
+/// TIR rows and mode positions empty, timed from `started`.
+fn table(
+    criterion: String,
+    payload: f64,
+    case: &str,
+    counts: Vec<usize>,
+    rows: Vec<OrderGain>,
+    started: std::time::Instant,
+) -> OrderSensitivity {
+    OrderSensitivity {
+        span: String::new(),
+        criterion,
         load_kg: payload,
         case: case.into(),
         converged: rows.iter().all(|r| r.modes_needed.is_some()),
         mode_counts: counts,
         tolerance: TOLERANCE,
         rows,
-        tir,
-        mode_positions,
+        tir: Vec::new(),
+        mode_positions: Vec::new(),
         wall_s: started.elapsed().as_secs_f64(),
+    }
+}
+
+/// The table of one span of a drum winder: orders 1…`max_order` at
+/// `payload` [kg] in the study's hoisting direction, each order alone at
+/// its worst phase on the span model of docs/model.md §7 (eq. (52)), the
+/// modes of that span run up the ladder of [`friction`] at rtol =
+/// max(the study's, [`RTOL`]); `case` says where the load comes from. The
+/// admissible TIR (eqs. (62)–(63)) is not computed for the span model in
+/// this version (`tir` is empty).
+pub fn winder(study: &Study, payload: f64, kind: SpanKind, max_order: u32, case: &str) -> Result<OrderSensitivity> {
+    check_orders(max_order)?;
+    let started = std::time::Instant::now();
+    let s = study.revised([Revision::Rtol(study.solver.rtol.max(RTOL))])?;
+    let unit = unit_case(payload, max_order);
+    let start = match kind {
+        SpanKind::Catenary => study.modes,
+        SpanKind::Vertical => study.vertical.modes,
+    };
+    let (counts, gains, env) = ladder(start, |n| simulate_span_envelope(&s, &unit, kind, Some(n)))?;
+    let rows = rows(study, max_order, &counts, &gains, env.ranges.f1_constant_speed);
+    let span = match kind {
+        SpanKind::Catenary => "catenary",
+        SpanKind::Vertical => "vertical rope",
+    };
+    let criterion = format!(
+        "each order alone at its worst phase, 1 mm of wobble: the largest {span} midspan amplitude over the {} cycle at {} kg, per mm",
+        study.ropes.direction.name(),
+        crate::output::num(payload)
+    );
+    Ok(OrderSensitivity {
+        span: span.into(),
+        ..table(criterion, payload, case, counts, rows, started)
     })
 }
 

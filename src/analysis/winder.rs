@@ -108,6 +108,10 @@ pub struct WinderRun {
     pub other_sets: Vec<OrderSet>,
     /// Convergence checks of both spans in both directions (docs/model.md eq. (47)).
     pub convergence: Vec<Check>,
+    /// The order-sensitivity tables of the catenary and the vertical rope
+    /// at the governing load (`excitation.sensitivity_orders`; empty when
+    /// 0), or why one could not be made.
+    pub order_sensitivity: Vec<std::result::Result<super::order_sensitivity::OrderSensitivity, String>>,
     /// Equal wobble amplitudes of the tolerance curves [m].
     pub tolerance_amplitudes: Vec<f64>,
     /// Per-order tolerances of each span for any phase between the orders.
@@ -309,6 +313,40 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     };
     let conv = convergence::spans(study, &case, &super::winder_worst::every_span(), &known, progress)?;
     laps.lap("convergence");
+    // 3b. the order-sensitivity tables (`excitation.sensitivity_orders`):
+    //     each span in its direction of the larger amplitude at the
+    //     governing load, both spans in parallel
+    let order_sensitivity = if study.sensitivity_orders > 0 {
+        progress.note(&format!(
+            "order sensitivity: orders 1…{} on both spans",
+            study.sensitivity_orders
+        ));
+        let table = |span: SpanKind| {
+            let direction = known
+                .iter()
+                .filter(|k| k.0 == span)
+                .max_by(|a, b| a.2.total_cmp(&b.2))
+                .map_or(study.ropes.direction, |k| k.1);
+            let case = format!(
+                "the governing load, {} kg, {}",
+                crate::output::num(payload),
+                direction.name()
+            );
+            super::order_sensitivity::winder(
+                &study.in_direction(direction),
+                payload,
+                span,
+                study.sensitivity_orders,
+                &case,
+            )
+            .map_err(|e| e.to_string())
+        };
+        let (a, b) = rayon::join(|| table(SpanKind::Catenary), || table(SpanKind::Vertical));
+        laps.lap("order sensitivity");
+        vec![a, b]
+    } else {
+        Vec::new()
+    };
 
     // 4. verdicts
     let mut verdicts: Vec<Verdict> = SpanKind::ALL
@@ -356,6 +394,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
         sets,
         other_sets,
         convergence: conv,
+        order_sensitivity,
         tension,
         verdicts,
         steps: laps.steps,

@@ -39,7 +39,7 @@ pub fn order_sensitivity(name: &str, table: &OrderSensitivity, threshold_mm: f64
                 table.mode_counts.last().copied().unwrap_or(0)
             ),
             x_label: "wobble order m".into(),
-            y_label: "max catenary midspan per mm of wobble [mm/mm]".into(),
+            y_label: format!("max {} midspan per mm of wobble [mm/mm]", table.span),
             bars,
             bar_legend: legend,
             hlines: vec![RefLine {
@@ -71,6 +71,7 @@ mod tests {
             amplitude_alone_mm: Some(175.0 / g),
         };
         let t = OrderSensitivity {
+            span: "catenary".into(),
             criterion: String::new(),
             load_kg: 3050.0,
             case: String::new(),

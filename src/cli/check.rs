@@ -10,24 +10,33 @@ pub fn run(path: &Path, json: bool, strict: bool, orders_at: Option<f64>) -> Res
     let study = study::load(path)?;
     let d = derived::derive(&study);
     let warnings = study::warnings::warnings(&study);
-    let table = match orders_at {
-        Some(kg) => Some(hoist::analysis::order_sensitivity::at_load(&study, kg)?),
-        None => None,
+    let tables = match orders_at {
+        Some(kg) => hoist::analysis::order_sensitivity::at_load(&study, kg)?,
+        None => Vec::new(),
     };
     if json {
         let mut v = serde_json::to_value(&d).expect("derived values serialise");
         if let Some(m) = v.as_object_mut() {
             m.insert("warnings".into(), serde_json::json!(warnings));
-            if let Some(t) = &table {
-                m.insert("order_sensitivity".into(), serde_json::json!(t));
+            // one table for a friction hoist, one per span for a drum winder
+            match tables.as_slice() {
+                [] => {}
+                [t] => {
+                    m.insert("order_sensitivity".into(), serde_json::json!(t));
+                }
+                ts => {
+                    m.insert("order_sensitivity".into(), serde_json::json!(ts));
+                }
             }
         }
         println!("{}", serde_json::to_string_pretty(&v).expect("json"));
     } else {
         print!("{}", hoist::report::inputs::render(&study, &d));
-        if let Some(t) = &table {
+        for t in &tables {
             println!("\nOrder sensitivity: {}\n", t.criterion);
-            println!("{}\n", hoist::report::orders::high_orders(&study, t));
+            if study.kind == hoist::study::HoistKind::Friction {
+                println!("{}\n", hoist::report::orders::high_orders(&study, t));
+            }
             print!("{}", hoist::report::orders::table(t));
             print!("{}", hoist::report::orders::tir_section(&study, t));
         }

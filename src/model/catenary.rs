@@ -525,8 +525,9 @@ pub fn moving_string_frequency(n: u32, c2: f64, v: f64, length: f64) -> f64 {
 /// ω = k₁(√(c² + b k₁²) − V) = k₂(√(c² + b k₂²) + V); f_n = ω/2π. Exact at
 /// rest (V = 0: ω = (nπ/L)√(c² + b(nπ/L)²), the pinned stiff string) and for
 /// b = 0 (eq. (21), the same arithmetic); otherwise it leaves out the short
-/// bending boundary layers at the ends (against the 80-mode Galerkin model
-/// within 5e-5 up to n = 20 at EI = 80 kN·m², `tests/high_orders.rs`).
+/// bending boundary layers at the ends (against the converged 120-mode
+/// Galerkin model within 5e-5 up to n = 20 at EI = 80 kN·m²,
+/// `tests/high_orders.rs`).
 /// Below the critical speed (c² > V²) only; at or above it eq. (21).
 pub fn stiff_string_frequency(n: u32, c2: f64, v: f64, length: f64, bending: f64) -> f64 {
     if bending == 0.0 || c2 <= v * v {
@@ -547,6 +548,9 @@ pub fn stiff_string_frequency(n: u32, c2: f64, v: f64, length: f64, bending: f64
     for _ in 0..100 {
         let ((w1, d1), (w2, d2)) = (wave(k1, -1.0), wave(sum - k1, 1.0));
         let h = w2 - w1;
+        if h == 0.0 {
+            break; // on the root (at V = 0 the first guess is)
+        }
         if h > 0.0 {
             lo = k1;
         } else {

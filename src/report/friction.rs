@@ -193,7 +193,12 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     let d = &run.derived;
     let _ = writeln!(
         o,
-        "\n## Catenary natural frequency by stage\n\nMoving-string f₁ = (c² − V²)/(2cL_c), c = √(T_c/ρ) (docs/model.md eq. (21)), at the start and end of each stage.\n\n| load [kg] | stage | T_c [kN] | f₁ [Hz] | rope tension [kN] |\n|---|---|---|---|---|"
+        "\n## Catenary natural frequency by stage\n\n{}, at the start and end of each stage.\n\n| load [kg] | stage | T_c [kN] | f₁ [Hz] | rope tension [kN] |\n|---|---|---|---|---|",
+        if study.high_orders.bending_stiffness > 0.0 {
+            "f₁ of the moving rope with its bending stiffness (docs/model.md eq. (66))"
+        } else {
+            "Moving-string f₁ = (c² − V²)/(2cL_c), c = √(T_c/ρ) (docs/model.md eq. (21))"
+        }
     );
     for r in &d.stages {
         let _ = writeln!(

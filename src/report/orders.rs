@@ -23,15 +23,10 @@ pub fn section(study: &Study, table: Option<&std::result::Result<OrderSensitivit
     };
     let mut o = String::new();
     let last = t.mode_counts.last().copied().unwrap_or(0);
-    let counts = t
-        .mode_counts
-        .iter()
-        .map(|n| n.to_string())
-        .collect::<Vec<_>>()
-        .join(", ");
+    let counts = t.counts_text();
     let _ = writeln!(
         o,
-        "\n## Order sensitivity\n\nHow strongly each wobble order moves the catenary at one load, {} kg ({}): {} (docs/model.md §12c). The study's own orders and amplitudes do not enter; an order of gain G reaches the threshold Y_thr = {} mm alone at a wobble amplitude of Y_thr / G. The gains are from {} catenary modes (the counts {} were run; an order's *modes needed* is the fewest from which its gain moves by at most {} % per step{}). Orders whose excitation frequency at top speed is near an odd multiple of f₁ meet a mode that moves the midspan. {}\n",
+        "\n## Order sensitivity\n\nHow strongly each wobble order moves the catenary at one load, {} kg ({}): {} (docs/model.md §12c). The study's own orders and amplitudes do not enter; an order of gain G reaches the threshold Y_thr = {} mm alone at a wobble amplitude of Y_thr / G. The gains are from {} catenary modes (the counts {} were run; an order's *modes needed* is the fewest from which its gain moves by at most {} % per step{}). {} {}\n",
         num(t.load_kg),
         t.case,
         t.criterion,
@@ -45,6 +40,11 @@ pub fn section(study: &Study, table: Option<&std::result::Result<OrderSensitivit
             format!(
                 "; **not every order converged within {last} modes**: a gain marked \"not converged\" is not a bound"
             )
+        },
+        if t.mode_positions.is_empty() {
+            "Orders whose excitation frequency at top speed is near an odd multiple of f₁ meet a mode that moves the midspan."
+        } else {
+            "Orders whose excitation frequency at top speed is near an odd mode's f_n meet a mode that moves the midspan."
         },
         high_orders(study, t)
     );
@@ -77,7 +77,10 @@ pub fn high_orders(study: &Study, t: &OrderSensitivity) -> String {
     }
     let mut o = String::new();
     if h.bending_stiffness > 0.0 {
-        let at: Vec<String> = t.mode_positions.iter().map(|r| format!("{r:.3}")).collect();
+        let mut at: Vec<String> = t.mode_positions.iter().take(12).map(|r| format!("{r:.3}")).collect();
+        if t.mode_positions.len() > 12 {
+            at.push("… (all in `order_sensitivity.json`)".into());
+        }
         let _ = write!(
             o,
             "With the rope's bending stiffness EI = {} N·m² ({}) the modes stiffen, f_n rising faster than n·f₁ (eq. (66)), so the odd multiples of an order no longer meet the same multiples of its mode: mode n = 1, 2, … sits at f/f₁ = {} at the start of the constant-speed stage. ",
@@ -97,7 +100,7 @@ pub fn high_orders(study: &Study, t: &OrderSensitivity) -> String {
     } else {
         let _ = write!(
             o,
-            "Beyond that only the detuning and {zeta} bound the high orders (no damping that grows with frequency is given)."
+            "No damping that grows with frequency is given: beyond the stiffening, only the detuning and {zeta} bound the high orders."
         );
     }
     o
@@ -179,7 +182,17 @@ pub fn tir_section(study: &Study, t: &OrderSensitivity) -> String {
                 _ => "the modes",
             },
             if bounded {
-                "the bending stiffness and damping given do not bound the high orders enough at these K and N"
+                match (h.bending_stiffness > 0.0, h.stiffness_damping > 0.0) {
+                    (true, true) => {
+                        "the bending stiffness and the stiffness-proportional damping given do not bound the high orders enough at these K and N"
+                    }
+                    (true, false) => {
+                        "the bending stiffness given does not bound the high orders enough at these K and N, and no damping that grows with frequency is given"
+                    }
+                    _ => {
+                        "the stiffness-proportional damping given does not bound the high orders enough at these K and N, and no bending stiffness is given"
+                    }
+                }
             } else {
                 "this study's model has no bending stiffness and no damping that grows with frequency, so nothing bounds the high orders but the detuning"
             }
@@ -211,6 +224,84 @@ pub fn table(t: &OrderSensitivity) -> String {
         );
     }
     o
+}
+
+/// The file stem of a drum-winder span's table: `order_sensitivity_catenary`
+/// or `order_sensitivity_vertical_rope`.
+pub fn span_stem(t: &OrderSensitivity) -> String {
+    format!("{CHART}_{}", t.span.replace(' ', "_"))
+}
+
+/// The *Order sensitivity* section of a drum-winder report: one table per
+/// span at the governing load (empty without tables).
+pub fn winder_section(study: &Study, tables: &[std::result::Result<OrderSensitivity, String>]) -> String {
+    if tables.is_empty() {
+        return String::new();
+    }
+    let threshold_mm = study.amplitude_threshold * 1e3;
+    let mut o = format!(
+        "\n## Order sensitivity\n\nHow strongly each wobble order 1…{} alone moves each span at the governing load, in its direction of the larger amplitude (docs/model.md §12c, on the span model of §7): the worst-phase maximum midspan amplitude over the cycle per mm of that order's wobble. An order of gain G reaches the threshold Y_thr = {} mm alone at a wobble amplitude of Y_thr / G. The vertical rope's f₁ changes with its length through the cycle, so the column f / f₁ spans the cycle's range. The admissible TIR (eqs. (62)–(63)) is computed for the friction-hoist catenary only in this version.\n",
+        study.sensitivity_orders,
+        num(threshold_mm)
+    );
+    for t in tables {
+        match t {
+            Err(why) => {
+                let _ = writeln!(o, "\nA span's order-sensitivity table could not be made: {why}.");
+            }
+            Ok(t) => {
+                let counts = t.counts_text();
+                let _ = writeln!(
+                    o,
+                    "\n### {} ({})\n\nJudged: {}; gains from {} modes (the counts {} were run; *modes needed* as in §12c{}).\n",
+                    t.span,
+                    t.case,
+                    t.criterion,
+                    t.mode_counts.last().copied().unwrap_or(0),
+                    counts,
+                    if t.converged {
+                        String::new()
+                    } else {
+                        "; **not every order converged**: a gain marked \"not converged\" is not a bound".into()
+                    }
+                );
+                o.push_str(&table(t));
+                o.push_str(&super::figure(
+                    &format!("order sensitivity, {}", t.span),
+                    &span_stem(t),
+                    &format!(
+                        "{}, {}: the worst-phase gain of each order alone; a bar above the line reaches the threshold with 1 mm of that order.",
+                        study.name, t.span
+                    ),
+                ));
+            }
+        }
+    }
+    o
+}
+
+/// Write a drum winder's span tables (JSON and chart each, by
+/// [`span_stem`]) into `dir`.
+pub fn write_spans(
+    dir: &Path,
+    name: &str,
+    tables: &[std::result::Result<OrderSensitivity, String>],
+    threshold_mm: f64,
+) -> Result<()> {
+    for t in tables.iter().flatten() {
+        let stem = span_stem(t);
+        crate::output::write_atomic(
+            &dir.join(format!("{stem}.json")),
+            serde_json::to_string_pretty(t).expect("json").as_bytes(),
+        )?;
+        let title = format!("{name}, {}", t.span);
+        crate::chart::write(
+            &crate::chart::orders::order_sensitivity(&title, t, threshold_mm),
+            dir,
+            &stem,
+        )?;
+    }
+    Ok(())
 }
 
 /// Write the table's JSON and chart into `dir`.

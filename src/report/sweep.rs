@@ -531,11 +531,21 @@ pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
     }
     let _ = writeln!(
         o,
-        "\nThe shaded band of each chart is the operating load range; where a curve crosses the threshold line inside it, adjacent catenaries can collide. The model is undamped unless the study sets a damping ratio, so resonance peaks scale with the time spent at the resonant speed (docs/model.md eq. (37)).\n"
+        "\nThe shaded band of each chart is the operating load range; where a curve crosses the threshold line inside it, adjacent catenaries can collide. {}\n",
+        if study.damping_ratio == 0.0 && study.high_orders.stiffness_damping == 0.0 {
+            "The model is undamped unless the study sets a damping ratio, so resonance peaks scale with the time spent at the resonant speed (docs/model.md eq. (37))."
+        } else {
+            "The study's damping bounds the resonance peaks; an undamped peak would scale with the time spent at the resonant speed (docs/model.md eq. (37))."
+        }
     );
     let _ = writeln!(
         o,
-        "## Resonance map\n\nCatenary natural frequencies f_n = n(c² − V²)/(2cL_c) (docs/model.md eq. (21)) at maximum speed against load, and against maximum speed at {} kg, with the wobble-order lines m·v/(2πR) (eq. (12)). Crossings, with the ±{} % band:\n\n| order | mode | axis | crossing | band |\n|---|---|---|---|---|",
+        "## Resonance map\n\nCatenary natural frequencies {} at maximum speed against load, and against maximum speed at {} kg, with the wobble-order lines m·v/(2πR) (eq. (12)). Crossings, with the ±{} % band:\n\n| order | mode | axis | crossing | band |\n|---|---|---|---|---|",
+        if study.high_orders.bending_stiffness > 0.0 {
+            "f_n of the moving rope with its bending stiffness (docs/model.md eq. (66))"
+        } else {
+            "f_n = n(c² − V²)/(2cL_c) (docs/model.md eq. (21))"
+        },
         num(sw.map.speed_map_load_kg),
         num(sw.map.margin * 100.0)
     );

@@ -514,6 +514,7 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     }
 
     o.push_str(&convergence_section(study, run));
+    o.push_str(&super::orders::winder_section(study, &run.order_sensitivity));
 
     if let Some(w) = &run.design {
         o.push_str(&design_section(study, w));
@@ -745,6 +746,12 @@ pub fn write(dir: &Path, study: &Study, run: &WinderRun, started_unix_s: f64) ->
         )?;
     }
     cases_csv(study, run).write(&dir.join("cases.csv"))?;
+    super::orders::write_spans(
+        dir,
+        &study.name,
+        &run.order_sensitivity,
+        study.amplitude_threshold * 1e3,
+    )?;
     if let Some(sw) = &run.sweep {
         super::span_tables::sweep_csv(study, sw).write(&dir.join("load_sweep.csv"))?;
         chart::write(

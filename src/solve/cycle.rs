@@ -43,8 +43,8 @@ pub struct CycleResult {
     pub max_rope_tension: f64,
     /// Minimum and maximum catenary tension over the cycle [N].
     pub catenary_tension_range: (f64, f64),
-    /// Catenary f₁ (moving string) at the start and end of the
-    /// constant-speed stage [Hz].
+    /// Catenary f₁ (moving string, eq. (21); eq. (66) with the bending
+    /// stiffness) at the start and end of the constant-speed stage [Hz].
     pub f1_constant_speed: (f64, f64),
     /// Lowest and highest catenary f₁ over the cycle [Hz].
     pub f1_range: (f64, f64),

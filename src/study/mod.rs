@@ -428,8 +428,12 @@ impl Study {
     }
 
     /// The catenary's bending and stiffness-proportional damping terms in
-    /// the model's units: b = EI/ρ [m⁴/s²] with the head rope's ρ, and β [s].
+    /// the model's units: b = EI/ρ [m⁴/s²] with the head rope's ρ, and β [s];
+    /// zero for a drum winder, whose spans are strings.
     pub fn high_order_terms(&self) -> crate::model::catenary::HighOrderTerms {
+        if self.kind == HoistKind::DrumWinder {
+            return crate::model::catenary::HighOrderTerms::default();
+        }
         crate::model::catenary::HighOrderTerms {
             bending: self.high_orders.bending_stiffness / self.ropes.rho,
             rayleigh: self.high_orders.stiffness_damping,

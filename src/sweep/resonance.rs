@@ -1,5 +1,6 @@
 //! The resonance map, a hoist Campbell diagram: catenary natural
-//! frequencies f_n = n(c² − V²)/(2cL_c) (docs/model.md eq. (21)) against hoisting
+//! frequencies f_n = n(c² − V²)/(2cL_c) (docs/model.md eq. (21); eq. (66)
+//! with the rope's bending stiffness) against hoisting
 //! load and against maximum hoisting speed, with the wobble-order lines
 //! f = m·v/(2πR), and every crossing with its ±margin band. No time
 //! integration: instant.

@@ -267,6 +267,15 @@ fn inert_keys(raw: &StudyFile) -> Vec<String> {
             "criteria.tolerance_curve_amplitudes_mm has no effect on a friction hoist: its tolerance curves are the load sweep's amplitudes (`sweep.amplitudes_mm`); the key is for drum winders: remove it".to_string(),
         );
     }
+    if kind == Friction
+        && raw.model.bending_stiffness_source.is_some()
+        && raw.model.bending_stiffness_n_m2.is_none_or(|v| v == 0.0)
+    {
+        w.push(
+            "model.bending_stiffness_source has no effect without model.bending_stiffness_n_m2 > 0: give EI or remove the source"
+                .to_string(),
+        );
+    }
     for (key, given) in [
         (
             "model.bending_stiffness_n_m2",

@@ -8,19 +8,15 @@ use crate::model::runout::{self, Fit};
 use crate::study::SolverOptions;
 use crate::study::file::StudyFile;
 
-/// The orders 1…M of the order-sensitivity table (`excitation.sensitivity_orders`): default 24 for a
-/// friction hoist, 0 (none) for a drum winder, whose table is not built yet.
+/// The orders 1…M of the order-sensitivity table (`excitation.sensitivity_orders`, 0–50): default 24
+/// for a friction hoist, 0 (none) for a drum winder, whose two span tables cost minutes (asked for).
 pub(super) fn sensitivity_orders(c: &Checker, raw: &StudyFile) -> Result<u32> {
     let field = "excitation.sensitivity_orders";
-    match (raw.hoist.kind, raw.excitation.sensitivity_orders) {
-        (crate::study::HoistKind::Friction, v) => Ok(c.in_range(field, v.unwrap_or(24), 0, 50)? as u32),
-        (crate::study::HoistKind::DrumWinder, None | Some(0)) => Ok(0),
-        (crate::study::HoistKind::DrumWinder, Some(v)) => c.fail(
-            field,
-            v,
-            "0 or left out: the order-sensitivity table is built for friction hoists only in this version",
-        ),
-    }
+    let default = match raw.hoist.kind {
+        crate::study::HoistKind::Friction => 24,
+        crate::study::HoistKind::DrumWinder => 0,
+    };
+    Ok(c.in_range(field, raw.excitation.sensitivity_orders.unwrap_or(default), 0, 50)? as u32)
 }
 
 /// The wobble orders, the phase law and the fit of a measured runout
@@ -220,7 +216,8 @@ fn high_orders(c: &Checker, raw: &StudyFile) -> Result<crate::study::HighOrders>
         .as_deref()
         .map(str::trim)
         .filter(|s| !s.is_empty());
-    if ei > 0.0 && source.is_none() {
+    // (on a drum winder the key has no effect and is named by a warning)
+    if ei > 0.0 && source.is_none() && raw.hoist.kind == crate::study::HoistKind::Friction {
         return c.fail(
             "model.bending_stiffness_source",
             "(not given)",
