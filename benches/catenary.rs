@@ -94,3 +94,30 @@ fn band_case_worst_phase<const MAGNUS: bool>(bencher: divan::Bencher, name: &str
         e
     });
 }
+
+/// The admissible-TIR bound of one case (docs/model.md eqs. (62)–(63)):
+/// orders 1…24 at 1 mm on the reproduction study at 3000 kg, K = 3, 6, 12,
+/// 24 followed in one integration, as the order-sensitivity table runs it
+/// (rtol 1e-6, Magnus accelerating stages) at the study's 10 modes and at
+/// the table's last count, 53.
+#[divan::bench(args = [10, 53], sample_count = 5)]
+fn tir_bound_24_orders(bencher: divan::Bencher, modes: usize) {
+    let s = p16("p16-reproduction.toml")
+        .revised([
+            Revision::Modes(modes),
+            Revision::Rtol(1e-6),
+            Revision::MagnusAcceleratingStages(true),
+        ])
+        .expect("valid revision");
+    let case = Case {
+        payload: 3000.0,
+        orders: (1..=24).map(|m| Order::new(m, 1e-3)).collect(),
+    };
+    bencher.bench_local(|| {
+        let (_, follow) =
+            hoist::solve::envelope::simulate_runout_bound(&s, &case, &[3, 6, 12, 24]).expect("cycle runs");
+        // max F_24 ≈ 0.114 m per mm of TIR at 53 modes (the committed report)
+        assert!(follow.best[3].0 > 0.02 && follow.best[3].0 < 0.5, "{:?}", follow.best);
+        follow
+    });
+}

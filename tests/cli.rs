@@ -130,8 +130,8 @@ fn check_json_has_published_numbers() {
 }
 
 /// `hoist check --orders-at` prints the order-sensitivity table (and puts
-/// it in the JSON); a negative payload and a drum winder are refused with
-/// the option named.
+/// it in the JSON; a drum winder's two span tables as a list); a negative
+/// payload is refused with the option named.
 #[test]
 fn check_prints_the_order_sensitivity_table() {
     let out = hoist()
@@ -152,21 +152,32 @@ fn check_prints_the_order_sensitivity_table() {
     assert!(rows.iter().all(|r| r["gain_mm_per_mm"].as_f64().unwrap() > 0.0));
     let tir = j["order_sensitivity"]["tir"].as_array().unwrap();
     assert!(tir.iter().any(|r| r["orders"] == 24) && tir.iter().all(|r| r["tir_mm"].as_f64().is_some_and(|x| x > 0.0)));
-    for (args, part) in [
-        (
-            ["studies/p16-friction-hoist.toml", "--orders-at=-5"],
-            ["order-sensitivity", "a payload ≥ 0 kg"],
-        ),
-        (
-            ["studies/p19-winding-hoist.toml", "--orders-at=5"],
-            ["hoist.kind", "friction hoists only"],
-        ),
-    ] {
-        let out = hoist().arg("check").args(args).output().unwrap();
-        assert_eq!(out.status.code(), Some(2));
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(part.iter().all(|p| err.contains(p)), "{err}");
-    }
+    let out = hoist()
+        .args(["check", "studies/p16-friction-hoist.toml", "--orders-at=-5"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("order-sensitivity") && err.contains("a payload ≥ 0 kg"),
+        "{err}"
+    );
+    // the small drum winder, orders 1…3: one table per span
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("winder.toml");
+    let text = common::small_winder_text(&[("[excitation]\n", "[excitation]\nsensitivity_orders = 3\n")]);
+    std::fs::write(&path, text).unwrap();
+    let out = hoist()
+        .args(["check", "--json", "--orders-at", "2000"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let tables = j["order_sensitivity"].as_array().unwrap();
+    let spans: Vec<&str> = tables.iter().map(|t| t["span"].as_str().unwrap()).collect();
+    assert_eq!(spans, ["catenary", "vertical rope"]);
+    assert!(tables.iter().all(|t| t["rows"].as_array().unwrap().len() == 3));
 }
 
 #[test]

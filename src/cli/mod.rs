@@ -55,8 +55,9 @@ pub enum Command {
         #[arg(long)]
         strict: bool,
         /// Also print the order-sensitivity table at this payload [kg]
-        /// (friction hoists; orders 1…`excitation.sensitivity_orders`, or
-        /// 1…24 when that is 0): a few seconds of simulation.
+        /// (orders 1…`excitation.sensitivity_orders`, or 1…24 when that is
+        /// 0): a few seconds of simulation for a friction hoist; one table
+        /// per span for a drum winder, minutes on a long vertical rope.
         #[arg(long, value_name = "KG")]
         orders_at: Option<f64>,
     },
