@@ -130,7 +130,8 @@ fn check_json_has_published_numbers() {
 }
 
 /// `hoist check --orders-at` prints the order-sensitivity table (and puts
-/// it in the JSON; a drum winder's two span tables as a list); a negative
+/// it in the JSON as a list of tables naming their spans: a drum winder's
+/// two); a negative
 /// payload is refused with the option named.
 #[test]
 fn check_prints_the_order_sensitivity_table() {
@@ -146,11 +147,13 @@ fn check_prints_the_order_sensitivity_table() {
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let rows = j["order_sensitivity"]["rows"].as_array().unwrap();
+    let table = &j["order_sensitivity"][0];
+    assert_eq!(table["span"], "catenary");
+    let rows = table["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 24);
-    assert_eq!(j["order_sensitivity"]["load_kg"], 20000.0);
+    assert_eq!(table["load_kg"], 20000.0);
     assert!(rows.iter().all(|r| r["gain_mm_per_mm"].as_f64().unwrap() > 0.0));
-    let tir = j["order_sensitivity"]["tir"].as_array().unwrap();
+    let tir = table["tir"].as_array().unwrap();
     assert!(tir.iter().any(|r| r["orders"] == 24) && tir.iter().all(|r| r["tir_mm"].as_f64().is_some_and(|x| x > 0.0)));
     let out = hoist()
         .args(["check", "studies/p16-friction-hoist.toml", "--orders-at=-5"])

@@ -252,3 +252,50 @@ fn the_tir_bound_is_reached_and_never_exceeded() {
         "the random shapes should come near: {largest} vs {f}"
     );
 }
+
+/// `hoist run` on the small drum winder with `sensitivity_orders = 3`: the
+/// report has a table per span under *Order sensitivity*, each with its
+/// JSON and chart files by span, the JSON judging the governing load;
+/// with EI and β given the drum winder's spans get no high-order terms.
+#[test]
+fn a_drum_winder_report_shows_both_span_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("winder.toml");
+    let text = common::small_winder_text(&[("[excitation]\n", "[excitation]\nsensitivity_orders = 3\n")]);
+    std::fs::write(&path, &text).unwrap();
+    let out = dir.path().join("out");
+    let run = common::hoist_run(&path, &out);
+    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let at = md.find("\n## Order sensitivity\n").expect("the section");
+    let section = &md[at..];
+    for (span, stem) in [("catenary", "catenary"), ("vertical rope", "vertical_rope")] {
+        assert!(
+            section.contains(&format!("\n### {span} (the governing load")),
+            "{span}: {section}"
+        );
+        assert!(
+            section.contains(&format!("(order_sensitivity_{stem}.svg)")),
+            "{span} chart link"
+        );
+        for ext in ["json", "svg", "png"] {
+            assert!(
+                out.join(format!("order_sensitivity_{stem}.{ext}")).is_file(),
+                "{stem}.{ext}"
+            );
+        }
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join(format!("order_sensitivity_{stem}.json"))).unwrap())
+                .unwrap();
+        assert_eq!(j["span"], span);
+        assert_eq!(j["rows"].as_array().unwrap().len(), 3);
+        assert!(section.contains(&format!("{} kg", j["load_kg"].as_f64().unwrap())));
+    }
+    let stiff = text.replacen(
+        "[model]\n",
+        "[model]\nbending_stiffness_n_m2 = 2e4\nstiffness_damping_s = 1e-4\n",
+        1,
+    );
+    let s = study::parse(&stiff, &common::study_path("p19-winding-hoist.toml")).unwrap();
+    assert_eq!(s.high_order_terms(), hoist::model::catenary::HighOrderTerms::default());
+}

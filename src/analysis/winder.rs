@@ -339,7 +339,7 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
                 study.sensitivity_orders,
                 &case,
             )
-            .map_err(|e| e.to_string())
+            .map_err(|e| format!("the {} span: {e}", span.name()))
         };
         let (a, b) = rayon::join(|| table(SpanKind::Catenary), || table(SpanKind::Vertical));
         laps.lap("order sensitivity");

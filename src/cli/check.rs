@@ -18,15 +18,10 @@ pub fn run(path: &Path, json: bool, strict: bool, orders_at: Option<f64>) -> Res
         let mut v = serde_json::to_value(&d).expect("derived values serialise");
         if let Some(m) = v.as_object_mut() {
             m.insert("warnings".into(), serde_json::json!(warnings));
-            // one table for a friction hoist, one per span for a drum winder
-            match tables.as_slice() {
-                [] => {}
-                [t] => {
-                    m.insert("order_sensitivity".into(), serde_json::json!(t));
-                }
-                ts => {
-                    m.insert("order_sensitivity".into(), serde_json::json!(ts));
-                }
+            // a list of tables, each naming its span: one for a friction
+            // hoist, one per span for a drum winder
+            if !tables.is_empty() {
+                m.insert("order_sensitivity".into(), serde_json::json!(tables));
             }
         }
         println!("{}", serde_json::to_string_pretty(&v).expect("json"));

@@ -240,25 +240,26 @@ pub fn winder_section(study: &Study, tables: &[std::result::Result<OrderSensitiv
     }
     let threshold_mm = study.amplitude_threshold * 1e3;
     let mut o = format!(
-        "\n## Order sensitivity\n\nHow strongly each wobble order 1…{} alone moves each span at the governing load, in its direction of the larger amplitude (docs/model.md §12c, on the span model of §7): the worst-phase maximum midspan amplitude over the cycle per mm of that order's wobble. An order of gain G reaches the threshold Y_thr = {} mm alone at a wobble amplitude of Y_thr / G. The vertical rope's f₁ changes with its length through the cycle, so the column f / f₁ spans the cycle's range. The admissible TIR (eqs. (62)–(63)) is computed for the friction-hoist catenary only in this version.\n",
+        "\n## Order sensitivity\n\nHow strongly each wobble order 1…{} alone moves each span at the governing load, in its direction of the larger amplitude (docs/model.md §12c, on the span model of §7): the worst-phase maximum midspan amplitude over the cycle per mm of that order's wobble. An order of gain G reaches the threshold Y_thr = {} mm alone at a wobble amplitude of Y_thr / G. The vertical rope's f₁ changes with its length, so its column f / f₁ runs from the start to the end of the constant-speed stage. The admissible TIR (eqs. (62)–(63)) is computed for the friction-hoist catenary only in this version.\n",
         study.sensitivity_orders,
         num(threshold_mm)
     );
     for t in tables {
         match t {
             Err(why) => {
-                let _ = writeln!(o, "\nA span's order-sensitivity table could not be made: {why}.");
+                let _ = writeln!(o, "\nAn order-sensitivity table could not be made: {why}.");
             }
             Ok(t) => {
                 let counts = t.counts_text();
                 let _ = writeln!(
                     o,
-                    "\n### {} ({})\n\nJudged: {}; gains from {} modes (the counts {} were run; *modes needed* as in §12c{}).\n",
+                    "\n### {} ({})\n\nJudged: {}; gains from {} modes (the counts {} were run; *modes needed* is the fewest from which the gain moves by at most {} % per step{}).\n",
                     t.span,
                     t.case,
                     t.criterion,
                     t.mode_counts.last().copied().unwrap_or(0),
                     counts,
+                    num(t.tolerance * 100.0),
                     if t.converged {
                         String::new()
                     } else {

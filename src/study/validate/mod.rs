@@ -282,6 +282,10 @@ fn inert_keys(raw: &StudyFile) -> Vec<String> {
             raw.model.bending_stiffness_n_m2.is_some_and(|v| v != 0.0),
         ),
         (
+            "model.bending_stiffness_source",
+            raw.model.bending_stiffness_source.is_some(),
+        ),
+        (
             "model.stiffness_damping_s",
             raw.model.stiffness_damping_s.is_some_and(|v| v != 0.0),
         ),
