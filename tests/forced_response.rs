@@ -4,10 +4,7 @@
 mod common;
 
 use common::run_harmonic;
-use hoist::model::catenary::{Catenary, OperatingPoint};
-use hoist::model::excitation::EndMotion;
-use hoist::solve::dop853::NoObserver;
-use hoist::solve::{Dop853, Stats, Tolerances};
+use hoist::model::catenary::Catenary;
 use std::f64::consts::PI;
 
 const L: f64 = 43.88;
@@ -104,38 +101,12 @@ fn wickert_mote_functional_is_conserved() {
     let energy = |y: &[f64]| cat.wickert_mote(y, c2, 0.0);
     let e0 = energy(&y);
     let period = 1.0 / hoist::model::catenary::moving_string_frequency(1, c2, v, L);
-    let mut solver = Dop853::new(cat.dim());
-    let tol = Tolerances {
-        rtol: 1e-11,
-        atol: vec![1e-14; cat.dim()],
-    };
-    let mut stats = Stats::default();
-    let op = OperatingPoint {
-        c2,
-        v,
-        ax: 0.0,
-        end: EndMotion::default(),
-    };
     let mut max_drift: f64 = 0.0;
     let mut max_energy_change: f64 = 0.0;
-    for k in 0..100 {
-        let (t0, t1) = (k as f64 * period, (k + 1) as f64 * period);
-        solver
-            .integrate(
-                |_, y, dy| cat.derivative(&op, y, dy),
-                t0,
-                t1,
-                &mut y,
-                None,
-                period / 20.0,
-                &tol,
-                &mut stats,
-                &mut NoObserver,
-            )
-            .unwrap();
-        max_drift = max_drift.max(((cat.wickert_mote(&y, c2, v) - h0) / h0).abs());
-        max_energy_change = max_energy_change.max(((energy(&y) - e0) / e0).abs());
-    }
+    common::free_periods(&cat, c2, v, &mut y, period, 100, |y| {
+        max_drift = max_drift.max(((cat.wickert_mote(y, c2, v) - h0) / h0).abs());
+        max_energy_change = max_energy_change.max(((energy(y) - e0) / e0).abs());
+    });
     eprintln!("Wickert–Mote drift {max_drift:e}, plain energy change {max_energy_change:e}");
     assert!(max_drift < 1e-6, "Wickert–Mote drift {max_drift}");
     assert!(

@@ -9,9 +9,6 @@ mod common;
 use hoist::model::catenary::{
     Catenary, HighOrderTerms, OperatingPoint, moving_string_frequency, stiff_string_frequency,
 };
-use hoist::model::excitation::EndMotion;
-use hoist::solve::dop853::NoObserver;
-use hoist::solve::{Dop853, Stats, Tolerances};
 use nalgebra::{Complex, DMatrix};
 use std::f64::consts::PI;
 
@@ -172,36 +169,10 @@ fn wickert_mote_with_bending_is_conserved() {
         let string = Catenary::new(8, L, 0.0);
         let h0 = cat.wickert_mote(&y, c2, V);
         let s0 = string.wickert_mote(&y, c2, V);
-        let mut solver = Dop853::new(cat.dim());
-        let tol = Tolerances {
-            rtol: 1e-11,
-            atol: vec![1e-14; cat.dim()],
-        };
-        let mut stats = Stats::default();
-        let op = OperatingPoint {
-            c2,
-            v: V,
-            ax: 0.0,
-            end: EndMotion::default(),
-        };
         let mut h = Vec::new();
-        for k in 0..100 {
-            let (t0, t1) = (k as f64 * period, (k + 1) as f64 * period);
-            solver
-                .integrate(
-                    |_, y, dy| cat.derivative(&op, y, dy),
-                    t0,
-                    t1,
-                    &mut y,
-                    None,
-                    period / 20.0,
-                    &tol,
-                    &mut stats,
-                    &mut NoObserver,
-                )
-                .unwrap();
-            h.push((cat.wickert_mote(&y, c2, V) / h0, string.wickert_mote(&y, c2, V) / s0));
-        }
+        common::free_periods(&cat, c2, V, &mut y, period, 100, |y| {
+            h.push((cat.wickert_mote(y, c2, V) / h0, string.wickert_mote(y, c2, V) / s0));
+        });
         h
     };
     let conserved = run(bending(20_000.0));

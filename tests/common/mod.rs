@@ -28,6 +28,49 @@ pub fn study_text(name: &str) -> String {
     }
 }
 
+/// Free vibration of `cat` from `y` at constant c² and V (no end motion)
+/// over `periods` intervals of `period` [s], DOP853 at rtol 1e-11, atol
+/// 1e-14 and steps of at most a twentieth of the period; `each` sees the
+/// state at the end of every interval.
+pub fn free_periods(
+    cat: &Catenary,
+    c2: f64,
+    v: f64,
+    y: &mut [f64],
+    period: f64,
+    periods: usize,
+    mut each: impl FnMut(&[f64]),
+) {
+    let mut solver = Dop853::new(cat.dim());
+    let tol = Tolerances {
+        rtol: 1e-11,
+        atol: vec![1e-14; cat.dim()],
+    };
+    let mut stats = Stats::default();
+    let op = OperatingPoint {
+        c2,
+        v,
+        ..OperatingPoint::default()
+    };
+    for k in 0..periods {
+        let (t0, t1) = (k as f64 * period, (k + 1) as f64 * period);
+        solver
+            .integrate(
+                |_, y, dy| cat.derivative(&op, y, dy),
+                t0,
+                t1,
+                y,
+                None,
+                period / 20.0,
+                &tol,
+                &mut stats,
+                &mut NoObserver,
+            )
+            .unwrap();
+        each(y);
+    }
+}
+
 /// max |y(L/2)| over [t0, t1] at constant c², V under e = A sin(Ωt).
 #[allow(clippy::too_many_arguments)]
 pub fn run_harmonic(
