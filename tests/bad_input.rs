@@ -641,9 +641,9 @@ fn a_cycle_from_travel_and_accelerations() {
     let s = hoist::study::load(&path).unwrap();
     for (k, t) in [13.3, 59.4, 13.3].into_iter().enumerate() {
         assert!(
-            (s.profile.durations[k] - t).abs() < 1e-9 * t,
+            (s.profile.durations()[k] - t).abs() < 1e-9 * t,
             "{:?}",
-            s.profile.durations
+            s.profile.durations()
         );
     }
     // a different deceleration sets the last stage
@@ -654,9 +654,9 @@ fn a_cycle_from_travel_and_accelerations() {
     std::fs::write(&path, &s2).unwrap();
     let s2 = hoist::study::load(&path).unwrap();
     assert!(
-        (s2.profile.durations[2] - 10.0).abs() < 1e-12,
+        (s2.profile.durations()[2] - 10.0).abs() < 1e-12,
         "{:?}",
-        s2.profile.durations
+        s2.profile.durations()
     );
     assert!((s2.profile.travel() - 676.837).abs() < 1e-9);
     // a travel too short to reach the speed names the speed it can reach:

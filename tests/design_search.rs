@@ -168,7 +168,7 @@ fn the_seeds_are_where_a_crossing_meets_the_edge_of_the_load_range() {
     let at = find(20000.0, 1.0).at[0];
     let st = s.revised([Revision::CatenaryLengthM(at)]).unwrap();
     let (c2, v) = hoist::sweep::frequency::operating_point(&st, 20000.0);
-    let f_m = 2.0 * st.profile.max_speed / (2.0 * std::f64::consts::PI * st.sheave_radius);
+    let f_m = 2.0 * st.profile.max_speed() / (2.0 * std::f64::consts::PI * st.sheave_radius);
     let closed = (c2 - v * v) / (2.0 * c2.sqrt() * f_m);
     assert!((closed - at).abs() < 0.003, "closed form {closed} m vs seed {at} m");
     let map = hoist::sweep::resonance::map(&st);

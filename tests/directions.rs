@@ -63,7 +63,7 @@ fn lowering_mirrors_lifting_frequencies() {
 /// the state `y` (DOP853 at rtol 1e-12), in steps of about 0.1 s: the
 /// midspan at the start and at the end of every step; `y` ends as the
 /// final state.
-fn midspans(cat: &Catenary, b: [f64; 4], op: impl Fn(usize, f64) -> OperatingPoint, y: &mut [f64]) -> Vec<f64> {
+fn midspans(cat: &Catenary, b: &[f64], op: impl Fn(usize, f64) -> OperatingPoint, y: &mut [f64]) -> Vec<f64> {
     let n = cat.dim();
     let tol = Tolerances {
         rtol: 1e-12,
@@ -110,7 +110,7 @@ fn midspans(cat: &Catenary, b: [f64; 4], op: impl Fn(usize, f64) -> OperatingPoi
 #[test]
 fn lowering_is_lifting_reversed_in_time() {
     let (lift, lower) = both_ways();
-    let [ta, _, td] = lift.profile.durations;
+    let [ta, _, td] = lift.profile.durations();
     assert_eq!(ta, td, "the relation needs a symmetric profile");
     assert_eq!(lift.damping_ratio, 0.0, "damping is not reversible");
     let case = full_load_order_2();
@@ -122,7 +122,7 @@ fn lowering_is_lifting_reversed_in_time() {
     let t3 = b[3];
 
     let mut y = vec![0.0; cat.dim()];
-    let lifting = midspans(&cat, b, |k, t| up.op(k, t), &mut y);
+    let lifting = midspans(&cat, &b, |k, t| up.op(k, t), &mut y);
     let moving = y.iter().map(|x| x * x).sum::<f64>().sqrt();
     for v in &mut y[cat.modes..] {
         *v = -*v;
@@ -138,7 +138,7 @@ fn lowering_is_lifting_reversed_in_time() {
             ..down.op_without_end(k, s).0
         }
     };
-    let lowering = midspans(&cat, b, backwards, &mut y);
+    let lowering = midspans(&cat, &b, backwards, &mut y);
 
     let peak = lifting.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     assert!(peak > 1e-4, "the lift responds: {peak} m");

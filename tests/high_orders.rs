@@ -223,7 +223,7 @@ fn resonance_map_uses_the_stiff_frequencies() {
     assert!((b - 80_000.0 / s.ropes.rho).abs() < 1e-9 * b);
     let map = hoist::sweep::resonance::map(&s);
     let string = hoist::sweep::resonance::map(&common::study_with("p16-reproduction.toml", &[]));
-    let (l, v, r) = (s.catenary_length, s.profile.max_speed, s.sheave_radius);
+    let (l, v, r) = (s.catenary_length, s.profile.max_speed(), s.sheave_radius);
     for (i, &load) in map.loads_kg.iter().enumerate().step_by(7) {
         let (c2, _) = hoist::sweep::frequency::operating_point(&s, load);
         for mc in &map.modes {
@@ -280,7 +280,7 @@ fn design_seeds_use_the_stiff_frequencies() {
     let at = seed.at[0];
     let st = s.revised([Revision::CatenaryLengthM(at)]).unwrap();
     let (c2, v) = hoist::sweep::frequency::operating_point(&st, 20000.0);
-    let f_m = order_frequency_hz(6, st.profile.max_speed, st.sheave_radius);
+    let f_m = order_frequency_hz(6, st.profile.max_speed(), st.sheave_radius);
     let stiff = stiff_string_frequency(3, c2, v, at, st.high_order_terms().bending);
     // the seed is bisected to a tenth of 0.01 m, where f_n moves by ~2e-5 relative
     assert!(

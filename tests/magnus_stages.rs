@@ -163,7 +163,7 @@ fn a_payload_family_matches_each_loads_own_stages() {
         );
         assert_eq!(
             (cache.built(), cache.uses()),
-            ([false, false], 0),
+            (vec![false, false], 0),
             "{name}: a foreign study left the cache"
         );
         let stepped = bundled(name).revised([Revision::Rtol(1e-11)]).unwrap();
@@ -179,7 +179,7 @@ fn a_payload_family_matches_each_loads_own_stages() {
             println!("{name} {payload} kg: family {a:.9e} own {b:.9e} stepped {c:.9e} ({ab:.1e}, {ac:.1e})");
             assert!(ab < 5e-6 && ac < 5e-6, "{name} {payload} kg: {a} vs {b} vs {c}");
         }
-        assert_eq!(cache.built(), [true, true], "{name}: both stages from the family");
+        assert_eq!(cache.built(), vec![true, true], "{name}: both stages from the family");
         assert_eq!(cache.uses(), 10, "{name}: five loads, two stages each");
         // Outside the range: its own stages, the same numbers as without
         // the cache.

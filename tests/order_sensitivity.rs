@@ -30,7 +30,7 @@ fn the_orders_that_meet_an_odd_mode_are_the_ones_that_resonate() {
     let t = order_sensitivity::friction(&s, 3000.0, 16, "test").unwrap();
     assert!(t.converged, "{:?}", t.mode_counts);
     assert_eq!(t.rows.len(), 16);
-    let f_e = s.profile.max_speed / (2.0 * std::f64::consts::PI * s.sheave_radius);
+    let f_e = s.profile.max_speed() / (2.0 * std::f64::consts::PI * s.sheave_radius);
     let r1 = t.rows[0].ratio_to_f1.0;
     let near = |x: f64, k: f64| (x - k).abs() < 0.05;
     let mut resonant = Vec::new();

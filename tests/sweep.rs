@@ -145,7 +145,7 @@ fn crossing_agrees_with_time_domain_peak() {
         Revision::SweepCombined(false),
     ])
     .unwrap();
-    assert_eq!(s.profile.durations, [13.3, 200.0, 13.3]);
+    assert_eq!(s.profile.durations(), [13.3, 200.0, 13.3]);
     let map = resonance::map(&s);
     let crossing = map
         .crossings

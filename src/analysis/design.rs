@@ -376,7 +376,7 @@ pub fn searches(
         searched.variables.retain(|v| v.0 != Variable::AddedPreload);
         let memo: ShiftedMemo = Default::default();
         let shifted = |st: &Study, to: f64| {
-            let key = [st.catenary_length.to_bits(), st.profile.max_speed.to_bits()];
+            let key = [st.catenary_length.to_bits(), st.profile.max_speed().to_bits()];
             if let Some(r) = memo.lock().ok().and_then(|m| m.get(&key).cloned())
                 && r.as_ref().map_or(true, |s| s.reach_kg() + 1e-9 >= to)
             {

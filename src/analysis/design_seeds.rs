@@ -76,7 +76,7 @@ fn base_ratio(ds: &Study, space: &Space, x: &[f64], load: f64, at: &Instant) -> 
     let &(k, b, _) = at;
     let t = st.profile.boundaries()[b];
     let f_1 = drive.f1(k, t);
-    let f = order_frequency_hz(1, st.profile.max_speed, st.sheave_radius);
+    let f = order_frequency_hz(1, st.profile.max_speed(), st.sheave_radius);
     let stiffening = (1..=MODES)
         .map(|n| {
             if st.high_orders.bending_stiffness == 0.0 {

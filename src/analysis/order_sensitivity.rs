@@ -298,7 +298,7 @@ fn ladder(start: usize, run: impl Fn(usize) -> Result<Envelope>) -> Result<(Vec<
 /// with the span's f₁ at the ends of the constant-speed stage [Hz].
 fn rows(study: &Study, max_order: u32, counts: &[usize], gains: &[Vec<f64>], f1: (f64, f64)) -> Vec<OrderGain> {
     let (f_start, f_end) = f1;
-    let theta_dot = study.profile.max_speed / study.sheave_radius;
+    let theta_dot = study.profile.max_speed() / study.sheave_radius;
     let threshold_mm = study.amplitude_threshold * 1e3;
     (1..=max_order)
         .map(|m| {
@@ -340,9 +340,10 @@ pub fn friction(study: &Study, payload: f64, max_order: u32, case: &str) -> Resu
                 orders: vec![],
             },
         );
-        let t = study.profile.boundaries()[1];
-        let f1 = drive.f_n(1, 1, t);
-        (1..=top.ceil() as u32 + 1).map(|n| drive.f_n(n, 1, t) / f1).collect()
+        let k = study.profile.top_speed_stage();
+        let t = study.profile.stage(k).start;
+        let f1 = drive.f_n(1, k, t);
+        (1..=top.ceil() as u32 + 1).map(|n| drive.f_n(n, k, t) / f1).collect()
     } else {
         Vec::new()
     };

@@ -73,7 +73,7 @@ fn key(s: &Study, span: SpanKind, direction: Direction) -> Key {
     Key {
         span,
         direction,
-        speed: s.profile.max_speed.to_bits(),
+        speed: s.profile.max_speed().to_bits(),
         vertical: [s.ropes.vertical_length0.to_bits(), s.vertical.minimum_length.to_bits()],
         catenary: match span {
             SpanKind::Catenary => [s.catenary_length.to_bits(), s.catenary_angle.to_bits()],

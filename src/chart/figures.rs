@@ -187,7 +187,7 @@ pub fn amplitude_frequency(study: &Study, load: f64, amplitude: f64, points: &[F
         .orders
         .iter()
         .map(|&m| RefLine {
-            at: crate::model::excitation::order_angular_frequency(m, study.profile.max_speed, study.sheave_radius),
+            at: crate::model::excitation::order_angular_frequency(m, study.profile.max_speed(), study.sheave_radius),
             label: format!("order {m}"),
         })
         .collect();
@@ -319,7 +319,7 @@ pub fn resonance_map(study: &Study, map: &ResonanceMap) -> Figure {
                 y_label: "frequency [Hz]".into(),
                 series: by_speed,
                 vlines: std::iter::once(RefLine {
-                    at: study.profile.max_speed,
+                    at: study.profile.max_speed(),
                     label: "design speed".into(),
                 })
                 .chain(crossings(map, "speed", |c| {
@@ -369,9 +369,11 @@ pub fn midspan_histories(title: &str, cases: &[(String, Vec<Sample>)]) -> Figure
 }
 
 fn time_grid(study: &Study, n: usize) -> Vec<(usize, f64)> {
-    let b = study.profile.boundaries();
-    (0..3)
-        .flat_map(|k| (0..=n).map(move |i| (k, b[k] + (b[k + 1] - b[k]) * i as f64 / n as f64)))
+    let stages = study.profile.stages();
+    stages
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| (0..=n).map(move |i| (k, s.start + s.duration() * i as f64 / n as f64)))
         .collect()
 }
 

@@ -67,9 +67,9 @@ pub struct Drive<'a> {
     excitation: Excitation,
     /// Sign of the rope speed along x (pulley → sheave): −1 lifting, +1 lowering.
     v_sign: f64,
-    /// dc²/dt over the constant-speed stage [m²/s³] (c² is linear in the
-    /// travel there; 0 without the stage).
-    c2_rate: f64,
+    /// dc²/dt over each steady stage [m²/s³] (c² is linear in the travel
+    /// at a = 0; 0 for a stage of no duration and the others).
+    c2_rates: Vec<f64>,
 }
 
 impl<'a> Drive<'a> {
@@ -80,11 +80,13 @@ impl<'a> Drive<'a> {
             payload: case.payload,
             excitation: inputs.excitation(case.orders.clone()),
             v_sign: -inputs.ropes.direction.sign(),
-            c2_rate: 0.0,
+            c2_rates: vec![0.0; inputs.profile.stages().len()],
         };
-        let b = inputs.profile.boundaries();
-        if b[2] > b[1] {
-            drive.c2_rate = (drive.op_without_end(1, b[2]).0.c2 - drive.op_without_end(1, b[1]).0.c2) / (b[2] - b[1]);
+        for (k, s) in inputs.profile.stages().iter().enumerate() {
+            if s.is_steady() && s.end > s.start {
+                drive.c2_rates[k] =
+                    (drive.op_without_end(k, s.end).0.c2 - drive.op_without_end(k, s.start).0.c2) / (s.end - s.start);
+            }
         }
         drive
     }
@@ -149,12 +151,12 @@ impl<'a> Drive<'a> {
         (thd, thdd)
     }
 
-    /// dc²/dt at (k, t) [m²/s³]: the constant-speed stage's rate in stage
-    /// 1, else by a central difference over ±10 ms (c² is quadratic in t
+    /// dc²/dt at (k, t) [m²/s³]: the stage's rate in a steady stage (a = 0),
+    /// else by a central difference over ±10 ms (c² is quadratic in t
     /// within a stage, so the difference is exact but for rounding).
     pub fn c2_rate_at(&self, k: usize, t: f64) -> f64 {
-        if k == 1 {
-            return self.c2_rate;
+        if self.inputs.profile.stage(k).is_steady() {
+            return self.c2_rates[k];
         }
         let d = 1e-2;
         (self.op_without_end(k, t + d).0.c2 - self.op_without_end(k, t - d).0.c2) / (2.0 * d)
@@ -176,10 +178,9 @@ impl<'a> Drive<'a> {
     /// The highest frequency the solution must resolve [Hz]: the catenary
     /// f₁ or the fastest excitation over the cycle.
     pub fn reference_frequency(&self) -> f64 {
-        let b = self.inputs.profile.boundaries();
         let mut f = self.excitation.fastest_frequency_hz(self.inputs.profile);
-        for k in 0..3 {
-            for t in [b[k], 0.5 * (b[k] + b[k + 1]), b[k + 1]] {
+        for (k, s) in self.inputs.profile.stages().iter().enumerate() {
+            for t in [s.start, 0.5 * (s.start + s.end), s.end] {
                 f = f.max(self.f1(k, t));
             }
         }

@@ -228,11 +228,10 @@ impl Excitation {
     /// The fastest excitation over a cycle [Hz]: the highest order's
     /// instantaneous frequency at the start, middle and end of each stage.
     pub fn fastest_frequency_hz(&self, profile: &super::motion::Profile) -> f64 {
-        let b = profile.boundaries();
         let max_m = self.orders.iter().map(|o| o.m).max().unwrap_or(1);
         let mut f: f64 = 0.0;
-        for k in 0..3 {
-            for t in [b[k], 0.5 * (b[k] + b[k + 1]), b[k + 1]] {
+        for (k, s) in profile.stages().iter().enumerate() {
+            for t in [s.start, 0.5 * (s.start + s.end), s.end] {
                 let w = self.instantaneous_frequency(max_m, t, &profile.in_stage(k, t)).abs();
                 f = f.max(w / (2.0 * std::f64::consts::PI));
             }
@@ -319,10 +318,7 @@ mod tests {
     }
 
     fn p16_profile() -> Profile {
-        Profile {
-            max_speed: 9.31,
-            durations: [13.3, 59.4, 13.3],
-        }
+        Profile::trapezoid(9.31, [13.3, 59.4, 13.3])
     }
 
     fn exc(law: PhaseLaw, orders: &[(u32, f64)]) -> Excitation {

@@ -236,10 +236,7 @@ mod tests {
     }
 
     fn profile() -> Profile {
-        Profile {
-            max_speed: 9.31,
-            durations: [13.3, 59.4, 13.3],
-        }
+        Profile::trapezoid(9.31, [13.3, 59.4, 13.3])
     }
 
     /// P16's published 213.88 kN at full load and 240.13 kN with

@@ -191,7 +191,7 @@ impl Space {
             variables.extend(pairs.into_iter().filter_map(|(v, b)| b.map(|b| (v, b))));
             return Space {
                 variables,
-                baseline: Design::winder(h, dist, study.profile.max_speed, b0),
+                baseline: Design::winder(h, dist, study.profile.max_speed(), b0),
             };
         }
         if let Some(b) = d.preload_range {
@@ -205,7 +205,7 @@ impl Space {
         }
         Space {
             variables,
-            baseline: Design::friction(0.0, study.catenary_length, study.profile.max_speed),
+            baseline: Design::friction(0.0, study.catenary_length, study.profile.max_speed()),
         }
     }
 
@@ -306,7 +306,7 @@ pub fn apply(study: &Study, d: &Design) -> Result<Study> {
             "a catenary longer than 0 m (a head sheave away from the drum axis)".into(),
         ));
     }
-    if d.max_speed_m_per_s != study.profile.max_speed {
+    if d.max_speed_m_per_s != study.profile.max_speed() {
         if study.profile.with_max_speed(d.max_speed_m_per_s).is_none() {
             return Err(invalid(
                 "design.max_speed_m_per_s",

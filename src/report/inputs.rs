@@ -137,10 +137,10 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
             },
         ),
         ("direction".into(), r.direction.name().into()),
-        ("maximum speed".into(), format!("{} m/s", s.profile.max_speed)),
+        ("maximum speed".into(), format!("{} m/s", s.profile.max_speed())),
         ("stage durations".into(), {
             // Derived durations (from the travel) to 0.1 ms.
-            let t = |k: usize| num((s.profile.durations[k] * 1e4).round() / 1e4);
+            let t = |k: usize| num((s.profile.durations()[k] * 1e4).round() / 1e4);
             format!("{} / {} / {} s", t(0), t(1), t(2))
         }),
         (

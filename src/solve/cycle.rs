@@ -74,13 +74,13 @@ impl CycleModel for CatenaryCycle<'_> {
         driver::midpoint_stage_jump(self, k, t, y);
     }
 
-    fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
+    fn exact_stage(&self, k: usize, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
         stages::constant_stage_of(
             &self.drive,
             &self.cat,
             std::slice::from_ref(self.drive.excitation()),
-            t1,
-            t2,
+            k,
+            (t1, t2),
             dt_max,
         )
     }
@@ -164,11 +164,10 @@ pub struct Ranges {
 
 /// The [`Ranges`] of the case `drive` drives.
 pub fn ranges(study: &Study, drive: &Drive) -> Ranges {
-    let b = study.profile.boundaries();
     let mut tc_range = (f64::INFINITY, f64::NEG_INFINITY);
     let mut f1_range = (f64::INFINITY, f64::NEG_INFINITY);
-    for k in 0..3 {
-        for t in [b[k], b[k + 1]] {
+    for (k, s) in study.profile.stages().iter().enumerate() {
+        for t in [s.start, s.end] {
             let tc = drive.catenary_tension(k, t);
             tc_range = (tc_range.0.min(tc), tc_range.1.max(tc));
             let f1 = drive.f1(k, t);
@@ -179,9 +178,16 @@ pub fn ranges(study: &Study, drive: &Drive) -> Ranges {
         // The simulated rope's share (1 for the mean rope, exactly).
         max_rope_tension: study.ropes.tension_factor * study.ropes.max_top_tension(&study.profile, drive.payload),
         catenary_tension_range: tc_range,
-        f1_constant_speed: (drive.f1(1, b[1]), drive.f1(1, b[2])),
+        f1_constant_speed: f1_at_top_speed(study, drive),
         f1_range,
     }
+}
+
+/// Catenary f₁ at the start and end of the constant-speed stage [Hz].
+pub(crate) fn f1_at_top_speed(study: &Study, drive: &Drive) -> (f64, f64) {
+    let k = study.profile.top_speed_stage();
+    let s = study.profile.stage(k);
+    (drive.f1(k, s.start), drive.f1(k, s.end))
 }
 
 /// Tolerances in the energy norm for `blocks` copies of a catenary state of

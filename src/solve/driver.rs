@@ -29,9 +29,10 @@ pub trait CycleModel {
     /// At the start `t` of stage `k` with the papers' phase law, keep the
     /// interior velocities continuous across the jump of ė (eq. (22)).
     fn stage_jump(&self, k: usize, t: f64, y: &mut [f64]);
-    /// The exact propagator of the constant-speed stage [t1, t2] sampled at
-    /// most `dt_max` apart, if the model has one there (eqs. (33), (33c)).
-    fn exact_stage(&self, _t1: f64, _t2: f64, _dt_max: f64) -> Option<ConstantStage> {
+    /// The exact propagator of the steady stage `k` (constant speed, or
+    /// standing) over [t1, t2] sampled at most `dt_max` apart, if the model
+    /// has one there (eqs. (33), (33c)).
+    fn exact_stage(&self, _k: usize, _t1: f64, _t2: f64, _dt_max: f64) -> Option<ConstantStage> {
         None
     }
     /// The propagator of the accelerating or decelerating stage `k` over
@@ -252,9 +253,6 @@ impl<M: CycleModel, O: Observer<M>> StepObserver for Steps<'_, M, O> {
     }
 }
 
-/// The stages' names, for messages.
-const STAGE_NAMES: [&str; 3] = ["accelerating", "constant-speed", "decelerating"];
-
 /// Advance `y` over stage `k` by the propagator `exact` (eqs. (33)–(33e)),
 /// showing `observer` every interval with the derivatives (and, for
 /// `signals` > 0, the midpoint jerks) at its ends.
@@ -320,7 +318,7 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
     let mut stats = Stats::default();
     observer.begin(model, &y);
     let mut h = None;
-    for k in 0..3 {
+    for (k, stage) in study.profile.stages().iter().enumerate() {
         if b[k + 1] <= b[k] {
             continue;
         }
@@ -333,11 +331,11 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
         // else at half of it by quintics.
         let signals = model.exact_jerk_signals();
         let dt_exact = if signals > 0 { hmax } else { hmax / 2.0 };
-        let propagated = if k == 1 {
+        let propagated = if stage.is_steady() {
             study
                 .solver
                 .exact_constant_speed
-                .then(|| model.exact_stage(b[1], b[2], dt_exact))
+                .then(|| model.exact_stage(k, b[k], b[k + 1], dt_exact))
                 .flatten()
         } else {
             study
@@ -351,7 +349,7 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
             if !y.iter().all(|v| v.is_finite()) {
                 return Err(Error::Simulation {
                     time_s: Some(b[k + 1]),
-                    reason: format!("non-finite state in the {} stage", STAGE_NAMES[k]),
+                    reason: format!("non-finite state in the {} stage", stage.kind.name()),
                 });
             }
             continue;

@@ -196,8 +196,8 @@ impl CycleModel for Columns<'_> {
         }
     }
 
-    fn exact_stage(&self, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
-        stages::constant_stage_of(&self.drive, &self.cat, &self.columns, t1, t2, dt_max)
+    fn exact_stage(&self, k: usize, t1: f64, t2: f64, dt_max: f64) -> Option<ConstantStage> {
+        stages::constant_stage_of(&self.drive, &self.cat, &self.columns, k, (t1, t2), dt_max)
     }
 
     fn sheave_angle(&self, k: usize, t: f64) -> f64 {

@@ -35,8 +35,9 @@ const NODES: [(usize, usize); 4] = [(12, 16), (24, 16), (12, 32), (24, 32)];
 /// column-major matrix.
 type Series = Vec<Vec<f64>>;
 
-/// The families of one case's accelerating (0) and decelerating (2)
-/// stages, built on first use from the cache's owner study.
+/// The families of one case's accelerating and decelerating stages (one
+/// cell per stage of the owner's profile; steady stages leave theirs
+/// empty), built on first use from the cache's owner study.
 pub struct FamilyCache {
     /// Payload range covered [kg].
     payloads: (f64, f64),
@@ -44,7 +45,7 @@ pub struct FamilyCache {
     /// same [`CatenaryInputs`] uses them, so they are the owner's whatever
     /// task comes first.
     owner: Owner,
-    stages: [OnceLock<Option<Family>>; 2],
+    stages: Vec<OnceLock<Option<Family>>>,
     /// Loads served from a family (for tests).
     uses: AtomicUsize,
 }
@@ -82,6 +83,7 @@ impl FamilyCache {
                 super::step_limit(d.reference_frequency())
             })
             .fold(f64::INFINITY, f64::min);
+        let owner_stages = owner.profile.stages().to_vec();
         let mut ms: Vec<u32> = owner.sweep.orders.clone();
         ms.sort_unstable();
         ms.dedup();
@@ -92,15 +94,21 @@ impl FamilyCache {
                 ms,
                 hmax,
             },
-            stages: [OnceLock::new(), OnceLock::new()],
+            stages: owner_stages.iter().map(|_| OnceLock::new()).collect(),
             uses: AtomicUsize::new(0),
         }
     }
 
     /// Whether the accelerating and the decelerating stage's families have
-    /// been built (and converged).
-    pub fn built(&self) -> [bool; 2] {
-        self.stages.each_ref().map(|s| matches!(s.get(), Some(Some(_))))
+    /// been built (and converged), in stage order.
+    pub fn built(&self) -> Vec<bool> {
+        let steady = self.owner.study.profile.stages().iter().map(|s| s.is_steady());
+        self.stages
+            .iter()
+            .zip(steady)
+            .filter(|(_, steady)| !steady)
+            .map(|(s, _)| matches!(s.get(), Some(Some(_))))
+            .collect()
     }
 
     /// How many stages of single loads were served from a family.
@@ -126,7 +134,7 @@ struct Family {
     forced: Vec<Vec<Vec<Vec<f64>>>>,
 }
 
-/// The stage `k` (0 or 2) of `drive`'s case from `cache`, when the drive
+/// The varying stage `k` of `drive`'s case from `cache`, when the drive
 /// has the inputs of the cache's owner, the cache covers the payload and
 /// the intervals are at most `dt_max`. None: build the stage for this load
 /// alone.
@@ -139,12 +147,10 @@ pub(super) fn stage(
     (t1, t2): (f64, f64),
     dt_max: f64,
 ) -> Option<ConstantStage> {
-    let i = match k {
-        0 => 0,
-        2 => 1,
-        _ => return None,
-    };
     let owner = cache.owner.study.catenary_inputs();
+    if owner.profile.stages().get(k).is_none_or(|s| s.is_steady()) {
+        return None;
+    }
     let (lo, hi) = cache.payloads;
     let p = drive.payload;
     let b = owner.profile.boundaries();
@@ -166,7 +172,7 @@ pub(super) fn stage(
     }
     // No task of rayon's runs inside the build (it would block on this
     // cell): the other threads of the case wait for it.
-    let family = cache.stages[i].get_or_init(|| build(owner, k, cache)).as_ref()?;
+    let family = cache.stages[k].get_or_init(|| build(owner, k, cache)).as_ref()?;
     if !((lo..=hi).contains(&p) && family.dt <= dt_max) {
         return None;
     }

@@ -424,15 +424,15 @@ pub(super) struct ErrorScales {
 
 impl ErrorScales {
     pub(super) fn new(study: &Study, drive: &SpanDrive, model: &Model) -> Self {
-        let b = study.profile.boundaries();
+        let stages = study.profile.stages();
         let blocks = blocks(model, drive.kind);
         let lowest_f1 = SpanKind::ALL.map(|kind| {
             let present = blocks.iter().any(|b| matches!(b, Block::Lateral(k, _) if *k == kind));
             if !present {
                 return 1.0;
             }
-            (0..3)
-                .flat_map(|k| [b[k], b[k + 1]].map(|t| drive.f1_of(kind, k, t)))
+            (0..stages.len())
+                .flat_map(|k| [stages[k].start, stages[k].end].map(|t| drive.f1_of(kind, k, t)))
                 .fold(f64::INFINITY, f64::min)
         });
         ErrorScales {
@@ -509,11 +509,10 @@ impl ErrorScales {
 /// The span's f₁ range [Hz] and sheave-end tension range [N] over the
 /// cycle, at each stage's ends and middle.
 pub(super) fn ranges_of(study: &Study, drive: &SpanDrive) -> ((f64, f64), (f64, f64)) {
-    let b = study.profile.boundaries();
     let mut f1_range = (f64::INFINITY, f64::NEG_INFINITY);
     let mut tension_range = (f64::INFINITY, f64::NEG_INFINITY);
-    for k in 0..3 {
-        for t in [b[k], 0.5 * (b[k] + b[k + 1]), b[k + 1]] {
+    for (k, s) in study.profile.stages().iter().enumerate() {
+        for t in [s.start, 0.5 * (s.start + s.end), s.end] {
             let f1 = drive.f1(k, t);
             f1_range = (f1_range.0.min(f1), f1_range.1.max(f1));
             let t0 = drive.op(k, t).t0;

@@ -138,11 +138,12 @@ pub fn simulate_span_envelope(study: &Study, case: &Case, kind: SpanKind, modes:
         columns,
         scales,
     };
-    let b = study.profile.boundaries();
+    let k = study.profile.top_speed_stage();
+    let top = *study.profile.stage(k);
     envelope_with(&model, study, &tol, hmax, sorted, false, |m| super::cycle::Ranges {
         max_rope_tension: tension_range.1,
         catenary_tension_range: tension_range,
-        f1_constant_speed: (m.drive.f1(1, b[1]), m.drive.f1(1, b[2])),
+        f1_constant_speed: (m.drive.f1(k, top.start), m.drive.f1(k, top.end)),
         f1_range,
     })
 }

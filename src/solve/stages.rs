@@ -1,5 +1,5 @@
 //! The propagated stages of the friction-hoist catenary: the exact
-//! constant-speed stage (docs/model.md eqs. (33), (33c)) and the Magnus
+//! steady stages, constant speed or standing (docs/model.md eqs. (33), (33c)), and the Magnus
 //! accelerating and decelerating stages (eqs. (33e), (33f)) of a [`Drive`].
 
 use super::family::{self, FamilyCache};
@@ -13,7 +13,8 @@ use crate::model::excitation::Excitation;
 /// beyond it the stage is time-stepped.
 pub const MAX_DRIFT: f64 = 0.1;
 
-/// The exact propagator of the constant-speed stage [t1, t2] of `drive`,
+/// The exact propagator of the steady stage `k` (constant speed, or
+/// standing at V = 0) over [t1, t2] of `drive`,
 /// when V, the sheave angle rate and A_x = 0 are constant: with a constant
 /// catenary tension the stage is linear time-invariant (eq. (33)); a
 /// tension that drifts with the travel (a tail off balance, by a relative
@@ -25,17 +26,17 @@ pub fn constant_stage_of(
     drive: &Drive,
     cat: &Catenary,
     excs: &[Excitation],
-    t1: f64,
-    t2: f64,
+    k: usize,
+    (t1, t2): (f64, f64),
     dt_max: f64,
 ) -> Option<ConstantStage> {
-    let (a, b) = (drive.op(1, t1), drive.op(1, t2));
+    let (a, b) = (drive.op(k, t1), drive.op(k, t2));
     if a.ax != 0.0 || (a.v - b.v).abs() > 1e-12 * a.v.abs().max(1.0) {
         return None;
     }
     let excitation = drive.excitation();
-    let omega = excitation.angle(t1, &drive.kinematics(1, t1)).1;
-    let omega2 = excitation.angle(t2, &drive.kinematics(1, t2)).1;
+    let omega = excitation.angle(t1, &drive.kinematics(k, t1)).1;
+    let omega2 = excitation.angle(t2, &drive.kinematics(k, t2)).1;
     if (omega - omega2).abs() > 1e-12 * omega.abs().max(1.0) {
         return None;
     }
@@ -43,15 +44,15 @@ pub fn constant_stage_of(
     if drift > MAX_DRIFT {
         return None;
     }
-    let mid = drive.op(1, 0.5 * (t1 + t2));
+    let mid = drive.op(k, 0.5 * (t1 + t2));
     if drift <= 1e-12 {
         ConstantStage::blocks(cat, &mid, excs, omega, t1, t2, dt_max)
     } else {
         ConstantStage::drifting(
             cat,
             &mid,
-            |t| drive.op(1, t).c2,
-            drive.c2_rate_at(1, t1),
+            |t| drive.op(k, t).c2,
+            drive.c2_rate_at(k, t1),
             excs,
             omega,
             (t1, t2),

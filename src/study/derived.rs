@@ -78,8 +78,6 @@ pub struct Derived {
     pub static_tensions: Vec<StaticRow>,
 }
 
-const STAGES: [&str; 3] = ["acceleration", "constant speed", "deceleration"];
-
 /// The payloads worth showing: range ends, full payload and analysis loads.
 pub fn reference_loads(study: &Study) -> Vec<f64> {
     let mut loads = vec![study.payload_range.0, study.full_payload, study.payload_range.1];
@@ -91,7 +89,6 @@ pub fn reference_loads(study: &Study) -> Vec<f64> {
 
 /// Compute the derived quantities.
 pub fn derive(study: &Study) -> Derived {
-    let b = study.profile.boundaries();
     let mut stages = Vec::new();
     let mut statics = Vec::new();
     for payload in reference_loads(study) {
@@ -102,16 +99,16 @@ pub fn derive(study: &Study) -> Derived {
                 orders: vec![],
             },
         );
-        for (k, name) in STAGES.iter().enumerate() {
-            if b[k + 1] <= b[k] {
+        for (k, stage) in study.profile.stages().iter().enumerate() {
+            if stage.end <= stage.start {
                 continue;
             }
-            let ends = [b[k], b[k + 1]];
+            let ends = [stage.start, stage.end];
             let at = |f: &dyn Fn(f64) -> f64| (f(ends[0]), f(ends[1]));
             let rope = at(&|t| study.ropes.top_tension(payload, &study.profile.in_stage(k, t)) / 1e3);
             stages.push(StageRow {
                 payload_kg: payload,
-                stage: name,
+                stage: stage.kind.noun(),
                 time_s: (ends[0], ends[1]),
                 catenary_tension_kn: at(&|t| drive.catenary_tension(k, t) / 1e3),
                 wave_speed_m_per_s: at(&|t| (drive.catenary_tension(k, t) / study.ropes.rho).sqrt()),
@@ -135,12 +132,12 @@ pub fn derive(study: &Study) -> Derived {
             amplitude_mm: o.amplitude * 1e3,
             frequency_rad_per_s: crate::model::excitation::order_angular_frequency(
                 o.m,
-                study.profile.max_speed,
+                study.profile.max_speed(),
                 study.sheave_radius,
             ),
             frequency_hz: crate::model::excitation::order_frequency_hz(
                 o.m,
-                study.profile.max_speed,
+                study.profile.max_speed(),
                 study.sheave_radius,
             ),
         })

@@ -83,7 +83,7 @@ pub fn with_design(text: &str, study: &Study, d: &Change, header: &[String]) -> 
         .map_err(|why| invalid("catenary.length_m", why))?;
         shift_distribution(&mut doc, "catenary_length_m", dl);
     }
-    let dv = d.max_speed_m_per_s - study.profile.max_speed;
+    let dv = d.max_speed_m_per_s - study.profile.max_speed();
     if dv.abs() > 1e-9 {
         let p = study
             .profile
@@ -93,11 +93,11 @@ pub fn with_design(text: &str, study: &Study, d: &Change, header: &[String]) -> 
             &mut doc,
             "cycle",
             "max_speed_m_per_s",
-            value(p.max_speed),
+            value(p.max_speed()),
             &format!(
                 "recommended: {:.3} m/s (was {})",
-                p.max_speed,
-                crate::output::num(study.profile.max_speed)
+                p.max_speed(),
+                crate::output::num(study.profile.max_speed())
             ),
         )
         .map_err(|why| invalid("cycle.max_speed_m_per_s", why))?;
@@ -108,7 +108,7 @@ pub fn with_design(text: &str, study: &Study, d: &Change, header: &[String]) -> 
             .and_then(Item::as_table_like)
             .is_some_and(|t| t.contains_key("travel_m"));
         if !from_travel {
-            let durations: toml_edit::Array = p.durations.iter().copied().collect();
+            let durations: toml_edit::Array = p.durations().iter().copied().collect();
             set(
                 &mut doc,
                 "cycle",
@@ -143,7 +143,7 @@ pub fn with_design(text: &str, study: &Study, d: &Change, header: &[String]) -> 
     let expected_mass = study.ropes.conveyance_mass + d.added_preload_kg;
     if !(same(back.ropes.conveyance_mass, expected_mass)
         && same(back.catenary_length, d.catenary_length_m)
-        && same(back.profile.max_speed, d.max_speed_m_per_s))
+        && same(back.profile.max_speed(), d.max_speed_m_per_s))
     {
         return Err(invalid(
             "(recommended design)",
@@ -153,7 +153,7 @@ pub fn with_design(text: &str, study: &Study, d: &Change, header: &[String]) -> 
                 d.max_speed_m_per_s,
                 back.ropes.conveyance_mass,
                 back.catenary_length,
-                back.profile.max_speed
+                back.profile.max_speed()
             ),
         ));
     }
@@ -240,7 +240,7 @@ mod tests {
         assert_eq!(back.name, "p16-reproduction-recommended");
         assert!((back.ropes.conveyance_mass - (study.ropes.conveyance_mass + 500.0)).abs() < 1e-9);
         assert!((back.catenary_length - 42.5).abs() < 1e-12);
-        assert!((back.profile.max_speed - 9.0).abs() < 1e-12);
+        assert!((back.profile.max_speed() - 9.0).abs() < 1e-12);
         assert!((back.profile.travel() - study.profile.travel()).abs() < 1e-3);
         // Comments of untouched lines survive; the uncertainty range moves with the length.
         assert!(out.contains("P16 reproduction reading"));
@@ -280,7 +280,7 @@ mod tests {
         let back = crate::study::parse(&out, &path).unwrap();
         let (lo, hi) = length_bounds(&back);
         assert!((lo - 41.12).abs() < 1e-9 && (hi - 43.12).abs() < 1e-9, "{lo} {hi}");
-        assert!((back.profile.max_speed - 8.5).abs() < 1e-12);
+        assert!((back.profile.max_speed() - 8.5).abs() < 1e-12);
         assert!((back.profile.stage_acceleration(0) - study.profile.stage_acceleration(0)).abs() < 1e-12);
         assert!((back.profile.travel() - study.profile.travel()).abs() < 1e-6);
     }

@@ -555,7 +555,7 @@ impl Study {
     /// The highest excitation frequency at constant speed, max order × v/R [Hz].
     pub fn top_excitation_frequency(&self) -> f64 {
         let top = self.active_orders().iter().map(|o| o.m).max().unwrap_or(1);
-        crate::model::excitation::order_frequency_hz(top, self.profile.max_speed, self.sheave_radius)
+        crate::model::excitation::order_frequency_hz(top, self.profile.max_speed(), self.sheave_radius)
     }
 }
 

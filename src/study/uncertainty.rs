@@ -82,7 +82,7 @@ impl Parameter {
             Parameter::AxialStiffness => study.axial_stiffness,
             Parameter::CatenaryLength => study.catenary_length,
             Parameter::SheaveDiameter => 2.0 * study.sheave_radius,
-            Parameter::MaxSpeed => study.profile.max_speed,
+            Parameter::MaxSpeed => study.profile.max_speed(),
             Parameter::DampingRatio => study.damping_ratio,
         }
     }

@@ -8,6 +8,7 @@
 use crate::model::catenary::stiff_string_frequency;
 use crate::model::drive::{Case, Drive};
 use crate::model::excitation::order_frequency_hz;
+use crate::model::motion::StageKind;
 use crate::study::Study;
 use std::f64::consts::PI;
 
@@ -110,9 +111,12 @@ pub fn map(study: &Study) -> ResonanceMap {
     let spec = &study.sweep;
     let loads = spec.loads.clone();
     let l = study.catenary_length;
-    let v = study.profile.max_speed;
+    let v = study.profile.max_speed();
     let r = study.sheave_radius;
     let b = study.profile.boundaries();
+    // The stages in which the sheave turns: a standing time excites nothing.
+    let stages = study.profile.stages();
+    let moving = (0..stages.len()).filter(|&k| stages[k].kind != StageKind::Standing);
     // b = EI/ρ: the natural frequencies of eq. (66) (eq. (21) without it).
     let bend = study.high_order_terms().bending;
     let f_n = |n: u32, c2: f64, v: f64| stiff_string_frequency(n, c2, v, l, bend);
@@ -129,7 +133,8 @@ pub fn map(study: &Study) -> ResonanceMap {
                     orders: vec![],
                 },
             );
-            let f: Vec<f64> = (0..3)
+            let f: Vec<f64> = moving
+                .clone()
                 .flat_map(|k| [b[k], b[k + 1]].map(|t| drive.f_n(n, k, t)))
                 .collect();
             lo.push(f.iter().copied().fold(f64::INFINITY, f64::min));

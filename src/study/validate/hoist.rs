@@ -356,7 +356,7 @@ fn profile(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64
                     );
                 }
             }
-            Ok(Profile { max_speed, durations })
+            Ok(Profile::trapezoid(max_speed, durations))
         }
         (None, Some(travel)) => {
             let travel = c.positive("cycle.travel_m", travel)?;

@@ -12,6 +12,7 @@ mod sweep;
 use super::file::StudyFile;
 use super::{Study, StudyData};
 use crate::error::{Error, Result};
+use crate::model::motion::StageKind;
 use std::path::Path;
 
 /// Checks of single values; a failure names the study file, the field,
@@ -164,7 +165,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         payload_range,
         full_payload,
         &orders,
-        profile.max_speed,
+        profile.max_speed(),
         sheave_radius,
     )?;
 
@@ -461,9 +462,14 @@ pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
             key,
             value,
             format!(
-                "the cycle lasts {t:.0} s at v_max = {} m/s (stages {} s); at most {MAX_CYCLE_S} s (every case integrates the whole cycle)",
-                s.profile.max_speed,
-                list(&s.profile.durations)
+                "the cycle lasts {t:.0} s at v_max = {} m/s (stages {} s{}); at most {MAX_CYCLE_S} s (every case integrates the whole cycle)",
+                s.profile.max_speed(),
+                list(&s.profile.durations()),
+                if s.profile.dwell() > 0.0 {
+                    format!(", then {} s standing", crate::output::num(s.profile.dwell()))
+                } else {
+                    String::new()
+                }
             ),
         );
     }
@@ -472,12 +478,19 @@ pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
     check_loads(s, &loads)
 }
 
-/// The study-file key that sets stage `k` (0, 1, 2) of the cycle, and its
-/// value: the stage durations, or with the travel form the acceleration,
-/// the travel or the deceleration.
+/// The study-file key that sets stage `k` of the cycle, and its value: the
+/// stage durations, or with the travel form the acceleration, the travel
+/// or the deceleration; the standing time for the standing stage.
 fn cycle_key(s: &Study, k: usize) -> (&'static str, String) {
+    if s.profile
+        .stages()
+        .get(k)
+        .is_some_and(|st| st.kind == StageKind::Standing)
+    {
+        return ("cycle.dwell_s", crate::output::num(s.profile.dwell()));
+    }
     if !s.cycle_from_travel {
-        return ("cycle.stage_durations_s", list(&s.profile.durations));
+        return ("cycle.stage_durations_s", list(&s.profile.durations()));
     }
     let a = s.profile.stage_acceleration(k.min(2)).abs();
     match k {
@@ -496,7 +509,7 @@ pub(super) fn check_loads(s: &Study, loads: &[f64]) -> Result<()> {
     let samples = 200;
     let mut worst_ratio: f64 = 0.0;
     let mut worst_c = f64::INFINITY;
-    for k in 0..3 {
+    for k in 0..s.profile.stages().len() {
         for j in 0..=samples {
             let t = b[k] + (b[k + 1] - b[k]) * j as f64 / samples as f64;
             let kin = s.profile.in_stage(k, t);
@@ -528,7 +541,7 @@ pub(super) fn check_loads(s: &Study, loads: &[f64]) -> Result<()> {
     if worst_ratio >= 1.0 {
         return c.fail(
             "cycle.max_speed_m_per_s",
-            s.profile.max_speed,
+            s.profile.max_speed(),
             format!(
                 "must stay below the catenary transverse wave speed c = √(T_c/ρ) = {worst_c:.2} m/s (lightest payload {lightest} kg); at or above it the moving string is divergence-unstable"
             ),
