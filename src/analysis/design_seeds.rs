@@ -48,14 +48,16 @@ pub struct Seed {
     pub at: Vec<f64>,
 }
 
-/// An instant of the cycle: (stage index k, boundary index, name).
-type Instant = (usize, usize, &'static str);
+/// An instant of the cycle: the stage relative to the top-speed stage
+/// (−1 the one before, 0 itself, +1 the one after), whether at the
+/// top-speed stage's end (else its start), and the name.
+type Instant = (isize, bool, &'static str);
 
 /// The three instants of the cycle at which a crossing meets a stage's edge.
 const INSTANTS: [Instant; 3] = [
-    (0, 1, "end of acceleration"),
-    (1, 1, "constant speed"),
-    (2, 2, "start of deceleration"),
+    (-1, false, "end of acceleration"),
+    (0, false, "constant speed"),
+    (1, true, "start of deceleration"),
 ];
 
 /// f₁,exc/f₁ at the design `x` [-], the wobble's first order over the
@@ -73,8 +75,16 @@ fn base_ratio(ds: &Study, space: &Space, x: &[f64], load: f64, at: &Instant) -> 
             orders: vec![],
         },
     );
-    let &(k, b, _) = at;
-    let t = st.profile.boundaries()[b];
+    let &(offset, at_end, _) = at;
+    let top = st.profile.top_speed_stage();
+    let k = top
+        .checked_add_signed(offset)
+        .filter(|&k| k < st.profile.stages().len())?;
+    let t = if at_end {
+        st.profile.stage(top).end
+    } else {
+        st.profile.stage(top).start
+    };
     let f_1 = drive.f1(k, t);
     let f = order_frequency_hz(1, st.profile.max_speed(), st.sheave_radius);
     let stiffening = (1..=MODES)

@@ -377,7 +377,8 @@ fn time_grid(study: &Study, n: usize) -> Vec<(usize, f64)> {
         .collect()
 }
 
-/// Tail length, vertical length, speed and acceleration over the cycle (P16 Fig. 4).
+/// Tail length, vertical length, speed and acceleration over the cycle (P16
+/// Fig. 4), and the jerk of a jerk-limited profile.
 pub fn motion_profile(study: &Study) -> Figure {
     let grid = time_grid(study, 200);
     let p = &study.profile;
@@ -397,7 +398,7 @@ pub fn motion_profile(study: &Study) -> Figure {
         series: s,
         ..Panel::default()
     };
-    Figure {
+    let mut figure = Figure {
         panels: vec![
             panel(
                 &format!("{}: motion profile ({})", study.name, r.direction.name()),
@@ -418,7 +419,16 @@ pub fn motion_profile(study: &Study) -> Figure {
         ],
         width: W,
         height: 1100,
+    };
+    if p.has_jerk() {
+        figure.panels.push(panel(
+            "hoisting jerk (jerk-limited profile, eq. (3b))",
+            "jerk [m/s³]",
+            series(&|k, _| p.stage(k).jerk),
+        ));
+        figure.height = 1375;
     }
+    figure
 }
 
 /// Sheave-end excitation of each order over the cycle (P16 Fig. 5).

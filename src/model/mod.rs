@@ -32,6 +32,7 @@ pub mod modal;
 pub mod motion;
 pub mod quadrature;
 pub mod runout;
+pub mod scurve;
 pub(crate) mod sine_field;
 pub mod span;
 pub mod tension;

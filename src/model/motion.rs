@@ -1,7 +1,8 @@
-//! Hoisting-cycle kinematics (docs/model.md §3, eqs. (1)–(3), (3a)): a
-//! profile is a list of stages of constant acceleration — the three-stage
-//! trapezoid of P16 Fig. 4, followed by a standing time at rest when the
-//! study asks for one — and every model reads the cycle stage by stage.
+//! Hoisting-cycle kinematics (docs/model.md §3, eqs. (1)–(3b)): a profile
+//! is a list of stages of constant jerk — the three-stage trapezoid of P16
+//! Fig. 4 (jerk 0) or a jerk-limited profile with creep stages
+//! ([`super::scurve`]), followed by a standing time at rest when the study
+//! asks for one — and every model reads the cycle stage by stage.
 //!
 //! Symbols: `v` hoisting speed v_h [m/s] (always ≥ 0: the magnitude along
 //! the direction of travel), `a` its rate a_h [m/s²], `s` travel [m],
@@ -18,13 +19,22 @@ pub struct Kinematics {
     pub a: f64,
 }
 
+use super::scurve::{SCurve, SCurveError};
+
+/// Interior instants of a stage with a jerk at which [`Profile::stage_ends`]
+/// also samples the kinematics.
+pub const JERK_STAGE_SAMPLES: usize = 15;
+
 /// What a stage of the cycle does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StageKind {
     /// Speeding up from rest (a > 0).
     Accelerating,
-    /// Travelling at a constant speed v > 0 (a = 0).
+    /// Travelling at the top speed v_max (a = 0).
     ConstantSpeed,
+    /// Travelling at a creep speed below v_max (a = 0): out of the loading
+    /// pocket or into the tipping position.
+    Creep,
     /// Slowing down to rest (a < 0).
     Decelerating,
     /// At rest after the travel (v = a = 0): the sheave stands still and
@@ -38,6 +48,7 @@ impl StageKind {
         match self {
             StageKind::Accelerating => "accelerating",
             StageKind::ConstantSpeed => "constant-speed",
+            StageKind::Creep => "creep",
             StageKind::Decelerating => "decelerating",
             StageKind::Standing => "standing",
         }
@@ -48,13 +59,15 @@ impl StageKind {
         match self {
             StageKind::Accelerating => "acceleration",
             StageKind::ConstantSpeed => "constant speed",
+            StageKind::Creep => "creep",
             StageKind::Decelerating => "deceleration",
             StageKind::Standing => "standing",
         }
     }
 }
 
-/// One stage of constant acceleration a over [start, end].
+/// One stage of constant jerk j over [start, end] (j = 0: constant
+/// acceleration).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stage {
     /// What the stage does.
@@ -67,8 +80,10 @@ pub struct Stage {
     pub s0: f64,
     /// Speed at the start [m/s].
     pub v0: f64,
-    /// Acceleration within the stage [m/s²].
+    /// Acceleration at the start [m/s²] (throughout when j = 0).
     pub a: f64,
+    /// Jerk j within the stage [m/s³].
+    pub jerk: f64,
 }
 
 impl Stage {
@@ -80,29 +95,56 @@ impl Stage {
     /// Kinematics at time t by this stage's formula (also outside it).
     pub fn at(&self, t: f64) -> Kinematics {
         let tau = t - self.start;
+        if self.jerk == 0.0 {
+            return Kinematics {
+                s: self.s0 + self.v0 * tau + 0.5 * self.a * tau * tau,
+                v: self.v0 + self.a * tau,
+                a: self.a,
+            };
+        }
+        let j = self.jerk;
         Kinematics {
-            s: self.s0 + self.v0 * tau + 0.5 * self.a * tau * tau,
-            v: self.v0 + self.a * tau,
-            a: self.a,
+            s: self.s0 + tau * (self.v0 + tau * (0.5 * self.a + tau * j / 6.0)),
+            v: self.v0 + tau * (self.a + 0.5 * j * tau),
+            a: self.a + j * tau,
         }
     }
 
     /// Whether the operating point is constant in time but for the travel
-    /// (a = 0: constant speed or standing), the stages the exact
+    /// (a = j = 0: top speed, creep or standing), the stages the exact
     /// propagator of eq. (33) can take.
     pub fn is_steady(&self) -> bool {
-        self.a == 0.0
+        self.a == 0.0 && self.jerk == 0.0
+    }
+
+    /// Whether the acceleration is constant (j = 0), the stages the Magnus
+    /// propagator of eq. (33e) can take.
+    pub fn has_constant_acceleration(&self) -> bool {
+        self.jerk == 0.0
     }
 }
 
-/// A hoisting cycle: the three-stage trapezoid (constant acceleration from
-/// rest, constant speed, constant deceleration to rest, eq. (1)) and an
-/// optional standing time at rest after it (eq. (3a)). Built by
-/// [`Profile::trapezoid`]; its stages are read by index k.
+/// How the speed follows the travel.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// The three-stage trapezoid of eq. (1): durations [s] of acceleration,
+    /// constant speed and deceleration.
+    Trapezoid {
+        /// t_a, t_v, t_d [s].
+        durations: [f64; 3],
+    },
+    /// A jerk-limited profile with optional creep stages (eq. (3b)).
+    SCurve(SCurve),
+}
+
+/// A hoisting cycle: the travel (the three-stage trapezoid of eq. (1) or a
+/// jerk-limited profile, eq. (3b)) and an optional standing time at rest
+/// after it (eq. (3a)). Built by [`Profile::trapezoid`] or
+/// [`Profile::s_curve`]; its stages are read by index k.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Profile {
     max_speed: f64,
-    durations: [f64; 3],
+    shape: Shape,
     dwell: f64,
     stages: Vec<Stage>,
 }
@@ -121,6 +163,7 @@ impl Profile {
             s0,
             v0,
             a,
+            jerk: 0.0,
         };
         let stages = vec![
             stage(StageKind::Accelerating, 0.0, d1, 0.0, 0.0, v / d1),
@@ -136,10 +179,30 @@ impl Profile {
         ];
         Profile {
             max_speed,
-            durations,
+            shape: Shape::Trapezoid { durations },
             dwell: 0.0,
             stages,
         }
+    }
+
+    /// The jerk-limited profile of `spec` (eq. (3b)), with no standing time.
+    pub fn s_curve(spec: SCurve) -> Result<Profile, SCurveError> {
+        Ok(Profile {
+            max_speed: spec.max_speed,
+            stages: spec.stages()?,
+            shape: Shape::SCurve(spec),
+            dwell: 0.0,
+        })
+    }
+
+    /// How the speed follows the travel.
+    pub fn shape(&self) -> &Shape {
+        &self.shape
+    }
+
+    /// Whether any stage has a jerk (a jerk-limited profile).
+    pub fn has_jerk(&self) -> bool {
+        self.stages.iter().any(|s| s.jerk != 0.0)
     }
 
     /// The same travel followed by `dwell` t_w [s] at rest at its end
@@ -156,6 +219,7 @@ impl Profile {
                 s0: self.travel(),
                 v0: 0.0,
                 a: 0.0,
+                jerk: 0.0,
             });
         }
         self
@@ -166,10 +230,26 @@ impl Profile {
         self.max_speed
     }
 
-    /// The trapezoid's stage durations [s]: acceleration, constant speed,
-    /// deceleration.
+    /// The durations of the three phases of the travel [s]: speeding up (to
+    /// the top-speed stage), at top speed, slowing down (to rest); for the
+    /// trapezoid its stage durations t_a, t_v, t_d.
     pub fn durations(&self) -> [f64; 3] {
-        self.durations
+        match &self.shape {
+            Shape::Trapezoid { durations } => *durations,
+            Shape::SCurve(_) => {
+                let top = self.stage(self.top_speed_stage());
+                [top.start, top.duration(), self.motion_end() - top.end]
+            }
+        }
+    }
+
+    /// The acceleration and deceleration a, d [m/s²] (both > 0): the
+    /// trapezoid's, or the jerk-limited profile's limits.
+    pub fn accelerations(&self) -> (f64, f64) {
+        match &self.shape {
+            Shape::Trapezoid { .. } => (self.stages[0].a, -self.stages[2].a),
+            Shape::SCurve(s) => (s.acceleration, s.deceleration),
+        }
     }
 
     /// The standing time after the travel, t_w [s] (0: none).
@@ -194,12 +274,20 @@ impl Profile {
 
     /// Total time of the cycle, standing time included [s].
     pub fn duration(&self) -> f64 {
-        self.durations.iter().sum::<f64>() + self.dwell
+        self.motion_end() + self.dwell
     }
 
     /// The end of the travel t₃ [s] (the conveyance is at rest from here).
     pub fn motion_end(&self) -> f64 {
-        self.durations.iter().sum()
+        match &self.shape {
+            Shape::Trapezoid { durations } => durations.iter().sum(),
+            Shape::SCurve(_) => self
+                .stages
+                .iter()
+                .rev()
+                .find(|s| s.kind != StageKind::Standing)
+                .map_or(0.0, |s| s.end),
+        }
     }
 
     /// Acceleration of stage k [m/s²] (trapezoid: +v/t₁, 0, −v/t₃).
@@ -208,7 +296,7 @@ impl Profile {
     }
 
     /// The stage of constant top speed v_max (the trapezoid's middle one,
-    /// possibly of no duration).
+    /// possibly of no duration; never a creep stage).
     pub fn top_speed_stage(&self) -> usize {
         self.stages
             .iter()
@@ -218,9 +306,14 @@ impl Profile {
 
     /// Total travel of the cycle [m].
     pub fn travel(&self) -> f64 {
-        let v = self.max_speed;
-        let [d1, d2, d3] = self.durations;
-        0.5 * v * d1 + v * d2 + 0.5 * v * d3
+        match &self.shape {
+            Shape::Trapezoid { durations } => {
+                let v = self.max_speed;
+                let [d1, d2, d3] = *durations;
+                0.5 * v * d1 + v * d2 + 0.5 * v * d3
+            }
+            Shape::SCurve(s) => s.travel,
+        }
     }
 
     /// Kinematics at time t evaluated with the formula of stage k, so that a
@@ -241,20 +334,47 @@ impl Profile {
     }
 
     /// The kinematics at both ends of each stage, each evaluated with its
-    /// own stage's formula: where quantities linear in the travel within a
-    /// stage, such as the tensions of docs/model.md eq. (6), take their
-    /// extremes over the cycle.
+    /// own stage's formula: where quantities linear in the travel and the
+    /// acceleration within a stage of constant acceleration, such as the
+    /// tensions of docs/model.md eq. (6), take their extremes over the
+    /// cycle. A stage with a jerk adds [`JERK_STAGE_SAMPLES`] interior
+    /// instants (there the travel is cubic in t, so an extreme can lie
+    /// inside).
     pub fn stage_ends(&self) -> Vec<Kinematics> {
-        self.stages.iter().flat_map(|s| [s.at(s.start), s.at(s.end)]).collect()
+        self.stages
+            .iter()
+            .flat_map(|s| {
+                let inner = if s.jerk == 0.0 { 0 } else { JERK_STAGE_SAMPLES };
+                let mut at = vec![s.at(s.start)];
+                at.extend((1..=inner).map(|i| s.at(s.start + s.duration() * i as f64 / (inner + 1) as f64)));
+                at.push(s.at(s.end));
+                at
+            })
+            .collect()
     }
 
-    /// The same travel, stage accelerations and standing time at another
-    /// maximum speed v [m/s] (a design variable: the cycle time follows
-    /// from the travel). None if the travel is too short to reach v (no
-    /// constant-speed stage would remain).
+    /// The same travel, accelerations (jerks and creep stages) and standing
+    /// time at another maximum speed v [m/s] (a design variable: the cycle
+    /// time follows from the travel). None if the travel is too short to
+    /// reach v (no constant-speed stage would remain) or v is not above the
+    /// creep speed.
     pub fn with_max_speed(&self, v: f64) -> Option<Profile> {
-        let (a1, a3) = (self.stage_acceleration(0), -self.stage_acceleration(2));
-        Profile::from_travel(self.travel(), v, a1, a3).map(|p| p.with_dwell(self.dwell))
+        let travel = match &self.shape {
+            Shape::Trapezoid { .. } => {
+                let (a1, a3) = self.accelerations();
+                Profile::from_travel(self.travel(), v, a1, a3)
+            }
+            Shape::SCurve(s) => (v > 0.0)
+                .then(|| {
+                    Profile::s_curve(SCurve {
+                        max_speed: v,
+                        ..s.clone()
+                    })
+                    .ok()
+                })
+                .flatten(),
+        };
+        travel.map(|p| p.with_dwell(self.dwell))
     }
 
     /// The trapezoid that covers `travel` s_end [m] at top speed `v` v_max

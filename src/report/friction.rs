@@ -322,6 +322,7 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
         },
         study.solver.rtol
     );
+    o.push_str(&super::standing_line(study));
     if let Some(s) = &run.sweep {
         o.push_str(&super::sweep::robustness(study, s));
         o.push_str(&super::sweep::markdown(study, s));

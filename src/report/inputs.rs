@@ -1,6 +1,7 @@
 //! The resolved inputs of a study as a table (every report, `hoist check`)
 //! and the text of `hoist check`.
 
+use crate::model::motion::Shape;
 use crate::output::num;
 use crate::study::{Study, derived};
 use std::fmt::Write;
@@ -117,7 +118,7 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
             }
         })
         .collect();
-    vec![
+    let mut rows = vec![
         ("conveyance self-mass M_c".into(), format!("{} kg", r.conveyance_mass)),
         ("full payload".into(), format!("{} kg", num(s.full_payload))),
         (
@@ -138,11 +139,17 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
         ),
         ("direction".into(), r.direction.name().into()),
         ("maximum speed".into(), format!("{} m/s", s.profile.max_speed())),
-        ("stage durations".into(), {
-            // Derived durations (from the travel) to 0.1 ms.
-            let t = |k: usize| num((s.profile.durations()[k] * 1e4).round() / 1e4);
-            format!("{} / {} / {} s", t(0), t(1), t(2))
-        }),
+        (
+            match s.profile.shape() {
+                Shape::Trapezoid { .. } => "stage durations".into(),
+                Shape::SCurve(_) => "speeding up / top speed / slowing down".into(),
+            },
+            {
+                // Derived durations (from the travel) to 0.1 ms.
+                let t = |k: usize| num((s.profile.durations()[k] * 1e4).round() / 1e4);
+                format!("{} / {} / {} s", t(0), t(1), t(2))
+            },
+        ),
         (
             "travel s_end".into(),
             format!("{} m", num((s.profile.travel() * 1e3).round() / 1e3)),
@@ -151,10 +158,41 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
             "acceleration / deceleration".into(),
             format!(
                 "{} / {} m/s²",
-                num((s.profile.stage_acceleration(0) * 1e4).round() / 1e4),
-                num((-s.profile.stage_acceleration(2) * 1e4).round() / 1e4)
+                num((s.profile.accelerations().0 * 1e4).round() / 1e4),
+                num((s.profile.accelerations().1 * 1e4).round() / 1e4)
             ),
         ),
+    ];
+    if let Shape::SCurve(c) = s.profile.shape() {
+        rows.push((
+            "speed profile".into(),
+            format!(
+                "jerk-limited (eq. (3b)): jerks {} m/s³ (start and end of a speed-up, of a slow-down); {}; {} stages",
+                c.jerks.map(num).join(" / "),
+                if c.has_creep() {
+                    format!(
+                        "creep at {} m/s over {} m at the start and {} m at the end",
+                        num(c.creep_speed),
+                        num(c.creep_distances[0]),
+                        num(c.creep_distances[1])
+                    )
+                } else {
+                    "no creep stages".to_string()
+                },
+                s.profile.stages().len()
+            ),
+        ));
+    }
+    if s.profile.dwell() > 0.0 {
+        rows.push((
+            "standing time after the travel t_w".into(),
+            format!(
+                "{} s (the sheave at rest, the ropes vibrating freely; judged with the travel, eq. (3a))",
+                num(s.profile.dwell())
+            ),
+        ));
+    }
+    rows.extend([
         (
             "initial vertical / tail rope length".into(),
             format!("{} / {} m", r.vertical_length0, r.tail_length0),
@@ -205,7 +243,8 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
                 format!("{} per load, seed {}", s.sweep.phase_samples, s.sweep.phase_seed)
             },
         ),
-    ]
+    ]);
+    rows
 }
 
 /// The models, the integrator, the criteria, the analysis loads and the

@@ -161,6 +161,20 @@ pub fn inputs_section(study: &Study) -> String {
     o
 }
 
+/// The "Model and limitations" line on a standing time after the travel
+/// (docs/model.md eq. (3a)); empty without one.
+pub fn standing_line(study: &Study) -> String {
+    let t_w = study.profile.dwell();
+    if t_w == 0.0 {
+        return String::new();
+    }
+    format!(
+        "- Standing time: after the travel ends at t₃ = {} s the conveyance stands for t_w = {} s at its end position, the sheave at rest (eq. (3a)); the ropes vibrate freely from their state at the stop, at the static tensions of that position. Every maximum in this report is over the travel and the standing time together.\n",
+        crate::output::num((study.profile.motion_end() * 1e4).round() / 1e4),
+        crate::output::num(t_w)
+    )
+}
+
 /// The equation number of a catenary tension law in docs/model.md.
 pub fn tension_law_equation(law: TensionLaw) -> &'static str {
     match law {

@@ -581,6 +581,7 @@ fn model_section(study: &Study, run: &WinderRun) -> String {
         },
         study.solver.rtol
     );
+    o.push_str(&super::standing_line(study));
     o
 }
 

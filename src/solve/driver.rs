@@ -2,10 +2,13 @@
 //! one driver behind the friction-hoist catenary ([`super::cycle`]) and the
 //! span models ([`super::span_cycle`]).
 //!
-//! Every stage starts a fresh adaptive integration (the forcing is
-//! discontinuous at t₁ and t₂); with the papers' phase law the interior
-//! velocity is kept continuous across the jump of ė (eq. (22)); a stage the
-//! model can solve exactly (eq. (33)) is propagated instead of stepped. The
+//! Every stage starts a fresh adaptive integration (the forcing or its
+//! derivatives are discontinuous at the stage boundaries); with the papers'
+//! phase law the interior velocity is kept continuous across the jump of ė
+//! (eq. (22)); a steady stage the model can solve exactly (eq. (33)) is
+//! propagated instead of stepped, and so is a stage of constant
+//! acceleration with the Magnus option (eq. (33e)); a stage with a jerk is
+//! always stepped. The
 //! maximum |w(½, t)| is taken over the quintic Hermite interpolant of every
 //! accepted step (eq. (33b)) — the septic of every exact interval when the
 //! model gives the midpoint's jerks (eq. (33d)) — and the history is
@@ -18,9 +21,9 @@ use crate::error::{Error, Result};
 use crate::model::excitation::{EndMotion, PhaseLaw};
 use crate::study::Study;
 
-/// What the driver needs of a model in a hoisting cycle. Stage `k` (0, 1,
-/// 2) selects the kinematic formula, so a boundary is approached from the
-/// stage being integrated.
+/// What the driver needs of a model in a hoisting cycle. Stage `k` (an
+/// index into the study's profile) selects the kinematic formula, so a
+/// boundary is approached from the stage being integrated.
 pub trait CycleModel {
     /// State dimension.
     fn dim(&self) -> usize;
@@ -337,12 +340,15 @@ pub fn drive<M: CycleModel, O: Observer<M>>(
                 .exact_constant_speed
                 .then(|| model.exact_stage(k, b[k], b[k + 1], dt_exact))
                 .flatten()
-        } else {
+        } else if stage.has_constant_acceleration() {
             study
                 .solver
                 .magnus_accelerating_stages
                 .then(|| model.varying_stage(k, b[k], b[k + 1], dt_exact))
                 .flatten()
+        } else {
+            // A stage with a jerk is time-stepped.
+            None
         };
         if let Some(exact) = propagated {
             propagate(model, k, &exact, signals, &mut y, observer, &mut stats);

@@ -102,7 +102,13 @@ impl FamilyCache {
     /// Whether the accelerating and the decelerating stage's families have
     /// been built (and converged), in stage order.
     pub fn built(&self) -> Vec<bool> {
-        let steady = self.owner.study.profile.stages().iter().map(|s| s.is_steady());
+        let steady = self
+            .owner
+            .study
+            .profile
+            .stages()
+            .iter()
+            .map(|s| s.is_steady() || !s.has_constant_acceleration());
         self.stages
             .iter()
             .zip(steady)
@@ -148,7 +154,12 @@ pub(super) fn stage(
     dt_max: f64,
 ) -> Option<ConstantStage> {
     let owner = cache.owner.study.catenary_inputs();
-    if owner.profile.stages().get(k).is_none_or(|s| s.is_steady()) {
+    if owner
+        .profile
+        .stages()
+        .get(k)
+        .is_none_or(|s| s.is_steady() || !s.has_constant_acceleration())
+    {
         return None;
     }
     let (lo, hi) = cache.payloads;

@@ -206,13 +206,28 @@ pub struct ConveyanceSection {
     pub guide_damping_n_s_per_m: Option<f64>,
 }
 
-/// `[cycle]`: the trapezoidal speed profile of the hoisting cycle (docs/model.md eqs. (1)–(3)) and the
-/// initial rope lengths.
+/// `[cycle]`: the trapezoidal speed profile of the hoisting cycle (docs/model.md eqs. (1)–(3)), the standing
+/// time after it (eq. (3a)) and the initial rope lengths.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CycleSection {
     /// Direction of the analysed conveyance: `"lifting"` (default, l = l₀ − s) or `"lowering"` (l = l₀ + s).
     pub direction: Option<Direction>,
+    /// Speed profile: `"trapezoid"` (default: constant acceleration, speed and deceleration, docs/model.md eq. (1))
+    /// or `"s_curve"` (jerk-limited speed changes with optional creep stages, eq. (3b); needs `travel_m`,
+    /// `acceleration_m_per_s2` and `jerk_m_per_s3`).
+    pub profile: Option<ProfileKind>,
+    /// Jerk limits of an `"s_curve"` [m/s³], each > 0: one value for all, or four — at the start and the end of a
+    /// speed-up, at the start and the end of a slow-down.
+    pub jerk_m_per_s3: Option<OneOrMore>,
+    /// Creep speed v_c of an `"s_curve"` [m/s], 0 < v_c < v_max; required with a creep distance.
+    pub creep_speed_m_per_s: Option<f64>,
+    /// Distance travelled at the creep speed at the start of the travel (out of the loading pocket) [m], ≥ 0;
+    /// default 0 (no creep stage).
+    pub creep_start_m: Option<f64>,
+    /// Distance travelled at the creep speed at the end of the travel (into the tipping position) [m], ≥ 0;
+    /// default 0 (no creep stage).
+    pub creep_end_m: Option<f64>,
     /// Speed v_max of the constant-speed stage [m/s]; > 0 and below the catenary's transverse wave speed; required.
     pub max_speed_m_per_s: f64,
     /// Durations `[t₁, t₂, t₃]` of acceleration, constant speed and deceleration [s]: t₁ > 0, t₂ ≥ 0, t₃ > 0,
@@ -235,6 +250,30 @@ pub struct CycleSection {
     pub initial_tail_rope_length_m: Option<f64>,
     /// Shortest vertical rope length l_min the cycle may reach [m]; > 0, default 10.
     pub minimum_vertical_rope_length_m: Option<f64>,
+    /// Standing time t_w after the travel [s], ≥ 0, default 0: the conveyance stands at its end position with
+    /// the sheave at rest while the ropes keep vibrating, and every criterion judges that time too
+    /// (docs/model.md eq. (3a)). Not with `excitation.phase_law = "paper"`.
+    pub dwell_s: Option<f64>,
+}
+
+/// The speed profile of `[cycle]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProfileKind {
+    /// Constant acceleration, constant speed, constant deceleration (eq. (1)).
+    Trapezoid,
+    /// Jerk-limited speed changes with optional creep stages (eq. (3b)).
+    SCurve,
+}
+
+/// A number, or a list of numbers.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum OneOrMore {
+    /// One value for all.
+    One(f64),
+    /// One value each.
+    More(Vec<f64>),
 }
 
 /// `[catenary]`: the rope from the head sheave to the friction pulley (friction hoist) or the drum (drum winder).
@@ -333,7 +372,7 @@ pub struct SolverSection {
     pub atol_mm: Option<f64>,
     /// Interval of the written time history [s], > 0 and at most the cycle time; default 0.01.
     pub output_interval_s: Option<f64>,
-    /// How the constant-speed stage is solved; default `"exact"`.
+    /// How the constant-speed stage (and a standing time) is solved; default `"exact"`.
     pub constant_speed_stage: Option<ConstantSpeedStage>,
     /// How the accelerating and decelerating stages are solved; default `"time_stepping"`.
     pub accelerating_stages: Option<AcceleratingStages>,

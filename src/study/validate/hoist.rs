@@ -307,10 +307,138 @@ fn measured_factors(c: &Checker, raw: &StudyFile, head_ropes: u32) -> Result<Vec
     Ok(f.clone())
 }
 
+/// The cycle of `[cycle]` at top speed `max_speed` [m/s]: its travel (a
+/// trapezoid or a jerk-limited profile) and the standing time after it
+/// (docs/model.md eqs. (3a), (3b)).
+fn profile(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64) -> Result<Profile> {
+    use crate::study::file::ProfileKind;
+    let dwell = c.non_negative("cycle.dwell_s", cycle.dwell_s.unwrap_or(0.0))?;
+    let travel = match cycle.profile.unwrap_or(ProfileKind::Trapezoid) {
+        ProfileKind::Trapezoid => {
+            let s_curve_keys = [
+                ("cycle.jerk_m_per_s3", cycle.jerk_m_per_s3.is_some()),
+                ("cycle.creep_speed_m_per_s", cycle.creep_speed_m_per_s.is_some()),
+                ("cycle.creep_start_m", cycle.creep_start_m.is_some()),
+                ("cycle.creep_end_m", cycle.creep_end_m.is_some()),
+            ];
+            if let Some((key, _)) = s_curve_keys.iter().find(|(_, given)| *given) {
+                return c.fail(
+                    key,
+                    "(given)",
+                    "belongs to a jerk-limited profile: set cycle.profile = \"s_curve\" (with cycle.travel_m, cycle.acceleration_m_per_s2 and cycle.jerk_m_per_s3), or leave it out for the trapezoid",
+                );
+            }
+            trapezoid(c, cycle, max_speed)?
+        }
+        ProfileKind::SCurve => s_curve(c, cycle, max_speed)?,
+    };
+    Ok(travel.with_dwell(dwell))
+}
+
+/// The jerk-limited profile of `[cycle]` (docs/model.md eq. (3b)).
+fn s_curve(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64) -> Result<Profile> {
+    use crate::model::scurve::{SCurve, SCurveError};
+    use crate::study::file::OneOrMore;
+    let num = crate::output::num;
+    if let Some(d) = &cycle.stage_durations_s {
+        return c.fail(
+            "cycle.stage_durations_s",
+            list(d),
+            "does not describe a jerk-limited profile (cycle.profile = \"s_curve\"): give cycle.travel_m, cycle.acceleration_m_per_s2 (and cycle.deceleration_m_per_s2) and cycle.jerk_m_per_s3 instead",
+        );
+    }
+    let Some(travel) = cycle.travel_m else {
+        return c.fail(
+            "cycle.travel_m",
+            "(missing)",
+            "is required with cycle.profile = \"s_curve\": the jerk-limited profile follows from the travel, the speed, the accelerations and the jerks",
+        );
+    };
+    let travel = c.positive("cycle.travel_m", travel)?;
+    let Some(a) = cycle.acceleration_m_per_s2 else {
+        return c.fail(
+            "cycle.acceleration_m_per_s2",
+            "(missing)",
+            "is required with cycle.profile = \"s_curve\": the acceleration limit of every speed-up",
+        );
+    };
+    let a = c.positive("cycle.acceleration_m_per_s2", a)?;
+    let d = c.positive("cycle.deceleration_m_per_s2", cycle.deceleration_m_per_s2.unwrap_or(a))?;
+    let jerks = match &cycle.jerk_m_per_s3 {
+        None => {
+            return c.fail(
+                "cycle.jerk_m_per_s3",
+                "(missing)",
+                "is required with cycle.profile = \"s_curve\": one jerk limit in m/s³, or four (start and end of a speed-up, start and end of a slow-down)",
+            );
+        }
+        Some(OneOrMore::One(j)) => [c.positive("cycle.jerk_m_per_s3", *j)?; 4],
+        Some(OneOrMore::More(js)) if js.len() == 4 => {
+            let mut out = [0.0; 4];
+            for (k, (o, &j)) in out.iter_mut().zip(js).enumerate() {
+                *o = c.positive(&format!("cycle.jerk_m_per_s3[{k}]"), j)?;
+            }
+            out
+        }
+        Some(OneOrMore::More(js)) => {
+            return c.fail(
+                "cycle.jerk_m_per_s3",
+                list(js),
+                "must be one value or four: start and end of a speed-up, start and end of a slow-down [m/s³]",
+            );
+        }
+    };
+    let creep_distances = [
+        c.non_negative("cycle.creep_start_m", cycle.creep_start_m.unwrap_or(0.0))?,
+        c.non_negative("cycle.creep_end_m", cycle.creep_end_m.unwrap_or(0.0))?,
+    ];
+    let creep_speed = match cycle.creep_speed_m_per_s {
+        Some(v) => c.positive("cycle.creep_speed_m_per_s", v)?,
+        None if creep_distances.iter().any(|&x| x > 0.0) => {
+            return c.fail(
+                "cycle.creep_speed_m_per_s",
+                "(missing)",
+                "is required with a creep distance (cycle.creep_start_m or cycle.creep_end_m > 0)",
+            );
+        }
+        None => 0.0,
+    };
+    let spec = SCurve {
+        travel,
+        max_speed,
+        acceleration: a,
+        deceleration: d,
+        jerks,
+        creep_speed,
+        creep_distances,
+    };
+    Profile::s_curve(spec).or_else(|e| match e {
+        SCurveError::CreepSpeed => c.fail(
+            "cycle.creep_speed_m_per_s",
+            creep_speed,
+            format!(
+                "must lie between 0 and cycle.max_speed_m_per_s = {} m/s",
+                num(max_speed)
+            ),
+        ),
+        SCurveError::TooShort(needed) => c.fail(
+            "cycle.travel_m",
+            travel,
+            format!(
+                "is shorter than the {needed:.2} m the speed changes to {} m/s and back (at {} / {} m/s², jerks {} m/s³) and the creep stages need: lower cycle.max_speed_m_per_s, shorten the creep distances or raise the limits",
+                num(max_speed),
+                num(a),
+                num(d),
+                list(&jerks)
+            ),
+        ),
+    })
+}
+
 /// The trapezoid of `[cycle]` at top speed `max_speed` [m/s]: from the
 /// stage durations (the accelerations, if given, checked against them), or
 /// from the travel and the accelerations (docs/model.md eq. (3)).
-fn profile(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64) -> Result<Profile> {
+fn trapezoid(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64) -> Result<Profile> {
     let num = crate::output::num;
     match (&cycle.stage_durations_s, cycle.travel_m) {
         (Some(_), Some(travel)) => c.fail(

@@ -457,7 +457,11 @@ pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
     let t = s.profile.duration();
     if t > MAX_CYCLE_S {
         let c = &Checker { path: &s.source };
-        let (key, value) = cycle_key(s, 1);
+        let (key, value) = if s.profile.motion_end() <= MAX_CYCLE_S {
+            ("cycle.dwell_s", crate::output::num(s.profile.dwell()))
+        } else {
+            cycle_key(s, 1)
+        };
         return c.fail(
             key,
             value,
@@ -482,21 +486,18 @@ pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
 /// stage durations, or with the travel form the acceleration, the travel
 /// or the deceleration; the standing time for the standing stage.
 fn cycle_key(s: &Study, k: usize) -> (&'static str, String) {
-    if s.profile
-        .stages()
-        .get(k)
-        .is_some_and(|st| st.kind == StageKind::Standing)
-    {
+    let kind = s.profile.stages().get(k).map_or(StageKind::ConstantSpeed, |st| st.kind);
+    if kind == StageKind::Standing {
         return ("cycle.dwell_s", crate::output::num(s.profile.dwell()));
     }
     if !s.cycle_from_travel {
         return ("cycle.stage_durations_s", list(&s.profile.durations()));
     }
-    let a = s.profile.stage_acceleration(k.min(2)).abs();
-    match k {
-        0 => ("cycle.acceleration_m_per_s2", crate::output::num(a)),
-        1 => ("cycle.travel_m", crate::output::num(s.profile.travel())),
-        _ => ("cycle.deceleration_m_per_s2", crate::output::num(a)),
+    let (a, d) = s.profile.accelerations();
+    match kind {
+        StageKind::Accelerating => ("cycle.acceleration_m_per_s2", crate::output::num(a)),
+        StageKind::Decelerating => ("cycle.deceleration_m_per_s2", crate::output::num(d)),
+        _ => ("cycle.travel_m", crate::output::num(s.profile.travel())),
     }
 }
 

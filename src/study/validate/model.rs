@@ -23,6 +23,20 @@ pub(super) fn sensitivity_orders(c: &Checker, raw: &StudyFile) -> Result<u32> {
 /// trace (`[excitation]`).
 pub(super) fn excitation(c: &Checker, raw: &StudyFile) -> Result<(Vec<Order>, PhaseLaw, Option<Fit>)> {
     let phase_law = raw.excitation.phase_law.unwrap_or(PhaseLaw::RopeTravel);
+    if phase_law == PhaseLaw::Paper && raw.cycle.profile == Some(crate::study::file::ProfileKind::SCurve) {
+        return c.fail(
+            "excitation.phase_law",
+            "paper",
+            "cannot be used with cycle.profile = \"s_curve\": the papers' θ = v·t/R assumes a constant acceleration within each stage; use the default phase law \"rope_travel\" (θ = s/R)",
+        );
+    }
+    if let Some(dwell) = raw.cycle.dwell_s.filter(|&d| phase_law == PhaseLaw::Paper && d > 0.0) {
+        return c.fail(
+            "cycle.dwell_s",
+            dwell,
+            "cannot be used with excitation.phase_law = \"paper\": the papers' θ = v·t/R jumps to 0 when the conveyance stops; use the default phase law \"rope_travel\" (θ = s/R) for a standing time",
+        );
+    }
     let x = &raw.excitation;
     match (&x.amplitudes_mm, &x.runout_trace) {
         (Some(_), Some(t)) => c.fail(
