@@ -35,6 +35,7 @@ pub mod runout;
 pub mod scurve;
 pub(crate) mod sine_field;
 pub mod span;
+pub mod stage;
 pub mod tension;
 pub mod vertical;
 pub mod winder;

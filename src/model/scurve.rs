@@ -9,7 +9,7 @@
 //! of a speed-up, start and end of a slow-down), v_c the creep speed [m/s],
 //! s_c1 and s_c2 the creep distances at the start and the end [m].
 
-use super::motion::{Stage, StageKind};
+use super::stage::{Stage, StageKind};
 
 /// The inputs of a jerk-limited profile.
 #[derive(Debug, Clone, PartialEq)]
