@@ -65,7 +65,7 @@ fn friction_response_tends_to_the_trapezoids_as_the_jerk_grows() {
 /// rope and catenary).
 #[test]
 fn drum_winder_response_tends_to_the_trapezoids_as_the_jerk_grows() {
-    let base = small_winder_text(&[]);
+    let base = small_winder_text(&[("compare_phase_laws = true", "compare_phase_laws = false")]);
     let path = study_path("p19-winding-hoist.toml");
     let trapezoid = parse(&base, &path).unwrap();
     let case = Case {
@@ -123,6 +123,7 @@ fn creep_and_jerk_stages_by_propagator_and_by_time_stepping() {
     fast.push(("solver.accelerating_stages", Some("magnus".into())));
     let mut stepped = profile.clone();
     stepped.push(("solver.constant_speed_stage", Some("time_stepping".into())));
+    let steady_only = s_curve(&profile);
     let (fast, stepped) = (s_curve(&fast), s_curve(&stepped));
     let kinds: Vec<StageKind> = fast.profile.stages().iter().map(|s| s.kind).collect();
     assert_eq!(kinds.iter().filter(|k| **k == StageKind::Creep).count(), 2, "{kinds:?}");
@@ -136,7 +137,17 @@ fn creep_and_jerk_stages_by_propagator_and_by_time_stepping() {
     };
     let a = simulate_cycle(&fast, &case, true).unwrap();
     let b = simulate_cycle(&stepped, &case, true).unwrap();
-    assert!(a.stats.exact_intervals > 0 && b.stats.exact_intervals == 0);
+    let c = simulate_cycle(&steady_only, &case, false).unwrap();
+    assert!(
+        c.stats.exact_intervals > 0 && b.stats.exact_intervals == 0,
+        "the steady stages are propagated"
+    );
+    assert!(
+        a.stats.exact_intervals > c.stats.exact_intervals,
+        "the held accelerations are propagated by Magnus: {} against {} intervals",
+        a.stats.exact_intervals,
+        c.stats.exact_intervals
+    );
     let scale = a.max_abs_midspan;
     eprintln!(
         "max {:.6} mm against {:.6} mm",
@@ -150,7 +161,9 @@ fn creep_and_jerk_stages_by_propagator_and_by_time_stepping() {
 
 /// The largest head-sheave tension of a jerk-limited profile (its stage
 /// ends and interior samples of the jerk stages) against a dense scan of
-/// every stage: within 1e-6.
+/// every stage: within 1e-6. (On this rope system the largest tension lies
+/// at a stage end, so this checks that nothing is lost, not the interior
+/// samples themselves.)
 #[test]
 fn tension_extremes_of_a_jerk_limited_profile() {
     let s = s_curve(&[
@@ -255,7 +268,7 @@ fn bad_jerk_limited_profiles_are_named() {
                 ("cycle.creep_start_m", Some(2.0.into())),
                 ("cycle.creep_speed_m_per_s", Some(10.0.into())),
             ]),
-            &["cycle.creep_speed_m_per_s", "between 0 and"],
+            &["cycle.creep_speed_m_per_s", "below cycle.max_speed_m_per_s"],
         ),
         (
             s_curve_keys(&[("cycle.travel_m", Some(100.0.into()))]),
@@ -274,4 +287,22 @@ fn bad_jerk_limited_profiles_are_named() {
             assert!(err.contains(w), "{keys:?}: {err:?} lacks {w:?}");
         }
     }
+}
+
+/// The other direction starts where the cycle ends: the creep stages swap
+/// ends (out of the tipping position first), the limits stay.
+#[test]
+fn the_other_direction_swaps_the_creep_stages() {
+    let s = s_curve(&[
+        ("cycle.creep_speed_m_per_s", Some(0.5.into())),
+        ("cycle.creep_start_m", Some(2.0.into())),
+        ("cycle.creep_end_m", Some(5.0.into())),
+    ]);
+    let back = s.reversed();
+    let hoist::model::motion::Shape::SCurve(c) = back.profile.shape() else {
+        panic!("still a jerk-limited profile")
+    };
+    assert_eq!(c.creep_distances, [5.0, 2.0]);
+    assert!((back.profile.travel() - s.profile.travel()).abs() < 1e-12);
+    assert!((back.profile.duration() - s.profile.duration()).abs() < 1e-9);
 }

@@ -187,6 +187,7 @@ fn exact_standing_stage_matches_time_stepping() {
 #[test]
 fn drum_winder_catenary_rings_down_at_the_closed_form() {
     let text = small_winder_text(&[
+        ("compare_phase_laws = true", "compare_phase_laws = false"),
         ("angle_deg = 45 ", "angle_deg = 0 "),
         ("modes = 6 ", "modes = 1 "),
         ("modal_damping_ratio = 0.0 ", "modal_damping_ratio = 0.01 "),
@@ -247,10 +248,13 @@ fn standing_time_with_the_papers_phase_law_is_refused() {
 fn a_report_states_the_standing_time() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("winder.toml");
-    let text = small_winder_text(&[(
-        "minimum_vertical_rope_length_m = 20",
-        "minimum_vertical_rope_length_m = 20\ndwell_s = 15",
-    )]);
+    let text = small_winder_text(&[
+        ("compare_phase_laws = true", "compare_phase_laws = false"),
+        (
+            "minimum_vertical_rope_length_m = 20",
+            "minimum_vertical_rope_length_m = 20\ndwell_s = 15",
+        ),
+    ]);
     std::fs::write(&path, &text).unwrap();
     let out = dir.path().join("out");
     let run = common::hoist_run(&path, &out);
@@ -260,5 +264,22 @@ fn a_report_states_the_standing_time() {
     assert!(
         md.contains("- Standing time: after the travel ends at t₃ = 65 s the conveyance stands for t_w = 15 s"),
         "model line"
+    );
+}
+
+/// The drum winder's comparison with the papers' phase law holds for the
+/// trapezoid without a standing time only: with one it is refused.
+#[test]
+fn the_phase_law_comparison_is_refused_with_a_standing_time() {
+    let text = small_winder_text(&[(
+        "minimum_vertical_rope_length_m = 20",
+        "minimum_vertical_rope_length_m = 20\ndwell_s = 15",
+    )]);
+    let err = parse(&text, &study_path("p19-winding-hoist.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("reference.compare_phase_laws") && err.contains("cycle.dwell_s"),
+        "{err}"
     );
 }

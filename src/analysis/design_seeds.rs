@@ -48,16 +48,52 @@ pub struct Seed {
     pub at: Vec<f64>,
 }
 
-/// An instant of the cycle: the stage relative to the top-speed stage
-/// (−1 the one before, 0 itself, +1 the one after), whether at the
-/// top-speed stage's end (else its start), and the name.
-type Instant = (isize, bool, &'static str);
+/// An instant of the cycle, by name: the end of the last stage of held
+/// acceleration before the top-speed stage, the top-speed stage's start,
+/// the start of the first stage of held deceleration after it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Instant {
+    EndOfAcceleration,
+    ConstantSpeed,
+    StartOfDeceleration,
+}
+
+impl Instant {
+    fn name(self) -> &'static str {
+        match self {
+            Instant::EndOfAcceleration => "end of acceleration",
+            Instant::ConstantSpeed => "constant speed",
+            Instant::StartOfDeceleration => "start of deceleration",
+        }
+    }
+
+    /// The stage k and the time t [s] of this instant in `profile` (for the
+    /// trapezoid: the end of stage 0, the start of stage 1, the start of
+    /// stage 2; for a jerk-limited profile the held accelerations, where
+    /// the tension differs most from the top speed's).
+    fn at(self, profile: &crate::model::motion::Profile) -> (usize, f64) {
+        let top = profile.top_speed_stage();
+        let stages = profile.stages();
+        let held = |k: &usize| stages[*k].jerk == 0.0 && stages[*k].a != 0.0;
+        match self {
+            Instant::EndOfAcceleration => {
+                let k = (0..top).rev().find(held).unwrap_or(top.saturating_sub(1));
+                (k, stages[k].end)
+            }
+            Instant::ConstantSpeed => (top, stages[top].start),
+            Instant::StartOfDeceleration => {
+                let k = (top + 1..stages.len()).find(held).unwrap_or(top);
+                (k, stages[k].start)
+            }
+        }
+    }
+}
 
 /// The three instants of the cycle at which a crossing meets a stage's edge.
 const INSTANTS: [Instant; 3] = [
-    (-1, false, "end of acceleration"),
-    (0, false, "constant speed"),
-    (1, true, "start of deceleration"),
+    Instant::EndOfAcceleration,
+    Instant::ConstantSpeed,
+    Instant::StartOfDeceleration,
 ];
 
 /// f₁,exc/f₁ at the design `x` [-], the wobble's first order over the
@@ -75,16 +111,7 @@ fn base_ratio(ds: &Study, space: &Space, x: &[f64], load: f64, at: &Instant) -> 
             orders: vec![],
         },
     );
-    let &(offset, at_end, _) = at;
-    let top = st.profile.top_speed_stage();
-    let k = top
-        .checked_add_signed(offset)
-        .filter(|&k| k < st.profile.stages().len())?;
-    let t = if at_end {
-        st.profile.stage(top).end
-    } else {
-        st.profile.stage(top).start
-    };
+    let (k, t) = at.at(&st.profile);
     let f_1 = drive.f1(k, t);
     let f = order_frequency_hz(1, st.profile.max_speed(), st.sheave_radius);
     let stiffening = (1..=MODES)
@@ -167,7 +194,7 @@ pub fn friction(ds: &Study, space: &Space, grid: &[usize], resolution: &[f64]) -
                                     order,
                                     mode,
                                     load_kg: load,
-                                    stage: instant.2,
+                                    stage: instant.name(),
                                     ratio,
                                     at: point(other, x),
                                 });

@@ -166,7 +166,9 @@ fn slip_factors(ropes: &RopeSystem, study: &Study, spec: &SlipSpec) -> (f64, f64
                 let b = n * other.static_top_tension(q, s);
                 stat = stat.min(slip_factor(mu, alpha, a, b));
             }
-            for k in study.profile.stage_ends().iter().filter(|k| k.a != 0.0) {
+            // Accelerating or decelerating instants (the ends of a jerk
+            // ramp can carry a rounding residue of a ≈ 1e-16).
+            for k in study.profile.stage_ends().iter().filter(|k| k.a.abs() > 1e-9) {
                 let a = n * this.top_tension(p, k);
                 let b = n * other.top_tension(q, k);
                 dynamic = dynamic.min(slip_factor(mu, alpha, a, b));

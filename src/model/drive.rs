@@ -153,7 +153,8 @@ impl<'a> Drive<'a> {
 
     /// dc²/dt at (k, t) [m²/s³]: the stage's rate in a steady stage (a = 0),
     /// else by a central difference over ±10 ms (c² is quadratic in t
-    /// within a stage, so the difference is exact but for rounding).
+    /// within a stage of constant acceleration, so the difference is exact
+    /// but for rounding; the propagated stages that use it have no jerk).
     pub fn c2_rate_at(&self, k: usize, t: f64) -> f64 {
         if self.inputs.profile.stage(k).is_steady() {
             return self.c2_rates[k];

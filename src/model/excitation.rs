@@ -164,8 +164,9 @@ pub struct Excitation {
 
 impl Excitation {
     /// Sheave angle θ and its derivatives θ', θ'' at time t with the
-    /// kinematics `k` of the current stage (the acceleration is constant
-    /// within a stage, so θ'' is exact).
+    /// kinematics `k` of the current stage (rope travel: θ'' = a/R exactly,
+    /// also in a stage with a jerk; the papers' law assumes a constant
+    /// acceleration within the stage and is refused with a jerk).
     pub fn angle(&self, t: f64, k: &Kinematics) -> (f64, f64, f64) {
         let r = self.radius;
         match self.law {
@@ -180,8 +181,10 @@ impl Excitation {
         self.motion(t, k, false).0
     }
 
-    /// e, ė, ë and the third derivative e⃛ [m/s³] at time t (θ⃛ = 0 within
-    /// a stage under both phase laws, so e⃛ = Σ A_m (−3m²θ̇θ̈ sin − m³θ̇³ cos)(mθ + φ_m)).
+    /// e, ė, ë and the third derivative e⃛ [m/s³] at time t in a stage of
+    /// constant acceleration (θ⃛ = 0 there under both phase laws, so e⃛ = Σ A_m
+    /// (−3m²θ̇θ̈ sin − m³θ̇³ cos)(mθ + φ_m)); the propagated stages, the only
+    /// callers, have no jerk.
     pub fn at_with_jerk(&self, t: f64, k: &Kinematics) -> (EndMotion, f64) {
         self.motion(t, k, true)
     }

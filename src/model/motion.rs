@@ -268,6 +268,24 @@ impl Profile {
         travel.map(|p| p.with_dwell(self.dwell))
     }
 
+    /// The same drive run in the other direction, from where this cycle
+    /// ends: the creep stages of a jerk-limited profile swap ends (the
+    /// creep into the tipping position becomes the creep out of it); the
+    /// trapezoid, the limits and the standing time stay.
+    pub fn reversed(&self) -> Profile {
+        match &self.shape {
+            Shape::SCurve(s) if s.creep_distances[0] != s.creep_distances[1] => {
+                let [c1, c2] = s.creep_distances;
+                Profile::s_curve(SCurve {
+                    creep_distances: [c2, c1],
+                    ..s.clone()
+                })
+                .map_or_else(|_| self.clone(), |p| p.with_dwell(self.dwell))
+            }
+            _ => self.clone(),
+        }
+    }
+
     /// The trapezoid that covers `travel` s_end [m] at top speed `v` v_max
     /// [m/s], accelerating at `a` [m/s²] and decelerating at `d` [m/s²]
     /// (both > 0): t₁ = v/a, t₃ = v/d, t₂ = (s_end − v(t₁ + t₃)/2)/v

@@ -35,11 +35,14 @@ pub struct SCurve {
 /// Why a profile cannot be built, for the study's error message.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SCurveError {
-    /// The creep speed is not between 0 and v_max.
+    /// The creep speed is not above 0 and below v_max.
     CreepSpeed,
     /// The travel is shorter than the speed changes and creep stages need
     /// [m].
     TooShort(f64),
+    /// The limits give no finite profile (e.g. a jerk or an acceleration
+    /// so small that a speed change never ends).
+    NotFinite,
 }
 
 /// The stages of one S-curve speed change from `from` to `to` [m/s],
@@ -60,7 +63,12 @@ fn speed_change(
     let sign = (to - from).signum();
     let ramps = 0.5 * (1.0 / j_in + 1.0 / j_out);
     let peak = limit.min((dv / ramps).sqrt());
-    let hold = (dv - peak * peak * ramps) / peak;
+    // No hold when the change is too small to reach the limit.
+    let hold = if peak < limit {
+        0.0
+    } else {
+        (dv - peak * peak * ramps) / peak
+    };
     let durations = [peak / j_in, hold.max(0.0), peak / j_out];
     let jerks = [sign * j_in, 0.0, -sign * j_out];
     // The acceleration at each stage's start: 0, then the peak (exact, so
@@ -155,6 +163,9 @@ impl SCurve {
                 .map(|w| change_distance(w[0], w[1], d, down))
                 .sum::<f64>()
             + self.creep_distances.iter().sum::<f64>();
+        if !needed.is_finite() {
+            return Err(SCurveError::NotFinite);
+        }
         if needed > self.travel {
             return Err(SCurveError::TooShort(needed));
         }
@@ -170,6 +181,17 @@ impl SCurve {
         if let Some(vc) = c2 {
             at = steady(&mut out, StageKind::Creep, at, vc, self.creep_distances[1]);
             speed_change(&mut out, StageKind::Decelerating, at, (vc, 0.0), d, down);
+        }
+        // Every stage finite, and the speed changes reaching their speeds
+        // (a limit so small that 1/j or 1/a overflows skips a change).
+        let finite = out
+            .iter()
+            .all(|s| [s.start, s.end, s.s0, s.v0, s.a, s.jerk].iter().all(|x| x.is_finite()));
+        let last = out.last().map(|s| s.at(s.end));
+        let reaches = out.iter().any(|s| s.kind == StageKind::ConstantSpeed && s.v0 == v)
+            && last.is_some_and(|k| k.v.abs() <= 1e-9 * v && (k.s - self.travel).abs() <= 1e-9 * self.travel);
+        if !(finite && reaches) {
+            return Err(SCurveError::NotFinite);
         }
         Ok(out)
     }

@@ -19,7 +19,7 @@ pub struct Kinematics {
 /// What a stage of the cycle does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StageKind {
-    /// Speeding up from rest (a > 0).
+    /// Speeding up (a ≥ 0): from rest, or from a creep speed.
     Accelerating,
     /// Travelling at the top speed v_max (a = 0).
     ConstantSpeed,

@@ -312,7 +312,7 @@ pub fn apply(study: &Study, d: &Design) -> Result<Study> {
                 "design.max_speed_m_per_s",
                 d.max_speed_m_per_s.to_string(),
                 format!(
-                    "the travel {:.1} m at the study's accelerations is too short to reach this speed",
+                    "the cycle cannot reach this speed: the travel {:.1} m is too short at the study's accelerations, or the speed is not above the creep speed",
                     study.profile.travel()
                 ),
             ));

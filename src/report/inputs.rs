@@ -375,9 +375,14 @@ pub fn render(s: &Study, d: &derived::Derived) -> String {
     }
     let _ = writeln!(
         o,
-        "\nCycle: {:.3} m travel in {:.2} s; vertical rope {:.3} → {:.3} m, {}.",
+        "\nCycle: {:.3} m travel in {:.2} s{}; vertical rope {:.3} → {:.3} m, {}.",
         d.travel_m,
-        d.cycle_time_s,
+        s.profile.motion_end(),
+        if s.profile.dwell() > 0.0 {
+            format!(", then {} s standing", num(s.profile.dwell()))
+        } else {
+            String::new()
+        },
         s.ropes.vertical_length0,
         d.final_vertical_rope_length_m,
         if s.ropes.tail_ropes == 0 {

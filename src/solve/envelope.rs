@@ -132,7 +132,8 @@ impl ColumnModel for Columns<'_> {
 impl Columns<'_> {
     /// The end motions of every column at (k, t), into `out` (2M values):
     /// sin(mθ) and cos(mθ) by the Chebyshev recurrence from one sin_cos;
-    /// with `jerks`, their third derivatives too (θ⃛ = 0 within a stage).
+    /// with `jerks`, their third derivatives too (θ⃛ = 0 within a propagated
+    /// stage, which has no jerk).
     fn ends_into(&self, k: usize, t: f64, out: &mut [EndMotion], mut jerks: Option<&mut [f64]>) {
         let kin = self.drive.kinematics(k, t);
         let (th, thd, thdd) = self.drive.excitation().angle(t, &kin);

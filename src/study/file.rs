@@ -206,7 +206,7 @@ pub struct ConveyanceSection {
     pub guide_damping_n_s_per_m: Option<f64>,
 }
 
-/// `[cycle]`: the trapezoidal speed profile of the hoisting cycle (docs/model.md eqs. (1)–(3)), the standing
+/// `[cycle]`: the speed profile of the hoisting cycle (a trapezoid, docs/model.md eqs. (1)–(3), or jerk-limited, eq. (3b)), the standing
 /// time after it (eq. (3a)) and the initial rope lengths.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -505,6 +505,7 @@ impl Study {
         Study {
             data: StudyData {
                 ropes: self.ropes.reversed(self.profile.travel()),
+                profile: self.profile.reversed(),
                 ..self.data.clone()
             },
         }

@@ -179,7 +179,7 @@ fn apply(c: &Checker, s: &mut super::StudyData, change: Revision) -> Result<()> 
                         "cycle.max_speed_m_per_s",
                         v,
                         format!(
-                            "the travel {:.1} m at the study's accelerations is too short to reach this speed",
+                            "the cycle cannot reach this speed: the travel {:.1} m is too short at the study's accelerations, or the speed is not above the creep speed",
                             s.profile.travel()
                         ),
                     );

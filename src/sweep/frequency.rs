@@ -54,7 +54,7 @@ pub fn operating_point(study: &Study, load: f64) -> (f64, f64) {
 /// constant-speed stage, with the study's damping.
 pub fn cycle_window(study: &Study) -> Window {
     Window {
-        dwell: study.profile.stage(study.profile.top_speed_stage()).duration().max(1.0),
+        dwell: study.profile.durations()[1].max(1.0),
         start: 0.0,
         damping_ratio: study.damping_ratio,
     }

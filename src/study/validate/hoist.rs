@@ -417,8 +417,17 @@ fn s_curve(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64
             "cycle.creep_speed_m_per_s",
             creep_speed,
             format!(
-                "must lie between 0 and cycle.max_speed_m_per_s = {} m/s",
+                "must be above 0 and below cycle.max_speed_m_per_s = {} m/s (creep is slower than the top speed)",
                 num(max_speed)
+            ),
+        ),
+        SCurveError::NotFinite => c.fail(
+            "cycle.jerk_m_per_s3",
+            list(&jerks),
+            format!(
+                "with the acceleration limits {} / {} m/s² these give no finite profile (a speed change that never ends): give jerks and accelerations of a real drive, e.g. 0.1–2 m/s³ and 0.3–1.5 m/s²",
+                num(a),
+                num(d)
             ),
         ),
         SCurveError::TooShort(needed) => c.fail(

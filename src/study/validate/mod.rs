@@ -193,6 +193,13 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     )? as usize;
     let excited: Vec<u32> = orders.iter().filter(|o| o.amplitude > 0.0).map(|o| o.m).collect();
     let reference = reference::reference(c, &raw.reference, raw.hoist.kind, &excited)?;
+    if reference.compare_phase_laws && (profile.has_jerk() || profile.dwell() > 0.0) {
+        return c.fail(
+            "reference.compare_phase_laws",
+            "true",
+            "compares the papers' θ = v·t/R, which holds for the trapezoid without a standing time only (it assumes a constant acceleration within each stage and a conveyance that never stops turning the sheave back): leave it out with cycle.profile = \"s_curve\" or cycle.dwell_s",
+        );
+    }
     let phase_criterion = criteria::phase_criterion(c, raw.hoist.kind, raw.criteria.phases, longitudinal_modes)?;
     let study = StudyData {
         source: path.to_path_buf(),
@@ -455,12 +462,12 @@ const MAX_CYCLE_S: f64 = 3600.0;
 /// every analysed payload.
 pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
     let t = s.profile.duration();
-    if t > MAX_CYCLE_S {
+    if t > MAX_CYCLE_S || t.is_nan() {
         let c = &Checker { path: &s.source };
         let (key, value) = if s.profile.motion_end() <= MAX_CYCLE_S {
             ("cycle.dwell_s", crate::output::num(s.profile.dwell()))
         } else {
-            cycle_key(s, 1)
+            cycle_key(s, s.profile.top_speed_stage())
         };
         return c.fail(
             key,

@@ -34,7 +34,7 @@ pub(super) fn excitation(c: &Checker, raw: &StudyFile) -> Result<(Vec<Order>, Ph
         return c.fail(
             "cycle.dwell_s",
             dwell,
-            "cannot be used with excitation.phase_law = \"paper\": the papers' θ = v·t/R jumps to 0 when the conveyance stops; use the default phase law \"rope_travel\" (θ = s/R) for a standing time",
+            "cannot be used with excitation.phase_law = \"paper\": the papers' θ = v·t/R falls back to 0 once the conveyance stops (its rate jumps from a·t₃/R to 0), so the sheave would seem to turn back; use the default phase law \"rope_travel\" (θ = s/R) for a standing time",
         );
     }
     let x = &raw.excitation;
