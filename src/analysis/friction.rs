@@ -107,15 +107,24 @@ impl Measure {
 
     /// The case's maximum [m] under `study` (a variant of the study).
     fn max(&self, study: &Study) -> Result<f64> {
+        Ok(self.peak(study)?.0)
+    }
+
+    /// The case's maximum [m] under `study` and when it is reached [s].
+    fn peak(&self, study: &Study) -> Result<(f64, f64)> {
         match self {
-            Measure::Direct(c) => Ok(simulate_cycle(study, c, false)?.max_abs_midspan),
+            Measure::Direct(c) => {
+                let r = simulate_cycle(study, c, false)?;
+                Ok((r.max_abs_midspan, r.time_of_max))
+            }
             Measure::Envelope(c, pick) => {
                 let env = simulate_envelope(study, c, &[])?;
-                Ok(match pick {
-                    Pick::Order(j) => env.worst_per_order[*j].max,
-                    Pick::Study => env.study.max,
-                    Pick::Worst => env.worst.max,
-                })
+                let p = match pick {
+                    Pick::Order(j) => &env.worst_per_order[*j],
+                    Pick::Study => &env.study,
+                    Pick::Worst => &env.worst,
+                };
+                Ok((p.max, p.time))
             }
         }
     }
@@ -290,6 +299,9 @@ pub struct FrictionRun {
     pub order_sensitivity: Option<std::result::Result<super::order_sensitivity::OrderSensitivity, String>>,
     /// The vertical rope at every analysis load, judged on its own.
     pub vertical: super::vertical::VerticalRope,
+    /// The emergency stops at the governing case (`[stops]`; None without
+    /// the section, or when no case ran).
+    pub stops: Option<super::stops::StopScan>,
     /// The load sweep (None when the study does not ask for it: no `[sweep]`
     /// section, or [`crate::study::Revision::RunSweep`] off).
     pub sweep: Option<SweepAnalysis>,
@@ -427,12 +439,30 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
     };
     let (mut conv, mut conv_case) = (None, None);
     let mut sensitivity_at = None;
+    let mut stops = None;
     if let Some((case, st, measure)) = target {
         progress.note(&format!("convergence check at the governing case {}", case.case));
         conv = Some(convergence::catenary(&st, &|s: &Study| measure.max(s), progress)?);
+        laps.lap("convergence check");
+        // 4a. emergency stops at the same case: the brake anywhere in the shaft.
+        if let Some(spec) = &study.stops {
+            progress.note(&format!(
+                "emergency stops: the brake at {} positions over the shaft, case {}",
+                spec.positions, case.case
+            ));
+            let peak = |s: &Study| measure.peak(s);
+            stops = Some(super::stops::scan(
+                &st,
+                spec,
+                &case.case,
+                measure.payload(),
+                case.max_mm * 1e-3,
+                &peak,
+            ));
+            laps.lap("emergency stops");
+        }
         sensitivity_at = Some((st, measure.payload(), case.case.clone()));
         conv_case = Some(case);
-        laps.lap("convergence check");
     }
 
     // The wobble tolerance on the governing criterion (a failed solve is
@@ -557,6 +587,9 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         }
     }
     verdicts.push(converged);
+    if let Some(spec) = &study.stops {
+        verdicts.extend(super::stops::verdicts(study, spec, stops.as_ref()));
+    }
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
     laps.lap("verdicts");
     Ok(FrictionRun {
@@ -569,6 +602,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         convergence_case: conv_case,
         order_sensitivity: sensitivity,
         vertical,
+        stops,
         sweep,
         specification,
         specification_error,

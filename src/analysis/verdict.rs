@@ -59,7 +59,7 @@ impl Status {
         matches!(self, Status::Pass | Status::Fail)
     }
 
-    fn of(pass: bool) -> Status {
+    pub(crate) fn of(pass: bool) -> Status {
         if pass { Status::Pass } else { Status::Fail }
     }
 }

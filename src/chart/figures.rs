@@ -11,7 +11,7 @@ use crate::sweep::orders::{OrderSet, distance_proportion};
 use crate::sweep::resonance::ResonanceMap;
 
 /// Width of every chart [px].
-pub(super) const W: u32 = 1000;
+pub const W: u32 = 1000;
 
 /// One panel of a quantity against time, with a single unlabelled line.
 fn time_panel(title: String, y_label: &str, points: Vec<(f64, f64)>, color: usize) -> Panel {

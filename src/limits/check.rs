@@ -178,6 +178,31 @@ fn slip_factors(ropes: &RopeSystem, study: &Study, spec: &SlipSpec) -> (f64, f64
     (stat, dynamic)
 }
 
+/// The smallest slip factor of the friction drive (eq. (46)) while the
+/// safety brake stops the conveyance over the braking stage `brake` (its
+/// deceleration in `brake.a` < 0, docs/model.md eq. (3c)), with the loaded
+/// conveyance rising and descending, at the stage's ends (the tensions are
+/// linear in the travel within it); None when the study gives no friction
+/// drive (`[limits]` μ and α).
+pub fn braking_slip_factor(study: &Study, brake: &crate::model::stage::Stage) -> Option<f64> {
+    let spec = study.limits.slip.as_ref()?;
+    let ropes = study.ropes.clone();
+    let n = f64::from(ropes.head_ropes);
+    let travel = study.profile.travel();
+    let mut least = f64::INFINITY;
+    for this in [ropes.clone(), ropes.reversed(travel)] {
+        let other = other_side(&this, study);
+        for (p, q) in payload_pairs(study) {
+            for k in [brake.at(brake.start), brake.at(brake.end)] {
+                let a = n * this.top_tension(p, &k);
+                let b = n * other.top_tension(q, &k);
+                least = least.min(slip_factor(spec.friction_coefficient, spec.wrap_angle, a, b));
+            }
+        }
+    }
+    Some(least)
+}
+
 fn ge(name: &'static str, description: String, value: f64, limit: f64, improves_with_preload: bool) -> Constraint {
     Constraint {
         name,

@@ -11,4 +11,4 @@ pub mod check;
 
 pub use crate::study::limits::{OtherSide, SafetySource, SlipSpec, StaticReading, TensionLimits};
 pub use crate::study::safety_rules::{self as rules, SafetyRule};
-pub use check::{Constraint, Reading, TensionCheck, both_readings, check, slip_factor};
+pub use check::{Constraint, Reading, TensionCheck, both_readings, braking_slip_factor, check, slip_factor};

@@ -26,6 +26,17 @@ pub enum Shape {
     },
     /// A jerk-limited profile with optional creep stages (eq. (3b)).
     SCurve(SCurve),
+    /// A cycle of the `base` shape stopped by the safety brake (eq. (3c)).
+    Stopped {
+        /// The cycle the brake interrupts.
+        base: Box<Shape>,
+        /// Travel s_b at which the brake is applied [m].
+        brake_travel: f64,
+        /// Time t_b at which the brake is applied [s].
+        brake_time: f64,
+        /// Brake deceleration d_b [m/s²].
+        deceleration: f64,
+    },
 }
 
 /// A hoisting cycle: the travel (the three-stage trapezoid of eq. (1) or a
@@ -127,7 +138,7 @@ impl Profile {
     pub fn durations(&self) -> [f64; 3] {
         match &self.shape {
             Shape::Trapezoid { durations } => *durations,
-            Shape::SCurve(_) => {
+            Shape::SCurve(_) | Shape::Stopped { .. } => {
                 let top = self.stage(self.top_speed_stage());
                 [top.start, top.duration(), self.motion_end() - top.end]
             }
@@ -140,6 +151,10 @@ impl Profile {
         match &self.shape {
             Shape::Trapezoid { .. } => (self.stages[0].a, -self.stages[2].a),
             Shape::SCurve(s) => (s.acceleration, s.deceleration),
+            Shape::Stopped { deceleration, .. } => {
+                let a = self.stages.iter().map(|s| s.a.max(s.at(s.end).a)).fold(0.0, f64::max);
+                (a, *deceleration)
+            }
         }
     }
 
@@ -172,7 +187,7 @@ impl Profile {
     pub fn motion_end(&self) -> f64 {
         match &self.shape {
             Shape::Trapezoid { durations } => durations.iter().sum(),
-            Shape::SCurve(_) => self
+            Shape::SCurve(_) | Shape::Stopped { .. } => self
                 .stages
                 .iter()
                 .rev()
@@ -187,12 +202,14 @@ impl Profile {
     }
 
     /// The stage of constant top speed v_max (the trapezoid's middle one,
-    /// possibly of no duration; never a creep stage).
+    /// possibly of no duration; never a creep stage); in a cycle the brake
+    /// stops before it, the braking stage (it starts at the highest speed).
     pub fn top_speed_stage(&self) -> usize {
         self.stages
             .iter()
             .position(|s| s.kind == StageKind::ConstantSpeed)
-            .expect("a profile has a constant-speed stage")
+            .or_else(|| self.stages.iter().position(|s| s.kind == StageKind::Braking))
+            .unwrap_or(0)
     }
 
     /// Total travel of the cycle [m].
@@ -204,6 +221,12 @@ impl Profile {
                 0.5 * v * d1 + v * d2 + 0.5 * v * d3
             }
             Shape::SCurve(s) => s.travel,
+            Shape::Stopped { .. } => self
+                .stages
+                .iter()
+                .rev()
+                .find(|s| s.kind != StageKind::Standing)
+                .map_or(0.0, |s| s.at(s.end).s),
         }
     }
 
@@ -264,6 +287,8 @@ impl Profile {
                     .ok()
                 })
                 .flatten(),
+            // A stop is judged at the study's own speed.
+            Shape::Stopped { .. } => None,
         };
         travel.map(|p| p.with_dwell(self.dwell))
     }
@@ -284,6 +309,84 @@ impl Profile {
             }
             _ => self.clone(),
         }
+    }
+
+    /// The stage and the first instant t [s] at which the travel reaches
+    /// `at` [m] (s is monotone in t, v ≥ 0: bisection to round-off); None
+    /// beyond the travel.
+    fn reaching(&self, at: f64) -> Option<(usize, f64)> {
+        let k = self
+            .stages
+            .iter()
+            .position(|s| s.kind != StageKind::Standing && s.at(s.end).s >= at)?;
+        let st = self.stages[k];
+        let (mut lo, mut hi) = (st.start, st.end);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if st.at(mid).s < at {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some((k, hi))
+    }
+
+    /// The instant t [s] at which the travel reaches `at` [m] and the
+    /// kinematics there (the end of the travel beyond it).
+    pub fn at_travel(&self, at: f64) -> (f64, Kinematics) {
+        match self.reaching(at) {
+            Some((k, t)) => (t, self.stages[k].at(t)),
+            None => {
+                let t = self.motion_end();
+                (t, self.at(t))
+            }
+        }
+    }
+
+    /// The cycle with the safety brake applied when the travel reaches `at`
+    /// s_b [m] (docs/model.md eq. (3c)): this profile up to that instant t_b,
+    /// then a constant deceleration `deceleration` d_b [m/s²] to rest over
+    /// v(t_b)/d_b, then `standing` t_w [s] at rest. None unless 0 < s_b <
+    /// the travel and d_b > 0 (a brake where the conveyance moves).
+    pub fn emergency_stop(&self, at: f64, deceleration: f64, standing: f64) -> Option<Profile> {
+        if !(at > 0.0 && at < self.travel() && deceleration > 0.0 && deceleration.is_finite()) {
+            return None;
+        }
+        let (k, t_b) = self.reaching(at)?;
+        let st = self.stages[k];
+        let brake = st.at(t_b);
+        if brake.v <= 0.0 {
+            return None;
+        }
+        let mut stages = self.stages[..k].to_vec();
+        if t_b > st.start {
+            stages.push(Stage { end: t_b, ..st });
+        }
+        stages.push(Stage {
+            kind: StageKind::Braking,
+            start: t_b,
+            end: t_b + brake.v / deceleration,
+            s0: brake.s,
+            v0: brake.v,
+            a: -deceleration,
+            jerk: 0.0,
+        });
+        let stopped = Profile {
+            max_speed: self.max_speed,
+            shape: Shape::Stopped {
+                base: Box::new(self.shape.clone()),
+                brake_travel: at,
+                brake_time: t_b,
+                deceleration,
+            },
+            dwell: 0.0,
+            stages,
+        };
+        Some(stopped.with_dwell(standing))
     }
 
     /// The trapezoid that covers `travel` s_end [m] at top speed `v` v_max

@@ -28,6 +28,9 @@ pub enum StageKind {
     Creep,
     /// Slowing down to rest (a < 0).
     Decelerating,
+    /// The safety brake stopping the conveyance from where it was applied
+    /// (a = −d_b, eq. (3c)).
+    Braking,
     /// At rest after the travel (v = a = 0): the sheave stands still and
     /// the ropes vibrate freely (eq. (3a)).
     Standing,
@@ -41,6 +44,7 @@ impl StageKind {
             StageKind::ConstantSpeed => "constant-speed",
             StageKind::Creep => "creep",
             StageKind::Decelerating => "decelerating",
+            StageKind::Braking => "braking",
             StageKind::Standing => "standing",
         }
     }
@@ -52,6 +56,7 @@ impl StageKind {
             StageKind::ConstantSpeed => "constant speed",
             StageKind::Creep => "creep",
             StageKind::Decelerating => "deceleration",
+            StageKind::Braking => "emergency braking",
             StageKind::Standing => "standing",
         }
     }

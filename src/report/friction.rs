@@ -294,6 +294,9 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
         );
     }
     o.push_str(&super::orders::section(study, run.order_sensitivity.as_ref()));
+    if let Some(s) = &run.stops {
+        o.push_str(&super::stops::section(study, s));
+    }
     o.push_str(&vertical_md(study, &run.vertical));
     let _ = writeln!(
         o,
@@ -426,6 +429,9 @@ pub fn write(dir: &Path, study: &Study, run: &FrictionRun, started_unix_s: f64) 
     }
     if let Some(Ok(t)) = &run.order_sensitivity {
         super::orders::write(dir, &study.name, t, study.amplitude_threshold * 1e3)?;
+    }
+    if let Some(s) = &run.stops {
+        super::stops::write(dir, study, s)?;
     }
     if let Some(d) = &run.design {
         super::design::write_searches(dir, study, d)?;

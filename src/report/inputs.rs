@@ -142,7 +142,7 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
         (
             match s.profile.shape() {
                 Shape::Trapezoid { .. } => "stage durations".into(),
-                Shape::SCurve(_) => "speeding up / top speed / slowing down".into(),
+                Shape::SCurve(_) | Shape::Stopped { .. } => "speeding up / top speed / slowing down".into(),
             },
             {
                 // Derived durations (from the travel) to 0.1 ms.
@@ -180,6 +180,17 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
                     "no creep stages".to_string()
                 },
                 s.profile.stages().len()
+            ),
+        ));
+    }
+    if let Some(st) = &s.stops {
+        rows.push((
+            "emergency stops".into(),
+            format!(
+                "brake at {} m/s² at {} positions over the travel, then {} s standing (eq. (3c))",
+                num(st.deceleration),
+                st.positions,
+                num(st.standing)
             ),
         ));
     }

@@ -14,6 +14,7 @@ pub mod orders;
 pub mod runout;
 pub mod span_tables;
 pub mod specification;
+pub mod stops;
 pub mod sweep;
 pub mod uncertainty;
 pub mod winder;

@@ -60,6 +60,22 @@ pub struct StudyFile {
     /// `[reference]`: the publications the study reproduces and their published values; none when left out.
     #[serde(default)]
     pub reference: ReferenceSection,
+    /// `[stops]`: emergency stops by the safety brake (friction hoists, docs/model.md eq. (3c)); when present,
+    /// `hoist run` scans the brake position over the shaft.
+    pub stops: Option<StopsSection>,
+}
+
+/// `[stops]`: the safety brake applied anywhere in the shaft (docs/model.md eq. (3c)).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StopsSection {
+    /// Brake deceleration d_b [m/s²], > 0 and below g; required.
+    pub deceleration_m_per_s2: f64,
+    /// Brake positions on an even grid over the travel (its ends left out), 2–2000; default 400. The three
+    /// largest local maxima are refined by golden section to 0.05 m of travel.
+    pub positions: Option<i64>,
+    /// Standing time after the conveyance has stopped [s], ≥ 0; default 10.
+    pub standing_s: Option<f64>,
 }
 
 /// Publications the study reproduces and their published values

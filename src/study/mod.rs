@@ -271,6 +271,17 @@ pub struct HighOrders {
     pub stiffness_damping: f64,
 }
 
+/// The emergency stops of a study (`[stops]`, docs/model.md eq. (3c)).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StopsSpec {
+    /// Brake deceleration d_b [m/s²].
+    pub deceleration: f64,
+    /// Brake positions on the even grid over the travel.
+    pub positions: usize,
+    /// Standing time after the stop t_w [s].
+    pub standing: f64,
+}
+
 /// A validated study in SI units: the values of a [`Study`], read through
 /// it (`study.modes`); a `Study` is changed only by [`Study::revised`].
 #[derive(Debug, Clone)]
@@ -308,6 +319,8 @@ pub struct StudyData {
     pub runout: Option<crate::model::runout::Fit>,
     /// Orders 1…M of the order-sensitivity table (0: none; docs/model.md §12c).
     pub sensitivity_orders: u32,
+    /// The emergency stops `hoist run` scans (`[stops]`; None: none).
+    pub stops: Option<StopsSpec>,
     /// Galerkin modes N of the catenary.
     pub modes: usize,
     /// Modal damping ratio ζ.

@@ -31,6 +31,17 @@ pub const MAX_REVISED_MODES: usize = 400;
 /// rad, amplitudes in m, speeds in m/s (SI, like [`super::StudyData`]).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Revision {
+    /// The safety brake applied at travel `at_m` [m], stopping at
+    /// `deceleration_m_per_s2` [m/s²], then `standing_s` [s] at rest
+    /// (docs/model.md eq. (3c)).
+    EmergencyStop {
+        /// Travel s_b at which the brake is applied [m].
+        at_m: f64,
+        /// Brake deceleration d_b [m/s²].
+        deceleration_m_per_s2: f64,
+        /// Standing time after the stop [s].
+        standing_s: f64,
+    },
     /// Add a mass to the conveyance M_c [kg] (a preload; may be negative
     /// while M_c stays > 0).
     AddedMassKg(f64),
@@ -169,6 +180,27 @@ fn apply(c: &Checker, s: &mut super::StudyData, change: Revision) -> Result<()> 
             for o in s.orders.iter_mut().filter(|o| o.amplitude > 0.0) {
                 o.amplitude = b;
             }
+        }
+        Revision::EmergencyStop {
+            at_m,
+            deceleration_m_per_s2,
+            standing_s,
+        } => {
+            c.positive("stops.deceleration_m_per_s2", deceleration_m_per_s2)?;
+            c.non_negative("stops.standing_s", standing_s)?;
+            s.profile = match s.profile.emergency_stop(at_m, deceleration_m_per_s2, standing_s) {
+                Some(p) => p,
+                None => {
+                    return c.fail(
+                        "stops (brake position)",
+                        at_m,
+                        format!(
+                            "must lie inside the travel, 0 < s_b < {:.3} m, where the conveyance moves",
+                            s.profile.travel()
+                        ),
+                    );
+                }
+            };
         }
         Revision::MaxSpeedMPerS(v) => {
             c.positive("cycle.max_speed_m_per_s", v)?;

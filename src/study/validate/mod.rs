@@ -138,6 +138,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     } = hoist::geometry(c, &raw, ropes.head_ropes)?;
     let (orders, phase_law, runout) = model::excitation(c, &raw)?;
     let sensitivity_orders = model::sensitivity_orders(c, &raw)?;
+    let stops = model::stops(c, &raw)?;
     let model::ModelAndSolver {
         modes,
         vertical_modes,
@@ -218,6 +219,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
         phase_law,
         runout,
         sensitivity_orders,
+        stops,
         modes,
         damping_ratio,
         high_orders,

@@ -19,6 +19,40 @@ pub(super) fn sensitivity_orders(c: &Checker, raw: &StudyFile) -> Result<u32> {
     Ok(c.in_range(field, raw.excitation.sensitivity_orders.unwrap_or(default), 0, 50)? as u32)
 }
 
+/// The emergency stops of `[stops]` (docs/model.md eq. (3c)): friction
+/// hoists, the rope-travel phase law, a brake deceleration below g.
+pub(super) fn stops(c: &Checker, raw: &StudyFile) -> Result<Option<crate::study::StopsSpec>> {
+    let Some(st) = &raw.stops else { return Ok(None) };
+    if raw.hoist.kind == crate::study::HoistKind::DrumWinder {
+        return c.fail(
+            "stops",
+            "(given)",
+            "emergency stops are scanned for friction hoists only (the drum winder's span models do not take them yet): remove the section",
+        );
+    }
+    if raw.excitation.phase_law == Some(PhaseLaw::Paper) {
+        return c.fail(
+            "stops",
+            "(given)",
+            "cannot be used with excitation.phase_law = \"paper\": the papers' θ = v·t/R has no meaning for a stop; use the default phase law \"rope_travel\" (θ = s/R)",
+        );
+    }
+    let g = raw.hoist.gravity_m_per_s2.unwrap_or(9.81);
+    let deceleration = c.positive("stops.deceleration_m_per_s2", st.deceleration_m_per_s2)?;
+    if deceleration >= g {
+        return c.fail(
+            "stops.deceleration_m_per_s2",
+            deceleration,
+            format!("must be below g = {g} m/s² (the rope would go slack)"),
+        );
+    }
+    Ok(Some(crate::study::StopsSpec {
+        deceleration,
+        positions: c.in_range("stops.positions", st.positions.unwrap_or(400), 2, 2000)? as usize,
+        standing: c.non_negative("stops.standing_s", st.standing_s.unwrap_or(10.0))?,
+    }))
+}
+
 /// The wobble orders, the phase law and the fit of a measured runout
 /// trace (`[excitation]`).
 pub(super) fn excitation(c: &Checker, raw: &StudyFile) -> Result<(Vec<Order>, PhaseLaw, Option<Fit>)> {

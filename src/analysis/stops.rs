@@ -1,0 +1,279 @@
+//! Emergency stops (`[stops]`, docs/model.md eq. (3c) and §11): the safety
+//! brake applied anywhere in the shaft, the conveyance stopped at the brake
+//! deceleration and then standing while the ropes ring on. The governing
+//! criterion's case is run with the brake applied at each point of an even
+//! grid over the travel; the three largest local maxima are refined by
+//! golden section to [`RESOLUTION_M`] of travel. A friction hoist's drive
+//! must not slip while it brakes: the slip factor over the braking stage
+//! (eq. (46)) is reported at every position.
+
+use crate::error::Result;
+use crate::model::stage::StageKind;
+use crate::study::{Revision, StopsSpec, Study};
+use rayon::prelude::*;
+
+/// The travel resolution of the refined worst brake position [m].
+pub const RESOLUTION_M: f64 = 0.05;
+
+/// Local maxima of the grid refined.
+const REFINED: usize = 3;
+
+/// One brake position.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StopRow {
+    /// Travel s_b at which the brake is applied [m].
+    pub brake_travel_m: f64,
+    /// When [s].
+    pub brake_time_s: f64,
+    /// Hoisting speed at that instant [m/s].
+    pub brake_speed_m_per_s: f64,
+    /// Largest catenary midspan amplitude over the cycle up to the stop,
+    /// the braking and the standing time [mm] (None: the run failed).
+    pub max_mm: Option<f64>,
+    /// When it is reached [s].
+    pub time_of_max_s: Option<f64>,
+    /// The smallest slip factor of the friction drive while braking
+    /// (None without `[limits]` μ and α).
+    pub slip_factor: Option<f64>,
+    /// Why the run failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Whether the position comes from the refinement (else the grid).
+    pub refined: bool,
+}
+
+/// The scan of the brake position over the shaft at one load.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StopScan {
+    /// The case judged, in words (the governing criterion's).
+    pub case: String,
+    /// Its payload [kg].
+    pub load_kg: f64,
+    /// Brake deceleration d_b [m/s²].
+    pub deceleration_m_per_s2: f64,
+    /// Standing time after the stop [s].
+    pub standing_s: f64,
+    /// The brake positions, grid and refined, by travel.
+    pub rows: Vec<StopRow>,
+    /// The largest amplitude of the case without a stop (the normal cycle) [mm].
+    pub normal_max_mm: f64,
+    /// Resolution of the refined positions [m].
+    pub resolution_m: f64,
+}
+
+impl StopScan {
+    /// The row of the largest amplitude.
+    pub fn worst(&self) -> Option<&StopRow> {
+        self.rows
+            .iter()
+            .filter(|r| r.max_mm.is_some())
+            .max_by(|a, b| a.max_mm.unwrap_or(0.0).total_cmp(&b.max_mm.unwrap_or(0.0)))
+    }
+
+    /// The row of the smallest slip factor while braking.
+    pub fn least_slip(&self) -> Option<&StopRow> {
+        self.rows
+            .iter()
+            .filter(|r| r.slip_factor.is_some())
+            .min_by(|a, b| a.slip_factor.unwrap_or(0.0).total_cmp(&b.slip_factor.unwrap_or(0.0)))
+    }
+}
+
+/// The maximum [m] and its time [s] of the judged case under a study.
+pub type Peak<'a> = &'a (dyn Fn(&Study) -> Result<(f64, f64)> + Sync);
+
+/// One brake position `at` [m] of `study`.
+fn row(study: &Study, spec: &StopsSpec, at: f64, peak: Peak, refined: bool) -> StopRow {
+    let (t_b, v_b) = {
+        let k = study.profile.at_travel(at);
+        (k.0, k.1.v)
+    };
+    let mut r = StopRow {
+        brake_travel_m: at,
+        brake_time_s: t_b,
+        brake_speed_m_per_s: v_b,
+        max_mm: None,
+        time_of_max_s: None,
+        slip_factor: None,
+        error: None,
+        refined,
+    };
+    let stopped = study.derived([Revision::EmergencyStop {
+        at_m: at,
+        deceleration_m_per_s2: spec.deceleration,
+        standing_s: spec.standing,
+    }]);
+    match stopped.and_then(|s| {
+        let braking = s
+            .profile
+            .stages()
+            .iter()
+            .find(|st| st.kind == StageKind::Braking)
+            .copied();
+        r.slip_factor = braking.and_then(|b| crate::limits::braking_slip_factor(study, &b));
+        peak(&s)
+    }) {
+        Ok((m, t)) => {
+            r.max_mm = Some(m * 1e3);
+            r.time_of_max_s = Some(t);
+        }
+        Err(e) => r.error = Some(e.to_string()),
+    }
+    r
+}
+
+/// Scan the brake position of `spec` over the travel of `study` for the
+/// case `case` at `load_kg`, whose maximum `peak` gives under a study;
+/// `normal` is that maximum without a stop [m].
+pub fn scan(study: &Study, spec: &StopsSpec, case: &str, load_kg: f64, normal: f64, peak: Peak) -> StopScan {
+    let travel = study.profile.travel();
+    let n = spec.positions;
+    let grid: Vec<f64> = (1..=n).map(|i| travel * i as f64 / (n + 1) as f64).collect();
+    let mut rows: Vec<StopRow> = grid.par_iter().map(|&at| row(study, spec, at, peak, false)).collect();
+    // The largest local maxima of the grid, each refined in its bracket.
+    let value = |r: &StopRow| r.max_mm.unwrap_or(f64::NEG_INFINITY);
+    let mut peaks: Vec<usize> = (0..rows.len())
+        .filter(|&i| {
+            let v = value(&rows[i]);
+            v.is_finite() && (i == 0 || v >= value(&rows[i - 1])) && (i + 1 == rows.len() || v >= value(&rows[i + 1]))
+        })
+        .collect();
+    peaks.sort_by(|&a, &b| value(&rows[b]).total_cmp(&value(&rows[a])));
+    peaks.truncate(REFINED);
+    let step = travel / (n + 1) as f64;
+    let refined: Vec<Vec<StopRow>> = peaks
+        .par_iter()
+        .map(|&i| {
+            let centre = grid[i];
+            let (lo, hi) = (
+                (centre - step).max(0.5 * step),
+                (centre + step).min(travel - 0.5 * step),
+            );
+            refine(study, spec, (lo, hi), peak)
+        })
+        .collect();
+    rows.extend(refined.into_iter().flatten());
+    rows.sort_by(|a, b| a.brake_travel_m.total_cmp(&b.brake_travel_m));
+    StopScan {
+        case: case.to_string(),
+        load_kg,
+        deceleration_m_per_s2: spec.deceleration,
+        standing_s: spec.standing,
+        rows,
+        normal_max_mm: normal * 1e3,
+        resolution_m: RESOLUTION_M,
+    }
+}
+
+/// Golden-section search for the largest amplitude over brake positions
+/// in [lo, hi] [m], to [`RESOLUTION_M`]; every evaluated position is a row.
+fn refine(study: &Study, spec: &StopsSpec, (mut lo, mut hi): (f64, f64), peak: Peak) -> Vec<StopRow> {
+    let inv_phi = (5f64.sqrt() - 1.0) / 2.0;
+    let mut out = Vec::new();
+    let eval = |at: f64, out: &mut Vec<StopRow>| {
+        let r = row(study, spec, at, peak, true);
+        let v = r.max_mm.unwrap_or(f64::NEG_INFINITY);
+        out.push(r);
+        v
+    };
+    let (mut x1, mut x2) = (hi - inv_phi * (hi - lo), lo + inv_phi * (hi - lo));
+    let (mut f1, mut f2) = (eval(x1, &mut out), eval(x2, &mut out));
+    while hi - lo > RESOLUTION_M {
+        if f1 >= f2 {
+            hi = x2;
+            (x2, f2) = (x1, f1);
+            x1 = hi - inv_phi * (hi - lo);
+            f1 = eval(x1, &mut out);
+        } else {
+            lo = x1;
+            (x1, f1) = (x2, f2);
+            x2 = lo + inv_phi * (hi - lo);
+            f2 = eval(x2, &mut out);
+        }
+    }
+    out
+}
+
+/// The brake position in words.
+fn position(r: &StopRow) -> String {
+    format!(
+        "brake at s = {:.2} m (t = {:.2} s, v = {:.2} m/s)",
+        r.brake_travel_m, r.brake_time_s, r.brake_speed_m_per_s
+    )
+}
+
+/// The verdicts of the emergency stops: the amplitude over every brake
+/// position (the stop and the standing time after it) and, for a friction
+/// drive with a required dynamic slip factor, the slip factor while
+/// braking. NOT CHECKED when no case ran (`scan` None).
+pub fn verdicts(study: &Study, spec: &StopsSpec, scan: Option<&StopScan>) -> Vec<super::verdict::Verdict> {
+    use super::verdict::{Judged, Status, Verdict, amplitude};
+    let num = crate::output::num;
+    let title = format!(
+        "emergency stop anywhere in the shaft: catenary midspan amplitude ≤ {} mm over the stop at {} m/s² and {} s standing",
+        num(study.amplitude_threshold * 1e3),
+        num(spec.deceleration),
+        num(spec.standing)
+    );
+    let Some(scan) = scan else {
+        return vec![Verdict::not_checked(
+            "emergency_stop",
+            &title,
+            "no analysis case ran, so there is no governing case to stop".into(),
+        )];
+    };
+    let judged: Vec<Judged> = scan
+        .rows
+        .iter()
+        .map(|r| Judged {
+            case: position(r),
+            max: match (r.max_mm, r.time_of_max_s) {
+                (Some(m), Some(t)) => Ok((m * 1e-3, t)),
+                _ => Err(r.error.clone().unwrap_or_default()),
+            },
+        })
+        .collect();
+    let mut v = amplitude(
+        "emergency_stop",
+        format!(
+            "{title} ({}; {} positions, the worst refined to {} m)",
+            scan.case,
+            spec.positions,
+            num(scan.resolution_m)
+        ),
+        study.amplitude_threshold,
+        &judged,
+    );
+    v.detail = format!("{}; without a stop {:.2} mm", v.detail, scan.normal_max_mm);
+    let mut out = vec![v];
+    let slip = study.limits.slip.as_ref();
+    let required = slip.and_then(|s| s.required_dynamic);
+    let least = scan.least_slip();
+    let slip_title = "slip factor of the friction drive while the brake stops the conveyance";
+    out.push(match (required, least.and_then(|r| r.slip_factor.map(|f| (r, f)))) {
+        (Some(req), Some((r, f))) => Verdict {
+            criterion: "slip_factor_braking".into(),
+            title: format!("{slip_title} ≥ {req} (eq. (46) over the braking stage, both directions)"),
+            status: Status::of(f >= req),
+            detail: format!("smallest {f:.3} ({}; margin {:+.3})", position(r), f - req),
+            reason: None,
+            value: Some(f),
+            limit: Some(req),
+            unit: String::new(),
+        },
+        (None, Some((r, f))) => Verdict::not_checked(
+            "slip_factor_braking",
+            slip_title,
+            format!(
+                "computed {f:.3} ({}); no `criteria.required_dynamic_slip_factor`",
+                position(r)
+            ),
+        ),
+        (_, None) => Verdict::not_checked(
+            "slip_factor_braking",
+            slip_title,
+            "no `hoist.pulley_friction_coefficient` and `hoist.wrap_angle_deg` with `criteria.required_dynamic_slip_factor`".into(),
+        ),
+    });
+    out
+}

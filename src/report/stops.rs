@@ -1,0 +1,189 @@
+//! The report's *Emergency stops* section (docs/model.md eq. (3c)): the
+//! amplitude against the brake position over the shaft, its worst
+//! positions, the slip factor while braking, and the files behind them.
+
+use crate::analysis::stops::{StopRow, StopScan};
+use crate::chart::{Figure, Marker, MarkerShape, Panel, RefLine, Series};
+use crate::error::Result;
+use crate::output::{Csv, num};
+use crate::study::Study;
+use std::fmt::Write;
+use std::path::Path;
+
+/// The stem of the chart and the CSV.
+pub const STEM: &str = "emergency_stops";
+
+/// Rows of the worst positions shown in the table.
+const SHOWN: usize = 8;
+
+/// The amplitude against the brake position, with the threshold and the
+/// normal cycle's maximum.
+pub fn chart(study: &Study, scan: &StopScan) -> Figure {
+    // Grid and refined positions on one line, by travel (the rows are sorted).
+    let points: Vec<(f64, f64)> = scan
+        .rows
+        .iter()
+        .filter_map(|r| r.max_mm.map(|m| (r.brake_travel_m, m)))
+        .collect();
+    let grid = scan.rows.iter().filter(|r| !r.refined).count();
+    let series = vec![Series {
+        label: format!(
+            "{grid} brake positions on a grid, {} more refining the largest",
+            scan.rows.len() - grid
+        ),
+        points,
+        color: 0,
+        dashed: false,
+    }];
+    let markers = scan
+        .worst()
+        .map(|w| Marker {
+            at: (w.brake_travel_m, w.max_mm.unwrap_or(0.0)),
+            shape: MarkerShape::Circle,
+            label: format!(
+                "worst: {:.2} mm, brake at s_b = {:.2} m",
+                w.max_mm.unwrap_or(f64::NAN),
+                w.brake_travel_m
+            ),
+        })
+        .into_iter()
+        .collect();
+    let threshold = study.amplitude_threshold * 1e3;
+    Figure {
+        panels: vec![Panel {
+            title: format!(
+                "{}: emergency stop at {} m/s², then {} s standing — {}",
+                study.name,
+                num(scan.deceleration_m_per_s2),
+                num(scan.standing_s),
+                scan.case
+            ),
+            x_label: "travel at which the brake is applied s_b [m]".into(),
+            y_label: "largest midspan amplitude [mm]".into(),
+            series,
+            markers,
+            hlines: vec![
+                RefLine {
+                    at: threshold,
+                    label: format!("threshold {} mm", num(threshold)),
+                },
+                RefLine {
+                    at: scan.normal_max_mm,
+                    label: format!("the normal cycle, {:.2} mm", scan.normal_max_mm),
+                },
+            ],
+            ..Panel::default()
+        }],
+        width: crate::chart::figures::W,
+        height: 520,
+    }
+}
+
+/// Every brake position as a table.
+pub fn csv(scan: &StopScan) -> Csv {
+    let mut csv = Csv::new(&[
+        "brake_travel_m",
+        "brake_time_s",
+        "brake_speed_m_per_s",
+        "max_abs_midspan_mm",
+        "time_of_max_s",
+        "slip_factor_braking",
+        "refined",
+        "error",
+    ]);
+    let opt = |v: Option<f64>| v.map_or(String::new(), num);
+    for r in &scan.rows {
+        csv.row(&[
+            num(r.brake_travel_m),
+            num(r.brake_time_s),
+            num(r.brake_speed_m_per_s),
+            opt(r.max_mm),
+            opt(r.time_of_max_s),
+            opt(r.slip_factor),
+            r.refined.to_string(),
+            r.error.clone().unwrap_or_default(),
+        ]);
+    }
+    csv
+}
+
+/// Write the chart and the CSV into `dir`.
+pub fn write(dir: &Path, study: &Study, scan: &StopScan) -> Result<()> {
+    crate::chart::write(&chart(study, scan), dir, STEM)?;
+    csv(scan).write(&dir.join(format!("{STEM}.csv")))
+}
+
+fn row_md(r: &StopRow) -> String {
+    format!(
+        "| {:.2} | {:.2} | {:.2} | {} | {} | {} |",
+        r.brake_travel_m,
+        r.brake_time_s,
+        r.brake_speed_m_per_s,
+        r.max_mm
+            .map_or_else(|| r.error.clone().unwrap_or_default(), |m| format!("{m:.2}")),
+        r.time_of_max_s.map_or(String::new(), |t| format!("{t:.2}")),
+        r.slip_factor.map_or("–".into(), |f| format!("{f:.3}")),
+    )
+}
+
+/// The section's markdown.
+pub fn section(study: &Study, scan: &StopScan) -> String {
+    let mut o = String::new();
+    let threshold = study.amplitude_threshold * 1e3;
+    let _ = writeln!(
+        o,
+        "\n## Emergency stops\n\nThe safety brake applied anywhere in the shaft (docs/model.md eq. (3c)): the governing case ({}) runs the normal cycle up to the travel s_b, then stops at d_b = {} m/s² and stands {} s while the ropes ring on. The brake is applied at {} positions evenly over the travel; the three largest local maxima are refined by golden section to {} m of travel. The criterion is the study's: the largest catenary midspan amplitude ≤ {} mm, over the stop and the standing time. Without a stop the case reaches {:.2} mm.",
+        scan.case,
+        num(scan.deceleration_m_per_s2),
+        num(scan.standing_s),
+        scan.rows.iter().filter(|r| !r.refined).count(),
+        num(scan.resolution_m),
+        num(threshold),
+        scan.normal_max_mm
+    );
+    if let Some(w) = scan.worst() {
+        let _ = writeln!(
+            o,
+            "\n**Worst stop**: brake at s_b = {:.2} m (t = {:.2} s, v = {:.2} m/s): {:.2} mm at t = {:.2} s ({}).",
+            w.brake_travel_m,
+            w.brake_time_s,
+            w.brake_speed_m_per_s,
+            w.max_mm.unwrap_or(f64::NAN),
+            w.time_of_max_s.unwrap_or(f64::NAN),
+            if w.max_mm.unwrap_or(0.0) <= threshold {
+                "within the threshold"
+            } else {
+                "above the threshold"
+            }
+        );
+    }
+    let mut worst: Vec<&StopRow> = scan.rows.iter().filter(|r| r.max_mm.is_some()).collect();
+    worst.sort_by(|a, b| b.max_mm.unwrap_or(0.0).total_cmp(&a.max_mm.unwrap_or(0.0)));
+    let _ = writeln!(
+        o,
+        "\nThe {} largest (all {} positions in `{STEM}.csv`):\n\n| brake at s_b [m] | t_b [s] | v_b [m/s] | max [mm] | at t [s] | slip factor while braking |\n|---:|---:|---:|---:|---:|---:|",
+        SHOWN.min(worst.len()),
+        scan.rows.len()
+    );
+    for r in worst.iter().take(SHOWN) {
+        let _ = writeln!(o, "{}", row_md(r));
+    }
+    let failed = scan.rows.iter().filter(|r| r.max_mm.is_none()).count();
+    if failed > 0 {
+        let _ = writeln!(o, "\n{failed} positions could not be run (see `{STEM}.csv`).");
+    }
+    if let Some(r) = scan.least_slip() {
+        let _ = writeln!(
+            o,
+            "\nThe friction drive's smallest slip factor while braking (eq. (46) at both ends of the braking stage, the loaded conveyance rising and descending): {:.3}, with the brake at s_b = {:.2} m.",
+            r.slip_factor.unwrap_or(f64::NAN),
+            r.brake_travel_m
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nThe grid's spacing is {:.2} m of travel; a peak narrower than that between two grid points that are not among the three refined can be missed.\n\n![emergency stops]({STEM}.svg)",
+        study.profile.travel() / (scan.rows.iter().filter(|r| !r.refined).count() + 1) as f64
+    );
+    o
+}

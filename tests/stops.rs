@@ -1,0 +1,175 @@
+//! Emergency stops (`[stops]`, docs/model.md eq. (3c)): the stopped cycle's
+//! kinematics, a brake that coincides with the normal deceleration gives
+//! the normal cycle, the scan in the report with its verdicts, and bad
+//! input.
+
+mod common;
+
+use common::{edited, study_path, study_text};
+use hoist::model::drive::Case;
+use hoist::model::excitation::Order;
+use hoist::model::motion::{Profile, StageKind};
+use hoist::solve::cycle::simulate_cycle;
+use hoist::study::{Revision, parse};
+use toml::Value;
+
+const REPRO: &str = "p16-reproduction.toml";
+
+/// The brake at s_b in the constant-speed stage: the cycle follows the
+/// trapezoid to t_b = t₁ + (s_b − s(t₁))/v, then decelerates at d_b to rest
+/// at s_b + v²/(2 d_b), then stands.
+#[test]
+fn the_stopped_cycle_by_hand() {
+    let p = Profile::trapezoid(9.31, [13.3, 59.4, 13.3]);
+    let (s_b, d_b) = (300.0, 2.5);
+    let q = p.emergency_stop(s_b, d_b, 10.0).unwrap();
+    let s1 = 0.5 * 9.31 * 13.3;
+    let t_b = 13.3 + (s_b - s1) / 9.31;
+    let braking = q.stages().iter().find(|s| s.kind == StageKind::Braking).unwrap();
+    assert!((braking.start - t_b).abs() < 1e-9, "{} vs {t_b}", braking.start);
+    assert!((braking.s0 - s_b).abs() < 1e-9 && (braking.v0 - 9.31).abs() < 1e-12);
+    assert!((braking.end - (t_b + 9.31 / d_b)).abs() < 1e-9);
+    let want_travel = s_b + 9.31 * 9.31 / (2.0 * d_b);
+    assert!(
+        (q.travel() - want_travel).abs() < 1e-9,
+        "{} vs {want_travel}",
+        q.travel()
+    );
+    assert!((q.duration() - (t_b + 9.31 / d_b + 10.0)).abs() < 1e-9);
+    let last = q.stages().last().unwrap();
+    assert_eq!(last.kind, StageKind::Standing);
+    assert!((last.s0 - want_travel).abs() < 1e-9);
+    // The brake during acceleration: the speed there, no constant-speed stage.
+    let early = p.emergency_stop(20.0, d_b, 0.0).unwrap();
+    assert!(early.stages().iter().all(|s| s.kind != StageKind::ConstantSpeed));
+    let v = (2.0 * 0.7 * 20.0f64).sqrt();
+    let b = early.stages().iter().find(|s| s.kind == StageKind::Braking).unwrap();
+    assert!((b.v0 - v).abs() < 1e-9 * v, "{} vs {v}", b.v0);
+    assert!(p.emergency_stop(0.0, d_b, 0.0).is_none() && p.emergency_stop(700.0, d_b, 0.0).is_none());
+}
+
+/// A brake applied where the normal deceleration starts, at the normal
+/// deceleration, is the normal cycle: same maximum (bit for bit up to the
+/// integrator's step sequence), order 2 at 3000 kg.
+#[test]
+fn a_brake_that_is_the_normal_deceleration_is_the_normal_cycle() {
+    let s = parse(&study_text(REPRO), &study_path(REPRO)).unwrap();
+    let t2 = 13.3 + 59.4;
+    let s_b = s.profile.at(t2).s;
+    let d = 9.31 / 13.3;
+    let stopped = s
+        .revised([Revision::EmergencyStop {
+            at_m: s_b,
+            deceleration_m_per_s2: d,
+            standing_s: 0.0,
+        }])
+        .unwrap();
+    let case = Case {
+        payload: 3000.0,
+        orders: vec![Order::new(2, 1e-3)],
+    };
+    let a = simulate_cycle(&s, &case, false).unwrap().max_abs_midspan;
+    let b = simulate_cycle(&stopped, &case, false).unwrap().max_abs_midspan;
+    assert!((a - b).abs() < 1e-7 * a, "{a} vs {b}");
+}
+
+/// The reproduction study made quick (no sweep, no searches, one load, no
+/// order table) with `[stops]`.
+fn quick_with_stops(stops: &[(&str, Option<Value>)]) -> String {
+    let mut keys: Vec<(&str, Option<Value>)> = vec![
+        ("sweep", None),
+        ("design", None),
+        ("uncertainty", None),
+        ("reference", None),
+        ("analysis.loads_kg", Some(Value::Array(vec![3000.0.into()]))),
+        ("excitation.sensitivity_orders", Some(0.into())),
+        ("stops.deceleration_m_per_s2", Some(2.5.into())),
+        ("stops.positions", Some(40.into())),
+    ];
+    keys.extend(stops.iter().cloned());
+    edited(&study_text(REPRO), &keys)
+}
+
+/// `hoist run` with `[stops]`: the report's section, its chart and CSV, and
+/// the two verdicts (the amplitude over every brake position, the slip
+/// factor while braking) in the summary; the worst row of the CSV is the
+/// verdict's value.
+#[test]
+fn a_run_scans_the_brake_position_and_judges_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("stops.toml");
+    std::fs::write(&path, quick_with_stops(&[])).unwrap();
+    let out = dir.path().join("out");
+    let run = common::hoist_run(&path, &out);
+    common::assert_run_exit(&run, &out);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("\n## Emergency stops\n"), "section");
+    assert!(md.contains("(emergency_stops.svg)"));
+    for ext in ["csv", "svg", "png"] {
+        assert!(out.join(format!("emergency_stops.{ext}")).is_file(), "{ext}");
+    }
+    let csv = std::fs::read_to_string(out.join("emergency_stops.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert!(rows.len() > 40, "grid and refined rows: {}", rows.len());
+    let worst = rows
+        .iter()
+        .filter_map(|r| r[3].parse::<f64>().ok())
+        .fold(0.0f64, f64::max);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let verdicts = summary["verdicts"].as_array().unwrap();
+    let stop = verdicts.iter().find(|v| v["criterion"] == "emergency_stop").unwrap();
+    assert!(
+        (stop["value"].as_f64().unwrap() - worst).abs() < 1e-6,
+        "{stop} vs {worst}"
+    );
+    assert_eq!(stop["limit"].as_f64().unwrap(), 175.0);
+    let slip = verdicts
+        .iter()
+        .find(|v| v["criterion"] == "slip_factor_braking")
+        .unwrap();
+    assert!(slip["status"].is_string(), "{slip}");
+}
+
+/// Study keys to set or remove.
+type Keys<'a> = Vec<(&'a str, Option<Value>)>;
+
+/// Bad `[stops]` sections are refused naming the key.
+#[test]
+fn bad_stops_are_named() {
+    let cases: Vec<(Keys, &[&str])> = vec![
+        (
+            vec![("stops.deceleration_m_per_s2", Some(10.0.into()))],
+            &["stops.deceleration_m_per_s2", "below g"],
+        ),
+        (
+            vec![("stops.deceleration_m_per_s2", Some((-1.0).into()))],
+            &["stops.deceleration_m_per_s2", "> 0"],
+        ),
+        (vec![("stops.positions", Some(1.into()))], &["stops.positions"]),
+        (
+            vec![("stops.standing_s", Some((-1.0).into()))],
+            &["stops.standing_s", "≥ 0"],
+        ),
+        (
+            vec![("excitation.phase_law", Some("paper".into()))],
+            &["stops", "rope_travel"],
+        ),
+    ];
+    for (keys, want) in cases {
+        let err = parse(&quick_with_stops(&keys), &study_path(REPRO))
+            .unwrap_err()
+            .to_string();
+        for w in want {
+            assert!(err.contains(w), "{keys:?}: {err:?} lacks {w:?}");
+        }
+    }
+    let winder = format!(
+        "{}\n[stops]\ndeceleration_m_per_s2 = 2\n",
+        common::small_winder_text(&[])
+    );
+    let err = parse(&winder, &study_path("p19-winding-hoist.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("stops") && err.contains("friction hoists only"), "{err}");
+}
