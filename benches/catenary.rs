@@ -121,3 +121,30 @@ fn tir_bound_24_orders(bencher: divan::Bencher, modes: usize) {
         follow
     });
 }
+
+/// The emergency-stop scan of `[stops]` (docs/model.md eq. (3c)) at its
+/// default 400 brake positions and the golden-section refinement: the
+/// friction-hoist study's governing sweep row (1150 kg, all orders at
+/// their worst phases), the brake at 2.5 m/s², 10 s standing. Issue
+/// target: ≤ 10 s on 2 threads.
+#[divan::bench(sample_count = 3)]
+fn stop_scan_400_positions(bencher: divan::Bencher) {
+    let s = p16("p16-friction-hoist.toml");
+    let spec = study::StopsSpec {
+        deceleration: 2.5,
+        positions: 400,
+        standing: 10.0,
+    };
+    let case = Case {
+        payload: 1150.0,
+        orders: s.active_orders(),
+    };
+    let peak =
+        |st: &study::Study| hoist::solve::envelope::simulate_worst(st, &case).map(|e| (e.worst.max, e.worst.time));
+    let normal = peak(&s).expect("the case runs").0;
+    bencher.bench_local(|| {
+        let scan = hoist::analysis::stops::scan(&s, &spec, "1150 kg, worst phases", 1150.0, normal, &peak);
+        let worst = scan.worst().and_then(|r| r.max_mm).expect("a worst stop");
+        assert!(worst > 0.0 && worst.is_finite());
+    });
+}

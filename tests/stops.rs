@@ -124,11 +124,26 @@ fn a_run_scans_the_brake_position_and_judges_it() {
         "{stop} vs {worst}"
     );
     assert_eq!(stop["limit"].as_f64().unwrap(), 175.0);
+    // The slip verdict reports the least slip factor of the CSV's rows.
+    let least = rows
+        .iter()
+        .filter_map(|r| r[5].parse::<f64>().ok())
+        .fold(f64::INFINITY, f64::min);
+    assert!(least.is_finite() && least > 0.0, "slip factors in the CSV");
     let slip = verdicts
         .iter()
         .find(|v| v["criterion"] == "slip_factor_braking")
         .unwrap();
-    assert!(slip["status"].is_string(), "{slip}");
+    match slip["value"].as_f64() {
+        Some(v) => assert!((v - least).abs() < 1e-9 * least, "{slip} vs {least}"),
+        None => assert!(
+            slip["reason"]
+                .as_str()
+                .unwrap()
+                .contains(&format!("computed {least:.3}")),
+            "{slip} vs {least}"
+        ),
+    }
 }
 
 /// Study keys to set or remove.
@@ -147,6 +162,17 @@ fn bad_stops_are_named() {
             &["stops.deceleration_m_per_s2", "> 0"],
         ),
         (vec![("stops.positions", Some(1.into()))], &["stops.positions"]),
+        (
+            vec![("stops.deceleration_m_per_s2", Some(0.5.into()))],
+            &[
+                "stops.deceleration_m_per_s2",
+                "at least the cycle's own deceleration 0.7",
+            ],
+        ),
+        (
+            vec![("stops.standing_s", Some(4000.0.into()))],
+            &["stops.standing_s", "at most 3600 s"],
+        ),
         (
             vec![("stops.standing_s", Some((-1.0).into()))],
             &["stops.standing_s", "≥ 0"],

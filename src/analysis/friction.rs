@@ -456,7 +456,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
                 spec,
                 &case.case,
                 measure.payload(),
-                case.max_mm * 1e-3,
+                conv.as_ref().map_or(case.max_mm, |c| c.base.max_mm) * 1e-3,
                 &peak,
             ));
             laps.lap("emergency stops");

@@ -27,13 +27,15 @@ pub struct StopRow {
     pub brake_time_s: f64,
     /// Hoisting speed at that instant [m/s].
     pub brake_speed_m_per_s: f64,
-    /// Largest catenary midspan amplitude over the cycle up to the stop,
-    /// the braking and the standing time [mm] (None: the run failed).
+    /// Largest catenary midspan amplitude over the whole stopped cycle —
+    /// the travel up to the brake, the braking and the standing time [mm]
+    /// (None: the run failed).
     pub max_mm: Option<f64>,
     /// When it is reached [s].
     pub time_of_max_s: Option<f64>,
     /// The smallest slip factor of the friction drive while braking
-    /// (None without `[limits]` μ and α).
+    /// (None without `hoist.pulley_friction_coefficient` and
+    /// `hoist.wrap_angle_deg`).
     pub slip_factor: Option<f64>,
     /// Why the run failed.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -98,11 +100,14 @@ fn row(study: &Study, spec: &StopsSpec, at: f64, peak: Peak, refined: bool) -> S
         error: None,
         refined,
     };
-    let stopped = study.derived([Revision::EmergencyStop {
+    // `revised`: the stopped cycle takes the whole-study checks (cycle
+    // length, taut rope, wave speed at every analysed load).
+    let stopped = study.revised([Revision::EmergencyStop {
         at_m: at,
         deceleration_m_per_s2: spec.deceleration,
         standing_s: spec.standing,
     }]);
+    let travel = study.profile.travel();
     match stopped.and_then(|s| {
         let braking = s
             .profile
@@ -111,6 +116,13 @@ fn row(study: &Study, spec: &StopsSpec, at: f64, peak: Peak, refined: bool) -> S
             .find(|st| st.kind == StageKind::Braking)
             .copied();
         r.slip_factor = braking.and_then(|b| crate::limits::braking_slip_factor(study, &b));
+        let overrun = s.profile.travel() - travel;
+        if overrun > 1e-9 * travel {
+            return Err(crate::error::Error::Simulation {
+                time_s: Some(t_b),
+                reason: format!("the stop overruns the end of the travel by {overrun:.3} m"),
+            });
+        }
         peak(&s)
     }) {
         Ok((m, t)) => {
@@ -135,7 +147,7 @@ pub fn scan(study: &Study, spec: &StopsSpec, case: &str, load_kg: f64, normal: f
     let mut peaks: Vec<usize> = (0..rows.len())
         .filter(|&i| {
             let v = value(&rows[i]);
-            v.is_finite() && (i == 0 || v >= value(&rows[i - 1])) && (i + 1 == rows.len() || v >= value(&rows[i + 1]))
+            v.is_finite() && (i == 0 || v > value(&rows[i - 1])) && (i + 1 == rows.len() || v >= value(&rows[i + 1]))
         })
         .collect();
     peaks.sort_by(|&a, &b| value(&rows[b]).total_cmp(&value(&rows[a])));
@@ -210,7 +222,7 @@ pub fn verdicts(study: &Study, spec: &StopsSpec, scan: Option<&StopScan>) -> Vec
     use super::verdict::{Judged, Status, Verdict, amplitude};
     let num = crate::output::num;
     let title = format!(
-        "emergency stop anywhere in the shaft: catenary midspan amplitude ≤ {} mm over the stop at {} m/s² and {} s standing",
+        "emergency stop anywhere in the shaft: catenary midspan amplitude ≤ {} mm over the cycle stopped at {} m/s² and {} s standing",
         num(study.amplitude_threshold * 1e3),
         num(spec.deceleration),
         num(spec.standing)

@@ -182,8 +182,10 @@ fn slip_factors(ropes: &RopeSystem, study: &Study, spec: &SlipSpec) -> (f64, f64
 /// safety brake stops the conveyance over the braking stage `brake` (its
 /// deceleration in `brake.a` < 0, docs/model.md eq. (3c)), with the loaded
 /// conveyance rising and descending, at the stage's ends (the tensions are
-/// linear in the travel within it); None when the study gives no friction
-/// drive (`[limits]` μ and α).
+/// linear in the travel within it, so the linear-fractional σ is extreme
+/// there); None when the study gives no friction drive
+/// (`hoist.pulley_friction_coefficient`, `hoist.wrap_angle_deg`). `study`
+/// is the study before the stop: the other side follows its travel.
 pub fn braking_slip_factor(study: &Study, brake: &crate::model::stage::Stage) -> Option<f64> {
     let spec = study.limits.slip.as_ref()?;
     let ropes = study.ropes.clone();

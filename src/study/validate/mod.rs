@@ -466,8 +466,9 @@ pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
     let t = s.profile.duration();
     if t > MAX_CYCLE_S || t.is_nan() {
         let c = &Checker { path: &s.source };
-        let (key, value) = if s.profile.motion_end() <= MAX_CYCLE_S {
-            ("cycle.dwell_s", crate::output::num(s.profile.dwell()))
+        let standing = s.profile.stages().iter().position(|st| st.kind == StageKind::Standing);
+        let (key, value) = if let Some(k) = standing.filter(|_| s.profile.motion_end() <= MAX_CYCLE_S) {
+            cycle_key(s, k)
         } else {
             cycle_key(s, s.profile.top_speed_stage())
         };
@@ -496,8 +497,14 @@ pub(super) fn check_tension_over_cycle(s: &Study) -> Result<()> {
 /// or the deceleration; the standing time for the standing stage.
 fn cycle_key(s: &Study, k: usize) -> (&'static str, String) {
     let kind = s.profile.stages().get(k).map_or(StageKind::ConstantSpeed, |st| st.kind);
-    if kind == StageKind::Standing {
-        return ("cycle.dwell_s", crate::output::num(s.profile.dwell()));
+    let stopped = matches!(s.profile.shape(), crate::model::motion::Shape::Stopped { .. });
+    match kind {
+        StageKind::Standing if stopped => return ("stops.standing_s", crate::output::num(s.profile.dwell())),
+        StageKind::Standing => return ("cycle.dwell_s", crate::output::num(s.profile.dwell())),
+        StageKind::Braking => {
+            return ("stops.deceleration_m_per_s2", crate::output::num(-s.profile.stage(k).a));
+        }
+        _ => {}
     }
     if !s.cycle_from_travel {
         return ("cycle.stage_durations_s", list(&s.profile.durations()));

@@ -46,11 +46,38 @@ pub(super) fn stops(c: &Checker, raw: &StudyFile) -> Result<Option<crate::study:
             format!("must be below g = {g} m/s² (the rope would go slack)"),
         );
     }
+    if let Some(normal) = profile_deceleration(raw).filter(|&d| deceleration < d) {
+        return c.fail(
+            "stops.deceleration_m_per_s2",
+            deceleration,
+            format!(
+                "must be at least the cycle's own deceleration {} m/s²: a softer brake applied while the conveyance slows down normally would carry it past the end of the travel",
+                crate::output::num(normal)
+            ),
+        );
+    }
+    let standing = c.non_negative("stops.standing_s", st.standing_s.unwrap_or(10.0))?;
+    if standing > 3600.0 {
+        return c.fail("stops.standing_s", standing, "must be at most 3600 s");
+    }
     Ok(Some(crate::study::StopsSpec {
         deceleration,
         positions: c.in_range("stops.positions", st.positions.unwrap_or(400), 2, 2000)? as usize,
-        standing: c.non_negative("stops.standing_s", st.standing_s.unwrap_or(10.0))?,
+        standing,
     }))
+}
+
+/// The largest deceleration of `[cycle]` as written [m/s²]: the given
+/// deceleration (or the acceleration it defaults to), else v_max/t₃ of the
+/// stage durations; None when the cycle gives neither (its own error).
+fn profile_deceleration(raw: &StudyFile) -> Option<f64> {
+    let cy = &raw.cycle;
+    cy.deceleration_m_per_s2
+        .or(cy.acceleration_m_per_s2.filter(|_| cy.travel_m.is_some()))
+        .or_else(|| {
+            let d = cy.stage_durations_s.as_ref()?;
+            (d.len() == 3 && d[2] > 0.0).then(|| cy.max_speed_m_per_s / d[2])
+        })
 }
 
 /// The wobble orders, the phase law and the fit of a measured runout
