@@ -157,15 +157,29 @@ pub fn section(study: &Study, scan: &StopScan) -> String {
             }
         );
     }
-    let mut worst: Vec<&StopRow> = scan.rows.iter().filter(|r| r.max_mm.is_some()).collect();
-    worst.sort_by(|a, b| b.max_mm.unwrap_or(0.0).total_cmp(&a.max_mm.unwrap_or(0.0)));
+    // The largest positions, one per stretch of two grid spacings (the
+    // refined points of one peak would fill the table otherwise).
+    let spacing = study.profile.travel() / (scan.rows.iter().filter(|r| !r.refined).count() + 1) as f64;
+    let mut sorted: Vec<&StopRow> = scan.rows.iter().filter(|r| r.max_mm.is_some()).collect();
+    sorted.sort_by(|a, b| b.max_mm.unwrap_or(0.0).total_cmp(&a.max_mm.unwrap_or(0.0)));
+    let mut worst: Vec<&StopRow> = Vec::new();
+    for r in sorted {
+        if worst.len() < SHOWN
+            && worst
+                .iter()
+                .all(|w| (w.brake_travel_m - r.brake_travel_m).abs() > 2.0 * spacing)
+        {
+            worst.push(r);
+        }
+    }
     let _ = writeln!(
         o,
-        "\nThe {} largest (all {} positions in `{STEM}.csv`):\n\n| brake at s_b [m] | t_b [s] | v_b [m/s] | max [mm] | at t [s] | slip factor while braking |\n|---:|---:|---:|---:|---:|---:|",
-        SHOWN.min(worst.len()),
+        "\nThe {} largest, one per {:.1} m of travel (all {} positions in `{STEM}.csv`):\n\n| brake at s_b [m] | t_b [s] | v_b [m/s] | max [mm] | at t [s] | slip factor while braking |\n|---:|---:|---:|---:|---:|---:|",
+        worst.len(),
+        2.0 * spacing,
         scan.rows.len()
     );
-    for r in worst.iter().take(SHOWN) {
+    for r in &worst {
         let _ = writeln!(o, "{}", row_md(r));
     }
     let failed = scan.rows.iter().filter(|r| r.max_mm.is_none()).count();
@@ -182,8 +196,7 @@ pub fn section(study: &Study, scan: &StopScan) -> String {
     }
     let _ = writeln!(
         o,
-        "\nThe grid's spacing is {:.2} m of travel; a peak narrower than that between two grid points that are not among the three refined can be missed.\n\n![emergency stops]({STEM}.svg)",
-        study.profile.travel() / (scan.rows.iter().filter(|r| !r.refined).count() + 1) as f64
+        "\nThe grid's spacing is {spacing:.2} m of travel; a peak narrower than that between two grid points that are not among the three refined can be missed.\n\n![emergency stops]({STEM}.svg)"
     );
     o
 }
