@@ -105,6 +105,10 @@ fn a_run_scans_the_brake_position_and_judges_it() {
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("\n## Emergency stops\n"), "section");
     assert!(md.contains("(emergency_stops.svg)"));
+    assert!(
+        md.contains("Convergence of the worst stop (eq. (47)"),
+        "the worst stop's check"
+    );
     for ext in ["csv", "svg", "png"] {
         assert!(out.join(format!("emergency_stops.{ext}")).is_file(), "{ext}");
     }

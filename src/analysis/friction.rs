@@ -451,14 +451,22 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
                 spec.positions, case.case
             ));
             let peak = |s: &Study| measure.peak(s);
-            stops = Some(super::stops::scan(
+            let mut scan = super::stops::scan(
                 &st,
                 spec,
                 &case.case,
                 measure.payload(),
                 conv.as_ref().map_or(case.max_mm, |c| c.base.max_mm) * 1e-3,
                 &peak,
-            ));
+            );
+            // The worst stop's own convergence check (the brake is a step in
+            // the acceleration, which the normal cycle's check does not see).
+            scan.convergence = scan.worst_study(&st).map(|worst| {
+                worst
+                    .and_then(|w| convergence::catenary(&w, &|s: &Study| measure.max(s), &crate::progress::Silent))
+                    .map_err(|e| e.to_string())
+            });
+            stops = Some(scan);
             laps.lap("emergency stops");
         }
         sensitivity_at = Some((st, measure.payload(), case.case.clone()));

@@ -61,6 +61,22 @@ pub struct StopScan {
     pub normal_max_mm: f64,
     /// Resolution of the refined positions [m].
     pub resolution_m: f64,
+    /// The convergence check (N against 2N, rtol against rtol/10, eq. (47))
+    /// of the worst stop, or why it could not be made (None: not run).
+    pub convergence: Option<std::result::Result<super::convergence::Check, String>>,
+}
+
+impl StopScan {
+    /// The study stopped at the worst position, for its convergence check.
+    pub fn worst_study(&self, study: &Study) -> Option<Result<Study>> {
+        self.worst().map(|w| {
+            study.revised([Revision::EmergencyStop {
+                at_m: w.brake_travel_m,
+                deceleration_m_per_s2: self.deceleration_m_per_s2,
+                standing_s: self.standing_s,
+            }])
+        })
+    }
 }
 
 impl StopScan {
@@ -174,6 +190,7 @@ pub fn scan(study: &Study, spec: &StopsSpec, case: &str, load_kg: f64, normal: f
         rows,
         normal_max_mm: normal * 1e3,
         resolution_m: RESOLUTION_M,
+        convergence: None,
     }
 }
 
@@ -257,6 +274,23 @@ pub fn verdicts(study: &Study, spec: &StopsSpec, scan: Option<&StopScan>) -> Vec
         &judged,
     );
     v.detail = format!("{}; without a stop {:.2} mm", v.detail, scan.normal_max_mm);
+    // A worst stop that is not converged is not a pass.
+    let unconverged = match &scan.convergence {
+        Some(Ok(c)) if !c.passes => Some(format!(
+            "the worst stop is not converged (N → 2N {:.2} %, rtol/10 {:.2} %, limit {:.2} %)",
+            c.modes_change * 100.0,
+            c.rtol_change * 100.0,
+            c.limit * 100.0
+        )),
+        Some(Err(why)) => Some(format!("the worst stop's convergence check could not be made: {why}")),
+        _ => None,
+    };
+    if let Some(why) = unconverged {
+        if v.status == Status::Pass {
+            v.status = Status::Unchecked;
+        }
+        v.reason = Some(v.reason.map_or(why.clone(), |r| format!("{r}; {why}")));
+    }
     let mut out = vec![v];
     let slip = study.limits.slip.as_ref();
     let required = slip.and_then(|s| s.required_dynamic);

@@ -132,7 +132,7 @@ pub fn section(study: &Study, scan: &StopScan) -> String {
     let threshold = study.amplitude_threshold * 1e3;
     let _ = writeln!(
         o,
-        "\n## Emergency stops\n\nThe safety brake applied anywhere in the shaft (docs/model.md eq. (3c)): the governing case ({}) runs the normal cycle up to the travel s_b, then stops at d_b = {} m/s² and stands {} s while the ropes ring on. Each maximum is over the whole stopped cycle: the travel up to the brake, the braking and the standing time. The brake is applied at {} positions evenly over the travel; the three largest local maxima are refined by golden section to {} m of travel. The criterion is the study's: the largest catenary midspan amplitude ≤ {} mm. Without a stop the case reaches {:.2} mm. Not covered: the numerical convergence of the stopped runs (the convergence check is the normal cycle's), the vertical rope, and a brake deceleration that differs with the direction of travel (one d_b for both).",
+        "\n## Emergency stops\n\nThe safety brake applied anywhere in the shaft (docs/model.md eq. (3c)): the governing case ({}) runs the normal cycle up to the travel s_b, then stops at d_b = {} m/s² and stands {} s while the ropes ring on. Each maximum is over the whole stopped cycle: the travel up to the brake, the braking and the standing time. The brake is applied at {} positions evenly over the travel; the three largest local maxima are refined by golden section to {} m of travel. The criterion is the study's: the largest catenary midspan amplitude ≤ {} mm. Without a stop the case reaches {:.2} mm. Not covered: the vertical rope, and a brake deceleration that differs with the direction of travel (one d_b for both).",
         scan.case,
         num(scan.deceleration_m_per_s2),
         num(scan.standing_s),
@@ -181,6 +181,28 @@ pub fn section(study: &Study, scan: &StopScan) -> String {
     );
     for r in &worst {
         let _ = writeln!(o, "{}", row_md(r));
+    }
+    match &scan.convergence {
+        Some(Ok(c)) => {
+            let _ = writeln!(
+                o,
+                "\nConvergence of the worst stop (eq. (47), N against 2N and rtol against rtol/10, limit {} %): N = {} → {}: {:.2} %, rtol/10: {:.2} %: {}.",
+                num(c.limit * 100.0),
+                c.base.modes,
+                c.double_modes.modes,
+                c.modes_change * 100.0,
+                c.rtol_change * 100.0,
+                if c.passes {
+                    "converged"
+                } else {
+                    "NOT converged: raise model.modes or tighten solver.rtol"
+                }
+            );
+        }
+        Some(Err(why)) => {
+            let _ = writeln!(o, "\nThe worst stop's convergence check could not be made: {why}.");
+        }
+        None => {}
     }
     let failed = scan.rows.iter().filter(|r| r.max_mm.is_none()).count();
     if failed > 0 {
