@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{edited, small_winder_text, study_path, study_text};
+use common::{Keys, edited, small_winder_text, study_path, study_text};
 use hoist::model::drive::Case;
 use hoist::model::excitation::Order;
 use hoist::model::motion::StageKind;
@@ -215,8 +215,6 @@ fn another_top_speed_keeps_the_s_curves_travel_and_limits() {
 }
 
 /// Study keys to set or remove.
-type Keys<'a> = Vec<(&'a str, Option<Value>)>;
-
 /// Bad jerk-limited profiles are refused naming the key and the fix.
 #[test]
 fn bad_jerk_limited_profiles_are_named() {

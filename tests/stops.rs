@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{edited, study_path, study_text};
+use common::{Keys, edited, study_path, study_text};
 use hoist::model::drive::Case;
 use hoist::model::excitation::Order;
 use hoist::model::motion::{Profile, StageKind};
@@ -151,8 +151,6 @@ fn a_run_scans_the_brake_position_and_judges_it() {
 }
 
 /// Study keys to set or remove.
-type Keys<'a> = Vec<(&'a str, Option<Value>)>;
-
 /// Bad `[stops]` sections are refused naming the key.
 #[test]
 fn bad_stops_are_named() {

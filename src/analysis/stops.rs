@@ -102,10 +102,8 @@ pub type Peak<'a> = &'a (dyn Fn(&Study) -> Result<(f64, f64)> + Sync);
 
 /// One brake position `at` [m] of `study`.
 fn row(study: &Study, spec: &StopsSpec, at: f64, peak: Peak, refined: bool) -> StopRow {
-    let (t_b, v_b) = {
-        let k = study.profile.at_travel(at);
-        (k.0, k.1.v)
-    };
+    let (t_b, brake) = study.profile.at_travel(at);
+    let v_b = brake.v;
     let mut r = StopRow {
         brake_travel_m: at,
         brake_time_s: t_b,

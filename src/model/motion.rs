@@ -187,13 +187,13 @@ impl Profile {
     pub fn motion_end(&self) -> f64 {
         match &self.shape {
             Shape::Trapezoid { durations } => durations.iter().sum(),
-            Shape::SCurve(_) | Shape::Stopped { .. } => self
-                .stages
-                .iter()
-                .rev()
-                .find(|s| s.kind != StageKind::Standing)
-                .map_or(0.0, |s| s.end),
+            Shape::SCurve(_) | Shape::Stopped { .. } => self.last_moving_stage().map_or(0.0, |s| s.end),
         }
+    }
+
+    /// The last stage before any standing time.
+    fn last_moving_stage(&self) -> Option<&Stage> {
+        self.stages.iter().rev().find(|s| s.kind != StageKind::Standing)
     }
 
     /// Acceleration of stage k [m/s²] (trapezoid: +v/t₁, 0, −v/t₃).
@@ -221,12 +221,7 @@ impl Profile {
                 0.5 * v * d1 + v * d2 + 0.5 * v * d3
             }
             Shape::SCurve(s) => s.travel,
-            Shape::Stopped { .. } => self
-                .stages
-                .iter()
-                .rev()
-                .find(|s| s.kind != StageKind::Standing)
-                .map_or(0.0, |s| s.at(s.end).s),
+            Shape::Stopped { .. } => self.last_moving_stage().map_or(0.0, |s| s.at(s.end).s),
         }
     }
 

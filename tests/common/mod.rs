@@ -347,6 +347,9 @@ pub fn fuzz_config(default_cases: u32, file: &'static str) -> proptest::test_run
 /// The fixed seed of [`fuzz_config`].
 pub const FUZZ_SEED: u64 = 0x486f_6973_7430;
 
+/// Keys for [`edited`]: ("section.key", value or None to remove).
+pub type Keys<'a> = Vec<(&'a str, Option<toml::Value>)>;
+
 /// `text` (a study file) with keys ("section.key") set to a value or, with
 /// `None`, removed; a key without a dot names a whole section.
 pub fn edited(text: &str, keys: &[(&str, Option<toml::Value>)]) -> String {
