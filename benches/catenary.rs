@@ -148,3 +148,53 @@ fn stop_scan_400_positions(bencher: divan::Bencher) {
         assert!(worst > 0.0 && worst.is_finite());
     });
 }
+
+/// One worst-phase cycle of the friction-hoist study at 5000 kg under the
+/// same travel as a trapezoid with every stage time-stepped, a jerk-limited
+/// profile (0.5 m/s³) and a logged trip (the trapezoid sampled at 10 Hz,
+/// fitted within 0.05 mm: 860 knot intervals, docs/model.md eq. (3d), run
+/// at the file's 9.31 m/s).
+/// Issue target: a jerk-limited or logged profile at most 3× the
+/// time-stepped trapezoid.
+#[divan::bench(args = ["trapezoid_stepped", "s_curve", "trace"], sample_count = 20)]
+fn profile_cycle_worst_phase(bencher: divan::Bencher, profile: &str) {
+    let base = p16("p16-friction-hoist.toml");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-friction-hoist.toml");
+    let text = std::fs::read_to_string(&path).expect("study file");
+    let cycle = "stage_durations_s = [13.3, 59.4, 13.3] # V: acceleration, constant speed, deceleration\nacceleration_m_per_s2 = 0.7           # V: optional, checked against 9.31/13.3";
+    assert!(text.contains(cycle));
+    let with = |keys: &str| {
+        let file = dir.path().join("study.toml");
+        let t = text.replacen(cycle, keys, 1);
+        std::fs::write(&file, &t).expect("write");
+        study::load(&file).expect("variant loads")
+    };
+    let s = match profile {
+        "trapezoid_stepped" => base.revised([Revision::ExactConstantSpeed(false)]).expect("valid"),
+        "s_curve" => {
+            with("profile = \"s_curve\"\ntravel_m = 676.837\nacceleration_m_per_s2 = 0.7\njerk_m_per_s3 = 0.5")
+        }
+        _ => {
+            let mut csv = String::from("time_s,position_m\n");
+            let n = 860;
+            for i in 0..=n {
+                let t = base.profile.motion_end() * i as f64 / n as f64;
+                csv.push_str(&format!("{t},{}\n", base.profile.at(t).s));
+            }
+            std::fs::write(dir.path().join("trip.csv"), csv).expect("write");
+            with(
+                "profile = \"trace\"\nmotion_trace = \"trip.csv\"\ntravel_m = 676.837\ntrace_position_tolerance_mm = 0.05",
+            )
+        }
+    };
+    let case = Case {
+        payload: 5000.0,
+        orders: s.active_orders(),
+    };
+    bencher.bench_local(|| {
+        let e = hoist::solve::envelope::simulate_worst(&s, &case).expect("cycle runs");
+        assert!(e.worst.max > 1e-3 && e.worst.max < 0.5, "{}", e.worst.max);
+        e
+    });
+}

@@ -754,6 +754,15 @@ fn no_amplitudes_and_no_trace() {
     );
 }
 
+/// The top speed is required unless a logged trip gives it.
+#[test]
+fn no_top_speed() {
+    expect(
+        &variant("max_speed_m_per_s = 9.31              # V", ""),
+        &["cycle.max_speed_m_per_s = (missing)", "cycle.profile = \"trace\""],
+    );
+}
+
 #[test]
 fn bending_stiffness_without_its_source() {
     expect(

@@ -9,22 +9,7 @@ mod common;
 use hoist::solve::Case;
 use hoist::solve::envelope::simulate_envelope;
 use hoist::study;
-use std::f64::consts::PI;
 use std::path::Path;
-
-/// Gaussian samples from a fixed seed (xorshift64*, Box–Muller).
-fn normals(seed: u64, n: usize) -> Vec<f64> {
-    let mut x = seed;
-    let mut uniform = || {
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        ((x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
-    (0..n)
-        .map(|_| (-2.0 * uniform().ln()).sqrt() * (2.0 * PI * uniform()).cos())
-        .collect()
-}
 
 /// Orders 1–3 of the reproduction study (1 mm each) at phases 0°, 40°,
 /// −75°.
@@ -33,7 +18,7 @@ const PHASES_DEG: [f64; 3] = [0.0, 40.0, -75.0];
 /// A trace of 360 points: 0.25 mm offset, orders 1–3 at 1 mm and
 /// `PHASES_DEG`, plus white noise of `sigma_mm`, in µm.
 fn trace_csv(sigma_mm: f64) -> String {
-    let noise = normals(2026, 360);
+    let noise = common::normals(2026, 360);
     let mut s = String::from("# synthetic dial-gauge trace\nangle_deg,runout_um\n");
     for (i, z) in noise.iter().enumerate() {
         let deg = i as f64;

@@ -368,14 +368,31 @@ pub fn midspan_histories(title: &str, cases: &[(String, Vec<Sample>)]) -> Figure
     stacked(panels)
 }
 
+/// `n` + 1 instants in each stage, ends included; a cycle of more than
+/// [`GRID_STAGES`] stages (a logged trip) shares GRID_STAGES·n instants
+/// out among its stages by duration, at least the two ends of each.
 fn time_grid(study: &Study, n: usize) -> Vec<(usize, f64)> {
     let stages = study.profile.stages();
+    let total = study.profile.duration().max(f64::MIN_POSITIVE);
+    let per_stage = |d: f64| {
+        if stages.len() <= GRID_STAGES {
+            n
+        } else {
+            ((GRID_STAGES * n) as f64 * d / total).ceil().max(1.0) as usize
+        }
+    };
     stages
         .iter()
         .enumerate()
-        .flat_map(|(k, s)| (0..=n).map(move |i| (k, s.start + s.duration() * i as f64 / n as f64)))
+        .flat_map(|(k, s)| {
+            let m = per_stage(s.duration());
+            (0..=m).map(move |i| (k, s.start + s.duration() * i as f64 / m as f64))
+        })
         .collect()
 }
+
+/// Stages up to which [`time_grid`] samples each stage alike.
+const GRID_STAGES: usize = 24;
 
 /// Tail length, vertical length, speed and acceleration over the cycle (P16
 /// Fig. 4), and the jerk of a jerk-limited profile.
@@ -422,7 +439,11 @@ pub fn motion_profile(study: &Study) -> Figure {
     };
     if p.has_jerk() {
         figure.panels.push(panel(
-            "hoisting jerk (jerk-limited profile, eq. (3b))",
+            if matches!(p.shape(), crate::model::motion::Shape::Trace { .. }) {
+                "hoisting jerk (the logged trip's spline, eq. (3d))"
+            } else {
+                "hoisting jerk (jerk-limited profile, eq. (3b))"
+            },
             "jerk [m/s³]",
             series(&|k, _| p.stage(k).jerk),
         ));

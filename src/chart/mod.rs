@@ -14,6 +14,7 @@ use std::sync::Once;
 
 pub mod design;
 pub mod figures;
+pub mod motion_trace;
 pub mod orders;
 pub mod runout;
 pub mod tolerance;

@@ -23,6 +23,7 @@
 //! | θ | `catenary_angle` | rad | catenary slope to the horizontal (P19) |
 
 pub mod catenary;
+pub mod columns;
 pub mod drive;
 pub mod excitation;
 pub(crate) mod green_strain;
@@ -30,10 +31,12 @@ pub mod headframe;
 pub(crate) mod matvec;
 pub mod modal;
 pub mod motion;
+pub mod motion_trace;
 pub mod quadrature;
 pub mod runout;
 pub mod scurve;
 pub(crate) mod sine_field;
+pub mod smoothing;
 pub mod span;
 pub mod stage;
 pub mod tension;

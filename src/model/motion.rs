@@ -8,6 +8,7 @@
 //! the direction of travel), `a` its rate a_h [m/s²], `s` travel [m],
 //! `t` time [s] from the start of the cycle.
 
+pub use super::motion_trace::MotionTrace;
 pub use super::scurve::{SCurve, SCurveError};
 pub use super::stage::{Kinematics, Stage, StageKind};
 
@@ -26,6 +27,18 @@ pub enum Shape {
     },
     /// A jerk-limited profile with optional creep stages (eq. (3b)).
     SCurve(SCurve),
+    /// A logged trip smoothed into stages of constant jerk (eq. (3d)), run
+    /// `speed_scale` times as fast as logged (its time divided by it) and,
+    /// when `reversed`, backwards in time.
+    Trace {
+        /// The fit and what is said about it.
+        trace: std::sync::Arc<MotionTrace>,
+        /// k = v_max / (the logged top speed): speeds ×k, accelerations
+        /// ×k², jerks ×k³, times ÷k.
+        speed_scale: f64,
+        /// Whether the trip is run backwards (the other direction).
+        reversed: bool,
+    },
     /// A cycle of the `base` shape stopped by the safety brake (eq. (3c)).
     Stopped {
         /// The cycle the brake interrupts.
@@ -97,6 +110,21 @@ impl Profile {
         })
     }
 
+    /// The logged trip of `trace` fitted into `stages` (eq. (3d)), as
+    /// logged, with no standing time.
+    pub fn from_trace(trace: MotionTrace, stages: Vec<Stage>) -> Profile {
+        Profile {
+            max_speed: trace.top_speed_m_per_s,
+            shape: Shape::Trace {
+                trace: std::sync::Arc::new(trace),
+                speed_scale: 1.0,
+                reversed: false,
+            },
+            dwell: 0.0,
+            stages,
+        }
+    }
+
     /// How the speed follows the travel.
     pub fn shape(&self) -> &Shape {
         &self.shape
@@ -142,6 +170,12 @@ impl Profile {
                 let top = self.stage(self.top_speed_stage());
                 [top.start, top.duration(), self.motion_end() - top.end]
             }
+            Shape::Trace { .. } => {
+                let at_top = |s: &&Stage| s.kind == StageKind::ConstantSpeed;
+                let first = self.stages.iter().find(at_top).map_or(0.0, |s| s.start);
+                let last = self.stages.iter().rev().find(at_top).map_or(first, |s| s.end);
+                [first, last - first, self.motion_end() - last]
+            }
         }
     }
 
@@ -151,11 +185,18 @@ impl Profile {
         match &self.shape {
             Shape::Trapezoid { .. } => (self.stages[0].a, -self.stages[2].a),
             Shape::SCurve(s) => (s.acceleration, s.deceleration),
-            Shape::Stopped { deceleration, .. } => {
-                let a = self.stages.iter().map(|s| s.a.max(s.at(s.end).a)).fold(0.0, f64::max);
-                (a, *deceleration)
+            Shape::Stopped { deceleration, .. } => (self.peak_acceleration(), *deceleration),
+            Shape::Trace { .. } => {
+                let d = self.stages.iter().map(|s| -s.a.min(s.at(s.end).a)).fold(0.0, f64::max);
+                (self.peak_acceleration(), d)
             }
         }
+    }
+
+    /// The highest acceleration of any stage [m/s²] (≥ 0; linear in t
+    /// within a stage, so at one of its ends).
+    fn peak_acceleration(&self) -> f64 {
+        self.stages.iter().map(|s| s.a.max(s.at(s.end).a)).fold(0.0, f64::max)
     }
 
     /// The standing time after the travel, t_w [s] (0: none).
@@ -173,6 +214,21 @@ impl Profile {
         &self.stages[k]
     }
 
+    /// The phases of the cycle as tables show them, (kind, first stage,
+    /// last stage): each stage alone, but a logged trip's knot intervals
+    /// of one kind (speeding up, at top speed, slowing down) together.
+    pub fn phases(&self) -> Vec<(StageKind, usize, usize)> {
+        let mut out: Vec<(StageKind, usize, usize)> = Vec::new();
+        let merge = matches!(self.shape, Shape::Trace { .. });
+        for (k, s) in self.stages.iter().enumerate() {
+            match out.last_mut() {
+                Some(last) if merge && last.0 == s.kind => last.2 = k,
+                _ => out.push((s.kind, k, k)),
+            }
+        }
+        out
+    }
+
     /// Stage boundaries t_0 = 0, t_1, …, t_n [s] (n stages).
     pub fn boundaries(&self) -> Vec<f64> {
         std::iter::once(0.0).chain(self.stages.iter().map(|s| s.end)).collect()
@@ -187,7 +243,9 @@ impl Profile {
     pub fn motion_end(&self) -> f64 {
         match &self.shape {
             Shape::Trapezoid { durations } => durations.iter().sum(),
-            Shape::SCurve(_) | Shape::Stopped { .. } => self.last_moving_stage().map_or(0.0, |s| s.end),
+            Shape::SCurve(_) | Shape::Stopped { .. } | Shape::Trace { .. } => {
+                self.last_moving_stage().map_or(0.0, |s| s.end)
+            }
         }
     }
 
@@ -221,7 +279,7 @@ impl Profile {
                 0.5 * v * d1 + v * d2 + 0.5 * v * d3
             }
             Shape::SCurve(s) => s.travel,
-            Shape::Stopped { .. } => self.last_moving_stage().map_or(0.0, |s| s.at(s.end).s),
+            Shape::Stopped { .. } | Shape::Trace { .. } => self.last_moving_stage().map_or(0.0, |s| s.at(s.end).s),
         }
     }
 
@@ -282,6 +340,35 @@ impl Profile {
                     .ok()
                 })
                 .flatten(),
+            Shape::Trace {
+                trace,
+                speed_scale,
+                reversed,
+            } => (v > 0.0 && v.is_finite()).then(|| {
+                let k = v / self.max_speed;
+                let mut stages: Vec<Stage> = self.stages.clone();
+                stages.retain(|s| s.kind != StageKind::Standing);
+                for s in &mut stages {
+                    *s = Stage {
+                        start: s.start / k,
+                        end: s.end / k,
+                        v0: s.v0 * k,
+                        a: s.a * k * k,
+                        jerk: s.jerk * k * k * k,
+                        ..*s
+                    };
+                }
+                Profile {
+                    max_speed: v,
+                    shape: Shape::Trace {
+                        trace: trace.clone(),
+                        speed_scale: speed_scale * k,
+                        reversed: *reversed,
+                    },
+                    dwell: 0.0,
+                    stages,
+                }
+            }),
             // A stop is judged at the study's own speed.
             Shape::Stopped { .. } => None,
         };
@@ -290,10 +377,51 @@ impl Profile {
 
     /// The same drive run in the other direction, from where this cycle
     /// ends: the creep stages of a jerk-limited profile swap ends (the
-    /// creep into the tipping position becomes the creep out of it); the
+    /// creep into the tipping position becomes the creep out of it); a
+    /// logged trip runs backwards in time, s̃(t) = s_end − s(T − t); the
     /// trapezoid, the limits and the standing time stay.
     pub fn reversed(&self) -> Profile {
         match &self.shape {
+            Shape::Trace {
+                trace,
+                speed_scale,
+                reversed,
+            } => {
+                let (end, travel) = (self.motion_end(), self.travel());
+                let stages = self
+                    .stages
+                    .iter()
+                    .rev()
+                    .filter(|s| s.kind != StageKind::Standing)
+                    .map(|s| {
+                        let at_end = s.at(s.end);
+                        Stage {
+                            kind: match s.kind {
+                                StageKind::Accelerating => StageKind::Decelerating,
+                                StageKind::Decelerating => StageKind::Accelerating,
+                                k => k,
+                            },
+                            start: end - s.end,
+                            end: end - s.start,
+                            s0: travel - at_end.s,
+                            v0: at_end.v,
+                            a: -at_end.a,
+                            jerk: s.jerk,
+                        }
+                    })
+                    .collect();
+                Profile {
+                    max_speed: self.max_speed,
+                    shape: Shape::Trace {
+                        trace: trace.clone(),
+                        speed_scale: *speed_scale,
+                        reversed: !reversed,
+                    },
+                    dwell: 0.0,
+                    stages,
+                }
+                .with_dwell(self.dwell)
+            }
             Shape::SCurve(s) if s.creep_distances[0] != s.creep_distances[1] => {
                 let [c1, c2] = s.creep_distances;
                 Profile::s_curve(SCurve {

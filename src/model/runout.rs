@@ -12,6 +12,7 @@
 //! amplitudes and phases. r₀ (the mean: where the gauge was zeroed) does
 //! not excite the rope.
 
+use super::columns::{self, Units};
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -82,110 +83,32 @@ impl Fit {
 }
 
 /// The units a trace's header may name.
-const ANGLES: [(&str, f64); 2] = [("angle_deg", PI / 180.0), ("angle_rad", 1.0)];
-const RUNOUTS: [(&str, f64); 3] = [("runout_mm", 1e-3), ("runout_um", 1e-6), ("runout_m", 1.0)];
+const ANGLES: Units = &[("angle_deg", PI / 180.0), ("angle_rad", 1.0)];
+const RUNOUTS: Units = &[("runout_mm", 1e-3), ("runout_um", 1e-6), ("runout_m", 1.0)];
 
 /// Parse a trace: a header `angle_deg|angle_rad, runout_mm|runout_um|runout_m`,
 /// then one revolution of rows, angles strictly increasing within
 /// [0°, 360°). Errors name the file and the row.
 pub fn parse(text: &str, path: &Path) -> Result<Trace> {
-    let bad = |row: String, value: String, allowed: String| Error::Invalid {
-        path: path.to_path_buf(),
-        field: row,
-        value,
-        allowed,
-    };
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (hline, header) = lines.next().ok_or_else(|| {
-        bad(
-            "header".into(),
-            "(empty file)".into(),
-            "a header line, then the trace".into(),
-        )
-    })?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let unit = |name: &str, table: &[(&str, f64)]| table.iter().find(|(n, _)| *n == name).map(|(_, f)| *f);
-    let known = |table: &[(&str, f64)]| {
-        table
-            .iter()
-            .map(|(n, _)| format!("`{n}`"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let (angle_unit, runout_unit) = match names.as_slice() {
-        [a, r] => (
-            unit(a, &ANGLES).ok_or_else(|| {
-                bad(
-                    format!("line {hline} (header), column 1"),
-                    (*a).into(),
-                    format!("the angle column with its unit: {}", known(&ANGLES)),
-                )
-            })?,
-            unit(r, &RUNOUTS).ok_or_else(|| {
-                bad(
-                    format!("line {hline} (header), column 2"),
-                    (*r).into(),
-                    format!("the runout column with its unit: {}", known(&RUNOUTS)),
-                )
-            })?,
-        ),
-        _ => {
-            return Err(bad(
-                format!("line {hline} (header)"),
-                header.into(),
-                format!(
-                    "two columns: the angle ({}) and the runout ({})",
-                    known(&ANGLES),
-                    known(&RUNOUTS)
-                ),
-            ));
-        }
-    };
-    let (mut angle_rad, mut runout_m) = (Vec::new(), Vec::new());
-    for (line, l) in lines {
-        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
-        let number = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
-        let (a, r) = match cells.as_slice() {
-            [a, r] => match (number(a), number(r)) {
-                (Some(a), Some(r)) => (a * angle_unit, r * runout_unit),
-                _ => return Err(bad(format!("line {line}"), l.into(), "two finite numbers".into())),
-            },
-            _ => {
-                return Err(bad(
-                    format!("line {line}"),
-                    l.into(),
-                    "two values: angle, runout".into(),
-                ));
-            }
-        };
+    let cols = columns::parse(text, path, [ANGLES, RUNOUTS], ["angle", "runout"])?;
+    for (i, &a) in cols.first.iter().enumerate() {
+        let (line, l) = &cols.rows[i];
+        let bad = |allowed: &str| columns::bad_row(path, format!("line {line}"), l.clone(), allowed.into());
         if !(0.0..2.0 * PI - 1e-12).contains(&a) {
             return Err(bad(
-                format!("line {line}"),
-                l.into(),
-                "an angle within one revolution, from 0 up to (not including) 360° (2π rad)".into(),
+                "an angle within one revolution, from 0 up to (not including) 360° (2π rad)",
             ));
         }
-        if let Some(&prev) = angle_rad.last()
-            && a <= prev
-        {
+        if i > 0 && a <= cols.first[i - 1] {
             return Err(bad(
-                format!("line {line}"),
-                l.into(),
-                "angles strictly increasing: sort the trace by angle and remove repeated angles".into(),
+                "angles strictly increasing: sort the trace by angle and remove repeated angles",
             ));
         }
-        angle_rad.push(a);
-        runout_m.push(r);
     }
     Ok(Trace {
         path: path.to_path_buf(),
-        angle_rad,
-        runout_m,
+        angle_rad: cols.first,
+        runout_m: cols.second,
         sha256: String::new(),
     })
 }

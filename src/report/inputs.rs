@@ -142,7 +142,9 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
         (
             match s.profile.shape() {
                 Shape::Trapezoid { .. } => "stage durations".into(),
-                Shape::SCurve(_) | Shape::Stopped { .. } => "speeding up / top speed / slowing down".into(),
+                Shape::SCurve(_) | Shape::Stopped { .. } | Shape::Trace { .. } => {
+                    "speeding up / top speed / slowing down".into()
+                }
             },
             {
                 // Derived durations (from the travel) to 0.1 ms.
@@ -182,6 +184,15 @@ fn cycle_and_wobble_rows(s: &Study) -> Vec<(String, String)> {
                 s.profile.stages().len()
             ),
         ));
+    }
+    if let Shape::Trace {
+        trace,
+        speed_scale,
+        reversed,
+    } = s.profile.shape()
+    {
+        rows.push(("speed profile".into(), trace.describe(*speed_scale, *reversed)));
+        rows.push(("smoothing error of the logged trip (RMS, max)".into(), trace.misfits()));
     }
     if let Some(st) = &s.stops {
         rows.push((

@@ -10,6 +10,7 @@ pub mod history;
 pub mod html;
 pub mod inputs;
 pub mod manifest;
+pub mod motion_trace;
 pub mod orders;
 pub mod runout;
 pub mod span_tables;
@@ -54,6 +55,7 @@ pub fn write_documents(
         serde_json::to_string_pretty(&docs.summary).expect("json").as_bytes(),
     )?;
     runout::write(dir, study)?;
+    motion_trace::write(dir, study)?;
     html::write_documents(dir, &docs.markdown, &docs.title)?;
     manifest::write(dir, study, started_unix_s, docs.steps, docs.extra)
 }
@@ -159,6 +161,7 @@ pub fn inputs_section(study: &Study) -> String {
         }
     }
     o.push_str(&runout::section(study));
+    o.push_str(&motion_trace::section(study));
     o
 }
 

@@ -99,20 +99,21 @@ pub fn derive(study: &Study) -> Derived {
                 orders: vec![],
             },
         );
-        for (k, stage) in study.profile.stages().iter().enumerate() {
-            if stage.end <= stage.start {
+        for (kind, first, last) in study.profile.phases() {
+            let ends = [study.profile.stage(first).start, study.profile.stage(last).end];
+            if ends[1] <= ends[0] {
                 continue;
             }
-            let ends = [stage.start, stage.end];
-            let at = |f: &dyn Fn(f64) -> f64| (f(ends[0]), f(ends[1]));
-            let rope = at(&|t| study.ropes.top_tension(payload, &study.profile.in_stage(k, t)) / 1e3);
+            // Each end by its own stage's formula.
+            let at = |f: &dyn Fn(usize, f64) -> f64| (f(first, ends[0]), f(last, ends[1]));
+            let rope = at(&|k, t| study.ropes.top_tension(payload, &study.profile.in_stage(k, t)) / 1e3);
             stages.push(StageRow {
                 payload_kg: payload,
-                stage: stage.kind.noun(),
+                stage: kind.noun(),
                 time_s: (ends[0], ends[1]),
-                catenary_tension_kn: at(&|t| drive.catenary_tension(k, t) / 1e3),
-                wave_speed_m_per_s: at(&|t| (drive.catenary_tension(k, t) / study.ropes.rho).sqrt()),
-                catenary_f1_hz: at(&|t| drive.f1(k, t)),
+                catenary_tension_kn: at(&|k, t| drive.catenary_tension(k, t) / 1e3),
+                wave_speed_m_per_s: at(&|k, t| (drive.catenary_tension(k, t) / study.ropes.rho).sqrt()),
+                catenary_f1_hz: at(&|k, t| drive.f1(k, t)),
                 rope_tension_kn: rope,
             });
         }

@@ -229,9 +229,10 @@ pub struct ConveyanceSection {
 pub struct CycleSection {
     /// Direction of the analysed conveyance: `"lifting"` (default, l = l₀ − s) or `"lowering"` (l = l₀ + s).
     pub direction: Option<Direction>,
-    /// Speed profile: `"trapezoid"` (default: constant acceleration, speed and deceleration, docs/model.md eq. (1))
-    /// or `"s_curve"` (jerk-limited speed changes with optional creep stages, eq. (3b); needs `travel_m`,
-    /// `acceleration_m_per_s2` and `jerk_m_per_s3`).
+    /// Speed profile: `"trapezoid"` (default: constant acceleration, speed and deceleration, docs/model.md eq. (1)),
+    /// `"s_curve"` (jerk-limited speed changes with optional creep stages, eq. (3b); needs `travel_m`,
+    /// `acceleration_m_per_s2` and `jerk_m_per_s3`) or `"trace"` (a logged trip, eq. (3d); needs `motion_trace`
+    /// and `travel_m`, the shaft's travel it is checked against).
     pub profile: Option<ProfileKind>,
     /// Jerk limits of an `"s_curve"` [m/s³], each > 0: one value for all, or four — at the start and the end of a
     /// speed-up, at the start and the end of a slow-down.
@@ -244,8 +245,23 @@ pub struct CycleSection {
     /// Distance travelled at the creep speed at the end of the travel (into the tipping position) [m], ≥ 0;
     /// default 0 (no creep stage).
     pub creep_end_m: Option<f64>,
-    /// Speed v_max of the constant-speed stage [m/s]; > 0 and below the catenary's transverse wave speed; required.
-    pub max_speed_m_per_s: f64,
+    /// Speed v_max of the constant-speed stage [m/s]; > 0 and below the catenary's transverse wave speed; required
+    /// except with `profile = "trace"`, where it is the logged trip's top speed when left out, and given it runs
+    /// the trip that much faster or slower (times scaled, docs/model.md eq. (3d)).
+    pub max_speed_m_per_s: Option<f64>,
+    /// A logged trip with `profile = "trace"`: a CSV file (path relative to the study file) with the header
+    /// `time_s` or `time_ms`, then `position_m`, `position_mm`, `speed_m_per_s` or `speed_mm_per_s`, and one row per
+    /// sample from rest to rest (docs/model.md eq. (3d)).
+    pub motion_trace: Option<String>,
+    /// RMS position error allowed to the smoothing of `motion_trace` [mm], > 0, default 1: for a position trace the
+    /// smoothest spline within it is taken (set it to the logger's noise).
+    pub trace_position_tolerance_mm: Option<f64>,
+    /// RMS speed error allowed to the smoothing of `motion_trace` [m/s], > 0, default 0.01: for a speed trace the
+    /// smoothest spline within it is taken.
+    pub trace_speed_tolerance_m_per_s: Option<f64>,
+    /// RMS acceleration error allowed to the smoothing of `motion_trace` [m/s²], > 0, default 0.05 (checked and
+    /// reported).
+    pub trace_acceleration_tolerance_m_per_s2: Option<f64>,
     /// Durations `[t₁, t₂, t₃]` of acceleration, constant speed and deceleration [s]: t₁ > 0, t₂ ≥ 0, t₃ > 0,
     /// at most 3600 s in all, and the rope taut throughout; required unless `travel_m` is given.
     pub stage_durations_s: Option<Vec<f64>>,
@@ -280,6 +296,8 @@ pub enum ProfileKind {
     Trapezoid,
     /// Jerk-limited speed changes with optional creep stages (eq. (3b)).
     SCurve,
+    /// A logged trip, `cycle.motion_trace`, smoothed by a spline (eq. (3d)).
+    Trace,
 }
 
 /// A number, or a list of numbers.

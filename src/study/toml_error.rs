@@ -214,10 +214,12 @@ mod tests {
                 assert!(m.contains(k), "{m}");
                 let line = MINIMAL.lines().find(|l| l.starts_with(&format!("{k} ="))).unwrap();
                 let text = MINIMAL.replace(&format!("{line}\n"), "");
-                if *k == "amplitudes_mm" {
+                if *k == "amplitudes_mm" || *k == "max_speed_m_per_s" {
                     // optional in the schema (a runout trace may stand in
-                    // for it): the validation names both
-                    // (`tests/bad_input.rs::no_amplitudes_and_no_trace`)
+                    // for the amplitudes, a logged trip for the speed): the
+                    // validation names them
+                    // (`tests/bad_input.rs::no_amplitudes_and_no_trace`,
+                    // `tests/bad_input.rs::no_top_speed`)
                     toml::from_str::<crate::study::file::StudyFile>(&text).unwrap();
                     continue;
                 }

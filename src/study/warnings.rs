@@ -17,6 +17,28 @@ pub fn warnings(study: &Study) -> Vec<String> {
             study.vertical.modes, recommended,
         ));
     }
+    if let crate::model::motion::Shape::Trace { trace, .. } = study.profile.shape() {
+        let over: Vec<&str> = [
+            ("position", &trace.position, "cycle.trace_position_tolerance_mm"),
+            ("speed", &trace.speed, "cycle.trace_speed_tolerance_m_per_s"),
+            (
+                "acceleration",
+                &trace.acceleration,
+                "cycle.trace_acceleration_tolerance_m_per_s2",
+            ),
+        ]
+        .iter()
+        .filter(|(_, m, _)| !m.within())
+        .map(|(_, _, key)| *key)
+        .collect();
+        if !over.is_empty() {
+            w.push(format!(
+                "the smoothing of cycle.motion_trace misses {}: {} — the cycle follows the fit, not the trace; check the trace's chart, and raise the tolerance only where the trace's noise (not the fit) explains the difference",
+                over.join(" and "),
+                trace.misfits()
+            ));
+        }
+    }
     let half = 0.5 * study.rope_spacing;
     if study.amplitude_threshold > half * (1.0 + 1e-12) {
         let key = match study.distance_proportion {

@@ -385,3 +385,17 @@ pub fn edited(text: &str, keys: &[(&str, Option<toml::Value>)]) -> String {
 pub fn study_with(name: &str, keys: &[(&str, Option<toml::Value>)]) -> hoist::study::Study {
     hoist::study::parse(&edited(&study_text(name), keys), &study_path(name)).unwrap()
 }
+
+/// Gaussian samples from a fixed seed (xorshift64*, Box–Muller).
+pub fn normals(seed: u64, n: usize) -> Vec<f64> {
+    let mut x = seed;
+    let mut uniform = || {
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        ((x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| (-2.0 * uniform().ln()).sqrt() * (std::f64::consts::TAU * uniform()).cos())
+        .collect()
+}

@@ -6,7 +6,7 @@ use crate::error::Result;
 use crate::model::motion::Profile;
 use crate::model::span::FarEnd;
 use crate::model::tension::{Direction, RopeSystem, TensionLaw};
-use crate::study::file::StudyFile;
+use crate::study::file::{CycleSection, ProfileKind, StudyFile};
 
 /// The ropes, the conveyance and payload, and the hoisting cycle
 /// (`[hoist]`, `[rope]`, `[conveyance]`, `[cycle]`).
@@ -69,8 +69,7 @@ pub(super) fn hoist_and_cycle(c: &Checker, raw: &StudyFile) -> Result<HoistAndCy
     };
 
     // Hoisting cycle.
-    let max_speed = c.positive("cycle.max_speed_m_per_s", raw.cycle.max_speed_m_per_s)?;
-    let profile = profile(c, &raw.cycle, max_speed)?;
+    let profile = profile(c, &raw.cycle)?;
     let direction = raw.cycle.direction.unwrap_or(Direction::Lifting);
     let lv0 = c.positive(
         "cycle.initial_vertical_rope_length_m",
@@ -307,36 +306,165 @@ fn measured_factors(c: &Checker, raw: &StudyFile, head_ropes: u32) -> Result<Vec
     Ok(f.clone())
 }
 
-/// The cycle of `[cycle]` at top speed `max_speed` [m/s]: its travel (a
-/// trapezoid or a jerk-limited profile) and the standing time after it
-/// (docs/model.md eqs. (3a), (3b)).
-fn profile(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64) -> Result<Profile> {
-    use crate::study::file::ProfileKind;
+/// The cycle of `[cycle]`: its travel (a trapezoid, a jerk-limited
+/// profile or a logged trip) and the standing time after it (docs/model.md
+/// eqs. (3a), (3b), (3d)).
+fn profile(c: &Checker, cycle: &CycleSection) -> Result<Profile> {
     let dwell = c.non_negative("cycle.dwell_s", cycle.dwell_s.unwrap_or(0.0))?;
-    let travel = match cycle.profile.unwrap_or(ProfileKind::Trapezoid) {
-        ProfileKind::Trapezoid => {
-            let s_curve_keys = [
-                ("cycle.jerk_m_per_s3", cycle.jerk_m_per_s3.is_some()),
-                ("cycle.creep_speed_m_per_s", cycle.creep_speed_m_per_s.is_some()),
-                ("cycle.creep_start_m", cycle.creep_start_m.is_some()),
-                ("cycle.creep_end_m", cycle.creep_end_m.is_some()),
-            ];
-            if let Some((key, _)) = s_curve_keys.iter().find(|(_, given)| *given) {
-                return c.fail(
-                    key,
-                    "(given)",
-                    "belongs to a jerk-limited profile: set cycle.profile = \"s_curve\" (with cycle.travel_m, cycle.acceleration_m_per_s2 and cycle.jerk_m_per_s3), or leave it out for the trapezoid",
-                );
-            }
-            trapezoid(c, cycle, max_speed)?
-        }
-        ProfileKind::SCurve => s_curve(c, cycle, max_speed)?,
+    let kind = cycle.profile.unwrap_or(ProfileKind::Trapezoid);
+    foreign_keys(c, cycle, kind)?;
+    let travel = match kind {
+        ProfileKind::Trapezoid => trapezoid(c, cycle, top_speed(c, cycle)?)?,
+        ProfileKind::SCurve => s_curve(c, cycle, top_speed(c, cycle)?)?,
+        ProfileKind::Trace => trace(c, cycle)?,
     };
     Ok(travel.with_dwell(dwell))
 }
 
+/// `cycle.max_speed_m_per_s`, required unless a logged trip gives it.
+fn top_speed(c: &Checker, cycle: &CycleSection) -> Result<f64> {
+    match cycle.max_speed_m_per_s {
+        Some(v) => c.positive("cycle.max_speed_m_per_s", v),
+        None => c.fail(
+            "cycle.max_speed_m_per_s",
+            "(missing)",
+            "required: the top speed v_max in m/s (only a logged trip, cycle.profile = \"trace\", has its own)",
+        ),
+    }
+}
+
+/// Keys of one speed profile given with another are refused.
+fn foreign_keys(c: &Checker, cycle: &CycleSection, kind: ProfileKind) -> Result<()> {
+    let s_curve = [
+        ("cycle.jerk_m_per_s3", cycle.jerk_m_per_s3.is_some()),
+        ("cycle.creep_speed_m_per_s", cycle.creep_speed_m_per_s.is_some()),
+        ("cycle.creep_start_m", cycle.creep_start_m.is_some()),
+        ("cycle.creep_end_m", cycle.creep_end_m.is_some()),
+    ];
+    let trace = [
+        ("cycle.motion_trace", cycle.motion_trace.is_some()),
+        (
+            "cycle.trace_position_tolerance_mm",
+            cycle.trace_position_tolerance_mm.is_some(),
+        ),
+        (
+            "cycle.trace_speed_tolerance_m_per_s",
+            cycle.trace_speed_tolerance_m_per_s.is_some(),
+        ),
+        (
+            "cycle.trace_acceleration_tolerance_m_per_s2",
+            cycle.trace_acceleration_tolerance_m_per_s2.is_some(),
+        ),
+    ];
+    let given = |keys: &[(&'static str, bool)]| keys.iter().find(|(_, g)| *g).map(|(k, _)| *k);
+    if kind != ProfileKind::SCurve
+        && let Some(key) = given(&s_curve)
+    {
+        return c.fail(
+            key,
+            "(given)",
+            "belongs to a jerk-limited profile: set cycle.profile = \"s_curve\" (with cycle.travel_m, cycle.acceleration_m_per_s2 and cycle.jerk_m_per_s3), or leave it out",
+        );
+    }
+    if kind != ProfileKind::Trace
+        && let Some(key) = given(&trace)
+    {
+        return c.fail(
+            key,
+            "(given)",
+            "belongs to a logged trip: set cycle.profile = \"trace\" (with cycle.motion_trace and cycle.travel_m), or leave it out",
+        );
+    }
+    if kind == ProfileKind::Trace {
+        let set_by_trace = [
+            ("cycle.stage_durations_s", cycle.stage_durations_s.is_some()),
+            ("cycle.acceleration_m_per_s2", cycle.acceleration_m_per_s2.is_some()),
+            ("cycle.deceleration_m_per_s2", cycle.deceleration_m_per_s2.is_some()),
+        ];
+        if let Some(key) = given(&set_by_trace) {
+            return c.fail(
+                key,
+                "(given)",
+                "not with cycle.profile = \"trace\": the logged trip sets the durations and the accelerations",
+            );
+        }
+    }
+    Ok(())
+}
+
+/// How far the logged trip's travel may be from `cycle.travel_m` (a
+/// fraction).
+const TRACE_TRAVEL_TOLERANCE: f64 = 0.005;
+
+/// The logged trip of `[cycle]` (docs/model.md eq. (3d)), run at
+/// `cycle.max_speed_m_per_s` when given.
+fn trace(c: &Checker, cycle: &CycleSection) -> Result<Profile> {
+    use crate::model::motion_trace::{self, Tolerances};
+    const FIELD: &str = "cycle.motion_trace";
+    let Some(file) = &cycle.motion_trace else {
+        return c.fail(
+            FIELD,
+            "(missing)",
+            "required with cycle.profile = \"trace\": the CSV file of the logged trip (header time_s and position_m or speed_m_per_s)",
+        );
+    };
+    let Some(travel) = cycle.travel_m else {
+        return c.fail(
+            "cycle.travel_m",
+            "(missing)",
+            format!(
+                "required with cycle.profile = \"trace\": the shaft's travel from loading to tipping, which the logged trip must match within {} %",
+                TRACE_TRAVEL_TOLERANCE * 100.0
+            ),
+        );
+    };
+    let travel = c.positive("cycle.travel_m", travel)?;
+    let tol = Tolerances {
+        position_m: 1e-3
+            * c.positive(
+                "cycle.trace_position_tolerance_mm",
+                cycle.trace_position_tolerance_mm.unwrap_or(1.0),
+            )?,
+        speed_m_per_s: c.positive(
+            "cycle.trace_speed_tolerance_m_per_s",
+            cycle.trace_speed_tolerance_m_per_s.unwrap_or(0.01),
+        )?,
+        acceleration_m_per_s2: c.positive(
+            "cycle.trace_acceleration_tolerance_m_per_s2",
+            cycle.trace_acceleration_tolerance_m_per_s2.unwrap_or(0.05),
+        )?,
+    };
+    let path = c.path.parent().unwrap_or(std::path::Path::new("")).join(file);
+    let (text, sha256) = super::model::read_csv(&path, FIELD, "the logged trip")?;
+    let mut samples = motion_trace::parse(&text, &path)?;
+    samples.sha256 = sha256;
+    let (fit, stages) = motion_trace::fit(&samples, tol, FIELD)?;
+    if (fit.travel_m - travel).abs() > TRACE_TRAVEL_TOLERANCE * travel {
+        return c.fail(
+            "cycle.travel_m",
+            travel,
+            format!(
+                "disagrees with the travel of the logged trip in {file}, {:.3} m (they must agree within {} %): the trace may be of another trip or shaft, or its units are wrong",
+                fit.travel_m,
+                TRACE_TRAVEL_TOLERANCE * 100.0
+            ),
+        );
+    }
+    let logged = Profile::from_trace(fit, stages);
+    match cycle.max_speed_m_per_s {
+        None => Ok(logged),
+        Some(v) => {
+            let v = c.positive("cycle.max_speed_m_per_s", v)?;
+            match logged.with_max_speed(v) {
+                Some(p) => Ok(p),
+                None => c.fail("cycle.max_speed_m_per_s", v, "a finite top speed above 0"),
+            }
+        }
+    }
+}
+
 /// The jerk-limited profile of `[cycle]` (docs/model.md eq. (3b)).
-fn s_curve(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64) -> Result<Profile> {
+fn s_curve(c: &Checker, cycle: &CycleSection, max_speed: f64) -> Result<Profile> {
     use crate::model::scurve::{SCurve, SCurveError};
     use crate::study::file::OneOrMore;
     let num = crate::output::num;
@@ -447,7 +575,7 @@ fn s_curve(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64
 /// The trapezoid of `[cycle]` at top speed `max_speed` [m/s]: from the
 /// stage durations (the accelerations, if given, checked against them), or
 /// from the travel and the accelerations (docs/model.md eq. (3)).
-fn trapezoid(c: &Checker, cycle: &crate::study::file::CycleSection, max_speed: f64) -> Result<Profile> {
+fn trapezoid(c: &Checker, cycle: &CycleSection, max_speed: f64) -> Result<Profile> {
     let num = crate::output::num;
     match (&cycle.stage_durations_s, cycle.travel_m) {
         (Some(_), Some(travel)) => c.fail(

@@ -138,7 +138,7 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
     } = hoist::geometry(c, &raw, ropes.head_ropes)?;
     let (orders, phase_law, runout) = model::excitation(c, &raw)?;
     let sensitivity_orders = model::sensitivity_orders(c, &raw)?;
-    let stops = model::stops(c, &raw)?;
+    let stops = model::stops(c, &raw, &profile)?;
     let model::ModelAndSolver {
         modes,
         vertical_modes,
@@ -505,6 +505,9 @@ fn cycle_key(s: &Study, k: usize) -> (&'static str, String) {
             return ("stops.deceleration_m_per_s2", crate::output::num(-s.profile.stage(k).a));
         }
         _ => {}
+    }
+    if let crate::model::motion::Shape::Trace { trace, .. } = s.profile.shape() {
+        return ("cycle.motion_trace", trace.path.display().to_string());
     }
     if !s.cycle_from_travel {
         return ("cycle.stage_durations_s", list(&s.profile.durations()));

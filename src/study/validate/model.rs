@@ -21,7 +21,12 @@ pub(super) fn sensitivity_orders(c: &Checker, raw: &StudyFile) -> Result<u32> {
 
 /// The emergency stops of `[stops]` (docs/model.md eq. (3c)): friction
 /// hoists, the rope-travel phase law, a brake deceleration below g.
-pub(super) fn stops(c: &Checker, raw: &StudyFile) -> Result<Option<crate::study::StopsSpec>> {
+/// `profile` is the study's own cycle.
+pub(super) fn stops(
+    c: &Checker,
+    raw: &StudyFile,
+    profile: &crate::model::motion::Profile,
+) -> Result<Option<crate::study::StopsSpec>> {
     let Some(st) = &raw.stops else { return Ok(None) };
     if raw.hoist.kind == crate::study::HoistKind::DrumWinder {
         return c.fail(
@@ -46,7 +51,8 @@ pub(super) fn stops(c: &Checker, raw: &StudyFile) -> Result<Option<crate::study:
             format!("must be below g = {g} m/s² (the rope would go slack)"),
         );
     }
-    if let Some(normal) = profile_deceleration(raw).filter(|&d| deceleration < d) {
+    let normal = profile.accelerations().1;
+    if deceleration < normal {
         return c.fail(
             "stops.deceleration_m_per_s2",
             deceleration,
@@ -67,28 +73,16 @@ pub(super) fn stops(c: &Checker, raw: &StudyFile) -> Result<Option<crate::study:
     }))
 }
 
-/// The largest deceleration of `[cycle]` as written [m/s²]: the given
-/// deceleration (or the acceleration it defaults to), else v_max/t₃ of the
-/// stage durations; None when the cycle gives neither (its own error).
-fn profile_deceleration(raw: &StudyFile) -> Option<f64> {
-    let cy = &raw.cycle;
-    cy.deceleration_m_per_s2
-        .or(cy.acceleration_m_per_s2.filter(|_| cy.travel_m.is_some()))
-        .or_else(|| {
-            let d = cy.stage_durations_s.as_ref()?;
-            (d.len() == 3 && d[2] > 0.0).then(|| cy.max_speed_m_per_s / d[2])
-        })
-}
-
 /// The wobble orders, the phase law and the fit of a measured runout
 /// trace (`[excitation]`).
 pub(super) fn excitation(c: &Checker, raw: &StudyFile) -> Result<(Vec<Order>, PhaseLaw, Option<Fit>)> {
+    use crate::study::file::ProfileKind;
     let phase_law = raw.excitation.phase_law.unwrap_or(PhaseLaw::RopeTravel);
-    if phase_law == PhaseLaw::Paper && raw.cycle.profile == Some(crate::study::file::ProfileKind::SCurve) {
+    if phase_law == PhaseLaw::Paper && matches!(raw.cycle.profile, Some(ProfileKind::SCurve | ProfileKind::Trace)) {
         return c.fail(
             "excitation.phase_law",
             "paper",
-            "cannot be used with cycle.profile = \"s_curve\": the papers' θ = v·t/R assumes a constant acceleration within each stage; use the default phase law \"rope_travel\" (θ = s/R)",
+            "cannot be used with cycle.profile = \"s_curve\" or \"trace\": the papers' θ = v·t/R assumes a constant acceleration within each stage; use the default phase law \"rope_travel\" (θ = s/R)",
         );
     }
     if let Some(dwell) = raw.cycle.dwell_s.filter(|&d| phase_law == PhaseLaw::Paper && d > 0.0) {
@@ -153,21 +147,29 @@ pub(super) fn excitation(c: &Checker, raw: &StudyFile) -> Result<(Vec<Order>, Ph
 
 /// Read and check a trace file (`field` names the study key in errors).
 fn read_trace(path: &std::path::Path, field: &str) -> Result<runout::Trace> {
+    let (text, sha256) = read_csv(path, field, "the sheave's axial runout")?;
+    let mut t = runout::parse(&text, path)?;
+    t.sha256 = sha256;
+    Ok(t)
+}
+
+/// The text of the CSV file at `path` and the SHA-256 of its bytes
+/// (`field` names the study key and `what` the content in errors).
+pub(super) fn read_csv(path: &std::path::Path, field: &str, what: &str) -> Result<(String, String)> {
     let bytes = std::fs::read(path).map_err(|e| crate::error::Error::Invalid {
         path: path.to_path_buf(),
         field: field.into(),
         value: path.display().to_string(),
-        allowed: format!("a readable CSV file of the sheave's axial runout: {e}"),
+        allowed: format!("a readable CSV file of {what}: {e}"),
     })?;
-    let text = String::from_utf8(bytes.clone()).map_err(|_| crate::error::Error::Invalid {
+    let sha256 = crate::output::sha256_hex(&bytes);
+    let text = String::from_utf8(bytes).map_err(|_| crate::error::Error::Invalid {
         path: path.to_path_buf(),
         field: field.into(),
         value: "(not UTF-8)".into(),
         allowed: "a text CSV file".into(),
     })?;
-    let mut t = runout::parse(&text, path)?;
-    t.sha256 = crate::output::sha256_hex(&bytes);
-    Ok(t)
+    Ok((text, sha256))
 }
 
 /// The orders of `excitation.amplitudes_mm` and `phases_deg`.
