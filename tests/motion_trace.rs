@@ -151,8 +151,9 @@ fn an_s_curve_sampled_on_its_knots_comes_back() {
 
 /// The trapezoid's acceleration jumps are not in a C² spline: sampled at
 /// 10 Hz with 0.5 mm of logger noise and fitted within 0.5 mm RMS, the
-/// trip comes back with a stated acceleration error (RMS, against the
-/// noisy trace's differences), and the response moves by no more than
+/// trip comes back with its stated acceleration error (RMS against the
+/// noisy trace's second differences, so mostly the noise, σ√6/(4h²) ≈
+/// 0.031 m/s²: an upper estimate), and the response moves by no more than
 /// that error's share of the acceleration.
 #[test]
 fn a_noisy_trapezoid_comes_back_within_its_smoothing_error() {
@@ -200,6 +201,13 @@ fn the_speed_scales_the_trip_and_the_other_direction_reverses_it() {
     let rows = samples(&sc.profile, 0.1);
     write_csv(dir.path(), "time_s,position_m", rows.iter().map(|&(t, s, _)| (t, s)));
     let logged = traced(dir.path(), 678.0, &[]).unwrap();
+    // The phases: speeding up 13 s, at top speed 100 s, slowing down 13 s
+    // (to a knot interval: the top phase is where all speeds are within 1 %).
+    let [up, top, down] = logged.profile.durations();
+    assert!(
+        (up - 13.0).abs() < 0.35 && (top - 100.0).abs() < 0.7 && (down - 13.0).abs() < 0.35,
+        "{up} {top} {down}"
+    );
     let slower = traced(dir.path(), 678.0, &[("cycle.max_speed_m_per_s", Some(4.5.into()))]).unwrap();
     let k = 4.5 / logged.profile.max_speed();
     assert!((slower.profile.max_speed() - 4.5).abs() < 1e-12);

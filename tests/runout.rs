@@ -176,3 +176,65 @@ fn bad_traces_are_named() {
         "{e}"
     );
 }
+
+/// The worst start angle θ₀ (docs/model.md eq. (63b)) of orders 1–3 at
+/// phases 0°, 40°, −75° at 3000 kg: at least the maximum at each of 720
+/// angles and within 1e-4 of their best (the grid's error, (m·Δθ)²/8 ≈
+/// 9e-5); one time-stepped cycle with the phases φ_m + m·θ₀* (another code
+/// path: the study-phase cycle, not the columns) reaches it within 1e-6;
+/// it lies between the phases as given (θ₀ = 0) and the worst-phase bound.
+#[test]
+fn the_worst_start_angle_is_the_worst_of_every_start_angle() {
+    let dir = tempfile::tempdir().unwrap();
+    let given = study::load(Path::new(&variant(
+        dir.path(),
+        "amplitudes_mm = [1.0, 1.0, 1.0]\nphases_deg = [0, 40, -75]",
+    )))
+    .unwrap();
+    let case = Case {
+        payload: 3000.0,
+        orders: given.active_orders(),
+    };
+    let n = 720;
+    let sets: Vec<Vec<f64>> = (0..n)
+        .map(|i| {
+            let th = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+            case.orders.iter().map(|o| o.phase + o.m as f64 * th).collect()
+        })
+        .collect();
+    let env = hoist::solve::envelope::simulate_start_angle(&given, &case, &sets).unwrap();
+    let sa = env.start_angle.unwrap();
+    let grid = env.samples.iter().map(|p| p.max).fold(0.0, f64::max);
+    eprintln!(
+        "worst start angle {:.4} mm at θ₀ = {:.2}°, grid {:.4}, θ₀ = 0 {:.4}, worst phases {:.4}",
+        sa.max * 1e3,
+        sa.theta0_rad.to_degrees(),
+        grid * 1e3,
+        env.study.max * 1e3,
+        env.worst.max * 1e3
+    );
+    assert!(
+        sa.max >= grid * (1.0 - 1e-9) && sa.max - grid < 1e-4 * sa.max,
+        "{} vs {grid}",
+        sa.max
+    );
+    assert!(sa.max >= env.study.max && sa.max <= env.worst.max * (1.0 + 1e-12));
+    let shifted = Case {
+        payload: 3000.0,
+        orders: case
+            .orders
+            .iter()
+            .map(|o| hoist::model::excitation::Order {
+                phase: o.phase + o.m as f64 * sa.theta0_rad,
+                ..*o
+            })
+            .collect(),
+    };
+    let cycle = hoist::solve::simulate_cycle(&given, &shifted, false).unwrap();
+    assert!(
+        (cycle.max_abs_midspan - sa.max).abs() < 1e-6 * sa.max,
+        "{} vs {}",
+        cycle.max_abs_midspan,
+        sa.max
+    );
+}

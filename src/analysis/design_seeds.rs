@@ -72,7 +72,7 @@ impl Instant {
     /// stage 2; for a jerk-limited profile the held accelerations, where
     /// the tension differs most from the top speed's).
     fn at(self, profile: &crate::model::motion::Profile) -> (usize, f64) {
-        let top = profile.top_speed_stage();
+        let (top, last_top) = profile.top_speed_phase();
         let stages = profile.stages();
         let held = |k: &usize| stages[*k].jerk == 0.0 && stages[*k].a != 0.0;
         match self {
@@ -82,7 +82,11 @@ impl Instant {
             }
             Instant::ConstantSpeed => (top, stages[top].start),
             Instant::StartOfDeceleration => {
-                let k = (top + 1..stages.len()).find(held).unwrap_or(top);
+                // a logged trip has no held stage: the first after its top phase
+                let after = (last_top + 1).min(stages.len() - 1);
+                let k = (last_top + 1..stages.len())
+                    .find(held)
+                    .unwrap_or(if after > last_top { after } else { top });
                 (k, stages[k].start)
             }
         }

@@ -299,6 +299,10 @@ pub struct FrictionRun {
     pub order_sensitivity: Option<std::result::Result<super::order_sensitivity::OrderSensitivity, String>>,
     /// The vertical rope at every analysis load, judged on its own.
     pub vertical: super::vertical::VerticalRope,
+    /// The worst start angle of a measured runout at the governing case
+    /// (None without `excitation.runout_trace`; the error of a scan that
+    /// failed).
+    pub start_angle: Option<std::result::Result<super::start_angle::StartAngleScan, String>>,
     /// The emergency stops at the governing case (`[stops]`; None without
     /// the section, or when no case ran).
     pub stops: Option<super::stops::StopScan>,
@@ -440,6 +444,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
     let (mut conv, mut conv_case) = (None, None);
     let mut sensitivity_at = None;
     let mut stops = None;
+    let mut start_angle = None;
     if let Some((case, st, measure)) = target {
         progress.note(&format!("convergence check at the governing case {}", case.case));
         conv = Some(convergence::catenary(&st, &|s: &Study| measure.max(s), progress)?);
@@ -468,6 +473,11 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
             });
             stops = Some(scan);
             laps.lap("emergency stops");
+        }
+        if study.runout.is_some() {
+            progress.note(&format!("start angle of the measured runout, case {}", case.case));
+            start_angle = Some(super::start_angle::scan(&st, &case.case, measure.payload()).map_err(|e| e.to_string()));
+            laps.lap("start angle of the measured runout");
         }
         sensitivity_at = Some((st, measure.payload(), case.case.clone()));
         conv_case = Some(case);
@@ -611,6 +621,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         order_sensitivity: sensitivity,
         vertical,
         stops,
+        start_angle,
         sweep,
         specification,
         specification_error,

@@ -35,6 +35,7 @@ pub mod remedy;
 pub mod simulate;
 pub mod span_loads;
 pub mod specification;
+pub mod start_angle;
 pub mod stops;
 pub mod sweep;
 pub mod tolerance;

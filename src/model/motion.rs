@@ -229,6 +229,17 @@ impl Profile {
         out
     }
 
+    /// The first and the last stage of the phase at top speed (both the
+    /// top-speed stage but for a logged trip, whose knot intervals at top
+    /// speed make one phase).
+    pub fn top_speed_phase(&self) -> (usize, usize) {
+        let k = self.top_speed_stage();
+        self.phases()
+            .into_iter()
+            .find(|&(_, first, last)| first <= k && k <= last)
+            .map_or((k, k), |(_, first, last)| (first, last))
+    }
+
     /// Stage boundaries t_0 = 0, t_1, …, t_n [s] (n stages).
     pub fn boundaries(&self) -> Vec<f64> {
         std::iter::once(0.0).chain(self.stages.iter().map(|s| s.end)).collect()

@@ -283,8 +283,10 @@ fn stages(spline: &Spline) -> (Vec<Stage>, f64) {
     let (lo, hi): (Vec<f64>, Vec<f64>) = stages.iter().map(speed_range).unzip();
     let top = hi.iter().copied().fold(0.0, f64::max);
     let at_top: Vec<bool> = lo.iter().map(|&l| l >= top * (1.0 - TOP_SPEED_BAND)).collect();
-    let first = at_top.iter().position(|&b| b).unwrap_or(0);
-    let last = at_top.iter().rposition(|&b| b).unwrap_or(p - 1);
+    // A trip without a plateau: the interval that holds the top speed.
+    let peak = hi.iter().position(|&h| h >= top).unwrap_or(0);
+    let first = at_top.iter().position(|&b| b).unwrap_or(peak);
+    let last = at_top.iter().rposition(|&b| b).unwrap_or(peak);
     for (k, st) in stages.iter_mut().enumerate() {
         st.kind = if k < first {
             StageKind::Accelerating
@@ -329,11 +331,31 @@ pub fn fit(samples: &Samples, tol: Tolerances, field: &str) -> Result<(MotionTra
     let n = t.len();
     let duration = t[n - 1];
     let mean_step = duration / (n - 1) as f64;
-    let pieces = ((duration / mean_step.max(MIN_KNOT_SPACING_S)).round() as usize).max(1);
-    let (target, unit, what) = match samples.observed {
-        Observed::Position => (tol.position_m, 1e3, "mm"),
-        Observed::Speed => (tol.speed_m_per_s, 1e3, "mm/s"),
+    // h ≥ the mean step and ≥ MIN_KNOT_SPACING_S (to round-off: a trace
+    // sampled every 0.1 s gets its knots on the samples).
+    let pieces = ((duration / mean_step.max(MIN_KNOT_SPACING_S) + 1e-9).floor() as usize).max(1);
+    let (target, unit, what, key) = match samples.observed {
+        Observed::Position => (tol.position_m, 1e3, "mm", "cycle.trace_position_tolerance_mm"),
+        Observed::Speed => (tol.speed_m_per_s, 1e3, "mm/s", "cycle.trace_speed_tolerance_m_per_s"),
     };
+    if samples.observed == Observed::Position {
+        // From rest to rest: the first and the last step's mean speed are
+        // small beside the trip's fastest (a log cut mid-trip is not).
+        let mean: Vec<f64> = (1..n).map(|i| (y[i] - y[i - 1]) / (t[i] - t[i - 1])).collect();
+        let fastest = mean.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+        for (i, v) in [(1, mean[0]), (n - 1, mean[n - 2])] {
+            if v.abs() > 0.1 * fastest {
+                return Err(fit_error(
+                    samples,
+                    field,
+                    format!("{v:.3} m/s over the step to t = {:.3} s", t[i]),
+                    format!(
+                        "a trip from rest to rest: the first and the last step's mean speed at most a tenth of the fastest step's ({fastest:.3} m/s); the log may start or end mid-trip"
+                    ),
+                ));
+            }
+        }
+    }
     if samples.observed == Observed::Speed {
         for (i, v) in [(0, y[0]), (n - 1, y[n - 1])] {
             if v.abs() > 3.0 * tol.speed_m_per_s {
@@ -352,7 +374,7 @@ pub fn fit(samples: &Samples, tol: Tolerances, field: &str) -> Result<(MotionTra
             field,
             format!("{} rows on {pieces} knot intervals of {:.3} s", n, duration / pieces as f64),
             format!(
-                "a trace the spline can follow within its tolerance of {:.3} {what} (RMS): the closest fit misses it by {:.3} {what}; raise the tolerance to the logger's noise",
+                "a trace the spline can follow within its tolerance of {:.3} {what} (RMS, {key}): the closest fit misses it by {:.3} {what}; raise {key} to the logger's noise",
                 target * unit,
                 closest * unit
             ),

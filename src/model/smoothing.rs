@@ -302,8 +302,16 @@ pub fn fit_to_misfit(
     {
         return Ok(s);
     }
-    let (mut lo, mut hi) = (-LAMBDA_DECADES, LAMBDA_DECADES);
-    let mut best = match misfit(lo) {
+    // The least smoothing that solves: samples that leave a mode of the
+    // spline free (speeds on the knots do) need some λ to fix it.
+    let mut lo = -LAMBDA_DECADES;
+    let mut start = misfit(lo);
+    while start.is_none() && lo < LAMBDA_DECADES {
+        lo += 1.0;
+        start = misfit(lo);
+    }
+    let mut hi = LAMBDA_DECADES;
+    let mut best = match start {
         Some((m, s)) if m <= target => s,
         Some((m, _)) => return Err(m),
         None => return Err(f64::INFINITY),
@@ -345,10 +353,11 @@ mod tests {
         let v: Vec<f64> = t.iter().map(|t| 6.0 * t - 3.0 * t * t).collect();
         let s = fit(&t, &v, Observed::Speed, 10, 2.0, 1e-12).unwrap();
         assert!((s.at(1.3).0 - (3.0 * 1.69 - 1.3f64.powi(3))).abs() < 1e-9);
+        assert!((0..10).all(|k| (s.jerk(k) + 6.0).abs() < 1e-6));
     }
 
     /// The bisection meets the target misfit on noisy samples, and heavier
-    /// smoothing never fits closer.
+    /// smoothing never fits closer (the misfit grows with λ).
     #[test]
     fn meets_the_target_misfit() {
         let t: Vec<f64> = (0..=200).map(|i| i as f64 * 0.1).collect();
@@ -363,6 +372,13 @@ mod tests {
         let s = fit_to_misfit(&t, &y, Observed::Position, 200, 20.0, 2e-3).unwrap();
         let m = rms_misfit(&s, &t, &y, Observed::Position);
         assert!(m <= 2e-3 && m > 1.9e-3, "{m}");
+        let misfits: Vec<f64> = (-8..=8)
+            .map(|d| {
+                let s = fit(&t, &y, Observed::Position, 200, 20.0, 10f64.powi(d)).unwrap();
+                rms_misfit(&s, &t, &y, Observed::Position)
+            })
+            .collect();
+        assert!(misfits.windows(2).all(|w| w[1] >= w[0] * (1.0 - 1e-9)), "{misfits:?}");
         // 50 intervals for 200 samples cannot follow the noise.
         assert!(fit_to_misfit(&t, &y, Observed::Position, 50, 20.0, 1e-6).is_err());
     }

@@ -297,6 +297,9 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     if let Some(s) = &run.stops {
         o.push_str(&super::stops::section(study, s));
     }
+    if let Some(s) = &run.start_angle {
+        o.push_str(&super::runout::start_angle_section(study, s));
+    }
     o.push_str(&vertical_md(study, &run.vertical));
     let _ = writeln!(
         o,
@@ -432,6 +435,9 @@ pub fn write(dir: &Path, study: &Study, run: &FrictionRun, started_unix_s: f64) 
     }
     if let Some(s) = &run.stops {
         super::stops::write(dir, study, s)?;
+    }
+    if let Some(Ok(s)) = &run.start_angle {
+        super::runout::write_start_angle(dir, study, s)?;
     }
     if let Some(d) = &run.design {
         super::design::write_searches(dir, study, d)?;

@@ -99,6 +99,14 @@ pub fn write(
         "stiffness_damping_s": study.high_orders.stiffness_damping,
         "threads": rayon::current_num_threads(),
     });
+    if let (Some(m), crate::model::motion::Shape::Trace { trace, .. }) =
+        (manifest.as_object_mut(), study.profile.shape())
+    {
+        m.insert(
+            "motion_trace".into(),
+            serde_json::json!({"file": trace.path.display().to_string(), "sha256": trace.sha256}),
+        );
+    }
     if let (Some(m), serde_json::Value::Object(e)) = (manifest.as_object_mut(), extra) {
         m.extend(e);
     }

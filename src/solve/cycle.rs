@@ -156,7 +156,8 @@ pub struct Ranges {
     pub max_rope_tension: f64,
     /// Minimum and maximum catenary tension [N].
     pub catenary_tension_range: (f64, f64),
-    /// Catenary f₁ at the start and end of the constant-speed stage [Hz].
+    /// Catenary f₁ at the start and end of the constant-speed stage (a
+    /// logged trip's phase at top speed) [Hz].
     pub f1_constant_speed: (f64, f64),
     /// Lowest and highest catenary f₁ [Hz].
     pub f1_range: (f64, f64),
@@ -183,11 +184,12 @@ pub fn ranges(study: &Study, drive: &Drive) -> Ranges {
     }
 }
 
-/// Catenary f₁ at the start and end of the constant-speed stage [Hz].
+/// Catenary f₁ at the start and end of the constant-speed stage (a
+/// logged trip's phase at top speed) [Hz].
 pub(crate) fn f1_at_top_speed(study: &Study, drive: &Drive) -> (f64, f64) {
-    let k = study.profile.top_speed_stage();
-    let s = study.profile.stage(k);
-    (drive.f1(k, s.start), drive.f1(k, s.end))
+    let (first, last) = study.profile.top_speed_phase();
+    let (start, end) = (study.profile.stage(first).start, study.profile.stage(last).end);
+    (drive.f1(first, start), drive.f1(last, end))
 }
 
 /// Tolerances in the energy norm for `blocks` copies of a catenary state of

@@ -30,6 +30,7 @@ use super::hermite::{Hermite, Jet};
 use super::lti::ConstantStage;
 use super::runout_bound::RunoutFollow;
 use super::stages;
+use super::start_angle::{StartAngleFollow, StartAnglePeak};
 use crate::error::{Error, Result};
 use crate::model::catenary::Catenary;
 use crate::model::drive::{Case, Drive};
@@ -70,6 +71,9 @@ pub struct Envelope {
     /// All orders together at each of the extra phase sets asked for (e.g.
     /// random samples): exact maxima from the same columns.
     pub samples: Vec<Peak>,
+    /// All orders together at the study's phases and the worst start angle
+    /// θ₀ (eq. (63b)), when asked for ([`simulate_start_angle`]).
+    pub start_angle: Option<StartAnglePeak>,
     /// Tensions and frequencies of the case over the cycle.
     pub ranges: super::cycle::Ranges,
     /// Integrator statistics (one integration of all 2M columns).
@@ -313,6 +317,10 @@ pub(super) struct Follow {
     worst_only: bool,
     /// The worst runout shapes of a given TIR (eq. (62)), when asked for.
     runout: Option<RunoutFollow>,
+    /// The worst start angle of the study's phases (eq. (63b)), when asked for.
+    start_angle: Option<StartAngleFollow>,
+    /// The orders m_j of the columns (ascending).
+    orders_m: Vec<u32>,
 }
 
 impl Follow {
@@ -443,6 +451,12 @@ impl Follow {
                 .collect();
             r.record(interps, &unit, t0, t1);
         }
+        if let Some(sa) = &mut self.start_angle {
+            let bound: f64 = z_bound.iter().sum();
+            sa.judge(interps, &self.scale, &self.phases, (t0, t1), bound, |a, b, best, f| {
+                Self::step_max(a, b, best, f)
+            });
+        }
         if self.worst_only {
             return;
         }
@@ -549,7 +563,7 @@ pub fn simulate_runout_bound(study: &Study, case: &Case, prefixes: &[usize]) -> 
         &[],
         true,
         None,
-        Some(RunoutFollow::new(prefixes)),
+        &mut |f| f.runout = Some(RunoutFollow::new(prefixes)),
         &mut out,
     )?;
     Ok((env, out.unwrap_or_else(|| RunoutFollow::new(prefixes))))
@@ -562,18 +576,26 @@ fn envelope_of(
     worst_only: bool,
     families: Option<&FamilyCache>,
 ) -> Result<Envelope> {
-    envelope_run(study, case, sets, worst_only, families, None, &mut None)
+    envelope_run(study, case, sets, worst_only, families, &mut |_| {}, &mut None)
 }
 
-/// [`envelope_of`], following the runout shapes `runout` too (its maxima
-/// into `out`).
+/// [`simulate_envelope`], also following all orders together at the
+/// study's phases and the worst start angle θ₀ of the sheave (order m at
+/// φ_m + m θ₀, docs/model.md eq. (63b)): its `start_angle`.
+pub fn simulate_start_angle(study: &Study, case: &Case, sets: &[Vec<f64>]) -> Result<Envelope> {
+    let mut follow = |f: &mut Follow| f.start_angle = Some(StartAngleFollow::new(&f.orders_m));
+    envelope_run(study, case, sets, false, None, &mut follow, &mut None)
+}
+
+/// [`envelope_of`], with what `ask` adds to the observer (the runout
+/// shapes of eq. (62), their maxima into `out`; the start angle).
 fn envelope_run(
     study: &Study,
     case: &Case,
     sets: &[Vec<f64>],
     worst_only: bool,
     families: Option<&FamilyCache>,
-    runout: Option<RunoutFollow>,
+    ask: &mut dyn FnMut(&mut Follow),
     out: &mut Option<RunoutFollow>,
 ) -> Result<Envelope> {
     let sorted = sorted(case, sets)?;
@@ -594,7 +616,7 @@ fn envelope_run(
         columns,
     };
     let mut follow = Follow::new(&sorted.orders, &sorted.sets, worst_only);
-    follow.runout = runout;
+    ask(&mut follow);
     follow_with(&model, study, &tol, hmax, sorted, follow, out, |m| {
         super::cycle::ranges(study, &m.drive)
     })
@@ -672,6 +694,8 @@ impl Follow {
             sets_best: vec![zero; sets.len()],
             worst_only,
             runout: None,
+            start_angle: None,
+            orders_m: orders.iter().map(|o| o.m).collect(),
         }
     }
 }
@@ -740,6 +764,7 @@ impl Follow {
                     phases: p.clone(),
                 })
                 .collect(),
+            start_angle: self.start_angle.map(|s| s.best),
             ranges,
             orders,
             stats,

@@ -16,6 +16,7 @@ pub mod runout_bound;
 pub mod span_cycle;
 pub mod span_envelope;
 pub mod stages;
+pub mod start_angle;
 
 pub use cycle::{Case, CycleResult, Sample, simulate_cycle};
 pub use dop853::{Dop853, Stats, StepObserver, Tolerances};

@@ -138,12 +138,12 @@ pub fn simulate_span_envelope(study: &Study, case: &Case, kind: SpanKind, modes:
         columns,
         scales,
     };
-    let k = study.profile.top_speed_stage();
-    let top = *study.profile.stage(k);
+    let (first, last) = study.profile.top_speed_phase();
+    let (top_start, top_end) = (study.profile.stage(first).start, study.profile.stage(last).end);
     envelope_with(&model, study, &tol, hmax, sorted, false, |m| super::cycle::Ranges {
         max_rope_tension: tension_range.1,
         catenary_tension_range: tension_range,
-        f1_constant_speed: (m.drive.f1(k, top.start), m.drive.f1(k, top.end)),
+        f1_constant_speed: (m.drive.f1(first, top_start), m.drive.f1(last, top_end)),
         f1_range,
     })
 }

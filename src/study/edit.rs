@@ -7,7 +7,9 @@
 //! the conveyance mass it adds to both sides (`conveyance.self_mass_kg`), a
 //! catenary length as `catenary.length_m`, and a maximum speed as
 //! `cycle.max_speed_m_per_s` with the stage durations that keep the travel
-//! and the accelerations (docs/model.md §12). Values are written exactly
+//! and the accelerations (docs/model.md §12; a cycle written from its
+//! travel, an S-curve or a logged trip, gets the speed alone: the trip's is
+//! its time scale, eq. (3d)). Values are written exactly
 //! as the search found them (a design on a resonance edge can pass and its
 //! rounded twin fail); the comment gives them rounded. Uncertainty ranges of a
 //! changed quantity move with it (an as-built tolerance is about the

@@ -506,8 +506,13 @@ fn cycle_key(s: &Study, k: usize) -> (&'static str, String) {
         }
         _ => {}
     }
-    if let crate::model::motion::Shape::Trace { trace, .. } = s.profile.shape() {
-        return ("cycle.motion_trace", trace.path.display().to_string());
+    if let crate::model::motion::Shape::Trace { trace, speed_scale, .. } = s.profile.shape() {
+        // a trip run faster or slower than logged: the speed that scales it
+        return if (speed_scale - 1.0).abs() > 1e-12 {
+            ("cycle.max_speed_m_per_s", crate::output::num(s.profile.max_speed()))
+        } else {
+            ("cycle.motion_trace", trace.path.display().to_string())
+        };
     }
     if !s.cycle_from_travel {
         return ("cycle.stage_durations_s", list(&s.profile.durations()));
