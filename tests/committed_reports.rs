@@ -151,6 +151,11 @@ fn p16_reproduction_report_is_current() {
 }
 
 #[test]
+fn p16_site_inputs_report_is_current() {
+    check("p16-site-inputs");
+}
+
+#[test]
 fn p19_winding_hoist_report_is_current() {
     check("p19-winding-hoist");
 }

@@ -10,7 +10,7 @@
 use std::path::Path;
 
 /// (study, [(criterion, status)]) as committed.
-const PINS: [(&str, &[(&str, &str)]); 3] = [
+const PINS: [(&str, &[(&str, &str)]); 4] = [
     (
         "p16-friction-hoist",
         &[
@@ -40,6 +40,24 @@ const PINS: [(&str, &[(&str, &str)]); 3] = [
             ("rope_safety_factor", "not_checked"),
             ("static_tension_side_total", "pass"),
             ("static_tension_per_rope", "pass"),
+            ("static_tension_difference", "not_checked"),
+            ("slip_factor_static", "pass"),
+            ("slip_factor_dynamic", "pass"),
+        ],
+    ),
+    (
+        "p16-site-inputs",
+        &[
+            ("amplitude", "pass"),
+            ("sweep_amplitude", "pass"),
+            ("vertical_amplitude", "pass"),
+            ("convergence", "pass"),
+            // the worst stop over the shaft at 1.5 m/s², then 10 s standing
+            ("emergency_stop", "pass"),
+            // at 1.5 m/s²; 2.5 m/s² would slip (0.967 < 1.25)
+            ("slip_factor_braking", "pass"),
+            ("rope_safety_factor", "not_checked"),
+            ("static_tension_side_total", "pass"),
             ("static_tension_difference", "not_checked"),
             ("slip_factor_static", "pass"),
             ("slip_factor_dynamic", "pass"),

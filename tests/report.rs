@@ -162,9 +162,11 @@ fn drum_winder_report_end_to_end() {
     assert!(doc.errors.is_empty(), "HTML parse errors: {:?}", doc.errors);
     let sel = |s: &str| scraper::Selector::parse(s).unwrap();
     let charts = md.matches("![").count();
-    // 8 charts of the spans, one design contour per search that runs (B = 4
-    // and 6 mm; the design passes as it stands at B = 3 mm and is not searched).
-    assert_eq!(charts, 8 + 2);
+    // The motion profile, 8 charts of the spans, one design contour per
+    // search that runs (B = 4 and 6 mm; the design passes as it stands at
+    // B = 3 mm and is not searched).
+    assert_eq!(charts, 1 + 8 + 2);
+    assert!(out.join("motion_profile.svg").is_file());
     assert_eq!(doc.select(&sel("figure > svg")).count(), charts);
     assert_eq!(doc.select(&sel("img, link, script")).count(), 0);
     let summary: serde_json::Value =

@@ -415,27 +415,38 @@ pub fn motion_profile(study: &Study) -> Figure {
         series: s,
         ..Panel::default()
     };
-    let mut figure = Figure {
-        panels: vec![
+    let title = format!("{}: motion profile ({})", study.name, r.direction.name());
+    let vertical = series(&|k, t| r.vertical_length(p.in_stage(k, t).s));
+    let lengths = if r.tail_ropes > 0 {
+        vec![
             panel(
-                &format!("{}: motion profile ({})", study.name, r.direction.name()),
+                &title,
                 "tail rope length [m]",
                 series(&|k, t| r.tail_length(p.in_stage(k, t).s)),
             ),
-            panel(
-                "vertical rope length",
-                "length [m]",
-                series(&|k, t| r.vertical_length(p.in_stage(k, t).s)),
-            ),
-            panel("hoisting speed", "speed [m/s]", series(&|k, t| p.in_stage(k, t).v)),
-            panel(
-                "hoisting acceleration",
-                "acceleration [m/s²]",
-                series(&|k, t| p.in_stage(k, t).a),
-            ),
-        ],
+            panel("vertical rope length", "length [m]", vertical),
+        ]
+    } else {
+        // no tail rope (a drum winder): the vertical rope heads the figure
+        vec![panel(&format!("{title}: vertical rope length"), "length [m]", vertical)]
+    };
+    let mut panels = lengths;
+    panels.push(panel(
+        "hoisting speed",
+        "speed [m/s]",
+        series(&|k, t| p.in_stage(k, t).v),
+    ));
+    panels.push(panel(
+        "hoisting acceleration",
+        "acceleration [m/s²]",
+        series(&|k, t| p.in_stage(k, t).a),
+    ));
+    // 275 px a panel, as the four of P16 Fig. 4 in 1100
+    let height = 275 * panels.len() as u32;
+    let mut figure = Figure {
+        panels,
         width: W,
-        height: 1100,
+        height,
     };
     if p.has_jerk() {
         figure.panels.push(panel(
@@ -447,7 +458,7 @@ pub fn motion_profile(study: &Study) -> Figure {
             "jerk [m/s³]",
             series(&|k, _| p.stage(k).jerk),
         ));
-        figure.height = 1375;
+        figure.height += 275;
     }
     figure
 }

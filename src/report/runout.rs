@@ -86,7 +86,7 @@ pub fn start_angle_section(study: &Study, scan: &std::result::Result<StartAngleS
         Ok(s) => {
             let _ = writeln!(
                 o,
-                "The trace fixes the phases between its orders, not the sheave's angle θ₀ when a trip starts, which changes from trip to trip: order m starts at φ_m + m·θ₀ (docs/model.md eq. (63b)). At the governing case's load ({} kg; the case: {}) the measured runout's worst trip reaches **{:.2} mm** at θ₀ = {:.1}° (t = {:.2} s); the fitted phases as measured (θ₀ = 0) give {:.2} mm, and every order at its own worst phase — the bound the worst-phase criterion judges, reached by no single trip unless one order governs — {:.2} mm. The study's verdict holds for {}; this scan is the measured sheave's own worst trip, against the threshold {} mm.",
+                "The trace fixes the phases between its orders, not the sheave's angle θ₀ when a trip starts, which changes from trip to trip: order m starts at φ_m + m·θ₀ (docs/model.md eq. (63b)). At the governing case's load ({} kg; the case: {}) the measured runout's worst trip reaches **{:.2} mm** at θ₀ = {:.1}° (t = {:.2} s); the fitted phases as measured (θ₀ = 0) give {:.2} mm, and every order at its own worst phase — the bound of every start angle, in the form the worst-phase criterion judges, reached by no single trip unless one order governs — {:.2} mm (all at the trace's amplitudes). The study's verdict holds for {}; this scan is the measured sheave's own worst trip, against the threshold {} mm.",
                 crate::output::num(s.payload_kg),
                 super::text(&s.case),
                 s.worst_mm,

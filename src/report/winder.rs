@@ -459,6 +459,11 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
         ""
     };
     o.push_str(&super::published_section(study, basis, |q| engine_value(run, thr, q)));
+    o.push_str(&super::figure(
+        "motion profile",
+        "motion_profile",
+        "The hoisting cycle (lifting): vertical-rope length, speed and acceleration (and jerk) against time.",
+    ));
     for set in &run.sets {
         o.push_str(&super::figure(
             &format!("{} {}: per-order histories", set.span.name(), set.direction.name()),
@@ -747,6 +752,7 @@ pub fn write(dir: &Path, study: &Study, run: &WinderRun, started_unix_s: f64) ->
         )?;
     }
     cases_csv(study, run).write(&dir.join("cases.csv"))?;
+    chart::write(&figures::motion_profile(study), dir, "motion_profile")?;
     super::orders::write_spans(
         dir,
         &study.name,

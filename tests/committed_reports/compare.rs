@@ -6,7 +6,12 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 /// The bundled studies, each with its committed report under `reports/`.
-pub(super) const STUDIES: [&str; 3] = ["p16-friction-hoist", "p16-reproduction", "p19-winding-hoist"];
+pub(super) const STUDIES: [&str; 4] = [
+    "p16-friction-hoist",
+    "p16-reproduction",
+    "p16-site-inputs",
+    "p19-winding-hoist",
+];
 
 /// Relative tolerance of every compared number. On the kind of processor
 /// the reports are made on (AVX2 and FMA) a fresh run reproduces every
