@@ -213,12 +213,13 @@ fn the_worst_start_angle_is_the_worst_of_every_start_angle() {
         env.study.max * 1e3,
         env.worst.max * 1e3
     );
+    // (the step search of the envelope is refined to about 1e-6 of a peak)
     assert!(
-        sa.max >= grid * (1.0 - 1e-9) && sa.max - grid < 1e-4 * sa.max,
+        sa.max >= grid * (1.0 - 1e-6) && sa.max - grid < 1e-4 * sa.max,
         "{} vs {grid}",
         sa.max
     );
-    assert!(sa.max >= env.study.max && sa.max <= env.worst.max * (1.0 + 1e-12));
+    assert!(sa.max >= env.study.max * (1.0 - 1e-6) && sa.max <= env.worst.max * (1.0 + 1e-12));
     let shifted = Case {
         payload: 3000.0,
         orders: case

@@ -81,7 +81,10 @@ fn quick_with_stops(stops: &[(&str, Option<Value>)]) -> String {
         ("design", None),
         ("uncertainty", None),
         ("reference", None),
-        ("analysis.loads_kg", Some(Value::Array(vec![3000.0.into()]))),
+        (
+            "analysis.loads_kg",
+            Some(Value::Array(vec![1000.0.into(), 3000.0.into()])),
+        ),
         ("excitation.sensitivity_orders", Some(0.into())),
         ("stops.deceleration_m_per_s2", Some(2.5.into())),
         ("stops.positions", Some(40.into())),
@@ -90,10 +93,11 @@ fn quick_with_stops(stops: &[(&str, Option<Value>)]) -> String {
     edited(&study_text(REPRO), &keys)
 }
 
-/// `hoist run` with `[stops]`: the report's section, its chart and CSV, and
-/// the two verdicts (the amplitude over every brake position, the slip
-/// factor while braking) in the summary; the worst row of the CSV is the
-/// verdict's value.
+/// `hoist run` with `[stops]`: the report's section, its chart and CSV, the
+/// scan of the other analysis load (1000 kg; 3000 kg is the governing
+/// case), and the two verdicts (the amplitude over every brake position of
+/// both, the slip factor while braking) in the summary; the worst row of
+/// the two CSVs is the verdict's value.
 #[test]
 fn a_run_scans_the_brake_position_and_judges_it() {
     let dir = tempfile::tempdir().unwrap();
@@ -115,9 +119,15 @@ fn a_run_scans_the_brake_position_and_judges_it() {
     let csv = std::fs::read_to_string(out.join("emergency_stops.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert!(rows.len() > 40, "grid and refined rows: {}", rows.len());
+    let by_load = std::fs::read_to_string(out.join("emergency_stops_by_load.csv")).unwrap();
+    let loads: Vec<Vec<&str>> = by_load.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(loads.len(), 1, "{by_load}");
+    assert_eq!(loads[0][0], "1000");
+    assert!(md.contains("At each analysis load its largest case is scanned"));
     let worst = rows
         .iter()
         .filter_map(|r| r[3].parse::<f64>().ok())
+        .chain(loads.iter().filter_map(|r| r[2].parse::<f64>().ok()))
         .fold(0.0f64, f64::max);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
@@ -132,6 +142,7 @@ fn a_run_scans_the_brake_position_and_judges_it() {
     let least = rows
         .iter()
         .filter_map(|r| r[5].parse::<f64>().ok())
+        .chain(loads.iter().filter_map(|r| r[5].parse::<f64>().ok()))
         .fold(f64::INFINITY, f64::min);
     assert!(least.is_finite() && least > 0.0, "slip factors in the CSV");
     let slip = verdicts
@@ -150,7 +161,6 @@ fn a_run_scans_the_brake_position_and_judges_it() {
     }
 }
 
-/// Study keys to set or remove.
 /// Bad `[stops]` sections are refused naming the key.
 #[test]
 fn bad_stops_are_named() {

@@ -67,6 +67,7 @@ impl CaseRow {
 }
 
 /// How a case's maximum is computed, again for the convergence check.
+#[derive(Clone)]
 enum Measure {
     /// A direct run of the case.
     Direct(Case),
@@ -303,6 +304,9 @@ pub struct FrictionRun {
     /// (None without `excitation.runout_trace`; the error of a scan that
     /// failed).
     pub start_angle: Option<std::result::Result<super::start_angle::StartAngleScan, String>>,
+    /// The emergency stops of the largest analysis case at each analysis
+    /// load (`[stops]`; empty without).
+    pub stops_by_load: Vec<super::stops::StopScan>,
     /// The emergency stops at the governing case (`[stops]`; None without
     /// the section, or when no case ran).
     pub stops: Option<super::stops::StopScan>,
@@ -367,6 +371,23 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
     // 1. the analysis cases
     let (rows, measures) = analysis_cases(study, progress)?;
     laps.lap("analysis cases");
+
+    // The largest analysis case at each load, for its emergency stops.
+    let per_load: Vec<(String, f64, Measure)> = match &study.stops {
+        None => Vec::new(),
+        Some(_) => study
+            .analysis_loads
+            .iter()
+            .filter_map(|&load| {
+                rows.iter()
+                    .enumerate()
+                    .filter(|(_, r)| r.load_kg == load)
+                    .filter_map(|(i, r)| r.summary.as_ref().map(|s| (i, s.max_abs_midspan_mm)))
+                    .max_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|(i, mm)| (rows[i].label(), mm, measures[i].clone()))
+            })
+            .collect(),
+    };
 
     // 2. the governing case: its history and its convergence
     let governing = rows
@@ -441,6 +462,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
             )
         }),
     };
+    let mut stops_by_load = Vec::new();
     let (mut conv, mut conv_case) = (None, None);
     let mut sensitivity_at = None;
     let mut stops = None;
@@ -464,13 +486,43 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
                 conv.as_ref().map_or(case.max_mm, |c| c.base.max_mm) * 1e-3,
                 &peak,
             );
+            // ... and at every analysis load, its largest case.
+            // (the governing case itself is not scanned twice)
+            for (label, max_mm, m) in per_load.iter().filter(|(label, ..)| *label != case.case) {
+                let peak = |s: &Study| m.peak(s);
+                stops_by_load.push(super::stops::scan(
+                    study,
+                    spec,
+                    label,
+                    m.payload(),
+                    max_mm * 1e-3,
+                    &peak,
+                ));
+            }
             // The worst stop's own convergence check (the brake is a step in
-            // the acceleration, which the normal cycle's check does not see).
-            scan.convergence = scan.worst_study(&st).map(|worst| {
-                worst
-                    .and_then(|w| convergence::catenary(&w, &|s: &Study| measure.max(s), &crate::progress::Silent))
-                    .map_err(|e| e.to_string())
-            });
+            // the acceleration, which the normal cycle's check does not see),
+            // in the scan that holds the worst of all.
+            let top = |s: &super::stops::StopScan| s.worst().and_then(|r| r.max_mm).unwrap_or(f64::NEG_INFINITY);
+            let worst_load = (0..stops_by_load.len())
+                .max_by(|&a, &b| top(&stops_by_load[a]).total_cmp(&top(&stops_by_load[b])))
+                .filter(|&k| top(&stops_by_load[k]) > top(&scan));
+            let check = |sc: &super::stops::StopScan, st: &Study, m: &Measure| {
+                sc.worst_study(st).map(|worst| {
+                    worst
+                        .and_then(|w| convergence::catenary(&w, &|s: &Study| m.max(s), &crate::progress::Silent))
+                        .map_err(|e| e.to_string())
+                })
+            };
+            match worst_load {
+                Some(k) => {
+                    let m = per_load
+                        .iter()
+                        .find(|(label, ..)| *label == stops_by_load[k].case)
+                        .map(|p| &p.2);
+                    stops_by_load[k].convergence = m.and_then(|m| check(&stops_by_load[k], study, m));
+                }
+                None => scan.convergence = check(&scan, &st, &measure),
+            }
             stops = Some(scan);
             laps.lap("emergency stops");
         }
@@ -606,7 +658,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
     }
     verdicts.push(converged);
     if let Some(spec) = &study.stops {
-        verdicts.extend(super::stops::verdicts(study, spec, stops.as_ref()));
+        verdicts.extend(super::stops::verdicts(study, spec, stops.as_ref(), &stops_by_load));
     }
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
     laps.lap("verdicts");
@@ -621,6 +673,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
         order_sensitivity: sensitivity,
         vertical,
         stops,
+        stops_by_load,
         start_angle,
         sweep,
         specification,

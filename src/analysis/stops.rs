@@ -230,10 +230,16 @@ fn position(r: &StopRow) -> String {
 }
 
 /// The verdicts of the emergency stops: the amplitude over every brake
-/// position (the stop and the standing time after it) and, for a friction
-/// drive with a required dynamic slip factor, the slip factor while
-/// braking. NOT CHECKED when no case ran (`scan` None).
-pub fn verdicts(study: &Study, spec: &StopsSpec, scan: Option<&StopScan>) -> Vec<super::verdict::Verdict> {
+/// position (the stop and the standing time after it) of the governing
+/// case and of the largest case at each analysis load (`by_load`) and, for
+/// a friction drive with a required dynamic slip factor, the slip factor
+/// while braking. NOT CHECKED when no case ran (`scan` None).
+pub fn verdicts(
+    study: &Study,
+    spec: &StopsSpec,
+    scan: Option<&StopScan>,
+    by_load: &[StopScan],
+) -> Vec<super::verdict::Verdict> {
     use super::verdict::{Judged, Status, Verdict, amplitude};
     let num = crate::output::num;
     let title = format!(
@@ -249,22 +255,38 @@ pub fn verdicts(study: &Study, spec: &StopsSpec, scan: Option<&StopScan>) -> Vec
             "no analysis case ran, so there is no governing case to stop".into(),
         )];
     };
-    let judged: Vec<Judged> = scan
-        .rows
+    let scans: Vec<&StopScan> = std::iter::once(scan).chain(by_load).collect();
+    let judged: Vec<Judged> = scans
         .iter()
-        .map(|r| Judged {
-            case: position(r),
-            max: match (r.max_mm, r.time_of_max_s) {
-                (Some(m), Some(t)) => Ok((m * 1e-3, t)),
-                _ => Err(r.error.clone().unwrap_or_default()),
-            },
+        .enumerate()
+        .flat_map(|(k, sc)| {
+            sc.rows.iter().map(move |r| Judged {
+                case: if k == 0 {
+                    position(r)
+                } else {
+                    format!("{}: {}", sc.case, position(r))
+                },
+                max: match (r.max_mm, r.time_of_max_s) {
+                    (Some(m), Some(t)) => Ok((m * 1e-3, t)),
+                    _ => Err(r.error.clone().unwrap_or_default()),
+                },
+            })
         })
         .collect();
     let mut v = amplitude(
         "emergency_stop",
         format!(
-            "{title} ({}; {} positions, the worst refined to {} m)",
+            "{title} ({}{}; {} positions, the worst refined to {} m)",
             scan.case,
+            if by_load.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    ", and the largest case at {} other analysis load{}",
+                    by_load.len(),
+                    if by_load.len() == 1 { "" } else { "s" }
+                )
+            },
             spec.positions,
             num(scan.resolution_m)
         ),
@@ -272,8 +294,10 @@ pub fn verdicts(study: &Study, spec: &StopsSpec, scan: Option<&StopScan>) -> Vec
         &judged,
     );
     v.detail = format!("{}; without a stop {:.2} mm", v.detail, scan.normal_max_mm);
-    // A worst stop that is not converged is not a pass.
-    let unconverged = match &scan.convergence {
+    // A worst stop that is not converged is not a pass (the check is made
+    // in the scan that holds the worst of all).
+    let checked = scans.iter().find_map(|s| s.convergence.as_ref());
+    let unconverged = match checked {
         Some(Ok(c)) if !c.passes => Some(format!(
             "the worst stop is not converged (N → 2N {:.2} %, rtol/10 {:.2} %, limit {:.2} %)",
             c.modes_change * 100.0,
@@ -292,7 +316,10 @@ pub fn verdicts(study: &Study, spec: &StopsSpec, scan: Option<&StopScan>) -> Vec
     let mut out = vec![v];
     let slip = study.limits.slip.as_ref();
     let required = slip.and_then(|s| s.required_dynamic);
-    let least = scan.least_slip();
+    let least = scans
+        .iter()
+        .filter_map(|s| s.least_slip())
+        .min_by(|a, b| a.slip_factor.unwrap_or(0.0).total_cmp(&b.slip_factor.unwrap_or(0.0)));
     let slip_title = "slip factor of the friction drive while the brake stops the conveyance";
     out.push(match (required, least.and_then(|r| r.slip_factor.map(|f| (r, f)))) {
         (Some(req), Some((r, f))) => Verdict {

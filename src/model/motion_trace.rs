@@ -340,17 +340,18 @@ pub fn fit(samples: &Samples, tol: Tolerances, field: &str) -> Result<(MotionTra
     };
     if samples.observed == Observed::Position {
         // From rest to rest: the first and the last step's mean speed are
-        // small beside the trip's fastest (a log cut mid-trip is not).
+        // at most half the trip's fastest (a log cut mid-trip at speed is
+        // not; a coarse log of a short trip from rest may reach a quarter).
         let mean: Vec<f64> = (1..n).map(|i| (y[i] - y[i - 1]) / (t[i] - t[i - 1])).collect();
         let fastest = mean.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
         for (i, v) in [(1, mean[0]), (n - 1, mean[n - 2])] {
-            if v.abs() > 0.1 * fastest {
+            if v.abs() > 0.5 * fastest {
                 return Err(fit_error(
                     samples,
                     field,
                     format!("{v:.3} m/s over the step to t = {:.3} s", t[i]),
                     format!(
-                        "a trip from rest to rest: the first and the last step's mean speed at most a tenth of the fastest step's ({fastest:.3} m/s); the log may start or end mid-trip"
+                        "a trip from rest to rest: the first and the last step's mean speed at most half the fastest step's ({fastest:.3} m/s); the log may start or end mid-trip"
                     ),
                 ));
             }

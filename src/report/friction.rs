@@ -295,7 +295,7 @@ pub fn markdown(study: &Study, run: &FrictionRun) -> String {
     }
     o.push_str(&super::orders::section(study, run.order_sensitivity.as_ref()));
     if let Some(s) = &run.stops {
-        o.push_str(&super::stops::section(study, s));
+        o.push_str(&super::stops::section(study, s, &run.stops_by_load));
     }
     if let Some(s) = &run.start_angle {
         o.push_str(&super::runout::start_angle_section(study, s));
@@ -434,7 +434,7 @@ pub fn write(dir: &Path, study: &Study, run: &FrictionRun, started_unix_s: f64) 
         super::orders::write(dir, &study.name, t, study.amplitude_threshold * 1e3)?;
     }
     if let Some(s) = &run.stops {
-        super::stops::write(dir, study, s)?;
+        super::stops::write(dir, study, s, &run.stops_by_load)?;
     }
     if let Some(Ok(s)) = &run.start_angle {
         super::runout::write_start_angle(dir, study, s)?;

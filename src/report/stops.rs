@@ -108,9 +108,33 @@ pub fn csv(scan: &StopScan) -> Csv {
 }
 
 /// Write the chart and the CSV into `dir`.
-pub fn write(dir: &Path, study: &Study, scan: &StopScan) -> Result<()> {
+pub fn write(dir: &Path, study: &Study, scan: &StopScan, by_load: &[StopScan]) -> Result<()> {
     crate::chart::write(&chart(study, scan), dir, STEM)?;
-    csv(scan).write(&dir.join(format!("{STEM}.csv")))
+    csv(scan).write(&dir.join(format!("{STEM}.csv")))?;
+    if by_load.is_empty() {
+        return Ok(());
+    }
+    let mut t = Csv::new(&[
+        "load_kg",
+        "normal_max_mm",
+        "worst_max_mm",
+        "brake_travel_m",
+        "brake_speed_m_per_s",
+        "least_slip_factor_braking",
+    ]);
+    let opt = |v: Option<f64>| v.map_or(String::new(), num);
+    for sc in by_load {
+        let w = sc.worst();
+        t.row(&[
+            num(sc.load_kg),
+            num(sc.normal_max_mm),
+            opt(w.and_then(|r| r.max_mm)),
+            opt(w.map(|r| r.brake_travel_m)),
+            opt(w.map(|r| r.brake_speed_m_per_s)),
+            opt(sc.least_slip().and_then(|r| r.slip_factor)),
+        ]);
+    }
+    t.write(&dir.join(format!("{STEM}_by_load.csv")))
 }
 
 fn row_md(r: &StopRow) -> String {
@@ -126,8 +150,81 @@ fn row_md(r: &StopRow) -> String {
     )
 }
 
-/// The section's markdown.
-pub fn section(study: &Study, scan: &StopScan) -> String {
+/// The table of the scans at each analysis load, with the convergence of
+/// the worst stop when it lies in one of them.
+fn by_load_md(study: &Study, by_load: &[StopScan]) -> String {
+    let mut o = String::new();
+    if by_load.is_empty() {
+        return o;
+    }
+    let _ = writeln!(
+        o,
+        "
+At each analysis load its largest case is scanned the same way (`{STEM}_by_load.csv`):
+
+| case | without a stop [mm] | worst stop [mm] | brake at s_b [m] | v_b [m/s] | least slip factor while braking |
+|---|---:|---:|---:|---:|---:|"
+    );
+    for sc in by_load {
+        let w = sc.worst();
+        let _ = writeln!(
+            o,
+            "| {} | {:.2} | {} | {} | {} | {} |",
+            super::text(&sc.case),
+            sc.normal_max_mm,
+            w.and_then(|r| r.max_mm).map_or("–".into(), |m| format!("{m:.2}")),
+            w.map_or("–".into(), |r| format!("{:.2}", r.brake_travel_m)),
+            w.map_or("–".into(), |r| format!("{:.2}", r.brake_speed_m_per_s)),
+            sc.least_slip()
+                .and_then(|r| r.slip_factor)
+                .map_or("–".into(), |f| format!("{f:.3}")),
+        );
+    }
+    if let Some(sc) = by_load.iter().find(|s| s.convergence.is_some()) {
+        let _ = writeln!(
+            o,
+            "
+The worst stop of all is at {} ({:.2} mm over the threshold's {} mm).",
+            super::text(&sc.case),
+            sc.worst().and_then(|r| r.max_mm).unwrap_or(f64::NAN),
+            num(study.amplitude_threshold * 1e3)
+        );
+        o.push_str(&convergence_md(sc));
+    }
+    o
+}
+
+/// The worst stop's convergence check in words (empty when not made).
+fn convergence_md(scan: &StopScan) -> String {
+    let mut o = String::new();
+    match &scan.convergence {
+        Some(Ok(c)) => {
+            let _ = writeln!(
+                o,
+                "\nConvergence of the worst stop (eq. (47), N against 2N and rtol against rtol/10, limit {} %): N = {} → {}: {:.2} %, rtol/10: {:.2} %: {}.",
+                num(c.limit * 100.0),
+                c.base.modes,
+                c.double_modes.modes,
+                c.modes_change * 100.0,
+                c.rtol_change * 100.0,
+                if c.passes {
+                    "converged"
+                } else {
+                    "NOT converged: raise model.modes or tighten solver.rtol"
+                }
+            );
+        }
+        Some(Err(why)) => {
+            let _ = writeln!(o, "\nThe worst stop's convergence check could not be made: {why}.");
+        }
+        None => {}
+    }
+    o
+}
+
+/// The section's markdown: the governing case's scan and those at each
+/// analysis load (`by_load`).
+pub fn section(study: &Study, scan: &StopScan, by_load: &[StopScan]) -> String {
     let mut o = String::new();
     let threshold = study.amplitude_threshold * 1e3;
     let _ = writeln!(
@@ -182,28 +279,8 @@ pub fn section(study: &Study, scan: &StopScan) -> String {
     for r in &worst {
         let _ = writeln!(o, "{}", row_md(r));
     }
-    match &scan.convergence {
-        Some(Ok(c)) => {
-            let _ = writeln!(
-                o,
-                "\nConvergence of the worst stop (eq. (47), N against 2N and rtol against rtol/10, limit {} %): N = {} → {}: {:.2} %, rtol/10: {:.2} %: {}.",
-                num(c.limit * 100.0),
-                c.base.modes,
-                c.double_modes.modes,
-                c.modes_change * 100.0,
-                c.rtol_change * 100.0,
-                if c.passes {
-                    "converged"
-                } else {
-                    "NOT converged: raise model.modes or tighten solver.rtol"
-                }
-            );
-        }
-        Some(Err(why)) => {
-            let _ = writeln!(o, "\nThe worst stop's convergence check could not be made: {why}.");
-        }
-        None => {}
-    }
+    o.push_str(&convergence_md(scan));
+    o.push_str(&by_load_md(study, by_load));
     let failed = scan.rows.iter().filter(|r| r.max_mm.is_none()).count();
     if failed > 0 {
         let _ = writeln!(o, "\n{failed} positions could not be run (see `{STEM}.csv`).");

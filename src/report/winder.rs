@@ -462,7 +462,10 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     o.push_str(&super::figure(
         "motion profile",
         "motion_profile",
-        "The hoisting cycle (lifting): vertical-rope length, speed and acceleration (and jerk) against time.",
+        &format!(
+            "The hoisting cycle ({}): vertical-rope length, speed and acceleration (and jerk) against time.",
+            study.ropes.direction.name()
+        ),
     ));
     for set in &run.sets {
         o.push_str(&super::figure(

@@ -40,8 +40,8 @@ fn y_at(s: &[f64], c: &[f64], a: &[f64], phase: &[f64], orders: &[f64], theta0: 
 }
 
 /// max_θ₀ |y(θ₀)| and the θ₀ that reaches it [rad]: the best of
-/// [`GRID_PER_ORDER`]·max m samples, its three largest local maxima
-/// refined by golden section to 1e-10 rad.
+/// [`GRID_PER_ORDER`]·max m samples, every local maximum within 2 % of the
+/// largest refined by golden section to 1e-9 rad.
 pub fn max_over_start_angle(s: &[f64], c: &[f64], a: &[f64], phase: &[f64], orders: &[f64]) -> (f64, f64) {
     let top = orders.iter().copied().fold(1.0, f64::max);
     let n = GRID_PER_ORDER * top.ceil() as usize;
@@ -53,12 +53,16 @@ pub fn max_over_start_angle(s: &[f64], c: &[f64], a: &[f64], phase: &[f64], orde
         .filter(|&i| v[i] >= v[(i + n - 1) % n] && v[i] >= v[(i + 1) % n])
         .collect();
     peaks.sort_by(|&i, &j| v[j].total_cmp(&v[i]));
+    // A sampled peak is within π²/(2·16²) ≈ 1.9 % of the true one
+    // (Bernstein): every sampled peak within 2 % of the best is refined.
+    let top_sample = peaks.first().map_or(0.0, |&i| v[i]);
     let mut best = (0.0, 0.0);
-    for &i in peaks.iter().take(3) {
-        let (th, val) = crate::golden::maximise((i as f64 - 1.0) * h, (i as f64 + 1.0) * h, 1e-10, f);
+    for &i in peaks.iter().take_while(|&&i| v[i] >= 0.98 * top_sample) {
+        let (th, val) = crate::golden::maximise((i as f64 - 1.0) * h, (i as f64 + 1.0) * h, 1e-9, f);
         let (th, val) = if val >= v[i] { (th, val) } else { (i as f64 * h, v[i]) };
         if val > best.0 {
-            best = (val, th.rem_euclid(tau));
+            let th = th.rem_euclid(tau);
+            best = (val, if th >= tau { 0.0 } else { th });
         }
     }
     best
