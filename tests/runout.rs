@@ -133,6 +133,13 @@ fn bad_traces_are_named() {
     assert!(e.contains("excitation.runout_trace") && e.contains("not both"), "{e}");
     let e = err("runout_trace = \"trace.csv\"\nphases_deg = [0]");
     assert!(e.contains("excitation.phases_deg") && e.contains("runout_trace"), "{e}");
+    // The study's phases would judge one start angle (the gauge's zero).
+    let traced = std::fs::read_to_string(variant(dir.path(), "runout_trace = \"trace.csv\"")).unwrap();
+    let study_phases = common::edited(&traced, &[("criteria.phases", Some("study".into()))]);
+    let e = study::parse(&study_phases, &dir.path().join("study.toml"))
+        .expect_err("refused")
+        .to_string();
+    assert!(e.contains("criteria.phases") && e.contains("start angle"), "{e}");
     let e = err("amplitudes_mm = [1.0]\nrunout_orders = 4");
     assert!(e.contains("excitation.runout_orders") && e.contains("only with"), "{e}");
     let e = err("runout_trace = \"missing.csv\"");

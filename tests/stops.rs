@@ -202,12 +202,102 @@ fn bad_stops_are_named() {
             assert!(err.contains(w), "{keys:?}: {err:?} lacks {w:?}");
         }
     }
-    let winder = format!(
-        "{}\n[stops]\ndeceleration_m_per_s2 = 2\n",
-        common::small_winder_text(&[])
+    let winder = format!("{}\n[stops]\ndeceleration_m_per_s2 = 0.5\n", small_winder(&[]));
+    let err = parse(&winder, &study_path(P19)).unwrap_err().to_string();
+    assert!(
+        err.contains("stops.deceleration_m_per_s2") && err.contains("cycle's own deceleration 1 m/s²"),
+        "{err}"
     );
-    let err = parse(&winder, &study_path("p19-winding-hoist.toml"))
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("stops") && err.contains("friction hoists only"), "{err}");
+}
+
+const P19: &str = "p19-winding-hoist.toml";
+
+/// The small drum winder (5 m/s, stages 5–55–5 s) without the comparison
+/// with the papers' phase law, edited by `extra`.
+fn small_winder(extra: &[(&str, &str)]) -> String {
+    let mut edits = vec![("compare_phase_laws = true", "compare_phase_laws = false")];
+    edits.extend_from_slice(extra);
+    common::small_winder_text(&edits)
+}
+
+/// A drum winder braked where its normal deceleration starts, at the
+/// normal deceleration (1 m/s²), is its normal cycle: both spans, all
+/// orders at their worst phases, in the study's own direction.
+#[test]
+fn a_winder_brake_that_is_the_normal_deceleration_is_the_normal_cycle() {
+    use hoist::analysis::span_loads::maxima_at;
+    let s = parse(&small_winder(&[]), &study_path(P19)).unwrap();
+    let s_b = s.profile.at(60.0).s;
+    let stopped = s
+        .revised([Revision::EmergencyStop {
+            at_m: s_b,
+            deceleration_m_per_s2: 1.0,
+            standing_s: 0.0,
+        }])
+        .unwrap();
+    assert_eq!(stopped.profile.duration(), s.profile.duration());
+    let d = s.ropes.direction;
+    let jobs = [
+        (hoist::solve::span_cycle::SpanKind::Catenary, d),
+        (hoist::solve::span_cycle::SpanKind::Vertical, d),
+    ];
+    let silent = hoist::progress::Silent;
+    let (a, _) = maxima_at(&s, s.full_payload, &jobs, &silent).unwrap();
+    let (b, _) = maxima_at(&stopped, s.full_payload, &jobs, &silent).unwrap();
+    for (a, b) in a.iter().zip(&b) {
+        assert!(a.max_mm > 1.0, "{a:?}");
+        assert!((a.max_mm - b.max_mm).abs() < 1e-6 * a.max_mm, "{a:?} vs {b:?}");
+    }
+}
+
+/// `hoist run` on a drum winder with `[stops]`: the section with its chart
+/// and CSVs, both spans judged, the scan of the other analysis load, the
+/// amplitude verdict equal to the worst row of the two CSVs, no slip
+/// verdict (no friction drive).
+#[test]
+fn a_winder_run_scans_the_stops_on_both_spans() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("winder.toml");
+    let text = format!(
+        "{}\n[stops]\ndeceleration_m_per_s2 = 2\npositions = 12\nstanding_s = 5\n\n[analysis]\nloads_kg = [0, 3000]\n",
+        small_winder(&[])
+    );
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("out");
+    let run = common::hoist_run(&path, &out);
+    common::assert_run_exit(&run, &out);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("\n## Emergency stops\n"), "section");
+    assert!(
+        md.contains("catenary and vertical-rope midpoint amplitude"),
+        "both spans"
+    );
+    assert!(
+        md.contains("Convergence of the worst stop (eq. (47)"),
+        "the worst stop's check"
+    );
+    for ext in ["csv", "svg", "png"] {
+        assert!(out.join(format!("emergency_stops.{ext}")).is_file(), "{ext}");
+    }
+    let csv = std::fs::read_to_string(out.join("emergency_stops.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert!(rows.len() > 12, "grid and refined rows: {}", rows.len());
+    assert!(rows.iter().all(|r| r[5].is_empty()), "no slip factor: {csv}");
+    let by_load = std::fs::read_to_string(out.join("emergency_stops_by_load.csv")).unwrap();
+    let loads: Vec<Vec<&str>> = by_load.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(loads.len(), 1, "{by_load}");
+    let worst = rows
+        .iter()
+        .filter_map(|r| r[3].parse::<f64>().ok())
+        .chain(loads.iter().filter_map(|r| r[2].parse::<f64>().ok()))
+        .fold(0.0f64, f64::max);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let verdicts = summary["verdicts"].as_array().unwrap();
+    let stop = verdicts.iter().find(|v| v["criterion"] == "emergency_stop").unwrap();
+    assert!(
+        (stop["value"].as_f64().unwrap() - worst).abs() < 1e-6,
+        "{stop} vs {worst}"
+    );
+    assert!(verdicts.iter().all(|v| v["criterion"] != "slip_factor_braking"));
 }

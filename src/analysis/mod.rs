@@ -43,6 +43,7 @@ pub mod verdict;
 pub mod vertical;
 pub mod winder;
 pub mod winder_design;
+pub mod winder_stops;
 pub mod winder_sweep;
 pub mod winder_worst;
 

@@ -221,6 +221,15 @@ fn refine(study: &Study, spec: &StopsSpec, (mut lo, mut hi): (f64, f64), peak: P
     out
 }
 
+/// What a stop judges, in words: the catenary's midspan, and a drum
+/// winder's vertical rope at its midpoint too.
+pub fn judged_spans(study: &Study) -> &'static str {
+    match study.kind {
+        crate::study::HoistKind::Friction => "catenary midspan",
+        crate::study::HoistKind::DrumWinder => "catenary and vertical-rope midpoint",
+    }
+}
+
 /// The brake position in words.
 fn position(r: &StopRow) -> String {
     format!(
@@ -232,8 +241,7 @@ fn position(r: &StopRow) -> String {
 /// The verdicts of the emergency stops: the amplitude over every brake
 /// position (the stop and the standing time after it) of the governing
 /// case and of the largest case at each analysis load (`by_load`) and, for
-/// a friction drive with a required dynamic slip factor, the slip factor
-/// while braking. NOT CHECKED when no case ran (`scan` None).
+/// a friction drive, the slip factor while braking (not for a drum winder). NOT CHECKED when no case ran (`scan` None).
 pub fn verdicts(
     study: &Study,
     spec: &StopsSpec,
@@ -243,7 +251,8 @@ pub fn verdicts(
     use super::verdict::{Judged, Status, Verdict, amplitude};
     let num = crate::output::num;
     let title = format!(
-        "emergency stop anywhere in the shaft: catenary midspan amplitude ≤ {} mm over the cycle stopped at {} m/s² and {} s standing",
+        "emergency stop anywhere in the shaft: {} amplitude ≤ {} mm over the cycle stopped at {} m/s² and {} s standing",
+        judged_spans(study),
         num(study.amplitude_threshold * 1e3),
         num(spec.deceleration),
         num(spec.standing)
@@ -314,6 +323,10 @@ pub fn verdicts(
         v.reason = Some(v.reason.map_or(why.clone(), |r| format!("{r}; {why}")));
     }
     let mut out = vec![v];
+    if study.kind == crate::study::HoistKind::DrumWinder {
+        // no friction drive to slip
+        return out;
+    }
     let slip = study.limits.slip.as_ref();
     let required = slip.and_then(|s| s.required_dynamic);
     let least = scans

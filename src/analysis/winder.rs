@@ -130,6 +130,11 @@ pub struct WinderRun {
     pub verdicts: Vec<Verdict>,
     /// The design searches of a study with a `[design]` section.
     pub design: Option<super::winder_design::WinderDesign>,
+    /// The emergency stops of a study with `[stops]` at the governing load
+    /// (its worse direction; docs/model.md eq. (3c)).
+    pub stops: Option<super::stops::StopScan>,
+    /// The same at every other analysis load.
+    pub stops_by_load: Vec<super::stops::StopScan>,
     /// Wall time per step [s].
     pub steps: Vec<(String, f64)>,
 }
@@ -313,6 +318,26 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     };
     let conv = convergence::spans(study, &case, &super::winder_worst::every_span(), &known, progress)?;
     laps.lap("convergence");
+    // 3a. emergency stops: the brake anywhere in the shaft, at the
+    //     governing load and at every other analysis load
+    let (stops, stops_by_load) = match &study.stops {
+        Some(spec) => {
+            progress.note(&format!(
+                "emergency stops: the brake at {} positions over the shaft, at {} load{}",
+                spec.positions,
+                loads.len() + usize::from(!loads.contains(&payload)),
+                if loads.len() == 1 && loads.contains(&payload) {
+                    ""
+                } else {
+                    "s"
+                }
+            ));
+            let s = super::winder_stops::scans(study, spec, payload, &known, &maxima);
+            laps.lap("emergency stops");
+            s
+        }
+        None => (None, Vec::new()),
+    };
     // 3b. the order-sensitivity tables (`excitation.sensitivity_orders`):
     //     each span in its direction of the larger amplitude at the
     //     governing load, both spans in parallel
@@ -367,6 +392,9 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
         verdicts.push(super::winder_sweep::verdict(study, s));
     }
     verdicts.push(convergence::verdict(&conv, study.convergence_limit));
+    if let Some(spec) = &study.stops {
+        verdicts.extend(super::stops::verdicts(study, spec, stops.as_ref(), &stops_by_load));
+    }
     let tension = TensionSection::of(study);
     verdicts.extend(super::tension_verdicts(study, &tension.baseline));
     // 5. the design searches (their answers are the report's recommended
@@ -380,6 +408,8 @@ pub fn run(study: &Study, progress: &dyn Progress) -> Result<WinderRun> {
     };
     Ok(WinderRun {
         design,
+        stops,
+        stops_by_load,
         study: StudyInfo::of(study),
         payload_kg: payload,
         sweep,

@@ -20,9 +20,8 @@ pub fn section(study: &Study) -> String {
         PhaseCriterion::Worst => {
             "The worst-phase criterion judges these amplitudes at any phases, which bounds every angle the sheave may have when a trip starts (the trace fixes the phases between the orders, not that angle)."
         }
-        PhaseCriterion::Study => {
-            "The study-phase criterion judges the fitted phases with the trace's zero angle at the start of the trip; the sheave's angle at the start changes from trip to trip, so this is one trip among many (the worst-phase criterion bounds them all)."
-        }
+        // Refused with a trace (`criteria.phases`): one start angle among many.
+        PhaseCriterion::Study => "The study-phase criterion judges the fitted phases at one start angle only.",
     };
     let _ = writeln!(
         o,

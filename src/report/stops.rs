@@ -229,14 +229,25 @@ pub fn section(study: &Study, scan: &StopScan, by_load: &[StopScan]) -> String {
     let threshold = study.amplitude_threshold * 1e3;
     let _ = writeln!(
         o,
-        "\n## Emergency stops\n\nThe safety brake applied anywhere in the shaft (docs/model.md eq. (3c)): the governing case ({}) runs the normal cycle up to the travel s_b, then stops at d_b = {} m/s² and stands {} s while the ropes ring on. Each maximum is over the whole stopped cycle: the travel up to the brake, the braking and the standing time. The brake is applied at {} positions evenly over the travel; the three largest local maxima are refined by golden section to {} m of travel. The criterion is the study's: the largest catenary midspan amplitude ≤ {} mm. Without a stop the case reaches {:.2} mm. Not covered: the vertical rope, and a brake deceleration that differs with the direction of travel (one d_b for both).",
+        "\n## Emergency stops\n\nThe safety brake applied anywhere in the shaft (docs/model.md eq. (3c)): the governing case ({}) runs the normal cycle up to the travel s_b, then stops at d_b = {} m/s² and stands {} s while the ropes ring on. Each maximum is over the whole stopped cycle: the travel up to the brake, the braking and the standing time. The brake is applied at {} positions evenly over the travel; the three largest local maxima are refined by golden section to {} m of travel. The criterion is the study's: the largest {} amplitude ≤ {} mm{}. Without a stop the case reaches {:.2} mm. Not covered: {}a brake deceleration that differs with the direction of travel (one d_b for both).",
         scan.case,
         num(scan.deceleration_m_per_s2),
         num(scan.standing_s),
         scan.rows.iter().filter(|r| !r.refined).count(),
         num(scan.resolution_m),
+        crate::analysis::stops::judged_spans(study),
         num(threshold),
-        scan.normal_max_mm
+        match study.kind {
+            crate::study::HoistKind::Friction => "",
+            crate::study::HoistKind::DrumWinder => {
+                " (both spans, all orders together at the criterion's phases, in the direction whose normal cycle reaches the larger maximum at that load)"
+            }
+        },
+        scan.normal_max_mm,
+        match study.kind {
+            crate::study::HoistKind::Friction => "the vertical rope, and ",
+            crate::study::HoistKind::DrumWinder => "the other direction at each load, and ",
+        }
     );
     if let Some(w) = scan.worst() {
         let _ = writeln!(

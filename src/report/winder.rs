@@ -522,6 +522,9 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
     }
 
     o.push_str(&convergence_section(study, run));
+    if let Some(s) = &run.stops {
+        o.push_str(&super::stops::section(study, s, &run.stops_by_load));
+    }
     o.push_str(&super::orders::winder_section(study, &run.order_sensitivity));
 
     if let Some(w) = &run.design {
@@ -755,6 +758,9 @@ pub fn write(dir: &Path, study: &Study, run: &WinderRun, started_unix_s: f64) ->
         )?;
     }
     cases_csv(study, run).write(&dir.join("cases.csv"))?;
+    if let Some(s) = &run.stops {
+        super::stops::write(dir, study, s, &run.stops_by_load)?;
+    }
     chart::write(&figures::motion_profile(study), dir, "motion_profile")?;
     super::orders::write_spans(
         dir,

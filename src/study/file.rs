@@ -60,7 +60,7 @@ pub struct StudyFile {
     /// `[reference]`: the publications the study reproduces and their published values; none when left out.
     #[serde(default)]
     pub reference: ReferenceSection,
-    /// `[stops]`: emergency stops by the safety brake (friction hoists, docs/model.md eq. (3c)); when present,
+    /// `[stops]`: emergency stops by the safety brake (docs/model.md eq. (3c)); when present,
     /// `hoist run` scans the brake position over the shaft.
     pub stops: Option<StopsSection>,
 }

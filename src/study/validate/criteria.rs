@@ -126,18 +126,37 @@ pub(super) fn criteria(c: &Checker, raw: &StudyFile, excited: usize) -> Result<C
     })
 }
 
-/// The wobble phases an amplitude verdict holds for (`criteria.phases`).
+/// The wobble phases an amplitude verdict holds for (`criteria.phases`);
+/// `traced`: the wobble is a measured runout trace (docs/model.md eq.
+/// (10b)), whose start angle only the worst phases bound (eq. (63b)).
 pub(super) fn phase_criterion(
     c: &Checker,
     kind: crate::study::HoistKind,
     phases: Option<crate::study::PhaseCriterion>,
     longitudinal_modes: usize,
+    traced: bool,
 ) -> Result<crate::study::PhaseCriterion> {
     use crate::study::{HoistKind, PhaseCriterion};
     // A drum winder's transverse spans are linear in the wobble like the
     // friction catenary (docs/model.md eq. (51)); coupled to the
     // longitudinal chain they are not, and only the study's phases hold.
     let coupled = kind == HoistKind::DrumWinder && longitudinal_modes > 0;
+    if traced && (phases == Some(PhaseCriterion::Study) || (phases.is_none() && coupled)) {
+        // The trace fixes the phases between its orders, not the sheave's
+        // angle when a trip starts: the study's phases would judge one
+        // start angle (the gauge's zero) among many.
+        return c.fail(
+            "criteria.phases",
+            "\"study\"",
+            if coupled {
+                format!(
+                    "a measured runout trace fixes the phases between its orders but not the sheave's angle when a trip starts, so only the worst phases judge every trip; vertical.longitudinal_modes = {longitudinal_modes} allows the study's phases only: set vertical.longitudinal_modes = 0, or give excitation.amplitudes_mm instead of the trace"
+                )
+            } else {
+                "a measured runout trace fixes the phases between its orders but not the sheave's angle when a trip starts, so the study's phases would judge one start angle (the gauge's zero) among many: give \"worst\" (the default), which bounds every start angle; the report gives the worst start angle of the measured sheave beside it".to_string()
+            },
+        );
+    }
     Ok(match phases {
         Some(PhaseCriterion::Worst) if coupled => {
             return c.fail(

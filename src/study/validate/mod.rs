@@ -201,7 +201,13 @@ pub(super) fn validate(raw: StudyFile, path: &Path) -> Result<Study> {
             "compares the papers' θ = v·t/R, which holds for the trapezoid without a standing time only (it assumes a constant acceleration within each stage and a conveyance that never stops turning the sheave back): leave it out with cycle.profile = \"s_curve\" or cycle.dwell_s",
         );
     }
-    let phase_criterion = criteria::phase_criterion(c, raw.hoist.kind, raw.criteria.phases, longitudinal_modes)?;
+    let phase_criterion = criteria::phase_criterion(
+        c,
+        raw.hoist.kind,
+        raw.criteria.phases,
+        longitudinal_modes,
+        raw.excitation.runout_trace.is_some(),
+    )?;
     let study = StudyData {
         source: path.to_path_buf(),
         name,

@@ -19,8 +19,8 @@ pub(super) fn sensitivity_orders(c: &Checker, raw: &StudyFile) -> Result<u32> {
     Ok(c.in_range(field, raw.excitation.sensitivity_orders.unwrap_or(default), 0, 50)? as u32)
 }
 
-/// The emergency stops of `[stops]` (docs/model.md eq. (3c)): friction
-/// hoists, the rope-travel phase law, a brake deceleration below g.
+/// The emergency stops of `[stops]` (docs/model.md eq. (3c)): the
+/// rope-travel phase law, a brake deceleration below g.
 /// `profile` is the study's own cycle.
 pub(super) fn stops(
     c: &Checker,
@@ -28,13 +28,6 @@ pub(super) fn stops(
     profile: &crate::model::motion::Profile,
 ) -> Result<Option<crate::study::StopsSpec>> {
     let Some(st) = &raw.stops else { return Ok(None) };
-    if raw.hoist.kind == crate::study::HoistKind::DrumWinder {
-        return c.fail(
-            "stops",
-            "(given)",
-            "emergency stops are scanned for friction hoists only (the drum winder's span models do not take them yet): remove the section",
-        );
-    }
     if raw.excitation.phase_law == Some(PhaseLaw::Paper) {
         return c.fail(
             "stops",

@@ -1,0 +1,123 @@
+//! Emergency stops of a drum winder (`[stops]`, docs/model.md eq. (3c)):
+//! at each judged load the direction whose spans reach the larger maximum
+//! on the amplitude criterion is stopped anywhere in the shaft
+//! ([`super::stops::scan`]); the stopped cycle is judged on both spans —
+//! the catenary at l_c/2 and the vertical rope at l_v(t)/2 — all orders
+//! together on the criterion's phases (the span envelope of eqs.
+//! (51)–(52), or the study's phases).
+
+use super::span_loads::{LoadMaximum, governing, maxima_at};
+use super::stops::{StopScan, scan};
+use crate::error::Result;
+use crate::model::tension::Direction;
+use crate::progress::Silent;
+use crate::solve::Case;
+use crate::solve::span_cycle::SpanKind;
+use crate::study::{StopsSpec, Study};
+
+/// Both spans in `direction`.
+fn spans(direction: Direction) -> [(SpanKind, Direction); 2] {
+    [(SpanKind::Catenary, direction), (SpanKind::Vertical, direction)]
+}
+
+/// The larger maximum of both spans of `study` in `direction` at `load`
+/// [kg]: its value [m], time [s] and span.
+fn peak(study: &Study, load: f64, direction: Direction) -> Result<(f64, f64, SpanKind)> {
+    let (maxima, _) = maxima_at(study, load, &spans(direction), &Silent)?;
+    let top = governing(&maxima).ok_or_else(|| crate::error::Error::Simulation {
+        time_s: None,
+        reason: "no span was run".into(),
+    })?;
+    Ok((top.max_mm * 1e-3, top.time_s, top.span))
+}
+
+/// The direction of the larger maximum among `maxima` (one load), with it [m].
+fn worst_direction(maxima: &[&LoadMaximum]) -> Option<(Direction, f64)> {
+    maxima
+        .iter()
+        .max_by(|a, b| a.max_mm.total_cmp(&b.max_mm))
+        .map(|m| (m.direction, m.max_mm * 1e-3))
+}
+
+/// The scan of the stops at `load` [kg] in `direction`, whose normal cycle
+/// reaches `normal` [m]; `case` names it.
+fn scan_at(study: &Study, spec: &StopsSpec, case: &str, load: f64, direction: Direction, normal: f64) -> StopScan {
+    let own = study.in_direction(direction);
+    let judge = |s: &Study| peak(s, load, direction).map(|(m, t, _)| (m, t));
+    scan(&own, spec, case, load, normal, &judge)
+}
+
+/// The case of one load and direction in words.
+fn case_text(prefix: &str, load: f64, direction: Direction) -> String {
+    format!(
+        "{prefix}{} kg, {}, catenary and vertical rope",
+        crate::output::num(load),
+        direction.name()
+    )
+}
+
+/// The stops of a drum winder: the governing load `payload` [kg] in the
+/// direction of the larger of `known` (span, direction, max [mm] at it),
+/// and every other analysis load of `maxima` in its own worst direction;
+/// the worst stop of all gets its convergence check (N against 2N, rtol
+/// against rtol/10, eq. (47)) on the span that reaches it.
+pub fn scans(
+    study: &Study,
+    spec: &StopsSpec,
+    payload: f64,
+    known: &[(SpanKind, Direction, f64)],
+    maxima: &[LoadMaximum],
+) -> (Option<StopScan>, Vec<StopScan>) {
+    let Some(&(_, direction, max_mm)) = known.iter().max_by(|a, b| a.2.total_cmp(&b.2)) else {
+        return (None, Vec::new());
+    };
+    let mut first = scan_at(
+        study,
+        spec,
+        &case_text("the governing load, ", payload, direction),
+        payload,
+        direction,
+        max_mm * 1e-3,
+    );
+    let mut loads: Vec<f64> = maxima.iter().map(|m| m.load_kg).filter(|&l| l != payload).collect();
+    loads.sort_by(f64::total_cmp);
+    loads.dedup();
+    let mut by_load: Vec<(StopScan, Direction)> = loads
+        .into_iter()
+        .filter_map(|load| {
+            let at: Vec<&LoadMaximum> = maxima.iter().filter(|m| m.load_kg == load).collect();
+            let (d, normal) = worst_direction(&at)?;
+            Some((scan_at(study, spec, &case_text("load ", load, d), load, d, normal), d))
+        })
+        .collect();
+    // The worst stop's own convergence check (the brake is a step in the
+    // acceleration, which the normal cycle's check does not see), in the
+    // scan that holds the worst of all.
+    let top = |s: &StopScan| s.worst().and_then(|r| r.max_mm).unwrap_or(f64::NEG_INFINITY);
+    let worst = (0..by_load.len())
+        .max_by(|&a, &b| top(&by_load[a].0).total_cmp(&top(&by_load[b].0)))
+        .filter(|&k| top(&by_load[k].0) > top(&first));
+    let check = |sc: &StopScan, d: Direction| {
+        sc.worst_study(&study.in_direction(d)).map(|stopped| {
+            stopped
+                .and_then(|s| {
+                    let (max, _, span) = peak(&s, sc.load_kg, d)?;
+                    let case = Case {
+                        payload: sc.load_kg,
+                        orders: s.active_orders(),
+                    };
+                    super::convergence::spans(&s, &case, &[(span, d)], &[(span, d, max * 1e3)], &Silent)
+                })
+                .map_err(|e| e.to_string())
+                .and_then(|c| c.into_iter().next().ok_or_else(|| "no check was made".to_string()))
+        })
+    };
+    match worst {
+        Some(k) => {
+            let (sc, d) = &by_load[k];
+            by_load[k].0.convergence = check(sc, *d);
+        }
+        None => first.convergence = check(&first, direction),
+    }
+    (Some(first), by_load.into_iter().map(|(s, _)| s).collect())
+}
