@@ -659,7 +659,7 @@ fn follow_with<M: ColumnModel>(
     } = sorted;
     let stats = driver::drive(model, study, tol, hmax, &mut follow)?;
     *runout = follow.runout.take().map(|mut r| {
-        r.finish(|a, b, best, f| Follow::step_max(a, b, best, f));
+        r.finish();
         r
     });
     if !follow.worst.max.is_finite() {

@@ -110,6 +110,21 @@ impl Hermite {
         }
     }
 
+    /// The derivative dp/dt over the same step (a polynomial of one degree
+    /// less).
+    pub fn derivative(&self) -> Self {
+        Hermite {
+            c: std::array::from_fn(|k| {
+                if k + 1 < COEFFS {
+                    (k + 1) as f64 * self.c[k + 1] / self.h
+                } else {
+                    0.0
+                }
+            }),
+            ..*self
+        }
+    }
+
     /// Value at time t.
     pub fn at(&self, t: f64) -> f64 {
         horner(&self.c, (t - self.t0) / self.h)

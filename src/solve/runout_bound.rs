@@ -143,6 +143,18 @@ pub fn mean_abs(s: &[f64], c: &[f64]) -> f64 {
     total / tau
 }
 
+/// An upper bound of F = (1/2π)∫|K| when each order's amplitude is at most
+/// Z_m (`z`): the root mean square √(½ Σ Z_m²) (Cauchy–Schwarz), or the
+/// largest order's own mean (2/π)·Z_j plus the root mean square of the
+/// others (the triangle inequality), whichever is less — the second is the
+/// tighter when one order dominates, as at a resonance.
+fn mean_abs_bound(z: &[f64]) -> f64 {
+    let sq: f64 = z.iter().map(|z| z * z).sum();
+    let top = z.iter().copied().fold(0.0, f64::max);
+    let split = std::f64::consts::FRAC_2_PI * top + (0.5 * (sq - top * top).max(0.0)).sqrt();
+    (0.5 * sq).sqrt().min(split)
+}
+
 /// The harmonics (a_m, b_m) of orders 1…M of the worst shape of unit TIR,
 /// r = ½·sign K (eq. (63)): r = Σ a_m sin mθ + b_m cos mθ + (orders above
 /// M, which the catenary of orders 1…M does not see). Zero when K is.
@@ -212,8 +224,7 @@ impl RunoutFollow {
 
     /// Keep one step's column interpolants (sine then cosine column of each
     /// order at 1 mm) with each order's bound of Z_m = √(S_m² + C_m²) over
-    /// the step. The mean of |K| is at most its root mean square,
-    /// F_M ≤ √(½ Σ_{m≤M} Z_m²) (Cauchy–Schwarz): that is the step's bound.
+    /// the step; the step's bound of F_M is [`mean_abs_bound`] of them.
     pub(super) fn record(&mut self, interps: &[Hermite], z_bound: &[f64], t0: f64, t1: f64) {
         let top = self.prefixes.iter().copied().max().unwrap_or(0);
         debug_assert!(interps.len() >= 2 * top && z_bound.len() >= top);
@@ -227,7 +238,7 @@ impl RunoutFollow {
             if sum > 0.0 {
                 self.floor[i] = self.floor[i].max(0.5 * sq / sum);
             }
-            let bound = (0.5 * z_bound[..m].iter().map(|z| z * z).sum::<f64>()).sqrt();
+            let bound = mean_abs_bound(&z_bound[..m]);
             keep |= bound > self.floor[i];
             self.bounds[i].push(bound);
         }
@@ -258,8 +269,9 @@ impl RunoutFollow {
         self.compacted = self.steps.len();
     }
 
-    /// Search the kept steps (`step_max` maximises over one step).
-    pub(super) fn finish(&mut self, step_max: StepMax) {
+    /// Search the kept steps, in the order of their bounds, each by
+    /// [`step_search`].
+    pub(super) fn finish(&mut self) {
         for (i, &m) in self.prefixes.iter().enumerate() {
             let mut order: Vec<usize> = (0..self.steps.len()).collect();
             order.sort_by(|&a, &b| self.bounds[i][b].total_cmp(&self.bounds[i][a]));
@@ -269,16 +281,9 @@ impl RunoutFollow {
                 }
                 let (t0, t1, interps) = &self.steps[j];
                 let cols = &interps[..2 * m];
-                let at = |t: f64| -> (Vec<f64>, Vec<f64>) {
-                    cols.chunks_exact(2).map(|sc| (sc[0].at(t), sc[1].at(t))).unzip()
-                };
-                let (v, t) = step_max(*t0, *t1, self.best[i].0, &|t| {
-                    let (s, c) = at(t);
-                    mean_abs(&s, &c)
-                });
-                if v > self.best[i].0 {
+                if let Some((v, t)) = step_search(cols, (*t0, *t1), self.best[i].0) {
                     self.best[i] = (v, t);
-                    self.columns[i] = at(t);
+                    self.columns[i] = columns_at(cols, t);
                 }
             }
         }
@@ -287,9 +292,86 @@ impl RunoutFollow {
     }
 }
 
-/// The step maximiser of the envelope observer: (t0, t1, best so far, f)
-/// → (max, when).
-pub(super) type StepMax = fn(f64, f64, f64, &dyn Fn(f64) -> f64) -> (f64, f64);
+/// The Lipschitz constant L of F over the step of `cols` in the sheave's
+/// turning frame ([`step_search`]), c fitted at `tm`.
+fn lipschitz(cols: &[Hermite], tm: f64) -> f64 {
+    let rates: Vec<Hermite> = cols.iter().map(Hermite::derivative).collect();
+    // c* = Σ m (C_m' S_m − S_m' C_m) / Σ m² (S_m² + C_m²) minimises the
+    // root mean square at tm
+    let (mut num, mut den) = (0.0, 0.0);
+    for (k, (sc, rc)) in cols.chunks_exact(2).zip(rates.chunks_exact(2)).enumerate() {
+        let m = (k + 1) as f64;
+        let (s, c, ds, dc) = (sc[0].at(tm), sc[1].at(tm), rc[0].at(tm), rc[1].at(tm));
+        num += m * (dc * s - ds * c);
+        den += m * m * (s * s + c * c);
+    }
+    let w = if den > 0.0 { num / den } else { 0.0 };
+    let sq: f64 = cols
+        .chunks_exact(2)
+        .zip(rates.chunks_exact(2))
+        .enumerate()
+        .map(|(k, (sc, rc))| {
+            let mw = (k + 1) as f64 * w;
+            rc[0].plus(&sc[1].scaled(mw)).bound().powi(2) + rc[1].plus(&sc[0].scaled(-mw)).bound().powi(2)
+        })
+        .sum();
+    (0.5 * sq).sqrt()
+}
+
+/// S_m(t) and C_m(t) of the column interpolants (sine, cosine of each order).
+fn columns_at(cols: &[Hermite], t: f64) -> (Vec<f64>, Vec<f64>) {
+    cols.chunks_exact(2).map(|sc| (sc[0].at(t), sc[1].at(t))).unzip()
+}
+
+/// Depth of the bisection of a step before its surviving pieces are
+/// refined by golden section (pieces of 1/8 of the step).
+const SPLITS: u32 = 3;
+
+/// The maximum of F over one step [t0, t1] of the columns `cols` if it
+/// exceeds `best`, by branch and bound on a Lipschitz constant of F in t.
+///
+/// F is 1-Lipschitz in the mean of |K| (|F − F'| ≤ (1/2π)∫|K − K'|), and
+/// ∫ sign(K) ∂_θK dθ = ∫ ∂_θ|K| dθ = 0, so for any constant c
+/// |dF/dt| = |(1/2π)∫ sign(K) (∂_tK − c ∂_θK) dθ| ≤ RMS(∂_tK − c ∂_θK)
+/// = √(½ Σ_m (S_m' + m c C_m)² + (C_m' − m c S_m)²). A steady response
+/// turns with the sheave (order m as mθ + mΩt), so with c near ±Ω this is
+/// far below the columns' own rates: c is the least-squares choice at the
+/// step's midpoint, and L is the bound of that root mean square over the
+/// step from the interpolants' Bernstein coefficients. Then
+/// F(t) ≤ F(t_m) + L·|t − t_m|: a piece whose midpoint value plus L times
+/// its half width is at most the best so far cannot hold a larger F and is
+/// left. The step is bisected [`SPLITS`] times; each surviving piece is
+/// refined by golden section to 1e-3 of the step (the value then within
+/// about 1e-7 of the piece's maximum).
+fn step_search(cols: &[Hermite], (t0, t1): (f64, f64), best: f64) -> Option<(f64, f64)> {
+    let f = |t: f64| {
+        let (s, c) = columns_at(cols, t);
+        mean_abs(&s, &c)
+    };
+    let lipschitz = lipschitz(cols, 0.5 * (t0 + t1));
+    let (mut top, mut at) = (best, None);
+    let mut pieces = vec![(t0, t1, 0u32)];
+    while let Some((a, b, depth)) = pieces.pop() {
+        let mid = 0.5 * (a + b);
+        let v = f(mid);
+        if v > top {
+            (top, at) = (v, Some(mid));
+        }
+        if (v + lipschitz * 0.5 * (b - a)) * (1.0 + 1e-12) <= top {
+            continue;
+        }
+        if depth < SPLITS {
+            pieces.push((a, mid, depth + 1));
+            pieces.push((mid, b, depth + 1));
+        } else {
+            let (t, v) = crate::golden::maximise(a, b, 1e-3 * (t1 - t0), f);
+            if v > top {
+                (top, at) = (v, Some(t));
+            }
+        }
+    }
+    at.map(|t| (top, t))
+}
 
 #[cfg(test)]
 mod tests {
@@ -312,7 +394,8 @@ mod tests {
 
     /// The branch and bound finds the maximum that searching every step
     /// finds: synthetic steps of two orders whose columns beat, searched
-    /// with and without the floor and the bounds (all bounds infinite).
+    /// with and without the floor, the bounds and the midpoint test (all
+    /// bounds infinite).
     #[test]
     fn the_branch_and_bound_equals_the_exhaustive_search() {
         use crate::solve::hermite::Jet;
@@ -335,14 +418,6 @@ mod tests {
                 (t0, t1, cols)
             })
             .collect();
-        let step_max: StepMax = |t0, t1, _best, f| {
-            (0..=64)
-                .map(|k| {
-                    let t = t0 + (t1 - t0) * k as f64 / 64.0;
-                    (f(t), t)
-                })
-                .fold((f64::NEG_INFINITY, 0.0), |a, b| if b.0 > a.0 { b } else { a })
-        };
         let mut pruned = RunoutFollow::new(&[1, 2]);
         for (t0, t1, cols) in &steps {
             let z: Vec<f64> = cols
@@ -353,16 +428,29 @@ mod tests {
         }
         pruned.compact();
         let kept = pruned.steps.len();
-        pruned.finish(step_max);
-        let mut every = RunoutFollow::new(&[1, 2]);
-        for (t0, t1, cols) in &steps {
-            every.steps.push((*t0, *t1, cols.clone()));
-            for b in &mut every.bounds {
-                b.push(f64::INFINITY);
-            }
+        pruned.finish();
+        // Every step sampled at 65 instants and refined by golden section
+        // around its best sample to 1e-9 of the step.
+        for (i, m) in [1usize, 2].into_iter().enumerate() {
+            let f = |cols: &[Hermite], t: f64| {
+                let (s, c) = columns_at(&cols[..2 * m], t);
+                mean_abs(&s, &c)
+            };
+            let every = steps
+                .iter()
+                .map(|(t0, t1, cols)| {
+                    let h = (t1 - t0) / 64.0;
+                    let k: usize = (0..=64)
+                        .max_by(|&a, &b| f(cols, t0 + h * a as f64).total_cmp(&f(cols, t0 + h * b as f64)))
+                        .unwrap();
+                    let (a, b) = (t0 + h * k.saturating_sub(1) as f64, t0 + h * (k + 1).min(64) as f64);
+                    crate::golden::maximise(a, b, 1e-9 * (t1 - t0), |t| f(cols, t)).1
+                })
+                .fold(f64::NEG_INFINITY, f64::max);
+            let (got, _) = pruned.best[i];
+            // the refinement to 1e-3 of the step leaves the value within ~1e-7
+            assert!((got - every).abs() < 1e-7 * every, "M = {m}: {got} vs {every}");
         }
-        every.finish(step_max);
-        assert_eq!(pruned.best, every.best);
         assert!(kept < steps.len() / 2, "{kept} of {} steps kept", steps.len());
     }
 
