@@ -52,7 +52,8 @@ fn antiderivative(s: &[f64], c: &[f64], theta: f64) -> f64 {
 }
 
 /// sin(mθ_i), cos(mθ_i) of orders 1…M at the grid angles θ_i = 2πi/n of
-/// [`zeros`], row by row (built once per thread and M).
+/// [`zeros`]: the row of sin mθ_i over i, then that of cos mθ_i, order by
+/// order (built once per thread and M).
 fn grid_table(m: usize) -> std::rc::Rc<Vec<f64>> {
     thread_local! {
         static TABLES: std::cell::RefCell<std::collections::HashMap<usize, std::rc::Rc<Vec<f64>>>> = Default::default();
@@ -62,13 +63,13 @@ fn grid_table(m: usize) -> std::rc::Rc<Vec<f64>> {
             .entry(m)
             .or_insert_with(|| {
                 let n = GRID_PER_ORDER * m;
-                let mut v = Vec::with_capacity(n * 2 * m);
+                let mut v = vec![0.0; n * 2 * m];
                 for i in 0..n {
                     let th = std::f64::consts::TAU * i as f64 / n as f64;
                     for k in 1..=m {
                         let (sn, cs) = (k as f64 * th).sin_cos();
-                        v.push(sn);
-                        v.push(cs);
+                        v[2 * (k - 1) * n + i] = sn;
+                        v[(2 * k - 1) * n + i] = cs;
                     }
                 }
                 std::rc::Rc::new(v)
@@ -84,18 +85,21 @@ fn zeros(s: &[f64], c: &[f64]) -> Vec<f64> {
     let n = GRID_PER_ORDER * m;
     let tau = std::f64::consts::TAU;
     let table = grid_table(s.len());
+    // K at the grid angles, order by order over contiguous rows (the lanes
+    // are independent, so this vectorises)
+    let mut grid = vec![0.0; n];
+    for (j, (a, b)) in s.iter().zip(c).enumerate() {
+        let (sines, cosines) = table[2 * j * n..(2 * j + 2) * n].split_at(n);
+        for ((k, x), y) in grid.iter_mut().zip(sines).zip(cosines) {
+            *k += a * x + b * y;
+        }
+    }
     let at = |i: usize| {
         let th = tau * i as f64 / n as f64;
         if i == n || s.is_empty() {
             return (th, kernel(s, c, th));
         }
-        let row = &table[i * 2 * s.len()..(i + 1) * 2 * s.len()];
-        let k: f64 = row
-            .chunks_exact(2)
-            .zip(s.iter().zip(c))
-            .map(|(sc, (a, b))| a * sc[0] + b * sc[1])
-            .sum();
-        (th, k)
+        (th, grid[i])
     };
     let mut out = Vec::new();
     let mut prev = at(0);
