@@ -138,6 +138,7 @@ fn a_run_scans_the_brake_position_and_judges_it() {
         "{stop} vs {worst}"
     );
     assert_eq!(stop["limit"].as_f64().unwrap(), 175.0);
+    assert_history(&out, worst);
     // The slip verdict reports the least slip factor of the CSV's rows.
     let least = rows
         .iter()
@@ -300,4 +301,23 @@ fn a_winder_run_scans_the_stops_on_both_spans() {
         "{stop} vs {worst}"
     );
     assert!(verdicts.iter().all(|v| v["criterion"] != "slip_factor_braking"));
+    assert_history(&out, worst);
+}
+
+/// The worst stop's history in a run's folder `out`: its chart and CSV,
+/// the CSV's largest |y| the worst stop's `worst` [mm] from below, within
+/// the sampling of the history (the maximum is exact between samples).
+fn assert_history(out: &std::path::Path, worst: f64) {
+    for ext in ["csv", "svg", "png"] {
+        assert!(out.join(format!("emergency_stop_history.{ext}")).is_file(), "{ext}");
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("(emergency_stop_history.svg)"), "the history in the report");
+    let csv = std::fs::read_to_string(out.join("emergency_stop_history.csv")).unwrap();
+    let top = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse::<f64>().unwrap().abs())
+        .fold(0.0f64, f64::max);
+    assert!(top <= worst * (1.0 + 1e-6) && top >= worst * 0.999, "{top} vs {worst}");
 }

@@ -111,6 +111,31 @@ impl Measure {
         Ok(self.peak(study)?.0)
     }
 
+    /// The case's midspan history under `study`, (t [s], y [mm]): at the
+    /// phases that reach its maximum (for an envelope's worst case, the
+    /// worst phases of the envelope under `study`).
+    fn history(&self, study: &Study) -> Result<Vec<(f64, f64)>> {
+        let case = match self {
+            Measure::Direct(c) => c.clone(),
+            Measure::Envelope(c, pick) => {
+                let env = simulate_envelope(study, c, &[])?;
+                let at =
+                    |o: &crate::model::excitation::Order, phase: f64| crate::model::excitation::Order { phase, ..*o };
+                let orders = match pick {
+                    Pick::Order(j) => vec![at(&c.orders[*j], env.worst_per_order[*j].phases[0])],
+                    Pick::Study => c.orders.clone(),
+                    Pick::Worst => c.orders.iter().zip(&env.worst.phases).map(|(o, &p)| at(o, p)).collect(),
+                };
+                Case {
+                    payload: c.payload,
+                    orders,
+                }
+            }
+        };
+        let r = simulate_cycle(study, &case, true)?;
+        Ok(r.history.iter().map(|s| (s.t, s.midspan * 1e3)).collect())
+    }
+
     /// The case's maximum [m] under `study` and when it is reached [s].
     fn peak(&self, study: &Study) -> Result<(f64, f64)> {
         match self {
@@ -506,12 +531,12 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
             let worst_load = (0..stops_by_load.len())
                 .max_by(|&a, &b| top(&stops_by_load[a]).total_cmp(&top(&stops_by_load[b])))
                 .filter(|&k| top(&stops_by_load[k]) > top(&scan));
-            let check = |sc: &super::stops::StopScan, st: &Study, m: &Measure| {
-                sc.worst_study(st).map(|worst| {
-                    worst
-                        .and_then(|w| convergence::catenary(&w, &|s: &Study| m.max(s), &crate::progress::Silent))
-                        .map_err(|e| e.to_string())
-                })
+            let judge = |sc: &mut super::stops::StopScan, st: &Study, m: &Measure| {
+                sc.judge_worst(
+                    st,
+                    &|w: &Study| convergence::catenary(w, &|s: &Study| m.max(s), &crate::progress::Silent),
+                    &|w: &Study| m.history(w),
+                )
             };
             match worst_load {
                 Some(k) => {
@@ -519,9 +544,11 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
                         .iter()
                         .find(|(label, ..)| *label == stops_by_load[k].case)
                         .map(|p| &p.2);
-                    stops_by_load[k].convergence = m.and_then(|m| check(&stops_by_load[k], study, m));
+                    if let Some(m) = m {
+                        judge(&mut stops_by_load[k], study, m);
+                    }
                 }
-                None => scan.convergence = check(&scan, &st, &measure),
+                None => judge(&mut scan, &st, &measure),
             }
             stops = Some(scan);
             laps.lap("emergency stops");

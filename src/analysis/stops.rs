@@ -64,9 +64,31 @@ pub struct StopScan {
     /// The convergence check (N against 2N, rtol against rtol/10, eq. (47))
     /// of the worst stop, or why it could not be made (None: not run).
     pub convergence: Option<std::result::Result<super::convergence::Check, String>>,
+    /// The worst stop's history of the judged midpoint, (t [s], y [mm]),
+    /// or why it could not be made (None: not run; made in the scan that
+    /// holds the worst stop of all).
+    #[serde(skip)]
+    pub history: Option<std::result::Result<Vec<(f64, f64)>, String>>,
 }
 
+/// The history of the judged case under a study: (t [s], y [mm]).
+pub type History<'a> = &'a dyn Fn(&Study) -> Result<Vec<(f64, f64)>>;
+
 impl StopScan {
+    /// The worst stop's convergence check by `check` (the study stopped at
+    /// it) and its history by `history`.
+    pub fn judge_worst(
+        &mut self,
+        study: &Study,
+        check: &dyn Fn(&Study) -> Result<super::convergence::Check>,
+        history: History,
+    ) {
+        let Some(stopped) = self.worst_study(study) else { return };
+        let stopped = stopped.map_err(|e| e.to_string());
+        self.convergence = Some(stopped.clone().and_then(|s| check(&s).map_err(|e| e.to_string())));
+        self.history = Some(stopped.and_then(|s| history(&s).map_err(|e| e.to_string())));
+    }
+
     /// The study stopped at the worst position, for its convergence check.
     pub fn worst_study(&self, study: &Study) -> Option<Result<Study>> {
         self.worst().map(|w| {
@@ -189,6 +211,7 @@ pub fn scan(study: &Study, spec: &StopsSpec, case: &str, load_kg: f64, normal: f
         normal_max_mm: normal * 1e3,
         resolution_m: RESOLUTION_M,
         convergence: None,
+        history: None,
     }
 }
 

@@ -6,7 +6,7 @@
 //! together on the criterion's phases (the span envelope of eqs.
 //! (51)–(52), or the study's phases).
 
-use super::span_loads::{LoadMaximum, governing, maxima_at};
+use super::span_loads::{AtLoad, LoadMaximum, governing, maxima_at};
 use super::stops::{StopScan, scan};
 use crate::error::Result;
 use crate::model::tension::Direction;
@@ -29,6 +29,25 @@ fn peak(study: &Study, load: f64, direction: Direction) -> Result<(f64, f64, Spa
         reason: "no span was run".into(),
     })?;
     Ok((top.max_mm * 1e-3, top.time_s, top.span))
+}
+
+/// The history of the span of the larger maximum of `study` in
+/// `direction` at `load` [kg], (t [s], y [mm]): all orders at the phases
+/// that reach it (the worst phases under the worst-phase criterion).
+fn history(study: &Study, load: f64, direction: Direction) -> Result<Vec<(f64, f64)>> {
+    let (maxima, at) = maxima_at(study, load, &spans(direction), &Silent)?;
+    let span = governing(&maxima).map_or(SpanKind::Catenary, |m| m.span);
+    let mut orders = study.active_orders();
+    if let AtLoad::Worst(w) = at
+        && let Some(w) = w.iter().find(|w| w.span == span)
+    {
+        for (o, p) in orders.iter_mut().zip(&w.phases_deg) {
+            o.phase = p.to_radians();
+        }
+    }
+    let case = Case { payload: load, orders };
+    let r = crate::solve::span_cycle::simulate_span(study, &case, span, None, true)?;
+    Ok(r.history.iter().map(|s| (s.t, s.midspan * 1e3)).collect())
 }
 
 /// The direction of the larger maximum among `maxima` (one load), with it [m].
@@ -97,27 +116,30 @@ pub fn scans(
     let worst = (0..by_load.len())
         .max_by(|&a, &b| top(&by_load[a].0).total_cmp(&top(&by_load[b].0)))
         .filter(|&k| top(&by_load[k].0) > top(&first));
-    let check = |sc: &StopScan, d: Direction| {
-        sc.worst_study(&study.in_direction(d)).map(|stopped| {
-            stopped
-                .and_then(|s| {
-                    let (max, _, span) = peak(&s, sc.load_kg, d)?;
-                    let case = Case {
-                        payload: sc.load_kg,
-                        orders: s.active_orders(),
-                    };
-                    super::convergence::spans(&s, &case, &[(span, d)], &[(span, d, max * 1e3)], &Silent)
+    let judge = |sc: &mut StopScan, d: Direction| {
+        let load = sc.load_kg;
+        let check = |s: &Study| {
+            let (max, _, span) = peak(s, load, d)?;
+            let case = Case {
+                payload: load,
+                orders: s.active_orders(),
+            };
+            super::convergence::spans(s, &case, &[(span, d)], &[(span, d, max * 1e3)], &Silent)?
+                .into_iter()
+                .next()
+                .ok_or_else(|| crate::error::Error::Simulation {
+                    time_s: None,
+                    reason: "no convergence check was made".into(),
                 })
-                .map_err(|e| e.to_string())
-                .and_then(|c| c.into_iter().next().ok_or_else(|| "no check was made".to_string()))
-        })
+        };
+        sc.judge_worst(&study.in_direction(d), &check, &|s: &Study| history(s, load, d));
     };
     match worst {
         Some(k) => {
-            let (sc, d) = &by_load[k];
-            by_load[k].0.convergence = check(sc, *d);
+            let d = by_load[k].1;
+            judge(&mut by_load[k].0, d);
         }
-        None => first.convergence = check(&first, direction),
+        None => judge(&mut first, direction),
     }
     (Some(first), by_load.into_iter().map(|(s, _)| s).collect())
 }

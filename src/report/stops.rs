@@ -79,6 +79,94 @@ pub fn chart(study: &Study, scan: &StopScan) -> Figure {
     }
 }
 
+/// The stem of the worst stop's history chart and CSV.
+pub const HISTORY_STEM: &str = "emergency_stop_history";
+
+/// Points of the history chart at most (the CSV has every sample).
+const HISTORY_POINTS: usize = 6000;
+
+/// The scan that holds the worst stop of all (the one whose history was
+/// made) and that history.
+fn worst_history<'a>(scan: &'a StopScan, by_load: &'a [StopScan]) -> Option<(&'a StopScan, &'a Vec<(f64, f64)>)> {
+    std::iter::once(scan).chain(by_load).find_map(|s| match &s.history {
+        Some(Ok(h)) => Some((s, h)),
+        _ => None,
+    })
+}
+
+/// The worst stop's history: the judged midpoint against time with the
+/// instant the brake is applied, the instant the conveyance stops (the
+/// standing time shaded after it) and the threshold.
+pub fn history_chart(study: &Study, scan: &StopScan, history: &[(f64, f64)]) -> Figure {
+    let threshold = study.amplitude_threshold * 1e3;
+    let w = scan.worst();
+    let brake = w.map_or(f64::NAN, |r| r.brake_time_s);
+    let stop = w.map_or(f64::NAN, |r| {
+        r.brake_time_s + r.brake_speed_m_per_s / scan.deceleration_m_per_s2
+    });
+    let end = history.last().map_or(stop, |p| p.0);
+    let markers = w
+        .and_then(|r| Some((r.time_of_max_s?, r.max_mm?)))
+        .map(|(t, m)| {
+            let y = history
+                .iter()
+                .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+                .map_or(m, |p| if p.1 < 0.0 { -m } else { m });
+            Marker {
+                at: (t, y),
+                shape: MarkerShape::Circle,
+                label: format!("largest {m:.2} mm at t = {t:.2} s"),
+            }
+        })
+        .into_iter()
+        .collect();
+    Figure {
+        panels: vec![Panel {
+            title: format!(
+                "{}: the worst emergency stop, brake at s_b = {:.2} m — {}",
+                study.name,
+                w.map_or(f64::NAN, |r| r.brake_travel_m),
+                scan.case
+            ),
+            x_label: "time [s]".into(),
+            y_label: format!("{} [mm]", crate::analysis::stops::judged_spans(study)),
+            series: vec![Series {
+                label: "the stopped cycle: travel, braking, standing".into(),
+                points: crate::chart::figures::decimate(history, HISTORY_POINTS),
+                color: 0,
+                dashed: false,
+            }],
+            hlines: vec![
+                RefLine {
+                    at: threshold,
+                    label: format!("threshold ±{} mm", num(threshold)),
+                },
+                RefLine {
+                    at: -threshold,
+                    label: String::new(),
+                },
+            ],
+            vlines: vec![
+                RefLine {
+                    at: brake,
+                    label: format!("brake applied, t_b = {brake:.2} s"),
+                },
+                RefLine {
+                    at: stop,
+                    label: format!("conveyance at rest, t = {stop:.2} s"),
+                },
+            ],
+            x_band: (end > stop).then(|| (stop, end, format!("standing {} s", num(scan.standing_s)))),
+            // room above the threshold for the instants' labels
+            y_range: Some((-1.1 * threshold, 1.4 * threshold)),
+            markers,
+            ..Panel::default()
+        }],
+        width: crate::chart::figures::W,
+        height: 480,
+    }
+}
+
 /// Every brake position as a table.
 pub fn csv(scan: &StopScan) -> Csv {
     let mut csv = Csv::new(&[
@@ -111,6 +199,14 @@ pub fn csv(scan: &StopScan) -> Csv {
 pub fn write(dir: &Path, study: &Study, scan: &StopScan, by_load: &[StopScan]) -> Result<()> {
     crate::chart::write(&chart(study, scan), dir, STEM)?;
     csv(scan).write(&dir.join(format!("{STEM}.csv")))?;
+    if let Some((sc, h)) = worst_history(scan, by_load) {
+        crate::chart::write(&history_chart(study, sc, h), dir, HISTORY_STEM)?;
+        let mut t = Csv::new(&["time_s", "midpoint_mm"]);
+        for (time, y) in h {
+            t.row(&[format!("{time:.4}"), format!("{y:.6}")]);
+        }
+        t.write(&dir.join(format!("{HISTORY_STEM}.csv")))?;
+    }
     if by_load.is_empty() {
         return Ok(());
     }
@@ -308,5 +404,32 @@ pub fn section(study: &Study, scan: &StopScan, by_load: &[StopScan]) -> String {
         o,
         "\nThe grid's spacing is {spacing:.2} m of travel; a peak narrower than that between two grid points that are not among the three refined can be missed.\n\n![emergency stops]({STEM}.svg)"
     );
+    let worst = std::iter::once(scan).chain(by_load).find(|s| s.history.is_some());
+    match worst.and_then(|s| s.history.as_ref().map(|h| (s, h))) {
+        Some((sc, Ok(_))) => o.push_str(&super::figure(
+            "history of the worst emergency stop",
+            HISTORY_STEM,
+            &format!(
+                "{}: the {} over the worst stopped cycle ({}; {}) at the phases that reach its largest amplitude: the travel up to the brake, the braking at {} m/s² and the standing time (shaded), against the threshold. Every sample is in `{HISTORY_STEM}.csv`.",
+                study.name,
+                crate::analysis::stops::judged_spans(study),
+                sc.case,
+                sc.worst().map_or(String::new(), position),
+                num(sc.deceleration_m_per_s2)
+            ),
+        )),
+        Some((_, Err(why))) => {
+            let _ = writeln!(o, "\nThe worst stop's history could not be made: {why}.");
+        }
+        None => {}
+    }
     o
+}
+
+/// A brake position in words.
+fn position(r: &StopRow) -> String {
+    format!(
+        "brake at s_b = {:.2} m, t_b = {:.2} s, v_b = {:.2} m/s",
+        r.brake_travel_m, r.brake_time_s, r.brake_speed_m_per_s
+    )
 }
