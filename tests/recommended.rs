@@ -118,3 +118,27 @@ fn the_drum_winders_recommendation_matches_its_governing_criterion() {
     let passes = worst <= study.amplitude_threshold * 1e3;
     assert_eq!(row.contains("B = 3 mm: no change needed"), passes, "{row}");
 }
+
+/// A recommended study file lives in the run's folder: the measured trace a
+/// study names relative to itself is written as an absolute path, so the
+/// file loads from anywhere and fits the same runout.
+#[test]
+fn a_recommended_file_finds_the_studys_traces() {
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/p16-site-inputs.toml");
+    let study = hoist::study::load(&source).unwrap();
+    let text = std::fs::read_to_string(&source).unwrap();
+    let change = hoist::study::edit::Change {
+        added_preload_kg: 500.0,
+        catenary_length_m: study.catenary_length,
+        max_speed_m_per_s: study.profile.max_speed(),
+    };
+    let out = hoist::study::edit::with_design(&text, &study, &change, &[]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("recommended.toml");
+    std::fs::write(&path, &out).unwrap();
+    let back = hoist::study::load(&path).unwrap();
+    let (a, b) = (study.runout.as_ref().unwrap(), back.runout.as_ref().unwrap());
+    assert_eq!(a.sha256, b.sha256);
+    assert_eq!(a.harmonics, b.harmonics);
+    assert!((back.ropes.conveyance_mass - study.ropes.conveyance_mass - 500.0).abs() < 1e-9);
+}

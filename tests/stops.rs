@@ -206,7 +206,8 @@ fn bad_stops_are_named() {
     let winder = format!("{}\n[stops]\ndeceleration_m_per_s2 = 0.5\n", small_winder(&[]));
     let err = parse(&winder, &study_path(P19)).unwrap_err().to_string();
     assert!(
-        err.contains("stops.deceleration_m_per_s2") && err.contains("cycle's own deceleration 1 m/s²"),
+        err.contains("stops.deceleration_m_per_s2")
+            && err.contains("cycle's own deceleration 1 m/s² in either direction"),
         "{err}"
     );
 }
@@ -245,6 +246,7 @@ fn a_winder_brake_that_is_the_normal_deceleration_is_the_normal_cycle() {
     let silent = hoist::progress::Silent;
     let (a, _) = maxima_at(&s, s.full_payload, &jobs, &silent).unwrap();
     let (b, _) = maxima_at(&stopped, s.full_payload, &jobs, &silent).unwrap();
+    assert_eq!((a.len(), b.len()), (2, 2));
     for (a, b) in a.iter().zip(&b) {
         assert!(a.max_mm > 1.0, "{a:?}");
         assert!((a.max_mm - b.max_mm).abs() < 1e-6 * a.max_mm, "{a:?} vs {b:?}");
@@ -283,7 +285,8 @@ fn a_winder_run_scans_the_stops_on_both_spans() {
     let csv = std::fs::read_to_string(out.join("emergency_stops.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert!(rows.len() > 12, "grid and refined rows: {}", rows.len());
-    assert!(rows.iter().all(|r| r[5].is_empty()), "no slip factor: {csv}");
+    assert!(!csv.lines().next().unwrap().contains("slip"), "no slip factor: {csv}");
+    assert!(!md.contains("slip factor"), "no slip factor in the report");
     let by_load = std::fs::read_to_string(out.join("emergency_stops_by_load.csv")).unwrap();
     let loads: Vec<Vec<&str>> = by_load.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert_eq!(loads.len(), 1, "{by_load}");

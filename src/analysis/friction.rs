@@ -535,7 +535,7 @@ pub fn run(study: &Study, options: Options, progress: &dyn Progress) -> Result<F
                 sc.judge_worst(
                     st,
                     &|w: &Study| convergence::catenary(w, &|s: &Study| m.max(s), &crate::progress::Silent),
-                    &|w: &Study| m.history(w),
+                    &|w: &Study| m.history(w).map(|h| ("catenary midspan".to_string(), h)),
                 )
             };
             match worst_load {

@@ -27,8 +27,9 @@ pub struct StopRow {
     pub brake_time_s: f64,
     /// Hoisting speed at that instant [m/s].
     pub brake_speed_m_per_s: f64,
-    /// Largest catenary midspan amplitude over the whole stopped cycle —
-    /// the travel up to the brake, the braking and the standing time [mm]
+    /// Largest judged amplitude over the whole stopped cycle — the travel
+    /// up to the brake, the braking and the standing time [mm]: the
+    /// catenary midspan, for a drum winder the larger of both spans' midpoints
     /// (None: the run failed).
     pub max_mm: Option<f64>,
     /// When it is reached [s].
@@ -68,11 +69,15 @@ pub struct StopScan {
     /// or why it could not be made (None: not run; made in the scan that
     /// holds the worst stop of all).
     #[serde(skip)]
-    pub history: Option<std::result::Result<Vec<(f64, f64)>, String>>,
+    pub history: Option<std::result::Result<Trace, String>>,
 }
 
-/// The history of the judged case under a study: (t [s], y [mm]).
-pub type History<'a> = &'a dyn Fn(&Study) -> Result<Vec<(f64, f64)>>;
+/// A history of the judged midpoint: what it is (e.g. "catenary midspan")
+/// and (t [s], y [mm]).
+pub type Trace = (String, Vec<(f64, f64)>);
+
+/// The history of the judged case under a study.
+pub type History<'a> = &'a dyn Fn(&Study) -> Result<Trace>;
 
 impl StopScan {
     /// The worst stop's convergence check by `check` (the study stopped at

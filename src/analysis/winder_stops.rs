@@ -6,48 +6,62 @@
 //! together on the criterion's phases (the span envelope of eqs.
 //! (51)–(52), or the study's phases).
 
-use super::span_loads::{AtLoad, LoadMaximum, governing, maxima_at};
+use super::span_loads::LoadMaximum;
 use super::stops::{StopScan, scan};
 use crate::error::Result;
 use crate::model::tension::Direction;
 use crate::progress::Silent;
 use crate::solve::Case;
-use crate::solve::span_cycle::SpanKind;
-use crate::study::{StopsSpec, Study};
+use crate::solve::span_cycle::{SpanKind, simulate_span};
+use crate::solve::span_envelope::simulate_span_envelope;
+use crate::study::{PhaseCriterion, StopsSpec, Study};
 
-/// Both spans in `direction`.
-fn spans(direction: Direction) -> [(SpanKind, Direction); 2] {
-    [(SpanKind::Catenary, direction), (SpanKind::Vertical, direction)]
-}
-
-/// The larger maximum of both spans of `study` in `direction` at `load`
-/// [kg]: its value [m], time [s] and span.
-fn peak(study: &Study, load: f64, direction: Direction) -> Result<(f64, f64, SpanKind)> {
-    let (maxima, _) = maxima_at(study, load, &spans(direction), &Silent)?;
-    let top = governing(&maxima).ok_or_else(|| crate::error::Error::Simulation {
-        time_s: None,
-        reason: "no span was run".into(),
-    })?;
-    Ok((top.max_mm * 1e-3, top.time_s, top.span))
-}
-
-/// The history of the span of the larger maximum of `study` in
-/// `direction` at `load` [kg], (t [s], y [mm]): all orders at the phases
-/// that reach it (the worst phases under the worst-phase criterion).
-fn history(study: &Study, load: f64, direction: Direction) -> Result<Vec<(f64, f64)>> {
-    let (maxima, at) = maxima_at(study, load, &spans(direction), &Silent)?;
-    let span = governing(&maxima).map_or(SpanKind::Catenary, |m| m.span);
-    let mut orders = study.active_orders();
-    if let AtLoad::Worst(w) = at
-        && let Some(w) = w.iter().find(|w| w.span == span)
-    {
-        for (o, p) in orders.iter_mut().zip(&w.phases_deg) {
-            o.phase = p.to_radians();
+/// One span of `study` (already in its direction) at `load` [kg] on the
+/// amplitude criterion: its maximum [m], when [s], and the case that
+/// reaches it (all orders at the worst phases of the span envelope, eqs.
+/// (51)–(52), or at the study's).
+fn span_peak(study: &Study, load: f64, span: SpanKind) -> Result<(f64, f64, Case)> {
+    let mut case = Case {
+        payload: load,
+        orders: study.active_orders(),
+    };
+    if study.phase_criterion == PhaseCriterion::Worst {
+        let env = simulate_span_envelope(study, &case, span, None)?;
+        for (o, &p) in case.orders.iter_mut().zip(&env.worst.phases) {
+            o.phase = p;
         }
+        Ok((env.worst.max, env.worst.time, case))
+    } else {
+        let r = simulate_span(study, &case, span, None, false)?;
+        Ok((r.max_abs_midspan, r.time_of_max, case))
     }
-    let case = Case { payload: load, orders };
-    let r = crate::solve::span_cycle::simulate_span(study, &case, span, None, true)?;
-    Ok(r.history.iter().map(|s| (s.t, s.midspan * 1e3)).collect())
+}
+
+/// The larger maximum of both spans of `study` (already in its direction)
+/// at `load` [kg]: its value [m], time [s], span and case.
+fn peak(study: &Study, load: f64) -> Result<(f64, f64, SpanKind, Case)> {
+    let (a, b) = rayon::join(
+        || span_peak(study, load, SpanKind::Catenary),
+        || span_peak(study, load, SpanKind::Vertical),
+    );
+    let ((ma, ta, ca), (mb, tb, cb)) = (a?, b?);
+    Ok(if mb > ma {
+        (mb, tb, SpanKind::Vertical, cb)
+    } else {
+        (ma, ta, SpanKind::Catenary, ca)
+    })
+}
+
+/// The history of the span of the larger maximum of `study` at `load` [kg]
+/// at the phases that reach it: the span's name and (t [s], y [mm]).
+fn history(study: &Study, load: f64) -> Result<(String, Vec<(f64, f64)>)> {
+    let (_, _, span, case) = peak(study, load)?;
+    let r = simulate_span(study, &case, span, None, true)?;
+    let name = match span {
+        SpanKind::Catenary => "catenary midpoint",
+        SpanKind::Vertical => "vertical-rope midpoint",
+    };
+    Ok((name.into(), r.history.iter().map(|s| (s.t, s.midspan * 1e3)).collect()))
 }
 
 /// The direction of the larger maximum among `maxima` (one load), with it [m].
@@ -62,7 +76,7 @@ fn worst_direction(maxima: &[&LoadMaximum]) -> Option<(Direction, f64)> {
 /// reaches `normal` [m]; `case` names it.
 fn scan_at(study: &Study, spec: &StopsSpec, case: &str, load: f64, direction: Direction, normal: f64) -> StopScan {
     let own = study.in_direction(direction);
-    let judge = |s: &Study| peak(s, load, direction).map(|(m, t, _)| (m, t));
+    let judge = |s: &Study| peak(s, load).map(|(m, t, ..)| (m, t));
     scan(&own, spec, case, load, normal, &judge)
 }
 
@@ -119,7 +133,7 @@ pub fn scans(
     let judge = |sc: &mut StopScan, d: Direction| {
         let load = sc.load_kg;
         let check = |s: &Study| {
-            let (max, _, span) = peak(s, load, d)?;
+            let (max, _, span, _) = peak(s, load)?;
             let case = Case {
                 payload: load,
                 orders: s.active_orders(),
@@ -132,7 +146,7 @@ pub fn scans(
                     reason: "no convergence check was made".into(),
                 })
         };
-        sc.judge_worst(&study.in_direction(d), &check, &|s: &Study| history(s, load, d));
+        sc.judge_worst(&study.in_direction(d), &check, &|s: &Study| history(s, load));
     };
     match worst {
         Some(k) => {

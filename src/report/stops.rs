@@ -2,7 +2,7 @@
 //! amplitude against the brake position over the shaft, its worst
 //! positions, the slip factor while braking, and the files behind them.
 
-use crate::analysis::stops::{StopRow, StopScan};
+use crate::analysis::stops::{StopRow, StopScan, Trace};
 use crate::chart::{Figure, Marker, MarkerShape, Panel, RefLine, Series};
 use crate::error::Result;
 use crate::output::{Csv, num};
@@ -87,7 +87,7 @@ const HISTORY_POINTS: usize = 6000;
 
 /// The scan that holds the worst stop of all (the one whose history was
 /// made) and that history.
-fn worst_history<'a>(scan: &'a StopScan, by_load: &'a [StopScan]) -> Option<(&'a StopScan, &'a Vec<(f64, f64)>)> {
+fn worst_history<'a>(scan: &'a StopScan, by_load: &'a [StopScan]) -> Option<(&'a StopScan, &'a Trace)> {
     std::iter::once(scan).chain(by_load).find_map(|s| match &s.history {
         Some(Ok(h)) => Some((s, h)),
         _ => None,
@@ -97,8 +97,9 @@ fn worst_history<'a>(scan: &'a StopScan, by_load: &'a [StopScan]) -> Option<(&'a
 /// The worst stop's history: the judged midpoint against time with the
 /// instant the brake is applied, the instant the conveyance stops (the
 /// standing time shaded after it) and the threshold.
-pub fn history_chart(study: &Study, scan: &StopScan, history: &[(f64, f64)]) -> Figure {
+pub fn history_chart(study: &Study, scan: &StopScan, (what, history): &Trace) -> Figure {
     let threshold = study.amplitude_threshold * 1e3;
+    let top = history.iter().map(|p| p.1.abs()).fold(threshold, f64::max);
     let w = scan.worst();
     let brake = w.map_or(f64::NAN, |r| r.brake_time_s);
     let stop = w.map_or(f64::NAN, |r| {
@@ -129,7 +130,7 @@ pub fn history_chart(study: &Study, scan: &StopScan, history: &[(f64, f64)]) -> 
                 scan.case
             ),
             x_label: "time [s]".into(),
-            y_label: format!("{} [mm]", crate::analysis::stops::judged_spans(study)),
+            y_label: format!("{what} [mm]"),
             series: vec![Series {
                 label: "the stopped cycle: travel, braking, standing".into(),
                 points: crate::chart::figures::decimate(history, HISTORY_POINTS),
@@ -157,8 +158,8 @@ pub fn history_chart(study: &Study, scan: &StopScan, history: &[(f64, f64)]) -> 
                 },
             ],
             x_band: (end > stop).then(|| (stop, end, format!("standing {} s", num(scan.standing_s)))),
-            // room above the threshold for the instants' labels
-            y_range: Some((-1.1 * threshold, 1.4 * threshold)),
+            // room above the threshold (or a larger history) for the instants' labels
+            y_range: Some((-1.1 * top, 1.4 * top)),
             markers,
             ..Panel::default()
         }],
@@ -167,30 +168,60 @@ pub fn history_chart(study: &Study, scan: &StopScan, history: &[(f64, f64)]) -> 
     }
 }
 
-/// Every brake position as a table.
-pub fn csv(scan: &StopScan) -> Csv {
-    let mut csv = Csv::new(&[
-        "brake_travel_m",
-        "brake_time_s",
-        "brake_speed_m_per_s",
-        "max_abs_midspan_mm",
-        "time_of_max_s",
-        "slip_factor_braking",
-        "refined",
-        "error",
-    ]);
+/// Whether the tables carry the slip factor while braking: a friction
+/// drive's (a drum winder has none).
+fn with_slip(study: &Study) -> bool {
+    study.kind == crate::study::HoistKind::Friction
+}
+
+/// `cells` without the one at `k` unless `keep`.
+fn keep_cell<T: Clone>(cells: &[T], k: usize, keep: bool) -> Vec<T> {
+    cells
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| keep || i != k)
+        .map(|(_, c)| c.clone())
+        .collect()
+}
+
+/// A Markdown table row of `cells`.
+fn md_row(cells: &[String]) -> String {
+    format!("| {} |", cells.join(" | "))
+}
+
+/// Every brake position as a table (the slip factor for a friction drive).
+pub fn csv(study: &Study, scan: &StopScan) -> Csv {
+    let slip = with_slip(study);
+    let mut csv = Csv::new(&keep_cell(
+        &[
+            "brake_travel_m",
+            "brake_time_s",
+            "brake_speed_m_per_s",
+            "max_abs_midspan_mm",
+            "time_of_max_s",
+            "slip_factor_braking",
+            "refined",
+            "error",
+        ],
+        5,
+        slip,
+    ));
     let opt = |v: Option<f64>| v.map_or(String::new(), num);
     for r in &scan.rows {
-        csv.row(&[
-            num(r.brake_travel_m),
-            num(r.brake_time_s),
-            num(r.brake_speed_m_per_s),
-            opt(r.max_mm),
-            opt(r.time_of_max_s),
-            opt(r.slip_factor),
-            r.refined.to_string(),
-            r.error.clone().unwrap_or_default(),
-        ]);
+        csv.row(&keep_cell(
+            &[
+                num(r.brake_travel_m),
+                num(r.brake_time_s),
+                num(r.brake_speed_m_per_s),
+                opt(r.max_mm),
+                opt(r.time_of_max_s),
+                opt(r.slip_factor),
+                r.refined.to_string(),
+                r.error.clone().unwrap_or_default(),
+            ],
+            5,
+            slip,
+        ));
     }
     csv
 }
@@ -198,11 +229,11 @@ pub fn csv(scan: &StopScan) -> Csv {
 /// Write the chart and the CSV into `dir`.
 pub fn write(dir: &Path, study: &Study, scan: &StopScan, by_load: &[StopScan]) -> Result<()> {
     crate::chart::write(&chart(study, scan), dir, STEM)?;
-    csv(scan).write(&dir.join(format!("{STEM}.csv")))?;
+    csv(study, scan).write(&dir.join(format!("{STEM}.csv")))?;
     if let Some((sc, h)) = worst_history(scan, by_load) {
         crate::chart::write(&history_chart(study, sc, h), dir, HISTORY_STEM)?;
         let mut t = Csv::new(&["time_s", "midpoint_mm"]);
-        for (time, y) in h {
+        for (time, y) in &h.1 {
             t.row(&[format!("{time:.4}"), format!("{y:.6}")]);
         }
         t.write(&dir.join(format!("{HISTORY_STEM}.csv")))?;
@@ -210,40 +241,52 @@ pub fn write(dir: &Path, study: &Study, scan: &StopScan, by_load: &[StopScan]) -
     if by_load.is_empty() {
         return Ok(());
     }
-    let mut t = Csv::new(&[
-        "load_kg",
-        "normal_max_mm",
-        "worst_max_mm",
-        "brake_travel_m",
-        "brake_speed_m_per_s",
-        "least_slip_factor_braking",
-    ]);
+    let slip = with_slip(study);
+    let mut t = Csv::new(&keep_cell(
+        &[
+            "load_kg",
+            "normal_max_mm",
+            "worst_max_mm",
+            "brake_travel_m",
+            "brake_speed_m_per_s",
+            "least_slip_factor_braking",
+        ],
+        5,
+        slip,
+    ));
     let opt = |v: Option<f64>| v.map_or(String::new(), num);
     for sc in by_load {
         let w = sc.worst();
-        t.row(&[
-            num(sc.load_kg),
-            num(sc.normal_max_mm),
-            opt(w.and_then(|r| r.max_mm)),
-            opt(w.map(|r| r.brake_travel_m)),
-            opt(w.map(|r| r.brake_speed_m_per_s)),
-            opt(sc.least_slip().and_then(|r| r.slip_factor)),
-        ]);
+        t.row(&keep_cell(
+            &[
+                num(sc.load_kg),
+                num(sc.normal_max_mm),
+                opt(w.and_then(|r| r.max_mm)),
+                opt(w.map(|r| r.brake_travel_m)),
+                opt(w.map(|r| r.brake_speed_m_per_s)),
+                opt(sc.least_slip().and_then(|r| r.slip_factor)),
+            ],
+            5,
+            slip,
+        ));
     }
     t.write(&dir.join(format!("{STEM}_by_load.csv")))
 }
 
-fn row_md(r: &StopRow) -> String {
-    format!(
-        "| {:.2} | {:.2} | {:.2} | {} | {} | {} |",
-        r.brake_travel_m,
-        r.brake_time_s,
-        r.brake_speed_m_per_s,
-        r.max_mm
-            .map_or_else(|| r.error.clone().unwrap_or_default(), |m| format!("{m:.2}")),
-        r.time_of_max_s.map_or(String::new(), |t| format!("{t:.2}")),
-        r.slip_factor.map_or("–".into(), |f| format!("{f:.3}")),
-    )
+fn row_md(r: &StopRow, slip: bool) -> String {
+    md_row(&keep_cell(
+        &[
+            format!("{:.2}", r.brake_travel_m),
+            format!("{:.2}", r.brake_time_s),
+            format!("{:.2}", r.brake_speed_m_per_s),
+            r.max_mm
+                .map_or_else(|| r.error.clone().unwrap_or_default(), |m| format!("{m:.2}")),
+            r.time_of_max_s.map_or(String::new(), |t| format!("{t:.2}")),
+            r.slip_factor.map_or("–".into(), |f| format!("{f:.3}")),
+        ],
+        5,
+        slip,
+    ))
 }
 
 /// The table of the scans at each analysis load, with the convergence of
@@ -253,28 +296,36 @@ fn by_load_md(study: &Study, by_load: &[StopScan]) -> String {
     if by_load.is_empty() {
         return o;
     }
+    let slip = with_slip(study);
+    let head = [
+        "case",
+        "without a stop [mm]",
+        "worst stop [mm]",
+        "brake at s_b [m]",
+        "v_b [m/s]",
+        "least slip factor while braking",
+    ]
+    .map(String::from);
+    let rule = ["---", "---:", "---:", "---:", "---:", "---:"].map(String::from);
     let _ = writeln!(
         o,
-        "
-At each analysis load its largest case is scanned the same way (`{STEM}_by_load.csv`):
-
-| case | without a stop [mm] | worst stop [mm] | brake at s_b [m] | v_b [m/s] | least slip factor while braking |
-|---|---:|---:|---:|---:|---:|"
+        "\nAt each analysis load its largest case is scanned the same way (`{STEM}_by_load.csv`):\n\n{}\n{}",
+        md_row(&keep_cell(&head, 5, slip)),
+        md_row(&keep_cell(&rule, 5, slip))
     );
     for sc in by_load {
         let w = sc.worst();
-        let _ = writeln!(
-            o,
-            "| {} | {:.2} | {} | {} | {} | {} |",
+        let cells = [
             super::text(&sc.case),
-            sc.normal_max_mm,
+            format!("{:.2}", sc.normal_max_mm),
             w.and_then(|r| r.max_mm).map_or("–".into(), |m| format!("{m:.2}")),
             w.map_or("–".into(), |r| format!("{:.2}", r.brake_travel_m)),
             w.map_or("–".into(), |r| format!("{:.2}", r.brake_speed_m_per_s)),
             sc.least_slip()
                 .and_then(|r| r.slip_factor)
                 .map_or("–".into(), |f| format!("{f:.3}")),
-        );
+        ];
+        let _ = writeln!(o, "{}", md_row(&keep_cell(&cells, 5, slip)));
     }
     if let Some(sc) = by_load.iter().find(|s| s.convergence.is_some()) {
         let _ = writeln!(
@@ -376,15 +427,27 @@ pub fn section(study: &Study, scan: &StopScan, by_load: &[StopScan]) -> String {
             worst.push(r);
         }
     }
+    let slip = with_slip(study);
+    let head = [
+        "brake at s_b [m]",
+        "t_b [s]",
+        "v_b [m/s]",
+        "max [mm]",
+        "at t [s]",
+        "slip factor while braking",
+    ]
+    .map(String::from);
     let _ = writeln!(
         o,
-        "\nThe {} largest, one per {:.1} m of travel (all {} positions in `{STEM}.csv`):\n\n| brake at s_b [m] | t_b [s] | v_b [m/s] | max [mm] | at t [s] | slip factor while braking |\n|---:|---:|---:|---:|---:|---:|",
+        "\nThe {} largest, one per {:.1} m of travel (all {} positions in `{STEM}.csv`):\n\n{}\n{}",
         worst.len(),
         2.0 * spacing,
-        scan.rows.len()
+        scan.rows.len(),
+        md_row(&keep_cell(&head, 5, slip)),
+        md_row(&keep_cell(&vec!["---:".to_string(); 6], 5, slip))
     );
     for r in &worst {
-        let _ = writeln!(o, "{}", row_md(r));
+        let _ = writeln!(o, "{}", row_md(r, slip));
     }
     o.push_str(&convergence_md(scan));
     o.push_str(&by_load_md(study, by_load));
@@ -406,13 +469,12 @@ pub fn section(study: &Study, scan: &StopScan, by_load: &[StopScan]) -> String {
     );
     let worst = std::iter::once(scan).chain(by_load).find(|s| s.history.is_some());
     match worst.and_then(|s| s.history.as_ref().map(|h| (s, h))) {
-        Some((sc, Ok(_))) => o.push_str(&super::figure(
+        Some((sc, Ok((what, _)))) => o.push_str(&super::figure(
             "history of the worst emergency stop",
             HISTORY_STEM,
             &format!(
-                "{}: the {} over the worst stopped cycle ({}; {}) at the phases that reach its largest amplitude: the travel up to the brake, the braking at {} m/s² and the standing time (shaded), against the threshold. Every sample is in `{HISTORY_STEM}.csv`.",
+                "{}: the {what} over the worst stopped cycle ({}; {}) at the phases that reach its largest amplitude: the travel up to the brake, the braking at {} m/s² and the standing time (shaded), against the threshold. Every sample is in `{HISTORY_STEM}.csv`.",
                 study.name,
-                crate::analysis::stops::judged_spans(study),
                 sc.case,
                 sc.worst().map_or(String::new(), position),
                 num(sc.deceleration_m_per_s2)

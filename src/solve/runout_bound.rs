@@ -346,7 +346,7 @@ const SPLITS: u32 = 3;
 /// its half width is at most the best so far cannot hold a larger F and is
 /// left. The step is bisected [`SPLITS`] times; each surviving piece is
 /// refined by golden section to 1e-3 of the step (the value then within
-/// about 1e-7 of the piece's maximum).
+/// about 1e-7 of the piece's maximum, if the piece holds one peak).
 fn step_search(cols: &[Hermite], (t0, t1): (f64, f64), best: f64) -> Option<(f64, f64)> {
     let f = |t: f64| {
         let (s, c) = columns_at(cols, t);
@@ -398,8 +398,8 @@ mod tests {
 
     /// The branch and bound finds the maximum that searching every step
     /// finds: synthetic steps of two orders whose columns beat, searched
-    /// with and without the floor, the bounds and the midpoint test (all
-    /// bounds infinite).
+    /// with the floor, the step bounds and the bisection, against every
+    /// step sampled densely and refined by golden section.
     #[test]
     fn the_branch_and_bound_equals_the_exhaustive_search() {
         use crate::solve::hermite::Jet;

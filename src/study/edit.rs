@@ -122,6 +122,39 @@ pub fn with_design(text: &str, study: &Study, d: &Change, header: &[String]) -> 
         }
         shift_distribution(&mut doc, "max_speed_m_per_s", dv);
     }
+    // The input files a study names relative to itself would not be found
+    // beside the recommended file, which lives in the run's folder: they
+    // are written as absolute paths.
+    let traces = [
+        (
+            "cycle",
+            "motion_trace",
+            match study.profile.shape() {
+                crate::model::motion::Shape::Trace { trace, .. } => Some(trace.path.clone()),
+                _ => None,
+            },
+        ),
+        (
+            "excitation",
+            "runout_trace",
+            study.runout.as_ref().map(|f| f.path.clone()),
+        ),
+    ];
+    for (table, key, file) in traces {
+        let Some(file) = file else { continue };
+        let absolute = std::fs::canonicalize(&file).map_err(|e| Error::Io {
+            path: file.clone(),
+            source: e,
+        })?;
+        set(
+            &mut doc,
+            table,
+            key,
+            value(absolute.display().to_string()),
+            "the study's file, as an absolute path (the recommended file lives in the run's folder)",
+        )
+        .map_err(|why| invalid(&format!("{table}.{key}"), why))?;
+    }
     let mut header = header.to_vec();
     if let Some(reference) = doc.get_mut("reference").and_then(Item::as_table_mut) {
         let published = reference.remove("published").is_some();

@@ -230,16 +230,7 @@ fn apply(c: &Checker, s: &mut super::StudyData, change: Revision) -> Result<()> 
             s.amplitude_threshold = y;
             s.distance_proportion = None;
         }
-        Revision::PhaseCriterion(p) => {
-            if p == crate::study::PhaseCriterion::Study && s.runout.is_some() {
-                return c.fail(
-                    "criteria.phases",
-                    "\"study\"",
-                    "a measured runout trace fixes the phases between its orders, not the sheave's angle when a trip starts: only the worst phases judge every trip",
-                );
-            }
-            s.phase_criterion = p
-        }
+        Revision::PhaseCriterion(p) => s.phase_criterion = p,
         Revision::Modes(n) => s.modes = c.in_range("model.modes", n as i64, 1, MAX_REVISED_MODES as i64)? as usize,
         Revision::TransverseOnly => s.vertical.longitudinal_modes = 0,
         Revision::Rtol(r) => s.solver.rtol = c.rtol(r)?,

@@ -141,7 +141,7 @@ pub(super) fn phase_criterion(
     // friction catenary (docs/model.md eq. (51)); coupled to the
     // longitudinal chain they are not, and only the study's phases hold.
     let coupled = kind == HoistKind::DrumWinder && longitudinal_modes > 0;
-    if traced && (phases == Some(PhaseCriterion::Study) || (phases.is_none() && coupled)) {
+    if traced && (phases == Some(PhaseCriterion::Study) || coupled) {
         // The trace fixes the phases between its orders, not the sheave's
         // angle when a trip starts: the study's phases would judge one
         // start angle (the gauge's zero) among many.

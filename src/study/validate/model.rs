@@ -44,14 +44,26 @@ pub(super) fn stops(
             format!("must be below g = {g} m/s² (the rope would go slack)"),
         );
     }
-    let normal = profile.accelerations().1;
+    // A drum winder is stopped in both directions, and the other one
+    // decelerates at the cycle's acceleration (the trip run backwards).
+    let (a, d) = profile.accelerations();
+    let normal = if raw.hoist.kind == crate::study::HoistKind::DrumWinder {
+        a.max(d)
+    } else {
+        d
+    };
     if deceleration < normal {
         return c.fail(
             "stops.deceleration_m_per_s2",
             deceleration,
             format!(
-                "must be at least the cycle's own deceleration {} m/s²: a softer brake applied while the conveyance slows down normally would carry it past the end of the travel",
-                crate::output::num(normal)
+                "must be at least the cycle's own deceleration {} m/s²{}: a softer brake applied while the conveyance slows down normally would carry it past the end of the travel",
+                crate::output::num(normal),
+                if raw.hoist.kind == crate::study::HoistKind::DrumWinder {
+                    " in either direction (the other direction decelerates at the cycle's acceleration)"
+                } else {
+                    ""
+                }
             ),
         );
     }
