@@ -4,45 +4,9 @@
 
 mod common;
 
+use common::{expect_refused as expect, friction_variant as variant};
 use std::path::Path;
 use std::process::Command;
-
-/// The bundled study with `from` replaced by `to` (which must occur).
-fn variant(from: &str, to: &str) -> String {
-    let base = common::study_text("p16-friction-hoist.toml");
-    assert!(base.contains(from), "base study lacks {from:?}");
-    base.replacen(from, to, 1)
-}
-
-fn error_of(text: &str, dir: &Path) -> (String, String) {
-    let path = dir.join("bad.toml");
-    std::fs::write(&path, text).unwrap();
-    let lib = hoist::study::load(&path)
-        .expect_err("study must be rejected")
-        .to_string();
-    let out = Command::new(env!("CARGO_BIN_EXE_hoist"))
-        .arg("check")
-        .arg(&path)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2), "exit code for {lib}");
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    (lib, stderr)
-}
-
-fn expect(text: &str, parts: &[&str]) {
-    let dir = tempfile::tempdir().unwrap();
-    let (lib, stderr) = error_of(text, dir.path());
-    assert!(lib.contains("bad.toml"), "message must name the file: {lib}");
-    for p in parts {
-        assert!(lib.contains(p), "message {lib:?} lacks {p:?}");
-    }
-    assert!(
-        stderr.contains(&lib),
-        "stderr {stderr:?} must carry the message {lib:?}"
-    );
-}
 
 #[test]
 fn unknown_key() {
@@ -760,44 +724,5 @@ fn no_top_speed() {
     expect(
         &variant("max_speed_m_per_s = 9.31              # V", ""),
         &["cycle.max_speed_m_per_s = (missing)", "cycle.profile = \"trace\""],
-    );
-}
-
-#[test]
-fn bending_stiffness_without_its_source() {
-    expect(
-        &variant(
-            "modal_damping_ratio = 0.0",
-            "modal_damping_ratio = 0.0\nbending_stiffness_n_m2 = 20000",
-        ),
-        &[
-            "model.bending_stiffness_source",
-            "is required with model.bending_stiffness_n_m2 > 0",
-        ],
-    );
-    expect(
-        &variant(
-            "modal_damping_ratio = 0.0",
-            "modal_damping_ratio = 0.0\nbending_stiffness_n_m2 = 20000\nbending_stiffness_source = \"  \"",
-        ),
-        &["model.bending_stiffness_source", "say where EI comes from"],
-    );
-}
-
-#[test]
-fn negative_bending_stiffness_or_stiffness_damping() {
-    expect(
-        &variant(
-            "modal_damping_ratio = 0.0",
-            "modal_damping_ratio = 0.0\nbending_stiffness_n_m2 = -5\nbending_stiffness_source = \"test\"",
-        ),
-        &["model.bending_stiffness_n_m2 = -5", "≥ 0"],
-    );
-    expect(
-        &variant(
-            "modal_damping_ratio = 0.0",
-            "modal_damping_ratio = 0.0\nstiffness_damping_s = -1e-4",
-        ),
-        &["model.stiffness_damping_s = -0.0001", "≥ 0"],
     );
 }

@@ -338,3 +338,43 @@ fn order_sensitivity_with_bending_and_damping() {
         assert!(section.contains(part), "section lacks {part:?}: {section}");
     }
 }
+
+/// Bending stiffness without its source, and negative EI or β, are refused naming the key.
+#[test]
+fn bending_stiffness_without_its_source() {
+    common::expect_refused(
+        &common::friction_variant(
+            "modal_damping_ratio = 0.0",
+            "modal_damping_ratio = 0.0\nbending_stiffness_n_m2 = 20000",
+        ),
+        &[
+            "model.bending_stiffness_source",
+            "is required with model.bending_stiffness_n_m2 > 0",
+        ],
+    );
+    common::expect_refused(
+        &common::friction_variant(
+            "modal_damping_ratio = 0.0",
+            "modal_damping_ratio = 0.0\nbending_stiffness_n_m2 = 20000\nbending_stiffness_source = \"  \"",
+        ),
+        &["model.bending_stiffness_source", "say where EI comes from"],
+    );
+}
+
+#[test]
+fn negative_bending_stiffness_or_stiffness_damping() {
+    common::expect_refused(
+        &common::friction_variant(
+            "modal_damping_ratio = 0.0",
+            "modal_damping_ratio = 0.0\nbending_stiffness_n_m2 = -5\nbending_stiffness_source = \"test\"",
+        ),
+        &["model.bending_stiffness_n_m2 = -5", "≥ 0"],
+    );
+    common::expect_refused(
+        &common::friction_variant(
+            "modal_damping_ratio = 0.0",
+            "modal_damping_ratio = 0.0\nstiffness_damping_s = -1e-4",
+        ),
+        &["model.stiffness_damping_s = -0.0001", "≥ 0"],
+    );
+}

@@ -463,6 +463,22 @@ pub fn motion_profile(study: &Study) -> Figure {
     figure
 }
 
+/// The caption of [`motion_profile`]: what its panels show.
+pub fn motion_caption(study: &Study) -> String {
+    let p = &study.profile;
+    let lengths = if study.ropes.tail_ropes > 0 {
+        "tail-rope and vertical-rope lengths"
+    } else {
+        "vertical-rope length"
+    };
+    let jerk = match (p.has_jerk(), p.shape()) {
+        (false, _) => "",
+        (true, crate::model::motion::Shape::Trace { .. }) => ", and the jerk of the logged trip's spline,",
+        (true, _) => ", and the jerk of the jerk-limited profile,",
+    };
+    format!("{lengths}, speed and acceleration{jerk} against time")
+}
+
 /// Sheave-end excitation of each order over the cycle (P16 Fig. 5).
 pub fn excitation(study: &Study, amplitude: f64) -> Figure {
     let grid = time_grid(study, 3000);

@@ -578,7 +578,7 @@ pub fn markdown(study: &Study, sw: &SweepAnalysis) -> String {
         (
             "motion profile".to_string(),
             "motion_profile".to_string(),
-            "The hoisting cycle: tail-rope and vertical-rope lengths, speed and acceleration against time.".to_string(),
+            format!("The hoisting cycle: {}.", crate::chart::figures::motion_caption(study)),
         ),
         (
             "sheave-end excitation".to_string(),

@@ -463,8 +463,9 @@ pub fn markdown(study: &Study, run: &WinderRun) -> String {
         "motion profile",
         "motion_profile",
         &format!(
-            "The hoisting cycle ({}): vertical-rope length, speed and acceleration (and jerk) against time.",
-            study.ropes.direction.name()
+            "The hoisting cycle ({}): {}.",
+            study.ropes.direction.name(),
+            crate::chart::figures::motion_caption(study)
         ),
     ));
     for set in &run.sets {

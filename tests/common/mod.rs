@@ -399,3 +399,44 @@ pub fn normals(seed: u64, n: usize) -> Vec<f64> {
         .map(|_| (-2.0 * uniform().ln()).sqrt() * (std::f64::consts::TAU * uniform()).cos())
         .collect()
 }
+
+/// The bundled friction-hoist study with `from` replaced by `to` (which must occur).
+pub fn friction_variant(from: &str, to: &str) -> String {
+    let base = study_text("p16-friction-hoist.toml");
+    assert!(base.contains(from), "base study lacks {from:?}");
+    base.replacen(from, to, 1)
+}
+
+/// The error of `text` as a study file, through the library and through
+/// `hoist check` (exit code 2, the message on stderr, no panic).
+fn error_of(text: &str, dir: &Path) -> (String, String) {
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    let lib = hoist::study::load(&path)
+        .expect_err("study must be rejected")
+        .to_string();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hoist"))
+        .arg("check")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "exit code for {lib}");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    (lib, stderr)
+}
+
+/// `text` is refused naming the file and every one of `parts`, the same
+/// message through the library and the binary.
+pub fn expect_refused(text: &str, parts: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let (lib, stderr) = error_of(text, dir.path());
+    assert!(lib.contains("bad.toml"), "message must name the file: {lib}");
+    for p in parts {
+        assert!(lib.contains(p), "message {lib:?} lacks {p:?}");
+    }
+    assert!(
+        stderr.contains(&lib),
+        "stderr {stderr:?} must carry the message {lib:?}"
+    );
+}
