@@ -106,16 +106,7 @@ fn a_run_scans_the_brake_position_and_judges_it() {
     let out = dir.path().join("out");
     let run = common::hoist_run(&path, &out);
     common::assert_run_exit(&run, &out);
-    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(md.contains("\n## Emergency stops\n"), "section");
-    assert!(md.contains("(emergency_stops.svg)"));
-    assert!(
-        md.contains("Convergence of the worst stop (eq. (47)"),
-        "the worst stop's check"
-    );
-    for ext in ["csv", "svg", "png"] {
-        assert!(out.join(format!("emergency_stops.{ext}")).is_file(), "{ext}");
-    }
+    let md = assert_section(&out);
     let csv = std::fs::read_to_string(out.join("emergency_stops.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert!(rows.len() > 40, "grid and refined rows: {}", rows.len());
@@ -124,19 +115,8 @@ fn a_run_scans_the_brake_position_and_judges_it() {
     assert_eq!(loads.len(), 1, "{by_load}");
     assert_eq!(loads[0][0], "1000");
     assert!(md.contains("At each analysis load its largest case is scanned"));
-    let worst = rows
-        .iter()
-        .filter_map(|r| r[3].parse::<f64>().ok())
-        .chain(loads.iter().filter_map(|r| r[2].parse::<f64>().ok()))
-        .fold(0.0f64, f64::max);
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    let verdicts = summary["verdicts"].as_array().unwrap();
+    let (worst, verdicts) = judged_worst(&out, &rows, &loads);
     let stop = verdicts.iter().find(|v| v["criterion"] == "emergency_stop").unwrap();
-    assert!(
-        (stop["value"].as_f64().unwrap() - worst).abs() < 1e-6,
-        "{stop} vs {worst}"
-    );
     assert_eq!(stop["limit"].as_f64().unwrap(), 175.0);
     assert_history(&out, worst);
     // The slip verdict reports the least slip factor of the CSV's rows.
@@ -269,19 +249,11 @@ fn a_winder_run_scans_the_stops_on_both_spans() {
     let out = dir.path().join("out");
     let run = common::hoist_run(&path, &out);
     common::assert_run_exit(&run, &out);
-    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(md.contains("\n## Emergency stops\n"), "section");
+    let md = assert_section(&out);
     assert!(
         md.contains("catenary and vertical-rope midpoint amplitude"),
         "both spans"
     );
-    assert!(
-        md.contains("Convergence of the worst stop (eq. (47)"),
-        "the worst stop's check"
-    );
-    for ext in ["csv", "svg", "png"] {
-        assert!(out.join(format!("emergency_stops.{ext}")).is_file(), "{ext}");
-    }
     let csv = std::fs::read_to_string(out.join("emergency_stops.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert!(rows.len() > 12, "grid and refined rows: {}", rows.len());
@@ -290,6 +262,30 @@ fn a_winder_run_scans_the_stops_on_both_spans() {
     let by_load = std::fs::read_to_string(out.join("emergency_stops_by_load.csv")).unwrap();
     let loads: Vec<Vec<&str>> = by_load.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert_eq!(loads.len(), 1, "{by_load}");
+    let (worst, verdicts) = judged_worst(&out, &rows, &loads);
+    assert!(verdicts.iter().all(|v| v["criterion"] != "slip_factor_braking"));
+    assert_history(&out, worst);
+}
+
+/// The report of a run in `out` with `[stops]`: its section with the chart
+/// and the worst stop's convergence line, and the chart's files.
+fn assert_section(out: &std::path::Path) -> String {
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("\n## Emergency stops\n"), "section");
+    assert!(md.contains("(emergency_stops.svg)"));
+    assert!(
+        md.contains("Convergence of the worst stop (eq. (47)"),
+        "the worst stop's check"
+    );
+    for ext in ["csv", "svg", "png"] {
+        assert!(out.join(format!("emergency_stops.{ext}")).is_file(), "{ext}");
+    }
+    md
+}
+
+/// The worst row of a run's stop CSVs (`rows`, and `loads` by load) [mm],
+/// which the run's `emergency_stop` verdict must give; and the verdicts.
+fn judged_worst(out: &std::path::Path, rows: &[Vec<&str>], loads: &[Vec<&str>]) -> (f64, Vec<serde_json::Value>) {
     let worst = rows
         .iter()
         .filter_map(|r| r[3].parse::<f64>().ok())
@@ -297,14 +293,13 @@ fn a_winder_run_scans_the_stops_on_both_spans() {
         .fold(0.0f64, f64::max);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    let verdicts = summary["verdicts"].as_array().unwrap();
+    let verdicts = summary["verdicts"].as_array().unwrap().clone();
     let stop = verdicts.iter().find(|v| v["criterion"] == "emergency_stop").unwrap();
     assert!(
         (stop["value"].as_f64().unwrap() - worst).abs() < 1e-6,
         "{stop} vs {worst}"
     );
-    assert!(verdicts.iter().all(|v| v["criterion"] != "slip_factor_braking"));
-    assert_history(&out, worst);
+    (worst, verdicts)
 }
 
 /// The worst stop's history in a run's folder `out`: its chart and CSV,
