@@ -159,7 +159,7 @@ fn bad_stops_are_named() {
             vec![("stops.deceleration_m_per_s2", Some(0.5.into()))],
             &[
                 "stops.deceleration_m_per_s2",
-                "at least the cycle's own deceleration 0.7",
+                "at least 0.7 m/s², the cycle's own deceleration",
             ],
         ),
         (
@@ -183,13 +183,25 @@ fn bad_stops_are_named() {
             assert!(err.contains(w), "{keys:?}: {err:?} lacks {w:?}");
         }
     }
-    let winder = format!("{}\n[stops]\ndeceleration_m_per_s2 = 0.5\n", small_winder(&[]));
+    // A drum winder accelerating at 1.25 m/s² and decelerating at 1 m/s²:
+    // a brake of 1.1 m/s² would overrun in the other direction.
+    let steep = small_winder(&[
+        ("stage_durations_s = [5, 55, 5]", "stage_durations_s = [4, 55, 5]"),
+        ("acceleration_m_per_s2 = 1.0 ", "acceleration_m_per_s2 = 1.25 "),
+    ]);
+    let winder = format!("{steep}\n[stops]\ndeceleration_m_per_s2 = 1.1\n");
     let err = parse(&winder, &study_path(P19)).unwrap_err().to_string();
     assert!(
         err.contains("stops.deceleration_m_per_s2")
-            && err.contains("cycle's own deceleration 1 m/s² in either direction"),
+            && err.contains("at least 1.25 m/s², the larger of the cycle's own acceleration and deceleration"),
         "{err}"
     );
+    // The same brake on a friction hoist that decelerates at 0.7 m/s² is taken.
+    parse(
+        &quick_with_stops(&[("stops.deceleration_m_per_s2", Some(1.1.into()))]),
+        &study_path(REPRO),
+    )
+    .expect("a brake above the friction hoist's own deceleration");
 }
 
 const P19: &str = "p19-winding-hoist.toml";
@@ -274,7 +286,7 @@ fn assert_section(out: &std::path::Path) -> String {
     assert!(md.contains("\n## Emergency stops\n"), "section");
     assert!(md.contains("(emergency_stops.svg)"));
     assert!(
-        md.contains("Convergence of the worst stop (eq. (47)"),
+        md.contains("Convergence of the worst stop, ") && md.contains("(eq. (47), N against 2N"),
         "the worst stop's check"
     );
     for ext in ["csv", "svg", "png"] {

@@ -261,7 +261,7 @@ pub fn judged_spans(study: &Study) -> &'static str {
 /// The brake position in words.
 fn position(r: &StopRow) -> String {
     format!(
-        "brake at s = {:.2} m (t = {:.2} s, v = {:.2} m/s)",
+        "brake at s_b = {:.2} m (t_b = {:.2} s, v_b = {:.2} m/s)",
         r.brake_travel_m, r.brake_time_s, r.brake_speed_m_per_s
     )
 }

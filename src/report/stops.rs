@@ -59,7 +59,7 @@ pub fn chart(study: &Study, scan: &StopScan) -> Figure {
                 scan.case
             ),
             x_label: "travel at which the brake is applied s_b [m]".into(),
-            y_label: "largest midspan amplitude [mm]".into(),
+            y_label: format!("largest {} amplitude [mm]", crate::analysis::stops::judged_spans(study)),
             series,
             markers,
             hlines: vec![
@@ -281,7 +281,12 @@ fn row_md(r: &StopRow, slip: bool) -> String {
             format!("{:.2}", r.brake_speed_m_per_s),
             r.max_mm
                 .map_or_else(|| r.error.clone().unwrap_or_default(), |m| format!("{m:.2}")),
-            r.time_of_max_s.map_or(String::new(), |t| format!("{t:.2}")),
+            match r.time_of_max_s {
+                // the normal cycle's maximum, reached before the brake
+                Some(t) if t < r.brake_time_s => format!("{t:.2} (before the brake)"),
+                Some(t) => format!("{t:.2}"),
+                None => String::new(),
+            },
             r.slip_factor.map_or("–".into(), |f| format!("{f:.3}")),
         ],
         5,
@@ -348,12 +353,18 @@ fn convergence_md(scan: &StopScan) -> String {
         Some(Ok(c)) => {
             let _ = writeln!(
                 o,
-                "\nConvergence of the worst stop (eq. (47), N against 2N and rtol against rtol/10, limit {} %): N = {} → {}: {:.2} %, rtol/10: {:.2} %: {}.",
+                "\nConvergence of the worst stop, {} (eq. (47), N against 2N and rtol against rtol/10, limit {} %): N = {} → {}: {:.2} %, rtol/10: {:.2} %{}: {}.",
+                c.span,
                 num(c.limit * 100.0),
                 c.base.modes,
                 c.double_modes.modes,
                 c.modes_change * 100.0,
                 c.rtol_change * 100.0,
+                match c.trend_settled {
+                    Some(true) => ", the mode ladder settled",
+                    Some(false) => ", the mode ladder NOT settled",
+                    None => "",
+                },
                 if c.passes {
                     "converged"
                 } else {
@@ -376,7 +387,7 @@ pub fn section(study: &Study, scan: &StopScan, by_load: &[StopScan]) -> String {
     let threshold = study.amplitude_threshold * 1e3;
     let _ = writeln!(
         o,
-        "\n## Emergency stops\n\nThe safety brake applied anywhere in the shaft (docs/model.md eq. (3c)): the governing case ({}) runs the normal cycle up to the travel s_b, then stops at d_b = {} m/s² and stands {} s while the ropes ring on. Each maximum is over the whole stopped cycle: the travel up to the brake, the braking and the standing time. The brake is applied at {} positions evenly over the travel; the three largest local maxima are refined by golden section to {} m of travel. The criterion is the study's: the largest {} amplitude ≤ {} mm{}. Without a stop the case reaches {:.2} mm. Not covered: {}a brake deceleration that differs with the direction of travel (one d_b for both).",
+        "\n## Emergency stops\n\nThe safety brake applied anywhere in the shaft (docs/model.md eq. (3c)): the governing case ({}) runs the normal cycle up to the travel s_b, then stops at d_b = {} m/s² and stands {} s while the ropes ring on. Each maximum is over the whole stopped cycle: the travel up to the brake, the braking and the standing time. The brake is applied at {} positions evenly over the travel; the three largest local maxima are refined by golden section to {} m of travel. The criterion is the study's: the largest {} amplitude ≤ {} mm{}. Without a stop the case reaches {:.2} mm. Not covered: {}a brake deceleration that differs with the direction of travel.",
         scan.case,
         num(scan.deceleration_m_per_s2),
         num(scan.standing_s),
@@ -473,10 +484,15 @@ pub fn section(study: &Study, scan: &StopScan, by_load: &[StopScan]) -> String {
             "history of the worst emergency stop",
             HISTORY_STEM,
             &format!(
-                "{}: the {what} over the worst stopped cycle ({}; {}) at the phases that reach its largest amplitude: the travel up to the brake, the braking at {} m/s² and the standing time (shaded), against the threshold. Every sample is in `{HISTORY_STEM}.csv`.",
+                "{}: the {what} over the worst stopped cycle ({}; {}) {}: the travel up to the brake, the braking at {} m/s² and the standing time (shaded), against the threshold. Every sample is in `{HISTORY_STEM}.csv`.",
                 study.name,
                 sc.case,
                 sc.worst().map_or(String::new(), position),
+                if study.phase_criterion == crate::study::PhaseCriterion::Worst {
+                    "at the worst phases of the stopped cycle itself"
+                } else {
+                    "at the study's phases"
+                },
                 num(sc.deceleration_m_per_s2)
             ),
         )),

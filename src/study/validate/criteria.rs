@@ -145,9 +145,14 @@ pub(super) fn phase_criterion(
         // The trace fixes the phases between its orders, not the sheave's
         // angle when a trip starts: the study's phases would judge one
         // start angle (the gauge's zero) among many.
+        let (field, given) = if coupled {
+            ("vertical.longitudinal_modes", longitudinal_modes.to_string())
+        } else {
+            ("criteria.phases", "\"study\"".to_string())
+        };
         return c.fail(
-            "criteria.phases",
-            "\"study\"",
+            field,
+            given,
             if coupled {
                 format!(
                     "a measured runout trace fixes the phases between its orders but not the sheave's angle when a trip starts, so only the worst phases judge every trip; vertical.longitudinal_modes = {longitudinal_modes} allows the study's phases only: set vertical.longitudinal_modes = 0, or give excitation.amplitudes_mm instead of the trace"

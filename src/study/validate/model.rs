@@ -57,12 +57,12 @@ pub(super) fn stops(
             "stops.deceleration_m_per_s2",
             deceleration,
             format!(
-                "must be at least the cycle's own deceleration {} m/s²{}: a softer brake applied while the conveyance slows down normally would carry it past the end of the travel",
+                "must be at least {} m/s², {}: a softer brake applied while the conveyance slows down normally would carry it past the end of the travel",
                 crate::output::num(normal),
                 if raw.hoist.kind == crate::study::HoistKind::DrumWinder {
-                    " in either direction (the other direction decelerates at the cycle's acceleration)"
+                    "the larger of the cycle's own acceleration and deceleration (a drum winder is stopped in both directions, and the other one brakes from the cycle's acceleration)"
                 } else {
-                    ""
+                    "the cycle's own deceleration"
                 }
             ),
         );
